@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.20)
+project(sinew VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
+endif()
+
+option(SINEW_WERROR "treat warnings as errors" OFF)
+option(SINEW_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)   # Debian ships no CMake config for cmocka
+
+# same floating-point results at every optimisation level: no fused multiply-add contraction
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+if(SINEW_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SINEW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# the muscle core: C11 and libm only, so any simulator can link it (installed as libsinew)
+add_library(sinew
+  src/vm/vm_curves.c
+  src/vm/vm_model.c
+  src/vm/vm_data.c
+  src/vm/vm_step.c)
+target_include_directories(sinew PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/vm>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sinew>)
+target_link_libraries(sinew PRIVATE m)
+set_target_properties(sinew PROPERTIES PUBLIC_HEADER src/vm/vm.h POSITION_INDEPENDENT_CODE ON)
+
+# file formats: muscle and fibre-type XML (libxml2), CSV in and out
+add_library(sinew_io STATIC
+  src/base/diag.c
+  src/load/xml_util.c
+  src/load/muscle_load.c
+  src/out/csv_read.c
+  src/out/csv_write.c
+  src/run/muscle_run.c)
+target_include_directories(sinew_io PUBLIC src/base src/load src/out src/run)
+target_link_libraries(sinew_io PUBLIC sinew PkgConfig::XML2 PRIVATE m)
+target_compile_definitions(sinew_io PUBLIC _POSIX_C_SOURCE=200809L)
+
+add_executable(sinew_cli
+  src/cli/main.c
+  src/cli/cmd_muscle.c
+  src/cli/cmd_bench.c)
+set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew)
+target_include_directories(sinew_cli PRIVATE src/cli)
+target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew" SINEW_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sinew_cli PRIVATE sinew_io sinew m)
+
+install(TARGETS sinew sinew_cli
+  EXPORT sinewTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sinew)
+install(DIRECTORY muscles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/muscles)
+configure_file(src/sinew.pc.in ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+enable_testing()
+if(CMOCKA_FOUND)
+  add_subdirectory(tests)
+else()
+  message(WARNING "cmocka not found: tests are not built (apt-get install libcmocka-dev)")
+endif()

@@ -1,0 +1,18 @@
+// diag.h - the error record for bad input: file, line and one sentence.
+#ifndef SINEW_DIAG_H_
+#define SINEW_DIAG_H_
+
+typedef struct diag {
+  char file[256];               // where the problem is; "" if not in a file
+  int  line;                    // 1-based; 0 if not tied to a line
+  char msg[512];                // one sentence, no trailing newline
+} diag;
+
+// Fill err (if not NULL) and return -1, so callers can write `return diag_set(...)`.
+int diag_set(diag* err, const char* file, int line, const char* fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+// Print as "file:line: msg" (GCC style) to stderr, with the program name in front.
+void diag_print(const diag* err);
+
+#endif  // SINEW_DIAG_H_

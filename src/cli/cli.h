@@ -1,0 +1,19 @@
+// cli.h - the sinew command's subcommands. Each returns the process exit status:
+// 0 ok, 1 the run failed (numerical blow-up, write error), 2 bad input or usage.
+#ifndef SINEW_CLI_H_
+#define SINEW_CLI_H_
+
+#define EXIT_RUN_FAILED 1
+#define EXIT_BAD_INPUT 2
+
+int cmd_muscle(int argc, char** argv);
+int cmd_bench(int argc, char** argv);
+
+// Parse a positive number for option opt; print an error and return -1 if malformed.
+int cli_positive(const char* opt, const char* text, double* out);
+
+// Find a shipped data file (e.g. "muscles/vm4_example.xml"): as given, then in the source
+// tree, then in the installed data directory. Writes the path found into out.
+int cli_find_data(const char* rel, char* out, int size);
+
+#endif  // SINEW_CLI_H_

@@ -1,0 +1,85 @@
+// cmd_bench.c - sinew bench: throughput figures as lines "name value unit".
+// A benchmark, not a test: run it on an idle machine and read the numbers.
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+#include "muscle_load.h"
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// ns per muscle-step in musculotendon mode at dt = 1 ms, with a cyclic excitation and path
+// so that every switch (recruitment, rise/fall, sag, T_U) is crossed again and again
+static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_recruitment rec, int units,
+                           double* iters_per_step) {
+  spec.recruitment = rec;
+  for (int g = 0; g < spec.ngroup; g++) {
+    spec.group[g].units = rec == VM_RECRUIT_CONTINUOUS ? 0 : units;
+    if (rec != VM_RECRUIT_CONTINUOUS) spec.group[g].threshold = -1;
+  }
+  vm_error ve;
+  vm_model* m = vm_model_new(table->type, table->ntype, &table->passive, &spec, 1, &ve);
+  if (!m) return NAN;
+  vm_data* d = vm_data_new(m);
+  double lmt_mid = vm_passive_lmt(m, 0, m->l0[0]), amp = 0.05 * m->l0[0];
+  const double dt = 1e-3;
+  const long n = 400000;
+  d->lmt[0] = lmt_mid;
+  vm_equilibrate(m, d, 0);
+  long iters = 0;
+  double best = INFINITY;
+  for (int rep = 0; rep < 3; rep++) {
+    double t0 = now();
+    for (long k = 0; k < n; k++) {
+      double t = (double)k * dt, w = 2.0 * 3.14159265358979323846;
+      // excitation: a 1 Hz raised cosine 0..1; path: a 1 Hz sine of +-0.05 L0
+      d->excitation[0] = 0.5 - 0.5 * cos(w * t);
+      d->excitation_rate[0] = 0.5 * w * sin(w * t);
+      d->lmt[0] = lmt_mid + amp * sin(w * t);
+      d->vmt[0] = amp * w * cos(w * t);
+      vm_step(m, d, dt);
+      iters += d->newton_iters;
+    }
+    best = fmin(best, (now() - t0) / (double)n);
+  }
+  *iters_per_step = (double)iters / (3.0 * (double)n);
+  vm_data_free(d);
+  vm_model_free(m);
+  return best * 1e9;
+}
+
+int cmd_bench(int argc, char** argv) {
+  const char* which = argc > 1 ? argv[1] : "all";
+  if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
+    puts("usage: sinew bench [muscle]\nprints 'name value unit' lines; best of 3 repeats, one core");
+    return 0;
+  }
+  if (strcmp(which, "all") && strcmp(which, "muscle")) {
+    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle)\n", which);
+    return EXIT_BAD_INPUT;
+  }
+  char path[1024];
+  cli_find_data("muscles/vm4_example.xml", path, sizeof path);
+  static fibre_table table;
+  vm_muscle_spec spec;
+  char name[MUSCLE_NAME_MAX];
+  diag err;
+  if (muscle_file_load(path, &table, &spec, name, &err)) {
+    diag_print(&err);
+    return EXIT_BAD_INPUT;
+  }
+  double it_c, it_d;
+  double ns_c = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, &it_c);
+  double ns_d = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, &it_d);
+  printf("muscle_step_continuous_ns %.1f ns\n", ns_c);
+  printf("muscle_step_discrete_ns %.1f ns\n", ns_d);
+  printf("muscle_newton_iters_continuous %.2f iters/step\n", it_c);
+  printf("muscle_newton_iters_discrete %.2f iters/step\n", it_d);
+  return 0;
+}

@@ -1,0 +1,62 @@
+// main.c - the sinew command: dispatch to subcommands.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+static const char usage[] =
+    "usage: sinew <command> [options]\n"
+    "\n"
+    "Limbs driven by Virtual Muscle (Brown-Cheng-Loeb) musculotendon models.\n"
+    "\n"
+    "commands:\n"
+    "  muscle MUSCLE.xml --drive DRIVE.csv [--dt S] [--out-dt S] [--out OUT.csv]\n"
+    "        run one musculotendon unit from a drive file (excitation, path or fascicle length)\n"
+    "  bench [muscle]\n"
+    "        measure throughput; prints lines 'name value unit'\n"
+    "\n"
+    "Run 'sinew <command> --help' for a command's options. Exit status: 0 ok, 1 the run\n"
+    "failed (numerical blow-up, write error), 2 bad input or usage.\n";
+
+int cli_positive(const char* opt, const char* text, double* out) {
+  char* end = NULL;
+  double x = strtod(text, &end);
+  if (end == text || *end != '\0' || !(x > 0.0) || x > 1e9) {
+    fprintf(stderr, "sinew: %s must be a positive number, got '%s'\n", opt, text);
+    return -1;
+  }
+  *out = x;
+  return 0;
+}
+
+int cli_find_data(const char* rel, char* out, int size) {
+  const char* roots[] = {".", SINEW_SOURCE_DIR, SINEW_DATA_DIR};
+  for (size_t k = 0; k < sizeof roots / sizeof roots[0]; k++) {
+    snprintf(out, (size_t)size, "%s/%s", roots[k], rel);
+    if (access(out, R_OK) == 0) return 0;
+  }
+  snprintf(out, (size_t)size, "%s", rel);
+  return -1;
+}
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    fputs(usage, stderr);
+    return EXIT_BAD_INPUT;
+  }
+  const char* cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    fputs(usage, stdout);
+    return 0;
+  }
+  if (!strcmp(cmd, "--version")) {
+    printf("sinew %s\n", SINEW_VERSION);
+    return 0;
+  }
+  if (!strcmp(cmd, "muscle")) return cmd_muscle(argc - 1, argv + 1);
+  if (!strcmp(cmd, "bench")) return cmd_bench(argc - 1, argv + 1);
+  fprintf(stderr, "sinew: unknown command '%s'\n\n%s", cmd, usage);
+  return EXIT_BAD_INPUT;
+}

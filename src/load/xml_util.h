@@ -1,0 +1,28 @@
+// xml_util.h - strict attribute reading over libxml2, with file:line errors.
+#ifndef SINEW_XML_UTIL_H_
+#define SINEW_XML_UTIL_H_
+
+#include <libxml/tree.h>
+
+#include "diag.h"
+
+// Parse path into a document. NULL with err filled (parse errors carry their line).
+xmlDoc* xml_read(const char* path, diag* err);
+
+// Line of a node, for messages.
+int xml_line(const xmlNode* node);
+
+// Fail if node has an attribute not in the NULL-terminated list `allowed`.
+int xml_check_attrs(const xmlNode* node, const char* const* allowed, const char* file, diag* err);
+
+// Read a required (required != 0) or optional attribute. Optional ones keep *out when absent.
+// Return 1 if present, 0 if absent, -1 with err filled if malformed or required but missing.
+int xml_double(const xmlNode* node, const char* name, int required, double* out, const char* file, diag* err);
+int xml_int(const xmlNode* node, const char* name, int required, int* out, const char* file, diag* err);
+int xml_string(const xmlNode* node, const char* name, int required, char* out, int size,
+               const char* file, diag* err);
+
+// Is node an element named name?
+int xml_is(const xmlNode* node, const char* name);
+
+#endif  // SINEW_XML_UTIL_H_

@@ -1,0 +1,52 @@
+// csv.h - numeric CSV tables in (drives, excitations) and out (results, written atomically).
+#ifndef SINEW_CSV_H_
+#define SINEW_CSV_H_
+
+#include <stdio.h>
+
+#include "diag.h"
+
+#define CSV_NAME_MAX 96
+
+typedef struct csv_table {
+  int ncol, nrow;
+  char (*name)[CSV_NAME_MAX];   // column names                                   (ncol)
+  double* value;                // row-major values                              (nrow x ncol)
+  int* line;                    // file line of each row, for messages           (nrow)
+  char file[256];
+} csv_table;
+
+// Read a CSV file with a header row and numeric fields. Blank lines and lines starting
+// with '#' are skipped. Return 0, or -1 with err naming the file, line and column.
+int csv_load(const char* path, csv_table* t, diag* err);
+void csv_free(csv_table* t);
+
+// Index of the column called name, or -1.
+int csv_col(const csv_table* t, const char* name);
+static inline double csv_at(const csv_table* t, int row, int col) { return t->value[(size_t)row * t->ncol + col]; }
+
+// Fail unless column col strictly increases.
+int csv_check_increasing(const csv_table* t, int col, diag* err);
+// Fail unless every value of column col is in [lo, hi].
+int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err);
+
+// A result file written to "<path>.tmp" and renamed over path only when complete, so a
+// failed run leaves nothing plausible behind. path NULL or "-" writes to stdout.
+typedef struct csv_writer {
+  FILE* fp;
+  int to_stdout;
+  int ncol, col;
+  char path[512], tmp[520];
+  int failed;
+} csv_writer;
+
+int csv_writer_open(csv_writer* w, const char* path, diag* err);
+void csv_header(csv_writer* w, const char* name);   // one column name at a time
+void csv_value(csv_writer* w, double x);            // one value at a time
+void csv_end_row(csv_writer* w);
+// Flush, close and rename into place. Return 0, or -1 with err filled (disk full...).
+int csv_writer_commit(csv_writer* w, diag* err);
+// Close and delete the temporary file; safe after commit or on a never-opened writer.
+void csv_writer_abort(csv_writer* w);
+
+#endif  // SINEW_CSV_H_

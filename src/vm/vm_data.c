@@ -1,0 +1,107 @@
+// vm_data.c - state allocation, rest state, passive equilibrium (VMref §6).
+#include <math.h>
+#include <stdlib.h>
+
+#include "vm.h"
+#include "vm_internal.h"
+
+vm_data* vm_data_new(const vm_model* m) {
+  size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit;
+  size_t ints = 2 * nm, doubles = 11 * nm + 8 * nu;
+  vm_data* d = calloc(1, sizeof *d);
+  void* buf = calloc(1, doubles * sizeof(double) + ints * sizeof(int));
+  if (!d || !buf) {
+    free(d);
+    free(buf);
+    return NULL;
+  }
+  d->buffer_ = buf;
+  double* p = buf;
+  d->excitation = p; p += nm;
+  d->excitation_rate = p; p += nm;
+  d->fes_rate = p; p += nm;
+  d->lmt = p; p += nm;
+  d->vmt = p; p += nm;
+  d->lce = p; p += nm;
+  d->vce = p; p += nm;
+  d->ace = p; p += nm;
+  d->force = p; p += nm;
+  d->u_eff = p; p += nm;
+  p += nm;  // spare, keeps the layout a multiple of nmuscle
+  d->f_env = p; p += nu;
+  d->f_int = p; p += nu;
+  d->f_eff = p; p += nu;
+  d->yield = p; p += nu;
+  d->sag = p; p += nu;
+  d->af = p; p += nu;
+  d->weight = p; p += nu;
+  d->af_slope_ = p; p += nu;
+  int* q = (int*)p;
+  d->drive = q; q += nm;
+  d->clamped = q;
+  for (int i = 0; i < m->nmuscle; i++) {
+    d->lce[i] = m->l0[i];
+    d->lmt[i] = vm_passive_lmt(m, i, m->l0[i]);
+    vm_rest(m, d, i);
+  }
+  return d;
+}
+
+void vm_data_free(vm_data* d) {
+  if (!d) return;
+  free(d->buffer_);
+  free(d);
+}
+
+void vm_rest(const vm_model* m, vm_data* d, int i) {
+  d->u_eff[i] = 0.0;
+  d->vce[i] = 0.0;
+  d->ace[i] = 0.0;
+  for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
+    const vm_fibre_type* t = &m->type[m->group_type[m->unit_group[u]]];
+    d->f_env[u] = d->f_int[u] = d->f_eff[u] = d->af[u] = d->weight[u] = 0.0;
+    d->yield[u] = 1.0;     // VM convention: Y(0) = 1
+    d->sag[u] = t->as1;    // VM convention: S(0) = a_S1
+  }
+}
+
+// passive force balance along the path, F_SE - cos(a) F_PE1 [F0]; decreasing in L
+static double passive_balance(const vm_model* m, int i, double lmt, double L) {
+  double lt = (lmt - L * m->l0[i] * m->cos_penn[i]) / m->l0t[i];
+  return vm_se(&m->passive, lt) - m->cos_penn[i] * vm_pe1(&m->passive, L, m->lmax[i], 0.0);
+}
+
+double vm_passive_lce(const vm_model* m, int i, double lmt) {
+  double lo = VM_L_MIN, hi = m->l_limit[i];
+  if (!(passive_balance(m, i, lmt, lo) >= 0.0) || !(passive_balance(m, i, lmt, hi) <= 0.0)) return -1.0;
+  // bisection: robust, and not on the hot path
+  for (int k = 0; k < 200 && hi - lo > 1e-15; k++) {
+    double mid = 0.5 * (lo + hi);
+    if (passive_balance(m, i, lmt, mid) > 0.0) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi) * m->l0[i];
+}
+
+double vm_tendon_length(const vm_model* m, int i, double force) {
+  const vm_passive* p = &m->passive;
+  // SE inverted (VMref §4); forces below 1e-9 F0 leave the tendon at its toe, where
+  // the softplus has no finite slack length
+  double f = fmax(force / m->f0[i], 1e-9);
+  return m->l0t[i] * (p->lrt + p->kt * log(expm1(f / (p->ct * p->kt))));
+}
+
+double vm_passive_lmt(const vm_model* m, int i, double lce) {
+  double f = m->cos_penn[i] * vm_pe1(&m->passive, lce / m->l0[i], m->lmax[i], 0.0) * m->f0[i];
+  return lce * m->cos_penn[i] + vm_tendon_length(m, i, f);
+}
+
+int vm_equilibrate(const vm_model* m, vm_data* d, int i) {
+  double lce = vm_passive_lce(m, i, d->lmt[i]);
+  if (lce < 0.0) return -1;
+  d->lce[i] = lce;
+  d->vce[i] = 0.0;
+  d->ace[i] = 0.0;
+  double lt = (d->lmt[i] - lce * m->cos_penn[i]) / m->l0t[i];
+  d->force[i] = m->f0[i] * vm_se(&m->passive, lt);
+  return 0;
+}

@@ -1,0 +1,30 @@
+// vm_internal.h - helpers shared by the muscle core's files; not installed.
+#ifndef SINEW_VM_INTERNAL_H_
+#define SINEW_VM_INTERNAL_H_
+
+#include <math.h>
+
+// ln(1 + e^x) without overflow for large x or loss of digits for very negative x
+static inline double vm_softplus(double x) {
+  return x > 0.0 ? x + log1p(exp(-x)) : log1p(exp(x));
+}
+
+// 1 / (1 + e^-x), the derivative of vm_softplus
+static inline double vm_sigmoid(double x) {
+  if (x >= 0.0) return 1.0 / (1.0 + exp(-x));
+  double e = exp(x);
+  return e / (1.0 + e);
+}
+
+#define VM_DEFAULT_UNITS 10          // motor units per fibre type when the file gives none
+#define VM_THRESHOLD_FLOOR 0.001     // VMref §2: lowest recruitment threshold
+#define VM_FMIN 0.5                  // VMref §2: firing rate at recruitment [f0.5]
+#define VM_FMAX 2.0                  // VMref §2: firing rate at full excitation [f0.5]
+#define VM_TU_RISE 0.03              // VMref §2.2: U_eff time constant, rising [s]
+#define VM_TU_FALL 0.15              // VMref §2.2: U_eff time constant, falling [s]
+#define VM_SAG_SWITCH 0.1            // VMref §3: f_eff at which a_S switches [f0.5]
+#define VM_L_MIN 0.3                 // shortest fascicle before a run is called runaway [L0]
+#define VM_DENSITY 1060.0            // muscle density [kg/m^3], VMref §7
+#define VM_SPECIFIC_TENSION 31.8e4   // [N/m^2] = 31.8 N/cm^2, VMref §7 (Scott 1996, Brown 1998)
+
+#endif  // SINEW_VM_INTERNAL_H_
