@@ -171,6 +171,8 @@ typedef struct vm_data {
   double* af;                   // activation-frequency Af [-]
   double* weight;               // force weight: PCSA share, or U_eff * W_i (continuous)
   double* af_slope_;            // scratch: dAf/dL within the step [1/L0]
+  double* af_start_;            // scratch: Af at the step start [-]
+  double* af_rate_;             // dAf/dt over the last step [1/s], predicts Af for T_f
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles
   void*   buffer_;

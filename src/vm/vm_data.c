@@ -7,7 +7,7 @@
 
 vm_data* vm_data_new(const vm_model* m) {
   size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit;
-  size_t ints = 2 * nm, doubles = 11 * nm + 8 * nu;
+  size_t ints = 2 * nm, doubles = 11 * nm + 10 * nu;
   vm_data* d = calloc(1, sizeof *d);
   void* buf = calloc(1, doubles * sizeof(double) + ints * sizeof(int));
   if (!d || !buf) {
@@ -36,6 +36,8 @@ vm_data* vm_data_new(const vm_model* m) {
   d->af = p; p += nu;
   d->weight = p; p += nu;
   d->af_slope_ = p; p += nu;
+  d->af_start_ = p; p += nu;
+  d->af_rate_ = p; p += nu;
   int* q = (int*)p;
   d->drive = q; q += nm;
   d->clamped = q;
@@ -59,7 +61,7 @@ void vm_rest(const vm_model* m, vm_data* d, int i) {
   d->ace[i] = 0.0;
   for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
     const vm_fibre_type* t = &m->type[m->group_type[m->unit_group[u]]];
-    d->f_env[u] = d->f_int[u] = d->f_eff[u] = d->af[u] = d->weight[u] = 0.0;
+    d->f_env[u] = d->f_int[u] = d->f_eff[u] = d->af[u] = d->weight[u] = d->af_rate_[u] = 0.0;
     d->yield[u] = 1.0;     // VM convention: Y(0) = 1
     d->sag[u] = t->as1;    // VM convention: S(0) = a_S1
   }

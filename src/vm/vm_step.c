@@ -15,9 +15,9 @@
 //   tendon stiffness. L-stability damps the 150 Hz tendon-mass mode, an artefact of the
 //   lumped mass, instead of letting it ring.
 // - Within a step the fascicle moves ~1e-3 L0, so the length-dependent factors (FL, PE1,
-//   PE2, Af through n_f) are expanded to first order about the mid-step length, and Af to
-//   first order in time about mid-step: one evaluation of the transcendental factors per step,
-//   error O((V dt)^2). The tendon (stiff toe, curvature c_T/k_T ~ 6e3) and FV are evaluated
+//   PE2, Af through n_f) are expanded to first order about the mid-step length, and Af is
+//   interpolated in time between its exact values at the step's start and end: one
+//   evaluation of the transcendental factors per step, error O((V dt)^2). The tendon (stiff toe, curvature c_T/k_T ~ 6e3) and FV are evaluated
 //   exactly at every Newton iterate.
 #include <math.h>
 
@@ -147,7 +147,7 @@ static void unit_advance(const vm_fibre_type* t, rate_code rc, double x0, double
       *S = target + (*S - target) * exp(-(dt - ts) / t->ts);
     }
   }
-  // yield (slow types), VMref §3, target from |V| at the step start; T_Y from the type
+  // yield (slow types), VMref §3, target from |V| predicted at mid-step; T_Y from the type
   if (t->cy != 0.0) {
     double target = vm_yield_target(t, V);
     *Y = target + (*Y - target) * exp(-dt / t->ty);
@@ -159,7 +159,8 @@ static void unit_advance(const vm_fibre_type* t, rate_code rc, double x0, double
 
 typedef struct {
   const vm_fibre_type* t;
-  double A, A_t, A_L;   // sum of w Af over the group's units at mid-step; d/dt, d/dL
+  double A, A_t, A_tt, A_L;  // sum of w Af over the group's units at mid-step; d/dt,
+                             // (d2/dt2)/2 and d/dL
   double fl, fl_L;      // FL and dFL/dL at mid-step length
 } group_lin;
 
@@ -181,17 +182,15 @@ static void fl_and_slope(const vm_fibre_type* t, double L, double* fl, double* f
   *fl_L = -(*fl) * dp_ds * t->beta * Lb / (L * t->omega);
 }
 
-// Af and its partial derivatives in the drive p = Y S f_eff and in L (VMref §3)
-static double af_and_slopes(const vm_fibre_type* t, double p, double nf, double nf_L,
-                            double* af_p, double* af_L) {
+// Af and its slope in L through n_f (VMref §3); p = Y S f_eff
+static double af_and_slope_L(const vm_fibre_type* t, double p, double nf, double nf_L, double* af_L) {
   if (p <= 0.0) {
-    *af_p = *af_L = 0.0;
+    *af_L = 0.0;
     return 0.0;
   }
   double lx = log(p / (t->af * nf));
   double z = exp(nf * lx);
   double ez = exp(-z);
-  *af_p = ez * nf * z / p;
   *af_L = ez * z * (lx - 1.0) * nf_L;  // dz/dn_f = z (ln x - 1)
   return 1.0 - ez;
 }
@@ -219,7 +218,7 @@ static double fce_eval(const muscle_lin* ml, double L, double V, double tt, doub
   double fV = ml->eta, fL = ml->pe1_L;
   for (int k = 0; k < ml->ngroup; k++) {
     const group_lin* g = &ml->g[k];
-    double A = g->A + g->A_t * dt + g->A_L * dL;
+    double A = g->A + (g->A_t + g->A_tt * dt) * dt + g->A_L * dL;
     if (A == 0.0) continue;
     double fl = g->fl + g->fl_L * dL, fv_V;
     double fv = fv_and_slope(g->t, L, V, &fv_V);
@@ -282,7 +281,10 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
   for (int i = 0; i < m->nmuscle; i++) {
     const double l0 = m->l0[i];
     const double L = d->lce[i] / l0, V = d->vce[i] / l0;
+    // mid-step predictions from the last step's velocity and acceleration, for the frozen
+    // coefficients of the activation stages (T_f, n_f, yield)
     const double L_mid = L + 0.5 * h * V;
+    const double V_mid = d->clamped[i] ? V : V + 0.5 * h * d->ace[i] / l0;
     const double x0 = d->excitation[i], xd = d->excitation_rate[i];
     const int continuous = m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION;
     const int u0 = m->unit_adr[i], nu = m->unit_num[i];
@@ -301,30 +303,36 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
       group_lin* g = &ml.g[k];
       g->t = &m->type[m->group_type[m->group_adr[i] + k]];
       fl_and_slope(g->t, L_mid, &g->fl, &g->fl_L);
-      g->A = g->A_t = g->A_L = 0.0;
+      g->A = g->A_t = g->A_tt = g->A_L = 0.0;
     }
     for (int u = u0; u < u0 + nu; u++) {
       int k = m->unit_group[u] - m->group_adr[i];
       group_lin* g = &ml.g[k];
       const vm_fibre_type* t = g->t;
-      double p0 = d->yield[u] * d->sag[u] * d->f_eff[u];
-      unit_advance(t, unit_rate_code(m, d, i, u), x0, xd, L_mid, V, h, &d->f_int[u], &d->f_eff[u],
-                   &d->yield[u], &d->sag[u], d->af[u], &d->f_env[u]);
+      // falling T_f uses Af at mid-step, extrapolated from the last step's rate of change
+      double af0 = d->af[u];
+      d->af_start_[u] = af0;
+      double af_mid_guess = fmin(1.0, fmax(0.0, af0 + 0.5 * h * d->af_rate_[u]));
+      unit_advance(t, unit_rate_code(m, d, i, u), x0, xd, L_mid, V_mid, h, &d->f_int[u], &d->f_eff[u],
+                   &d->yield[u], &d->sag[u], af_mid_guess, &d->f_env[u]);
+      // Af exactly at the step's end (VMref §3), at mid-step length, with its length slope;
+      // across the step Af is interpolated between its exact start and end values
       double p1 = d->yield[u] * d->sag[u] * d->f_eff[u];
+      double nf = t->nf0 + t->nf1 * (1.0 / L_mid - 1.0), nf_L = -t->nf1 / (L_mid * L_mid);
+      double af_L;
+      double af1 = af_and_slope_L(t, p1, nf, nf_L, &af_L);
+      af0 += af_L * (L_mid - L);  // the start value, moved to mid-step length
       double wa = continuous ? w0[u - u0] : m->unit_pcsa[u];
       double wb = continuous ? w1[u - u0] : m->unit_pcsa[u];
-      // Af linearised about mid-step drive and length
-      double nf = t->nf0 + t->nf1 * (1.0 / L_mid - 1.0), nf_L = -t->nf1 / (L_mid * L_mid);
-      double af_p, af_L;
-      double pm = 0.5 * (p0 + p1);
-      double af = af_and_slopes(t, pm, nf, nf_L, &af_p, &af_L);
-      double wm = 0.5 * (wa + wb);
-      g->A += wm * af;
-      g->A_t += (wb - wa) / h * af + wm * af_p * (p1 - p0) / h;
+      // w(t) Af(t), both linear in t, expanded about mid-step: exact at both ends
+      double wm = 0.5 * (wa + wb), w_t = (wb - wa) / h;
+      double am = 0.5 * (af0 + af1), a_t = (af1 - af0) / h;
+      g->A += wm * am;
+      g->A_t += w_t * am + wm * a_t;
+      g->A_tt += w_t * a_t;
       g->A_L += wm * af_L;
       d->weight[u] = wb;
-      // end-of-step Af, from the same expansion (corrected for length after the mechanics)
-      d->af[u] = af + af_p * (p1 - pm);
+      d->af[u] = af1;
       d->af_slope_[u] = af_L;
     }
 
@@ -369,7 +377,9 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
     }
     for (int u = u0; u < u0 + nu; u++) {
       double af = d->af[u] + d->af_slope_[u] * (L1 - L_mid);
-      d->af[u] = af < 0.0 ? 0.0 : (af > 1.0 ? 1.0 : af);
+      af = af < 0.0 ? 0.0 : (af > 1.0 ? 1.0 : af);
+      d->af_rate_[u] = (af - d->af_start_[u]) / h;
+      d->af[u] = af;
     }
     d->lce[i] = L1 * l0;
     d->vce[i] = V1 * l0;

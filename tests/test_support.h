@@ -1,0 +1,45 @@
+// test_support.h - shared helpers for sinew's cmocka tests.
+#ifndef SINEW_TEST_SUPPORT_H_
+#define SINEW_TEST_SUPPORT_H_
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "csv.h"
+#include "muscle_load.h"
+#include "vm.h"
+
+// cmocka's assert_float_equal casts to float: compare doubles here
+#define assert_near(a, b, tol)                                                         \
+  do {                                                                                 \
+    double a_ = (a), b_ = (b);                                                         \
+    if (!(fabs(a_ - b_) <= (tol)))                                                     \
+      fail_msg("%s = %.10g, want %.10g +- %g", #a, a_, b_, (double)(tol));             \
+  } while (0)
+
+// the shipped fibre-type table and example muscle (muscles/)
+void load_example(fibre_table* table, vm_muscle_spec* spec);
+
+// the example muscle with one fibre type at fraction 1 ("slow" or "fast")
+vm_muscle_spec single_type(const fibre_table* table, vm_muscle_spec spec, const char* type);
+
+vm_model* compile(const fibre_table* table, const vm_muscle_spec* spec);
+
+// A drive table built in memory: columns named by a comma list, rows filled by the caller.
+void table_make(csv_table* t, const char* columns, int nrow);
+void table_set(csv_table* t, int row, const char* col, double v);
+
+// Run muscle_run on a drive table and read the output back. Return 0 or the run's status.
+int run_table(const vm_model* m, const csv_table* drive, double dt, double out_dt, csv_table* out);
+
+// Does file exist?
+int file_exists(const char* path);
+
+// Write text to path (for bad-input fixtures made on the fly).
+void write_text(const char* path, const char* text);
+
+#endif  // SINEW_TEST_SUPPORT_H_
