@@ -31,7 +31,8 @@ add_library(sinew
   src/vm/vm_curves.c
   src/vm/vm_model.c
   src/vm/vm_data.c
-  src/vm/vm_step.c)
+  src/vm/vm_step.c
+  src/vm/vm_fastmath.c)
 target_include_directories(sinew PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/vm>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sinew>)

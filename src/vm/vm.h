@@ -118,6 +118,7 @@ typedef struct vm_model {
   int*    unit_group;           //                                                  (nunit)
   double* unit_pcsa;            // share of the muscle PCSA [-]                     (nunit)
   double* unit_threshold;       // recruitment threshold U_th [-]                   (nunit)
+  double* unit_rate_slope;      // (f_max - f_min) / (1 - U_th): rate coding [f0.5]  (nunit)
 
   void* buffer_;                // one allocation holds everything above
 } vm_model;
@@ -173,6 +174,8 @@ typedef struct vm_data {
   double* af_slope_;            // scratch: dAf/dL within the step [1/L0]
   double* af_start_;            // scratch: Af at the step start [-]
   double* af_rate_;             // dAf/dt over the last step [1/s], predicts Af for T_f
+  double* weight_start_;        // scratch: force weight at the step start [-]
+  void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles
   void*   buffer_;

@@ -7,14 +7,17 @@
 
 vm_data* vm_data_new(const vm_model* m) {
   size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit;
-  size_t ints = 2 * nm, doubles = 11 * nm + 10 * nu;
+  size_t ints = 2 * nm, doubles = 11 * nm + 11 * nu;
   vm_data* d = calloc(1, sizeof *d);
   void* buf = calloc(1, doubles * sizeof(double) + ints * sizeof(int));
-  if (!d || !buf) {
+  void* scratch = calloc(nm, vm_step_scratch_size());
+  if (!d || !buf || !scratch) {
     free(d);
     free(buf);
+    free(scratch);
     return NULL;
   }
+  d->scratch_ = scratch;
   d->buffer_ = buf;
   double* p = buf;
   d->excitation = p; p += nm;
@@ -38,6 +41,7 @@ vm_data* vm_data_new(const vm_model* m) {
   d->af_slope_ = p; p += nu;
   d->af_start_ = p; p += nu;
   d->af_rate_ = p; p += nu;
+  d->weight_start_ = p; p += nu;
   int* q = (int*)p;
   d->drive = q; q += nm;
   d->clamped = q;
@@ -51,6 +55,7 @@ vm_data* vm_data_new(const vm_model* m) {
 
 void vm_data_free(vm_data* d) {
   if (!d) return;
+  free(d->scratch_);
   free(d->buffer_);
   free(d);
 }

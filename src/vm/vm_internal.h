@@ -3,6 +3,10 @@
 #define SINEW_VM_INTERNAL_H_
 
 #include <math.h>
+#include <stddef.h>
+
+// bytes of per-muscle scratch that vm_step needs (vm_data_new allocates it)
+size_t vm_step_scratch_size(void);
 
 // ln(1 + e^x) without overflow for large x or loss of digits for very negative x
 static inline double vm_softplus(double x) {

@@ -112,6 +112,7 @@ static void layout(vm_model* m, arena* a, int ntype, int nmuscle, int ngroup, in
   TAKE(group_type, ngroup); TAKE(group_muscle, ngroup); TAKE(group_fraction, ngroup);
   TAKE(group_unit_adr, ngroup); TAKE(group_unit_num, ngroup);
   TAKE(unit_group, nunit); TAKE(unit_pcsa, nunit); TAKE(unit_threshold, nunit);
+  TAKE(unit_rate_slope, nunit);
 #undef TAKE
 }
 
@@ -241,6 +242,9 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
     }
     m->unit_num[i] = ui - m->unit_adr[i];
     fill_units(m, types, s, i);
+    // VMref §2.1 rate coding f_min + (f_max - f_min)(U - U_th)/(1 - U_th)
+    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
+      m->unit_rate_slope[u] = m->unit_threshold[u] < 1.0 ? (VM_FMAX - VM_FMIN) / (1.0 - m->unit_threshold[u]) : 0.0;
     m->lmt_min[i] = vm_passive_lmt(m, i, 0.5 * s->l0);
   }
   return m;

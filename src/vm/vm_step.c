@@ -22,11 +22,58 @@
 #include <math.h>
 
 #include "vm.h"
+#include "vm_fastmath.h"
 #include "vm_internal.h"
 
 #define SDIRK_GAMMA 0.29289321881345248  // 1 - 1/sqrt(2)
 #define NEWTON_MAX 20
-#define NEWTON_TOL 1e-10                 // on V [L0/s]
+#define NEWTON_TOL 1e-4                  // on the Newton update of V [L0/s]; see solve_stages
+
+// ---------------------------------------------------------------------------
+// per-step constants of one fibre group (muscle x fibre type), shared by its units
+
+typedef struct {
+  const vm_fibre_type* t;
+  // activation, frozen over the step at mid-step length and velocity (VMref §3)
+  double tf_rise_L;     // T_f1 L^2 [s]
+  double inv_L;         // 1 / L, for the falling T_f
+  double nf, nf_L;      // n_f and dn_f/dL
+  double inv_af_nf;     // 1 / (a_f n_f)
+  double y_target, y_decay;  // steady yield at |V| and exp(-dt/T_Y); no yield: 1, 1
+  double s_decay;       // exp(-dt/T_S) over the whole step
+  int    has_sag;
+  // force, linearised about mid-step (see the header comment)
+  double A, A_t, A_tt, A_L;  // sum of w Af over the units: value, d/dt, (d2/dt2)/2, d/dL
+  double fl, fl_L;      // FL and dFL/dL
+} group_step;
+
+// Everything one muscle's step carries from phase to phase (vm_step runs each phase over
+// all muscles before the next, so that independent muscles' work overlaps in the CPU).
+typedef struct {
+  int ngroup;
+  group_step g[VM_MAX_GROUPS];
+  double L, V, L_mid, t_mid;   // fascicle at the step start [L0, L0/s]; expansion point
+  double pe1, pe1_L, pe2, pe2_L, eta;
+  // musculotendon geometry
+  double lmt0, vmt;            // path length at step start [m], velocity [m/s]
+  double l0, l0t, cosa;        // [m], [m], [-]
+  double K;                    // F0 / (m_eff cos(a) L0): force [F0] to acceleration [L0/s^2]
+  // the SDIRK stage being solved: V = Vhat + gh accel(Lhat + gh V, V, tt)
+  double Lhat, Vhat, tt, Vs;   // Vs: the iterate
+  double fse, fse_L, L_eval;   // tendon force [F0] and slope at the last evaluation
+  int    solved;
+} muscle_step;
+
+// x limited to [lo, hi]; plain comparisons, which inline (fmin/fmax may be calls)
+static inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+// ln(1 + e^x) and its derivative 1/(1 + e^-x), sharing one exponential
+static inline double softplus_slope(double x, double* slope) {
+  double E = vm_exp(-fabs(x));
+  double inv = 1.0 / (1.0 + E);
+  *slope = x >= 0.0 ? inv : E * inv;
+  return (x > 0.0 ? x : 0.0) + vm_log1p(E);
+}
 
 // ---------------------------------------------------------------------------
 // activation
@@ -34,28 +81,33 @@
 // Two equal first-order stages, df_int/dt = (f_env - f_int)/T and df_eff/dt = (f_int -
 // f_eff)/T (VMref §3), advanced exactly over dt for f_env = a + b t and frozen T.
 static void cascade(double* fi, double* fe, double a, double b, double T, double dt) {
-  double E = exp(-dt / T);
+  double dt_T = dt / T;
+  double E = vm_exp(-dt_T);
   double c1 = *fi - a + b * T;
   double c2 = *fe - (a - 2.0 * b * T);
   *fi = a + b * (dt - T) + c1 * E;
-  *fe = a + b * (dt - 2.0 * T) + (c1 * dt / T + c2) * E;
+  *fe = a + b * (dt - 2.0 * T) + (c1 * dt_T + c2) * E;
+}
+
+// T_f, VMref §3: rising T_f1 L^2 + T_f2 f_env; falling (T_f3 + T_f4 Af)/L
+static inline double tf_of(const group_step* g, int rising, double f_env, double af) {
+  return rising ? g->tf_rise_L + g->t->tf2 * f_env : (g->t->tf3 + g->t->tf4 * af) * g->inv_L;
 }
 
 // One piece of a step over which f_env = a + b t is linear. The rise/fall choice of T_f
 // switches where f_int - f_eff changes sign (VMref §3); that point is found by linear
 // interpolation of the difference and the piece is split there.
-static void rise_fall(const vm_fibre_type* t, double L, double af, double* fi, double* fe,
-                      double a, double b, double dt) {
+static void rise_fall(const group_step* g, double af, double* fi, double* fe, double a, double b, double dt) {
   double d0 = *fi - *fe;
   int rising = d0 > 0.0 || (d0 == 0.0 && a >= *fi);
   double fi1 = *fi, fe1 = *fe;
-  cascade(&fi1, &fe1, a, b, vm_tf(t, rising, L, a + 0.5 * b * dt, af), dt);
+  cascade(&fi1, &fe1, a, b, tf_of(g, rising, a + 0.5 * b * dt, af), dt);
   double d1 = fi1 - fe1;
   if (d0 != 0.0 && (rising ? d1 < 0.0 : d1 > 0.0)) {
     double ts = dt * d0 / (d0 - d1);
-    cascade(fi, fe, a, b, vm_tf(t, rising, L, a + 0.5 * b * ts, af), ts);
+    cascade(fi, fe, a, b, tf_of(g, rising, a + 0.5 * b * ts, af), ts);
     double a2 = a + b * ts, rest = dt - ts;
-    cascade(fi, fe, a2, b, vm_tf(t, !rising, L, a2 + 0.5 * b * rest, af), rest);
+    cascade(fi, fe, a2, b, tf_of(g, !rising, a2 + 0.5 * b * rest, af), rest);
     return;
   }
   *fi = fi1;
@@ -67,18 +119,19 @@ static void rise_fall(const vm_fibre_type* t, double L, double af, double* fi, d
 // within a regime, so it crosses zero at most once, at a time known in closed form.
 static double ueff_advance(double ueff, double u0, double ud, double dt) {
   double e0 = u0 - ueff;
+  if (e0 == 0.0 && ud == 0.0) return ueff;
   int rising = e0 > 0.0 || (e0 == 0.0 && ud >= 0.0);
   double T = rising ? VM_TU_RISE : VM_TU_FALL;
   double tc = dt;
   if (e0 != 0.0 && (e0 > 0.0) != (ud > 0.0) && ud != 0.0) {
     double E = ud * T / (ud * T - e0);  // e(t) = ud T + (e0 - ud T) exp(-t/T) = 0
-    if (E > 0.0 && E < 1.0) tc = fmin(dt, -T * log(E));
+    if (E > 0.0 && E < 1.0) tc = clamp(-T * vm_log(E), 0.0, dt);
   }
-  double e = ud * T + (e0 - ud * T) * exp(-tc / T);
+  double e = ud * T + (e0 - ud * T) * vm_exp(-tc / T);
   if (tc < dt) {
     // continue from U = U_eff in the other regime
     double T2 = rising ? VM_TU_FALL : VM_TU_RISE;
-    e = ud * T2 + (0.0 - ud * T2) * exp(-(dt - tc) / T2);
+    e = ud * T2 * (1.0 - vm_exp(-(dt - tc) / T2));
   }
   return u0 + ud * dt - e;
 }
@@ -99,8 +152,7 @@ static void continuous_weights(const vm_model* m, int i, double ueff, double* w)
 // f_env of a unit as a function of the drive x: 0 below th, else c0 + c1 x (VMref §2)
 typedef struct { double th, c0, c1; } rate_code;
 
-static rate_code unit_rate_code(const vm_model* m, const vm_data* d, int i, int u) {
-  const vm_fibre_type* t = &m->type[m->group_type[m->unit_group[u]]];
+static rate_code unit_rate_code(const vm_model* m, const vm_data* d, int i, int u, const vm_fibre_type* t) {
   switch (d->drive[i]) {
     case VM_DRIVE_FENV:
       return (rate_code){-INFINITY, 0.0, 1.0};
@@ -109,94 +161,80 @@ static rate_code unit_rate_code(const vm_model* m, const vm_data* d, int i, int 
       return (rate_code){m->unit_threshold[u], d->fes_rate[i] / t->f05, 0.0};
     default: {
       // VMref §2.1: f_min + (f_max - f_min)(U - U_th)/(1 - U_th), raw U (VM4-C)
-      double th = m->unit_threshold[u];
-      double c1 = (VM_FMAX - VM_FMIN) / (1.0 - th);
+      double th = m->unit_threshold[u], c1 = m->unit_rate_slope[u];
       return (rate_code){th, VM_FMIN - c1 * th, c1};
     }
   }
 }
 
 // Advance one unit's f_int, f_eff, Y and S over the step (VMref §3).
-static void unit_advance(const vm_fibre_type* t, rate_code rc, double x0, double xd, double L,
-                         double V, double dt, double* fi, double* fe, double* Y, double* S,
-                         double af, double* f_env_end) {
+static void unit_advance(const group_step* g, rate_code rc, double x0, double xd, double dt, double* fi,
+                         double* fe, double* Y, double* S, double af, double* f_env_end) {
+  const vm_fibre_type* t = g->t;
   double fe_start = *fe;
   double x1 = x0 + xd * dt;
   int on0 = x0 >= rc.th, on1 = x1 >= rc.th;
-  double tc = dt;  // threshold crossing: f_env jumps there
-  if (on0 != on1) tc = fmin(dt, fmax(0.0, (rc.th - x0) / xd));
-  double a = on0 ? rc.c0 + rc.c1 * x0 : 0.0, b = on0 ? rc.c1 * xd : 0.0;
-  if (tc > 0.0) rise_fall(t, L, af, fi, fe, a, b, tc);
-  if (tc < dt) {
-    double xc = x0 + xd * tc;
-    a = on1 ? rc.c0 + rc.c1 * xc : 0.0;
-    b = on1 ? rc.c1 * xd : 0.0;
-    rise_fall(t, L, af, fi, fe, a, b, dt - tc);
-  }
-  *f_env_end = on1 ? fmax(0.0, rc.c0 + rc.c1 * x1) : 0.0;
-
-  // sag (fast types), VMref §3: S -> a_S with T_S; a_S switches where f_eff crosses 0.1
-  if (t->as1 != 1.0 || t->as2 != 1.0) {
-    int hi0 = fe_start >= VM_SAG_SWITCH, hi1 = *fe >= VM_SAG_SWITCH;
-    double ts = dt;
-    if (hi0 != hi1) ts = dt * (VM_SAG_SWITCH - fe_start) / (*fe - fe_start);
-    double target = hi0 ? t->as2 : t->as1;
-    *S = target + (*S - target) * exp(-ts / t->ts);
-    if (ts < dt) {
-      target = hi1 ? t->as2 : t->as1;
-      *S = target + (*S - target) * exp(-(dt - ts) / t->ts);
+  // a unit at rest that stays unrecruited has nothing to integrate but Y and S
+  if (on0 || on1 || *fi != 0.0 || *fe != 0.0) {
+    double tc = dt;  // threshold crossing: f_env jumps there
+    if (on0 != on1) tc = clamp((rc.th - x0) / xd, 0.0, dt);
+    double a = on0 ? rc.c0 + rc.c1 * x0 : 0.0, b = on0 ? rc.c1 * xd : 0.0;
+    if (tc > 0.0) rise_fall(g, af, fi, fe, a, b, tc);
+    if (tc < dt) {
+      double xc = x0 + xd * tc;
+      a = on1 ? rc.c0 + rc.c1 * xc : 0.0;
+      b = on1 ? rc.c1 * xd : 0.0;
+      rise_fall(g, af, fi, fe, a, b, dt - tc);
     }
   }
-  // yield (slow types), VMref §3, target from |V| predicted at mid-step; T_Y from the type
-  if (t->cy != 0.0) {
-    double target = vm_yield_target(t, V);
-    *Y = target + (*Y - target) * exp(-dt / t->ty);
+  *f_env_end = on1 ? clamp(rc.c0 + rc.c1 * x1, 0.0, INFINITY) : 0.0;
+
+  // sag (fast types), VMref §3: S -> a_S with T_S; a_S switches where f_eff crosses 0.1
+  if (g->has_sag) {
+    int hi0 = fe_start >= VM_SAG_SWITCH, hi1 = *fe >= VM_SAG_SWITCH;
+    double target = hi0 ? t->as2 : t->as1;
+    if (hi0 == hi1) {
+      *S = target + (*S - target) * g->s_decay;
+    } else {
+      double ts = dt * (VM_SAG_SWITCH - fe_start) / (*fe - fe_start);
+      *S = target + (*S - target) * vm_exp(-ts / t->ts);
+      target = hi1 ? t->as2 : t->as1;
+      *S = target + (*S - target) * vm_exp(-(dt - ts) / t->ts);
+    }
   }
+  // yield (slow types), VMref §3, target from |V| predicted at mid-step
+  *Y = g->y_target + (*Y - g->y_target) * g->y_decay;
 }
 
 // ---------------------------------------------------------------------------
 // mechanics
 
-typedef struct {
-  const vm_fibre_type* t;
-  double A, A_t, A_tt, A_L;  // sum of w Af over the group's units at mid-step; d/dt,
-                             // (d2/dt2)/2 and d/dL
-  double fl, fl_L;      // FL and dFL/dL at mid-step length
-} group_lin;
-
-typedef struct {
-  int ngroup;
-  group_lin g[VM_MAX_GROUPS];
-  double L_mid, t_mid;
-  double pe1, pe1_L, pe2, pe2_L, eta;
-} muscle_lin;
-
-// FL and its derivative (VMref §4)
-static void fl_and_slope(const vm_fibre_type* t, double L, double* fl, double* fl_L) {
-  double Lb = pow(L, t->beta);
-  double s = (Lb - 1.0) / t->omega;
-  double as = fabs(s);
-  double p = as > 0.0 ? pow(as, t->rho) : 0.0;
-  *fl = exp(-p);
-  double dp_ds = as > 0.0 ? t->rho * p / s : 0.0;  // d|s|^rho/ds = rho |s|^rho / s
-  *fl_L = -(*fl) * dp_ds * t->beta * Lb / (L * t->omega);
-}
-
 // Af and its slope in L through n_f (VMref §3); p = Y S f_eff
-static double af_and_slope_L(const vm_fibre_type* t, double p, double nf, double nf_L, double* af_L) {
+static double af_and_slope_L(const group_step* g, double p, double* af_L) {
   if (p <= 0.0) {
     *af_L = 0.0;
     return 0.0;
   }
-  double lx = log(p / (t->af * nf));
-  double z = exp(nf * lx);
-  double ez = exp(-z);
-  *af_L = ez * z * (lx - 1.0) * nf_L;  // dz/dn_f = z (ln x - 1)
+  double lx = vm_log(p * g->inv_af_nf);
+  double z = vm_exp(g->nf * lx);
+  double ez = vm_exp(-z);
+  *af_L = ez * z * (lx - 1.0) * g->nf_L;  // dz/dn_f = z (ln x - 1)
   return 1.0 - ez;
 }
 
+// FL and dFL/dL at L, given ln L (VMref §4: exp(-|(L^beta - 1)/omega|^rho))
+static void fl_and_slope(const vm_fibre_type* t, double L, double lnL, double* fl, double* fl_L) {
+  double Lb = vm_exp(t->beta * lnL);
+  double s = (Lb - 1.0) / t->omega;
+  double as = fabs(s);
+  double p = as > 0.0 ? vm_exp(t->rho * vm_log(as)) : 0.0;
+  *fl = vm_exp(-p);
+  double dp_ds = as > 0.0 ? t->rho * p / s : 0.0;  // d|s|^rho/ds = rho |s|^rho / s
+  *fl_L = -(*fl) * dp_ds * t->beta * Lb / (L * t->omega);
+}
+
 // FV and dFV/dV at (L, V), exact (VMref §4)
-static double fv_and_slope(const vm_fibre_type* t, double L, double V, double* fv_V) {
+static inline double fv_and_slope(const vm_fibre_type* t, double L, double V, double* fv_V) {
   if (V <= 0.0) {
     double cv = t->cv0 + t->cv1 * L;
     double den = t->vmax + cv * V;
@@ -211,13 +249,13 @@ static double fv_and_slope(const vm_fibre_type* t, double L, double V, double* f
 
 // Fascicle force F_CE [F0] at (L, V, t) from the linearised factors (VMref §5), with its
 // slopes in V (exact) and in L (approximate: FV's own L dependence left out; Jacobian only).
-static double fce_eval(const muscle_lin* ml, double L, double V, double tt, double* F_V, double* F_L) {
-  double dL = L - ml->L_mid, dt = tt - ml->t_mid;
-  double pe2 = ml->pe2 + ml->pe2_L * dL;
-  double F = ml->pe1 + ml->pe1_L * dL + ml->eta * V;
-  double fV = ml->eta, fL = ml->pe1_L;
-  for (int k = 0; k < ml->ngroup; k++) {
-    const group_lin* g = &ml->g[k];
+static double fce_eval(const muscle_step* ms, double L, double V, double tt, double* F_V, double* F_L) {
+  double dL = L - ms->L_mid, dt = tt - ms->t_mid;
+  double pe2 = ms->pe2 + ms->pe2_L * dL;
+  double F = ms->pe1 + ms->pe1_L * dL + ms->eta * V;
+  double fV = ms->eta, fL = ms->pe1_L;
+  for (int k = 0; k < ms->ngroup; k++) {
+    const group_step* g = &ms->g[k];
     double A = g->A + (g->A_t + g->A_tt * dt) * dt + g->A_L * dL;
     if (A == 0.0) continue;
     double fl = g->fl + g->fl_L * dL, fv_V;
@@ -225,7 +263,7 @@ static double fce_eval(const muscle_lin* ml, double L, double V, double tt, doub
     double shape = fl * fv + pe2;
     F += A * shape;
     fV += A * fl * fv_V;
-    fL += g->A_L * shape + A * (g->fl_L * fv + ml->pe2_L);
+    fL += g->A_L * shape + A * (g->fl_L * fv + ms->pe2_L);
   }
   if (F <= 0.0) {  // VMref §5: max(0, ...)
     *F_V = *F_L = 0.0;
@@ -236,156 +274,204 @@ static double fce_eval(const muscle_lin* ml, double L, double V, double tt, doub
   return F;
 }
 
-typedef struct {
-  double lmt0, vmt;     // path length at step start [m], velocity [m/s]
-  double l0, l0t, cosa; // [m], [m], [-]
-  double K;             // F0 / (m_eff cos(a) L0): force [F0] to acceleration [L0/s^2]
-  const vm_passive* p;
-} mt_geom;
+size_t vm_step_scratch_size(void) { return sizeof(muscle_step); }
 
 // fascicle acceleration [L0/s^2] and its slopes; the lumped mass moves along the path:
 // m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6, with the fixed-angle pennation choice)
-static double accel(const muscle_lin* ml, const mt_geom* g, double L, double V, double tt,
-                    double* a_L, double* a_V, double* fse_out) {
-  double x = ((g->lmt0 + g->vmt * tt - L * g->l0 * g->cosa) / g->l0t - g->p->lrt) / g->p->kt;
-  double fse = g->p->ct * g->p->kt * vm_softplus(x);
-  double fse_L = -g->p->ct * vm_sigmoid(x) * g->l0 * g->cosa / g->l0t;
+static double accel(muscle_step* ms, const vm_passive* p, double L, double V, double* a_L, double* a_V) {
+  double x = ((ms->lmt0 + ms->vmt * ms->tt - L * ms->l0 * ms->cosa) / ms->l0t - p->lrt) / p->kt;
+  double sig;
+  ms->fse = p->ct * p->kt * softplus_slope(x, &sig);
+  ms->fse_L = -p->ct * sig * ms->l0 * ms->cosa / ms->l0t;
+  ms->L_eval = L;
   double F_V, F_L;
-  double fce = fce_eval(ml, L, V, tt, &F_V, &F_L);
-  *a_L = g->K * (fse_L - g->cosa * F_L);
-  *a_V = -g->K * g->cosa * F_V;
-  *fse_out = fse;
-  return g->K * (fse - g->cosa * fce);
+  double fce = fce_eval(ms, L, V, ms->tt, &F_V, &F_L);
+  *a_L = ms->K * (ms->fse_L - ms->cosa * F_L);
+  *a_V = -ms->K * ms->cosa * F_V;
+  return ms->K * (ms->fse - ms->cosa * fce);
 }
 
-// Solve one SDIRK stage, V = Vhat + gh accel(Lhat + gh V, V, tt), by Newton on V.
-static double stage_solve(const muscle_lin* ml, const mt_geom* g, double Lhat, double Vhat,
-                          double gh, double tt, double V, int* iters, double* fse) {
-  for (int k = 0; k < NEWTON_MAX; k++) {
-    double a_L, a_V;
-    double a = accel(ml, g, Lhat + gh * V, V, tt, &a_L, &a_V, fse);
-    double r = V - Vhat - gh * a;
-    double J = 1.0 - gh * (gh * a_L + a_V);
-    double step = r / J;
-    V -= step;
-    (*iters)++;
-    if (fabs(step) < NEWTON_TOL * (1.0 + fabs(V))) break;
+// Newton on every muscle's current stage, one update per muscle per sweep, so that the
+// muscles' updates are independent work. A muscle is solved once its update is below
+// NEWTON_TOL: Newton converges quadratically here, so the error left is of order the
+// square of that update (the step-size tests show no difference from tighter tolerances).
+static void solve_stages(muscle_step* S, int n, const vm_passive* p, double gh, int* iters) {
+  for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
+    int open = 0;
+    for (int i = 0; i < n; i++) {
+      muscle_step* ms = &S[i];
+      if (ms->solved) continue;
+      double a_L, a_V, V = ms->Vs;
+      double a = accel(ms, p, ms->Lhat + gh * V, V, &a_L, &a_V);
+      double r = V - ms->Vhat - gh * a;
+      double J = 1.0 - gh * (gh * a_L + a_V);
+      double step = r / J;
+      ms->Vs = V - step;
+      (*iters)++;
+      ms->solved = fabs(step) < NEWTON_TOL * (1.0 + fabs(V));
+      open += !ms->solved;
+    }
+    if (!open) return;
   }
-  return V;
+}
+
+// Phase 1: fascicle state, recruitment weights at the step's start and end, and the
+// per-group constants of the step.
+static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step* ms, double* w0) {
+  const vm_passive* p = &m->passive;
+  const double l0 = m->l0[i];
+  ms->l0 = l0;
+  ms->L = d->lce[i] / l0;
+  ms->V = d->vce[i] / l0;
+  // mid-step predictions from the last step's velocity and acceleration, for the frozen
+  // coefficients of the activation stages (T_f, n_f, yield)
+  const double L_mid = ms->L + 0.5 * h * ms->V;
+  const double V_mid = d->clamped[i] ? ms->V : ms->V + 0.5 * h * d->ace[i] / l0;
+  ms->L_mid = L_mid;
+  ms->t_mid = 0.5 * h;
+  ms->ngroup = m->group_num[i];
+  // recruitment: the continuous model's U_eff and weights at the step's start and end
+  const int u0 = m->unit_adr[i], nu = m->unit_num[i];
+  if (m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION) {
+    continuous_weights(m, i, d->u_eff[i], w0 + u0);
+    d->u_eff[i] = ueff_advance(d->u_eff[i], d->excitation[i], d->excitation_rate[i], h);
+    continuous_weights(m, i, d->u_eff[i], d->weight + u0);
+  } else {
+    for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u] = m->unit_pcsa[u];
+  }
+  const double lnL = vm_log(L_mid);
+  for (int k = 0; k < ms->ngroup; k++) {
+    group_step* g = &ms->g[k];
+    const vm_fibre_type* t = g->t = &m->type[m->group_type[m->group_adr[i] + k]];
+    g->tf_rise_L = t->tf1 * L_mid * L_mid;
+    g->inv_L = 1.0 / L_mid;
+    g->nf = t->nf0 + t->nf1 * (g->inv_L - 1.0);
+    g->nf_L = -t->nf1 * g->inv_L * g->inv_L;
+    g->inv_af_nf = 1.0 / (t->af * g->nf);
+    // VMref §3: steady yield 1 - c_Y (1 - exp(-|V|/V_Y)), reached with T_Y
+    g->y_target = t->cy != 0.0 ? 1.0 - t->cy * (1.0 - vm_exp(-fabs(V_mid) / t->vy)) : 1.0;
+    g->y_decay = t->cy != 0.0 ? vm_exp(-h / t->ty) : 1.0;
+    g->has_sag = t->as1 != 1.0 || t->as2 != 1.0;
+    g->s_decay = g->has_sag ? vm_exp(-h / t->ts) : 1.0;
+    fl_and_slope(t, L_mid, lnL, &g->fl, &g->fl_L);
+    g->A = g->A_t = g->A_tt = g->A_L = 0.0;
+  }
+  // passive elements about mid-step length (VMref §4)
+  double sig;
+  ms->pe1 = p->c1 * p->k1 * softplus_slope((L_mid / m->lmax[i] - p->lr1) / p->k1, &sig);
+  ms->pe1_L = p->c1 * sig / m->lmax[i];
+  ms->eta = p->eta;
+  ms->pe2 = ms->pe2_L = 0.0;
+  if (p->c2 * p->k2 * (L_mid - p->lr2) < 0.0) {  // PE2 = min(0, ...) is non-zero only here
+    double e2 = vm_exp(p->k2 * (L_mid - p->lr2));
+    ms->pe2 = p->c2 * (e2 - 1.0);
+    ms->pe2_L = p->c2 * p->k2 * e2;
+  }
+  ms->lmt0 = d->lmt[i];
+  ms->vmt = d->vmt[i];
+  ms->l0t = m->l0t[i];
+  ms->cosa = m->cos_penn[i];
+  ms->K = m->f0[i] / (m->m_eff[i] * ms->cosa * l0);
+  ms->solved = d->clamped[i];
+}
+
+// Phase 2: one unit's activation over the step; falling T_f uses Af at mid-step,
+// extrapolated from the last step's rate of change.
+static void activate(const vm_model* m, vm_data* d, int i, int u, double h, const group_step* g) {
+  double af0 = d->af[u];
+  d->af_start_[u] = af0;
+  double af_mid_guess = clamp(af0 + 0.5 * h * d->af_rate_[u], 0.0, 1.0);
+  unit_advance(g, unit_rate_code(m, d, i, u, g->t), d->excitation[i], d->excitation_rate[i], h, &d->f_int[u],
+               &d->f_eff[u], &d->yield[u], &d->sag[u], af_mid_guess, &d->f_env[u]);
+}
+
+// Phase 3: Af exactly at the step's end (VMref §3), at mid-step length, with its length
+// slope; across the step Af is interpolated between its exact start and end values, and
+// w(t) Af(t), both linear in t, is expanded about mid-step (exact at both ends).
+static void accumulate_af(vm_data* d, int u, double h, const muscle_step* ms, group_step* g, const double* w0) {
+  double af_L;
+  double af1 = af_and_slope_L(g, d->yield[u] * d->sag[u] * d->f_eff[u], &af_L);
+  double af0 = d->af_start_[u] + af_L * (ms->L_mid - ms->L);  // the start value, moved to mid-step length
+  double wa = w0[u], wb = d->weight[u];
+  double wm = 0.5 * (wa + wb), w_t = (wb - wa) / h;
+  double am = 0.5 * (af0 + af1), a_t = (af1 - af0) / h;
+  g->A += wm * am;
+  g->A_t += w_t * am + wm * a_t;
+  g->A_tt += w_t * a_t;
+  g->A_L += wm * af_L;
+  d->af[u] = af1;
+  d->af_slope_[u] = af_L;
 }
 
 // ---------------------------------------------------------------------------
 
 int vm_step(const vm_model* m, vm_data* d, double h) {
   d->newton_iters = 0;
-  for (int i = 0; i < m->nmuscle; i++) {
-    const double l0 = m->l0[i];
-    const double L = d->lce[i] / l0, V = d->vce[i] / l0;
-    // mid-step predictions from the last step's velocity and acceleration, for the frozen
-    // coefficients of the activation stages (T_f, n_f, yield)
-    const double L_mid = L + 0.5 * h * V;
-    const double V_mid = d->clamped[i] ? V : V + 0.5 * h * d->ace[i] / l0;
-    const double x0 = d->excitation[i], xd = d->excitation_rate[i];
-    const int continuous = m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION;
-    const int u0 = m->unit_adr[i], nu = m->unit_num[i];
+  const vm_passive* p = &m->passive;
+  muscle_step* S = d->scratch_;
+  double* w0 = d->weight_start_;
+  const int n = m->nmuscle;
+  for (int i = 0; i < n; i++) prepare(m, d, i, h, &S[i], w0);
+  for (int i = 0; i < n; i++)
+    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
+      activate(m, d, i, u, h, &S[i].g[m->unit_group[u] - m->group_adr[i]]);
+  for (int i = 0; i < n; i++)
+    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
+      accumulate_af(d, u, h, &S[i], &S[i].g[m->unit_group[u] - m->group_adr[i]], w0);
 
-    // recruitment and activation over the step
-    double w0[VM_MAX_GROUPS], w1[VM_MAX_GROUPS];
-    double ueff1 = d->u_eff[i];
-    if (continuous) {
-      continuous_weights(m, i, d->u_eff[i], w0);
-      ueff1 = ueff_advance(d->u_eff[i], x0, xd, h);
-      continuous_weights(m, i, ueff1, w1);
-      d->u_eff[i] = ueff1;
-    }
-    muscle_lin ml = {.ngroup = m->group_num[i], .L_mid = L_mid, .t_mid = 0.5 * h};
-    for (int k = 0; k < ml.ngroup; k++) {
-      group_lin* g = &ml.g[k];
-      g->t = &m->type[m->group_type[m->group_adr[i] + k]];
-      fl_and_slope(g->t, L_mid, &g->fl, &g->fl_L);
-      g->A = g->A_t = g->A_tt = g->A_L = 0.0;
-    }
-    for (int u = u0; u < u0 + nu; u++) {
-      int k = m->unit_group[u] - m->group_adr[i];
-      group_lin* g = &ml.g[k];
-      const vm_fibre_type* t = g->t;
-      // falling T_f uses Af at mid-step, extrapolated from the last step's rate of change
-      double af0 = d->af[u];
-      d->af_start_[u] = af0;
-      double af_mid_guess = fmin(1.0, fmax(0.0, af0 + 0.5 * h * d->af_rate_[u]));
-      unit_advance(t, unit_rate_code(m, d, i, u), x0, xd, L_mid, V_mid, h, &d->f_int[u], &d->f_eff[u],
-                   &d->yield[u], &d->sag[u], af_mid_guess, &d->f_env[u]);
-      // Af exactly at the step's end (VMref §3), at mid-step length, with its length slope;
-      // across the step Af is interpolated between its exact start and end values
-      double p1 = d->yield[u] * d->sag[u] * d->f_eff[u];
-      double nf = t->nf0 + t->nf1 * (1.0 / L_mid - 1.0), nf_L = -t->nf1 / (L_mid * L_mid);
-      double af_L;
-      double af1 = af_and_slope_L(t, p1, nf, nf_L, &af_L);
-      af0 += af_L * (L_mid - L);  // the start value, moved to mid-step length
-      double wa = continuous ? w0[u - u0] : m->unit_pcsa[u];
-      double wb = continuous ? w1[u - u0] : m->unit_pcsa[u];
-      // w(t) Af(t), both linear in t, expanded about mid-step: exact at both ends
-      double wm = 0.5 * (wa + wb), w_t = (wb - wa) / h;
-      double am = 0.5 * (af0 + af1), a_t = (af1 - af0) / h;
-      g->A += wm * am;
-      g->A_t += w_t * am + wm * a_t;
-      g->A_tt += w_t * a_t;
-      g->A_L += wm * af_L;
-      d->weight[u] = wb;
-      d->af[u] = af1;
-      d->af_slope_[u] = af_L;
-    }
+  // mechanics: stage 1 at t + gamma h, from the guess V + gamma h a_n
+  const double gh = SDIRK_GAMMA * h;
+  for (int i = 0; i < n; i++) {
+    muscle_step* ms = &S[i];
+    ms->Lhat = ms->L;
+    ms->Vhat = ms->V;
+    ms->tt = gh;
+    ms->Vs = ms->V + gh * d->ace[i] / ms->l0;
+  }
+  solve_stages(S, n, p, gh, &d->newton_iters);
+  // stage 2 at t + h (stiffly accurate: it is the step's result)
+  for (int i = 0; i < n; i++) {
+    muscle_step* ms = &S[i];
+    if (d->clamped[i]) continue;
+    double V1 = ms->Vs, acc1 = (V1 - ms->V) / gh;
+    ms->Lhat = ms->L + (h - gh) * V1;
+    ms->Vhat = ms->V + (h - gh) * acc1;
+    ms->tt = h;
+    ms->Vs = V1 + (h - gh) * acc1;
+    ms->solved = 0;
+  }
+  solve_stages(S, n, p, gh, &d->newton_iters);
 
-    // passive elements about mid-step length (VMref §4)
-    const vm_passive* p = &m->passive;
-    double xs = (L_mid / m->lmax[i] - p->lr1) / p->k1;
-    ml.pe1 = p->c1 * p->k1 * vm_softplus(xs);
-    ml.pe1_L = p->c1 * vm_sigmoid(xs) / m->lmax[i];
-    ml.eta = p->eta;
-    double e2 = exp(p->k2 * (L_mid - p->lr2));
-    double pe2 = p->c2 * (e2 - 1.0);
-    ml.pe2 = pe2 < 0.0 ? pe2 : 0.0;
-    ml.pe2_L = pe2 < 0.0 ? p->c2 * p->k2 * e2 : 0.0;
-
+  int failed = 0;
+  for (int i = 0; i < n; i++) {
+    muscle_step* ms = &S[i];
     double L1, V1;
     if (d->clamped[i]) {
       // fascicle prescribed: L = L + V t (VMref §11 validation protocols)
-      L1 = L + V * h;
-      V1 = V;
+      L1 = ms->L + ms->V * h;
+      V1 = ms->V;
       double F_V, F_L;
-      d->force[i] = m->f0[i] * fce_eval(&ml, L1, V1, h, &F_V, &F_L);
+      d->force[i] = m->f0[i] * fce_eval(ms, L1, V1, h, &F_V, &F_L);
       d->ace[i] = 0.0;
     } else {
-      mt_geom geom = {.lmt0 = d->lmt[i], .vmt = d->vmt[i], .l0 = l0, .l0t = m->l0t[i],
-                      .cosa = m->cos_penn[i], .p = p};
-      geom.K = m->f0[i] / (m->m_eff[i] * geom.cosa * l0);
-      const double gh = SDIRK_GAMMA * h;
-      double fse;
-      // stage 1 at t + gamma h
-      double Vs1 = stage_solve(&ml, &geom, L, V, gh, gh, V, &d->newton_iters, &fse);
-      double acc1 = (Vs1 - V) / gh;
-      // stage 2 at t + h (stiffly accurate: it is the step's result)
-      double Lhat = L + (h - gh) * Vs1, Vhat = V + (h - gh) * acc1;
-      V1 = stage_solve(&ml, &geom, Lhat, Vhat, gh, h, Vs1 + (h - gh) * acc1, &d->newton_iters, &fse);
-      L1 = Lhat + gh * V1;
-      // tendon force at the solved state, exact
-      double xt = ((d->lmt[i] + d->vmt[i] * h - L1 * l0 * geom.cosa) / m->l0t[i] - p->lrt) / p->kt;
-      fse = p->ct * p->kt * vm_softplus(xt);
-      d->force[i] = m->f0[i] * fse;
-      d->ace[i] = (V1 - Vhat) / gh * l0;
+      V1 = ms->Vs;
+      L1 = ms->Lhat + gh * V1;
+      // tendon force at the solved state, from the last evaluation moved by the last update
+      d->force[i] = m->f0[i] * (ms->fse + ms->fse_L * (L1 - ms->L_eval));
+      d->ace[i] = (V1 - ms->Vhat) / gh * ms->l0;
       d->lmt[i] += d->vmt[i] * h;
     }
-    for (int u = u0; u < u0 + nu; u++) {
-      double af = d->af[u] + d->af_slope_[u] * (L1 - L_mid);
-      af = af < 0.0 ? 0.0 : (af > 1.0 ? 1.0 : af);
+    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
+      double af = d->af[u] + d->af_slope_[u] * (L1 - ms->L_mid);
+      af = clamp(af, 0.0, 1.0);
       d->af_rate_[u] = (af - d->af_start_[u]) / h;
       d->af[u] = af;
     }
-    d->lce[i] = L1 * l0;
-    d->vce[i] = V1 * l0;
-    d->excitation[i] = x0 + xd * h;
-    if (!isfinite(L1) || !isfinite(V1) || !isfinite(d->force[i]) || L1 <= VM_L_MIN || L1 >= m->l_limit[i])
-      return i + 1;
+    d->lce[i] = L1 * ms->l0;
+    d->vce[i] = V1 * ms->l0;
+    d->excitation[i] += d->excitation_rate[i] * h;
+    if (!failed && (!isfinite(L1) || !isfinite(V1) || !isfinite(d->force[i]) || L1 <= VM_L_MIN || L1 >= m->l_limit[i]))
+      failed = i + 1;
   }
-  return 0;
+  return failed;
 }
