@@ -14,6 +14,7 @@ option(SINEW_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitize
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)           # Debian: double precision
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)   # Debian ships no CMake config for cmocka
 
 # same floating-point results at every optimisation level: no fused multiply-add contraction
@@ -51,15 +52,26 @@ target_include_directories(sinew_io PUBLIC src/base src/load src/out src/run)
 target_link_libraries(sinew_io PUBLIC sinew PkgConfig::XML2 PRIVATE m)
 target_compile_definitions(sinew_io PUBLIC _POSIX_C_SOURCE=200809L)
 
+# limb models and paths (kinematics, no dynamics), and the ODE bridge
+add_library(sinew_limb STATIC src/limb/limb_load.c src/limb/limb_kin.c)
+target_include_directories(sinew_limb PUBLIC src/limb)
+target_link_libraries(sinew_limb PUBLIC sinew_io sinew PRIVATE m)
+add_library(sinew_sim STATIC src/sim/sim.c)
+target_include_directories(sinew_sim PUBLIC src/sim)
+target_link_libraries(sinew_sim PUBLIC sinew_limb PRIVATE PkgConfig::ODE m)   # ODE stays behind sim.h
+
 add_executable(sinew_cli
   src/cli/main.c
   src/cli/cmd_muscle.c
-  src/cli/cmd_bench.c)
+  src/cli/cmd_bench.c
+  src/cli/cmd_run.c
+  src/cli/cmd_moment_arms.c
+  src/cli/cli_args.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew)
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew" SINEW_VERSION="${PROJECT_VERSION}")
-target_link_libraries(sinew_cli PRIVATE sinew_io sinew m)
+target_link_libraries(sinew_cli PRIVATE sinew_sim sinew_limb sinew_io sinew m)
 
 install(TARGETS sinew sinew_cli
   EXPORT sinewTargets

@@ -3,11 +3,20 @@
 #ifndef SINEW_CLI_H_
 #define SINEW_CLI_H_
 
+#include "limb.h"
+
 #define EXIT_RUN_FAILED 1
+#define CLI_DEG (3.14159265358979323846 / 180.0)
 #define EXIT_BAD_INPUT 2
 
 int cmd_muscle(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
+int cmd_run(int argc, char** argv);
+int cmd_moment_arms(int argc, char** argv);
+
+// Parse "JOINT=DEG" for option opt into q[joint] [rad]; print an error (unknown joint, angle
+// outside the joint's range) and return -1 if it is bad.
+int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q);
 
 // Parse a positive number for option opt; print an error and return -1 if malformed.
 int cli_positive(const char* opt, const char* text, double* out);

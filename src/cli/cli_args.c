@@ -1,0 +1,38 @@
+// cli_args.c - shared parsing of JOINT=DEG settings for the limb commands.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q) {
+  const char* eq = strchr(text, '=');
+  char name[LIMB_NAME_MAX];
+  if (!eq || eq == text || (size_t)(eq - text) >= sizeof name) {
+    fprintf(stderr, "sinew: %s takes JOINT=DEG, got '%s'\n", opt, text);
+    return -1;
+  }
+  memcpy(name, text, (size_t)(eq - text));
+  name[eq - text] = '\0';
+  int j = limb_joint(m, name);
+  if (j < 0) {
+    fprintf(stderr, "sinew: %s: %s has no joint '%s' (joints:", opt, m->file, name);
+    for (int k = 0; k < m->njoint; k++) fprintf(stderr, " %s", m->joint_name[k]);
+    fprintf(stderr, ")\n");
+    return -1;
+  }
+  char* end;
+  double deg = strtod(eq + 1, &end);
+  if (end == eq + 1 || *end) {
+    fprintf(stderr, "sinew: %s: '%s' is not a number of degrees\n", opt, eq + 1);
+    return -1;
+  }
+  double rad = deg * CLI_DEG;
+  if (rad < m->joint_lo[j] - 1e-9 || rad > m->joint_hi[j] + 1e-9) {
+    fprintf(stderr, "sinew: %s: %s = %g deg is outside the joint's range [%g, %g] deg\n", opt, name, deg,
+            m->joint_lo[j] / CLI_DEG, m->joint_hi[j] / CLI_DEG);
+    return -1;
+  }
+  q[j] = rad;
+  return 0;
+}

@@ -1,0 +1,133 @@
+// limb.h - limb models: a tree of rigid bodies on hinges with a fixed root, and muscles
+// whose musculotendon paths run through points on the bodies and wrap over cylinders.
+// Everything here is kinematics and file loading; the dynamics (ODE) live in sim.h.
+// Units: m, kg, s, rad; the named coordinates q are those of the model file.
+#ifndef SINEW_LIMB_H_
+#define SINEW_LIMB_H_
+
+#include "diag.h"
+#include "vm.h"
+
+#define LIMB_NAME_MAX 64
+
+typedef enum limb_shape { LIMB_SHAPE_NONE = 0, LIMB_SHAPE_CAPSULE, LIMB_SHAPE_BOX, LIMB_SHAPE_SPHERE } limb_shape;
+
+// The compiled model: immutable after limb_load. Body 0 is the fixed root; body b > 0 hangs
+// from body_parent[b] on joint b - 1, whose hinge sits at body b's origin.
+typedef struct limb_model {
+  char name[LIMB_NAME_MAX];
+  char file[256];
+  int planar;                   // 1: every hinge is about z and every body origin and COM at z = 0
+  double gravity[3];            // [m/s^2]
+
+  int nbody;
+  char (*body_name)[LIMB_NAME_MAX];  //                                         (nbody)
+  int* body_parent;             // -1 for the root                              (nbody)
+  double* body_pos;             // origin in the parent frame at hinge angle 0  (nbody x 3)
+  double* body_mass;            // [kg]; 0 for the root                         (nbody)
+  double* body_com;             // centre of mass in the body frame             (nbody x 3)
+  double* body_inertia;         // about the COM, body axes: xx yy zz xy xz yz  (nbody x 6)
+  int* body_shape;              // limb_shape, for drawing                      (nbody)
+  double* body_shape_size;      // capsule: radius, -, -; box: half sizes; sphere: radius (nbody x 3)
+  double* body_shape_from;      // capsule axis start / box and sphere centre   (nbody x 3)
+  double* body_shape_to;        // capsule axis end                             (nbody x 3)
+
+  int njoint;                   // = nbody - 1; joint j moves body j + 1
+  char (*joint_name)[LIMB_NAME_MAX];  //                                        (njoint)
+  double* joint_axis;           // unit hinge axis, parent and child frames     (njoint x 3)
+  double* joint_sign;           // hinge angle phi = sign q + offset            (njoint)
+  double* joint_offset;         // [rad]                                        (njoint)
+  double* joint_lo;             // range of q [rad]                             (njoint)
+  double* joint_hi;             //                                              (njoint)
+  double* joint_init;           // default initial q [rad]                      (njoint)
+  double* joint_damping;        // viscous damping [N m s/rad]                  (njoint)
+
+  int nmuscle;
+  char (*muscle_name)[LIMB_NAME_MAX];  //                                       (nmuscle)
+  vm_model* vm;                 // the muscle core's model of every muscle
+  int* point_adr;               // first path point of each muscle              (nmuscle)
+  int* point_num;               //                                              (nmuscle)
+  int npoint;
+  int* point_body;              //                                              (npoint)
+  double* point_pos;            // in the body frame                            (npoint x 3)
+  int* point_wrap;              // wrap on the segment from this point to the next, or -1 (npoint)
+  double* gamma_dynamic;        // constant fusimotor drive [pps] (spindles)    (nmuscle)
+  double* gamma_static;         //                                              (nmuscle)
+
+  int nwrap;
+  char (*wrap_name)[LIMB_NAME_MAX];  //                                         (nwrap)
+  int* wrap_body;               //                                              (nwrap)
+  double* wrap_center;          // a point on the cylinder axis, body frame     (nwrap x 3)
+  double* wrap_axis;            // unit axis, body frame                        (nwrap x 3)
+  double* wrap_radius;          // [m]                                          (nwrap)
+  int* wrap_dir;                // +1: the path turns counter-clockwise about the axis from
+                                // origin to insertion; -1 clockwise            (nwrap)
+  void* buffer_;
+} limb_model;
+
+// Load and compile a limb model file. Return the model, or NULL with *err naming the file,
+// line and field; nothing stays allocated on failure. muscles_dir is where muscle files
+// named by <muscle file="..."> are looked up when not found beside the limb file.
+limb_model* limb_load(const char* path, diag* err);
+void limb_free(limb_model* m);  // limb_free(NULL) is a no-op
+
+// Index of the joint / muscle / body called name, or -1.
+int limb_joint(const limb_model* m, const char* name);
+int limb_muscle(const limb_model* m, const char* name);
+int limb_body(const limb_model* m, const char* name);
+
+// ---------------------------------------------------------------------------
+// kinematics: body poses and velocities, from the model's own forward kinematics or from a
+// simulator, in flat per-body arrays
+
+typedef struct limb_kin {
+  double* R;                    // body rotation, row-major, body -> world      (nbody x 9)
+  double* x;                    // body origin in the world                     (nbody x 3)
+  double* v;                    // velocity of the body origin                  (nbody x 3)
+  double* w;                    // angular velocity                             (nbody x 3)
+} limb_kin;
+
+// Allocate kinematics for m (zeroed); NULL if out of memory.
+limb_kin* limb_kin_new(const limb_model* m);
+void limb_kin_free(limb_kin* k);
+
+// Forward kinematics at coordinates q [rad] and rates qd [rad/s] (njoint each; qd may be NULL).
+void limb_forward(const limb_model* m, const double* q, const double* qd, limb_kin* k);
+
+// Does muscle i's path cross joint j (points on both sides of it)?
+int limb_spans(const limb_model* m, int i, int j);
+
+// ---------------------------------------------------------------------------
+// musculotendon paths
+
+// Per-step path geometry: lengths, lengthening velocities, and what force application needs.
+typedef struct limb_path {
+  double* lmt;                  // path length [m]                              (nmuscle)
+  double* vmt;                  // lengthening velocity [m/s], analytic          (nmuscle)
+  double* p;                    // path points in the world                     (npoint x 3)
+  double* u;                    // unit vector from point k toward the next (straight), or
+                                // toward the first tangent point (wrapped)     (npoint x 3)
+  double* u_end;                // wrapped segments: unit vector from the next point back
+                                // toward the second tangent point              (npoint x 3)
+  double* t1;                   // wrapped segments: tangent points in the world (npoint x 3)
+  double* t2;                   //                                              (npoint x 3)
+  int* wrapped;                 // 1 if segment k is wrapped now                (npoint)
+} limb_path;
+
+limb_path* limb_path_new(const limb_model* m);
+void limb_path_free(limb_path* p);
+
+// Path lengths and velocities of every muscle from body kinematics. No allocation.
+void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p);
+
+// Add each muscle's tendon force [N] along its path as forces at world points:
+// apply(ctx, body, force[3], point[3]) is called once per attachment and tangent point.
+void limb_path_forces(const limb_model* m, const limb_path* p, const double* force,
+                      void (*apply)(void* ctx, int body, const double* f, const double* at), void* ctx);
+
+// Length of the straight-or-wrapped segment from a to b (world), wrapping over wrap w whose
+// body pose is (R, x); fills tangent points and unit vectors; returns 1 if wrapped.
+int limb_wrap_segment(const limb_model* m, int w, const double* R, const double* x, const double* a,
+                      const double* b, double* len, double* t1, double* t2, double* ua, double* ub);
+
+#endif  // SINEW_LIMB_H_

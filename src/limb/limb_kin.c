@@ -1,0 +1,309 @@
+// limb_kin.c - forward kinematics, musculotendon paths over via points and cylinder wraps,
+// their analytic lengthening velocities, and the forces they apply. No allocation per call.
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "limb.h"
+
+// ---------------------------------------------------------------------------
+// small 3-vector helpers
+
+static inline void v3_sub(double* r, const double* a, const double* b) {
+  r[0] = a[0] - b[0];
+  r[1] = a[1] - b[1];
+  r[2] = a[2] - b[2];
+}
+static inline double v3_dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline double v3_norm(const double* a) { return sqrt(v3_dot(a, a)); }
+static inline void v3_cross(double* r, const double* a, const double* b) {
+  double t0 = a[1] * b[2] - a[2] * b[1], t1 = a[2] * b[0] - a[0] * b[2], t2 = a[0] * b[1] - a[1] * b[0];
+  r[0] = t0;
+  r[1] = t1;
+  r[2] = t2;
+}
+// r = M a (row-major 3x3), and r = M^T a
+static inline void m3_mul(double* r, const double* M, const double* a) {
+  double t0 = M[0] * a[0] + M[1] * a[1] + M[2] * a[2];
+  double t1 = M[3] * a[0] + M[4] * a[1] + M[5] * a[2];
+  double t2 = M[6] * a[0] + M[7] * a[1] + M[8] * a[2];
+  r[0] = t0;
+  r[1] = t1;
+  r[2] = t2;
+}
+static inline void m3_tmul(double* r, const double* M, const double* a) {
+  double t0 = M[0] * a[0] + M[3] * a[1] + M[6] * a[2];
+  double t1 = M[1] * a[0] + M[4] * a[1] + M[7] * a[2];
+  double t2 = M[2] * a[0] + M[5] * a[1] + M[8] * a[2];
+  r[0] = t0;
+  r[1] = t1;
+  r[2] = t2;
+}
+
+// rotation by angle about a unit axis (Rodrigues), row-major
+static void axis_angle(double* R, const double* n, double angle) {
+  double c = cos(angle), s = sin(angle), t = 1.0 - c;
+  double x = n[0], y = n[1], z = n[2];
+  R[0] = t * x * x + c;     R[1] = t * x * y - s * z; R[2] = t * x * z + s * y;
+  R[3] = t * x * y + s * z; R[4] = t * y * y + c;     R[5] = t * y * z - s * x;
+  R[6] = t * x * z - s * y; R[7] = t * y * z + s * x; R[8] = t * z * z + c;
+}
+
+static void m3_mm(double* r, const double* A, const double* B) {
+  double t[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) t[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+  memcpy(r, t, sizeof t);
+}
+
+// ---------------------------------------------------------------------------
+
+limb_kin* limb_kin_new(const limb_model* m) {
+  limb_kin* k = calloc(1, sizeof *k);
+  double* buf = calloc((size_t)m->nbody * 18, sizeof(double));
+  if (!k || !buf) {
+    free(k);
+    free(buf);
+    return NULL;
+  }
+  k->R = buf;
+  k->x = buf + 9 * m->nbody;
+  k->v = buf + 12 * m->nbody;
+  k->w = buf + 15 * m->nbody;
+  for (int b = 0; b < m->nbody; b++) k->R[9 * b] = k->R[9 * b + 4] = k->R[9 * b + 8] = 1.0;
+  return k;
+}
+
+void limb_kin_free(limb_kin* k) {
+  if (!k) return;
+  free(k->R);
+  free(k);
+}
+
+void limb_forward(const limb_model* m, const double* q, const double* qd, limb_kin* k) {
+  static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  memcpy(k->R, I, sizeof I);
+  memcpy(k->x, m->body_pos, 3 * sizeof(double));
+  memset(k->v, 0, 3 * sizeof(double));
+  memset(k->w, 0, 3 * sizeof(double));
+  for (int b = 1; b < m->nbody; b++) {
+    int p = m->body_parent[b], j = b - 1;
+    const double* axis = &m->joint_axis[3 * j];
+    double phi = m->joint_sign[j] * q[j] + m->joint_offset[j];
+    double Rj[9], off[3];
+    axis_angle(Rj, axis, phi);
+    m3_mm(&k->R[9 * b], &k->R[9 * p], Rj);
+    m3_mul(off, &k->R[9 * p], &m->body_pos[3 * b]);
+    for (int c = 0; c < 3; c++) k->x[3 * b + c] = k->x[3 * p + c] + off[c];
+    // omega_b = omega_p + R_p axis phidot; v_b = v_p + omega_p x (x_b - x_p)
+    double phid = qd ? m->joint_sign[j] * qd[j] : 0.0, aw[3], wxr[3];
+    m3_mul(aw, &k->R[9 * p], axis);
+    v3_cross(wxr, &k->w[3 * p], off);
+    for (int c = 0; c < 3; c++) {
+      k->w[3 * b + c] = k->w[3 * p + c] + aw[c] * phid;
+      k->v[3 * b + c] = k->v[3 * p + c] + wxr[c];
+    }
+  }
+}
+
+int limb_spans(const limb_model* m, int i, int j) {
+  // body j + 1 and its descendants move with joint j (parents precede children)
+  int child = j + 1, inside = 0, outside = 0;
+  for (int k = m->point_adr[i]; k < m->point_adr[i] + m->point_num[i]; k++) {
+    int b = m->point_body[k];
+    while (b > child) b = m->body_parent[b];
+    if (b == child) inside = 1; else outside = 1;
+  }
+  return inside && outside;
+}
+
+// ---------------------------------------------------------------------------
+// paths
+
+limb_path* limb_path_new(const limb_model* m) {
+  limb_path* p = calloc(1, sizeof *p);
+  size_t np = (size_t)m->npoint, nm = (size_t)m->nmuscle;
+  double* buf = calloc(2 * nm + 15 * np, sizeof(double));
+  int* ibuf = calloc(np + 1, sizeof(int));
+  if (!p || !buf || !ibuf) {
+    free(p);
+    free(buf);
+    free(ibuf);
+    return NULL;
+  }
+  p->lmt = buf;
+  p->vmt = buf + nm;
+  p->p = buf + 2 * nm;
+  p->u = p->p + 3 * np;
+  p->u_end = p->u + 3 * np;
+  p->t1 = p->u_end + 3 * np;
+  p->t2 = p->t1 + 3 * np;
+  p->wrapped = ibuf;
+  return p;
+}
+
+void limb_path_free(limb_path* p) {
+  if (!p) return;
+  free(p->lmt);
+  free(p->wrapped);
+  free(p);
+}
+
+// The shortest path from a to b around a cylinder, on a fixed side. In the cylinder's frame
+// (axis n, e1 x e2 = n) each end has two tangent points on the circle; the side picks one per
+// end, and the path wraps only if the arc between them, taken in the side's direction, is
+// positive. At the onset the arc shrinks to zero and the tangent lines meet the chord, so
+// length and its gradient are continuous (no jump when wrapping starts). Unrolled, the
+// wrapped path is straight: length sqrt(L_plane^2 + dz^2), a helix on the cylinder.
+int limb_wrap_segment(const limb_model* m, int w, const double* R, const double* x, const double* a,
+                      const double* b, double* len, double* t1, double* t2, double* ua, double* ub) {
+  const double* n = &m->wrap_axis[3 * w];
+  const double* c = &m->wrap_center[3 * w];
+  const double rad = m->wrap_radius[w];
+  // e1: any unit vector normal to n
+  double e1[3], e2[3];
+  if (fabs(n[0]) < 0.9) {
+    double t[3] = {1, 0, 0}, d = v3_dot(t, n);
+    for (int i = 0; i < 3; i++) e1[i] = t[i] - d * n[i];
+  } else {
+    double t[3] = {0, 1, 0}, d = v3_dot(t, n);
+    for (int i = 0; i < 3; i++) e1[i] = t[i] - d * n[i];
+  }
+  double ne = v3_norm(e1);
+  for (int i = 0; i < 3; i++) e1[i] /= ne;
+  v3_cross(e2, n, e1);
+  double ra[3], rb[3], la3[3], lb3[3];
+  v3_sub(ra, a, x);
+  v3_sub(rb, b, x);
+  m3_tmul(la3, R, ra);
+  m3_tmul(lb3, R, rb);
+  v3_sub(la3, la3, c);
+  v3_sub(lb3, lb3, c);
+  double ax = v3_dot(la3, e1), ay = v3_dot(la3, e2), az = v3_dot(la3, n);
+  double bx = v3_dot(lb3, e1), by = v3_dot(lb3, e2), bz = v3_dot(lb3, n);
+  double da = hypot(ax, ay), db = hypot(bx, by);
+  int wrapped = 0;
+  if (da > rad && db > rad) {
+    double s = (double)m->wrap_dir[w];
+    double aa = atan2(ay, ax), ab = atan2(by, bx);
+    double ba = acos(rad / da), bb = acos(rad / db);
+    double th1 = aa + s * ba, th2 = ab - s * bb;
+    double arc = s * (th2 - th1);
+    arc = remainder(arc, 2.0 * 3.14159265358979323846);  // into [-pi, pi]
+    if (arc > 0.0) {
+      wrapped = 1;
+      double lta = sqrt(da * da - rad * rad), ltb = sqrt(db * db - rad * rad);
+      double lp = lta + rad * arc + ltb, dz = bz - az;
+      *len = sqrt(lp * lp + dz * dz);
+      double z1 = az + dz * lta / lp, z2 = az + dz * (lta + rad * arc) / lp;
+      double p1[3], p2[3];
+      for (int i = 0; i < 3; i++) {
+        p1[i] = c[i] + rad * cos(th1) * e1[i] + rad * sin(th1) * e2[i] + z1 * n[i];
+        p2[i] = c[i] + rad * cos(th2) * e1[i] + rad * sin(th2) * e2[i] + z2 * n[i];
+      }
+      m3_mul(t1, R, p1);
+      m3_mul(t2, R, p2);
+      for (int i = 0; i < 3; i++) {
+        t1[i] += x[i];
+        t2[i] += x[i];
+      }
+      double d1[3], d2[3];
+      v3_sub(d1, t1, a);
+      v3_sub(d2, t2, b);
+      double n1 = v3_norm(d1), n2 = v3_norm(d2);
+      for (int i = 0; i < 3; i++) {
+        ua[i] = n1 > 0 ? d1[i] / n1 : 0.0;
+        ub[i] = n2 > 0 ? d2[i] / n2 : 0.0;
+      }
+    }
+  }
+  if (!wrapped) {
+    double d[3];
+    v3_sub(d, b, a);
+    *len = v3_norm(d);
+    for (int i = 0; i < 3; i++) {
+      ua[i] = *len > 0 ? d[i] / *len : 0.0;
+      ub[i] = -ua[i];
+      t1[i] = a[i];
+      t2[i] = b[i];
+    }
+  }
+  return wrapped;
+}
+
+// velocity of the material point of body b at world point p
+static inline void point_vel(const limb_kin* k, int b, const double* p, double* v) {
+  double r[3], wr[3];
+  v3_sub(r, p, &k->x[3 * b]);
+  v3_cross(wr, &k->w[3 * b], r);
+  for (int i = 0; i < 3; i++) v[i] = k->v[3 * b + i] + wr[i];
+}
+
+void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
+  for (int q = 0; q < m->npoint; q++) {
+    int b = m->point_body[q];
+    m3_mul(&p->p[3 * q], &k->R[9 * b], &m->point_pos[3 * q]);
+    for (int i = 0; i < 3; i++) p->p[3 * q + i] += k->x[3 * b + i];
+  }
+  for (int i = 0; i < m->nmuscle; i++) {
+    double len = 0.0, vel = 0.0;
+    int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
+    for (int q = q0; q < q1; q++) {
+      const double *a = &p->p[3 * q], *b = &p->p[3 * (q + 1)];
+      int ba = m->point_body[q], bb = m->point_body[q + 1], w = m->point_wrap[q];
+      double seg, *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
+      double va[3], vb[3];
+      point_vel(k, ba, a, va);
+      point_vel(k, bb, b, vb);
+      if (w >= 0) {
+        int bw = m->wrap_body[w];
+        p->wrapped[q] = limb_wrap_segment(m, w, &k->R[9 * bw], &k->x[3 * bw], a, b, &seg, &p->t1[3 * q],
+                                          &p->t2[3 * q], ua, ub);
+        // dL/dt: each end moves relative to the wrap body, along the straight part at that end
+        double wa[3], wb[3];
+        point_vel(k, bw, a, wa);
+        point_vel(k, bw, b, wb);
+        for (int c = 0; c < 3; c++) {
+          va[c] -= wa[c];
+          vb[c] -= wb[c];
+        }
+      } else {
+        double d[3];
+        v3_sub(d, b, a);
+        seg = v3_norm(d);
+        p->wrapped[q] = 0;
+        for (int c = 0; c < 3; c++) {
+          ua[c] = seg > 0 ? d[c] / seg : 0.0;
+          ub[c] = -ua[c];
+        }
+      }
+      len += seg;
+      vel -= v3_dot(ua, va) + v3_dot(ub, vb);
+    }
+    p->lmt[i] = len;
+    p->vmt[i] = vel;
+  }
+}
+
+void limb_path_forces(const limb_model* m, const limb_path* p, const double* force,
+                      void (*apply)(void* ctx, int body, const double* f, const double* at), void* ctx) {
+  for (int i = 0; i < m->nmuscle; i++) {
+    double F = force[i];
+    if (F == 0.0) continue;
+    int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
+    for (int q = q0; q < q1; q++) {
+      const double *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
+      double fa[3] = {F * ua[0], F * ua[1], F * ua[2]}, fb[3] = {F * ub[0], F * ub[1], F * ub[2]};
+      // tension pulls each end along its straight part; a wrap body takes the pull of both
+      // straight parts at the tangent points (no moment about the axis: frictionless)
+      apply(ctx, m->point_body[q], fa, &p->p[3 * q]);
+      apply(ctx, m->point_body[q + 1], fb, &p->p[3 * (q + 1)]);
+      if (p->wrapped[q]) {
+        int bw = m->wrap_body[m->point_wrap[q]];
+        double ga[3] = {-fa[0], -fa[1], -fa[2]}, gb[3] = {-fb[0], -fb[1], -fb[2]};
+        apply(ctx, bw, ga, &p->t1[3 * q]);
+        apply(ctx, bw, gb, &p->t2[3 * q]);
+      }
+    }
+  }
+}

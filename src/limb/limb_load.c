@@ -1,0 +1,601 @@
+// limb_load.c - limb model files (XML, libxml2) into a compiled, immutable limb_model.
+// The file is parsed into a spec (fixed-size tables, freed at the end), checked with file
+// and line for every field, then compiled into one buffer that the model owns.
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "limb.h"
+#include "muscle_load.h"
+#include "xml_util.h"
+
+#define MAX_BODIES 64
+#define MAX_MUSCLES 128
+#define MAX_POINTS 2048
+#define MAX_WRAPS 64
+#define DEG (3.14159265358979323846 / 180.0)
+
+typedef struct {
+  char name[LIMB_NAME_MAX];
+  int parent, line;
+  double pos[3], mass, com[3], inertia[6];
+  int shape;
+  double size[3], from[3], to[3];
+  // the joint that carries the body (every body but the root)
+  char joint[LIMB_NAME_MAX];
+  int joint_line;
+  double axis[3], sign, offset, lo, hi, init, damping;
+} body_spec;
+
+typedef struct {
+  char name[LIMB_NAME_MAX];
+  int body, line;
+  double center[3], axis[3], radius;
+} wrap_spec;
+
+typedef struct {
+  char name[LIMB_NAME_MAX];
+  int line, has_lmt_max;
+  vm_muscle_spec vm;
+  int point_adr, point_num;
+  double gamma_dynamic, gamma_static;
+} muscle_spec;
+
+typedef struct {
+  char name[LIMB_NAME_MAX];
+  int planar;
+  double gravity[3];
+  int nbody, nwrap, nmuscle, npoint;
+  body_spec body[MAX_BODIES];
+  wrap_spec wrap[MAX_WRAPS];
+  muscle_spec muscle[MAX_MUSCLES];
+  int point_body[MAX_POINTS], point_wrap_surface[MAX_POINTS], point_wrap_dir[MAX_POINTS], point_line[MAX_POINTS];
+  double point_pos[MAX_POINTS][3];
+  fibre_table fibres;
+} limb_spec;
+
+// "x y z" into v[n]
+static int read_vec(const xmlNode* node, const char* attr, int n, int required, double* v, const char* file, diag* err) {
+  xmlChar* s = xmlGetProp((xmlNode*)node, (const xmlChar*)attr);
+  if (!s) {
+    if (required)
+      return diag_set(err, file, xml_line(node), "<%s>: missing attribute '%s'", (const char*)node->name, attr);
+    return 0;
+  }
+  const char* p = (const char*)s;
+  int k = 0;
+  for (; k < n; k++) {
+    char* end;
+    double x = strtod(p, &end);
+    if (end == p || !isfinite(x)) break;
+    v[k] = x;
+    p = end;
+  }
+  while (*p && isspace((unsigned char)*p)) p++;
+  int bad = k != n || *p;
+  if (bad)
+    diag_set(err, file, xml_line(node), "<%s>: attribute '%s' must be %d numbers, got '%s'", (const char*)node->name,
+             attr, n, (const char*)s);
+  xmlFree(s);
+  return bad ? -1 : 1;
+}
+
+static int find_body(const limb_spec* s, const char* name) {
+  for (int b = 0; b < s->nbody; b++)
+    if (!strcmp(s->body[b].name, name)) return b;
+  return -1;
+}
+
+static int read_geom(const xmlNode* g, const char* file, body_spec* b, diag* err) {
+  static const char* const allowed[] = {"type", "radius", "from", "to", "size", "pos", NULL};
+  if (xml_check_attrs(g, allowed, file, err)) return -1;
+  char type[16];
+  if (xml_string(g, "type", 1, type, sizeof type, file, err) < 0) return -1;
+  if (!strcmp(type, "capsule")) {
+    b->shape = LIMB_SHAPE_CAPSULE;
+    if (xml_double(g, "radius", 1, &b->size[0], file, err) < 0 || read_vec(g, "from", 3, 1, b->from, file, err) < 0 ||
+        read_vec(g, "to", 3, 1, b->to, file, err) < 0)
+      return -1;
+  } else if (!strcmp(type, "box")) {
+    b->shape = LIMB_SHAPE_BOX;
+    if (read_vec(g, "size", 3, 1, b->size, file, err) < 0 || read_vec(g, "pos", 3, 0, b->from, file, err) < 0) return -1;
+  } else if (!strcmp(type, "sphere")) {
+    b->shape = LIMB_SHAPE_SPHERE;
+    if (xml_double(g, "radius", 1, &b->size[0], file, err) < 0 || read_vec(g, "pos", 3, 0, b->from, file, err) < 0)
+      return -1;
+  } else {
+    return diag_set(err, file, xml_line(g), "<geom>: type must be capsule, box or sphere, got '%s'", type);
+  }
+  if (!(b->size[0] > 0) || (b->shape == LIMB_SHAPE_BOX && !(b->size[1] > 0 && b->size[2] > 0)))
+    return diag_set(err, file, xml_line(g), "<geom>: sizes must be positive");
+  return 0;
+}
+
+static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, body_spec* b, diag* err) {
+  static const char* const allowed[] = {"name", "type", "axis", "range", "init", "damping", "sign", "offset", NULL};
+  if (xml_check_attrs(j, allowed, file, err)) return -1;
+  if (b->joint[0]) return diag_set(err, file, xml_line(j), "body '%s' has more than one <joint>", b->name);
+  if (xml_string(j, "name", 1, b->joint, LIMB_NAME_MAX, file, err) < 0) return -1;
+  for (int k = 0; k < s->nbody; k++)
+    if (&s->body[k] != b && !strcmp(s->body[k].joint, b->joint))
+      return diag_set(err, file, xml_line(j), "joint '%s' is defined twice", b->joint);
+  char type[16] = "hinge";
+  if (xml_string(j, "type", 0, type, sizeof type, file, err) < 0) return -1;
+  if (strcmp(type, "hinge")) return diag_set(err, file, xml_line(j), "joint '%s': type must be hinge, got '%s'", b->joint, type);
+  b->joint_line = xml_line(j);
+  b->sign = 1.0;
+  if (read_vec(j, "axis", 3, 1, b->axis, file, err) < 0) return -1;
+  double n = sqrt(b->axis[0] * b->axis[0] + b->axis[1] * b->axis[1] + b->axis[2] * b->axis[2]);
+  if (!(n > 1e-9)) return diag_set(err, file, xml_line(j), "joint '%s': axis must not be zero", b->joint);
+  for (int k = 0; k < 3; k++) b->axis[k] /= n;
+  double range[2] = {0, 0};
+  if (read_vec(j, "range", 2, 1, range, file, err) < 0) return -1;
+  if (!(range[0] < range[1]))
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'range': lower limit %g deg is not below upper limit %g deg",
+                    b->joint, range[0], range[1]);
+  if (range[0] < -179.0 || range[1] > 179.0)
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'range' must lie within (-179, 179) deg", b->joint);
+  b->lo = range[0] * DEG;
+  b->hi = range[1] * DEG;
+  double init = 0.5 * (range[0] + range[1]);
+  if (range[0] <= 0.0 && range[1] >= 0.0) init = 0.0;
+  if (xml_double(j, "init", 0, &init, file, err) < 0) return -1;
+  if (!(init >= range[0] && init <= range[1]))
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'init' %g deg is outside the range", b->joint, init);
+  b->init = init * DEG;
+  if (xml_double(j, "damping", 0, &b->damping, file, err) < 0) return -1;
+  if (!(b->damping >= 0)) return diag_set(err, file, xml_line(j), "joint '%s': field 'damping' must be >= 0", b->joint);
+  if (xml_double(j, "sign", 0, &b->sign, file, err) < 0) return -1;
+  if (b->sign != 1.0 && b->sign != -1.0) return diag_set(err, file, xml_line(j), "joint '%s': field 'sign' must be 1 or -1", b->joint);
+  double off = 0;
+  if (xml_double(j, "offset", 0, &off, file, err) < 0) return -1;
+  b->offset = off * DEG;
+  return 0;
+}
+
+static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, int body, diag* err) {
+  static const char* const allowed[] = {"name", "type", "center", "axis", "radius", NULL};
+  if (xml_check_attrs(w, allowed, file, err)) return -1;
+  if (s->nwrap == MAX_WRAPS) return diag_set(err, file, xml_line(w), "more than %d wrap surfaces", MAX_WRAPS);
+  wrap_spec* ws = &s->wrap[s->nwrap];
+  memset(ws, 0, sizeof *ws);
+  ws->body = body;
+  ws->line = xml_line(w);
+  if (xml_string(w, "name", 1, ws->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+  for (int k = 0; k < s->nwrap; k++)
+    if (!strcmp(s->wrap[k].name, ws->name)) return diag_set(err, file, ws->line, "wrap '%s' is defined twice", ws->name);
+  char type[16];
+  if (xml_string(w, "type", 1, type, sizeof type, file, err) < 0) return -1;
+  ws->axis[2] = 1.0;
+  if (!strcmp(type, "circle")) {
+    // a circle in the plane of a planar model: a cylinder about z
+    if (read_vec(w, "center", 3, 1, ws->center, file, err) < 0) return -1;
+  } else if (!strcmp(type, "cylinder")) {
+    if (read_vec(w, "center", 3, 1, ws->center, file, err) < 0 || read_vec(w, "axis", 3, 1, ws->axis, file, err) < 0)
+      return -1;
+  } else {
+    return diag_set(err, file, ws->line, "wrap '%s': type must be circle or cylinder, got '%s'", ws->name, type);
+  }
+  double n = sqrt(ws->axis[0] * ws->axis[0] + ws->axis[1] * ws->axis[1] + ws->axis[2] * ws->axis[2]);
+  if (!(n > 1e-9)) return diag_set(err, file, ws->line, "wrap '%s': axis must not be zero", ws->name);
+  for (int k = 0; k < 3; k++) ws->axis[k] /= n;
+  if (xml_double(w, "radius", 1, &ws->radius, file, err) < 0) return -1;
+  if (!(ws->radius > 0)) return diag_set(err, file, ws->line, "wrap '%s': field 'radius' must be positive", ws->name);
+  s->nwrap++;
+  return 0;
+}
+
+static int read_body(const xmlNode* node, const char* file, limb_spec* s, int parent, diag* err) {
+  static const char* const allowed[] = {"name", "pos", "mass", "com", "inertia", NULL};
+  if (xml_check_attrs(node, allowed, file, err)) return -1;
+  if (s->nbody == MAX_BODIES) return diag_set(err, file, xml_line(node), "more than %d bodies", MAX_BODIES);
+  int me = s->nbody;
+  body_spec* b = &s->body[me];
+  memset(b, 0, sizeof *b);
+  b->parent = parent;
+  b->line = xml_line(node);
+  if (xml_string(node, "name", 1, b->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+  if (find_body(s, b->name) >= 0) return diag_set(err, file, b->line, "body '%s' is defined twice", b->name);
+  s->nbody++;
+  if (read_vec(node, "pos", 3, 0, b->pos, file, err) < 0) return -1;
+  if (parent >= 0) {
+    if (xml_double(node, "mass", 1, &b->mass, file, err) < 0) return -1;
+    if (!(b->mass > 0))
+      return diag_set(err, file, b->line, "body '%s': field 'mass' must be positive, got %g kg", b->name, b->mass);
+    if (read_vec(node, "com", 3, 1, b->com, file, err) < 0) return -1;
+    double in[6] = {0};
+    int got = read_vec(node, "inertia", 6, 0, in, file, err);
+    if (got == 0) {
+      diag tmp;
+      if (read_vec(node, "inertia", 3, 1, in, file, &tmp) < 0)
+        return diag_set(err, file, b->line, "body '%s': field 'inertia' must be 3 (xx yy zz) or 6 numbers", b->name);
+    } else if (got < 0) {
+      diag tmp;
+      if (read_vec(node, "inertia", 3, 1, in, file, &tmp) < 0) return -1;
+      in[3] = in[4] = in[5] = 0;
+    }
+    if (!(in[0] > 0 && in[1] > 0 && in[2] > 0))
+      return diag_set(err, file, b->line, "body '%s': field 'inertia' needs positive principal moments", b->name);
+    memcpy(b->inertia, in, sizeof in);
+  } else if (xmlHasProp((xmlNode*)node, (const xmlChar*)"mass")) {
+    return diag_set(err, file, b->line, "body '%s' is the fixed root: it takes no mass", b->name);
+  }
+  for (const xmlNode* c = node->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    if (xml_is(c, "joint")) {
+      if (parent < 0) return diag_set(err, file, xml_line(c), "the root body '%s' is fixed: it takes no <joint>", b->name);
+      if (read_joint(c, file, s, b, err)) return -1;
+    } else if (xml_is(c, "geom")) {
+      if (read_geom(c, file, b, err)) return -1;
+    } else if (xml_is(c, "wrap")) {
+      if (read_wrap_surface(c, file, s, me, err)) return -1;
+    } else if (xml_is(c, "body")) {
+      if (read_body(c, file, s, me, err)) return -1;
+      b = &s->body[me];
+    } else {
+      return diag_set(err, file, xml_line(c), "body '%s': unknown element <%s>", b->name, (const char*)c->name);
+    }
+  }
+  if (parent >= 0 && !s->body[me].joint[0])
+    return diag_set(err, file, s->body[me].line, "body '%s' needs a <joint> (hinge to its parent)", s->body[me].name);
+  return 0;
+}
+
+static int read_path(const xmlNode* path, const char* file, limb_spec* s, muscle_spec* ms, diag* err) {
+  ms->point_adr = s->npoint;
+  int pending_wrap = -1, pending_dir = 0, pending_line = 0;
+  for (const xmlNode* c = path->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    if (xml_is(c, "point")) {
+      static const char* const allowed[] = {"body", "pos", NULL};
+      if (xml_check_attrs(c, allowed, file, err)) return -1;
+      if (s->npoint == MAX_POINTS) return diag_set(err, file, xml_line(c), "more than %d path points", MAX_POINTS);
+      char bname[LIMB_NAME_MAX];
+      if (xml_string(c, "body", 1, bname, sizeof bname, file, err) < 0) return -1;
+      int b = find_body(s, bname);
+      if (b < 0)
+        return diag_set(err, file, xml_line(c), "muscle '%s': <point> field 'body': no body named '%s'", ms->name, bname);
+      int k = s->npoint;
+      if (read_vec(c, "pos", 3, 1, s->point_pos[k], file, err) < 0) return -1;
+      s->point_body[k] = b;
+      s->point_line[k] = xml_line(c);
+      s->point_wrap_surface[k] = -1;
+      if (pending_wrap >= 0) {
+        if (k == ms->point_adr) return diag_set(err, file, pending_line, "muscle '%s': a <wrap> must stand between two points", ms->name);
+        s->point_wrap_surface[k - 1] = pending_wrap;
+        s->point_wrap_dir[k - 1] = pending_dir;
+        pending_wrap = -1;
+      }
+      s->npoint++;
+    } else if (xml_is(c, "wrap")) {
+      static const char* const allowed[] = {"surface", "dir", NULL};
+      if (xml_check_attrs(c, allowed, file, err)) return -1;
+      char wname[LIMB_NAME_MAX], dir[8];
+      if (xml_string(c, "surface", 1, wname, sizeof wname, file, err) < 0 || xml_string(c, "dir", 1, dir, sizeof dir, file, err) < 0)
+        return -1;
+      pending_wrap = -1;
+      for (int k = 0; k < s->nwrap; k++)
+        if (!strcmp(s->wrap[k].name, wname)) pending_wrap = k;
+      if (pending_wrap < 0) return diag_set(err, file, xml_line(c), "muscle '%s': <wrap> field 'surface': no wrap named '%s'", ms->name, wname);
+      if (!strcmp(dir, "ccw")) pending_dir = 1;
+      else if (!strcmp(dir, "cw")) pending_dir = -1;
+      else return diag_set(err, file, xml_line(c), "muscle '%s': <wrap> field 'dir' must be ccw or cw, got '%s'", ms->name, dir);
+      pending_line = xml_line(c);
+    } else {
+      return diag_set(err, file, xml_line(c), "muscle '%s': unknown element <%s> in <path>", ms->name, (const char*)c->name);
+    }
+  }
+  if (pending_wrap >= 0) return diag_set(err, file, pending_line, "muscle '%s': a <wrap> must stand between two points", ms->name);
+  ms->point_num = s->npoint - ms->point_adr;
+  if (ms->point_num < 2) return diag_set(err, file, xml_line(path), "muscle '%s': a path needs at least two points", ms->name);
+  return 0;
+}
+
+static int read_muscle(const xmlNode* node, const char* file, limb_spec* s, diag* err) {
+  if (s->nmuscle == MAX_MUSCLES) return diag_set(err, file, xml_line(node), "more than %d muscles", MAX_MUSCLES);
+  muscle_spec* ms = &s->muscle[s->nmuscle];
+  memset(ms, 0, sizeof *ms);
+  ms->line = xml_line(node);
+  // the muscle's own attributes, as in a muscle file, or a reference to one
+  xmlChar* ref = xmlGetProp((xmlNode*)node, (const xmlChar*)"file");
+  char name[MUSCLE_NAME_MAX];
+  static const char* const extra[] = {"file", "gamma_dynamic", "gamma_static", NULL};
+  if (ref) {
+    char mpath[512];
+    path_beside(file, (const char*)ref, mpath, sizeof mpath);
+    xmlFree(ref);
+    static const char* const allowed[] = {"name", "file", "gamma_dynamic", "gamma_static", NULL};
+    if (xml_check_attrs(node, allowed, file, err)) return -1;
+    if (xml_string(node, "name", 1, ms->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+    fibre_table own;
+    if (muscle_file_load(mpath, &own, &ms->vm, name, err)) return -1;
+    // the fibre types of the muscle file, matched by name in the limb's table
+    for (int g = 0; g < ms->vm.ngroup; g++) {
+      int t = fibre_table_find(&s->fibres, own.type[ms->vm.group[g].type].name);
+      if (t < 0)
+        return diag_set(err, file, ms->line, "muscle '%s': fibre type '%s' of %s is not in %s", ms->name,
+                        own.type[ms->vm.group[g].type].name, mpath, s->fibres.file);
+      ms->vm.group[g].type = t;
+    }
+    ms->has_lmt_max = 1;
+  } else {
+    // lmt_max may be left out here: it is then the longest path over the joint ranges
+    ms->has_lmt_max = xmlHasProp((xmlNode*)node, (const xmlChar*)"lmt_max") != NULL;
+    xmlNode* tmp = xmlCopyNode((xmlNode*)node, 2);  // attributes only, to add a placeholder
+    if (!ms->has_lmt_max) xmlSetProp(tmp, (const xmlChar*)"lmt_max", (const xmlChar*)"10");
+    // children: <fibers> go to the muscle reader, <path> is ours
+    for (const xmlNode* c = node->children; c; c = c->next)
+      if (xml_is(c, "fibers")) xmlAddChild(tmp, xmlCopyNode((xmlNode*)c, 1));
+    int rc = muscle_spec_from_xml(tmp, file, &s->fibres, extra, &ms->vm, name, err);
+    xmlFreeNode(tmp);
+    if (rc && !ms->has_lmt_max && strstr(err->msg, "lmt_max")) rc = 0;  // checked after compilation
+    if (rc) return -1;
+    snprintf(ms->name, sizeof ms->name, "%s", name);
+  }
+  for (int k = 0; k < s->nmuscle; k++)
+    if (!strcmp(s->muscle[k].name, ms->name)) return diag_set(err, file, ms->line, "muscle '%s' is defined twice", ms->name);
+  if (xml_double(node, "gamma_dynamic", 0, &ms->gamma_dynamic, file, err) < 0) return -1;
+  if (xml_double(node, "gamma_static", 0, &ms->gamma_static, file, err) < 0) return -1;
+  const xmlNode* path = NULL;
+  for (const xmlNode* c = node->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE || xml_is(c, "fibers")) continue;
+    if (!xml_is(c, "path")) return diag_set(err, file, xml_line(c), "muscle '%s': unknown element <%s>", ms->name, (const char*)c->name);
+    if (path) return diag_set(err, file, xml_line(c), "muscle '%s' has more than one <path>", ms->name);
+    path = c;
+  }
+  if (!path) return diag_set(err, file, ms->line, "muscle '%s' needs a <path>", ms->name);
+  if (read_path(path, file, s, ms, err)) return -1;
+  s->nmuscle++;
+  return 0;
+}
+
+// ---------------------------------------------------------------------------
+
+typedef struct { char* p; size_t used; } arena;
+static void* take(arena* a, size_t bytes) {
+  size_t at = (a->used + 15) & ~(size_t)15;
+  a->used = at + bytes;
+  return a->p ? a->p + at : NULL;
+}
+
+static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
+  int nj = nb - 1 > 0 ? nb - 1 : 1;
+#define TAKE(f, n) m->f = take(a, sizeof(*m->f) * (size_t)(n))
+  TAKE(body_name, nb); TAKE(body_parent, nb); TAKE(body_pos, 3 * nb); TAKE(body_mass, nb); TAKE(body_com, 3 * nb);
+  TAKE(body_inertia, 6 * nb); TAKE(body_shape, nb); TAKE(body_shape_size, 3 * nb); TAKE(body_shape_from, 3 * nb);
+  TAKE(body_shape_to, 3 * nb);
+  TAKE(joint_name, nj); TAKE(joint_axis, 3 * nj); TAKE(joint_sign, nj); TAKE(joint_offset, nj); TAKE(joint_lo, nj);
+  TAKE(joint_hi, nj); TAKE(joint_init, nj); TAKE(joint_damping, nj);
+  TAKE(muscle_name, nm); TAKE(point_adr, nm); TAKE(point_num, nm); TAKE(gamma_dynamic, nm); TAKE(gamma_static, nm);
+  TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np);
+  TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
+  TAKE(wrap_dir, np);
+#undef TAKE
+}
+
+// longest path of muscle i over a grid of the ranges of the joints it spans (5 deg steps),
+// other joints at their initial values: VM's L_path,max (virtual-muscle.md §4)
+static double longest_path(const limb_model* m, int i, limb_kin* k, limb_path* p, double* q) {
+  int span[8], ns = 0;
+  for (int j = 0; j < m->njoint && ns < 8; j++)
+    if (limb_spans(m, i, j)) span[ns++] = j;
+  int steps[8], total = 1;
+  for (int s = 0; s < ns; s++) {
+    steps[s] = (int)ceil((m->joint_hi[span[s]] - m->joint_lo[span[s]]) / (5.0 * DEG)) + 1;
+    total *= steps[s];
+  }
+  double longest = 0.0;
+  for (int idx = 0; idx < total; idx++) {
+    for (int j = 0; j < m->njoint; j++) q[j] = m->joint_init[j];
+    for (int s = 0, rem = idx; s < ns; s++) {
+      int j = span[s], at = rem % steps[s];
+      rem /= steps[s];
+      q[j] = fmin(m->joint_hi[j], m->joint_lo[j] + at * 5.0 * DEG);
+    }
+    limb_forward(m, q, NULL, k);
+    limb_path_eval(m, k, p);
+    longest = fmax(longest, p->lmt[i]);
+  }
+  return longest;
+}
+
+static limb_model* compile(limb_spec* s, const char* file, diag* err) {
+  int nb = s->nbody, nm = s->nmuscle, np = s->npoint;
+  limb_model probe = {0};
+  arena a = {0};
+  layout(&probe, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1);
+  limb_model* m = calloc(1, sizeof *m);
+  char* buf = calloc(1, a.used + 16);
+  if (!m || !buf) {
+    free(m);
+    free(buf);
+    diag_set(err, file, 0, "out of memory");
+    return NULL;
+  }
+  a = (arena){buf, 0};
+  layout(m, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1);
+  m->buffer_ = buf;
+  snprintf(m->name, sizeof m->name, "%s", s->name);
+  snprintf(m->file, sizeof m->file, "%s", file);
+  m->planar = s->planar;
+  memcpy(m->gravity, s->gravity, sizeof m->gravity);
+  m->nbody = nb;
+  m->njoint = nb - 1;
+  m->nmuscle = nm;
+  m->npoint = np;
+  for (int b = 0; b < nb; b++) {
+    const body_spec* bs = &s->body[b];
+    memcpy(m->body_name[b], bs->name, LIMB_NAME_MAX);
+    m->body_parent[b] = bs->parent;
+    memcpy(&m->body_pos[3 * b], bs->pos, 3 * sizeof(double));
+    m->body_mass[b] = bs->mass;
+    memcpy(&m->body_com[3 * b], bs->com, 3 * sizeof(double));
+    memcpy(&m->body_inertia[6 * b], bs->inertia, 6 * sizeof(double));
+    m->body_shape[b] = bs->shape;
+    memcpy(&m->body_shape_size[3 * b], bs->size, 3 * sizeof(double));
+    memcpy(&m->body_shape_from[3 * b], bs->from, 3 * sizeof(double));
+    memcpy(&m->body_shape_to[3 * b], bs->to, 3 * sizeof(double));
+    if (b > 0) {
+      int j = b - 1;
+      memcpy(m->joint_name[j], bs->joint, LIMB_NAME_MAX);
+      memcpy(&m->joint_axis[3 * j], bs->axis, 3 * sizeof(double));
+      m->joint_sign[j] = bs->sign;
+      m->joint_offset[j] = bs->offset;
+      m->joint_lo[j] = bs->lo;
+      m->joint_hi[j] = bs->hi;
+      m->joint_init[j] = bs->init;
+      m->joint_damping[j] = bs->damping;
+    }
+  }
+  // every wrapped segment gets its own wrap entry: the surface, and this muscle's side
+  int nw = 0;
+  for (int k = 0; k < np; k++) {
+    m->point_body[k] = s->point_body[k];
+    memcpy(&m->point_pos[3 * k], s->point_pos[k], 3 * sizeof(double));
+    m->point_wrap[k] = -1;
+    int ws = s->point_wrap_surface[k];
+    if (ws >= 0) {
+      const wrap_spec* w = &s->wrap[ws];
+      memcpy(m->wrap_name[nw], w->name, LIMB_NAME_MAX);
+      m->wrap_body[nw] = w->body;
+      memcpy(&m->wrap_center[3 * nw], w->center, 3 * sizeof(double));
+      memcpy(&m->wrap_axis[3 * nw], w->axis, 3 * sizeof(double));
+      m->wrap_radius[nw] = w->radius;
+      m->wrap_dir[nw] = s->point_wrap_dir[k];
+      m->point_wrap[k] = nw++;
+    }
+  }
+  m->nwrap = nw;
+  for (int i = 0; i < nm; i++) {
+    memcpy(m->muscle_name[i], s->muscle[i].name, LIMB_NAME_MAX);
+    m->point_adr[i] = s->muscle[i].point_adr;
+    m->point_num[i] = s->muscle[i].point_num;
+    m->gamma_dynamic[i] = s->muscle[i].gamma_dynamic;
+    m->gamma_static[i] = s->muscle[i].gamma_static;
+  }
+  // lmt_max where the file leaves it out, then the muscle core's model
+  if (nm > 0) {
+    limb_kin* k = limb_kin_new(m);
+    limb_path* p = limb_path_new(m);
+    double q[MAX_BODIES];
+    vm_muscle_spec* specs = calloc((size_t)nm, sizeof *specs);
+    if (!k || !p || !specs) {
+      limb_kin_free(k);
+      limb_path_free(p);
+      free(specs);
+      limb_free(m);
+      diag_set(err, file, 0, "out of memory");
+      return NULL;
+    }
+    for (int i = 0; i < nm; i++) {
+      specs[i] = s->muscle[i].vm;
+      if (!s->muscle[i].has_lmt_max) specs[i].lmt_max = longest_path(m, i, k, p, q);
+    }
+    limb_kin_free(k);
+    limb_path_free(p);
+    vm_error ve;
+    m->vm = vm_model_new(s->fibres.type, s->fibres.ntype, &s->fibres.passive, specs, nm, &ve);
+    free(specs);
+    if (!m->vm) {
+      int line = ve.muscle >= 0 ? s->muscle[ve.muscle].line : 0;
+      diag_set(err, file, line, "muscle '%s': field '%s': %s%s", ve.muscle >= 0 ? s->muscle[ve.muscle].name : "?", ve.field,
+               ve.msg, ve.muscle >= 0 && !s->muscle[ve.muscle].has_lmt_max && !strcmp(ve.field, "lmt_max")
+                           ? " (lmt_max was computed as the longest path over the joint ranges; give it explicitly)"
+                           : "");
+      limb_free(m);
+      return NULL;
+    }
+  }
+  return m;
+}
+
+limb_model* limb_load(const char* path, diag* err) {
+  xmlDoc* doc = xml_read(path, err);
+  if (!doc) return NULL;
+  limb_spec* s = calloc(1, sizeof *s);
+  limb_model* m = NULL;
+  if (!s) {
+    diag_set(err, path, 0, "out of memory");
+    xmlFreeDoc(doc);
+    return NULL;
+  }
+  xmlNode* root = xmlDocGetRootElement(doc);
+  int rc = 0;
+  if (!xml_is(root, "limb")) {
+    rc = diag_set(err, path, xml_line(root), "the root element must be <limb>, got <%s>", (const char*)root->name);
+    goto done;
+  }
+  static const char* const allowed[] = {"name", "planar", "gravity", "fiber_types", NULL};
+  if ((rc = xml_check_attrs(root, allowed, path, err))) goto done;
+  if (xml_string(root, "name", 1, s->name, LIMB_NAME_MAX, path, err) < 0) { rc = -1; goto done; }
+  char planar[8] = "false";
+  if (xml_string(root, "planar", 0, planar, sizeof planar, path, err) < 0) { rc = -1; goto done; }
+  if (strcmp(planar, "true") && strcmp(planar, "false")) {
+    rc = diag_set(err, path, xml_line(root), "<limb>: field 'planar' must be true or false");
+    goto done;
+  }
+  s->planar = !strcmp(planar, "true");
+  s->gravity[1] = -9.8066;
+  if (read_vec(root, "gravity", 3, 0, s->gravity, path, err) < 0) { rc = -1; goto done; }
+  char rel[256] = "../muscles/fiber_types.xml", tpath[512];
+  if (xml_string(root, "fiber_types", 0, rel, sizeof rel, path, err) < 0) { rc = -1; goto done; }
+  path_beside(path, rel, tpath, sizeof tpath);
+  if ((rc = fibre_table_load(tpath, &s->fibres, err))) goto done;
+  int nroot = 0;
+  for (xmlNode* c = root->children; c && rc == 0; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    if (xml_is(c, "body")) {
+      if (nroot++) {
+        rc = diag_set(err, path, xml_line(c), "a limb has one root <body> (the fixed base)");
+        break;
+      }
+      rc = read_body(c, path, s, -1, err);
+    } else if (xml_is(c, "muscle")) {
+      rc = read_muscle(c, path, s, err);
+    } else {
+      rc = diag_set(err, path, xml_line(c), "<limb>: unknown element <%s>", (const char*)c->name);
+    }
+  }
+  if (rc) goto done;
+  if (s->nbody < 2) {
+    rc = diag_set(err, path, xml_line(root), "a limb needs a root <body> with at least one body on a joint");
+    goto done;
+  }
+  if (s->planar) {
+    // planar: hinges about z, body origins and COMs in the plane (points may keep z offsets)
+    for (int b = 0; b < s->nbody; b++) {
+      const body_spec* bs = &s->body[b];
+      if (b > 0 && (fabs(bs->axis[0]) > 1e-9 || fabs(bs->axis[1]) > 1e-9)) {
+        rc = diag_set(err, path, bs->joint_line, "joint '%s': a planar limb's hinges turn about z", bs->joint);
+        goto done;
+      }
+      if (bs->pos[2] != 0.0 || bs->com[2] != 0.0) {
+        rc = diag_set(err, path, bs->line, "body '%s': a planar limb's bodies have pos and com at z = 0", bs->name);
+        goto done;
+      }
+    }
+  }
+  m = compile(s, path, err);
+done:
+  free(s);
+  xmlFreeDoc(doc);
+  return m;
+}
+
+void limb_free(limb_model* m) {
+  if (!m) return;
+  vm_model_free(m->vm);
+  free(m->buffer_);
+  free(m);
+}
+
+static int find_name(char (*names)[LIMB_NAME_MAX], int n, const char* name) {
+  for (int k = 0; k < n; k++)
+    if (!strcmp(names[k], name)) return k;
+  return -1;
+}
+int limb_joint(const limb_model* m, const char* name) { return find_name(m->joint_name, m->njoint, name); }
+int limb_muscle(const limb_model* m, const char* name) { return find_name(m->muscle_name, m->nmuscle, name); }
+int limb_body(const limb_model* m, const char* name) { return find_name(m->body_name, m->nbody, name); }

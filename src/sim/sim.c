@@ -1,0 +1,252 @@
+// sim.c - the ODE bridge: bodies, hinges with limits and damping, muscle forces along paths.
+#include "sim.h"
+
+#include <math.h>
+#include <ode/ode.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct sim {
+  const limb_model* m;
+  dWorldID world;
+  dBodyID* body;                // ODE body per limb body; NULL for the fixed root   (nbody)
+  dJointID* joint;              //                                                   (njoint)
+  vm_data* vm;
+  limb_kin* kin;
+  limb_path* path;
+  double t, dt;
+  long steps;
+  int muscles_off;
+};
+
+// ODE prints its own messages and aborts on errors; route its text through stderr with our
+// prefix (it still exits after dError, which only a broken contract should trigger)
+static void ode_message(int num, const char* fmt, va_list ap) {
+  fprintf(stderr, "sinew: ODE message %d: ", num);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+}
+
+static void to_ode_rotation(const double* R, dMatrix3 out) {
+  for (int i = 0; i < 3; i++) {
+    for (int j = 0; j < 3; j++) out[4 * i + j] = R[3 * i + j];
+    out[4 * i + 3] = 0.0;
+  }
+}
+
+// place every ODE body where the limb's forward kinematics puts it (COM = ODE body origin)
+static void place_bodies(sim* s, const limb_kin* k) {
+  const limb_model* m = s->m;
+  for (int b = 1; b < m->nbody; b++) {
+    double c[3];
+    const double* R = &k->R[9 * b];
+    const double* com = &m->body_com[3 * b];
+    for (int i = 0; i < 3; i++) c[i] = k->x[3 * b + i] + R[3 * i] * com[0] + R[3 * i + 1] * com[1] + R[3 * i + 2] * com[2];
+    dMatrix3 Ro;
+    to_ode_rotation(R, Ro);
+    dBodySetPosition(s->body[b], c[0], c[1], c[2]);
+    dBodySetRotation(s->body[b], Ro);
+    dBodySetLinearVel(s->body[b], 0, 0, 0);
+    dBodySetAngularVel(s->body[b], 0, 0, 0);
+  }
+}
+
+// body poses and origin velocities from ODE into the limb's kinematics arrays
+static void read_kin(sim* s) {
+  const limb_model* m = s->m;
+  limb_kin* k = s->kin;
+  for (int b = 1; b < m->nbody; b++) {
+    const dReal* p = dBodyGetPosition(s->body[b]);
+    const dReal* Ro = dBodyGetRotation(s->body[b]);
+    const dReal* v = dBodyGetLinearVel(s->body[b]);
+    const dReal* w = dBodyGetAngularVel(s->body[b]);
+    double* R = &k->R[9 * b];
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) R[3 * i + j] = Ro[4 * i + j];
+    const double* com = &m->body_com[3 * b];
+    double rc[3];
+    for (int i = 0; i < 3; i++) rc[i] = R[3 * i] * com[0] + R[3 * i + 1] * com[1] + R[3 * i + 2] * com[2];
+    for (int i = 0; i < 3; i++) {
+      k->x[3 * b + i] = p[i] - rc[i];
+      k->w[3 * b + i] = w[i];
+    }
+    // v_origin = v_com + w x (origin - com)
+    k->v[3 * b + 0] = v[0] - (w[1] * rc[2] - w[2] * rc[1]);
+    k->v[3 * b + 1] = v[1] - (w[2] * rc[0] - w[0] * rc[2]);
+    k->v[3 * b + 2] = v[2] - (w[0] * rc[1] - w[1] * rc[0]);
+  }
+}
+
+sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
+  sim* s = calloc(1, sizeof *s);
+  if (!s) {
+    diag_set(err, m->file, 0, "out of memory");
+    return NULL;
+  }
+  dInitODE2(0);
+  dSetErrorHandler(ode_message);
+  dSetDebugHandler(ode_message);
+  dSetMessageHandler(ode_message);
+  s->m = m;
+  s->dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
+  s->muscles_off = opt ? opt->muscles_off : 0;
+  s->world = dWorldCreate();
+  dWorldSetGravity(s->world, m->gravity[0], m->gravity[1], m->gravity[2]);
+  s->body = calloc((size_t)m->nbody, sizeof *s->body);
+  s->joint = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof *s->joint);
+  s->kin = limb_kin_new(m);
+  s->path = limb_path_new(m);
+  s->vm = m->nmuscle > 0 ? vm_data_new(m->vm) : NULL;
+  double* q = calloc((size_t)m->njoint + 1, sizeof *q);
+  if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && !s->vm) || !q) {
+    free(q);
+    sim_free(s);
+    diag_set(err, m->file, 0, "out of memory");
+    return NULL;
+  }
+  // build at hinge angle 0 everywhere, so that ODE's hinge angles are the model's phi
+  for (int j = 0; j < m->njoint; j++) q[j] = -m->joint_offset[j] / m->joint_sign[j];
+  limb_forward(m, q, NULL, s->kin);
+  for (int b = 1; b < m->nbody; b++) {
+    s->body[b] = dBodyCreate(s->world);
+    const double* I = &m->body_inertia[6 * b];
+    dMass mass;
+    dMassSetParameters(&mass, m->body_mass[b], 0, 0, 0, I[0], I[1], I[2], I[3], I[4], I[5]);
+    dBodySetMass(s->body[b], &mass);
+  }
+  place_bodies(s, s->kin);
+  for (int j = 0; j < m->njoint; j++) {
+    int b = j + 1, p = m->body_parent[b];
+    s->joint[j] = dJointCreateHinge(s->world, 0);
+    dJointAttach(s->joint[j], p > 0 ? s->body[p] : 0, s->body[b]);
+    const double* x = &s->kin->x[3 * b];
+    double a[3];
+    const double* R = &s->kin->R[9 * p];
+    const double* ax = &m->joint_axis[3 * j];
+    for (int i = 0; i < 3; i++) a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
+    dJointSetHingeAnchor(s->joint[j], x[0], x[1], x[2]);
+    dJointSetHingeAxis(s->joint[j], a[0], a[1], a[2]);
+    // limits on phi = sign q + offset
+    double lo = m->joint_sign[j] > 0 ? m->joint_lo[j] : -m->joint_hi[j];
+    double hi = m->joint_sign[j] > 0 ? m->joint_hi[j] : -m->joint_lo[j];
+    dJointSetHingeParam(s->joint[j], dParamLoStop, lo + m->joint_offset[j]);
+    dJointSetHingeParam(s->joint[j], dParamHiStop, hi + m->joint_offset[j]);
+    dJointSetHingeParam(s->joint[j], dParamBounce, 0.0);
+  }
+  // the initial posture, at rest
+  for (int j = 0; j < m->njoint; j++) q[j] = q0 ? q0[j] : m->joint_init[j];
+  limb_forward(m, q, NULL, s->kin);
+  place_bodies(s, s->kin);
+  free(q);
+  read_kin(s);
+  limb_path_eval(m, s->kin, s->path);
+  for (int i = 0; i < m->nmuscle; i++) {
+    s->vm->drive[i] = VM_DRIVE_EXCITATION;
+    s->vm->lmt[i] = s->path->lmt[i];
+    s->vm->vmt[i] = 0.0;
+    if (vm_equilibrate(m->vm, s->vm, i)) {
+      diag_set(err, m->file, 0, "muscle '%s': path length %.6g m at the initial posture has no passive equilibrium",
+               m->muscle_name[i], s->path->lmt[i]);
+      sim_free(s);
+      return NULL;
+    }
+  }
+  return s;
+}
+
+void sim_free(sim* s) {
+  if (!s) return;
+  if (s->world) {
+    dWorldDestroy(s->world);  // destroys its bodies and joints
+    dCloseODE();
+  }
+  free(s->body);
+  free(s->joint);
+  vm_data_free(s->vm);
+  limb_kin_free(s->kin);
+  limb_path_free(s->path);
+  free(s);
+}
+
+void sim_set_excitation(sim* s, int i, double u, double rate) {
+  s->vm->excitation[i] = u;
+  s->vm->excitation_rate[i] = rate;
+}
+
+static void apply_force(void* ctx, int body, const double* f, const double* at) {
+  sim* s = ctx;
+  if (body > 0) dBodyAddForceAtPos(s->body[body], f[0], f[1], f[2], at[0], at[1], at[2]);
+}
+
+int sim_step(sim* s, diag* err) {
+  const limb_model* m = s->m;
+  read_kin(s);
+  limb_path_eval(m, s->kin, s->path);
+  if (m->nmuscle > 0) {
+    for (int i = 0; i < m->nmuscle; i++) {
+      s->vm->lmt[i] = s->path->lmt[i];
+      s->vm->vmt[i] = s->path->vmt[i];
+    }
+    int bad = vm_step(m->vm, s->vm, s->dt);
+    if (bad) {
+      int i = bad - 1;
+      return diag_set(err, m->file, 0,
+                      "t=%.6g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m, force %.6g N",
+                      s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
+    }
+    // the tendon force at the end of the muscle's step acts over the limb's step
+    if (!s->muscles_off) limb_path_forces(m, s->path, s->vm->force, apply_force, s);
+  }
+  for (int j = 0; j < m->njoint; j++)
+    if (m->joint_damping[j] > 0.0)
+      dJointAddHingeTorque(s->joint[j], -m->joint_damping[j] * dJointGetHingeAngleRate(s->joint[j]));
+  dWorldStep(s->world, s->dt);
+  s->t = (double)(++s->steps) * s->dt;
+  for (int b = 1; b < m->nbody; b++) {
+    const dReal* p = dBodyGetPosition(s->body[b]);
+    const dReal* w = dBodyGetAngularVel(s->body[b]);
+    double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    if (!isfinite(p[0] + p[1] + p[2]) || !(wn < 1e4))
+      return diag_set(err, m->file, 0, "t=%.6g s: body '%s': state is not finite or runs away (|omega| = %.3g rad/s)", s->t,
+                      m->body_name[b], wn);
+  }
+  return 0;
+}
+
+double sim_time(const sim* s) { return s->t; }
+
+void sim_coords(const sim* s, double* q, double* qd) {
+  const limb_model* m = s->m;
+  for (int j = 0; j < m->njoint; j++) {
+    double phi = dJointGetHingeAngle(s->joint[j]), rate = dJointGetHingeAngleRate(s->joint[j]);
+    q[j] = (phi - m->joint_offset[j]) / m->joint_sign[j];
+    if (qd) qd[j] = rate / m->joint_sign[j];
+  }
+}
+
+const vm_data* sim_muscles(const sim* s) { return s->vm; }
+const limb_path* sim_path(const sim* s) { return s->path; }
+const limb_kin* sim_kin(const sim* s) { return s->kin; }
+
+double sim_energy(const sim* s) {
+  const limb_model* m = s->m;
+  double e = 0.0;
+  for (int b = 1; b < m->nbody; b++) {
+    const dReal* p = dBodyGetPosition(s->body[b]);
+    const dReal* v = dBodyGetLinearVel(s->body[b]);
+    const dReal* w = dBodyGetAngularVel(s->body[b]);
+    const dReal* Ro = dBodyGetRotation(s->body[b]);
+    const double* I = &m->body_inertia[6 * b];
+    double Ib[9] = {I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2]};
+    // omega in body axes: R^T w
+    double wb[3];
+    for (int i = 0; i < 3; i++) wb[i] = Ro[i] * w[0] + Ro[4 + i] * w[1] + Ro[8 + i] * w[2];
+    double Iw[3];
+    for (int i = 0; i < 3; i++) Iw[i] = Ib[3 * i] * wb[0] + Ib[3 * i + 1] * wb[1] + Ib[3 * i + 2] * wb[2];
+    double mass = m->body_mass[b];
+    e += 0.5 * mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * (wb[0] * Iw[0] + wb[1] * Iw[1] + wb[2] * Iw[2]);
+    e -= mass * (m->gravity[0] * p[0] + m->gravity[1] * p[1] + m->gravity[2] * p[2]);
+  }
+  return e;
+}

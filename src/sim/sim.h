@@ -1,0 +1,41 @@
+// sim.h - a limb simulation: the ODE multibody world, the muscle core, and their coupling.
+// The only module that includes ODE. One sim_step:
+//   read body poses and velocities from ODE -> path lengths and velocities (analytic) ->
+//   vm_step (tendon forces) -> forces along every path segment -> joint damping -> dWorldStep.
+#ifndef SINEW_SIM_H_
+#define SINEW_SIM_H_
+
+#include "diag.h"
+#include "limb.h"
+#include "vm.h"
+
+typedef struct sim sim;
+
+typedef struct sim_options {
+  double dt;                    // step [s]; 0 means 1 ms
+  int muscles_off;              // 1: no muscle forces (passive mechanics checks)
+} sim_options;
+
+// Build a simulation of m at coordinates q0 [rad] (njoint; NULL for the model's init values),
+// at rest, with every muscle at passive equilibrium. NULL with err filled on failure.
+sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag* err);
+void sim_free(sim* s);  // sim_free(NULL) is a no-op
+
+// Set muscle i's excitation for the next step: value at the step start and its rate [1/s].
+void sim_set_excitation(sim* s, int i, double u, double rate);
+
+// Advance by one step. Return 0, or 1 with err giving the time and the muscle or body whose
+// state stopped being finite or ran away. No allocation, no I/O.
+int sim_step(sim* s, diag* err);
+
+double sim_time(const sim* s);
+// Named coordinates q [rad] and rates [rad/s] of every joint (njoint each).
+void sim_coords(const sim* s, double* q, double* qd);
+// The muscle core's state (lengths, forces, activation) and the path geometry of this instant.
+const vm_data* sim_muscles(const sim* s);
+const limb_path* sim_path(const sim* s);
+const limb_kin* sim_kin(const sim* s);
+// Total mechanical energy of the bodies [J]: kinetic plus gravitational potential.
+double sim_energy(const sim* s);
+
+#endif  // SINEW_SIM_H_
