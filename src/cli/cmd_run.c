@@ -1,2 +1,328 @@
+// cmd_run.c - sinew run: simulate a limb driven by its muscles and write the results.
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
 #include "cli.h"
-int cmd_run(int argc, char** argv) { (void)argc; (void)argv; return 2; }
+#include "csv.h"
+#include "limb.h"
+#include "sim.h"
+
+static const char help[] =
+    "usage: sinew run LIMB.xml [--duration S] [--dt S] [--out-dt S] [--excitation EXC.csv]\n"
+    "                 [--init JOINT=DEG ...] [--out DIR] [--muscles-off] [--no-damping]\n"
+    "\n"
+    "Simulates the limb (ODE, gravity, joint limits) driven by its Virtual Muscle muscles and\n"
+    "writes DIR/kinematics.csv, DIR/muscles.csv and the same as OpenSim .sto files.\n"
+    "  --duration S     simulated time (default: the excitation file's span, else 1 s)\n"
+    "  --dt S           step (default 0.001)\n"
+    "  --out-dt S       output interval, a multiple of --dt (default: every step)\n"
+    "  --excitation F   CSV: t, then one column per muscle with excitation 0..1 (others get 0)\n"
+    "  --init J=DEG     initial joint angle (repeatable; default: the model's init values)\n"
+    "  --out DIR        output folder (default: out)\n"
+    "  --muscles-off    apply no muscle forces (passive mechanics)\n"
+    "  --no-damping     ignore the joints' damping\n";
+
+// excitation columns resolved to muscles
+typedef struct {
+  csv_table t;
+  int loaded;
+  int* muscle_of_col;           // muscle index of each column, -1 for t  (ncol)
+  int row;                      // current segment
+} excitation;
+
+static int excitation_load(excitation* e, const char* path, const limb_model* m, diag* err) {
+  memset(e, 0, sizeof *e);
+  if (csv_load(path, &e->t, err)) return -1;
+  e->loaded = 1;
+  if (csv_col(&e->t, "t") != 0) return diag_set(err, path, 1, "the first column must be 't'");
+  if (csv_check_increasing(&e->t, 0, err)) return -1;
+  e->muscle_of_col = calloc((size_t)e->t.ncol, sizeof(int));
+  if (!e->muscle_of_col) return diag_set(err, path, 0, "out of memory");
+  e->muscle_of_col[0] = -1;
+  for (int c = 1; c < e->t.ncol; c++) {
+    int i = limb_muscle(m, e->t.name[c]);
+    if (i < 0) return diag_set(err, path, 1, "column '%s': %s has no muscle of that name", e->t.name[c], m->file);
+    e->muscle_of_col[c] = i;
+    if (csv_check_range(&e->t, c, 0.0, 1.0, err)) return -1;
+  }
+  return 0;
+}
+
+static void excitation_free(excitation* e) {
+  if (e->loaded) csv_free(&e->t);
+  free(e->muscle_of_col);
+}
+
+// set every muscle's excitation for the step starting at time tt (zero if no column)
+static void excitation_apply(excitation* e, sim* s, const limb_model* m, double tt, double* now) {
+  for (int i = 0; i < m->nmuscle; i++) now[i] = 0.0;
+  if (!e->loaded) {
+    for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(s, i, 0.0, 0.0);
+    return;
+  }
+  const csv_table* t = &e->t;
+  while (e->row + 1 < t->nrow && csv_at(t, e->row + 1, 0) <= tt) e->row++;
+  int r = e->row;
+  double t0 = csv_at(t, r, 0);
+  int inside = r + 1 < t->nrow && tt >= t0;
+  double t1 = inside ? csv_at(t, r + 1, 0) : t0;
+  for (int c = 1; c < t->ncol; c++) {
+    double v0 = csv_at(t, r, c), slope = 0.0, v = v0;
+    if (inside) {
+      slope = (csv_at(t, r + 1, c) - v0) / (t1 - t0);
+      v = v0 + slope * (tt - t0);
+    }
+    int i = e->muscle_of_col[c];
+    now[i] = v;
+    sim_set_excitation(s, i, v, slope);
+  }
+}
+
+static double wall(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct {
+  csv_writer kin_csv, kin_sto, mus_csv, mus_sto;
+  int open;
+} outputs;
+
+static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
+                                            "vce_norm", "force", "force_norm", "u_eff", "activation"};
+
+static void write_headers(const limb_model* m, outputs* o) {
+  csv_writer* kw[2] = {&o->kin_csv, &o->kin_sto};
+  csv_writer* mw[2] = {&o->mus_csv, &o->mus_sto};
+  char name[2 * LIMB_NAME_MAX + 16];
+  for (int k = 0; k < 2; k++) {
+    csv_header(kw[k], k ? "time" : "t");
+    for (int j = 0; j < m->njoint; j++) {
+      snprintf(name, sizeof name, "%s.q", m->joint_name[j]);
+      csv_header(kw[k], name);
+      snprintf(name, sizeof name, "%s.qd", m->joint_name[j]);
+      csv_header(kw[k], name);
+    }
+    csv_end_row(kw[k]);
+    csv_header(mw[k], k ? "time" : "t");
+    for (int i = 0; i < m->nmuscle; i++) {
+      for (size_t f = 0; f < sizeof muscle_fields / sizeof muscle_fields[0]; f++) {
+        snprintf(name, sizeof name, "%s.%s", m->muscle_name[i], muscle_fields[f]);
+        csv_header(mw[k], name);
+      }
+      for (int g = m->vm->group_adr[i]; g < m->vm->group_adr[i] + m->vm->group_num[i]; g++) {
+        snprintf(name, sizeof name, "%s.af_%s", m->muscle_name[i], m->vm->type[m->vm->group_type[g]].name);
+        csv_header(mw[k], name);
+      }
+    }
+    csv_end_row(mw[k]);
+  }
+}
+
+static void write_rows(const limb_model* m, const sim* s, const double* exc, double t, double* q, double* qd,
+                       outputs* o) {
+  sim_coords(s, q, qd);
+  csv_writer* kw[2] = {&o->kin_csv, &o->kin_sto};
+  csv_writer* mw[2] = {&o->mus_csv, &o->mus_sto};
+  const vm_data* d = sim_muscles(s);
+  const limb_path* p = sim_path(s);
+  const vm_model* vm = m->vm;
+  for (int k = 0; k < 2; k++) {
+    csv_value(kw[k], t);
+    for (int j = 0; j < m->njoint; j++) {
+      csv_value(kw[k], q[j]);
+      csv_value(kw[k], qd[j]);
+    }
+    csv_end_row(kw[k]);
+    csv_value(mw[k], t);
+    for (int i = 0; i < m->nmuscle; i++) {
+      double l0 = vm->l0[i], act = 0.0;
+      for (int u = vm->unit_adr[i]; u < vm->unit_adr[i] + vm->unit_num[i]; u++) act += d->weight[u] * d->af[u];
+      double row[] = {exc[i], p->lmt[i], p->vmt[i], d->lce[i], d->vce[i], d->ace[i], d->lce[i] / l0, d->vce[i] / l0,
+                      d->force[i], d->force[i] / vm->f0[i], d->u_eff[i], act};
+      for (size_t f = 0; f < sizeof row / sizeof row[0]; f++) csv_value(mw[k], row[f]);
+      for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++) {
+        double w = 0, af = 0;  // PCSA-weighted mean Af over the type's units
+        for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++) {
+          w += vm->unit_pcsa[u];
+          af += vm->unit_pcsa[u] * d->af[u];
+        }
+        csv_value(mw[k], af / w);
+      }
+    }
+    csv_end_row(mw[k]);
+  }
+}
+
+static void outputs_abort(outputs* o) {
+  csv_writer_abort(&o->kin_csv);
+  csv_writer_abort(&o->kin_sto);
+  csv_writer_abort(&o->mus_csv);
+  csv_writer_abort(&o->mus_sto);
+}
+
+int cmd_run(int argc, char** argv) {
+  static const struct option opts[] = {
+      {"duration", required_argument, 0, 'D'}, {"dt", required_argument, 0, 't'},
+      {"out-dt", required_argument, 0, 'o'},   {"excitation", required_argument, 0, 'e'},
+      {"init", required_argument, 0, 'i'},     {"out", required_argument, 0, 'O'},
+      {"muscles-off", no_argument, 0, 'M'},    {"no-damping", no_argument, 0, 'N'},
+      {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
+  double duration = -1, dt = 1e-3, out_dt = -1;
+  const char *exc_path = NULL, *out_dir = "out";
+  const char* inits[64];
+  int ninit = 0, muscles_off = 0, no_damping = 0;
+  optind = 1;
+  int c;
+  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    switch (c) {
+      case 'D': if (cli_positive("--duration", optarg, &duration)) return EXIT_BAD_INPUT; break;
+      case 't': if (cli_positive("--dt", optarg, &dt)) return EXIT_BAD_INPUT; break;
+      case 'o': if (cli_positive("--out-dt", optarg, &out_dt)) return EXIT_BAD_INPUT; break;
+      case 'e': exc_path = optarg; break;
+      case 'i':
+        if (ninit == 64) { fputs("sinew run: at most 64 --init\n", stderr); return EXIT_BAD_INPUT; }
+        inits[ninit++] = optarg;
+        break;
+      case 'O': out_dir = optarg; break;
+      case 'M': muscles_off = 1; break;
+      case 'N': no_damping = 1; break;
+      case 'h': fputs(help, stdout); return 0;
+      default: fputs(help, stderr); return EXIT_BAD_INPUT;
+    }
+  }
+  if (optind != argc - 1) {
+    fputs("sinew run: give one LIMB.xml\n", stderr);
+    fputs(help, stderr);
+    return EXIT_BAD_INPUT;
+  }
+  if (dt > 0.01) {
+    fputs("sinew run: --dt must be at most 0.01 s\n", stderr);
+    return EXIT_BAD_INPUT;
+  }
+  if (out_dt < 0) out_dt = dt;
+  long out_every = lround(out_dt / dt);
+  if (out_every < 1 || fabs((double)out_every * dt - out_dt) > 1e-9 * out_dt) {
+    fprintf(stderr, "sinew run: --out-dt %g must be a whole multiple of --dt %g\n", out_dt, dt);
+    return EXIT_BAD_INPUT;
+  }
+  diag err = {0};
+  limb_model* m = limb_load(argv[optind], &err);
+  if (!m) {
+    diag_print(&err);
+    return EXIT_BAD_INPUT;
+  }
+  int status = 0;
+  excitation exc = {0};
+  sim* s = NULL;
+  outputs o = {0};
+  double* q = calloc((size_t)m->njoint + 1, sizeof *q);
+  double* qd = calloc((size_t)m->njoint + 1, sizeof *qd);
+  double* now = calloc((size_t)m->nmuscle + 1, sizeof *now);
+  for (int j = 0; j < m->njoint; j++) q[j] = m->joint_init[j];
+  for (int k = 0; k < ninit; k++)
+    if (cli_joint_setting(m, "--init", inits[k], q)) {
+      status = EXIT_BAD_INPUT;
+      goto done;
+    }
+  if (exc_path && excitation_load(&exc, exc_path, m, &err)) {
+    diag_print(&err);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  if (duration < 0) duration = exc.loaded ? csv_at(&exc.t, exc.t.nrow - 1, 0) : 1.0;
+  if (!(duration > 0)) {
+    fputs("sinew run: the duration must be positive\n", stderr);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  long nsteps = lround(duration / dt);
+  long nrows = nsteps / out_every + 1;
+  if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
+    fprintf(stderr, "sinew run: cannot create %s: %s\n", out_dir, strerror(errno));
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  sim_options opt = {.dt = dt, .muscles_off = muscles_off, .no_damping = no_damping};
+  s = sim_new(m, q, &opt, &err);
+  if (!s) {
+    diag_print(&err);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  char path[1024];
+  snprintf(path, sizeof path, "%s/kinematics.csv", out_dir);
+  int bad = csv_writer_open(&o.kin_csv, path, &err);
+  snprintf(path, sizeof path, "%s/muscles.csv", out_dir);
+  bad = bad || csv_writer_open(&o.mus_csv, path, &err);
+  snprintf(path, sizeof path, "%s/kinematics.sto", out_dir);
+  bad = bad || csv_writer_open_sto(&o.kin_sto, path, "kinematics", nrows, &err);
+  snprintf(path, sizeof path, "%s/muscles.sto", out_dir);
+  bad = bad || csv_writer_open_sto(&o.mus_sto, path, "muscles", nrows, &err);
+  if (bad) {
+    diag_print(&err);
+    outputs_abort(&o);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  write_headers(m, &o);
+  int tty = isatty(STDERR_FILENO);
+  double w0 = wall(), last_report = w0;
+  excitation_apply(&exc, s, m, 0.0, now);
+  write_rows(m, s, now, 0.0, q, qd, &o);
+  for (long k = 0; k < nsteps; k++) {
+    excitation_apply(&exc, s, m, (double)k * dt, now);
+    if (sim_step(s, &err)) {
+      if (tty) fputc('\n', stderr);
+      diag_print(&err);
+      status = EXIT_RUN_FAILED;
+      break;
+    }
+    if ((k + 1) % out_every == 0) {
+      double t = (double)(k + 1) * dt;
+      // excitation at the row's own time
+      excitation_apply(&exc, s, m, t, now);
+      write_rows(m, s, now, t, q, qd, &o);
+    }
+    if (tty && ((k & 1023) == 0)) {
+      double w = wall();
+      if (w - last_report > 0.25) {
+        fprintf(stderr, "\rsinew run: %s: t = %.3f / %.3f s (%3.0f%%)", m->name, (double)k * dt, duration,
+                100.0 * (double)k / (double)nsteps);
+        last_report = w;
+      }
+    }
+  }
+  if (status) {
+    outputs_abort(&o);
+    goto done;
+  }
+  if (csv_writer_commit(&o.kin_csv, &err) || csv_writer_commit(&o.mus_csv, &err) ||
+      csv_writer_commit(&o.kin_sto, &err) || csv_writer_commit(&o.mus_sto, &err)) {
+    diag_print(&err);
+    outputs_abort(&o);
+    status = EXIT_RUN_FAILED;
+    goto done;
+  }
+  double elapsed = wall() - w0;
+  sim_coords(s, q, qd);
+  if (tty) fputs("\r\033[K", stderr);
+  fprintf(stderr, "sinew run: %s: %.4g s simulated in %.3g s (%.0f sim-s/wall-s), %d muscles, %ld rows -> %s/\n", m->name,
+          duration, elapsed, duration / (elapsed > 0 ? elapsed : 1e-9), m->nmuscle, nrows, out_dir);
+done:
+  free(q);
+  free(qd);
+  free(now);
+  excitation_free(&exc);
+  sim_free(s);
+  limb_free(m);
+  return status;
+}

@@ -375,28 +375,22 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
 #undef TAKE
 }
 
-// longest path of muscle i over a grid of the ranges of the joints it spans (5 deg steps),
-// other joints at their initial values: VM's L_path,max (virtual-muscle.md §4)
+// VM's L_path,max (virtual-muscle.md §4): the longest path of muscle i as each joint it spans
+// sweeps its range (1 deg steps) with the other joints at their initial values. A full grid
+// over several joints would include combinations a limb never reaches (limbs.md B.6), which
+// for the cat's hamstrings put L_max past the slow fibres' n_f limit.
 static double longest_path(const limb_model* m, int i, limb_kin* k, limb_path* p, double* q) {
-  int span[8], ns = 0;
-  for (int j = 0; j < m->njoint && ns < 8; j++)
-    if (limb_spans(m, i, j)) span[ns++] = j;
-  int steps[8], total = 1;
-  for (int s = 0; s < ns; s++) {
-    steps[s] = (int)ceil((m->joint_hi[span[s]] - m->joint_lo[span[s]]) / (5.0 * DEG)) + 1;
-    total *= steps[s];
-  }
   double longest = 0.0;
-  for (int idx = 0; idx < total; idx++) {
-    for (int j = 0; j < m->njoint; j++) q[j] = m->joint_init[j];
-    for (int s = 0, rem = idx; s < ns; s++) {
-      int j = span[s], at = rem % steps[s];
-      rem /= steps[s];
-      q[j] = fmin(m->joint_hi[j], m->joint_lo[j] + at * 5.0 * DEG);
+  for (int j = 0; j < m->njoint; j++) {
+    if (!limb_spans(m, i, j)) continue;
+    int steps = (int)ceil((m->joint_hi[j] - m->joint_lo[j]) / DEG);
+    for (int s = 0; s <= steps; s++) {
+      for (int jj = 0; jj < m->njoint; jj++) q[jj] = m->joint_init[jj];
+      q[j] = fmin(m->joint_hi[j], m->joint_lo[j] + s * DEG);
+      limb_forward(m, q, NULL, k);
+      limb_path_eval(m, k, p);
+      longest = fmax(longest, p->lmt[i]);
     }
-    limb_forward(m, q, NULL, k);
-    limb_path_eval(m, k, p);
-    longest = fmax(longest, p->lmt[i]);
   }
   return longest;
 }

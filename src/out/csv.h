@@ -38,9 +38,17 @@ typedef struct csv_writer {
   int ncol, col;
   char path[512], tmp[520];
   int failed;
+  char sep;                     // ',' for CSV, '\t' for OpenSim .sto
+  long sto_rows;                // .sto: the nRows of the header; -1 for CSV
+  char* header;                 // .sto: the column names, held until the header row ends
+  size_t header_len, header_cap;
+  char sto_name[64];
 } csv_writer;
 
 int csv_writer_open(csv_writer* w, const char* path, diag* err);
+// An OpenSim storage file (.sto): a header naming `name` and nrows, then tab-separated rows,
+// the first column being time. Same atomic write as CSV.
+int csv_writer_open_sto(csv_writer* w, const char* path, const char* name, long nrows, diag* err);
 void csv_header(csv_writer* w, const char* name);   // one column name at a time
 void csv_value(csv_writer* w, double x);            // one value at a time
 void csv_end_row(csv_writer* w);

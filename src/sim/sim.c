@@ -17,7 +17,7 @@ struct sim {
   limb_path* path;
   double t, dt;
   long steps;
-  int muscles_off;
+  int muscles_off, no_damping;
 };
 
 // ODE prints its own messages and aborts on errors; route its text through stderr with our
@@ -91,6 +91,7 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   s->m = m;
   s->dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
   s->muscles_off = opt ? opt->muscles_off : 0;
+  s->no_damping = opt ? opt->no_damping : 0;
   s->world = dWorldCreate();
   dWorldSetGravity(s->world, m->gravity[0], m->gravity[1], m->gravity[2]);
   s->body = calloc((size_t)m->nbody, sizeof *s->body);
@@ -119,7 +120,8 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   for (int j = 0; j < m->njoint; j++) {
     int b = j + 1, p = m->body_parent[b];
     s->joint[j] = dJointCreateHinge(s->world, 0);
-    dJointAttach(s->joint[j], p > 0 ? s->body[p] : 0, s->body[b]);
+    // child first: ODE measures the angle of body 1 relative to body 2
+    dJointAttach(s->joint[j], s->body[b], p > 0 ? s->body[p] : 0);
     const double* x = &s->kin->x[3 * b];
     double a[3];
     const double* R = &s->kin->R[9 * p];
@@ -198,7 +200,7 @@ int sim_step(sim* s, diag* err) {
     // the tendon force at the end of the muscle's step acts over the limb's step
     if (!s->muscles_off) limb_path_forces(m, s->path, s->vm->force, apply_force, s);
   }
-  for (int j = 0; j < m->njoint; j++)
+  for (int j = 0; j < m->njoint && !s->no_damping; j++)
     if (m->joint_damping[j] > 0.0)
       dJointAddHingeTorque(s->joint[j], -m->joint_damping[j] * dJointGetHingeAngleRate(s->joint[j]));
   dWorldStep(s->world, s->dt);

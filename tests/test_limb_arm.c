@@ -1,0 +1,165 @@
+// test_limb_arm.c - planar_arm geometry against limbs.md D.1, and path velocities.
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "limb.h"
+#include "test_support.h"
+
+static limb_model* arm;
+
+static int setup(void** state) {
+  (void)state;
+  diag err;
+  arm = limb_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
+  if (!arm) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  return 0;
+}
+
+static int teardown(void** state) {
+  (void)state;
+  limb_free(arm);
+  return 0;
+}
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+// lengths and analytic moment arms r = -dL/dq of every muscle at coordinates q
+static void lengths_and_arms(const limb_model* m, const double* q, int joint, double* L, double* r) {
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double qd[8] = {0};
+  qd[joint] = 1.0;
+  limb_forward(m, q, qd, k);
+  limb_path_eval(m, k, p);
+  for (int i = 0; i < m->nmuscle; i++) {
+    L[i] = p->lmt[i];
+    r[i] = -p->vmt[i];
+  }
+  limb_kin_free(k);
+  limb_path_free(p);
+}
+
+static void elbow_moment_arms_match_d1(void** state) {
+  (void)state;
+  // limbs.md D.1, 2-D columns [cm], shoulder 0, elbow 0..130 every 10 deg
+  static const double r_tri[] = {-2.03, -2.33, -2.42, -2.41, -2.35, -2.25, -2.12, -1.97, -1.96, -1.96, -1.95, -1.93, -1.91, -1.88};
+  static const double r_bic[] = {1.02, 1.61, 2.17, 2.71, 3.21, 3.68, 4.08, 4.43, 4.69, 4.85, 4.89, 4.77, 4.45, 3.88};
+  static const double r_bra[] = {1.47, 1.41, 1.35, 1.30, 1.27, 1.41, 1.69, 1.93, 2.13, 2.29, 2.38, 2.41, 2.37, 2.24};
+  static const double L[6][14] = {
+      {27.62, 28.01, 28.43, 28.85, 29.27, 29.67, 30.05, 30.41, 30.75, 31.09, 31.43, 31.77, 32.11, 32.44},
+      {16.33, 16.72, 17.13, 17.56, 17.97, 18.38, 18.76, 19.11, 19.46, 19.80, 20.14, 20.48, 20.82, 21.15},
+      {15.41, 15.80, 16.21, 16.64, 17.05, 17.46, 17.84, 18.20, 18.54, 18.88, 19.22, 19.56, 19.90, 20.23},
+      {40.77, 40.54, 40.21, 39.78, 39.26, 38.66, 37.98, 37.24, 36.44, 35.61, 34.75, 33.91, 33.10, 32.37},
+      {33.68, 33.45, 33.12, 32.70, 32.18, 31.58, 30.90, 30.15, 29.36, 28.52, 27.67, 26.82, 26.02, 25.28},
+      {14.69, 14.44, 14.20, 13.97, 13.75, 13.52, 13.25, 12.93, 12.58, 12.19, 11.78, 11.37, 10.95, 10.54}};
+  static const char* const names[] = {"TRIlong", "TRIlat", "TRImed", "BIClong", "BICshort", "BRA"};
+  int elbow = limb_joint(arm, "r_elbow_flex");
+  assert_true(elbow >= 0 && limb_joint(arm, "r_shoulder_elev") >= 0);
+  double worst_r = 0, worst_L = 0;
+  for (int a = 0; a < 14; a++) {
+    double q[2] = {0.0, 0.0}, len[6], r[6];
+    q[elbow] = 10.0 * a * DEG;
+    lengths_and_arms(arm, q, elbow, len, r);
+    for (int k = 0; k < 6; k++) {
+      int i = limb_muscle(arm, names[k]);
+      assert_true(i >= 0);
+      double want_r = (k < 3 ? r_tri : k < 5 ? r_bic : r_bra)[a] / 100.0;
+      worst_r = fmax(worst_r, fabs(r[i] - want_r));
+      worst_L = fmax(worst_L, fabs(len[i] - L[k][a] / 100.0));
+      assert_near(r[i], want_r, 0.002);
+      assert_near(len[i], L[k][a] / 100.0, 0.002);
+    }
+  }
+  printf("# planar_arm vs D.1 (2-D): max |dr| %.3f mm, max |dL_MT| %.3f mm\n", 1e3 * worst_r, 1e3 * worst_L);
+}
+
+// path velocity from the limb's own kinematics: analytic against differenced lengths
+static void path_velocity_is_analytic(void** state) {
+  (void)state;
+  limb_kin* k = limb_kin_new(arm);
+  limb_path* p = limb_path_new(arm);
+  double worst = 0;
+  // a moving limb: both joints turning, through the elbow wrap onset of BRA and the triceps
+  for (int s = 0; s < 40; s++) {
+    double q[2] = {(-30.0 + 2.5 * s) * DEG, (5.0 + 3.0 * s) * DEG}, qd[2] = {0.7, -1.3};
+    limb_forward(arm, q, qd, k);
+    limb_path_eval(arm, k, p);
+    double v[16], Lp[16], Lm[16];
+    for (int i = 0; i < arm->nmuscle; i++) v[i] = p->vmt[i];
+    const double h = 1e-7;
+    double qp[2] = {q[0] + h * qd[0], q[1] + h * qd[1]}, qm[2] = {q[0] - h * qd[0], q[1] - h * qd[1]};
+    limb_forward(arm, qp, NULL, k);
+    limb_path_eval(arm, k, p);
+    for (int i = 0; i < arm->nmuscle; i++) Lp[i] = p->lmt[i];
+    limb_forward(arm, qm, NULL, k);
+    limb_path_eval(arm, k, p);
+    for (int i = 0; i < arm->nmuscle; i++) Lm[i] = p->lmt[i];
+    for (int i = 0; i < arm->nmuscle; i++) {
+      double fd = (Lp[i] - Lm[i]) / (2 * h);
+      double rel = fabs(v[i] - fd) / fmax(fabs(fd), 1e-3);
+      worst = fmax(worst, rel);
+      if (rel > 1e-6) fail_msg("muscle %s at step %d: analytic %.10g, differenced %.10g", arm->muscle_name[i], s, v[i], fd);
+    }
+  }
+  printf("# path velocity, analytic vs central difference: worst relative %.1e\n", worst);
+  limb_kin_free(k);
+  limb_path_free(p);
+}
+
+// through the onset of wrapping the moment arm is continuous and equals -dL/dq
+static void wrap_onset_is_smooth(void** state) {
+  (void)state;
+  int bra = limb_muscle(arm, "BRA"), tri = limb_muscle(arm, "TRIlat");
+  assert_int_equal(limb_joint(arm, "r_elbow_flex"), 1);
+  limb_kin* k = limb_kin_new(arm);
+  limb_path* p = limb_path_new(arm);
+  int was[2] = {-1, -1}, onsets = 0;
+  double prev_r[2] = {0, 0}, worst_jump = 0, worst_fd = 0;
+  const int musc[2] = {bra, tri};
+  for (int s = 0; s <= 1300; s++) {  // elbow 0..130 deg in 0.1 deg steps
+    double q[2] = {0, 0.1 * s * DEG}, qd[2] = {0, 1};
+    limb_forward(arm, q, qd, k);
+    limb_path_eval(arm, k, p);
+    for (int c = 0; c < 2; c++) {
+      int i = musc[c];
+      double r = -p->vmt[i];
+      int last = arm->point_adr[i] + arm->point_num[i] - 2;  // the wrapped segment
+      int w = p->wrapped[last];
+      if (was[c] >= 0 && w != was[c]) {
+        onsets++;
+        worst_jump = fmax(worst_jump, fabs(r - prev_r[c]));
+      }
+      was[c] = w;
+      prev_r[c] = r;
+      // finite difference of the length at this posture
+      double h = 1e-6, qp[2] = {0, q[1] + h}, qm[2] = {0, q[1] - h};
+      limb_kin* k2 = limb_kin_new(arm);
+      limb_path* p2 = limb_path_new(arm);
+      limb_forward(arm, qp, NULL, k2);
+      limb_path_eval(arm, k2, p2);
+      double Lp = p2->lmt[i];
+      limb_forward(arm, qm, NULL, k2);
+      limb_path_eval(arm, k2, p2);
+      double fd = -(Lp - p2->lmt[i]) / (2 * h);
+      worst_fd = fmax(worst_fd, fabs(fd - r));
+      limb_kin_free(k2);
+      limb_path_free(p2);
+    }
+  }
+  printf("# wrap onsets crossed: %d; moment-arm change across an onset step %.2e m; |r - FD| max %.2e m\n", onsets,
+         worst_jump, worst_fd);
+  assert_true(onsets >= 2);         // BRA leaves its wrap (~45 deg), the triceps meet theirs (~75 deg)
+  assert_true(worst_jump < 2e-4);   // 0.1 deg apart: the arm changes smoothly, no jump
+  assert_true(worst_fd < 1e-8);
+  limb_kin_free(k);
+  limb_path_free(p);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(elbow_moment_arms_match_d1),
+      cmocka_unit_test(path_velocity_is_analytic),
+      cmocka_unit_test(wrap_onset_is_smooth),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
