@@ -1,3 +1,51 @@
+// test_limb_errors.c - bad limb files name the file, the line and the field.
+#include <string.h>
+
+#include "limb.h"
 #include "test_support.h"
-static void none(void**s){(void)s;}
-int main(void){const struct CMUnitTest t[]={cmocka_unit_test(none)};return cmocka_run_group_tests(t,NULL,NULL);}
+
+static void bad_limb(const char* file, int line, const char* what) {
+  diag err = {0};
+  limb_model* m = limb_load(file, &err);
+  assert_null(m);
+  assert_string_equal(err.file, file);
+  if (err.line != line) fail_msg("%s: line %d, want %d (%s)", file, err.line, line, err.msg);
+  if (!strstr(err.msg, what)) fail_msg("'%s' lacks '%s'", err.msg, what);
+}
+
+static void bad_limbs(void** state) {
+  (void)state;
+  bad_limb(TESTS_DATA "/bad_limb_body.xml", 20, "field 'body': no body named 'r_radius'");
+  bad_limb(TESTS_DATA "/bad_limb_range.xml", 8, "field 'range': lower limit 40 deg is not below upper limit -20 deg");
+  bad_limb(TESTS_DATA "/bad_limb_mass0.xml", 10, "field 'mass' must be positive, got 0 kg");
+  bad_limb(TESTS_DATA "/bad_limb_massneg.xml", 7, "field 'mass' must be positive, got -1.8 kg");
+}
+
+static void good_limbs(void** state) {
+  (void)state;
+  diag err;
+  limb_model* m = limb_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
+  assert_non_null(m);
+  assert_int_equal(m->njoint, 2);
+  assert_int_equal(m->nmuscle, 6);
+  assert_string_equal(m->joint_name[0], "r_shoulder_elev");
+  assert_string_equal(m->joint_name[1], "r_elbow_flex");
+  // VM's F0 equals arm26's max isometric force (mass chosen so, limbs.md A.5)
+  assert_near(m->vm->f0[limb_muscle(m, "TRIlong")], 798.52, 0.01);
+  assert_near(m->vm->f0[limb_muscle(m, "BRA")], 987.26, 0.01);
+  // lmt_max computed as the longest path: every L_max is a valid VM value
+  for (int i = 0; i < m->nmuscle; i++) assert_true(m->vm->lmax[i] > 0.9 && m->vm->lmax[i] < 1.69);
+  limb_free(m);
+  m = limb_load(SINEW_ROOT "/limbs/cat_hindlimb.xml", &err);
+  assert_non_null(m);
+  assert_int_equal(m->nmuscle, 31);
+  // (the file's masses have 7 decimals of kg: F0 to 1e-4 relative)
+  assert_near(m->vm->f0[limb_muscle(m, "sol")], 20.5, 2e-3);
+  assert_near(m->vm->f0[limb_muscle(m, "mg")], 90.2, 9e-3);
+  limb_free(m);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(bad_limbs), cmocka_unit_test(good_limbs)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

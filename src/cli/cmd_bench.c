@@ -6,7 +6,9 @@
 #include <time.h>
 
 #include "cli.h"
+#include "limb.h"
 #include "muscle_load.h"
+#include "sim.h"
 
 static double now(void) {
   struct timespec ts;
@@ -72,16 +74,115 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
   return best * 1e9;
 }
 
+// a cyclic excitation: a 1 Hz raised cosine per muscle, phases spread over the muscles
+static void cyclic_excitation(sim* s, const limb_model* m, double t) {
+  const double w = 2.0 * 3.14159265358979323846;
+  for (int i = 0; i < m->nmuscle; i++) {
+    double ph = w * (t + (double)i / m->nmuscle);
+    sim_set_excitation(s, i, 0.5 - 0.5 * cos(ph), 0.5 * w * sin(ph));
+  }
+}
+
+// simulated seconds per wall second for a limb at dt = 1 ms, no output; and the split of a
+// step's time between the muscle core, the paths and the rest (ODE, force application)
+static int bench_limb(const char* prefix, const char* file) {
+  char path[1024];
+  cli_find_data(file, path, sizeof path);
+  diag err;
+  limb_model* m = limb_load(path, &err);
+  if (!m) {
+    diag_print(&err);
+    return EXIT_BAD_INPUT;
+  }
+  sim* s = sim_new(m, NULL, NULL, &err);
+  if (!s) {
+    diag_print(&err);
+    limb_free(m);
+    return EXIT_RUN_FAILED;
+  }
+  const double dt = 1e-3;
+  const long n = 20000;
+  double best = INFINITY;
+  for (int rep = 0; rep < 3; rep++) {
+    double t0 = now();
+    for (long k = 0; k < n; k++) {
+      cyclic_excitation(s, m, (double)(rep * n + k) * dt);
+      if (sim_step(s, &err)) {
+        diag_print(&err);
+        sim_free(s);
+        limb_free(m);
+        return EXIT_RUN_FAILED;
+      }
+    }
+    best = fmin(best, (now() - t0) / (double)n);
+  }
+  // the muscle core alone, from the state the run left, with the last paths held moving
+  vm_data* d = vm_data_new(m->vm);
+  const vm_data* live = sim_muscles(s);
+  for (int i = 0; i < m->nmuscle; i++) {
+    d->lmt[i] = live->lmt[i];
+    vm_equilibrate(m->vm, d, i);
+  }
+  double t0 = now();
+  for (long k = 0; k < n; k++) {
+    double t = (double)k * dt, w = 2.0 * 3.14159265358979323846;
+    for (int i = 0; i < m->nmuscle; i++) {
+      double ph = w * (t + (double)i / m->nmuscle);
+      d->excitation[i] = 0.5 - 0.5 * cos(ph);
+      d->excitation_rate[i] = 0.5 * w * sin(ph);
+      d->vmt[i] = 0.0;
+    }
+    vm_step(m->vm, d, dt);
+  }
+  double vm_ns = (now() - t0) / (double)n * 1e9;
+  vm_data_free(d);
+  // the paths alone, on the model's own kinematics of a moving posture
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double q[64], qd[64];
+  for (int j = 0; j < m->njoint; j++) {
+    q[j] = m->joint_init[j];
+    qd[j] = 1.0;
+  }
+  limb_forward(m, q, qd, k);
+  t0 = now();
+  for (long r = 0; r < n; r++) {
+    limb_path_eval(m, k, p);
+    k->w[5] += 1e-9;  // keep the evaluation from being hoisted
+  }
+  double path_ns = (now() - t0) / (double)n * 1e9;
+  limb_kin_free(k);
+  limb_path_free(p);
+  printf("%s_sim_s_per_wall_s %.1f sim-s/wall-s\n", prefix, 1.0 / (best / dt));
+  printf("%s_step_ns %.0f ns\n", prefix, best * 1e9);
+  printf("%s_muscle_core_ns %.0f ns (%d muscles)\n", prefix, vm_ns, m->nmuscle);
+  printf("%s_path_eval_ns %.0f ns\n", prefix, path_ns);
+  printf("%s_ode_and_rest_ns %.0f ns\n", prefix, best * 1e9 - vm_ns - path_ns);
+  sim_free(s);
+  limb_free(m);
+  return 0;
+}
+
 int cmd_bench(int argc, char** argv) {
   const char* which = argc > 1 ? argv[1] : "all";
   if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
-    puts("usage: sinew bench [muscle]\nprints 'name value unit' lines; best of 3 repeats, one core");
+    puts("usage: sinew bench [muscle|arm|cat]\nprints 'name value unit' lines; best of 3 repeats, one core");
     return 0;
   }
-  if (strcmp(which, "all") && strcmp(which, "muscle")) {
-    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle)\n", which);
+  if (strcmp(which, "all") && strcmp(which, "muscle") && strcmp(which, "arm") && strcmp(which, "cat")) {
+    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle, arm, cat)\n", which);
     return EXIT_BAD_INPUT;
   }
+  int all = !strcmp(which, "all");
+  if (all || !strcmp(which, "arm")) {
+    int rc = bench_limb("arm", "limbs/planar_arm.xml");
+    if (rc) return rc;
+  }
+  if (all || !strcmp(which, "cat")) {
+    int rc = bench_limb("cat", "limbs/cat_hindlimb.xml");
+    if (rc) return rc;
+  }
+  if (!all && strcmp(which, "muscle")) return 0;
   char path[1024];
   cli_find_data("muscles/vm4_example.xml", path, sizeof path);
   static fibre_table table;

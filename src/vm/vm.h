@@ -178,6 +178,8 @@ typedef struct vm_data {
   void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles
+  long    floor_hits;           // steps at which a fascicle on a slack tendon was held at
+                                // 0.4 L0 (VM has no force against its shortening there)
   void*   buffer_;
 } vm_data;
 
@@ -201,6 +203,7 @@ double vm_passive_lmt(const vm_model* m, int i, double lce);
 
 // Advance every muscle by dt [s]. No allocation, no I/O. Return 0, or 1 + the index of
 // the first muscle whose state is not finite or whose fascicle left (0.3, l_limit) L0.
+// A fascicle on a slack tendon is held at 0.4 L0 (counted in floor_hits).
 int vm_step(const vm_model* m, vm_data* d, double dt);
 
 // Tendon length [m] that carries force [N] in muscle i (SE inverted; clamped runs).

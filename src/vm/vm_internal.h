@@ -28,6 +28,7 @@ static inline double vm_sigmoid(double x) {
 #define VM_TU_FALL 0.15              // VMref §2.2: U_eff time constant, falling [s]
 #define VM_SAG_SWITCH 0.1            // VMref §3: f_eff at which a_S switches [f0.5]
 #define VM_L_MIN 0.3                 // shortest fascicle before a run is called runaway [L0]
+#define VM_L_FLOOR 0.4               // a fascicle on a slack tendon is held here [L0]
 #define VM_DENSITY 1060.0            // muscle density [kg/m^3], VMref §7
 #define VM_SPECIFIC_TENSION 31.8e4   // [N/m^2] = 31.8 N/cm^2, VMref §7 (Scott 1996, Brown 1998)
 

@@ -460,6 +460,18 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
       d->force[i] = m->f0[i] * (ms->fse + ms->fse_L * (L1 - ms->L_eval));
       d->ace[i] = (V1 - ms->Vhat) / gh * ms->l0;
       d->lmt[i] += d->vmt[i] * h;
+      // a slack musculotendon: nothing in VM resists further shortening of a passive
+      // fascicle (F_CE is clipped at 0, so even the eta V damping vanishes), and it would
+      // coast to zero length. A real fibre bunches; sinew holds the fascicle at L_floor,
+      // as OpenSim's compliant-tendon models hold a minimum fibre length.
+      if (L1 < VM_L_FLOOR) {
+        L1 = VM_L_FLOOR;
+        if (V1 < 0.0) V1 = 0.0;
+        d->ace[i] = 0.0;
+        double xt = ((d->lmt[i] - L1 * ms->l0 * ms->cosa) / ms->l0t - p->lrt) / p->kt, sig;
+        d->force[i] = m->f0[i] * p->ct * p->kt * softplus_slope(xt, &sig);
+        d->floor_hits++;
+      }
     }
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
       double af = d->af[u] + d->af_slope_[u] * (L1 - ms->L_mid);
