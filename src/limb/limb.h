@@ -59,6 +59,8 @@ typedef struct limb_model {
   int* wrap_body;               //                                              (nwrap)
   double* wrap_center;          // a point on the cylinder axis, body frame     (nwrap x 3)
   double* wrap_axis;            // unit axis, body frame                        (nwrap x 3)
+  double* wrap_e1;              // unit vectors normal to the axis, e1 x e2 = axis (nwrap x 3)
+  double* wrap_e2;              //                                              (nwrap x 3)
   double* wrap_radius;          // [m]                                          (nwrap)
   int* wrap_dir;                // +1: the path turns counter-clockwise about the axis from
                                 // origin to insertion; -1 clockwise            (nwrap)
@@ -105,6 +107,7 @@ typedef struct limb_path {
   double* lmt;                  // path length [m]                              (nmuscle)
   double* vmt;                  // lengthening velocity [m/s], analytic          (nmuscle)
   double* p;                    // path points in the world                     (npoint x 3)
+  double* pv;                   // their velocities                             (npoint x 3)
   double* u;                    // unit vector from point k toward the next (straight), or
                                 // toward the first tangent point (wrapped)     (npoint x 3)
   double* u_end;                // wrapped segments: unit vector from the next point back

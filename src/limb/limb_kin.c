@@ -123,7 +123,7 @@ int limb_spans(const limb_model* m, int i, int j) {
 limb_path* limb_path_new(const limb_model* m) {
   limb_path* p = calloc(1, sizeof *p);
   size_t np = (size_t)m->npoint, nm = (size_t)m->nmuscle;
-  double* buf = calloc(2 * nm + 15 * np, sizeof(double));
+  double* buf = calloc(2 * nm + 18 * np, sizeof(double));
   int* ibuf = calloc(np + 1, sizeof(int));
   if (!p || !buf || !ibuf) {
     free(p);
@@ -138,6 +138,7 @@ limb_path* limb_path_new(const limb_model* m) {
   p->u_end = p->u + 3 * np;
   p->t1 = p->u_end + 3 * np;
   p->t2 = p->t1 + 3 * np;
+  p->pv = p->t2 + 3 * np;
   p->wrapped = ibuf;
   return p;
 }
@@ -155,23 +156,15 @@ void limb_path_free(limb_path* p) {
 // positive. At the onset the arc shrinks to zero and the tangent lines meet the chord, so
 // length and its gradient are continuous (no jump when wrapping starts). Unrolled, the
 // wrapped path is straight: length sqrt(L_plane^2 + dz^2), a helix on the cylinder.
+// The tangent point from p (distance d from the axis) is (R/d)^2 p +- (R sqrt(d^2 - R^2)/d^2)
+// perp(p): no trigonometry but one atan2 for the arc.
 int limb_wrap_segment(const limb_model* m, int w, const double* R, const double* x, const double* a,
                       const double* b, double* len, double* t1, double* t2, double* ua, double* ub) {
   const double* n = &m->wrap_axis[3 * w];
+  const double* e1 = &m->wrap_e1[3 * w];
+  const double* e2 = &m->wrap_e2[3 * w];
   const double* c = &m->wrap_center[3 * w];
-  const double rad = m->wrap_radius[w];
-  // e1: any unit vector normal to n
-  double e1[3], e2[3];
-  if (fabs(n[0]) < 0.9) {
-    double t[3] = {1, 0, 0}, d = v3_dot(t, n);
-    for (int i = 0; i < 3; i++) e1[i] = t[i] - d * n[i];
-  } else {
-    double t[3] = {0, 1, 0}, d = v3_dot(t, n);
-    for (int i = 0; i < 3; i++) e1[i] = t[i] - d * n[i];
-  }
-  double ne = v3_norm(e1);
-  for (int i = 0; i < 3; i++) e1[i] /= ne;
-  v3_cross(e2, n, e1);
+  const double rad = m->wrap_radius[w], r2 = rad * rad;
   double ra[3], rb[3], la3[3], lb3[3];
   v3_sub(ra, a, x);
   v3_sub(rb, b, x);
@@ -181,28 +174,27 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
   v3_sub(lb3, lb3, c);
   double ax = v3_dot(la3, e1), ay = v3_dot(la3, e2), az = v3_dot(la3, n);
   double bx = v3_dot(lb3, e1), by = v3_dot(lb3, e2), bz = v3_dot(lb3, n);
-  double da = hypot(ax, ay), db = hypot(bx, by);
+  double da2 = ax * ax + ay * ay, db2 = bx * bx + by * by;
   int wrapped = 0;
-  if (da > rad && db > rad) {
+  if (da2 > r2 && db2 > r2) {
     double s = (double)m->wrap_dir[w];
-    double aa = atan2(ay, ax), ab = atan2(by, bx);
-    double ba = acos(rad / da), bb = acos(rad / db);
-    double th1 = aa + s * ba, th2 = ab - s * bb;
-    double arc = s * (th2 - th1);
-    arc = remainder(arc, 2.0 * 3.14159265358979323846);  // into [-pi, pi]
+    double lta = sqrt(da2 - r2), ltb = sqrt(db2 - r2);
+    double ka = r2 / da2, ha = s * rad * lta / da2, kb = r2 / db2, hb = -s * rad * ltb / db2;
+    double p1x = ka * ax - ha * ay, p1y = ka * ay + ha * ax;
+    double p2x = kb * bx - hb * by, p2y = kb * by + hb * bx;
+    double arc = atan2(s * (p1x * p2y - p1y * p2x), p1x * p2x + p1y * p2y);
     if (arc > 0.0) {
       wrapped = 1;
-      double lta = sqrt(da * da - rad * rad), ltb = sqrt(db * db - rad * rad);
       double lp = lta + rad * arc + ltb, dz = bz - az;
       *len = sqrt(lp * lp + dz * dz);
       double z1 = az + dz * lta / lp, z2 = az + dz * (lta + rad * arc) / lp;
-      double p1[3], p2[3];
+      double q1[3], q2[3];
       for (int i = 0; i < 3; i++) {
-        p1[i] = c[i] + rad * cos(th1) * e1[i] + rad * sin(th1) * e2[i] + z1 * n[i];
-        p2[i] = c[i] + rad * cos(th2) * e1[i] + rad * sin(th2) * e2[i] + z2 * n[i];
+        q1[i] = c[i] + p1x * e1[i] + p1y * e2[i] + z1 * n[i];
+        q2[i] = c[i] + p2x * e1[i] + p2y * e2[i] + z2 * n[i];
       }
-      m3_mul(t1, R, p1);
-      m3_mul(t2, R, p2);
+      m3_mul(t1, R, q1);
+      m3_mul(t2, R, q2);
       for (int i = 0; i < 3; i++) {
         t1[i] += x[i];
         t2[i] += x[i];
@@ -242,19 +234,24 @@ static inline void point_vel(const limb_kin* k, int b, const double* p, double* 
 void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
   for (int q = 0; q < m->npoint; q++) {
     int b = m->point_body[q];
-    m3_mul(&p->p[3 * q], &k->R[9 * b], &m->point_pos[3 * q]);
-    for (int i = 0; i < 3; i++) p->p[3 * q + i] += k->x[3 * b + i];
+    double r[3], wr[3];
+    m3_mul(r, &k->R[9 * b], &m->point_pos[3 * q]);
+    v3_cross(wr, &k->w[3 * b], r);
+    for (int i = 0; i < 3; i++) {
+      p->p[3 * q + i] = k->x[3 * b + i] + r[i];
+      p->pv[3 * q + i] = k->v[3 * b + i] + wr[i];
+    }
   }
   for (int i = 0; i < m->nmuscle; i++) {
     double len = 0.0, vel = 0.0;
     int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
     for (int q = q0; q < q1; q++) {
       const double *a = &p->p[3 * q], *b = &p->p[3 * (q + 1)];
-      int ba = m->point_body[q], bb = m->point_body[q + 1], w = m->point_wrap[q];
+      int w = m->point_wrap[q];
       double seg, *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
       double va[3], vb[3];
-      point_vel(k, ba, a, va);
-      point_vel(k, bb, b, vb);
+      memcpy(va, &p->pv[3 * q], sizeof va);
+      memcpy(vb, &p->pv[3 * (q + 1)], sizeof vb);
       if (w >= 0) {
         int bw = m->wrap_body[w];
         p->wrapped[q] = limb_wrap_segment(m, w, &k->R[9 * bw], &k->x[3 * bw], a, b, &seg, &p->t1[3 * q],

@@ -371,6 +371,7 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
   TAKE(muscle_name, nm); TAKE(point_adr, nm); TAKE(point_num, nm); TAKE(gamma_dynamic, nm); TAKE(gamma_static, nm);
   TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np);
   TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
+  TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
   TAKE(wrap_dir, np);
 #undef TAKE
 }
@@ -457,6 +458,18 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
       memcpy(&m->wrap_center[3 * nw], w->center, 3 * sizeof(double));
       memcpy(&m->wrap_axis[3 * nw], w->axis, 3 * sizeof(double));
       m->wrap_radius[nw] = w->radius;
+      // a frame about the axis: e1 from whichever of x, y is further from the axis
+      const double* ax = w->axis;
+      double t[3] = {fabs(ax[0]) < 0.9 ? 1.0 : 0.0, fabs(ax[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+      double dt = t[0] * ax[0] + t[1] * ax[1] + t[2] * ax[2], e1[3], e2[3];
+      for (int i = 0; i < 3; i++) e1[i] = t[i] - dt * ax[i];
+      double ne = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      for (int i = 0; i < 3; i++) e1[i] /= ne;
+      e2[0] = ax[1] * e1[2] - ax[2] * e1[1];
+      e2[1] = ax[2] * e1[0] - ax[0] * e1[2];
+      e2[2] = ax[0] * e1[1] - ax[1] * e1[0];
+      memcpy(&m->wrap_e1[3 * nw], e1, sizeof e1);
+      memcpy(&m->wrap_e2[3 * nw], e2, sizeof e2);
       m->wrap_dir[nw] = s->point_wrap_dir[k];
       m->point_wrap[k] = nw++;
     }

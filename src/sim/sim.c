@@ -15,6 +15,8 @@ struct sim {
   vm_data* vm;
   limb_kin* kin;
   limb_path* path;
+  double* com;                  // COM of each body in the world, this step         (nbody x 3)
+  double* load;                 // muscle force and torque about the COM, per body  (nbody x 6)
   double t, dt;
   long steps;
   int muscles_off, no_damping;
@@ -68,6 +70,7 @@ static void read_kin(sim* s) {
     double rc[3];
     for (int i = 0; i < 3; i++) rc[i] = R[3 * i] * com[0] + R[3 * i + 1] * com[1] + R[3 * i + 2] * com[2];
     for (int i = 0; i < 3; i++) {
+      s->com[3 * b + i] = p[i];
       k->x[3 * b + i] = p[i] - rc[i];
       k->w[3 * b + i] = w[i];
     }
@@ -99,8 +102,10 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   s->kin = limb_kin_new(m);
   s->path = limb_path_new(m);
   s->vm = m->nmuscle > 0 ? vm_data_new(m->vm) : NULL;
+  s->com = calloc((size_t)m->nbody * 9, sizeof(double));
+  s->load = s->com ? s->com + 3 * m->nbody : NULL;
   double* q = calloc((size_t)m->njoint + 1, sizeof *q);
-  if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && !s->vm) || !q) {
+  if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && !s->vm) || !s->com || !q) {
     free(q);
     sim_free(s);
     diag_set(err, m->file, 0, "out of memory");
@@ -165,6 +170,7 @@ void sim_free(sim* s) {
   }
   free(s->body);
   free(s->joint);
+  free(s->com);
   vm_data_free(s->vm);
   limb_kin_free(s->kin);
   limb_path_free(s->path);
@@ -176,9 +182,20 @@ void sim_set_excitation(sim* s, int i, double u, double rate) {
   s->vm->excitation_rate[i] = rate;
 }
 
+// sum the path forces per body as a force and a torque about its COM: one ODE call each
+// per body instead of one per attachment
 static void apply_force(void* ctx, int body, const double* f, const double* at) {
   sim* s = ctx;
-  if (body > 0) dBodyAddForceAtPos(s->body[body], f[0], f[1], f[2], at[0], at[1], at[2]);
+  if (body <= 0) return;
+  double* L = &s->load[6 * body];
+  const double* c = &s->com[3 * body];
+  double r[3] = {at[0] - c[0], at[1] - c[1], at[2] - c[2]};
+  L[0] += f[0];
+  L[1] += f[1];
+  L[2] += f[2];
+  L[3] += r[1] * f[2] - r[2] * f[1];
+  L[4] += r[2] * f[0] - r[0] * f[2];
+  L[5] += r[0] * f[1] - r[1] * f[0];
 }
 
 int sim_step(sim* s, diag* err) {
@@ -198,7 +215,15 @@ int sim_step(sim* s, diag* err) {
                       s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
     }
     // the tendon force at the end of the muscle's step acts over the limb's step
-    if (!s->muscles_off) limb_path_forces(m, s->path, s->vm->force, apply_force, s);
+    if (!s->muscles_off) {
+      memset(s->load, 0, sizeof(double) * 6 * (size_t)m->nbody);
+      limb_path_forces(m, s->path, s->vm->force, apply_force, s);
+      for (int b = 1; b < m->nbody; b++) {
+        const double* L = &s->load[6 * b];
+        dBodyAddForce(s->body[b], L[0], L[1], L[2]);
+        dBodyAddTorque(s->body[b], L[3], L[4], L[5]);
+      }
+    }
   }
   for (int j = 0; j < m->njoint && !s->no_damping; j++)
     if (m->joint_damping[j] > 0.0)
