@@ -15,6 +15,8 @@ include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)           # Debian: double precision
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)     # exports the gl* symbols too
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)   # Debian ships no CMake config for cmocka
 
 # same floating-point results at every optimisation level: no fused multiply-add contraction
@@ -60,18 +62,24 @@ add_library(sinew_sim STATIC src/sim/sim.c)
 target_include_directories(sinew_sim PUBLIC src/sim)
 target_link_libraries(sinew_sim PUBLIC sinew_limb PRIVATE PkgConfig::ODE m)   # ODE stays behind sim.h
 
+# off-screen frames (OSMesa), PNG (libpng), movies (an ffmpeg pipe)
+add_library(sinew_render STATIC src/render/render.c src/render/render_io.c)
+target_include_directories(sinew_render PUBLIC src/render)
+target_link_libraries(sinew_render PUBLIC sinew_limb PRIVATE PkgConfig::OSMESA PkgConfig::PNG m)
+
 add_executable(sinew_cli
   src/cli/main.c
   src/cli/cmd_muscle.c
   src/cli/cmd_bench.c
   src/cli/cmd_run.c
   src/cli/cmd_moment_arms.c
-  src/cli/cli_args.c)
+  src/cli/cli_args.c
+  src/cli/cmd_still.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew)
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew" SINEW_VERSION="${PROJECT_VERSION}")
-target_link_libraries(sinew_cli PRIVATE sinew_sim sinew_limb sinew_io sinew m)
+target_link_libraries(sinew_cli PRIVATE sinew_render sinew_sim sinew_limb sinew_io sinew m)
 
 install(TARGETS sinew sinew_cli
   EXPORT sinewTargets
@@ -80,6 +88,8 @@ install(TARGETS sinew sinew_cli
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sinew)
 install(DIRECTORY muscles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/muscles)
+install(DIRECTORY limbs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/limbs)
+install(FILES renders/planar_arm.cam renders/cat_hindlimb.cam DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/renders)
 configure_file(src/sinew.pc.in ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

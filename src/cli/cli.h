@@ -13,6 +13,17 @@ int cmd_muscle(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_run(int argc, char** argv);
 int cmd_moment_arms(int argc, char** argv);
+int cmd_still(int argc, char** argv);
+
+// --size WxH; -1 with a message if malformed
+int cli_parse_size(const char* text, int* w, int* h);
+// The camera preset renders/NAME.cam (NAME NULL: the limb's name), or a .cam path.
+struct render_camera;
+int cli_load_camera(const limb_model* m, const char* name, struct render_camera* cam);
+// Muscles at rest for drawing: activation 0, fascicles at passive equilibrium (along path).
+struct limb_path;
+void cli_scene_at_rest(const limb_model* m, const limb_kin* k, const struct limb_path* p, double* activation,
+                       double* fascicle);
 
 // Parse "JOINT=DEG" for option opt into q[joint] [rad]; print an error (unknown joint, angle
 // outside the joint's range) and return -1 if it is bad.

@@ -12,6 +12,7 @@
 #include "cli.h"
 #include "csv.h"
 #include "limb.h"
+#include "render.h"
 #include "sim.h"
 
 static const char help[] =
@@ -27,7 +28,70 @@ static const char help[] =
     "  --init J=DEG     initial joint angle (repeatable; default: the model's init values)\n"
     "  --out DIR        output folder (default: out)\n"
     "  --muscles-off    apply no muscle forces (passive mechanics)\n"
-    "  --no-damping     ignore the joints' damping\n";
+    "  --no-damping     ignore the joints' damping\n"
+    "  --movie          also write DIR/movie.mp4 (H.264, yuv420p) through ffmpeg\n"
+    "  --frames         also write DIR/frames/000000.png, ...\n"
+    "  --fps N          frames per second of simulated time (default 30); frame k shows t = k/N\n"
+    "  --size WxH       frame size (default 640x480; even for movies)\n"
+    "  --camera NAME    renders/NAME.cam, or a .cam file (default: the limb's name)\n";
+
+// frames at t = k / fps: the state is interpolated linearly between the two steps around t
+typedef struct {
+  render* r;
+  render_movie* movie;
+  int frames;                   // write PNGs
+  char dir[1024];
+  int fps, w, h;
+  long next, count;             // next frame index, frames in all
+  limb_kin* kin;
+  limb_path* path;
+  double *q0, *q1, *a0, *a1, *f0, *f1, *q, *a, *f;  // previous/current step; interpolated
+  double t0, t1;
+} filming;
+
+// the colour shows the neural activation: U_eff for continuous recruitment, else the
+// recruited PCSA weighted by firing rate over f_max (VM's Af, the active state, also falls
+// steeply at short fascicle lengths, which would hide what the muscle is being told to do)
+static void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas) {
+  const vm_data* d = sim_muscles(s);
+  const vm_model* vm = m->vm;
+  sim_coords(s, q, NULL);
+  for (int i = 0; i < m->nmuscle; i++) {
+    double a = 0;
+    if (vm->recruitment[i] == VM_RECRUIT_CONTINUOUS) a = d->u_eff[i];
+    else
+      for (int u = vm->unit_adr[i]; u < vm->unit_adr[i] + vm->unit_num[i]; u++) a += vm->unit_pcsa[u] * fmin(1.0, d->f_env[u] / 2.0);
+    act[i] = a;
+    fas[i] = d->lce[i] * vm->cos_penn[i];
+  }
+}
+
+// render every frame whose time lies in (t0, t1] (t0 included for the first)
+static int film_until(filming* fm, const limb_model* m, diag* err) {
+  while (fm->next < fm->count) {
+    double t = (double)fm->next / fm->fps;
+    if (t > fm->t1 + 1e-9) break;
+    double w = fm->t1 > fm->t0 ? (t - fm->t0) / (fm->t1 - fm->t0) : 1.0;
+    if (w < 0) w = 0;
+    for (int j = 0; j < m->njoint; j++) fm->q[j] = fm->q0[j] + w * (fm->q1[j] - fm->q0[j]);
+    for (int i = 0; i < m->nmuscle; i++) {
+      fm->a[i] = fm->a0[i] + w * (fm->a1[i] - fm->a0[i]);
+      fm->f[i] = fm->f0[i] + w * (fm->f1[i] - fm->f0[i]);
+    }
+    limb_forward(m, fm->q, NULL, fm->kin);
+    limb_path_eval(m, fm->kin, fm->path);
+    render_scene sc = {.kin = fm->kin, .path = fm->path, .activation = fm->a, .fascicle = fm->f, .time = t, .show_time = 1};
+    const uint8_t* px = render_frame(fm->r, &sc);
+    if (fm->frames) {
+      char p[1100];
+      snprintf(p, sizeof p, "%s/frames/%06ld.png", fm->dir, fm->next);
+      if (render_write_png(p, px, fm->w, fm->h, err)) return -1;
+    }
+    if (fm->movie && render_movie_frame(fm->movie, px, err)) return -1;
+    fm->next++;
+  }
+  return 0;
+}
 
 // excitation columns resolved to muscles
 typedef struct {
@@ -175,11 +239,15 @@ int cmd_run(int argc, char** argv) {
       {"out-dt", required_argument, 0, 'o'},   {"excitation", required_argument, 0, 'e'},
       {"init", required_argument, 0, 'i'},     {"out", required_argument, 0, 'O'},
       {"muscles-off", no_argument, 0, 'M'},    {"no-damping", no_argument, 0, 'N'},
-      {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
+      {"movie", no_argument, 0, 'V'},          {"frames", no_argument, 0, 'F'},
+      {"fps", required_argument, 0, 'p'},      {"size", required_argument, 0, 'z'},
+      {"camera", required_argument, 0, 'c'},   {"help", no_argument, 0, 'h'},
+      {0, 0, 0, 0}};
   double duration = -1, dt = 1e-3, out_dt = -1;
   const char *exc_path = NULL, *out_dir = "out";
   const char* inits[64];
-  int ninit = 0, muscles_off = 0, no_damping = 0;
+  int ninit = 0, muscles_off = 0, no_damping = 0, want_movie = 0, want_frames = 0, fps = 30, fw = 640, fh = 480;
+  const char* camera = NULL;
   optind = 1;
   int c;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
@@ -195,6 +263,17 @@ int cmd_run(int argc, char** argv) {
       case 'O': out_dir = optarg; break;
       case 'M': muscles_off = 1; break;
       case 'N': no_damping = 1; break;
+      case 'V': want_movie = 1; break;
+      case 'F': want_frames = 1; break;
+      case 'p': {
+        char* end;
+        long v = strtol(optarg, &end, 10);
+        if (*end || v < 1 || v > 1000) { fprintf(stderr, "sinew run: --fps takes 1..1000, got '%s'\n", optarg); return EXIT_BAD_INPUT; }
+        fps = (int)v;
+        break;
+      }
+      case 'z': if (cli_parse_size(optarg, &fw, &fh)) return EXIT_BAD_INPUT; break;
+      case 'c': camera = optarg; break;
       case 'h': fputs(help, stdout); return 0;
       default: fputs(help, stderr); return EXIT_BAD_INPUT;
     }
@@ -274,6 +353,83 @@ int cmd_run(int argc, char** argv) {
     goto done;
   }
   write_headers(m, &o);
+  filming fm = {0};
+  render_camera cam;
+  if (want_movie && !render_have_ffmpeg()) {
+    fprintf(stderr, "sinew run: ffmpeg not found, so no movie: install it (apt-get install ffmpeg); writing %s/frames/ instead\n", out_dir);
+    want_movie = 0;
+    want_frames = 1;
+  }
+  if (want_movie && (fw % 2 || fh % 2)) {
+    fprintf(stderr, "sinew run: --movie needs an even --size (H.264, yuv420p), got %dx%d\n", fw, fh);
+    outputs_abort(&o);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  if (want_movie || want_frames) {
+    if (cli_load_camera(m, camera, &cam)) {
+      outputs_abort(&o);
+      status = EXIT_BAD_INPUT;
+      goto done;
+    }
+    fm.r = render_new(m, &cam, fw, fh, &err);
+    if (!fm.r) {
+      diag_print(&err);
+      outputs_abort(&o);
+      status = EXIT_RUN_FAILED;
+      goto done;
+    }
+    fm.fps = fps;
+    fm.w = fw;
+    fm.h = fh;
+    fm.frames = want_frames;
+    fm.count = (long)floor(duration * fps + 1e-9) + 1;
+    snprintf(fm.dir, sizeof fm.dir, "%s", out_dir);
+    fm.kin = limb_kin_new(m);
+    fm.path = limb_path_new(m);
+    int nj = m->njoint + 1, nm = m->nmuscle + 1;
+    fm.q0 = calloc((size_t)(3 * nj + 6 * nm), sizeof(double));
+    fm.q1 = fm.q0 + nj;
+    fm.q = fm.q1 + nj;
+    fm.a0 = fm.q + nj;
+    fm.a1 = fm.a0 + nm;
+    fm.a = fm.a1 + nm;
+    fm.f0 = fm.a + nm;
+    fm.f1 = fm.f0 + nm;
+    fm.f = fm.f1 + nm;
+    if (want_frames) {
+      char fd[1100];
+      snprintf(fd, sizeof fd, "%s/frames", out_dir);
+      if (mkdir(fd, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "sinew run: cannot create %s: %s\n", fd, strerror(errno));
+        status = EXIT_BAD_INPUT;
+      }
+    }
+    if (status == 0 && want_movie) {
+      char mp[1100];
+      snprintf(mp, sizeof mp, "%s/movie.mp4", out_dir);
+      fm.movie = render_movie_open(mp, fw, fh, fps, &err);
+      if (!fm.movie) {
+        diag_print(&err);
+        status = EXIT_RUN_FAILED;
+      }
+    }
+    if (status == 0) {
+      film_state(m, s, fm.q1, fm.a1, fm.f1);
+      fm.t0 = fm.t1 = 0.0;
+      memcpy(fm.q0, fm.q1, sizeof(double) * (size_t)nj);
+      memcpy(fm.a0, fm.a1, sizeof(double) * (size_t)nm);
+      memcpy(fm.f0, fm.f1, sizeof(double) * (size_t)nm);
+      if (film_until(&fm, m, &err)) {
+        diag_print(&err);
+        status = EXIT_RUN_FAILED;
+      }
+    }
+    if (status) {
+      outputs_abort(&o);
+      goto film_done;
+    }
+  }
   int tty = isatty(STDERR_FILENO);
   double w0 = wall(), last_report = w0;
   excitation_apply(&exc, s, m, 0.0, now);
@@ -285,6 +441,28 @@ int cmd_run(int argc, char** argv) {
       diag_print(&err);
       status = EXIT_RUN_FAILED;
       break;
+    }
+    if (fm.r) {
+      // only when a frame falls in this step is the state copied and drawn
+      double t1 = (double)(k + 1) * dt;
+      if ((double)fm.next / fm.fps <= t1 + 1e-9) {
+        int nj = m->njoint + 1, nm = m->nmuscle + 1;
+        memcpy(fm.q0, fm.q1, sizeof(double) * (size_t)nj);
+        memcpy(fm.a0, fm.a1, sizeof(double) * (size_t)nm);
+        memcpy(fm.f0, fm.f1, sizeof(double) * (size_t)nm);
+        film_state(m, s, fm.q1, fm.a1, fm.f1);
+        fm.t0 = fm.t1;
+        fm.t1 = t1;
+        if (film_until(&fm, m, &err)) {
+          diag_print(&err);
+          status = EXIT_RUN_FAILED;
+          break;
+        }
+      } else if ((double)(fm.next) / fm.fps <= t1 + dt + 1e-9) {
+        // the next step holds a frame: keep this step's state as its start
+        film_state(m, s, fm.q1, fm.a1, fm.f1);
+        fm.t1 = t1;
+      }
     }
     if ((k + 1) % out_every == 0) {
       double t = (double)(k + 1) * dt;
@@ -303,20 +481,38 @@ int cmd_run(int argc, char** argv) {
   }
   if (status) {
     outputs_abort(&o);
-    goto done;
+    goto film_done;
+  }
+  if (fm.movie) {
+    render_movie* mv = fm.movie;
+    fm.movie = NULL;
+    if (render_movie_close(mv, 1, &err)) {
+      diag_print(&err);
+      outputs_abort(&o);
+      status = EXIT_RUN_FAILED;
+      goto film_done;
+    }
   }
   if (csv_writer_commit(&o.kin_csv, &err) || csv_writer_commit(&o.mus_csv, &err) ||
       csv_writer_commit(&o.kin_sto, &err) || csv_writer_commit(&o.mus_sto, &err)) {
     diag_print(&err);
     outputs_abort(&o);
     status = EXIT_RUN_FAILED;
-    goto done;
+    goto film_done;
   }
   double elapsed = wall() - w0;
   sim_coords(s, q, qd);
   if (tty) fputs("\r\033[K", stderr);
-  fprintf(stderr, "sinew run: %s: %.4g s simulated in %.3g s (%.0f sim-s/wall-s), %d muscles, %ld rows -> %s/\n", m->name,
-          duration, elapsed, duration / (elapsed > 0 ? elapsed : 1e-9), m->nmuscle, nrows, out_dir);
+  fprintf(stderr, "sinew run: %s: %.4g s simulated in %.3g s (%.0f sim-s/wall-s), %d muscles, %ld rows", m->name,
+          duration, elapsed, duration / (elapsed > 0 ? elapsed : 1e-9), m->nmuscle, nrows);
+  if (fm.r) fprintf(stderr, ", %ld frames%s%s", fm.next, fm.frames ? " (frames/)" : "", want_movie ? " (movie.mp4)" : "");
+  fprintf(stderr, " -> %s/\n", out_dir);
+film_done:
+  if (fm.movie) render_movie_close(fm.movie, 0, &err);
+  render_free(fm.r);
+  limb_kin_free(fm.kin);
+  limb_path_free(fm.path);
+  free(fm.q0);
 done:
   free(q);
   free(qd);

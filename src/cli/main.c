@@ -15,10 +15,13 @@ static const char usage[] =
     "  muscle MUSCLE.xml --drive DRIVE.csv [--dt S] [--out-dt S] [--out OUT.csv]\n"
     "        run one musculotendon unit from a drive file (excitation, path or fascicle length)\n"
     "  run LIMB.xml [--duration S] [--dt S] [--out-dt S] [--excitation EXC.csv] [--init J=DEG ...] [--out DIR]\n"
+    "      [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
     "        simulate a limb (ODE) driven by its muscles; writes kinematics and muscle CSV and .sto\n"
     "  moment-arms LIMB.xml --joint J [--from DEG --to DEG --step DEG] [--set J2=DEG ...]\n"
     "        path lengths and moment arms over a joint's range, as CSV on stdout\n"
-    "  bench [muscle|arm|cat]\n"
+    "  still LIMB.xml [--set J=DEG ...] [--camera NAME] [--size WxH] --out FILE.png\n"
+    "        render one pose off-screen to PNG\n"
+    "  bench [muscle|arm|cat|render]\n"
     "        measure throughput; prints lines 'name value unit'\n"
     "\n"
     "Run 'sinew <command> --help' for a command's options. Exit status: 0 ok, 1 the run\n"
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
   if (!strcmp(cmd, "bench")) return cmd_bench(argc - 1, argv + 1);
   if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);
   if (!strcmp(cmd, "moment-arms")) return cmd_moment_arms(argc - 1, argv + 1);
+  if (!strcmp(cmd, "still")) return cmd_still(argc - 1, argv + 1);
   fprintf(stderr, "sinew: unknown command '%s'\n\n%s", cmd, usage);
   return EXIT_BAD_INPUT;
 }

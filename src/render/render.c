@@ -1,0 +1,514 @@
+// render.c - off-screen frames of a limb with OSMesa (Mesa's llvmpipe, fixed-function GL).
+#include "render.h"
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define SLICES 18                // around a cylinder or sphere
+#define STACKS 10                // pole to pole on a sphere
+#define MAX_POLY 512             // points of one muscle's drawn path
+
+struct render {
+  const limb_model* m;
+  render_camera cam;
+  int w, h;
+  OSMesaContext ctx;
+  uint8_t* pixels;               // RGBA, row 0 at the top                          (w x h x 4)
+  double P[16], V[16];           // projection and view, column-major as GL keeps them
+  double toward_eye[3];          // unit vector from the target to the eye
+  double muscle_lift;            // muscles are drawn this far toward the eye [m]
+  double tendon_r, scale;        // drawing radii scale with the limb's size
+  double* fascicle_r;            // per muscle                                      (nmuscle)
+  // unit meshes: a sphere, and a cylinder along z from 0 to 1, as triangles
+  float* sphere;                 // x y z nx ny nz per vertex
+  int nsphere;
+  float* cylinder;
+  int ncylinder;
+  double poly[MAX_POLY][3];      // scratch for a muscle's path
+  double cum[MAX_POLY];
+};
+
+// ---------------------------------------------------------------------------
+// camera files
+
+int render_camera_load(const char* path, render_camera* cam, diag* err) {
+  memset(cam, 0, sizeof *cam);
+  cam->up[1] = 1.0;
+  cam->fov_deg = 40.0;
+  FILE* fp = fopen(path, "r");
+  if (!fp) return diag_set(err, path, 0, "cannot open the camera preset: %s", strerror(errno));
+  char line[256];
+  int lineno = 0, have_eye = 0, have_target = 0, rc = 0;
+  while (fgets(line, sizeof line, fp)) {
+    lineno++;
+    char* s = line;
+    while (isspace((unsigned char)*s)) s++;
+    if (*s == '#' || *s == '\0') continue;
+    char key[32];
+    double v[3];
+    int n = sscanf(s, "%31[a-z_] = %lf %lf %lf", key, &v[0], &v[1], &v[2]);
+    int want = (!strcmp(key, "eye") || !strcmp(key, "target") || !strcmp(key, "up")) ? 4 : 2;
+    if (n < 1 || (strcmp(key, "eye") && strcmp(key, "target") && strcmp(key, "up") && strcmp(key, "fov") &&
+                  strcmp(key, "ortho"))) {
+      rc = diag_set(err, path, lineno, "unknown camera key '%s' (eye, target, up, fov, ortho)", n >= 1 ? key : s);
+      break;
+    }
+    if (n != want) {
+      rc = diag_set(err, path, lineno, "field '%s' takes %d number%s", key, want - 1, want > 2 ? "s" : "");
+      break;
+    }
+    if (!strcmp(key, "eye")) { memcpy(cam->eye, v, sizeof v); have_eye = 1; }
+    else if (!strcmp(key, "target")) { memcpy(cam->target, v, sizeof v); have_target = 1; }
+    else if (!strcmp(key, "up")) memcpy(cam->up, v, sizeof v);
+    else if (!strcmp(key, "fov")) cam->fov_deg = v[0];
+    else cam->ortho = v[0];
+  }
+  fclose(fp);
+  if (rc) return rc;
+  if (!have_eye || !have_target) return diag_set(err, path, lineno, "a camera needs eye and target");
+  if (!(cam->fov_deg > 1 && cam->fov_deg < 170) || cam->ortho < 0)
+    return diag_set(err, path, lineno, "fov must be in (1, 170) deg and ortho >= 0");
+  return 0;
+}
+
+// ---------------------------------------------------------------------------
+// matrices (column-major, as GL)
+
+static void normalize(double* v) {
+  double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (n > 0) for (int i = 0; i < 3; i++) v[i] /= n;
+}
+
+static void cross(double* r, const double* a, const double* b) {
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void look_at(double* M, const double* eye, const double* target, const double* up) {
+  double f[3] = {target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]}, s[3], u[3];
+  normalize(f);
+  cross(s, f, up);
+  normalize(s);
+  cross(u, s, f);
+  memset(M, 0, 16 * sizeof(double));
+  for (int i = 0; i < 3; i++) {
+    M[4 * i + 0] = s[i];
+    M[4 * i + 1] = u[i];
+    M[4 * i + 2] = -f[i];
+  }
+  M[12] = -(s[0] * eye[0] + s[1] * eye[1] + s[2] * eye[2]);
+  M[13] = -(u[0] * eye[0] + u[1] * eye[1] + u[2] * eye[2]);
+  M[14] = f[0] * eye[0] + f[1] * eye[1] + f[2] * eye[2];
+  M[15] = 1.0;
+}
+
+static void projection(double* P, const render_camera* c, double aspect, double dist) {
+  memset(P, 0, 16 * sizeof(double));
+  double n = 0.01 * dist, f = 10.0 * dist + 10.0;
+  if (c->ortho > 0) {
+    double t = c->ortho, r = t * aspect;
+    P[0] = 1.0 / r;
+    P[5] = 1.0 / t;
+    P[10] = -2.0 / (f - n);
+    P[14] = -(f + n) / (f - n);
+    P[15] = 1.0;
+  } else {
+    double t = n * tan(0.5 * c->fov_deg * PI / 180.0), r = t * aspect;
+    P[0] = n / r;
+    P[5] = n / t;
+    P[10] = -(f + n) / (f - n);
+    P[11] = -1.0;
+    P[14] = -2.0 * f * n / (f - n);
+  }
+}
+
+static void mat_vec(const double* M, const double* v, double* out) {
+  for (int i = 0; i < 4; i++) out[i] = M[i] * v[0] + M[4 + i] * v[1] + M[8 + i] * v[2] + M[12 + i] * v[3];
+}
+
+void render_project(const render* r, const double* world, double* px, double* py) {
+  double p[4] = {world[0], world[1], world[2], 1.0}, e[4], c[4];
+  mat_vec(r->V, p, e);
+  mat_vec(r->P, e, c);
+  *px = (c[0] / c[3] + 1.0) * 0.5 * r->w;
+  *py = (1.0 - c[1] / c[3]) * 0.5 * r->h;
+}
+
+// ---------------------------------------------------------------------------
+// meshes
+
+static float* push_vertex(float* p, double x, double y, double z, double nx, double ny, double nz) {
+  *p++ = (float)x; *p++ = (float)y; *p++ = (float)z;
+  *p++ = (float)nx; *p++ = (float)ny; *p++ = (float)nz;
+  return p;
+}
+
+static void build_meshes(render* r) {
+  r->nsphere = SLICES * STACKS * 6;
+  r->sphere = malloc(sizeof(float) * 6 * (size_t)r->nsphere);
+  r->ncylinder = SLICES * 6;
+  r->cylinder = malloc(sizeof(float) * 6 * (size_t)r->ncylinder);
+  if (!r->sphere || !r->cylinder) return;
+  float* p = r->sphere;
+  for (int i = 0; i < STACKS; i++) {
+    double t0 = PI * i / STACKS, t1 = PI * (i + 1) / STACKS;
+    for (int j = 0; j < SLICES; j++) {
+      double p0 = 2 * PI * j / SLICES, p1 = 2 * PI * (j + 1) / SLICES;
+      double q[4][3] = {{sin(t0) * cos(p0), sin(t0) * sin(p0), cos(t0)}, {sin(t1) * cos(p0), sin(t1) * sin(p0), cos(t1)},
+                        {sin(t1) * cos(p1), sin(t1) * sin(p1), cos(t1)}, {sin(t0) * cos(p1), sin(t0) * sin(p1), cos(t0)}};
+      static const int tri[6] = {0, 1, 2, 0, 2, 3};
+      for (int k = 0; k < 6; k++) p = push_vertex(p, q[tri[k]][0], q[tri[k]][1], q[tri[k]][2], q[tri[k]][0], q[tri[k]][1], q[tri[k]][2]);
+    }
+  }
+  p = r->cylinder;
+  for (int j = 0; j < SLICES; j++) {
+    double a0 = 2 * PI * j / SLICES, a1 = 2 * PI * (j + 1) / SLICES;
+    double c0 = cos(a0), s0 = sin(a0), c1 = cos(a1), s1 = sin(a1);
+    p = push_vertex(p, c0, s0, 0, c0, s0, 0);
+    p = push_vertex(p, c1, s1, 0, c1, s1, 0);
+    p = push_vertex(p, c1, s1, 1, c1, s1, 0);
+    p = push_vertex(p, c0, s0, 0, c0, s0, 0);
+    p = push_vertex(p, c1, s1, 1, c1, s1, 0);
+    p = push_vertex(p, c0, s0, 1, c0, s0, 0);
+  }
+}
+
+static void draw_mesh(const float* v, int n) {
+  glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), v);
+  glNormalPointer(GL_FLOAT, 6 * sizeof(float), v + 3);
+  glDrawArrays(GL_TRIANGLES, 0, n);
+}
+
+static void draw_sphere(const render* r, const double* c, double rad) {
+  glPushMatrix();
+  glTranslated(c[0], c[1], c[2]);
+  glScaled(rad, rad, rad);
+  draw_mesh(r->sphere, r->nsphere);
+  glPopMatrix();
+}
+
+// a cylinder of radius rad from a to b (world or current frame)
+static void draw_cylinder(const render* r, const double* a, const double* b, double rad) {
+  double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (len <= 0) return;
+  double z[3] = {d[0] / len, d[1] / len, d[2] / len}, x[3], y[3];
+  double t[3] = {fabs(z[0]) < 0.9 ? 1.0 : 0.0, fabs(z[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+  cross(x, t, z);
+  normalize(x);
+  cross(y, z, x);
+  double M[16] = {x[0] * rad, x[1] * rad, x[2] * rad, 0, y[0] * rad, y[1] * rad, y[2] * rad, 0,
+                  d[0], d[1], d[2], 0, a[0], a[1], a[2], 1};
+  glPushMatrix();
+  glMultMatrixd(M);
+  draw_mesh(r->cylinder, r->ncylinder);
+  glPopMatrix();
+}
+
+// ---------------------------------------------------------------------------
+
+void render_activation_colour(double a, float* rgb) {
+  // luminance rises monotonically: navy, violet, magenta-red, red, bright orange-red
+  static const float stops[5][3] = {
+      {0.08f, 0.10f, 0.42f}, {0.36f, 0.10f, 0.58f}, {0.68f, 0.12f, 0.46f}, {0.90f, 0.16f, 0.20f}, {1.00f, 0.42f, 0.16f}};
+  a = a < 0 ? 0 : (a > 1 ? 1 : a);
+  double x = a * 4.0;
+  int k = (int)x;
+  if (k > 3) k = 3;
+  double f = x - k;
+  for (int i = 0; i < 3; i++) rgb[i] = (float)((1 - f) * stops[k][i] + f * stops[k + 1][i]);
+}
+
+render* render_new(const limb_model* m, const render_camera* cam, int width, int height, diag* err) {
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) {
+    diag_set(err, "", 0, "frame size %dx%d is outside 16..8192", width, height);
+    return NULL;
+  }
+  render* r = calloc(1, sizeof *r);
+  if (!r) return NULL;
+  r->m = m;
+  r->cam = *cam;
+  r->w = width;
+  r->h = height;
+  r->pixels = malloc((size_t)width * (size_t)height * 4);
+  r->fascicle_r = calloc((size_t)m->nmuscle + 1, sizeof(double));
+  build_meshes(r);
+  r->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
+  if (!r->pixels || !r->fascicle_r || !r->sphere || !r->cylinder || !r->ctx ||
+      !OSMesaMakeCurrent(r->ctx, r->pixels, GL_UNSIGNED_BYTE, width, height)) {
+    diag_set(err, "", 0, "cannot create an OSMesa context of %dx%d", width, height);
+    render_free(r);
+    return NULL;
+  }
+  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as PNG wants it
+  double dist = sqrt(pow(cam->eye[0] - cam->target[0], 2) + pow(cam->eye[1] - cam->target[1], 2) +
+                     pow(cam->eye[2] - cam->target[2], 2));
+  look_at(r->V, cam->eye, cam->target, cam->up);
+  projection(r->P, cam, (double)width / height, dist);
+  for (int i = 0; i < 3; i++) r->toward_eye[i] = (cam->eye[i] - cam->target[i]) / (dist > 0 ? dist : 1);
+  // sizes: muscles in front of the bones; fascicle tubes scale with sqrt(PCSA)
+  double thick = 0.0;
+  for (int b = 0; b < m->nbody; b++)
+    if (m->body_shape[b] == LIMB_SHAPE_CAPSULE) thick = fmax(thick, m->body_shape_size[3 * b]);
+  if (thick == 0) thick = 0.01;
+  r->muscle_lift = 1.5 * thick;
+  for (int i = 0; i < m->nmuscle; i++) r->fascicle_r[i] = fmax(0.3 * sqrt(m->vm->pcsa[i] / PI), 0.25 * thick);
+  r->tendon_r = 0.18 * thick;
+  r->scale = thick;
+  return r;
+}
+
+void render_free(render* r) {
+  if (!r) return;
+  if (r->ctx) OSMesaDestroyContext(r->ctx);
+  free(r->pixels);
+  free(r->fascicle_r);
+  free(r->sphere);
+  free(r->cylinder);
+  free(r);
+}
+
+// world transform of body b as a GL matrix
+static void body_matrix(const limb_kin* k, int b, double* M) {
+  const double* R = &k->R[9 * b];
+  double T[16] = {R[0], R[3], R[6], 0, R[1], R[4], R[7], 0, R[2], R[5], R[8], 0, k->x[3 * b], k->x[3 * b + 1], k->x[3 * b + 2], 1};
+  memcpy(M, T, sizeof T);
+}
+
+static void draw_bodies(render* r, const limb_kin* k) {
+  const limb_model* m = r->m;
+  glColor3f(0.86f, 0.80f, 0.68f);  // bone
+  for (int b = 0; b < m->nbody; b++) {
+    double M[16];
+    body_matrix(k, b, M);
+    glPushMatrix();
+    glMultMatrixd(M);
+    const double* sz = &m->body_shape_size[3 * b];
+    const double* from = &m->body_shape_from[3 * b];
+    switch (m->body_shape[b]) {
+      case LIMB_SHAPE_CAPSULE:
+        draw_cylinder(r, from, &m->body_shape_to[3 * b], sz[0]);
+        draw_sphere(r, from, sz[0]);
+        draw_sphere(r, &m->body_shape_to[3 * b], sz[0]);
+        break;
+      case LIMB_SHAPE_SPHERE:
+        draw_sphere(r, from, sz[0]);
+        break;
+      case LIMB_SHAPE_BOX: {
+        glPushMatrix();
+        glTranslated(from[0], from[1], from[2]);
+        glScaled(sz[0], sz[1], sz[2]);
+        static const float f[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+        glBegin(GL_QUADS);
+        for (int s = 0; s < 6; s++) {
+          glNormal3fv(f[s]);
+          int ax = f[s][0] != 0 ? 0 : (f[s][1] != 0 ? 1 : 2), u = (ax + 1) % 3, v = (ax + 2) % 3;
+          float c[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+          for (int q = 0; q < 4; q++) {
+            float p[3];
+            p[ax] = f[s][ax];
+            p[u] = c[q][0];
+            p[v] = f[s][ax] > 0 ? c[q][1] : -c[q][1];
+            glVertex3fv(p);
+          }
+        }
+        glEnd();
+        glPopMatrix();
+        break;
+      }
+      default:
+        break;
+    }
+    glPopMatrix();
+  }
+  // joints: dark spheres at the hinges, in front of the bones
+  glColor3f(0.22f, 0.22f, 0.25f);
+  for (int b = 1; b < m->nbody; b++) {
+    double c[3];
+    for (int i = 0; i < 3; i++) c[i] = k->x[3 * b + i] + 0.5 * r->muscle_lift * r->toward_eye[i];
+    draw_sphere(r, c, 0.7 * r->scale);
+  }
+}
+
+// the drawn path of muscle i: points, with wrap arcs sampled; returns the point count
+static int muscle_polyline(render* r, const limb_kin* k, const limb_path* p, int i) {
+  const limb_model* m = r->m;
+  int n = 0;
+  int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
+  for (int q = q0; q <= q1 && n < MAX_POLY - 40; q++) {
+    memcpy(r->poly[n++], &p->p[3 * q], 3 * sizeof(double));
+    if (q < q1 && p->wrapped[q]) {
+      int w = m->point_wrap[q], b = m->wrap_body[w];
+      const double *R = &k->R[9 * b], *x = &k->x[3 * b], *c = &m->wrap_center[3 * w];
+      const double *e1 = &m->wrap_e1[3 * w], *e2 = &m->wrap_e2[3 * w], *ax = &m->wrap_axis[3 * w];
+      double loc[2][3];
+      const double* t[2] = {&p->t1[3 * q], &p->t2[3 * q]};
+      for (int e = 0; e < 2; e++) {
+        double d[3] = {t[e][0] - x[0], t[e][1] - x[1], t[e][2] - x[2]};
+        for (int j = 0; j < 3; j++) loc[e][j] = R[j] * d[0] + R[3 + j] * d[1] + R[6 + j] * d[2] - c[j];
+      }
+      double th[2], z[2];
+      for (int e = 0; e < 2; e++) {
+        double u = loc[e][0] * e1[0] + loc[e][1] * e1[1] + loc[e][2] * e1[2];
+        double v = loc[e][0] * e2[0] + loc[e][1] * e2[1] + loc[e][2] * e2[2];
+        th[e] = atan2(v, u);
+        z[e] = loc[e][0] * ax[0] + loc[e][1] * ax[1] + loc[e][2] * ax[2];
+      }
+      double s = m->wrap_dir[w], arc = s * (th[1] - th[0]);
+      arc = remainder(arc, 2 * PI);
+      if (arc < 0) arc += 2 * PI;
+      int steps = 2 + (int)(arc / (PI / 16));
+      for (int j = 0; j <= steps && n < MAX_POLY - 2; j++) {
+        double f = (double)j / steps, a = th[0] + s * arc * f, zz = z[0] + (z[1] - z[0]) * f;
+        double lp[3];
+        for (int c2 = 0; c2 < 3; c2++) lp[c2] = c[c2] + m->wrap_radius[w] * (cos(a) * e1[c2] + sin(a) * e2[c2]) + zz * ax[c2];
+        for (int c2 = 0; c2 < 3; c2++) r->poly[n][c2] = x[c2] + R[3 * c2] * lp[0] + R[3 * c2 + 1] * lp[1] + R[3 * c2 + 2] * lp[2];
+        n++;
+      }
+    }
+  }
+  return n;
+}
+
+static void draw_muscles(render* r, const render_scene* sc) {
+  const limb_model* m = r->m;
+  for (int i = 0; i < m->nmuscle; i++) {
+    int n = muscle_polyline(r, sc->kin, sc->path, i);
+    for (int j = 0; j < n; j++)
+      for (int c = 0; c < 3; c++) r->poly[j][c] += r->muscle_lift * r->toward_eye[c];
+    r->cum[0] = 0;
+    for (int j = 1; j < n; j++) {
+      double d[3] = {r->poly[j][0] - r->poly[j - 1][0], r->poly[j][1] - r->poly[j - 1][1], r->poly[j][2] - r->poly[j - 1][2]};
+      r->cum[j] = r->cum[j - 1] + sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    }
+    double total = r->cum[n - 1];
+    // the fascicle portion, with the tendon's length split a quarter at the origin and three
+    // quarters at the insertion
+    double lf = fmin(fmax(sc->fascicle[i], 0.0), total), lt = total - lf;
+    double f0 = 0.25 * lt, f1 = f0 + lf;
+    float col[3];
+    render_activation_colour(sc->activation[i], col);
+    for (int j = 1; j < n; j++) {
+      double a = r->cum[j - 1], b = r->cum[j];
+      if (b <= a) continue;
+      // split this segment at f0 and f1
+      double cuts[4] = {a, fmin(fmax(f0, a), b), fmin(fmax(f1, a), b), b};
+      for (int s = 0; s < 3; s++) {
+        if (cuts[s + 1] <= cuts[s]) continue;
+        double p0[3], p1[3];
+        for (int c = 0; c < 3; c++) {
+          p0[c] = r->poly[j - 1][c] + (r->poly[j][c] - r->poly[j - 1][c]) * (cuts[s] - a) / (b - a);
+          p1[c] = r->poly[j - 1][c] + (r->poly[j][c] - r->poly[j - 1][c]) * (cuts[s + 1] - a) / (b - a);
+        }
+        if (s == 1) {
+          glColor3fv(col);
+          draw_cylinder(r, p0, p1, r->fascicle_r[i]);
+          draw_sphere(r, p1, r->fascicle_r[i]);
+          if (cuts[s] == f0) draw_sphere(r, p0, r->fascicle_r[i]);
+        } else {
+          glColor3f(0.80f, 0.78f, 0.70f);  // tendon: thin and pale
+          draw_cylinder(r, p0, p1, r->tendon_r);
+        }
+      }
+    }
+  }
+}
+
+// a 5x7 bitmap font for the time stamp: digits, '.', ' ', 't', '=', 's', '-'
+static const uint8_t font[][7] = {
+    {14, 17, 19, 21, 25, 17, 14}, {4, 12, 4, 4, 4, 4, 14},    {14, 17, 1, 2, 4, 8, 31},  {31, 2, 4, 2, 1, 17, 14},
+    {2, 6, 10, 18, 31, 2, 2},     {31, 16, 30, 1, 1, 17, 14}, {6, 8, 16, 30, 17, 17, 14}, {31, 1, 2, 4, 8, 8, 8},
+    {14, 17, 17, 14, 17, 17, 14}, {14, 17, 17, 15, 1, 2, 12}, {0, 0, 0, 0, 0, 12, 12},    {0, 0, 0, 0, 0, 0, 0},
+    {8, 8, 28, 8, 8, 9, 6},       {0, 0, 31, 0, 31, 0, 0},    {0, 0, 15, 16, 14, 1, 30},  {0, 0, 0, 31, 0, 0, 0}};
+
+static void stamp(render* r, const char* text, int x0, int y0, int scale) {
+  for (const char* c = text; *c; c++, x0 += 6 * scale) {
+    int g = *c >= '0' && *c <= '9' ? *c - '0' : *c == '.' ? 10 : *c == 't' ? 12 : *c == '=' ? 13 : *c == 's' ? 14 : *c == '-' ? 15 : 11;
+    for (int row = 0; row < 7; row++)
+      for (int col = 0; col < 5; col++) {
+        if (!(font[g][row] & (16 >> col))) continue;
+        for (int dy = 0; dy < scale; dy++)
+          for (int dx = 0; dx < scale; dx++) {
+            int x = x0 + col * scale + dx, y = y0 + row * scale + dy;
+            if (x < 0 || y < 0 || x >= r->w || y >= r->h) continue;
+            uint8_t* p = &r->pixels[4 * ((size_t)y * r->w + x)];
+            p[0] = p[1] = p[2] = 30;
+            p[3] = 255;
+          }
+      }
+  }
+}
+
+const uint8_t* render_frame(render* r, const render_scene* sc) {
+  OSMesaMakeCurrent(r->ctx, r->pixels, GL_UNSIGNED_BYTE, r->w, r->h);
+  glViewport(0, 0, r->w, r->h);
+  glClearColor(0.96f, 0.96f, 0.94f, 1.0f);  // background
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(r->P);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(r->V);
+  // a grid behind the plane, and a ground line across the bottom of the view
+  glDisable(GL_LIGHTING);
+  glEnable(GL_DEPTH_TEST);
+  double span = r->cam.ortho > 0 ? r->cam.ortho * 2.2 * r->w / r->h : 2.0;
+  double step = pow(10.0, floor(log10(span / 4)));
+  const double* tg = r->cam.target;
+  double back = -3.0 * r->muscle_lift;
+  glLineWidth(1.0f);
+  glColor3f(0.88f, 0.88f, 0.86f);
+  glBegin(GL_LINES);
+  for (double g = floor((tg[0] - span) / step) * step; g <= tg[0] + span; g += step) {
+    glVertex3d(g, tg[1] - span, back);
+    glVertex3d(g, tg[1] + span, back);
+  }
+  for (double g = floor((tg[1] - span) / step) * step; g <= tg[1] + span; g += step) {
+    glVertex3d(tg[0] - span, g, back);
+    glVertex3d(tg[0] + span, g, back);
+  }
+  glEnd();
+  glLineWidth(3.0f);
+  glColor3f(0.45f, 0.43f, 0.40f);
+  glBegin(GL_LINES);
+  double gy = floor((tg[1] - (r->cam.ortho > 0 ? r->cam.ortho : 1.0) * 0.92) / step) * step;
+  glVertex3d(tg[0] - span, gy, back);
+  glVertex3d(tg[0] + span, gy, back);
+  glEnd();
+  // lit solids
+  glEnable(GL_LIGHTING);
+  glEnable(GL_LIGHT0);
+  glEnable(GL_NORMALIZE);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glShadeModel(GL_SMOOTH);
+  glMatrixMode(GL_MODELVIEW);
+  glPushMatrix();
+  glLoadIdentity();
+  const GLfloat light_dir[4] = {-0.4f, 0.6f, 1.0f, 0.0f}, amb[4] = {0.35f, 0.35f, 0.35f, 1}, dif[4] = {0.75f, 0.75f, 0.75f, 1};
+  glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, amb);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+  glPopMatrix();
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  draw_bodies(r, sc->kin);
+  draw_muscles(r, sc);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glFinish();
+  if (sc->show_time) {
+    char text[32];
+    snprintf(text, sizeof text, "t = %.3f s", sc->time);
+    int scale = r->h >= 360 ? 2 : 1;
+    stamp(r, text, 8 * scale, 8 * scale, scale);
+  }
+  return r->pixels;
+}

@@ -1,0 +1,63 @@
+// render.h - off-screen frames of a limb (OSMesa: no display, no GPU), PNG files and an
+// ffmpeg pipe for movies. The OSMesa context and its frame buffer belong to a render object.
+#ifndef SINEW_RENDER_H_
+#define SINEW_RENDER_H_
+
+#include <stdint.h>
+
+#include "diag.h"
+#include "limb.h"
+
+// A camera preset (renders/NAME.cam): eye, target and up in the world [m]; a perspective
+// field of view [deg] or, when ortho > 0, an orthographic half-height of the view [m].
+typedef struct render_camera {
+  double eye[3], target[3], up[3];
+  double fov_deg;
+  double ortho;
+} render_camera;
+
+// Read a camera preset: lines "key = numbers" (eye, target, up, fov or ortho; # comments).
+int render_camera_load(const char* path, render_camera* cam, diag* err);
+
+// What one frame shows besides the bodies' poses: per muscle, its neural activation in [0, 1]
+// (sinew run passes U_eff, the filtered excitation) and
+// its fascicle length along the path [m] (lce cos(pennation)); the time stamp [s].
+typedef struct render_scene {
+  const limb_kin* kin;
+  const limb_path* path;
+  const double* activation;     // (nmuscle)
+  const double* fascicle;       // (nmuscle)
+  double time;
+  int show_time;
+} render_scene;
+
+typedef struct render render;
+
+// A renderer of width x height pixels (even sizes for movies). NULL with err on failure.
+render* render_new(const limb_model* m, const render_camera* cam, int width, int height, diag* err);
+void render_free(render* r);
+
+// Draw the scene; the RGBA pixels (row 0 at the top) stay valid until the next frame.
+const uint8_t* render_frame(render* r, const render_scene* scene);
+
+// Project a world point to pixel coordinates (x right, y down) with the renderer's camera.
+void render_project(const render* r, const double* world, double* px, double* py);
+
+// The colour map of activation: perceptually ordered, dark blue at 0 to bright red at 1.
+void render_activation_colour(double a, float* rgb);
+
+// Write RGBA pixels as PNG (zlib level 1, no row filter: the encoder dominates a frame, and
+// level 1 keeps it fast). Written to path.tmp and renamed. Return 0, or -1 with err.
+int render_write_png(const char* path, const uint8_t* rgba, int width, int height, diag* err);
+
+// A movie: frames piped as raw RGBA into ffmpeg (H.264, yuv420p), written to a temporary
+// name and renamed by render_movie_close when complete.
+typedef struct render_movie render_movie;
+// Is ffmpeg on the PATH?
+int render_have_ffmpeg(void);
+render_movie* render_movie_open(const char* path, int width, int height, int fps, diag* err);
+int render_movie_frame(render_movie* mv, const uint8_t* rgba, diag* err);
+// Finish (commit != 0: wait for ffmpeg and rename; 0: abandon and delete). Return 0 or -1.
+int render_movie_close(render_movie* mv, int commit, diag* err);
+
+#endif  // SINEW_RENDER_H_
