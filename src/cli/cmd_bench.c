@@ -8,7 +8,9 @@
 #include "cli.h"
 #include "limb.h"
 #include "muscle_load.h"
+#include "render.h"
 #include "sim.h"
+#include <unistd.h>
 
 static double now(void) {
   struct timespec ts;
@@ -163,14 +165,84 @@ static int bench_limb(const char* prefix, const char* file) {
   return 0;
 }
 
+// frames per second of the planar arm at 640x480: rasterising only, with PNG encoding to a
+// file, and into an ffmpeg pipe; the pose changes every frame
+static int bench_render(void) {
+  char path[1024];
+  cli_find_data("limbs/planar_arm.xml", path, sizeof path);
+  diag err;
+  limb_model* m = limb_load(path, &err);
+  if (!m) {
+    diag_print(&err);
+    return EXIT_BAD_INPUT;
+  }
+  render_camera cam;
+  if (cli_load_camera(m, NULL, &cam)) {
+    limb_free(m);
+    return EXIT_BAD_INPUT;
+  }
+  const int w = 640, h = 480, n = 120;
+  render* r = render_new(m, &cam, w, h, &err);
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double act[16], fas[16], q[2];
+  if (!r || !k || !p) {
+    diag_print(&err);
+    render_free(r);
+    limb_kin_free(k);
+    limb_path_free(p);
+    limb_free(m);
+    return EXIT_RUN_FAILED;
+  }
+  char png[64];
+  snprintf(png, sizeof png, "/tmp/sinew-bench-%d.png", (int)getpid());
+  double fps[3] = {0, 0, 0};
+  render_movie* mv = NULL;
+  char movie[64];
+  snprintf(movie, sizeof movie, "/tmp/sinew-bench-%d.mp4", (int)getpid());
+  for (int mode = 0; mode < 3; mode++) {
+    if (mode == 2) {
+      if (!render_have_ffmpeg()) break;
+      mv = render_movie_open(movie, w, h, 30, &err);
+      if (!mv) break;
+    }
+    double t0 = now();
+    for (int f = 0; f < n; f++) {
+      q[0] = (20.0 * sin(0.1 * f)) * CLI_DEG;
+      q[1] = (65.0 + 60.0 * sin(0.07 * f)) * CLI_DEG;
+      limb_forward(m, q, NULL, k);
+      limb_path_eval(m, k, p);
+      cli_scene_at_rest(m, k, p, act, fas);
+      for (int i = 0; i < m->nmuscle; i++) act[i] = 0.5 + 0.5 * sin(0.2 * f + i);
+      render_scene sc = {.kin = k, .path = p, .activation = act, .fascicle = fas, .time = f / 30.0, .show_time = 1};
+      const uint8_t* px = render_frame(r, &sc);
+      if (mode == 1 && render_write_png(png, px, w, h, &err)) break;
+      if (mode == 2 && render_movie_frame(mv, px, &err)) break;
+    }
+    if (mode == 2) render_movie_close(mv, 1, &err);
+    fps[mode] = n / (now() - t0);
+  }
+  remove(png);
+  remove(movie);
+  printf("render_raster_fps %.1f fps (640x480, no encoding)\n", fps[0]);
+  printf("render_fps %.1f fps (640x480, planar arm, PNG zlib level 1)\n", fps[1]);
+  if (fps[2] > 0) printf("movie_fps %.1f fps (640x480, into ffmpeg libx264)\n", fps[2]);
+  render_free(r);
+  limb_kin_free(k);
+  limb_path_free(p);
+  limb_free(m);
+  return 0;
+}
+
 int cmd_bench(int argc, char** argv) {
   const char* which = argc > 1 ? argv[1] : "all";
   if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
-    puts("usage: sinew bench [muscle|arm|cat]\nprints 'name value unit' lines; best of 3 repeats, one core");
+    puts("usage: sinew bench [muscle|arm|cat|render]\nprints 'name value unit' lines; best of 3 repeats, one core");
     return 0;
   }
-  if (strcmp(which, "all") && strcmp(which, "muscle") && strcmp(which, "arm") && strcmp(which, "cat")) {
-    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle, arm, cat)\n", which);
+  if (strcmp(which, "all") && strcmp(which, "muscle") && strcmp(which, "arm") && strcmp(which, "cat") &&
+      strcmp(which, "render")) {
+    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle, arm, cat, render)\n", which);
     return EXIT_BAD_INPUT;
   }
   int all = !strcmp(which, "all");
@@ -180,6 +252,10 @@ int cmd_bench(int argc, char** argv) {
   }
   if (all || !strcmp(which, "cat")) {
     int rc = bench_limb("cat", "limbs/cat_hindlimb.xml");
+    if (rc) return rc;
+  }
+  if (all || !strcmp(which, "render")) {
+    int rc = bench_render();
     if (rc) return rc;
   }
   if (!all && strcmp(which, "muscle")) return 0;

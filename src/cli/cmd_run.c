@@ -149,6 +149,19 @@ static void excitation_apply(excitation* e, sim* s, const limb_model* m, double 
   }
 }
 
+// create dir and its missing parents
+static int mkdir_p(const char* dir) {
+  char p[1024];
+  snprintf(p, sizeof p, "%s", dir);
+  for (char* c = p + 1; *c; c++) {
+    if (*c != '/') continue;
+    *c = '\0';
+    if (mkdir(p, 0777) != 0 && errno != EEXIST) return -1;
+    *c = '/';
+  }
+  return mkdir(p, 0777) != 0 && errno != EEXIST ? -1 : 0;
+}
+
 static double wall(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -325,7 +338,7 @@ int cmd_run(int argc, char** argv) {
   }
   long nsteps = lround(duration / dt);
   long nrows = nsteps / out_every + 1;
-  if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
+  if (mkdir_p(out_dir) != 0) {
     fprintf(stderr, "sinew run: cannot create %s: %s\n", out_dir, strerror(errno));
     status = EXIT_BAD_INPUT;
     goto done;

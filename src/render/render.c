@@ -31,6 +31,8 @@ struct render {
   int nsphere;
   float* cylinder;
   int ncylinder;
+  float* ball;                   // a coarse sphere for muscle joints and joint markers
+  int nball;
   double poly[MAX_POLY][3];      // scratch for a muscle's path
   double cum[MAX_POLY];
 };
@@ -151,24 +153,31 @@ static float* push_vertex(float* p, double x, double y, double z, double nx, dou
   return p;
 }
 
-static void build_meshes(render* r) {
-  r->nsphere = SLICES * STACKS * 6;
-  r->sphere = malloc(sizeof(float) * 6 * (size_t)r->nsphere);
-  r->ncylinder = SLICES * 6;
-  r->cylinder = malloc(sizeof(float) * 6 * (size_t)r->ncylinder);
-  if (!r->sphere || !r->cylinder) return;
-  float* p = r->sphere;
-  for (int i = 0; i < STACKS; i++) {
-    double t0 = PI * i / STACKS, t1 = PI * (i + 1) / STACKS;
-    for (int j = 0; j < SLICES; j++) {
-      double p0 = 2 * PI * j / SLICES, p1 = 2 * PI * (j + 1) / SLICES;
+static float* sphere_mesh(int slices, int stacks, int* count) {
+  *count = slices * stacks * 6;
+  float* v = malloc(sizeof(float) * 6 * (size_t)*count);
+  if (!v) return NULL;
+  float* p = v;
+  for (int i = 0; i < stacks; i++) {
+    double t0 = PI * i / stacks, t1 = PI * (i + 1) / stacks;
+    for (int j = 0; j < slices; j++) {
+      double p0 = 2 * PI * j / slices, p1 = 2 * PI * (j + 1) / slices;
       double q[4][3] = {{sin(t0) * cos(p0), sin(t0) * sin(p0), cos(t0)}, {sin(t1) * cos(p0), sin(t1) * sin(p0), cos(t1)},
                         {sin(t1) * cos(p1), sin(t1) * sin(p1), cos(t1)}, {sin(t0) * cos(p1), sin(t0) * sin(p1), cos(t0)}};
       static const int tri[6] = {0, 1, 2, 0, 2, 3};
       for (int k = 0; k < 6; k++) p = push_vertex(p, q[tri[k]][0], q[tri[k]][1], q[tri[k]][2], q[tri[k]][0], q[tri[k]][1], q[tri[k]][2]);
     }
   }
-  p = r->cylinder;
+  return v;
+}
+
+static void build_meshes(render* r) {
+  r->ball = sphere_mesh(10, 5, &r->nball);
+  r->sphere = sphere_mesh(SLICES, STACKS, &r->nsphere);
+  r->ncylinder = SLICES * 6;
+  r->cylinder = malloc(sizeof(float) * 6 * (size_t)r->ncylinder);
+  if (!r->sphere || !r->cylinder || !r->ball) return;
+  float* p = r->cylinder;
   for (int j = 0; j < SLICES; j++) {
     double a0 = 2 * PI * j / SLICES, a1 = 2 * PI * (j + 1) / SLICES;
     double c0 = cos(a0), s0 = sin(a0), c1 = cos(a1), s1 = sin(a1);
@@ -192,6 +201,14 @@ static void draw_sphere(const render* r, const double* c, double rad) {
   glTranslated(c[0], c[1], c[2]);
   glScaled(rad, rad, rad);
   draw_mesh(r->sphere, r->nsphere);
+  glPopMatrix();
+}
+
+static void draw_ball(const render* r, const double* c, double rad) {
+  glPushMatrix();
+  glTranslated(c[0], c[1], c[2]);
+  glScaled(rad, rad, rad);
+  draw_mesh(r->ball, r->nball);
   glPopMatrix();
 }
 
@@ -242,7 +259,7 @@ render* render_new(const limb_model* m, const render_camera* cam, int width, int
   r->fascicle_r = calloc((size_t)m->nmuscle + 1, sizeof(double));
   build_meshes(r);
   r->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
-  if (!r->pixels || !r->fascicle_r || !r->sphere || !r->cylinder || !r->ctx ||
+  if (!r->pixels || !r->fascicle_r || !r->sphere || !r->cylinder || !r->ball || !r->ctx ||
       !OSMesaMakeCurrent(r->ctx, r->pixels, GL_UNSIGNED_BYTE, width, height)) {
     diag_set(err, "", 0, "cannot create an OSMesa context of %dx%d", width, height);
     render_free(r);
@@ -273,6 +290,7 @@ void render_free(render* r) {
   free(r->fascicle_r);
   free(r->sphere);
   free(r->cylinder);
+  free(r->ball);
   free(r);
 }
 
@@ -334,7 +352,7 @@ static void draw_bodies(render* r, const limb_kin* k) {
   for (int b = 1; b < m->nbody; b++) {
     double c[3];
     for (int i = 0; i < 3; i++) c[i] = k->x[3 * b + i] + 0.5 * r->muscle_lift * r->toward_eye[i];
-    draw_sphere(r, c, 0.7 * r->scale);
+    draw_ball(r, c, 0.7 * r->scale);
   }
 }
 
@@ -411,8 +429,8 @@ static void draw_muscles(render* r, const render_scene* sc) {
         if (s == 1) {
           glColor3fv(col);
           draw_cylinder(r, p0, p1, r->fascicle_r[i]);
-          draw_sphere(r, p1, r->fascicle_r[i]);
-          if (cuts[s] == f0) draw_sphere(r, p0, r->fascicle_r[i]);
+          draw_ball(r, p1, r->fascicle_r[i]);
+          if (cuts[s] == f0) draw_ball(r, p0, r->fascicle_r[i]);
         } else {
           glColor3f(0.80f, 0.78f, 0.70f);  // tendon: thin and pale
           draw_cylinder(r, p0, p1, r->tendon_r);
