@@ -285,7 +285,11 @@ render* render_new(const limb_model* m, const render_camera* cam, int width, int
 
 void render_free(render* r) {
   if (!r) return;
-  if (r->ctx) OSMesaDestroyContext(r->ctx);
+  if (r->ctx) {
+    // unbind first: Mesa frees the context's framebuffer only when it is no longer current
+    OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+    OSMesaDestroyContext(r->ctx);
+  }
   free(r->pixels);
   free(r->fascicle_r);
   free(r->sphere);
