@@ -35,12 +35,13 @@ add_library(sinew
   src/vm/vm_model.c
   src/vm/vm_data.c
   src/vm/vm_step.c
-  src/vm/vm_fastmath.c)
+  src/vm/vm_fastmath.c
+  src/vm/spindle.c)
 target_include_directories(sinew PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/vm>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sinew>)
 target_link_libraries(sinew PRIVATE m)
-set_target_properties(sinew PROPERTIES PUBLIC_HEADER src/vm/vm.h POSITION_INDEPENDENT_CODE ON)
+set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/vm/vm.h;src/vm/spindle.h" POSITION_INDEPENDENT_CODE ON)
 
 # file formats: muscle and fibre-type XML (libxml2), CSV in and out
 add_library(sinew_io STATIC
@@ -74,7 +75,8 @@ add_executable(sinew_cli
   src/cli/cmd_run.c
   src/cli/cmd_moment_arms.c
   src/cli/cli_args.c
-  src/cli/cmd_still.c)
+  src/cli/cmd_still.c
+  src/cli/cmd_spindle.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew)
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -10,6 +10,9 @@
   - PE2 k2 = -21, lr2 = 0.70 (NAG-PY, HBP, PORT2); MSMS-DB and Brown 1999 print -18.7, 0.79.
   - yield time constant ty = 0.2 s (1/T_Y = 5 1/s, as VM4-C hard-codes).
   rank orders natural recruitment (MSMS-DB: slow 2, fast 3).
+  e1..e4, erec: the Tsianos et al. 2012 energy rate (virtual-muscle.md §9, transcribed by HBP;
+  UNCONFIRMED): initial tetanic rate (e1 V^2 + e2 V + e3)/(e4 - V) W/kg, recovery heat erec
+  times the initial heat. Leave them out for no energetics.
 -->
 <fiber_types>
   <passive c1="23" k1="0.046" lr1="1.17" eta="0.01"
@@ -22,7 +25,8 @@
               af="0.56" nf0="2.1" nf1="5"
               tf1="0.0343" tf2="0.0227" tf3="0.0470" tf4="0.0252"
               cy="0.35" vy="0.1" ty="0.200"
-              f05="8.5"/>
+              f05="8.5"
+              e1="-76.6" e2="-792" e3="124" e4="0.72" erec="1.5"/>
   <fiber_type name="fast" rank="3"
               omega="0.75" beta="1.55" rho="2.12"
               vmax="-9.15" cv0="-5.70" cv1="9.18"
@@ -30,5 +34,6 @@
               af="0.56" nf0="2.1" nf1="3.3"
               tf1="0.0206" tf2="0.0136" tf3="0.0282" tf4="0.0151"
               as1="1.76" as2="0.96" ts="0.043"
-              f05="34"/>
+              f05="34"
+              e1="145" e2="-3322" e3="1530" e4="1.45" erec="1.0"/>
 </fiber_types>

@@ -10,6 +10,7 @@ function(sinew_test name)
 endfunction()
 
 sinew_test(test_vm_curves sinew_io)
+sinew_test(test_spindle sinew_io)
 sinew_test(test_vm_recruit sinew_io)
 sinew_test(test_vm_dynamics sinew_io)
 sinew_test(test_vm_stepsize sinew_io)

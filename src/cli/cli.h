@@ -14,6 +14,8 @@ int cmd_bench(int argc, char** argv);
 int cmd_run(int argc, char** argv);
 int cmd_moment_arms(int argc, char** argv);
 int cmd_still(int argc, char** argv);
+int cmd_spindle(int argc, char** argv);
+int cmd_replay(int argc, char** argv);
 
 // --size WxH; -1 with a message if malformed
 int cli_parse_size(const char* text, int* w, int* h);

@@ -10,7 +10,8 @@
 // every fibre-type coefficient, listed once: attribute name and field (VMref §8); SI units
 #define FIBRE_FIELDS(X)                                                                       \
   X(omega) X(beta) X(rho) X(vmax) X(cv0) X(cv1) X(av0) X(av1) X(av2) X(bv) X(af) X(nf0)       \
-  X(nf1) X(tf1) X(tf2) X(tf3) X(tf4) X(cy) X(vy) X(ty) X(as1) X(as2) X(ts) X(f05)
+  X(nf1) X(tf1) X(tf2) X(tf3) X(tf4) X(cy) X(vy) X(ty) X(as1) X(as2) X(ts) X(f05)              \
+  X(e1) X(e2) X(e3) X(e4) X(erec)
 #define PASSIVE_FIELDS(X) X(c1) X(k1) X(lr1) X(eta) X(c2) X(k2) X(lr2) X(ct) X(kt) X(lrt)
 #define NAME_OF(f) #f,
 
@@ -43,7 +44,7 @@ static int read_type(const xmlNode* node, const char* file, vm_fibre_type* t, di
 #define READ(f)                                                                                 \
   {                                                                                             \
     int opt = !strcmp(#f, "cy") || !strcmp(#f, "vy") || !strcmp(#f, "ty") || !strcmp(#f, "as1") || \
-              !strcmp(#f, "as2") || !strcmp(#f, "ts");                                          \
+              !strcmp(#f, "as2") || !strcmp(#f, "ts") || #f[0] == 'e';                          \
     if (xml_double(node, #f, !opt, &t->f, file, err) < 0) return -1;                            \
   }
   FIBRE_FIELDS(READ)

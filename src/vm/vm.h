@@ -36,6 +36,9 @@ typedef struct vm_fibre_type {
   double cy, vy, ty;            // yield: c_Y [-], V_Y [L0/s], T_Y [s]; cy = 0 means none
   double as1, as2, ts;          // sag: a_S1, a_S2 [-], T_S [s]; as1 = as2 = 1 means none
   double f05;                   // f0.5 [pps], converts stimulus rates (FES) to f0.5 units
+  double e1, e2, e3, e4;        // Tsianos 2012 initial tetanic energy rate (e1 V^2 + e2 V + e3)
+                                //   / (e4 - V) [W/kg], virtual-muscle.md §9; all 0: no energetics
+  double erec;                  // recovery heat over initial heat r [-]
   int    rank;                  // recruitment rank: lower ranks are recruited first
 } vm_fibre_type;
 

@@ -18,7 +18,9 @@ vm_fibre_type vm_fibre_type_set_a(int fast) {
         .cy = 0.35, .vy = 0.1, .ty = 0.200,
         .as1 = 1.0, .as2 = 1.0, .ts = 0.043,
         // Brown & Loeb 2000 Table 2, as cited by NAG-M and PORT2 (MSMS-DB uses 20 pps)
-        .f05 = 8.5, .rank = 2};
+        .f05 = 8.5, .rank = 2,
+        // Tsianos et al. 2012 via HBP (virtual-muscle.md §9): 172 W/kg isometric
+        .e1 = -76.6, .e2 = -792.0, .e3 = 124.0, .e4 = 0.72, .erec = 1.5};
   } else {
     t = (vm_fibre_type){
         .name = "fast", .omega = 0.75, .beta = 1.55, .rho = 2.12,
@@ -28,7 +30,8 @@ vm_fibre_type vm_fibre_type_set_a(int fast) {
         .tf1 = 0.0206, .tf2 = 0.0136, .tf3 = 0.0282, .tf4 = 0.0151,
         .cy = 0.0, .vy = 0.1, .ty = 0.200,
         .as1 = 1.76, .as2 = 0.96, .ts = 0.043,
-        .f05 = 34.0, .rank = 3};
+        .f05 = 34.0, .rank = 3,
+        .e1 = 145.0, .e2 = -3322.0, .e3 = 1530.0, .e4 = 1.45, .erec = 1.0};
   }
   return t;
 }

@@ -33,12 +33,16 @@ int vm_fibre_type_check(const vm_fibre_type* t, vm_error* err) {
       {"tf3", t->tf3, 1e-4, 1}, {"tf4", t->tf4, 0, 1}, {"cy", t->cy, 0, 0.99},
       {"vy", t->vy, 1e-4, 100}, {"ty", t->ty, 1e-4, 100}, {"as1", t->as1, 0.01, 10},
       {"as2", t->as2, 0.01, 10}, {"ts", t->ts, 1e-4, 100}, {"f05", t->f05, 0.1, 1000},
+      {"e1", t->e1, -1e5, 1e5}, {"e2", t->e2, -1e5, 1e5}, {"e3", t->e3, 0, 1e5}, {"e4", t->e4, 0, 100},
+      {"erec", t->erec, 0, 100},
   };
   for (size_t k = 0; k < sizeof checks / sizeof checks[0]; k++) {
     if (!in_range(checks[k].value, checks[k].lo, checks[k].hi))
       return fail(err, -1, -1, checks[k].field, "%s must be in [%g, %g], got %g",
                   checks[k].field, checks[k].lo, checks[k].hi, checks[k].value);
   }
+  if ((t->e1 != 0 || t->e2 != 0 || t->e3 != 0) && !(t->e4 > 0))
+    return fail(err, -1, -1, "e4", "e4 must be positive when the energy coefficients are given");
   if (t->rank < 0 || t->rank > 1000)
     return fail(err, -1, -1, "rank", "rank must be in [0, 1000], got %d", t->rank);
   return 0;
