@@ -10,6 +10,7 @@
 #include "muscle_load.h"
 #include "render.h"
 #include "sim.h"
+#include "spindle.h"
 #include <unistd.h>
 
 static double now(void) {
@@ -234,15 +235,36 @@ static int bench_render(void) {
   return 0;
 }
 
+// ns per spindle step at dt = 1 ms on a 1 Hz sinusoid with both fusimotor drives on
+static void bench_spindle(void) {
+  spindle_params p = spindle_params_default();
+  spindle_state s;
+  spindle_out o;
+  spindle_equilibrium(&p, 1.0, 0, 0, &s, &o);
+  const long n = 400000;
+  static double L[1000];
+  for (int k = 0; k < 1000; k++) L[k] = 1.0 + 0.05 * sin(2 * 3.14159265358979 * 1e-3 * k);
+  double best = INFINITY, sink = 0;
+  for (int rep = 0; rep < 3; rep++) {
+    double t0 = now();
+    for (long k = 0; k < n; k++) {
+      spindle_step(&p, &s, L[k % 1000], 50.0, 50.0, 1e-3, &o);
+      sink += o.ia;
+    }
+    best = fmin(best, (now() - t0) / (double)n);
+  }
+  printf("spindle_step_ns %.1f ns (mean Ia %.1f pps)\n", best * 1e9, sink / (3.0 * n));
+}
+
 int cmd_bench(int argc, char** argv) {
   const char* which = argc > 1 ? argv[1] : "all";
   if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
-    puts("usage: sinew bench [muscle|arm|cat|render]\nprints 'name value unit' lines; best of 3 repeats, one core");
+    puts("usage: sinew bench [muscle|arm|cat|render|spindle]\nprints 'name value unit' lines; best of 3 repeats, one core");
     return 0;
   }
   if (strcmp(which, "all") && strcmp(which, "muscle") && strcmp(which, "arm") && strcmp(which, "cat") &&
-      strcmp(which, "render")) {
-    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle, arm, cat, render)\n", which);
+      strcmp(which, "render") && strcmp(which, "spindle")) {
+    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle, arm, cat, render, spindle)\n", which);
     return EXIT_BAD_INPUT;
   }
   int all = !strcmp(which, "all");
@@ -254,6 +276,7 @@ int cmd_bench(int argc, char** argv) {
     int rc = bench_limb("cat", "limbs/cat_hindlimb.xml");
     if (rc) return rc;
   }
+  if (all || !strcmp(which, "spindle")) bench_spindle();
   if (all || !strcmp(which, "render")) {
     int rc = bench_render();
     if (rc) return rc;

@@ -1,6 +1,8 @@
 // sim.c - the ODE bridge: bodies, hinges with limits and damping, muscle forces along paths.
 #include "sim.h"
 
+#include "spindle.h"
+
 #include <math.h>
 #include <ode/ode.h>
 #include <stdio.h>
@@ -13,6 +15,7 @@ struct sim {
   dBodyID* body;                // ODE body per limb body; NULL for the fixed root   (nbody)
   dJointID* joint;              //                                                   (njoint)
   vm_data* vm;
+  vm_afferents* aff;            // spindles, tendon organs, energetics
   limb_kin* kin;
   limb_path* path;
   double* com;                  // COM of each body in the world, this step         (nbody x 3)
@@ -102,10 +105,11 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   s->kin = limb_kin_new(m);
   s->path = limb_path_new(m);
   s->vm = m->nmuscle > 0 ? vm_data_new(m->vm) : NULL;
+  s->aff = m->nmuscle > 0 ? vm_afferents_new(m->vm) : NULL;
   s->com = calloc((size_t)m->nbody * 9, sizeof(double));
   s->load = s->com ? s->com + 3 * m->nbody : NULL;
   double* q = calloc((size_t)m->njoint + 1, sizeof *q);
-  if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && !s->vm) || !s->com || !q) {
+  if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !q) {
     free(q);
     sim_free(s);
     diag_set(err, m->file, 0, "out of memory");
@@ -159,6 +163,13 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
       return NULL;
     }
   }
+  if (m->nmuscle > 0) {
+    for (int i = 0; i < m->nmuscle; i++) {
+      s->aff->gamma_dynamic[i] = m->gamma_dynamic[i];
+      s->aff->gamma_static[i] = m->gamma_static[i];
+    }
+    vm_afferents_init(s->aff, m->vm, s->vm);
+  }
   return s;
 }
 
@@ -172,6 +183,7 @@ void sim_free(sim* s) {
   free(s->joint);
   free(s->com);
   vm_data_free(s->vm);
+  vm_afferents_free(s->aff);
   limb_kin_free(s->kin);
   limb_path_free(s->path);
   free(s);
@@ -214,6 +226,7 @@ int sim_step(sim* s, diag* err) {
                       "t=%.6g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m, force %.6g N",
                       s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
     }
+    vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
     // the tendon force at the end of the muscle's step acts over the limb's step
     if (!s->muscles_off) {
       memset(s->load, 0, sizeof(double) * 6 * (size_t)m->nbody);
@@ -253,6 +266,12 @@ void sim_coords(const sim* s, double* q, double* qd) {
 }
 
 const vm_data* sim_muscles(const sim* s) { return s->vm; }
+const vm_afferents* sim_afferents(const sim* s) { return s->aff; }
+
+void sim_set_fusimotor(sim* s, int i, double gamma_dynamic, double gamma_static) {
+  s->aff->gamma_dynamic[i] = gamma_dynamic;
+  s->aff->gamma_static[i] = gamma_static;
+}
 const limb_path* sim_path(const sim* s) { return s->path; }
 const limb_kin* sim_kin(const sim* s) { return s->kin; }
 

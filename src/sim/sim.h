@@ -22,6 +22,13 @@ typedef struct sim_options {
 sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag* err);
 void sim_free(sim* s);  // sim_free(NULL) is a no-op
 
+struct vm_afferents;
+
+// Set muscle i's fusimotor drive [pps] for the next step (the limb file's values at start).
+void sim_set_fusimotor(sim* s, int i, double gamma_dynamic, double gamma_static);
+// Spindle Ia, II, tendon organ Ib, energy rate and energy of every muscle, this instant.
+const struct vm_afferents* sim_afferents(const sim* s);
+
 // Set muscle i's excitation for the next step: value at the step start and its rate [1/s].
 void sim_set_excitation(sim* s, int i, double u, double rate);
 

@@ -59,6 +59,7 @@ static void fibre_activations(const spindle_params* p, const spindle_state* s, d
 void spindle_equilibrium(const spindle_params* p, double L, double gd, double gs, spindle_state* s, spindle_out* out) {
   s->f_dyn = drive_to_activation(gd, p->freq[SPINDLE_BAG1], p->p);
   s->f_stat = drive_to_activation(gs, p->freq[SPINDLE_BAG2], p->p);
+  s->decay_dt = 0.0;
   double f[SPINDLE_NFIBRE];
   fibre_activations(p, s, gs, f);
   for (int k = 0; k < SPINDLE_NFIBRE; k++) {
@@ -66,6 +67,7 @@ void spindle_equilibrium(const spindle_params* p, double L, double gd, double gs
     double T = (p->k_pr * (L - p->l0_sr - p->l0_pr) + p->gamma_act[k] * f[k]) / (1.0 + p->k_pr / p->k_sr);
     s->x[k] = L - p->l0_sr - T / p->k_sr;
     s->v[k] = 0.0;
+    s->z[k] = 0.0;
     out->act[k] = f[k];
     potentials(p, k, L, s->x[k], out);
   }
@@ -79,8 +81,13 @@ void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd
   // Eq. 1 low-passes, advanced exactly for the step's drive
   double fd = drive_to_activation(gd, p->freq[SPINDLE_BAG1], p->p);
   double fs = drive_to_activation(gs, p->freq[SPINDLE_BAG2], p->p);
-  s->f_dyn = fd + (s->f_dyn - fd) * vm_exp(-dt / p->tau[SPINDLE_BAG1]);
-  s->f_stat = fs + (s->f_stat - fs) * vm_exp(-dt / p->tau[SPINDLE_BAG2]);
+  if (dt != s->decay_dt) {  // the decays depend on dt alone: computed when it changes
+    s->decay_dt = dt;
+    s->decay_dyn = vm_exp(-dt / p->tau[SPINDLE_BAG1]);
+    s->decay_stat = vm_exp(-dt / p->tau[SPINDLE_BAG2]);
+  }
+  s->f_dyn = fd + (s->f_dyn - fd) * s->decay_dyn;
+  s->f_stat = fs + (s->f_stat - fs) * s->decay_stat;
   double f[SPINDLE_NFIBRE];
   fibre_activations(p, s, gs, f);
   const double inv_a = 1.0 / p->a, ksum = p->k_sr + p->k_pr;
@@ -95,27 +102,55 @@ void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd
     double v = 0.0;
     if (F0 != 0.0) {
       double sg = F0 > 0.0 ? 1.0 : -1.0, C = F0 > 0.0 ? p->c_l : p->c_s, A = fabs(F0);
-      // unknown w = |v|^a, so that the viscous term is smooth in it: H(w) = 0, decreasing
       double Cb = C * beta, lever = x0 - p->r;
-      double w_hi = pow(A / (ksum * dt), p->a);  // the elastic terms alone balance F0 there
-      double w_lo = 0.0;
-      double w = s->v[k] * sg > 0.0 ? pow(fabs(s->v[k]), p->a) : 0.5 * w_hi;
-      if (!(w < w_hi)) w = 0.5 * w_hi;
-      for (int it = 0; it < 40; it++) {
-        double u = upow(w, inv_a);
-        double H = A - ksum * dt * u - Cb * w * (lever + dt * sg * u);
-        if (H > 0.0) w_lo = w; else w_hi = w;
-        double du = w > 0.0 ? inv_a * u / w : 0.0;
-        double dH = -ksum * dt * du - Cb * (lever + dt * sg * u) - Cb * w * dt * sg * du;
-        double wn = dH < 0.0 ? w - H / dH : 0.5 * (w_lo + w_hi);
-        if (!(wn > w_lo && wn < w_hi)) wn = 0.5 * (w_lo + w_hi);  // keep Newton in the bracket
-        if (fabs(wn - w) < 1e-13 * (1.0 + w)) {
-          w = wn;
-          break;
+      if (p->a == 0.3) {
+        // Table 1's a = 0.3: with z = |v|^(1/10) the balance is a polynomial,
+        //   H(z) = A - (K_SR + K_PR) dt z^10 - C beta z^3 (x0 - R + dt sg z^10) = 0,
+        // decreasing in z >= 0: Newton from the last step's z, no transcendental functions
+        // start from the last step's z if it moved the same way; else from the smaller of
+        // the two single-term solutions, an upper bound (both terms are positive). H is
+        // concave and decreasing, so Newton then converges monotonically.
+        double z;
+        if (s->v[k] * sg > 0.0 && s->z[k] > 0.0) {
+          z = s->z[k];
+        } else {
+          double z_visc = vm_exp(vm_log(A / (Cb * lever)) / 3.0);
+          double z_el = vm_exp(0.1 * vm_log(A / (ksum * dt)));
+          z = z_visc < z_el ? z_visc : z_el;
         }
-        w = wn;
+        for (int it = 0; it < 30; it++) {
+          double z2 = z * z, z3 = z2 * z, z9 = z3 * z3 * z3, z10 = z9 * z;
+          double H = A - ksum * dt * z10 - Cb * z3 * (lever + dt * sg * z10);
+          double dH = -10.0 * ksum * dt * z9 - Cb * (3.0 * z2 * (lever + dt * sg * z10) + 10.0 * dt * sg * z3 * z9);
+          double zn = z - H / dH;
+          if (!(zn > 0.0)) zn = 0.5 * z;
+          double dz = fabs(zn - z);
+          z = zn;
+          if (dz < 1e-11 * (1.0 + z)) break;  // quadratic: the next update would be ~1e-22
+        }
+        s->z[k] = z;
+        double z2 = z * z, z5 = z2 * z2 * z;
+        v = sg * z5 * z5;
+      } else {
+        // general a: unknown w = |v|^a, so that the viscous term is smooth in it
+        double w_hi = vm_exp(p->a * vm_log(A / (ksum * dt)));  // the elastic terms alone balance F0
+        double w_lo = 0.0;
+        double w = s->v[k] * sg > 0.0 ? vm_exp(p->a * vm_log(fabs(s->v[k]))) : 0.5 * w_hi;
+        if (!(w < w_hi)) w = 0.5 * w_hi;
+        for (int it = 0; it < 60; it++) {
+          double u = upow(w, inv_a);
+          double H = A - ksum * dt * u - Cb * w * (lever + dt * sg * u);
+          if (H > 0.0) w_lo = w; else w_hi = w;
+          double du = w > 0.0 ? inv_a * u / w : 0.0;
+          double dH = -ksum * dt * du - Cb * (lever + dt * sg * u) - Cb * w * dt * sg * du;
+          double wn = dH < 0.0 ? w - H / dH : 0.5 * (w_lo + w_hi);
+          if (!(wn > w_lo && wn < w_hi)) wn = 0.5 * (w_lo + w_hi);  // keep Newton in the bracket
+          double dw = fabs(wn - w);
+          w = wn;
+          if (dw < 1e-10 * (1.0 + w)) break;
+        }
+        v = sg * upow(w, inv_a);
       }
-      v = sg * upow(w, inv_a);
     }
     s->v[k] = v;
     s->x[k] = x0 + dt * v;
@@ -130,7 +165,7 @@ void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd
 
 static double gto_static(double force) {
   // Lin & Crago 2002: r = G1 ln(F/G2 + 1), G1 = 60 pps, G2 = 4 N (SPref §12)
-  return force > 0.0 ? 60.0 * log1p(force / 4.0) : 0.0;
+  return force > 0.0 ? 60.0 * vm_log1p(force / 4.0) : 0.0;
 }
 
 // the Tustin (bilinear) discretisation of H(s) = (1.7 s^2 + 2.58 s + 0.4)/(s^2 + 2.2 s + 0.4)
@@ -187,7 +222,9 @@ double vm_energy_rate(const vm_model* m, const vm_data* d, int i) {
   for (int g = m->group_adr[i]; g < m->group_adr[i] + m->group_num[i]; g++) {
     const vm_fibre_type* t = &m->type[m->group_type[g]];
     if (t->e4 <= 0.0) continue;
-    double fl = vm_fl(t, L);
+    // FL, VMref §4, with the step's own fast exp/log
+    double sfl = (vm_exp(t->beta * vm_log(L)) - 1.0) / t->omega;
+    double fl = sfl != 0.0 ? vm_exp(-vm_exp(t->rho * vm_log(fabs(sfl)))) : 1.0;
     for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++) {
       double init, total;
       vm_energy_rate_per_kg(t, d->af[u], fl, V, &init, &total);
@@ -195,4 +232,66 @@ double vm_energy_rate(const vm_model* m, const vm_data* d, int i) {
     }
   }
   return m->mass[i] * rate;
+}
+
+// ---------------------------------------------------------------------------
+// every muscle's afferents and energetics
+
+#include <stdlib.h>
+
+vm_afferents* vm_afferents_new(const vm_model* m) {
+  size_t n = (size_t)m->nmuscle;
+  vm_afferents* a = calloc(1, sizeof *a);
+  char* buf = calloc(1, n * (sizeof(spindle_state) + sizeof(gto_state) + 7 * sizeof(double)) + 64);
+  if (!a || !buf) {
+    free(a);
+    free(buf);
+    return NULL;
+  }
+  a->buffer_ = buf;
+  a->n = m->nmuscle;
+  a->params = spindle_params_default();
+  a->spindle = (spindle_state*)buf;
+  a->gto = (gto_state*)(a->spindle + n);
+  double* p = (double*)(a->gto + n);
+  a->gamma_dynamic = p; p += n;
+  a->gamma_static = p; p += n;
+  a->ia = p; p += n;
+  a->ii = p; p += n;
+  a->ib = p; p += n;
+  a->power = p; p += n;
+  a->energy = p;
+  return a;
+}
+
+void vm_afferents_free(vm_afferents* a) {
+  if (!a) return;
+  free(a->buffer_);
+  free(a);
+}
+
+void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d) {
+  for (int i = 0; i < a->n; i++) {
+    spindle_out o;
+    spindle_equilibrium(&a->params, d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], &a->spindle[i], &o);
+    a->ia[i] = o.ia;
+    a->ii[i] = o.ii;
+    gto_init(&a->gto[i], d->force[i]);
+    a->ib[i] = a->gto[i].y > 0 ? a->gto[i].y : 0.0;
+    a->power[i] = vm_energy_rate(m, d, i);
+    a->energy[i] = 0.0;
+  }
+}
+
+void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt) {
+  for (int i = 0; i < a->n; i++) {
+    spindle_out o;
+    spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
+    a->ia[i] = o.ia;
+    a->ii[i] = o.ii;
+    a->ib[i] = gto_step(&a->gto[i], d->force[i], dt);
+    double p = vm_energy_rate(m, d, i);
+    a->energy[i] += 0.5 * (a->power[i] + p) * dt;  // trapezoid; the rate is never negative
+    a->power[i] = p;
+  }
 }

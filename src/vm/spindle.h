@@ -33,8 +33,10 @@ spindle_params spindle_params_default(void);
 // One spindle's state.
 typedef struct spindle_state {
   double f_dyn, f_stat;            // filtered fusimotor activations of bag1, bag2 [-]
+  double decay_dt, decay_dyn, decay_stat;  // exp(-dt/tau) of both, for the last dt
   double x[SPINDLE_NFIBRE];        // polar-region length of each fibre [L0]
   double v[SPINDLE_NFIBRE];        // its velocity over the last step [L0/s]
+  double z[SPINDLE_NFIBRE];        // |v|^(1/10), the Newton unknown when a = 0.3
 } spindle_state;
 
 // Outputs of one step.
@@ -80,3 +82,30 @@ double vm_energy_rate(const vm_model* m, const vm_data* d, int i);
 void vm_energy_rate_per_kg(const vm_fibre_type* t, double af, double fl, double V, double* initial, double* total);
 
 #endif  // SINEW_SPINDLE_H_
+
+// ---------------------------------------------------------------------------
+// Afferents and energetics of every muscle of a model, stepped after vm_step.
+
+typedef struct vm_afferents {
+  int n;                          // muscles
+  spindle_params params;
+  spindle_state* spindle;         //                                                  (n)
+  gto_state* gto;                 //                                                  (n)
+  double* gamma_dynamic;          // input: fusimotor drive [pps]                    (n)
+  double* gamma_static;           //                                                  (n)
+  double* ia;                     // output: spindle primary rate [pps]              (n)
+  double* ii;                     // output: spindle secondary rate [pps]            (n)
+  double* ib;                     // output: tendon organ rate [pps]                 (n)
+  double* power;                  // output: Tsianos 2012 energy rate [W]            (n)
+  double* energy;                 // output: its integral since the start [J]        (n)
+  void* buffer_;
+} vm_afferents;
+
+// Allocate for m (drives 0); NULL if out of memory. vm_afferents_free(NULL) is a no-op.
+vm_afferents* vm_afferents_new(const vm_model* m);
+void vm_afferents_free(vm_afferents* a);
+// Spindles at static equilibrium at the current fascicle lengths and drives, tendon organs
+// at steady state for the current forces, energy 0.
+void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d);
+// Advance by dt with the state vm_step just produced. No allocation, no I/O.
+void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt);
