@@ -64,7 +64,7 @@ target_include_directories(sinew_sim PUBLIC src/sim)
 target_link_libraries(sinew_sim PUBLIC sinew_limb PRIVATE PkgConfig::ODE m)   # ODE stays behind sim.h
 
 # off-screen frames (OSMesa), PNG (libpng), movies (an ffmpeg pipe)
-add_library(sinew_render STATIC src/render/render.c src/render/render_io.c)
+add_library(sinew_render STATIC src/render/render.c src/render/render_io.c src/render/text.c src/render/plot.c)
 target_include_directories(sinew_render PUBLIC src/render)
 target_link_libraries(sinew_render PUBLIC sinew_limb PRIVATE PkgConfig::OSMESA PkgConfig::PNG m)
 

@@ -128,12 +128,12 @@
       <point body="shank" pos="0.00559 -0.00336 0"/>
     </path>
   </muscle>
-  <!-- st: this geometry sweeps its path over 93-154 mm for Lopt 33.5 mm, which would put
-       L_max at 2.05 L0, past the slow fibres' n_f limit (1.72 L0). lmt_max is set so that
-       L_max = 1.60 L0 instead (UNCONFIRMED; B.6 notes that the model's st architecture is its
-       own); postures that stretch st's fascicle past 1.7 L0 stop a run with a runaway error. -->
+  <!-- st: this geometry sweeps its path over 93-154 mm for Lopt 33.5 mm, so L_max comes out
+       2.05 L0 and walking postures stretch the fascicle near 2 L0, past where the slow fibres'
+       n_f would turn negative (sinew floors n_f there; FL is then ~0). The model's st
+       architecture is its own (limbs.md B.6): treat its active force at long lengths with care. -->
   <!-- st (semitendinosus): Fmax 88.2 N, Lopt 33.5 mm, Lts95 re-based 85.0 mm, pennation 0 deg -->
-  <muscle name="st" mass="0.0098490" l0="0.0335" l0t="0.08925" pennation="0.000000" lmt_max="0.1390" recruitment="continuous" ur="0.8">
+  <muscle name="st" mass="0.0098490" l0="0.0335" l0t="0.08925" pennation="0.000000" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.25"/>
     <fibers type="fast" fraction="0.75"/>
     <path>

@@ -34,7 +34,7 @@ static void good_limbs(void** state) {
   assert_near(m->vm->f0[limb_muscle(m, "TRIlong")], 798.52, 0.01);
   assert_near(m->vm->f0[limb_muscle(m, "BRA")], 987.26, 0.01);
   // lmt_max computed as the longest path: every L_max is a valid VM value
-  for (int i = 0; i < m->nmuscle; i++) assert_true(m->vm->lmax[i] > 0.9 && m->vm->lmax[i] < 1.69);
+  for (int i = 0; i < m->nmuscle; i++) assert_true(m->vm->lmax[i] > 0.9 && m->vm->lmax[i] < 1.75);
   limb_free(m);
   m = limb_load(SINEW_ROOT "/limbs/cat_hindlimb.xml", &err);
   assert_non_null(m);

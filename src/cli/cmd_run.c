@@ -14,17 +14,21 @@
 #include "limb.h"
 #include "render.h"
 #include "sim.h"
+#include "spindle.h"
 
 static const char help[] =
     "usage: sinew run LIMB.xml [--duration S] [--dt S] [--out-dt S] [--excitation EXC.csv]\n"
     "                 [--init JOINT=DEG ...] [--out DIR] [--muscles-off] [--no-damping]\n"
     "\n"
     "Simulates the limb (ODE, gravity, joint limits) driven by its Virtual Muscle muscles and\n"
-    "writes DIR/kinematics.csv, DIR/muscles.csv and the same as OpenSim .sto files.\n"
+    "writes DIR/kinematics.csv, DIR/muscles.csv, DIR/afferents.csv, and the first two again as\n"
+    "OpenSim .sto files.\n"
     "  --duration S     simulated time (default: the excitation file's span, else 1 s)\n"
     "  --dt S           step (default 0.001)\n"
     "  --out-dt S       output interval, a multiple of --dt (default: every step)\n"
     "  --excitation F   CSV: t, then one column per muscle with excitation 0..1 (others get 0)\n"
+    "  --fusimotor F    CSV: t, then <muscle>.gamma_dynamic and <muscle>.gamma_static [pps]\n"
+    "                   (muscles without columns keep the limb file's constant drive)\n"
     "  --init J=DEG     initial joint angle (repeatable; default: the model's init values)\n"
     "  --out DIR        output folder (default: out)\n"
     "  --muscles-off    apply no muscle forces (passive mechanics)\n"
@@ -119,6 +123,21 @@ static int excitation_load(excitation* e, const char* path, const limb_model* m,
   return 0;
 }
 
+// every muscle's excitation at time tt, without moving the running segment
+static void excitation_at(const excitation* e, double tt, double* out, int n) {
+  for (int i = 0; i < n; i++) out[i] = 0.0;
+  if (!e->loaded) return;
+  const csv_table* t = &e->t;
+  int r = 0;
+  while (r + 1 < t->nrow && csv_at(t, r + 1, 0) <= tt) r++;
+  for (int c = 1; c < t->ncol; c++) {
+    double v = csv_at(t, r, c);
+    if (r + 1 < t->nrow && tt >= csv_at(t, r, 0))
+      v += (csv_at(t, r + 1, c) - v) * (tt - csv_at(t, r, 0)) / (csv_at(t, r + 1, 0) - csv_at(t, r, 0));
+    out[e->muscle_of_col[c]] = v;
+  }
+}
+
 static void excitation_free(excitation* e) {
   if (e->loaded) csv_free(&e->t);
   free(e->muscle_of_col);
@@ -168,17 +187,85 @@ static double wall(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+// fusimotor columns resolved to (muscle, dynamic or static)
 typedef struct {
-  csv_writer kin_csv, kin_sto, mus_csv, mus_sto;
+  csv_table t;
+  int loaded;
+  int* muscle_of_col;           // muscle of each column, -1 for t                  (ncol)
+  int* is_static;               // 1: gamma_static, 0: gamma_dynamic                (ncol)
+  int row;
+} fusimotor;
+
+static int fusimotor_load(fusimotor* f, const char* path, const limb_model* m, diag* err) {
+  memset(f, 0, sizeof *f);
+  if (csv_load(path, &f->t, err)) return -1;
+  f->loaded = 1;
+  if (csv_col(&f->t, "t") != 0) return diag_set(err, path, 1, "the first column must be 't'");
+  if (csv_check_increasing(&f->t, 0, err)) return -1;
+  f->muscle_of_col = calloc((size_t)f->t.ncol, sizeof(int));
+  f->is_static = calloc((size_t)f->t.ncol, sizeof(int));
+  if (!f->muscle_of_col || !f->is_static) return diag_set(err, path, 0, "out of memory");
+  f->muscle_of_col[0] = -1;
+  for (int c = 1; c < f->t.ncol; c++) {
+    char name[CSV_NAME_MAX];
+    snprintf(name, sizeof name, "%s", f->t.name[c]);
+    char* dot = strrchr(name, '.');
+    if (!dot || (strcmp(dot, ".gamma_dynamic") && strcmp(dot, ".gamma_static")))
+      return diag_set(err, path, 1, "column '%s': expected <muscle>.gamma_dynamic or <muscle>.gamma_static", f->t.name[c]);
+    f->is_static[c] = !strcmp(dot, ".gamma_static");
+    *dot = '\0';
+    int i = limb_muscle(m, name);
+    if (i < 0) return diag_set(err, path, 1, "column '%s': %s has no muscle '%s'", f->t.name[c], m->file, name);
+    f->muscle_of_col[c] = i;
+    if (csv_check_range(&f->t, c, 0.0, 1000.0, err)) return -1;
+  }
+  return 0;
+}
+
+static void fusimotor_free(fusimotor* f) {
+  if (f->loaded) csv_free(&f->t);
+  free(f->muscle_of_col);
+  free(f->is_static);
+}
+
+// the drives at time tt (linear between rows) for the muscles with columns
+static void fusimotor_set(fusimotor* f, double* gamma_dynamic, double* gamma_static, double tt) {
+  if (!f->loaded) return;
+  const csv_table* t = &f->t;
+  while (f->row + 1 < t->nrow && csv_at(t, f->row + 1, 0) <= tt) f->row++;
+  int r = f->row;
+  for (int c = 1; c < t->ncol; c++) {
+    double v = csv_at(t, r, c);
+    if (r + 1 < t->nrow && tt >= csv_at(t, r, 0))
+      v += (csv_at(t, r + 1, c) - v) * (tt - csv_at(t, r, 0)) / (csv_at(t, r + 1, 0) - csv_at(t, r, 0));
+    int i = f->muscle_of_col[c];
+    (f->is_static[c] ? gamma_static : gamma_dynamic)[i] = v;
+  }
+}
+
+static void fusimotor_apply(fusimotor* f, sim* s, const limb_model* m, double tt) {
+  if (!f->loaded) return;
+  const vm_afferents* a = sim_afferents(s);
+  double gd[256], gs[256];
+  for (int i = 0; i < m->nmuscle && i < 256; i++) {
+    gd[i] = a->gamma_dynamic[i];
+    gs[i] = a->gamma_static[i];
+  }
+  fusimotor_set(f, gd, gs, tt);
+  for (int i = 0; i < m->nmuscle && i < 256; i++) sim_set_fusimotor(s, i, gd[i], gs[i]);
+}
+
+typedef struct {
+  csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv;
   int open;
 } outputs;
 
 static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
-                                            "vce_norm", "force", "force_norm", "u_eff", "activation"};
+                                            "vce_norm", "force", "force_norm", "u_eff", "activation",
+                                            "power", "energy"};
 
-static void write_headers(const limb_model* m, outputs* o) {
+static void write_kin_headers(const limb_model* m, outputs* o) {
   csv_writer* kw[2] = {&o->kin_csv, &o->kin_sto};
-  csv_writer* mw[2] = {&o->mus_csv, &o->mus_sto};
   char name[2 * LIMB_NAME_MAX + 16];
   for (int k = 0; k < 2; k++) {
     csv_header(kw[k], k ? "time" : "t");
@@ -189,6 +276,15 @@ static void write_headers(const limb_model* m, outputs* o) {
       csv_header(kw[k], name);
     }
     csv_end_row(kw[k]);
+  }
+}
+
+// muscles.csv (and .sto when open) and afferents.csv
+static void write_muscle_headers(const limb_model* m, outputs* o) {
+  csv_writer* mw[2] = {&o->mus_csv, &o->mus_sto};
+  char name[2 * LIMB_NAME_MAX + 16];
+  for (int k = 0; k < 2; k++) {
+    if (!mw[k]->fp) continue;
     csv_header(mw[k], k ? "time" : "t");
     for (int i = 0; i < m->nmuscle; i++) {
       for (size_t f = 0; f < sizeof muscle_fields / sizeof muscle_fields[0]; f++) {
@@ -202,29 +298,28 @@ static void write_headers(const limb_model* m, outputs* o) {
     }
     csv_end_row(mw[k]);
   }
+  csv_header(&o->aff_csv, "t");
+  static const char* const aff[] = {"ia", "ii", "ib"};
+  for (int i = 0; i < m->nmuscle; i++)
+    for (int f = 0; f < 3; f++) {
+      snprintf(name, sizeof name, "%s.%s", m->muscle_name[i], aff[f]);
+      csv_header(&o->aff_csv, name);
+    }
+  csv_end_row(&o->aff_csv);
 }
 
-static void write_rows(const limb_model* m, const sim* s, const double* exc, double t, double* q, double* qd,
-                       outputs* o) {
-  sim_coords(s, q, qd);
-  csv_writer* kw[2] = {&o->kin_csv, &o->kin_sto};
+static void write_muscle_rows(const limb_model* m, const vm_data* d, const vm_afferents* a, const limb_path* p,
+                              const double* exc, double t, outputs* o) {
   csv_writer* mw[2] = {&o->mus_csv, &o->mus_sto};
-  const vm_data* d = sim_muscles(s);
-  const limb_path* p = sim_path(s);
   const vm_model* vm = m->vm;
   for (int k = 0; k < 2; k++) {
-    csv_value(kw[k], t);
-    for (int j = 0; j < m->njoint; j++) {
-      csv_value(kw[k], q[j]);
-      csv_value(kw[k], qd[j]);
-    }
-    csv_end_row(kw[k]);
+    if (!mw[k]->fp) continue;
     csv_value(mw[k], t);
     for (int i = 0; i < m->nmuscle; i++) {
       double l0 = vm->l0[i], act = 0.0;
       for (int u = vm->unit_adr[i]; u < vm->unit_adr[i] + vm->unit_num[i]; u++) act += d->weight[u] * d->af[u];
       double row[] = {exc[i], p->lmt[i], p->vmt[i], d->lce[i], d->vce[i], d->ace[i], d->lce[i] / l0, d->vce[i] / l0,
-                      d->force[i], d->force[i] / vm->f0[i], d->u_eff[i], act};
+                      d->force[i], d->force[i] / vm->f0[i], d->u_eff[i], act, a->power[i], a->energy[i]};
       for (size_t f = 0; f < sizeof row / sizeof row[0]; f++) csv_value(mw[k], row[f]);
       for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++) {
         double w = 0, af = 0;  // PCSA-weighted mean Af over the type's units
@@ -237,9 +332,32 @@ static void write_rows(const limb_model* m, const sim* s, const double* exc, dou
     }
     csv_end_row(mw[k]);
   }
+  csv_value(&o->aff_csv, t);
+  for (int i = 0; i < m->nmuscle; i++) {
+    csv_value(&o->aff_csv, a->ia[i]);
+    csv_value(&o->aff_csv, a->ii[i]);
+    csv_value(&o->aff_csv, a->ib[i]);
+  }
+  csv_end_row(&o->aff_csv);
+}
+
+static void write_rows(const limb_model* m, const sim* s, const double* exc, double t, double* q, double* qd,
+                       outputs* o) {
+  sim_coords(s, q, qd);
+  csv_writer* kw[2] = {&o->kin_csv, &o->kin_sto};
+  for (int k = 0; k < 2; k++) {
+    csv_value(kw[k], t);
+    for (int j = 0; j < m->njoint; j++) {
+      csv_value(kw[k], q[j]);
+      csv_value(kw[k], qd[j]);
+    }
+    csv_end_row(kw[k]);
+  }
+  write_muscle_rows(m, sim_muscles(s), sim_afferents(s), sim_path(s), exc, t, o);
 }
 
 static void outputs_abort(outputs* o) {
+  csv_writer_abort(&o->aff_csv);
   csv_writer_abort(&o->kin_csv);
   csv_writer_abort(&o->kin_sto);
   csv_writer_abort(&o->mus_csv);
@@ -254,10 +372,11 @@ int cmd_run(int argc, char** argv) {
       {"muscles-off", no_argument, 0, 'M'},    {"no-damping", no_argument, 0, 'N'},
       {"movie", no_argument, 0, 'V'},          {"frames", no_argument, 0, 'F'},
       {"fps", required_argument, 0, 'p'},      {"size", required_argument, 0, 'z'},
-      {"camera", required_argument, 0, 'c'},   {"help", no_argument, 0, 'h'},
+      {"camera", required_argument, 0, 'c'},   {"fusimotor", required_argument, 0, 'g'},
+      {"help", no_argument, 0, 'h'},
       {0, 0, 0, 0}};
   double duration = -1, dt = 1e-3, out_dt = -1;
-  const char *exc_path = NULL, *out_dir = "out";
+  const char *exc_path = NULL, *out_dir = "out", *fus_path = NULL;
   const char* inits[64];
   int ninit = 0, muscles_off = 0, no_damping = 0, want_movie = 0, want_frames = 0, fps = 30, fw = 640, fh = 480;
   const char* camera = NULL;
@@ -287,6 +406,7 @@ int cmd_run(int argc, char** argv) {
       }
       case 'z': if (cli_parse_size(optarg, &fw, &fh)) return EXIT_BAD_INPUT; break;
       case 'c': camera = optarg; break;
+      case 'g': fus_path = optarg; break;
       case 'h': fputs(help, stdout); return 0;
       default: fputs(help, stderr); return EXIT_BAD_INPUT;
     }
@@ -314,6 +434,7 @@ int cmd_run(int argc, char** argv) {
   }
   int status = 0;
   excitation exc = {0};
+  fusimotor fus = {0};
   sim* s = NULL;
   outputs o = {0};
   double* q = calloc((size_t)m->njoint + 1, sizeof *q);
@@ -326,6 +447,11 @@ int cmd_run(int argc, char** argv) {
       goto done;
     }
   if (exc_path && excitation_load(&exc, exc_path, m, &err)) {
+    diag_print(&err);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  if (fus_path && fusimotor_load(&fus, fus_path, m, &err)) {
     diag_print(&err);
     status = EXIT_BAD_INPUT;
     goto done;
@@ -359,13 +485,16 @@ int cmd_run(int argc, char** argv) {
   bad = bad || csv_writer_open_sto(&o.kin_sto, path, "kinematics", nrows, &err);
   snprintf(path, sizeof path, "%s/muscles.sto", out_dir);
   bad = bad || csv_writer_open_sto(&o.mus_sto, path, "muscles", nrows, &err);
+  snprintf(path, sizeof path, "%s/afferents.csv", out_dir);
+  bad = bad || csv_writer_open(&o.aff_csv, path, &err);
   if (bad) {
     diag_print(&err);
     outputs_abort(&o);
     status = EXIT_BAD_INPUT;
     goto done;
   }
-  write_headers(m, &o);
+  write_kin_headers(m, &o);
+  write_muscle_headers(m, &o);
   filming fm = {0};
   render_camera cam;
   if (want_movie && !render_have_ffmpeg()) {
@@ -446,9 +575,15 @@ int cmd_run(int argc, char** argv) {
   int tty = isatty(STDERR_FILENO);
   double w0 = wall(), last_report = w0;
   excitation_apply(&exc, s, m, 0.0, now);
+  if (fus.loaded) {
+    // the spindles start at equilibrium with the drive of the file's first row
+    fusimotor_apply(&fus, s, m, 0.0);
+    sim_reset_afferents(s);
+  }
   write_rows(m, s, now, 0.0, q, qd, &o);
   for (long k = 0; k < nsteps; k++) {
     excitation_apply(&exc, s, m, (double)k * dt, now);
+    fusimotor_apply(&fus, s, m, (double)(k + 1) * dt);
     if (sim_step(s, &err)) {
       if (tty) fputc('\n', stderr);
       diag_print(&err);
@@ -506,7 +641,7 @@ int cmd_run(int argc, char** argv) {
       goto film_done;
     }
   }
-  if (csv_writer_commit(&o.kin_csv, &err) || csv_writer_commit(&o.mus_csv, &err) ||
+  if (csv_writer_commit(&o.kin_csv, &err) || csv_writer_commit(&o.mus_csv, &err) || csv_writer_commit(&o.aff_csv, &err) ||
       csv_writer_commit(&o.kin_sto, &err) || csv_writer_commit(&o.mus_sto, &err)) {
     diag_print(&err);
     outputs_abort(&o);
@@ -531,7 +666,321 @@ done:
   free(qd);
   free(now);
   excitation_free(&exc);
+  fusimotor_free(&fus);
   sim_free(s);
+  limb_free(m);
+  return status;
+}
+
+// ---------------------------------------------------------------------------
+// sinew replay: prescribed joint angles -> paths -> musculotendon dynamics and afferents
+
+static const char replay_help[] =
+    "usage: sinew replay LIMB.xml --kinematics JOINTS.csv [--excitation EXC.csv] [--fusimotor F.csv]\n"
+    "                    [--dt S] [--out-dt S] [--out DIR]\n"
+    "\n"
+    "JOINTS.csv: t [s], then one column per joint [deg, the model's named coordinates],\n"
+    "linearly interpolated. sinew computes every path's length and velocity from them, runs each\n"
+    "muscle's musculotendon dynamics with the given excitations (0 when none) and its spindle and\n"
+    "tendon organ, and writes DIR/muscles.csv, DIR/afferents.csv and DIR/fascicles.png\n"
+    "(path and fascicle lengths of sol and mg, or of the first two muscles, with Ia below).\n";
+
+typedef struct {
+  double* t;
+  double* v[6];                 // lmt, lce of two muscles [mm]; Ia of both [pps]
+  long n, cap;
+} trace;
+
+static int trace_push(trace* tr, double t, const double* v) {
+  if (tr->n == tr->cap) {
+    long cap = tr->cap ? 2 * tr->cap : 1024;
+    double* nt = realloc(tr->t, sizeof(double) * (size_t)cap);
+    if (!nt) return -1;
+    tr->t = nt;
+    for (int k = 0; k < 6; k++) {
+      double* nv = realloc(tr->v[k], sizeof(double) * (size_t)cap);
+      if (!nv) return -1;
+      tr->v[k] = nv;
+    }
+    tr->cap = cap;
+  }
+  tr->t[tr->n] = t;
+  for (int k = 0; k < 6; k++) tr->v[k][tr->n] = v[k];
+  tr->n++;
+  return 0;
+}
+
+static void trace_free(trace* tr) {
+  free(tr->t);
+  for (int k = 0; k < 6; k++) free(tr->v[k]);
+}
+
+int cmd_replay(int argc, char** argv) {
+  static const struct option opts[] = {
+      {"kinematics", required_argument, 0, 'k'}, {"excitation", required_argument, 0, 'e'},
+      {"fusimotor", required_argument, 0, 'g'},  {"dt", required_argument, 0, 't'},
+      {"out-dt", required_argument, 0, 'o'},     {"out", required_argument, 0, 'O'},
+      {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
+  const char *kin_path = NULL, *exc_path = NULL, *fus_path = NULL, *out_dir = "out";
+  double dt = 1e-3, out_dt = -1;
+  optind = 1;
+  int c;
+  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    switch (c) {
+      case 'k': kin_path = optarg; break;
+      case 'e': exc_path = optarg; break;
+      case 'g': fus_path = optarg; break;
+      case 't': if (cli_positive("--dt", optarg, &dt)) return EXIT_BAD_INPUT; break;
+      case 'o': if (cli_positive("--out-dt", optarg, &out_dt)) return EXIT_BAD_INPUT; break;
+      case 'O': out_dir = optarg; break;
+      case 'h': fputs(replay_help, stdout); return 0;
+      default: fputs(replay_help, stderr); return EXIT_BAD_INPUT;
+    }
+  }
+  if (optind != argc - 1 || !kin_path) {
+    fputs(!kin_path ? "sinew replay: missing --kinematics\n" : "sinew replay: give one LIMB.xml\n", stderr);
+    fputs(replay_help, stderr);
+    return EXIT_BAD_INPUT;
+  }
+  if (out_dt < 0) out_dt = dt;
+  long out_every = lround(out_dt / dt);
+  if (dt > 0.01 || out_every < 1 || fabs((double)out_every * dt - out_dt) > 1e-9 * out_dt) {
+    fputs("sinew replay: --dt must be at most 0.01 s and --out-dt a whole multiple of it\n", stderr);
+    return EXIT_BAD_INPUT;
+  }
+  diag err = {0};
+  limb_model* m = limb_load(argv[optind], &err);
+  if (!m) {
+    diag_print(&err);
+    return EXIT_BAD_INPUT;
+  }
+  int status = 0;
+  csv_table kt;
+  int kin_loaded = 0;
+  excitation exc = {0};
+  fusimotor fus = {0};
+  outputs o = {0};
+  trace tr = {0};
+  vm_data* d = NULL;
+  vm_afferents* aff = NULL;
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  int* col_of_joint = calloc((size_t)m->njoint + 1, sizeof(int));
+  double* q = calloc((size_t)m->njoint + 1, sizeof(double));
+  double* qd = calloc((size_t)m->njoint + 1, sizeof(double));
+  double* now = calloc((size_t)m->nmuscle + 1, sizeof(double));
+  // the joint table: t first, one column per joint (each present once), angles in range
+  if (csv_load(kin_path, &kt, &err)) {
+    status = EXIT_BAD_INPUT;
+    goto fail;
+  }
+  kin_loaded = 1;
+  if (csv_col(&kt, "t") != 0) {
+    status = EXIT_BAD_INPUT;
+    diag_set(&err, kin_path, 1, "%s column 't' (it must come first)", csv_col(&kt, "t") < 0 ? "missing" : "misplaced");
+    goto fail;
+  }
+  for (int cc = 1; cc < kt.ncol; cc++)
+    if (limb_joint(m, kt.name[cc]) < 0) {
+      status = EXIT_BAD_INPUT;
+      diag_set(&err, kin_path, 1, "column '%s': %s has no joint of that name", kt.name[cc], m->file);
+      goto fail;
+    }
+  for (int j = 0; j < m->njoint; j++) {
+    col_of_joint[j] = csv_col(&kt, m->joint_name[j]);
+    if (col_of_joint[j] < 0) {
+      status = EXIT_BAD_INPUT;
+      diag_set(&err, kin_path, 1, "missing column '%s' (every joint needs one)", m->joint_name[j]);
+      goto fail;
+    }
+    if (csv_check_range(&kt, col_of_joint[j], m->joint_lo[j] / CLI_DEG - 1e-9, m->joint_hi[j] / CLI_DEG + 1e-9, &err)) {
+      status = EXIT_BAD_INPUT;
+      snprintf(err.msg + strlen(err.msg), sizeof err.msg - strlen(err.msg), " (the joint's range, deg)");
+      goto fail;
+    }
+  }
+  if (csv_check_increasing(&kt, 0, &err) || (exc_path && excitation_load(&exc, exc_path, m, &err)) ||
+      (fus_path && fusimotor_load(&fus, fus_path, m, &err))) {
+    status = EXIT_BAD_INPUT;
+    goto fail;
+  }
+  if (kt.nrow < 2) {
+    status = EXIT_BAD_INPUT;
+    diag_set(&err, kin_path, kt.line[0], "a replay needs at least two rows");
+    goto fail;
+  }
+  if (mkdir_p(out_dir) != 0) {
+    status = EXIT_BAD_INPUT;
+    diag_set(&err, out_dir, 0, "cannot create the output folder: %s", strerror(errno));
+    goto fail;
+  }
+  d = vm_data_new(m->vm);
+  aff = vm_afferents_new(m->vm);
+  if (!d || !aff || !k || !p || !col_of_joint || !q || !qd || !now) {
+    status = EXIT_RUN_FAILED;
+    diag_set(&err, "", 0, "out of memory");
+    goto fail;
+  }
+  // the two muscles of the plot
+  int pm[2] = {limb_muscle(m, "sol"), limb_muscle(m, "mg")};
+  if (pm[0] < 0 || pm[1] < 0) {
+    pm[0] = 0;
+    pm[1] = m->nmuscle > 1 ? 1 : 0;
+  }
+  const double t0 = csv_at(&kt, 0, 0), t_end = csv_at(&kt, kt.nrow - 1, 0);
+  long nsteps = lround((t_end - t0) / dt);
+  int row = 0;
+  // joint angles and rates over the step starting at tt
+#define JOINTS_AT(tt)                                                                                 \
+  do {                                                                                                \
+    while (row + 2 < kt.nrow && csv_at(&kt, row + 1, 0) <= (tt) + 1e-12) row++;                        \
+    double ta = csv_at(&kt, row, 0), tb = csv_at(&kt, row + 1, 0);                                    \
+    for (int j = 0; j < m->njoint; j++) {                                                             \
+      double a = csv_at(&kt, row, col_of_joint[j]) * CLI_DEG, b = csv_at(&kt, row + 1, col_of_joint[j]) * CLI_DEG; \
+      qd[j] = (b - a) / (tb - ta);                                                                    \
+      q[j] = a + qd[j] * ((tt) - ta);                                                                 \
+    }                                                                                                 \
+  } while (0)
+  JOINTS_AT(t0);
+  limb_forward(m, q, qd, k);
+  limb_path_eval(m, k, p);
+  for (int i = 0; i < m->nmuscle; i++) {
+    d->lmt[i] = p->lmt[i];
+    if (vm_equilibrate(m->vm, d, i)) {
+      status = EXIT_RUN_FAILED;
+      diag_set(&err, kin_path, kt.line[0], "t=%g s: muscle '%s': path length %.6g m has no passive equilibrium", t0,
+               m->muscle_name[i], p->lmt[i]);
+      goto fail;
+    }
+    aff->gamma_dynamic[i] = m->gamma_dynamic[i];
+    aff->gamma_static[i] = m->gamma_static[i];
+  }
+  fusimotor_set(&fus, aff->gamma_dynamic, aff->gamma_static, t0);
+  vm_afferents_init(aff, m->vm, d);
+  char path[1100];
+  snprintf(path, sizeof path, "%s/muscles.csv", out_dir);
+  int bad = csv_writer_open(&o.mus_csv, path, &err);
+  snprintf(path, sizeof path, "%s/afferents.csv", out_dir);
+  bad = bad || csv_writer_open(&o.aff_csv, path, &err);
+  if (bad) {
+    status = EXIT_BAD_INPUT;
+    goto fail;
+  }
+  write_muscle_headers(m, &o);
+  double rigid_max[2] = {0, 0}, rigid_sum[2] = {0, 0};
+  long rigid_n = 0;
+  for (long s = 0; s <= nsteps; s++) {
+    double tt = t0 + (double)s * dt;
+    if (s % out_every == 0) {
+      excitation_at(&exc, tt, now, m->nmuscle);  // at the row's own time
+      write_muscle_rows(m, d, aff, p, now, tt, &o);
+      double v[6];
+      for (int c2 = 0; c2 < 2; c2++) {
+        int i = pm[c2];
+        v[2 * c2] = 1e3 * p->lmt[i];
+        v[2 * c2 + 1] = 1e3 * d->lce[i];
+        v[4 + c2] = aff->ia[i];
+        // the fascicle a rigid tendon would give: the path less the tendon at L0T
+        double rigid = (p->lmt[i] - m->vm->l0t[i]) / m->vm->cos_penn[i];
+        double diff = fabs(d->lce[i] - rigid);
+        rigid_max[c2] = fmax(rigid_max[c2], diff);
+        rigid_sum[c2] += diff;
+      }
+      rigid_n++;
+      if (trace_push(&tr, tt, v)) {
+        status = EXIT_RUN_FAILED;
+        diag_set(&err, "", 0, "out of memory");
+        goto fail;
+      }
+    }
+    if (s == nsteps) break;
+    JOINTS_AT(tt);
+    limb_forward(m, q, qd, k);
+    limb_path_eval(m, k, p);
+    for (int i = 0; i < m->nmuscle; i++) {
+      d->lmt[i] = p->lmt[i];
+      d->vmt[i] = p->vmt[i];
+      d->excitation[i] = 0.0;
+      d->excitation_rate[i] = 0.0;
+    }
+    if (exc.loaded) {
+      // value and rate over the step, as sinew run gives them
+      const csv_table* et = &exc.t;
+      while (exc.row + 1 < et->nrow && csv_at(et, exc.row + 1, 0) <= tt) exc.row++;
+      int r = exc.row;
+      for (int cc = 1; cc < et->ncol; cc++) {
+        double v0 = csv_at(et, r, cc), slope = 0.0, v = v0;
+        if (r + 1 < et->nrow && tt >= csv_at(et, r, 0)) {
+          slope = (csv_at(et, r + 1, cc) - v0) / (csv_at(et, r + 1, 0) - csv_at(et, r, 0));
+          v = v0 + slope * (tt - csv_at(et, r, 0));
+        }
+        d->excitation[exc.muscle_of_col[cc]] = v;
+        d->excitation_rate[exc.muscle_of_col[cc]] = slope;
+      }
+    }
+    fusimotor_set(&fus, aff->gamma_dynamic, aff->gamma_static, tt + dt);
+    int fail_i = vm_step(m->vm, d, dt);
+    if (fail_i) {
+      int i = fail_i - 1;
+      status = EXIT_RUN_FAILED;
+      diag_set(&err, kin_path, kt.line[row], "t=%.6g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m",
+               tt + dt, m->muscle_name[i], d->lce[i] / m->vm->l0[i], p->lmt[i]);
+      goto fail;
+    }
+    vm_afferents_step(aff, m->vm, d, dt);
+  }
+  if (csv_writer_commit(&o.mus_csv, &err) || csv_writer_commit(&o.aff_csv, &err)) {
+    status = EXIT_RUN_FAILED;
+    goto fail;
+  }
+  {
+    // the plot: path and fascicle lengths [mm] of the two muscles, Ia below
+    char la[2][96], lb[2][96], lc[2][96];
+    plot_series top[4], low[2];
+    static const uint8_t col[2][3] = {{30, 90, 200}, {230, 110, 20}};
+    for (int c2 = 0; c2 < 2; c2++) {
+      snprintf(la[c2], sizeof la[c2], "%s path", m->muscle_name[pm[c2]]);
+      snprintf(lb[c2], sizeof lb[c2], "%s fascicle", m->muscle_name[pm[c2]]);
+      snprintf(lc[c2], sizeof lc[c2], "%s Ia", m->muscle_name[pm[c2]]);
+      top[2 * c2] = (plot_series){tr.t, tr.v[2 * c2], (int)tr.n, {col[c2][0], col[c2][1], col[c2][2]}, 1, la[c2]};
+      top[2 * c2 + 1] = (plot_series){tr.t, tr.v[2 * c2 + 1], (int)tr.n, {col[c2][0], col[c2][1], col[c2][2]}, 3, lb[c2]};
+      low[c2] = (plot_series){tr.t, tr.v[4 + c2], (int)tr.n, {col[c2][0], col[c2][1], col[c2][2]}, 2, lc[c2]};
+    }
+    const plot_series* panels[2] = {top, low};
+    const int counts[2] = {4, 2};
+    const char* ylab[2] = {"length (mm)", "Ia (pps)"};
+    snprintf(path, sizeof path, "%s/fascicles.png", out_dir);
+    if (plot_write_png(path, 900, 640, 2, panels, counts, ylab, "t (s)", &err)) {
+      status = EXIT_RUN_FAILED;
+      goto fail;
+    }
+  }
+  for (int c2 = 0; c2 < 2; c2++) {
+    int i = pm[c2];
+    fprintf(stderr, "sinew replay: %s: fascicle vs rigid tendon (lmt - l0t): mean |diff| %.2f mm, max %.2f mm (%.1f %% of L0)\n",
+            m->muscle_name[i], 1e3 * rigid_sum[c2] / (double)rigid_n, 1e3 * rigid_max[c2], 100 * rigid_max[c2] / m->vm->l0[i]);
+  }
+  fprintf(stderr, "sinew replay: %s: %.4g s replayed, %d muscles -> %s/ (muscles.csv, afferents.csv, fascicles.png)\n", m->name,
+          t_end - t0, m->nmuscle, out_dir);
+  goto done_replay;
+fail:
+  diag_print(&err);
+  csv_writer_abort(&o.mus_csv);
+  csv_writer_abort(&o.aff_csv);
+done_replay:
+#undef JOINTS_AT
+  trace_free(&tr);
+  if (kin_loaded) csv_free(&kt);
+  excitation_free(&exc);
+  fusimotor_free(&fus);
+  vm_data_free(d);
+  vm_afferents_free(aff);
+  limb_kin_free(k);
+  limb_path_free(p);
+  free(col_of_joint);
+  free(q);
+  free(qd);
+  free(now);
   limb_free(m);
   return status;
 }

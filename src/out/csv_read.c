@@ -82,7 +82,8 @@ int csv_load(const char* path, csv_table* t, diag* err) {
       char* end = NULL;
       errno = 0;
       double x = strtod(field, &end);
-      if (!*field || *end != '\0' || errno == ERANGE || !isfinite(x)) {
+      // an underflow (ERANGE with a tiny result) is a number; an overflow is not finite
+      if (!*field || *end != '\0' || !isfinite(x)) {
         rc = diag_set(err, path, lineno, "column '%s': '%s' is not a finite number", t->name[k], field);
         break;
       }

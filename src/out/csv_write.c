@@ -1,5 +1,6 @@
 // csv_write.c - result files, written to a temporary name and renamed when complete.
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,6 +58,7 @@ void csv_header(csv_writer* w, const char* name) {
 void csv_value(csv_writer* w, double x) {
   // 10 significant digits: more than any quantity here is known to, and byte-stable
   if (w->col) fputc(w->sep, w->fp);
+  if (fabs(x) < 1e-200) x = 0.0;  // subnormal leftovers (a slack tendon's force) print as 0
   fprintf(w->fp, "%.10g", x);
   w->col++;
 }

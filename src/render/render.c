@@ -444,31 +444,6 @@ static void draw_muscles(render* r, const render_scene* sc) {
   }
 }
 
-// a 5x7 bitmap font for the time stamp: digits, '.', ' ', 't', '=', 's', '-'
-static const uint8_t font[][7] = {
-    {14, 17, 19, 21, 25, 17, 14}, {4, 12, 4, 4, 4, 4, 14},    {14, 17, 1, 2, 4, 8, 31},  {31, 2, 4, 2, 1, 17, 14},
-    {2, 6, 10, 18, 31, 2, 2},     {31, 16, 30, 1, 1, 17, 14}, {6, 8, 16, 30, 17, 17, 14}, {31, 1, 2, 4, 8, 8, 8},
-    {14, 17, 17, 14, 17, 17, 14}, {14, 17, 17, 15, 1, 2, 12}, {0, 0, 0, 0, 0, 12, 12},    {0, 0, 0, 0, 0, 0, 0},
-    {8, 8, 28, 8, 8, 9, 6},       {0, 0, 31, 0, 31, 0, 0},    {0, 0, 15, 16, 14, 1, 30},  {0, 0, 0, 31, 0, 0, 0}};
-
-static void stamp(render* r, const char* text, int x0, int y0, int scale) {
-  for (const char* c = text; *c; c++, x0 += 6 * scale) {
-    int g = *c >= '0' && *c <= '9' ? *c - '0' : *c == '.' ? 10 : *c == 't' ? 12 : *c == '=' ? 13 : *c == 's' ? 14 : *c == '-' ? 15 : 11;
-    for (int row = 0; row < 7; row++)
-      for (int col = 0; col < 5; col++) {
-        if (!(font[g][row] & (16 >> col))) continue;
-        for (int dy = 0; dy < scale; dy++)
-          for (int dx = 0; dx < scale; dx++) {
-            int x = x0 + col * scale + dx, y = y0 + row * scale + dy;
-            if (x < 0 || y < 0 || x >= r->w || y >= r->h) continue;
-            uint8_t* p = &r->pixels[4 * ((size_t)y * r->w + x)];
-            p[0] = p[1] = p[2] = 30;
-            p[3] = 255;
-          }
-      }
-  }
-}
-
 const uint8_t* render_frame(render* r, const render_scene* sc) {
   OSMesaMakeCurrent(r->ctx, r->pixels, GL_UNSIGNED_BYTE, r->w, r->h);
   glViewport(0, 0, r->w, r->h);
@@ -530,7 +505,8 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
     char text[32];
     snprintf(text, sizeof text, "t = %.3f s", sc->time);
     int scale = r->h >= 360 ? 2 : 1;
-    stamp(r, text, 8 * scale, 8 * scale, scale);
+    static const uint8_t ink[3] = {30, 30, 30};
+    render_text(r->pixels, r->w, r->h, 8 * scale, 8 * scale, scale, text, ink);
   }
   return r->pixels;
 }

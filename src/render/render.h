@@ -46,6 +46,25 @@ void render_project(const render* r, const double* world, double* px, double* py
 // The colour map of activation: perceptually ordered, dark blue at 0 to bright red at 1.
 void render_activation_colour(double a, float* rgb);
 
+// Draw text (digits, . - = ( ) /, and the letters a c e f g h i l m n o p r s t u I L T) into
+// RGBA pixels at (x0, y0), top-left, glyphs 5x7 times scale.
+void render_text(uint8_t* rgba, int w, int h, int x0, int y0, int scale, const char* text, const uint8_t* rgb);
+
+// A line plot: panels of series against time, drawn into RGBA and written as PNG.
+typedef struct plot_series {
+  const double* t;              // (n)
+  const double* y;              // (n)
+  int n;
+  uint8_t rgb[3];
+  int width;                    // line width [px]
+  const char* label;
+} plot_series;
+
+// Draw npanel panels stacked top to bottom (series[p] with nseries[p] each, y label ylabel[p])
+// over the time range of the data, with axes and tick labels; write to path (atomic).
+int plot_write_png(const char* path, int w, int h, int npanel, const plot_series* const* series, const int* nseries,
+                   const char* const* ylabel, const char* xlabel, diag* err);
+
 // Write RGBA pixels as PNG (zlib level 1, no row filter: the encoder dominates a frame, and
 // level 1 keeps it fast). Written to path.tmp and renamed. Return 0, or -1 with err.
 int render_write_png(const char* path, const uint8_t* rgba, int width, int height, diag* err);

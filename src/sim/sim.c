@@ -268,6 +268,10 @@ void sim_coords(const sim* s, double* q, double* qd) {
 const vm_data* sim_muscles(const sim* s) { return s->vm; }
 const vm_afferents* sim_afferents(const sim* s) { return s->aff; }
 
+void sim_reset_afferents(sim* s) {
+  if (s->aff) vm_afferents_init(s->aff, s->m->vm, s->vm);
+}
+
 void sim_set_fusimotor(sim* s, int i, double gamma_dynamic, double gamma_static) {
   s->aff->gamma_dynamic[i] = gamma_dynamic;
   s->aff->gamma_static[i] = gamma_static;

@@ -26,6 +26,8 @@ struct vm_afferents;
 
 // Set muscle i's fusimotor drive [pps] for the next step (the limb file's values at start).
 void sim_set_fusimotor(sim* s, int i, double gamma_dynamic, double gamma_static);
+// Put the spindles at static equilibrium for the current drives (after setting them at t = 0).
+void sim_reset_afferents(sim* s);
 // Spindle Ia, II, tendon organ Ib, energy rate and energy of every muscle, this instant.
 const struct vm_afferents* sim_afferents(const sim* s);
 

@@ -104,7 +104,7 @@ typedef struct vm_model {
   double* lmax;                 // L_max [L0]: passive fascicle at lmt_max, VMref §4 (nmuscle)
   double* m_eff;                // lumped fascicle mass, half the muscle [kg], §6   (nmuscle)
   double* lmt_min;              // path length with passive fascicle at 0.5 L0 [m]  (nmuscle)
-  double* l_limit;              // longest valid fascicle [L0]: n_f > 0 for all types (nmuscle)
+  double* l_limit;              // longest fascicle before a runaway is reported [L0] (nmuscle)
   int*    group_adr;            // first fibre group of each muscle                 (nmuscle)
   int*    group_num;            //                                                  (nmuscle)
   int*    unit_adr;             // first motor unit of each muscle                  (nmuscle)

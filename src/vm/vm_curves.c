@@ -59,7 +59,7 @@ double vm_fv(const vm_fibre_type* t, double L, double V) {
 
 // activation-frequency, VMref §3: 1 - exp(-(Y S f_eff / (a_f n_f))^n_f), n_f = n_f0 + n_f1 (1/L - 1)
 double vm_af(const vm_fibre_type* t, double f_eff, double L, double Y, double S) {
-  double nf = t->nf0 + t->nf1 * (1.0 / L - 1.0);
+  double nf = vm_nf(t->nf0, t->nf1, 1.0 / L);
   double x = Y * S * f_eff / (t->af * nf);
   if (x <= 0.0) return 0.0;
   return 1.0 - exp(-pow(x, nf));

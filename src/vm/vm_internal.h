@@ -29,6 +29,15 @@ static inline double vm_sigmoid(double x) {
 #define VM_SAG_SWITCH 0.1            // VMref §3: f_eff at which a_S switches [f0.5]
 #define VM_L_MIN 0.3                 // shortest fascicle before a run is called runaway [L0]
 #define VM_L_FLOOR 0.4               // a fascicle on a slack tendon is held here [L0]
+#define VM_L_MAX 2.5                 // longest fascicle before a run is called runaway [L0]
+// n_f = n_f0 + n_f1 (1/L - 1) turns negative past L = n_f1/(n_f1 - n_f0) (1.72 L0 for slow
+// fibres, VMref §3); it is floored here so that Af stays defined on such stretched fibres,
+// where FL (below 1e-3 beyond 1.7 L0) leaves the active force negligible anyway
+#define VM_NF_FLOOR 0.05
+static inline double vm_nf(double nf0, double nf1, double inv_L) {
+  double nf = nf0 + nf1 * (inv_L - 1.0);
+  return nf > VM_NF_FLOOR ? nf : VM_NF_FLOOR;
+}
 #define VM_DENSITY 1060.0            // muscle density [kg/m^3], VMref §7
 #define VM_SPECIFIC_TENSION 31.8e4   // [N/m^2] = 31.8 N/cm^2, VMref §7 (Scott 1996, Brown 1998)
 

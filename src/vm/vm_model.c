@@ -65,7 +65,7 @@ static int check_spec(const vm_fibre_type* types, int ntype, const vm_passive* p
     return fail(err, i, -1, "recruitment", "recruitment must be continuous, discrete or fes");
   if (s->ngroup < 1 || s->ngroup > VM_MAX_GROUPS)
     return fail(err, i, -1, "fibers", "a muscle needs 1 to %d <fibers> elements, got %d", VM_MAX_GROUPS, s->ngroup);
-  double sum = 0.0, l_limit = INFINITY;
+  double sum = 0.0;
   for (int g = 0; g < s->ngroup; g++) {
     const vm_group_spec* gs = &s->group[g];
     if (gs->type < 0 || gs->type >= ntype) return fail(err, i, g, "type", "unknown fibre type index %d", gs->type);
@@ -84,16 +84,13 @@ static int check_spec(const vm_fibre_type* types, int ntype, const vm_passive* p
     }
     if (gs->threshold >= 0 && !in_range(gs->threshold, 0, 0.999))
       return fail(err, i, g, "threshold", "threshold must be in [0, 1), got %g", gs->threshold);
-    const vm_fibre_type* t = &types[gs->type];
-    if (t->nf1 > t->nf0) l_limit = fmin(l_limit, t->nf1 / (t->nf1 - t->nf0));
   }
   if (fabs(sum - 1.0) > 1e-6) return fail(err, i, -1, "fraction", "fibre fractions must add up to 1, got %.9g", sum);
   if (!in_range(s->lmt_max, 1e-4, 10)) return fail(err, i, -1, "lmt_max", "lmt_max must be in (0, 10] m, got %g", s->lmt_max);
   double lmax = vm_lmax(p, s->l0 * cos(s->pennation), s->l0t, s->lmt_max);
-  if (!(lmax >= 0.6 && lmax < fmin(l_limit, 2.0) * 0.98))
-    return fail(err, i, -1, "lmt_max",
-                "lmt_max %g m gives L_max = %.4g L0 (VMref §4); it must be in [0.6, %.3g)", s->lmt_max, lmax,
-                fmin(l_limit, 2.0) * 0.98);
+  if (!(lmax >= 0.6 && lmax < 0.96 * VM_L_MAX))
+    return fail(err, i, -1, "lmt_max", "lmt_max %g m gives L_max = %.4g L0 (VMref §4); it must be in [0.6, %.3g)",
+                s->lmt_max, lmax, 0.96 * VM_L_MAX);
   return 0;
 }
 
@@ -227,12 +224,7 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
     // VMref §6: one lumped mass, half the muscle (VM3-CSB, VM4-C "Mass/2000")
     m->m_eff[i] = 0.5 * s->mass;
     m->lmax[i] = vm_lmax(passive, s->l0 * m->cos_penn[i], s->l0t, s->lmt_max);
-    double l_limit = 2.0;
-    for (int g = 0; g < s->ngroup; g++) {
-      const vm_fibre_type* t = &types[s->group[g].type];
-      if (t->nf1 > t->nf0) l_limit = fmin(l_limit, t->nf1 / (t->nf1 - t->nf0));
-    }
-    m->l_limit[i] = 0.99 * l_limit;  // n_f must stay > 0 (VMref §3)
+    m->l_limit[i] = VM_L_MAX;
     m->group_adr[i] = gi;
     m->group_num[i] = s->ngroup;
     m->unit_adr[i] = ui;

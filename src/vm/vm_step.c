@@ -345,8 +345,8 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
     const vm_fibre_type* t = g->t = &m->type[m->group_type[m->group_adr[i] + k]];
     g->tf_rise_L = t->tf1 * L_mid * L_mid;
     g->inv_L = 1.0 / L_mid;
-    g->nf = t->nf0 + t->nf1 * (g->inv_L - 1.0);
-    g->nf_L = -t->nf1 * g->inv_L * g->inv_L;
+    g->nf = vm_nf(t->nf0, t->nf1, g->inv_L);
+    g->nf_L = g->nf > VM_NF_FLOOR ? -t->nf1 * g->inv_L * g->inv_L : 0.0;
     g->inv_af_nf = 1.0 / (t->af * g->nf);
     // VMref §3: steady yield 1 - c_Y (1 - exp(-|V|/V_Y)), reached with T_Y
     g->y_target = t->cy != 0.0 ? 1.0 - t->cy * (1.0 - vm_exp(-fabs(V_mid) / t->vy)) : 1.0;
