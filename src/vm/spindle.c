@@ -218,13 +218,11 @@ void vm_energy_rate_per_kg(const vm_fibre_type* t, double af, double fl, double 
 }
 
 double vm_energy_rate(const vm_model* m, const vm_data* d, int i) {
-  double L = d->lce[i] / m->l0[i], V = d->vce[i] / m->l0[i], rate = 0.0;
+  double V = d->vce[i] / m->l0[i], rate = 0.0;
   for (int g = m->group_adr[i]; g < m->group_adr[i] + m->group_num[i]; g++) {
     const vm_fibre_type* t = &m->type[m->group_type[g]];
     if (t->e4 <= 0.0) continue;
-    // FL, VMref §4, with the step's own fast exp/log
-    double sfl = (vm_exp(t->beta * vm_log(L)) - 1.0) / t->omega;
-    double fl = sfl != 0.0 ? vm_exp(-vm_exp(t->rho * vm_log(fabs(sfl)))) : 1.0;
+    double fl = d->group_fl_[g];  // FL as the last vm_step had it (VMref §4)
     for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++) {
       double init, total;
       vm_energy_rate_per_kg(t, d->af[u], fl, V, &init, &total);

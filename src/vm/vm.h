@@ -178,6 +178,7 @@ typedef struct vm_data {
   double* af_start_;            // scratch: Af at the step start [-]
   double* af_rate_;             // dAf/dt over the last step [1/s], predicts Af for T_f
   double* weight_start_;        // scratch: force weight at the step start [-]
+  double* group_fl_;            // FL of each fibre group at the last step's mid-point (ngroup)
   void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles

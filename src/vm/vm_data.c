@@ -6,8 +6,8 @@
 #include "vm_internal.h"
 
 vm_data* vm_data_new(const vm_model* m) {
-  size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit;
-  size_t ints = 2 * nm, doubles = 11 * nm + 11 * nu;
+  size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit, ng = (size_t)m->ngroup;
+  size_t ints = 2 * nm, doubles = 11 * nm + 11 * nu + ng;
   vm_data* d = calloc(1, sizeof *d);
   void* buf = calloc(1, doubles * sizeof(double) + ints * sizeof(int));
   void* scratch = calloc(nm, vm_step_scratch_size());
@@ -42,9 +42,11 @@ vm_data* vm_data_new(const vm_model* m) {
   d->af_start_ = p; p += nu;
   d->af_rate_ = p; p += nu;
   d->weight_start_ = p; p += nu;
+  d->group_fl_ = p; p += ng;
   int* q = (int*)p;
   d->drive = q; q += nm;
   d->clamped = q;
+  for (int g = 0; g < m->ngroup; g++) d->group_fl_[g] = 1.0;  // FL(L0)
   for (int i = 0; i < m->nmuscle; i++) {
     d->lce[i] = m->l0[i];
     d->lmt[i] = vm_passive_lmt(m, i, m->l0[i]);

@@ -354,6 +354,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
     g->has_sag = t->as1 != 1.0 || t->as2 != 1.0;
     g->s_decay = g->has_sag ? vm_exp(-h / t->ts) : 1.0;
     fl_and_slope(t, L_mid, lnL, &g->fl, &g->fl_L);
+    d->group_fl_[m->group_adr[i] + k] = g->fl;  // for the energetics, at no extra cost
     g->A = g->A_t = g->A_tt = g->A_L = 0.0;
   }
   // passive elements about mid-step length (VMref §4)
