@@ -25,7 +25,7 @@ static const char usage[] =
     "        the Mileusnic 2006 spindle (Ia, II) driven by a fascicle-length table\n"
     "  still LIMB.xml [--set J=DEG ...] [--camera NAME] [--size WxH] --out FILE.png\n"
     "        render one pose off-screen to PNG\n"
-    "  bench [muscle|arm|cat|render]\n"
+    "  bench [muscle|arm|cat|render|spindle]\n"
     "        measure throughput; prints lines 'name value unit'\n"
     "\n"
     "Run 'sinew <command> --help' for a command's options. Exit status: 0 ok, 1 the run\n"
