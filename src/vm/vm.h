@@ -179,6 +179,9 @@ typedef struct vm_data {
   double* af_rate_;             // dAf/dt over the last step [1/s], predicts Af for T_f
   double* weight_start_;        // scratch: force weight at the step start [-]
   double* group_fl_;            // FL of each fibre group at the last step's mid-point (ngroup)
+  double* decay_h_;             // scratch per fibre type: the step the decays are for    (ntype)
+  double* decay_y_;             //   exp(-h/T_Y)                                          (ntype)
+  double* decay_s_;             //   exp(-h/T_S)                                          (ntype)
   void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles

@@ -350,9 +350,16 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
     g->inv_af_nf = 1.0 / (t->af * g->nf);
     // VMref §3: steady yield 1 - c_Y (1 - exp(-|V|/V_Y)), reached with T_Y
     g->y_target = t->cy != 0.0 ? 1.0 - t->cy * (1.0 - vm_exp(-fabs(V_mid) / t->vy)) : 1.0;
-    g->y_decay = t->cy != 0.0 ? vm_exp(-h / t->ty) : 1.0;
+    // the decays over a step depend on h alone: computed once per fibre type and step size
+    int ti = m->group_type[m->group_adr[i] + k];
+    if (d->decay_h_[ti] != h) {
+      d->decay_h_[ti] = h;
+      d->decay_y_[ti] = t->cy != 0.0 ? vm_exp(-h / t->ty) : 1.0;
+      d->decay_s_[ti] = (t->as1 != 1.0 || t->as2 != 1.0) ? vm_exp(-h / t->ts) : 1.0;
+    }
+    g->y_decay = d->decay_y_[ti];
     g->has_sag = t->as1 != 1.0 || t->as2 != 1.0;
-    g->s_decay = g->has_sag ? vm_exp(-h / t->ts) : 1.0;
+    g->s_decay = d->decay_s_[ti];
     fl_and_slope(t, L_mid, lnL, &g->fl, &g->fl_L);
     d->group_fl_[m->group_adr[i] + k] = g->fl;  // for the energetics, at no extra cost
     g->A = g->A_t = g->A_tt = g->A_L = 0.0;
