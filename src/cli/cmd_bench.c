@@ -88,6 +88,34 @@ static void cyclic_excitation(sim* s, const limb_model* m, double t) {
 
 // simulated seconds per wall second for a limb at dt = 1 ms, no output; and the split of a
 // step's time between the muscle core, the paths and the rest (ODE, force application)
+static double limb_rate(const limb_model* m, int afferents, int* failed) {
+  diag err;
+  sim_options opt = {.dt = 1e-3, .no_afferents = !afferents};
+  sim* s = sim_new(m, NULL, &opt, &err);
+  if (!s) {
+    diag_print(&err);
+    *failed = 1;
+    return NAN;
+  }
+  const long n = 20000;
+  double best = INFINITY;
+  for (int rep = 0; rep < 3; rep++) {
+    double t0 = now();
+    for (long k = 0; k < n; k++) {
+      cyclic_excitation(s, m, (double)(rep * n + k) * 1e-3);
+      if (sim_step(s, &err)) {
+        diag_print(&err);
+        *failed = 1;
+        sim_free(s);
+        return NAN;
+      }
+    }
+    best = fmin(best, (now() - t0) / (double)n);
+  }
+  sim_free(s);
+  return best;
+}
+
 static int bench_limb(const char* prefix, const char* file) {
   char path[1024];
   cli_find_data(file, path, sizeof path);
@@ -105,19 +133,18 @@ static int bench_limb(const char* prefix, const char* file) {
   }
   const double dt = 1e-3;
   const long n = 20000;
-  double best = INFINITY;
-  for (int rep = 0; rep < 3; rep++) {
-    double t0 = now();
-    for (long k = 0; k < n; k++) {
-      cyclic_excitation(s, m, (double)(rep * n + k) * dt);
-      if (sim_step(s, &err)) {
-        diag_print(&err);
-        sim_free(s);
-        limb_free(m);
-        return EXIT_RUN_FAILED;
-      }
-    }
-    best = fmin(best, (now() - t0) / (double)n);
+  int failed = 0;
+  // the mechanics as the limb issue budgets them (muscle core, paths, forces, ODE), then
+  // with every muscle's spindle, tendon organ and energy rate as well
+  double best = limb_rate(m, 0, &failed), best_aff = limb_rate(m, 1, &failed);
+  if (failed) {
+    sim_free(s);
+    limb_free(m);
+    return EXIT_RUN_FAILED;
+  }
+  for (long k = 0; k < 2000; k++) {  // a moving state for the component timings below
+    cyclic_excitation(s, m, (double)k * dt);
+    if (sim_step(s, &err)) break;
   }
   // the muscle core alone, from the state the run left, with the last paths held moving
   vm_data* d = vm_data_new(m->vm);
@@ -157,6 +184,8 @@ static int bench_limb(const char* prefix, const char* file) {
   limb_kin_free(k);
   limb_path_free(p);
   printf("%s_sim_s_per_wall_s %.1f sim-s/wall-s\n", prefix, 1.0 / (best / dt));
+  printf("%s_sim_afferents_s_per_wall_s %.1f sim-s/wall-s (with spindles, tendon organs, energetics)\n", prefix,
+         1.0 / (best_aff / dt));
   printf("%s_step_ns %.0f ns\n", prefix, best * 1e9);
   printf("%s_muscle_core_ns %.0f ns (%d muscles)\n", prefix, vm_ns, m->nmuscle);
   printf("%s_path_eval_ns %.0f ns\n", prefix, path_ns);

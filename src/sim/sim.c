@@ -22,7 +22,7 @@ struct sim {
   double* load;                 // muscle force and torque about the COM, per body  (nbody x 6)
   double t, dt;
   long steps;
-  int muscles_off, no_damping;
+  int muscles_off, no_damping, no_afferents;
 };
 
 // ODE prints its own messages and aborts on errors; route its text through stderr with our
@@ -98,6 +98,7 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   s->dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
   s->muscles_off = opt ? opt->muscles_off : 0;
   s->no_damping = opt ? opt->no_damping : 0;
+  s->no_afferents = opt ? opt->no_afferents : 0;
   s->world = dWorldCreate();
   dWorldSetGravity(s->world, m->gravity[0], m->gravity[1], m->gravity[2]);
   s->body = calloc((size_t)m->nbody, sizeof *s->body);
@@ -226,7 +227,7 @@ int sim_step(sim* s, diag* err) {
                       "t=%.6g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m, force %.6g N",
                       s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
     }
-    vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
+    if (!s->no_afferents) vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
     // the tendon force at the end of the muscle's step acts over the limb's step
     if (!s->muscles_off) {
       memset(s->load, 0, sizeof(double) * 6 * (size_t)m->nbody);

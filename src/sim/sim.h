@@ -15,6 +15,7 @@ typedef struct sim_options {
   double dt;                    // step [s]; 0 means 1 ms
   int muscles_off;              // 1: no muscle forces (passive mechanics checks)
   int no_damping;               // 1: ignore the joints' damping
+  int no_afferents;             // 1: skip spindles, tendon organs and energetics
 } sim_options;
 
 // Build a simulation of m at coordinates q0 [rad] (njoint; NULL for the model's init values),
