@@ -7,62 +7,30 @@
 
 #include "test_support.h"
 
-static char dir[64];
-
 static int setup(void** state) {
   (void)state;
-  snprintf(dir, sizeof dir, "/tmp/sinew-cli-%d", (int)getpid());
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "mkdir -p %s", dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return scratch_dir_make("cli");
 }
 
 static int teardown(void** state) {
   (void)state;
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return scratch_dir_remove();
 }
 
-// run `sinew <args>` with stderr to dir/stderr; return the exit status
-static int sinew(const char* args) {
-  char cmd[2048];
-  snprintf(cmd, sizeof cmd, "'%s' %s 2>'%s/stderr' >'%s/stdout'", SINEW_BIN, args, dir, dir);
-  int rc = system(cmd);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
-static char* slurp(const char* path, size_t* n) {
-  FILE* fp = fopen(path, "rb");
-  if (!fp) return NULL;
-  fseek(fp, 0, SEEK_END);
-  long len = ftell(fp);
-  rewind(fp);
-  char* s = malloc((size_t)len + 1);
-  size_t got = fread(s, 1, (size_t)len, fp);
-  s[got] = '\0';
-  fclose(fp);
-  if (n) *n = got;
-  return s;
-}
 
-static void assert_stderr_has(const char* sub) {
-  char path[128];
-  snprintf(path, sizeof path, "%s/stderr", dir);
-  char* s = slurp(path, NULL);
-  assert_non_null(s);
-  if (!strstr(s, sub)) fail_msg("stderr '%s' lacks '%s'", s, sub);
-  free(s);
-}
+// run `sinew <args>` with stderr to scratch_dir/stderr; return the exit status
+
+
 
 static void columns_and_rows(void** state) {
   (void)state;
   char args[1024], out[128];
-  snprintf(out, sizeof out, "%s/out.csv", dir);
+  snprintf(out, sizeof out, "%s/out.csv", scratch_dir);
   write_text("/tmp/sinew-cli-drive.csv", "t,u,lmt\n0,0.5,0.2930437\n0.25,1,0.2930437\n0.5,0,0.2930437\n");
   snprintf(args, sizeof args, "muscle %s/muscles/vm4_example.xml --drive /tmp/sinew-cli-drive.csv --dt 0.0005 --out-dt 0.01 --out %s",
            SINEW_ROOT, out);
-  assert_int_equal(sinew(args), 0);
+  assert_int_equal(run_sinew(args), 0);
   csv_table t;
   diag err;
   assert_int_equal(csv_load(out, &t, &err), 0);
@@ -80,9 +48,9 @@ static void columns_and_rows(void** state) {
   assert_false(file_exists("/tmp/sinew-cli-drive.csv.tmp"));
   // stdout when --out is absent
   snprintf(args, sizeof args, "muscle %s/muscles/vm4_example.xml --drive /tmp/sinew-cli-drive.csv --out-dt 0.1", SINEW_ROOT);
-  assert_int_equal(sinew(args), 0);
+  assert_int_equal(run_sinew(args), 0);
   char path[128];
-  snprintf(path, sizeof path, "%s/stdout", dir);
+  snprintf(path, sizeof path, "%s/stdout", scratch_dir);
   char* s = slurp(path, NULL);
   assert_non_null(s);
   assert_true(strncmp(s, "t,lmt,lce,vce,ace,lce_norm,vce_norm,force,force_norm,", 53) == 0);
@@ -96,13 +64,13 @@ static void columns_and_rows(void** state) {
 static void deterministic(void** state) {
   (void)state;
   char args[1024], a[128], b[128];
-  snprintf(a, sizeof a, "%s/a.csv", dir);
-  snprintf(b, sizeof b, "%s/b.csv", dir);
+  snprintf(a, sizeof a, "%s/a.csv", scratch_dir);
+  snprintf(b, sizeof b, "%s/b.csv", scratch_dir);
   // a full run of the discrete muscle through a path ramp, twice
   write_text("/tmp/sinew-cli-det.csv", "t,u,lmt\n0,0,0.2930437\n0.3,1,0.30\n0.6,0.2,0.28\n");
   for (int k = 0; k < 2; k++) {
     snprintf(args, sizeof args, "muscle %s/good_discrete.xml --drive /tmp/sinew-cli-det.csv --out %s", TESTS_DATA, k ? b : a);
-    assert_int_equal(sinew(args), 0);
+    assert_int_equal(run_sinew(args), 0);
   }
   size_t na, nb;
   char *sa = slurp(a, &na), *sb = slurp(b, &nb);
@@ -117,10 +85,10 @@ static void deterministic(void** state) {
 // bad input: exit 2, "file:line:" on stderr, and no output (nor its .tmp) left behind
 static void bad_input(const char* muscle, const char* drive, const char* where) {
   char args[1024], out[128], tmp[140];
-  snprintf(out, sizeof out, "%s/bad.csv", dir);
+  snprintf(out, sizeof out, "%s/bad.csv", scratch_dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", out);
   snprintf(args, sizeof args, "muscle %s --drive %s --out %s", muscle, drive, out);
-  assert_int_equal(sinew(args), 2);
+  assert_int_equal(run_sinew(args), 2);
   assert_stderr_has(where);
   assert_false(file_exists(out));
   assert_false(file_exists(tmp));
@@ -140,21 +108,21 @@ static void bad_inputs_exit_2(void** state) {
   // FES columns on a naturally recruited muscle
   bad_input(ex, TESTS_DATA "/good_fes.csv", "good_fes.csv:1: column 'fes_amp'");
   // usage errors
-  assert_int_equal(sinew("muscle"), 2);
-  assert_int_equal(sinew("muscle x.xml --drive y.csv --dt -1"), 2);
-  assert_int_equal(sinew("nosuchcommand"), 2);
-  assert_int_equal(sinew("--help"), 0);
-  assert_int_equal(sinew("muscle --help"), 0);
+  assert_int_equal(run_sinew("muscle"), 2);
+  assert_int_equal(run_sinew("muscle x.xml --drive y.csv --dt -1"), 2);
+  assert_int_equal(run_sinew("nosuchcommand"), 2);
+  assert_int_equal(run_sinew("--help"), 0);
+  assert_int_equal(run_sinew("muscle --help"), 0);
 }
 
 static void runaway_exit_1(void** state) {
   (void)state;
   // the path passes lmt_max (0.318 m) at t = 0.5532 s; it is caught at the next step
   char args[1024], out[128], tmp[140];
-  snprintf(out, sizeof out, "%s/run.csv", dir);
+  snprintf(out, sizeof out, "%s/run.csv", scratch_dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", out);
   snprintf(args, sizeof args, "muscle %s/muscles/vm4_example.xml --drive %s/bad_runaway.csv --out %s", SINEW_ROOT, TESTS_DATA, out);
-  assert_int_equal(sinew(args), 1);
+  assert_int_equal(run_sinew(args), 1);
   assert_stderr_has("t=0.554 s");
   assert_stderr_has("muscle 'vm4_example': path length lmt");
   assert_false(file_exists(out));
@@ -166,12 +134,12 @@ static void drive_corners_land_at_their_time(void** state) {
   // u steps up between 0.0503 and 0.0504 s; a 10 ms step must still honour it
   write_text("/tmp/sinew-cli-corner.csv", "t,u,lce\n0,0,0.068\n0.0503,0,0.068\n0.0504,1,0.068\n0.3,1,0.068\n");
   char args[1024], a[128], b[128];
-  snprintf(a, sizeof a, "%s/coarse.csv", dir);
-  snprintf(b, sizeof b, "%s/fine.csv", dir);
+  snprintf(a, sizeof a, "%s/coarse.csv", scratch_dir);
+  snprintf(b, sizeof b, "%s/fine.csv", scratch_dir);
   snprintf(args, sizeof args, "muscle %s/muscles/vm4_example.xml --drive /tmp/sinew-cli-corner.csv --dt 0.01 --out-dt 0.01 --out %s", SINEW_ROOT, a);
-  assert_int_equal(sinew(args), 0);
+  assert_int_equal(run_sinew(args), 0);
   snprintf(args, sizeof args, "muscle %s/muscles/vm4_example.xml --drive /tmp/sinew-cli-corner.csv --dt 0.0001 --out-dt 0.01 --out %s", SINEW_ROOT, b);
-  assert_int_equal(sinew(args), 0);
+  assert_int_equal(run_sinew(args), 0);
   csv_table ta, tb;
   diag err;
   assert_int_equal(csv_load(a, &ta, &err), 0);
@@ -196,9 +164,9 @@ static void drive_corners_land_at_their_time(void** state) {
 static void fes_drive(void** state) {
   (void)state;
   char args[1024], out[128];
-  snprintf(out, sizeof out, "%s/fes.csv", dir);
+  snprintf(out, sizeof out, "%s/fes.csv", scratch_dir);
   snprintf(args, sizeof args, "muscle %s/good_fes.xml --drive %s/good_fes.csv --out %s", TESTS_DATA, TESTS_DATA, out);
-  assert_int_equal(sinew(args), 0);
+  assert_int_equal(run_sinew(args), 0);
   csv_table t;
   diag err;
   assert_int_equal(csv_load(out, &t, &err), 0);

@@ -8,43 +8,19 @@
 
 #include "test_support.h"
 
-static char dir[64];
-
 static int setup(void** state) {
   (void)state;
-  snprintf(dir, sizeof dir, "/tmp/sinew-run-%d", (int)getpid());
-  char cmd[256];
-  snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return scratch_dir_make("run");
 }
 
 static int teardown(void** state) {
   (void)state;
-  char cmd[256];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return scratch_dir_remove();
 }
 
-static int sinew(const char* args) {
-  char cmd[2048];
-  snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s 2>'%s/stderr' >'%s/stdout'", SINEW_ROOT, SINEW_BIN, args, dir, dir);
-  int rc = system(cmd);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
-static char* slurp(const char* path, size_t* n) {
-  FILE* fp = fopen(path, "rb");
-  if (!fp) return NULL;
-  fseek(fp, 0, SEEK_END);
-  long len = ftell(fp);
-  rewind(fp);
-  char* s = malloc((size_t)len + 1);
-  size_t got = fread(s, 1, (size_t)len, fp);
-  s[got] = '\0';
-  fclose(fp);
-  if (n) *n = got;
-  return s;
-}
+
+
 
 static void assert_file_has(const char* path, const char* sub) {
   char* s = slurp(path, NULL);
@@ -56,11 +32,11 @@ static void assert_file_has(const char* path, const char* sub) {
 static void outputs_and_columns(void** state) {
   (void)state;
   char args[1024], p[256];
-  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.5 --out-dt 0.01 --excitation limbs/planar_arm_excitation.csv --out %s/a", dir);
-  assert_int_equal(sinew(args), 0);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.5 --out-dt 0.01 --excitation limbs/planar_arm_excitation.csv --out %s/a", scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
   csv_table t;
   diag err;
-  snprintf(p, sizeof p, "%s/a/kinematics.csv", dir);
+  snprintf(p, sizeof p, "%s/a/kinematics.csv", scratch_dir);
   assert_int_equal(csv_load(p, &t, &err), 0);
   assert_int_equal(t.nrow, 51);
   static const char* const kin[] = {"t", "r_shoulder_elev.q", "r_shoulder_elev.qd", "r_elbow_flex.q", "r_elbow_flex.qd"};
@@ -68,7 +44,7 @@ static void outputs_and_columns(void** state) {
   for (int k = 0; k < 5; k++) assert_string_equal(t.name[k], kin[k]);
   assert_near(csv_at(&t, 0, 3), 90.0 * 3.14159265358979 / 180.0, 1e-9);  // the model's init
   csv_free(&t);
-  snprintf(p, sizeof p, "%s/a/muscles.csv", dir);
+  snprintf(p, sizeof p, "%s/a/muscles.csv", scratch_dir);
   assert_int_equal(csv_load(p, &t, &err), 0);
   assert_int_equal(t.nrow, 51);
   static const char* const fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm", "vce_norm", "force", "force_norm"};
@@ -82,11 +58,11 @@ static void outputs_and_columns(void** state) {
   assert_near(csv_at(&t, 20, csv_col(&t, "TRIlong.excitation")), 0.0, 0.0);
   csv_free(&t);
   // OpenSim storage files
-  snprintf(p, sizeof p, "%s/a/kinematics.sto", dir);
+  snprintf(p, sizeof p, "%s/a/kinematics.sto", scratch_dir);
   assert_file_has(p, "version=1\nnRows=51\nnColumns=5\ninDegrees=no\nendheader\ntime\tr_shoulder_elev.q\t");
-  snprintf(p, sizeof p, "%s/a/muscles.sto", dir);
+  snprintf(p, sizeof p, "%s/a/muscles.sto", scratch_dir);
   assert_file_has(p, "nRows=51\n");
-  snprintf(p, sizeof p, "%s/stderr", dir);
+  snprintf(p, sizeof p, "%s/stderr", scratch_dir);
   assert_file_has(p, "sinew run: planar_arm: 0.5 s simulated");
 }
 
@@ -94,13 +70,13 @@ static void deterministic(void** state) {
   (void)state;
   char args[1024], a[256], b[256];
   for (int k = 0; k < 2; k++) {
-    snprintf(args, sizeof args, "run limbs/cat_hindlimb.xml --duration 0.3 --out %s/det%d", dir, k);
-    assert_int_equal(sinew(args), 0);
+    snprintf(args, sizeof args, "run limbs/cat_hindlimb.xml --duration 0.3 --out %s/det%d", scratch_dir, k);
+    assert_int_equal(run_sinew(args), 0);
   }
   static const char* const files[] = {"kinematics.csv", "muscles.csv", "kinematics.sto", "muscles.sto"};
   for (int f = 0; f < 4; f++) {
-    snprintf(a, sizeof a, "%s/det0/%s", dir, files[f]);
-    snprintf(b, sizeof b, "%s/det1/%s", dir, files[f]);
+    snprintf(a, sizeof a, "%s/det0/%s", scratch_dir, files[f]);
+    snprintf(b, sizeof b, "%s/det1/%s", scratch_dir, files[f]);
     size_t na, nb;
     char *sa = slurp(a, &na), *sb = slurp(b, &nb);
     assert_non_null(sa);
@@ -115,7 +91,7 @@ static void no_outputs(const char* sub) {
   const char* files[] = {"kinematics.csv", "muscles.csv", "kinematics.sto", "muscles.sto"};
   for (int f = 0; f < 4; f++) {
     char p[256];
-    snprintf(p, sizeof p, "%s/%s/%s", dir, sub, files[f]);
+    snprintf(p, sizeof p, "%s/%s/%s", scratch_dir, sub, files[f]);
     assert_false(file_exists(p));
     strcat(p, ".tmp");
     assert_false(file_exists(p));
@@ -125,7 +101,7 @@ static void no_outputs(const char* sub) {
 static void bad_input_exits_2(void** state) {
   (void)state;
   char args[1024], err[256];
-  snprintf(err, sizeof err, "%s/stderr", dir);
+  snprintf(err, sizeof err, "%s/stderr", scratch_dir);
   static const struct { const char* limb; const char* extra; const char* msg; } cases[] = {
       {"tests/data/bad_limb_body.xml", "", "bad_limb_body.xml:20: muscle 'flexor': <point> field 'body': no body named 'r_radius'"},
       {"tests/data/bad_limb_range.xml", "", "bad_limb_range.xml:8: joint 'r_shoulder_elev': field 'range'"},
@@ -137,21 +113,21 @@ static void bad_input_exits_2(void** state) {
       {"limbs/planar_arm.xml", "--init elbow=10", "has no joint 'elbow'"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-    snprintf(args, sizeof args, "run %s %s --duration 0.1 --out %s/bad", cases[k].limb, cases[k].extra, dir);
-    assert_int_equal(sinew(args), 2);
+    snprintf(args, sizeof args, "run %s %s --duration 0.1 --out %s/bad", cases[k].limb, cases[k].extra, scratch_dir);
+    assert_int_equal(run_sinew(args), 2);
     assert_file_has(err, cases[k].msg);
     no_outputs("bad");
   }
-  assert_int_equal(sinew("moment-arms limbs/planar_arm.xml --joint nosuch"), 2);
-  assert_int_equal(sinew("moment-arms limbs/planar_arm.xml --joint r_elbow_flex --set r_shoulder_elev=100"), 2);
+  assert_int_equal(run_sinew("moment-arms limbs/planar_arm.xml --joint nosuch"), 2);
+  assert_int_equal(run_sinew("moment-arms limbs/planar_arm.xml --joint r_elbow_flex --set r_shoulder_elev=100"), 2);
 }
 
 static void blow_up_exits_1(void** state) {
   (void)state;
   char args[1024], err[256];
-  snprintf(err, sizeof err, "%s/stderr", dir);
-  snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --out %s/boom", dir);
-  assert_int_equal(sinew(args), 1);
+  snprintf(err, sizeof err, "%s/stderr", scratch_dir);
+  snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --out %s/boom", scratch_dir);
+  assert_int_equal(run_sinew(args), 1);
   assert_file_has(err, "t=");
   char* s = slurp(err, NULL);
   assert_true(strstr(s, "muscle 'puller'") || strstr(s, "body 'lever'"));
@@ -162,8 +138,8 @@ static void blow_up_exits_1(void** state) {
 static void moment_arms_contract(void** state) {
   (void)state;
   char p[256];
-  assert_int_equal(sinew("moment-arms limbs/planar_arm.xml --joint r_elbow_flex --from 0 --to 130 --step 10"), 0);
-  snprintf(p, sizeof p, "%s/stdout", dir);
+  assert_int_equal(run_sinew("moment-arms limbs/planar_arm.xml --joint r_elbow_flex --from 0 --to 130 --step 10"), 0);
+  snprintf(p, sizeof p, "%s/stdout", scratch_dir);
   csv_table t;
   diag err;
   assert_int_equal(csv_load(p, &t, &err), 0);
@@ -177,7 +153,7 @@ static void moment_arms_contract(void** state) {
   csv_free(&t);
   // the shoulder: only the muscles that span it (TRIlong, BIClong, BICshort); the range
   // defaults to the joint's
-  assert_int_equal(sinew("moment-arms limbs/planar_arm.xml --joint r_shoulder_elev --set r_elbow_flex=90"), 0);
+  assert_int_equal(run_sinew("moment-arms limbs/planar_arm.xml --joint r_shoulder_elev --set r_elbow_flex=90"), 0);
   assert_int_equal(csv_load(p, &t, &err), 0);
   assert_int_equal(t.ncol, 1 + 2 * 3);
   assert_near(csv_at(&t, 0, 0), -67.5, 1e-9);

@@ -8,56 +8,35 @@
 
 #include "test_support.h"
 
-static char dir[64];
-
 static int setup(void** state) {
   (void)state;
-  snprintf(dir, sizeof dir, "/tmp/sinew-replay-%d", (int)getpid());
-  char cmd[256];
-  snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return scratch_dir_make("replay");
 }
 
 static int teardown(void** state) {
   (void)state;
-  char cmd[256];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return scratch_dir_remove();
 }
 
-static int sinew(const char* args) {
-  char cmd[2048];
-  snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s 2>'%s/stderr' >'%s/stdout'", SINEW_ROOT, SINEW_BIN, args, dir, dir);
-  int rc = system(cmd);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
-static void stderr_has(const char* sub) {
-  char p[128], buf[4096] = {0};
-  snprintf(p, sizeof p, "%s/stderr", dir);
-  FILE* fp = fopen(p, "r");
-  assert_non_null(fp);
-  size_t n = fread(buf, 1, sizeof buf - 1, fp);
-  buf[n] = '\0';
-  fclose(fp);
-  if (!strstr(buf, sub)) fail_msg("stderr '%s' lacks '%s'", buf, sub);
-}
+
+
 
 static void cat_walk(void** state) {
   (void)state;
   char args[1024], p[256];
-  snprintf(p, sizeof p, "%s/gamma.csv", dir);
+  snprintf(p, sizeof p, "%s/gamma.csv", scratch_dir);
   write_text(p, "t,sol.gamma_static,mg.gamma_static\n0,70,70\n2,70,70\n");
   snprintf(args, sizeof args,
            "replay limbs/cat_hindlimb.xml --kinematics limbs/cat_walk_kinematics.csv --excitation limbs/cat_walk_excitation.csv "
-           "--fusimotor %s/gamma.csv --out %s/walk", dir, dir);
-  assert_int_equal(sinew(args), 0);
-  stderr_has("sol: fascicle vs rigid tendon");
+           "--fusimotor %s/gamma.csv --out %s/walk", scratch_dir, scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  assert_stderr_has("sol: fascicle vs rigid tendon");
   csv_table m, a;
   diag err;
-  snprintf(p, sizeof p, "%s/walk/muscles.csv", dir);
+  snprintf(p, sizeof p, "%s/walk/muscles.csv", scratch_dir);
   assert_int_equal(csv_load(p, &m, &err), 0);
-  snprintf(p, sizeof p, "%s/walk/afferents.csv", dir);
+  snprintf(p, sizeof p, "%s/walk/afferents.csv", scratch_dir);
   assert_int_equal(csv_load(p, &a, &err), 0);
   assert_int_equal(m.nrow, 2001);
   assert_int_equal(a.nrow, 2001);
@@ -93,7 +72,7 @@ static void cat_walk(void** state) {
   }
   csv_free(&m);
   csv_free(&a);
-  snprintf(p, sizeof p, "%s/walk/fascicles.png", dir);
+  snprintf(p, sizeof p, "%s/walk/fascicles.png", scratch_dir);
   FILE* fp = fopen(p, "rb");
   assert_non_null(fp);
   unsigned char sig[8];
@@ -112,14 +91,14 @@ static void replay_bad_input(void** state) {
       {"t,hip_flexion,knee_extension,ankle_extension\n0,-60,-80,-70\n1,-60,-80,10\n", "kin.csv:3: column 'ankle_extension': 10 is outside"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-    snprintf(p, sizeof p, "%s/kin.csv", dir);
+    snprintf(p, sizeof p, "%s/kin.csv", scratch_dir);
     write_text(p, cases[k].text);
-    snprintf(args, sizeof args, "replay limbs/cat_hindlimb.xml --kinematics %s --out %s/bad", p, dir);
-    assert_int_equal(sinew(args), 2);
-    stderr_has(cases[k].msg);
-    snprintf(p, sizeof p, "%s/bad/muscles.csv", dir);
+    snprintf(args, sizeof args, "replay limbs/cat_hindlimb.xml --kinematics %s --out %s/bad", p, scratch_dir);
+    assert_int_equal(run_sinew(args), 2);
+    assert_stderr_has(cases[k].msg);
+    snprintf(p, sizeof p, "%s/bad/muscles.csv", scratch_dir);
     assert_false(file_exists(p));
-    snprintf(p, sizeof p, "%s/bad/afferents.csv", dir);
+    snprintf(p, sizeof p, "%s/bad/afferents.csv", scratch_dir);
     assert_false(file_exists(p));
   }
 }
@@ -128,13 +107,13 @@ static void spindle_command(void** state) {
   (void)state;
   char args[1024], p[256];
   // gamma_static steps on at t = 0 from passive equilibrium; 0.95 -> 1.08 L0 at 0.66 L0/s
-  snprintf(p, sizeof p, "%s/drive.csv", dir);
+  snprintf(p, sizeof p, "%s/drive.csv", scratch_dir);
   write_text(p, "t,l,gamma_static\n0,0.95,0\n0.000001,0.95,70\n1,0.95,70\n1.196969697,1.08,70\n2.2,1.08,70\n");
-  snprintf(args, sizeof args, "spindle --drive %s --out %s/sp.csv", p, dir);
-  assert_int_equal(sinew(args), 0);
+  snprintf(args, sizeof args, "spindle --drive %s --out %s/sp.csv", p, scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
   csv_table t;
   diag err;
-  snprintf(p, sizeof p, "%s/sp.csv", dir);
+  snprintf(p, sizeof p, "%s/sp.csv", scratch_dir);
   assert_int_equal(csv_load(p, &t, &err), 0);
   static const char* const cols[] = {"t", "l", "v", "a", "ia", "ii"};
   for (int k = 0; k < 6; k++) assert_string_equal(t.name[k], cols[k]);
@@ -148,20 +127,20 @@ static void spindle_command(void** state) {
   csv_free(&t);
   // bad input: a missing l column, and t not increasing
   write_text(p, "t,x\n0,1\n1,1\n");
-  snprintf(args, sizeof args, "spindle --drive %s --out %s/sp2.csv", p, dir);
-  assert_int_equal(sinew(args), 2);
-  snprintf(p, sizeof p, "%s/sp2.csv", dir);
+  snprintf(args, sizeof args, "spindle --drive %s --out %s/sp2.csv", p, scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  snprintf(p, sizeof p, "%s/sp2.csv", scratch_dir);
   assert_false(file_exists(p));
 }
 
 static void run_writes_afferents(void** state) {
   (void)state;
   char args[1024], p[256];
-  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.5 --out-dt 0.01 --excitation limbs/planar_arm_excitation.csv --out %s/run", dir);
-  assert_int_equal(sinew(args), 0);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.5 --out-dt 0.01 --excitation limbs/planar_arm_excitation.csv --out %s/run", scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
   csv_table t, m;
   diag err;
-  snprintf(p, sizeof p, "%s/run/afferents.csv", dir);
+  snprintf(p, sizeof p, "%s/run/afferents.csv", scratch_dir);
   assert_int_equal(csv_load(p, &t, &err), 0);
   assert_int_equal(t.nrow, 51);
   assert_int_equal(t.ncol, 1 + 3 * 6);
@@ -169,7 +148,7 @@ static void run_writes_afferents(void** state) {
   assert_string_equal(t.name[3], "TRIlong.ib");
   // Ib rises with BIClong's force as it is excited (0.1 s -> 0.4 s)
   int cb = csv_col(&t, "BIClong.ib");
-  snprintf(p, sizeof p, "%s/run/muscles.csv", dir);
+  snprintf(p, sizeof p, "%s/run/muscles.csv", scratch_dir);
   assert_int_equal(csv_load(p, &m, &err), 0);
   int cf = csv_col(&m, "BIClong.force"), cp = csv_col(&m, "BIClong.power"), ce = csv_col(&m, "BIClong.energy");
   assert_true(cf > 0 && cp > 0 && ce > 0);

@@ -36,6 +36,22 @@ void table_set(csv_table* t, int row, const char* col, double v);
 // Run muscle_run on a drive table and read the output back. Return 0 or the run's status.
 int run_table(const vm_model* m, const csv_table* drive, double dt, double out_dt, csv_table* out);
 
+// A scratch folder /tmp/sinew-<tag>-<pid> for a test program: made (empty) by
+// scratch_dir_make, removed by scratch_dir_remove; both return 0 on success.
+extern char scratch_dir[64];
+int scratch_dir_make(const char* tag);
+int scratch_dir_remove(void);
+
+// Run `sinew <args>` from the source tree with stdout and stderr to scratch_dir/stdout and
+// scratch_dir/stderr; return its exit status.
+int run_sinew(const char* args);
+
+// A file's bytes, NUL-terminated (free it); NULL if unreadable. n may be NULL.
+char* slurp(const char* path, size_t* n);
+
+// Fail unless scratch_dir/stderr contains sub.
+void assert_stderr_has(const char* sub);
+
 // Does file exist?
 int file_exists(const char* path);
 
