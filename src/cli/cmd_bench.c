@@ -41,7 +41,7 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
   const long n = 400000 / nbatch;
   // one 1 s cycle of the drive, tabulated so that the timing measures the muscles only
   enum { CYCLE = 1000 };
-  static double exc[CYCLE], exc_rate[CYCLE], path[CYCLE], path_rate[CYCLE];
+  double exc[CYCLE], exc_rate[CYCLE], path[CYCLE], path_rate[CYCLE];  // 32 kB of stack
   for (int k = 0; k < CYCLE; k++) {
     // excitation: a 1 Hz raised cosine 0..1; path: a 1 Hz sine of +-0.05 L0
     double ph = w * (double)k * dt;
@@ -271,7 +271,7 @@ static void bench_spindle(void) {
   spindle_out o;
   spindle_equilibrium(&p, 1.0, 0, 0, &s, &o);
   const long n = 400000;
-  static double L[1000];
+  double L[1000];
   for (int k = 0; k < 1000; k++) L[k] = 1.0 + 0.05 * sin(2 * 3.14159265358979 * 1e-3 * k);
   double best = INFINITY, sink = 0;
   for (int rep = 0; rep < 3; rep++) {
@@ -313,7 +313,7 @@ int cmd_bench(int argc, char** argv) {
   if (!all && strcmp(which, "muscle")) return 0;
   char path[1024];
   cli_find_data("muscles/vm4_example.xml", path, sizeof path);
-  static fibre_table table;
+  fibre_table table;  // a few kB, on the stack: no state outlives the command
   vm_muscle_spec spec;
   char name[MUSCLE_NAME_MAX];
   diag err;

@@ -52,7 +52,7 @@ int cmd_muscle(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   diag err = {0};
-  static fibre_table table;
+  fibre_table table;  // a few kB, on the stack: no state outlives the command
   vm_muscle_spec spec;
   char name[MUSCLE_NAME_MAX];
   if (muscle_file_load(argv[optind], &table, &spec, name, &err)) {
