@@ -126,7 +126,7 @@ void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd
           if (!(zn > 0.0)) zn = 0.5 * z;
           double dz = fabs(zn - z);
           z = zn;
-          if (dz < 1e-11 * (1.0 + z)) break;  // quadratic: the next update would be ~1e-22
+          if (dz < 1e-6 * (1.0 + z)) break;  // quadratic: what is left is ~1e-12, i.e. ~1e-13 pps
         }
         s->z[k] = z;
         double z2 = z * z, z5 = z2 * z2 * z;
