@@ -51,6 +51,9 @@ typedef struct limb_model {
   int* point_body;              //                                              (npoint)
   double* point_pos;            // in the body frame                            (npoint x 3)
   int* point_wrap;              // wrap on the segment from this point to the next, or -1 (npoint)
+  double* point_seg_len;        // that segment's fixed length if both ends are on one body
+                                // and it does not wrap, else -1 (its forces then cancel) (npoint)
+  int* point_moving;            // 1 if the point ends a segment whose length can change  (npoint)
   double* gamma_dynamic;        // constant fusimotor drive [pps] (spindles)    (nmuscle)
   double* gamma_static;         //                                              (nmuscle)
 

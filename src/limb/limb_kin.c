@@ -236,16 +236,20 @@ void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
     int b = m->point_body[q];
     double r[3], wr[3];
     m3_mul(r, &k->R[9 * b], &m->point_pos[3 * q]);
+    for (int i = 0; i < 3; i++) p->p[3 * q + i] = k->x[3 * b + i] + r[i];
+    if (!m->point_moving[q]) continue;  // only ends of segments whose length changes move
     v3_cross(wr, &k->w[3 * b], r);
-    for (int i = 0; i < 3; i++) {
-      p->p[3 * q + i] = k->x[3 * b + i] + r[i];
-      p->pv[3 * q + i] = k->v[3 * b + i] + wr[i];
-    }
+    for (int i = 0; i < 3; i++) p->pv[3 * q + i] = k->v[3 * b + i] + wr[i];
   }
   for (int i = 0; i < m->nmuscle; i++) {
     double len = 0.0, vel = 0.0;
     int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
     for (int q = q0; q < q1; q++) {
+      if (m->point_seg_len[q] >= 0.0) {  // fixed in one body
+        len += m->point_seg_len[q];
+        p->wrapped[q] = 0;
+        continue;
+      }
       const double *a = &p->p[3 * q], *b = &p->p[3 * (q + 1)];
       int w = m->point_wrap[q];
       double seg, *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
@@ -289,6 +293,7 @@ void limb_path_forces(const limb_model* m, const limb_path* p, const double* for
     if (F == 0.0) continue;
     int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
     for (int q = q0; q < q1; q++) {
+      if (m->point_seg_len[q] >= 0.0) continue;  // fixed in one body: the pulls cancel
       const double *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
       double fa[3] = {F * ua[0], F * ua[1], F * ua[2]}, fb[3] = {F * ub[0], F * ub[1], F * ub[2]};
       // tension pulls each end along its straight part; a wrap body takes the pull of both

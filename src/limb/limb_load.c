@@ -369,7 +369,8 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
   TAKE(joint_name, nj); TAKE(joint_axis, 3 * nj); TAKE(joint_sign, nj); TAKE(joint_offset, nj); TAKE(joint_lo, nj);
   TAKE(joint_hi, nj); TAKE(joint_init, nj); TAKE(joint_damping, nj);
   TAKE(muscle_name, nm); TAKE(point_adr, nm); TAKE(point_num, nm); TAKE(gamma_dynamic, nm); TAKE(gamma_static, nm);
-  TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np);
+  TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np); TAKE(point_seg_len, np);
+  TAKE(point_moving, np);
   TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
   TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
   TAKE(wrap_dir, np);
@@ -479,6 +480,18 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
     memcpy(m->muscle_name[i], s->muscle[i].name, LIMB_NAME_MAX);
     m->point_adr[i] = s->muscle[i].point_adr;
     m->point_num[i] = s->muscle[i].point_num;
+    // segments fixed in one body: constant length, no velocity, forces that cancel
+    int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
+    for (int q = q0; q <= q1; q++) {
+      m->point_seg_len[q] = -1.0;
+      if (q < q1 && m->point_wrap[q] < 0 && m->point_body[q] == m->point_body[q + 1]) {
+        const double *pa = &m->point_pos[3 * q], *pb = &m->point_pos[3 * (q + 1)];
+        double dx = pb[0] - pa[0], dy = pb[1] - pa[1], dz = pb[2] - pa[2];
+        m->point_seg_len[q] = sqrt(dx * dx + dy * dy + dz * dz);
+      }
+    }
+    for (int q = q0; q <= q1; q++)
+      m->point_moving[q] = (q < q1 && m->point_seg_len[q] < 0) || (q > q0 && m->point_seg_len[q - 1] < 0);
     m->gamma_dynamic[i] = s->muscle[i].gamma_dynamic;
     m->gamma_static[i] = s->muscle[i].gamma_static;
   }
