@@ -2,6 +2,7 @@
 // A benchmark, not a test: run it on an idle machine and read the numbers.
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -77,18 +78,29 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
   return best * 1e9;
 }
 
-// a cyclic excitation: a 1 Hz raised cosine per muscle, phases spread over the muscles
-static void cyclic_excitation(sim* s, const limb_model* m, double t) {
+// a cyclic excitation: a 1 Hz raised cosine per muscle, phases spread over the muscles,
+// tabulated at 1 ms so that the timing measures the simulator, not the driver's cos/sin
+enum { CYCLE_MS = 1000 };
+typedef struct { double u[CYCLE_MS], rate[CYCLE_MS]; } cycle_table;
+
+static void cycle_fill(cycle_table* c) {
   const double w = 2.0 * 3.14159265358979323846;
+  for (int k = 0; k < CYCLE_MS; k++) {
+    c->u[k] = 0.5 - 0.5 * cos(w * 1e-3 * k);
+    c->rate[k] = 0.5 * w * sin(w * 1e-3 * k);
+  }
+}
+
+static void cyclic_excitation(sim* s, const limb_model* m, const cycle_table* c, long step) {
   for (int i = 0; i < m->nmuscle; i++) {
-    double ph = w * (t + (double)i / m->nmuscle);
-    sim_set_excitation(s, i, 0.5 - 0.5 * cos(ph), 0.5 * w * sin(ph));
+    long j = (step + (long)i * CYCLE_MS / m->nmuscle) % CYCLE_MS;
+    sim_set_excitation(s, i, c->u[j], c->rate[j]);
   }
 }
 
 // simulated seconds per wall second for a limb at dt = 1 ms, no output; and the split of a
 // step's time between the muscle core, the paths and the rest (ODE, force application)
-static double limb_rate(const limb_model* m, int afferents, int* failed) {
+static double limb_rate(const limb_model* m, const cycle_table* cyc, int afferents, int* failed) {
   diag err;
   sim_options opt = {.dt = 1e-3, .no_afferents = !afferents};
   sim* s = sim_new(m, NULL, &opt, &err);
@@ -102,7 +114,7 @@ static double limb_rate(const limb_model* m, int afferents, int* failed) {
   for (int rep = 0; rep < 3; rep++) {
     double t0 = now();
     for (long k = 0; k < n; k++) {
-      cyclic_excitation(s, m, (double)(rep * n + k) * 1e-3);
+      cyclic_excitation(s, m, cyc, rep * n + k);
       if (sim_step(s, &err)) {
         diag_print(&err);
         *failed = 1;
@@ -132,20 +144,29 @@ static int bench_limb(const char* prefix, const char* file) {
     return EXIT_RUN_FAILED;
   }
   const double dt = 1e-3;
-  const long n = 20000;
+  const long n = 20000;  // for the component timings below
   int failed = 0;
   // the mechanics as the limb issue budgets them (muscle core, paths, forces, ODE), then
   // with every muscle's spindle, tendon organ and energy rate as well
-  double best = limb_rate(m, 0, &failed), best_aff = limb_rate(m, 1, &failed);
+  cycle_table* cyc = malloc(sizeof *cyc);
+  if (!cyc) {
+    sim_free(s);
+    limb_free(m);
+    return EXIT_RUN_FAILED;
+  }
+  cycle_fill(cyc);
+  double best = limb_rate(m, cyc, 0, &failed), best_aff = limb_rate(m, cyc, 1, &failed);
   if (failed) {
+    free(cyc);
     sim_free(s);
     limb_free(m);
     return EXIT_RUN_FAILED;
   }
   for (long k = 0; k < 2000; k++) {  // a moving state for the component timings below
-    cyclic_excitation(s, m, (double)k * dt);
+    cyclic_excitation(s, m, cyc, k);
     if (sim_step(s, &err)) break;
   }
+  free(cyc);
   // the muscle core alone, from the state the run left, with the last paths held moving
   vm_data* d = vm_data_new(m->vm);
   const vm_data* live = sim_muscles(s);
