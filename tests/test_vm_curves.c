@@ -1,5 +1,6 @@
 // test_vm_curves.c - the static curves against virtual-muscle.md §11, to 1e-4.
 #include "test_support.h"
+#include "vm_internal.h"
 
 static fibre_table table;
 static vm_muscle_spec example;
@@ -120,11 +121,38 @@ static void morphometry(void** state) {
   vm_model_free(m);
 }
 
+static void tables_match_the_curves(void** state) {
+  (void)state;
+  // the step reads FL and PE1 from cubic-Hermite tables of their exact values and slopes
+  vm_model* m = compile(&table, &example);
+  double worst_fl = 0, worst_cusp = 0, worst_pe1 = 0;
+  for (int k = 0; k <= 200000; k++) {
+    double L = 0.31 + 2.17 * k / 200000.0;
+    for (int t = 0; t < m->ntype; t++) {
+      double f = NAN, f_L = NAN;
+      assert_true(vm_table(m->fl_table + (size_t)t * m->table_nodes * 2, L, &f, &f_L));
+      double err = fabs(f - vm_fl(&m->type[t], L));
+      if (fabs(L - 1.0) < 0.01) worst_cusp = fmax(worst_cusp, err);
+      else worst_fl = fmax(worst_fl, err);
+    }
+    double p = NAN, p_x = NAN;
+    assert_true(vm_table(m->pe1_table, L, &p, &p_x));
+    worst_pe1 = fmax(worst_pe1, fabs(p - vm_pe1(&table.passive, L, 1.0, 0.0)));
+  }
+  printf("# tables: FL max error %.1e (%.1e within 0.01 of the cusp at L0), PE1 %.1e\n", worst_fl, worst_cusp, worst_pe1);
+  assert_true(worst_fl < 1e-9 && worst_cusp < 1e-6 && worst_pe1 < 1e-9);
+  double f = NAN, f_L = NAN;
+  assert_true(vm_table(m->fl_table, 1.0, &f, &f_L));
+  assert_near(f, 1.0, 0.0);  // a node at L0: FL(1) = 1 exactly
+  vm_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(force_length),       cmocka_unit_test(force_velocity),
       cmocka_unit_test(activation_frequency), cmocka_unit_test(passive_and_tendon),
       cmocka_unit_test(time_constants_and_yield), cmocka_unit_test(morphometry),
+      cmocka_unit_test(tables_match_the_curves),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

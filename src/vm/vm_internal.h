@@ -34,6 +34,27 @@ static inline double vm_sigmoid(double x) {
 // fibres, VMref §3); it is floored here so that Af stays defined on such stretched fibres,
 // where FL (below 1e-3 beyond 1.7 L0) leaves the active force negligible anyway
 #define VM_NF_FLOOR 0.05
+
+// tables of FL(L) and PE1(L/L_max): nodes every 1/2048 from 1 - 1434/2048 (a node at 1) to
+// past 2.5; cubic Hermite between exact values and slopes: error ~1e-14, ~4e-7 next to
+// FL's cusp at L = 1
+#define VM_TABLE_N 2048
+#define VM_TABLE_L0 (1.0 - 1434.0 / VM_TABLE_N)
+#define VM_TABLE_NODES 4508
+
+// value and slope at L from a table of (value, slope) pairs; returns 0 outside it
+static inline int vm_table(const double* tab, double L, double* f, double* f_L) {
+  double u = (L - VM_TABLE_L0) * VM_TABLE_N;
+  if (!(u >= 0.0 && u < VM_TABLE_NODES - 1)) return 0;
+  int k = (int)u;
+  double t = u - k, t2 = t * t, t3 = t2 * t;
+  const double* a = tab + 2 * k;
+  const double h = 1.0 / VM_TABLE_N;
+  double y0 = a[0], m0 = a[1] * h, y1 = a[2], m1 = a[3] * h;
+  *f = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
+  *f_L = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) * VM_TABLE_N;
+  return 1;
+}
 static inline double vm_nf(double nf0, double nf1, double inv_L) {
   double nf = nf0 + nf1 * (inv_L - 1.0);
   return nf > VM_NF_FLOOR ? nf : VM_NF_FLOOR;

@@ -114,6 +114,8 @@ static void layout(vm_model* m, arena* a, int ntype, int nmuscle, int ngroup, in
   TAKE(group_unit_adr, ngroup); TAKE(group_unit_num, ngroup);
   TAKE(unit_group, nunit); TAKE(unit_pcsa, nunit); TAKE(unit_threshold, nunit);
   TAKE(unit_rate_slope, nunit);
+  TAKE(fl_table, (size_t)ntype * VM_TABLE_NODES * 2);
+  TAKE(pe1_table, VM_TABLE_NODES * 2);
 #undef TAKE
 }
 
@@ -208,6 +210,23 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
   m->nunit = nunit;
   memcpy(m->type, types, sizeof *types * (size_t)ntype);
   m->passive = *passive;
+  // the length-only curves, tabulated from their exact forms (VMref §4)
+  m->table_nodes = VM_TABLE_NODES;
+  for (int k = 0; k < VM_TABLE_NODES; k++) {
+    double L = VM_TABLE_L0 + (double)k / VM_TABLE_N;
+    for (int t = 0; t < ntype; t++) {
+      const vm_fibre_type* ft = &types[t];
+      double Lb = pow(L, ft->beta), s = (Lb - 1.0) / ft->omega, as = fabs(s);
+      double pw = as > 0.0 ? pow(as, ft->rho) : 0.0, fl = exp(-pw);
+      double dp_ds = as > 0.0 ? ft->rho * pw / s : 0.0;
+      double* e = m->fl_table + ((size_t)t * VM_TABLE_NODES + k) * 2;
+      e[0] = fl;
+      e[1] = -fl * dp_ds * ft->beta * Lb / (L * ft->omega);
+    }
+    double x = (L - passive->lr1) / passive->k1;  // here L stands for L/L_max
+    m->pe1_table[2 * k] = passive->c1 * passive->k1 * vm_softplus(x);
+    m->pe1_table[2 * k + 1] = passive->c1 * vm_sigmoid(x);
+  }
   int gi = 0, ui = 0;
   for (int i = 0; i < nmuscle; i++) {
     const vm_muscle_spec* s = &specs[i];

@@ -339,7 +339,6 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   } else {
     for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u] = m->unit_pcsa[u];
   }
-  const double lnL = vm_log(L_mid);
   for (int k = 0; k < ms->ngroup; k++) {
     group_step* g = &ms->g[k];
     const vm_fibre_type* t = g->t = &m->type[m->group_type[m->group_adr[i] + k]];
@@ -360,14 +359,20 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
     g->y_decay = d->decay_y_[ti];
     g->has_sag = t->as1 != 1.0 || t->as2 != 1.0;
     g->s_decay = d->decay_s_[ti];
-    fl_and_slope(t, L_mid, lnL, &g->fl, &g->fl_L);
+    if (!vm_table(m->fl_table + (size_t)m->group_type[m->group_adr[i] + k] * VM_TABLE_NODES * 2, L_mid, &g->fl, &g->fl_L))
+      fl_and_slope(t, L_mid, vm_log(L_mid), &g->fl, &g->fl_L);
     d->group_fl_[m->group_adr[i] + k] = g->fl;  // for the energetics, at no extra cost
     g->A = g->A_t = g->A_tt = g->A_L = 0.0;
   }
   // passive elements about mid-step length (VMref §4)
   double sig;
-  ms->pe1 = p->c1 * p->k1 * softplus_slope((L_mid / m->lmax[i] - p->lr1) / p->k1, &sig);
-  ms->pe1_L = p->c1 * sig / m->lmax[i];
+  double pe1_x;
+  if (vm_table(m->pe1_table, L_mid / m->lmax[i], &ms->pe1, &pe1_x)) {
+    ms->pe1_L = pe1_x / m->lmax[i];
+  } else {
+    ms->pe1 = p->c1 * p->k1 * softplus_slope((L_mid / m->lmax[i] - p->lr1) / p->k1, &sig);
+    ms->pe1_L = p->c1 * sig / m->lmax[i];
+  }
   ms->eta = p->eta;
   ms->pe2 = ms->pe2_L = 0.0;
   if (p->c2 * p->k2 * (L_mid - p->lr2) < 0.0) {  // PE2 = min(0, ...) is non-zero only here
