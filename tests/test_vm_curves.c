@@ -139,8 +139,16 @@ static void tables_match_the_curves(void** state) {
     assert_true(vm_table(m->pe1_table, L, &p, &p_x));
     worst_pe1 = fmax(worst_pe1, fabs(p - vm_pe1(&table.passive, L, 1.0, 0.0)));
   }
-  printf("# tables: FL max error %.1e (%.1e within 0.01 of the cusp at L0), PE1 %.1e\n", worst_fl, worst_cusp, worst_pe1);
-  assert_true(worst_fl < 1e-9 && worst_cusp < 1e-6 && worst_pe1 < 1e-9);
+  double worst_sp = 0, worst_sl = 0;
+  for (int k = 0; k <= 400000; k++) {
+    double x = -45.0 + 90.0 * k / 400000.0, sl;
+    double sp = vm_softplus_table(m->softplus_table, x, &sl);
+    worst_sp = fmax(worst_sp, fabs(sp - vm_softplus(x)) / (1.0 + vm_softplus(x)));
+    worst_sl = fmax(worst_sl, fabs(sl - vm_sigmoid(x)));  // the slope only feeds Newton's Jacobian
+  }
+  printf("# tables: FL max error %.1e (%.1e within 0.01 of the cusp at L0), PE1 %.1e, tendon softplus %.1e (slope %.1e)\n",
+         worst_fl, worst_cusp, worst_pe1, worst_sp, worst_sl);
+  assert_true(worst_fl < 1e-9 && worst_cusp < 1e-6 && worst_pe1 < 1e-9 && worst_sp < 1e-10 && worst_sl < 1e-8);
   double f = NAN, f_L = NAN;
   assert_true(vm_table(m->fl_table, 1.0, &f, &f_L));
   assert_near(f, 1.0, 0.0);  // a node at L0: FL(1) = 1 exactly

@@ -128,6 +128,7 @@ typedef struct vm_model {
   double* fl_table;             // per type: FL and dFL/dL at L = VM_TABLE_L0 + k / VM_TABLE_N
                                 //                                            (ntype x nodes x 2)
   double* pe1_table;            // PE1 and its slope in x = L/L_max, same nodes    (nodes x 2)
+  double* softplus_table;       // ln(1 + e^x) and its slope for the tendon, x in [-40, 40]
   int table_nodes;
 
   void* buffer_;                // one allocation holds everything above

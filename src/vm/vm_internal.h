@@ -42,6 +42,11 @@ static inline double vm_sigmoid(double x) {
 #define VM_TABLE_L0 (1.0 - 1434.0 / VM_TABLE_N)
 #define VM_TABLE_NODES 4508
 
+// the tendon's softplus ln(1 + e^x) over x in [-SP_X, SP_X], nodes every 1/SP_N (error ~1e-12)
+#define VM_SP_X 40.0
+#define VM_SP_N 64
+#define VM_SP_NODES (2 * 40 * 64 + 1)
+
 // value and slope at L from a table of (value, slope) pairs; returns 0 outside it
 static inline int vm_table(const double* tab, double L, double* f, double* f_L) {
   double u = (L - VM_TABLE_L0) * VM_TABLE_N;
@@ -61,5 +66,21 @@ static inline double vm_nf(double nf0, double nf1, double inv_L) {
 }
 #define VM_DENSITY 1060.0            // muscle density [kg/m^3], VMref §7
 #define VM_SPECIFIC_TENSION 31.8e4   // [N/m^2] = 31.8 N/cm^2, VMref §7 (Scott 1996, Brown 1998)
+
+// softplus(x) and its slope from the table (tab: VM_SP_NODES pairs); exact forms outside
+static inline double vm_softplus_table(const double* tab, double x, double* slope) {
+  double u = (x + VM_SP_X) * VM_SP_N;
+  if (!(u >= 0.0 && u < VM_SP_NODES - 1)) {
+    *slope = vm_sigmoid(x);
+    return vm_softplus(x);
+  }
+  int k = (int)u;
+  double t = u - k, t2 = t * t, t3 = t2 * t;
+  const double* a = tab + 2 * k;
+  const double h = 1.0 / VM_SP_N;
+  double y0 = a[0], m0 = a[1] * h, y1 = a[2], m1 = a[3] * h;
+  *slope = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) * VM_SP_N;
+  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
+}
 
 #endif  // SINEW_VM_INTERNAL_H_

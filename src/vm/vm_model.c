@@ -116,6 +116,7 @@ static void layout(vm_model* m, arena* a, int ntype, int nmuscle, int ngroup, in
   TAKE(unit_rate_slope, nunit);
   TAKE(fl_table, (size_t)ntype * VM_TABLE_NODES * 2);
   TAKE(pe1_table, VM_TABLE_NODES * 2);
+  TAKE(softplus_table, VM_SP_NODES * 2);
 #undef TAKE
 }
 
@@ -210,6 +211,11 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
   m->nunit = nunit;
   memcpy(m->type, types, sizeof *types * (size_t)ntype);
   m->passive = *passive;
+  for (int k = 0; k < VM_SP_NODES; k++) {
+    double x = -VM_SP_X + (double)k / VM_SP_N;
+    m->softplus_table[2 * k] = vm_softplus(x);
+    m->softplus_table[2 * k + 1] = vm_sigmoid(x);
+  }
   // the length-only curves, tabulated from their exact forms (VMref §4)
   m->table_nodes = VM_TABLE_NODES;
   for (int k = 0; k < VM_TABLE_NODES; k++) {

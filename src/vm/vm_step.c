@@ -278,10 +278,11 @@ size_t vm_step_scratch_size(void) { return sizeof(muscle_step); }
 
 // fascicle acceleration [L0/s^2] and its slopes; the lumped mass moves along the path:
 // m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6, with the fixed-angle pennation choice)
-static double accel(muscle_step* ms, const vm_passive* p, double L, double V, double* a_L, double* a_V) {
+static double accel(muscle_step* ms, const vm_passive* p, const double* sp_tab, double L, double V, double* a_L,
+                    double* a_V) {
   double x = ((ms->lmt0 + ms->vmt * ms->tt - L * ms->l0 * ms->cosa) / ms->l0t - p->lrt) / p->kt;
   double sig;
-  ms->fse = p->ct * p->kt * softplus_slope(x, &sig);
+  ms->fse = p->ct * p->kt * vm_softplus_table(sp_tab, x, &sig);
   ms->fse_L = -p->ct * sig * ms->l0 * ms->cosa / ms->l0t;
   ms->L_eval = L;
   double F_V, F_L;
@@ -295,14 +296,14 @@ static double accel(muscle_step* ms, const vm_passive* p, double L, double V, do
 // muscles' updates are independent work. A muscle is solved once its update is below
 // NEWTON_TOL: Newton converges quadratically here, so the error left is of order the
 // square of that update (the step-size tests show no difference from tighter tolerances).
-static void solve_stages(muscle_step* S, int n, const vm_passive* p, double gh, int* iters) {
+static void solve_stages(muscle_step* S, int n, const vm_passive* p, const double* sp_tab, double gh, int* iters) {
   for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
     int open = 0;
     for (int i = 0; i < n; i++) {
       muscle_step* ms = &S[i];
       if (ms->solved) continue;
       double a_L, a_V, V = ms->Vs;
-      double a = accel(ms, p, ms->Lhat + gh * V, V, &a_L, &a_V);
+      double a = accel(ms, p, sp_tab, ms->Lhat + gh * V, V, &a_L, &a_V);
       double r = V - ms->Vhat - gh * a;
       double J = 1.0 - gh * (gh * a_L + a_V);
       double step = r / J;
@@ -441,7 +442,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
     ms->tt = gh;
     ms->Vs = ms->V + gh * d->ace[i] / ms->l0;
   }
-  solve_stages(S, n, p, gh, &d->newton_iters);
+  solve_stages(S, n, p, m->softplus_table, gh, &d->newton_iters);
   // stage 2 at t + h (stiffly accurate: it is the step's result)
   for (int i = 0; i < n; i++) {
     muscle_step* ms = &S[i];
@@ -453,7 +454,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
     ms->Vs = V1 + (h - gh) * acc1;
     ms->solved = 0;
   }
-  solve_stages(S, n, p, gh, &d->newton_iters);
+  solve_stages(S, n, p, m->softplus_table, gh, &d->newton_iters);
 
   int failed = 0;
   for (int i = 0; i < n; i++) {
@@ -482,7 +483,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
         if (V1 < 0.0) V1 = 0.0;
         d->ace[i] = 0.0;
         double xt = ((d->lmt[i] - L1 * ms->l0 * ms->cosa) / ms->l0t - p->lrt) / p->kt, sig;
-        d->force[i] = m->f0[i] * p->ct * p->kt * softplus_slope(xt, &sig);
+        d->force[i] = m->f0[i] * p->ct * p->kt * vm_softplus_table(m->softplus_table, xt, &sig);
         d->floor_hits++;
       }
     }
