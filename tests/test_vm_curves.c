@@ -130,7 +130,7 @@ static void tables_match_the_curves(void** state) {
     double L = 0.31 + 2.17 * k / 200000.0;
     for (int t = 0; t < m->ntype; t++) {
       double f = NAN, f_L = NAN;
-      assert_true(vm_table(m->fl_table + (size_t)t * m->table_nodes * 2, L, &f, &f_L));
+      assert_true(vm_table(m->fl_table + (size_t)t * m->table_nodes * 4, L, &f, &f_L));
       double err = fabs(f - vm_fl(&m->type[t], L));
       if (fabs(L - 1.0) < 0.01) worst_cusp = fmax(worst_cusp, err);
       else worst_fl = fmax(worst_fl, err);

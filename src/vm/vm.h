@@ -123,12 +123,11 @@ typedef struct vm_model {
   double* unit_threshold;       // recruitment threshold U_th [-]                   (nunit)
   double* unit_rate_slope;      // (f_max - f_min) / (1 - U_th): rate coding [f0.5]  (nunit)
 
-  // tables of the length-only curves, for the step (cubic Hermite on exact values and
-  // slopes; a node sits at L = 1, FL's cusp for rho < 2)
-  double* fl_table;             // per type: FL and dFL/dL at L = VM_TABLE_L0 + k / VM_TABLE_N
-                                //                                            (ntype x nodes x 2)
-  double* pe1_table;            // PE1 and its slope in x = L/L_max, same nodes    (nodes x 2)
-  double* softplus_table;       // ln(1 + e^x) and its slope for the tendon, x in [-40, 40]
+  // tables for the step: per interval, the cubic through exact values and slopes at its
+  // ends (cubic Hermite); a node sits at L = 1, FL's cusp for rho < 2
+  double* fl_table;             // per type: FL over L = VM_TABLE_L0 + k / VM_TABLE_N (ntype x nodes x 4)
+  double* pe1_table;            // PE1 over x = L/L_max, same nodes                 (nodes x 4)
+  double* softplus_table;       // ln(1 + e^x) for the tendon, x in [-40, 40]       (nodes x 4)
   int table_nodes;
 
   void* buffer_;                // one allocation holds everything above

@@ -34,6 +34,12 @@ static inline double vm_sigmoid(double x) {
 // fibres, VMref §3); it is floored here so that Af stays defined on such stretched fibres,
 // where FL (below 1e-3 beyond 1.7 L0) leaves the active force negligible anyway
 #define VM_NF_FLOOR 0.05
+static inline double vm_nf(double nf0, double nf1, double inv_L) {
+  double nf = nf0 + nf1 * (inv_L - 1.0);
+  return nf > VM_NF_FLOOR ? nf : VM_NF_FLOOR;
+}
+#define VM_DENSITY 1060.0            // muscle density [kg/m^3], VMref §7
+#define VM_SPECIFIC_TENSION 31.8e4   // [N/m^2] = 31.8 N/cm^2, VMref §7 (Scott 1996, Brown 1998)
 
 // tables of FL(L) and PE1(L/L_max): nodes every 1/2048 from 1 - 1434/2048 (a node at 1) to
 // past 2.5; cubic Hermite between exact values and slopes: error ~1e-14, ~4e-7 next to
@@ -47,40 +53,38 @@ static inline double vm_sigmoid(double x) {
 #define VM_SP_N 64
 #define VM_SP_NODES (2 * 40 * 64 + 1)
 
-// value and slope at L from a table of (value, slope) pairs; returns 0 outside it
-static inline int vm_table(const double* tab, double L, double* f, double* f_L) {
-  double u = (L - VM_TABLE_L0) * VM_TABLE_N;
-  if (!(u >= 0.0 && u < VM_TABLE_NODES - 1)) return 0;
+// A table over x = x0 + k/n: per interval the cubic c0 + c1 t + c2 t^2 + c3 t^3 in t = the
+// fraction of the interval, made from exact values and slopes at its ends (cubic Hermite).
+static inline void vm_table_fill(double* c, double y0, double s0, double y1, double s1, double n) {
+  double m0 = s0 / n, m1 = s1 / n;
+  c[0] = y0;
+  c[1] = m0;
+  c[2] = 3.0 * (y1 - y0) - 2.0 * m0 - m1;
+  c[3] = 2.0 * (y0 - y1) + m0 + m1;
+}
+
+static inline int vm_table_eval(const double* tab, int nodes, double x0, double n, double x, double* f, double* f_x) {
+  double u = (x - x0) * n;
+  if (!(u >= 0.0 && u < nodes - 1)) return 0;
   int k = (int)u;
-  double t = u - k, t2 = t * t, t3 = t2 * t;
-  const double* a = tab + 2 * k;
-  const double h = 1.0 / VM_TABLE_N;
-  double y0 = a[0], m0 = a[1] * h, y1 = a[2], m1 = a[3] * h;
-  *f = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
-  *f_L = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) * VM_TABLE_N;
+  double t = u - k;
+  const double* c = tab + 4 * k;
+  *f = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+  *f_x = (c[1] + t * (2.0 * c[2] + 3.0 * t * c[3])) * n;
   return 1;
 }
-static inline double vm_nf(double nf0, double nf1, double inv_L) {
-  double nf = nf0 + nf1 * (inv_L - 1.0);
-  return nf > VM_NF_FLOOR ? nf : VM_NF_FLOOR;
-}
-#define VM_DENSITY 1060.0            // muscle density [kg/m^3], VMref §7
-#define VM_SPECIFIC_TENSION 31.8e4   // [N/m^2] = 31.8 N/cm^2, VMref §7 (Scott 1996, Brown 1998)
 
-// softplus(x) and its slope from the table (tab: VM_SP_NODES pairs); exact forms outside
+// FL or PE1 at L (VM_TABLE_* nodes); returns 0 outside the table
+static inline int vm_table(const double* tab, double L, double* f, double* f_L) {
+  return vm_table_eval(tab, VM_TABLE_NODES, VM_TABLE_L0, VM_TABLE_N, L, f, f_L);
+}
+
+// softplus(x) and its slope from the table; exact forms outside
 static inline double vm_softplus_table(const double* tab, double x, double* slope) {
-  double u = (x + VM_SP_X) * VM_SP_N;
-  if (!(u >= 0.0 && u < VM_SP_NODES - 1)) {
-    *slope = vm_sigmoid(x);
-    return vm_softplus(x);
-  }
-  int k = (int)u;
-  double t = u - k, t2 = t * t, t3 = t2 * t;
-  const double* a = tab + 2 * k;
-  const double h = 1.0 / VM_SP_N;
-  double y0 = a[0], m0 = a[1] * h, y1 = a[2], m1 = a[3] * h;
-  *slope = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) * VM_SP_N;
-  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
+  double f;
+  if (vm_table_eval(tab, VM_SP_NODES, -VM_SP_X, VM_SP_N, x, &f, slope)) return f;
+  *slope = vm_sigmoid(x);
+  return vm_softplus(x);
 }
 
 #endif  // SINEW_VM_INTERNAL_H_

@@ -114,9 +114,9 @@ static void layout(vm_model* m, arena* a, int ntype, int nmuscle, int ngroup, in
   TAKE(group_unit_adr, ngroup); TAKE(group_unit_num, ngroup);
   TAKE(unit_group, nunit); TAKE(unit_pcsa, nunit); TAKE(unit_threshold, nunit);
   TAKE(unit_rate_slope, nunit);
-  TAKE(fl_table, (size_t)ntype * VM_TABLE_NODES * 2);
-  TAKE(pe1_table, VM_TABLE_NODES * 2);
-  TAKE(softplus_table, VM_SP_NODES * 2);
+  TAKE(fl_table, (size_t)ntype * VM_TABLE_NODES * 4);
+  TAKE(pe1_table, VM_TABLE_NODES * 4);
+  TAKE(softplus_table, VM_SP_NODES * 4);
 #undef TAKE
 }
 
@@ -177,6 +177,15 @@ static void fill_units(vm_model* m, const vm_fibre_type* types, const vm_muscle_
   }
 }
 
+// FL and dFL/dL, exact (VMref §4)
+static void fl_exact(const vm_fibre_type* t, double L, double* fl, double* fl_L) {
+  double Lb = pow(L, t->beta), s = (Lb - 1.0) / t->omega, as = fabs(s);
+  double pw = as > 0.0 ? pow(as, t->rho) : 0.0;
+  *fl = exp(-pw);
+  double dp_ds = as > 0.0 ? t->rho * pw / s : 0.0;
+  *fl_L = -(*fl) * dp_ds * t->beta * Lb / (L * t->omega);
+}
+
 vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* passive,
                        const vm_muscle_spec* specs, int nmuscle, vm_error* err) {
   if (ntype < 1 || nmuscle < 1) {
@@ -211,27 +220,27 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
   m->nunit = nunit;
   memcpy(m->type, types, sizeof *types * (size_t)ntype);
   m->passive = *passive;
-  for (int k = 0; k < VM_SP_NODES; k++) {
-    double x = -VM_SP_X + (double)k / VM_SP_N;
-    m->softplus_table[2 * k] = vm_softplus(x);
-    m->softplus_table[2 * k + 1] = vm_sigmoid(x);
+  // the tendon's softplus and the length-only curves, tabulated from their exact values and
+  // slopes (VMref §4)
+  for (int k = 0; k + 1 < VM_SP_NODES; k++) {
+    double x0 = -VM_SP_X + (double)k / VM_SP_N, x1 = -VM_SP_X + (double)(k + 1) / VM_SP_N;
+    vm_table_fill(m->softplus_table + 4 * k, vm_softplus(x0), vm_sigmoid(x0), vm_softplus(x1), vm_sigmoid(x1), VM_SP_N);
   }
-  // the length-only curves, tabulated from their exact forms (VMref §4)
   m->table_nodes = VM_TABLE_NODES;
-  for (int k = 0; k < VM_TABLE_NODES; k++) {
-    double L = VM_TABLE_L0 + (double)k / VM_TABLE_N;
-    for (int t = 0; t < ntype; t++) {
-      const vm_fibre_type* ft = &types[t];
-      double Lb = pow(L, ft->beta), s = (Lb - 1.0) / ft->omega, as = fabs(s);
-      double pw = as > 0.0 ? pow(as, ft->rho) : 0.0, fl = exp(-pw);
-      double dp_ds = as > 0.0 ? ft->rho * pw / s : 0.0;
-      double* e = m->fl_table + ((size_t)t * VM_TABLE_NODES + k) * 2;
-      e[0] = fl;
-      e[1] = -fl * dp_ds * ft->beta * Lb / (L * ft->omega);
+  for (int t = 0; t < ntype; t++) {
+    double fa, sa, fb, sb;
+    fl_exact(&types[t], VM_TABLE_L0, &fa, &sa);
+    for (int k = 0; k + 1 < VM_TABLE_NODES; k++, fa = fb, sa = sb) {
+      fl_exact(&types[t], VM_TABLE_L0 + (double)(k + 1) / VM_TABLE_N, &fb, &sb);
+      vm_table_fill(m->fl_table + ((size_t)t * VM_TABLE_NODES + k) * 4, fa, sa, fb, sb, VM_TABLE_N);
     }
-    double x = (L - passive->lr1) / passive->k1;  // here L stands for L/L_max
-    m->pe1_table[2 * k] = passive->c1 * passive->k1 * vm_softplus(x);
-    m->pe1_table[2 * k + 1] = passive->c1 * vm_sigmoid(x);
+  }
+  // PE1 over x = L/L_max
+  for (int k = 0; k + 1 < VM_TABLE_NODES; k++) {
+    double xa = (VM_TABLE_L0 + (double)k / VM_TABLE_N - passive->lr1) / passive->k1;
+    double xb = (VM_TABLE_L0 + (double)(k + 1) / VM_TABLE_N - passive->lr1) / passive->k1;
+    vm_table_fill(m->pe1_table + 4 * k, passive->c1 * passive->k1 * vm_softplus(xa), passive->c1 * vm_sigmoid(xa),
+                  passive->c1 * passive->k1 * vm_softplus(xb), passive->c1 * vm_sigmoid(xb), VM_TABLE_N);
   }
   int gi = 0, ui = 0;
   for (int i = 0; i < nmuscle; i++) {

@@ -362,7 +362,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
     g->y_decay = d->decay_y_[ti];
     g->has_sag = t->as1 != 1.0 || t->as2 != 1.0;
     g->s_decay = d->decay_s_[ti];
-    if (!vm_table(m->fl_table + (size_t)m->group_type[m->group_adr[i] + k] * VM_TABLE_NODES * 2, L_mid, &g->fl, &g->fl_L))
+    if (!vm_table(m->fl_table + (size_t)m->group_type[m->group_adr[i] + k] * VM_TABLE_NODES * 4, L_mid, &g->fl, &g->fl_L))
       fl_and_slope(t, L_mid, vm_log(L_mid), &g->fl, &g->fl_L);
     d->group_fl_[m->group_adr[i] + k] = g->fl;  // for the energetics, at no extra cost
     g->A = g->A_t = g->A_tt = g->A_L = 0.0;
