@@ -58,6 +58,8 @@ typedef struct {
   double lmt0, vmt;            // path length at step start [m], velocity [m/s]
   double l0, l0t, cosa;        // [m], [m], [-]
   double K;                    // F0 / (m_eff cos(a) L0): force [F0] to acceleration [L0/s^2]
+  double se_scale, se_shift;   // the tendon's softplus argument: l_T [m] * se_scale - se_shift
+  double se_slope;             // c_T L0 cos(a) / L0T: dF_SE/dL per unit sigmoid
   // the SDIRK stage being solved: V = Vhat + gh accel(Lhat + gh V, V, tt)
   double Lhat, Vhat, tt, Vs;   // Vs: the iterate
   double fse, fse_L, L_eval;   // tendon force [F0] and slope at the last evaluation
@@ -280,10 +282,10 @@ size_t vm_step_scratch_size(void) { return sizeof(muscle_step); }
 // m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6, with the fixed-angle pennation choice)
 static double accel(muscle_step* ms, const vm_passive* p, const double* sp_tab, double L, double V, double* a_L,
                     double* a_V) {
-  double x = ((ms->lmt0 + ms->vmt * ms->tt - L * ms->l0 * ms->cosa) / ms->l0t - p->lrt) / p->kt;
+  double x = (ms->lmt0 + ms->vmt * ms->tt - L * ms->l0 * ms->cosa) * ms->se_scale - ms->se_shift;
   double sig;
   ms->fse = p->ct * p->kt * vm_softplus_table(sp_tab, x, &sig);
-  ms->fse_L = -p->ct * sig * ms->l0 * ms->cosa / ms->l0t;
+  ms->fse_L = -sig * ms->se_slope;
   ms->L_eval = L;
   double F_V, F_L;
   double fce = fce_eval(ms, L, V, ms->tt, &F_V, &F_L);
@@ -324,12 +326,13 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   const vm_passive* p = &m->passive;
   const double l0 = m->l0[i];
   ms->l0 = l0;
-  ms->L = d->lce[i] / l0;
-  ms->V = d->vce[i] / l0;
+  const double inv_l0 = 1.0 / l0;
+  ms->L = d->lce[i] * inv_l0;
+  ms->V = d->vce[i] * inv_l0;
   // mid-step predictions from the last step's velocity and acceleration, for the frozen
   // coefficients of the activation stages (T_f, n_f, yield)
   const double L_mid = ms->L + 0.5 * h * ms->V;
-  const double V_mid = d->clamped[i] ? ms->V : ms->V + 0.5 * h * d->ace[i] / l0;
+  const double V_mid = d->clamped[i] ? ms->V : ms->V + 0.5 * h * d->ace[i] * inv_l0;
   ms->L_mid = L_mid;
   ms->t_mid = 0.5 * h;
   ms->ngroup = m->group_num[i];
@@ -342,11 +345,12 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   } else {
     for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u] = m->unit_pcsa[u];
   }
+  const double inv_L = 1.0 / L_mid;
   for (int k = 0; k < ms->ngroup; k++) {
     group_step* g = &ms->g[k];
     const vm_fibre_type* t = g->t = &m->type[m->group_type[m->group_adr[i] + k]];
     g->tf_rise_L = t->tf1 * L_mid * L_mid;
-    g->inv_L = 1.0 / L_mid;
+    g->inv_L = inv_L;
     g->nf = vm_nf(t->nf0, t->nf1, g->inv_L);
     g->nf_L = g->nf > VM_NF_FLOOR ? -t->nf1 * g->inv_L * g->inv_L : 0.0;
     g->inv_af_nf = 1.0 / (t->af * g->nf);
@@ -370,8 +374,9 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   // passive elements about mid-step length (VMref §4)
   double sig;
   double pe1_x;
-  if (vm_table(m->pe1_table, L_mid / m->lmax[i], &ms->pe1, &pe1_x)) {
-    ms->pe1_L = pe1_x / m->lmax[i];
+  const double inv_lmax = 1.0 / m->lmax[i];
+  if (vm_table(m->pe1_table, L_mid * inv_lmax, &ms->pe1, &pe1_x)) {
+    ms->pe1_L = pe1_x * inv_lmax;
   } else {
     ms->pe1 = p->c1 * p->k1 * softplus_slope((L_mid / m->lmax[i] - p->lr1) / p->k1, &sig);
     ms->pe1_L = p->c1 * sig / m->lmax[i];
@@ -388,6 +393,9 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   ms->l0t = m->l0t[i];
   ms->cosa = m->cos_penn[i];
   ms->K = m->f0[i] / (m->m_eff[i] * ms->cosa * l0);
+  ms->se_scale = 1.0 / (ms->l0t * p->kt);
+  ms->se_shift = p->lrt / p->kt;
+  ms->se_slope = p->ct * l0 * ms->cosa / ms->l0t;
   ms->solved = d->clamped[i];
 }
 
@@ -404,13 +412,13 @@ static void activate(const vm_model* m, vm_data* d, int i, int u, double h, cons
 // Phase 3: Af exactly at the step's end (VMref §3), at mid-step length, with its length
 // slope; across the step Af is interpolated between its exact start and end values, and
 // w(t) Af(t), both linear in t, is expanded about mid-step (exact at both ends).
-static void accumulate_af(vm_data* d, int u, double h, const muscle_step* ms, group_step* g, const double* w0) {
+static void accumulate_af(vm_data* d, int u, double inv_h, const muscle_step* ms, group_step* g, const double* w0) {
   double af_L;
   double af1 = af_and_slope_L(g, d->yield[u] * d->sag[u] * d->f_eff[u], &af_L);
   double af0 = d->af_start_[u] + af_L * (ms->L_mid - ms->L);  // the start value, moved to mid-step length
   double wa = w0[u], wb = d->weight[u];
-  double wm = 0.5 * (wa + wb), w_t = (wb - wa) / h;
-  double am = 0.5 * (af0 + af1), a_t = (af1 - af0) / h;
+  double wm = 0.5 * (wa + wb), w_t = (wb - wa) * inv_h;
+  double am = 0.5 * (af0 + af1), a_t = (af1 - af0) * inv_h;
   g->A += wm * am;
   g->A_t += w_t * am + wm * a_t;
   g->A_tt += w_t * a_t;
@@ -427,16 +435,17 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
   muscle_step* S = d->scratch_;
   double* w0 = d->weight_start_;
   const int n = m->nmuscle;
+  const double inv_h = 1.0 / h;
   for (int i = 0; i < n; i++) prepare(m, d, i, h, &S[i], w0);
   for (int i = 0; i < n; i++)
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
       activate(m, d, i, u, h, &S[i].g[m->unit_group[u] - m->group_adr[i]]);
   for (int i = 0; i < n; i++)
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
-      accumulate_af(d, u, h, &S[i], &S[i].g[m->unit_group[u] - m->group_adr[i]], w0);
+      accumulate_af(d, u, inv_h, &S[i], &S[i].g[m->unit_group[u] - m->group_adr[i]], w0);
 
   // mechanics: stage 1 at t + gamma h, from the guess V + gamma h a_n
-  const double gh = SDIRK_GAMMA * h;
+  const double gh = SDIRK_GAMMA * h, inv_gh = 1.0 / gh;
   for (int i = 0; i < n; i++) {
     muscle_step* ms = &S[i];
     ms->Lhat = ms->L;
@@ -449,7 +458,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
   for (int i = 0; i < n; i++) {
     muscle_step* ms = &S[i];
     if (d->clamped[i]) continue;
-    double V1 = ms->Vs, acc1 = (V1 - ms->V) / gh;
+    double V1 = ms->Vs, acc1 = (V1 - ms->V) * inv_gh;
     ms->Lhat = ms->L + (h - gh) * V1;
     ms->Vhat = ms->V + (h - gh) * acc1;
     ms->tt = h;
@@ -474,7 +483,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
       L1 = ms->Lhat + gh * V1;
       // tendon force at the solved state, from the last evaluation moved by the last update
       d->force[i] = m->f0[i] * (ms->fse + ms->fse_L * (L1 - ms->L_eval));
-      d->ace[i] = (V1 - ms->Vhat) / gh * ms->l0;
+      d->ace[i] = (V1 - ms->Vhat) * inv_gh * ms->l0;
       d->lmt[i] += d->vmt[i] * h;
       // a slack musculotendon: nothing in VM resists further shortening of a passive
       // fascicle (F_CE is clipped at 0, so even the eta V damping vanishes), and it would
@@ -492,7 +501,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
       double af = d->af[u] + d->af_slope_[u] * (L1 - ms->L_mid);
       af = clamp(af, 0.0, 1.0);
-      d->af_rate_[u] = (af - d->af_start_[u]) / h;
+      d->af_rate_[u] = (af - d->af_start_[u]) * inv_h;
       d->af[u] = af;
     }
     d->lce[i] = L1 * ms->l0;
