@@ -123,13 +123,13 @@ static double ueff_advance(double ueff, double u0, double ud, double dt) {
   double e0 = u0 - ueff;
   if (e0 == 0.0 && ud == 0.0) return ueff;
   int rising = e0 > 0.0 || (e0 == 0.0 && ud >= 0.0);
-  double T = rising ? VM_TU_RISE : VM_TU_FALL;
+  double T = rising ? VM_TU_RISE : VM_TU_FALL, inv_T = rising ? 1.0 / VM_TU_RISE : 1.0 / VM_TU_FALL;
   double tc = dt;
   if (e0 != 0.0 && (e0 > 0.0) != (ud > 0.0) && ud != 0.0) {
     double E = ud * T / (ud * T - e0);  // e(t) = ud T + (e0 - ud T) exp(-t/T) = 0
     if (E > 0.0 && E < 1.0) tc = clamp(-T * vm_log(E), 0.0, dt);
   }
-  double e = ud * T + (e0 - ud * T) * vm_exp(-tc / T);
+  double e = ud * T + (e0 - ud * T) * vm_exp(-tc * inv_T);
   if (tc < dt) {
     // continue from U = U_eff in the other regime
     double T2 = rising ? VM_TU_FALL : VM_TU_RISE;
@@ -239,14 +239,14 @@ static void fl_and_slope(const vm_fibre_type* t, double L, double lnL, double* f
 static inline double fv_and_slope(const vm_fibre_type* t, double L, double V, double* fv_V) {
   if (V <= 0.0) {
     double cv = t->cv0 + t->cv1 * L;
-    double den = t->vmax + cv * V;
-    *fv_V = -t->vmax * (1.0 + cv) / (den * den);
-    return (t->vmax - V) / den;
+    double inv = 1.0 / (t->vmax + cv * V);  // one division for value and slope
+    *fv_V = -t->vmax * (1.0 + cv) * inv * inv;
+    return (t->vmax - V) * inv;
   }
   double av = t->av0 + t->av1 * L + t->av2 * L * L;
-  double den = t->bv + V;
-  *fv_V = -t->bv * (av + 1.0) / (den * den);
-  return (t->bv - av * V) / den;
+  double inv = 1.0 / (t->bv + V);
+  *fv_V = -t->bv * (av + 1.0) * inv * inv;
+  return (t->bv - av * V) * inv;
 }
 
 // Fascicle force F_CE [F0] at (L, V, t) from the linearised factors (VMref §5), with its
@@ -355,7 +355,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
     g->nf_L = g->nf > VM_NF_FLOOR ? -t->nf1 * g->inv_L * g->inv_L : 0.0;
     g->inv_af_nf = 1.0 / (t->af * g->nf);
     // VMref §3: steady yield 1 - c_Y (1 - exp(-|V|/V_Y)), reached with T_Y
-    g->y_target = t->cy != 0.0 ? 1.0 - t->cy * (1.0 - vm_exp(-fabs(V_mid) / t->vy)) : 1.0;
+    g->y_target = t->cy != 0.0 ? 1.0 - t->cy * (1.0 - vm_exp(-fabs(V_mid) * (1.0 / t->vy))) : 1.0;
     // the decays over a step depend on h alone: computed once per fibre type and step size
     int ti = m->group_type[m->group_adr[i] + k];
     if (d->decay_h_[ti] != h) {
