@@ -203,9 +203,10 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
       v3_sub(d1, t1, a);
       v3_sub(d2, t2, b);
       double n1 = v3_norm(d1), n2 = v3_norm(d2);
+      double i1 = n1 > 0 ? 1.0 / n1 : 0.0, i2 = n2 > 0 ? 1.0 / n2 : 0.0;
       for (int i = 0; i < 3; i++) {
-        ua[i] = n1 > 0 ? d1[i] / n1 : 0.0;
-        ub[i] = n2 > 0 ? d2[i] / n2 : 0.0;
+        ua[i] = d1[i] * i1;
+        ub[i] = d2[i] * i2;
       }
     }
   }
@@ -213,8 +214,9 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
     double d[3];
     v3_sub(d, b, a);
     *len = v3_norm(d);
+    double inv = *len > 0 ? 1.0 / *len : 0.0;
     for (int i = 0; i < 3; i++) {
-      ua[i] = *len > 0 ? d[i] / *len : 0.0;
+      ua[i] = d[i] * inv;
       ub[i] = -ua[i];
       t1[i] = a[i];
       t2[i] = b[i];
@@ -273,8 +275,9 @@ void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
         v3_sub(d, b, a);
         seg = v3_norm(d);
         p->wrapped[q] = 0;
+        double inv = seg > 0 ? 1.0 / seg : 0.0;
         for (int c = 0; c < 3; c++) {
-          ua[c] = seg > 0 ? d[c] / seg : 0.0;
+          ua[c] = d[c] * inv;
           ub[c] = -ua[c];
         }
       }
