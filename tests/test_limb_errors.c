@@ -43,6 +43,15 @@ static void good_limbs(void** state) {
   assert_near(m->vm->f0[limb_muscle(m, "sol")], 20.5, 2e-3);
   assert_near(m->vm->f0[limb_muscle(m, "mg")], 90.2, 9e-3);
   limb_free(m);
+  // a limb muscle that takes its parameters from a muscle file (the VM4 example)
+  m = limb_load(TESTS_DATA "/limb_muscle_file.xml", &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  assert_int_equal(m->nmuscle, 1);
+  assert_near(m->vm->f0[0], 661.7647, 1e-4);
+  assert_near(m->vm->lmt_max[0], 0.318, 0.0);
+  assert_near(m->gamma_static[0], 40.0, 0.0);
+  assert_int_equal(m->vm->group_num[0], 2);
+  limb_free(m);
 }
 
 int main(void) {
