@@ -155,11 +155,61 @@ static void wrap_onset_is_smooth(void** state) {
   limb_path_free(p);
 }
 
+// a cylinder wrap in 3-D: the unrolled path is straight, so L = sqrt(L_plane^2 + dz^2); and
+// the unit vectors at both ends are the gradients of the length (so forces do no spurious work)
+static void cylinder_wrap_is_a_helix(void** state) {
+  (void)state;
+  double axis[3] = {0, 0, 1}, e1[3] = {1, 0, 0}, e2[3] = {0, 1, 0}, center[3] = {0, 0, 0}, radius = 1.0;
+  int dir = 1, body = 0;
+  limb_model m = {0};
+  m.wrap_axis = axis;
+  m.wrap_e1 = e1;
+  m.wrap_e2 = e2;
+  m.wrap_center = center;
+  m.wrap_radius = &radius;
+  m.wrap_dir = &dir;
+  m.wrap_body = &body;
+  m.nwrap = 1;
+  const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, x[3] = {0, 0, 0};
+  double a[3] = {2, 0, 0}, b[3] = {-2, 0, 1}, len, t1[3], t2[3], ua[3], ub[3];
+  assert_int_equal(limb_wrap_segment(&m, 0, R, x, a, b, &len, t1, t2, ua, ub), 1);
+  double lp = 2 * sqrt(3.0) + 3.14159265358979323846 / 3.0;  // two tangents and a 60 deg arc
+  assert_near(len, sqrt(lp * lp + 1.0), 1e-12);
+  assert_near(t1[0] * t1[0] + t1[1] * t1[1], 1.0, 1e-12);  // tangent points on the cylinder
+  assert_near(t2[0] * t2[0] + t2[1] * t2[1], 1.0, 1e-12);
+  // dL/da = -ua, dL/db = -ub (finite differences)
+  const double h = 1e-7;
+  for (int c = 0; c < 3; c++) {
+    double ap[3] = {a[0], a[1], a[2]}, bp[3] = {b[0], b[1], b[2]}, lp1, lm1;
+    ap[c] += h;
+    limb_wrap_segment(&m, 0, R, x, ap, b, &lp1, t1, t2, ua, ub);
+    ap[c] -= 2 * h;
+    limb_wrap_segment(&m, 0, R, x, ap, b, &lm1, t1, t2, ua, ub);
+    limb_wrap_segment(&m, 0, R, x, a, b, &len, t1, t2, ua, ub);
+    assert_near((lp1 - lm1) / (2 * h), -ua[c], 1e-6);
+    bp[c] += h;
+    limb_wrap_segment(&m, 0, R, x, a, bp, &lp1, t1, t2, ua, ub);
+    bp[c] -= 2 * h;
+    limb_wrap_segment(&m, 0, R, x, a, bp, &lm1, t1, t2, ua, ub);
+    limb_wrap_segment(&m, 0, R, x, a, b, &len, t1, t2, ua, ub);
+    assert_near((lp1 - lm1) / (2 * h), -ub[c], 1e-6);
+  }
+  // a chord that passes the cylinder on the wrap's own side without touching it stays
+  // straight; on the other side, the fixed-side rule (limbs.md A.4) makes it wrap round
+  double b2[3] = {2, 3, 0};
+  assert_int_equal(limb_wrap_segment(&m, 0, R, x, a, b2, &len, t1, t2, ua, ub), 0);
+  assert_near(len, 3.0, 1e-12);
+  dir = -1;
+  assert_int_equal(limb_wrap_segment(&m, 0, R, x, a, b2, &len, t1, t2, ua, ub), 1);
+  assert_true(len > 3.0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(elbow_moment_arms_match_d1),
       cmocka_unit_test(path_velocity_is_analytic),
       cmocka_unit_test(wrap_onset_is_smooth),
+      cmocka_unit_test(cylinder_wrap_is_a_helix),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
