@@ -127,14 +127,10 @@ static int excitation_load(excitation* e, const char* path, const limb_model* m,
 static void excitation_at(const excitation* e, double tt, double* out, int n) {
   for (int i = 0; i < n; i++) out[i] = 0.0;
   if (!e->loaded) return;
-  const csv_table* t = &e->t;
-  int r = 0;
-  while (r + 1 < t->nrow && csv_at(t, r + 1, 0) <= tt) r++;
-  for (int c = 1; c < t->ncol; c++) {
-    double v = csv_at(t, r, c);
-    if (r + 1 < t->nrow && tt >= csv_at(t, r, 0))
-      v += (csv_at(t, r + 1, c) - v) * (tt - csv_at(t, r, 0)) / (csv_at(t, r + 1, 0) - csv_at(t, r, 0));
-    out[e->muscle_of_col[c]] = v;
+  int row = 0;
+  for (int c = 1; c < e->t.ncol; c++) {
+    double slope;
+    out[e->muscle_of_col[c]] = csv_interp(&e->t, 0, c, tt, &row, &slope);
   }
 }
 
@@ -150,18 +146,8 @@ static void excitation_apply(excitation* e, sim* s, const limb_model* m, double 
     for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(s, i, 0.0, 0.0);
     return;
   }
-  const csv_table* t = &e->t;
-  while (e->row + 1 < t->nrow && csv_at(t, e->row + 1, 0) <= tt) e->row++;
-  int r = e->row;
-  double t0 = csv_at(t, r, 0);
-  int inside = r + 1 < t->nrow && tt >= t0;
-  double t1 = inside ? csv_at(t, r + 1, 0) : t0;
-  for (int c = 1; c < t->ncol; c++) {
-    double v0 = csv_at(t, r, c), slope = 0.0, v = v0;
-    if (inside) {
-      slope = (csv_at(t, r + 1, c) - v0) / (t1 - t0);
-      v = v0 + slope * (tt - t0);
-    }
+  for (int c = 1; c < e->t.ncol; c++) {
+    double slope, v = csv_interp(&e->t, 0, c, tt, &e->row, &slope);
     int i = e->muscle_of_col[c];
     now[i] = v;
     sim_set_excitation(s, i, v, slope);
@@ -231,15 +217,9 @@ static void fusimotor_free(fusimotor* f) {
 // the drives at time tt (linear between rows) for the muscles with columns
 static void fusimotor_set(fusimotor* f, double* gamma_dynamic, double* gamma_static, double tt) {
   if (!f->loaded) return;
-  const csv_table* t = &f->t;
-  while (f->row + 1 < t->nrow && csv_at(t, f->row + 1, 0) <= tt) f->row++;
-  int r = f->row;
-  for (int c = 1; c < t->ncol; c++) {
-    double v = csv_at(t, r, c);
-    if (r + 1 < t->nrow && tt >= csv_at(t, r, 0))
-      v += (csv_at(t, r + 1, c) - v) * (tt - csv_at(t, r, 0)) / (csv_at(t, r + 1, 0) - csv_at(t, r, 0));
-    int i = f->muscle_of_col[c];
-    (f->is_static[c] ? gamma_static : gamma_dynamic)[i] = v;
+  for (int c = 1; c < f->t.ncol; c++) {
+    double slope, v = csv_interp(&f->t, 0, c, tt, &f->row, &slope);
+    (f->is_static[c] ? gamma_static : gamma_dynamic)[f->muscle_of_col[c]] = v;
   }
 }
 
@@ -905,15 +885,8 @@ int cmd_replay(int argc, char** argv) {
     }
     if (exc.loaded) {
       // value and rate over the step, as sinew run gives them
-      const csv_table* et = &exc.t;
-      while (exc.row + 1 < et->nrow && csv_at(et, exc.row + 1, 0) <= tt) exc.row++;
-      int r = exc.row;
-      for (int cc = 1; cc < et->ncol; cc++) {
-        double v0 = csv_at(et, r, cc), slope = 0.0, v = v0;
-        if (r + 1 < et->nrow && tt >= csv_at(et, r, 0)) {
-          slope = (csv_at(et, r + 1, cc) - v0) / (csv_at(et, r + 1, 0) - csv_at(et, r, 0));
-          v = v0 + slope * (tt - csv_at(et, r, 0));
-        }
+      for (int cc = 1; cc < exc.t.ncol; cc++) {
+        double slope, v = csv_interp(&exc.t, 0, cc, tt, &exc.row, &slope);
         d->excitation[exc.muscle_of_col[cc]] = v;
         d->excitation_rate[exc.muscle_of_col[cc]] = slope;
       }

@@ -19,18 +19,12 @@ static const char help[] =
     "OUT.csv: t,l,v,a,ia,ii, then per fibre (bag1, bag2, chain) act, tension, x (polar-region\n"
     "length), ap_pri, and ap_sec for bag2 and chain.\n";
 
+// column c at time tt (0 for an absent column)
 static double lerp_col(const csv_table* t, int c, double tt) {
   if (c < 0) return 0.0;
-  int n = t->nrow;
-  if (tt <= csv_at(t, 0, 0)) return csv_at(t, 0, c);
-  if (tt >= csv_at(t, n - 1, 0)) return csv_at(t, n - 1, c);
-  int lo = 0, hi = n - 1;
-  while (hi - lo > 1) {
-    int mid = (lo + hi) / 2;
-    if (csv_at(t, mid, 0) <= tt) lo = mid; else hi = mid;
-  }
-  double t0 = csv_at(t, lo, 0), t1 = csv_at(t, hi, 0);
-  return csv_at(t, lo, c) + (csv_at(t, hi, c) - csv_at(t, lo, c)) * (tt - t0) / (t1 - t0);
+  int row = 0;
+  double slope;
+  return csv_interp(t, 0, c, tt, &row, &slope);
 }
 
 int cmd_spindle(int argc, char** argv) {

@@ -25,6 +25,11 @@ void csv_free(csv_table* t);
 int csv_col(const csv_table* t, const char* name);
 static inline double csv_at(const csv_table* t, int row, int col) { return t->value[(size_t)row * t->ncol + col]; }
 
+// Column c at time tt, linear between rows (times in column ct, increasing), held at the
+// end rows outside them; *slope gets the segment's rate (0 outside). *row is a cursor that
+// makes forward sweeps cheap; any tt works (the cursor restarts when tt goes back).
+double csv_interp(const csv_table* t, int ct, int c, double tt, int* row, double* slope);
+
 // Fail unless column col strictly increases.
 int csv_check_increasing(const csv_table* t, int col, diag* err);
 // Fail unless every value of column col is in [lo, hi].

@@ -110,6 +110,20 @@ int csv_col(const csv_table* t, const char* name) {
   return -1;
 }
 
+double csv_interp(const csv_table* t, int ct, int c, double tt, int* row, double* slope) {
+  int r = *row;
+  if (r < 0 || r >= t->nrow || tt < csv_at(t, r, ct)) r = 0;
+  while (r + 1 < t->nrow && csv_at(t, r + 1, ct) <= tt) r++;
+  *row = r;
+  double t0 = csv_at(t, r, ct), v0 = csv_at(t, r, c);
+  if (r + 1 >= t->nrow || tt < t0) {
+    *slope = 0.0;
+    return v0;
+  }
+  *slope = (csv_at(t, r + 1, c) - v0) / (csv_at(t, r + 1, ct) - t0);
+  return v0 + *slope * (tt - t0);
+}
+
 int csv_check_increasing(const csv_table* t, int col, diag* err) {
   for (int r = 1; r < t->nrow; r++)
     if (!(csv_at(t, r, col) > csv_at(t, r - 1, col)))
