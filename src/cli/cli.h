@@ -27,6 +27,9 @@ struct limb_path;
 void cli_scene_at_rest(const limb_model* m, const limb_kin* k, const struct limb_path* p, double* activation,
                        double* fascicle);
 
+// Load a limb file, printing the file:line error if it fails (NULL then).
+limb_model* cli_load_limb(const char* path);
+
 // Parse "JOINT=DEG" for option opt into q[joint] [rad]; print an error (unknown joint, angle
 // outside the joint's range) and return -1 if it is bad.
 int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q);

@@ -5,6 +5,13 @@
 
 #include "cli.h"
 
+limb_model* cli_load_limb(const char* path) {
+  diag err = {0};
+  limb_model* m = limb_load(path, &err);
+  if (!m) diag_print(&err);
+  return m;
+}
+
 int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q) {
   const char* eq = strchr(text, '=');
   char name[LIMB_NAME_MAX];

@@ -46,12 +46,8 @@ int cmd_moment_arms(int argc, char** argv) {
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
   }
-  diag err = {0};
-  limb_model* m = limb_load(argv[optind], &err);
-  if (!m) {
-    diag_print(&err);
-    return EXIT_BAD_INPUT;
-  }
+  limb_model* m = cli_load_limb(argv[optind]);
+  if (!m) return EXIT_BAD_INPUT;
   int status = 0;
   double* q = calloc((size_t)m->njoint, sizeof *q);
   double* qd = calloc((size_t)m->njoint, sizeof *qd);

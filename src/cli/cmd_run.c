@@ -407,11 +407,8 @@ int cmd_run(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   diag err = {0};
-  limb_model* m = limb_load(argv[optind], &err);
-  if (!m) {
-    diag_print(&err);
-    return EXIT_BAD_INPUT;
-  }
+  limb_model* m = cli_load_limb(argv[optind]);
+  if (!m) return EXIT_BAD_INPUT;
   int status = 0;
   excitation exc = {0};
   fusimotor fus = {0};
@@ -729,11 +726,8 @@ int cmd_replay(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   diag err = {0};
-  limb_model* m = limb_load(argv[optind], &err);
-  if (!m) {
-    diag_print(&err);
-    return EXIT_BAD_INPUT;
-  }
+  limb_model* m = cli_load_limb(argv[optind]);
+  if (!m) return EXIT_BAD_INPUT;
   int status = 0;
   csv_table kt;
   int kin_loaded = 0;

@@ -78,11 +78,8 @@ int cmd_still(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   diag err = {0};
-  limb_model* m = limb_load(argv[optind], &err);
-  if (!m) {
-    diag_print(&err);
-    return EXIT_BAD_INPUT;
-  }
+  limb_model* m = cli_load_limb(argv[optind]);
+  if (!m) return EXIT_BAD_INPUT;
   int status = 0;
   double* q = calloc((size_t)m->njoint + 1, sizeof *q);
   double* act = calloc((size_t)m->nmuscle + 1, sizeof *act);
