@@ -19,12 +19,11 @@ static const char help[] =
     "OUT.csv: t,l,v,a,ia,ii, then per fibre (bag1, bag2, chain) act, tension, x (polar-region\n"
     "length), ap_pri, and ap_sec for bag2 and chain.\n";
 
-// column c at time tt (0 for an absent column)
-static double lerp_col(const csv_table* t, int c, double tt) {
+// column c at time tt (0 for an absent column); *row is the caller's sweep cursor
+static double lerp_col(const csv_table* t, int c, double tt, int* row) {
   if (c < 0) return 0.0;
-  int row = 0;
   double slope;
-  return csv_interp(t, 0, c, tt, &row, &slope);
+  return csv_interp(t, 0, c, tt, row, &slope);
 }
 
 int cmd_spindle(int argc, char** argv) {
@@ -105,16 +104,16 @@ int cmd_spindle(int argc, char** argv) {
   const double t0 = csv_at(&t, 0, 0), t_end = csv_at(&t, t.nrow - 1, 0), hsm = 5e-3;
   spindle_equilibrium(&p, csv_at(&t, 0, cl), cd >= 0 ? csv_at(&t, 0, cd) : 0, cs >= 0 ? csv_at(&t, 0, cs) : 0, &s, &o);
   long nout = (long)floor((t_end - t0) / out_dt + 1e-9) + 1, kout = 0, kstep = 0;
-  int r = 0;
+  int r = 0, cursor = 0;  // r: the row segment of the step loop; cursor: for interpolation
   double tt = t0;
   for (;;) {
     if (kout < nout && fabs(tt - (t0 + (double)kout * out_dt)) <= 1e-9 * (1 + fabs(tt))) {
-      double l = lerp_col(&t, cl, tt), v, a;
+      double l = lerp_col(&t, cl, tt, &cursor), v, a;
       if (cv >= 0) {
-        v = lerp_col(&t, cv, tt);
-        a = lerp_col(&t, ca, tt);
+        v = lerp_col(&t, cv, tt, &cursor);
+        a = lerp_col(&t, ca, tt, &cursor);
       } else {
-        double lp = lerp_col(&t, cl, tt + hsm), lm = lerp_col(&t, cl, tt - hsm);
+        double lp = lerp_col(&t, cl, tt + hsm, &cursor), lm = lerp_col(&t, cl, tt - hsm, &cursor);
         v = (lp - lm) / (2 * hsm);
         a = (lp - 2 * l + lm) / (hsm * hsm);
       }
@@ -134,7 +133,7 @@ int cmd_spindle(int argc, char** argv) {
     double next_row = r + 1 < t.nrow ? csv_at(&t, r + 1, 0) : t_end;
     double tn = fmin(fmin(next_step, next_out), next_row);
     if (tn > tt) {
-      spindle_step(&p, &s, lerp_col(&t, cl, tn), lerp_col(&t, cd, tn), lerp_col(&t, cs, tn), tn - tt, &o);
+      spindle_step(&p, &s, lerp_col(&t, cl, tn, &cursor), lerp_col(&t, cd, tn, &cursor), lerp_col(&t, cs, tn, &cursor), tn - tt, &o);
       tt = tn;
     }
     if (fabs(tt - next_step) <= 1e-12 * (1 + fabs(tt)) || tt > next_step) kstep++;

@@ -27,7 +27,7 @@ static inline double csv_at(const csv_table* t, int row, int col) { return t->va
 
 // Column c at time tt, linear between rows (times in column ct, increasing), held at the
 // end rows outside them; *slope gets the segment's rate (0 outside). *row is a cursor that
-// makes forward sweeps cheap; any tt works (the cursor restarts when tt goes back).
+// makes sweeps cheap; any tt works (the cursor walks back when tt goes back).
 double csv_interp(const csv_table* t, int ct, int c, double tt, int* row, double* slope);
 
 // Fail unless column col strictly increases.

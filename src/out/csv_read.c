@@ -112,7 +112,8 @@ int csv_col(const csv_table* t, const char* name) {
 
 double csv_interp(const csv_table* t, int ct, int c, double tt, int* row, double* slope) {
   int r = *row;
-  if (r < 0 || r >= t->nrow || tt < csv_at(t, r, ct)) r = 0;
+  if (r < 0 || r >= t->nrow) r = 0;
+  while (r > 0 && tt < csv_at(t, r, ct)) r--;  // short steps back (central differences) stay cheap
   while (r + 1 < t->nrow && csv_at(t, r + 1, ct) <= tt) r++;
   *row = r;
   double t0 = csv_at(t, r, ct), v0 = csv_at(t, r, c);

@@ -57,7 +57,9 @@ int muscle_drive_resolve(const csv_table* t, const vm_model* m, int i, muscle_dr
   return 0;
 }
 
-// value of column c at time tt in row segment r (t_r <= tt <= t_r+1), and its slope
+// value of column c at time tt in row segment r (t_r <= tt <= t_r+1), and its slope. Not
+// csv_interp: the step loop owns the segment, so a step that ends on a row time (to rounding)
+// keeps that row's segment instead of re-deciding it from tt.
 static double lerp(const csv_table* t, int ct, int c, int r, double tt, double* slope) {
   if (r + 1 >= t->nrow) {
     *slope = 0.0;
