@@ -322,16 +322,10 @@ static int read_muscle(const xmlNode* node, const char* file, limb_spec* s, diag
     ms->has_lmt_max = 1;
   } else {
     // lmt_max may be left out here: it is then the longest path over the joint ranges
+    static const char* const children[] = {"path", NULL};
+    const muscle_xml_extras extras = {extra, children, 1};
+    if (muscle_spec_from_xml(node, file, &s->fibres, &extras, &ms->vm, name, err)) return -1;
     ms->has_lmt_max = xmlHasProp((xmlNode*)node, (const xmlChar*)"lmt_max") != NULL;
-    xmlNode* tmp = xmlCopyNode((xmlNode*)node, 2);  // attributes only, to add a placeholder
-    if (!ms->has_lmt_max) xmlSetProp(tmp, (const xmlChar*)"lmt_max", (const xmlChar*)"10");
-    // children: <fibers> go to the muscle reader, <path> is ours
-    for (const xmlNode* c = node->children; c; c = c->next)
-      if (xml_is(c, "fibers")) xmlAddChild(tmp, xmlCopyNode((xmlNode*)c, 1));
-    int rc = muscle_spec_from_xml(tmp, file, &s->fibres, extra, &ms->vm, name, err);
-    xmlFreeNode(tmp);
-    if (rc && !ms->has_lmt_max && strstr(err->msg, "lmt_max")) rc = 0;  // checked after compilation
-    if (rc) return -1;
     snprintf(ms->name, sizeof ms->name, "%s", name);
   }
   for (int k = 0; k < s->nmuscle; k++)

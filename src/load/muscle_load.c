@@ -97,14 +97,22 @@ done:
   return rc;
 }
 
+static int is_listed(const char* const* list, const char* s) {
+  for (int k = 0; list && list[k]; k++)
+    if (!strcmp(list[k], s)) return 1;
+  return 0;
+}
+
 int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_table* table,
-                         const char* const* extra, vm_muscle_spec* spec, char* name, diag* err) {
+                         const muscle_xml_extras* extras, vm_muscle_spec* spec, char* name, diag* err) {
+  static const muscle_xml_extras none = {NULL, NULL, 0};
+  if (!extras) extras = &none;
   static const char* const base[] = {"name", "mass", "l0", "l0t", "lmt_max", "pennation",
                                      "recruitment", "ur", "fiber_types"};
   const char* allowed[32];
   int na = 0;
   for (size_t k = 0; k < sizeof base / sizeof base[0]; k++) allowed[na++] = base[k];
-  for (int k = 0; extra && extra[k] && na < 31; k++) allowed[na++] = extra[k];
+  for (int k = 0; extras->attrs && extras->attrs[k] && na < 31; k++) allowed[na++] = extras->attrs[k];
   allowed[na] = NULL;
   if (xml_check_attrs(node, allowed, file, err)) return -1;
   memset(spec, 0, sizeof *spec);
@@ -113,7 +121,8 @@ int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_tabl
   if (xml_double(node, "mass", 1, &spec->mass, file, err) < 0) return -1;
   if (xml_double(node, "l0", 1, &spec->l0, file, err) < 0) return -1;
   if (xml_double(node, "l0t", 1, &spec->l0t, file, err) < 0) return -1;
-  if (xml_double(node, "lmt_max", 1, &spec->lmt_max, file, err) < 0) return -1;
+  int lmt_max_given = xml_double(node, "lmt_max", !extras->lmt_max_optional, &spec->lmt_max, file, err);
+  if (lmt_max_given < 0) return -1;
   if (xml_double(node, "pennation", 0, &spec->pennation, file, err) < 0) return -1;
   if (xml_double(node, "ur", 0, &spec->ur, file, err) < 0) return -1;
   char rec[32];
@@ -126,7 +135,7 @@ int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_tabl
                     name, rec);
   int line_of_group[VM_MAX_GROUPS] = {0};
   for (const xmlNode* c = node->children; c; c = c->next) {
-    if (c->type != XML_ELEMENT_NODE) continue;
+    if (c->type != XML_ELEMENT_NODE || is_listed(extras->children, (const char*)c->name)) continue;
     if (!xml_is(c, "fibers"))
       return diag_set(err, file, xml_line(c), "muscle '%s': unknown element <%s>", name, (const char*)c->name);
     if (spec->ngroup == VM_MAX_GROUPS)
@@ -151,6 +160,8 @@ int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_tabl
   // the core checks every range; we place its complaint at the line of the field
   vm_error ve;
   vm_model* m = vm_model_new(table->type, table->ntype, &table->passive, spec, 1, &ve);
+  // lmt_max checks come last in the core, so an absent one hides no other complaint
+  if (!m && !lmt_max_given && !strcmp(ve.field, "lmt_max")) return 0;
   if (!m) {
     int line = ve.group >= 0 ? line_of_group[ve.group] : xml_line(node);
     return diag_set(err, file, line, "muscle '%s': field '%s': %s", name, ve.field, ve.msg);

@@ -23,11 +23,18 @@ int fibre_table_load(const char* path, fibre_table* table, diag* err);
 // Index of the type called name, or -1.
 int fibre_table_find(const fibre_table* table, const char* name);
 
+// What a caller embedding a muscle in a larger element (a limb's <muscle>) reads itself.
+typedef struct muscle_xml_extras {
+  const char* const* attrs;     // more attributes it allows (NULL-terminated, or NULL)
+  const char* const* children;  // more child elements it allows (NULL-terminated, or NULL)
+  int lmt_max_optional;         // lmt_max may be absent: spec->lmt_max is then 0, for the caller to fill and check
+} muscle_xml_extras;
+
 // Read a muscle's attributes and <fibers> children from node into spec and name. The
-// attributes are those of the muscle file; `extra` lists more that the caller allows
-// (NULL-terminated, or NULL). Ranges are checked here too, with the field's line.
+// attributes are those of the muscle file, plus `extras` (NULL for none). Ranges are
+// checked here too, with the field's line.
 int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_table* table,
-                         const char* const* extra, vm_muscle_spec* spec, char* name, diag* err);
+                         const muscle_xml_extras* extras, vm_muscle_spec* spec, char* name, diag* err);
 
 // Load a muscle file: one <muscle> element. Its fibre types come from the attribute
 // fiber_types (relative to the muscle file), else fiber_types.xml beside it.
