@@ -22,6 +22,15 @@ vm_muscle_spec single_type(const fibre_table* table, vm_muscle_spec spec, const 
   return spec;
 }
 
+vm_muscle_spec with_recruitment(vm_muscle_spec spec, vm_recruitment recruitment, int units) {
+  spec.recruitment = recruitment;
+  for (int g = 0; g < spec.ngroup; g++) {
+    spec.group[g].units = units;
+    spec.group[g].threshold = -1;
+  }
+  return spec;
+}
+
 vm_model* compile(const fibre_table* table, const vm_muscle_spec* spec) {
   vm_error e;
   vm_model* m = vm_model_new(table->type, table->ntype, &table->passive, spec, 1, &e);

@@ -27,6 +27,10 @@ void load_example(fibre_table* table, vm_muscle_spec* spec);
 // the example muscle with one fibre type at fraction 1 ("slow" or "fast")
 vm_muscle_spec single_type(const fibre_table* table, vm_muscle_spec spec, const char* type);
 
+// spec with another recruitment mode: every type gets `units` motor units (0 = the core's
+// default) and no recruitment threshold (thresholds belong to continuous recruitment)
+vm_muscle_spec with_recruitment(vm_muscle_spec spec, vm_recruitment recruitment, int units);
+
 vm_model* compile(const fibre_table* table, const vm_muscle_spec* spec);
 
 // A drive table built in memory: columns named by a comma list, rows filled by the caller.

@@ -196,12 +196,7 @@ static void discrete_approaches_continuous(void** state) {
     double prev_err = INFINITY;
     static const int N[] = {5, 20, 100};
     for (int n = 0; n < 3; n++) {
-      vm_muscle_spec s = example;
-      s.recruitment = VM_RECRUIT_DISCRETE;
-      for (int g = 0; g < 2; g++) {
-        s.group[g].units = N[n];
-        s.group[g].threshold = -1;
-      }
+      vm_muscle_spec s = with_recruitment(example, VM_RECRUIT_DISCRETE, N[n]);
       vm_model* md = compile(&table, &s);
       assert_int_equal(run_table(md, &drive, 1e-3, 1e-3, &out), 0);
       double Fd = at(&out, "force_norm", 1.5, 1e-3);
@@ -226,11 +221,7 @@ static void no_nan_over_the_valid_range(void** state) {
   // every excitation in [0, 1] at every path length from lce = 0.5 L0 (passive) to lmt_max,
   // held and swept fast between the extremes, in all three recruitment modes
   for (int mode = 0; mode < 2; mode++) {
-    vm_muscle_spec s = example;
-    if (mode) {
-      s.recruitment = VM_RECRUIT_DISCRETE;
-      for (int g = 0; g < 2; g++) s.group[g].threshold = -1;
-    }
+    vm_muscle_spec s = mode ? with_recruitment(example, VM_RECRUIT_DISCRETE, 0) : example;
     vm_model* m = compile(&table, &s);
     const double lo = m->lmt_min[0], hi = m->lmt_max[0];
     assert_near(vm_passive_lce(m, 0, lo) / m->l0[0], 0.5, 1e-9);

@@ -41,12 +41,7 @@ static void continuous_thresholds_and_weights(void** state) {
 
 static void discrete_units(void** state) {
   (void)state;
-  vm_muscle_spec s = example;
-  s.recruitment = VM_RECRUIT_DISCRETE;
-  for (int g = 0; g < 2; g++) {
-    s.group[g].units = 10;
-    s.group[g].threshold = -1;
-  }
+  vm_muscle_spec s = with_recruitment(example, VM_RECRUIT_DISCRETE, 10);
   vm_model* m = compile(&table, &s);
   assert_int_equal(m->nunit, 20);
   // default apportioning (RR + j)/sum(RR + i), slow rank 2: (2+1)/sum_{1..10}(2+i) = 3/75
@@ -65,12 +60,7 @@ static void discrete_units(void** state) {
 
 static void fes_units(void** state) {
   (void)state;
-  vm_muscle_spec s = example;
-  s.recruitment = VM_RECRUIT_FES;
-  for (int g = 0; g < 2; g++) {
-    s.group[g].units = 4;
-    s.group[g].threshold = -1;
-  }
+  vm_muscle_spec s = with_recruitment(example, VM_RECRUIT_FES, 4);
   vm_model* m = compile(&table, &s);
   // each type reaches the same recruited fraction at the same amplitude: the type's own
   // cumulative fraction, including the unit (VM3). Slow: (3, 4, 5, 6)/18; fast: (4..7)/22

@@ -134,12 +134,7 @@ static void musculotendon(void** state) {
 
 static void discrete_units(void** state) {
   (void)state;
-  vm_muscle_spec s = example;
-  s.recruitment = VM_RECRUIT_DISCRETE;
-  for (int g = 0; g < 2; g++) {
-    s.group[g].units = 10;
-    s.group[g].threshold = -1;
-  }
+  vm_muscle_spec s = with_recruitment(example, VM_RECRUIT_DISCRETE, 10);
   vm_model* m = compile(&table, &s);
   const double lmt = vm_passive_lmt(m, 0, m->l0[0]);
   // an excitation ramp 0 -> 1 -> 0 crosses all 20 thresholds inside steps
