@@ -79,11 +79,34 @@ static void drive_tables(void** state) {
   bad_drive(TESTS_DATA "/bad_column.csv", 1, "unknown column 'gamma'");
 }
 
+// linear between rows, held outside them, the same answer whichever way the cursor comes
+static void drive_interpolation(void** state) {
+  (void)state;
+  csv_table t;
+  table_make(&t, "t,x", 3);
+  const double rows[3][2] = {{0.0, 0.0}, {1.0, 10.0}, {3.0, 50.0}};
+  for (int r = 0; r < 3; r++) {
+    table_set(&t, r, "t", rows[r][0]);
+    table_set(&t, r, "x", rows[r][1]);
+  }
+  const struct { double t, x, slope; } want[] = {
+      {0.5, 5.0, 10.0}, {2.0, 30.0, 20.0}, {3.5, 50.0, 0.0}, {0.25, 2.5, 10.0},
+      {-1.0, 0.0, 0.0}, {1.0, 10.0, 20.0}, {2.5, 40.0, 20.0}, {0.999, 9.99, 10.0}};
+  int cursor = 0;
+  for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+    double slope, x = csv_interp(&t, 0, 1, want[k].t, &cursor, &slope);
+    assert_near(x, want[k].x, 1e-12);
+    assert_near(slope, want[k].slope, 1e-12);
+  }
+  csv_free(&t);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(muscle_files),
       cmocka_unit_test(good_muscle_files),
       cmocka_unit_test(drive_tables),
+      cmocka_unit_test(drive_interpolation),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
