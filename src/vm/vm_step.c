@@ -326,7 +326,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   const vm_passive* p = &m->passive;
   const double l0 = m->l0[i];
   ms->l0 = l0;
-  const double inv_l0 = 1.0 / l0;
+  const double inv_l0 = m->inv_l0[i];
   ms->L = d->lce[i] * inv_l0;
   ms->V = d->vce[i] * inv_l0;
   // mid-step predictions from the last step's velocity and acceleration, for the frozen
@@ -374,7 +374,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   // passive elements about mid-step length (VMref §4)
   double sig;
   double pe1_x;
-  const double inv_lmax = 1.0 / m->lmax[i];
+  const double inv_lmax = m->inv_lmax[i];
   if (vm_table(m->pe1_table, L_mid * inv_lmax, &ms->pe1, &pe1_x)) {
     ms->pe1_L = pe1_x * inv_lmax;
   } else {
@@ -392,10 +392,10 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   ms->vmt = d->vmt[i];
   ms->l0t = m->l0t[i];
   ms->cosa = m->cos_penn[i];
-  ms->K = m->f0[i] / (m->m_eff[i] * ms->cosa * l0);
-  ms->se_scale = 1.0 / (ms->l0t * p->kt);
+  ms->K = m->accel_gain[i];
+  ms->se_scale = m->se_scale[i];
   ms->se_shift = p->lrt / p->kt;
-  ms->se_slope = p->ct * l0 * ms->cosa / ms->l0t;
+  ms->se_slope = m->se_slope[i];
   ms->solved = d->clamped[i];
 }
 
