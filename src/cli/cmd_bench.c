@@ -81,19 +81,27 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
 // a cyclic excitation: a 1 Hz raised cosine per muscle, phases spread over the muscles,
 // tabulated at 1 ms so that the timing measures the simulator, not the driver's cos/sin
 enum { CYCLE_MS = 1000 };
-typedef struct { double u[CYCLE_MS], rate[CYCLE_MS]; } cycle_table;
+enum { CYCLE_MAX_MUSCLES = 256 };
+typedef struct {
+  double u[CYCLE_MS], rate[CYCLE_MS];
+  long offset[CYCLE_MAX_MUSCLES];  // each muscle's phase, in table rows
+} cycle_table;
 
-static void cycle_fill(cycle_table* c) {
+static void cycle_fill(cycle_table* c, int nmuscle) {
   const double w = 2.0 * 3.14159265358979323846;
+  for (int i = 0; i < CYCLE_MAX_MUSCLES; i++) c->offset[i] = (long)(i % nmuscle) * CYCLE_MS / nmuscle;
   for (int k = 0; k < CYCLE_MS; k++) {
     c->u[k] = 0.5 - 0.5 * cos(w * 1e-3 * k);
     c->rate[k] = 0.5 * w * sin(w * 1e-3 * k);
   }
 }
 
+// (one integer division per step, not one per muscle: the driver should cost next to nothing)
 static void cyclic_excitation(sim* s, const limb_model* m, const cycle_table* c, long step) {
+  long j0 = step % CYCLE_MS;
   for (int i = 0; i < m->nmuscle; i++) {
-    long j = (step + (long)i * CYCLE_MS / m->nmuscle) % CYCLE_MS;
+    long j = j0 + c->offset[i % CYCLE_MAX_MUSCLES];
+    if (j >= CYCLE_MS) j -= CYCLE_MS;
     sim_set_excitation(s, i, c->u[j], c->rate[j]);
   }
 }
@@ -154,7 +162,7 @@ static int bench_limb(const char* prefix, const char* file) {
     limb_free(m);
     return EXIT_RUN_FAILED;
   }
-  cycle_fill(cyc);
+  cycle_fill(cyc, m->nmuscle > 0 ? m->nmuscle : 1);
   double best = limb_rate(m, cyc, 0, &failed), best_aff = limb_rate(m, cyc, 1, &failed);
   if (failed) {
     free(cyc);

@@ -126,10 +126,10 @@ void limb_path_free(limb_path* p);
 // Path lengths and velocities of every muscle from body kinematics. No allocation.
 void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p);
 
-// Add each muscle's tendon force [N] along its path as forces at world points:
-// apply(ctx, body, force[3], point[3]) is called once per attachment and tangent point.
-void limb_path_forces(const limb_model* m, const limb_path* p, const double* force,
-                      void (*apply)(void* ctx, int body, const double* f, const double* at), void* ctx);
+// Add each muscle's tendon force [N] along its path to the bodies' loads: load[6 b..6 b+2]
+// += force [N], load[6 b+3..6 b+5] += torque about the world point ref[3 b..] [N m], for
+// every attachment and tangent point on body b >= 1 (body 0 is fixed and takes nothing).
+void limb_path_loads(const limb_model* m, const limb_path* p, const double* force, const double* ref, double* load);
 
 // Length of the straight-or-wrapped segment from a to b (world), wrapping over wrap w whose
 // body pose is (R, x); fills tangent points and unit vectors; returns 1 if wrapped.

@@ -289,8 +289,21 @@ void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
   }
 }
 
-void limb_path_forces(const limb_model* m, const limb_path* p, const double* force,
-                      void (*apply)(void* ctx, int body, const double* f, const double* at), void* ctx) {
+// force f at world point at, as force and torque about ref[3 body]
+static inline void add_load(const double* ref, double* load, int body, const double* f, const double* at) {
+  if (body <= 0) return;
+  double* L = &load[6 * body];
+  const double* c = &ref[3 * body];
+  double r[3] = {at[0] - c[0], at[1] - c[1], at[2] - c[2]};
+  L[0] += f[0];
+  L[1] += f[1];
+  L[2] += f[2];
+  L[3] += r[1] * f[2] - r[2] * f[1];
+  L[4] += r[2] * f[0] - r[0] * f[2];
+  L[5] += r[0] * f[1] - r[1] * f[0];
+}
+
+void limb_path_loads(const limb_model* m, const limb_path* p, const double* force, const double* ref, double* load) {
   for (int i = 0; i < m->nmuscle; i++) {
     double F = force[i];
     if (F == 0.0) continue;
@@ -301,13 +314,13 @@ void limb_path_forces(const limb_model* m, const limb_path* p, const double* for
       double fa[3] = {F * ua[0], F * ua[1], F * ua[2]}, fb[3] = {F * ub[0], F * ub[1], F * ub[2]};
       // tension pulls each end along its straight part; a wrap body takes the pull of both
       // straight parts at the tangent points (no moment about the axis: frictionless)
-      apply(ctx, m->point_body[q], fa, &p->p[3 * q]);
-      apply(ctx, m->point_body[q + 1], fb, &p->p[3 * (q + 1)]);
+      add_load(ref, load, m->point_body[q], fa, &p->p[3 * q]);
+      add_load(ref, load, m->point_body[q + 1], fb, &p->p[3 * (q + 1)]);
       if (p->wrapped[q]) {
         int bw = m->wrap_body[m->point_wrap[q]];
         double ga[3] = {-fa[0], -fa[1], -fa[2]}, gb[3] = {-fb[0], -fb[1], -fb[2]};
-        apply(ctx, bw, ga, &p->t1[3 * q]);
-        apply(ctx, bw, gb, &p->t2[3 * q]);
+        add_load(ref, load, bw, ga, &p->t1[3 * q]);
+        add_load(ref, load, bw, gb, &p->t2[3 * q]);
       }
     }
   }

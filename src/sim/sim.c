@@ -195,22 +195,6 @@ void sim_set_excitation(sim* s, int i, double u, double rate) {
   s->vm->excitation_rate[i] = rate;
 }
 
-// sum the path forces per body as a force and a torque about its COM: one ODE call each
-// per body instead of one per attachment
-static void apply_force(void* ctx, int body, const double* f, const double* at) {
-  sim* s = ctx;
-  if (body <= 0) return;
-  double* L = &s->load[6 * body];
-  const double* c = &s->com[3 * body];
-  double r[3] = {at[0] - c[0], at[1] - c[1], at[2] - c[2]};
-  L[0] += f[0];
-  L[1] += f[1];
-  L[2] += f[2];
-  L[3] += r[1] * f[2] - r[2] * f[1];
-  L[4] += r[2] * f[0] - r[0] * f[2];
-  L[5] += r[0] * f[1] - r[1] * f[0];
-}
-
 int sim_step(sim* s, diag* err) {
   const limb_model* m = s->m;
   read_kin(s);
@@ -228,20 +212,37 @@ int sim_step(sim* s, diag* err) {
                       s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
     }
     if (!s->no_afferents) vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
-    // the tendon force at the end of the muscle's step acts over the limb's step
-    if (!s->muscles_off) {
-      memset(s->load, 0, sizeof(double) * 6 * (size_t)m->nbody);
-      limb_path_forces(m, s->path, s->vm->force, apply_force, s);
-      for (int b = 1; b < m->nbody; b++) {
-        const double* L = &s->load[6 * b];
-        dBodyAddForce(s->body[b], L[0], L[1], L[2]);
-        dBodyAddTorque(s->body[b], L[3], L[4], L[5]);
+  }
+  // every load goes to ODE as one force and one torque about the COM per body
+  memset(s->load, 0, sizeof(double) * 6 * (size_t)m->nbody);
+  // the tendon force at the end of the muscle's step acts over the limb's step
+  if (m->nmuscle > 0 && !s->muscles_off) limb_path_loads(m, s->path, s->vm->force, s->com, s->load);
+  // hinge damping from the bodies' angular velocities read above (the hinge axis is fixed in
+  // the parent, and in the child): torque -c qdot_phi on the child, +c qdot_phi on the parent
+  if (!s->no_damping) {
+    const limb_kin* k = s->kin;
+    for (int j = 0; j < m->njoint; j++) {
+      if (!(m->joint_damping[j] > 0.0)) continue;
+      int b = j + 1, par = m->body_parent[b];
+      const double* R = &k->R[9 * par];
+      const double* ax = &m->joint_axis[3 * j];
+      double a[3], rate = 0.0;
+      for (int i = 0; i < 3; i++) {
+        a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
+        rate += a[i] * (k->w[3 * b + i] - k->w[3 * par + i]);
+      }
+      double tq = -m->joint_damping[j] * rate;
+      for (int i = 0; i < 3; i++) {
+        s->load[6 * b + 3 + i] += tq * a[i];
+        if (par > 0) s->load[6 * par + 3 + i] -= tq * a[i];
       }
     }
   }
-  for (int j = 0; j < m->njoint && !s->no_damping; j++)
-    if (m->joint_damping[j] > 0.0)
-      dJointAddHingeTorque(s->joint[j], -m->joint_damping[j] * dJointGetHingeAngleRate(s->joint[j]));
+  for (int b = 1; b < m->nbody; b++) {
+    const double* L = &s->load[6 * b];
+    dBodyAddForce(s->body[b], L[0], L[1], L[2]);
+    dBodyAddTorque(s->body[b], L[3], L[4], L[5]);
+  }
   dWorldStep(s->world, s->dt);
   s->t = (double)(++s->steps) * s->dt;
   for (int b = 1; b < m->nbody; b++) {
