@@ -27,7 +27,7 @@
 
 #define SDIRK_GAMMA 0.29289321881345248  // 1 - 1/sqrt(2)
 #define NEWTON_MAX 20
-#define NEWTON_TOL 1e-3                  // on the Newton update of V [L0/s]; see solve_stages
+#define NEWTON_TOL 3e-2                  // on the Newton update of V [L0/s]; see solve_stages
 
 // ---------------------------------------------------------------------------
 // per-step constants of one fibre group (muscle x fibre type), shared by its units
@@ -297,9 +297,11 @@ static double accel(muscle_step* ms, const vm_passive* p, const double* sp_tab, 
 // Newton on every muscle's current stage, one update per muscle per sweep, so that the
 // muscles' updates are independent work. A muscle is solved once its update is below
 // NEWTON_TOL: Newton converges quadratically here, so the error left is of order the
-// square of that update. Measured against a tolerance of 1e-8 on a 5 Hz path sine with a
-// varying excitation: force within 1.3e-6 F0, fascicle velocity within 1e-4 L0/s; the
-// step-size tests do not change.
+// square of that update. Measured against a tolerance of 1e-8: on the planar arm's 3.5 s
+// quick-start run, force within 2.1e-6 F0 and fascicle length within 8e-7 L0; on 1 s of
+// the cat's walk, within 1.7e-5 F0 (sart). 1e-3 gave 2.8e-7 and 5.7e-7 F0 but needed a
+// second update in half the limb's stages (3.1 updates per muscle-step against 2.0); the
+// step-size error, 1.8e-4 F0 at 1 ms, is ten to a hundred times more.
 static void solve_stages(muscle_step* S, int n, const vm_passive* p, const double* sp_tab, double gh, int* iters) {
   for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
     int open = 0;
