@@ -41,6 +41,11 @@ target_include_directories(sinew PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/vm>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sinew>)
 target_link_libraries(sinew PRIVATE m)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  # the core's loops run over a muscle's 1-4 units or groups: -O3's vectorised versions of
+  # them (alias checks, peeled ends) cost more than they save (callgrind: 3 % of a limb step)
+  target_compile_options(sinew PRIVATE -fvect-cost-model=very-cheap)
+endif()
 set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/vm/vm.h;src/vm/spindle.h" POSITION_INDEPENDENT_CODE ON)
 
 # file formats: muscle and fibre-type XML (libxml2), CSV in and out
