@@ -123,8 +123,14 @@ typedef struct limb_path {
 limb_path* limb_path_new(const limb_model* m);
 void limb_path_free(limb_path* p);
 
-// Path lengths and velocities of every muscle from body kinematics. No allocation.
+// Path lengths and velocities of every muscle from body kinematics, with every path point
+// placed in the world (for drawing). No allocation.
 void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p);
+
+// The same for a simulation step: lengths, velocities, and the points and unit vectors that
+// force application needs. Points inside a run fixed in one body are not placed (their
+// p[] is left as it was); planar models take a 2-D path for the points. No allocation.
+void limb_path_update(const limb_model* m, const limb_kin* k, limb_path* p);
 
 // Add each muscle's tendon force [N] along its path to the bodies' loads: load[6 b..6 b+2]
 // += force [N], load[6 b+3..6 b+5] += torque about the world point ref[3 b..] [N m], for

@@ -233,16 +233,57 @@ static inline void point_vel(const limb_kin* k, int b, const double* p, double* 
   for (int i = 0; i < 3; i++) v[i] = k->v[3 * b + i] + wr[i];
 }
 
-void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
+// World positions of the path points, every one (all) or only those that end a segment
+// whose length changes; and those points' velocities.
+static void place_points(const limb_model* m, const limb_kin* k, limb_path* p, int all) {
+  if (m->planar) {
+    // every hinge is exactly about z (limb_load), so R = [c -s 0; s c 0; 0 0 1] and omega =
+    // (0, 0, w_z): a point's offset turns in the plane and keeps its z, and v_z = 0
+    for (int q = 0; q < m->npoint; q++) {
+      int moving = m->point_moving[q];
+      if (!moving && !all) continue;
+      int b = m->point_body[q];
+      const double *R = &k->R[9 * b], *P = &m->point_pos[3 * q], *x = &k->x[3 * b];
+      double rx = R[0] * P[0] + R[1] * P[1], ry = R[3] * P[0] + R[4] * P[1];
+      double* pq = &p->p[3 * q];
+      pq[0] = x[0] + rx;
+      pq[1] = x[1] + ry;
+      pq[2] = x[2] + P[2];
+      if (!moving) continue;
+      const double wz = k->w[3 * b + 2];
+      double* v = &p->pv[3 * q];
+      v[0] = k->v[3 * b] - wz * ry;
+      v[1] = k->v[3 * b + 1] + wz * rx;
+      v[2] = 0.0;
+    }
+    return;
+  }
   for (int q = 0; q < m->npoint; q++) {
+    int moving = m->point_moving[q];
+    if (!moving && !all) continue;
     int b = m->point_body[q];
     double r[3], wr[3];
     m3_mul(r, &k->R[9 * b], &m->point_pos[3 * q]);
     for (int i = 0; i < 3; i++) p->p[3 * q + i] = k->x[3 * b + i] + r[i];
-    if (!m->point_moving[q]) continue;  // only ends of segments whose length changes move
+    if (!moving) continue;  // only ends of segments whose length changes move
     v3_cross(wr, &k->w[3 * b], r);
     for (int i = 0; i < 3; i++) p->pv[3 * q + i] = k->v[3 * b + i] + wr[i];
   }
+}
+
+static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p);
+
+void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
+  place_points(m, k, p, 1);
+  path_segments(m, k, p);
+}
+
+void limb_path_update(const limb_model* m, const limb_kin* k, limb_path* p) {
+  place_points(m, k, p, 0);
+  path_segments(m, k, p);
+}
+
+static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p) {
   for (int i = 0; i < m->nmuscle; i++) {
     double len = 0.0, vel = 0.0;
     int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;

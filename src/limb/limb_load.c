@@ -580,10 +580,14 @@ limb_model* limb_load(const char* path, diag* err) {
   if (s->planar) {
     // planar: hinges about z, body origins and COMs in the plane (points may keep z offsets)
     for (int b = 0; b < s->nbody; b++) {
-      const body_spec* bs = &s->body[b];
+      body_spec* bs = &s->body[b];
       if (b > 0 && (fabs(bs->axis[0]) > 1e-9 || fabs(bs->axis[1]) > 1e-9)) {
         rc = diag_set(err, path, bs->joint_line, "joint '%s': a planar limb's hinges turn about z", bs->joint);
         goto done;
+      }
+      if (b > 0) {  // exactly about z, so that every rotation is one about z (limb_path_update)
+        bs->axis[2] = bs->axis[2] > 0.0 ? 1.0 : -1.0;
+        bs->axis[0] = bs->axis[1] = 0.0;
       }
       if (bs->pos[2] != 0.0 || bs->com[2] != 0.0) {
         rc = diag_set(err, path, bs->line, "body '%s': a planar limb's bodies have pos and com at z = 0", bs->name);

@@ -198,7 +198,7 @@ void sim_set_excitation(sim* s, int i, double u, double rate) {
 int sim_step(sim* s, diag* err) {
   const limb_model* m = s->m;
   read_kin(s);
-  limb_path_eval(m, s->kin, s->path);
+  limb_path_update(m, s->kin, s->path);
   if (m->nmuscle > 0) {
     for (int i = 0; i < m->nmuscle; i++) {
       s->vm->lmt[i] = s->path->lmt[i];
