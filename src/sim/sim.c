@@ -125,6 +125,10 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
     dMass mass;
     dMassSetParameters(&mass, m->body_mass[b], 0, 0, 0, I[0], I[1], I[2], I[3], I[4], I[5]);
     dBodySetMass(s->body[b], &mass);
+    // in a planar limb omega stays along z, so the gyroscopic torque omega x I omega has no
+    // component in the plane (it is zero for a principal z): the hinges carry all of it,
+    // and ODE's implicit gyroscopic term is a cost with no effect on the motion
+    if (m->planar) dBodySetGyroscopicMode(s->body[b], 0);
   }
   place_bodies(s, s->kin);
   for (int j = 0; j < m->njoint; j++) {
