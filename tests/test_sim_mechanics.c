@@ -87,6 +87,45 @@ static void flexors_flex_and_triceps_extend(void** state) {
   limb_free(m);
 }
 
+// The elbow driven into both stops and out again: flexors for 0.6 s, then triceps for 0.6 s,
+// then nothing. The stops hold (ODE's soft stop lets a little past), they release, and
+// arming them only near a stop gives the same bytes as testing them at every step.
+static void stops_hold_and_arming_changes_nothing(void** state) {
+  (void)state;
+  limb_model* m = load(SINEW_ROOT "/limbs/planar_arm.xml");
+  int elbow = limb_joint(m, "r_elbow_flex");
+  static const char* const flexors[] = {"BIClong", "BICshort", "BRA"};
+  static const char* const extensors[] = {"TRIlong", "TRIlat", "TRImed"};
+  enum { STEPS = 1500 };
+  static double trace[2][STEPS][4];
+  for (int always = 0; always < 2; always++) {
+    diag err;
+    sim_options opt = {.dt = 1e-3, .stops_always_armed = always};
+    sim* s = sim_new(m, NULL, &opt, &err);
+    assert_non_null(s);
+    for (int k = 0; k < STEPS; k++) {
+      for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(s, i, 0.0, 0.0);
+      for (int e = 0; e < 3 && k < 1200; e++) sim_set_excitation(s, limb_muscle(m, k < 600 ? flexors[e] : extensors[e]), 1.0, 0.0);
+      if (sim_step(s, &err)) fail_msg("%s", err.msg);
+      sim_coords(s, trace[always][k], trace[always][k] + 2);
+    }
+    sim_free(s);
+  }
+  double hi = m->joint_hi[elbow], lo = m->joint_lo[elbow], qmax = -INFINITY, qmin = INFINITY;
+  for (int k = 0; k < STEPS; k++) {
+    qmax = fmax(qmax, trace[0][k][elbow]);
+    qmin = fmin(qmin, trace[0][k][elbow]);
+  }
+  double q_end = trace[0][STEPS - 1][elbow];
+  printf("# elbow stops %.1f..%.1f deg: reached %.3f..%.3f deg; %.1f deg 0.3 s after release\n", lo / DEG, hi / DEG,
+         qmin / DEG, qmax / DEG, q_end / DEG);
+  assert_true(qmax > hi - 0.5 * DEG && qmax < hi + 1.0 * DEG);  // pressed into the upper stop, held there
+  assert_true(qmin < lo + 0.5 * DEG && qmin > lo - 1.0 * DEG);  // and into the lower one
+  assert_true(q_end > lo + 2.0 * DEG);                          // gravity and the flexors' passive pull take it off
+  assert_memory_equal(trace[0], trace[1], sizeof trace[0]);
+  limb_free(m);
+}
+
 static void runs_are_deterministic(void** state) {
   (void)state;
   limb_model* m = load(SINEW_ROOT "/limbs/cat_hindlimb.xml");
@@ -112,6 +151,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(energy_is_conserved_with_muscles_off),
       cmocka_unit_test(flexors_flex_and_triceps_extend),
+      cmocka_unit_test(stops_hold_and_arming_changes_nothing),
       cmocka_unit_test(runs_are_deterministic),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -20,9 +20,12 @@ struct sim {
   limb_path* path;
   double* com;                  // COM of each body in the world, this step         (nbody x 3)
   double* load;                 // muscle force and torque about the COM, per body  (nbody x 6)
+  double* stop;                 // per hinge: phi at the low and high stops, and the cosines
+                                // and sines of both                               (njoint x 6)
+  int* stop_armed;              // > 0 while ODE holds the hinge's stops (arm_stops)  (njoint)
   double t, dt;
   long steps;
-  int muscles_off, no_damping, no_afferents;
+  int muscles_off, no_damping, no_afferents, stops_always_armed;
 };
 
 // ODE prints its own messages and aborts on errors; route its text through stderr with our
@@ -99,6 +102,7 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   s->muscles_off = opt ? opt->muscles_off : 0;
   s->no_damping = opt ? opt->no_damping : 0;
   s->no_afferents = opt ? opt->no_afferents : 0;
+  s->stops_always_armed = opt ? opt->stops_always_armed : 0;
   s->world = dWorldCreate();
   dWorldSetGravity(s->world, m->gravity[0], m->gravity[1], m->gravity[2]);
   s->body = calloc((size_t)m->nbody, sizeof *s->body);
@@ -109,8 +113,11 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   s->aff = m->nmuscle > 0 ? vm_afferents_new(m->vm) : NULL;
   s->com = calloc((size_t)m->nbody * 9, sizeof(double));
   s->load = s->com ? s->com + 3 * m->nbody : NULL;
+  s->stop = calloc((size_t)(m->njoint > 0 ? m->njoint : 1) * 6, sizeof(double));
+  s->stop_armed = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof(int));
   double* q = calloc((size_t)m->njoint + 1, sizeof *q);
-  if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !q) {
+  if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !s->stop ||
+      !s->stop_armed || !q) {
     free(q);
     sim_free(s);
     diag_set(err, m->file, 0, "out of memory");
@@ -146,9 +153,14 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
     // limits on phi = sign q + offset
     double lo = m->joint_sign[j] > 0 ? m->joint_lo[j] : -m->joint_hi[j];
     double hi = m->joint_sign[j] > 0 ? m->joint_hi[j] : -m->joint_lo[j];
-    dJointSetHingeParam(s->joint[j], dParamLoStop, lo + m->joint_offset[j]);
-    dJointSetHingeParam(s->joint[j], dParamHiStop, hi + m->joint_offset[j]);
+    double* st = &s->stop[6 * j];
+    st[0] = lo + m->joint_offset[j];
+    st[1] = hi + m->joint_offset[j];
+    st[2] = cos(st[0]), st[3] = sin(st[0]), st[4] = cos(st[1]), st[5] = sin(st[1]);
+    dJointSetHingeParam(s->joint[j], dParamLoStop, st[0]);
+    dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
     dJointSetHingeParam(s->joint[j], dParamBounce, 0.0);
+    s->stop_armed[j] = 1;
   }
   // the initial posture, at rest
   for (int j = 0; j < m->njoint; j++) q[j] = q0 ? q0[j] : m->joint_init[j];
@@ -187,6 +199,8 @@ void sim_free(sim* s) {
   free(s->body);
   free(s->joint);
   free(s->com);
+  free(s->stop);
+  free(s->stop_armed);
   vm_data_free(s->vm);
   vm_afferents_free(s->aff);
   limb_kin_free(s->kin);
@@ -197,6 +211,58 @@ void sim_free(sim* s) {
 void sim_set_excitation(sim* s, int i, double u, double rate) {
   s->vm->excitation[i] = u;
   s->vm->excitation_rate[i] = rate;
+}
+
+// Arm ODE's stops on a hinge only while its angle is at or near one. ODE tests an armed
+// hinge's angle at the start of every step and adds a constraint row only if it is at or
+// past a stop; the test alone was 9 % of dWorldStep here. Disarming a hinge whose angle is
+// inside its range (by more than STOP_MARGIN) therefore changes nothing: the row would
+// not be added. (ODE keeps the result of its last test in the joint, and a hinge that is
+// not tested keeps adding the row of a limit flag left set; so a hinge is disarmed only
+// after one armed step inside its range has cleared that flag.) The angle comes from the rotations already read, without trigonometry:
+// R_rel = R_parent^T R_child turns by phi about the axis, so cos phi = (tr R_rel - 1)/2 and
+// sin phi = axis . vee(R_rel - R_rel^T)/2; phi is inside (lo, hi) iff sin(phi - lo) > 0
+// and sin(hi - phi) > 0, which holds for ranges under pi (wider ranges stay armed).
+#define STOP_MARGIN 1e-6
+static void arm_stops(sim* s) {
+  const limb_model* m = s->m;
+  const limb_kin* k = s->kin;
+  for (int j = 0; j < m->njoint; j++) {
+    const double* st = &s->stop[6 * j];
+    if (!(st[1] - st[0] < 3.14159265358979323846 - 0.1)) continue;  // wide: always armed
+    int b = j + 1, par = m->body_parent[b];
+    const double *Rp = &k->R[9 * par], *Rc = &k->R[9 * b], *n = &m->joint_axis[3 * j];
+    // R_rel[r][c] = column r of Rp . column c of Rc
+#define REL(r, c) (Rp[(r)] * Rc[(c)] + Rp[3 + (r)] * Rc[3 + (c)] + Rp[6 + (r)] * Rc[6 + (c)])
+    double cphi = 0.5 * (REL(0, 0) + REL(1, 1) + REL(2, 2) - 1.0);
+    double sphi = 0.5 * (n[0] * (REL(2, 1) - REL(1, 2)) + n[1] * (REL(0, 2) - REL(2, 0)) + n[2] * (REL(1, 0) - REL(0, 1)));
+#undef REL
+    double above_lo = sphi * st[2] - cphi * st[3];  // sin(phi - lo)
+    double below_hi = st[5] * cphi - st[4] * sphi;  // sin(hi - phi)
+    int inside = above_lo > STOP_MARGIN && below_hi > STOP_MARGIN;
+    // stop_armed: 0 disarmed; 1 armed; 2 armed, and inside at the last step's test
+    int state = s->stop_armed[j];
+    if (state == 0 && inside) continue;
+    if (state > 0 && !inside) {
+      s->stop_armed[j] = 1;
+      continue;
+    }
+    if (state == 1) {
+      // ODE's test at this step will clear the hinge's limit flag; a disarmed hinge is not
+      // tested, and ODE would go on adding the row of a flag left set, so disarm next step
+      s->stop_armed[j] = 2;
+      continue;
+    }
+    s->stop_armed[j] = inside ? 0 : 1;
+    // ODE keeps lo <= hi: widen low first, narrow high last
+    if (inside) {
+      dJointSetHingeParam(s->joint[j], dParamLoStop, -dInfinity);
+      dJointSetHingeParam(s->joint[j], dParamHiStop, dInfinity);
+    } else {
+      dJointSetHingeParam(s->joint[j], dParamLoStop, st[0]);
+      dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
+    }
+  }
 }
 
 int sim_step(sim* s, diag* err) {
@@ -247,6 +313,7 @@ int sim_step(sim* s, diag* err) {
     dBodyAddForce(s->body[b], L[0], L[1], L[2]);
     dBodyAddTorque(s->body[b], L[3], L[4], L[5]);
   }
+  if (!s->stops_always_armed) arm_stops(s);
   dWorldStep(s->world, s->dt);
   s->t = (double)(++s->steps) * s->dt;
   for (int b = 1; b < m->nbody; b++) {

@@ -16,6 +16,8 @@ typedef struct sim_options {
   int muscles_off;              // 1: no muscle forces (passive mechanics checks)
   int no_damping;               // 1: ignore the joints' damping
   int no_afferents;             // 1: skip spindles, tendon organs and energetics
+  int stops_always_armed;       // 1: ODE tests every hinge's stops at every step (the
+                                // default arms them only near a stop; same results)
 } sim_options;
 
 // Build a simulation of m at coordinates q0 [rad] (njoint; NULL for the model's init values),
