@@ -195,6 +195,7 @@ typedef struct vm_data {
   double* decay_h_;             // scratch per fibre type: the step the decays are for    (ntype)
   double* decay_y_;             //   exp(-h/T_Y)                                          (ntype)
   double* decay_s_;             //   exp(-h/T_S)                                          (ntype)
+  double  decay_u_[3];          // scratch: the step these are for, exp(-h/T_U) rising, falling
   void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles

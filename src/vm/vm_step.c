@@ -119,7 +119,7 @@ static void rise_fall(const group_step* g, double af, double* fi, double* fe, do
 // U_eff filter of the continuous model, VMref §2.2, exact for U = u0 + ud t. T_U is 0.03 s
 // while U >= U_eff and 0.15 s otherwise; with a linear U the error U - U_eff is monotone
 // within a regime, so it crosses zero at most once, at a time known in closed form.
-static double ueff_advance(double ueff, double u0, double ud, double dt) {
+static double ueff_advance(double ueff, double u0, double ud, double dt, const double* decay_u) {
   double e0 = u0 - ueff;
   if (e0 == 0.0 && ud == 0.0) return ueff;
   int rising = e0 > 0.0 || (e0 == 0.0 && ud >= 0.0);
@@ -129,7 +129,7 @@ static double ueff_advance(double ueff, double u0, double ud, double dt) {
     double E = ud * T / (ud * T - e0);  // e(t) = ud T + (e0 - ud T) exp(-t/T) = 0
     if (E > 0.0 && E < 1.0) tc = clamp(-T * vm_log(E), 0.0, dt);
   }
-  double e = ud * T + (e0 - ud * T) * vm_exp(-tc * inv_T);
+  double e = ud * T + (e0 - ud * T) * (tc == dt ? decay_u[rising ? 1 : 2] : vm_exp(-tc * inv_T));
   if (tc < dt) {
     // continue from U = U_eff in the other regime
     double T2 = rising ? VM_TU_FALL : VM_TU_RISE;
@@ -342,7 +342,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   const int u0 = m->unit_adr[i], nu = m->unit_num[i];
   if (m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION) {
     continuous_weights(m, i, d->u_eff[i], w0 + u0);
-    d->u_eff[i] = ueff_advance(d->u_eff[i], d->excitation[i], d->excitation_rate[i], h);
+    d->u_eff[i] = ueff_advance(d->u_eff[i], d->excitation[i], d->excitation_rate[i], h, d->decay_u_);
     continuous_weights(m, i, d->u_eff[i], d->weight + u0);
   } else {
     for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u] = m->unit_pcsa[u];
@@ -438,6 +438,11 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
   double* w0 = d->weight_start_;
   const int n = m->nmuscle;
   const double inv_h = 1.0 / h;
+  if (d->decay_u_[0] != h) {  // U_eff's decays over a whole step, as ueff_advance computes them
+    d->decay_u_[0] = h;
+    d->decay_u_[1] = vm_exp(-h * (1.0 / VM_TU_RISE));
+    d->decay_u_[2] = vm_exp(-h * (1.0 / VM_TU_FALL));
+  }
   for (int i = 0; i < n; i++) prepare(m, d, i, h, &S[i], w0);
   for (int i = 0; i < n; i++)
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
