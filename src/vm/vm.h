@@ -191,6 +191,7 @@ typedef struct vm_data {
   double* af_start_;            // scratch: Af at the step start [-]
   double* af_rate_;             // dAf/dt over the last step [1/s], predicts Af for T_f
   double* weight_start_;        // scratch: force weight at the step start [-]
+  double* weight_ueff_;         // scratch: the U_eff that weight was computed from (NaN: none) (nmuscle)
   double* group_fl_;            // FL of each fibre group at the last step's mid-point (ngroup)
   double* decay_h_;             // scratch per fibre type: the step the decays are for    (ntype)
   double* decay_y_;             //   exp(-h/T_Y)                                          (ntype)

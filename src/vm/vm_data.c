@@ -30,7 +30,7 @@ vm_data* vm_data_new(const vm_model* m) {
   d->ace = p; p += nm;
   d->force = p; p += nm;
   d->u_eff = p; p += nm;
-  p += nm;  // spare, keeps the layout a multiple of nmuscle
+  d->weight_ueff_ = p; p += nm;
   d->f_env = p; p += nu;
   d->f_int = p; p += nu;
   d->f_eff = p; p += nu;
@@ -67,6 +67,7 @@ void vm_data_free(vm_data* d) {
 
 void vm_rest(const vm_model* m, vm_data* d, int i) {
   d->u_eff[i] = 0.0;
+  d->weight_ueff_[i] = NAN;
   d->vce[i] = 0.0;
   d->ace[i] = 0.0;
   for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {

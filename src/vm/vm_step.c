@@ -341,11 +341,17 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   // recruitment: the continuous model's U_eff and weights at the step's start and end
   const int u0 = m->unit_adr[i], nu = m->unit_num[i];
   if (m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION) {
-    continuous_weights(m, i, d->u_eff[i], w0 + u0);
+    if (d->weight_ueff_[i] == d->u_eff[i]) {  // the last step's end weights, unless U_eff was set since
+      for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u];
+    } else {
+      continuous_weights(m, i, d->u_eff[i], w0 + u0);
+    }
     d->u_eff[i] = ueff_advance(d->u_eff[i], d->excitation[i], d->excitation_rate[i], h, d->decay_u_);
     continuous_weights(m, i, d->u_eff[i], d->weight + u0);
+    d->weight_ueff_[i] = d->u_eff[i];
   } else {
     for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u] = m->unit_pcsa[u];
+    d->weight_ueff_[i] = NAN;
   }
   const double inv_L = 1.0 / L_mid;
   for (int k = 0; k < ms->ngroup; k++) {
