@@ -1,6 +1,7 @@
 // test_limb_arm.c - planar_arm geometry against limbs.md D.1, and path velocities.
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "limb.h"
 #include "test_support.h"
@@ -106,6 +107,41 @@ static void path_velocity_is_analytic(void** state) {
   limb_path_free(p);
 }
 
+// The step's path (limb_path_update: changing points only, 2-D, shared segments computed
+// once) against the full one: the triceps heads share their segment over the elbow and the
+// biceps heads their distal one, and every length, velocity and load is the same to the bit.
+static void step_path_matches_full_path(void** state) {
+  (void)state;
+  int twins = 0;
+  for (int q = 0; q < arm->npoint; q++) twins += arm->point_twin[q] >= 0;
+  int tri = arm->point_adr[limb_muscle(arm, "TRImed")], bic = arm->point_adr[limb_muscle(arm, "BICshort")];
+  assert_int_equal(twins, 3);  // TRIlat's and TRImed's elbow segments, BICshort's distal one
+  assert_true(arm->point_twin[tri + arm->point_num[limb_muscle(arm, "TRImed")] - 2] ==
+              arm->point_adr[limb_muscle(arm, "TRIlong")] + arm->point_num[limb_muscle(arm, "TRIlong")] - 2);
+  assert_true(arm->point_twin[bic + arm->point_num[limb_muscle(arm, "BICshort")] - 2] >= 0);
+  limb_kin* k = limb_kin_new(arm);
+  limb_path *full = limb_path_new(arm), *step = limb_path_new(arm);
+  double force[16], ref[3 * 8] = {0}, load_full[6 * 8], load_step[6 * 8];
+  for (int i = 0; i < arm->nmuscle; i++) force[i] = 100.0 + 10.0 * i;
+  for (int b = 0; b < arm->nbody; b++) ref[3 * b] = 0.01 * b, ref[3 * b + 1] = -0.2 * b;
+  for (int s = 0; s < 60; s++) {
+    double q[2] = {(-60.0 + 2.5 * s) * DEG, (2.0 * s) * DEG}, qd[2] = {0.9 - 0.03 * s, -1.1 + 0.05 * s};
+    limb_forward(arm, q, qd, k);
+    limb_path_eval(arm, k, full);
+    limb_path_update(arm, k, step);
+    assert_memory_equal(full->lmt, step->lmt, sizeof(double) * (size_t)arm->nmuscle);
+    assert_memory_equal(full->vmt, step->vmt, sizeof(double) * (size_t)arm->nmuscle);
+    memset(load_full, 0, sizeof load_full);
+    memset(load_step, 0, sizeof load_step);
+    limb_path_loads(arm, full, force, ref, load_full);
+    limb_path_loads(arm, step, force, ref, load_step);
+    assert_memory_equal(load_full, load_step, sizeof(double) * 6 * (size_t)arm->nbody);
+  }
+  limb_kin_free(k);
+  limb_path_free(full);
+  limb_path_free(step);
+}
+
 // through the onset of wrapping the moment arm is continuous and equals -dL/dq
 static void wrap_onset_is_smooth(void** state) {
   (void)state;
@@ -208,6 +244,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(elbow_moment_arms_match_d1),
       cmocka_unit_test(path_velocity_is_analytic),
+      cmocka_unit_test(step_path_matches_full_path),
       cmocka_unit_test(wrap_onset_is_smooth),
       cmocka_unit_test(cylinder_wrap_is_a_helix),
   };

@@ -53,7 +53,11 @@ typedef struct limb_model {
   int* point_wrap;              // wrap on the segment from this point to the next, or -1 (npoint)
   double* point_seg_len;        // that segment's fixed length if both ends are on one body
                                 // and it does not wrap, else -1 (its forces then cancel) (npoint)
-  int* point_moving;            // 1 if the point ends a segment whose length can change  (npoint)
+  int* point_moving;            // 1 if the point ends a segment whose length can change and
+                                // that is no twin (below)                      (npoint)
+  int* point_twin;              // the segment from this point is the same as the one from an
+                                // earlier point (same bodies, points and wrap; the triceps
+                                // heads share their path over the elbow): that point; else -1 (npoint)
   double* gamma_dynamic;        // constant fusimotor drive [pps] (spindles)    (nmuscle)
   double* gamma_static;         //                                              (nmuscle)
 
@@ -118,6 +122,8 @@ typedef struct limb_path {
   double* t1;                   // wrapped segments: tangent points in the world (npoint x 3)
   double* t2;                   //                                              (npoint x 3)
   int* wrapped;                 // 1 if segment k is wrapped now                (npoint)
+  double* seg_len;              // length of each changing segment [m]          (npoint)
+  double* seg_vel;              // its lengthening velocity [m/s]               (npoint)
 } limb_path;
 
 limb_path* limb_path_new(const limb_model* m);
@@ -129,7 +135,8 @@ void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p);
 
 // The same for a simulation step: lengths, velocities, and the points and unit vectors that
 // force application needs. Points inside a run fixed in one body are not placed (their
-// p[] is left as it was); planar models take a 2-D path for the points. No allocation.
+// p[] is left as it was), and a twin segment (point_twin) keeps its data at its twin's
+// index only; planar models take a 2-D path for the points. No allocation.
 void limb_path_update(const limb_model* m, const limb_kin* k, limb_path* p);
 
 // Add each muscle's tendon force [N] along its path to the bodies' loads: load[6 b..6 b+2]

@@ -123,7 +123,7 @@ int limb_spans(const limb_model* m, int i, int j) {
 limb_path* limb_path_new(const limb_model* m) {
   limb_path* p = calloc(1, sizeof *p);
   size_t np = (size_t)m->npoint, nm = (size_t)m->nmuscle;
-  double* buf = calloc(2 * nm + 18 * np, sizeof(double));
+  double* buf = calloc(2 * nm + 20 * np, sizeof(double));
   int* ibuf = calloc(np + 1, sizeof(int));
   if (!p || !buf || !ibuf) {
     free(p);
@@ -139,6 +139,8 @@ limb_path* limb_path_new(const limb_model* m) {
   p->t1 = p->u_end + 3 * np;
   p->t2 = p->t1 + 3 * np;
   p->pv = p->t2 + 3 * np;
+  p->seg_len = p->pv + 3 * np;
+  p->seg_vel = p->seg_len + np;
   p->wrapped = ibuf;
   return p;
 }
@@ -271,19 +273,21 @@ static void place_points(const limb_model* m, const limb_kin* k, limb_path* p, i
   }
 }
 
-static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p);
+static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p, int all);
 
 void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
   place_points(m, k, p, 1);
-  path_segments(m, k, p);
+  path_segments(m, k, p, 1);
 }
 
 void limb_path_update(const limb_model* m, const limb_kin* k, limb_path* p) {
   place_points(m, k, p, 0);
-  path_segments(m, k, p);
+  path_segments(m, k, p, 0);
 }
 
-static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p) {
+// every muscle's segments; a twin takes its twin's length and velocity, and (all) a copy of
+// its unit vectors, tangent points and wrap state, for whoever reads them per segment
+static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p, int all) {
   for (int i = 0; i < m->nmuscle; i++) {
     double len = 0.0, vel = 0.0;
     int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
@@ -291,6 +295,19 @@ static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p) 
       if (m->point_seg_len[q] >= 0.0) {  // fixed in one body
         len += m->point_seg_len[q];
         p->wrapped[q] = 0;
+        continue;
+      }
+      const int twin = m->point_twin[q];
+      if (twin >= 0) {
+        len += p->seg_len[twin];
+        vel += p->seg_vel[twin];
+        if (all) {
+          p->wrapped[q] = p->wrapped[twin];
+          memcpy(&p->u[3 * q], &p->u[3 * twin], 3 * sizeof(double));
+          memcpy(&p->u_end[3 * q], &p->u_end[3 * twin], 3 * sizeof(double));
+          memcpy(&p->t1[3 * q], &p->t1[3 * twin], 3 * sizeof(double));
+          memcpy(&p->t2[3 * q], &p->t2[3 * twin], 3 * sizeof(double));
+        }
         continue;
       }
       const double *a = &p->p[3 * q], *b = &p->p[3 * (q + 1)];
@@ -322,8 +339,11 @@ static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p) 
           ub[c] = -ua[c];
         }
       }
+      double seg_vel = -(v3_dot(ua, va) + v3_dot(ub, vb));
+      p->seg_len[q] = seg;
+      p->seg_vel[q] = seg_vel;
       len += seg;
-      vel -= v3_dot(ua, va) + v3_dot(ub, vb);
+      vel += seg_vel;
     }
     p->lmt[i] = len;
     p->vmt[i] = vel;
@@ -351,17 +371,18 @@ void limb_path_loads(const limb_model* m, const limb_path* p, const double* forc
     int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
     for (int q = q0; q < q1; q++) {
       if (m->point_seg_len[q] >= 0.0) continue;  // fixed in one body: the pulls cancel
-      const double *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
+      const int s = m->point_twin[q] >= 0 ? m->point_twin[q] : q;  // where the segment's data is
+      const double *ua = &p->u[3 * s], *ub = &p->u_end[3 * s];
       double fa[3] = {F * ua[0], F * ua[1], F * ua[2]}, fb[3] = {F * ub[0], F * ub[1], F * ub[2]};
       // tension pulls each end along its straight part; a wrap body takes the pull of both
       // straight parts at the tangent points (no moment about the axis: frictionless)
-      add_load(ref, load, m->point_body[q], fa, &p->p[3 * q]);
-      add_load(ref, load, m->point_body[q + 1], fb, &p->p[3 * (q + 1)]);
-      if (p->wrapped[q]) {
-        int bw = m->wrap_body[m->point_wrap[q]];
+      add_load(ref, load, m->point_body[s], fa, &p->p[3 * s]);
+      add_load(ref, load, m->point_body[s + 1], fb, &p->p[3 * (s + 1)]);
+      if (p->wrapped[s]) {
+        int bw = m->wrap_body[m->point_wrap[s]];
         double ga[3] = {-fa[0], -fa[1], -fa[2]}, gb[3] = {-fb[0], -fb[1], -fb[2]};
-        add_load(ref, load, bw, ga, &p->t1[3 * q]);
-        add_load(ref, load, bw, gb, &p->t2[3 * q]);
+        add_load(ref, load, bw, ga, &p->t1[3 * s]);
+        add_load(ref, load, bw, gb, &p->t2[3 * s]);
       }
     }
   }

@@ -364,7 +364,7 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
   TAKE(joint_hi, nj); TAKE(joint_init, nj); TAKE(joint_damping, nj);
   TAKE(muscle_name, nm); TAKE(point_adr, nm); TAKE(point_num, nm); TAKE(gamma_dynamic, nm); TAKE(gamma_static, nm);
   TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np); TAKE(point_seg_len, np);
-  TAKE(point_moving, np);
+  TAKE(point_moving, np); TAKE(point_twin, np);
   TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
   TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
   TAKE(wrap_dir, np);
@@ -389,6 +389,18 @@ static double longest_path(const limb_model* m, int i, limb_kin* k, limb_path* p
     }
   }
   return longest;
+}
+
+// segments from points a and b: same bodies, same points (bit for bit), and no wrap or
+// wraps of the same surface on the same side (each wrapped segment has its own wrap entry)
+static int same_segment(const limb_model* m, int a, int b) {
+  for (int e = 0; e < 2; e++)
+    if (m->point_body[a + e] != m->point_body[b + e] ||
+        memcmp(&m->point_pos[3 * (a + e)], &m->point_pos[3 * (b + e)], 3 * sizeof(double)))
+      return 0;
+  int wa = m->point_wrap[a], wb = m->point_wrap[b];
+  if (wa < 0 || wb < 0) return wa == wb;
+  return !strcmp(m->wrap_name[wa], m->wrap_name[wb]) && m->wrap_dir[wa] == m->wrap_dir[wb];
 }
 
 static limb_model* compile(limb_spec* s, const char* file, diag* err) {
@@ -484,8 +496,20 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
         m->point_seg_len[q] = sqrt(dx * dx + dy * dy + dz * dz);
       }
     }
+    // a changing segment identical to one of an earlier muscle is computed once, there
+    for (int q = q0; q <= q1; q++) m->point_twin[q] = -1;
+    for (int q = q0; q < q1; q++) {
+      if (m->point_seg_len[q] >= 0) continue;
+      for (int e = 0; e < i && m->point_twin[q] < 0; e++)
+        for (int t = m->point_adr[e]; t < m->point_adr[e] + m->point_num[e] - 1; t++)
+          if (m->point_seg_len[t] < 0 && m->point_twin[t] < 0 && same_segment(m, t, q)) {
+            m->point_twin[q] = t;
+            break;
+          }
+    }
     for (int q = q0; q <= q1; q++)
-      m->point_moving[q] = (q < q1 && m->point_seg_len[q] < 0) || (q > q0 && m->point_seg_len[q - 1] < 0);
+      m->point_moving[q] = (q < q1 && m->point_seg_len[q] < 0 && m->point_twin[q] < 0) ||
+                           (q > q0 && m->point_seg_len[q - 1] < 0 && m->point_twin[q - 1] < 0);
     m->gamma_dynamic[i] = s->muscle[i].gamma_dynamic;
     m->gamma_static[i] = s->muscle[i].gamma_static;
   }
