@@ -69,4 +69,54 @@ static inline double vm_log1p(double x) {
   return vm_log(1.0 + x);
 }
 
+// ---------------------------------------------------------------------------
+// The same two at a time, for the units' Af (vm_step.c): GCC/Clang vector extensions, two
+// doubles per vector (SSE2 on x86-64, NEON on arm64). Lane for lane the same operations in
+// the same order as the scalar functions, so the results are the same to the bit; only
+// the table loads are per lane. Other compilers take the scalar functions lane by lane.
+#if defined(__GNUC__)
+#define VM_HAVE_D2 1
+typedef double vm_d2 __attribute__((vector_size(16)));
+typedef int64_t vm_i2 __attribute__((vector_size(16)));
+typedef uint64_t vm_u2 __attribute__((vector_size(16)));
+
+// mask ? a : b per lane (mask lanes all ones or all zeros, as comparisons give)
+static inline vm_d2 vm_d2_select(vm_i2 mask, vm_d2 a, vm_d2 b) {
+  return (vm_d2)(((vm_i2)a & mask) | ((vm_i2)b & ~mask));
+}
+
+static inline vm_d2 vm_exp_d2(vm_d2 x) {
+  const vm_i2 tiny = x < -708.0;
+  x = vm_d2_select(x > 709.0, (vm_d2){709.0, 709.0}, x);
+  const double shift = 0x1.8p52;
+  vm_d2 kd = x * (64.0 / 0.6931471805599453) + shift;
+  vm_i2 k = ((vm_i2)kd & 0xfffffffffffffLL) - (int64_t)0x8000000000000LL;
+  kd -= shift;
+  vm_d2 r = (x - kd * (6.93147180369123816490e-01 / 64.0)) - kd * (1.90821492927058770002e-10 / 64.0);
+  vm_d2 r2 = r * r;
+  vm_d2 p = (1.0 + r) + r2 * ((0.5 + r * (1.0 / 6.0)) + r2 * (1.0 / 24.0 + r * (1.0 / 120.0)));
+  vm_i2 j = k & (VM_FM_N - 1), e = (k - j) >> 6;  // k - j is a multiple of 64: the shift divides exactly
+  vm_u2 t = {vm_double_to_bits(vm_exp2_table[j[0]]), vm_double_to_bits(vm_exp2_table[j[1]])};
+  t += (vm_u2)e << 52;
+  return vm_d2_select(tiny, (vm_d2){0.0, 0.0}, (vm_d2)t * p);
+}
+
+static inline vm_d2 vm_log1p_small_d2(vm_d2 r) {
+  vm_d2 r2 = r * r, r4 = r2 * r2;
+  return r + r2 * (-0.5 + r * (1.0 / 3.0)) + r4 * ((-0.25 + r * 0.2) + r2 * (-1.0 / 6.0 + r * (1.0 / 7.0)));
+}
+
+static inline vm_d2 vm_log_d2(vm_d2 x) {
+  vm_u2 u = (vm_u2)x;
+  vm_i2 e = (vm_i2)(u >> 52) - 1023;
+  vm_u2 mant = u & 0xfffffffffffffULL;
+  vm_i2 j = (vm_i2)(mant >> (52 - 6));
+  vm_d2 m = (vm_d2)(mant | 0x3ff0000000000000ULL);
+  vm_d2 r = m * (vm_d2){vm_log_invc[j[0]], vm_log_invc[j[1]]} - 1.0;
+  vm_d2 ed = {(double)e[0], (double)e[1]};
+  vm_d2 logc = {vm_log_logc[j[0]], vm_log_logc[j[1]]};
+  return ed * 6.93147180369123816490e-01 + (logc + ed * 1.90821492927058770002e-10 + vm_log1p_small_d2(r));
+}
+#endif
+
 #endif  // SINEW_VM_FASTMATH_H_

@@ -417,12 +417,43 @@ static void activate(const vm_model* m, vm_data* d, int i, int u, double h, cons
                &d->f_eff[u], &d->yield[u], &d->sag[u], af_mid_guess, &d->f_env[u]);
 }
 
-// Phase 3: Af exactly at the step's end (VMref §3), at mid-step length, with its length
-// slope; across the step Af is interpolated between its exact start and end values, and
-// w(t) Af(t), both linear in t, is expanded about mid-step (exact at both ends).
+// the fibre group of unit u, in its muscle's step state
+static inline const group_step* unit_group_step(const vm_model* m, const muscle_step* S, int u) {
+  int gi = m->unit_group[u], i = m->group_muscle[gi];
+  return &S[i].g[gi - m->group_adr[i]];
+}
+
+// Phase 3a: Af exactly at the step's end (VMref §3), at mid-step length, with its length
+// slope, for every unit of every muscle: into d->af and d->af_slope_. The three
+// transcendentals per unit make this the costliest part of the activation, so units go
+// two at a time (the results are those of af_and_slope_L to the bit).
+static void af_all_units(const vm_model* m, vm_data* d, const muscle_step* S) {
+  int u = 0;
+#if VM_HAVE_D2
+  for (; u + 1 < m->nunit; u += 2) {
+    const group_step *ga = unit_group_step(m, S, u), *gb = unit_group_step(m, S, u + 1);
+    vm_d2 p = {d->yield[u] * d->sag[u] * d->f_eff[u], d->yield[u + 1] * d->sag[u + 1] * d->f_eff[u + 1]};
+    vm_d2 c = {ga->inv_af_nf, gb->inv_af_nf}, nf = {ga->nf, gb->nf}, nf_L = {ga->nf_L, gb->nf_L};
+    const vm_i2 on = p > 0.0;  // no firing: Af = 0 (a lane at 1 keeps the logarithm finite)
+    vm_d2 lx = vm_log_d2(vm_d2_select(on, p, (vm_d2){1.0, 1.0}) * c);
+    vm_d2 z = vm_exp_d2(nf * lx);
+    vm_d2 ez = vm_exp_d2(-z);
+    vm_d2 af_L = vm_d2_select(on, ez * z * (lx - 1.0) * nf_L, (vm_d2){0.0, 0.0});
+    vm_d2 af = vm_d2_select(on, 1.0 - ez, (vm_d2){0.0, 0.0});
+    d->af[u] = af[0];
+    d->af[u + 1] = af[1];
+    d->af_slope_[u] = af_L[0];
+    d->af_slope_[u + 1] = af_L[1];
+  }
+#endif
+  for (; u < m->nunit; u++)
+    d->af[u] = af_and_slope_L(unit_group_step(m, S, u), d->yield[u] * d->sag[u] * d->f_eff[u], &d->af_slope_[u]);
+}
+
+// Phase 3b: across the step Af is interpolated between its exact start and end values,
+// and w(t) Af(t), both linear in t, is expanded about mid-step (exact at both ends).
 static void accumulate_af(vm_data* d, int u, double inv_h, const muscle_step* ms, group_step* g, const double* w0) {
-  double af_L;
-  double af1 = af_and_slope_L(g, d->yield[u] * d->sag[u] * d->f_eff[u], &af_L);
+  double af1 = d->af[u], af_L = d->af_slope_[u];
   double af0 = d->af_start_[u] + af_L * (ms->L_mid - ms->L);  // the start value, moved to mid-step length
   double wa = w0[u], wb = d->weight[u];
   double wm = 0.5 * (wa + wb), w_t = (wb - wa) * inv_h;
@@ -431,8 +462,6 @@ static void accumulate_af(vm_data* d, int u, double inv_h, const muscle_step* ms
   g->A_t += w_t * am + wm * a_t;
   g->A_tt += w_t * a_t;
   g->A_L += wm * af_L;
-  d->af[u] = af1;
-  d->af_slope_[u] = af_L;
 }
 
 // ---------------------------------------------------------------------------
@@ -453,6 +482,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
   for (int i = 0; i < n; i++)
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
       activate(m, d, i, u, h, &S[i].g[m->unit_group[u] - m->group_adr[i]]);
+  af_all_units(m, d, S);
   for (int i = 0; i < n; i++)
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
       accumulate_af(d, u, inv_h, &S[i], &S[i].g[m->unit_group[u] - m->group_adr[i]], w0);
