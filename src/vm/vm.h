@@ -193,9 +193,6 @@ typedef struct vm_data {
   double* weight_start_;        // scratch: force weight at the step start [-]
   double* weight_ueff_;         // scratch: the U_eff that weight was computed from (NaN: none) (nmuscle)
   double* group_fl_;            // FL of each fibre group at the last step's mid-point (ngroup)
-  double* decay_h_;             // scratch per fibre type: the step the decays are for    (ntype)
-  double* decay_y_;             //   exp(-h/T_Y)                                          (ntype)
-  double* decay_s_;             //   exp(-h/T_S)                                          (ntype)
   double  decay_u_[3];          // scratch: the step these are for, exp(-h/T_U) rising, falling
   void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
   // bookkeeping

@@ -6,8 +6,8 @@
 #include "vm_internal.h"
 
 vm_data* vm_data_new(const vm_model* m) {
-  size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit, ng = (size_t)m->ngroup, nt = (size_t)m->ntype;
-  size_t ints = 2 * nm, doubles = 11 * nm + 11 * nu + ng + 3 * nt;
+  size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit, ng = (size_t)m->ngroup;
+  size_t ints = 2 * nm, doubles = 11 * nm + 11 * nu + ng;
   vm_data* d = calloc(1, sizeof *d);
   void* buf = calloc(1, doubles * sizeof(double) + ints * sizeof(int));
   void* scratch = calloc(nm, vm_step_scratch_size());
@@ -43,9 +43,6 @@ vm_data* vm_data_new(const vm_model* m) {
   d->af_rate_ = p; p += nu;
   d->weight_start_ = p; p += nu;
   d->group_fl_ = p; p += ng;
-  d->decay_h_ = p; p += nt;
-  d->decay_y_ = p; p += nt;
-  d->decay_s_ = p; p += nt;
   int* q = (int*)p;
   d->drive = q; q += nm;
   d->clamped = q;

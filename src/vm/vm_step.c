@@ -33,15 +33,19 @@
 // per-step constants of one fibre group (muscle x fibre type), shared by its units
 
 typedef struct {
+  // constants of the group for a step size (prepare fills them when h changes)
   const vm_fibre_type* t;
+  const double* fl_tab;  // the type's FL table
+  int    gi;            // the group's index in the model
+  int    has_sag, has_yield;
+  double inv_vy;        // 1 / V_Y
+  double y_decay, s_decay;   // exp(-h/T_Y), exp(-h/T_S) over the whole step; none: 1
   // activation, frozen over the step at mid-step length and velocity (VMref §3)
   double tf_rise_L;     // T_f1 L^2 [s]
   double inv_L;         // 1 / L, for the falling T_f
   double nf, nf_L;      // n_f and dn_f/dL
   double inv_af_nf;     // 1 / (a_f n_f)
-  double y_target, y_decay;  // steady yield at |V| and exp(-dt/T_Y); no yield: 1, 1
-  double s_decay;       // exp(-dt/T_S) over the whole step
-  int    has_sag;
+  double y_target;      // steady yield at |V|; no yield: 1
   // force, linearised about mid-step (see the header comment)
   double A, A_t, A_tt, A_L;  // sum of w Af over the units: value, d/dt, (d2/dt2)/2, d/dL
   double fl, fl_L;      // FL and dFL/dL
@@ -50,6 +54,7 @@ typedef struct {
 // Everything one muscle's step carries from phase to phase (vm_step runs each phase over
 // all muscles before the next, so that independent muscles' work overlaps in the CPU).
 typedef struct {
+  double h_const;              // the step size the constants below are for (0: none yet)
   int ngroup;
   group_step g[VM_MAX_GROUPS];
   double L, V, L_mid, t_mid;   // fascicle at the step start [L0, L0/s]; expansion point
@@ -324,10 +329,37 @@ static void solve_stages(muscle_step* S, int n, const vm_passive* p, const doubl
 
 // Phase 1: fascicle state, recruitment weights at the step's start and end, and the
 // per-group constants of the step.
+// The constants of a muscle's step for step size h: its geometry and its groups' types,
+// tables and whole-step decays. The scratch keeps them, so prepare fills them once per h.
+static void step_constants(const vm_model* m, int i, double h, muscle_step* ms) {
+  const vm_passive* p = &m->passive;
+  ms->h_const = h;
+  ms->ngroup = m->group_num[i];
+  ms->l0 = m->l0[i];
+  ms->l0t = m->l0t[i];
+  ms->cosa = m->cos_penn[i];
+  ms->K = m->accel_gain[i];
+  ms->se_scale = m->se_scale[i];
+  ms->se_shift = p->lrt / p->kt;
+  ms->se_slope = m->se_slope[i];
+  ms->eta = p->eta;
+  for (int k = 0; k < ms->ngroup; k++) {
+    group_step* g = &ms->g[k];
+    const int gi = m->group_adr[i] + k, ti = m->group_type[gi];
+    const vm_fibre_type* t = g->t = &m->type[ti];
+    g->gi = gi;
+    g->fl_tab = m->fl_table + (size_t)ti * VM_TABLE_NODES * 4;
+    g->has_yield = t->cy != 0.0;
+    g->has_sag = t->as1 != 1.0 || t->as2 != 1.0;
+    g->inv_vy = g->has_yield ? 1.0 / t->vy : 0.0;
+    g->y_decay = g->has_yield ? vm_exp(-h / t->ty) : 1.0;
+    g->s_decay = g->has_sag ? vm_exp(-h / t->ts) : 1.0;
+  }
+}
+
 static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step* ms, double* w0) {
   const vm_passive* p = &m->passive;
-  const double l0 = m->l0[i];
-  ms->l0 = l0;
+  if (ms->h_const != h) step_constants(m, i, h, ms);
   const double inv_l0 = m->inv_l0[i];
   ms->L = d->lce[i] * inv_l0;
   ms->V = d->vce[i] * inv_l0;
@@ -337,7 +369,6 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   const double V_mid = d->clamped[i] ? ms->V : ms->V + 0.5 * h * d->ace[i] * inv_l0;
   ms->L_mid = L_mid;
   ms->t_mid = 0.5 * h;
-  ms->ngroup = m->group_num[i];
   // recruitment: the continuous model's U_eff and weights at the step's start and end
   const int u0 = m->unit_adr[i], nu = m->unit_num[i];
   if (m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION) {
@@ -356,27 +387,16 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   const double inv_L = 1.0 / L_mid;
   for (int k = 0; k < ms->ngroup; k++) {
     group_step* g = &ms->g[k];
-    const vm_fibre_type* t = g->t = &m->type[m->group_type[m->group_adr[i] + k]];
+    const vm_fibre_type* t = g->t;
     g->tf_rise_L = t->tf1 * L_mid * L_mid;
     g->inv_L = inv_L;
     g->nf = vm_nf(t->nf0, t->nf1, g->inv_L);
     g->nf_L = g->nf > VM_NF_FLOOR ? -t->nf1 * g->inv_L * g->inv_L : 0.0;
     g->inv_af_nf = 1.0 / (t->af * g->nf);
     // VMref §3: steady yield 1 - c_Y (1 - exp(-|V|/V_Y)), reached with T_Y
-    g->y_target = t->cy != 0.0 ? 1.0 - t->cy * (1.0 - vm_exp(-fabs(V_mid) * (1.0 / t->vy))) : 1.0;
-    // the decays over a step depend on h alone: computed once per fibre type and step size
-    int ti = m->group_type[m->group_adr[i] + k];
-    if (d->decay_h_[ti] != h) {
-      d->decay_h_[ti] = h;
-      d->decay_y_[ti] = t->cy != 0.0 ? vm_exp(-h / t->ty) : 1.0;
-      d->decay_s_[ti] = (t->as1 != 1.0 || t->as2 != 1.0) ? vm_exp(-h / t->ts) : 1.0;
-    }
-    g->y_decay = d->decay_y_[ti];
-    g->has_sag = t->as1 != 1.0 || t->as2 != 1.0;
-    g->s_decay = d->decay_s_[ti];
-    if (!vm_table(m->fl_table + (size_t)m->group_type[m->group_adr[i] + k] * VM_TABLE_NODES * 4, L_mid, &g->fl, &g->fl_L))
-      fl_and_slope(t, L_mid, vm_log(L_mid), &g->fl, &g->fl_L);
-    d->group_fl_[m->group_adr[i] + k] = g->fl;  // for the energetics, at no extra cost
+    g->y_target = g->has_yield ? 1.0 - t->cy * (1.0 - vm_exp(-fabs(V_mid) * g->inv_vy)) : 1.0;
+    if (!vm_table(g->fl_tab, L_mid, &g->fl, &g->fl_L)) fl_and_slope(t, L_mid, vm_log(L_mid), &g->fl, &g->fl_L);
+    d->group_fl_[g->gi] = g->fl;  // for the energetics, at no extra cost
     g->A = g->A_t = g->A_tt = g->A_L = 0.0;
   }
   // passive elements about mid-step length (VMref §4)
@@ -389,7 +409,6 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
     ms->pe1 = p->c1 * p->k1 * softplus_slope((L_mid / m->lmax[i] - p->lr1) / p->k1, &sig);
     ms->pe1_L = p->c1 * sig / m->lmax[i];
   }
-  ms->eta = p->eta;
   ms->pe2 = ms->pe2_L = 0.0;
   if (p->c2 * p->k2 * (L_mid - p->lr2) < 0.0) {  // PE2 = min(0, ...) is non-zero only here
     double e2 = vm_exp(p->k2 * (L_mid - p->lr2));
@@ -398,12 +417,6 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   }
   ms->lmt0 = d->lmt[i];
   ms->vmt = d->vmt[i];
-  ms->l0t = m->l0t[i];
-  ms->cosa = m->cos_penn[i];
-  ms->K = m->accel_gain[i];
-  ms->se_scale = m->se_scale[i];
-  ms->se_shift = p->lrt / p->kt;
-  ms->se_slope = m->se_slope[i];
   ms->solved = d->clamped[i];
 }
 
