@@ -117,12 +117,14 @@ static double limb_rate(const limb_model* m, const cycle_table* cyc, int afferen
     *failed = 1;
     return NAN;
   }
-  const long n = 20000;
+  // repeats of about 0.15 s each (sized by a first 2000 steps), the best of five: a shared
+  // machine's noise only ever slows a repeat down
+  long n = 2000, done = 0;
   double best = INFINITY;
-  for (int rep = 0; rep < 3; rep++) {
+  for (int rep = -1; rep < 5; rep++) {
     double t0 = now();
     for (long k = 0; k < n; k++) {
-      cyclic_excitation(s, m, cyc, rep * n + k);
+      cyclic_excitation(s, m, cyc, done + k);
       if (sim_step(s, &err)) {
         diag_print(&err);
         *failed = 1;
@@ -130,7 +132,13 @@ static double limb_rate(const limb_model* m, const cycle_table* cyc, int afferen
         return NAN;
       }
     }
-    best = fmin(best, (now() - t0) / (double)n);
+    double per_step = (now() - t0) / (double)n;
+    done += n;
+    if (rep < 0) {
+      n = (long)fmin(fmax(0.15 / per_step, 2000.0), 1e6);
+      continue;
+    }
+    best = fmin(best, per_step);
   }
   sim_free(s);
   return best;
