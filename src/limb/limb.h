@@ -58,6 +58,13 @@ typedef struct limb_model {
   int* point_twin;              // the segment from this point is the same as the one from an
                                 // earlier point (same bodies, points and wrap; the triceps
                                 // heads share their path over the elbow): that point; else -1 (npoint)
+  // what a step evaluates, listed once at load
+  double* fixed_len;            // summed length of each muscle's fixed segments [m] (nmuscle)
+  int* seg_adr;                 // first of each muscle's changing segments in seg_point (nmuscle)
+  int* seg_num;                 //                                              (nmuscle)
+  int* seg_point;               // the first point of each changing segment, muscle by muscle (npoint)
+  int* moving_point;            // the points with point_moving set              (nmoving)
+  int nmoving;
   double* gamma_dynamic;        // constant fusimotor drive [pps] (spindles)    (nmuscle)
   double* gamma_static;         //                                              (nmuscle)
 

@@ -238,12 +238,13 @@ static inline void point_vel(const limb_kin* k, int b, const double* p, double* 
 // World positions of the path points, every one (all) or only those that end a segment
 // whose length changes; and those points' velocities.
 static void place_points(const limb_model* m, const limb_kin* k, limb_path* p, int all) {
+  const int n = all ? m->npoint : m->nmoving;
   if (m->planar) {
     // every hinge is exactly about z (limb_load), so R = [c -s 0; s c 0; 0 0 1] and omega =
     // (0, 0, w_z): a point's offset turns in the plane and keeps its z, and v_z = 0
-    for (int q = 0; q < m->npoint; q++) {
-      int moving = m->point_moving[q];
-      if (!moving && !all) continue;
+    for (int e = 0; e < n; e++) {
+      const int q = all ? e : m->moving_point[e];
+      const int moving = m->point_moving[q];
       int b = m->point_body[q];
       const double *R = &k->R[9 * b], *P = &m->point_pos[3 * q], *x = &k->x[3 * b];
       double rx = R[0] * P[0] + R[1] * P[1], ry = R[3] * P[0] + R[4] * P[1];
@@ -260,9 +261,9 @@ static void place_points(const limb_model* m, const limb_kin* k, limb_path* p, i
     }
     return;
   }
-  for (int q = 0; q < m->npoint; q++) {
-    int moving = m->point_moving[q];
-    if (!moving && !all) continue;
+  for (int e = 0; e < n; e++) {
+    const int q = all ? e : m->moving_point[e];
+    const int moving = m->point_moving[q];
     int b = m->point_body[q];
     double r[3], wr[3];
     m3_mul(r, &k->R[9 * b], &m->point_pos[3 * q]);
@@ -285,68 +286,68 @@ void limb_path_update(const limb_model* m, const limb_kin* k, limb_path* p) {
   path_segments(m, k, p, 0);
 }
 
-// every muscle's segments; a twin takes its twin's length and velocity, and (all) a copy of
-// its unit vectors, tangent points and wrap state, for whoever reads them per segment
+// one changing segment from point q: its length and velocity into seg_len, seg_vel, with
+// its unit vectors, tangent points and wrap state
+static void changing_segment(const limb_model* m, const limb_kin* k, limb_path* p, int q) {
+  const double *a = &p->p[3 * q], *b = &p->p[3 * (q + 1)];
+  int w = m->point_wrap[q];
+  double seg, *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
+  double va[3], vb[3];
+  memcpy(va, &p->pv[3 * q], sizeof va);
+  memcpy(vb, &p->pv[3 * (q + 1)], sizeof vb);
+  if (w >= 0) {
+    int bw = m->wrap_body[w];
+    p->wrapped[q] = limb_wrap_segment(m, w, &k->R[9 * bw], &k->x[3 * bw], a, b, &seg, &p->t1[3 * q], &p->t2[3 * q],
+                                      ua, ub);
+    // dL/dt: each end moves relative to the wrap body, along the straight part at that end
+    double wa[3], wb[3];
+    point_vel(k, bw, a, wa);
+    point_vel(k, bw, b, wb);
+    for (int c = 0; c < 3; c++) {
+      va[c] -= wa[c];
+      vb[c] -= wb[c];
+    }
+  } else {
+    double d[3];
+    v3_sub(d, b, a);
+    seg = v3_norm(d);
+    p->wrapped[q] = 0;
+    double inv = seg > 0 ? 1.0 / seg : 0.0;
+    for (int c = 0; c < 3; c++) {
+      ua[c] = d[c] * inv;
+      ub[c] = -ua[c];
+    }
+  }
+  p->seg_len[q] = seg;
+  p->seg_vel[q] = -(v3_dot(ua, va) + v3_dot(ub, vb));
+}
+
+// every muscle's length and velocity: its fixed length, then its changing segments in path
+// order; a twin takes its twin's length and velocity, and (all) a copy of its unit vectors,
+// tangent points and wrap state, for whoever reads them per segment
 static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p, int all) {
   for (int i = 0; i < m->nmuscle; i++) {
-    double len = 0.0, vel = 0.0;
-    int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
-    for (int q = q0; q < q1; q++) {
-      if (m->point_seg_len[q] >= 0.0) {  // fixed in one body
-        len += m->point_seg_len[q];
-        p->wrapped[q] = 0;
-        continue;
+    double len = m->fixed_len[i], vel = 0.0;
+    for (int e = m->seg_adr[i]; e < m->seg_adr[i] + m->seg_num[i]; e++) {
+      const int q = m->seg_point[e], twin = m->point_twin[q];
+      if (twin < 0) {
+        changing_segment(m, k, p, q);
+      } else if (all) {
+        p->wrapped[q] = p->wrapped[twin];
+        memcpy(&p->u[3 * q], &p->u[3 * twin], 3 * sizeof(double));
+        memcpy(&p->u_end[3 * q], &p->u_end[3 * twin], 3 * sizeof(double));
+        memcpy(&p->t1[3 * q], &p->t1[3 * twin], 3 * sizeof(double));
+        memcpy(&p->t2[3 * q], &p->t2[3 * twin], 3 * sizeof(double));
       }
-      const int twin = m->point_twin[q];
-      if (twin >= 0) {
-        len += p->seg_len[twin];
-        vel += p->seg_vel[twin];
-        if (all) {
-          p->wrapped[q] = p->wrapped[twin];
-          memcpy(&p->u[3 * q], &p->u[3 * twin], 3 * sizeof(double));
-          memcpy(&p->u_end[3 * q], &p->u_end[3 * twin], 3 * sizeof(double));
-          memcpy(&p->t1[3 * q], &p->t1[3 * twin], 3 * sizeof(double));
-          memcpy(&p->t2[3 * q], &p->t2[3 * twin], 3 * sizeof(double));
-        }
-        continue;
-      }
-      const double *a = &p->p[3 * q], *b = &p->p[3 * (q + 1)];
-      int w = m->point_wrap[q];
-      double seg, *ua = &p->u[3 * q], *ub = &p->u_end[3 * q];
-      double va[3], vb[3];
-      memcpy(va, &p->pv[3 * q], sizeof va);
-      memcpy(vb, &p->pv[3 * (q + 1)], sizeof vb);
-      if (w >= 0) {
-        int bw = m->wrap_body[w];
-        p->wrapped[q] = limb_wrap_segment(m, w, &k->R[9 * bw], &k->x[3 * bw], a, b, &seg, &p->t1[3 * q],
-                                          &p->t2[3 * q], ua, ub);
-        // dL/dt: each end moves relative to the wrap body, along the straight part at that end
-        double wa[3], wb[3];
-        point_vel(k, bw, a, wa);
-        point_vel(k, bw, b, wb);
-        for (int c = 0; c < 3; c++) {
-          va[c] -= wa[c];
-          vb[c] -= wb[c];
-        }
-      } else {
-        double d[3];
-        v3_sub(d, b, a);
-        seg = v3_norm(d);
-        p->wrapped[q] = 0;
-        double inv = seg > 0 ? 1.0 / seg : 0.0;
-        for (int c = 0; c < 3; c++) {
-          ua[c] = d[c] * inv;
-          ub[c] = -ua[c];
-        }
-      }
-      double seg_vel = -(v3_dot(ua, va) + v3_dot(ub, vb));
-      p->seg_len[q] = seg;
-      p->seg_vel[q] = seg_vel;
-      len += seg;
-      vel += seg_vel;
+      const int s = twin < 0 ? q : twin;
+      len += p->seg_len[s];
+      vel += p->seg_vel[s];
     }
     p->lmt[i] = len;
     p->vmt[i] = vel;
+    if (all)  // segments fixed in one body never wrap
+      for (int q = m->point_adr[i]; q < m->point_adr[i] + m->point_num[i] - 1; q++)
+        if (m->point_seg_len[q] >= 0.0) p->wrapped[q] = 0;
   }
 }
 
@@ -368,9 +369,9 @@ void limb_path_loads(const limb_model* m, const limb_path* p, const double* forc
   for (int i = 0; i < m->nmuscle; i++) {
     double F = force[i];
     if (F == 0.0) continue;
-    int q0 = m->point_adr[i], q1 = q0 + m->point_num[i] - 1;
-    for (int q = q0; q < q1; q++) {
-      if (m->point_seg_len[q] >= 0.0) continue;  // fixed in one body: the pulls cancel
+    // the changing segments only: a segment fixed in one body pulls both ends of it equally
+    for (int e = m->seg_adr[i]; e < m->seg_adr[i] + m->seg_num[i]; e++) {
+      const int q = m->seg_point[e];
       const int s = m->point_twin[q] >= 0 ? m->point_twin[q] : q;  // where the segment's data is
       const double *ua = &p->u[3 * s], *ub = &p->u_end[3 * s];
       double fa[3] = {F * ua[0], F * ua[1], F * ua[2]}, fb[3] = {F * ub[0], F * ub[1], F * ub[2]};

@@ -364,7 +364,8 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
   TAKE(joint_hi, nj); TAKE(joint_init, nj); TAKE(joint_damping, nj);
   TAKE(muscle_name, nm); TAKE(point_adr, nm); TAKE(point_num, nm); TAKE(gamma_dynamic, nm); TAKE(gamma_static, nm);
   TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np); TAKE(point_seg_len, np);
-  TAKE(point_moving, np); TAKE(point_twin, np);
+  TAKE(point_moving, np); TAKE(point_twin, np); TAKE(fixed_len, nm); TAKE(seg_adr, nm); TAKE(seg_num, nm);
+  TAKE(seg_point, np); TAKE(moving_point, np);
   TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
   TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
   TAKE(wrap_dir, np);
@@ -507,9 +508,20 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
             break;
           }
     }
-    for (int q = q0; q <= q1; q++)
+    for (int q = q0; q <= q1; q++) {
       m->point_moving[q] = (q < q1 && m->point_seg_len[q] < 0 && m->point_twin[q] < 0) ||
                            (q > q0 && m->point_seg_len[q - 1] < 0 && m->point_twin[q - 1] < 0);
+      if (m->point_moving[q]) m->moving_point[m->nmoving++] = q;
+    }
+    m->fixed_len[i] = 0.0;
+    m->seg_adr[i] = i > 0 ? m->seg_adr[i - 1] + m->seg_num[i - 1] : 0;
+    m->seg_num[i] = 0;
+    for (int q = q0; q < q1; q++) {
+      if (m->point_seg_len[q] >= 0)
+        m->fixed_len[i] += m->point_seg_len[q];
+      else
+        m->seg_point[m->seg_adr[i] + m->seg_num[i]++] = q;
+    }
     m->gamma_dynamic[i] = s->muscle[i].gamma_dynamic;
     m->gamma_static[i] = s->muscle[i].gamma_static;
   }
