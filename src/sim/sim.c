@@ -232,11 +232,17 @@ static void arm_stops(sim* s) {
     if (!(st[1] - st[0] < 3.14159265358979323846 - 0.1)) continue;  // wide: always armed
     int b = j + 1, par = m->body_parent[b];
     const double *Rp = &k->R[9 * par], *Rc = &k->R[9 * b], *n = &m->joint_axis[3 * j];
-    // R_rel[r][c] = column r of Rp . column c of Rc
+    double cphi, sphi;
+    if (m->planar) {  // both turn about z (n = +-z): the first columns' dot and cross products
+      cphi = Rp[0] * Rc[0] + Rp[3] * Rc[3];
+      sphi = n[2] * (Rp[0] * Rc[3] - Rp[3] * Rc[0]);
+    } else {
+      // R_rel[r][c] = column r of Rp . column c of Rc
 #define REL(r, c) (Rp[(r)] * Rc[(c)] + Rp[3 + (r)] * Rc[3 + (c)] + Rp[6 + (r)] * Rc[6 + (c)])
-    double cphi = 0.5 * (REL(0, 0) + REL(1, 1) + REL(2, 2) - 1.0);
-    double sphi = 0.5 * (n[0] * (REL(2, 1) - REL(1, 2)) + n[1] * (REL(0, 2) - REL(2, 0)) + n[2] * (REL(1, 0) - REL(0, 1)));
+      cphi = 0.5 * (REL(0, 0) + REL(1, 1) + REL(2, 2) - 1.0);
+      sphi = 0.5 * (n[0] * (REL(2, 1) - REL(1, 2)) + n[1] * (REL(0, 2) - REL(2, 0)) + n[2] * (REL(1, 0) - REL(0, 1)));
 #undef REL
+    }
     double above_lo = sphi * st[2] - cphi * st[3];  // sin(phi - lo)
     double below_hi = st[5] * cphi - st[4] * sphi;  // sin(hi - phi)
     int inside = above_lo > STOP_MARGIN && below_hi > STOP_MARGIN;
