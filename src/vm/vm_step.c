@@ -87,7 +87,7 @@ static inline double softplus_slope(double x, double* slope) {
 
 // Two equal first-order stages, df_int/dt = (f_env - f_int)/T and df_eff/dt = (f_int -
 // f_eff)/T (VMref §3), advanced exactly over dt for f_env = a + b t and frozen T.
-static void cascade(double* fi, double* fe, double a, double b, double T, double dt) {
+static VM_ALWAYS_INLINE void cascade(double* fi, double* fe, double a, double b, double T, double dt) {
   double dt_T = dt / T;
   double E = vm_exp(-dt_T);
   double c1 = *fi - a + b * T;
@@ -175,9 +175,13 @@ static rate_code unit_rate_code(const vm_model* m, const vm_data* d, int i, int 
 }
 
 // Advance one unit's f_int, f_eff, Y and S over the step (VMref §3).
-static void unit_advance(const group_step* g, rate_code rc, double x0, double xd, double dt, double* fi,
-                         double* fe, double* Y, double* S, double af, double* f_env_end) {
+static void unit_advance(const group_step* g, rate_code rc, double x0, double xd, double dt, double* fi_io,
+                         double* fe_io, double* Y, double* S, double af, double* f_env_end) {
   const vm_fibre_type* t = g->t;
+  // the rates in locals: through the pointers every update would be a store that the
+  // compiler must assume changes g (callgrind: 0.7 % of a limb step)
+  double f_int = *fi_io, f_eff = *fe_io;
+  double *fi = &f_int, *fe = &f_eff;
   double fe_start = *fe;
   double x1 = x0 + xd * dt;
   int on0 = x0 >= rc.th, on1 = x1 >= rc.th;
@@ -194,6 +198,8 @@ static void unit_advance(const group_step* g, rate_code rc, double x0, double xd
       rise_fall(g, af, fi, fe, a, b, dt - tc);
     }
   }
+  *fi_io = f_int;
+  *fe_io = f_eff;
   *f_env_end = on1 ? clamp(rc.c0 + rc.c1 * x1, 0.0, INFINITY) : 0.0;
 
   // sag (fast types), VMref §3: S -> a_S with T_S; a_S switches where f_eff crosses 0.1
