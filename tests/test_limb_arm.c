@@ -142,6 +142,37 @@ static void step_path_matches_full_path(void** state) {
   limb_path_free(step);
 }
 
+// the planar limb's 2-D shortcuts (points, the elbow circle) against the general 3-D code on
+// the same model, through postures on and off the wrap
+static void planar_shortcuts_match_3d(void** state) {
+  (void)state;
+  limb_model general = *arm;  // the same arrays, read with the 3-D code
+  general.planar = 0;
+  limb_kin* k = limb_kin_new(arm);
+  limb_path *flat = limb_path_new(arm), *full = limb_path_new(arm);
+  double worst = 0.0;
+  for (int s = 0; s < 80; s++) {
+    double q[2] = {(-60.0 + 1.8 * s) * DEG, (1.6 * s) * DEG}, qd[2] = {1.3, -0.7};
+    limb_forward(arm, q, qd, k);
+    limb_path_update(arm, k, flat);
+    limb_path_update(&general, k, full);
+    for (int i = 0; i < arm->nmuscle; i++) {
+      worst = fmax(worst, fabs(flat->lmt[i] - full->lmt[i]));
+      worst = fmax(worst, fabs(flat->vmt[i] - full->vmt[i]));
+    }
+    for (int c = 0; c < 3 * arm->npoint; c++)
+      if (arm->point_seg_len[c / 3] < 0 && arm->point_twin[c / 3] < 0 && c / 3 + 1 < arm->npoint) {
+        worst = fmax(worst, fabs(flat->u[c] - full->u[c]));
+        if (flat->wrapped[c / 3]) worst = fmax(worst, fabs(flat->t1[c] - full->t1[c]) + fabs(flat->t2[c] - full->t2[c]));
+      }
+  }
+  printf("# planar shortcuts against the 3-D code: worst difference %.2g\n", worst);
+  assert_true(worst < 1e-15);
+  limb_kin_free(k);
+  limb_path_free(flat);
+  limb_path_free(full);
+}
+
 // through the onset of wrapping the moment arm is continuous and equals -dL/dq
 static void wrap_onset_is_smooth(void** state) {
   (void)state;
@@ -245,6 +276,7 @@ int main(void) {
       cmocka_unit_test(elbow_moment_arms_match_d1),
       cmocka_unit_test(path_velocity_is_analytic),
       cmocka_unit_test(step_path_matches_full_path),
+      cmocka_unit_test(planar_shortcuts_match_3d),
       cmocka_unit_test(wrap_onset_is_smooth),
       cmocka_unit_test(cylinder_wrap_is_a_helix),
   };

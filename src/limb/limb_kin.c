@@ -167,15 +167,31 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
   const double* e2 = &m->wrap_e2[3 * w];
   const double* c = &m->wrap_center[3 * w];
   const double rad = m->wrap_radius[w], r2 = rad * rad;
-  double ra[3], rb[3], la3[3], lb3[3];
-  v3_sub(ra, a, x);
-  v3_sub(rb, b, x);
-  m3_tmul(la3, R, ra);
-  m3_tmul(lb3, R, rb);
-  v3_sub(la3, la3, c);
-  v3_sub(lb3, lb3, c);
-  double ax = v3_dot(la3, e1), ay = v3_dot(la3, e2), az = v3_dot(la3, n);
-  double bx = v3_dot(lb3, e1), by = v3_dot(lb3, e2), bz = v3_dot(lb3, n);
+  // a circle in a planar limb (axis along z; e1, e2 in the plane; R turns about z) takes the
+  // 2-D products, a third of the arithmetic of the general ones
+  const int flat = m->planar && n[0] == 0.0 && n[1] == 0.0;
+  double ax, ay, az, bx, by, bz;
+  if (flat) {
+    double rax = a[0] - x[0], ray = a[1] - x[1], rbx = b[0] - x[0], rby = b[1] - x[1];
+    double lax = R[0] * rax + R[3] * ray - c[0], lay = R[1] * rax + R[4] * ray - c[1];
+    double lbx = R[0] * rbx + R[3] * rby - c[0], lby = R[1] * rbx + R[4] * rby - c[1];
+    ax = lax * e1[0] + lay * e1[1];
+    ay = lax * e2[0] + lay * e2[1];
+    az = n[2] * (a[2] - x[2] - c[2]);
+    bx = lbx * e1[0] + lby * e1[1];
+    by = lbx * e2[0] + lby * e2[1];
+    bz = n[2] * (b[2] - x[2] - c[2]);
+  } else {
+    double ra[3], rb[3], la3[3], lb3[3];
+    v3_sub(ra, a, x);
+    v3_sub(rb, b, x);
+    m3_tmul(la3, R, ra);
+    m3_tmul(lb3, R, rb);
+    v3_sub(la3, la3, c);
+    v3_sub(lb3, lb3, c);
+    ax = v3_dot(la3, e1), ay = v3_dot(la3, e2), az = v3_dot(la3, n);
+    bx = v3_dot(lb3, e1), by = v3_dot(lb3, e2), bz = v3_dot(lb3, n);
+  }
   double da2 = ax * ax + ay * ay, db2 = bx * bx + by * by;
   int wrapped = 0;
   if (da2 > r2 && db2 > r2) {
@@ -190,16 +206,27 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
       double lp = lta + rad * arc + ltb, dz = bz - az;
       *len = sqrt(lp * lp + dz * dz);
       double z1 = az + dz * lta / lp, z2 = az + dz * (lta + rad * arc) / lp;
-      double q1[3], q2[3];
-      for (int i = 0; i < 3; i++) {
-        q1[i] = c[i] + p1x * e1[i] + p1y * e2[i] + z1 * n[i];
-        q2[i] = c[i] + p2x * e1[i] + p2y * e2[i] + z2 * n[i];
-      }
-      m3_mul(t1, R, q1);
-      m3_mul(t2, R, q2);
-      for (int i = 0; i < 3; i++) {
-        t1[i] += x[i];
-        t2[i] += x[i];
+      if (flat) {
+        double q1x = c[0] + p1x * e1[0] + p1y * e2[0], q1y = c[1] + p1x * e1[1] + p1y * e2[1];
+        double q2x = c[0] + p2x * e1[0] + p2y * e2[0], q2y = c[1] + p2x * e1[1] + p2y * e2[1];
+        t1[0] = R[0] * q1x + R[1] * q1y + x[0];
+        t1[1] = R[3] * q1x + R[4] * q1y + x[1];
+        t1[2] = c[2] + z1 * n[2] + x[2];
+        t2[0] = R[0] * q2x + R[1] * q2y + x[0];
+        t2[1] = R[3] * q2x + R[4] * q2y + x[1];
+        t2[2] = c[2] + z2 * n[2] + x[2];
+      } else {
+        double q1[3], q2[3];
+        for (int i = 0; i < 3; i++) {
+          q1[i] = c[i] + p1x * e1[i] + p1y * e2[i] + z1 * n[i];
+          q2[i] = c[i] + p2x * e1[i] + p2y * e2[i] + z2 * n[i];
+        }
+        m3_mul(t1, R, q1);
+        m3_mul(t2, R, q2);
+        for (int i = 0; i < 3; i++) {
+          t1[i] += x[i];
+          t2[i] += x[i];
+        }
       }
       double d1[3], d2[3];
       v3_sub(d1, t1, a);
