@@ -325,7 +325,7 @@ static void bench_spindle(void) {
 int cmd_bench(int argc, char** argv) {
   const char* which = argc > 1 ? argv[1] : "all";
   if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
-    puts("usage: sinew bench [muscle|arm|cat|render|spindle]\nprints 'name value unit' lines; best of 3 repeats, one core");
+    puts("usage: sinew bench [muscle|arm|cat|render|spindle]\nprints 'name value unit' lines, one core, the best of several repeats");
     return 0;
   }
   if (strcmp(which, "all") && strcmp(which, "muscle") && strcmp(which, "arm") && strcmp(which, "cat") &&
