@@ -200,7 +200,10 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
     double ka = r2 / da2, ha = s * rad * lta / da2, kb = r2 / db2, hb = -s * rad * ltb / db2;
     double p1x = ka * ax - ha * ay, p1y = ka * ay + ha * ax;
     double p2x = kb * bx - hb * by, p2y = kb * by + hb * bx;
-    double arc = atan2(s * (p1x * p2y - p1y * p2x), p1x * p2x + p1y * p2y);
+    // the arc is atan2(sy, cx); it is positive exactly when sy > 0 (or sy = +0 with cx < 0),
+    // which is known without the atan2 (the costliest call of the segment)
+    double sy = s * (p1x * p2y - p1y * p2x), cx = p1x * p2x + p1y * p2y;
+    double arc = sy > 0.0 || (sy == 0.0 && !signbit(sy) && cx < 0.0) ? atan2(sy, cx) : 0.0;
     if (arc > 0.0) {
       wrapped = 1;
       double lp = lta + rad * arc + ltb, dz = bz - az;
