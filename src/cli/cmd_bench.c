@@ -182,28 +182,33 @@ static int bench_limb(const char* prefix, const char* file) {
     cyclic_excitation(s, m, cyc, k);
     if (sim_step(s, &err)) break;
   }
-  free(cyc);
-  // the muscle core alone, from the state the run left, with the last paths held moving
+  // the muscle core alone, from the state the run left, with the last paths held moving and
+  // the same tabulated excitations; best of five repeats
   vm_data* d = vm_data_new(m->vm);
   const vm_data* live = sim_muscles(s);
   for (int i = 0; i < m->nmuscle; i++) {
     d->lmt[i] = live->lmt[i];
     vm_equilibrate(m->vm, d, i);
   }
-  double t0 = now();
-  for (long k = 0; k < n; k++) {
-    double t = (double)k * dt, w = 2.0 * 3.14159265358979323846;
-    for (int i = 0; i < m->nmuscle; i++) {
-      double ph = w * (t + (double)i / m->nmuscle);
-      d->excitation[i] = 0.5 - 0.5 * cos(ph);
-      d->excitation_rate[i] = 0.5 * w * sin(ph);
-      d->vmt[i] = 0.0;
+  double vm_ns = INFINITY;
+  for (int rep = 0; rep < 5; rep++) {
+    double t0 = now();
+    for (long k = 0; k < n; k++) {
+      long j0 = (rep * n + k) % CYCLE_MS;
+      for (int i = 0; i < m->nmuscle; i++) {
+        long j = j0 + cyc->offset[i % CYCLE_MAX_MUSCLES];
+        if (j >= CYCLE_MS) j -= CYCLE_MS;
+        d->excitation[i] = cyc->u[j];
+        d->excitation_rate[i] = cyc->rate[j];
+        d->vmt[i] = 0.0;
+      }
+      vm_step(m->vm, d, dt);
     }
-    vm_step(m->vm, d, dt);
+    vm_ns = fmin(vm_ns, (now() - t0) / (double)n * 1e9);
   }
-  double vm_ns = (now() - t0) / (double)n * 1e9;
   vm_data_free(d);
-  // the paths alone, on the model's own kinematics of a moving posture
+  free(cyc);
+  // the paths alone, as a step evaluates them, on the model's own kinematics of a moving posture
   limb_kin* k = limb_kin_new(m);
   limb_path* p = limb_path_new(m);
   double q[64], qd[64];
@@ -212,12 +217,15 @@ static int bench_limb(const char* prefix, const char* file) {
     qd[j] = 1.0;
   }
   limb_forward(m, q, qd, k);
-  t0 = now();
-  for (long r = 0; r < n; r++) {
-    limb_path_eval(m, k, p);
-    k->w[5] += 1e-9;  // keep the evaluation from being hoisted
+  double path_ns = INFINITY;
+  for (int rep = 0; rep < 5; rep++) {
+    double t0 = now();
+    for (long r = 0; r < n; r++) {
+      limb_path_update(m, k, p);
+      k->w[5] += 1e-9;  // keep the evaluation from being hoisted
+    }
+    path_ns = fmin(path_ns, (now() - t0) / (double)n * 1e9);
   }
-  double path_ns = (now() - t0) / (double)n * 1e9;
   limb_kin_free(k);
   limb_path_free(p);
   printf("%s_sim_s_per_wall_s %.1f sim-s/wall-s\n", prefix, 1.0 / (best / dt));
