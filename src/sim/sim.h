@@ -44,7 +44,9 @@ int sim_step(sim* s, diag* err);
 double sim_time(const sim* s);
 // Named coordinates q [rad] and rates [rad/s] of every joint (njoint each).
 void sim_coords(const sim* s, double* q, double* qd);
-// The muscle core's state (lengths, forces, activation) and the path geometry of this instant.
+// The muscle core's state (lengths, forces, activation) and the path geometry of this instant
+// (as limb_path_update leaves it: lmt, vmt and the changing segments; for every point,
+// limb_path_eval on sim_kin).
 const vm_data* sim_muscles(const sim* s);
 const limb_path* sim_path(const sim* s);
 const limb_kin* sim_kin(const sim* s);
