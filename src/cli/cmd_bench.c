@@ -108,9 +108,10 @@ static void cyclic_excitation(sim* s, const limb_model* m, const cycle_table* c,
 
 // simulated seconds per wall second for a limb at dt = 1 ms, no output; and the split of a
 // step's time between the muscle core, the paths and the rest (ODE, force application)
-static double limb_rate(const limb_model* m, const cycle_table* cyc, int afferents, int* failed) {
+// what: 0 the limb, 1 with afferents and energetics, 2 its bodies alone (bare ODE)
+static double limb_rate(const limb_model* m, const cycle_table* cyc, int what, int* failed) {
   diag err;
-  sim_options opt = {.dt = 1e-3, .no_afferents = !afferents};
+  sim_options opt = {.dt = 1e-3, .no_afferents = what != 1, .bodies_only = what == 2};
   sim* s = sim_new(m, NULL, &opt, &err);
   if (!s) {
     diag_print(&err);
@@ -172,6 +173,7 @@ static int bench_limb(const char* prefix, const char* file) {
   }
   cycle_fill(cyc, m->nmuscle > 0 ? m->nmuscle : 1);
   double best = limb_rate(m, cyc, 0, &failed), best_aff = limb_rate(m, cyc, 1, &failed);
+  double best_bodies = limb_rate(m, cyc, 2, &failed);
   if (failed) {
     free(cyc);
     sim_free(s);
@@ -231,6 +233,8 @@ static int bench_limb(const char* prefix, const char* file) {
   printf("%s_sim_s_per_wall_s %.1f sim-s/wall-s\n", prefix, 1.0 / (best / dt));
   printf("%s_sim_afferents_s_per_wall_s %.1f sim-s/wall-s (with spindles, tendon organs, energetics)\n", prefix,
          1.0 / (best_aff / dt));
+  printf("%s_bodies_only_sim_s_per_wall_s %.1f sim-s/wall-s (the bodies alone: ODE's share, a yardstick for the machine's load)\n",
+         prefix, 1.0 / (best_bodies / dt));
   printf("%s_step_ns %.0f ns\n", prefix, best * 1e9);
   printf("%s_muscle_core_ns %.0f ns (%d muscles)\n", prefix, vm_ns, m->nmuscle);
   printf("%s_path_eval_ns %.0f ns\n", prefix, path_ns);

@@ -25,7 +25,7 @@ struct sim {
   int* stop_armed;              // > 0 while ODE holds the hinge's stops (arm_stops)  (njoint)
   double t, dt;
   long steps;
-  int muscles_off, no_damping, no_afferents, stops_always_armed;
+  int muscles_off, no_damping, no_afferents, stops_always_armed, bodies_only;
 };
 
 // ODE prints its own messages and aborts on errors; route its text through stderr with our
@@ -103,6 +103,7 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   s->no_damping = opt ? opt->no_damping : 0;
   s->no_afferents = opt ? opt->no_afferents : 0;
   s->stops_always_armed = opt ? opt->stops_always_armed : 0;
+  s->bodies_only = opt ? opt->bodies_only : 0;
   s->world = dWorldCreate();
   dWorldSetGravity(s->world, m->gravity[0], m->gravity[1], m->gravity[2]);
   s->body = calloc((size_t)m->nbody, sizeof *s->body);
@@ -274,8 +275,8 @@ static void arm_stops(sim* s) {
 int sim_step(sim* s, diag* err) {
   const limb_model* m = s->m;
   read_kin(s);
-  limb_path_update(m, s->kin, s->path);
-  if (m->nmuscle > 0) {
+  if (!s->bodies_only) limb_path_update(m, s->kin, s->path);
+  if (m->nmuscle > 0 && !s->bodies_only) {
     for (int i = 0; i < m->nmuscle; i++) {
       s->vm->lmt[i] = s->path->lmt[i];
       s->vm->vmt[i] = s->path->vmt[i];
@@ -292,7 +293,7 @@ int sim_step(sim* s, diag* err) {
   // every load goes to ODE as one force and one torque about the COM per body
   memset(s->load, 0, sizeof(double) * 6 * (size_t)m->nbody);
   // the tendon force at the end of the muscle's step acts over the limb's step
-  if (m->nmuscle > 0 && !s->muscles_off) limb_path_loads(m, s->path, s->vm->force, s->com, s->load);
+  if (m->nmuscle > 0 && !s->muscles_off && !s->bodies_only) limb_path_loads(m, s->path, s->vm->force, s->com, s->load);
   // hinge damping from the bodies' angular velocities read above (the hinge axis is fixed in
   // the parent, and in the child): torque -c qdot_phi on the child, +c qdot_phi on the parent
   if (!s->no_damping) {

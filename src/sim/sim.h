@@ -18,6 +18,8 @@ typedef struct sim_options {
   int no_afferents;             // 1: skip spindles, tendon organs and energetics
   int stops_always_armed;       // 1: ODE tests every hinge's stops at every step (the
                                 // default arms them only near a stop; same results)
+  int bodies_only;              // 1: step the bodies alone (no paths, muscles or loads;
+                                // gravity, damping and stops): the bare ODE cost, for sinew bench
 } sim_options;
 
 // Build a simulation of m at coordinates q0 [rad] (njoint; NULL for the model's init values),
