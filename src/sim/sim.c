@@ -216,7 +216,7 @@ void sim_set_excitation(sim* s, int i, double u, double rate) {
 
 // Arm ODE's stops on a hinge only while its angle is at or near one. ODE tests an armed
 // hinge's angle at the start of every step and adds a constraint row only if it is at or
-// past a stop; the test alone was 9 % of dWorldStep here. Disarming a hinge whose angle is
+// past a stop; the test alone is 9 % of a bare dWorldStep here. Disarming a hinge whose angle is
 // inside its range (by more than STOP_MARGIN) therefore changes nothing: the row would
 // not be added. (ODE keeps the result of its last test in the joint, and a hinge that is
 // not tested keeps adding the row of a limit flag left set; so a hinge is disarmed only

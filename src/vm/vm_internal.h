@@ -3,7 +3,7 @@
 #define SINEW_VM_INTERNAL_H_
 
 // for the step's small hot helpers with more than one call site, where the compiler's
-// size heuristics would keep a call (measured: about 1 % of a limb step each)
+// size heuristics would keep a call (callgrind: half a percent of a limb step each)
 #if defined(__GNUC__)
 #define VM_ALWAYS_INLINE inline __attribute__((always_inline))
 #else
