@@ -216,14 +216,15 @@ void sim_set_excitation(sim* s, int i, double u, double rate) {
 
 // Arm ODE's stops on a hinge only while its angle is at or near one. ODE tests an armed
 // hinge's angle at the start of every step and adds a constraint row only if it is at or
-// past a stop; the test alone is 9 % of a bare dWorldStep here. Disarming a hinge whose angle is
-// inside its range (by more than STOP_MARGIN) therefore changes nothing: the row would
-// not be added. (ODE keeps the result of its last test in the joint, and a hinge that is
-// not tested keeps adding the row of a limit flag left set; so a hinge is disarmed only
-// after one armed step inside its range has cleared that flag.) The angle comes from the rotations already read, without trigonometry:
-// R_rel = R_parent^T R_child turns by phi about the axis, so cos phi = (tr R_rel - 1)/2 and
-// sin phi = axis . vee(R_rel - R_rel^T)/2; phi is inside (lo, hi) iff sin(phi - lo) > 0
-// and sin(hi - phi) > 0, which holds for ranges under pi (wider ranges stay armed).
+// past a stop; the test alone is 9 % of a bare dWorldStep here. Disarming a hinge whose
+// angle is inside its range (by more than STOP_MARGIN) therefore changes nothing: the row
+// would not be added. (ODE keeps the result of its last test in the joint, and a hinge
+// that is not tested keeps adding the row of a limit flag left set; so a hinge is disarmed
+// only after one armed step inside its range has cleared that flag.)
+// The angle comes from the rotations already read, without trigonometry: R_rel =
+// R_parent^T R_child turns by phi about the axis, so cos phi = (tr R_rel - 1)/2 and
+// sin phi = axis . vee(R_rel - R_rel^T)/2; phi is inside (lo, hi) iff sin(phi - lo) > 0 and
+// sin(hi - phi) > 0, which holds for ranges under pi (wider ranges stay armed).
 #define STOP_MARGIN 1e-6
 static void arm_stops(sim* s) {
   const limb_model* m = s->m;
