@@ -163,7 +163,8 @@ static void planar_shortcuts_match_3d(void** state) {
     for (int c = 0; c < 3 * arm->npoint; c++)
       if (arm->point_seg_len[c / 3] < 0 && arm->point_twin[c / 3] < 0 && c / 3 + 1 < arm->npoint) {
         worst = fmax(worst, fabs(flat->u[c] - full->u[c]));
-        if (flat->wrapped[c / 3]) worst = fmax(worst, fabs(flat->t1[c] - full->t1[c]) + fabs(flat->t2[c] - full->t2[c]));
+        if (flat->wrapped[c / 3])
+          worst = fmax(worst, fabs(flat->t1[c] - full->t1[c]) + fabs(flat->t2[c] - full->t2[c]));
       }
   }
   printf("# planar shortcuts against the 3-D code: worst difference %.2g\n", worst);

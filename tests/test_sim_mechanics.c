@@ -105,7 +105,8 @@ static void stops_hold_and_arming_changes_nothing(void** state) {
     assert_non_null(s);
     for (int k = 0; k < STEPS; k++) {
       for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(s, i, 0.0, 0.0);
-      for (int e = 0; e < 3 && k < 1200; e++) sim_set_excitation(s, limb_muscle(m, k < 600 ? flexors[e] : extensors[e]), 1.0, 0.0);
+      for (int e = 0; e < 3 && k < 1200; e++)
+        sim_set_excitation(s, limb_muscle(m, k < 600 ? flexors[e] : extensors[e]), 1.0, 0.0);
       if (sim_step(s, &err)) fail_msg("%s", err.msg);
       sim_coords(s, trace[always][k], trace[always][k] + 2);
     }

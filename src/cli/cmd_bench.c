@@ -233,7 +233,8 @@ static int bench_limb(const char* prefix, const char* file) {
   printf("%s_sim_s_per_wall_s %.1f sim-s/wall-s\n", prefix, 1.0 / (best / dt));
   printf("%s_sim_afferents_s_per_wall_s %.1f sim-s/wall-s (with spindles, tendon organs, energetics)\n", prefix,
          1.0 / (best_aff / dt));
-  printf("%s_bodies_only_sim_s_per_wall_s %.1f sim-s/wall-s (the bodies alone: ODE's share, a yardstick for the machine's load)\n",
+  printf("%s_bodies_only_sim_s_per_wall_s %.1f sim-s/wall-s (the bodies alone: ODE's share, a yardstick for "
+         "the machine's load)\n",
          prefix, 1.0 / (best_bodies / dt));
   printf("%s_step_ns %.0f ns\n", prefix, best * 1e9);
   printf("%s_muscle_core_ns %.0f ns (%d muscles)\n", prefix, vm_ns, m->nmuscle);
@@ -337,7 +338,8 @@ static void bench_spindle(void) {
 int cmd_bench(int argc, char** argv) {
   const char* which = argc > 1 ? argv[1] : "all";
   if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
-    puts("usage: sinew bench [muscle|arm|cat|render|spindle]\nprints 'name value unit' lines, one core, the best of several repeats");
+    puts("usage: sinew bench [muscle|arm|cat|render|spindle]\n"
+         "prints 'name value unit' lines, one core, the best of several repeats");
     return 0;
   }
   if (strcmp(which, "all") && strcmp(which, "muscle") && strcmp(which, "arm") && strcmp(which, "cat") &&

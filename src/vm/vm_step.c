@@ -104,7 +104,8 @@ static inline double tf_of(const group_step* g, int rising, double f_env, double
 // One piece of a step over which f_env = a + b t is linear. The rise/fall choice of T_f
 // switches where f_int - f_eff changes sign (VMref §3); that point is found by linear
 // interpolation of the difference and the piece is split there.
-static VM_ALWAYS_INLINE void rise_fall(const group_step* g, double af, double* fi, double* fe, double a, double b, double dt) {
+static VM_ALWAYS_INLINE void rise_fall(const group_step* g, double af, double* fi, double* fe, double a, double b,
+                                       double dt) {
   double d0 = *fi - *fe;
   int rising = d0 > 0.0 || (d0 == 0.0 && a >= *fi);
   double fi1 = *fi, fe1 = *fe;
@@ -262,7 +263,8 @@ static inline double fv_and_slope(const vm_fibre_type* t, double L, double V, do
 
 // Fascicle force F_CE [F0] at (L, V, t) from the linearised factors (VMref §5), with its
 // slopes in V (exact) and in L (approximate: FV's own L dependence left out; Jacobian only).
-static VM_ALWAYS_INLINE double fce_eval(const muscle_step* ms, double L, double V, double tt, double* F_V, double* F_L) {
+static VM_ALWAYS_INLINE double fce_eval(const muscle_step* ms, double L, double V, double tt, double* F_V,
+                                        double* F_L) {
   double dL = L - ms->L_mid, dt = tt - ms->t_mid;
   double pe2 = ms->pe2 + ms->pe2_L * dL;
   double F = ms->pe1 + ms->pe1_L * dL + ms->eta * V;
