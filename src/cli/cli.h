@@ -37,6 +37,18 @@ int cli_joint_setting(const limb_model* m, const char* opt, const char* text, do
 // Parse a positive number for option opt; print an error and return -1 if malformed.
 int cli_positive(const char* opt, const char* text, double* out);
 
+// The options of the drive-table commands (sinew muscle, sinew spindle): --drive, --dt,
+// --out-dt, --out, --help. dt and out_dt keep the caller's defaults unless given; first is
+// the first argument that is not an option. Returns 0; 1 after printing help to stdout
+// (exit 0); -1 after printing the error and help to stderr (exit 2).
+typedef struct {
+  const char* drive;
+  const char* out;
+  double dt, out_dt;
+  int first;
+} cli_drive_args;
+int cli_parse_drive_args(int argc, char** argv, const char* help, cli_drive_args* a);
+
 // Find a shipped data file (e.g. "muscles/vm4_example.xml"): as given, then in the source
 // tree, then in the installed data directory. Writes the path found into out.
 int cli_find_data(const char* rel, char* out, int size);

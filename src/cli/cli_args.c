@@ -1,4 +1,6 @@
-// cli_args.c - shared parsing of JOINT=DEG settings for the limb commands.
+// cli_args.c - shared option parsing: JOINT=DEG settings for the limb commands, and the
+// drive-table commands' options.
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,5 +43,25 @@ int cli_joint_setting(const limb_model* m, const char* opt, const char* text, do
     return -1;
   }
   q[j] = rad;
+  return 0;
+}
+
+int cli_parse_drive_args(int argc, char** argv, const char* help, cli_drive_args* a) {
+  static const struct option opts[] = {{"drive", required_argument, 0, 'd'}, {"dt", required_argument, 0, 't'},
+                                       {"out-dt", required_argument, 0, 'o'}, {"out", required_argument, 0, 'O'},
+                                       {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
+  optind = 1;
+  int c;
+  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    switch (c) {
+      case 'd': a->drive = optarg; break;
+      case 't': if (cli_positive("--dt", optarg, &a->dt)) return -1; break;
+      case 'o': if (cli_positive("--out-dt", optarg, &a->out_dt)) return -1; break;
+      case 'O': a->out = optarg; break;
+      case 'h': fputs(help, stdout); return 1;
+      default: fputs(help, stderr); return -1;
+    }
+  }
+  a->first = optind;
   return 0;
 }

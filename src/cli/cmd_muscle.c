@@ -1,5 +1,4 @@
 // cmd_muscle.c - sinew muscle: one musculotendon unit driven from a CSV table.
-#include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -24,25 +23,14 @@ static void progress(double f) {
 }
 
 int cmd_muscle(int argc, char** argv) {
-  static const struct option opts[] = {{"drive", required_argument, 0, 'd'}, {"dt", required_argument, 0, 't'},
-                                       {"out-dt", required_argument, 0, 'o'}, {"out", required_argument, 0, 'O'},
-                                       {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
-  const char *drive_path = NULL, *out_path = NULL;
-  double dt = 1e-3, out_dt = 1e-3;
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-    switch (c) {
-      case 'd': drive_path = optarg; break;
-      case 't': if (cli_positive("--dt", optarg, &dt)) return EXIT_BAD_INPUT; break;
-      case 'o': if (cli_positive("--out-dt", optarg, &out_dt)) return EXIT_BAD_INPUT; break;
-      case 'O': out_path = optarg; break;
-      case 'h': fputs(help, stdout); return 0;
-      default: fputs(help, stderr); return EXIT_BAD_INPUT;
-    }
-  }
-  if (optind != argc - 1 || !drive_path) {
-    fputs(optind == argc ? "sinew muscle: missing MUSCLE.xml\n" : !drive_path ? "sinew muscle: missing --drive\n"
+  cli_drive_args args = {.dt = 1e-3, .out_dt = 1e-3};
+  int parsed = cli_parse_drive_args(argc, argv, help, &args);
+  if (parsed) return parsed > 0 ? 0 : EXIT_BAD_INPUT;
+  const char *drive_path = args.drive, *out_path = args.out;
+  const double dt = args.dt, out_dt = args.out_dt;
+  const int first = args.first;
+  if (first != argc - 1 || !drive_path) {
+    fputs(first == argc ? "sinew muscle: missing MUSCLE.xml\n" : !drive_path ? "sinew muscle: missing --drive\n"
                                                                         : "sinew muscle: one muscle file only\n", stderr);
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
@@ -55,14 +43,14 @@ int cmd_muscle(int argc, char** argv) {
   fibre_table table;  // a few kB, on the stack: no state outlives the command
   vm_muscle_spec spec;
   char name[MUSCLE_NAME_MAX];
-  if (muscle_file_load(argv[optind], &table, &spec, name, &err)) {
+  if (muscle_file_load(argv[first], &table, &spec, name, &err)) {
     diag_print(&err);
     return EXIT_BAD_INPUT;
   }
   vm_error ve;
   vm_model* m = vm_model_new(table.type, table.ntype, &table.passive, &spec, 1, &ve);
   if (!m) {  // muscle_file_load already ran the same checks
-    fprintf(stderr, "sinew: %s: %s\n", argv[optind], ve.msg);
+    fprintf(stderr, "sinew: %s: %s\n", argv[first], ve.msg);
     return EXIT_BAD_INPUT;
   }
   csv_table drive;

@@ -1,5 +1,4 @@
 // cmd_spindle.c - sinew spindle: the Mileusnic 2006 spindle driven by a fascicle-length table.
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -27,24 +26,12 @@ static double lerp_col(const csv_table* t, int c, double tt, int* row) {
 }
 
 int cmd_spindle(int argc, char** argv) {
-  static const struct option opts[] = {{"drive", required_argument, 0, 'd'}, {"dt", required_argument, 0, 't'},
-                                       {"out-dt", required_argument, 0, 'o'}, {"out", required_argument, 0, 'O'},
-                                       {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
-  const char *drive_path = NULL, *out_path = NULL;
-  double dt = 1e-3, out_dt = 1e-3;
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-    switch (c) {
-      case 'd': drive_path = optarg; break;
-      case 't': if (cli_positive("--dt", optarg, &dt)) return EXIT_BAD_INPUT; break;
-      case 'o': if (cli_positive("--out-dt", optarg, &out_dt)) return EXIT_BAD_INPUT; break;
-      case 'O': out_path = optarg; break;
-      case 'h': fputs(help, stdout); return 0;
-      default: fputs(help, stderr); return EXIT_BAD_INPUT;
-    }
-  }
-  if (!drive_path || optind != argc) {
+  cli_drive_args args = {.dt = 1e-3, .out_dt = 1e-3};
+  int parsed = cli_parse_drive_args(argc, argv, help, &args);
+  if (parsed) return parsed > 0 ? 0 : EXIT_BAD_INPUT;
+  const char *drive_path = args.drive, *out_path = args.out;
+  const double dt = args.dt, out_dt = args.out_dt;
+  if (!drive_path || args.first != argc) {
     fputs("sinew spindle: missing --drive\n", stderr);
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
