@@ -96,12 +96,17 @@ static void cycle_fill(cycle_table* c, int nmuscle) {
   }
 }
 
-// (one integer division per step, not one per muscle: the driver should cost next to nothing)
+// the table row of muscle i at a step whose own row is j0 = step % CYCLE_MS (one integer
+// division per step, not one per muscle: the driver should cost next to nothing)
+static inline long cycle_row(const cycle_table* c, long j0, int i) {
+  long j = j0 + c->offset[i % CYCLE_MAX_MUSCLES];
+  return j >= CYCLE_MS ? j - CYCLE_MS : j;
+}
+
 static void cyclic_excitation(sim* s, const limb_model* m, const cycle_table* c, long step) {
   long j0 = step % CYCLE_MS;
   for (int i = 0; i < m->nmuscle; i++) {
-    long j = j0 + c->offset[i % CYCLE_MAX_MUSCLES];
-    if (j >= CYCLE_MS) j -= CYCLE_MS;
+    long j = cycle_row(c, j0, i);
     sim_set_excitation(s, i, c->u[j], c->rate[j]);
   }
 }
@@ -198,8 +203,7 @@ static int bench_limb(const char* prefix, const char* file) {
     for (long k = 0; k < n; k++) {
       long j0 = (rep * n + k) % CYCLE_MS;
       for (int i = 0; i < m->nmuscle; i++) {
-        long j = j0 + cyc->offset[i % CYCLE_MAX_MUSCLES];
-        if (j >= CYCLE_MS) j -= CYCLE_MS;
+        long j = cycle_row(cyc, j0, i);
         d->excitation[i] = cyc->u[j];
         d->excitation_rate[i] = cyc->rate[j];
         d->vmt[i] = 0.0;
