@@ -105,12 +105,6 @@ typedef struct vm_model {
   double* m_eff;                // lumped fascicle mass, half the muscle [kg], §6   (nmuscle)
   double* lmt_min;              // path length with passive fascicle at 0.5 L0 [m]  (nmuscle)
   double* l_limit;              // longest fascicle before a runaway is reported [L0] (nmuscle)
-  // constants of the step, derived from the above once so that the step divides less
-  double* inv_l0;               // 1 / l0 [1/m]                                     (nmuscle)
-  double* inv_lmax;             // 1 / L_max [1/L0]                                 (nmuscle)
-  double* accel_gain;           // F0 / (m_eff cos(a) l0): [F0] to [L0/s^2], §6     (nmuscle)
-  double* se_scale;             // 1 / (l0t k_T): tendon length [m] to softplus argument (nmuscle)
-  double* se_slope;             // c_T l0 cos(a) / l0t: dF_SE/dL [F0/L0] per unit sigmoid (nmuscle)
   int*    group_adr;            // first fibre group of each muscle                 (nmuscle)
   int*    group_num;            //                                                  (nmuscle)
   int*    unit_adr;             // first motor unit of each muscle                  (nmuscle)

@@ -108,8 +108,7 @@ static void layout(vm_model* m, arena* a, int ntype, int nmuscle, int ngroup, in
   TAKE(mass, nmuscle); TAKE(l0, nmuscle); TAKE(l0t, nmuscle); TAKE(lmt_max, nmuscle);
   TAKE(cos_penn, nmuscle); TAKE(ur, nmuscle); TAKE(recruitment, nmuscle); TAKE(pcsa, nmuscle);
   TAKE(f0, nmuscle); TAKE(lmax, nmuscle); TAKE(m_eff, nmuscle); TAKE(lmt_min, nmuscle);
-  TAKE(l_limit, nmuscle); TAKE(inv_l0, nmuscle); TAKE(inv_lmax, nmuscle); TAKE(accel_gain, nmuscle);
-  TAKE(se_scale, nmuscle); TAKE(se_slope, nmuscle); TAKE(group_adr, nmuscle); TAKE(group_num, nmuscle);
+  TAKE(l_limit, nmuscle); TAKE(group_adr, nmuscle); TAKE(group_num, nmuscle);
   TAKE(unit_adr, nmuscle); TAKE(unit_num, nmuscle);
   TAKE(group_type, ngroup); TAKE(group_muscle, ngroup); TAKE(group_fraction, ngroup);
   TAKE(group_unit_adr, ngroup); TAKE(group_unit_num, ngroup);
@@ -260,11 +259,6 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
     m->m_eff[i] = 0.5 * s->mass;
     m->lmax[i] = vm_lmax(passive, s->l0 * m->cos_penn[i], s->l0t, s->lmt_max);
     m->l_limit[i] = VM_L_MAX;
-    m->inv_l0[i] = 1.0 / s->l0;
-    m->inv_lmax[i] = 1.0 / m->lmax[i];
-    m->accel_gain[i] = m->f0[i] / (m->m_eff[i] * m->cos_penn[i] * s->l0);
-    m->se_scale[i] = 1.0 / (s->l0t * passive->kt);
-    m->se_slope[i] = passive->ct * s->l0 * m->cos_penn[i] / s->l0t;
     m->group_adr[i] = gi;
     m->group_num[i] = s->ngroup;
     m->unit_adr[i] = ui;

@@ -62,6 +62,7 @@ typedef struct {
   // musculotendon geometry
   double lmt0, vmt;            // path length at step start [m], velocity [m/s]
   double l0, l0t, cosa;        // [m], [m], [-]
+  double inv_l0, inv_lmax;     // 1 / l0 [1/m], 1 / L_max [1/L0]
   double K;                    // F0 / (m_eff cos(a) L0): force [F0] to acceleration [L0/s^2]
   double se_scale, se_shift;   // the tendon's softplus argument: l_T [m] * se_scale - se_shift
   double se_slope;             // c_T L0 cos(a) / L0T: dF_SE/dL per unit sigmoid
@@ -337,8 +338,9 @@ static void solve_stages(muscle_step* S, int n, const vm_passive* p, const doubl
 
 // Phase 1: fascicle state, recruitment weights at the step's start and end, and the
 // per-group constants of the step.
-// The constants of a muscle's step for step size h: its geometry and its groups' types,
-// tables and whole-step decays. The scratch keeps them, so prepare fills them once per h.
+// The constants of a muscle's step for step size h: its geometry with the quotients the step
+// would otherwise divide for, and its groups' types, tables and whole-step decays. The
+// scratch keeps them, so prepare fills them once per h.
 static void step_constants(const vm_model* m, int i, double h, muscle_step* ms) {
   const vm_passive* p = &m->passive;
   ms->h_const = h;
@@ -346,10 +348,12 @@ static void step_constants(const vm_model* m, int i, double h, muscle_step* ms) 
   ms->l0 = m->l0[i];
   ms->l0t = m->l0t[i];
   ms->cosa = m->cos_penn[i];
-  ms->K = m->accel_gain[i];
-  ms->se_scale = m->se_scale[i];
+  ms->inv_l0 = 1.0 / ms->l0;
+  ms->inv_lmax = 1.0 / m->lmax[i];
+  ms->K = m->f0[i] / (m->m_eff[i] * ms->cosa * ms->l0);
+  ms->se_scale = 1.0 / (ms->l0t * p->kt);
   ms->se_shift = p->lrt / p->kt;
-  ms->se_slope = m->se_slope[i];
+  ms->se_slope = p->ct * ms->l0 * ms->cosa / ms->l0t;
   ms->eta = p->eta;
   for (int k = 0; k < ms->ngroup; k++) {
     group_step* g = &ms->g[k];
@@ -368,7 +372,7 @@ static void step_constants(const vm_model* m, int i, double h, muscle_step* ms) 
 static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step* ms, double* w0) {
   const vm_passive* p = &m->passive;
   if (ms->h_const != h) step_constants(m, i, h, ms);
-  const double inv_l0 = m->inv_l0[i];
+  const double inv_l0 = ms->inv_l0;
   ms->L = d->lce[i] * inv_l0;
   ms->V = d->vce[i] * inv_l0;
   // mid-step predictions from the last step's velocity and acceleration, for the frozen
@@ -410,7 +414,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   // passive elements about mid-step length (VMref §4)
   double sig;
   double pe1_x;
-  const double inv_lmax = m->inv_lmax[i];
+  const double inv_lmax = ms->inv_lmax;
   if (vm_table(m->pe1_table, L_mid * inv_lmax, &ms->pe1, &pe1_x)) {
     ms->pe1_L = pe1_x * inv_lmax;
   } else {
