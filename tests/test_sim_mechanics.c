@@ -127,6 +127,37 @@ static void stops_hold_and_arming_changes_nothing(void** state) {
   limb_free(m);
 }
 
+// sim_options.bodies_only (sinew bench's yardstick): the bodies move exactly as with the
+// muscles switched off (gravity, damping, stops), and the muscle core is not stepped
+static void bodies_only_steps_the_bodies_alone(void** state) {
+  (void)state;
+  limb_model* m = load(SINEW_ROOT "/limbs/planar_arm.xml");
+  int elbow = limb_joint(m, "r_elbow_flex");
+  enum { STEPS = 1500 };
+  static double trace[2][STEPS][4];
+  double force0[16];
+  for (int only = 0; only < 2; only++) {
+    diag err;
+    sim_options opt = {.dt = 1e-3, .muscles_off = !only, .bodies_only = only};
+    sim* s = sim_new(m, NULL, &opt, &err);
+    assert_non_null(s);
+    memcpy(force0, sim_muscles(s)->force, sizeof(double) * (size_t)m->nmuscle);
+    for (int k = 0; k < STEPS; k++) {
+      for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(s, i, 1.0, 0.0);
+      assert_int_equal(sim_step(s, &err), 0);
+      sim_coords(s, trace[only][k], trace[only][k] + 2);
+    }
+    if (only) assert_memory_equal(force0, sim_muscles(s)->force, sizeof(double) * (size_t)m->nmuscle);
+    else assert_true(memcmp(force0, sim_muscles(s)->force, sizeof(double) * (size_t)m->nmuscle) != 0);
+    sim_free(s);
+  }
+  printf("# bodies only, 1.5 s from elbow 90 deg: elbow %.3f deg, as with the muscles off\n",
+         trace[1][STEPS - 1][elbow] / DEG);
+  assert_true(trace[1][STEPS - 1][elbow] < 45.0 * DEG);  // the forearm fell
+  assert_memory_equal(trace[0], trace[1], sizeof trace[0]);
+  limb_free(m);
+}
+
 static void runs_are_deterministic(void** state) {
   (void)state;
   limb_model* m = load(SINEW_ROOT "/limbs/cat_hindlimb.xml");
@@ -153,6 +184,7 @@ int main(void) {
       cmocka_unit_test(energy_is_conserved_with_muscles_off),
       cmocka_unit_test(flexors_flex_and_triceps_extend),
       cmocka_unit_test(stops_hold_and_arming_changes_nothing),
+      cmocka_unit_test(bodies_only_steps_the_bodies_alone),
       cmocka_unit_test(runs_are_deterministic),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
