@@ -55,13 +55,14 @@ add_library(sinew_io STATIC
   src/load/muscle_load.c
   src/out/csv_read.c
   src/out/csv_write.c
+  src/out/stage.c
   src/run/muscle_run.c)
 target_include_directories(sinew_io PUBLIC src/base src/load src/out src/run)
 target_link_libraries(sinew_io PUBLIC sinew PkgConfig::XML2 PRIVATE m)
 target_compile_definitions(sinew_io PUBLIC _POSIX_C_SOURCE=200809L)
 
 # limb models and paths (kinematics, no dynamics), and the ODE bridge
-add_library(sinew_limb STATIC src/limb/limb_load.c src/limb/limb_kin.c)
+add_library(sinew_limb STATIC src/limb/limb_load.c src/limb/limb_kin.c src/run/limb_inputs.c)
 target_include_directories(sinew_limb PUBLIC src/limb)
 target_link_libraries(sinew_limb PUBLIC sinew_io sinew PRIVATE m)
 add_library(sinew_sim STATIC src/sim/sim.c)

@@ -101,7 +101,7 @@ static void bad_inputs_exit_2(void** state) {
   bad_input(ex, TESTS_DATA "/bad_missing.csv", "bad_missing.csv:1: missing length column");
   bad_input(ex, TESTS_DATA "/bad_t.csv", "bad_t.csv:5: column 't'");
   bad_input(ex, TESTS_DATA "/bad_u.csv", "bad_u.csv:3: column 'u'");
-  bad_input(TESTS_DATA "/bad_malformed.xml", TESTS_DATA "/bad_u.csv", "bad_malformed.xml:6: malformed XML");
+  bad_input(TESTS_DATA "/bad_malformed.xml", TESTS_DATA "/bad_u.csv", "bad_malformed.xml:5: malformed XML");
   bad_input(TESTS_DATA "/bad_type.xml", TESTS_DATA "/bad_u.csv", "bad_type.xml:5:");
   bad_input(TESTS_DATA "/bad_mass.xml", TESTS_DATA "/bad_u.csv", "bad_mass.xml:3: muscle 'bad': field 'mass'");
   bad_input(ex, "/nonexistent.csv", "/nonexistent.csv: cannot open");

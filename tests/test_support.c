@@ -1,5 +1,6 @@
 // test_support.c - shared helpers for sinew's cmocka tests.
 #include "test_support.h"
+#include "stage.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,13 +72,18 @@ int run_table(const vm_model* m, const csv_table* drive, double dt, double out_d
   char path[64];
   snprintf(path, sizeof path, "/tmp/sinew-test-%d.csv", (int)getpid());
   csv_writer w;
-  assert_int_equal(csv_writer_open(&w, path, &err), 0);
+  out_stage* st = out_stage_new();
+  assert_non_null(st);
+  assert_int_equal(csv_writer_open(&w, st, path, &err), 0);
   int rc = muscle_run(m, 0, "test", &dr, dt, out_dt, &w, &err, NULL);
   if (rc) {
-    csv_writer_abort(&w);
+    csv_writer_close(&w, path, &err);
+    out_stage_free(st);
     return rc;
   }
-  assert_int_equal(csv_writer_commit(&w, &err), 0);
+  assert_int_equal(csv_writer_close(&w, path, &err), 0);
+  assert_int_equal(out_stage_commit(st, &err), 0);
+  out_stage_free(st);
   if (csv_load(path, out, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
   remove(path);
   return 0;

@@ -36,6 +36,31 @@ int cli_joint_setting(const limb_model* m, const char* opt, const char* text, do
 
 // Parse a positive number for option opt; print an error and return -1 if malformed.
 int cli_positive(const char* opt, const char* text, double* out);
+// Parse a finite number in [lo, hi] for option opt; print an error and return -1 if it is
+// malformed, not finite (nan, inf) or out of range.
+int cli_number(const char* opt, const char* text, double lo, double hi, double* out);
+
+// Step sizes: at most 10 ms (the limb's stops and the activation dynamics are checked at
+// that step) and at least 1 us (nothing in the models acts faster than about 0.1 ms, and
+// finer steps only pile up rounding and step counts); CLI_MAX_STEPS bounds a run's steps
+// (1e9 steps: about 40 minutes of the arm, and exact in a double).
+#define CLI_DT_MIN 1e-6
+#define CLI_DT_MAX 1e-2
+#define CLI_MAX_STEPS 1000000000L
+// Check dt (and out_dt, a whole multiple of it unless any_out_dt) and span/dt steps for the
+// command cmd; print why and return -1 when they are out of bounds. *nsteps and *out_every
+// get the step count and the steps per output row.
+int cli_check_steps(const char* cmd, double dt, double out_dt, double span, int any_out_dt, long* nsteps,
+                    long* out_every);
+
+// SIGINT and SIGTERM set a flag that long loops poll (cli_interrupted), so that a run
+// interrupted at the terminal or by a cluster's time limit removes its temporaries and
+// exits 128 + the signal; SIGPIPE is ignored, so a closed pipe is a write error.
+void cli_signals_install(void);
+// The signal that asked to stop, or 0.
+int cli_interrupted(void);
+// Report an interruption and return its exit status (128 + signal).
+int cli_interrupted_exit(const char* cmd);
 
 // The options of the drive-table commands (sinew muscle, sinew spindle): --drive, --dt,
 // --out-dt, --out, --help. dt and out_dt keep the caller's defaults unless given; first is

@@ -1,6 +1,7 @@
 // cli_args.c - shared option parsing: JOINT=DEG settings for the limb commands, and the
 // drive-table commands' options.
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,13 +33,14 @@ int cli_joint_setting(const limb_model* m, const char* opt, const char* text, do
   }
   char* end;
   double deg = strtod(eq + 1, &end);
-  if (end == eq + 1 || *end) {
-    fprintf(stderr, "sinew: %s: '%s' is not a number of degrees\n", opt, eq + 1);
+  if (end == eq + 1 || *end || !isfinite(deg)) {
+    fprintf(stderr, "sinew: %s: '%s' is not a finite number of degrees\n", opt, eq + 1);
     return -1;
   }
   double rad = deg * CLI_DEG;
-  if (rad < m->joint_lo[j] - 1e-9 || rad > m->joint_hi[j] + 1e-9) {
-    fprintf(stderr, "sinew: %s: %s = %g deg is outside the joint's range [%g, %g] deg\n", opt, name, deg,
+  // written so that a NaN fails too
+  if (!(rad >= m->joint_lo[j] - 1e-9 && rad <= m->joint_hi[j] + 1e-9)) {
+    fprintf(stderr, "sinew: %s: %s = %s deg is outside the joint's range [%.17g, %.17g] deg\n", opt, name, eq + 1,
             m->joint_lo[j] / CLI_DEG, m->joint_hi[j] / CLI_DEG);
     return -1;
   }

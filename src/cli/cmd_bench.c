@@ -287,6 +287,8 @@ static int bench_render(void) {
   for (int mode = 0; mode < 3; mode++) {
     if (mode == 2) {
       if (!render_have_ffmpeg()) break;
+      FILE* mf = fopen(movie, "w");  // render_movie_open takes an existing (staged) file
+      if (mf) fclose(mf);
       mv = render_movie_open(movie, w, h, 30, &err);
       if (!mv) break;
     }
@@ -303,7 +305,7 @@ static int bench_render(void) {
       if (mode == 1 && render_write_png(png, px, w, h, &err)) break;
       if (mode == 2 && render_movie_frame(mv, px, &err)) break;
     }
-    if (mode == 2) render_movie_close(mv, 1, &err);
+    if (mode == 2) render_movie_finish(mv, &err);
     fps[mode] = n / (now() - t0);
   }
   remove(png);

@@ -5,7 +5,11 @@
 #include <string.h>
 
 #include "cli.h"
+#include "csv.h"
 #include "limb.h"
+
+// the most rows one table may have (1e6: a millidegree over the widest range)
+#define MAX_ROWS 1000000
 
 static const char help[] =
     "usage: sinew moment-arms LIMB.xml --joint J [--from DEG --to DEG --step DEG] [--set J2=DEG ...]\n"
@@ -66,12 +70,21 @@ int cmd_moment_arms(int argc, char** argv) {
     }
   double lo = m->joint_lo[j] / CLI_DEG, hi = m->joint_hi[j] / CLI_DEG;
   double from = lo, to = hi;
-  char* end;
-  if (from_s && (from = strtod(from_s, &end), *end || end == from_s)) { fputs("sinew moment-arms: --from takes degrees\n", stderr); status = EXIT_BAD_INPUT; goto done; }
-  if (to_s && (to = strtod(to_s, &end), *end || end == to_s)) { fputs("sinew moment-arms: --to takes degrees\n", stderr); status = EXIT_BAD_INPUT; goto done; }
-  if (from < lo - 1e-9 || to > hi + 1e-9 || from > to) {
-    fprintf(stderr, "sinew moment-arms: --from %g --to %g must lie within %s's range [%g, %g] deg, from <= to\n", from, to,
-            joint, lo, hi);
+  if ((from_s && cli_number("--from", from_s, lo - 1e-9, hi + 1e-9, &from)) ||
+      (to_s && cli_number("--to", to_s, lo - 1e-9, hi + 1e-9, &to))) {
+    fprintf(stderr, "sinew moment-arms: --from and --to are degrees within %s's range [%.17g, %.17g]\n", joint, lo, hi);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  if (from > to) {
+    fprintf(stderr, "sinew moment-arms: --from %.17g must not be above --to %.17g\n", from, to);
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  // a bounded table: a tiny --step would otherwise print without end
+  if ((to - from) / step > MAX_ROWS) {
+    fprintf(stderr, "sinew moment-arms: --step %.17g deg gives %.3g rows from %.17g to %.17g deg; at most %d\n", step,
+            (to - from) / step + 1, from, to, MAX_ROWS);
     status = EXIT_BAD_INPUT;
     goto done;
   }
@@ -86,9 +99,16 @@ int cmd_moment_arms(int argc, char** argv) {
     q[j] = deg * CLI_DEG;
     limb_forward(m, q, qd, k);
     limb_path_eval(m, k, p);
-    printf("%.10g", deg);
+    char b[40];
+    csv_format_double(b, sizeof b, deg);
+    fputs(b, stdout);
     for (int i = 0; i < m->nmuscle; i++)
-      if (limb_spans(m, i, j)) printf(",%.10g,%.10g", p->lmt[i], -p->vmt[i]);
+      if (limb_spans(m, i, j)) {
+        csv_format_double(b, sizeof b, p->lmt[i]);
+        printf(",%s", b);
+        csv_format_double(b, sizeof b, -p->vmt[i] + 0.0);
+        printf(",%s", b);
+      }
     putchar('\n');
   }
 done:

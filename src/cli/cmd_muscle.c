@@ -7,6 +7,7 @@
 #include "csv.h"
 #include "muscle_load.h"
 #include "muscle_run.h"
+#include "stage.h"
 
 static const char help[] =
     "usage: sinew muscle MUSCLE.xml --drive DRIVE.csv [--dt S] [--out-dt S] [--out OUT.csv]\n"
@@ -17,9 +18,15 @@ static const char help[] =
     "  --out-dt S  output interval (default 0.001)\n"
     "  --out FILE  output CSV (default: stdout), written atomically\n";
 
-static void progress(double f) {
+static int tty_progress(double f) {
   fprintf(stderr, "\rsinew muscle: %3.0f%%", 100.0 * f);
   fflush(stderr);
+  return cli_interrupted();
+}
+
+static int quiet_progress(double f) {
+  (void)f;
+  return cli_interrupted();
 }
 
 int cmd_muscle(int argc, char** argv) {
@@ -35,10 +42,7 @@ int cmd_muscle(int argc, char** argv) {
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
   }
-  if (dt > 0.1 || out_dt < dt * 0.999999) {
-    fprintf(stderr, "sinew muscle: --dt must be at most 0.1 s and --out-dt at least --dt\n");
-    return EXIT_BAD_INPUT;
-  }
+  if (cli_check_steps("muscle", dt, out_dt, 0.0, 1, NULL, NULL)) return EXIT_BAD_INPUT;
   diag err = {0};
   fibre_table table;  // a few kB, on the stack: no state outlives the command
   vm_muscle_spec spec;
@@ -60,35 +64,39 @@ int cmd_muscle(int argc, char** argv) {
     vm_model_free(m);
     return EXIT_BAD_INPUT;
   }
-  if (muscle_drive_resolve(&drive, m, 0, &dr, &err)) {
-    diag_print(&err);
-    csv_free(&drive);
-    vm_model_free(m);
-    return EXIT_BAD_INPUT;
-  }
-  csv_writer w;
   int status = 0;
-  if (csv_writer_open(&w, out_path, &err)) {
+  double span = 0;
+  if (muscle_drive_resolve(&drive, m, 0, &dr, &err)) {
     diag_print(&err);
     status = EXIT_BAD_INPUT;
   } else {
-    int tty = isatty(STDERR_FILENO);
-    if (muscle_run(m, 0, name, &dr, dt, out_dt, &w, &err, tty ? progress : NULL)) {
-      if (tty) fputc('\n', stderr);
-      diag_print(&err);
-      csv_writer_abort(&w);
-      status = EXIT_RUN_FAILED;
-    } else {
-      if (tty) fputs("\r", stderr);
-      if (csv_writer_commit(&w, &err)) {
-        diag_print(&err);
-        status = EXIT_RUN_FAILED;
-      } else if (out_path) {
-        fprintf(stderr, "sinew muscle: %s: %.6g s simulated, F0 %.6g N, L_max %.6g L0 -> %s\n", name,
-                csv_at(&drive, drive.nrow - 1, dr.col_t) - csv_at(&drive, 0, dr.col_t), m->f0[0], m->lmax[0], out_path);
-      }
-    }
+    span = csv_at(&drive, drive.nrow - 1, dr.col_t) - csv_at(&drive, 0, dr.col_t);
+    if (cli_check_steps("muscle", dt, out_dt, span, 1, NULL, NULL)) status = EXIT_BAD_INPUT;
   }
+  out_stage* st = status ? NULL : out_stage_new();
+  csv_writer w;
+  if (status == 0 && (!st || csv_writer_open(&w, st, out_path, &err))) {
+    if (st) diag_print(&err);
+    status = st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+  } else if (status == 0) {
+    int tty = isatty(STDERR_FILENO);
+    int rc = muscle_run(m, 0, name, &dr, dt, out_dt, &w, &err, tty ? tty_progress : quiet_progress);
+    if (tty) fputs(rc == 1 ? "\n" : "\r", stderr);
+    if (rc == 2) {
+      status = cli_interrupted_exit("muscle");
+    } else if (rc) {
+      diag_print(&err);
+      status = EXIT_RUN_FAILED;
+    } else if (csv_writer_close(&w, out_path ? out_path : "<stdout>", &err) || out_stage_commit(st, &err)) {
+      diag_print(&err);
+      status = EXIT_RUN_FAILED;
+    } else if (out_path) {
+      fprintf(stderr, "sinew muscle: %s: %.6g s simulated, F0 %.6g N, L_max %.6g L0 -> %s\n", name, span, m->f0[0],
+              m->lmax[0], out_path);
+    }
+    if (w.fp) csv_writer_close(&w, "", &err);
+  }
+  out_stage_free(st);
   csv_free(&drive);
   vm_model_free(m);
   return status;

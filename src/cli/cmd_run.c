@@ -5,16 +5,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "csv.h"
 #include "limb.h"
+#include "limb_inputs.h"
 #include "render.h"
 #include "sim.h"
 #include "spindle.h"
+#include "stage.h"
 
 static const char help[] =
     "usage: sinew run LIMB.xml [--duration S] [--dt S] [--out-dt S] [--excitation EXC.csv]\n"
@@ -43,8 +44,7 @@ static const char help[] =
 typedef struct {
   render* r;
   render_movie* movie;
-  int frames;                   // write PNGs
-  char dir[1024];
+  const char* frame_dir;        // the staged frames folder, or NULL
   int fps, w, h;
   long next, count;             // next frame index, frames in all
   limb_kin* kin;
@@ -86,10 +86,13 @@ static int film_until(filming* fm, const limb_model* m, diag* err) {
     limb_path_eval(m, fm->kin, fm->path);
     render_scene sc = {.kin = fm->kin, .path = fm->path, .activation = fm->a, .fascicle = fm->f, .time = t, .show_time = 1};
     const uint8_t* px = render_frame(fm->r, &sc);
-    if (fm->frames) {
-      char p[1100];
-      snprintf(p, sizeof p, "%s/frames/%06ld.png", fm->dir, fm->next);
-      if (render_write_png(p, px, fm->w, fm->h, err)) return -1;
+    if (fm->frame_dir) {
+      char name[32];
+      snprintf(name, sizeof name, "%06ld.png", fm->next);
+      char* p = path_join(fm->frame_dir, name);
+      int rc = p ? render_write_png(p, px, fm->w, fm->h, err) : diag_set(err, fm->frame_dir, 0, "out of memory");
+      free(p);
+      if (rc) return -1;
     }
     if (fm->movie && render_movie_frame(fm->movie, px, err)) return -1;
     fm->next++;
@@ -97,74 +100,14 @@ static int film_until(filming* fm, const limb_model* m, diag* err) {
   return 0;
 }
 
-// excitation columns resolved to muscles
-typedef struct {
-  csv_table t;
-  int loaded;
-  int* muscle_of_col;           // muscle index of each column, -1 for t  (ncol)
-  int row;                      // current segment
-} excitation;
-
-static int excitation_load(excitation* e, const char* path, const limb_model* m, diag* err) {
-  memset(e, 0, sizeof *e);
-  if (csv_load(path, &e->t, err)) return -1;
-  e->loaded = 1;
-  if (csv_col(&e->t, "t") != 0) return diag_set(err, path, 1, "the first column must be 't'");
-  if (csv_check_increasing(&e->t, 0, err)) return -1;
-  e->muscle_of_col = calloc((size_t)e->t.ncol, sizeof(int));
-  if (!e->muscle_of_col) return diag_set(err, path, 0, "out of memory");
-  e->muscle_of_col[0] = -1;
-  for (int c = 1; c < e->t.ncol; c++) {
-    int i = limb_muscle(m, e->t.name[c]);
-    if (i < 0) return diag_set(err, path, 1, "column '%s': %s has no muscle of that name", e->t.name[c], m->file);
-    e->muscle_of_col[c] = i;
-    if (csv_check_range(&e->t, c, 0.0, 1.0, err)) return -1;
-  }
-  return 0;
-}
-
-// every muscle's excitation at time tt, without moving the running segment
-static void excitation_at(const excitation* e, double tt, double* out, int n) {
-  for (int i = 0; i < n; i++) out[i] = 0.0;
-  if (!e->loaded) return;
-  int row = 0;
-  for (int c = 1; c < e->t.ncol; c++) {
-    double slope;
-    out[e->muscle_of_col[c]] = csv_interp(&e->t, 0, c, tt, &row, &slope);
-  }
-}
-
-static void excitation_free(excitation* e) {
-  if (e->loaded) csv_free(&e->t);
-  free(e->muscle_of_col);
-}
-
-// set every muscle's excitation for the step starting at time tt (zero if no column)
-static void excitation_apply(excitation* e, sim* s, const limb_model* m, double tt, double* now) {
-  for (int i = 0; i < m->nmuscle; i++) now[i] = 0.0;
-  if (!e->loaded) {
-    for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(s, i, 0.0, 0.0);
-    return;
-  }
-  for (int c = 1; c < e->t.ncol; c++) {
-    double slope, v = csv_interp(&e->t, 0, c, tt, &e->row, &slope);
-    int i = e->muscle_of_col[c];
-    now[i] = v;
-    sim_set_excitation(s, i, v, slope);
-  }
-}
-
-// create dir and its missing parents
-static int mkdir_p(const char* dir) {
-  char p[1024];
-  snprintf(p, sizeof p, "%s", dir);
-  for (char* c = p + 1; *c; c++) {
-    if (*c != '/') continue;
-    *c = '\0';
-    if (mkdir(p, 0777) != 0 && errno != EEXIST) return -1;
-    *c = '/';
-  }
-  return mkdir(p, 0777) != 0 && errno != EEXIST ? -1 : 0;
+static void film_free(filming* fm) {
+  render_movie_cancel(fm->movie);
+  fm->movie = NULL;
+  render_free(fm->r);
+  limb_kin_free(fm->kin);
+  limb_path_free(fm->path);
+  free(fm->q0);
+  memset(fm, 0, sizeof *fm);
 }
 
 static double wall(void) {
@@ -173,72 +116,41 @@ static double wall(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-// fusimotor columns resolved to (muscle, dynamic or static)
-typedef struct {
-  csv_table t;
-  int loaded;
-  int* muscle_of_col;           // muscle of each column, -1 for t                  (ncol)
-  int* is_static;               // 1: gamma_static, 0: gamma_dynamic                (ncol)
-  int row;
-} fusimotor;
-
-static int fusimotor_load(fusimotor* f, const char* path, const limb_model* m, diag* err) {
-  memset(f, 0, sizeof *f);
-  if (csv_load(path, &f->t, err)) return -1;
-  f->loaded = 1;
-  if (csv_col(&f->t, "t") != 0) return diag_set(err, path, 1, "the first column must be 't'");
-  if (csv_check_increasing(&f->t, 0, err)) return -1;
-  f->muscle_of_col = calloc((size_t)f->t.ncol, sizeof(int));
-  f->is_static = calloc((size_t)f->t.ncol, sizeof(int));
-  if (!f->muscle_of_col || !f->is_static) return diag_set(err, path, 0, "out of memory");
-  f->muscle_of_col[0] = -1;
-  for (int c = 1; c < f->t.ncol; c++) {
-    char name[CSV_NAME_MAX];
-    snprintf(name, sizeof name, "%s", f->t.name[c]);
-    char* dot = strrchr(name, '.');
-    if (!dot || (strcmp(dot, ".gamma_dynamic") && strcmp(dot, ".gamma_static")))
-      return diag_set(err, path, 1, "column '%s': expected <muscle>.gamma_dynamic or <muscle>.gamma_static", f->t.name[c]);
-    f->is_static[c] = !strcmp(dot, ".gamma_static");
-    *dot = '\0';
-    int i = limb_muscle(m, name);
-    if (i < 0) return diag_set(err, path, 1, "column '%s': %s has no muscle '%s'", f->t.name[c], m->file, name);
-    f->muscle_of_col[c] = i;
-    if (csv_check_range(&f->t, c, 0.0, 1000.0, err)) return -1;
-  }
-  return 0;
-}
-
-static void fusimotor_free(fusimotor* f) {
-  if (f->loaded) csv_free(&f->t);
-  free(f->muscle_of_col);
-  free(f->is_static);
-}
-
-// the drives at time tt (linear between rows) for the muscles with columns
-static void fusimotor_set(fusimotor* f, double* gamma_dynamic, double* gamma_static, double tt) {
-  if (!f->loaded) return;
-  for (int c = 1; c < f->t.ncol; c++) {
-    double slope, v = csv_interp(&f->t, 0, c, tt, &f->row, &slope);
-    (f->is_static[c] ? gamma_static : gamma_dynamic)[f->muscle_of_col[c]] = v;
-  }
-}
-
-static void fusimotor_apply(fusimotor* f, sim* s, const limb_model* m, double tt) {
+// set the fusimotor drives of the file's muscles for the step ending at tt
+static void fusimotor_apply(limb_fusimotor* f, sim* s, const limb_model* m, double tt, double* gd, double* gs) {
   if (!f->loaded) return;
   const vm_afferents* a = sim_afferents(s);
-  double gd[256], gs[256];
-  for (int i = 0; i < m->nmuscle && i < 256; i++) {
+  for (int i = 0; i < m->nmuscle; i++) {
     gd[i] = a->gamma_dynamic[i];
     gs[i] = a->gamma_static[i];
   }
-  fusimotor_set(f, gd, gs, tt);
-  for (int i = 0; i < m->nmuscle && i < 256; i++) sim_set_fusimotor(s, i, gd[i], gs[i]);
+  limb_fusimotor_at(f, tt, gd, gs);
+  for (int i = 0; i < m->nmuscle; i++) sim_set_fusimotor(s, i, gd[i], gs[i]);
 }
 
+// the tables of a run or replay, all staged together in one folder
 typedef struct {
+  out_stage* st;
   csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv;
-  int open;
 } outputs;
+
+// stage DIR/name and open a CSV (sto_name NULL) or .sto writer on it
+static int output_open(outputs* o, csv_writer* w, const char* dir, const char* name, const char* sto_name, long nrows,
+                       diag* err) {
+  char* p = path_join(dir, name);
+  if (!p) return diag_set(err, dir, 0, "out of memory");
+  int rc = sto_name ? csv_writer_open_sto(w, o->st, p, sto_name, nrows, err) : csv_writer_open(w, o->st, p, err);
+  free(p);
+  return rc;
+}
+
+static int outputs_close(outputs* o, diag* err) {
+  csv_writer* w[] = {&o->kin_csv, &o->kin_sto, &o->mus_csv, &o->mus_sto, &o->aff_csv};
+  int rc = 0;
+  for (size_t k = 0; k < sizeof w / sizeof w[0]; k++)
+    if (w[k]->fp && csv_writer_close(w[k], "output", err)) rc = -1;
+  return rc;
+}
 
 static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
                                             "vce_norm", "force", "force_norm", "u_eff", "activation",
@@ -336,14 +248,6 @@ static void write_rows(const limb_model* m, const sim* s, const double* exc, dou
   write_muscle_rows(m, sim_muscles(s), sim_afferents(s), sim_path(s), exc, t, o);
 }
 
-static void outputs_abort(outputs* o) {
-  csv_writer_abort(&o->aff_csv);
-  csv_writer_abort(&o->kin_csv);
-  csv_writer_abort(&o->kin_sto);
-  csv_writer_abort(&o->mus_csv);
-  csv_writer_abort(&o->mus_sto);
-}
-
 int cmd_run(int argc, char** argv) {
   static const struct option opts[] = {
       {"duration", required_argument, 0, 'D'}, {"dt", required_argument, 0, 't'},
@@ -380,7 +284,7 @@ int cmd_run(int argc, char** argv) {
       case 'p': {
         char* end;
         long v = strtol(optarg, &end, 10);
-        if (*end || v < 1 || v > 1000) { fprintf(stderr, "sinew run: --fps takes 1..1000, got '%s'\n", optarg); return EXIT_BAD_INPUT; }
+        if (end == optarg || *end || v < 1 || v > 1000) { fprintf(stderr, "sinew run: --fps takes 1..1000, got '%s'\n", optarg); return EXIT_BAD_INPUT; }
         fps = (int)v;
         break;
       }
@@ -396,53 +300,57 @@ int cmd_run(int argc, char** argv) {
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
   }
-  if (dt > 0.01) {
-    fputs("sinew run: --dt must be at most 0.01 s\n", stderr);
-    return EXIT_BAD_INPUT;
-  }
   if (out_dt < 0) out_dt = dt;
-  long out_every = lround(out_dt / dt);
-  if (out_every < 1 || fabs((double)out_every * dt - out_dt) > 1e-9 * out_dt) {
-    fprintf(stderr, "sinew run: --out-dt %g must be a whole multiple of --dt %g\n", out_dt, dt);
+  if (cli_check_steps("run", dt, out_dt, 0.0, 0, NULL, NULL)) return EXIT_BAD_INPUT;
+  if (want_movie && (fw % 2 || fh % 2)) {
+    fprintf(stderr, "sinew run: --movie needs an even --size (H.264, yuv420p), got %dx%d\n", fw, fh);
     return EXIT_BAD_INPUT;
   }
   diag err = {0};
   limb_model* m = cli_load_limb(argv[optind]);
   if (!m) return EXIT_BAD_INPUT;
   int status = 0;
-  excitation exc = {0};
-  fusimotor fus = {0};
+  limb_excitation exc = {0};
+  limb_fusimotor fus = {0};
   sim* s = NULL;
   outputs o = {0};
-  double* q = calloc((size_t)m->njoint + 1, sizeof *q);
-  double* qd = calloc((size_t)m->njoint + 1, sizeof *qd);
-  double* now = calloc((size_t)m->nmuscle + 1, sizeof *now);
+  filming fm = {0};
+  int nj = m->njoint + 1, nm = m->nmuscle + 1;
+  double* q = calloc((size_t)nj, sizeof *q);
+  double* qd = calloc((size_t)nj, sizeof *qd);
+  double* now = calloc((size_t)(4 * nm), sizeof *now);  // excitation, its rate, two fusimotor drives
+  o.st = out_stage_new();
+  if (!q || !qd || !now || !o.st) {
+    fputs("sinew run: out of memory\n", stderr);
+    status = EXIT_RUN_FAILED;
+    goto done;
+  }
+  double *rate = now + nm, *gd = rate + nm, *gs = gd + nm;
   for (int j = 0; j < m->njoint; j++) q[j] = m->joint_init[j];
   for (int k = 0; k < ninit; k++)
     if (cli_joint_setting(m, "--init", inits[k], q)) {
       status = EXIT_BAD_INPUT;
       goto done;
     }
-  if (exc_path && excitation_load(&exc, exc_path, m, &err)) {
+  if ((exc_path && limb_excitation_load(&exc, exc_path, m, &err)) || (fus_path && limb_fusimotor_load(&fus, fus_path, m, &err))) {
     diag_print(&err);
     status = EXIT_BAD_INPUT;
     goto done;
   }
-  if (fus_path && fusimotor_load(&fus, fus_path, m, &err)) {
-    diag_print(&err);
-    status = EXIT_BAD_INPUT;
-    goto done;
-  }
-  if (duration < 0) duration = exc.loaded ? csv_at(&exc.t, exc.t.nrow - 1, 0) : 1.0;
+  if (duration < 0) duration = exc.loaded ? limb_excitation_end(&exc) : 1.0;
+  long nsteps, out_every;
   if (!(duration > 0)) {
-    fputs("sinew run: the duration must be positive\n", stderr);
+    fputs("sinew run: the duration must be positive (the excitation file ends at t = 0)\n", stderr);
     status = EXIT_BAD_INPUT;
     goto done;
   }
-  long nsteps = lround(duration / dt);
+  if (cli_check_steps("run", dt, out_dt, duration, 0, &nsteps, &out_every)) {
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
   long nrows = nsteps / out_every + 1;
-  if (mkdir_p(out_dir) != 0) {
-    fprintf(stderr, "sinew run: cannot create %s: %s\n", out_dir, strerror(errno));
+  if (make_dirs(out_dir) != 0) {
+    fprintf(stderr, "sinew run: cannot create the output folder %s: %s\n", out_dir, strerror(errno));
     status = EXIT_BAD_INPUT;
     goto done;
   }
@@ -453,61 +361,42 @@ int cmd_run(int argc, char** argv) {
     status = EXIT_BAD_INPUT;
     goto done;
   }
-  char path[1024];
-  snprintf(path, sizeof path, "%s/kinematics.csv", out_dir);
-  int bad = csv_writer_open(&o.kin_csv, path, &err);
-  snprintf(path, sizeof path, "%s/muscles.csv", out_dir);
-  bad = bad || csv_writer_open(&o.mus_csv, path, &err);
-  snprintf(path, sizeof path, "%s/kinematics.sto", out_dir);
-  bad = bad || csv_writer_open_sto(&o.kin_sto, path, "kinematics", nrows, &err);
-  snprintf(path, sizeof path, "%s/muscles.sto", out_dir);
-  bad = bad || csv_writer_open_sto(&o.mus_sto, path, "muscles", nrows, &err);
-  snprintf(path, sizeof path, "%s/afferents.csv", out_dir);
-  bad = bad || csv_writer_open(&o.aff_csv, path, &err);
-  if (bad) {
+  if (output_open(&o, &o.kin_csv, out_dir, "kinematics.csv", NULL, 0, &err) ||
+      output_open(&o, &o.mus_csv, out_dir, "muscles.csv", NULL, 0, &err) ||
+      output_open(&o, &o.kin_sto, out_dir, "kinematics.sto", "kinematics", nrows, &err) ||
+      output_open(&o, &o.mus_sto, out_dir, "muscles.sto", "muscles", nrows, &err) ||
+      output_open(&o, &o.aff_csv, out_dir, "afferents.csv", NULL, 0, &err)) {
     diag_print(&err);
-    outputs_abort(&o);
     status = EXIT_BAD_INPUT;
     goto done;
   }
   write_kin_headers(m, &o);
   write_muscle_headers(m, &o);
-  filming fm = {0};
   render_camera cam;
   if (want_movie && !render_have_ffmpeg()) {
     fprintf(stderr, "sinew run: ffmpeg not found, so no movie: install it (apt-get install ffmpeg); writing %s/frames/ instead\n", out_dir);
     want_movie = 0;
     want_frames = 1;
   }
-  if (want_movie && (fw % 2 || fh % 2)) {
-    fprintf(stderr, "sinew run: --movie needs an even --size (H.264, yuv420p), got %dx%d\n", fw, fh);
-    outputs_abort(&o);
-    status = EXIT_BAD_INPUT;
-    goto done;
-  }
   if (want_movie || want_frames) {
     if (cli_load_camera(m, camera, &cam)) {
-      outputs_abort(&o);
       status = EXIT_BAD_INPUT;
       goto done;
     }
     fm.r = render_new(m, &cam, fw, fh, &err);
-    if (!fm.r) {
-      diag_print(&err);
-      outputs_abort(&o);
+    fm.kin = limb_kin_new(m);
+    fm.path = limb_path_new(m);
+    fm.q0 = calloc((size_t)(3 * nj + 6 * nm), sizeof(double));
+    if (!fm.r || !fm.kin || !fm.path || !fm.q0) {
+      if (!fm.r) diag_print(&err);
+      else fputs("sinew run: out of memory\n", stderr);
       status = EXIT_RUN_FAILED;
       goto done;
     }
     fm.fps = fps;
     fm.w = fw;
     fm.h = fh;
-    fm.frames = want_frames;
     fm.count = (long)floor(duration * fps + 1e-9) + 1;
-    snprintf(fm.dir, sizeof fm.dir, "%s", out_dir);
-    fm.kin = limb_kin_new(m);
-    fm.path = limb_path_new(m);
-    int nj = m->njoint + 1, nm = m->nmuscle + 1;
-    fm.q0 = calloc((size_t)(3 * nj + 6 * nm), sizeof(double));
     fm.q1 = fm.q0 + nj;
     fm.q = fm.q1 + nj;
     fm.a0 = fm.q + nj;
@@ -516,22 +405,19 @@ int cmd_run(int argc, char** argv) {
     fm.f0 = fm.a + nm;
     fm.f1 = fm.f0 + nm;
     fm.f = fm.f1 + nm;
+    char* p = NULL;
     if (want_frames) {
-      char fd[1100];
-      snprintf(fd, sizeof fd, "%s/frames", out_dir);
-      if (mkdir(fd, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, "sinew run: cannot create %s: %s\n", fd, strerror(errno));
-        status = EXIT_BAD_INPUT;
-      }
+      p = path_join(out_dir, "frames");
+      fm.frame_dir = p ? out_stage_dir(o.st, p, &err) : NULL;
+      if (!fm.frame_dir) status = EXIT_BAD_INPUT;
+      free(p);
     }
     if (status == 0 && want_movie) {
-      char mp[1100];
-      snprintf(mp, sizeof mp, "%s/movie.mp4", out_dir);
-      fm.movie = render_movie_open(mp, fw, fh, fps, &err);
-      if (!fm.movie) {
-        diag_print(&err);
-        status = EXIT_RUN_FAILED;
-      }
+      p = path_join(out_dir, "movie.mp4");
+      const char* tmp = p ? out_stage_external(o.st, p, &err) : NULL;
+      fm.movie = tmp ? render_movie_open(tmp, fw, fh, fps, &err) : NULL;
+      if (!fm.movie) status = tmp ? EXIT_RUN_FAILED : EXIT_BAD_INPUT;
+      free(p);
     }
     if (status == 0) {
       film_state(m, s, fm.q1, fm.a1, fm.f1);
@@ -539,28 +425,28 @@ int cmd_run(int argc, char** argv) {
       memcpy(fm.q0, fm.q1, sizeof(double) * (size_t)nj);
       memcpy(fm.a0, fm.a1, sizeof(double) * (size_t)nm);
       memcpy(fm.f0, fm.f1, sizeof(double) * (size_t)nm);
-      if (film_until(&fm, m, &err)) {
-        diag_print(&err);
-        status = EXIT_RUN_FAILED;
-      }
+      if (film_until(&fm, m, &err)) status = EXIT_RUN_FAILED;
     }
     if (status) {
-      outputs_abort(&o);
-      goto film_done;
+      diag_print(&err);
+      goto done;
     }
   }
   int tty = isatty(STDERR_FILENO);
   double w0 = wall(), last_report = w0;
-  excitation_apply(&exc, s, m, 0.0, now);
+  limb_excitation_at(&exc, 0.0, now, NULL, m->nmuscle);
   if (fus.loaded) {
     // the spindles start at equilibrium with the drive of the file's first row
-    fusimotor_apply(&fus, s, m, 0.0);
+    fusimotor_apply(&fus, s, m, 0.0, gd, gs);
     sim_reset_afferents(s);
   }
   write_rows(m, s, now, 0.0, q, qd, &o);
   for (long k = 0; k < nsteps; k++) {
-    excitation_apply(&exc, s, m, (double)k * dt, now);
-    fusimotor_apply(&fus, s, m, (double)(k + 1) * dt);
+    if (cli_interrupted()) break;
+    // the excitation over the step is its value and rate at the step's start
+    limb_excitation_at(&exc, (double)k * dt, now, rate, m->nmuscle);
+    for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(s, i, now[i], rate[i]);
+    fusimotor_apply(&fus, s, m, (double)(k + 1) * dt, gd, gs);
     if (sim_step(s, &err)) {
       if (tty) fputc('\n', stderr);
       diag_print(&err);
@@ -571,7 +457,6 @@ int cmd_run(int argc, char** argv) {
       // only when a frame falls in this step is the state copied and drawn
       double t1 = (double)(k + 1) * dt;
       if ((double)fm.next / fm.fps <= t1 + 1e-9) {
-        int nj = m->njoint + 1, nm = m->nmuscle + 1;
         memcpy(fm.q0, fm.q1, sizeof(double) * (size_t)nj);
         memcpy(fm.a0, fm.a1, sizeof(double) * (size_t)nm);
         memcpy(fm.f0, fm.f1, sizeof(double) * (size_t)nm);
@@ -579,7 +464,7 @@ int cmd_run(int argc, char** argv) {
         fm.t0 = fm.t1;
         fm.t1 = t1;
         if (film_until(&fm, m, &err)) {
-          diag_print(&err);
+          if (!cli_interrupted()) diag_print(&err);
           status = EXIT_RUN_FAILED;
           break;
         }
@@ -591,8 +476,7 @@ int cmd_run(int argc, char** argv) {
     }
     if ((k + 1) % out_every == 0) {
       double t = (double)(k + 1) * dt;
-      // excitation at the row's own time
-      excitation_apply(&exc, s, m, t, now);
+      limb_excitation_at(&exc, t, now, NULL, m->nmuscle);  // the excitation used from the row's time
       write_rows(m, s, now, t, q, qd, &o);
     }
     if (tty && ((k & 1023) == 0)) {
@@ -604,46 +488,48 @@ int cmd_run(int argc, char** argv) {
       }
     }
   }
-  if (status) {
-    outputs_abort(&o);
-    goto film_done;
+  if (cli_interrupted()) {
+    status = cli_interrupted_exit("run");
+    goto done;
   }
+  if (status) goto done;
   if (fm.movie) {
     render_movie* mv = fm.movie;
     fm.movie = NULL;
-    if (render_movie_close(mv, 1, &err)) {
+    if (render_movie_finish(mv, &err)) {
       diag_print(&err);
-      outputs_abort(&o);
       status = EXIT_RUN_FAILED;
-      goto film_done;
+      goto done;
     }
   }
-  if (csv_writer_commit(&o.kin_csv, &err) || csv_writer_commit(&o.mus_csv, &err) || csv_writer_commit(&o.aff_csv, &err) ||
-      csv_writer_commit(&o.kin_sto, &err) || csv_writer_commit(&o.mus_sto, &err)) {
+  // everything written: now, and only now, every output moves into place
+  if (cli_interrupted()) {
+    status = cli_interrupted_exit("run");
+    goto done;
+  }
+  if (outputs_close(&o, &err) || out_stage_commit(o.st, &err)) {
     diag_print(&err);
-    outputs_abort(&o);
     status = EXIT_RUN_FAILED;
-    goto film_done;
+    goto done;
   }
   double elapsed = wall() - w0;
-  sim_coords(s, q, qd);
   if (tty) fputs("\r\033[K", stderr);
   fprintf(stderr, "sinew run: %s: %.4g s simulated in %.3g s (%.0f sim-s/wall-s), %d muscles, %ld rows", m->name,
           duration, elapsed, duration / (elapsed > 0 ? elapsed : 1e-9), m->nmuscle, nrows);
-  if (fm.r) fprintf(stderr, ", %ld frames%s%s", fm.next, fm.frames ? " (frames/)" : "", want_movie ? " (movie.mp4)" : "");
+  if (fm.r) fprintf(stderr, ", %ld frames%s%s", fm.next, fm.frame_dir ? " (frames/)" : "", want_movie ? " (movie.mp4)" : "");
   fprintf(stderr, " -> %s/\n", out_dir);
-film_done:
-  if (fm.movie) render_movie_close(fm.movie, 0, &err);
-  render_free(fm.r);
-  limb_kin_free(fm.kin);
-  limb_path_free(fm.path);
-  free(fm.q0);
 done:
+  {
+    diag ignore;
+    outputs_close(&o, &ignore);
+  }
+  film_free(&fm);           // stops ffmpeg first if the run did not finish
+  out_stage_free(o.st);     // removes every temporary that was not committed
   free(q);
   free(qd);
   free(now);
-  excitation_free(&exc);
-  fusimotor_free(&fus);
+  limb_excitation_free(&exc);
+  limb_fusimotor_free(&fus);
   sim_free(s);
   limb_free(m);
   return status;
@@ -692,6 +578,30 @@ static void trace_free(trace* tr) {
   for (int k = 0; k < 6; k++) free(tr->v[k]);
 }
 
+// the plot: path and fascicle lengths [mm] of the two muscles, Ia below, into DIR/fascicles.png
+static int replay_plot(const limb_model* m, const trace* tr, const int* pm, outputs* o, const char* out_dir, diag* err) {
+  char la[2][96], lb[2][96], lc[2][96];
+  plot_series top[4], low[2];
+  static const uint8_t col[2][3] = {{30, 90, 200}, {230, 110, 20}};
+  for (int c2 = 0; c2 < 2; c2++) {
+    snprintf(la[c2], sizeof la[c2], "%s path", m->muscle_name[pm[c2]]);
+    snprintf(lb[c2], sizeof lb[c2], "%s fascicle", m->muscle_name[pm[c2]]);
+    snprintf(lc[c2], sizeof lc[c2], "%s Ia", m->muscle_name[pm[c2]]);
+    top[2 * c2] = (plot_series){tr->t, tr->v[2 * c2], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 1, la[c2]};
+    top[2 * c2 + 1] = (plot_series){tr->t, tr->v[2 * c2 + 1], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 3, lb[c2]};
+    low[c2] = (plot_series){tr->t, tr->v[4 + c2], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 2, lc[c2]};
+  }
+  const plot_series* panels[2] = {top, low};
+  const int counts[2] = {4, 2};
+  const char* ylab[2] = {"length (mm)", "Ia (pps)"};
+  char* p = path_join(out_dir, "fascicles.png");
+  FILE* fp = p ? out_stage_file(o->st, p, err) : NULL;
+  int rc = fp ? plot_write_png(fp, p, 900, 640, 2, panels, counts, ylab, "t (s)", err) : -1;
+  if (!p) diag_set(err, out_dir, 0, "out of memory");
+  free(p);
+  return rc;
+}
+
 int cmd_replay(int argc, char** argv) {
   static const struct option opts[] = {
       {"kinematics", required_argument, 0, 'k'}, {"excitation", required_argument, 0, 'e'},
@@ -720,77 +630,54 @@ int cmd_replay(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   if (out_dt < 0) out_dt = dt;
-  long out_every = lround(out_dt / dt);
-  if (dt > 0.01 || out_every < 1 || fabs((double)out_every * dt - out_dt) > 1e-9 * out_dt) {
-    fputs("sinew replay: --dt must be at most 0.01 s and --out-dt a whole multiple of it\n", stderr);
-    return EXIT_BAD_INPUT;
-  }
+  if (cli_check_steps("replay", dt, out_dt, 0.0, 0, NULL, NULL)) return EXIT_BAD_INPUT;
   diag err = {0};
   limb_model* m = cli_load_limb(argv[optind]);
   if (!m) return EXIT_BAD_INPUT;
+  if (m->nmuscle == 0) {
+    fprintf(stderr, "sinew replay: %s has no muscles: there is nothing to replay\n", m->file);
+    limb_free(m);
+    return EXIT_BAD_INPUT;
+  }
   int status = 0;
-  csv_table kt;
-  int kin_loaded = 0;
-  excitation exc = {0};
-  fusimotor fus = {0};
+  limb_kinematics kin = {0};
+  limb_excitation exc = {0};
+  limb_fusimotor fus = {0};
   outputs o = {0};
   trace tr = {0};
   vm_data* d = NULL;
   vm_afferents* aff = NULL;
   limb_kin* k = limb_kin_new(m);
   limb_path* p = limb_path_new(m);
-  int* col_of_joint = calloc((size_t)m->njoint + 1, sizeof(int));
-  double* q = calloc((size_t)m->njoint + 1, sizeof(double));
-  double* qd = calloc((size_t)m->njoint + 1, sizeof(double));
-  double* now = calloc((size_t)m->nmuscle + 1, sizeof(double));
-  // the joint table: t first, one column per joint (each present once), angles in range
-  if (csv_load(kin_path, &kt, &err)) {
+  int nj = m->njoint + 1, nm = m->nmuscle + 1;
+  double* q = calloc((size_t)nj, sizeof(double));
+  double* qd = calloc((size_t)nj, sizeof(double));
+  double* now = calloc((size_t)nm, sizeof(double));
+  o.st = out_stage_new();
+  if (!k || !p || !q || !qd || !now || !o.st) {
+    status = EXIT_RUN_FAILED;
+    diag_set(&err, "", 0, "out of memory");
+    goto fail;
+  }
+  if (limb_kinematics_load(&kin, kin_path, m, &err) || (exc_path && limb_excitation_load(&exc, exc_path, m, &err)) ||
+      (fus_path && limb_fusimotor_load(&fus, fus_path, m, &err))) {
     status = EXIT_BAD_INPUT;
     goto fail;
   }
-  kin_loaded = 1;
-  if (csv_col(&kt, "t") != 0) {
+  const double t0 = csv_at(&kin.t, 0, 0), t_end = csv_at(&kin.t, kin.t.nrow - 1, 0);
+  long nsteps, out_every;
+  if (cli_check_steps("replay", dt, out_dt, t_end - t0, 0, &nsteps, &out_every)) {
     status = EXIT_BAD_INPUT;
-    diag_set(&err, kin_path, 1, "%s column 't' (it must come first)", csv_col(&kt, "t") < 0 ? "missing" : "misplaced");
-    goto fail;
+    goto done_replay;
   }
-  for (int cc = 1; cc < kt.ncol; cc++)
-    if (limb_joint(m, kt.name[cc]) < 0) {
-      status = EXIT_BAD_INPUT;
-      diag_set(&err, kin_path, 1, "column '%s': %s has no joint of that name", kt.name[cc], m->file);
-      goto fail;
-    }
-  for (int j = 0; j < m->njoint; j++) {
-    col_of_joint[j] = csv_col(&kt, m->joint_name[j]);
-    if (col_of_joint[j] < 0) {
-      status = EXIT_BAD_INPUT;
-      diag_set(&err, kin_path, 1, "missing column '%s' (every joint needs one)", m->joint_name[j]);
-      goto fail;
-    }
-    if (csv_check_range(&kt, col_of_joint[j], m->joint_lo[j] / CLI_DEG - 1e-9, m->joint_hi[j] / CLI_DEG + 1e-9, &err)) {
-      status = EXIT_BAD_INPUT;
-      snprintf(err.msg + strlen(err.msg), sizeof err.msg - strlen(err.msg), " (the joint's range, deg)");
-      goto fail;
-    }
-  }
-  if (csv_check_increasing(&kt, 0, &err) || (exc_path && excitation_load(&exc, exc_path, m, &err)) ||
-      (fus_path && fusimotor_load(&fus, fus_path, m, &err))) {
-    status = EXIT_BAD_INPUT;
-    goto fail;
-  }
-  if (kt.nrow < 2) {
-    status = EXIT_BAD_INPUT;
-    diag_set(&err, kin_path, kt.line[0], "a replay needs at least two rows");
-    goto fail;
-  }
-  if (mkdir_p(out_dir) != 0) {
+  if (make_dirs(out_dir) != 0) {
     status = EXIT_BAD_INPUT;
     diag_set(&err, out_dir, 0, "cannot create the output folder: %s", strerror(errno));
     goto fail;
   }
   d = vm_data_new(m->vm);
   aff = vm_afferents_new(m->vm);
-  if (!d || !aff || !k || !p || !col_of_joint || !q || !qd || !now) {
+  if (!d || !aff) {
     status = EXIT_RUN_FAILED;
     diag_set(&err, "", 0, "out of memory");
     goto fail;
@@ -801,42 +688,25 @@ int cmd_replay(int argc, char** argv) {
     pm[0] = 0;
     pm[1] = m->nmuscle > 1 ? 1 : 0;
   }
-  const double t0 = csv_at(&kt, 0, 0), t_end = csv_at(&kt, kt.nrow - 1, 0);
-  long nsteps = lround((t_end - t0) / dt);
-  int row = 0;
-  // joint angles and rates over the step starting at tt
-#define JOINTS_AT(tt)                                                                                 \
-  do {                                                                                                \
-    while (row + 2 < kt.nrow && csv_at(&kt, row + 1, 0) <= (tt) + 1e-12) row++;                        \
-    double ta = csv_at(&kt, row, 0), tb = csv_at(&kt, row + 1, 0);                                    \
-    for (int j = 0; j < m->njoint; j++) {                                                             \
-      double a = csv_at(&kt, row, col_of_joint[j]) * CLI_DEG, b = csv_at(&kt, row + 1, col_of_joint[j]) * CLI_DEG; \
-      qd[j] = (b - a) / (tb - ta);                                                                    \
-      q[j] = a + qd[j] * ((tt) - ta);                                                                 \
-    }                                                                                                 \
-  } while (0)
-  JOINTS_AT(t0);
+  limb_kinematics_at(&kin, m, t0, q, qd);
   limb_forward(m, q, qd, k);
   limb_path_eval(m, k, p);
+  limb_path_update(m, k, p);  // the summation order of every later instant
   for (int i = 0; i < m->nmuscle; i++) {
     d->lmt[i] = p->lmt[i];
     if (vm_equilibrate(m->vm, d, i)) {
       status = EXIT_RUN_FAILED;
-      diag_set(&err, kin_path, kt.line[0], "t=%g s: muscle '%s': path length %.6g m has no passive equilibrium", t0,
+      diag_set(&err, kin_path, kin.t.line[0], "t=%.15g s: muscle '%s': path length %.6g m has no passive equilibrium", t0,
                m->muscle_name[i], p->lmt[i]);
       goto fail;
     }
     aff->gamma_dynamic[i] = m->gamma_dynamic[i];
     aff->gamma_static[i] = m->gamma_static[i];
   }
-  fusimotor_set(&fus, aff->gamma_dynamic, aff->gamma_static, t0);
+  limb_fusimotor_at(&fus, t0, aff->gamma_dynamic, aff->gamma_static);
   vm_afferents_init(aff, m->vm, d);
-  char path[1100];
-  snprintf(path, sizeof path, "%s/muscles.csv", out_dir);
-  int bad = csv_writer_open(&o.mus_csv, path, &err);
-  snprintf(path, sizeof path, "%s/afferents.csv", out_dir);
-  bad = bad || csv_writer_open(&o.aff_csv, path, &err);
-  if (bad) {
+  if (output_open(&o, &o.mus_csv, out_dir, "muscles.csv", NULL, 0, &err) ||
+      output_open(&o, &o.aff_csv, out_dir, "afferents.csv", NULL, 0, &err)) {
     status = EXIT_BAD_INPUT;
     goto fail;
   }
@@ -844,9 +714,11 @@ int cmd_replay(int argc, char** argv) {
   double rigid_max[2] = {0, 0}, rigid_sum[2] = {0, 0};
   long rigid_n = 0;
   for (long s = 0; s <= nsteps; s++) {
+    // p holds the path of this instant, tt, from the prescribed q(tt) and the rate of the
+    // segment that starts there
     double tt = t0 + (double)s * dt;
     if (s % out_every == 0) {
-      excitation_at(&exc, tt, now, m->nmuscle);  // at the row's own time
+      limb_excitation_at(&exc, tt, now, NULL, m->nmuscle);  // at the row's own time
       write_muscle_rows(m, d, aff, p, now, tt, &o);
       double v[6];
       for (int c2 = 0; c2 < 2; c2++) {
@@ -868,59 +740,43 @@ int cmd_replay(int argc, char** argv) {
       }
     }
     if (s == nsteps) break;
-    JOINTS_AT(tt);
-    limb_forward(m, q, qd, k);
-    limb_path_eval(m, k, p);
+    if (cli_interrupted()) {
+      status = cli_interrupted_exit("replay");
+      goto done_replay;
+    }
     for (int i = 0; i < m->nmuscle; i++) {
       d->lmt[i] = p->lmt[i];
       d->vmt[i] = p->vmt[i];
-      d->excitation[i] = 0.0;
-      d->excitation_rate[i] = 0.0;
     }
-    if (exc.loaded) {
-      // value and rate over the step, as sinew run gives them
-      for (int cc = 1; cc < exc.t.ncol; cc++) {
-        double slope, v = csv_interp(&exc.t, 0, cc, tt, &exc.row, &slope);
-        d->excitation[exc.muscle_of_col[cc]] = v;
-        d->excitation_rate[exc.muscle_of_col[cc]] = slope;
-      }
-    }
-    fusimotor_set(&fus, aff->gamma_dynamic, aff->gamma_static, tt + dt);
+    // value and rate over the step, as sinew run gives them
+    limb_excitation_at(&exc, tt, d->excitation, d->excitation_rate, m->nmuscle);
+    limb_fusimotor_at(&fus, tt + dt, aff->gamma_dynamic, aff->gamma_static);
     int fail_i = vm_step(m->vm, d, dt);
     if (fail_i) {
       int i = fail_i - 1;
       status = EXIT_RUN_FAILED;
-      diag_set(&err, kin_path, kt.line[row], "t=%.6g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m",
-               tt + dt, m->muscle_name[i], d->lce[i] / m->vm->l0[i], p->lmt[i]);
+      diag_set(&err, kin_path, limb_kinematics_line(&kin),
+               "t=%.15g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m", tt + dt,
+               m->muscle_name[i], d->lce[i] / m->vm->l0[i], p->lmt[i]);
       goto fail;
     }
     vm_afferents_step(aff, m->vm, d, dt);
+    // the next instant
+    limb_kinematics_at(&kin, m, t0 + (double)(s + 1) * dt, q, qd);
+    limb_forward(m, q, qd, k);
+    limb_path_update(m, k, p);
   }
-  if (csv_writer_commit(&o.mus_csv, &err) || csv_writer_commit(&o.aff_csv, &err)) {
+  if (replay_plot(m, &tr, pm, &o, out_dir, &err)) {
     status = EXIT_RUN_FAILED;
     goto fail;
   }
-  {
-    // the plot: path and fascicle lengths [mm] of the two muscles, Ia below
-    char la[2][96], lb[2][96], lc[2][96];
-    plot_series top[4], low[2];
-    static const uint8_t col[2][3] = {{30, 90, 200}, {230, 110, 20}};
-    for (int c2 = 0; c2 < 2; c2++) {
-      snprintf(la[c2], sizeof la[c2], "%s path", m->muscle_name[pm[c2]]);
-      snprintf(lb[c2], sizeof lb[c2], "%s fascicle", m->muscle_name[pm[c2]]);
-      snprintf(lc[c2], sizeof lc[c2], "%s Ia", m->muscle_name[pm[c2]]);
-      top[2 * c2] = (plot_series){tr.t, tr.v[2 * c2], (int)tr.n, {col[c2][0], col[c2][1], col[c2][2]}, 1, la[c2]};
-      top[2 * c2 + 1] = (plot_series){tr.t, tr.v[2 * c2 + 1], (int)tr.n, {col[c2][0], col[c2][1], col[c2][2]}, 3, lb[c2]};
-      low[c2] = (plot_series){tr.t, tr.v[4 + c2], (int)tr.n, {col[c2][0], col[c2][1], col[c2][2]}, 2, lc[c2]};
-    }
-    const plot_series* panels[2] = {top, low};
-    const int counts[2] = {4, 2};
-    const char* ylab[2] = {"length (mm)", "Ia (pps)"};
-    snprintf(path, sizeof path, "%s/fascicles.png", out_dir);
-    if (plot_write_png(path, 900, 640, 2, panels, counts, ylab, "t (s)", &err)) {
-      status = EXIT_RUN_FAILED;
-      goto fail;
-    }
+  if (cli_interrupted()) {
+    status = cli_interrupted_exit("replay");
+    goto done_replay;
+  }
+  if (outputs_close(&o, &err) || out_stage_commit(o.st, &err)) {
+    status = EXIT_RUN_FAILED;
+    goto fail;
   }
   for (int c2 = 0; c2 < 2; c2++) {
     int i = pm[c2];
@@ -932,19 +788,20 @@ int cmd_replay(int argc, char** argv) {
   goto done_replay;
 fail:
   diag_print(&err);
-  csv_writer_abort(&o.mus_csv);
-  csv_writer_abort(&o.aff_csv);
 done_replay:
-#undef JOINTS_AT
+  {
+    diag ignore;
+    outputs_close(&o, &ignore);
+  }
+  out_stage_free(o.st);
   trace_free(&tr);
-  if (kin_loaded) csv_free(&kt);
-  excitation_free(&exc);
-  fusimotor_free(&fus);
+  limb_kinematics_free(&kin);
+  limb_excitation_free(&exc);
+  limb_fusimotor_free(&fus);
   vm_data_free(d);
   vm_afferents_free(aff);
   limb_kin_free(k);
   limb_path_free(p);
-  free(col_of_joint);
   free(q);
   free(qd);
   free(now);

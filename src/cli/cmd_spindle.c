@@ -6,7 +6,9 @@
 
 #include "cli.h"
 #include "csv.h"
+#include "limb_inputs.h"
 #include "spindle.h"
+#include "stage.h"
 
 static const char help[] =
     "usage: sinew spindle --drive DRIVE.csv [--dt S] [--out-dt S] [--out OUT.csv]\n"
@@ -36,42 +38,33 @@ int cmd_spindle(int argc, char** argv) {
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
   }
-  if (dt > 0.01 || out_dt < dt * 0.999999) {
-    fputs("sinew spindle: --dt must be at most 0.01 s and --out-dt at least --dt\n", stderr);
-    return EXIT_BAD_INPUT;
-  }
+  if (cli_check_steps("spindle", dt, out_dt, 0.0, 1, NULL, NULL)) return EXIT_BAD_INPUT;
   diag err = {0};
   csv_table t;
   if (csv_load(drive_path, &t, &err)) {
     diag_print(&err);
     return EXIT_BAD_INPUT;
   }
+  spindle_drive dr;
+  if (spindle_drive_resolve(&t, &dr, &err)) {
+    diag_print(&err);
+    csv_free(&t);
+    return EXIT_BAD_INPUT;
+  }
+  const int cl = dr.col_l, cv = dr.col_v, ca = dr.col_a, cd = dr.col_gd, cs = dr.col_gs;
+  const double t0 = csv_at(&t, 0, 0), t_end = csv_at(&t, t.nrow - 1, 0), hsm = 5e-3;
+  if (cli_check_steps("spindle", dt, out_dt, t_end - t0, 1, NULL, NULL)) {
+    csv_free(&t);
+    return EXIT_BAD_INPUT;
+  }
   int status = 0;
-  static const char* const known[] = {"t", "l", "v", "a", "gamma_dynamic", "gamma_static"};
-  for (int k = 0; k < t.ncol && status == 0; k++) {
-    int ok = 0;
-    for (size_t j = 0; j < 6; j++) ok |= !strcmp(t.name[k], known[j]);
-    if (!ok) status = diag_set(&err, t.file, 1, "unknown column '%s' (t, l, v, a, gamma_dynamic, gamma_static)", t.name[k]);
-  }
-  int ct = csv_col(&t, "t"), cl = csv_col(&t, "l"), cv = csv_col(&t, "v"), ca = csv_col(&t, "a");
-  int cd = csv_col(&t, "gamma_dynamic"), cs = csv_col(&t, "gamma_static");
-  if (status == 0 && ct != 0) status = diag_set(&err, t.file, 1, "%s column 't' (it must come first)", ct < 0 ? "missing" : "misplaced");
-  if (status == 0 && cl < 0) status = diag_set(&err, t.file, 1, "missing column 'l' (fascicle length in L0)");
-  if (status == 0 && (cv >= 0) != (ca >= 0)) status = diag_set(&err, t.file, 1, "give both 'v' and 'a', or neither");
-  if (status == 0) status = csv_check_increasing(&t, 0, &err);
-  if (status == 0) status = csv_check_range(&t, cl, 0.5, 1.8, &err);
-  if (status == 0 && cd >= 0) status = csv_check_range(&t, cd, 0.0, 1000.0, &err);
-  if (status == 0 && cs >= 0) status = csv_check_range(&t, cs, 0.0, 1000.0, &err);
-  if (status) {
-    diag_print(&err);
-    csv_free(&t);
-    return EXIT_BAD_INPUT;
-  }
+  out_stage* st = out_stage_new();
   csv_writer w;
-  if (csv_writer_open(&w, out_path, &err)) {
-    diag_print(&err);
+  if (!st || csv_writer_open(&w, st, out_path, &err)) {
+    if (st) diag_print(&err);
+    out_stage_free(st);
     csv_free(&t);
-    return EXIT_BAD_INPUT;
+    return st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
   }
   static const char* const fibre[] = {"bag1", "bag2", "chain"};
   static const char* const base[] = {"t", "l", "v", "a", "ia", "ii"};
@@ -88,13 +81,17 @@ int cmd_spindle(int argc, char** argv) {
   spindle_params p = spindle_params_default();
   spindle_state s;
   spindle_out o;
-  const double t0 = csv_at(&t, 0, 0), t_end = csv_at(&t, t.nrow - 1, 0), hsm = 5e-3;
   spindle_equilibrium(&p, csv_at(&t, 0, cl), cd >= 0 ? csv_at(&t, 0, cd) : 0, cs >= 0 ? csv_at(&t, 0, cs) : 0, &s, &o);
-  long nout = (long)floor((t_end - t0) / out_dt + 1e-9) + 1, kout = 0, kstep = 0;
+  // times are kept relative to t0 (tau), so that a drive in Unix-epoch seconds keeps its
+  // step and row times apart; rows print t0 + tau
+  const double span = t_end - t0;
+  long nout = (long)floor(span / out_dt + 1e-9) + 1, kout = 0, kstep = 0;
   int r = 0, cursor = 0;  // r: the row segment of the step loop; cursor: for interpolation
-  double tt = t0;
+  double tau = 0.0;
+#define SAME(a, b) (fabs((a) - (b)) <= 1e-12 * (1 + fabs(a)))
   for (;;) {
-    if (kout < nout && fabs(tt - (t0 + (double)kout * out_dt)) <= 1e-9 * (1 + fabs(tt))) {
+    if (kout < nout && fabs(tau - (double)kout * out_dt) <= 1e-9 * (1 + tau)) {
+      double tt = t0 + tau;
       double l = lerp_col(&t, cl, tt, &cursor), v, a;
       if (cv >= 0) {
         v = lerp_col(&t, cv, tt, &cursor);
@@ -104,7 +101,7 @@ int cmd_spindle(int argc, char** argv) {
         v = (lp - lm) / (2 * hsm);
         a = (lp - 2 * l + lm) / (hsm * hsm);
       }
-      double row[6] = {tt, l, v, a, o.ia, o.ii};
+      double row[6] = {t0 + (double)kout * out_dt, l, v, a, o.ia, o.ii};
       for (int k = 0; k < 6; k++) csv_value(&w, row[k]);
       for (int f = 0; f < SPINDLE_NFIBRE; f++) {
         double x = s.x[f];
@@ -115,22 +112,29 @@ int cmd_spindle(int argc, char** argv) {
       kout++;
     }
     if (kout >= nout) break;
-    double next_step = t0 + (double)(kstep + 1) * dt, next_out = t0 + (double)kout * out_dt;
-    while (r + 1 < t.nrow && csv_at(&t, r + 1, 0) <= tt + 1e-12) r++;
-    double next_row = r + 1 < t.nrow ? csv_at(&t, r + 1, 0) : t_end;
-    double tn = fmin(fmin(next_step, next_out), next_row);
-    if (tn > tt) {
-      spindle_step(&p, &s, lerp_col(&t, cl, tn, &cursor), lerp_col(&t, cd, tn, &cursor), lerp_col(&t, cs, tn, &cursor), tn - tt, &o);
-      tt = tn;
+    if ((kstep & 4095) == 0 && cli_interrupted()) {
+      status = cli_interrupted_exit("spindle");
+      break;
     }
-    if (fabs(tt - next_step) <= 1e-12 * (1 + fabs(tt)) || tt > next_step) kstep++;
-    if (fabs(tt - next_out) <= 1e-12 * (1 + fabs(tt))) tt = next_out;
+    double next_step = (double)(kstep + 1) * dt, next_out = (double)kout * out_dt;
+    while (r + 1 < t.nrow && csv_at(&t, r + 1, 0) - t0 <= tau + 1e-12) r++;
+    double next_row = r + 1 < t.nrow ? csv_at(&t, r + 1, 0) - t0 : span;
+    double tn = fmin(fmin(next_step, next_out), next_row);
+    if (tn > tau) {
+      spindle_step(&p, &s, lerp_col(&t, cl, t0 + tn, &cursor), lerp_col(&t, cd, t0 + tn, &cursor),
+                   lerp_col(&t, cs, t0 + tn, &cursor), tn - tau, &o);
+      tau = tn;
+    }
+    if (SAME(tau, next_step) || tau > next_step) kstep++;
+    if (SAME(tau, next_out)) tau = next_out;
   }
-  int bad = csv_writer_commit(&w, &err);
-  if (bad) {
+#undef SAME
+  if (status == 0 && (csv_writer_close(&w, out_path ? out_path : "<stdout>", &err) || out_stage_commit(st, &err))) {
     diag_print(&err);
     status = EXIT_RUN_FAILED;
   }
+  if (w.fp) csv_writer_close(&w, "", &err);
+  out_stage_free(st);
   csv_free(&t);
   return status;
 }

@@ -20,10 +20,17 @@ int cli_parse_size(const char* text, int* w, int* h) {
 }
 
 int cli_load_camera(const limb_model* m, const char* name, render_camera* cam) {
-  char rel[512], path[1024];
+  char rel[LIMB_NAME_MAX + 16], path[4200];
   if (!name) name = m->name;
+  if (strlen(name) >= 4096) {
+    fputs("sinew: --camera: the path is too long\n", stderr);
+    return -1;
+  }
   if (strchr(name, '/') || strstr(name, ".cam")) snprintf(path, sizeof path, "%s", name);
-  else {
+  else if (strlen(name) >= LIMB_NAME_MAX) {
+    fputs("sinew: --camera: the preset name is too long\n", stderr);
+    return -1;
+  } else {
     snprintf(rel, sizeof rel, "renders/%s.cam", name);
     cli_find_data(rel, path, sizeof path);
   }
@@ -62,7 +69,7 @@ int cmd_still(int argc, char** argv) {
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     switch (c) {
       case 's':
-        if (nset == 64) return EXIT_BAD_INPUT;
+        if (nset == 64) { fputs("sinew still: at most 64 --set\n", stderr); return EXIT_BAD_INPUT; }
         sets[nset++] = optarg;
         break;
       case 'c': camera = optarg; break;
@@ -111,7 +118,8 @@ int cmd_still(int argc, char** argv) {
   const uint8_t* px = render_frame(r, &sc);
   if (render_write_png(out, px, w, h, &err)) {
     diag_print(&err);
-    status = EXIT_RUN_FAILED;
+    // an output that cannot be created is bad usage, as in every other command
+    status = EXIT_BAD_INPUT;
   }
 done:
   render_free(r);

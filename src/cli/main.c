@@ -1,4 +1,6 @@
 // main.c - the sinew command: dispatch to subcommands.
+#include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,12 +36,77 @@ static const char usage[] =
 int cli_positive(const char* opt, const char* text, double* out) {
   char* end = NULL;
   double x = strtod(text, &end);
-  if (end == text || *end != '\0' || !(x > 0.0) || x > 1e9) {
-    fprintf(stderr, "sinew: %s must be a positive number, got '%s'\n", opt, text);
+  if (end == text || *end != '\0' || !isfinite(x) || !(x > 0.0) || x > 1e9) {
+    fprintf(stderr, "sinew: %s must be a positive number (at most 1e9), got '%s'\n", opt, text);
     return -1;
   }
   *out = x;
   return 0;
+}
+
+int cli_number(const char* opt, const char* text, double lo, double hi, double* out) {
+  char* end = NULL;
+  double x = strtod(text, &end);
+  if (end == text || *end != '\0' || !isfinite(x)) {
+    fprintf(stderr, "sinew: %s must be a finite number, got '%s'\n", opt, text);
+    return -1;
+  }
+  if (!(x >= lo && x <= hi)) {
+    fprintf(stderr, "sinew: %s = %s is outside [%.17g, %.17g]\n", opt, text, lo, hi);
+    return -1;
+  }
+  *out = x;
+  return 0;
+}
+
+int cli_check_steps(const char* cmd, double dt, double out_dt, double span, int any_out_dt, long* nsteps,
+                    long* out_every) {
+  if (!(dt >= CLI_DT_MIN && dt <= CLI_DT_MAX)) {
+    fprintf(stderr, "sinew %s: --dt %.17g s is outside [%g, %g] s\n", cmd, dt, CLI_DT_MIN, CLI_DT_MAX);
+    return -1;
+  }
+  if (!(out_dt >= dt * (1 - 1e-9))) {
+    fprintf(stderr, "sinew %s: --out-dt %.17g s must not be shorter than --dt %.17g s\n", cmd, out_dt, dt);
+    return -1;
+  }
+  double every = out_dt / dt;
+  if (out_every) *out_every = lround(every);
+  if (!any_out_dt && (every > (double)CLI_MAX_STEPS || fabs((double)lround(every) * dt - out_dt) > 1e-9 * out_dt)) {
+    fprintf(stderr, "sinew %s: --out-dt %.17g s must be a whole multiple of --dt %.17g s\n", cmd, out_dt, dt);
+    return -1;
+  }
+  double steps = span / dt;
+  if (!(steps <= (double)CLI_MAX_STEPS)) {
+    fprintf(stderr, "sinew %s: %.17g s at --dt %.17g s is %.3g steps, more than the %ld a run may take\n", cmd, span,
+            dt, steps, CLI_MAX_STEPS);
+    return -1;
+  }
+  if (nsteps) *nsteps = lround(steps);
+  return 0;
+}
+
+// the one piece of process-wide state: what a signal handler may touch
+static volatile sig_atomic_t stop_signal;
+
+static void on_stop_signal(int sig) { stop_signal = sig; }
+
+void cli_signals_install(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocked write returns, and the loop sees the flag
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+int cli_interrupted(void) { return stop_signal; }
+
+int cli_interrupted_exit(const char* cmd) {
+  int sig = stop_signal;
+  fprintf(stderr, "\nsinew %s: stopped by %s; no output written\n", cmd, sig == SIGINT ? "SIGINT" : "SIGTERM");
+  return 128 + sig;
 }
 
 int cli_find_data(const char* rel, char* out, int size) {
@@ -58,6 +125,7 @@ int main(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   const char* cmd = argv[1];
+  cli_signals_install();
   if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
     fputs(usage, stdout);
     return 0;

@@ -35,14 +35,14 @@ int csv_check_increasing(const csv_table* t, int col, diag* err);
 // Fail unless every value of column col is in [lo, hi].
 int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err);
 
-// A result file written to "<path>.tmp" and renamed over path only when complete, so a
-// failed run leaves nothing plausible behind. path NULL or "-" writes to stdout.
+// A result table written through a stage (stage.h), so that it appears complete or not at
+// all: CSV, or an OpenSim storage file (.sto). Values are written with the fewest digits that
+// read back to the same double (at most 17), so nothing is lost in a round trip.
+struct out_stage;
 typedef struct csv_writer {
-  FILE* fp;
-  int to_stdout;
+  FILE* fp;                     // owned by the stage
   int ncol, col;
-  char path[512], tmp[520];
-  int failed;
+  int failed;                   // an allocation failed while writing
   char sep;                     // ',' for CSV, '\t' for OpenSim .sto
   long sto_rows;                // .sto: the nRows of the header; -1 for CSV
   char* header;                 // .sto: the column names, held until the header row ends
@@ -50,16 +50,21 @@ typedef struct csv_writer {
   char sto_name[64];
 } csv_writer;
 
-int csv_writer_open(csv_writer* w, const char* path, diag* err);
+// Stage path ("-" for stdout) in st and write a CSV table to it. 0, or -1 with err.
+int csv_writer_open(csv_writer* w, struct out_stage* st, const char* path, diag* err);
 // An OpenSim storage file (.sto): a header naming `name` and nrows, then tab-separated rows,
-// the first column being time. Same atomic write as CSV.
-int csv_writer_open_sto(csv_writer* w, const char* path, const char* name, long nrows, diag* err);
+// the first column being time.
+int csv_writer_open_sto(csv_writer* w, struct out_stage* st, const char* path, const char* name, long nrows,
+                        diag* err);
 void csv_header(csv_writer* w, const char* name);   // one column name at a time
 void csv_value(csv_writer* w, double x);            // one value at a time
 void csv_end_row(csv_writer* w);
-// Flush, close and rename into place. Return 0, or -1 with err filled (disk full...).
-int csv_writer_commit(csv_writer* w, diag* err);
-// Close and delete the temporary file; safe after commit or on a never-opened writer.
-void csv_writer_abort(csv_writer* w);
+// Release the writer (the stage closes the file at commit). 0, or -1 with err if a write
+// could not be made (the stage then must be aborted).
+int csv_writer_close(csv_writer* w, const char* path, diag* err);
+
+// Print x into buf (at least 32 bytes) with the fewest significant digits (15 to 17) that
+// read back to the same double.
+int csv_format_double(char* buf, size_t size, double x);
 
 #endif  // SINEW_CSV_H_

@@ -35,8 +35,8 @@ static double tick_step(double span, int target) {
   return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * mag;
 }
 
-int plot_write_png(const char* path, int w, int h, int npanel, const plot_series* const* series, const int* nseries,
-                   const char* const* ylabel, const char* xlabel, diag* err) {
+int plot_write_png(FILE* fp, const char* path, int w, int h, int npanel, const plot_series* const* series,
+                   const int* nseries, const char* const* ylabel, const char* xlabel, diag* err) {
   uint8_t* px = malloc((size_t)w * h * 4);
   if (!px) return diag_set(err, path, 0, "out of memory");
   memset(px, 255, (size_t)w * h * 4);
@@ -101,7 +101,7 @@ int plot_write_png(const char* path, int w, int h, int npanel, const plot_series
     }
   }
   render_text(px, w, h, w / 2 - 3 * (int)strlen(xlabel), h - 14, 1, xlabel, ink);
-  int rc = render_write_png(path, px, w, h, err);
+  int rc = render_write_png_fp(fp, path, px, w, h, err);
   free(px);
   return rc;
 }

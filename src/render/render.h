@@ -4,6 +4,7 @@
 #define SINEW_RENDER_H_
 
 #include <stdint.h>
+#include <stdio.h>
 
 #include "diag.h"
 #include "limb.h"
@@ -61,22 +62,29 @@ typedef struct plot_series {
 } plot_series;
 
 // Draw npanel panels stacked top to bottom (series[p] with nseries[p] each, y label ylabel[p])
-// over the time range of the data, with axes and tick labels; write to path (atomic).
-int plot_write_png(const char* path, int w, int h, int npanel, const plot_series* const* series, const int* nseries,
-                   const char* const* ylabel, const char* xlabel, diag* err);
+// over the time range of the data, with axes and tick labels, as PNG into fp (a staged file;
+// name is for messages).
+int plot_write_png(FILE* fp, const char* name, int w, int h, int npanel, const plot_series* const* series,
+                   const int* nseries, const char* const* ylabel, const char* xlabel, diag* err);
 
-// Write RGBA pixels as PNG (zlib level 1, no row filter: the encoder dominates a frame, and
-// level 1 keeps it fast). Written to path.tmp and renamed. Return 0, or -1 with err.
+// Write RGBA pixels as PNG (zlib level 1, SUB filter: the encoder dominates a frame, and
+// level 1 keeps it fast) to path, complete or not at all (stage.h). Return 0, or -1 with err.
 int render_write_png(const char* path, const uint8_t* rgba, int width, int height, diag* err);
+// The same into an open stream (a staged file); name is for messages.
+int render_write_png_fp(FILE* fp, const char* name, const uint8_t* rgba, int width, int height, diag* err);
 
-// A movie: frames piped as raw RGBA into ffmpeg (H.264, yuv420p), written to a temporary
-// name and renamed by render_movie_close when complete.
+// A movie: frames piped as raw RGBA into ffmpeg (H.264, yuv420p, MP4), started with an
+// argument vector (no shell) in its own process group, writing to file_path (a staged
+// temporary: stage.h moves it into place once everything else has succeeded).
 typedef struct render_movie render_movie;
 // Is ffmpeg on the PATH?
 int render_have_ffmpeg(void);
-render_movie* render_movie_open(const char* path, int width, int height, int fps, diag* err);
+render_movie* render_movie_open(const char* file_path, int width, int height, int fps, diag* err);
 int render_movie_frame(render_movie* mv, const uint8_t* rgba, diag* err);
-// Finish (commit != 0: wait for ffmpeg and rename; 0: abandon and delete). Return 0 or -1.
-int render_movie_close(render_movie* mv, int commit, diag* err);
+// Close ffmpeg's input, wait for it, and check both its exit status and the file it wrote
+// (an MP4 with its 'moov' index: ffmpeg can fail writing the trailer). Frees mv. 0 or -1.
+int render_movie_finish(render_movie* mv, diag* err);
+// Stop ffmpeg at once and free mv (the caller removes the file). NULL is a no-op.
+void render_movie_cancel(render_movie* mv);
 
 #endif  // SINEW_RENDER_H_

@@ -1,28 +1,28 @@
-// render_io.c - PNG files (libpng) and movies (an ffmpeg pipe), both written atomically.
+// render_io.c - PNG files (libpng) and movies (ffmpeg, started without a shell).
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fcntl.h>
 #include <png.h>
 #include <signal.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "render.h"
+#include "stage.h"
 
-int render_write_png(const char* path, const uint8_t* rgba, int width, int height, diag* err) {
-  char tmp[1100];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE* fp = fopen(tmp, "wb");
-  if (!fp) return diag_set(err, path, 0, "cannot write: %s", strerror(errno));
+extern char** environ;
+
+int render_write_png_fp(FILE* fp, const char* name, const uint8_t* rgba, int width, int height, diag* err) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
   png_infop info = png ? png_create_info_struct(png) : NULL;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    fclose(fp);
-    remove(tmp);
-    return diag_set(err, path, 0, "PNG encoding failed");
+    return diag_set(err, name, 0, "PNG encoding failed");
   }
   png_init_io(png, fp);
   // the encoder, not the rasteriser, dominates a frame written to disk: zlib level 1 with
@@ -35,17 +35,22 @@ int render_write_png(const char* path, const uint8_t* rgba, int width, int heigh
   for (int y = 0; y < height; y++) png_write_row(png, rgba + (size_t)y * width * 4);
   png_write_end(png, NULL);
   png_destroy_write_struct(&png, &info);
-  if (fclose(fp) != 0 || rename(tmp, path) != 0) {
-    int e = errno;
-    remove(tmp);
-    return diag_set(err, path, 0, "cannot write: %s", strerror(e));
-  }
-  return 0;
+  return ferror(fp) ? diag_set(err, name, 0, "write failed") : 0;
+}
+
+int render_write_png(const char* path, const uint8_t* rgba, int width, int height, diag* err) {
+  out_stage* st = out_stage_new();
+  if (!st) return diag_set(err, path, 0, "out of memory");
+  FILE* fp = out_stage_file(st, path, err);
+  int rc = !fp || render_write_png_fp(fp, path, rgba, width, height, err) || out_stage_commit(st, err) ? -1 : 0;
+  out_stage_free(st);
+  return rc;
 }
 
 struct render_movie {
-  FILE* pipe;
-  char path[1024], tmp[1100];
+  char* path;
+  pid_t pid;
+  int fd;                       // ffmpeg's standard input
   size_t frame_bytes;
 };
 
@@ -53,62 +58,154 @@ int render_have_ffmpeg(void) {
   const char* env = getenv("PATH");
   if (!env) return 0;
   char* paths = strdup(env);
+  if (!paths) return 0;
   int found = 0;
-  for (char* dir = strtok(paths, ":"); dir && !found; dir = strtok(NULL, ":")) {
-    char p[1024];
-    snprintf(p, sizeof p, "%s/ffmpeg", dir);
-    found = access(p, X_OK) == 0;
+  char* save = NULL;
+  for (char* dir = strtok_r(paths, ":", &save); dir && !found; dir = strtok_r(NULL, ":", &save)) {
+    char* p = path_join(dir, "ffmpeg");
+    found = p && access(p, X_OK) == 0;
+    free(p);
   }
   free(paths);
   return found;
 }
 
-render_movie* render_movie_open(const char* path, int width, int height, int fps, diag* err) {
+render_movie* render_movie_open(const char* file_path, int width, int height, int fps, diag* err) {
   if (width % 2 || height % 2) {
-    diag_set(err, path, 0, "H.264 with yuv420p needs even frame sizes, got %dx%d", width, height);
+    diag_set(err, file_path, 0, "H.264 with yuv420p needs even frame sizes, got %dx%d", width, height);
     return NULL;
   }
   render_movie* mv = calloc(1, sizeof *mv);
-  if (!mv) return NULL;
-  snprintf(mv->path, sizeof mv->path, "%s", path);
-  // ffmpeg picks the container from the name, so the temporary name keeps ".mp4"
-  snprintf(mv->tmp, sizeof mv->tmp, "%s.tmp.mp4", path);
+  size_t n = strlen(file_path) + 8;
+  char* target = malloc(n);
+  if (!mv || !target) {
+    free(mv);
+    free(target);
+    diag_set(err, file_path, 0, "out of memory");
+    return NULL;
+  }
+  // "file:" keeps ffmpeg from reading a protocol out of a name with a colon in it
+  snprintf(target, n, "file:%s", file_path);
+  mv->path = strdup(file_path);
   mv->frame_bytes = (size_t)width * (size_t)height * 4;
-  // a write to a pipe whose reader quit must fail, not kill sinew with SIGPIPE
-  signal(SIGPIPE, SIG_IGN);
-  char cmd[2600];
-  snprintf(cmd, sizeof cmd,
-           "ffmpeg -nostdin -loglevel error -y -f rawvideo -pix_fmt rgba -video_size %dx%d -framerate %d -i - "
-           "-c:v libx264 -preset veryfast -crf 20 -pix_fmt yuv420p -movflags +faststart '%s'",
-           width, height, fps, mv->tmp);
-  mv->pipe = popen(cmd, "w");
-  if (!mv->pipe) {
-    diag_set(err, path, 0, "cannot start ffmpeg: %s", strerror(errno));
+  char size[32], rate[16];
+  snprintf(size, sizeof size, "%dx%d", width, height);
+  snprintf(rate, sizeof rate, "%d", fps);
+  // an argument vector, no shell: no character of a path can run anything
+  char* argv[] = {"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
+                  "rgba", "-video_size", size, "-framerate", rate, "-i", "pipe:0", "-c:v", "libx264", "-preset",
+                  "veryfast", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", target,
+                  NULL};
+  int fds[2] = {-1, -1};
+  posix_spawn_file_actions_t fa;
+  posix_spawnattr_t at;
+  int have_fa = 0, have_at = 0, rc = pipe(fds);
+  if (rc == 0) {
+    fcntl(fds[0], F_SETFD, FD_CLOEXEC);
+    fcntl(fds[1], F_SETFD, FD_CLOEXEC);
+    rc = posix_spawn_file_actions_init(&fa);
+    have_fa = rc == 0;
+  } else {
+    rc = errno;
+  }
+  if (rc == 0) rc = posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
+  if (rc == 0) {
+    rc = posix_spawnattr_init(&at);
+    have_at = rc == 0;
+  }
+  if (rc == 0) {
+    // its own process group: a Ctrl-C at the terminal reaches sinew, which stops ffmpeg and
+    // removes the partial movie; default signal dispositions, whatever sinew ignores
+    sigset_t def;
+    sigemptyset(&def);
+    sigaddset(&def, SIGPIPE);
+    sigaddset(&def, SIGINT);
+    sigaddset(&def, SIGTERM);
+    rc = posix_spawnattr_setsigdefault(&at, &def);
+    if (rc == 0) rc = posix_spawnattr_setpgroup(&at, 0);
+    if (rc == 0) rc = posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+  }
+  if (rc == 0) rc = posix_spawnp(&mv->pid, "ffmpeg", &fa, &at, argv, environ);
+  if (have_fa) posix_spawn_file_actions_destroy(&fa);
+  if (have_at) posix_spawnattr_destroy(&at);
+  free(target);
+  if (fds[0] >= 0) close(fds[0]);
+  if (rc != 0) {
+    diag_set(err, file_path, 0, "cannot start ffmpeg: %s", strerror(rc));
+    if (fds[1] >= 0) close(fds[1]);
+    free(mv->path);
     free(mv);
     return NULL;
   }
+  mv->fd = fds[1];
   return mv;
 }
 
 int render_movie_frame(render_movie* mv, const uint8_t* rgba, diag* err) {
-  if (fwrite(rgba, 1, mv->frame_bytes, mv->pipe) != mv->frame_bytes)
-    return diag_set(err, mv->path, 0, "ffmpeg stopped taking frames (see its message above)");
+  size_t done = 0;
+  while (done < mv->frame_bytes) {
+    ssize_t w = write(mv->fd, rgba + done, mv->frame_bytes - done);
+    if (w < 0 && errno == EINTR) return diag_set(err, mv->path, 0, "interrupted");
+    if (w <= 0) return diag_set(err, mv->path, 0, "ffmpeg stopped taking frames (see its message above)");
+    done += (size_t)w;
+  }
   return 0;
 }
 
-int render_movie_close(render_movie* mv, int commit, diag* err) {
-  if (!mv) return 0;
-  int status = pclose(mv->pipe);
-  int ok = commit && status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  int rc = 0;
-  if (ok && rename(mv->tmp, mv->path) != 0) {
-    rc = diag_set(err, mv->path, 0, "cannot rename the movie into place: %s", strerror(errno));
-    ok = 0;
+static int wait_child(pid_t pid, int* status) {
+  for (;;) {
+    if (waitpid(pid, status, 0) == pid) return 0;
+    if (errno != EINTR) return -1;
   }
-  if (!ok) {
-    remove(mv->tmp);
-    if (commit && rc == 0) rc = diag_set(err, mv->path, 0, "ffmpeg failed (exit status %d)", status);
+}
+
+static uint32_t be32(const unsigned char* b) {
+  return (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3];
+}
+
+// Does the file hold an ISO-BMFF 'moov' box among its top-level boxes (the index without
+// which no player opens an MP4)?
+static int mp4_has_moov(const char* path) {
+  FILE* fp = fopen(path, "rb");
+  if (!fp) return 0;
+  int found = 0;
+  unsigned char h[16];
+  long long pos = 0;
+  while (!found && fseeko(fp, (off_t)pos, SEEK_SET) == 0 && fread(h, 1, 8, fp) == 8) {
+    unsigned long long size = be32(h);
+    if (size == 1) {
+      if (fread(h + 8, 1, 8, fp) != 8) break;
+      size = (unsigned long long)be32(h + 8) << 32 | be32(h + 12);
+    }
+    if (!memcmp(h + 4, "moov", 4)) found = 1;
+    if (size < 8) break;  // 0 ("to the end") or malformed
+    pos += (long long)size;
   }
+  fclose(fp);
+  return found;
+}
+
+int render_movie_finish(render_movie* mv, diag* err) {
+  close(mv->fd);
+  int status = 0, rc = 0;
+  if (wait_child(mv->pid, &status) != 0)
+    rc = diag_set(err, mv->path, 0, "lost ffmpeg: %s", strerror(errno));
+  else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    rc = WIFSIGNALED(status) ? diag_set(err, mv->path, 0, "ffmpeg was killed by signal %d", WTERMSIG(status))
+                             : diag_set(err, mv->path, 0, "ffmpeg failed (exit status %d)", WEXITSTATUS(status));
+  else if (!mp4_has_moov(mv->path))
+    rc = diag_set(err, mv->path, 0, "ffmpeg wrote no complete movie (no 'moov' index: a full disk?)");
+  free(mv->path);
   free(mv);
   return rc;
+}
+
+void render_movie_cancel(render_movie* mv) {
+  if (!mv) return;
+  close(mv->fd);
+  kill(mv->pid, SIGKILL);
+  int status;
+  wait_child(mv->pid, &status);
+  free(mv->path);
+  free(mv);
 }

@@ -1,6 +1,7 @@
 // muscle_run.c - drive one musculotendon unit from a table (sinew muscle).
 #include "muscle_run.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -128,11 +129,15 @@ static void write_row(const vm_model* m, int i, const vm_data* d, double t, csv_
   csv_end_row(w);
 }
 
-// event times closer than this are one event (rounding of t0 + k dt against row times)
-static int same_time(double a, double b) { return fabs(a - b) <= 1e-12 * (1.0 + fabs(a) + fabs(b)); }
+// event times closer than this are one event (rounding of t0 + k dt against row times): a
+// relative tolerance on the time since t0, plus a few ulps of t0 itself, so that a drive in
+// Unix-epoch seconds keeps its millisecond steps apart
+static int same_time(double a, double b, double t0) {
+  return fabs(a - b) <= 1e-12 * (1.0 + fabs(a - t0) + fabs(b - t0)) + 8.0 * DBL_EPSILON * fabs(t0);
+}
 
 int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* dr, double dt,
-               double out_dt, csv_writer* w, diag* err, void (*progress)(double)) {
+               double out_dt, csv_writer* w, diag* err, int (*progress)(double)) {
   const csv_table* t = dr->table;
   vm_data* d = vm_data_new(m);
   if (!d) return diag_set(err, "", 0, "out of memory");
@@ -162,7 +167,7 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
   if (!dr->clamped) {
     if (vm_equilibrate(m, d, i)) {
       rc = 1;
-      diag_set(err, t->file, t->line[0], "t=%.6g s: muscle '%s': path length %.6g m has no passive equilibrium", t0, name, d->lmt[i]);
+      diag_set(err, t->file, t->line[0], "t=%.15g s: muscle '%s': path length %.6g m has no passive equilibrium", t0, name, d->lmt[i]);
     }
   } else {
     d->force[i] = m->f0[i] * vm_pe1(&m->passive, d->lce[i] / l0, m->lmax[i], d->vce[i] / l0);
@@ -181,26 +186,29 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
     double len_now = dr->clamped ? d->lce[i] : d->lmt[i];
     double lo = dr->clamped ? 0.5 * l0 : m->lmt_min[i], hi = dr->clamped ? m->l_limit[i] * l0 : m->lmt_max[i];
     if (len_now < lo * (1 - 1e-9) || len_now > hi * (1 + 1e-9)) {
-      diag_set(err, t->file, t->line[r], "t=%.6g s: muscle '%s': %s %.6g m is outside the valid range [%.6g, %.6g] m",
+      diag_set(err, t->file, t->line[r], "t=%.15g s: muscle '%s': %s %.6g m is outside the valid range [%.6g, %.6g] m",
                tt, name, dr->clamped ? "fascicle length lce" : "path length lmt", len_now, lo, hi);
       rc = 1;
       break;
     }
     int bad = tn > tt ? vm_step(m, d, tn - tt) : 0;
     if (bad) {
-      diag_set(err, t->file, t->line[r], "t=%.6g s: muscle '%s': numerical failure, fascicle length %.6g L0, force %.6g N",
+      diag_set(err, t->file, t->line[r], "t=%.15g s: muscle '%s': numerical failure, fascicle length %.6g L0, force %.6g N",
                tn, name, d->lce[i] / l0, d->force[i]);
       rc = 1;
       break;
     }
     tt = tn;
-    if (same_time(tt, next_step) || tt > next_step) {
+    if (same_time(tt, next_step, t0) || tt > next_step) {
       kstep++;
       done_steps++;
-      if (progress && (done_steps & 0xfff) == 0) progress((double)done_steps / (double)total_steps);
+      if (progress && (done_steps & 0xfff) == 0 && progress((double)done_steps / (double)total_steps)) {
+        rc = 2;
+        break;
+      }
     }
-    if (same_time(tt, next_row) || tt > next_row) r++;
-    if (same_time(tt, next_out) || tt > next_out) {
+    if (same_time(tt, next_row, t0) || tt > next_row) r++;
+    if (same_time(tt, next_out, t0) || tt > next_out) {
       write_row(m, i, d, next_out, w, dr->clamped);
       kout++;
     }

@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <ode/ode.h>
+#include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,15 +26,43 @@ struct sim {
   int* stop_armed;              // > 0 while ODE holds the hinge's stops (arm_stops)  (njoint)
   double t, dt;
   long steps;
+  int failed;                   // a step failed: the state is no longer meaningful
   int muscles_off, no_damping, no_afferents, stops_always_armed, bodies_only;
 };
 
-// ODE prints its own messages and aborts on errors; route its text through stderr with our
-// prefix (it still exits after dError, which only a broken contract should trigger)
-static void ode_message(int num, const char* fmt, va_list ap) {
-  fprintf(stderr, "sinew: ODE message %d: ", num);
-  vfprintf(stderr, fmt, ap);
-  fputc('\n', stderr);
+// ODE reports a broken contract through dError (then exit) or dDebug (then abort), with no
+// user pointer, so a handler cannot reach the simulation that called it. While a sim calls
+// into ODE it installs handlers that jump back to that call (ode_guard below): an ODE error
+// becomes a returned error naming the sim, not the end of the process, and the host's own
+// handlers are put back when the call returns. The jump target is per thread, so
+// simulations on different threads do not meet here.
+static _Thread_local sigjmp_buf* ode_jump;
+static _Thread_local char ode_text[240];
+
+static void ode_fatal(int num, const char* fmt, va_list ap) {
+  int n = snprintf(ode_text, sizeof ode_text, "ODE error %d: ", num);
+  if (n > 0 && (size_t)n < sizeof ode_text) vsnprintf(ode_text + n, sizeof ode_text - (size_t)n, fmt, ap);
+  if (ode_jump) siglongjmp(*ode_jump, 1);
+}
+
+typedef struct {
+  dMessageFunction *error, *debug;
+  sigjmp_buf* outer;
+} ode_saved;
+
+static void ode_guard_enter(ode_saved* sv, sigjmp_buf* jb) {
+  sv->error = dGetErrorHandler();
+  sv->debug = dGetDebugHandler();
+  sv->outer = ode_jump;
+  dSetErrorHandler(ode_fatal);
+  dSetDebugHandler(ode_fatal);
+  ode_jump = jb;
+}
+
+static void ode_guard_leave(const ode_saved* sv) {
+  dSetErrorHandler(sv->error);
+  dSetDebugHandler(sv->debug);
+  ode_jump = sv->outer;
 }
 
 static void to_ode_rotation(const double* R, dMatrix3 out) {
@@ -87,17 +116,10 @@ static void read_kin(sim* s) {
   }
 }
 
-sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
-  sim* s = calloc(1, sizeof *s);
-  if (!s) {
-    diag_set(err, m->file, 0, "out of memory");
-    return NULL;
-  }
-  dInitODE2(0);
-  dSetErrorHandler(ode_message);
-  dSetDebugHandler(ode_message);
-  dSetMessageHandler(ode_message);
+// everything of sim_new that calls ODE; -1 with err (the caller frees s)
+static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
   s->m = m;
+  dInitODE2(0);
   s->dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
   s->muscles_off = opt ? opt->muscles_off : 0;
   s->no_damping = opt ? opt->no_damping : 0;
@@ -120,9 +142,7 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !s->stop ||
       !s->stop_armed || !q) {
     free(q);
-    sim_free(s);
-    diag_set(err, m->file, 0, "out of memory");
-    return NULL;
+    return diag_set(err, m->file, 0, "out of memory");
   }
   // build at hinge angle 0 everywhere, so that ODE's hinge angles are the model's phi
   for (int j = 0; j < m->njoint; j++) q[j] = -m->joint_offset[j] / m->joint_sign[j];
@@ -169,16 +189,17 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
   place_bodies(s, s->kin);
   free(q);
   read_kin(s);
+  // the full evaluation (every point, for drawing), then the step's own, whose summation
+  // order every later instant has
   limb_path_eval(m, s->kin, s->path);
+  limb_path_update(m, s->kin, s->path);
   for (int i = 0; i < m->nmuscle; i++) {
     s->vm->drive[i] = VM_DRIVE_EXCITATION;
     s->vm->lmt[i] = s->path->lmt[i];
     s->vm->vmt[i] = 0.0;
     if (vm_equilibrate(m->vm, s->vm, i)) {
-      diag_set(err, m->file, 0, "muscle '%s': path length %.6g m at the initial posture has no passive equilibrium",
-               m->muscle_name[i], s->path->lmt[i]);
-      sim_free(s);
-      return NULL;
+      return diag_set(err, m->file, 0, "muscle '%s': path length %.6g m at the initial posture has no passive equilibrium",
+                      m->muscle_name[i], s->path->lmt[i]);
     }
   }
   if (m->nmuscle > 0) {
@@ -187,6 +208,33 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
       s->aff->gamma_static[i] = m->gamma_static[i];
     }
     vm_afferents_init(s->aff, m->vm, s->vm);
+  }
+  return 0;
+}
+
+// sim_build with ODE's errors coming back as -1
+static int sim_build_guarded(sim* s, const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
+  sigjmp_buf jb;
+  ode_saved sv;
+  ode_guard_enter(&sv, &jb);
+  if (sigsetjmp(jb, 0)) {
+    ode_guard_leave(&sv);
+    return diag_set(err, m->file, 0, "%s", ode_text);
+  }
+  int rc = sim_build(s, m, q0, opt, err);
+  ode_guard_leave(&sv);
+  return rc;
+}
+
+sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
+  sim* s = calloc(1, sizeof *s);
+  if (!s) {
+    diag_set(err, m->file, 0, "out of memory");
+    return NULL;
+  }
+  if (sim_build_guarded(s, m, q0, opt, err)) {
+    sim_free(s);
+    return NULL;
   }
   return s;
 }
@@ -273,10 +321,25 @@ static void arm_stops(sim* s) {
   }
 }
 
+// ODE's step, guarded: an ODE error comes back as -1 with err filled
+static int world_step(sim* s, diag* err) {
+  sigjmp_buf jb;
+  ode_saved sv;
+  ode_guard_enter(&sv, &jb);
+  if (sigsetjmp(jb, 0)) {
+    ode_guard_leave(&sv);
+    return diag_set(err, s->m->file, 0, "t=%.15g s: %s", s->t, ode_text);
+  }
+  dWorldStep(s->world, s->dt);
+  ode_guard_leave(&sv);
+  return 0;
+}
+
 int sim_step(sim* s, diag* err) {
   const limb_model* m = s->m;
-  read_kin(s);
-  if (!s->bodies_only) limb_path_update(m, s->kin, s->path);
+  if (s->failed) return diag_set(err, m->file, 0, "t=%.15g s: the simulation failed earlier; reset it", s->t);
+  // s->kin and s->path hold this instant (t): sim_new leaves them so, and so does the end of
+  // every step, so that what is read after a step (q, lmt, lce, force) is one instant
   if (m->nmuscle > 0 && !s->bodies_only) {
     for (int i = 0; i < m->nmuscle; i++) {
       s->vm->lmt[i] = s->path->lmt[i];
@@ -285,8 +348,9 @@ int sim_step(sim* s, diag* err) {
     int bad = vm_step(m->vm, s->vm, s->dt);
     if (bad) {
       int i = bad - 1;
+      s->failed = 1;
       return diag_set(err, m->file, 0,
-                      "t=%.6g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m, force %.6g N",
+                      "t=%.15g s: muscle '%s': numerical failure or runaway: fascicle %.4g L0, path %.6g m, force %.6g N",
                       s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
     }
     if (!s->no_afferents) vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
@@ -322,16 +386,24 @@ int sim_step(sim* s, diag* err) {
     dBodyAddTorque(s->body[b], L[3], L[4], L[5]);
   }
   if (!s->stops_always_armed) arm_stops(s);
-  dWorldStep(s->world, s->dt);
+  if (world_step(s, err)) {
+    s->failed = 1;
+    return -1;
+  }
   s->t = (double)(++s->steps) * s->dt;
   for (int b = 1; b < m->nbody; b++) {
     const dReal* p = dBodyGetPosition(s->body[b]);
     const dReal* w = dBodyGetAngularVel(s->body[b]);
     double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    if (!isfinite(p[0] + p[1] + p[2]) || !(wn < 1e4))
-      return diag_set(err, m->file, 0, "t=%.6g s: body '%s': state is not finite or runs away (|omega| = %.3g rad/s)", s->t,
-                      m->body_name[b], wn);
+    if (!isfinite(p[0] + p[1] + p[2]) || !(wn < 1e4)) {
+      s->failed = 1;
+      return diag_set(err, m->file, 0, "t=%.15g s: body '%s': state is not finite or runs away (|omega| = %.3g rad/s)",
+                      s->t, m->body_name[b], wn);
+    }
   }
+  // the new instant: bodies, then the paths from them (the next step's muscle input)
+  read_kin(s);
+  if (!s->bodies_only) limb_path_update(m, s->kin, s->path);
   return 0;
 }
 
