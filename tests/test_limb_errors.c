@@ -19,6 +19,26 @@ static void bad_limbs(void** state) {
   bad_limb(TESTS_DATA "/bad_limb_range.xml", 8, "field 'range': lower limit 40 deg is not below upper limit -20 deg");
   bad_limb(TESTS_DATA "/bad_limb_mass0.xml", 10, "field 'mass' must be positive, got 0 kg");
   bad_limb(TESTS_DATA "/bad_limb_massneg.xml", 7, "field 'mass' must be positive, got -1.8 kg");
+  // the hinge angle sign q + offset over q's range, not only q's range (issue 9.5)
+  bad_limb(TESTS_DATA "/bad_limb_offset.xml", 10,
+           "joint 'r_elbow_flex': field 'offset': the hinge angle sign*q + offset spans [-280, -100] deg");
+  // names are identifiers, unique within their kind (issue 9.6)
+  bad_limb(TESTS_DATA "/bad_limb_name.xml", 6, "<body>: attribute 'name' must be a name of 1 to 63 letters");
+  bad_limb(TESTS_DATA "/bad_limb_dupjoint.xml", 10, "joint 'r_shoulder_elev' is defined twice");
+  // fusimotor drives in the spindle's range (issue 9.8)
+  bad_limb(TESTS_DATA "/bad_limb_gamma.xml", 14, "muscle 'flexor': field 'gamma_dynamic' must be in [0, 1000] pps");
+  // inertias a real body has; nothing ODE asserts on (issues 9.8, 9.14)
+  bad_limb(TESTS_DATA "/bad_limb_inertia_tri.xml", 9, "field 'inertia' is not a real body's");
+  bad_limb(TESTS_DATA "/bad_limb_inertia_pd.xml", 9, "field 'inertia' must be positive definite");
+  bad_limb(TESTS_DATA "/bad_limb_inertia_tiny.xml", 9, "field 'inertia' must be positive definite");
+  bad_limb(TESTS_DATA "/bad_limb_gravity.xml", 3, "<limb>: field 'gravity' must be at most 1000 m/s^2");
+  bad_limb(TESTS_DATA "/bad_limb_com.xml", 9, "<body>: field 'com' must lie within +-100 m");
+  bad_limb(TESTS_DATA "/bad_limb_mass_big.xml", 9, "field 'mass' must be in [1e-06, 10000] kg, got 1e+308 kg");
+  bad_limb(TESTS_DATA "/bad_limb_damping.xml", 10, "joint 'r_elbow_flex': field 'damping' must be in [0, 10000]");
+  bad_limb(TESTS_DATA "/bad_limb_axis.xml", 10, "joint 'r_elbow_flex': field 'axis' must be nonzero and finite");
+  // the path itself (issue 9.17)
+  bad_limb(TESTS_DATA "/no_such_limb.xml", 0, "cannot open: No such file or directory");
+  bad_limb(TESTS_DATA, 0, "cannot open: it is a directory");
 }
 
 static void good_limbs(void** state) {

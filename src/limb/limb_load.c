@@ -82,6 +82,85 @@ static int read_vec(const xmlNode* node, const char* attr, int n, int required, 
   return bad ? -1 : 1;
 }
 
+// Ranges checked at load, so that nothing reaches ODE that it would assert on (or that
+// would overflow): every number finite, and
+#define POS_MAX 100.0           // positions, COMs, path points, wrap centres, shape sizes [m]: within +-100
+#define MASS_MIN 1e-6           // body mass [kg]: [1e-6, 1e4]
+#define MASS_MAX 1e4
+#define INERTIA_MIN 1e-12       // principal moments [kg m^2]: [1e-12, 1e8], obeying the triangle
+#define INERTIA_MAX 1e8         //   inequality (a real body's), so positive definite
+#define GRAVITY_MAX 1e3         // |gravity| [m/s^2]: at most 1e3
+#define DAMPING_MAX 1e4         // joint damping [N m s/rad]: [0, 1e4]
+#define RADIUS_MIN 1e-6         // wrap radius [m]: [1e-6, 100]
+#define GAMMA_MAX 1000.0        // gamma_dynamic, gamma_static [pps]: [0, 1000], as the spindle's drive
+#define PHI_MAX 179.0           // the hinge angle phi = sign q + offset over the range of q [deg]: within +-179
+
+static const char* num(double x, char* buf) { return xml_num(x, buf, 32); }
+
+// read_vec of 3 numbers that are a position or size in metres: each within +-POS_MAX
+static int read_pos(const xmlNode* node, const char* attr, int required, double* v, const char* file, diag* err) {
+  int got = read_vec(node, attr, 3, required, v, file, err);
+  if (got <= 0) return got;
+  for (int k = 0; k < 3; k++)
+    if (!(fabs(v[k]) <= POS_MAX))
+      return diag_set(err, file, xml_line(node), "<%s>: field '%s' must lie within +-%g m", (const char*)node->name,
+                      attr, POS_MAX);
+  return 1;
+}
+
+// eigenvalues of the symmetric matrix [[a, d, e], [d, b, f], [e, f, c]], ascending
+// (the trigonometric solution of the characteristic cubic)
+static void eig_sym3(double a, double b, double c, double d, double e, double f, double* w) {
+  double p1 = d * d + e * e + f * f;
+  double q = (a + b + c) / 3.0;
+  if (p1 == 0.0) {
+    w[0] = a, w[1] = b, w[2] = c;
+  } else {
+    double p2 = (a - q) * (a - q) + (b - q) * (b - q) + (c - q) * (c - q) + 2.0 * p1;
+    double p = sqrt(p2 / 6.0);
+    double B[6] = {(a - q) / p, (b - q) / p, (c - q) / p, d / p, e / p, f / p};
+    double detB = B[0] * (B[1] * B[2] - B[5] * B[5]) - B[3] * (B[3] * B[2] - B[5] * B[4]) +
+                  B[4] * (B[3] * B[5] - B[1] * B[4]);
+    double r = fmax(-1.0, fmin(1.0, detB / 2.0));
+    double phi = acos(r) / 3.0;
+    w[2] = q + 2.0 * p * cos(phi);
+    w[0] = q + 2.0 * p * cos(phi + 2.0943951023931954923);
+    w[1] = 3.0 * q - w[0] - w[2];
+  }
+  for (int i = 0; i < 2; i++)  // sort
+    for (int j = 0; j < 2 - i; j++)
+      if (w[j] > w[j + 1]) {
+        double t = w[j];
+        w[j] = w[j + 1];
+        w[j + 1] = t;
+      }
+}
+
+static int check_inertia(const body_spec* b, const double* in, const char* file, diag* err) {
+  for (int k = 0; k < 6; k++)
+    if (!(fabs(in[k]) <= INERTIA_MAX))
+      return diag_set(err, file, b->line, "body '%s': field 'inertia': every entry must be within +-%g kg m^2", b->name,
+                      INERTIA_MAX);
+  double w[3];
+  eig_sym3(in[0], in[1], in[2], in[3], in[4], in[5], w);
+  char x[32], y[32], z[32];
+  snprintf(x, sizeof x, "%.6g", w[0]);
+  snprintf(y, sizeof y, "%.6g", w[1]);
+  snprintf(z, sizeof z, "%.6g", w[2]);
+  if (!(w[0] >= INERTIA_MIN))
+    return diag_set(err, file, b->line,
+                    "body '%s': field 'inertia' must be positive definite with principal moments of at least %g kg m^2; "
+                    "they are %s, %s, %s",
+                    b->name, INERTIA_MIN, x, y, z);
+  // a real body's principal moments obey the triangle inequality: I1 + I2 >= I3
+  if (!(w[0] + w[1] >= w[2] * (1.0 - 1e-9)))
+    return diag_set(err, file, b->line,
+                    "body '%s': field 'inertia' is not a real body's: its principal moments %s, %s, %s break the triangle "
+                    "inequality (the two smaller must add up to at least the largest)",
+                    b->name, x, y, z);
+  return 0;
+}
+
 static int find_body(const limb_spec* s, const char* name) {
   for (int b = 0; b < s->nbody; b++)
     if (!strcmp(s->body[b].name, name)) return b;
@@ -95,21 +174,22 @@ static int read_geom(const xmlNode* g, const char* file, body_spec* b, diag* err
   if (xml_string(g, "type", 1, type, sizeof type, file, err) < 0) return -1;
   if (!strcmp(type, "capsule")) {
     b->shape = LIMB_SHAPE_CAPSULE;
-    if (xml_double(g, "radius", 1, &b->size[0], file, err) < 0 || read_vec(g, "from", 3, 1, b->from, file, err) < 0 ||
-        read_vec(g, "to", 3, 1, b->to, file, err) < 0)
+    if (xml_double(g, "radius", 1, &b->size[0], file, err) < 0 || read_pos(g, "from", 1, b->from, file, err) < 0 ||
+        read_pos(g, "to", 1, b->to, file, err) < 0)
       return -1;
   } else if (!strcmp(type, "box")) {
     b->shape = LIMB_SHAPE_BOX;
-    if (read_vec(g, "size", 3, 1, b->size, file, err) < 0 || read_vec(g, "pos", 3, 0, b->from, file, err) < 0) return -1;
+    if (read_pos(g, "size", 1, b->size, file, err) < 0 || read_pos(g, "pos", 0, b->from, file, err) < 0) return -1;
   } else if (!strcmp(type, "sphere")) {
     b->shape = LIMB_SHAPE_SPHERE;
-    if (xml_double(g, "radius", 1, &b->size[0], file, err) < 0 || read_vec(g, "pos", 3, 0, b->from, file, err) < 0)
+    if (xml_double(g, "radius", 1, &b->size[0], file, err) < 0 || read_pos(g, "pos", 0, b->from, file, err) < 0)
       return -1;
   } else {
     return diag_set(err, file, xml_line(g), "<geom>: type must be capsule, box or sphere, got '%s'", type);
   }
-  if (!(b->size[0] > 0) || (b->shape == LIMB_SHAPE_BOX && !(b->size[1] > 0 && b->size[2] > 0)))
-    return diag_set(err, file, xml_line(g), "<geom>: sizes must be positive");
+  if (!(b->size[0] > 0 && b->size[0] <= POS_MAX) || (b->shape == LIMB_SHAPE_BOX && !(b->size[1] > 0 && b->size[2] > 0)))
+    return diag_set(err, file, xml_line(g), "<geom>: field '%s' must be positive and at most %g m",
+                    b->shape == LIMB_SHAPE_BOX ? "size" : "radius", POS_MAX);
   return 0;
 }
 
@@ -117,7 +197,7 @@ static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, bo
   static const char* const allowed[] = {"name", "type", "axis", "range", "init", "damping", "sign", "offset", NULL};
   if (xml_check_attrs(j, allowed, file, err)) return -1;
   if (b->joint[0]) return diag_set(err, file, xml_line(j), "body '%s' has more than one <joint>", b->name);
-  if (xml_string(j, "name", 1, b->joint, LIMB_NAME_MAX, file, err) < 0) return -1;
+  if (xml_name(j, "name", 1, b->joint, LIMB_NAME_MAX, file, err) < 0) return -1;
   for (int k = 0; k < s->nbody; k++)
     if (&s->body[k] != b && !strcmp(s->body[k].joint, b->joint))
       return diag_set(err, file, xml_line(j), "joint '%s' is defined twice", b->joint);
@@ -128,7 +208,8 @@ static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, bo
   b->sign = 1.0;
   if (read_vec(j, "axis", 3, 1, b->axis, file, err) < 0) return -1;
   double n = sqrt(b->axis[0] * b->axis[0] + b->axis[1] * b->axis[1] + b->axis[2] * b->axis[2]);
-  if (!(n > 1e-9)) return diag_set(err, file, xml_line(j), "joint '%s': axis must not be zero", b->joint);
+  if (!(n > 1e-9 && isfinite(n)))
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'axis' must be nonzero and finite in length", b->joint);
   for (int k = 0; k < 3; k++) b->axis[k] /= n;
   double range[2] = {0, 0};
   if (read_vec(j, "range", 2, 1, range, file, err) < 0) return -1;
@@ -146,11 +227,22 @@ static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, bo
     return diag_set(err, file, xml_line(j), "joint '%s': field 'init' %g deg is outside the range", b->joint, init);
   b->init = init * DEG;
   if (xml_double(j, "damping", 0, &b->damping, file, err) < 0) return -1;
-  if (!(b->damping >= 0)) return diag_set(err, file, xml_line(j), "joint '%s': field 'damping' must be >= 0", b->joint);
+  if (!(b->damping >= 0 && b->damping <= DAMPING_MAX))
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'damping' must be in [0, %g] N m s/rad", b->joint, DAMPING_MAX);
   if (xml_double(j, "sign", 0, &b->sign, file, err) < 0) return -1;
   if (b->sign != 1.0 && b->sign != -1.0) return diag_set(err, file, xml_line(j), "joint '%s': field 'sign' must be 1 or -1", b->joint);
   double off = 0;
   if (xml_double(j, "offset", 0, &off, file, err) < 0) return -1;
+  // ODE's hinge angle (and its stops) is phi = sign q + offset, and lives in (-180, 180]: the
+  // whole phi range must stay inside, as q's must, or the joint passes through its stops
+  double phi_a = b->sign * range[0] + off, phi_b = b->sign * range[1] + off;
+  if (!(fabs(phi_a) <= PHI_MAX && fabs(phi_b) <= PHI_MAX)) {
+    char x[32], y[32];
+    return diag_set(err, file, xml_line(j),
+                    "joint '%s': field 'offset': the hinge angle sign*q + offset spans [%s, %s] deg over the range; it "
+                    "must lie within +-%g deg",
+                    b->joint, num(fmin(phi_a, phi_b), x), num(fmax(phi_a, phi_b), y), PHI_MAX);
+  }
   b->offset = off * DEG;
   return 0;
 }
@@ -163,7 +255,7 @@ static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, i
   memset(ws, 0, sizeof *ws);
   ws->body = body;
   ws->line = xml_line(w);
-  if (xml_string(w, "name", 1, ws->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+  if (xml_name(w, "name", 1, ws->name, LIMB_NAME_MAX, file, err) < 0) return -1;
   for (int k = 0; k < s->nwrap; k++)
     if (!strcmp(s->wrap[k].name, ws->name)) return diag_set(err, file, ws->line, "wrap '%s' is defined twice", ws->name);
   char type[16];
@@ -171,18 +263,20 @@ static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, i
   ws->axis[2] = 1.0;
   if (!strcmp(type, "circle")) {
     // a circle in the plane of a planar model: a cylinder about z
-    if (read_vec(w, "center", 3, 1, ws->center, file, err) < 0) return -1;
+    if (read_pos(w, "center", 1, ws->center, file, err) < 0) return -1;
   } else if (!strcmp(type, "cylinder")) {
-    if (read_vec(w, "center", 3, 1, ws->center, file, err) < 0 || read_vec(w, "axis", 3, 1, ws->axis, file, err) < 0)
+    if (read_pos(w, "center", 1, ws->center, file, err) < 0 || read_vec(w, "axis", 3, 1, ws->axis, file, err) < 0)
       return -1;
   } else {
     return diag_set(err, file, ws->line, "wrap '%s': type must be circle or cylinder, got '%s'", ws->name, type);
   }
   double n = sqrt(ws->axis[0] * ws->axis[0] + ws->axis[1] * ws->axis[1] + ws->axis[2] * ws->axis[2]);
-  if (!(n > 1e-9)) return diag_set(err, file, ws->line, "wrap '%s': axis must not be zero", ws->name);
+  if (!(n > 1e-9 && isfinite(n)))
+    return diag_set(err, file, ws->line, "wrap '%s': field 'axis' must be nonzero and finite in length", ws->name);
   for (int k = 0; k < 3; k++) ws->axis[k] /= n;
   if (xml_double(w, "radius", 1, &ws->radius, file, err) < 0) return -1;
-  if (!(ws->radius > 0)) return diag_set(err, file, ws->line, "wrap '%s': field 'radius' must be positive", ws->name);
+  if (!(ws->radius >= RADIUS_MIN && ws->radius <= POS_MAX))
+    return diag_set(err, file, ws->line, "wrap '%s': field 'radius' must be in [%g, %g] m", ws->name, RADIUS_MIN, POS_MAX);
   s->nwrap++;
   return 0;
 }
@@ -196,15 +290,19 @@ static int read_body(const xmlNode* node, const char* file, limb_spec* s, int pa
   memset(b, 0, sizeof *b);
   b->parent = parent;
   b->line = xml_line(node);
-  if (xml_string(node, "name", 1, b->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+  if (xml_name(node, "name", 1, b->name, LIMB_NAME_MAX, file, err) < 0) return -1;
   if (find_body(s, b->name) >= 0) return diag_set(err, file, b->line, "body '%s' is defined twice", b->name);
   s->nbody++;
-  if (read_vec(node, "pos", 3, 0, b->pos, file, err) < 0) return -1;
+  if (read_pos(node, "pos", 0, b->pos, file, err) < 0) return -1;
   if (parent >= 0) {
     if (xml_double(node, "mass", 1, &b->mass, file, err) < 0) return -1;
+    char x[32];
     if (!(b->mass > 0))
-      return diag_set(err, file, b->line, "body '%s': field 'mass' must be positive, got %g kg", b->name, b->mass);
-    if (read_vec(node, "com", 3, 1, b->com, file, err) < 0) return -1;
+      return diag_set(err, file, b->line, "body '%s': field 'mass' must be positive, got %s kg", b->name, num(b->mass, x));
+    if (!(b->mass >= MASS_MIN && b->mass <= MASS_MAX))
+      return diag_set(err, file, b->line, "body '%s': field 'mass' must be in [%g, %g] kg, got %s kg", b->name, MASS_MIN,
+                      MASS_MAX, num(b->mass, x));
+    if (read_pos(node, "com", 1, b->com, file, err) < 0) return -1;
     double in[6] = {0};
     int got = read_vec(node, "inertia", 6, 0, in, file, err);
     if (got == 0) {
@@ -216,8 +314,7 @@ static int read_body(const xmlNode* node, const char* file, limb_spec* s, int pa
       if (read_vec(node, "inertia", 3, 1, in, file, &tmp) < 0) return -1;
       in[3] = in[4] = in[5] = 0;
     }
-    if (!(in[0] > 0 && in[1] > 0 && in[2] > 0))
-      return diag_set(err, file, b->line, "body '%s': field 'inertia' needs positive principal moments", b->name);
+    if (check_inertia(b, in, file, err)) return -1;
     memcpy(b->inertia, in, sizeof in);
   } else if (xmlHasProp((xmlNode*)node, (const xmlChar*)"mass")) {
     return diag_set(err, file, b->line, "body '%s' is the fixed root: it takes no mass", b->name);
@@ -258,7 +355,7 @@ static int read_path(const xmlNode* path, const char* file, limb_spec* s, muscle
       if (b < 0)
         return diag_set(err, file, xml_line(c), "muscle '%s': <point> field 'body': no body named '%s'", ms->name, bname);
       int k = s->npoint;
-      if (read_vec(c, "pos", 3, 1, s->point_pos[k], file, err) < 0) return -1;
+      if (read_pos(c, "pos", 1, s->point_pos[k], file, err) < 0) return -1;
       s->point_body[k] = b;
       s->point_line[k] = xml_line(c);
       s->point_wrap_surface[k] = -1;
@@ -303,12 +400,14 @@ static int read_muscle(const xmlNode* node, const char* file, limb_spec* s, diag
   char name[MUSCLE_NAME_MAX];
   static const char* const extra[] = {"file", "gamma_dynamic", "gamma_static", NULL};
   if (ref) {
-    char mpath[512];
-    path_beside(file, (const char*)ref, mpath, sizeof mpath);
+    char mpath[SINEW_PATH_MAX];
+    int too_long = path_beside(file, (const char*)ref, mpath, sizeof mpath);
     xmlFree(ref);
+    if (too_long)
+      return diag_set(err, file, ms->line, "<muscle>: field 'file': the path is longer than %d characters", SINEW_PATH_MAX - 1);
     static const char* const allowed[] = {"name", "file", "gamma_dynamic", "gamma_static", NULL};
     if (xml_check_attrs(node, allowed, file, err)) return -1;
-    if (xml_string(node, "name", 1, ms->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+    if (xml_name(node, "name", 1, ms->name, LIMB_NAME_MAX, file, err) < 0) return -1;
     fibre_table own;
     if (muscle_file_load(mpath, &own, &ms->vm, name, err)) return -1;
     // the fibre types of the muscle file, matched by name in the limb's table
@@ -332,6 +431,13 @@ static int read_muscle(const xmlNode* node, const char* file, limb_spec* s, diag
     if (!strcmp(s->muscle[k].name, ms->name)) return diag_set(err, file, ms->line, "muscle '%s' is defined twice", ms->name);
   if (xml_double(node, "gamma_dynamic", 0, &ms->gamma_dynamic, file, err) < 0) return -1;
   if (xml_double(node, "gamma_static", 0, &ms->gamma_static, file, err) < 0) return -1;
+  const double gamma[2] = {ms->gamma_dynamic, ms->gamma_static};
+  for (int k = 0; k < 2; k++)
+    if (!(gamma[k] >= 0 && gamma[k] <= GAMMA_MAX)) {
+      char x[32];
+      return diag_set(err, file, ms->line, "muscle '%s': field '%s' must be in [0, %g] pps, got %s", ms->name,
+                      k ? "gamma_static" : "gamma_dynamic", GAMMA_MAX, num(gamma[k], x));
+    }
   const xmlNode* path = NULL;
   for (const xmlNode* c = node->children; c; c = c->next) {
     if (c->type != XML_ELEMENT_NODE || xml_is(c, "fibers")) continue;
@@ -562,6 +668,10 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
 }
 
 limb_model* limb_load(const char* path, diag* err) {
+  if (strlen(path) >= sizeof ((limb_model*)0)->file) {
+    diag_set(err, path, 0, "the path is longer than %d characters", (int)sizeof ((limb_model*)0)->file - 1);
+    return NULL;
+  }
   xmlDoc* doc = xml_read(path, err);
   if (!doc) return NULL;
   limb_spec* s = calloc(1, sizeof *s);
@@ -579,7 +689,7 @@ limb_model* limb_load(const char* path, diag* err) {
   }
   static const char* const allowed[] = {"name", "planar", "gravity", "fiber_types", NULL};
   if ((rc = xml_check_attrs(root, allowed, path, err))) goto done;
-  if (xml_string(root, "name", 1, s->name, LIMB_NAME_MAX, path, err) < 0) { rc = -1; goto done; }
+  if (xml_name(root, "name", 1, s->name, LIMB_NAME_MAX, path, err) < 0) { rc = -1; goto done; }
   char planar[8] = "false";
   if (xml_string(root, "planar", 0, planar, sizeof planar, path, err) < 0) { rc = -1; goto done; }
   if (strcmp(planar, "true") && strcmp(planar, "false")) {
@@ -589,9 +699,17 @@ limb_model* limb_load(const char* path, diag* err) {
   s->planar = !strcmp(planar, "true");
   s->gravity[1] = -9.8066;
   if (read_vec(root, "gravity", 3, 0, s->gravity, path, err) < 0) { rc = -1; goto done; }
-  char rel[256] = "../muscles/fiber_types.xml", tpath[512];
+  if (!(hypot(hypot(s->gravity[0], s->gravity[1]), s->gravity[2]) <= GRAVITY_MAX)) {
+    rc = diag_set(err, path, xml_line(root), "<limb>: field 'gravity' must be at most %g m/s^2 in magnitude", GRAVITY_MAX);
+    goto done;
+  }
+  char rel[SINEW_PATH_MAX] = "../muscles/fiber_types.xml", tpath[SINEW_PATH_MAX];
   if (xml_string(root, "fiber_types", 0, rel, sizeof rel, path, err) < 0) { rc = -1; goto done; }
-  path_beside(path, rel, tpath, sizeof tpath);
+  if (path_beside(path, rel, tpath, sizeof tpath)) {
+    rc = diag_set(err, path, xml_line(root), "<limb>: field 'fiber_types': the path is longer than %d characters",
+                  SINEW_PATH_MAX - 1);
+    goto done;
+  }
   if ((rc = fibre_table_load(tpath, &s->fibres, err))) goto done;
   int nroot = 0;
   for (xmlNode* c = root->children; c && rc == 0; c = c->next) {

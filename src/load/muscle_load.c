@@ -15,17 +15,42 @@
 #define PASSIVE_FIELDS(X) X(c1) X(k1) X(lr1) X(eta) X(c2) X(k2) X(lr2) X(ct) X(kt) X(lrt)
 #define NAME_OF(f) #f,
 
-void path_beside(const char* base, const char* rel, char* out, int size) {
-  if (rel[0] == '/') {
-    snprintf(out, (size_t)size, "%s", rel);
-    return;
-  }
+int path_beside(const char* base, const char* rel, char* out, int size) {
   const char* slash = strrchr(base, '/');
-  if (!slash) {
-    snprintf(out, (size_t)size, "%s", rel);
-    return;
+  int n;
+  if (rel[0] == '/' || !slash) n = snprintf(out, (size_t)size, "%s", rel);
+  else n = snprintf(out, (size_t)size, "%.*s/%s", (int)(slash - base), base, rel);
+  return n >= 0 && n < size ? 0 : -1;
+}
+
+// Physically sensible ranges of the <passive> coefficients (virtual-muscle.md §4, §8: the
+// shipped values c1 23, k1 0.046, lr1 1.17, eta 0.01, c2 -0.02, k2 -21, lr2 0.70, ct 27.8,
+// kt 0.0047, lrt 0.964), generous but finite, so that no value freezes the fascicle or
+// overflows the curves. The units are F0, L0 and L0T: lr* are lengths in L0 (L0T for lrt).
+static const struct { const char* field; double lo, hi; } passive_range[] = {
+    {"c1", 1e-3, 1000}, {"k1", 1e-3, 1},   {"lr1", 0.5, 3},    {"eta", 0, 1},      {"c2", -10, 0},
+    {"k2", -100, 0},    {"lr2", 0.1, 1.5}, {"ct", 1e-3, 1000}, {"kt", 1e-4, 0.1},  {"lrt", 0.5, 1.5},
+};
+
+static int check_passive(const vm_passive* p, const char* file, int line, diag* err) {
+  const double v[] = {p->c1, p->k1, p->lr1, p->eta, p->c2, p->k2, p->lr2, p->ct, p->kt, p->lrt};
+  for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
+    if (!(v[k] >= passive_range[k].lo && v[k] <= passive_range[k].hi)) {
+      char a[32], b[32], c[32];
+      return diag_set(err, file, line, "<passive>: field '%s' must be in [%s, %s], got %s", passive_range[k].field,
+                      xml_num(passive_range[k].lo, a, 32), xml_num(passive_range[k].hi, b, 32), xml_num(v[k], c, 32));
+    }
+  // the tendon must carry PE1(L_max) at a sane strain: L_T* of VMref §4 within [0.5, 1.5] L0T
+  double pe1 = p->c1 * p->k1 * log1p(exp((1.0 - p->lr1) / p->k1));
+  double lt_star = p->kt * log(expm1(pe1 / (p->ct * p->kt))) + p->lrt;
+  if (!(lt_star >= 0.5 && lt_star <= 1.5)) {
+    char a[32];
+    return diag_set(err, file, line,
+                    "<passive>: fields 'c1', 'k1', 'lr1' against 'ct', 'kt', 'lrt': the tendon carries the passive "
+                    "force at L_max at a length of %s L0T; it must be in [0.5, 1.5]",
+                    xml_num(lt_star, a, 32));
   }
-  snprintf(out, (size_t)size, "%.*s/%s", (int)(slash - base), base, rel);
+  return 0;
 }
 
 int fibre_table_find(const fibre_table* table, const char* name) {
@@ -38,7 +63,7 @@ static int read_type(const xmlNode* node, const char* file, vm_fibre_type* t, di
   static const char* const allowed[] = {"name", "rank", FIBRE_FIELDS(NAME_OF) NULL};
   if (xml_check_attrs(node, allowed, file, err)) return -1;
   *t = (vm_fibre_type){.as1 = 1.0, .as2 = 1.0, .ts = 0.043, .cy = 0.0, .vy = 0.1, .ty = 0.2};
-  if (xml_string(node, "name", 1, t->name, VM_NAME_MAX, file, err) < 0) return -1;
+  if (xml_name(node, "name", 1, t->name, VM_NAME_MAX, file, err) < 0) return -1;
   if (xml_int(node, "rank", 1, &t->rank, file, err) < 0) return -1;
   // optional: yield (cy, vy, ty) and sag (as1, as2, ts); the rest are required
 #define READ(f)                                                                                 \
@@ -51,17 +76,19 @@ static int read_type(const xmlNode* node, const char* file, vm_fibre_type* t, di
 #undef READ
   vm_error ve;
   if (vm_fibre_type_check(t, &ve))
-    return diag_set(err, file, xml_line(node), "fibre type '%s': %s", t->name, ve.msg);
+    return diag_set(err, file, xml_line(node), "fibre type '%s': field '%s': %s", t->name, ve.field, ve.msg);
   return 0;
 }
 
 int fibre_table_load(const char* path, fibre_table* table, diag* err) {
   memset(table, 0, sizeof *table);
+  if (strlen(path) >= sizeof table->file)
+    return diag_set(err, path, 0, "the path is longer than %d characters", (int)sizeof table->file - 1);
   snprintf(table->file, sizeof table->file, "%s", path);
   table->passive = vm_passive_default();
   xmlDoc* doc = xml_read(path, err);
   if (!doc) return -1;
-  int rc = 0;
+  int rc = 0, passive_line = 0;
   xmlNode* root = xmlDocGetRootElement(doc);
   if (!xml_is(root, "fiber_types")) {
     rc = diag_set(err, path, xml_line(root), "the root element must be <fiber_types>, got <%s>", (const char*)root->name);
@@ -71,10 +98,16 @@ int fibre_table_load(const char* path, fibre_table* table, diag* err) {
     if (n->type != XML_ELEMENT_NODE) continue;
     if (xml_is(n, "passive")) {
       static const char* const allowed[] = {PASSIVE_FIELDS(NAME_OF) NULL};
+      if (passive_line) {
+        rc = diag_set(err, path, xml_line(n), "a second <passive> element (the first is on line %d)", passive_line);
+        break;
+      }
+      passive_line = xml_line(n);
       if ((rc = xml_check_attrs(n, allowed, path, err))) break;
 #define READ(f) if (rc == 0 && xml_double(n, #f, 0, &table->passive.f, path, err) < 0) rc = -1;
       PASSIVE_FIELDS(READ)
 #undef READ
+      if (rc == 0) rc = check_passive(&table->passive, path, passive_line, err);
     } else if (xml_is(n, "fiber_type")) {
       if (table->ntype == FIBRE_TABLE_MAX) {
         rc = diag_set(err, path, xml_line(n), "more than %d fibre types", FIBRE_TABLE_MAX);
@@ -92,6 +125,7 @@ int fibre_table_load(const char* path, fibre_table* table, diag* err) {
     }
   }
   if (rc == 0 && table->ntype == 0) rc = diag_set(err, path, xml_line(root), "no <fiber_type> elements");
+  if (rc == 0 && !passive_line) rc = check_passive(&table->passive, path, xml_line(root), err);
 done:
   xmlFreeDoc(doc);
   return rc;
@@ -117,7 +151,7 @@ int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_tabl
   if (xml_check_attrs(node, allowed, file, err)) return -1;
   memset(spec, 0, sizeof *spec);
   spec->ur = 0.8;
-  if (xml_string(node, "name", 1, name, MUSCLE_NAME_MAX, file, err) < 0) return -1;
+  if (xml_name(node, "name", 1, name, MUSCLE_NAME_MAX, file, err) < 0) return -1;
   if (xml_double(node, "mass", 1, &spec->mass, file, err) < 0) return -1;
   if (xml_double(node, "l0", 1, &spec->l0, file, err) < 0) return -1;
   if (xml_double(node, "l0t", 1, &spec->l0t, file, err) < 0) return -1;
@@ -151,7 +185,12 @@ int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_tabl
                       name, tname, table->file);
     if (xml_double(c, "fraction", 1, &g->fraction, file, err) < 0) return -1;
     g->threshold = -1.0;
-    if (xml_int(c, "units", 0, &g->units, file, err) < 0) return -1;
+    int units_given = xml_int(c, "units", 0, &g->units, file, err);
+    if (units_given < 0) return -1;
+    // 0 means "the default" to the core; in a file, a count is a count
+    if (units_given && !(g->units >= 1 && g->units <= VM_MAX_UNITS))
+      return diag_set(err, file, xml_line(c), "muscle '%s': <fibers> field 'units' must be in [1, %d], got %d", name,
+                      VM_MAX_UNITS, g->units);
     if (xml_double(c, "threshold", 0, &g->threshold, file, err) < 0) return -1;
     if (g->threshold < 0.0 && xmlHasProp((xmlNode*)c, (const xmlChar*)"threshold"))
       return diag_set(err, file, xml_line(c), "muscle '%s': <fibers> field 'threshold' must be in [0, 1)", name);
@@ -179,12 +218,16 @@ int muscle_file_load(const char* path, fibre_table* table, vm_muscle_spec* spec,
     rc = diag_set(err, path, xml_line(root), "the root element must be <muscle>, got <%s>", (const char*)root->name);
     goto done;
   }
-  char rel[256] = "fiber_types.xml", tpath[512];
+  char rel[SINEW_PATH_MAX] = "fiber_types.xml", tpath[SINEW_PATH_MAX];
   if (xml_string(root, "fiber_types", 0, rel, sizeof rel, path, err) < 0) {
     rc = -1;
     goto done;
   }
-  path_beside(path, rel, tpath, sizeof tpath);
+  if (path_beside(path, rel, tpath, sizeof tpath)) {
+    rc = diag_set(err, path, xml_line(root), "<muscle>: field 'fiber_types': the path is longer than %d characters",
+                  SINEW_PATH_MAX - 1);
+    goto done;
+  }
   if ((rc = fibre_table_load(tpath, table, err))) goto done;
   rc = muscle_spec_from_xml(root, path, table, NULL, spec, name, err);
 done:

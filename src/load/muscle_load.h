@@ -9,12 +9,15 @@
 
 #define FIBRE_TABLE_MAX 16      // fibre types in one table
 #define MUSCLE_NAME_MAX 64
+#ifndef SINEW_PATH_MAX
+#define SINEW_PATH_MAX 4096     // longest path of a file named by another (NUL included)
+#endif
 
 typedef struct fibre_table {
   int ntype;
   vm_fibre_type type[FIBRE_TABLE_MAX];
   vm_passive passive;
-  char file[256];               // where it came from
+  char file[SINEW_PATH_MAX];    // where it came from
 } fibre_table;
 
 // Load muscles/fiber_types.xml (or another table). Return 0, or -1 with err filled.
@@ -40,7 +43,7 @@ int muscle_spec_from_xml(const xmlNode* node, const char* file, const fibre_tabl
 // fiber_types (relative to the muscle file), else fiber_types.xml beside it.
 int muscle_file_load(const char* path, fibre_table* table, vm_muscle_spec* spec, char* name, diag* err);
 
-// Resolve rel against the directory of base into out.
-void path_beside(const char* base, const char* rel, char* out, int size);
+// Resolve rel against the directory of base into out. Return 0, or -1 if it does not fit.
+int path_beside(const char* base, const char* rel, char* out, int size);
 
 #endif  // SINEW_MUSCLE_LOAD_H_

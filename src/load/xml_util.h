@@ -22,6 +22,15 @@ int xml_int(const xmlNode* node, const char* name, int required, int* out, const
 int xml_string(const xmlNode* node, const char* name, int required, char* out, int size,
                const char* file, diag* err);
 
+// Names (of muscles, joints, bodies, wraps, fibre types, limbs) become CSV column names and
+// command-line keys, so they are identifiers: [A-Za-z_][A-Za-z0-9_]*, 1 to size - 1 characters.
+// xml_name reads one like xml_string and fails with the field's line otherwise.
+int xml_name_ok(const char* s);
+int xml_name(const xmlNode* node, const char* name, int required, char* out, int size, const char* file, diag* err);
+
+// x with the fewest digits (6 to 17) that read back as x, for messages; returns buf.
+const char* xml_num(double x, char* buf, int size);
+
 // Is node an element named name?
 int xml_is(const xmlNode* node, const char* name);
 

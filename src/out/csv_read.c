@@ -1,8 +1,11 @@
 // csv_read.c - numeric CSV tables with file:line:column errors.
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 #include "csv.h"
 
@@ -32,40 +35,103 @@ void csv_free(csv_table* t) {
   memset(t, 0, sizeof *t);
 }
 
+// Limits on what a table may hold, so that a damaged or hostile file is refused with a
+// message instead of taking the machine's memory: columns, characters in one line, values.
+#define CSV_MAX_COLS 10000
+#define CSV_MAX_LINE (4L << 20)
+#define CSV_MAX_VALUES (50L * 1000 * 1000)
+
+// the shortest %g that reads back as x, for messages (1.0000001 must not print as 1)
+static const char* num(double x, char* buf) {
+  for (int digits = 6; digits <= 17; digits++) {
+    snprintf(buf, 32, "%.*g", digits, x);
+    if (!isfinite(x) || strtod(buf, NULL) == x) break;
+  }
+  return buf;
+}
+
+static int by_name(const void* a, const void* b, void* names) {
+  char (*n)[CSV_NAME_MAX] = names;
+  return strcmp(n[*(const int*)a], n[*(const int*)b]);
+}
+
+// merge sort of column indices by name (qsort has no context argument in C11)
+static void sort_idx(int* idx, int* tmp, int n, void* names) {
+  if (n < 2) return;
+  int h = n / 2;
+  sort_idx(idx, tmp, h, names);
+  sort_idx(idx + h, tmp, n - h, names);
+  int i = 0, j = h, k = 0;
+  while (i < h && j < n) tmp[k++] = by_name(&idx[i], &idx[j], names) <= 0 ? idx[i++] : idx[j++];
+  while (i < h) tmp[k++] = idx[i++];
+  while (j < n) tmp[k++] = idx[j++];
+  memcpy(idx, tmp, sizeof *idx * (size_t)n);
+}
+
+// the header row: names, none empty, none too long, no two alike (O(n log n))
+static int read_header(char* s, csv_table* t, const char* path, int lineno, diag* err) {
+  int n = 1;
+  for (char* c = s; *c; c++) n += *c == ',';
+  if (n > CSV_MAX_COLS) return diag_set(err, path, lineno, "the header has %d columns; at most %d are allowed", n, CSV_MAX_COLS);
+  t->name = calloc((size_t)n, sizeof *t->name);
+  if (!t->name) return diag_set(err, path, lineno, "out of memory");
+  char* f = s;
+  for (int k = 0; k < n; k++) {
+    char* comma = strchr(f, ',');
+    if (comma) *comma = '\0';
+    char* name = trim(f);
+    if (!*name) return diag_set(err, path, lineno, "column %d of the header has no name", k + 1);
+    if (strlen(name) >= CSV_NAME_MAX)
+      return diag_set(err, path, lineno, "column %d: name '%.20s...' is longer than %d characters", k + 1, name, CSV_NAME_MAX - 1);
+    strcpy(t->name[k], name);
+    f = comma ? comma + 1 : f + strlen(f);
+  }
+  int* idx = malloc(sizeof *idx * 2 * (size_t)n);
+  if (!idx) return diag_set(err, path, lineno, "out of memory");
+  for (int k = 0; k < n; k++) idx[k] = k;
+  sort_idx(idx, idx + n, n, t->name);
+  int dup = -1;
+  for (int k = 1; k < n; k++)
+    if (!strcmp(t->name[idx[k]], t->name[idx[k - 1]]) && (dup < 0 || idx[k] < dup))
+      dup = idx[k] > idx[k - 1] ? idx[k] : idx[k - 1];
+  free(idx);
+  if (dup >= 0) return diag_set(err, path, lineno, "duplicate column '%s'", t->name[dup]);
+  t->ncol = n;
+  return 0;
+}
+
 int csv_load(const char* path, csv_table* t, diag* err) {
   memset(t, 0, sizeof *t);
+  if (strlen(path) >= sizeof t->file)
+    return diag_set(err, path, 0, "the path is longer than %d characters", (int)sizeof t->file - 1);
   snprintf(t->file, sizeof t->file, "%s", path);
   FILE* fp = fopen(path, "r");
   if (!fp) return diag_set(err, path, 0, "cannot open: %s", strerror(errno));
+  struct stat st;
+  if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+    fclose(fp);
+    return diag_set(err, path, 0, "cannot open: it is a directory");
+  }
   char* buf = NULL;
   size_t bufcap = 0, valcap = 0, linecap = 0;
   int lineno = 0, rc = 0;
-  while (getline(&buf, &bufcap, fp) > 0) {
+  ssize_t len;
+  while ((len = getline(&buf, &bufcap, fp)) > 0) {
     lineno++;
-    char* s = trim(buf);
+    if (len > CSV_MAX_LINE) { rc = diag_set(err, path, lineno, "line longer than %ld characters", CSV_MAX_LINE); break; }
+    if ((size_t)len != strlen(buf)) { rc = diag_set(err, path, lineno, "a NUL byte in the line"); break; }
+    char* s = buf;
+    // a UTF-8 byte-order mark (spreadsheet exports) is not part of the first name
+    if (lineno == 1 && !memcmp(s, "\xEF\xBB\xBF", 3)) s += 3;
+    s = trim(s);
     if (*s == '\0' || *s == '#') continue;
     if (t->ncol == 0) {
-      // header: count fields, then copy names
-      int n = 1;
-      for (char* c = s; *c; c++) n += *c == ',';
-      t->name = calloc((size_t)n, sizeof *t->name);
-      if (!t->name) { rc = diag_set(err, path, lineno, "out of memory"); break; }
-      char* f = s;
-      for (int k = 0; k < n; k++) {
-        char* comma = strchr(f, ',');
-        if (comma) *comma = '\0';
-        char* name = trim(f);
-        if (!*name) { rc = diag_set(err, path, lineno, "column %d of the header has no name", k + 1); break; }
-        if (strlen(name) >= CSV_NAME_MAX) { rc = diag_set(err, path, lineno, "column name '%.20s...' is too long", name); break; }
-        for (int j = 0; j < k; j++)
-          if (!strcmp(t->name[j], name)) { rc = diag_set(err, path, lineno, "duplicate column '%s'", name); break; }
-        if (rc) break;
-        strcpy(t->name[k], name);
-        f = comma ? comma + 1 : f + strlen(f);
-      }
-      if (rc) break;
-      t->ncol = n;
+      if ((rc = read_header(s, t, path, lineno, err))) break;
       continue;
+    }
+    if ((long)(t->nrow + 1) * t->ncol > CSV_MAX_VALUES) {
+      rc = diag_set(err, path, lineno, "more than %ld values in the table", CSV_MAX_VALUES);
+      break;
     }
     if (grow((void**)&t->value, &valcap, (size_t)(t->nrow + 1) * (size_t)t->ncol, sizeof(double)) ||
         grow((void**)&t->line, &linecap, (size_t)t->nrow + 1, sizeof(int))) {
@@ -84,7 +150,8 @@ int csv_load(const char* path, csv_table* t, diag* err) {
       double x = strtod(field, &end);
       // an underflow (ERANGE with a tiny result) is a number; an overflow is not finite
       if (!*field || *end != '\0' || !isfinite(x)) {
-        rc = diag_set(err, path, lineno, "column '%s': '%s' is not a finite number", t->name[k], field);
+        rc = diag_set(err, path, lineno, "column '%s': '%.40s%s' is not a finite number", t->name[k], field,
+                      strlen(field) > 40 ? "..." : "");
         break;
       }
       row[k] = x;
@@ -96,6 +163,7 @@ int csv_load(const char* path, csv_table* t, diag* err) {
     if (k < t->ncol) { rc = diag_set(err, path, lineno, "%d fields, the header has %d columns", k, t->ncol); break; }
     t->line[t->nrow++] = lineno;
   }
+  if (rc == 0 && ferror(fp)) rc = diag_set(err, path, lineno, "read error: %s", strerror(errno));
   free(buf);
   fclose(fp);
   if (rc == 0 && t->ncol == 0) rc = diag_set(err, path, 0, "the file is empty: it needs a header row");
@@ -128,16 +196,22 @@ double csv_interp(const csv_table* t, int ct, int c, double tt, int* row, double
 int csv_check_increasing(const csv_table* t, int col, diag* err) {
   for (int r = 1; r < t->nrow; r++)
     if (!(csv_at(t, r, col) > csv_at(t, r - 1, col)))
-      return diag_set(err, t->file, t->line[r], "column '%s': %g does not increase on the previous row's %g",
-                      t->name[col], csv_at(t, r, col), csv_at(t, r - 1, col));
+    {
+      char a[32], b[32];
+      return diag_set(err, t->file, t->line[r], "column '%s': %s does not increase on the previous row's %s",
+                      t->name[col], num(csv_at(t, r, col), a), num(csv_at(t, r - 1, col), b));
+    }
   return 0;
 }
 
 int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err) {
   for (int r = 0; r < t->nrow; r++) {
     double x = csv_at(t, r, col);
-    if (!(x >= lo && x <= hi))
-      return diag_set(err, t->file, t->line[r], "column '%s': %g is outside [%g, %g]", t->name[col], x, lo, hi);
+    if (!(x >= lo && x <= hi)) {
+      char a[32], b[32], c[32];
+      return diag_set(err, t->file, t->line[r], "column '%s': %s is outside [%s, %s]", t->name[col], num(x, a),
+                      num(lo, b), num(hi, c));
+    }
   }
   return 0;
 }

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define PI 3.14159265358979323846
 #define SLICES 18                // around a cylinder or sphere
@@ -40,43 +41,99 @@ struct render {
 // ---------------------------------------------------------------------------
 // camera files
 
+// the numbers after "key =": exactly n finite ones, within +-1e6, and nothing else
+static int camera_numbers(const char* s, int n, double* v) {
+  for (int k = 0; k < n; k++) {
+    char* end;
+    v[k] = strtod(s, &end);
+    if (end == s || !isfinite(v[k]) || fabs(v[k]) > 1e6) return -1;
+    s = end;
+  }
+  while (isspace((unsigned char)*s)) s++;
+  return *s ? -1 : 0;
+}
+
+// A preset is small: lines longer than this are an error, not split (a fixed buffer would
+// split them silently).
+#define CAMERA_LINE_MAX 1024
+
 int render_camera_load(const char* path, render_camera* cam, diag* err) {
   memset(cam, 0, sizeof *cam);
   cam->up[1] = 1.0;
   cam->fov_deg = 40.0;
   FILE* fp = fopen(path, "r");
   if (!fp) return diag_set(err, path, 0, "cannot open the camera preset: %s", strerror(errno));
-  char line[256];
-  int lineno = 0, have_eye = 0, have_target = 0, rc = 0;
-  while (fgets(line, sizeof line, fp)) {
+  struct stat st;
+  if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+    fclose(fp);
+    return diag_set(err, path, 0, "cannot open the camera preset: it is a directory");
+  }
+  static const char* const keys[] = {"eye", "target", "up", "fov", "ortho"};
+  char* line = NULL;
+  size_t cap = 0;
+  ssize_t len;
+  int lineno = 0, seen[5] = {0}, rc = 0;
+  while (rc == 0 && (len = getline(&line, &cap, fp)) >= 0) {
     lineno++;
+    if (len > CAMERA_LINE_MAX) {
+      rc = diag_set(err, path, lineno, "line longer than %d characters", CAMERA_LINE_MAX);
+      break;
+    }
+    if ((size_t)len != strlen(line)) {
+      rc = diag_set(err, path, lineno, "a NUL byte in the line");
+      break;
+    }
     char* s = line;
     while (isspace((unsigned char)*s)) s++;
     if (*s == '#' || *s == '\0') continue;
-    char key[32];
+    char* k = s;
+    while (*s >= 'a' && *s <= 'z') s++;
+    int nk = (int)(s - k), key = -1;
+    for (int i = 0; i < 5; i++)
+      if ((int)strlen(keys[i]) == nk && !strncmp(k, keys[i], (size_t)nk)) key = i;
+    while (*s == ' ' || *s == '\t') s++;
+    if (key < 0 || *s != '=') {
+      char* e = k;
+      while (*e && !isspace((unsigned char)*e) && *e != '=') e++;
+      rc = diag_set(err, path, lineno, "unknown camera key '%.*s' (eye, target, up, fov, ortho)",
+                    (int)(e - k > 40 ? 40 : e - k), k);
+      break;
+    }
+    if (seen[key]) {
+      rc = diag_set(err, path, lineno, "field '%s' is given twice", keys[key]);
+      break;
+    }
+    seen[key] = 1;
+    int want = key < 3 ? 3 : 1;
     double v[3];
-    int n = sscanf(s, "%31[a-z_] = %lf %lf %lf", key, &v[0], &v[1], &v[2]);
-    int want = (!strcmp(key, "eye") || !strcmp(key, "target") || !strcmp(key, "up")) ? 4 : 2;
-    if (n < 1 || (strcmp(key, "eye") && strcmp(key, "target") && strcmp(key, "up") && strcmp(key, "fov") &&
-                  strcmp(key, "ortho"))) {
-      rc = diag_set(err, path, lineno, "unknown camera key '%s' (eye, target, up, fov, ortho)", n >= 1 ? key : s);
+    if (camera_numbers(s + 1, want, v)) {
+      rc = diag_set(err, path, lineno, "field '%s' takes %d finite number%s within +-1e6", keys[key], want,
+                    want > 1 ? "s" : "");
       break;
     }
-    if (n != want) {
-      rc = diag_set(err, path, lineno, "field '%s' takes %d number%s", key, want - 1, want > 2 ? "s" : "");
-      break;
-    }
-    if (!strcmp(key, "eye")) { memcpy(cam->eye, v, sizeof v); have_eye = 1; }
-    else if (!strcmp(key, "target")) { memcpy(cam->target, v, sizeof v); have_target = 1; }
-    else if (!strcmp(key, "up")) memcpy(cam->up, v, sizeof v);
-    else if (!strcmp(key, "fov")) cam->fov_deg = v[0];
+    if (key == 0) memcpy(cam->eye, v, sizeof v);
+    else if (key == 1) memcpy(cam->target, v, sizeof v);
+    else if (key == 2) memcpy(cam->up, v, sizeof v);
+    else if (key == 3) cam->fov_deg = v[0];
     else cam->ortho = v[0];
   }
+  free(line);
   fclose(fp);
   if (rc) return rc;
-  if (!have_eye || !have_target) return diag_set(err, path, lineno, "a camera needs eye and target");
-  if (!(cam->fov_deg > 1 && cam->fov_deg < 170) || cam->ortho < 0)
-    return diag_set(err, path, lineno, "fov must be in (1, 170) deg and ortho >= 0");
+  if (!seen[0] || !seen[1]) return diag_set(err, path, lineno, "a camera needs eye and target");
+  if (!(cam->fov_deg > 1 && cam->fov_deg < 170))
+    return diag_set(err, path, lineno, "field 'fov' must be in (1, 170) deg, got %.17g", cam->fov_deg);
+  if (!(cam->ortho >= 0)) return diag_set(err, path, lineno, "field 'ortho' must be >= 0, got %.17g", cam->ortho);
+  // the view direction and up must span a plane, or the view matrix is NaN
+  double f[3], u[3], c[3];
+  for (int i = 0; i < 3; i++) f[i] = cam->target[i] - cam->eye[i], u[i] = cam->up[i];
+  c[0] = f[1] * u[2] - f[2] * u[1];
+  c[1] = f[2] * u[0] - f[0] * u[2];
+  c[2] = f[0] * u[1] - f[1] * u[0];
+  double nf = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), nu = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (!(nf > 1e-9)) return diag_set(err, path, lineno, "fields 'eye' and 'target' must differ");
+  if (!(nu > 1e-12) || !(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) > 1e-6 * nf * nu))
+    return diag_set(err, path, lineno, "field 'up' must be nonzero and not along the view direction");
   return 0;
 }
 
