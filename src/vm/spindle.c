@@ -74,8 +74,99 @@ void spindle_equilibrium(const spindle_params* p, double L, double gd, double gs
   rates(p, out);
 }
 
-// w^(1/a) for w >= 0
-static inline double upow(double w, double inv_a) { return w > 0.0 ? vm_exp(inv_a * vm_log(w)) : 0.0; }
+// Floor of the viscous lever (x - R) [L0]. Eq. 6's viscous force C beta |v|^a (x - R) turns
+// into negative damping once the polar region is shorter than R = 0.46 L0 (fascicles below
+// about 0.5 L0, which the muscle core allows down to 0.4): the model has no meaning there
+// (SPref §4), and its balance stops having a unique root. Holding the lever at >= 1 % of its
+// usual size keeps the damping positive, so the step stays well posed and the fibre simply
+// follows its elastic equilibrium. Never active above x = 0.47 L0, i.e. L > ~0.52 L0.
+static const double lever_min = 0.01;
+
+// One fibre's massless force balance at the step's end (SPref §4 x-form with M = 0; §8
+// massless implicit, i.e. backward Euler in x with v = (x - x0)/dt):
+//   h(v) = F0 - (K_SR + K_PR) dt v - C beta sgn(v) |v|^a lam(x0 + dt v) = 0,
+//   F0 = K_SR (L - L0SR - x0) - K_PR (x0 - L0PR) - Gamma,   lam(x) = max(x - R, lever_min).
+// The root has the sign of F0 (h(0) = F0), and C is chosen by it: the polar-region velocity
+// (SPref §4 FLAG; Fig. 3E-F support it). With u = |v| and A = |F0|, h falls monotonically in
+// u (strictly when stretching; when shortening, for u below ((K_SR + K_PR)/(C beta))^(1/a),
+// some 2e6 L0/s, which holds at the root whenever the fibre's viscosity-free equilibrium lies
+// above R), from h(0) = A > 0 to h(u_el) < 0 at u_el = A/((K_SR + K_PR) dt), where the
+// elastic terms alone balance F0. So the root is unique and in [0, u_el]: x never passes that
+// equilibrium. The unknown is y = u^a, or, for Table 1's a = 0.3, z = u^(1/10), which makes h
+// a polynomial (u = z^10, u^a = z^3) whose slope in z stays finite away from z = 0.
+//
+// The bracket is tightened analytically: y(u_el), and when stretching also the viscous term
+// alone at the lever x0 - R, are upper bounds; at half of either term's share (y(u_el)
+// 2^-(1/10) and the viscous bound at the largest lever, times 2^-(1/3)) h >= 0, a lower bound.
+// Newton is kept inside [lo, hi] and bisects whenever it would leave it or stops halving its
+// step (the safeguarded Newton of rtsafe), so any start converges to the root. It starts from
+// the last step's y only if that lies inside the bracket, else from the upper bound. The old
+// solve started Newton from the last step's z unguarded: after a rest, z ~ 1e-6 where dh/dz ~
+// z^2 vanishes, so the first step went to z ~ 1e7, v ~ 1e64 L0/s (and when shortening h has a
+// second, spurious root past x = R).
+static double fibre_velocity(const spindle_params* p, double F0, double beta, double x0, double dt, double v_prev,
+                             double* y) {
+  const double A = fabs(F0), ksum = p->k_sr + p->k_pr;
+  const double y_prev = *y;
+  *y = 0.0;
+  if (!(A > 1e-280) || !(dt > 0.0)) return 0.0;  // balanced (or no time): no motion
+  const int stretch = F0 > 0.0, fast = p->a == 0.3;
+  const double sg = stretch ? 1.0 : -1.0, Cb = (stretch ? p->c_l : p->c_s) * beta, kd = ksum * dt;
+  const double inv_a = 1.0 / p->a, ya = fast ? 0.1 : p->a, vm = fast ? 1.0 / 3.0 : 1.0;  // y = u^ya, u^a = y^(a/ya)
+  const double lever0 = x0 - p->r > lever_min ? x0 - p->r : lever_min;
+  const double ye = vm_exp(ya * vm_log(A / kd));  // y(u_el)
+  double hi = ye, lo = 0.0;
+  if (Cb > 0.0) {
+    double yv = vm_exp(vm * vm_log(A / (Cb * lever0)));  // the viscous term alone balances A
+    if (stretch && yv < hi) hi = yv;
+    // lower bounds: each term at most A/2. The lever grows by at most A/ksum when stretching,
+    // and (1 + e)^(-1/3) >= 1 - e/3
+    double e = stretch ? A / (ksum * lever0) : 0.0;
+    double yv_lo = fast ? 0.7937005259840998 * (1.0 - e / 3.0) * yv : 0.5 * yv / (1.0 + e);  // 2^(-1/3)
+    double ye_lo = fast ? 0.9330329915368074 * ye : vm_exp(-ya * 0.6931471805599453) * ye;  // 2^(-1/10)
+    lo = yv_lo < ye_lo ? yv_lo : ye_lo;
+    if (!(lo > 0.0 && lo < hi)) lo = 0.0;
+  }
+  double z = v_prev * sg > 0.0 && y_prev > lo && y_prev < hi ? y_prev : hi, step = hi - lo;
+  for (int it = 0; it < 100; it++) {
+    double u, du, ua, dua;  // u = |v| and u^a, and their derivatives in z
+    if (fast) {
+      double z2 = z * z, z3 = z2 * z, z9 = z3 * z3 * z3;
+      u = z9 * z, du = 10.0 * z9, ua = z3, dua = 3.0 * z2;
+    } else {
+      u = z > 0.0 ? vm_exp(inv_a * vm_log(z)) : 0.0, du = z > 0.0 ? inv_a * u / z : 0.0, ua = z, dua = 1.0;
+    }
+    double lam = x0 + sg * dt * u - p->r, dlam = sg * dt * du;
+    if (!(lam > lever_min)) lam = lever_min, dlam = 0.0;
+    double h = A - kd * u - Cb * ua * lam;
+    double dh = -kd * du - Cb * (dua * lam + ua * dlam);
+    if (h > 0.0) lo = z;
+    else if (h < 0.0) hi = z;
+    else break;
+    // Newton if it stays inside the bracket and at least halves the step before last; else
+    // bisect. Newton converges quadratically: after a relative step of 1e-6 what is left is
+    // ~1e-11 in v, ~1e-9 pps. Bisection stops at a relative bracket of 1e-13.
+    double zn = dh < 0.0 ? z - h / dh : -1.0, step_old = step;
+    if (zn >= lo && zn <= hi && fabs(zn - z) <= 0.5 * step_old) {
+      step = fabs(zn - z);
+      z = zn;
+      if (step <= 1e-6 * z) break;
+    } else {
+      z = 0.5 * (lo + hi);
+      step = 0.5 * (hi - lo);
+      if (hi - lo <= 1e-13 * hi) break;
+    }
+  }
+  *y = z;
+  double u;
+  if (fast) {
+    double z2 = z * z, z4 = z2 * z2;
+    u = z4 * z4 * z2;
+  } else {
+    u = z > 0.0 ? vm_exp(inv_a * vm_log(z)) : 0.0;
+  }
+  return sg * u;
+}
 
 void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd, double gs, double dt, spindle_out* out) {
   // Eq. 1 low-passes, advanced exactly for the step's drive
@@ -90,68 +181,12 @@ void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd
   s->f_stat = fs + (s->f_stat - fs) * s->decay_stat;
   double f[SPINDLE_NFIBRE];
   fibre_activations(p, s, gs, f);
-  const double inv_a = 1.0 / p->a, ksum = p->k_sr + p->k_pr;
   for (int k = 0; k < SPINDLE_NFIBRE; k++) {
     double beta = p->beta0[k] + p->beta_act[k] * f[k], Gam = p->gamma_act[k] * f[k];
     double x0 = s->x[k];
-    // massless force balance at the step's end (SPref §4, x-form with M = 0; §8):
-    //   K_SR (L - L0SR - x) - K_PR (x - L0PR) - Gamma = C beta sgn(v) |v|^a (x - R),
-    //   x = x0 + dt v. Its sign is that of the net force at v = 0; C from the polar-region
-    //   velocity (SPref §4 FLAG: the paper's Fig. 3E-F support it)
+    // net elastic and active force on the polar region at x0 (SPref §4 x-form)
     double F0 = p->k_sr * (L - p->l0_sr - x0) - p->k_pr * (x0 - p->l0_pr) - Gam;
-    double v = 0.0;
-    if (F0 != 0.0) {
-      double sg = F0 > 0.0 ? 1.0 : -1.0, C = F0 > 0.0 ? p->c_l : p->c_s, A = fabs(F0);
-      double Cb = C * beta, lever = x0 - p->r;
-      if (p->a == 0.3) {
-        // Table 1's a = 0.3: with z = |v|^(1/10) the balance is a polynomial,
-        //   H(z) = A - (K_SR + K_PR) dt z^10 - C beta z^3 (x0 - R + dt sg z^10) = 0,
-        // decreasing in z >= 0: Newton from the last step's z, no transcendental functions
-        // start from the last step's z if it moved the same way; else from the smaller of
-        // the two single-term solutions, an upper bound (both terms are positive). H is
-        // concave and decreasing, so Newton then converges monotonically.
-        double z;
-        if (s->v[k] * sg > 0.0 && s->z[k] > 0.0) {
-          z = s->z[k];
-        } else {
-          double z_visc = vm_exp(vm_log(A / (Cb * lever)) / 3.0);
-          double z_el = vm_exp(0.1 * vm_log(A / (ksum * dt)));
-          z = z_visc < z_el ? z_visc : z_el;
-        }
-        for (int it = 0; it < 30; it++) {
-          double z2 = z * z, z3 = z2 * z, z9 = z3 * z3 * z3, z10 = z9 * z;
-          double H = A - ksum * dt * z10 - Cb * z3 * (lever + dt * sg * z10);
-          double dH = -10.0 * ksum * dt * z9 - Cb * (3.0 * z2 * (lever + dt * sg * z10) + 10.0 * dt * sg * z3 * z9);
-          double zn = z - H / dH;
-          if (!(zn > 0.0)) zn = 0.5 * z;
-          double dz = fabs(zn - z);
-          z = zn;
-          if (dz < 1e-6 * (1.0 + z)) break;  // quadratic: what is left is ~1e-12, i.e. ~1e-13 pps
-        }
-        s->z[k] = z;
-        double z2 = z * z, z5 = z2 * z2 * z;
-        v = sg * z5 * z5;
-      } else {
-        // general a: unknown w = |v|^a, so that the viscous term is smooth in it
-        double w_hi = vm_exp(p->a * vm_log(A / (ksum * dt)));  // the elastic terms alone balance F0
-        double w_lo = 0.0;
-        double w = s->v[k] * sg > 0.0 ? vm_exp(p->a * vm_log(fabs(s->v[k]))) : 0.5 * w_hi;
-        if (!(w < w_hi)) w = 0.5 * w_hi;
-        for (int it = 0; it < 60; it++) {
-          double u = upow(w, inv_a);
-          double H = A - ksum * dt * u - Cb * w * (lever + dt * sg * u);
-          if (H > 0.0) w_lo = w; else w_hi = w;
-          double du = w > 0.0 ? inv_a * u / w : 0.0;
-          double dH = -ksum * dt * du - Cb * (lever + dt * sg * u) - Cb * w * dt * sg * du;
-          double wn = dH < 0.0 ? w - H / dH : 0.5 * (w_lo + w_hi);
-          if (!(wn > w_lo && wn < w_hi)) wn = 0.5 * (w_lo + w_hi);  // keep Newton in the bracket
-          double dw = fabs(wn - w);
-          w = wn;
-          if (dw < 1e-10 * (1.0 + w)) break;
-        }
-        v = sg * upow(w, inv_a);
-      }
-    }
+    double v = fibre_velocity(p, F0, beta, x0, dt, s->v[k], &s->z[k]);
     s->v[k] = v;
     s->x[k] = x0 + dt * v;
     out->act[k] = f[k];

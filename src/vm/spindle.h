@@ -36,7 +36,7 @@ typedef struct spindle_state {
   double decay_dt, decay_dyn, decay_stat;  // exp(-dt/tau) of both, for the last dt
   double x[SPINDLE_NFIBRE];        // polar-region length of each fibre [L0]
   double v[SPINDLE_NFIBRE];        // its velocity over the last step [L0/s]
-  double z[SPINDLE_NFIBRE];        // |v|^(1/10), the Newton unknown when a = 0.3
+  double z[SPINDLE_NFIBRE];        // the last solve's unknown: |v|^(1/10) (a = 0.3), else |v|^a
 } spindle_state;
 
 // Outputs of one step.
