@@ -11,6 +11,7 @@ endfunction()
 
 sinew_test(test_vm_curves sinew_io)
 sinew_test(test_spindle sinew_io)
+sinew_test(test_spindle_rest sinew_io)
 sinew_test(test_vm_recruit sinew_io)
 sinew_test(test_vm_dynamics sinew_io)
 sinew_test(test_vm_stepsize sinew_io)
