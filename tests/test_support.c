@@ -77,11 +77,11 @@ int run_table(const vm_model* m, const csv_table* drive, double dt, double out_d
   assert_int_equal(csv_writer_open(&w, st, path, &err), 0);
   int rc = muscle_run(m, 0, "test", &dr, dt, out_dt, &w, &err, NULL);
   if (rc) {
-    csv_writer_close(&w, path, &err);
+    csv_writer_close(&w, &err);
     out_stage_free(st);
     return rc;
   }
-  assert_int_equal(csv_writer_close(&w, path, &err), 0);
+  assert_int_equal(csv_writer_close(&w, &err), 0);
   assert_int_equal(out_stage_commit(st, &err), 0);
   out_stage_free(st);
   if (csv_load(path, out, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);

@@ -2,8 +2,14 @@
 #ifndef SINEW_DIAG_H_
 #define SINEW_DIAG_H_
 
+// the longest path sinew keeps (NUL included): Linux's PATH_MAX, beyond which no file can
+// be opened by name anyway
+#ifndef SINEW_PATH_MAX
+#define SINEW_PATH_MAX 4096
+#endif
+
 typedef struct diag {
-  char file[256];               // where the problem is; "" if not in a file
+  char file[SINEW_PATH_MAX];    // where the problem is; "" if not in a file
   int  line;                    // 1-based; 0 if not tied to a line
   char msg[512];                // one sentence, no trailing newline
 } diag;

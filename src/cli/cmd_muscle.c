@@ -87,14 +87,14 @@ int cmd_muscle(int argc, char** argv) {
     } else if (rc) {
       diag_print(&err);
       status = EXIT_RUN_FAILED;
-    } else if (csv_writer_close(&w, out_path ? out_path : "<stdout>", &err) || out_stage_commit(st, &err)) {
+    } else if (csv_writer_close(&w, &err) || out_stage_commit(st, &err)) {
       diag_print(&err);
       status = EXIT_RUN_FAILED;
     } else if (out_path) {
       fprintf(stderr, "sinew muscle: %s: %.6g s simulated, F0 %.6g N, L_max %.6g L0 -> %s\n", name, span, m->f0[0],
               m->lmax[0], out_path);
     }
-    if (w.fp) csv_writer_close(&w, "", &err);
+    csv_writer_close(&w, &err);
   }
   out_stage_free(st);
   csv_free(&drive);

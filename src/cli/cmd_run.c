@@ -148,7 +148,7 @@ static int outputs_close(outputs* o, diag* err) {
   csv_writer* w[] = {&o->kin_csv, &o->kin_sto, &o->mus_csv, &o->mus_sto, &o->aff_csv};
   int rc = 0;
   for (size_t k = 0; k < sizeof w / sizeof w[0]; k++)
-    if (w[k]->fp && csv_writer_close(w[k], "output", err)) rc = -1;
+    if (csv_writer_close(w[k], err)) rc = -1;
   return rc;
 }
 

@@ -129,11 +129,11 @@ int cmd_spindle(int argc, char** argv) {
     if (SAME(tau, next_out)) tau = next_out;
   }
 #undef SAME
-  if (status == 0 && (csv_writer_close(&w, out_path ? out_path : "<stdout>", &err) || out_stage_commit(st, &err))) {
+  if (status == 0 && (csv_writer_close(&w, &err) || out_stage_commit(st, &err))) {
     diag_print(&err);
     status = EXIT_RUN_FAILED;
   }
-  if (w.fp) csv_writer_close(&w, "", &err);
+  csv_writer_close(&w, &err);
   out_stage_free(st);
   csv_free(&t);
   return status;

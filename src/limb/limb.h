@@ -16,7 +16,7 @@ typedef enum limb_shape { LIMB_SHAPE_NONE = 0, LIMB_SHAPE_CAPSULE, LIMB_SHAPE_BO
 // from body_parent[b] on joint b - 1, whose hinge sits at body b's origin.
 typedef struct limb_model {
   char name[LIMB_NAME_MAX];
-  char file[256];
+  char file[SINEW_PATH_MAX];
   int planar;                   // 1: every hinge is about z and every body origin and COM at z = 0
   double gravity[3];            // [m/s^2]
 

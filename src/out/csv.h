@@ -13,7 +13,7 @@ typedef struct csv_table {
   char (*name)[CSV_NAME_MAX];   // column names                                   (ncol)
   double* value;                // row-major values                              (nrow x ncol)
   int* line;                    // file line of each row, for messages           (nrow)
-  char file[256];
+  char file[SINEW_PATH_MAX];
 } csv_table;
 
 // Read a CSV file with a header row and numeric fields. Blank lines and lines starting
@@ -41,6 +41,7 @@ int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err
 struct out_stage;
 typedef struct csv_writer {
   FILE* fp;                     // owned by the stage
+  char* path;                   // for messages
   int ncol, col;
   int failed;                   // an allocation failed while writing
   char sep;                     // ',' for CSV, '\t' for OpenSim .sto
@@ -59,9 +60,9 @@ int csv_writer_open_sto(csv_writer* w, struct out_stage* st, const char* path, c
 void csv_header(csv_writer* w, const char* name);   // one column name at a time
 void csv_value(csv_writer* w, double x);            // one value at a time
 void csv_end_row(csv_writer* w);
-// Release the writer (the stage closes the file at commit). 0, or -1 with err if a write
-// could not be made (the stage then must be aborted).
-int csv_writer_close(csv_writer* w, const char* path, diag* err);
+// Release the writer (the stage closes the file at commit). 0, or -1 with err naming the
+// file if a write failed (the stage then must be aborted). Safe on a closed writer.
+int csv_writer_close(csv_writer* w, diag* err);
 
 // Print x into buf (at least 32 bytes) with the fewest significant digits (15 to 17) that
 // read back to the same double.

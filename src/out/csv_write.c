@@ -12,7 +12,13 @@ int csv_writer_open(csv_writer* w, out_stage* st, const char* path, diag* err) {
   w->sep = ',';
   w->sto_rows = -1;
   w->fp = out_stage_file(st, path, err);
-  return w->fp ? 0 : -1;
+  if (!w->fp) return -1;
+  w->path = strdup(path && strcmp(path, "-") ? path : "<stdout>");
+  if (!w->path) {
+    w->fp = NULL;
+    return diag_set(err, path, 0, "out of memory");
+  }
+  return 0;
 }
 
 int csv_writer_open_sto(csv_writer* w, out_stage* st, const char* path, const char* name, long nrows, diag* err) {
@@ -77,10 +83,13 @@ void csv_end_row(csv_writer* w) {
   w->col = 0;
 }
 
-int csv_writer_close(csv_writer* w, const char* path, diag* err) {
+int csv_writer_close(csv_writer* w, diag* err) {
   free(w->header);
   w->header = NULL;
   int bad = w->failed || (w->fp && ferror(w->fp));
+  if (bad) diag_set(err, w->path ? w->path : "", 0, "write failed");
   w->fp = NULL;
-  return bad ? diag_set(err, path, 0, "write failed") : 0;
+  free(w->path);
+  w->path = NULL;
+  return bad ? -1 : 0;
 }

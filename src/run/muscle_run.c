@@ -1,7 +1,6 @@
 // muscle_run.c - drive one musculotendon unit from a table (sinew muscle).
 #include "muscle_run.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -61,15 +60,17 @@ int muscle_drive_resolve(const csv_table* t, const vm_model* m, int i, muscle_dr
 // value of column c at time tt in row segment r (t_r <= tt <= t_r+1), and its slope. Not
 // csv_interp: the step loop owns the segment, so a step that ends on a row time (to rounding)
 // keeps that row's segment instead of re-deciding it from tt.
-static double lerp(const csv_table* t, int ct, int c, int r, double tt, double* slope) {
+// column c at tau seconds after the table's first time (base), inside row segment r: times
+// relative to the first row keep a drive in Unix-epoch seconds at full resolution
+static double lerp(const csv_table* t, int ct, int c, int r, double tau, double base, double* slope) {
   if (r + 1 >= t->nrow) {
     *slope = 0.0;
     return csv_at(t, t->nrow - 1, c);
   }
-  double t0 = csv_at(t, r, ct), t1 = csv_at(t, r + 1, ct);
+  double t0 = csv_at(t, r, ct) - base, t1 = csv_at(t, r + 1, ct) - base;
   double v0 = csv_at(t, r, c), v1 = csv_at(t, r + 1, c);
   *slope = (v1 - v0) / (t1 - t0);
-  return v0 + *slope * (tt - t0);
+  return v0 + *slope * (tau - t0);
 }
 
 // per fibre group: PCSA-weighted means over its units (a continuous muscle has one unit)
@@ -129,12 +130,9 @@ static void write_row(const vm_model* m, int i, const vm_data* d, double t, csv_
   csv_end_row(w);
 }
 
-// event times closer than this are one event (rounding of t0 + k dt against row times): a
-// relative tolerance on the time since t0, plus a few ulps of t0 itself, so that a drive in
-// Unix-epoch seconds keeps its millisecond steps apart
-static int same_time(double a, double b, double t0) {
-  return fabs(a - b) <= 1e-12 * (1.0 + fabs(a - t0) + fabs(b - t0)) + 8.0 * DBL_EPSILON * fabs(t0);
-}
+// event times (seconds since the first row) closer than this are one event (rounding of
+// k dt against row times)
+static int same_time(double a, double b) { return fabs(a - b) <= 1e-12 * (1.0 + fabs(a) + fabs(b)); }
 
 int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* dr, double dt,
                double out_dt, csv_writer* w, diag* err, int (*progress)(double)) {
@@ -149,20 +147,21 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
   int rc = 0, r = 0;
   double slope;
 
-  // inputs over the step starting at tt, inside row segment r
+  // inputs over the step starting tt seconds after the first row, inside row segment r
+  // (every time in the loop is relative to t0; rows print t0 + tt)
   #define SET_INPUTS(tt)                                                                     \
     do {                                                                                     \
-      d->excitation[i] = lerp(t, dr->col_t, dr->col_act, r, (tt), &slope);                   \
+      d->excitation[i] = lerp(t, dr->col_t, dr->col_act, r, (tt), t0, &slope);                   \
       d->excitation_rate[i] = slope;                                                         \
-      d->fes_rate[i] = dr->col_rate >= 0 ? lerp(t, dr->col_t, dr->col_rate, r, (tt), &slope) : 0.0; \
-      double len_ = lerp(t, dr->col_t, dr->col_len, r, (tt), &slope);                        \
+      d->fes_rate[i] = dr->col_rate >= 0 ? lerp(t, dr->col_t, dr->col_rate, r, (tt), t0, &slope) : 0.0; \
+      double len_ = lerp(t, dr->col_t, dr->col_len, r, (tt), t0, &slope);                        \
       if (dr->clamped) { d->lce[i] = len_; d->vce[i] = slope; }                              \
       else { d->lmt[i] = len_; d->vmt[i] = slope; }                                          \
     } while (0)
 
   write_header(m, i, w);
   // initial state: rest, passive equilibrium at the first row (VM convention)
-  SET_INPUTS(t0);
+  SET_INPUTS(0.0);
   vm_rest(m, d, i);
   if (!dr->clamped) {
     if (vm_equilibrate(m, d, i)) {
@@ -174,12 +173,13 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
   }
   if (rc == 0) write_row(m, i, d, t0, w, dr->clamped);
   long kstep = 0, kout = 1;
-  double tt = t0;
-  long total_steps = (long)ceil((t_end - t0) / dt), done_steps = 0;
+  double tt = 0.0;
+  const double span = t_end - t0;
+  long total_steps = (long)ceil(span / dt), done_steps = 0;
   while (rc == 0 && kout < nout) {
-    double next_step = t0 + (double)(kstep + 1) * dt;
-    double next_out = t0 + (double)kout * out_dt;
-    double next_row = r + 1 < t->nrow ? csv_at(t, r + 1, dr->col_t) : t_end;
+    double next_step = (double)(kstep + 1) * dt;
+    double next_out = (double)kout * out_dt;
+    double next_row = r + 1 < t->nrow ? csv_at(t, r + 1, dr->col_t) - t0 : span;
     double tn = fmin(fmin(next_step, next_out), next_row);
     SET_INPUTS(tt);
     // the valid path range (issue contract): lce = 0.5 L0 passive up to lmt_max
@@ -187,19 +187,19 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
     double lo = dr->clamped ? 0.5 * l0 : m->lmt_min[i], hi = dr->clamped ? m->l_limit[i] * l0 : m->lmt_max[i];
     if (len_now < lo * (1 - 1e-9) || len_now > hi * (1 + 1e-9)) {
       diag_set(err, t->file, t->line[r], "t=%.15g s: muscle '%s': %s %.6g m is outside the valid range [%.6g, %.6g] m",
-               tt, name, dr->clamped ? "fascicle length lce" : "path length lmt", len_now, lo, hi);
+               t0 + tt, name, dr->clamped ? "fascicle length lce" : "path length lmt", len_now, lo, hi);
       rc = 1;
       break;
     }
     int bad = tn > tt ? vm_step(m, d, tn - tt) : 0;
     if (bad) {
       diag_set(err, t->file, t->line[r], "t=%.15g s: muscle '%s': numerical failure, fascicle length %.6g L0, force %.6g N",
-               tn, name, d->lce[i] / l0, d->force[i]);
+               t0 + tn, name, d->lce[i] / l0, d->force[i]);
       rc = 1;
       break;
     }
     tt = tn;
-    if (same_time(tt, next_step, t0) || tt > next_step) {
+    if (same_time(tt, next_step) || tt > next_step) {
       kstep++;
       done_steps++;
       if (progress && (done_steps & 0xfff) == 0 && progress((double)done_steps / (double)total_steps)) {
@@ -207,9 +207,9 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
         break;
       }
     }
-    if (same_time(tt, next_row, t0) || tt > next_row) r++;
-    if (same_time(tt, next_out, t0) || tt > next_out) {
-      write_row(m, i, d, next_out, w, dr->clamped);
+    if (same_time(tt, next_row) || tt > next_row) r++;
+    if (same_time(tt, next_out) || tt > next_out) {
+      write_row(m, i, d, t0 + next_out, w, dr->clamped);
       kout++;
     }
   }

@@ -20,6 +20,7 @@ struct sim {
   limb_kin* kin;
   limb_path* path;
   double* com;                  // COM of each body in the world, this step         (nbody x 3)
+  double *q, *qd;               // joint coordinates and rates of this instant      (njoint each)
   double* load;                 // muscle force and torque about the COM, per body  (nbody x 6)
   double* stop;                 // per hinge: phi at the low and high stops, and the cosines
                                 // and sines of both                               (njoint x 6)
@@ -89,30 +90,22 @@ static void place_bodies(sim* s, const limb_kin* k) {
   }
 }
 
-// body poses and origin velocities from ODE into the limb's kinematics arrays
+// The instant's kinematics. The joint coordinates are read from ODE's hinges, and the bodies
+// placed from them by the limb's own forward kinematics: the paths (and so lmt, vmt and the
+// muscles' input) are then exactly those of q and qd, as sinew moment-arms computes them.
+// ODE's maximal coordinates drift off the hinges by ~1e-5 m at speed, and its error
+// correction adds velocities of ERP * drift / dt (~1e-2 m/s), which would otherwise reach
+// vmt. The COMs, about which the loads act, stay ODE's own.
 static void read_kin(sim* s) {
   const limb_model* m = s->m;
-  limb_kin* k = s->kin;
+  for (int j = 0; j < m->njoint; j++) {
+    s->q[j] = (dJointGetHingeAngle(s->joint[j]) - m->joint_offset[j]) / m->joint_sign[j];
+    s->qd[j] = dJointGetHingeAngleRate(s->joint[j]) / m->joint_sign[j];
+  }
+  limb_forward(m, s->q, s->qd, s->kin);
   for (int b = 1; b < m->nbody; b++) {
     const dReal* p = dBodyGetPosition(s->body[b]);
-    const dReal* Ro = dBodyGetRotation(s->body[b]);
-    const dReal* v = dBodyGetLinearVel(s->body[b]);
-    const dReal* w = dBodyGetAngularVel(s->body[b]);
-    double* R = &k->R[9 * b];
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) R[3 * i + j] = Ro[4 * i + j];
-    const double* com = &m->body_com[3 * b];
-    double rc[3];
-    for (int i = 0; i < 3; i++) rc[i] = R[3 * i] * com[0] + R[3 * i + 1] * com[1] + R[3 * i + 2] * com[2];
-    for (int i = 0; i < 3; i++) {
-      s->com[3 * b + i] = p[i];
-      k->x[3 * b + i] = p[i] - rc[i];
-      k->w[3 * b + i] = w[i];
-    }
-    // v_origin = v_com + w x (origin - com)
-    k->v[3 * b + 0] = v[0] - (w[1] * rc[2] - w[2] * rc[1]);
-    k->v[3 * b + 1] = v[1] - (w[2] * rc[0] - w[0] * rc[2]);
-    k->v[3 * b + 2] = v[2] - (w[0] * rc[1] - w[1] * rc[0]);
+    for (int i = 0; i < 3; i++) s->com[3 * b + i] = p[i];
   }
 }
 
@@ -138,9 +131,11 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   s->load = s->com ? s->com + 3 * m->nbody : NULL;
   s->stop = calloc((size_t)(m->njoint > 0 ? m->njoint : 1) * 6, sizeof(double));
   s->stop_armed = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof(int));
+  s->q = calloc((size_t)(2 * m->njoint + 2), sizeof(double));
+  s->qd = s->q ? s->q + m->njoint + 1 : NULL;
   double* q = calloc((size_t)m->njoint + 1, sizeof *q);
   if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !s->stop ||
-      !s->stop_armed || !q) {
+      !s->stop_armed || !s->q || !q) {
     free(q);
     return diag_set(err, m->file, 0, "out of memory");
   }
@@ -250,6 +245,7 @@ void sim_free(sim* s) {
   free(s->com);
   free(s->stop);
   free(s->stop_armed);
+  free(s->q);
   vm_data_free(s->vm);
   vm_afferents_free(s->aff);
   limb_kin_free(s->kin);
@@ -411,11 +407,8 @@ double sim_time(const sim* s) { return s->t; }
 
 void sim_coords(const sim* s, double* q, double* qd) {
   const limb_model* m = s->m;
-  for (int j = 0; j < m->njoint; j++) {
-    double phi = dJointGetHingeAngle(s->joint[j]), rate = dJointGetHingeAngleRate(s->joint[j]);
-    q[j] = (phi - m->joint_offset[j]) / m->joint_sign[j];
-    if (qd) qd[j] = rate / m->joint_sign[j];
-  }
+  memcpy(q, s->q, sizeof(double) * (size_t)m->njoint);
+  if (qd) memcpy(qd, s->qd, sizeof(double) * (size_t)m->njoint);
 }
 
 const vm_data* sim_muscles(const sim* s) { return s->vm; }
