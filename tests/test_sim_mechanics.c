@@ -5,6 +5,8 @@
 
 #include "limb.h"
 #include "sim.h"
+#include <ode/ode.h>
+
 #include "test_support.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
@@ -179,6 +181,35 @@ static void runs_are_deterministic(void** state) {
   limb_free(m);
 }
 
+// ODE's errors come back as sinew errors: the process goes on, and the host's handlers are
+// ODE's own again afterwards
+static void ode_errors_are_returned(void** state) {
+  (void)state;
+  limb_model* m = load(SINEW_ROOT "/limbs/planar_arm.xml");
+  dMessageFunction* before = dGetErrorHandler();
+  // an inertia ODE rejects (not positive definite), past the loader's checks
+  double* I = &m->body_inertia[6 * 1];
+  double saved = I[0];
+  I[0] = -1.0;
+  diag err = {0};
+  sim* s = sim_new(m, NULL, NULL, &err);
+  assert_null(s);
+  print_message("# %s\n", err.msg);
+  assert_non_null(strstr(err.msg, "ODE"));
+  assert_true(dGetErrorHandler() == before);
+  // and the same model, mended, still runs in this process
+  I[0] = saved;
+  s = sim_new(m, NULL, NULL, &err);
+  assert_non_null(s);
+  for (int k = 0; k < 100; k++) assert_int_equal(sim_step(s, &err), 0);
+  sim_free(s);
+  // joint angles that are not finite are refused before ODE sees them
+  double q[2] = {0.0, NAN};
+  assert_null(sim_new(m, q, NULL, &err));
+  if (!strstr(err.msg, "not finite")) fail_msg("'%s' lacks 'not finite'", err.msg);
+  limb_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(energy_is_conserved_with_muscles_off),
@@ -186,6 +217,7 @@ int main(void) {
       cmocka_unit_test(stops_hold_and_arming_changes_nothing),
       cmocka_unit_test(bodies_only_steps_the_bodies_alone),
       cmocka_unit_test(runs_are_deterministic),
+      cmocka_unit_test(ode_errors_are_returned),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -133,10 +133,9 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   s->stop_armed = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof(int));
   s->q = calloc((size_t)(2 * m->njoint + 2), sizeof(double));
   s->qd = s->q ? s->q + m->njoint + 1 : NULL;
-  double* q = calloc((size_t)m->njoint + 1, sizeof *q);
+  double* q = s->q;  // scratch until read_kin fills it (no local allocation: an ODE error jumps out)
   if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !s->stop ||
-      !s->stop_armed || !s->q || !q) {
-    free(q);
+      !s->stop_armed || !s->q) {
     return diag_set(err, m->file, 0, "out of memory");
   }
   // build at hinge angle 0 everywhere, so that ODE's hinge angles are the model's phi
@@ -182,7 +181,6 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   for (int j = 0; j < m->njoint; j++) q[j] = q0 ? q0[j] : m->joint_init[j];
   limb_forward(m, q, NULL, s->kin);
   place_bodies(s, s->kin);
-  free(q);
   read_kin(s);
   // the full evaluation (every point, for drawing), then the step's own, whose summation
   // order every later instant has
@@ -227,6 +225,12 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
     diag_set(err, m->file, 0, "out of memory");
     return NULL;
   }
+  for (int j = 0; q0 && j < m->njoint; j++)
+    if (!isfinite(q0[j])) {
+      diag_set(err, m->file, 0, "joint '%s': the initial angle is not finite", m->joint_name[j]);
+      free(s);
+      return NULL;
+    }
   if (sim_build_guarded(s, m, q0, opt, err)) {
     sim_free(s);
     return NULL;
