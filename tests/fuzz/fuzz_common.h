@@ -23,7 +23,9 @@ static void fuzz_cleanup(void) {
 // the scratch folder, made on first use
 static const char* fuzz_scratch(void) {
   if (fuzz_dir[0]) return fuzz_dir;
-  const char* base = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : getenv("TMPDIR");
+  // run.sh names a folder it removes afterwards (a crash skips atexit)
+  const char* base = getenv("SINEW_FUZZ_TMP");
+  if (!base || !*base) base = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : getenv("TMPDIR");
   if (!base || !*base) base = "/tmp";
   snprintf(fuzz_dir, sizeof fuzz_dir, "%s/sinew-fuzz-XXXXXX", base);
   if (!mkdtemp(fuzz_dir)) {

@@ -43,7 +43,12 @@ for s in "${sources[@]}"; do
   o="$build/obj/$(echo "$s" | tr / _).o"
   if [ ! -f "$o" ] || [ "$root/src/$s" -nt "$o" ] || [ -n "$(find "$root/src" -name '*.h' -newer "$o" -print -quit)" ]; then
     echo "cc $s"
-    "$cc" "${flags[@]}" "${xml_cflags[@]}" "${gl_cflags[@]}" -c "$root/src/$s" -o "$o" || exit 2
+    # a file that does not compile is left out (and named): a target that needs it fails to link
+    if ! "$cc" "${flags[@]}" "${xml_cflags[@]}" "${gl_cflags[@]}" -c "$root/src/$s" -o "$o" 2>"$o.err"; then
+      echo "warning: src/$s does not compile, left out: $(grep -m1 error "$o.err")"
+      rm -f "$o"
+      continue
+    fi
   fi
   objs+=("$o")
 done
@@ -70,14 +75,16 @@ for t in "${targets[@]}"; do
     camera) dict=(-dict="$here/cam.dict") ;;
   esac
   log="$build/fuzz_$t.log"
+  scratch=$(mktemp -d "$( [ -w /dev/shm ] && echo /dev/shm || echo "${TMPDIR:-/tmp}")/sinew-fuzz-run-XXXXXX")
   echo "== fuzz_$t for ${seconds} s (log $log)"
-  (cd "$build" && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+  (cd "$build" && SINEW_FUZZ_TMP="$scratch" ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
      LSAN_OPTIONS=suppressions="$root/.ci/lsan.supp" \
      "$build/fuzz_$t" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len=65536 \
        -print_final_stats=1 -artifact_prefix="$build/$t-" "${dict[@]}" \
        "$corpus" "$here/corpus/$t" >"$log" 2>&1)
   rc=$?
+  rm -rf "$scratch"
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$')
   bad=$(grep -cE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:|SUMMARY: ' "$log")
   if [ $rc -ne 0 ] || [ "$bad" -ne 0 ]; then
