@@ -38,6 +38,7 @@ add_library(sinew
   src/vm/vm_fastmath.c
   src/vm/spindle.c)
 target_include_directories(sinew PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include/sinew>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/vm>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sinew>)
 target_link_libraries(sinew PRIVATE m)
@@ -46,33 +47,59 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # them (alias checks, peeled ends) cost more than they save (callgrind: 3 % of a limb step)
   target_compile_options(sinew PRIVATE -fvect-cost-model=very-cheap)
 endif()
-set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/vm/vm.h;src/vm/spindle.h" POSITION_INDEPENDENT_CODE ON)
+set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/include/sinew/vm.h;src/include/sinew/spindle.h"
+                                       POSITION_INDEPENDENT_CODE ON)
 
-# file formats: muscle and fibre-type XML (libxml2), CSV in and out
-add_library(sinew_io STATIC
+# the simulator: limb files, paths, the ODE bridge, schedules and reflexes, recorders,
+# frames and movies, and the public API (src/include/sinew/sinew.h), as one shared library
+# libsinew-sim that the command, the Python package and C programs all use
+add_library(sinew_sim SHARED
   src/base/diag.c
   src/load/xml_util.c
   src/load/muscle_load.c
   src/out/csv_read.c
   src/out/csv_write.c
   src/out/stage.c
-  src/run/muscle_run.c)
-target_include_directories(sinew_io PUBLIC src/base src/load src/out src/run)
-target_link_libraries(sinew_io PUBLIC sinew PkgConfig::XML2 PRIVATE m)
-target_compile_definitions(sinew_io PUBLIC _POSIX_C_SOURCE=200809L)
-
-# limb models and paths (kinematics, no dynamics), and the ODE bridge
-add_library(sinew_limb STATIC src/limb/limb_load.c src/limb/limb_kin.c src/run/limb_inputs.c)
-target_include_directories(sinew_limb PUBLIC src/limb)
-target_link_libraries(sinew_limb PUBLIC sinew_io sinew PRIVATE m)
-add_library(sinew_sim STATIC src/sim/sim.c)
-target_include_directories(sinew_sim PUBLIC src/sim)
-target_link_libraries(sinew_sim PUBLIC sinew_limb PRIVATE PkgConfig::ODE m)   # ODE stays behind sim.h
-
-# off-screen frames (OSMesa), PNG (libpng), movies (an ffmpeg pipe)
-add_library(sinew_render STATIC src/render/render.c src/render/render_io.c src/render/text.c src/render/plot.c)
-target_include_directories(sinew_render PUBLIC src/render)
-target_link_libraries(sinew_render PUBLIC sinew_limb PRIVATE PkgConfig::OSMESA PkgConfig::PNG m)
+  src/run/muscle_run.c
+  src/run/limb_inputs.c
+  src/limb/limb_load.c
+  src/limb/limb_kin.c
+  src/sim/sim.c
+  src/render/render.c
+  src/render/render_io.c
+  src/render/text.c
+  src/render/plot.c
+  src/api/api.c
+  src/api/reflex.c
+  src/api/recorder.c
+  src/api/run.c)
+set_target_properties(sinew_sim PROPERTIES OUTPUT_NAME sinew-sim VERSION ${PROJECT_VERSION} SOVERSION 0
+                                           PUBLIC_HEADER "src/include/sinew/sinew.h"
+                                           INSTALL_RPATH "$ORIGIN")
+target_include_directories(sinew_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/base>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/load>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/out>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/run>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/limb>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/sim>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/render>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/api>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(sinew_sim PUBLIC _POSIX_C_SOURCE=200809L)
+target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG m)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  # calls inside the library (the step's hot path) go direct, not through the PLT
+  target_compile_options(sinew_sim PRIVATE -fno-semantic-interposition)
+endif()
+# the layers' names, for the tests that exercise one of them
+add_library(sinew_io INTERFACE)
+target_link_libraries(sinew_io INTERFACE sinew_sim)
+add_library(sinew_limb INTERFACE)
+target_link_libraries(sinew_limb INTERFACE sinew_sim)
+add_library(sinew_render INTERFACE)
+target_link_libraries(sinew_render INTERFACE sinew_sim)
 
 add_executable(sinew_cli
   src/cli/main.c
@@ -83,13 +110,13 @@ add_executable(sinew_cli
   src/cli/cli_args.c
   src/cli/cmd_still.c
   src/cli/cmd_spindle.c)
-set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew)
+set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew" SINEW_VERSION="${PROJECT_VERSION}")
-target_link_libraries(sinew_cli PRIVATE sinew_render sinew_sim sinew_limb sinew_io sinew m)
+target_link_libraries(sinew_cli PRIVATE sinew_sim sinew m)
 
-install(TARGETS sinew sinew_cli
+install(TARGETS sinew sinew_sim sinew_cli
   EXPORT sinewTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -101,7 +128,25 @@ install(FILES renders/planar_arm.cam renders/cat_hindlimb.cam DESTINATION ${CMAK
 # relocatable: the prefix is found from the .pc file's own place
 file(RELATIVE_PATH SINEW_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(src/sinew.pc.in ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+configure_file(src/sinew-sim.pc.in ${CMAKE_CURRENT_BINARY_DIR}/sinew-sim.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc ${CMAKE_CURRENT_BINARY_DIR}/sinew-sim.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# the Python package: build/python/sinew beside the library it loads, and installed to
+# <prefix>/lib/python3/dist-packages/sinew (with the path of the installed library)
+set(SINEW_PY_FILES __init__.py _lib.py)
+set(SINEW_PY_OUT ${CMAKE_CURRENT_BINARY_DIR}/python/sinew)
+foreach(f ${SINEW_PY_FILES})
+  configure_file(src/python/sinew/${f} ${SINEW_PY_OUT}/${f} COPYONLY)
+endforeach()
+add_custom_command(TARGET sinew_sim POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:sinew_sim> ${SINEW_PY_OUT}/libsinew-sim.so)
+set(SINEW_PY_INSTALL_DIR lib/python3/dist-packages/sinew CACHE STRING "where cmake --install puts the Python package")
+foreach(f ${SINEW_PY_FILES})
+  install(FILES src/python/sinew/${f} DESTINATION ${SINEW_PY_INSTALL_DIR})
+endforeach()
+install(CODE "set(SINEW_INSTALL_LIBDIR \"${CMAKE_INSTALL_LIBDIR}\")\nset(SINEW_PY_INSTALL_DIR \"${SINEW_PY_INSTALL_DIR}\")")
+install(SCRIPT src/python/install_paths.cmake)
 
 enable_testing()
 if(CMOCKA_FOUND)

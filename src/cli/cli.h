@@ -3,7 +3,10 @@
 #ifndef SINEW_CLI_H_
 #define SINEW_CLI_H_
 
+#include <stddef.h>
+
 #include "limb.h"
+#include "sinew/sinew.h"
 
 #define EXIT_RUN_FAILED 1
 #define CLI_DEG (3.14159265358979323846 / 180.0)
@@ -33,6 +36,14 @@ limb_model* cli_load_limb(const char* path);
 // Parse "JOINT=DEG" for option opt into q[joint] [rad]; print an error (unknown joint, angle
 // outside the joint's range) and return -1 if it is bad.
 int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q);
+
+// The same through the public API, for the commands that use it.
+int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q);
+// The camera file for --camera NAME (NULL: the limb's name): renders/NAME.cam from the data
+// folders, or NAME itself when it is a path or ends in .cam. -1 with a message if too long.
+int cli_camera_file(const char* limb_name, const char* camera, char* out, size_t size);
+// Is ffmpeg on the PATH?
+int cli_have_ffmpeg(void);
 
 // Parse a positive number for option opt; print an error and return -1 if malformed.
 int cli_positive(const char* opt, const char* text, double* out);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "render.h"
 
 limb_model* cli_load_limb(const char* path) {
   diag err = {0};
@@ -47,6 +48,61 @@ int cli_joint_setting(const limb_model* m, const char* opt, const char* text, do
   q[j] = rad;
   return 0;
 }
+
+int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q) {
+  const char* eq = strchr(text, '=');
+  char name[LIMB_NAME_MAX];
+  if (!eq || eq == text || (size_t)(eq - text) >= sizeof name) {
+    fprintf(stderr, "sinew: %s takes JOINT=DEG, got '%s'\n", opt, text);
+    return -1;
+  }
+  memcpy(name, text, (size_t)(eq - text));
+  name[eq - text] = '\0';
+  int j = sinew_model_index(m, SINEW_JOINT, name);
+  if (j < 0) {
+    fprintf(stderr, "sinew: %s: %s has no joint '%s' (joints:", opt, sinew_model_file(m), name);
+    for (int k = 0; k < sinew_model_count(m, SINEW_JOINT); k++) fprintf(stderr, " %s", sinew_model_name(m, SINEW_JOINT, k));
+    fprintf(stderr, ")\n");
+    return -1;
+  }
+  char* end;
+  double deg = strtod(eq + 1, &end);
+  if (end == eq + 1 || *end || !isfinite(deg)) {
+    fprintf(stderr, "sinew: %s: '%s' is not a finite number of degrees\n", opt, eq + 1);
+    return -1;
+  }
+  double rad = deg * CLI_DEG, lo, hi;
+  sinew_joint_range(m, j, &lo, &hi, NULL);
+  if (!(rad >= lo - 1e-9 && rad <= hi + 1e-9)) {
+    fprintf(stderr, "sinew: %s: %s = %s deg is outside the joint's range [%.17g, %.17g] deg\n", opt, name, eq + 1,
+            lo / CLI_DEG, hi / CLI_DEG);
+    return -1;
+  }
+  q[j] = rad;
+  return 0;
+}
+
+int cli_camera_file(const char* limb_name, const char* camera, char* out, size_t size) {
+  const char* name = camera ? camera : limb_name;
+  if (strlen(name) >= 4096) {
+    fputs("sinew: --camera: the path is too long\n", stderr);
+    return -1;
+  }
+  if (strchr(name, '/') || strstr(name, ".cam")) {
+    snprintf(out, size, "%s", name);
+    return 0;
+  }
+  if (strlen(name) >= LIMB_NAME_MAX) {
+    fputs("sinew: --camera: the preset name is too long\n", stderr);
+    return -1;
+  }
+  char rel[LIMB_NAME_MAX + 16];
+  snprintf(rel, sizeof rel, "renders/%s.cam", name);
+  cli_find_data(rel, out, (int)size);
+  return 0;
+}
+
+int cli_have_ffmpeg(void) { return render_have_ffmpeg(); }
 
 int cli_parse_drive_args(int argc, char** argv, const char* help, cli_drive_args* a) {
   static const struct option opts[] = {{"drive", required_argument, 0, 'd'}, {"dt", required_argument, 0, 't'},

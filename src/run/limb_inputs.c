@@ -135,6 +135,46 @@ void limb_kinematics_at(limb_kinematics* k, const limb_model* m, double tt, doub
 
 int limb_kinematics_line(const limb_kinematics* k) { return k->t.line[k->row]; }
 
+int limb_perturb_load(limb_perturb* p, const char* path, const limb_model* m, diag* err) {
+  memset(p, 0, sizeof *p);
+  if (csv_load(path, &p->t, err)) return -1;
+  p->loaded = 1;
+  if (first_column_t(&p->t, path, err)) return -1;
+  p->joint_of_col = calloc((size_t)p->t.ncol, sizeof(int));
+  if (!p->joint_of_col) return diag_set(err, path, 0, "out of memory");
+  p->joint_of_col[0] = -1;
+  for (int c = 1; c < p->t.ncol; c++) {
+    char name[CSV_NAME_MAX];
+    snprintf(name, sizeof name, "%s", p->t.name[c]);
+    char* dot = strrchr(name, '.');
+    if (!dot || strcmp(dot, ".torque"))
+      return diag_set(err, path, 1, "column '%s': expected <joint>.torque [N m]", p->t.name[c]);
+    *dot = '\0';
+    int j = limb_joint(m, name);
+    if (j < 0) return diag_set(err, path, 1, "column '%s': %s has no joint '%s'", p->t.name[c], m->file, name);
+    p->joint_of_col[c] = j;
+    // a bound that keeps the bodies finite: far beyond any limb's muscles
+    if (csv_check_range(&p->t, c, -1e4, 1e4, err)) return -1;
+  }
+  return 0;
+}
+
+void limb_perturb_free(limb_perturb* p) {
+  if (p->loaded) csv_free(&p->t);
+  free(p->joint_of_col);
+  memset(p, 0, sizeof *p);
+}
+
+void limb_perturb_at(limb_perturb* p, double tt, double* torque, int njoint) {
+  for (int j = 0; j < njoint; j++) torque[j] = 0.0;
+  if (!p->loaded) return;
+  if (tt < csv_at(&p->t, 0, 0) || tt > csv_at(&p->t, p->t.nrow - 1, 0)) return;
+  for (int c = 1; c < p->t.ncol; c++) {
+    double slope;
+    torque[p->joint_of_col[c]] = csv_interp(&p->t, 0, c, tt, &p->row, &slope);
+  }
+}
+
 int spindle_drive_resolve(const csv_table* t, spindle_drive* d, diag* err) {
   static const char* const known[] = {"t", "l", "v", "a", "gamma_dynamic", "gamma_static"};
   memset(d, 0, sizeof *d);

@@ -58,6 +58,19 @@ void limb_kinematics_at(limb_kinematics* k, const limb_model* m, double tt, doub
 // The file line of the row that limb_kinematics_at last used, for messages.
 int limb_kinematics_line(const limb_kinematics* k);
 
+// External joint torques [N m]: column t, then <joint>.torque; linear between rows, 0 before
+// the first row, after the last, and for joints without a column.
+typedef struct limb_perturb {
+  csv_table t;
+  int loaded;
+  int* joint_of_col;            // joint of each column, -1 for t                   (ncol)
+  int row;
+} limb_perturb;
+
+int limb_perturb_load(limb_perturb* p, const char* path, const limb_model* m, diag* err);
+void limb_perturb_free(limb_perturb* p);
+void limb_perturb_at(limb_perturb* p, double tt, double* torque, int njoint);
+
 // The drive table of sinew spindle: t, l [L0] in [0.5, 1.8], optional v and a (both or
 // neither) [L0/s, L0/s^2], optional gamma_dynamic and gamma_static [pps] in [0, 1000].
 typedef struct spindle_drive {

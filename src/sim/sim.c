@@ -21,6 +21,8 @@ struct sim {
   limb_path* path;
   double* com;                  // COM of each body in the world, this step         (nbody x 3)
   double *q, *qd;               // joint coordinates and rates of this instant      (njoint each)
+  double* torque;               // input: external torque about each hinge [N m]    (njoint)
+  int kinematic;                // 1: q, qd prescribed (sim_set_kinematics), no dynamics
   double* load;                 // muscle force and torque about the COM, per body  (nbody x 6)
   double* stop;                 // per hinge: phi at the low and high stops, and the cosines
                                 // and sines of both                               (njoint x 6)
@@ -109,6 +111,50 @@ static void read_kin(sim* s) {
   }
 }
 
+// The posture q0 (NULL: the model's init) at rest, at t = 0: bodies placed, every stop armed,
+// muscles at rest and at passive equilibrium, spindles at static equilibrium for the limb
+// file's drives, energy 0. What sim_new and sim_reset share.
+static int sim_posture(sim* s, const double* q0, diag* err) {
+  const limb_model* m = s->m;
+  double* q = s->q;
+  for (int j = 0; j < m->njoint; j++) q[j] = q0 ? q0[j] : m->joint_init[j];
+  limb_forward(m, q, NULL, s->kin);
+  place_bodies(s, s->kin);
+  for (int j = 0; j < m->njoint; j++) {
+    const double* st = &s->stop[6 * j];
+    dJointSetHingeParam(s->joint[j], dParamLoStop, st[0]);
+    dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
+    s->stop_armed[j] = 1;
+    s->torque[j] = 0.0;
+  }
+  s->t = 0.0;
+  s->steps = 0;
+  s->failed = 0;
+  s->kinematic = 0;
+  read_kin(s);
+  // the full evaluation (every point, for drawing), then the step's own, whose summation
+  // order every later instant has
+  limb_path_eval(m, s->kin, s->path);
+  limb_path_update(m, s->kin, s->path);
+  if (m->nmuscle == 0) return 0;
+  vm_data_init(m->vm, s->vm);
+  for (int i = 0; i < m->nmuscle; i++) {
+    s->vm->drive[i] = VM_DRIVE_EXCITATION;
+    s->vm->lmt[i] = s->path->lmt[i];
+    s->vm->vmt[i] = 0.0;
+    if (vm_equilibrate(m->vm, s->vm, i)) {
+      return diag_set(err, m->file, 0, "muscle '%s': path length %.6g m at the initial posture has no passive equilibrium",
+                      m->muscle_name[i], s->path->lmt[i]);
+    }
+  }
+  for (int i = 0; i < m->nmuscle; i++) {
+    s->aff->gamma_dynamic[i] = m->gamma_dynamic[i];
+    s->aff->gamma_static[i] = m->gamma_static[i];
+  }
+  vm_afferents_init(s->aff, m->vm, s->vm);
+  return 0;
+}
+
 // everything of sim_new that calls ODE; -1 with err (the caller frees s)
 static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
   s->m = m;
@@ -131,8 +177,9 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   s->load = s->com ? s->com + 3 * m->nbody : NULL;
   s->stop = calloc((size_t)(m->njoint > 0 ? m->njoint : 1) * 6, sizeof(double));
   s->stop_armed = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof(int));
-  s->q = calloc((size_t)(2 * m->njoint + 2), sizeof(double));
+  s->q = calloc((size_t)(3 * m->njoint + 3), sizeof(double));
   s->qd = s->q ? s->q + m->njoint + 1 : NULL;
+  s->torque = s->q ? s->qd + m->njoint + 1 : NULL;
   double* q = s->q;  // scratch until read_kin fills it (no local allocation: an ODE error jumps out)
   if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !s->stop ||
       !s->stop_armed || !s->q) {
@@ -177,32 +224,7 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     dJointSetHingeParam(s->joint[j], dParamBounce, 0.0);
     s->stop_armed[j] = 1;
   }
-  // the initial posture, at rest
-  for (int j = 0; j < m->njoint; j++) q[j] = q0 ? q0[j] : m->joint_init[j];
-  limb_forward(m, q, NULL, s->kin);
-  place_bodies(s, s->kin);
-  read_kin(s);
-  // the full evaluation (every point, for drawing), then the step's own, whose summation
-  // order every later instant has
-  limb_path_eval(m, s->kin, s->path);
-  limb_path_update(m, s->kin, s->path);
-  for (int i = 0; i < m->nmuscle; i++) {
-    s->vm->drive[i] = VM_DRIVE_EXCITATION;
-    s->vm->lmt[i] = s->path->lmt[i];
-    s->vm->vmt[i] = 0.0;
-    if (vm_equilibrate(m->vm, s->vm, i)) {
-      return diag_set(err, m->file, 0, "muscle '%s': path length %.6g m at the initial posture has no passive equilibrium",
-                      m->muscle_name[i], s->path->lmt[i]);
-    }
-  }
-  if (m->nmuscle > 0) {
-    for (int i = 0; i < m->nmuscle; i++) {
-      s->aff->gamma_dynamic[i] = m->gamma_dynamic[i];
-      s->aff->gamma_static[i] = m->gamma_static[i];
-    }
-    vm_afferents_init(s->aff, m->vm, s->vm);
-  }
-  return 0;
+  return sim_posture(s, q0, err);
 }
 
 // sim_build with ODE's errors coming back as -1
@@ -219,18 +241,38 @@ static int sim_build_guarded(sim* s, const limb_model* m, const double* q0, cons
   return rc;
 }
 
+static int check_angles(const limb_model* m, const double* q, diag* err) {
+  for (int j = 0; q && j < m->njoint; j++)
+    if (!isfinite(q[j])) return diag_set(err, m->file, 0, "joint '%s': the angle is not finite", m->joint_name[j]);
+  return 0;
+}
+
+int sim_reset(sim* s, const double* q0, diag* err) {
+  if (check_angles(s->m, q0, err)) return -1;
+  sigjmp_buf jb;
+  ode_saved sv;
+  ode_guard_enter(&sv, &jb);
+  if (sigsetjmp(jb, 0)) {
+    ode_guard_leave(&sv);
+    s->failed = 1;
+    return diag_set(err, s->m->file, 0, "%s", ode_text);
+  }
+  int rc = sim_posture(s, q0, err);
+  ode_guard_leave(&sv);
+  if (rc) s->failed = 1;
+  return rc;
+}
+
 sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
   sim* s = calloc(1, sizeof *s);
   if (!s) {
     diag_set(err, m->file, 0, "out of memory");
     return NULL;
   }
-  for (int j = 0; q0 && j < m->njoint; j++)
-    if (!isfinite(q0[j])) {
-      diag_set(err, m->file, 0, "joint '%s': the initial angle is not finite", m->joint_name[j]);
-      free(s);
-      return NULL;
-    }
+  if (check_angles(m, q0, err)) {
+    free(s);
+    return NULL;
+  }
   if (sim_build_guarded(s, m, q0, opt, err)) {
     sim_free(s);
     return NULL;
@@ -355,29 +397,37 @@ int sim_step(sim* s, diag* err) {
     }
     if (!s->no_afferents) vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
   }
+  if (s->kinematic) {
+    // prescribed motion: the bodies stay where sim_set_kinematics put them
+    s->t = (double)(++s->steps) * s->dt;
+    return 0;
+  }
   // every load goes to ODE as one force and one torque about the COM per body
   memset(s->load, 0, sizeof(double) * 6 * (size_t)m->nbody);
   // the tendon force at the end of the muscle's step acts over the limb's step
   if (m->nmuscle > 0 && !s->muscles_off && !s->bodies_only) limb_path_loads(m, s->path, s->vm->force, s->com, s->load);
   // hinge damping from the bodies' angular velocities read above (the hinge axis is fixed in
-  // the parent, and in the child): torque -c qdot_phi on the child, +c qdot_phi on the parent
-  if (!s->no_damping) {
-    const limb_kin* k = s->kin;
-    for (int j = 0; j < m->njoint; j++) {
-      if (!(m->joint_damping[j] > 0.0)) continue;
-      int b = j + 1, par = m->body_parent[b];
-      const double* R = &k->R[9 * par];
-      const double* ax = &m->joint_axis[3 * j];
-      double a[3], rate = 0.0;
-      for (int i = 0; i < 3; i++) {
-        a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
-        rate += a[i] * (k->w[3 * b + i] - k->w[3 * par + i]);
-      }
-      double tq = -m->joint_damping[j] * rate;
-      for (int i = 0; i < 3; i++) {
-        s->load[6 * b + 3 + i] += tq * a[i];
-        if (par > 0) s->load[6 * par + 3 + i] -= tq * a[i];
-      }
+  // the parent, and in the child): torque -c qdot_phi on the child, +c qdot_phi on the parent;
+  // an external torque tau about the hinge, positive along increasing q: sign tau on the
+  // child about the axis (phi = sign q + offset), its reaction on the parent
+  const limb_kin* k = s->kin;
+  for (int j = 0; j < m->njoint; j++) {
+    double c = s->no_damping ? 0.0 : m->joint_damping[j];
+    double tau = s->torque[j];
+    if (!(c > 0.0) && tau == 0.0) continue;
+    int b = j + 1, par = m->body_parent[b];
+    const double* R = &k->R[9 * par];
+    const double* ax = &m->joint_axis[3 * j];
+    double a[3], rate = 0.0;
+    for (int i = 0; i < 3; i++) {
+      a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
+      rate += a[i] * (k->w[3 * b + i] - k->w[3 * par + i]);
+    }
+    double tq = c > 0.0 ? -c * rate : 0.0;
+    if (tau != 0.0) tq += m->joint_sign[j] * tau;
+    for (int i = 0; i < 3; i++) {
+      s->load[6 * b + 3 + i] += tq * a[i];
+      if (par > 0) s->load[6 * par + 3 + i] -= tq * a[i];
     }
   }
   for (int b = 1; b < m->nbody; b++) {
@@ -449,4 +499,119 @@ double sim_energy(const sim* s) {
     e -= mass * (m->gravity[0] * p[0] + m->gravity[1] * p[1] + m->gravity[2] * p[2]);
   }
   return e;
+}
+
+double* sim_joint_torque(sim* s) { return s->torque; }
+const double* sim_q(const sim* s) { return s->q; }
+const double* sim_qd(const sim* s) { return s->qd; }
+int sim_failed(const sim* s) { return s->failed; }
+double sim_dt(const sim* s) { return s->dt; }
+vm_data* sim_muscles_mut(sim* s) { return s->vm; }
+vm_afferents* sim_afferents_mut(sim* s) { return s->aff; }
+
+int sim_set_kinematics(sim* s, const double* q, const double* qd, diag* err) {
+  const limb_model* m = s->m;
+  for (int j = 0; j < m->njoint; j++)
+    if (!isfinite(q[j]) || (qd && !isfinite(qd[j])))
+      return diag_set(err, m->file, 0, "t=%.15g s: joint '%s': the prescribed angle or rate is not finite", s->t,
+                      m->joint_name[j]);
+  for (int j = 0; j < m->njoint; j++) {
+    s->q[j] = q[j];
+    s->qd[j] = qd ? qd[j] : 0.0;
+  }
+  s->kinematic = 1;
+  limb_forward(m, s->q, s->qd, s->kin);
+  limb_path_update(m, s->kin, s->path);
+  return 0;
+}
+
+// the snapshot: a header, the sim's own fields, ODE's bodies, the muscles and afferents
+typedef struct {
+  double t;
+  long steps;
+  int failed, kinematic;
+} sim_head;
+
+static size_t body_doubles(const limb_model* m) { return (size_t)(m->nbody > 1 ? m->nbody - 1 : 0) * 13; }
+
+size_t sim_state_size(const sim* s) {
+  const limb_model* m = s->m;
+  size_t n = sizeof(sim_head) + sizeof(double) * (3 * (size_t)m->njoint + body_doubles(m)) +
+             sizeof(int) * (size_t)m->njoint;
+  if (m->nmuscle > 0) n += vm_data_state_size(m->vm) + vm_afferents_state_size(s->aff);
+  return n;
+}
+
+void sim_save(const sim* s, void* out) {
+  const limb_model* m = s->m;
+  char* p = out;
+  sim_head h = {s->t, s->steps, s->failed, s->kinematic};
+  memcpy(p, &h, sizeof h);
+  p += sizeof h;
+  size_t nj = (size_t)m->njoint;
+  memcpy(p, s->q, sizeof(double) * nj), p += sizeof(double) * nj;
+  memcpy(p, s->qd, sizeof(double) * nj), p += sizeof(double) * nj;
+  memcpy(p, s->torque, sizeof(double) * nj), p += sizeof(double) * nj;
+  memcpy(p, s->stop_armed, sizeof(int) * nj), p += sizeof(int) * nj;
+  for (int b = 1; b < m->nbody; b++) {
+    double v[13];
+    const dReal *x = dBodyGetPosition(s->body[b]), *qt = dBodyGetQuaternion(s->body[b]);
+    const dReal *lv = dBodyGetLinearVel(s->body[b]), *av = dBodyGetAngularVel(s->body[b]);
+    for (int i = 0; i < 3; i++) v[i] = x[i], v[7 + i] = lv[i], v[10 + i] = av[i];
+    for (int i = 0; i < 4; i++) v[3 + i] = qt[i];
+    memcpy(p, v, sizeof v);
+    p += sizeof v;
+  }
+  if (m->nmuscle > 0) {
+    vm_data_save(m->vm, s->vm, p);
+    p += vm_data_state_size(m->vm);
+    vm_afferents_save(s->aff, p);
+  }
+}
+
+void sim_restore(sim* s, const void* in) {
+  const limb_model* m = s->m;
+  const char* p = in;
+  sim_head h;
+  memcpy(&h, p, sizeof h);
+  p += sizeof h;
+  s->t = h.t;
+  s->steps = h.steps;
+  s->failed = h.failed;
+  s->kinematic = h.kinematic;
+  size_t nj = (size_t)m->njoint;
+  memcpy(s->q, p, sizeof(double) * nj), p += sizeof(double) * nj;
+  memcpy(s->qd, p, sizeof(double) * nj), p += sizeof(double) * nj;
+  memcpy(s->torque, p, sizeof(double) * nj), p += sizeof(double) * nj;
+  p += sizeof(int) * nj;  // stop_armed: re-armed below
+  for (int b = 1; b < m->nbody; b++) {
+    double v[13];
+    memcpy(v, p, sizeof v);
+    p += sizeof v;
+    dQuaternion qt = {v[3], v[4], v[5], v[6]};
+    dBodySetPosition(s->body[b], v[0], v[1], v[2]);
+    dBodySetQuaternion(s->body[b], qt);
+    dBodySetLinearVel(s->body[b], v[7], v[8], v[9]);
+    dBodySetAngularVel(s->body[b], v[10], v[11], v[12]);
+  }
+  // every stop armed: ODE tests each hinge afresh at the next step (and adds a row only at
+  // or past a stop, as it would have), so no limit flag of this data's past survives
+  for (int j = 0; j < m->njoint; j++) {
+    const double* st = &s->stop[6 * j];
+    dJointSetHingeParam(s->joint[j], dParamLoStop, st[0]);
+    dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
+    s->stop_armed[j] = 1;
+  }
+  if (m->nmuscle > 0) {
+    vm_data_restore(m->vm, s->vm, p);
+    p += vm_data_state_size(m->vm);
+    vm_afferents_restore(s->aff, p);
+  }
+  // the instant's kinematics and paths, exactly as the saved data had them
+  if (s->kinematic) {
+    limb_forward(m, s->q, s->qd, s->kin);
+  } else {
+    read_kin(s);
+  }
+  if (!s->bodies_only) limb_path_update(m, s->kin, s->path);
 }

@@ -55,4 +55,26 @@ const limb_kin* sim_kin(const sim* s);
 // Total mechanical energy of the bodies [J]: kinetic plus gravitational potential.
 double sim_energy(const sim* s);
 
+// Back to t = 0 at q0 (NULL: the model's init), at rest, as sim_new leaves a sim; the arrays
+// that the accessors return stay where they are. 0, or -1 with err.
+int sim_reset(sim* s, const double* q0, diag* err);
+// Input: the external torque about each hinge [N m], positive along increasing q (njoint).
+double* sim_joint_torque(sim* s);
+// This instant's joint coordinates and rates (njoint each).
+const double* sim_q(const sim* s);
+const double* sim_qd(const sim* s);
+int sim_failed(const sim* s);
+double sim_dt(const sim* s);
+vm_data* sim_muscles_mut(sim* s);
+struct vm_afferents* sim_afferents_mut(sim* s);
+// Prescribe q [rad] and qd [rad/s] (NULL: 0) for this instant and make the sim kinematic:
+// steps then advance the muscles and afferents on these paths, not the bodies. sim_reset
+// makes it dynamic again.
+int sim_set_kinematics(sim* s, const double* q, const double* qd, diag* err);
+// The whole state as bytes; restored into a sim of the same model, stepping continues bit
+// for bit.
+size_t sim_state_size(const sim* s);
+void sim_save(const sim* s, void* out);
+void sim_restore(sim* s, const void* in);
+
 #endif  // SINEW_SIM_H_

@@ -271,11 +271,16 @@ double vm_energy_rate(const vm_model* m, const vm_data* d, int i) {
 // every muscle's afferents and energetics
 
 #include <stdlib.h>
+#include <string.h>
+
+static size_t afferents_buffer_size(int n) {
+  return (size_t)n * (sizeof(spindle_state) + sizeof(gto_state) + 7 * sizeof(double)) + 64;
+}
 
 vm_afferents* vm_afferents_new(const vm_model* m) {
   size_t n = (size_t)m->nmuscle;
   vm_afferents* a = calloc(1, sizeof *a);
-  char* buf = calloc(1, n * (sizeof(spindle_state) + sizeof(gto_state) + 7 * sizeof(double)) + 64);
+  char* buf = calloc(1, afferents_buffer_size(m->nmuscle));
   if (!a || !buf) {
     free(a);
     free(buf);
@@ -296,6 +301,10 @@ vm_afferents* vm_afferents_new(const vm_model* m) {
   a->energy = p;
   return a;
 }
+
+size_t vm_afferents_state_size(const vm_afferents* a) { return afferents_buffer_size(a->n); }
+void vm_afferents_save(const vm_afferents* a, void* out) { memcpy(out, a->buffer_, afferents_buffer_size(a->n)); }
+void vm_afferents_restore(vm_afferents* a, const void* in) { memcpy(a->buffer_, in, afferents_buffer_size(a->n)); }
 
 void vm_afferents_free(vm_afferents* a) {
   if (!a) return;

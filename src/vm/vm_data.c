@@ -1,15 +1,21 @@
 // vm_data.c - state allocation, rest state, passive equilibrium (VMref §6).
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "vm.h"
 #include "vm_internal.h"
 
-vm_data* vm_data_new(const vm_model* m) {
+// the state buffer's size: 11 doubles per muscle and per unit, one per group, 2 ints per muscle
+static size_t data_buffer_size(const vm_model* m) {
   size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit, ng = (size_t)m->ngroup;
-  size_t ints = 2 * nm, doubles = 11 * nm + 11 * nu + ng;
+  return (11 * nm + 11 * nu + ng) * sizeof(double) + 2 * nm * sizeof(int);
+}
+
+vm_data* vm_data_new(const vm_model* m) {
+  size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit;
   vm_data* d = calloc(1, sizeof *d);
-  void* buf = calloc(1, doubles * sizeof(double) + ints * sizeof(int));
+  void* buf = calloc(1, data_buffer_size(m));
   void* scratch = calloc(nm, vm_step_scratch_size());
   if (!d || !buf || !scratch) {
     free(d);
@@ -42,17 +48,44 @@ vm_data* vm_data_new(const vm_model* m) {
   d->af_start_ = p; p += nu;
   d->af_rate_ = p; p += nu;
   d->weight_start_ = p; p += nu;
-  d->group_fl_ = p; p += ng;
+  d->group_fl_ = p; p += m->ngroup;
   int* q = (int*)p;
   d->drive = q; q += nm;
   d->clamped = q;
+  vm_data_init(m, d);
+  return d;
+}
+
+void vm_data_init(const vm_model* m, vm_data* d) {
+  memset(d->buffer_, 0, data_buffer_size(m));
+  d->newton_iters = 0;
+  d->floor_hits = 0;
   for (int g = 0; g < m->ngroup; g++) d->group_fl_[g] = 1.0;  // FL(L0)
   for (int i = 0; i < m->nmuscle; i++) {
     d->lce[i] = m->l0[i];
     d->lmt[i] = vm_passive_lmt(m, i, m->l0[i]);
     vm_rest(m, d, i);
   }
-  return d;
+}
+
+size_t vm_data_state_size(const vm_model* m) { return data_buffer_size(m) + 3 * sizeof(double) + sizeof(long); }
+
+void vm_data_save(const vm_model* m, const vm_data* d, void* out) {
+  char* p = out;
+  memcpy(p, d->buffer_, data_buffer_size(m));
+  p += data_buffer_size(m);
+  memcpy(p, d->decay_u_, 3 * sizeof(double));
+  p += 3 * sizeof(double);
+  memcpy(p, &d->floor_hits, sizeof(long));
+}
+
+void vm_data_restore(const vm_model* m, vm_data* d, const void* in) {
+  const char* p = in;
+  memcpy(d->buffer_, p, data_buffer_size(m));
+  p += data_buffer_size(m);
+  memcpy(d->decay_u_, p, 3 * sizeof(double));
+  p += 3 * sizeof(double);
+  memcpy(&d->floor_hits, p, sizeof(long));
 }
 
 void vm_data_free(vm_data* d) {

@@ -104,6 +104,10 @@ typedef struct vm_afferents {
 // Allocate for m (drives 0); NULL if out of memory. vm_afferents_free(NULL) is a no-op.
 vm_afferents* vm_afferents_new(const vm_model* m);
 void vm_afferents_free(vm_afferents* a);
+// The state as bytes (spindles, tendon organs, drives, outputs), for snapshots.
+size_t vm_afferents_state_size(const vm_afferents* a);
+void vm_afferents_save(const vm_afferents* a, void* out);
+void vm_afferents_restore(vm_afferents* a, const void* in);
 // Spindles at static equilibrium at the current fascicle lengths and drives, tendon organs
 // at steady state for the current forces, energy 0.
 void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d);

@@ -200,6 +200,14 @@ typedef struct vm_data {
 // fascicles at L0; call vm_equilibrate before stepping. NULL if out of memory.
 vm_data* vm_data_new(const vm_model* m);
 void vm_data_free(vm_data* d);    // vm_data_free(NULL) is a no-op
+// Put d back as vm_data_new leaves it (every muscle at rest, fascicles at L0).
+void vm_data_init(const vm_model* m, vm_data* d);
+// The state as bytes, for snapshots: vm_data_restore into a data of the same model makes the
+// next vm_step give the bits the saved data's would (the scratch holds nothing but constants
+// keyed by the step size and what each step recomputes).
+size_t vm_data_state_size(const vm_model* m);
+void vm_data_save(const vm_model* m, const vm_data* d, void* out);
+void vm_data_restore(const vm_model* m, vm_data* d, const void* in);
 
 // Reset muscle i's activation state to rest: U_eff = f = 0, Y = 1, S = a_S1 (VM convention).
 void vm_rest(const vm_model* m, vm_data* d, int i);

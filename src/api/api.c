@@ -1,0 +1,435 @@
+// api.c - the public simulator API (sinew/sinew.h) over the limb model, the ODE bridge and
+// the muscle core: models, data, inputs and outputs, schedules, reflexes, controllers,
+// snapshots and the kinematic drive.
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "api_internal.h"
+
+// ---------------------------------------------------------------------------
+// errors: sinew_error is diag with a public name
+
+_Static_assert(sizeof(sinew_error) == sizeof(diag), "sinew_error and diag must agree");
+
+static diag* D(sinew_error* e) { return (diag*)e; }
+
+// ---------------------------------------------------------------------------
+// models
+
+sinew_model* sinew_load_overrides(const char* path, const char* const* keys, const double* values, int n,
+                                  sinew_error* err) {
+  sinew_model* m = calloc(1, sizeof *m);
+  if (!m) {
+    diag_set(D(err), path, 0, "out of memory");
+    return NULL;
+  }
+  (void)keys, (void)values;
+  if (n > 0) {
+    diag_set(D(err), path, 0, "parameter overrides are not available in this build");
+    free(m);
+    return NULL;
+  }
+  m->limb = limb_load(path, D(err));
+  if (!m->limb) {
+    free(m);
+    return NULL;
+  }
+  return m;
+}
+
+sinew_model* sinew_load(const char* path, sinew_error* err) { return sinew_load_overrides(path, NULL, NULL, 0, err); }
+
+void sinew_model_free(sinew_model* m) {
+  if (!m) return;
+  limb_free(m->limb);
+  free(m);
+}
+
+int sinew_model_count(const sinew_model* m, sinew_kind kind) {
+  const limb_model* l = m->limb;
+  return kind == SINEW_JOINT ? l->njoint : kind == SINEW_MUSCLE ? l->nmuscle : kind == SINEW_BODY ? l->nbody : 0;
+}
+
+const char* sinew_model_name(const sinew_model* m, sinew_kind kind, int i) {
+  if (i < 0 || i >= sinew_model_count(m, kind)) return NULL;
+  const limb_model* l = m->limb;
+  return kind == SINEW_JOINT ? l->joint_name[i] : kind == SINEW_MUSCLE ? l->muscle_name[i] : l->body_name[i];
+}
+
+int sinew_model_index(const sinew_model* m, sinew_kind kind, const char* name) {
+  const limb_model* l = m->limb;
+  return kind == SINEW_JOINT ? limb_joint(l, name) : kind == SINEW_MUSCLE ? limb_muscle(l, name) : limb_body(l, name);
+}
+
+const char* sinew_model_title(const sinew_model* m) { return m->limb->name; }
+const char* sinew_model_file(const sinew_model* m) { return m->limb->file; }
+double sinew_model_dt(const sinew_model* m) {
+  (void)m;
+  return 1e-3;
+}
+
+void sinew_joint_range(const sinew_model* m, int j, double* lo, double* hi, double* init) {
+  const limb_model* l = m->limb;
+  if (lo) *lo = l->joint_lo[j];
+  if (hi) *hi = l->joint_hi[j];
+  if (init) *init = l->joint_init[j];
+}
+
+// ---------------------------------------------------------------------------
+// data
+
+static void compute_activation(sinew_data* d) {
+  const limb_model* m = d->m;
+  const vm_data* v = sim_muscles(d->s);
+  for (int i = 0; i < m->nmuscle; i++) {
+    double a = 0.0;
+    for (int u = m->vm->unit_adr[i]; u < m->vm->unit_adr[i] + m->vm->unit_num[i]; u++) a += v->weight[u] * v->af[u];
+    d->activation[i] = a;
+  }
+}
+
+// the reflex history after a reset or restore: every slot holds a(t_0) until overwritten
+static void history_push(sinew_data* d) {
+  if (!d->hist_len) return;
+  const vm_afferents* a = sim_afferents(d->s);
+  int nm = d->m->nmuscle;
+  double* h = &d->hist[(size_t)(d->steps % d->hist_len) * 3 * (size_t)nm];
+  memcpy(h, a->ia, sizeof(double) * (size_t)nm);
+  memcpy(h + nm, a->ii, sizeof(double) * (size_t)nm);
+  memcpy(h + 2 * nm, a->ib, sizeof(double) * (size_t)nm);
+}
+
+// after a reset: inputs at their defaults, time 0, the reflex history at a(t_0)
+static void data_rewind(sinew_data* d) {
+  const limb_model* m = d->m;
+  d->steps = 0;
+  for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = d->exc_used[i] = 0.0;
+  d->exc.row = d->fus.row = d->pert.row = 0;
+  compute_activation(d);
+  history_push(d);
+}
+
+static int alloc_history(sinew_data* d, int max_delay) {
+  free(d->hist);
+  d->hist = NULL;
+  d->hist_len = 0;
+  if (max_delay <= 0) return 0;
+  d->hist_len = max_delay + 1;
+  d->hist = calloc((size_t)d->hist_len * 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1), sizeof(double));
+  return d->hist ? 0 : -1;
+}
+
+sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sinew_options* opt, sinew_error* err) {
+  const limb_model* m = model->limb;
+  double dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
+  if (!(dt >= 1e-6 && dt <= 1e-2)) {
+    diag_set(D(err), m->file, 0, "the step %g s is outside [1e-06, 0.01] s", dt);
+    return NULL;
+  }
+  sinew_data* d = calloc(1, sizeof *d);
+  if (!d) {
+    diag_set(D(err), m->file, 0, "out of memory");
+    return NULL;
+  }
+  d->model = model;
+  d->m = m;
+  sim_options so = {.dt = dt};
+  if (opt) {
+    so.muscles_off = opt->muscles_off;
+    so.no_damping = opt->no_damping;
+    so.no_afferents = opt->no_afferents;
+  }
+  d->s = sim_new(m, q0, &so, D(err));
+  size_t nm = (size_t)(m->nmuscle > 0 ? m->nmuscle : 1);
+  d->buf = calloc(6 * nm, sizeof(double));
+  if (!d->s || !d->buf) {
+    if (d->s) diag_set(D(err), m->file, 0, "out of memory");
+    sinew_data_free(d);
+    return NULL;
+  }
+  d->in_excitation = d->buf;
+  d->in_rate = d->in_excitation + nm;
+  d->exc_used = d->in_rate + nm;
+  d->activation = d->exc_used + nm;
+  d->zeros = d->activation + nm;
+  d->scratch = d->zeros + nm;
+  data_rewind(d);
+  return d;
+}
+
+void sinew_data_free(sinew_data* d) {
+  if (!d) return;
+  sim_free(d->s);
+  limb_excitation_free(&d->exc);
+  limb_fusimotor_free(&d->fus);
+  limb_perturb_free(&d->pert);
+  reflex_free(&d->rx);
+  free(d->hist);
+  free(d->buf);
+  free(d);
+}
+
+int sinew_reset(sinew_data* d, const double* q0, sinew_error* err) {
+  if (sim_reset(d->s, q0, D(err))) return -1;
+  data_rewind(d);
+  return 0;
+}
+
+const sinew_model* sinew_data_model(const sinew_data* d) { return d->model; }
+double sinew_time(const sinew_data* d) { return sim_time(d->s); }
+double sinew_dt(const sinew_data* d) { return sim_dt(d->s); }
+int sinew_failed(const sinew_data* d) { return sim_failed(d->s); }
+
+double* sinew_inputs(sinew_data* d, sinew_input which) {
+  vm_afferents* a = sim_afferents_mut(d->s);
+  switch (which) {
+    case SINEW_EXCITATION: return d->in_excitation;
+    case SINEW_EXCITATION_RATE: return d->in_rate;
+    case SINEW_GAMMA_DYNAMIC: return a ? a->gamma_dynamic : d->zeros;
+    case SINEW_GAMMA_STATIC: return a ? a->gamma_static : d->zeros;
+    case SINEW_JOINT_TORQUE: return sim_joint_torque(d->s);
+    default: return NULL;
+  }
+}
+
+const double* sinew_outputs(const sinew_data* d, sinew_output which) {
+  const vm_data* v = sim_muscles(d->s);
+  const vm_afferents* a = sim_afferents(d->s);
+  const limb_path* p = sim_path(d->s);
+  if (!v && which >= SINEW_LMT && which != SINEW_ACTIVATION && which != SINEW_EXCITATION_USED) return d->zeros;
+  switch (which) {
+    case SINEW_Q: return sim_q(d->s);
+    case SINEW_QD: return sim_qd(d->s);
+    case SINEW_LMT: return p->lmt;
+    case SINEW_VMT: return p->vmt;
+    case SINEW_LCE: return v->lce;
+    case SINEW_VCE: return v->vce;
+    case SINEW_ACE: return v->ace;
+    case SINEW_FORCE: return v->force;
+    case SINEW_ACTIVATION: return d->activation;
+    case SINEW_U_EFF: return v->u_eff;
+    case SINEW_IA: return a->ia;
+    case SINEW_II: return a->ii;
+    case SINEW_IB: return a->ib;
+    case SINEW_POWER: return a->power;
+    case SINEW_ENERGY: return a->energy;
+    case SINEW_EXCITATION_USED: return d->exc_used;
+    default: return NULL;
+  }
+}
+
+static const char* const output_names[SINEW_NOUTPUT] = {"q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force",
+                                                        "activation", "u_eff", "ia", "ii", "ib", "power", "energy",
+                                                        "excitation_used"};
+static const char* const input_names[SINEW_NINPUT] = {"excitation", "excitation_rate", "gamma_dynamic", "gamma_static",
+                                                      "joint_torque"};
+
+const char* sinew_output_name(sinew_output which) {
+  return (int)which >= 0 && which < SINEW_NOUTPUT ? output_names[which] : NULL;
+}
+const char* sinew_input_name(sinew_input which) {
+  return (int)which >= 0 && which < SINEW_NINPUT ? input_names[which] : NULL;
+}
+
+void sinew_set_controller(sinew_data* d, sinew_controller fn, void* user) {
+  d->controller = fn;
+  d->controller_user = user;
+}
+
+// base + reflexes, clamped: the excitation the step from t_k uses; rate is the base's slope
+// where the value is not clamped (the reflex term is held over the step)
+static void excitation_compose(const sinew_data* d, const double* base, const double* base_rate, double* e,
+                               double* rate) {
+  const limb_model* m = d->m;
+  int nm = m->nmuscle;
+  for (int i = 0; i < nm; i++) {
+    e[i] = base[i];
+    rate[i] = base_rate[i];
+  }
+  const reflex_set* r = &d->rx;
+  for (int k = 0; k < r->n; k++) {
+    long j = d->steps - r->delay[k];
+    if (j < 0) j = 0;  // before the start: a(t_0)
+    const double* h = &d->hist[(size_t)(j % d->hist_len) * 3 * (size_t)nm];
+    double a = h[r->afferent[k] * nm + r->from[k]] - r->threshold[k];
+    if (a > 0.0) e[r->to[k]] += r->gain[k] * a;
+  }
+  for (int i = 0; i < nm; i++) {
+    double c = e[i] < 0.0 ? 0.0 : e[i] > 1.0 ? 1.0 : e[i];
+    if (c != e[i]) rate[i] = 0.0;
+    e[i] = c;
+  }
+}
+
+void data_excitation_for_step(const sinew_data* d, double* e, double* rate) {
+  const limb_model* m = d->m;
+  if (d->exc.loaded) {
+    // the table at this instant, as the next step will apply it (the table's running
+    // segment is a memo of where the last look-up was, not state: hence the cast)
+    limb_excitation_at((limb_excitation*)&d->exc, (double)d->steps * sim_dt(d->s), e, rate, m->nmuscle);
+    excitation_compose(d, e, rate, e, rate);
+  } else {
+    excitation_compose(d, d->in_excitation, d->in_rate, e, rate);
+  }
+}
+
+// the data's tables at the step's start t (fusimotor at its end, as the spindle step takes it)
+static void apply_schedules(sinew_data* d, double t) {
+  const limb_model* m = d->m;
+  if (d->exc.loaded) limb_excitation_at(&d->exc, t, d->in_excitation, d->in_rate, m->nmuscle);
+  if (d->fus.loaded) {
+    vm_afferents* a = sim_afferents_mut(d->s);
+    limb_fusimotor_at(&d->fus, t + sim_dt(d->s), a->gamma_dynamic, a->gamma_static);
+  }
+  if (d->pert.loaded) limb_perturb_at(&d->pert, t, sim_joint_torque(d->s), m->njoint);
+}
+
+static int check_inputs(sinew_data* d, diag* err) {
+  const limb_model* m = d->m;
+  double t = sim_time(d->s);
+  const vm_afferents* a = sim_afferents(d->s);
+  for (int i = 0; i < m->nmuscle; i++) {
+    if (!isfinite(d->in_excitation[i]) || !isfinite(d->in_rate[i]))
+      return diag_set(err, m->file, 0, "t=%.15g s: muscle '%s': the excitation input is not finite", t, m->muscle_name[i]);
+    if (!(a->gamma_dynamic[i] >= 0.0 && a->gamma_dynamic[i] <= 1000.0 && a->gamma_static[i] >= 0.0 &&
+          a->gamma_static[i] <= 1000.0))
+      return diag_set(err, m->file, 0, "t=%.15g s: muscle '%s': a fusimotor drive is outside [0, 1000] pps", t,
+                      m->muscle_name[i]);
+  }
+  const double* tq = sim_joint_torque(d->s);
+  for (int j = 0; j < m->njoint; j++)
+    if (!isfinite(tq[j]))
+      return diag_set(err, m->file, 0, "t=%.15g s: joint '%s': the external torque is not finite", t, m->joint_name[j]);
+  return 0;
+}
+
+int sinew_step(sinew_data* d, int n, sinew_error* err) {
+  const limb_model* m = d->m;
+  double* rate = d->scratch;
+  for (int k = 0; k < n; k++) {
+    if (sim_failed(d->s))
+      return diag_set(D(err), m->file, 0, "t=%.15g s: the simulation failed earlier; reset it", sim_time(d->s));
+    double t = (double)d->steps * sim_dt(d->s);
+    apply_schedules(d, t);
+    if (d->controller && d->controller(d, d->controller_user))
+      return diag_set(D(err), m->file, 0, "t=%.15g s: the controller stopped the run", t);
+    if (check_inputs(d, D(err))) return -1;
+    excitation_compose(d, d->in_excitation, d->in_rate, d->exc_used, rate);
+    for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(d->s, i, d->exc_used[i], rate[i]);
+    if (sim_step(d->s, D(err))) return -1;
+    d->steps++;
+    compute_activation(d);
+    history_push(d);
+  }
+  return 0;
+}
+
+int sinew_set_kinematics(sinew_data* d, const double* q, const double* qd, sinew_error* err) {
+  return sim_set_kinematics(d->s, q, qd, D(err));
+}
+
+// ---------------------------------------------------------------------------
+// tables and reflexes
+
+int sinew_load_excitation(sinew_data* d, const char* path, sinew_error* err) {
+  limb_excitation_free(&d->exc);
+  return path && limb_excitation_load(&d->exc, path, d->m, D(err)) ? (limb_excitation_free(&d->exc), -1) : 0;
+}
+
+int sinew_load_fusimotor(sinew_data* d, const char* path, sinew_error* err) {
+  limb_fusimotor_free(&d->fus);
+  if (!path) return 0;
+  if (limb_fusimotor_load(&d->fus, path, d->m, D(err))) {
+    limb_fusimotor_free(&d->fus);
+    return -1;
+  }
+  // before the first step, the spindles settle at the drive of the table's first row
+  if (d->steps == 0 && d->m->nmuscle > 0) {
+    vm_afferents* a = sim_afferents_mut(d->s);
+    limb_fusimotor_at(&d->fus, 0.0, a->gamma_dynamic, a->gamma_static);
+    sim_reset_afferents(d->s);
+    history_push(d);
+  }
+  return 0;
+}
+
+int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
+  limb_perturb_free(&d->pert);
+  return path && limb_perturb_load(&d->pert, path, d->m, D(err)) ? (limb_perturb_free(&d->pert), -1) : 0;
+}
+
+int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
+  reflex_free(&d->rx);
+  if (!path) return alloc_history(d, 0);
+  if (reflex_load(&d->rx, path, d->m, sim_dt(d->s), D(err))) return -1;
+  if (alloc_history(d, d->rx.max_delay)) {
+    reflex_free(&d->rx);
+    return diag_set(D(err), path, 0, "out of memory");
+  }
+  // the history starts at this instant's afferents
+  for (long k = 0; k < d->hist_len; k++) {
+    long s = d->steps;
+    d->steps = k;
+    history_push(d);
+    d->steps = s;
+  }
+  return 0;
+}
+
+int sinew_reflex_min_delay(const sinew_data* d) { return d->rx.min_delay; }
+
+// ---------------------------------------------------------------------------
+// snapshots: a header naming the model, the sim, the data's inputs and reflex history
+
+typedef struct {
+  uint32_t magic;
+  uint32_t version;
+  uint64_t size;
+  const void* model;            // restored only into a data of the same model, in this process
+  long steps;
+  long hist_len;
+} state_head;
+
+#define STATE_MAGIC 0x534e5731u  // "SNW1"
+
+static size_t inputs_doubles(const sinew_data* d) { return 5 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1); }
+
+size_t sinew_state_size(const sinew_data* d) {
+  return sizeof(state_head) + sim_state_size(d->s) + sizeof(double) * inputs_doubles(d) +
+         sizeof(double) * (size_t)d->hist_len * 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1);
+}
+
+int sinew_get_state(const sinew_data* d, void* buf, size_t size, sinew_error* err) {
+  size_t need = sinew_state_size(d);
+  if (size < need) return diag_set(D(err), "", 0, "the state needs %zu bytes, the buffer has %zu", need, size);
+  char* p = buf;
+  state_head h = {STATE_MAGIC, 1, need, d->model, d->steps, d->hist_len};
+  memcpy(p, &h, sizeof h);
+  p += sizeof h;
+  sim_save(d->s, p);
+  p += sim_state_size(d->s);
+  memcpy(p, d->buf, sizeof(double) * inputs_doubles(d));
+  p += sizeof(double) * inputs_doubles(d);
+  if (d->hist_len) memcpy(p, d->hist, sizeof(double) * (size_t)d->hist_len * 3 * (size_t)d->m->nmuscle);
+  return 0;
+}
+
+int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew_error* err) {
+  state_head h;
+  if (size < sizeof h) return diag_set(D(err), "", 0, "not a sinew state (%zu bytes)", size);
+  memcpy(&h, buf, sizeof h);
+  if (h.magic != STATE_MAGIC || h.version != 1) return diag_set(D(err), "", 0, "not a sinew state");
+  if (h.model != (const void*)d->model) return diag_set(D(err), "", 0, "the state belongs to another model");
+  if (h.size != sinew_state_size(d) || h.size > size || h.hist_len != d->hist_len)
+    return diag_set(D(err), "", 0, "the state's size does not match this data (reflexes loaded since?)");
+  const char* p = (const char*)buf + sizeof h;
+  sim_restore(d->s, p);
+  p += sim_state_size(d->s);
+  memcpy(d->buf, p, sizeof(double) * inputs_doubles(d));
+  p += sizeof(double) * inputs_doubles(d);
+  if (d->hist_len) memcpy(d->hist, p, sizeof(double) * (size_t)d->hist_len * 3 * (size_t)d->m->nmuscle);
+  d->steps = h.steps;
+  return 0;
+}

@@ -1,0 +1,46 @@
+// api_internal.h - what the public API's objects hold (not installed).
+#ifndef SINEW_API_INTERNAL_H_
+#define SINEW_API_INTERNAL_H_
+
+#include "sinew/sinew.h"
+
+#include "diag.h"
+#include "limb.h"
+#include "limb_inputs.h"
+#include "reflex.h"
+#include "sim.h"
+#include "spindle.h"
+
+struct sinew_model {
+  limb_model* limb;             // immutable after load
+};
+
+struct sinew_data {
+  const sinew_model* model;
+  const limb_model* m;
+  sim* s;
+  long steps;                   // steps since the reset
+  // inputs and outputs that the sim does not hold, in one block (buf)
+  double* in_excitation;        // base excitation, per muscle
+  double* in_rate;              // its rate across the step
+  double* exc_used;             // the excitation of the last step (after reflexes)
+  double* activation;           // sum of weight x Af, this instant
+  double* zeros;                // stands in for absent arrays (a limb without muscles)
+  double* scratch;              // per-muscle scratch of a step
+  double* buf;
+  // schedules and reflexes applied at every step's start
+  limb_excitation exc;
+  limb_fusimotor fus;
+  limb_perturb pert;
+  reflex_set rx;
+  double* hist;                 // afferents (ia, ii, ib per muscle) of the last hist_len instants
+  long hist_len;                // max reflex delay + 1; 0 without reflexes
+  sinew_controller controller;
+  void* controller_user;
+};
+
+// The excitation and its rate that the step from this instant will use (base input after
+// the schedules, plus reflexes, clamped); what the recorders write as <muscle>.excitation.
+void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
+
+#endif  // SINEW_API_INTERNAL_H_

@@ -1,0 +1,28 @@
+// reflex.h - spinal reflex loops read from a reflex file and applied at every step's start.
+#ifndef SINEW_REFLEX_H_
+#define SINEW_REFLEX_H_
+
+#include "diag.h"
+#include "limb.h"
+
+typedef enum { REFLEX_IA = 0, REFLEX_II = 1, REFLEX_IB = 2 } reflex_afferent;
+
+typedef struct reflex_set {
+  int n;
+  int* from;                    // source muscle                                   (n)
+  int* to;                      // target muscle                                   (n)
+  int* afferent;                // reflex_afferent                                 (n)
+  int* delay;                   // in steps, >= 1                                  (n)
+  double* gain;                 // excitation per pps                              (n)
+  double* threshold;            // [pps]                                           (n)
+  int max_delay, min_delay;     // over the loops [steps]
+} reflex_set;
+
+// <reflexes><reflex from="M" afferent="ia|ii|ib" to="M" gain="G" delay="S" threshold="T"/>
+// </reflexes>: gain [excitation per pps] of either sign, delay [s] >= 0 (d = max(1,
+// round(delay / dt)) steps), threshold [pps] >= 0 (default 0). Unknown muscles, afferents or
+// attributes are file:line errors. 0, or -1 with err.
+int reflex_load(reflex_set* r, const char* path, const limb_model* m, double dt, diag* err);
+void reflex_free(reflex_set* r);
+
+#endif  // SINEW_REFLEX_H_

@@ -1,0 +1,451 @@
+// run.c - whole experiments as the commands run them: sinew_run (a limb under gravity with
+// its muscles, its tables and reflexes, recorded and optionally filmed) and sinew_replay (a
+// limb driven by prescribed joint angles). The commands are option parsing plus these.
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "api_internal.h"
+#include "render.h"
+#include "stage.h"
+
+out_stage* recorder_stage(sinew_recorder* r);
+
+static double wall(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// frames at t = k / fps: the state is interpolated linearly between the two steps around t
+typedef struct {
+  render* r;
+  render_movie* movie;
+  const char* frame_dir;        // the staged frames folder, or NULL
+  int fps, w, h;
+  long next, count;             // next frame index, frames in all
+  limb_kin* kin;
+  limb_path* path;
+  double *q0, *q1, *a0, *a1, *f0, *f1, *q, *a, *f;  // previous/current step; interpolated
+  double t0, t1;
+} filming;
+
+// the colour shows the neural activation: U_eff for continuous recruitment, else the
+// recruited PCSA weighted by firing rate over f_max (VM's Af, the active state, also falls
+// steeply at short fascicle lengths, which would hide what the muscle is being told to do)
+static void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas) {
+  const vm_data* d = sim_muscles(s);
+  const vm_model* vm = m->vm;
+  sim_coords(s, q, NULL);
+  for (int i = 0; i < m->nmuscle; i++) {
+    double a = 0;
+    if (vm->recruitment[i] == VM_RECRUIT_CONTINUOUS) a = d->u_eff[i];
+    else
+      for (int u = vm->unit_adr[i]; u < vm->unit_adr[i] + vm->unit_num[i]; u++) a += vm->unit_pcsa[u] * fmin(1.0, d->f_env[u] / 2.0);
+    act[i] = a;
+    fas[i] = d->lce[i] * vm->cos_penn[i];
+  }
+}
+
+// render every frame whose time lies in (t0, t1] (t0 included for the first)
+static int film_until(filming* fm, const limb_model* m, diag* err) {
+  while (fm->next < fm->count) {
+    double t = (double)fm->next / fm->fps;
+    if (t > fm->t1 + 1e-9) break;
+    double w = fm->t1 > fm->t0 ? (t - fm->t0) / (fm->t1 - fm->t0) : 1.0;
+    if (w < 0) w = 0;
+    for (int j = 0; j < m->njoint; j++) fm->q[j] = fm->q0[j] + w * (fm->q1[j] - fm->q0[j]);
+    for (int i = 0; i < m->nmuscle; i++) {
+      fm->a[i] = fm->a0[i] + w * (fm->a1[i] - fm->a0[i]);
+      fm->f[i] = fm->f0[i] + w * (fm->f1[i] - fm->f0[i]);
+    }
+    limb_forward(m, fm->q, NULL, fm->kin);
+    limb_path_eval(m, fm->kin, fm->path);
+    render_scene sc = {.kin = fm->kin, .path = fm->path, .activation = fm->a, .fascicle = fm->f, .time = t, .show_time = 1};
+    const uint8_t* px = render_frame(fm->r, &sc);
+    if (fm->frame_dir) {
+      char name[32];
+      snprintf(name, sizeof name, "%06ld.png", fm->next);
+      char* p = path_join(fm->frame_dir, name);
+      int rc = p ? render_write_png(p, px, fm->w, fm->h, err) : diag_set(err, fm->frame_dir, 0, "out of memory");
+      free(p);
+      if (rc) return -1;
+    }
+    if (fm->movie && render_movie_frame(fm->movie, px, err)) return -1;
+    fm->next++;
+  }
+  return 0;
+}
+
+static void film_free(filming* fm) {
+  render_movie_cancel(fm->movie);
+  fm->movie = NULL;
+  render_free(fm->r);
+  limb_kin_free(fm->kin);
+  limb_path_free(fm->path);
+  free(fm->q0);
+  memset(fm, 0, sizeof *fm);
+}
+
+// frames and movie staged in st, the first frame drawn; the run's status on failure
+static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew_run_options* o, double duration,
+                     out_stage* st, diag* err) {
+  render_camera cam;
+  if (!o->camera) return diag_set(err, "", 0, "a movie or frames need a camera file"), 2;
+  if (render_camera_load(o->camera, &cam, err)) return 2;
+  int w = o->width > 0 ? o->width : 640, h = o->height > 0 ? o->height : 480;
+  if (o->movie && (w % 2 || h % 2)) return diag_set(err, "", 0, "a movie needs an even size (H.264, yuv420p), got %dx%d", w, h), 2;
+  int nj = m->njoint + 1, nm = m->nmuscle + 1;
+  fm->r = render_new(m, &cam, w, h, err);
+  if (!fm->r) return 1;
+  fm->kin = limb_kin_new(m);
+  fm->path = limb_path_new(m);
+  fm->q0 = calloc((size_t)(3 * nj + 6 * nm), sizeof(double));
+  if (!fm->kin || !fm->path || !fm->q0) return diag_set(err, "", 0, "out of memory"), 1;
+  fm->fps = o->fps > 0 ? o->fps : 30;
+  fm->w = w;
+  fm->h = h;
+  fm->count = (long)floor(duration * fm->fps + 1e-9) + 1;
+  fm->q1 = fm->q0 + nj;
+  fm->q = fm->q1 + nj;
+  fm->a0 = fm->q + nj;
+  fm->a1 = fm->a0 + nm;
+  fm->a = fm->a1 + nm;
+  fm->f0 = fm->a + nm;
+  fm->f1 = fm->f0 + nm;
+  fm->f = fm->f1 + nm;
+  if (o->frames) {
+    char* p = path_join(o->out_dir, "frames");
+    fm->frame_dir = p ? out_stage_dir(st, p, err) : NULL;
+    free(p);
+    if (!fm->frame_dir) return 2;
+  }
+  if (o->movie) {
+    char* p = path_join(o->out_dir, "movie.mp4");
+    const char* tmp = p ? out_stage_external(st, p, err) : NULL;
+    free(p);
+    if (!tmp) return 2;
+    fm->movie = render_movie_open(tmp, w, h, fm->fps, err);
+    if (!fm->movie) return 1;
+  }
+  film_state(m, s, fm->q1, fm->a1, fm->f1);
+  fm->t0 = fm->t1 = 0.0;
+  memcpy(fm->q0, fm->q1, sizeof(double) * (size_t)nj);
+  memcpy(fm->a0, fm->a1, sizeof(double) * (size_t)nm);
+  memcpy(fm->f0, fm->f1, sizeof(double) * (size_t)nm);
+  return film_until(fm, m, err) ? 1 : 0;
+}
+
+// after the step that ended at t1: draw the frames that fall in it
+static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, double dt, diag* err) {
+  int nj = m->njoint + 1, nm = m->nmuscle + 1;
+  if ((double)fm->next / fm->fps <= t1 + 1e-9) {
+    memcpy(fm->q0, fm->q1, sizeof(double) * (size_t)nj);
+    memcpy(fm->a0, fm->a1, sizeof(double) * (size_t)nm);
+    memcpy(fm->f0, fm->f1, sizeof(double) * (size_t)nm);
+    film_state(m, s, fm->q1, fm->a1, fm->f1);
+    fm->t0 = fm->t1;
+    fm->t1 = t1;
+    return film_until(fm, m, err);
+  }
+  if ((double)(fm->next) / fm->fps <= t1 + dt + 1e-9) {
+    // the next step holds a frame: keep this step's state as its start
+    film_state(m, s, fm->q1, fm->a1, fm->f1);
+    fm->t1 = t1;
+  }
+  return 0;
+}
+
+#define MAX_STEPS 1000000000L
+
+static int check_steps(double dt, double out_dt, double span, long* nsteps, long* every, diag* err) {
+  if (!(dt >= 1e-6 && dt <= 1e-2)) return diag_set(err, "", 0, "the step %.17g s is outside [1e-06, 0.01] s", dt);
+  if (!(out_dt >= dt * (1 - 1e-9)) || fabs((double)lround(out_dt / dt) * dt - out_dt) > 1e-9 * out_dt)
+    return diag_set(err, "", 0, "the output interval %.17g s must be a whole multiple of the step %.17g s", out_dt, dt);
+  if (!(span / dt <= (double)MAX_STEPS))
+    return diag_set(err, "", 0, "%.17g s at a step of %.17g s is more than the %ld steps a run may take", span, dt, MAX_STEPS);
+  *every = lround(out_dt / dt);
+  *nsteps = lround(span / dt);
+  return 0;
+}
+
+int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
+  diag* err = (diag*)e;
+  const limb_model* m = model->limb;
+  double dt = o->dt > 0 ? o->dt : 1e-3, out_dt = o->out_dt > 0 ? o->out_dt : dt;
+  sinew_run_result rr = {0};
+  int status = 0;
+  filming fm = {0};
+  sinew_recorder* rec = NULL;
+  sinew_options so = {.dt = dt, .muscles_off = o->muscles_off, .no_damping = o->no_damping};
+  sinew_data* d = sinew_data_new(model, o->q0, &so, e);
+  if (!d) return 2;
+  if (sinew_load_excitation(d, o->excitation, e) || sinew_load_fusimotor(d, o->fusimotor, e) ||
+      sinew_load_reflexes(d, o->reflex, e) || sinew_load_perturbation(d, o->perturb, e)) {
+    status = 2;
+    goto done;
+  }
+  double duration = o->duration > 0 ? o->duration : d->exc.loaded ? limb_excitation_end(&d->exc) : 1.0;
+  long nsteps, every;
+  if (!(duration > 0)) {
+    diag_set(err, o->excitation ? o->excitation : "", 0, "the duration must be positive (the table ends at t = 0)");
+    status = 2;
+    goto done;
+  }
+  if (check_steps(dt, out_dt, duration, &nsteps, &every, err)) {
+    status = 2;
+    goto done;
+  }
+  long nrows = nsteps / every + 1;
+  rec = sinew_recorder_open(d, o->out_dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_MUSCLES | SINEW_RECORD_AFFERENTS |
+                                               SINEW_RECORD_STO, nrows, e);
+  if (!rec) {
+    status = 2;
+    goto done;
+  }
+  if ((o->movie || o->frames) && (status = film_open(&fm, m, d->s, o, duration, recorder_stage(rec), err))) goto done;
+  double w0 = wall();
+  sinew_recorder_row(rec, d);
+  rr.rows = 1;
+  for (long k = 0; k < nsteps; k++) {
+    if ((k & 255) == 0 && o->poll && o->poll((double)k * dt, duration, o->user)) {
+      status = 3;
+      goto done;
+    }
+    if (sinew_step(d, 1, e)) {
+      status = 1;
+      goto done;
+    }
+    if (fm.r && film_step(&fm, m, d->s, (double)(k + 1) * dt, dt, err)) {
+      status = 1;
+      goto done;
+    }
+    if ((k + 1) % every == 0) {
+      sinew_recorder_row(rec, d);
+      rr.rows++;
+    }
+  }
+  if (fm.movie) {
+    render_movie* mv = fm.movie;
+    fm.movie = NULL;
+    if (render_movie_finish(mv, err)) {
+      status = 1;
+      goto done;
+    }
+    rr.movie = 1;
+  }
+  // everything written: now, and only now, every output moves into place
+  if (o->poll && o->poll(duration, duration, o->user)) {
+    status = 3;
+    goto done;
+  }
+  if (sinew_recorder_commit(rec, e)) {
+    status = 1;
+    goto done;
+  }
+  rr.frames = fm.next;
+  rr.steps = nsteps;
+  rr.wall_s = wall() - w0;
+done:
+  film_free(&fm);           // stops ffmpeg first if the run did not finish
+  sinew_recorder_free(rec); // removes every temporary that was not committed
+  sinew_data_free(d);
+  if (res) *res = rr;
+  return status;
+}
+
+// ---------------------------------------------------------------------------
+// replay
+
+typedef struct {
+  double* t;
+  double* v[6];                 // lmt, lce of two muscles [mm]; Ia of both [pps]
+  long n, cap;
+} trace;
+
+static int trace_push(trace* tr, double t, const double* v) {
+  if (tr->n == tr->cap) {
+    long cap = tr->cap ? 2 * tr->cap : 1024;
+    double* nt = realloc(tr->t, sizeof(double) * (size_t)cap);
+    if (!nt) return -1;
+    tr->t = nt;
+    for (int k = 0; k < 6; k++) {
+      double* nv = realloc(tr->v[k], sizeof(double) * (size_t)cap);
+      if (!nv) return -1;
+      tr->v[k] = nv;
+    }
+    tr->cap = cap;
+  }
+  tr->t[tr->n] = t;
+  for (int k = 0; k < 6; k++) tr->v[k][tr->n] = v[k];
+  tr->n++;
+  return 0;
+}
+
+static void trace_free(trace* tr) {
+  free(tr->t);
+  for (int k = 0; k < 6; k++) free(tr->v[k]);
+}
+
+// path and fascicle lengths [mm] of the two muscles, Ia below, into DIR/fascicles.png
+static int replay_plot(const limb_model* m, const trace* tr, const int* pm, sinew_recorder* rec, diag* err) {
+  char la[2][96], lb[2][96], lc[2][96];
+  plot_series top[4], low[2];
+  static const uint8_t col[2][3] = {{30, 90, 200}, {230, 110, 20}};
+  for (int c2 = 0; c2 < 2; c2++) {
+    snprintf(la[c2], sizeof la[c2], "%s path", m->muscle_name[pm[c2]]);
+    snprintf(lb[c2], sizeof lb[c2], "%s fascicle", m->muscle_name[pm[c2]]);
+    snprintf(lc[c2], sizeof lc[c2], "%s Ia", m->muscle_name[pm[c2]]);
+    top[2 * c2] = (plot_series){tr->t, tr->v[2 * c2], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 1, la[c2]};
+    top[2 * c2 + 1] = (plot_series){tr->t, tr->v[2 * c2 + 1], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 3, lb[c2]};
+    low[c2] = (plot_series){tr->t, tr->v[4 + c2], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 2, lc[c2]};
+  }
+  const plot_series* panels[2] = {top, low};
+  const int counts[2] = {4, 2};
+  const char* ylab[2] = {"length (mm)", "Ia (pps)"};
+  FILE* fp = sinew_recorder_extra(rec, "fascicles.png", (sinew_error*)err);
+  return fp ? plot_write_png(fp, "fascicles.png", 900, 640, 2, panels, counts, ylab, "t (s)", err) : -1;
+}
+
+int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_replay_result* res, sinew_error* e) {
+  diag* err = (diag*)e;
+  const limb_model* m = model->limb;
+  sinew_replay_result rr = {0};
+  if (m->nmuscle == 0) return diag_set(err, m->file, 0, "the limb has no muscles: there is nothing to replay"), 2;
+  double dt = o->dt > 0 ? o->dt : 1e-3, out_dt = o->out_dt > 0 ? o->out_dt : dt;
+  int status = 0;
+  limb_kinematics kin = {0};
+  limb_excitation exc = {0};
+  limb_fusimotor fus = {0};
+  trace tr = {0};
+  sinew_recorder* rec = NULL;
+  sinew_data* d = NULL;
+  int nj = m->njoint + 1;
+  double* q = calloc(2 * (size_t)nj, sizeof(double));
+  double* qd = q ? q + nj : NULL;
+  if (!q) return diag_set(err, "", 0, "out of memory"), 1;
+  if (!o->kinematics) {
+    diag_set(err, "", 0, "a replay needs a joint-angle table");
+    status = 2;
+    goto done;
+  }
+  if (limb_kinematics_load(&kin, o->kinematics, m, err)) {
+    status = 2;
+    goto done;
+  }
+  const double t0 = csv_at(&kin.t, 0, 0), t_end = csv_at(&kin.t, kin.t.nrow - 1, 0);
+  long nsteps, every;
+  if (check_steps(dt, out_dt, t_end - t0, &nsteps, &every, err)) {
+    status = 2;
+    goto done;
+  }
+  // the data starts at the table's first pose at rest, then moves kinematically; its own
+  // time runs from 0, the table's from t0
+  limb_kinematics_at(&kin, m, t0, q, qd);
+  sinew_options so = {.dt = dt};
+  d = sinew_data_new(model, q, &so, e);
+  if (!d) {
+    status = 2;
+    goto done;
+  }
+  // the tables run in the replay's time (from t0), so the replay applies them itself
+  if ((o->excitation && limb_excitation_load(&exc, o->excitation, m, err)) ||
+      (o->fusimotor && limb_fusimotor_load(&fus, o->fusimotor, m, err))) {
+    status = 2;
+    goto done;
+  }
+  vm_afferents* aff = sim_afferents_mut(d->s);
+  if (fus.loaded) {
+    limb_fusimotor_at(&fus, t0, aff->gamma_dynamic, aff->gamma_static);
+    sim_reset_afferents(d->s);
+  }
+  if (sinew_set_kinematics(d, q, qd, e)) {
+    status = 1;
+    goto done;
+  }
+  rec = sinew_recorder_open(d, o->out_dir, SINEW_RECORD_MUSCLES | SINEW_RECORD_AFFERENTS, 0, e);
+  if (!rec) {
+    status = 2;
+    goto done;
+  }
+  // the two muscles of the plot
+  int pm[2] = {limb_muscle(m, "sol"), limb_muscle(m, "mg")};
+  if (pm[0] < 0 || pm[1] < 0) {
+    pm[0] = 0;
+    pm[1] = m->nmuscle > 1 ? 1 : 0;
+  }
+  const vm_data* v = sim_muscles(d->s);
+  const limb_path* p = sim_path(d->s);
+  double* base = sinew_inputs(d, SINEW_EXCITATION);
+  double* base_rate = sinew_inputs(d, SINEW_EXCITATION_RATE);
+  for (long s = 0; s <= nsteps; s++) {
+    double tt = t0 + (double)s * dt;
+    limb_excitation_at(&exc, tt, base, base_rate, m->nmuscle);
+    if (s % every == 0) {
+      sinew_recorder_row(rec, d);
+      rr.rows++;
+      double vals[6];
+      for (int c2 = 0; c2 < 2; c2++) {
+        int i = pm[c2];
+        vals[2 * c2] = 1e3 * p->lmt[i];
+        vals[2 * c2 + 1] = 1e3 * v->lce[i];
+        vals[4 + c2] = aff->ia[i];
+        // the fascicle a rigid tendon would give: the path less the tendon at L0T
+        double rigid = (p->lmt[i] - m->vm->l0t[i]) / m->vm->cos_penn[i];
+        double diff = fabs(v->lce[i] - rigid);
+        rr.rigid_max[c2] = fmax(rr.rigid_max[c2], diff);
+        rr.rigid_mean[c2] += diff;
+      }
+      if (trace_push(&tr, tt, vals)) {
+        diag_set(err, "", 0, "out of memory");
+    status = 1;
+        goto done;
+      }
+    }
+    if (s == nsteps) break;
+    if ((s & 255) == 0 && o->poll && o->poll(tt - t0, t_end - t0, o->user)) {
+      status = 3;
+      goto done;
+    }
+    limb_fusimotor_at(&fus, tt + dt, aff->gamma_dynamic, aff->gamma_static);
+    if (sinew_step(d, 1, e)) {
+      status = 1;
+      snprintf(err->file, sizeof err->file, "%s", o->kinematics);
+      err->line = limb_kinematics_line(&kin);
+      goto done;
+    }
+    // the next instant
+    limb_kinematics_at(&kin, m, t0 + (double)(s + 1) * dt, q, qd);
+    if (sinew_set_kinematics(d, q, qd, e)) {
+      status = 1;
+      goto done;
+    }
+  }
+  if (replay_plot(m, &tr, pm, rec, err)) {
+    status = 1;
+    goto done;
+  }
+  if (o->poll && o->poll(t_end - t0, t_end - t0, o->user)) {
+    status = 3;
+    goto done;
+  }
+  if (sinew_recorder_commit(rec, e)) {
+    status = 1;
+    goto done;
+  }
+  rr.span = t_end - t0;
+  rr.plotted[0] = pm[0];
+  rr.plotted[1] = pm[1];
+  for (int c2 = 0; c2 < 2; c2++) rr.rigid_mean[c2] /= (double)(rr.rows > 0 ? rr.rows : 1);
+done:
+  limb_excitation_free(&exc);
+  limb_fusimotor_free(&fus);
+  sinew_recorder_free(rec);
+  trace_free(&tr);
+  limb_kinematics_free(&kin);
+  sinew_data_free(d);
+  free(q);
+  if (res) *res = rr;
+  return status;
+}
