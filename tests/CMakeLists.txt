@@ -30,7 +30,15 @@ add_dependencies(test_cli_run sinew_cli)
 sinew_test(test_render sinew_render)
 target_link_libraries(test_render PRIVATE PkgConfig::PNG)
 add_dependencies(test_render sinew_cli)
+sinew_test(test_api sinew_sim)
+add_dependencies(test_api sinew_cli)
 sinew_test(test_honest sinew_limb)
 add_dependencies(test_honest sinew_cli)
 sinew_test(test_replay sinew_io)
 add_dependencies(test_replay sinew_cli)
+
+# cmake --install to a fresh prefix, and a C program built against it alone (pkg-config). Not
+# in the sanitizer build, whose library needs the sanitizer runtimes in every program.
+if(NOT SINEW_SANITIZE)
+  add_test(NAME install_prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR})
+endif()

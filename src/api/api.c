@@ -401,7 +401,7 @@ size_t sinew_state_size(const sinew_data* d) {
          sizeof(double) * (size_t)d->hist_len * 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1);
 }
 
-int sinew_get_state(const sinew_data* d, void* buf, size_t size, sinew_error* err) {
+int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err) {
   size_t need = sinew_state_size(d);
   if (size < need) return diag_set(D(err), "", 0, "the state needs %zu bytes, the buffer has %zu", need, size);
   char* p = buf;

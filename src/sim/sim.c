@@ -542,7 +542,7 @@ size_t sim_state_size(const sim* s) {
   return n;
 }
 
-void sim_save(const sim* s, void* out) {
+void sim_save(sim* s, void* out) {
   const limb_model* m = s->m;
   char* p = out;
   sim_head h = {s->t, s->steps, s->failed, s->kinematic};
@@ -567,6 +567,9 @@ void sim_save(const sim* s, void* out) {
     p += vm_data_state_size(m->vm);
     vm_afferents_save(s->aff, p);
   }
+  // ODE normalises an orientation it is given, so a restored body is that rounding away from
+  // the saved one: the sim takes its own snapshot the same way, and the two go on alike
+  sim_restore(s, out);
 }
 
 void sim_restore(sim* s, const void* in) {

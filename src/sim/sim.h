@@ -72,9 +72,10 @@ struct vm_afferents* sim_afferents_mut(sim* s);
 // makes it dynamic again.
 int sim_set_kinematics(sim* s, const double* q, const double* qd, diag* err);
 // The whole state as bytes; restored into a sim of the same model, stepping continues bit
-// for bit.
+// for bit as this sim does after the save (ODE renormalises the orientations it is given, so
+// the save passes this sim through the same restore: its bodies move by at most an ulp).
 size_t sim_state_size(const sim* s);
-void sim_save(const sim* s, void* out);
+void sim_save(sim* s, void* out);
 void sim_restore(sim* s, const void* in);
 
 #endif  // SINEW_SIM_H_

@@ -68,12 +68,19 @@ void vm_data_init(const vm_model* m, vm_data* d) {
   }
 }
 
-size_t vm_data_state_size(const vm_model* m) { return data_buffer_size(m) + 3 * sizeof(double) + sizeof(long); }
+// the scratch too: it holds pointers into the model only, and a restore needs the same model
+static size_t scratch_size(const vm_model* m) { return (size_t)m->nmuscle * vm_step_scratch_size(); }
+
+size_t vm_data_state_size(const vm_model* m) {
+  return data_buffer_size(m) + scratch_size(m) + 3 * sizeof(double) + sizeof(long);
+}
 
 void vm_data_save(const vm_model* m, const vm_data* d, void* out) {
   char* p = out;
   memcpy(p, d->buffer_, data_buffer_size(m));
   p += data_buffer_size(m);
+  memcpy(p, d->scratch_, scratch_size(m));
+  p += scratch_size(m);
   memcpy(p, d->decay_u_, 3 * sizeof(double));
   p += 3 * sizeof(double);
   memcpy(p, &d->floor_hits, sizeof(long));
@@ -83,6 +90,8 @@ void vm_data_restore(const vm_model* m, vm_data* d, const void* in) {
   const char* p = in;
   memcpy(d->buffer_, p, data_buffer_size(m));
   p += data_buffer_size(m);
+  memcpy(d->scratch_, p, scratch_size(m));
+  p += scratch_size(m);
   memcpy(d->decay_u_, p, 3 * sizeof(double));
   p += 3 * sizeof(double);
   memcpy(&d->floor_hits, p, sizeof(long));

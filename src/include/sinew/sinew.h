@@ -171,10 +171,12 @@ SINEW_API int sinew_reflex_min_delay(const sinew_data* d);
 
 // The whole state (joints, bodies, muscles, spindles, tendon organs, reflex delay lines,
 // time) as bytes: restored into a data of the same model (in this process), stepping
-// continues bit for bit as the original did. Inputs are part of it; callbacks and loaded
-// tables are not.
+// continues bit for bit as the original does after sinew_get_state. (ODE renormalises every
+// orientation it is given; taking a state passes the data through the same rounding, which
+// moves a body by at most an ulp, so that original and copies go on identically.) Inputs are
+// part of it; callbacks and loaded tables are not.
 SINEW_API size_t sinew_state_size(const sinew_data* d);
-SINEW_API int sinew_get_state(const sinew_data* d, void* buf, size_t size, sinew_error* err);
+SINEW_API int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err);
 SINEW_API int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew_error* err);
 
 // ---------------------------------------------------------------------------
