@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "sinew/sinew.h"
 #include "limb.h"
 #include "muscle_load.h"
 #include "render.h"
@@ -150,6 +151,53 @@ static double limb_rate(const limb_model* m, const cycle_table* cyc, int what, i
   return best;
 }
 
+// the same through the public API (sinew_step: inputs, schedules, reflexes, then the step),
+// with the reflex file on when given
+static double api_rate(const char* limb_path_name, const cycle_table* cyc, const char* reflex, int* failed) {
+  sinew_error err;
+  sinew_model* model = sinew_load(limb_path_name, &err);
+  sinew_options opt = {.dt = 1e-3, .no_afferents = reflex == NULL};
+  sinew_data* d = model ? sinew_data_new(model, NULL, &opt, &err) : NULL;
+  if (!d || (reflex && sinew_load_reflexes(d, reflex, &err))) {
+    diag_print((diag*)&err);
+    *failed = 1;
+    sinew_data_free(d);
+    sinew_model_free(model);
+    return NAN;
+  }
+  int nm = sinew_model_count(model, SINEW_MUSCLE);
+  double *u = sinew_inputs(d, SINEW_EXCITATION), *rate = sinew_inputs(d, SINEW_EXCITATION_RATE);
+  long n = 2000, done = 0;
+  double best = INFINITY;
+  for (int rep = -1; rep < 5; rep++) {
+    double t0 = now();
+    for (long k = 0; k < n; k++) {
+      long j0 = (done + k) % CYCLE_MS;
+      for (int i = 0; i < nm; i++) {
+        long j = cycle_row(cyc, j0, i);
+        u[i] = cyc->u[j];
+        rate[i] = cyc->rate[j];
+      }
+      if (sinew_step(d, 1, &err)) {
+        diag_print((diag*)&err);
+        *failed = 1;
+        rep = 5;
+        break;
+      }
+    }
+    double per_step = (now() - t0) / (double)n;
+    done += n;
+    if (rep < 0) {
+      n = (long)fmin(fmax(0.15 / per_step, 2000.0), 1e6);
+      continue;
+    }
+    best = fmin(best, per_step);
+  }
+  sinew_data_free(d);
+  sinew_model_free(model);
+  return best;
+}
+
 static int bench_limb(const char* prefix, const char* file) {
   char path[1024];
   cli_find_data(file, path, sizeof path);
@@ -179,6 +227,11 @@ static int bench_limb(const char* prefix, const char* file) {
   cycle_fill(cyc, m->nmuscle > 0 ? m->nmuscle : 1);
   double best = limb_rate(m, cyc, 0, &failed), best_aff = limb_rate(m, cyc, 1, &failed);
   double best_bodies = limb_rate(m, cyc, 2, &failed);
+  // the arm's shipped stretch reflex, through the public API
+  double best_reflex = NAN;
+  char reflex[1024];
+  if (!strcmp(prefix, "arm") && cli_find_data("limbs/planar_arm_reflex.xml", reflex, sizeof reflex) == 0)
+    best_reflex = api_rate(path, cyc, reflex, &failed);
   if (failed) {
     free(cyc);
     sim_free(s);
@@ -240,6 +293,10 @@ static int bench_limb(const char* prefix, const char* file) {
   printf("%s_bodies_only_sim_s_per_wall_s %.1f sim-s/wall-s (the bodies alone: ODE's share, a yardstick for "
          "the machine's load)\n",
          prefix, 1.0 / (best_bodies / dt));
+  if (best_reflex == best_reflex)
+    printf("%s_reflex_sim_s_per_wall_s %.1f sim-s/wall-s (limbs/planar_arm_reflex.xml on, through sinew_step; %.2f "
+           "of %s_sim_s_per_wall_s)\n",
+           prefix, 1.0 / (best_reflex / dt), best / best_reflex, prefix);
   printf("%s_step_ns %.0f ns\n", prefix, best * 1e9);
   printf("%s_muscle_core_ns %.0f ns (%d muscles)\n", prefix, vm_ns, m->nmuscle);
   printf("%s_path_eval_ns %.0f ns\n", prefix, path_ns);
