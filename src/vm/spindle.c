@@ -27,17 +27,25 @@ static double drive_to_activation(double gamma, double freq, double p) {
   return g / (g + f);
 }
 
+// the secondary ending's weights on the SR stretch and on the PR length (Eq. 8)
+typedef struct sec_weights {
+  double sr, pr;
+} sec_weights;
+
+static sec_weights secondary_weights(const spindle_params* p) {
+  return (sec_weights){p->x_sec * (p->l_sec / p->l0_sr), (1.0 - p->x_sec) * (p->l_sec / p->l0_pr)};
+}
+
 // potentials of fibre k at length L with polar-region length x (SPref §5, Eq. 7, 8), each
-// clipped at 0 (the ceinms2/MyoGen/bc choice; SPref recommends it)
-static void potentials(const spindle_params* p, int k, double L, double x, spindle_out* out) {
-  double sr_stretch = L - p->l0_sr - x - (p->ln_sr - p->l0_sr);  // T/K_SR - (LNSR - L0SR)
-  out->tension[k] = p->k_sr * (L - p->l0_sr - x);
+// clipped at 0 (the ceinms2/MyoGen/bc choice; SPref recommends it). Ll = L - L0SR.
+static void potentials(const spindle_params* p, sec_weights w, int k, double Ll, double x, spindle_out* out) {
+  double sr_stretch = Ll - x - (p->ln_sr - p->l0_sr);  // T/K_SR - (LNSR - L0SR)
+  out->tension[k] = p->k_sr * (Ll - x);
   double pri = p->g_pri[k] * sr_stretch;
   out->ap_pri[k] = pri > 0.0 ? pri : 0.0;
   out->ap_sec[k] = 0.0;
   if (k != SPINDLE_BAG1) {
-    double sec = p->g_sec[k] * (p->x_sec * (p->l_sec / p->l0_sr) * sr_stretch +
-                                (1.0 - p->x_sec) * (p->l_sec / p->l0_pr) * (x - p->ln_pr));
+    double sec = p->g_sec[k] * (w.sr * sr_stretch + w.pr * (x - p->ln_pr));
     out->ap_sec[k] = sec > 0.0 ? sec : 0.0;
   }
 }
@@ -69,7 +77,7 @@ void spindle_equilibrium(const spindle_params* p, double L, double gd, double gs
     s->v[k] = 0.0;
     s->z[k] = 0.0;
     out->act[k] = f[k];
-    potentials(p, k, L, s->x[k], out);
+    potentials(p, secondary_weights(p), k, L - p->l0_sr, s->x[k], out);
   }
   rates(p, out);
 }
@@ -168,6 +176,64 @@ static double fibre_velocity(const spindle_params* p, double F0, double beta, do
   return sg * u;
 }
 
+// x^(1/n) for a positive normal x to within a factor 2^(+-0.0861), without log or exp: a
+// double's bit pattern read as an integer is 2^52 (log2 x + 1023) less at most 2^52 0.0861
+// (log2(1 + m) - m on the mantissa), so dividing it by n (and rebiasing) divides log2 x by
+// n to within that. Hence x^(1/n) lies in [0.9420, 2^(0.0861/n)] times the result.
+static inline double root10_bits(double x) {
+  return vm_bits_to_double(vm_double_to_bits(x) / 10 + ((uint64_t)1023 << 52) / 10 * 9);
+}
+static inline double root3_bits(double x) {
+  return vm_bits_to_double(vm_double_to_bits(x) / 3 + ((uint64_t)682 << 52));
+}
+
+// fibre_velocity for Table 1's a = 0.3, where z = u^(1/10) (u = z^10, u^a = z^3): the same
+// bracket, bounds, safeguarded Newton and stopping rule, but the bounds come from
+// root10_bits/root3_bits widened by their error instead of exp(log) (1.3 % to 6 % looser,
+// still bounds; exp(log) was more than half of the step), and Newton in the form
+// dz = z h/D, D = -z dh/dz, without z^9. For A > 1e-280, dt > 0 and q = A/kd, q/(Cb lever0)
+// normal (the caller checks q).
+static double fibre_velocity_a03(double A, int stretch, double Cb, double c0, double kd, double q, double inv_ksum,
+                                 double dt, double v_prev, double* y) {
+  const double y_prev = *y, sdt = stretch ? dt : -dt;  // lam = c0 + sdt u, c0 = x0 - R
+  const double t10 = root10_bits(q), ye_lo = 0.8789 * t10;  // 2^(-1/10) 0.9420
+  double hi = 1.0060 * t10, lo = 0.0;                        // >= y(u_el)
+  const double lever0 = c0 > lever_min ? c0 : lever_min, qv = A / (Cb * lever0);
+  if (qv > 1e-300 && qv < 1e300) {  // Cb > 0
+    double t3 = root3_bits(qv);
+    if (stretch && 1.0201 * t3 < hi) hi = 1.0201 * t3;
+    double e = stretch ? qv * Cb * inv_ksum : 0.0;      // A/(ksum lever0)
+    double yv_lo = 0.7477 * (1.0 - e / 3.0) * t3;       // 2^(-1/3) 0.9420
+    lo = yv_lo < ye_lo ? yv_lo : ye_lo;
+    if (!(lo > 0.0 && lo < hi)) lo = 0.0;
+  }
+  double z = v_prev * sdt > 0.0 && y_prev > lo && y_prev < hi ? y_prev : hi, step = hi - lo;
+  for (int it = 0; it < 100; it++) {
+    double z2 = z * z, w = z2 * z, z5 = w * z2, u = z5 * z5;  // u = |v|, w = u^a
+    double lam = c0 + sdt * u, zdlam = 10.0 * sdt * u;        // z dlam/dz
+    if (!(lam > lever_min)) lam = lever_min, zdlam = 0.0;
+    double Cw = Cb * w;
+    double h = A - kd * u - Cw * lam;
+    double D = 10.0 * kd * u + Cw * (3.0 * lam + zdlam);
+    if (h > 0.0) lo = z;
+    else if (h < 0.0) hi = z;
+    else break;
+    double dz = z * (h / D), zn = z + dz;
+    if (D > 0.0 && zn >= lo && zn <= hi && fabs(dz) <= 0.5 * step) {
+      step = fabs(dz);
+      z = zn;
+      if (step <= 1e-6 * z) break;
+    } else {
+      z = 0.5 * (lo + hi);
+      step = 0.5 * (hi - lo);
+      if (hi - lo <= 1e-13 * hi) break;
+    }
+  }
+  *y = z;
+  double z2 = z * z, z4 = z2 * z2, u = z4 * z4 * z2;
+  return stretch ? u : -u;
+}
+
 void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd, double gs, double dt, spindle_out* out) {
   // Eq. 1 low-passes, advanced exactly for the step's drive
   double fd = drive_to_activation(gd, p->freq[SPINDLE_BAG1], p->p);
@@ -181,16 +247,25 @@ void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd
   s->f_stat = fs + (s->f_stat - fs) * s->decay_stat;
   double f[SPINDLE_NFIBRE];
   fibre_activations(p, s, gs, f);
+  // per call, not per fibre (the stores through s and out may alias p)
+  const sec_weights sw = secondary_weights(p);
+  const double Ll = L - p->l0_sr, k_sr = p->k_sr, k_pr = p->k_pr, l0_pr = p->l0_pr, r = p->r;
+  const double c_l = p->c_l, c_s = p->c_s, kd = (k_sr + k_pr) * dt, inv_kd = 1.0 / kd, inv_ksum = 1.0 / (k_sr + k_pr);
+  const int fast = p->a == 0.3;
   for (int k = 0; k < SPINDLE_NFIBRE; k++) {
     double beta = p->beta0[k] + p->beta_act[k] * f[k], Gam = p->gamma_act[k] * f[k];
     double x0 = s->x[k];
     // net elastic and active force on the polar region at x0 (SPref §4 x-form)
-    double F0 = p->k_sr * (L - p->l0_sr - x0) - p->k_pr * (x0 - p->l0_pr) - Gam;
-    double v = fibre_velocity(p, F0, beta, x0, dt, s->v[k], &s->z[k]);
+    double F0 = k_sr * (Ll - x0) - k_pr * (x0 - l0_pr) - Gam;
+    double A = fabs(F0), q = A * inv_kd, v;
+    if (fast && A > 1e-280 && q > 1e-300 && q < 1e300)  // else (or dt <= 0) the general solve
+      v = fibre_velocity_a03(A, F0 > 0.0, (F0 > 0.0 ? c_l : c_s) * beta, x0 - r, kd, q, inv_ksum, dt, s->v[k], &s->z[k]);
+    else
+      v = fibre_velocity(p, F0, beta, x0, dt, s->v[k], &s->z[k]);
     s->v[k] = v;
     s->x[k] = x0 + dt * v;
     out->act[k] = f[k];
-    potentials(p, k, L, s->x[k], out);
+    potentials(p, sw, k, Ll, s->x[k], out);
   }
   rates(p, out);
 }
