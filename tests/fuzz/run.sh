@@ -24,10 +24,13 @@ flags=(-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -ffp-contract=off -fno-omit-fra
        -DSINEW_ROOT="\"$root\"")
 # every library folder of src/ (not the command line), so that a new file needs no edit here:
 # the targets link a static library, which takes only the objects they use
+# (-I: every folder under src/ that holds headers, as the headers move about)
 dirs=()
 for d in "$root"/src/*/; do
-  [ "$(basename "$d")" = cli ] || { dirs+=("$(basename "$d")"); flags+=(-I"$d"); }
+  [ "$(basename "$d")" = cli ] || dirs+=("$(basename "$d")")
 done
+while IFS= read -r d; do flags+=(-I"$d"); done < <(find "$root/src" -name '*.h' -printf '%h\n' | sort -u)
+[ -d "$root/src/include" ] && flags+=(-I"$root/src/include")   # <sinew/vm.h>
 read -r -a xml_cflags <<<"$(pkg-config --cflags libxml-2.0)"
 read -r -a xml_libs <<<"$(pkg-config --libs libxml-2.0)"
 read -r -a gl_cflags <<<"$(pkg-config --cflags osmesa ode)"
@@ -36,7 +39,7 @@ read -r -a gl_libs <<<"$(pkg-config --libs osmesa libpng ode)"
 # the project sources, each compiled once (again when it or any header is newer than its object)
 sources=()
 for d in "${dirs[@]}"; do
-  for f in "$root/src/$d"/*.c; do [ -f "$f" ] && sources+=("$d/$(basename "$f")"); done
+  for f in "$root/src/$d"/*.c; do if [ -f "$f" ]; then sources+=("$d/$(basename "$f")"); fi; done
 done
 objs=()
 for s in "${sources[@]}"; do
