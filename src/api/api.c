@@ -362,8 +362,14 @@ int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
 
 int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
   reflex_free(&d->rx);
+  sim_need_afferents(d->s, NULL, 0);
   if (!path) return alloc_history(d, 0);
   if (reflex_load(&d->rx, path, d->m, sim_dt(d->s), D(err))) return -1;
+  // a data made without afferents still steps the spindles and tendon organs the loops read
+  if (sim_need_afferents(d->s, d->rx.from, d->rx.n)) {
+    reflex_free(&d->rx);
+    return diag_set(D(err), path, 0, "out of memory");
+  }
   if (alloc_history(d, d->rx.max_delay)) {
     reflex_free(&d->rx);
     return diag_set(D(err), path, 0, "out of memory");

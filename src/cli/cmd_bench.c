@@ -156,7 +156,8 @@ static double limb_rate(const limb_model* m, const cycle_table* cyc, int what, i
 static double api_rate(const char* limb_path_name, const cycle_table* cyc, const char* reflex, int* failed) {
   sinew_error err;
   sinew_model* model = sinew_load(limb_path_name, &err);
-  sinew_options opt = {.dt = 1e-3, .no_afferents = reflex == NULL};
+  // afferents only where the reflexes read them, as the arm_sim line runs without any
+  sinew_options opt = {.dt = 1e-3, .no_afferents = 1};
   sinew_data* d = model ? sinew_data_new(model, NULL, &opt, &err) : NULL;
   if (!d || (reflex && sinew_load_reflexes(d, reflex, &err))) {
     diag_print((diag*)&err);

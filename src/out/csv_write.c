@@ -53,12 +53,38 @@ void csv_header(csv_writer* w, const char* name) {
 }
 
 int csv_format_double(char* buf, size_t size, double x) {
-  // the shortest of %.15g, %.16g, %.17g that round-trips: 17 digits always do (IEEE 754
-  // binary64), and the shorter forms keep 0.1 from printing as 0.10000000000000001
-  int n = 0;
-  for (int digits = 15; digits <= 17; digits++) {
-    n = snprintf(buf, size, "%.*g", digits, x);
-    if (digits == 17 || strtod(buf, NULL) == x) break;
+  // 17 significant digits always read back to the same double (IEEE 754 binary64); a shorter
+  // form is tried only where the 17-digit one hints that it exists (its last digits close to a
+  // round number: 0.1 prints as 0.1, not 0.10000000000000001), so that most values cost one
+  // conversion. Every form written reads back exactly; a few could be a digit shorter.
+  if (x == 0.0) return snprintf(buf, size, "0");
+  int n = snprintf(buf, size, "%.17g", x);
+  int nd = 0, started = 0, d16 = 0, d17 = 0;
+  for (const char* c = buf; *c && *c != 'e'; c++) {
+    if (*c < '0' || *c > '9') continue;
+    if (*c != '0') started = 1;
+    if (!started) continue;
+    nd++;
+    if (nd == 16) d16 = *c - '0';
+    if (nd == 17) d17 = *c - '0';
+  }
+  if (nd < 17) return n;  // %g dropped trailing zeros: short already
+  // a 15-digit form lies within half an ulp (at most 11 units of the 17th digit) of x
+  int tail = 10 * d16 + d17;
+  char alt[40];
+  if (tail <= 11 || tail >= 89) {
+    int m = snprintf(alt, sizeof alt, "%.15g", x);
+    if (strtod(alt, NULL) == x && (size_t)m < size) {
+      memcpy(buf, alt, (size_t)m + 1);
+      return m;
+    }
+  }
+  if (d17 <= 1 || d17 >= 9) {
+    int m = snprintf(alt, sizeof alt, "%.16g", x);
+    if (strtod(alt, NULL) == x && (size_t)m < size) {
+      memcpy(buf, alt, (size_t)m + 1);
+      return m;
+    }
   }
   return n;
 }

@@ -23,6 +23,8 @@ struct sim {
   double *q, *qd;               // joint coordinates and rates of this instant      (njoint each)
   double* torque;               // input: external torque about each hinge [N m]    (njoint)
   int kinematic;                // 1: q, qd prescribed (sim_set_kinematics), no dynamics
+  int* aff_some;                // with no_afferents: the muscles whose afferents are still
+  int n_aff_some;               // needed (reflex sources)                        (nmuscle)
   double* load;                 // muscle force and torque about the COM, per body  (nbody x 6)
   double* stop;                 // per hinge: phi at the low and high stops, and the cosines
                                 // and sines of both                               (njoint x 6)
@@ -292,6 +294,7 @@ void sim_free(sim* s) {
   free(s->stop);
   free(s->stop_armed);
   free(s->q);
+  free(s->aff_some);
   vm_data_free(s->vm);
   vm_afferents_free(s->aff);
   limb_kin_free(s->kin);
@@ -396,6 +399,7 @@ int sim_step(sim* s, diag* err) {
                       s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
     }
     if (!s->no_afferents) vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
+    else if (s->n_aff_some) vm_afferents_step_some(s->aff, m->vm, s->vm, s->dt, s->aff_some, s->n_aff_some);
   }
   if (s->kinematic) {
     // prescribed motion: the bodies stay where sim_set_kinematics put them
@@ -617,4 +621,21 @@ void sim_restore(sim* s, const void* in) {
     read_kin(s);
   }
   if (!s->bodies_only) limb_path_update(m, s->kin, s->path);
+}
+
+int sim_need_afferents(sim* s, const int* muscles, int n) {
+  free(s->aff_some);
+  s->aff_some = NULL;
+  s->n_aff_some = 0;
+  if (n <= 0) return 0;
+  s->aff_some = malloc(sizeof(int) * (size_t)n);
+  if (!s->aff_some) return -1;
+  // each muscle once, in model order
+  for (int i = 0; i < s->m->nmuscle; i++)
+    for (int k = 0; k < n; k++)
+      if (muscles[k] == i) {
+        s->aff_some[s->n_aff_some++] = i;
+        break;
+      }
+  return 0;
 }

@@ -400,6 +400,18 @@ void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d) {
   }
 }
 
+void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* muscles,
+                            int n) {
+  for (int k = 0; k < n; k++) {
+    int i = muscles[k];
+    spindle_out o;
+    spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
+    a->ia[i] = o.ia;
+    a->ii[i] = o.ii;
+    a->ib[i] = gto_step(&a->gto[i], d->force[i], dt);
+  }
+}
+
 void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt) {
   for (int i = 0; i < a->n; i++) {
     spindle_out o;
