@@ -134,7 +134,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc ${CMAKE_CURRENT_BINARY_DIR}/s
 
 # the Python package: build/python/sinew beside the library it loads, and installed to
 # <prefix>/lib/python3/dist-packages/sinew (with the path of the installed library)
-set(SINEW_PY_FILES __init__.py _lib.py)
+set(SINEW_PY_FILES __init__.py _lib.py _errors.py _core.py _run.py)
 set(SINEW_PY_OUT ${CMAKE_CURRENT_BINARY_DIR}/python/sinew)
 foreach(f ${SINEW_PY_FILES})
   configure_file(src/python/sinew/${f} ${SINEW_PY_OUT}/${f} COPYONLY)

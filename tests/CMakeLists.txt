@@ -31,6 +31,7 @@ sinew_test(test_render sinew_render)
 target_link_libraries(test_render PRIVATE PkgConfig::PNG)
 add_dependencies(test_render sinew_cli)
 sinew_test(test_api sinew_sim)
+target_link_libraries(test_api PRIVATE Threads::Threads)
 add_dependencies(test_api sinew_cli)
 sinew_test(test_honest sinew_limb)
 add_dependencies(test_honest sinew_cli)
@@ -41,4 +42,17 @@ add_dependencies(test_replay sinew_cli)
 # in the sanitizer build, whose library needs the sanitizer runtimes in every program.
 if(NOT SINEW_SANITIZE)
   add_test(NAME install_prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR})
+endif()
+
+# the Python package (tests/python, pytest) against this build's library and command. Not
+# under SINEW_SANITIZE: a library built with -fsanitize=address cannot be loaded into
+# /usr/bin/python3 without LD_PRELOAD of libasan (and ASan then reports CPython's own leaks).
+if(NOT SINEW_SANITIZE)
+  find_program(SINEW_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(SINEW_PYTHON3)
+    add_test(NAME python_tests COMMAND ${SINEW_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_tests PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SINEW_ROOT=${PROJECT_SOURCE_DIR};SINEW_BIN=$<TARGET_FILE:sinew_cli>"
+      TIMEOUT 600)
+  endif()
 endif()

@@ -1,0 +1,483 @@
+"""Model, Data and Recorder: the objects of the C API (sinew/sinew.h) as Python classes."""
+
+import ctypes
+import math
+import weakref
+
+import numpy as np
+
+from . import _lib as L
+from ._errors import Error, LoadError, SimulationError, from_c
+
+DEG = math.pi / 180.0  # the CLI's degrees-to-radians factor, bit for bit (CLI_DEG)
+
+
+def _as_c_doubles(values, n, what):
+    a = np.ascontiguousarray(values, dtype=np.float64)
+    if a.shape != (n,):
+        raise ValueError(f"{what} needs {n} values, got shape {a.shape}")
+    return a
+
+
+def _view(ptr, n, owner, writeable):
+    """A NumPy array of n doubles over C memory at ptr; its base keeps owner alive."""
+    if n == 0 or not ptr:
+        a = np.zeros(0)
+    else:
+        carr = (ctypes.c_double * n).from_address(ctypes.addressof(ptr.contents))
+        carr._sinew_owner = owner  # the C memory lives as long as any view of it
+        a = np.ctypeslib.as_array(carr)
+    a.flags.writeable = writeable
+    return a
+
+
+# ---------------------------------------------------------------------------
+# models
+
+class _ModelHandle:
+    """Owns one sinew_model* (freed when the last Model, Data or view goes)."""
+
+    __slots__ = ("ptr", "_fin", "__weakref__")
+
+    def __init__(self, ptr):
+        self.ptr = ptr
+        self._fin = weakref.finalize(self, L.sinew_model_free, ptr)
+
+
+def load(path, overrides=None):
+    """Load a limb file (``limbs/*.xml``) and return its :class:`Model`.
+
+    ``overrides`` is an optional dict of parameter overrides ``"key" -> float`` applied as if
+    they were in the file (keys ``"<muscle>.<attribute>"``, ``"<muscle>.fibers.<type>.<attribute>"``,
+    ``"<joint>.<attribute>"``, ``"<body>.<attribute>"``; see ``sinew_load_overrides``).
+
+    Raises :class:`sinew.LoadError` (message ``file:line: message``) on a bad file or a
+    refused override; the process goes on.
+    """
+    return Model(path, overrides)
+
+
+class Model:
+    """An immutable limb model: bodies, joints, muscles with their spindles and tendon organs.
+
+    Make one with :func:`sinew.load`. A model may serve any number of :class:`Data`, in one
+    thread or many. Its C memory is freed when the model and every data made from it are
+    gone (or at :meth:`close`, which must then be the last use).
+
+    Attributes: ``name`` (the limb's own name), ``file``, ``dt`` (the default step, s),
+    ``joint_names``, ``muscle_names``, ``body_names`` (lists of str, model order),
+    ``njoint``, ``nmuscle``, ``nbody``, ``joint_lo``, ``joint_hi``, ``joint_init`` (NumPy
+    arrays, rad, the model's named coordinates), ``joint_range`` (dict name -> (lo, hi) rad).
+    """
+
+    def __init__(self, path, overrides=None):
+        err = L.sinew_error()
+        p = L.fspath(path)
+        if overrides:
+            keys = [str(k).encode() for k in overrides]
+            vals = [float(v) for v in overrides.values()]
+            n = len(keys)
+            karr = (ctypes.c_char_p * n)(*keys)
+            varr = (ctypes.c_double * n)(*vals)
+            ptr = L.sinew_load_overrides(p, karr, varr, n, ctypes.byref(err))
+        else:
+            ptr = L.sinew_load(p, ctypes.byref(err))
+        if not ptr:
+            raise from_c(LoadError, err)
+        self._h = _ModelHandle(ptr)
+        self._ptr = ptr
+        names = []
+        for kind in (L.JOINT, L.MUSCLE, L.BODY):
+            cnt = L.sinew_model_count(ptr, kind)
+            names.append([L.sinew_model_name(ptr, kind, i).decode() for i in range(cnt)])
+        self.joint_names, self.muscle_names, self.body_names = names
+        self.njoint, self.nmuscle, self.nbody = (len(x) for x in names)
+        self.name = L.sinew_model_title(ptr).decode()
+        self.file = L.sinew_model_file(ptr).decode()
+        self.dt = L.sinew_model_dt(ptr)
+        lo, hi, init = (np.zeros(self.njoint) for _ in range(3))
+        for j in range(self.njoint):
+            a, b, c = ctypes.c_double(), ctypes.c_double(), ctypes.c_double()
+            L.sinew_joint_range(ptr, j, ctypes.byref(a), ctypes.byref(b), ctypes.byref(c))
+            lo[j], hi[j], init[j] = a.value, b.value, c.value
+        for a in (lo, hi, init):
+            a.flags.writeable = False
+        self.joint_lo, self.joint_hi, self.joint_init = lo, hi, init
+        self.joint_range = {n: (lo[j], hi[j]) for j, n in enumerate(self.joint_names)}
+        self._jidx = {n: j for j, n in enumerate(self.joint_names)}
+        self._midx = {n: i for i, n in enumerate(self.muscle_names)}
+        self._bidx = {n: i for i, n in enumerate(self.body_names)}
+
+    def joint_index(self, name):
+        """The index of joint name (KeyError if the model has none)."""
+        try:
+            return self._jidx[name]
+        except KeyError:
+            raise KeyError(f"{self.file} has no joint {name!r} (joints: {', '.join(self.joint_names)})") from None
+
+    def muscle_index(self, name):
+        """The index of muscle name (KeyError if the model has none)."""
+        try:
+            return self._midx[name]
+        except KeyError:
+            raise KeyError(f"{self.file} has no muscle {name!r} (muscles: {', '.join(self.muscle_names)})") from None
+
+    def body_index(self, name):
+        """The index of body name (KeyError if the model has none)."""
+        try:
+            return self._bidx[name]
+        except KeyError:
+            raise KeyError(f"{self.file} has no body {name!r}") from None
+
+    def q0(self, init=None):
+        """Initial joint angles [rad]: the model's init, with ``init`` (a dict joint name ->
+        DEGREES) applied, converted exactly as ``sinew run --init`` does."""
+        q = np.array(self.joint_init, dtype=np.float64)
+        for name, deg in (init or {}).items():
+            j = self.joint_index(name)
+            rad = float(deg) * DEG
+            if not (math.isfinite(rad) and self.joint_lo[j] - 1e-9 <= rad <= self.joint_hi[j] + 1e-9):
+                raise ValueError(f"{name} = {deg} deg is outside the joint's range "
+                                 f"[{self.joint_lo[j] / DEG:.17g}, {self.joint_hi[j] / DEG:.17g}] deg")
+            q[j] = rad
+        return q
+
+    def close(self):
+        """Free the C model now (only when no Data of it is in use any longer)."""
+        self._h._fin()
+
+    def __repr__(self):
+        return (f"<sinew.Model {self.name!r} from {self.file!r}: {self.njoint} joints, "
+                f"{self.nmuscle} muscles, {self.nbody} bodies>")
+
+
+# ---------------------------------------------------------------------------
+# data
+
+def _free_data(ptr, model_handle):
+    L.sinew_data_free(ptr)
+    del model_handle  # held until now: a model outlives its data
+
+
+class _DataHandle:
+    """Owns one sinew_data* and keeps its model alive; the views of its arrays keep it."""
+
+    __slots__ = ("ptr", "model_handle", "_fin", "__weakref__")
+
+    def __init__(self, ptr, model_handle):
+        self.ptr = ptr
+        self.model_handle = model_handle
+        # the finalizer holds the model handle: the model is freed after its data
+        self._fin = weakref.finalize(self, _free_data, ptr, model_handle)
+
+    @property
+    def alive(self):
+        return self._fin.alive
+
+
+def _output_property(name, idx):
+    def get(self):
+        return self._out[idx]
+    get.__name__ = name
+    unit = {"q": "rad", "qd": "rad/s", "lmt": "m", "vmt": "m/s", "lce": "m", "vce": "m/s", "ace": "m/s^2",
+            "force": "N", "activation": "-", "u_eff": "-", "ia": "pps", "ii": "pps", "ib": "pps",
+            "power": "W", "energy": "J", "excitation_used": "-"}[name]
+    per = "per joint" if name in L.OUTPUT_PER_JOINT else "per muscle"
+    return property(get, doc=f"Output {name!r} [{unit}], {per}: a read-only NumPy view of C memory, "
+                             f"updated in place by every step, reset and restore.")
+
+
+def _input_property(name, idx):
+    def get(self):
+        return self._in[idx]
+
+    def set_(self, value):
+        self._in[idx][...] = value
+    unit = {"excitation": "0..1", "excitation_rate": "1/s", "gamma_dynamic": "pps", "gamma_static": "pps",
+            "joint_torque": "N m"}[name]
+    per = "per joint" if name in L.INPUT_PER_JOINT else "per muscle"
+    return property(get, set_, doc=f"Input {name!r} [{unit}], {per}: a writable NumPy view of C memory that "
+                                   f"the next step reads (assigning copies into it).")
+
+
+class Data:
+    """One simulation of a :class:`Model`: its mutable state, inputs and outputs.
+
+    ``Data(model, init=None, dt=None, muscles_off=False, no_damping=False, no_afferents=False, q0=None)``
+
+    - ``init``: dict joint name -> angle in DEGREES (others at the model's init), or ``q0``:
+      all joint angles in rad;
+    - ``dt``: the step [s] (default: the model's, 1 ms), within [1e-6, 0.01];
+    - ``muscles_off``: no muscle forces; ``no_damping``: no joint damping; ``no_afferents``:
+      skip spindles, tendon organs and energetics.
+
+    Inputs (writable NumPy float64 views of C memory, read by the next step; assigning an
+    array copies into the view): ``excitation``, ``excitation_rate``, ``gamma_dynamic``,
+    ``gamma_static`` (per muscle) and ``joint_torque`` (per joint, N m).
+
+    Outputs (read-only views updated in place): ``q``, ``qd`` (per joint), and per muscle
+    ``lmt vmt lce vce ace force activation u_eff ia ii ib power energy excitation_used``;
+    ``time`` (s). Views stay valid while the data lives; after :meth:`close` they must not
+    be used.
+
+    A data belongs to one thread at a time; different data step in parallel (the GIL is
+    released while C runs). Use as a context manager to free the C memory at exit.
+    """
+
+    def __init__(self, model, init=None, dt=None, muscles_off=False, no_damping=False, no_afferents=False,
+                 q0=None):
+        if not isinstance(model, Model):
+            raise TypeError("Data needs a sinew.Model (see sinew.load)")
+        self.model = model
+        self._q0_arg = None
+        opt = L.sinew_options(dt=float(dt) if dt else 0.0, muscles_off=int(bool(muscles_off)),
+                              no_damping=int(bool(no_damping)), no_afferents=int(bool(no_afferents)))
+        q = self._initial(init, q0)
+        err = L.sinew_error()
+        ptr = L.sinew_data_new(model._h.ptr, q.ctypes.data_as(L.c_double_p), ctypes.byref(opt), ctypes.byref(err))
+        if not ptr:
+            raise from_c(LoadError, err)
+        self._h = _DataHandle(ptr, model._h)
+        self._ptr = ptr
+        self._err = L.sinew_error()
+        self._errp = ctypes.byref(self._err)
+        nj, nm = model.njoint, model.nmuscle
+        self._out = tuple(_view(L.sinew_outputs(ptr, i), nj if n in L.OUTPUT_PER_JOINT else nm, self._h, False)
+                          for i, n in enumerate(L.OUTPUTS))
+        self._in = tuple(_view(L.sinew_inputs(ptr, i), nj if n in L.INPUT_PER_JOINT else nm, self._h, True)
+                         for i, n in enumerate(L.INPUTS))
+        self._controller = None      # (python fn, ctypes callback)
+        self._controller_exc = None
+        self.dt = L.sinew_dt(ptr)
+
+    def _initial(self, init, q0):
+        if q0 is not None:
+            if init is not None:
+                raise ValueError("give init (degrees by name) or q0 (rad), not both")
+            q = _as_c_doubles(q0, self.model.njoint, "q0")
+            if not np.all(np.isfinite(q)):
+                raise ValueError("q0 must be finite")
+            return q.copy()
+        return self.model.q0(init)
+
+    # -- lifetime ------------------------------------------------------------
+
+    def close(self):
+        """Free the C data now. The views of its arrays must not be used afterwards."""
+        if self._h.alive:
+            L.sinew_set_controller(self._ptr, L.CONTROLLER(), None)
+            self._controller = None
+            self._h._fin()
+
+    @property
+    def closed(self):
+        """True after :meth:`close`."""
+        return not self._h.alive
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def _live(self):
+        if not self._h.alive:
+            raise Error("this sinew.Data is closed")
+        return self._ptr
+
+    # -- state ---------------------------------------------------------------
+
+    @property
+    def time(self):
+        """The instant the outputs describe [s]."""
+        return L.sinew_time(self._live())
+
+    @property
+    def failed(self):
+        """True after a step failed, until :meth:`reset` or :meth:`set_state`."""
+        return bool(L.sinew_failed(self._live()))
+
+    @property
+    def ptr(self):
+        """The C ``sinew_data*`` (an int), for calling libsinew-sim directly."""
+        return self._live()
+
+    def reset(self, init=None, q0=None):
+        """Back to t = 0 at ``init`` (dict joint -> DEGREES; None: the model's init) or ``q0``
+        (rad), at rest; inputs to their defaults, delay lines and tables rewound, a failure
+        cleared. Loaded tables, reflexes and the controller stay."""
+        q = self._initial(init, q0)
+        if L.sinew_reset(self._live(), q.ctypes.data_as(L.c_double_p), self._errp):
+            raise from_c(SimulationError, self._err)
+
+    def get_state(self):
+        """The whole state as a NumPy uint8 array (a copy): give it to :meth:`set_state` of
+        this data or of another data of the same model (same reflexes loaded) to continue
+        bit for bit. Inputs are part of it; the controller and loaded tables are not."""
+        ptr = self._live()
+        n = L.sinew_state_size(ptr)
+        buf = np.empty(n, dtype=np.uint8)
+        if L.sinew_get_state(ptr, buf.ctypes.data, n, self._errp):
+            raise from_c(Error, self._err)
+        return buf
+
+    def set_state(self, state):
+        """Restore a state from :meth:`get_state`."""
+        buf = np.ascontiguousarray(state, dtype=np.uint8)
+        if L.sinew_set_state(self._live(), buf.ctypes.data, buf.nbytes, self._errp):
+            raise from_c(Error, self._err)
+
+    # -- stepping ------------------------------------------------------------
+
+    def step(self, n=1):
+        """Advance n steps (the GIL is released while C runs).
+
+        Raises :class:`sinew.SimulationError` naming the time and the muscle or body when a
+        step fails (the data is then failed until reset), or the controller's own exception
+        if it raised one."""
+        if L.sinew_step(self._live(), n, self._errp):
+            exc = self._controller_exc
+            if exc is not None:
+                self._controller_exc = None
+                raise exc
+            raise from_c(SimulationError, self._err)
+
+    def set_controller(self, fn):
+        """Call ``fn(data)`` once per step, after the tables and reflexes have set the inputs
+        and before the muscle core runs (outputs of the step's start readable; any input may
+        be written). If fn raises, the step stops and :meth:`step` re-raises the exception
+        (the data is not failed: stepping may go on). Its return value is ignored.
+        ``None`` removes it. One controller per data."""
+        ptr = self._live()
+        if fn is None:
+            L.sinew_set_controller(ptr, L.CONTROLLER(), None)
+            self._controller = None
+            return
+        me = weakref.ref(self)
+
+        def trampoline(_d, _user):
+            d = me()
+            if d is None:
+                return 1
+            try:
+                fn(d)
+            except BaseException as e:  # noqa: B036 - re-raised from step()
+                d._controller_exc = e
+                return 1
+            return 0
+
+        cb = L.CONTROLLER(trampoline)
+        self._controller = (fn, cb)  # keep the callback alive while C holds it
+        L.sinew_set_controller(ptr, cb, None)
+
+    def set_kinematics(self, q, qd=None):
+        """Put the limb at q [rad] with rates qd [rad/s] (None: 0) and make it kinematic: later
+        steps advance muscles, spindles and tendon organs on these paths, not the bodies,
+        until the next call; :meth:`reset` makes it dynamic again."""
+        nj = self.model.njoint
+        qa = _as_c_doubles(q, nj, "q")
+        qda = None if qd is None else _as_c_doubles(qd, nj, "qd")
+        if L.sinew_set_kinematics(self._live(), qa.ctypes.data_as(L.c_double_p),
+                                  None if qda is None else qda.ctypes.data_as(L.c_double_p), self._errp):
+            raise from_c(SimulationError, self._err)
+
+    # -- tables and reflexes -------------------------------------------------
+
+    def _load(self, fn, path):
+        if fn(self._live(), L.fspath(path), self._errp):
+            raise from_c(LoadError, self._err)
+
+    def load_excitation(self, path):
+        """Excitation table (CSV: t, one column per muscle, linear) applied at every step's
+        start; muscles without a column keep ``excitation`` as written. None removes it."""
+        self._load(L.sinew_load_excitation, path)
+
+    def load_fusimotor(self, path):
+        """Fusimotor table (t, <muscle>.gamma_dynamic, <muscle>.gamma_static [pps]). None removes it."""
+        self._load(L.sinew_load_fusimotor, path)
+
+    def load_perturbation(self, path):
+        """Perturbation table (t, <joint>.torque [N m]; 0 outside its span). None removes it."""
+        self._load(L.sinew_load_perturbation, path)
+
+    def load_reflexes(self, path):
+        """Reflex loops (XML ``<reflexes><reflex from to afferent gain delay threshold/>``).
+        None removes them."""
+        self._load(L.sinew_load_reflexes, path)
+
+    @property
+    def reflex_min_delay(self):
+        """The shortest reflex delay in steps (0 without reflexes)."""
+        return L.sinew_reflex_min_delay(self._live())
+
+    def __repr__(self):
+        if not self._h.alive:
+            return "<sinew.Data (closed)>"
+        return f"<sinew.Data of {self.model.name!r} at t={self.time:.6g} s, dt={self.dt:g} s>"
+
+
+for _i, _n in enumerate(L.OUTPUTS):
+    setattr(Data, _n, _output_property(_n, _i))
+for _i, _n in enumerate(L.INPUTS):
+    setattr(Data, _n, _input_property(_n, _i))
+del _i, _n
+
+
+# ---------------------------------------------------------------------------
+# recorders
+
+KINEMATICS = L.RECORD_KINEMATICS
+MUSCLES = L.RECORD_MUSCLES
+AFFERENTS = L.RECORD_AFFERENTS
+STO = L.RECORD_STO
+
+
+class Recorder:
+    """The CSV (and OpenSim .sto) files of ``sinew run`` for a Data, written all together or
+    not at all.
+
+    ``Recorder(data, dir, what=KINEMATICS | MUSCLES | AFFERENTS, nrows=0)``; call
+    :meth:`row` at every instant to record, then :meth:`commit`. As a context manager it
+    commits on a normal exit and discards everything on an exception.
+    ``nrows`` is the number of rows the .sto headers announce (needed with ``STO``).
+    """
+
+    def __init__(self, data, dir, what=KINEMATICS | MUSCLES | AFFERENTS, nrows=0):
+        self._data = data
+        self._err = L.sinew_error()
+        ptr = L.sinew_recorder_open(data._live(), L.fspath(dir), int(what), int(nrows), ctypes.byref(self._err))
+        if not ptr:
+            raise from_c(LoadError, self._err)
+        self._ptr = ptr
+        self._fin = weakref.finalize(self, L.sinew_recorder_free, ptr)
+
+    def row(self):
+        """One row of every file: the data's current instant."""
+        if not self._fin.alive:
+            raise Error("the recorder is closed")
+        L.sinew_recorder_row(self._ptr, self._data._live())
+
+    def commit(self):
+        """Close and move every file into place (an error leaves nothing)."""
+        if not self._fin.alive:
+            raise Error("the recorder is closed")
+        try:
+            if L.sinew_recorder_commit(self._ptr, ctypes.byref(self._err)):
+                raise from_c(Error, self._err)
+        finally:
+            self._fin()
+
+    def discard(self):
+        """Remove everything not committed."""
+        self._fin()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, et, ev, tb):
+        if et is None and self._fin.alive:
+            self.commit()
+        else:
+            self.discard()
+        return False
