@@ -88,7 +88,9 @@ target_include_directories(sinew_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/api>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(sinew_sim PUBLIC _POSIX_C_SOURCE=200809L)
-target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG m)
+find_package(Threads REQUIRED)
+target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG
+                      Threads::Threads m)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # calls inside the library (the step's hot path) go direct, not through the PLT
   target_compile_options(sinew_sim PRIVATE -fno-semantic-interposition)

@@ -1,6 +1,7 @@
 // test_api.c - the public C API (sinew/sinew.h): snapshots continue bit for bit, data are
 // independent, errors come back without ending the process, the kinematic drive matches
 // moment-arms geometry, reflexes and perturbations do what the reflex file says.
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -249,11 +250,49 @@ static void reflex_resists_the_pulse(void** state) {
   sinew_model_free(m);
 }
 
+// two threads, each stepping its own data (the arm, the cat) at once: the same bits as serially
+typedef struct {
+  sinew_model* m;
+  int n, width;
+  double* trace;
+} job;
+
+static void* run_job(void* arg) {
+  job* j = arg;
+  sinew_error err;
+  sinew_data* d = sinew_data_new(j->m, NULL, NULL, &err);
+  if (d) run_trace(d, j->n, j->trace, j->width);
+  sinew_data_free(d);
+  return NULL;
+}
+
+static void threads_match_serial_runs(void** state) {
+  (void)state;
+  const char* limbs[2] = {"limbs/planar_arm.xml", "limbs/cat_hindlimb.xml"};
+  job serial[2], par[2];
+  for (int k = 0; k < 2; k++) {
+    sinew_model* m = load_model(limbs[k]);
+    int width = sinew_model_count(m, SINEW_JOINT) + 2 * sinew_model_count(m, SINEW_MUSCLE);
+    serial[k] = (job){m, 800, width, calloc((size_t)800 * width, sizeof(double))};
+    par[k] = (job){m, 800, width, calloc((size_t)800 * width, sizeof(double))};
+    run_job(&serial[k]);
+  }
+  pthread_t th[2];
+  for (int k = 0; k < 2; k++) assert_int_equal(pthread_create(&th[k], NULL, run_job, &par[k]), 0);
+  for (int k = 0; k < 2; k++) pthread_join(th[k], NULL);
+  for (int k = 0; k < 2; k++) {
+    assert_memory_equal(serial[k].trace, par[k].trace, sizeof(double) * 800 * (size_t)serial[k].width);
+    free(serial[k].trace);
+    free(par[k].trace);
+    sinew_model_free(serial[k].m);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(state_restores_bit_for_bit), cmocka_unit_test(data_are_independent),
       cmocka_unit_test(errors_come_back),           cmocka_unit_test(kinematic_drive_matches_geometry),
-      cmocka_unit_test(reflex_resists_the_pulse),
+      cmocka_unit_test(reflex_resists_the_pulse),   cmocka_unit_test(threads_match_serial_runs),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

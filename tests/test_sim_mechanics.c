@@ -196,9 +196,12 @@ static void ode_errors_are_returned(void** state) {
   assert_null(s);
   print_message("# %s\n", err.msg);
   assert_non_null(strstr(err.msg, "ODE"));
+  sim* other = sim_new(m, NULL, NULL, &err);
+  assert_null(other);  // the same inertia: ODE refuses it again, and again it comes back
+  I[0] = saved;
+  // the host's handler is back once no sim is left
   assert_true(dGetErrorHandler() == before);
   // and the same model, mended, still runs in this process
-  I[0] = saved;
   s = sim_new(m, NULL, NULL, &err);
   assert_non_null(s);
   for (int k = 0; k < 100; k++) assert_int_equal(sim_step(s, &err), 0);

@@ -179,6 +179,7 @@ int sinew_reset(sinew_data* d, const double* q0, sinew_error* err) {
 
 const sinew_model* sinew_data_model(const sinew_data* d) { return d->model; }
 double sinew_time(const sinew_data* d) { return sim_time(d->s); }
+long sinew_steps(const sinew_data* d) { return d->steps; }
 double sinew_dt(const sinew_data* d) { return sim_dt(d->s); }
 int sinew_failed(const sinew_data* d) { return sim_failed(d->s); }
 
@@ -187,8 +188,9 @@ double* sinew_inputs(sinew_data* d, sinew_input which) {
   switch (which) {
     case SINEW_EXCITATION: return d->in_excitation;
     case SINEW_EXCITATION_RATE: return d->in_rate;
-    case SINEW_GAMMA_DYNAMIC: return a ? a->gamma_dynamic : d->zeros;
-    case SINEW_GAMMA_STATIC: return a ? a->gamma_static : d->zeros;
+    // a limb without muscles: a scratch slot, never the zeros the outputs hand out
+    case SINEW_GAMMA_DYNAMIC: return a ? a->gamma_dynamic : d->scratch;
+    case SINEW_GAMMA_STATIC: return a ? a->gamma_static : d->scratch;
     case SINEW_JOINT_TORQUE: return sim_joint_torque(d->s);
     default: return NULL;
   }

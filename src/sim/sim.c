@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <ode/ode.h>
+#include <pthread.h>
 #include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,42 +34,80 @@ struct sim {
   long steps;
   int failed;                   // a step failed: the state is no longer meaningful
   int muscles_off, no_damping, no_afferents, stops_always_armed, bodies_only;
+  int acquired;                 // holds a share of ODE's process-wide set-up (ode_acquire)
+  dThreadingImplementationID threading;  // the world's own (ODE's default is shared)
 };
 
 // ODE reports a broken contract through dError (then exit) or dDebug (then abort), with no
-// user pointer, so a handler cannot reach the simulation that called it. While a sim calls
-// into ODE it installs handlers that jump back to that call (ode_guard below): an ODE error
-// becomes a returned error naming the sim, not the end of the process, and the host's own
-// handlers are put back when the call returns. The jump target is per thread, so
-// simulations on different threads do not meet here.
+// user pointer, and its handlers are process-wide. While any sim exists, sinew's handlers are
+// installed (the first sim saves the host's, the last one freed puts them back, under a
+// lock); a handler called inside a sim's call into ODE jumps back to that call, whose thread
+// set the jump target, so an ODE error becomes a returned error naming the sim, not the end
+// of the process. A call from elsewhere (the host's own use of ODE) goes to the host's
+// handler as before. ODE's per-thread data is allocated in each thread that steps a sim.
+static pthread_mutex_t ode_lock = PTHREAD_MUTEX_INITIALIZER;
+static int ode_users;                               // live sims, under ode_lock
+static dMessageFunction *host_error, *host_debug;   // the host's handlers, under ode_lock
 static _Thread_local sigjmp_buf* ode_jump;
 static _Thread_local char ode_text[240];
+static _Thread_local int ode_thread_ready;
 
-static void ode_fatal(int num, const char* fmt, va_list ap) {
-  int n = snprintf(ode_text, sizeof ode_text, "ODE error %d: ", num);
-  if (n > 0 && (size_t)n < sizeof ode_text) vsnprintf(ode_text + n, sizeof ode_text - (size_t)n, fmt, ap);
-  if (ode_jump) siglongjmp(*ode_jump, 1);
+static void ode_catch(int num, const char* fmt, va_list ap, dMessageFunction* host, const char* what) {
+  if (ode_jump) {
+    int n = snprintf(ode_text, sizeof ode_text, "ODE %s %d: ", what, num);
+    if (n > 0 && (size_t)n < sizeof ode_text) vsnprintf(ode_text + n, sizeof ode_text - (size_t)n, fmt, ap);
+    siglongjmp(*ode_jump, 1);
+  }
+  if (host) {
+    host(num, fmt, ap);
+  } else {
+    fprintf(stderr, "ODE %s %d: ", what, num);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+  }
+}
+
+static void ode_error(int num, const char* fmt, va_list ap) { ode_catch(num, fmt, ap, host_error, "error"); }
+static void ode_debug(int num, const char* fmt, va_list ap) { ode_catch(num, fmt, ap, host_debug, "internal error"); }
+
+static void ode_acquire(void) {
+  pthread_mutex_lock(&ode_lock);
+  if (ode_users++ == 0) {
+    dInitODE2(0);
+    host_error = dGetErrorHandler();
+    host_debug = dGetDebugHandler();
+    dSetErrorHandler(ode_error);
+    dSetDebugHandler(ode_debug);
+  }
+  pthread_mutex_unlock(&ode_lock);
+}
+
+static void ode_release(dWorldID world, dThreadingImplementationID threading) {
+  pthread_mutex_lock(&ode_lock);
+  if (world) dWorldDestroy(world);  // destroys its bodies and joints
+  if (threading) dThreadingFreeImplementation(threading);
+  if (--ode_users == 0) {
+    dSetErrorHandler(host_error);
+    dSetDebugHandler(host_debug);
+    dCloseODE();
+  }
+  pthread_mutex_unlock(&ode_lock);
 }
 
 typedef struct {
-  dMessageFunction *error, *debug;
   sigjmp_buf* outer;
 } ode_saved;
 
 static void ode_guard_enter(ode_saved* sv, sigjmp_buf* jb) {
-  sv->error = dGetErrorHandler();
-  sv->debug = dGetDebugHandler();
+  if (!ode_thread_ready) {
+    dAllocateODEDataForThread(dAllocateMaskAll);
+    ode_thread_ready = 1;
+  }
   sv->outer = ode_jump;
-  dSetErrorHandler(ode_fatal);
-  dSetDebugHandler(ode_fatal);
   ode_jump = jb;
 }
 
-static void ode_guard_leave(const ode_saved* sv) {
-  dSetErrorHandler(sv->error);
-  dSetDebugHandler(sv->debug);
-  ode_jump = sv->outer;
-}
+static void ode_guard_leave(const ode_saved* sv) { ode_jump = sv->outer; }
 
 static void to_ode_rotation(const double* R, dMatrix3 out) {
   for (int i = 0; i < 3; i++) {
@@ -160,7 +199,6 @@ static int sim_posture(sim* s, const double* q0, diag* err) {
 // everything of sim_new that calls ODE; -1 with err (the caller frees s)
 static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_options* opt, diag* err) {
   s->m = m;
-  dInitODE2(0);
   s->dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
   s->muscles_off = opt ? opt->muscles_off : 0;
   s->no_damping = opt ? opt->no_damping : 0;
@@ -168,6 +206,11 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   s->stops_always_armed = opt ? opt->stops_always_armed : 0;
   s->bodies_only = opt ? opt->bodies_only : 0;
   s->world = dWorldCreate();
+  // a threading implementation of the world's own: ODE's default one is process-wide and
+  // unlocked, so two worlds stepped at once from two threads would share its job lists
+  s->threading = dThreadingAllocateSelfThreadedImplementation();
+  if (!s->threading) return diag_set(err, m->file, 0, "out of memory");
+  dWorldSetStepThreadingImplementation(s->world, dThreadingImplementationGetFunctions(s->threading), s->threading);
   dWorldSetGravity(s->world, m->gravity[0], m->gravity[1], m->gravity[2]);
   s->body = calloc((size_t)m->nbody, sizeof *s->body);
   s->joint = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof *s->joint);
@@ -275,6 +318,8 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
     free(s);
     return NULL;
   }
+  ode_acquire();
+  s->acquired = 1;
   if (sim_build_guarded(s, m, q0, opt, err)) {
     sim_free(s);
     return NULL;
@@ -284,10 +329,7 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
 
 void sim_free(sim* s) {
   if (!s) return;
-  if (s->world) {
-    dWorldDestroy(s->world);  // destroys its bodies and joints
-    dCloseODE();
-  }
+  if (s->acquired) ode_release(s->world, s->threading);
   free(s->body);
   free(s->joint);
   free(s->com);

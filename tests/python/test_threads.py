@@ -1,11 +1,9 @@
 """6. The GIL is released during step: two threads, each stepping its own data 2000 steps,
 give the serial runs' bits. No timing is asserted (the machine is shared).
 
-The threads run in a child process (thread_check.py): while the C side shares ODE's
-default threading implementation and its error handlers between simulations, two data
-stepping at once can trip an ODE assertion or crash the process, and that must not end
-this session. Such a crash is reported as an expected failure (XFAIL) naming the known C
-defect; wrong values without an ODE error fail outright.
+The threads run in a child process (thread_check.py), so that a crash there (each world
+has its own ODE threading implementation, ODE's set-up is shared under a lock) fails this
+test rather than ending the session.
 """
 import subprocess
 import sys
@@ -24,11 +22,7 @@ def test_two_threads_equal_serial(root):
                        capture_output=True, text=True, timeout=600)
     out = p.stdout + p.stderr
     print(f"thread check: rc {p.returncode}, {time.perf_counter() - t0:.2f} s wall:", out.strip()[-300:])
-    if p.returncode != 0 or "ODE" in out:
-        if p.returncode < 0 or "ODE" in out:
-            pytest.xfail("known C defect: simulations on two threads share ODE's default threading "
-                         f"implementation / error handlers (rc {p.returncode}): {out.strip()[-200:]}")
-    assert p.returncode == 0, out
+    assert p.returncode == 0 and "ODE" not in out, out
     assert out.strip().endswith("OK"), out
 
 

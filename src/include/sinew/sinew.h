@@ -80,7 +80,9 @@ typedef struct sinew_options {
   double dt;                    // step [s]; 0: the model's (1 ms). Within [1e-6, 1e-2].
   int muscles_off;              // 1: no muscle forces (passive mechanics)
   int no_damping;               // 1: ignore the joints' damping
-  int no_afferents;             // 1: skip spindles, tendon organs and energetics (faster)
+  int no_afferents;             // 1: skip spindles, tendon organs and energetics (faster):
+                                // ia, ii, ib, power, energy then keep their values of the
+                                // last reset, except the reflexes' sources' ia, ii, ib
 } sinew_options;
 
 // A new simulation of m at joint angles q0 [rad] (NULL: the model's init), at rest, every
@@ -94,6 +96,8 @@ SINEW_API void sinew_data_free(sinew_data* d);  // NULL is a no-op
 SINEW_API int sinew_reset(sinew_data* d, const double* q0, sinew_error* err);
 SINEW_API const sinew_model* sinew_data_model(const sinew_data* d);
 SINEW_API double sinew_time(const sinew_data* d);
+// Steps since the last reset (the time is steps x dt; tables and reflexes run on it).
+SINEW_API long sinew_steps(const sinew_data* d);
 SINEW_API double sinew_dt(const sinew_data* d);
 // 1 after a step failed (until sinew_reset or sinew_set_state).
 SINEW_API int sinew_failed(const sinew_data* d);
@@ -111,7 +115,8 @@ typedef enum sinew_input {
 SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
 
 // Outputs: arrays describing the instant sinew_time (all of one instant), updated in place
-// by every step, reset and restore.
+// by every step, reset and restore. The joint angles are read back from ODE's hinges, so at
+// t = 0 they may differ from the angles given by rounding (1e-16 rad).
 typedef enum sinew_output {
   SINEW_Q = 0,                  // per joint [rad]
   SINEW_QD,                     // per joint [rad/s]
@@ -128,7 +133,9 @@ typedef enum sinew_output {
   SINEW_IB,                     // tendon organ rate [pps]
   SINEW_POWER,                  // Tsianos 2012 energy rate [W]
   SINEW_ENERGY,                 // its integral since t = 0 [J]
-  SINEW_EXCITATION_USED,        // the excitation the last step used (after reflexes, clamped)
+  SINEW_EXCITATION_USED,        // the excitation the last step used (after reflexes, clamped);
+                                // muscles.csv's <muscle>.excitation at t is instead the one the
+                                // step from t uses (the recorder composes it)
   SINEW_NOUTPUT
 } sinew_output;
 SINEW_API const double* sinew_outputs(const sinew_data* d, sinew_output which);
