@@ -25,13 +25,7 @@ sinew_model* sinew_load_overrides(const char* path, const char* const* keys, con
     diag_set(D(err), path, 0, "out of memory");
     return NULL;
   }
-  (void)keys, (void)values;
-  if (n > 0) {
-    diag_set(D(err), path, 0, "parameter overrides are not available in this build");
-    free(m);
-    return NULL;
-  }
-  m->limb = limb_load(path, D(err));
+  m->limb = n > 0 ? limb_load_overrides(path, keys, values, n, D(err)) : limb_load(path, D(err));
   if (!m->limb) {
     free(m);
     return NULL;

@@ -37,6 +37,16 @@ limb_model* cli_load_limb(const char* path);
 // outside the joint's range) and return -1 if it is bad.
 int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q);
 
+// --set-param KEY=VALUE, collected (at most CLI_MAX_PARAMS; the strings are argv's)
+#define CLI_MAX_PARAMS 256
+typedef struct {
+  int n;
+  const char* key[CLI_MAX_PARAMS];
+  double value[CLI_MAX_PARAMS];
+  char keybuf[CLI_MAX_PARAMS][128];
+} cli_params;
+int cli_param(cli_params* p, const char* text);
+
 // The same through the public API, for the commands that use it.
 int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q);
 // The camera file for --camera NAME (NULL: the limb's name): renders/NAME.cam from the data

@@ -82,6 +82,30 @@ int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, dou
   return 0;
 }
 
+int cli_param(cli_params* p, const char* text) {
+  const char* eq = strchr(text, '=');
+  if (!eq || eq == text || (size_t)(eq - text) >= sizeof p->keybuf[0]) {
+    fprintf(stderr, "sinew: --set-param takes KEY=VALUE (KEY as <muscle>.<attribute>, ...), got '%s'\n", text);
+    return -1;
+  }
+  if (p->n == CLI_MAX_PARAMS) {
+    fprintf(stderr, "sinew: at most %d --set-param\n", CLI_MAX_PARAMS);
+    return -1;
+  }
+  char* end;
+  double v = strtod(eq + 1, &end);
+  if (end == eq + 1 || *end || !isfinite(v)) {
+    fprintf(stderr, "sinew: --set-param %.*s: '%s' is not a finite number\n", (int)(eq - text), text, eq + 1);
+    return -1;
+  }
+  memcpy(p->keybuf[p->n], text, (size_t)(eq - text));
+  p->keybuf[p->n][eq - text] = '\0';
+  p->key[p->n] = p->keybuf[p->n];
+  p->value[p->n] = v;
+  p->n++;
+  return 0;
+}
+
 int cli_camera_file(const char* limb_name, const char* camera, char* out, size_t size) {
   const char* name = camera ? camera : limb_name;
   if (strlen(name) >= 4096) {

@@ -29,6 +29,8 @@ static const char help[] =
     "  --reflex F       XML: <reflexes><reflex from=M afferent=ia|ii|ib to=M gain=G delay=S\n"
     "                   threshold=T/></reflexes>: spinal loops from afferents to excitations\n"
     "  --perturb F      CSV: t, then <joint>.torque [N m]: external torques about the hinges\n"
+    "  --set-param K=V  override a limb-file parameter (repeatable): <muscle>.<attr>,\n"
+    "                   <muscle>.fibers.<type>.<attr>, <joint>.<attr>, <body>.<attr>\n"
     "  --init J=DEG     initial joint angle (repeatable; default: the model's init values)\n"
     "  --out DIR        output folder (default: out)\n"
     "  --muscles-off    apply no muscle forces (passive mechanics)\n"
@@ -83,6 +85,7 @@ int cmd_run(int argc, char** argv) {
       {"fps", required_argument, 0, 'p'},      {"size", required_argument, 0, 'z'},
       {"camera", required_argument, 0, 'c'},   {"fusimotor", required_argument, 0, 'g'},
       {"reflex", required_argument, 0, 'r'},   {"perturb", required_argument, 0, 'P'},
+      {"set-param", required_argument, 0, 'S'},
       {"help", no_argument, 0, 'h'},
       {0, 0, 0, 0}};
   sinew_run_options o = {.out_dir = "out", .fps = 30, .width = 640, .height = 480};
@@ -90,10 +93,12 @@ int cmd_run(int argc, char** argv) {
   const char* inits[64];
   int ninit = 0;
   const char* camera = NULL;
+  cli_params params = {0};
   optind = 1;
   int c;
   while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     switch (c) {
+      case 'S': if (cli_param(&params, optarg)) return EXIT_BAD_INPUT; break;
       case 'D': if (cli_positive("--duration", optarg, &duration)) return EXIT_BAD_INPUT; break;
       case 't': if (cli_positive("--dt", optarg, &dt)) return EXIT_BAD_INPUT; break;
       case 'o': if (cli_positive("--out-dt", optarg, &out_dt)) return EXIT_BAD_INPUT; break;
@@ -135,7 +140,7 @@ int cmd_run(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   sinew_error err = {0};
-  sinew_model* m = sinew_load(argv[optind], &err);
+  sinew_model* m = sinew_load_overrides(argv[optind], params.key, params.value, params.n, &err);
   if (!m) {
     print_error(&err);
     return EXIT_BAD_INPUT;

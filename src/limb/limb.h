@@ -85,6 +85,13 @@ typedef struct limb_model {
 // line and field; nothing stays allocated on failure. muscles_dir is where muscle files
 // named by <muscle file="..."> are looked up when not found beside the limb file.
 limb_model* limb_load(const char* path, diag* err);
+// The same with n parameter overrides, set in the file's elements before they are read, so
+// that each is checked as the file's own value would be: keys "<muscle>.<attr>",
+// "<muscle>.fibers.<type>.<attr>", "<joint>.<attr>", "<body>.<attr>" for the attributes that
+// hold one number (muscle mass l0 l0t lmt_max pennation ur gamma_dynamic gamma_static; fibers
+// fraction units threshold; joint init damping sign offset; body mass), in the file's units.
+// An unknown key or a bad value is an error naming the key.
+limb_model* limb_load_overrides(const char* path, const char* const* keys, const double* values, int n, diag* err);
 void limb_free(limb_model* m);  // limb_free(NULL) is a no-op
 
 // Index of the joint / muscle / body called name, or -1.

@@ -667,13 +667,8 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
   return m;
 }
 
-limb_model* limb_load(const char* path, diag* err) {
-  if (strlen(path) >= sizeof ((limb_model*)0)->file) {
-    diag_set(err, path, 0, "the path is longer than %d characters", (int)sizeof ((limb_model*)0)->file - 1);
-    return NULL;
-  }
-  xmlDoc* doc = xml_read(path, err);
-  if (!doc) return NULL;
+// the model of a parsed limb file (freed here)
+static limb_model* load_doc(xmlDoc* doc, const char* path, diag* err) {
   limb_spec* s = calloc(1, sizeof *s);
   limb_model* m = NULL;
   if (!s) {
@@ -753,6 +748,139 @@ limb_model* limb_load(const char* path, diag* err) {
 done:
   free(s);
   xmlFreeDoc(doc);
+  return m;
+}
+
+static xmlDoc* read_limb_file(const char* path, diag* err) {
+  if (strlen(path) >= sizeof ((limb_model*)0)->file) {
+    diag_set(err, path, 0, "the path is longer than %d characters", (int)sizeof ((limb_model*)0)->file - 1);
+    return NULL;
+  }
+  return xml_read(path, err);
+}
+
+limb_model* limb_load(const char* path, diag* err) {
+  xmlDoc* doc = read_limb_file(path, err);
+  return doc ? load_doc(doc, path, err) : NULL;
+}
+
+// ---------------------------------------------------------------------------
+// parameter overrides: set in the parsed document, then read and checked as the file's own
+
+// the element named name among the descendants of node called tag (depth first), or NULL
+static xmlNode* find_named(xmlNode* node, const char* tag, const char* name) {
+  for (xmlNode* c = node->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    if (xml_is(c, tag)) {
+      xmlChar* v = xmlGetProp(c, (const xmlChar*)"name");
+      int hit = v && !strcmp((const char*)v, name);
+      xmlFree(v);
+      if (hit) return c;
+    }
+    xmlNode* f = find_named(c, tag, name);
+    if (f) return f;
+  }
+  return NULL;
+}
+
+static xmlNode* find_fibers(xmlNode* muscle, const char* type) {
+  for (xmlNode* c = muscle->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE || !xml_is(c, "fibers")) continue;
+    xmlChar* v = xmlGetProp(c, (const xmlChar*)"type");
+    int hit = v && !strcmp((const char*)v, type);
+    xmlFree(v);
+    if (hit) return c;
+  }
+  return NULL;
+}
+
+// attributes that hold one number, which an override may set
+static int scalar_attr(const char* tag, const char* attr) {
+  static const char* const muscle[] = {"mass", "l0", "l0t", "lmt_max", "pennation", "ur", "gamma_dynamic",
+                                       "gamma_static", NULL};
+  static const char* const fibers[] = {"fraction", "units", "threshold", NULL};
+  static const char* const joint[] = {"init", "damping", "sign", "offset", NULL};
+  static const char* const body[] = {"mass", NULL};
+  const char* const* list = !strcmp(tag, "muscle") ? muscle : !strcmp(tag, "fibers") ? fibers
+                            : !strcmp(tag, "joint")  ? joint
+                                                     : body;
+  for (int k = 0; list[k]; k++)
+    if (!strcmp(list[k], attr)) return 1;
+  return 0;
+}
+
+// apply "<name>.<attr>" or "<muscle>.fibers.<type>.<attr>" = value; the node it set in *set
+static int apply_override(xmlNode* root, const char* key, double value, const char* path, xmlNode** set, diag* err) {
+  char k[256];
+  if (strlen(key) >= sizeof k) return diag_set(err, path, 0, "override '%.64s...': the key is too long", key);
+  snprintf(k, sizeof k, "%s", key);
+  if (!isfinite(value)) return diag_set(err, path, 0, "override '%s': the value is not a finite number", key);
+  char* dot = strchr(k, '.');
+  if (!dot || dot == k || !dot[1])
+    return diag_set(err, path, 0, "override '%s': keys are <muscle>.<attribute>, <muscle>.fibers.<type>.<attribute>, "
+                                  "<joint>.<attribute> or <body>.<attribute>", key);
+  *dot = '\0';
+  const char *name = k, *attr = dot + 1;
+  xmlNode* node = NULL;
+  const char* tag = NULL;
+  if (!strncmp(attr, "fibers.", 7)) {
+    char* d2 = strchr(attr + 7, '.');
+    xmlNode* mus = find_named(root, "muscle", name);
+    if (!mus) return diag_set(err, path, 0, "override '%s': the limb has no muscle '%s'", key, name);
+    if (!d2 || d2 == attr + 7 || !d2[1])
+      return diag_set(err, path, 0, "override '%s': a fibre key is <muscle>.fibers.<type>.<attribute>", key);
+    *d2 = '\0';
+    node = find_fibers(mus, attr + 7);
+    if (!node) return diag_set(err, path, xml_line(mus), "override '%s': muscle '%s' has no <fibers type=\"%s\">", key, name, attr + 7);
+    tag = "fibers";
+    attr = d2 + 1;
+  } else {
+    static const char* const tags[] = {"muscle", "joint", "body"};
+    for (int t = 0; t < 3 && !node; t++)
+      if ((node = find_named(root, tags[t], name))) tag = tags[t];
+    if (!node) return diag_set(err, path, 0, "override '%s': the limb has no muscle, joint or body '%s'", key, name);
+  }
+  if (!scalar_attr(tag, attr))
+    return diag_set(err, path, xml_line(node), "override '%s': <%s> has no attribute '%s' that takes one number", key, tag,
+                    attr);
+  char v[40];
+  snprintf(v, sizeof v, "%.17g", value);
+  xmlSetProp(node, (const xmlChar*)attr, (const xmlChar*)v);
+  *set = node;
+  return 0;
+}
+
+limb_model* limb_load_overrides(const char* path, const char* const* keys, const double* values, int n, diag* err) {
+  xmlDoc* doc = read_limb_file(path, err);
+  if (!doc) return NULL;
+  xmlNode* root = xmlDocGetRootElement(doc);
+  xmlNode** set = calloc((size_t)(n > 0 ? n : 1), sizeof *set);
+  if (!set) {
+    xmlFreeDoc(doc);
+    diag_set(err, path, 0, "out of memory");
+    return NULL;
+  }
+  for (int k = 0; k < n; k++)
+    if (!root || apply_override(root, keys[k], values[k], path, &set[k], err)) {
+      if (!root) diag_set(err, path, 1, "the file has no root element");
+      free(set);
+      xmlFreeDoc(doc);
+      return NULL;
+    }
+  int lines[64];
+  int nl = n < 64 ? n : 64;
+  for (int k = 0; k < nl; k++) lines[k] = xml_line(set[k]);
+  free(set);
+  limb_model* m = load_doc(doc, path, err);
+  if (!m) {
+    // a bad overridden value: the loader named the line and field; say which key set it
+    for (int k = 0; k < nl; k++)
+      if (lines[k] == err->line) {
+        size_t len = strlen(err->msg);
+        snprintf(err->msg + len, sizeof err->msg - len, " (set by the override '%s')", keys[k]);
+        break;
+      }
+  }
   return m;
 }
 
