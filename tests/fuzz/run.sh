@@ -72,6 +72,10 @@ for t in "${targets[@]}"; do
   corpus="$build/corpus/$t"
   mkdir -p "$corpus"
   dict=()
+  # a limb's load sweeps every muscle's path over its joints' ranges, so large inputs are
+  # slow to load; 8 kB still holds a limb of several bodies, joints and muscles
+  max_len=65536
+  [ "$t" = limb ] && max_len=8192
   case $t in
     fibre_types|muscle|limb) dict=(-dict="$here/xml.dict") ;;
     csv|limb_inputs) dict=(-dict="$here/csv.dict") ;;
@@ -83,7 +87,7 @@ for t in "${targets[@]}"; do
   (cd "$build" && SINEW_FUZZ_TMP="$scratch" ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
      LSAN_OPTIONS=suppressions="$root/.ci/lsan.supp" \
-     "$build/fuzz_$t" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len=65536 \
+     "$build/fuzz_$t" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len="$max_len" \
        -print_final_stats=1 -artifact_prefix="$build/$t-" "${dict[@]}" \
        "$corpus" "$here/corpus/$t" >"$log" 2>&1)
   rc=$?
