@@ -72,7 +72,8 @@ add_library(sinew_sim SHARED
   src/api/api.c
   src/api/reflex.c
   src/api/recorder.c
-  src/api/run.c)
+  src/api/run.c
+  src/api/sweep.c)
 set_target_properties(sinew_sim PROPERTIES OUTPUT_NAME sinew-sim VERSION ${PROJECT_VERSION} SOVERSION 0
                                            PUBLIC_HEADER "src/include/sinew/sinew.h"
                                            INSTALL_RPATH "$ORIGIN")
@@ -111,7 +112,8 @@ add_executable(sinew_cli
   src/cli/cmd_moment_arms.c
   src/cli/cli_args.c
   src/cli/cmd_still.c
-  src/cli/cmd_spindle.c)
+  src/cli/cmd_spindle.c
+  src/cli/cmd_sweep.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -136,7 +138,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc ${CMAKE_CURRENT_BINARY_DIR}/s
 
 # the Python package: build/python/sinew beside the library it loads, and installed to
 # <prefix>/lib/python3/dist-packages/sinew (with the path of the installed library)
-set(SINEW_PY_FILES __init__.py _lib.py _errors.py _core.py _run.py)
+set(SINEW_PY_FILES __init__.py _lib.py _errors.py _core.py _run.py sweep.py)
 set(SINEW_PY_OUT ${CMAKE_CURRENT_BINARY_DIR}/python/sinew)
 foreach(f ${SINEW_PY_FILES})
   configure_file(src/python/sinew/${f} ${SINEW_PY_OUT}/${f} COPYONLY)

@@ -19,6 +19,7 @@ int cmd_moment_arms(int argc, char** argv);
 int cmd_still(int argc, char** argv);
 int cmd_spindle(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
+int cmd_sweep(int argc, char** argv);
 
 // --size WxH; -1 with a message if malformed
 int cli_parse_size(const char* text, int* w, int* h);
@@ -46,6 +47,26 @@ typedef struct {
   char keybuf[CLI_MAX_PARAMS][128];
 } cli_params;
 int cli_param(cli_params* p, const char* text);
+
+// sinew run's options, which sinew sweep shares: the getopt table, one option at a time
+// (0 taken, 1 not one of them, -1 bad, with a message), then the checks and conversions that
+// need the model (steps, --init, ffmpeg, the camera file).
+#include <getopt.h>
+extern const struct option cli_run_long_options[];
+typedef struct {
+  sinew_run_options o;
+  double duration, dt, out_dt;
+  const char* inits[64];
+  int ninit;
+  const char* camera;
+  char cam[4200];
+  cli_params params;
+  double* q;
+} cli_run_args;
+void cli_run_args_init(cli_run_args* a);
+int cli_run_arg(cli_run_args* a, int c, const char* arg);
+int cli_run_args_finish(cli_run_args* a, const char* cmd, const sinew_model* m);
+void cli_run_args_free(cli_run_args* a);
 
 // The same through the public API, for the commands that use it.
 int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q);

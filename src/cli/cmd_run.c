@@ -75,57 +75,120 @@ static int exit_status(int rc, const char* cmd, const sinew_error* e) {
   return rc == 1 ? EXIT_RUN_FAILED : rc == 2 ? EXIT_BAD_INPUT : 0;
 }
 
+// the options of sinew run, which sinew sweep takes too
+#define RUN_OPTIONS                                                                      \
+  {"duration", required_argument, 0, 'D'}, {"dt", required_argument, 0, 't'},           \
+  {"out-dt", required_argument, 0, 'o'},   {"excitation", required_argument, 0, 'e'},    \
+  {"init", required_argument, 0, 'i'},     {"out", required_argument, 0, 'O'},           \
+  {"muscles-off", no_argument, 0, 'M'},    {"no-damping", no_argument, 0, 'N'},          \
+  {"movie", no_argument, 0, 'V'},          {"frames", no_argument, 0, 'F'},              \
+  {"fps", required_argument, 0, 'p'},      {"size", required_argument, 0, 'z'},          \
+  {"camera", required_argument, 0, 'c'},   {"fusimotor", required_argument, 0, 'g'},     \
+  {"reflex", required_argument, 0, 'r'},   {"perturb", required_argument, 0, 'P'},       \
+  {"set-param", required_argument, 0, 'S'}, {"help", no_argument, 0, 'h'}
+
+const struct option cli_run_long_options[] = {RUN_OPTIONS, {0, 0, 0, 0}};
+
+void cli_run_args_init(cli_run_args* a) {
+  memset(a, 0, sizeof *a);
+  a->o = (sinew_run_options){.out_dir = "out", .fps = 30, .width = 640, .height = 480};
+  a->duration = -1;
+  a->dt = 1e-3;
+  a->out_dt = -1;
+}
+
+int cli_run_arg(cli_run_args* a, int c, const char* arg) {
+  switch (c) {
+    case 'S': return cli_param(&a->params, arg) ? -1 : 0;
+    case 'D': return cli_positive("--duration", arg, &a->duration) ? -1 : 0;
+    case 't': return cli_positive("--dt", arg, &a->dt) ? -1 : 0;
+    case 'o': return cli_positive("--out-dt", arg, &a->out_dt) ? -1 : 0;
+    case 'e': a->o.excitation = arg; return 0;
+    case 'i':
+      if (a->ninit == 64) {
+        fputs("sinew: at most 64 --init\n", stderr);
+        return -1;
+      }
+      a->inits[a->ninit++] = arg;
+      return 0;
+    case 'O': a->o.out_dir = arg; return 0;
+    case 'M': a->o.muscles_off = 1; return 0;
+    case 'N': a->o.no_damping = 1; return 0;
+    case 'V': a->o.movie = 1; return 0;
+    case 'F': a->o.frames = 1; return 0;
+    case 'p': {
+      char* end;
+      long v = strtol(arg, &end, 10);
+      if (end == arg || *end || v < 1 || v > 1000) {
+        fprintf(stderr, "sinew: --fps takes 1..1000, got '%s'\n", arg);
+        return -1;
+      }
+      a->o.fps = (int)v;
+      return 0;
+    }
+    case 'z': return cli_parse_size(arg, &a->o.width, &a->o.height) ? -1 : 0;
+    case 'c': a->camera = arg; return 0;
+    case 'g': a->o.fusimotor = arg; return 0;
+    case 'r': a->o.reflex = arg; return 0;
+    case 'P': a->o.perturb = arg; return 0;
+    default: return 1;
+  }
+}
+
+int cli_run_args_finish(cli_run_args* a, const char* cmd, const sinew_model* m) {
+  if (a->out_dt < 0) a->out_dt = a->dt;
+  if (cli_check_steps(cmd, a->dt, a->out_dt, 0.0, 0, NULL, NULL)) return -1;
+  if (a->o.movie && (a->o.width % 2 || a->o.height % 2)) {
+    fprintf(stderr, "sinew %s: --movie needs an even --size (H.264, yuv420p), got %dx%d\n", cmd, a->o.width, a->o.height);
+    return -1;
+  }
+  int nj = sinew_model_count(m, SINEW_JOINT);
+  a->q = calloc((size_t)nj + 1, sizeof *a->q);
+  if (!a->q) {
+    fprintf(stderr, "sinew %s: out of memory\n", cmd);
+    return -1;
+  }
+  for (int j = 0; j < nj; j++) sinew_joint_range(m, j, NULL, NULL, &a->q[j]);
+  for (int k = 0; k < a->ninit; k++)
+    if (cli_joint_angle(m, "--init", a->inits[k], a->q)) return -1;
+  if (a->duration > 0) {
+    long nsteps;
+    if (cli_check_steps(cmd, a->dt, a->out_dt, a->duration, 0, &nsteps, NULL)) return -1;
+  }
+  if (a->o.movie && !cli_have_ffmpeg()) {
+    fprintf(stderr, "sinew %s: ffmpeg not found, so no movie: install it (apt-get install ffmpeg); writing frames/ instead\n",
+            cmd);
+    a->o.movie = 0;
+    a->o.frames = 1;
+  }
+  if ((a->o.movie || a->o.frames) && cli_camera_file(sinew_model_title(m), a->camera, a->cam, sizeof a->cam)) return -1;
+  a->o.camera = a->cam;
+  a->o.duration = a->duration;
+  a->o.dt = a->dt;
+  a->o.out_dt = a->out_dt;
+  a->o.q0 = a->q;
+  return 0;
+}
+
+void cli_run_args_free(cli_run_args* a) {
+  free(a->q);
+  a->q = NULL;
+}
+
 int cmd_run(int argc, char** argv) {
-  static const struct option opts[] = {
-      {"duration", required_argument, 0, 'D'}, {"dt", required_argument, 0, 't'},
-      {"out-dt", required_argument, 0, 'o'},   {"excitation", required_argument, 0, 'e'},
-      {"init", required_argument, 0, 'i'},     {"out", required_argument, 0, 'O'},
-      {"muscles-off", no_argument, 0, 'M'},    {"no-damping", no_argument, 0, 'N'},
-      {"movie", no_argument, 0, 'V'},          {"frames", no_argument, 0, 'F'},
-      {"fps", required_argument, 0, 'p'},      {"size", required_argument, 0, 'z'},
-      {"camera", required_argument, 0, 'c'},   {"fusimotor", required_argument, 0, 'g'},
-      {"reflex", required_argument, 0, 'r'},   {"perturb", required_argument, 0, 'P'},
-      {"set-param", required_argument, 0, 'S'},
-      {"help", no_argument, 0, 'h'},
-      {0, 0, 0, 0}};
-  sinew_run_options o = {.out_dir = "out", .fps = 30, .width = 640, .height = 480};
-  double duration = -1, dt = 1e-3, out_dt = -1;
-  const char* inits[64];
-  int ninit = 0;
-  const char* camera = NULL;
-  cli_params params = {0};
+  cli_run_args a;
+  cli_run_args_init(&a);
   optind = 1;
   int c;
-  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-    switch (c) {
-      case 'S': if (cli_param(&params, optarg)) return EXIT_BAD_INPUT; break;
-      case 'D': if (cli_positive("--duration", optarg, &duration)) return EXIT_BAD_INPUT; break;
-      case 't': if (cli_positive("--dt", optarg, &dt)) return EXIT_BAD_INPUT; break;
-      case 'o': if (cli_positive("--out-dt", optarg, &out_dt)) return EXIT_BAD_INPUT; break;
-      case 'e': o.excitation = optarg; break;
-      case 'i':
-        if (ninit == 64) { fputs("sinew run: at most 64 --init\n", stderr); return EXIT_BAD_INPUT; }
-        inits[ninit++] = optarg;
-        break;
-      case 'O': o.out_dir = optarg; break;
-      case 'M': o.muscles_off = 1; break;
-      case 'N': o.no_damping = 1; break;
-      case 'V': o.movie = 1; break;
-      case 'F': o.frames = 1; break;
-      case 'p': {
-        char* end;
-        long v = strtol(optarg, &end, 10);
-        if (end == optarg || *end || v < 1 || v > 1000) { fprintf(stderr, "sinew run: --fps takes 1..1000, got '%s'\n", optarg); return EXIT_BAD_INPUT; }
-        o.fps = (int)v;
-        break;
-      }
-      case 'z': if (cli_parse_size(optarg, &o.width, &o.height)) return EXIT_BAD_INPUT; break;
-      case 'c': camera = optarg; break;
-      case 'g': o.fusimotor = optarg; break;
-      case 'r': o.reflex = optarg; break;
-      case 'P': o.perturb = optarg; break;
-      case 'h': fputs(help, stdout); return 0;
-      default: fputs(help, stderr); return EXIT_BAD_INPUT;
+  while ((c = getopt_long(argc, argv, "h", cli_run_long_options, NULL)) != -1) {
+    if (c == 'h') {
+      fputs(help, stdout);
+      return 0;
+    }
+    int rc = cli_run_arg(&a, c, optarg);
+    if (rc) {
+      if (rc > 0) fputs(help, stderr);
+      return EXIT_BAD_INPUT;
     }
   }
   if (optind != argc - 1) {
@@ -133,71 +196,31 @@ int cmd_run(int argc, char** argv) {
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
   }
-  if (out_dt < 0) out_dt = dt;
-  if (cli_check_steps("run", dt, out_dt, 0.0, 0, NULL, NULL)) return EXIT_BAD_INPUT;
-  if (o.movie && (o.width % 2 || o.height % 2)) {
-    fprintf(stderr, "sinew run: --movie needs an even --size (H.264, yuv420p), got %dx%d\n", o.width, o.height);
-    return EXIT_BAD_INPUT;
-  }
   sinew_error err = {0};
-  sinew_model* m = sinew_load_overrides(argv[optind], params.key, params.value, params.n, &err);
+  sinew_model* m = sinew_load_overrides(argv[optind], a.params.key, a.params.value, a.params.n, &err);
   if (!m) {
     print_error(&err);
     return EXIT_BAD_INPUT;
   }
-  int status = 0;
-  int nj = sinew_model_count(m, SINEW_JOINT);
-  double* q = calloc((size_t)nj + 1, sizeof *q);
-  char cam[4200];
-  if (!q) {
-    fputs("sinew run: out of memory\n", stderr);
-    status = EXIT_RUN_FAILED;
-    goto done;
-  }
-  for (int j = 0; j < nj; j++) sinew_joint_range(m, j, NULL, NULL, &q[j]);
-  for (int k = 0; k < ninit; k++)
-    if (cli_joint_angle(m, "--init", inits[k], q)) {
-      status = EXIT_BAD_INPUT;
-      goto done;
-    }
-  if (duration > 0) {
-    long nsteps;
-    if (cli_check_steps("run", dt, out_dt, duration, 0, &nsteps, NULL)) {
-      status = EXIT_BAD_INPUT;
-      goto done;
-    }
-  }
-  if (o.movie && !cli_have_ffmpeg()) {
-    fprintf(stderr, "sinew run: ffmpeg not found, so no movie: install it (apt-get install ffmpeg); writing %s/frames/ instead\n", o.out_dir);
-    o.movie = 0;
-    o.frames = 1;
-  }
-  if ((o.movie || o.frames) && cli_camera_file(sinew_model_title(m), camera, cam, sizeof cam)) {
-    status = EXIT_BAD_INPUT;
-    goto done;
-  }
-  o.camera = cam;
-  o.duration = duration;
-  o.dt = dt;
-  o.out_dt = out_dt;
-  o.q0 = q;
+  int status = EXIT_BAD_INPUT;
+  if (cli_run_args_finish(&a, "run", m)) goto done;
   progress pr = {"sinew run", isatty(STDERR_FILENO), wall()};
-  o.poll = poll_run;
-  o.user = &pr;
+  a.o.poll = poll_run;
+  a.o.user = &pr;
   sinew_run_result res;
-  int rc = sinew_run(m, &o, &res, &err);
+  int rc = sinew_run(m, &a.o, &res, &err);
   status = exit_status(rc, "run", &err);
   if (rc == 0) {
-    double sim_s = (double)res.steps * dt;
+    double sim_s = (double)res.steps * a.dt;
     fprintf(stderr, "sinew run: %s: %.4g s simulated in %.3g s (%.0f sim-s/wall-s), %d muscles, %ld rows",
             sinew_model_title(m), sim_s, res.wall_s, sim_s / (res.wall_s > 0 ? res.wall_s : 1e-9),
             sinew_model_count(m, SINEW_MUSCLE), res.rows);
-    if (o.movie || o.frames)
-      fprintf(stderr, ", %ld frames%s%s", res.frames, o.frames ? " (frames/)" : "", o.movie ? " (movie.mp4)" : "");
-    fprintf(stderr, " -> %s/\n", o.out_dir);
+    if (a.o.movie || a.o.frames)
+      fprintf(stderr, ", %ld frames%s%s", res.frames, a.o.frames ? " (frames/)" : "", a.o.movie ? " (movie.mp4)" : "");
+    fprintf(stderr, " -> %s/\n", a.o.out_dir);
   }
 done:
-  free(q);
+  cli_run_args_free(&a);
   sinew_model_free(m);
   return status;
 }

@@ -23,6 +23,8 @@ static const char usage[] =
     "        path lengths and moment arms over a joint's range, as CSV on stdout\n"
     "  replay LIMB.xml --kinematics JOINTS.csv [--excitation EXC.csv] [--fusimotor F.csv] [--out DIR]\n"
     "        prescribed joint angles -> fascicle kinematics, spindle and tendon organ afferents\n"
+    "  sweep LIMB.xml --params SWEEP.csv [--jobs N] --out DIR [run's options]\n"
+    "        one run per row of SWEEP.csv (overrides, tables, initial angles), on N threads\n"
     "  spindle --drive DRIVE.csv [--dt S] [--out-dt S] [--out OUT.csv]\n"
     "        the Mileusnic 2006 spindle (Ia, II) driven by a fascicle-length table\n"
     "  still LIMB.xml [--set J=DEG ...] [--camera NAME] [--size WxH] --out FILE.png\n"
@@ -141,6 +143,7 @@ int main(int argc, char** argv) {
   if (!strcmp(cmd, "still")) return cmd_still(argc - 1, argv + 1);
   if (!strcmp(cmd, "spindle")) return cmd_spindle(argc - 1, argv + 1);
   if (!strcmp(cmd, "replay")) return cmd_replay(argc - 1, argv + 1);
+  if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
   fprintf(stderr, "sinew: unknown command '%s'\n\n%s", cmd, usage);
   return EXIT_BAD_INPUT;
 }

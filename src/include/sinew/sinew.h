@@ -273,6 +273,38 @@ typedef struct sinew_replay_result {
 SINEW_API int sinew_replay(const sinew_model* m, const sinew_replay_options* o, sinew_replay_result* res,
                            sinew_error* err);
 
+// ---------------------------------------------------------------------------
+// sweeps: many runs of one limb (`sinew sweep`)
+
+typedef struct sinew_sweep_options {
+  const char* limb;             // the limb file
+  const char* params_csv;       // SWEEP.csv: a header of override keys (as sinew_load_overrides
+                                // takes them) and the optional columns excitation, reflex,
+                                // perturb, fusimotor (file names; empty: the run options') and
+                                // init.<joint> (deg); one row per run
+  const char* out_dir;          // DIR/run_0000/ ... with each run's outputs, and DIR/sweep.csv
+  int jobs;                     // runs at once, on threads (0: 1)
+  const char* const* param_keys;  // overrides applied to every run before the row's own
+  const double* param_values;
+  int n_params;
+  sinew_run_options run;        // the options every run shares (out_dir, poll: the sweep's)
+  // called after each run with the count done: nonzero stops the sweep (returns 3)
+  int (*poll)(int done, int total, void* user);
+  void* user;
+} sinew_sweep_options;
+
+typedef struct sinew_sweep_result {
+  int runs, ok, failed;
+  int first_failed;             // the first failed run (its error in err), when failed > 0
+} sinew_sweep_result;
+
+// Run every row of the table; DIR/sweep.csv gets one row per run: run, the row's parameters,
+// its exit status (as `sinew run` would exit), the final joint angles <joint>.q_final [rad]
+// and peak tendon forces <muscle>.force_peak [N]. Each run is byte for byte what `sinew run`
+// gives with the same options. 0 (even when runs failed: see res and sweep.csv), 2 bad
+// input (the table, the limb), 3 stopped by poll.
+SINEW_API int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_error* err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,433 @@
+// sweep.c - many runs of one limb: a table of parameter sets (overrides, tables, initial
+// angles), one `sinew run` each into DIR/run_NNNN/, on several threads, and a summary table.
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "api_internal.h"
+#include "csv.h"
+#include "stage.h"
+
+#define SWEEP_MAX_COLS 512
+#define SWEEP_MAX_ROWS 100000
+#define SWEEP_LINE_MAX 65536
+
+typedef enum { COL_OVERRIDE, COL_EXCITATION, COL_REFLEX, COL_PERTURB, COL_FUSIMOTOR, COL_INIT } col_kind;
+
+typedef struct {
+  int ncol, nrow;
+  char** name;                  // column names                                      (ncol)
+  col_kind* kind;               //                                                   (ncol)
+  int* joint;                   // COL_INIT: the joint                               (ncol)
+  char** cell;                  // row-major text of every cell                     (nrow x ncol)
+  double* value;                // numeric columns' values                           (nrow x ncol)
+  int* line;                    // file line of each row                             (nrow)
+} sweep_table;
+
+static void table_free(sweep_table* t) {
+  if (t->cell)
+    for (long k = 0; k < (long)t->nrow * t->ncol; k++) free(t->cell[k]);
+  for (int c = 0; c < t->ncol && t->name; c++) free(t->name[c]);
+  free(t->name);
+  free(t->kind);
+  free(t->joint);
+  free(t->cell);
+  free(t->value);
+  free(t->line);
+  memset(t, 0, sizeof *t);
+}
+
+static char* trim(char* s) {
+  while (*s == ' ' || *s == '\t') s++;
+  size_t n = strlen(s);
+  while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n')) s[--n] = '\0';
+  return s;
+}
+
+// split line at commas into at most max fields (in place); the count
+static int split(char* line, char** field, int max) {
+  int n = 0;
+  char* p = line;
+  for (;;) {
+    char* c = strchr(p, ',');
+    if (c) *c = '\0';
+    if (n < max) field[n] = trim(p);
+    n++;
+    if (!c) break;
+    p = c + 1;
+  }
+  return n;
+}
+
+// SWEEP.csv: a header of override keys and the columns excitation, reflex, perturb,
+// fusimotor (file names, empty for none) and init.<joint> (degrees), then one row per run
+static int table_load(const char* path, const sinew_model* model, sweep_table* t, diag* err) {
+  memset(t, 0, sizeof *t);
+  FILE* fp = fopen(path, "r");
+  if (!fp) return diag_set(err, path, 0, "cannot open: %s", strerror(errno));
+  char* line = malloc(SWEEP_LINE_MAX);
+  char** field = malloc(sizeof(char*) * SWEEP_MAX_COLS);
+  int rc = 0, lineno = 0, cap = 0;
+  if (!line || !field) rc = diag_set(err, path, 0, "out of memory");
+  while (rc == 0 && fgets(line, SWEEP_LINE_MAX, fp)) {
+    lineno++;
+    size_t len = strlen(line);
+    if (len == SWEEP_LINE_MAX - 1 && line[len - 1] != '\n') {
+      rc = diag_set(err, path, lineno, "the line is longer than %d characters", SWEEP_LINE_MAX - 2);
+      break;
+    }
+    char* s = line;
+    if (lineno == 1 && !strncmp(s, "\xEF\xBB\xBF", 3)) s += 3;  // a UTF-8 byte-order mark
+    char* tr = trim(s);
+    if (!*tr || *tr == '#') continue;
+    int n = split(tr, field, SWEEP_MAX_COLS);
+    if (n > SWEEP_MAX_COLS) {
+      rc = diag_set(err, path, lineno, "more than %d columns", SWEEP_MAX_COLS);
+      break;
+    }
+    if (!t->name) {  // the header
+      t->ncol = n;
+      t->name = calloc((size_t)n, sizeof(char*));
+      t->kind = calloc((size_t)n, sizeof(col_kind));
+      t->joint = calloc((size_t)n, sizeof(int));
+      if (!t->name || !t->kind || !t->joint) {
+        rc = diag_set(err, path, lineno, "out of memory");
+        break;
+      }
+      for (int c = 0; c < n && rc == 0; c++) {
+        if (!*field[c]) {
+          rc = diag_set(err, path, lineno, "column %d has no name", c + 1);
+          break;
+        }
+        for (int c2 = 0; c2 < c; c2++)
+          if (!strcmp(field[c], t->name[c2])) rc = diag_set(err, path, lineno, "column '%s' appears twice", field[c]);
+        t->name[c] = strdup(field[c]);
+        if (!t->name[c]) rc = diag_set(err, path, lineno, "out of memory");
+        const char* f = field[c];
+        t->joint[c] = -1;
+        if (!strcmp(f, "excitation")) t->kind[c] = COL_EXCITATION;
+        else if (!strcmp(f, "reflex")) t->kind[c] = COL_REFLEX;
+        else if (!strcmp(f, "perturb")) t->kind[c] = COL_PERTURB;
+        else if (!strcmp(f, "fusimotor")) t->kind[c] = COL_FUSIMOTOR;
+        else if (!strncmp(f, "init.", 5)) {
+          t->kind[c] = COL_INIT;
+          t->joint[c] = sinew_model_index(model, SINEW_JOINT, f + 5);
+          if (t->joint[c] < 0)
+            rc = diag_set(err, path, lineno, "column '%s': %s has no joint '%s'", f, sinew_model_file(model), f + 5);
+        } else {
+          t->kind[c] = COL_OVERRIDE;  // checked when each run's model is loaded
+        }
+      }
+      continue;
+    }
+    if (n != t->ncol) {
+      rc = diag_set(err, path, lineno, "%d fields, the header has %d", n, t->ncol);
+      break;
+    }
+    if (t->nrow == SWEEP_MAX_ROWS) {
+      rc = diag_set(err, path, lineno, "more than %d runs", SWEEP_MAX_ROWS);
+      break;
+    }
+    if (t->nrow == cap) {
+      cap = cap ? 2 * cap : 16;
+      char** cell = realloc(t->cell, sizeof(char*) * (size_t)cap * (size_t)t->ncol);
+      double* value = cell ? realloc(t->value, sizeof(double) * (size_t)cap * (size_t)t->ncol) : NULL;
+      if (cell) t->cell = cell;
+      if (value) t->value = value;
+      int* ln = value ? realloc(t->line, sizeof(int) * (size_t)cap) : NULL;
+      if (ln) t->line = ln;
+      if (!cell || !value || !ln) {
+        rc = diag_set(err, path, lineno, "out of memory");
+        break;
+      }
+    }
+    int r = t->nrow++;
+    t->line[r] = lineno;
+    for (int c = 0; c < t->ncol; c++) {
+      size_t k = (size_t)r * (size_t)t->ncol + (size_t)c;
+      t->cell[k] = strdup(field[c]);
+      t->value[k] = NAN;
+      if (!t->cell[k]) {
+        rc = diag_set(err, path, lineno, "out of memory");
+        break;
+      }
+      if (t->kind[c] == COL_OVERRIDE || t->kind[c] == COL_INIT) {
+        char* end;
+        double v = strtod(field[c], &end);
+        if (end == field[c] || *end || !isfinite(v)) {
+          rc = diag_set(err, path, lineno, "column '%s': '%s' is not a finite number", t->name[c], field[c]);
+          break;
+        }
+        t->value[k] = v;
+      }
+    }
+  }
+  if (rc == 0 && !t->name) rc = diag_set(err, path, 1, "the file has no header");
+  if (rc == 0 && t->nrow == 0) rc = diag_set(err, path, lineno, "the file has no runs");
+  free(line);
+  free(field);
+  fclose(fp);
+  if (rc) table_free(t);
+  return rc;
+}
+
+// what one run needs and gives
+typedef struct {
+  int status;                   // 0, 1, 2 as sinew run's exit status (3: stopped)
+  double* q_final;              // (njoint)
+  double* force_peak;           // (nmuscle)
+  sinew_error err;
+} run_outcome;
+
+typedef struct {
+  const sinew_sweep_options* o;
+  const sinew_model* model;     // the limb without overrides (names, counts)
+  const sweep_table* t;
+  run_outcome* out;
+  pthread_mutex_t lock;
+  int next, done, stop;
+} sweep_ctx;
+
+static int run_poll(double t, double duration, void* user) {
+  (void)t, (void)duration;
+  sweep_ctx* c = user;
+  pthread_mutex_lock(&c->lock);
+  int stop = c->stop;
+  pthread_mutex_unlock(&c->lock);
+  return stop;
+}
+
+// final angles and peak forces, read back from the run's own files
+static void summarise(const char* dir, const sinew_model* m, run_outcome* r) {
+  diag err;
+  csv_table k, mu;
+  char* p = path_join(dir, "kinematics.csv");
+  if (p && csv_load(p, &k, &err) == 0) {
+    for (int j = 0; j < sinew_model_count(m, SINEW_JOINT); j++) {
+      char name[160];
+      snprintf(name, sizeof name, "%s.q", sinew_model_name(m, SINEW_JOINT, j));
+      int c = csv_col(&k, name);
+      r->q_final[j] = c >= 0 ? csv_at(&k, k.nrow - 1, c) : NAN;
+    }
+    csv_free(&k);
+  }
+  free(p);
+  p = path_join(dir, "muscles.csv");
+  if (p && csv_load(p, &mu, &err) == 0) {
+    for (int i = 0; i < sinew_model_count(m, SINEW_MUSCLE); i++) {
+      char name[160];
+      snprintf(name, sizeof name, "%s.force", sinew_model_name(m, SINEW_MUSCLE, i));
+      int c = csv_col(&mu, name);
+      double peak = -INFINITY;
+      for (int row = 0; c >= 0 && row < mu.nrow; row++) peak = fmax(peak, csv_at(&mu, row, c));
+      r->force_peak[i] = c >= 0 ? peak : NAN;
+    }
+    csv_free(&mu);
+  }
+  free(p);
+}
+
+static void run_one(sweep_ctx* c, int r) {
+  const sinew_sweep_options* o = c->o;
+  const sweep_table* t = c->t;
+  run_outcome* out = &c->out[r];
+  int nj = sinew_model_count(c->model, SINEW_JOINT);
+  // the keys: the sweep's own columns after the options' --set-param (a column wins)
+  int nk = o->n_params;
+  const char** keys = malloc(sizeof(char*) * (size_t)(o->n_params + t->ncol + 1));
+  double* values = malloc(sizeof(double) * (size_t)(o->n_params + t->ncol + 1));
+  double* q0 = calloc((size_t)nj + 1, sizeof(double));
+  char dirname[32];
+  snprintf(dirname, sizeof dirname, "run_%04d", r);
+  char* dir = path_join(o->out_dir, dirname);
+  if (!keys || !values || !q0 || !dir) {
+    out->status = 1;
+    diag_set((diag*)&out->err, "", 0, "out of memory");
+    goto done;
+  }
+  for (int k = 0; k < o->n_params; k++) keys[k] = o->param_keys[k], values[k] = o->param_values[k];
+  sinew_run_options ro = o->run;
+  for (int col = 0; col < t->ncol; col++) {
+    size_t cell = (size_t)r * (size_t)t->ncol + (size_t)col;
+    const char* text = t->cell[cell];
+    switch (t->kind[col]) {
+      case COL_OVERRIDE: keys[nk] = t->name[col], values[nk++] = t->value[cell]; break;
+      case COL_EXCITATION: ro.excitation = *text ? text : o->run.excitation; break;
+      case COL_REFLEX: ro.reflex = *text ? text : o->run.reflex; break;
+      case COL_PERTURB: ro.perturb = *text ? text : o->run.perturb; break;
+      case COL_FUSIMOTOR: ro.fusimotor = *text ? text : o->run.fusimotor; break;
+      case COL_INIT: break;
+    }
+  }
+  sinew_model* m = sinew_load_overrides(o->limb, keys, values, nk, &out->err);
+  if (!m) {
+    out->status = 2;
+    goto done;
+  }
+  for (int j = 0; j < nj; j++) q0[j] = o->run.q0 ? o->run.q0[j] : 0.0;
+  if (!o->run.q0)
+    for (int j = 0; j < nj; j++) sinew_joint_range(m, j, NULL, NULL, &q0[j]);
+  for (int col = 0; col < t->ncol; col++)
+    if (t->kind[col] == COL_INIT) {
+      // degrees to radians exactly as `sinew run --init` converts them
+      double rad = t->value[(size_t)r * (size_t)t->ncol + (size_t)col] * (3.14159265358979323846 / 180.0), lo, hi;
+      int j = t->joint[col];
+      sinew_joint_range(m, j, &lo, &hi, NULL);
+      if (!(rad >= lo - 1e-9 && rad <= hi + 1e-9)) {
+        out->status = 2;
+        diag_set((diag*)&out->err, o->params_csv, t->line[r], "column '%s': %.17g deg is outside the joint's range",
+                 t->name[col], t->value[(size_t)r * (size_t)t->ncol + (size_t)col]);
+        sinew_model_free(m);
+        goto done;
+      }
+      q0[j] = rad;
+    }
+  ro.q0 = q0;
+  ro.out_dir = dir;
+  ro.poll = run_poll;
+  ro.user = c;
+  int rc = sinew_run(m, &ro, NULL, &out->err);
+  out->status = rc;
+  if (rc == 0) summarise(dir, m, out);
+  sinew_model_free(m);
+done:
+  free(keys);
+  free(values);
+  free(q0);
+  free(dir);
+}
+
+static void* worker(void* arg) {
+  sweep_ctx* c = arg;
+  for (;;) {
+    pthread_mutex_lock(&c->lock);
+    int r = c->stop ? c->t->nrow : c->next++;
+    pthread_mutex_unlock(&c->lock);
+    if (r >= c->t->nrow) return NULL;
+    run_one(c, r);
+    pthread_mutex_lock(&c->lock);
+    c->done++;
+    int done = c->done, stop = c->stop;
+    pthread_mutex_unlock(&c->lock);
+    if (!stop && c->o->poll && c->o->poll(done, c->t->nrow, c->o->user)) {
+      pthread_mutex_lock(&c->lock);
+      c->stop = 1;
+      pthread_mutex_unlock(&c->lock);
+    }
+  }
+}
+
+// DIR/sweep.csv: run, the sweep's columns as given, status, final angles, peak forces
+static int write_summary(const sweep_ctx* c, diag* err) {
+  const sweep_table* t = c->t;
+  const sinew_model* m = c->model;
+  int nj = sinew_model_count(m, SINEW_JOINT), nm = sinew_model_count(m, SINEW_MUSCLE);
+  out_stage* st = out_stage_new();
+  char* p = path_join(c->o->out_dir, "sweep.csv");
+  FILE* fp = st && p ? out_stage_file(st, p, err) : NULL;
+  if (!fp) {
+    if (!st || !p) diag_set(err, c->o->out_dir, 0, "out of memory");
+    out_stage_free(st);
+    free(p);
+    return -1;
+  }
+  fputs("run", fp);
+  for (int col = 0; col < t->ncol; col++) fprintf(fp, ",%s", t->name[col]);
+  fputs(",status", fp);
+  for (int j = 0; j < nj; j++) fprintf(fp, ",%s.q_final", sinew_model_name(m, SINEW_JOINT, j));
+  for (int i = 0; i < nm; i++) fprintf(fp, ",%s.force_peak", sinew_model_name(m, SINEW_MUSCLE, i));
+  fputc('\n', fp);
+  char b[40];
+  for (int r = 0; r < t->nrow; r++) {
+    const run_outcome* o = &c->out[r];
+    fprintf(fp, "%d", r);
+    for (int col = 0; col < t->ncol; col++) fprintf(fp, ",%s", t->cell[(size_t)r * (size_t)t->ncol + (size_t)col]);
+    fprintf(fp, ",%d", o->status == 3 ? 130 : o->status);
+    for (int j = 0; j < nj; j++) {
+      csv_format_double(b, sizeof b, o->q_final[j]);
+      fprintf(fp, ",%s", o->status == 0 ? b : "nan");
+    }
+    for (int i = 0; i < nm; i++) {
+      csv_format_double(b, sizeof b, o->force_peak[i]);
+      fprintf(fp, ",%s", o->status == 0 ? b : "nan");
+    }
+    fputc('\n', fp);
+  }
+  int rc = out_stage_commit(st, err);
+  out_stage_free(st);
+  free(p);
+  return rc;
+}
+
+int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_error* e) {
+  diag* err = (diag*)e;
+  sinew_sweep_result rr = {0};
+  sinew_model* model = sinew_load_overrides(o->limb, o->param_keys, o->param_values, o->n_params, e);
+  if (!model) return 2;
+  sweep_table t;
+  if (table_load(o->params_csv, model, &t, err)) {
+    sinew_model_free(model);
+    return 2;
+  }
+  int status = 0;
+  int nj = sinew_model_count(model, SINEW_JOINT), nm = sinew_model_count(model, SINEW_MUSCLE);
+  sweep_ctx c = {.o = o, .model = model, .t = &t};
+  pthread_mutex_init(&c.lock, NULL);
+  c.out = calloc((size_t)t.nrow, sizeof(run_outcome));
+  double* numbers = calloc((size_t)t.nrow * (size_t)(nj + nm + 1), sizeof(double));
+  if (!c.out || !numbers) {
+    diag_set(err, "", 0, "out of memory");
+    status = 1;
+    goto done;
+  }
+  for (int r = 0; r < t.nrow; r++) {
+    c.out[r].q_final = numbers + (size_t)r * (size_t)(nj + nm + 1);
+    c.out[r].force_peak = c.out[r].q_final + nj;
+    for (int k = 0; k < nj + nm; k++) c.out[r].q_final[k] = NAN;
+  }
+  if (make_dirs(o->out_dir) != 0) {
+    diag_set(err, o->out_dir, 0, "cannot create the output folder: %s", strerror(errno));
+    status = 2;
+    goto done;
+  }
+  int jobs = o->jobs > 0 ? o->jobs : 1;
+  if (jobs > t.nrow) jobs = t.nrow;
+  pthread_t th[256];
+  if (jobs > 256) jobs = 256;
+  int started = 0;
+  for (int k = 1; k < jobs; k++)
+    if (pthread_create(&th[k], NULL, worker, &c) == 0) started++;
+  worker(&c);  // this thread works too
+  for (int k = 1; k <= started; k++) pthread_join(th[k], NULL);
+  for (int r = 0; r < t.nrow; r++) {
+    if (c.out[r].status == 0) rr.ok++;
+    else rr.failed++;
+  }
+  rr.runs = t.nrow;
+  if (c.stop) {
+    status = 3;
+    goto done;
+  }
+  if (write_summary(&c, err)) {
+    status = 1;
+    goto done;
+  }
+  // the first failure, for the caller's message (the others are in sweep.csv)
+  for (int r = 0; r < t.nrow; r++)
+    if (c.out[r].status) {
+      *e = c.out[r].err;
+      rr.first_failed = r;
+      break;
+    }
+done:
+  pthread_mutex_destroy(&c.lock);
+  free(c.out);
+  free(numbers);
+  table_free(&t);
+  sinew_model_free(model);
+  if (res) *res = rr;
+  return status;
+}

@@ -1,0 +1,113 @@
+// test_sweep.c - sinew sweep: every run equals the same sinew run byte for byte, with
+// --jobs 2; sweep.csv has one row per run; a bad row fails alone.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_support.h"
+
+static int setup(void** state) {
+  (void)state;
+  return scratch_dir_make("sweep");
+}
+
+static int teardown(void** state) {
+  (void)state;
+  return scratch_dir_remove();
+}
+
+static const char* const cat_muscles =
+    "psoas,sart,rf,vl,vm,vi,bfa,bfp,sm,st,grac,gmax,sol,mg,lg,plan,ta,edl,fhl,fdl,adf,adl,gmed,gmin,pb,pec,pl,pt,pyr,qf,tp";
+
+// one excitation table of amplitude a: every muscle at a constant a
+static void excitation_file(const char* path, double a) {
+  FILE* fp = fopen(path, "w");
+  assert_non_null(fp);
+  fprintf(fp, "t,%s\n", cat_muscles);
+  for (int r = 0; r < 2; r++) {
+    fprintf(fp, "%g", 0.3 * r);
+    for (int i = 0; i < 31; i++) fprintf(fp, ",%g", a);
+    fputc('\n', fp);
+  }
+  fclose(fp);
+}
+
+static int same_file(const char* a, const char* b) {
+  size_t na, nb;
+  char *sa = slurp(a, &na), *sb = slurp(b, &nb);
+  int same = sa && sb && na == nb && !memcmp(sa, sb, na);
+  free(sa);
+  free(sb);
+  return same;
+}
+
+static void sweep_equals_single_runs(void** state) {
+  (void)state;
+  char p[1024], q[1024], args[4096];
+  snprintf(p, sizeof p, "%s/sweep.csv", scratch_dir);
+  FILE* fp = fopen(p, "w");
+  assert_non_null(fp);
+  fprintf(fp, "excitation,sol.l0t,init.knee_extension\n");
+  const double amp[4] = {0.1, 0.3, 0.5, 0.7};
+  for (int k = 0; k < 4; k++) {
+    snprintf(q, sizeof q, "%s/exc_%d.csv", scratch_dir, k);
+    excitation_file(q, amp[k]);
+    fprintf(fp, "%s,%.17g,%d\n", q, 0.06 + 0.002 * k, -80 + 5 * k);
+  }
+  fprintf(fp, "%s/exc_0.csv,-1,-80\n", scratch_dir);  // a bad override: that run alone fails
+  fclose(fp);
+  snprintf(args, sizeof args, "sweep limbs/cat_hindlimb.xml --params %s/sweep.csv --jobs 2 --out %s/sw", scratch_dir,
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 1);  // one run failed
+  assert_stderr_has("run 4 failed");
+  assert_stderr_has("sol.l0t");
+  static const char* const files[] = {"kinematics.csv", "muscles.csv", "afferents.csv", "kinematics.sto", "muscles.sto"};
+  for (int k = 0; k < 4; k++) {
+    snprintf(args, sizeof args,
+             "run limbs/cat_hindlimb.xml --excitation %s/exc_%d.csv --set-param sol.l0t=%.17g --init knee_extension=%d "
+             "--out %s/single_%d",
+             scratch_dir, k, 0.06 + 0.002 * k, -80 + 5 * k, scratch_dir, k);
+    assert_int_equal(run_sinew(args), 0);
+    for (int f = 0; f < 5; f++) {
+      snprintf(p, sizeof p, "%s/sw/run_%04d/%s", scratch_dir, k, files[f]);
+      snprintf(q, sizeof q, "%s/single_%d/%s", scratch_dir, k, files[f]);
+      if (!same_file(p, q)) fail_msg("%s differs from %s", p, q);
+    }
+  }
+  snprintf(p, sizeof p, "%s/sw/run_0004/kinematics.csv", scratch_dir);
+  assert_false(file_exists(p));
+  // the summary
+  snprintf(p, sizeof p, "%s/sw/sweep.csv", scratch_dir);
+  char* s = slurp(p, NULL);
+  assert_non_null(s);
+  assert_non_null(strstr(s, "run,excitation,sol.l0t,init.knee_extension,status,hip_flexion.q_final,"));
+  assert_non_null(strstr(s, ",sol.force_peak"));
+  int lines = 0;
+  for (char* c = s; *c; c++) lines += *c == '\n';
+  assert_int_equal(lines, 6);
+  char* last = strstr(s, "\n4,");
+  assert_non_null(last);
+  assert_non_null(strstr(last, ",-1,-80,2,nan"));
+  free(s);
+  // the final angles it lists are the runs' last rows
+  csv_table k0;
+  diag err;
+  snprintf(q, sizeof q, "%s/single_0/kinematics.csv", scratch_dir);
+  assert_int_equal(csv_load(q, &k0, &err), 0);
+  double knee = csv_at(&k0, k0.nrow - 1, csv_col(&k0, "knee_extension.q"));
+  char want[64];
+  csv_format_double(want, sizeof want, knee);
+  csv_free(&k0);
+  s = slurp(p, NULL);
+  char* row0 = strstr(s, "\n0,");
+  assert_non_null(row0);
+  assert_non_null(strstr(row0, want));
+  print_message("# 5 rows, 4 runs byte-identical to single sinew run calls; run 4 (sol.l0t = -1) failed alone; "
+                "run 0 final knee %.6f rad\n", knee);
+  free(s);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(sweep_equals_single_runs)};
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
