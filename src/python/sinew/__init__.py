@@ -17,6 +17,8 @@ Quick start::
 - :func:`run` (a whole run in memory, NumPy arrays back), :func:`run_cli` and
   :func:`replay_cli` (``sinew run`` / ``sinew replay``, writing their files);
 - :class:`Recorder` (the CSV/.sto files of ``sinew run`` for a Data);
+- :func:`sweep` (one function over many parameter sets, in local processes or on a Dask
+  cluster; a failed run comes back as a :class:`SweepError` in its place);
 - errors: :class:`Error`, :class:`LoadError` (``file:line: message``),
   :class:`SimulationError` (names the time and the muscle or body), :class:`Stopped`.
 
@@ -28,9 +30,10 @@ from ._errors import Error, LoadError, SimulationError, Stopped
 from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS
 from ._core import AFFERENTS, DEG, KINEMATICS, MUSCLES, STO, Data, Model, Recorder, load
 from ._run import replay_cli, run, run_cli
+from .sweep import SweepError, sweep
 
 __version__ = "0.1.0"
 
 __all__ = ["Error", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "load", "run",
            "run_cli", "replay_cli", "INPUTS", "OUTPUTS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "DEG",
-           "LIBRARY_PATH"]
+           "LIBRARY_PATH", "sweep", "SweepError"]
