@@ -10,6 +10,10 @@
 
 #include "vm.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum spindle_fibre { SPINDLE_BAG1 = 0, SPINDLE_BAG2, SPINDLE_CHAIN, SPINDLE_NFIBRE } spindle_fibre;
 
 // Table 1 of Mileusnic et al. 2006, as reconstructed in SPref §6 (cat spindle).
@@ -81,8 +85,6 @@ double vm_energy_rate(const vm_model* m, const vm_data* d, int i);
 // total (with recovery) rates [W/kg]. Exposed for tests.
 void vm_energy_rate_per_kg(const vm_fibre_type* t, double af, double fl, double V, double* initial, double* total);
 
-#endif  // SINEW_SPINDLE_H_
-
 // ---------------------------------------------------------------------------
 // Afferents and energetics of every muscle of a model, stepped after vm_step.
 
@@ -117,3 +119,9 @@ void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, dou
 // reflex loop needs when the other afferents are not wanted. Same results for those muscles.
 void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* muscles,
                             int n);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif  // SINEW_SPINDLE_H_
