@@ -199,15 +199,34 @@ static double api_rate(const char* limb_path_name, const cycle_table* cyc, const
   return best;
 }
 
+// ms to load and compile the limb file (limb_load alone: parse, checks, the lmt_max sweeps,
+// the muscle core's tables), best of five; NAN if it fails
+static double load_ms(const char* path) {
+  double best = INFINITY;
+  for (int rep = 0; rep < 5; rep++) {
+    diag err;
+    double t0 = now();
+    limb_model* m = limb_load(path, &err);
+    double t = now() - t0;
+    if (!m) return NAN;
+    limb_free(m);
+    best = fmin(best, t);
+  }
+  return best * 1e3;
+}
+
 static int bench_limb(const char* prefix, const char* file) {
   char path[1024];
   cli_find_data(file, path, sizeof path);
   diag err;
+  double t_first = now();
   limb_model* m = limb_load(path, &err);
+  t_first = now() - t_first;  // with the process's one-off costs (symbol binding, first page faults)
   if (!m) {
     diag_print(&err);
     return EXIT_BAD_INPUT;
   }
+  double load = load_ms(path);
   sim* s = sim_new(m, NULL, NULL, &err);
   if (!s) {
     diag_print(&err);
@@ -299,6 +318,9 @@ static int bench_limb(const char* prefix, const char* file) {
            "of %s_sim_s_per_wall_s)\n",
            prefix, 1.0 / (best_reflex / dt), best / best_reflex, prefix);
   printf("%s_step_ns %.0f ns\n", prefix, best * 1e9);
+  printf("%s_load_ms %.2f ms (limb_load alone, best of 5: parse, checks, lmt_max sweeps, muscle tables; the "
+         "process's first load %.2f ms)\n",
+         prefix, load, t_first * 1e3);
   printf("%s_muscle_core_ns %.0f ns (%d muscles)\n", prefix, vm_ns, m->nmuscle);
   printf("%s_path_eval_ns %.0f ns\n", prefix, path_ns);
   printf("%s_ode_and_rest_ns %.0f ns\n", prefix, best * 1e9 - vm_ns - path_ns);

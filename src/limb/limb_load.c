@@ -482,20 +482,32 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
 // sweeps its range (1 deg steps) with the other joints at their initial values. A full grid
 // over several joints would include combinations a limb never reaches (limbs.md B.6), which
 // for the cat's hamstrings put L_max past the slow fibres' n_f limit.
-static double longest_path(const limb_model* m, int i, limb_kin* k, limb_path* p, double* q) {
-  double longest = 0.0;
+//
+// Each joint's sweep is done once, for every muscle that spans the joint and needs its
+// lmt_max (want[i]): the postures of a joint's sweep are the same for all of them, and
+// limb_path_eval computes every muscle's path at each posture anyway. longest[i] is then
+// the same maximum, over the same path lengths, as a sweep per muscle would find.
+static void longest_paths(const limb_model* m, const int* want, limb_kin* k, limb_path* p, double* q,
+                          double* longest) {
+  for (int i = 0; i < m->nmuscle; i++) longest[i] = 0.0;
+  int spans[MAX_MUSCLES];
   for (int j = 0; j < m->njoint; j++) {
-    if (!limb_spans(m, i, j)) continue;
+    int any = 0;
+    for (int i = 0; i < m->nmuscle; i++) {
+      spans[i] = want[i] && limb_spans(m, i, j);
+      any |= spans[i];
+    }
+    if (!any) continue;
     int steps = (int)ceil((m->joint_hi[j] - m->joint_lo[j]) / DEG);
     for (int s = 0; s <= steps; s++) {
       for (int jj = 0; jj < m->njoint; jj++) q[jj] = m->joint_init[jj];
       q[j] = fmin(m->joint_hi[j], m->joint_lo[j] + s * DEG);
       limb_forward(m, q, NULL, k);
       limb_path_eval(m, k, p);
-      longest = fmax(longest, p->lmt[i]);
+      for (int i = 0; i < m->nmuscle; i++)
+        if (spans[i]) longest[i] = fmax(longest[i], p->lmt[i]);
     }
   }
-  return longest;
 }
 
 // segments from points a and b: same bodies, same points (bit for bit), and no wrap or
@@ -635,7 +647,8 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
   if (nm > 0) {
     limb_kin* k = limb_kin_new(m);
     limb_path* p = limb_path_new(m);
-    double q[MAX_BODIES];
+    double q[MAX_BODIES], longest[MAX_MUSCLES];
+    int want[MAX_MUSCLES];
     vm_muscle_spec* specs = calloc((size_t)nm, sizeof *specs);
     if (!k || !p || !specs) {
       limb_kin_free(k);
@@ -645,9 +658,11 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
       diag_set(err, file, 0, "out of memory");
       return NULL;
     }
+    for (int i = 0; i < nm; i++) want[i] = !s->muscle[i].has_lmt_max;
+    longest_paths(m, want, k, p, q, longest);
     for (int i = 0; i < nm; i++) {
       specs[i] = s->muscle[i].vm;
-      if (!s->muscle[i].has_lmt_max) specs[i].lmt_max = longest_path(m, i, k, p, q);
+      if (want[i]) specs[i].lmt_max = longest[i];
     }
     limb_kin_free(k);
     limb_path_free(p);

@@ -1,6 +1,8 @@
 // vm_model.c - compile muscle specs into an immutable vm_model (VMref §2, §4, §7).
 #include <math.h>
 #include <stdarg.h>
+#include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -186,6 +188,107 @@ static void fl_exact(const vm_fibre_type* t, double L, double* fl, double* fl_L)
   *fl_L = -(*fl) * dp_ds * t->beta * Lb / (L * t->omega);
 }
 
+// ---------------------------------------------------------------------------
+// The tables depend on a few coefficients only: FL on a type's (omega, beta, rho), PE1 on
+// the passive (c1, k1, lr1), the softplus on nothing. Every model of a process that has the
+// same coefficients (bit for bit) gets a copy of the same table, built once: a limb and its
+// muscles' checks, every run of a sweep, the Python package's loads. The cache is a list that
+// only grows (to TABLE_CACHE_MAX entries; past that, tables are built and not kept), each
+// entry immutable once published, so lookups need no lock; two threads that build the same
+// table at once both publish it, and the second copy is merely never found. What is kept lives
+// as long as the process (at most TABLE_CACHE_MAX x 144 kB).
+
+enum { TABLE_FL, TABLE_PE1, TABLE_SOFTPLUS };
+#define TABLE_CACHE_MAX 32
+
+typedef struct table_entry {
+  struct table_entry* next;
+  int kind;
+  uint64_t key[3];    // the coefficients' bits
+  size_t n;           // doubles
+  double tab[];
+} table_entry;
+
+static _Atomic(table_entry*) table_cache = NULL;
+static atomic_int table_cache_count = 0;
+
+static void key_of(uint64_t* key, double a, double b, double c) {
+  memcpy(&key[0], &a, sizeof a);
+  memcpy(&key[1], &b, sizeof b);
+  memcpy(&key[2], &c, sizeof c);
+}
+
+static const table_entry* table_find(int kind, const uint64_t* key) {
+  for (const table_entry* e = atomic_load_explicit(&table_cache, memory_order_acquire); e; e = e->next)
+    if (e->kind == kind && !memcmp(e->key, key, sizeof e->key)) return e;
+  return NULL;
+}
+
+// keep a copy of tab (n doubles), if there is room and memory; failing that, nothing is lost
+static void table_keep(int kind, const uint64_t* key, const double* tab, size_t n) {
+  if (atomic_fetch_add(&table_cache_count, 1) >= TABLE_CACHE_MAX) return;
+  table_entry* e = malloc(sizeof *e + n * sizeof(double));
+  if (!e) return;
+  e->kind = kind;
+  memcpy(e->key, key, sizeof e->key);
+  e->n = n;
+  memcpy(e->tab, tab, n * sizeof(double));
+  e->next = atomic_load_explicit(&table_cache, memory_order_relaxed);
+  while (!atomic_compare_exchange_weak_explicit(&table_cache, &e->next, e, memory_order_release, memory_order_relaxed)) {
+  }
+}
+
+// FL and dFL/dL of type t, tabulated (VMref §4)
+static void fl_fill(const vm_fibre_type* t, double* tab) {
+  double fa, sa, fb, sb;
+  fl_exact(t, VM_TABLE_L0, &fa, &sa);
+  for (int k = 0; k + 1 < VM_TABLE_NODES; k++, fa = fb, sa = sb) {
+    fl_exact(t, VM_TABLE_L0 + (double)(k + 1) / VM_TABLE_N, &fb, &sb);
+    vm_table_fill(tab + (size_t)k * 4, fa, sa, fb, sb, VM_TABLE_N);
+  }
+}
+
+// PE1 over x = L/L_max; each node's value and slope computed once, shared by the two
+// intervals that meet there (the same expressions, so the same bits, as computing them twice)
+static void pe1_fill(const vm_passive* passive, double* tab) {
+  double xa = (VM_TABLE_L0 + (double)0 / VM_TABLE_N - passive->lr1) / passive->k1;
+  double fa = passive->c1 * passive->k1 * vm_softplus(xa), sa = passive->c1 * vm_sigmoid(xa);
+  for (int k = 0; k + 1 < VM_TABLE_NODES; k++) {
+    double xb = (VM_TABLE_L0 + (double)(k + 1) / VM_TABLE_N - passive->lr1) / passive->k1;
+    double fb = passive->c1 * passive->k1 * vm_softplus(xb), sb = passive->c1 * vm_sigmoid(xb);
+    vm_table_fill(tab + 4 * k, fa, sa, fb, sb, VM_TABLE_N);
+    fa = fb;
+    sa = sb;
+  }
+}
+
+// the tendon's softplus over [-VM_SP_X, VM_SP_X], each node computed once
+static void softplus_fill(double* tab) {
+  double x0 = -VM_SP_X + (double)0 / VM_SP_N, f0 = vm_softplus(x0), s0 = vm_sigmoid(x0);
+  for (int k = 0; k + 1 < VM_SP_NODES; k++) {
+    double x1 = -VM_SP_X + (double)(k + 1) / VM_SP_N, f1 = vm_softplus(x1), s1 = vm_sigmoid(x1);
+    vm_table_fill(tab + 4 * k, f0, s0, f1, s1, VM_SP_N);
+    f0 = f1;
+    s0 = s1;
+  }
+}
+
+// fill tab (n doubles) with the table of kind for key: from the cache, else built (and kept)
+static void table_get(int kind, const uint64_t* key, const vm_fibre_type* t, const vm_passive* p, double* tab,
+                      size_t n) {
+  const table_entry* e = table_find(kind, key);
+  if (e && e->n == n) {
+    memcpy(tab, e->tab, n * sizeof(double));
+    return;
+  }
+  switch (kind) {
+    case TABLE_FL: fl_fill(t, tab); break;
+    case TABLE_PE1: pe1_fill(p, tab); break;
+    default: softplus_fill(tab); break;
+  }
+  table_keep(kind, key, tab, n);
+}
+
 vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* passive,
                        const vm_muscle_spec* specs, int nmuscle, vm_error* err) {
   if (ntype < 1 || nmuscle < 1) {
@@ -221,27 +324,27 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
   memcpy(m->type, types, sizeof *types * (size_t)ntype);
   m->passive = *passive;
   // the tendon's softplus and the length-only curves, tabulated from their exact values and
-  // slopes (VMref §4)
-  for (int k = 0; k + 1 < VM_SP_NODES; k++) {
-    double x0 = -VM_SP_X + (double)k / VM_SP_N, x1 = -VM_SP_X + (double)(k + 1) / VM_SP_N;
-    vm_table_fill(m->softplus_table + 4 * k, vm_softplus(x0), vm_sigmoid(x0), vm_softplus(x1), vm_sigmoid(x1), VM_SP_N);
-  }
+  // slopes (VMref §4); a table the fibre list holds twice (types with the same FL
+  // coefficients) is copied within the model
+  uint64_t key[3] = {0, 0, 0};
+  table_get(TABLE_SOFTPLUS, key, NULL, NULL, m->softplus_table, (size_t)VM_SP_NODES * 4);
   m->table_nodes = VM_TABLE_NODES;
+  const size_t fl_n = (size_t)VM_TABLE_NODES * 4;
   for (int t = 0; t < ntype; t++) {
-    double fa, sa, fb, sb;
-    fl_exact(&types[t], VM_TABLE_L0, &fa, &sa);
-    for (int k = 0; k + 1 < VM_TABLE_NODES; k++, fa = fb, sa = sb) {
-      fl_exact(&types[t], VM_TABLE_L0 + (double)(k + 1) / VM_TABLE_N, &fb, &sb);
-      vm_table_fill(m->fl_table + ((size_t)t * VM_TABLE_NODES + k) * 4, fa, sa, fb, sb, VM_TABLE_N);
+    key_of(key, types[t].omega, types[t].beta, types[t].rho);
+    int same = -1;
+    for (int u = 0; u < t && same < 0; u++) {
+      uint64_t ku[3];
+      key_of(ku, types[u].omega, types[u].beta, types[u].rho);
+      if (!memcmp(ku, key, sizeof key)) same = u;
     }
+    if (same >= 0)
+      memcpy(m->fl_table + (size_t)t * fl_n, m->fl_table + (size_t)same * fl_n, fl_n * sizeof(double));
+    else
+      table_get(TABLE_FL, key, &types[t], NULL, m->fl_table + (size_t)t * fl_n, fl_n);
   }
-  // PE1 over x = L/L_max
-  for (int k = 0; k + 1 < VM_TABLE_NODES; k++) {
-    double xa = (VM_TABLE_L0 + (double)k / VM_TABLE_N - passive->lr1) / passive->k1;
-    double xb = (VM_TABLE_L0 + (double)(k + 1) / VM_TABLE_N - passive->lr1) / passive->k1;
-    vm_table_fill(m->pe1_table + 4 * k, passive->c1 * passive->k1 * vm_softplus(xa), passive->c1 * vm_sigmoid(xa),
-                  passive->c1 * passive->k1 * vm_softplus(xb), passive->c1 * vm_sigmoid(xb), VM_TABLE_N);
-  }
+  key_of(key, passive->c1, passive->k1, passive->lr1);
+  table_get(TABLE_PE1, key, NULL, passive, m->pe1_table, (size_t)VM_TABLE_NODES * 4);
   int gi = 0, ui = 0;
   for (int i = 0; i < nmuscle; i++) {
     const vm_muscle_spec* s = &specs[i];
