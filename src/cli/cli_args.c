@@ -16,40 +16,24 @@ limb_model* cli_load_limb(const char* path) {
   return m;
 }
 
-int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q) {
-  const char* eq = strchr(text, '=');
-  char name[LIMB_NAME_MAX];
-  if (!eq || eq == text || (size_t)(eq - text) >= sizeof name) {
-    fprintf(stderr, "sinew: %s takes JOINT=DEG, got '%s'\n", opt, text);
-    return -1;
-  }
-  memcpy(name, text, (size_t)(eq - text));
-  name[eq - text] = '\0';
-  int j = limb_joint(m, name);
-  if (j < 0) {
-    fprintf(stderr, "sinew: %s: %s has no joint '%s' (joints:", opt, m->file, name);
-    for (int k = 0; k < m->njoint; k++) fprintf(stderr, " %s", m->joint_name[k]);
-    fprintf(stderr, ")\n");
-    return -1;
-  }
-  char* end;
-  double deg = strtod(eq + 1, &end);
-  if (end == eq + 1 || *end || !isfinite(deg)) {
-    fprintf(stderr, "sinew: %s: '%s' is not a finite number of degrees\n", opt, eq + 1);
-    return -1;
-  }
-  double rad = deg * CLI_DEG;
-  // written so that a NaN fails too
-  if (!(rad >= m->joint_lo[j] - 1e-9 && rad <= m->joint_hi[j] + 1e-9)) {
-    fprintf(stderr, "sinew: %s: %s = %s deg is outside the joint's range [%.17g, %.17g] deg\n", opt, name, eq + 1,
-            m->joint_lo[j] / CLI_DEG, m->joint_hi[j] / CLI_DEG);
-    return -1;
-  }
-  q[j] = rad;
-  return 0;
-}
+// the joints of a model, whichever API holds it
+typedef struct {
+  const char* file;
+  int n;
+  const char* (*name)(const void* m, int j);
+  void (*range)(const void* m, int j, double* lo, double* hi);
+  const void* m;
+} joint_view;
 
-int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q) {
+static const char* limb_joint_name(const void* m, int j) { return ((const limb_model*)m)->joint_name[j]; }
+static void limb_joint_range(const void* m, int j, double* lo, double* hi) {
+  *lo = ((const limb_model*)m)->joint_lo[j];
+  *hi = ((const limb_model*)m)->joint_hi[j];
+}
+static const char* api_joint_name(const void* m, int j) { return sinew_model_name(m, SINEW_JOINT, j); }
+static void api_joint_range(const void* m, int j, double* lo, double* hi) { sinew_joint_range(m, j, lo, hi, NULL); }
+
+static int joint_setting(const joint_view* v, const char* opt, const char* text, double* q) {
   const char* eq = strchr(text, '=');
   char name[LIMB_NAME_MAX];
   if (!eq || eq == text || (size_t)(eq - text) >= sizeof name) {
@@ -58,10 +42,12 @@ int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, dou
   }
   memcpy(name, text, (size_t)(eq - text));
   name[eq - text] = '\0';
-  int j = sinew_model_index(m, SINEW_JOINT, name);
+  int j = -1;
+  for (int k = 0; k < v->n && j < 0; k++)
+    if (!strcmp(v->name(v->m, k), name)) j = k;
   if (j < 0) {
-    fprintf(stderr, "sinew: %s: %s has no joint '%s' (joints:", opt, sinew_model_file(m), name);
-    for (int k = 0; k < sinew_model_count(m, SINEW_JOINT); k++) fprintf(stderr, " %s", sinew_model_name(m, SINEW_JOINT, k));
+    fprintf(stderr, "sinew: %s: %s has no joint '%s' (joints:", opt, v->file, name);
+    for (int k = 0; k < v->n; k++) fprintf(stderr, " %s", v->name(v->m, k));
     fprintf(stderr, ")\n");
     return -1;
   }
@@ -72,7 +58,8 @@ int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, dou
     return -1;
   }
   double rad = deg * CLI_DEG, lo, hi;
-  sinew_joint_range(m, j, &lo, &hi, NULL);
+  v->range(v->m, j, &lo, &hi);
+  // written so that a NaN fails too
   if (!(rad >= lo - 1e-9 && rad <= hi + 1e-9)) {
     fprintf(stderr, "sinew: %s: %s = %s deg is outside the joint's range [%.17g, %.17g] deg\n", opt, name, eq + 1,
             lo / CLI_DEG, hi / CLI_DEG);
@@ -80,6 +67,16 @@ int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, dou
   }
   q[j] = rad;
   return 0;
+}
+
+int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q) {
+  joint_view v = {m->file, m->njoint, limb_joint_name, limb_joint_range, m};
+  return joint_setting(&v, opt, text, q);
+}
+
+int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q) {
+  joint_view v = {sinew_model_file(m), sinew_model_count(m, SINEW_JOINT), api_joint_name, api_joint_range, m};
+  return joint_setting(&v, opt, text, q);
 }
 
 int cli_param(cli_params* p, const char* text) {

@@ -112,33 +112,18 @@ static void cyclic_excitation(sim* s, const limb_model* m, const cycle_table* c,
   }
 }
 
-// simulated seconds per wall second for a limb at dt = 1 ms, no output; and the split of a
-// step's time between the muscle core, the paths and the rest (ODE, force application)
-// what: 0 the limb, 1 with afferents and energetics, 2 its bodies alone (bare ODE)
-static double limb_rate(const limb_model* m, const cycle_table* cyc, int what, int* failed) {
-  diag err;
-  sim_options opt = {.dt = 1e-3, .no_afferents = what != 1, .bodies_only = what == 2};
-  sim* s = sim_new(m, NULL, &opt, &err);
-  if (!s) {
-    diag_print(&err);
-    *failed = 1;
-    return NAN;
-  }
-  // repeats of about 0.15 s each (sized by a first 2000 steps), the best of five: a shared
-  // machine's noise only ever slows a repeat down
+// the best time per step of a stepper (steps k .. k+n-1; nonzero on failure): repeats of
+// about 0.15 s each (sized by a first 2000 steps), the best of five, since a shared machine's
+// noise only ever slows a repeat down; NAN on failure
+typedef int (*stepper)(void* ctx, long k);
+
+static double best_per_step(stepper step, void* ctx) {
   long n = 2000, done = 0;
   double best = INFINITY;
   for (int rep = -1; rep < 5; rep++) {
     double t0 = now();
-    for (long k = 0; k < n; k++) {
-      cyclic_excitation(s, m, cyc, done + k);
-      if (sim_step(s, &err)) {
-        diag_print(&err);
-        *failed = 1;
-        sim_free(s);
-        return NAN;
-      }
-    }
+    for (long k = 0; k < n; k++)
+      if (step(ctx, done + k)) return NAN;
     double per_step = (now() - t0) / (double)n;
     done += n;
     if (rep < 0) {
@@ -147,8 +132,61 @@ static double limb_rate(const limb_model* m, const cycle_table* cyc, int what, i
     }
     best = fmin(best, per_step);
   }
-  sim_free(s);
   return best;
+}
+
+typedef struct {
+  sim* s;
+  const limb_model* m;
+  const cycle_table* cyc;
+} sim_ctx;
+
+static int sim_stepper(void* ctx, long k) {
+  sim_ctx* c = ctx;
+  diag err;
+  cyclic_excitation(c->s, c->m, c->cyc, k);
+  if (!sim_step(c->s, &err)) return 0;
+  diag_print(&err);
+  return -1;
+}
+
+// simulated seconds per wall second for a limb at dt = 1 ms, no output; and the split of a
+// step's time between the muscle core, the paths and the rest (ODE, force application)
+// what: 0 the limb, 1 with afferents and energetics, 2 its bodies alone (bare ODE)
+static double limb_rate(const limb_model* m, const cycle_table* cyc, int what, int* failed) {
+  diag err;
+  sim_options opt = {.dt = 1e-3, .no_afferents = what != 1, .bodies_only = what == 2};
+  sim_ctx c = {sim_new(m, NULL, &opt, &err), m, cyc};
+  if (!c.s) {
+    diag_print(&err);
+    *failed = 1;
+    return NAN;
+  }
+  double best = best_per_step(sim_stepper, &c);
+  if (best != best) *failed = 1;
+  sim_free(c.s);
+  return best;
+}
+
+typedef struct {
+  sinew_data* d;
+  const cycle_table* cyc;
+  int nm;
+  double *u, *rate;
+} api_ctx;
+
+static int api_stepper(void* ctx, long k) {
+  api_ctx* c = ctx;
+  long j0 = k % CYCLE_MS;
+  for (int i = 0; i < c->nm; i++) {
+    long j = cycle_row(c->cyc, j0, i);
+    c->u[i] = c->cyc->u[j];
+    c->rate[i] = c->cyc->rate[j];
+  }
+  sinew_error err;
+  if (!sinew_step(c->d, 1, &err)) return 0;
+  diag_print((diag*)&err);
+  return -1;
 }
 
 // the same through the public API (sinew_step: inputs, schedules, reflexes, then the step),
@@ -159,41 +197,15 @@ static double api_rate(const char* limb_path_name, const cycle_table* cyc, const
   // afferents only where the reflexes read them, as the arm_sim line runs without any
   sinew_options opt = {.dt = 1e-3, .no_afferents = 1};
   sinew_data* d = model ? sinew_data_new(model, NULL, &opt, &err) : NULL;
+  double best = NAN;
   if (!d || (reflex && sinew_load_reflexes(d, reflex, &err))) {
     diag_print((diag*)&err);
-    *failed = 1;
-    sinew_data_free(d);
-    sinew_model_free(model);
-    return NAN;
+  } else {
+    api_ctx c = {d, cyc, sinew_model_count(model, SINEW_MUSCLE), sinew_inputs(d, SINEW_EXCITATION),
+                 sinew_inputs(d, SINEW_EXCITATION_RATE)};
+    best = best_per_step(api_stepper, &c);
   }
-  int nm = sinew_model_count(model, SINEW_MUSCLE);
-  double *u = sinew_inputs(d, SINEW_EXCITATION), *rate = sinew_inputs(d, SINEW_EXCITATION_RATE);
-  long n = 2000, done = 0;
-  double best = INFINITY;
-  for (int rep = -1; rep < 5; rep++) {
-    double t0 = now();
-    for (long k = 0; k < n; k++) {
-      long j0 = (done + k) % CYCLE_MS;
-      for (int i = 0; i < nm; i++) {
-        long j = cycle_row(cyc, j0, i);
-        u[i] = cyc->u[j];
-        rate[i] = cyc->rate[j];
-      }
-      if (sinew_step(d, 1, &err)) {
-        diag_print((diag*)&err);
-        *failed = 1;
-        rep = 5;
-        break;
-      }
-    }
-    double per_step = (now() - t0) / (double)n;
-    done += n;
-    if (rep < 0) {
-      n = (long)fmin(fmax(0.15 / per_step, 2000.0), 1e6);
-      continue;
-    }
-    best = fmin(best, per_step);
-  }
+  if (best != best) *failed = 1;
   sinew_data_free(d);
   sinew_model_free(model);
   return best;

@@ -1,7 +1,6 @@
 // vm_model.c - compile muscle specs into an immutable vm_model (VMref §2, §4, §7).
 #include <math.h>
 #include <stdarg.h>
-#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -190,52 +189,16 @@ static void fl_exact(const vm_fibre_type* t, double L, double* fl, double* fl_L)
 
 // ---------------------------------------------------------------------------
 // The tables depend on a few coefficients only: FL on a type's (omega, beta, rho), PE1 on
-// the passive (c1, k1, lr1), the softplus on nothing. Every model of a process that has the
-// same coefficients (bit for bit) gets a copy of the same table, built once: a limb and its
-// muscles' checks, every run of a sweep, the Python package's loads. The cache is a list that
-// only grows (to TABLE_CACHE_MAX entries; past that, tables are built and not kept), each
-// entry immutable once published, so lookups need no lock; two threads that build the same
-// table at once both publish it, and the second copy is merely never found. What is kept lives
-// as long as the process (at most TABLE_CACHE_MAX x 144 kB).
+// the passive (c1, k1, lr1), the softplus on nothing. They are built for each model (no
+// process-wide cache: the core keeps no state outside its objects), once per distinct set
+// within it, each node's value computed once.
 
 enum { TABLE_FL, TABLE_PE1, TABLE_SOFTPLUS };
-#define TABLE_CACHE_MAX 32
-
-typedef struct table_entry {
-  struct table_entry* next;
-  int kind;
-  uint64_t key[3];    // the coefficients' bits
-  size_t n;           // doubles
-  double tab[];
-} table_entry;
-
-static _Atomic(table_entry*) table_cache = NULL;
-static atomic_int table_cache_count = 0;
 
 static void key_of(uint64_t* key, double a, double b, double c) {
   memcpy(&key[0], &a, sizeof a);
   memcpy(&key[1], &b, sizeof b);
   memcpy(&key[2], &c, sizeof c);
-}
-
-static const table_entry* table_find(int kind, const uint64_t* key) {
-  for (const table_entry* e = atomic_load_explicit(&table_cache, memory_order_acquire); e; e = e->next)
-    if (e->kind == kind && !memcmp(e->key, key, sizeof e->key)) return e;
-  return NULL;
-}
-
-// keep a copy of tab (n doubles), if there is room and memory; failing that, nothing is lost
-static void table_keep(int kind, const uint64_t* key, const double* tab, size_t n) {
-  if (atomic_fetch_add(&table_cache_count, 1) >= TABLE_CACHE_MAX) return;
-  table_entry* e = malloc(sizeof *e + n * sizeof(double));
-  if (!e) return;
-  e->kind = kind;
-  memcpy(e->key, key, sizeof e->key);
-  e->n = n;
-  memcpy(e->tab, tab, n * sizeof(double));
-  e->next = atomic_load_explicit(&table_cache, memory_order_relaxed);
-  while (!atomic_compare_exchange_weak_explicit(&table_cache, &e->next, e, memory_order_release, memory_order_relaxed)) {
-  }
 }
 
 // FL and dFL/dL of type t, tabulated (VMref §4)
@@ -273,20 +236,15 @@ static void softplus_fill(double* tab) {
   }
 }
 
-// fill tab (n doubles) with the table of kind for key: from the cache, else built (and kept)
+// fill tab with the table of kind
 static void table_get(int kind, const uint64_t* key, const vm_fibre_type* t, const vm_passive* p, double* tab,
                       size_t n) {
-  const table_entry* e = table_find(kind, key);
-  if (e && e->n == n) {
-    memcpy(tab, e->tab, n * sizeof(double));
-    return;
-  }
+  (void)key, (void)n;
   switch (kind) {
     case TABLE_FL: fl_fill(t, tab); break;
     case TABLE_PE1: pe1_fill(p, tab); break;
     default: softplus_fill(tab); break;
   }
-  table_keep(kind, key, tab, n);
 }
 
 vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* passive,
