@@ -99,7 +99,7 @@ static void history_push(sinew_data* d) {
 static void data_rewind(sinew_data* d) {
   const limb_model* m = d->m;
   d->steps = 0;
-  for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = d->exc_used[i] = 0.0;
+  for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = 0.0;
   d->exc.row = d->fus.row = d->pert.row = 0;
   compute_activation(d);
   history_push(d);
@@ -137,7 +137,7 @@ sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sin
   }
   d->s = sim_new(m, q0, &so, D(err));
   size_t nm = (size_t)(m->nmuscle > 0 ? m->nmuscle : 1);
-  d->buf = calloc(6 * nm, sizeof(double));
+  d->buf = calloc(5 * nm, sizeof(double));
   if (!d->s || !d->buf) {
     if (d->s) diag_set(D(err), m->file, 0, "out of memory");
     sinew_data_free(d);
@@ -145,8 +145,7 @@ sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sin
   }
   d->in_excitation = d->buf;
   d->in_rate = d->in_excitation + nm;
-  d->exc_used = d->in_rate + nm;
-  d->activation = d->exc_used + nm;
+  d->activation = d->in_rate + nm;
   d->zeros = d->activation + nm;
   d->scratch = d->zeros + nm;
   data_rewind(d);
@@ -194,7 +193,7 @@ const double* sinew_outputs(const sinew_data* d, sinew_output which) {
   const vm_data* v = sim_muscles(d->s);
   const vm_afferents* a = sim_afferents(d->s);
   const limb_path* p = sim_path(d->s);
-  if (!v && which >= SINEW_LMT && which != SINEW_ACTIVATION && which != SINEW_EXCITATION_USED) return d->zeros;
+  if (!v && which >= SINEW_LMT && which != SINEW_ACTIVATION) return d->zeros;
   switch (which) {
     case SINEW_Q: return sim_q(d->s);
     case SINEW_QD: return sim_qd(d->s);
@@ -211,7 +210,7 @@ const double* sinew_outputs(const sinew_data* d, sinew_output which) {
     case SINEW_IB: return a->ib;
     case SINEW_POWER: return a->power;
     case SINEW_ENERGY: return a->energy;
-    case SINEW_EXCITATION_USED: return d->exc_used;
+    case SINEW_EXCITATION_USED: return v ? v->excitation : d->zeros;  // what vm_step took
     default: return NULL;
   }
 }
@@ -282,7 +281,8 @@ static void apply_schedules(sinew_data* d, double t) {
   if (d->pert.loaded) limb_perturb_at(&d->pert, t, sim_joint_torque(d->s), m->njoint);
 }
 
-static int check_inputs(sinew_data* d, diag* err) {
+// the culprit of a bad input, for the message (off the step's path); 0 if there is none
+static int bad_input(sinew_data* d, diag* err) {
   const limb_model* m = d->m;
   double t = sim_time(d->s);
   const vm_afferents* a = sim_afferents(d->s);
@@ -298,12 +298,29 @@ static int check_inputs(sinew_data* d, diag* err) {
   for (int j = 0; j < m->njoint; j++)
     if (!isfinite(tq[j]))
       return diag_set(err, m->file, 0, "t=%.15g s: joint '%s': the external torque is not finite", t, m->joint_name[j]);
-  return 0;
+  return 0;  // finite values whose sum overflowed: nothing is wrong
+}
+
+// every input finite and every drive in range: sums and plain comparisons in one pass (a NaN
+// or an infinity makes a sum non-finite), the culprit looked for only when one is bad
+static int check_inputs(sinew_data* d, diag* err) {
+  const limb_model* m = d->m;
+  const vm_afferents* a = sim_afferents(d->s);
+  double sum = 0.0;
+  int out = 0;
+  for (int i = 0; i < m->nmuscle; i++) {
+    sum += d->in_excitation[i] + d->in_rate[i];
+    out |= !(a->gamma_dynamic[i] >= 0.0) | !(a->gamma_dynamic[i] <= 1000.0) | !(a->gamma_static[i] >= 0.0) |
+           !(a->gamma_static[i] <= 1000.0);
+  }
+  const double* tq = sim_joint_torque(d->s);
+  for (int j = 0; j < m->njoint; j++) sum += tq[j];
+  return isfinite(sum) && !out ? 0 : bad_input(d, err);
 }
 
 int sinew_step(sinew_data* d, int n, sinew_error* err) {
   const limb_model* m = d->m;
-  double* rate = d->scratch;
+  vm_data* v = sim_muscles_mut(d->s);
   for (int k = 0; k < n; k++) {
     if (sim_failed(d->s))
       return diag_set(D(err), m->file, 0, "t=%.15g s: the simulation failed earlier; reset it", sim_time(d->s));
@@ -312,8 +329,8 @@ int sinew_step(sinew_data* d, int n, sinew_error* err) {
     if (d->controller && d->controller(d, d->controller_user))
       return diag_set(D(err), m->file, 0, "t=%.15g s: the controller stopped the run", t);
     if (check_inputs(d, D(err))) return -1;
-    excitation_compose(d, d->in_excitation, d->in_rate, d->exc_used, rate);
-    for (int i = 0; i < m->nmuscle; i++) sim_set_excitation(d->s, i, d->exc_used[i], rate[i]);
+    // straight into the muscle core's inputs, which SINEW_EXCITATION_USED shows
+    if (v) excitation_compose(d, d->in_excitation, d->in_rate, v->excitation, v->excitation_rate);
     if (sim_step(d->s, D(err))) return -1;
     d->steps++;
     compute_activation(d);
@@ -358,14 +375,23 @@ int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
 
 int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
   reflex_free(&d->rx);
-  sim_need_afferents(d->s, NULL, 0);
+  sim_need_afferents(d->s, NULL, 0, NULL, 0);
   if (!path) return alloc_history(d, 0);
   if (reflex_load(&d->rx, path, d->m, sim_dt(d->s), D(err))) return -1;
-  // a data made without afferents still steps the spindles and tendon organs the loops read
-  if (sim_need_afferents(d->s, d->rx.from, d->rx.n)) {
+  // a data made without afferents still steps the spindles (ia, ii) and tendon organs (ib)
+  // that the loops read
+  int* need = malloc(sizeof(int) * 2 * (size_t)(d->rx.n > 0 ? d->rx.n : 1));
+  int ns = 0, no = 0;
+  for (int k = 0; need && k < d->rx.n; k++) {
+    if (d->rx.afferent[k] == REFLEX_IB) need[d->rx.n + no++] = d->rx.from[k];
+    else need[ns++] = d->rx.from[k];
+  }
+  if (!need || sim_need_afferents(d->s, need, ns, need + d->rx.n, no)) {
+    free(need);
     reflex_free(&d->rx);
     return diag_set(D(err), path, 0, "out of memory");
   }
+  free(need);
   if (alloc_history(d, d->rx.max_delay)) {
     reflex_free(&d->rx);
     return diag_set(D(err), path, 0, "out of memory");
@@ -396,7 +422,9 @@ typedef struct {
 
 #define STATE_MAGIC 0x534e5731u  // "SNW1"
 
-static size_t inputs_doubles(const sinew_data* d) { return 5 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1); }
+// the data's own state: base excitation, its rate, the activation output (not the zeros or
+// the scratch after them)
+static size_t inputs_doubles(const sinew_data* d) { return 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1); }
 
 size_t sinew_state_size(const sinew_data* d) {
   return sizeof(state_head) + sim_state_size(d->s) + sizeof(double) * inputs_doubles(d) +

@@ -23,7 +23,6 @@ struct sinew_data {
   // inputs and outputs that the sim does not hold, in one block (buf)
   double* in_excitation;        // base excitation, per muscle
   double* in_rate;              // its rate across the step
-  double* exc_used;             // the excitation of the last step (after reflexes)
   double* activation;           // sum of weight x Af, this instant
   double* zeros;                // stands in for absent arrays (a limb without muscles)
   double* scratch;              // per-muscle scratch of a step

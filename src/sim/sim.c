@@ -24,8 +24,8 @@ struct sim {
   double *q, *qd;               // joint coordinates and rates of this instant      (njoint each)
   double* torque;               // input: external torque about each hinge [N m]    (njoint)
   int kinematic;                // 1: q, qd prescribed (sim_set_kinematics), no dynamics
-  int* aff_some;                // with no_afferents: the muscles whose afferents are still
-  int n_aff_some;               // needed (reflex sources)                        (nmuscle)
+  int* aff_some;                // with no_afferents: the muscles whose spindles, then those
+  int n_spindle_some, n_organ_some;  // whose tendon organs, are still needed (reflex sources)
   double* load;                 // muscle force and torque about the COM, per body  (nbody x 6)
   double* stop;                 // per hinge: phi at the low and high stops, and the cosines
                                 // and sines of both                               (njoint x 6)
@@ -441,7 +441,9 @@ int sim_step(sim* s, diag* err) {
                       s->t + s->dt, m->muscle_name[i], s->vm->lce[i] / m->vm->l0[i], s->path->lmt[i], s->vm->force[i]);
     }
     if (!s->no_afferents) vm_afferents_step(s->aff, m->vm, s->vm, s->dt);
-    else if (s->n_aff_some) vm_afferents_step_some(s->aff, m->vm, s->vm, s->dt, s->aff_some, s->n_aff_some);
+    else if (s->n_spindle_some + s->n_organ_some)
+      vm_afferents_step_some(s->aff, m->vm, s->vm, s->dt, s->aff_some, s->n_spindle_some, s->aff_some + s->n_spindle_some,
+                             s->n_organ_some);
   }
   if (s->kinematic) {
     // prescribed motion: the bodies stay where sim_set_kinematics put them
@@ -665,19 +667,22 @@ void sim_restore(sim* s, const void* in) {
   if (!s->bodies_only) limb_path_update(m, s->kin, s->path);
 }
 
-int sim_need_afferents(sim* s, const int* muscles, int n) {
+int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* organs, int norgan) {
   free(s->aff_some);
   s->aff_some = NULL;
-  s->n_aff_some = 0;
-  if (n <= 0) return 0;
-  s->aff_some = malloc(sizeof(int) * (size_t)n);
+  s->n_spindle_some = s->n_organ_some = 0;
+  if (nspindle + norgan <= 0) return 0;
+  s->aff_some = malloc(sizeof(int) * (size_t)(nspindle + norgan));
   if (!s->aff_some) return -1;
-  // each muscle once, in model order
-  for (int i = 0; i < s->m->nmuscle; i++)
-    for (int k = 0; k < n; k++)
-      if (muscles[k] == i) {
-        s->aff_some[s->n_aff_some++] = i;
-        break;
-      }
+  // each muscle once per list, in model order
+  const int* list[2] = {spindles, organs};
+  int len[2] = {nspindle, norgan}, *count[2] = {&s->n_spindle_some, &s->n_organ_some};
+  for (int l = 0; l < 2; l++)
+    for (int i = 0; i < s->m->nmuscle; i++)
+      for (int k = 0; k < len[l]; k++)
+        if (list[l][k] == i) {
+          s->aff_some[s->n_spindle_some + (*count[l])++] = i;
+          break;
+        }
   return 0;
 }

@@ -71,9 +71,9 @@ struct vm_afferents* sim_afferents_mut(sim* s);
 // steps then advance the muscles and afferents on these paths, not the bodies. sim_reset
 // makes it dynamic again.
 int sim_set_kinematics(sim* s, const double* q, const double* qd, diag* err);
-// With no_afferents: the muscles whose spindles and tendon organs are stepped all the same
-// (a reflex's sources). 0, or -1 when out of memory.
-int sim_need_afferents(sim* s, const int* muscles, int n);
+// With no_afferents: the muscles whose spindles, and those whose tendon organs, are stepped
+// all the same (reflex sources). 0, or -1 when out of memory.
+int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* organs, int norgan);
 // The whole state as bytes; restored into a sim of the same model, stepping continues bit
 // for bit as this sim does after the save (ODE renormalises the orientations it is given, so
 // the save passes this sim through the same restore: its bodies move by at most an ulp).

@@ -400,16 +400,16 @@ void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d) {
   }
 }
 
-void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* muscles,
-                            int n) {
-  for (int k = 0; k < n; k++) {
-    int i = muscles[k];
+void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* spindles,
+                            int nspindle, const int* organs, int norgan) {
+  for (int k = 0; k < nspindle; k++) {
+    int i = spindles[k];
     spindle_out o;
     spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
     a->ia[i] = o.ia;
     a->ii[i] = o.ii;
-    a->ib[i] = gto_step(&a->gto[i], d->force[i], dt);
   }
+  for (int k = 0; k < norgan; k++) a->ib[organs[k]] = gto_step(&a->gto[organs[k]], d->force[organs[k]], dt);
 }
 
 void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt) {

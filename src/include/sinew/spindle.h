@@ -115,10 +115,11 @@ void vm_afferents_restore(vm_afferents* a, const void* in);
 void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d);
 // Advance by dt with the state vm_step just produced. No allocation, no I/O.
 void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt);
-// The spindles and tendon organs of the n muscles listed only (no energetics): what a
-// reflex loop needs when the other afferents are not wanted. Same results for those muscles.
-void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* muscles,
-                            int n);
+// The spindles (Ia, II) of the nspindle muscles listed and the tendon organs (Ib) of the
+// norgan listed only, no energetics: what reflex loops need when the other afferents are not
+// wanted. The same results for those as vm_afferents_step gives.
+void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* spindles,
+                            int nspindle, const int* organs, int norgan);
 
 #ifdef __cplusplus
 }
