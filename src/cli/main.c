@@ -17,6 +17,7 @@ static const char usage[] =
     "  muscle MUSCLE.xml --drive DRIVE.csv [--dt S] [--out-dt S] [--out OUT.csv]\n"
     "        run one musculotendon unit from a drive file (excitation, path or fascicle length)\n"
     "  run LIMB.xml [--duration S] [--dt S] [--out-dt S] [--excitation EXC.csv] [--init J=DEG ...] [--out DIR]\n"
+    "      [--fusimotor F.csv] [--reflex REFLEX.xml] [--perturb PERTURB.csv] [--set-param KEY=VALUE ...]\n"
     "      [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
     "        simulate a limb (ODE) driven by its muscles; writes kinematics and muscle CSV and .sto\n"
     "  moment-arms LIMB.xml --joint J [--from DEG --to DEG --step DEG] [--set J2=DEG ...]\n"
@@ -33,7 +34,8 @@ static const char usage[] =
     "        measure throughput; prints lines 'name value unit'\n"
     "\n"
     "Run 'sinew <command> --help' for a command's options. Exit status: 0 ok, 1 the run\n"
-    "failed (numerical blow-up, write error), 2 bad input or usage.\n";
+    "failed (numerical blow-up, write error), 2 bad input or usage, 130/143 stopped by\n"
+    "SIGINT/SIGTERM (nothing written).\n";
 
 int cli_positive(const char* opt, const char* text, double* out) {
   char* end = NULL;
