@@ -250,6 +250,28 @@ static void reflex_resists_the_pulse(void** state) {
   sinew_model_free(m);
 }
 
+// a reset puts the spindles back at the fusimotor table's first row, as a fresh data has them
+static void reset_rewinds_the_fusimotor_table(void** state) {
+  (void)state;
+  write_text("/tmp/sinew-api-fus.csv", "t,BIClong.gamma_dynamic,BIClong.gamma_static\n0,200,200\n1,200,200\n");
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_error err;
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  assert_int_equal(sinew_load_fusimotor(d, "/tmp/sinew-api-fus.csv", &err), 0);
+  int bic = sinew_model_index(m, SINEW_MUSCLE, "BIClong");
+  double ia0 = sinew_outputs(d, SINEW_IA)[bic];
+  assert_int_equal(sinew_step(d, 50, &err), 0);
+  double ia50 = sinew_outputs(d, SINEW_IA)[bic];
+  assert_int_equal(sinew_reset(d, NULL, &err), 0);
+  assert_near(sinew_outputs(d, SINEW_IA)[bic], ia0, 0.0);
+  assert_int_equal(sinew_step(d, 50, &err), 0);
+  assert_near(sinew_outputs(d, SINEW_IA)[bic], ia50, 0.0);
+  assert_true(ia0 > 50.0);  // gamma 200/200 drives the primary well above its passive rate
+  sinew_data_free(d);
+  sinew_model_free(m);
+  remove("/tmp/sinew-api-fus.csv");
+}
+
 // two threads, each stepping its own data (the arm, the cat) at once: the same bits as serially
 typedef struct {
   sinew_model* m;
@@ -293,6 +315,7 @@ int main(void) {
       cmocka_unit_test(state_restores_bit_for_bit), cmocka_unit_test(data_are_independent),
       cmocka_unit_test(errors_come_back),           cmocka_unit_test(kinematic_drive_matches_geometry),
       cmocka_unit_test(reflex_resists_the_pulse),   cmocka_unit_test(threads_match_serial_runs),
+      cmocka_unit_test(reset_rewinds_the_fusimotor_table),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

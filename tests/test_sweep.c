@@ -107,7 +107,22 @@ static void sweep_equals_single_runs(void** state) {
   free(s);
 }
 
+// a malformed cell is bad input naming its line and column, not a crash (the table's cells
+// past the bad one were once freed unset)
+static void bad_cells_are_bad_input(void** state) {
+  (void)state;
+  char p[1024], args[2048];
+  snprintf(p, sizeof p, "%s/bad.csv", scratch_dir);
+  write_text(p, "BIClong.mass,BRA.mass,TRIlong.mass,TRIlat.mass\n0.2,0.2,0.2,0.2\nabc,1,2,3\n");
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --duration 0.01 --out %s/bad", p, scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("bad.csv:3: column 'BIClong.mass': 'abc' is not a finite number");
+  write_text(p, "BIClong.mass,BRA.mass\n0.2\n");
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("bad.csv:2: 1 fields, the header has 2");
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(sweep_equals_single_runs)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(sweep_equals_single_runs), cmocka_unit_test(bad_cells_are_bad_input)};
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -101,6 +101,12 @@ static void data_rewind(sinew_data* d) {
   d->steps = 0;
   for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = 0.0;
   d->exc.row = d->fus.row = d->pert.row = 0;
+  if (d->fus.loaded && m->nmuscle > 0) {
+    // the spindles settle at the drive of the fusimotor table's first row, as after loading it
+    vm_afferents* a = sim_afferents_mut(d->s);
+    limb_fusimotor_at(&d->fus, 0.0, a->gamma_dynamic, a->gamma_static);
+    sim_reset_afferents(d->s);
+  }
   compute_activation(d);
   history_push(d);
 }

@@ -132,8 +132,12 @@ static int table_load(const char* path, const sinew_model* model, sweep_table* t
       break;
     }
     if (t->nrow == cap) {
+      int old_cap = cap;
       cap = cap ? 2 * cap : 16;
       char** cell = realloc(t->cell, sizeof(char*) * (size_t)cap * (size_t)t->ncol);
+      // unfilled cells are NULL, so that table_free never frees a stray pointer
+      if (cell)
+        for (size_t k = (size_t)old_cap * (size_t)t->ncol; k < (size_t)cap * (size_t)t->ncol; k++) cell[k] = NULL;
       double* value = cell ? realloc(t->value, sizeof(double) * (size_t)cap * (size_t)t->ncol) : NULL;
       if (cell) t->cell = cell;
       if (value) t->value = value;
@@ -144,7 +148,8 @@ static int table_load(const char* path, const sinew_model* model, sweep_table* t
         break;
       }
     }
-    int r = t->nrow++;
+    int r = t->nrow;
+    t->nrow++;  // counted now, so that a failure below frees the cells filled so far
     t->line[r] = lineno;
     for (int c = 0; c < t->ncol; c++) {
       size_t k = (size_t)r * (size_t)t->ncol + (size_t)c;
@@ -191,10 +196,13 @@ typedef struct {
   int next, done, stop;
 } sweep_ctx;
 
+// inside every run: the sweep's own poll (under the lock: it may print), so that a signal
+// stops the runs in progress too
 static int run_poll(double t, double duration, void* user) {
   (void)t, (void)duration;
   sweep_ctx* c = user;
   pthread_mutex_lock(&c->lock);
+  if (!c->stop && c->o->poll && c->o->poll(c->done, c->t->nrow, c->o->user)) c->stop = 1;
   int stop = c->stop;
   pthread_mutex_unlock(&c->lock);
   return stop;
@@ -310,13 +318,8 @@ static void* worker(void* arg) {
     run_one(c, r);
     pthread_mutex_lock(&c->lock);
     c->done++;
-    int done = c->done, stop = c->stop;
+    if (!c->stop && c->o->poll && c->o->poll(c->done, c->t->nrow, c->o->user)) c->stop = 1;
     pthread_mutex_unlock(&c->lock);
-    if (!stop && c->o->poll && c->o->poll(done, c->t->nrow, c->o->user)) {
-      pthread_mutex_lock(&c->lock);
-      c->stop = 1;
-      pthread_mutex_unlock(&c->lock);
-    }
   }
 }
 
@@ -399,9 +402,9 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
   if (jobs > 256) jobs = 256;
   int started = 0;
   for (int k = 1; k < jobs; k++)
-    if (pthread_create(&th[k], NULL, worker, &c) == 0) started++;
+    if (pthread_create(&th[started], NULL, worker, &c) == 0) started++;
   worker(&c);  // this thread works too
-  for (int k = 1; k <= started; k++) pthread_join(th[k], NULL);
+  for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
   for (int r = 0; r < t.nrow; r++) {
     if (c.out[r].status == 0) rr.ok++;
     else rr.failed++;

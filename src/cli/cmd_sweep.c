@@ -20,13 +20,17 @@ static const char help[] =
     "  --jobs N   runs at once (default 1), each on its own thread\n"
     "Every other option is sinew run's and applies to every run (see sinew run --help).\n";
 
+// called under the sweep's lock, from whichever thread is running
 typedef struct {
-  int tty;
+  int tty, shown;
 } sweep_progress;
 
 static int poll_sweep(int done, int total, void* user) {
   sweep_progress* p = user;
-  if (p->tty) fprintf(stderr, "\rsinew sweep: %d / %d runs done", done, total);
+  if (p->tty && done != p->shown) {
+    fprintf(stderr, "\rsinew sweep: %d / %d runs done", done, total);
+    p->shown = done;
+  }
   return cli_interrupted();
 }
 
@@ -88,7 +92,7 @@ int cmd_sweep(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   if (cli_run_args_finish(&a, "sweep", m)) goto done;
-  sweep_progress pr = {isatty(STDERR_FILENO)};
+  sweep_progress pr = {isatty(STDERR_FILENO), -1};
   sinew_sweep_options so = {.limb = argv[optind], .params_csv = params, .out_dir = a.o.out_dir, .jobs = (int)jobs,
                             .param_keys = a.params.key, .param_values = a.params.value, .n_params = a.params.n,
                             .run = a.o, .poll = poll_sweep, .user = &pr};
@@ -99,6 +103,7 @@ int cmd_sweep(int argc, char** argv) {
   if (pr.tty) fputs("\r\033[K", stderr);
   if (rc == 3) {
     status = cli_interrupted_exit("sweep");
+    fprintf(stderr, "sinew sweep: the runs finished before the signal are kept in %s/ (no sweep.csv)\n", a.o.out_dir);
   } else if (rc) {
     diag_print((diag*)&err);
     status = rc == 1 ? EXIT_RUN_FAILED : EXIT_BAD_INPUT;

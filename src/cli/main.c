@@ -109,7 +109,8 @@ int cli_interrupted(void) { return stop_signal; }
 
 int cli_interrupted_exit(const char* cmd) {
   int sig = stop_signal;
-  fprintf(stderr, "\nsinew %s: stopped by %s; no output written\n", cmd, sig == SIGINT ? "SIGINT" : "SIGTERM");
+  fprintf(stderr, "\nsinew %s: stopped by %s; the outputs in progress were removed\n", cmd,
+          sig == SIGINT ? "SIGINT" : "SIGTERM");
   return 128 + sig;
 }
 

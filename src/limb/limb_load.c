@@ -890,7 +890,7 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
   if (!m) {
     // a bad overridden value: the loader named the line and field; say which key set it
     for (int k = 0; k < nl; k++)
-      if (lines[k] == err->line) {
+      if (lines[k] == err->line && !strcmp(err->file, path)) {
         size_t len = strlen(err->msg);
         snprintf(err->msg + len, sizeof err->msg - len, " (set by the override '%s')", keys[k]);
         break;

@@ -243,18 +243,6 @@ int out_stage_commit(out_stage* st, diag* err) {
       return -1;
     }
   }
-  for (int k = 0; k < st->n; k++) {
-    stage_entry* e = &st->e[k];
-    if (e->kind != STAGE_STDOUT || !e->fp) continue;
-    int bad = copy_to_stdout(e->fp);
-    fclose(e->fp);
-    e->fp = NULL;
-    if (bad) {
-      diag_set(err, "<stdout>", 0, "write failed: %s", strerror(errno));
-      out_stage_abort(st);
-      return -1;
-    }
-  }
   // 2. into place
   for (int k = 0; k < st->n; k++) {
     stage_entry* e = &st->e[k];
@@ -281,6 +269,19 @@ int out_stage_commit(out_stage* st, diag* err) {
     e->moved = 1;
     if (old) remove_flat_dir(old);
     free(old);
+  }
+  // 3. standard output last: once there, bytes cannot be taken back
+  for (int k = 0; k < st->n; k++) {
+    stage_entry* e = &st->e[k];
+    if (e->kind != STAGE_STDOUT || !e->fp) continue;
+    int bad = copy_to_stdout(e->fp);
+    fclose(e->fp);
+    e->fp = NULL;
+    if (bad) {
+      diag_set(err, "<stdout>", 0, "write failed: %s", strerror(errno));
+      out_stage_abort(st);
+      return -1;
+    }
   }
   return 0;
 }

@@ -1,5 +1,5 @@
 // render_io.c - PNG files (libpng) and movies (ffmpeg, started without a shell).
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE  // pipe2: the pipe's ends close-on-exec from the start (other threads may spawn)
 #include <errno.h>
 #include <fcntl.h>
 #include <png.h>
@@ -87,6 +87,12 @@ render_movie* render_movie_open(const char* file_path, int width, int height, in
   // "file:" keeps ffmpeg from reading a protocol out of a name with a colon in it
   snprintf(target, n, "file:%s", file_path);
   mv->path = strdup(file_path);
+  if (!mv->path) {
+    free(mv);
+    free(target);
+    diag_set(err, file_path, 0, "out of memory");
+    return NULL;
+  }
   mv->frame_bytes = (size_t)width * (size_t)height * 4;
   char size[32], rate[16];
   snprintf(size, sizeof size, "%dx%d", width, height);
@@ -99,10 +105,8 @@ render_movie* render_movie_open(const char* file_path, int width, int height, in
   int fds[2] = {-1, -1};
   posix_spawn_file_actions_t fa;
   posix_spawnattr_t at;
-  int have_fa = 0, have_at = 0, rc = pipe(fds);
+  int have_fa = 0, have_at = 0, rc = pipe2(fds, O_CLOEXEC);
   if (rc == 0) {
-    fcntl(fds[0], F_SETFD, FD_CLOEXEC);
-    fcntl(fds[1], F_SETFD, FD_CLOEXEC);
     rc = posix_spawn_file_actions_init(&fa);
     have_fa = rc == 0;
   } else {
@@ -145,7 +149,7 @@ int render_movie_frame(render_movie* mv, const uint8_t* rgba, diag* err) {
   size_t done = 0;
   while (done < mv->frame_bytes) {
     ssize_t w = write(mv->fd, rgba + done, mv->frame_bytes - done);
-    if (w < 0 && errno == EINTR) return diag_set(err, mv->path, 0, "interrupted");
+    if (w < 0 && errno == EINTR) continue;  // a signal: the run's poll sees it next
     if (w <= 0) return diag_set(err, mv->path, 0, "ffmpeg stopped taking frames (see its message above)");
     done += (size_t)w;
   }

@@ -157,8 +157,9 @@ SINEW_API void sinew_set_controller(sinew_data* d, sinew_controller fn, void* us
 // ---------------------------------------------------------------------------
 // schedules, reflexes and perturbations that a data applies at every step's start
 
-// Excitation table (CSV: t, then one column per muscle, linear; muscles without a column
-// keep SINEW_EXCITATION as written), fusimotor table (t, <muscle>.gamma_dynamic,
+// Excitation table (CSV: t, then one column per muscle, linear; while a table is loaded it
+// sets SINEW_EXCITATION and its rate for every muscle at each step's start, 0 for muscles
+// without a column, as `sinew run` does), fusimotor table (t, <muscle>.gamma_dynamic,
 // <muscle>.gamma_static), perturbation table (t, <joint>.torque [N m]; 0 outside its span
 // and for joints without a column). Times are the data's. NULL removes the table.
 SINEW_API int sinew_load_excitation(sinew_data* d, const char* path, sinew_error* err);
