@@ -25,7 +25,7 @@ static void excitation_file(const char* path, double a) {
   assert_non_null(fp);
   fprintf(fp, "t,%s\n", cat_muscles);
   for (int r = 0; r < 2; r++) {
-    fprintf(fp, "%g", 0.3 * r);
+    fprintf(fp, "%g", 2.0 * r);
     for (int i = 0; i < 31; i++) fprintf(fp, ",%g", a);
     fputc('\n', fp);
   }
@@ -48,25 +48,26 @@ static void sweep_equals_single_runs(void** state) {
   FILE* fp = fopen(p, "w");
   assert_non_null(fp);
   fprintf(fp, "excitation,sol.l0t,init.knee_extension\n");
-  const double amp[4] = {0.1, 0.3, 0.5, 0.7};
-  for (int k = 0; k < 4; k++) {
+  const double amp[8] = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
+  for (int k = 0; k < 8; k++) {
     snprintf(q, sizeof q, "%s/exc_%d.csv", scratch_dir, k);
     excitation_file(q, amp[k]);
-    fprintf(fp, "%s,%.17g,%d\n", q, 0.06 + 0.002 * k, -80 + 5 * k);
+    fprintf(fp, "%s,%.17g,%d\n", q, 0.06 + 0.001 * k, -80 + 5 * (k % 4));
   }
   fprintf(fp, "%s/exc_0.csv,-1,-80\n", scratch_dir);  // a bad override: that run alone fails
   fclose(fp);
-  snprintf(args, sizeof args, "sweep limbs/cat_hindlimb.xml --params %s/sweep.csv --jobs 2 --out %s/sw", scratch_dir,
-           scratch_dir);
+  // rows every 10 ms: the files stay small, the comparison as strict
+  snprintf(args, sizeof args, "sweep limbs/cat_hindlimb.xml --params %s/sweep.csv --jobs 2 --out-dt 0.01 --out %s/sw",
+           scratch_dir, scratch_dir);
   assert_int_equal(run_sinew(args), 1);  // one run failed
-  assert_stderr_has("run 4 failed");
+  assert_stderr_has("run 8 failed");
   assert_stderr_has("sol.l0t");
   static const char* const files[] = {"kinematics.csv", "muscles.csv", "afferents.csv", "kinematics.sto", "muscles.sto"};
-  for (int k = 0; k < 4; k++) {
+  for (int k = 0; k < 8; k++) {
     snprintf(args, sizeof args,
              "run limbs/cat_hindlimb.xml --excitation %s/exc_%d.csv --set-param sol.l0t=%.17g --init knee_extension=%d "
-             "--out %s/single_%d",
-             scratch_dir, k, 0.06 + 0.002 * k, -80 + 5 * k, scratch_dir, k);
+             "--out-dt 0.01 --out %s/single_%d",
+             scratch_dir, k, 0.06 + 0.001 * k, -80 + 5 * (k % 4), scratch_dir, k);
     assert_int_equal(run_sinew(args), 0);
     for (int f = 0; f < 5; f++) {
       snprintf(p, sizeof p, "%s/sw/run_%04d/%s", scratch_dir, k, files[f]);
@@ -74,7 +75,7 @@ static void sweep_equals_single_runs(void** state) {
       if (!same_file(p, q)) fail_msg("%s differs from %s", p, q);
     }
   }
-  snprintf(p, sizeof p, "%s/sw/run_0004/kinematics.csv", scratch_dir);
+  snprintf(p, sizeof p, "%s/sw/run_0008/kinematics.csv", scratch_dir);
   assert_false(file_exists(p));
   // the summary
   snprintf(p, sizeof p, "%s/sw/sweep.csv", scratch_dir);
@@ -84,8 +85,8 @@ static void sweep_equals_single_runs(void** state) {
   assert_non_null(strstr(s, ",sol.force_peak"));
   int lines = 0;
   for (char* c = s; *c; c++) lines += *c == '\n';
-  assert_int_equal(lines, 6);
-  char* last = strstr(s, "\n4,");
+  assert_int_equal(lines, 10);
+  char* last = strstr(s, "\n8,");
   assert_non_null(last);
   assert_non_null(strstr(last, ",-1,-80,2,nan"));
   free(s);
@@ -102,9 +103,59 @@ static void sweep_equals_single_runs(void** state) {
   char* row0 = strstr(s, "\n0,");
   assert_non_null(row0);
   assert_non_null(strstr(row0, want));
-  print_message("# 5 rows, 4 runs byte-identical to single sinew run calls; run 4 (sol.l0t = -1) failed alone; "
+  print_message("# 9 rows, 8 cat runs of 2 s byte-identical to single sinew run calls; run 8 (sol.l0t = -1) failed alone; "
                 "run 0 final knee %.6f rad\n", knee);
   free(s);
+}
+
+// an override gives the bytes of an edited copy of the limb file; bad keys and values name the key
+static void override_equals_edited_file(void** state) {
+  (void)state;
+  char* xml = slurp(SINEW_ROOT "/limbs/planar_arm.xml", NULL);
+  assert_non_null(xml);
+  char* at = strstr(xml, "<muscle name=\"BIClong\"");
+  assert_non_null(at);
+  char* l0t = strstr(at, " l0t=\"");
+  assert_non_null(l0t);
+  char* end = strchr(l0t + 6, '"');
+  char path[1024];
+  snprintf(path, sizeof path, "%s/edited.xml", scratch_dir);
+  FILE* fp = fopen(path, "w");
+  assert_non_null(fp);
+  // the copy lives in the scratch folder: its fibre table by absolute path
+  char* ft = strstr(xml, "fiber_types=\"../muscles/fiber_types.xml\"");
+  assert_non_null(ft);
+  fwrite(xml, 1, (size_t)(ft - xml), fp);
+  fprintf(fp, "fiber_types=\"%s/muscles/fiber_types.xml\"", SINEW_ROOT);
+  const char* after_ft = ft + strlen("fiber_types=\"../muscles/fiber_types.xml\"");
+  fwrite(after_ft, 1, (size_t)(l0t - after_ft), fp);
+  fputs(" l0t=\"0.21\"", fp);
+  fputs(end + 1, fp);
+  fclose(fp);
+  free(xml);
+  char args[2048];
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.5 --set-param BIClong.l0t=0.21 --out %s/ov", scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(args, sizeof args, "run %s --duration 0.5 --out %s/ed", path, scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  static const char* const files[] = {"kinematics.csv", "muscles.csv", "afferents.csv", "kinematics.sto", "muscles.sto"};
+  for (int f = 0; f < 5; f++) {
+    char a[1024], b[1024];
+    snprintf(a, sizeof a, "%s/ov/%s", scratch_dir, files[f]);
+    snprintf(b, sizeof b, "%s/ed/%s", scratch_dir, files[f]);
+    if (!same_file(a, b)) fail_msg("%s differs from %s", a, b);
+  }
+  const char* bad[][2] = {{"BIClong.l0t=-1", "(set by the override 'BIClong.l0t')"},
+                          {"BIClong.nosuch=1", "override 'BIClong.nosuch'"},
+                          {"nosuch.l0=1", "override 'nosuch.l0': the limb has no muscle, joint or body 'nosuch'"},
+                          {"BIClong.fibers.medium.fraction=0.5", "override 'BIClong.fibers.medium.fraction'"},
+                          {"r_elbow_flex.damping=-3", "(set by the override 'r_elbow_flex.damping')"},
+                          {"BIClong.l0t=nan", "not a finite number"}};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.1 --set-param %s --out %s/bad", bad[k][0], scratch_dir);
+    assert_int_equal(run_sinew(args), 2);
+    assert_stderr_has(bad[k][1]);
+  }
 }
 
 // a malformed cell is bad input naming its line and column, not a crash (the table's cells
@@ -123,6 +174,7 @@ static void bad_cells_are_bad_input(void** state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(sweep_equals_single_runs), cmocka_unit_test(bad_cells_are_bad_input)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(sweep_equals_single_runs), cmocka_unit_test(bad_cells_are_bad_input),
+                                     cmocka_unit_test(override_equals_edited_file)};
   return cmocka_run_group_tests(tests, setup, teardown);
 }
