@@ -272,6 +272,35 @@ static void reset_rewinds_the_fusimotor_table(void** state) {
   remove("/tmp/sinew-api-fus.csv");
 }
 
+// a data without afferents still steps the reflexes' sources: the same excitations, forces
+// and source Ia as with every afferent on
+static void reflexes_without_other_afferents(void** state) {
+  (void)state;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_error err;
+  sinew_options lean = {.no_afferents = 1};
+  sinew_data* full = sinew_data_new(m, NULL, NULL, &err);
+  sinew_data* some = sinew_data_new(m, NULL, &lean, &err);
+  assert_int_equal(sinew_load_reflexes(full, SINEW_ROOT "/limbs/planar_arm_reflex.xml", &err), 0);
+  assert_int_equal(sinew_load_reflexes(some, SINEW_ROOT "/limbs/planar_arm_reflex.xml", &err), 0);
+  int bic = sinew_model_index(m, SINEW_MUSCLE, "BIClong");
+  for (int k = 0; k < 600; k++) {
+    for (int i = 0; i < 6; i++) {
+      double u = 0.2 + 0.2 * sin(0.01 * k + i);
+      sinew_inputs(full, SINEW_EXCITATION)[i] = u;
+      sinew_inputs(some, SINEW_EXCITATION)[i] = u;
+    }
+    assert_int_equal(sinew_step(full, 1, &err), 0);
+    assert_int_equal(sinew_step(some, 1, &err), 0);
+    assert_near(sinew_outputs(some, SINEW_IA)[bic], sinew_outputs(full, SINEW_IA)[bic], 0.0);
+    assert_near(sinew_outputs(some, SINEW_EXCITATION_USED)[bic], sinew_outputs(full, SINEW_EXCITATION_USED)[bic], 0.0);
+    assert_near(sinew_outputs(some, SINEW_FORCE)[bic], sinew_outputs(full, SINEW_FORCE)[bic], 0.0);
+  }
+  sinew_data_free(full);
+  sinew_data_free(some);
+  sinew_model_free(m);
+}
+
 // two threads, each stepping its own data (the arm, the cat) at once: the same bits as serially
 typedef struct {
   sinew_model* m;
@@ -315,7 +344,7 @@ int main(void) {
       cmocka_unit_test(state_restores_bit_for_bit), cmocka_unit_test(data_are_independent),
       cmocka_unit_test(errors_come_back),           cmocka_unit_test(kinematic_drive_matches_geometry),
       cmocka_unit_test(reflex_resists_the_pulse),   cmocka_unit_test(threads_match_serial_runs),
-      cmocka_unit_test(reset_rewinds_the_fusimotor_table),
+      cmocka_unit_test(reset_rewinds_the_fusimotor_table), cmocka_unit_test(reflexes_without_other_afferents),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

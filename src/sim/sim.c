@@ -674,15 +674,18 @@ int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* org
   if (nspindle + norgan <= 0) return 0;
   s->aff_some = malloc(sizeof(int) * (size_t)(nspindle + norgan));
   if (!s->aff_some) return -1;
-  // each muscle once per list, in model order
-  const int* list[2] = {spindles, organs};
-  int len[2] = {nspindle, norgan}, *count[2] = {&s->n_spindle_some, &s->n_organ_some};
-  for (int l = 0; l < 2; l++)
-    for (int i = 0; i < s->m->nmuscle; i++)
-      for (int k = 0; k < len[l]; k++)
-        if (list[l][k] == i) {
-          s->aff_some[s->n_spindle_some + (*count[l])++] = i;
-          break;
-        }
+  // each muscle once per list, in model order: the spindles' list, then the organs'
+  for (int i = 0; i < s->m->nmuscle; i++)
+    for (int k = 0; k < nspindle; k++)
+      if (spindles[k] == i) {
+        s->aff_some[s->n_spindle_some++] = i;
+        break;
+      }
+  for (int i = 0; i < s->m->nmuscle; i++)
+    for (int k = 0; k < norgan; k++)
+      if (organs[k] == i) {
+        s->aff_some[s->n_spindle_some + s->n_organ_some++] = i;
+        break;
+      }
   return 0;
 }
