@@ -33,19 +33,19 @@ samples=()
 t0=$(date +%s.%N)
 while kill -0 "$pid" 2>/dev/null; do
   rss=$(awk '/^VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null || true)
-  [ -n "$rss" ] && samples+=("$(echo "$(date +%s.%N) - $t0" | bc) $rss")
+  [ -n "$rss" ] && samples+=("$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.3f", a - b}') $rss")
   sleep 0.5
 done
 rc=0
 wait "$pid" || rc=$?
-wall=$(echo "$(date +%s.%N) - $start" | bc)
+wall=$(awk -v a="$(date +%s.%N)" -v b="$start" 'BEGIN {printf "%.3f", a - b}')
 cat "$work/stderr" | tr '\r' '\n' | grep -v '^$' | tail -2
 if [ "$rc" -ne 0 ]; then echo "soak: FAILED: sinew run exited $rc"; exit 1; fi
 # resident memory: the first sample past 1 s of wall time against the largest after it
 first=""; peak=0; last=0
 for s in "${samples[@]}"; do
   read -r t kb <<<"$s"
-  if [ -z "$first" ] && [ "$(echo "$t >= 1" | bc)" -eq 1 ]; then first=$kb; fi
+  if [ -z "$first" ] && awk -v t="$t" 'BEGIN {exit !(t >= 1)}'; then first=$kb; fi
   if [ -n "$first" ]; then [ "$kb" -gt "$peak" ] && peak=$kb; last=$kb; fi
 done
 [ -z "$first" ] && { echo "soak: FAILED: the run ended before a memory sample past 1 s"; exit 1; }
@@ -75,6 +75,6 @@ for name in ("kinematics.csv", "muscles.csv", "afferents.csv"):
         print(f"soak: {name}: {rows} rows, {len(head)} columns, all finite{extra}" if not bad else f"soak: {name}: {rows} rows")
 sys.exit(1 if bad else 0)
 PY
-echo "soak: wall time ${wall} s ($(echo "$seconds / $wall" | bc -l | cut -c1-6) sim-s/wall-s)"
+echo "soak: wall time ${wall} s ($(awk -v s="$seconds" -v w="$wall" 'BEGIN {printf "%.1f", s / w}') sim-s/wall-s)"
 if [ "$growth" -ge 1024 ]; then echo "soak: FAILED: resident memory grew by ${growth} kB"; exit 1; fi
 echo "soak: passed"
