@@ -62,6 +62,7 @@ add_library(sinew_sim SHARED
   src/out/stage.c
   src/run/muscle_run.c
   src/run/limb_inputs.c
+  src/run/steps.c
   src/limb/limb_load.c
   src/limb/limb_kin.c
   src/sim/sim.c

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "api_internal.h"
+#include "steps.h"
 
 // ---------------------------------------------------------------------------
 // errors: sinew_error is diag with a public name
@@ -124,10 +125,7 @@ static int alloc_history(sinew_data* d, int max_delay) {
 sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sinew_options* opt, sinew_error* err) {
   const limb_model* m = model->limb;
   double dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
-  if (!(dt >= 1e-6 && dt <= 1e-2)) {
-    diag_set(D(err), m->file, 0, "the step %g s is outside [1e-06, 0.01] s", dt);
-    return NULL;
-  }
+  if (steps_check(dt, dt, 0.0, 0, NULL, NULL, D(err))) return NULL;
   sinew_data* d = calloc(1, sizeof *d);
   if (!d) {
     diag_set(D(err), m->file, 0, "out of memory");
@@ -402,13 +400,11 @@ int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
     reflex_free(&d->rx);
     return diag_set(D(err), path, 0, "out of memory");
   }
-  // the history starts at this instant's afferents
-  for (long k = 0; k < d->hist_len; k++) {
-    long s = d->steps;
-    d->steps = k;
-    history_push(d);
-    d->steps = s;
-  }
+  // the history before now is this instant's afferents: every slot holds them
+  history_push(d);
+  size_t slot = 3 * (size_t)d->m->nmuscle, now = (size_t)(d->steps % d->hist_len) * slot;
+  for (long k = 0; k < d->hist_len; k++)
+    if ((size_t)k * slot != now) memcpy(&d->hist[(size_t)k * slot], &d->hist[now], sizeof(double) * slot);
   return 0;
 }
 

@@ -1,6 +1,7 @@
 // run.c - whole experiments as the commands run them: sinew_run (a limb under gravity with
 // its muscles, its tables and reflexes, recorded and optionally filmed) and sinew_replay (a
 // limb driven by prescribed joint angles). The commands are option parsing plus these.
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include "api_internal.h"
 #include "render.h"
 #include "stage.h"
+#include "steps.h"
 
 out_stage* recorder_stage(sinew_recorder* r);
 
@@ -67,8 +69,12 @@ static int film_until(filming* fm, const limb_model* m, diag* err) {
     if (fm->frame_dir) {
       char name[32];
       snprintf(name, sizeof name, "%06ld.png", fm->next);
+      // straight into the staged folder, which appears whole or not at all
       char* p = path_join(fm->frame_dir, name);
-      int rc = p ? render_write_png(p, px, fm->w, fm->h, err) : diag_set(err, fm->frame_dir, 0, "out of memory");
+      FILE* fp = p ? fopen(p, "wb") : NULL;
+      int rc = !fp ? diag_set(err, fm->frame_dir, 0, "cannot write a frame: %s", p ? strerror(errno) : "out of memory")
+                   : render_write_png_fp(fp, p, px, fm->w, fm->h, err);
+      if (fp && fclose(fp) != 0 && rc == 0) rc = diag_set(err, p, 0, "write failed: %s", strerror(errno));
       free(p);
       if (rc) return -1;
     }
@@ -157,19 +163,6 @@ static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, 
   return 0;
 }
 
-#define MAX_STEPS 1000000000L
-
-static int check_steps(double dt, double out_dt, double span, long* nsteps, long* every, diag* err) {
-  if (!(dt >= 1e-6 && dt <= 1e-2)) return diag_set(err, "", 0, "the step %.17g s is outside [1e-06, 0.01] s", dt);
-  if (!(out_dt >= dt * (1 - 1e-9)) || fabs((double)lround(out_dt / dt) * dt - out_dt) > 1e-9 * out_dt)
-    return diag_set(err, "", 0, "the output interval %.17g s must be a whole multiple of the step %.17g s", out_dt, dt);
-  if (!(span / dt <= (double)MAX_STEPS))
-    return diag_set(err, "", 0, "%.17g s at a step of %.17g s is more than the %ld steps a run may take", span, dt, MAX_STEPS);
-  *every = lround(out_dt / dt);
-  *nsteps = lround(span / dt);
-  return 0;
-}
-
 int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
   diag* err = (diag*)e;
   const limb_model* m = model->limb;
@@ -193,7 +186,7 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
     status = 2;
     goto done;
   }
-  if (check_steps(dt, out_dt, duration, &nsteps, &every, err)) {
+  if (steps_check(dt, out_dt, duration, 0, &nsteps, &every, err)) {
     status = 2;
     goto done;
   }
@@ -336,7 +329,7 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   }
   const double t0 = csv_at(&kin.t, 0, 0), t_end = csv_at(&kin.t, kin.t.nrow - 1, 0);
   long nsteps, every;
-  if (check_steps(dt, out_dt, t_end - t0, &nsteps, &every, err)) {
+  if (steps_check(dt, out_dt, t_end - t0, 0, &nsteps, &every, err)) {
     status = 2;
     goto done;
   }

@@ -82,15 +82,8 @@ int cli_positive(const char* opt, const char* text, double* out);
 // malformed, not finite (nan, inf) or out of range.
 int cli_number(const char* opt, const char* text, double lo, double hi, double* out);
 
-// Step sizes: at most 10 ms (the limb's stops and the activation dynamics are checked at
-// that step) and at least 1 us (nothing in the models acts faster than about 0.1 ms, and
-// finer steps only pile up rounding and step counts); CLI_MAX_STEPS bounds a run's steps
-// (1e9 steps: about 40 minutes of the arm, and exact in a double).
-#define CLI_DT_MIN 1e-6
-#define CLI_DT_MAX 1e-2
-#define CLI_MAX_STEPS 1000000000L
-// Check dt (and out_dt, a whole multiple of it unless any_out_dt) and span/dt steps for the
-// command cmd; print why and return -1 when they are out of bounds. *nsteps and *out_every
+// steps_check (steps.h: the bounds every run shares) for the command cmd; print why and
+// return -1 when they are out of bounds. *nsteps and *out_every
 // get the step count and the steps per output row.
 int cli_check_steps(const char* cmd, double dt, double out_dt, double span, int any_out_dt, long* nsteps,
                     long* out_every);

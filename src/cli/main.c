@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "steps.h"
 
 static const char usage[] =
     "usage: sinew <command> [options]\n"
@@ -65,28 +66,10 @@ int cli_number(const char* opt, const char* text, double lo, double hi, double* 
 
 int cli_check_steps(const char* cmd, double dt, double out_dt, double span, int any_out_dt, long* nsteps,
                     long* out_every) {
-  if (!(dt >= CLI_DT_MIN && dt <= CLI_DT_MAX)) {
-    fprintf(stderr, "sinew %s: --dt %.17g s is outside [%g, %g] s\n", cmd, dt, CLI_DT_MIN, CLI_DT_MAX);
-    return -1;
-  }
-  if (!(out_dt >= dt * (1 - 1e-9))) {
-    fprintf(stderr, "sinew %s: --out-dt %.17g s must not be shorter than --dt %.17g s\n", cmd, out_dt, dt);
-    return -1;
-  }
-  double every = out_dt / dt;
-  if (out_every) *out_every = lround(every);
-  if (!any_out_dt && (every > (double)CLI_MAX_STEPS || fabs((double)lround(every) * dt - out_dt) > 1e-9 * out_dt)) {
-    fprintf(stderr, "sinew %s: --out-dt %.17g s must be a whole multiple of --dt %.17g s\n", cmd, out_dt, dt);
-    return -1;
-  }
-  double steps = span / dt;
-  if (!(steps <= (double)CLI_MAX_STEPS)) {
-    fprintf(stderr, "sinew %s: %.17g s at --dt %.17g s is %.3g steps, more than the %ld a run may take\n", cmd, span,
-            dt, steps, CLI_MAX_STEPS);
-    return -1;
-  }
-  if (nsteps) *nsteps = lround(steps);
-  return 0;
+  diag err;
+  if (steps_check(dt, out_dt, span, any_out_dt, nsteps, out_every, &err) == 0) return 0;
+  fprintf(stderr, "sinew %s: %s\n", cmd, err.msg);
+  return -1;
 }
 
 // the one piece of process-wide state: what a signal handler may touch

@@ -1,7 +1,6 @@
 // vm_model.c - compile muscle specs into an immutable vm_model (VMref §2, §4, §7).
 #include <math.h>
 #include <stdarg.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -193,12 +192,10 @@ static void fl_exact(const vm_fibre_type* t, double L, double* fl, double* fl_L)
 // process-wide cache: the core keeps no state outside its objects), once per distinct set
 // within it, each node's value computed once.
 
-enum { TABLE_FL, TABLE_PE1, TABLE_SOFTPLUS };
-
-static void key_of(uint64_t* key, double a, double b, double c) {
-  memcpy(&key[0], &a, sizeof a);
-  memcpy(&key[1], &b, sizeof b);
-  memcpy(&key[2], &c, sizeof c);
+// do two types have the same FL coefficients, bit for bit?
+static int same_fl(const vm_fibre_type* a, const vm_fibre_type* b) {
+  return !memcmp(&a->omega, &b->omega, sizeof a->omega) && !memcmp(&a->beta, &b->beta, sizeof a->beta) &&
+         !memcmp(&a->rho, &b->rho, sizeof a->rho);
 }
 
 // FL and dFL/dL of type t, tabulated (VMref §4)
@@ -233,17 +230,6 @@ static void softplus_fill(double* tab) {
     vm_table_fill(tab + 4 * k, f0, s0, f1, s1, VM_SP_N);
     f0 = f1;
     s0 = s1;
-  }
-}
-
-// fill tab with the table of kind
-static void table_get(int kind, const uint64_t* key, const vm_fibre_type* t, const vm_passive* p, double* tab,
-                      size_t n) {
-  (void)key, (void)n;
-  switch (kind) {
-    case TABLE_FL: fl_fill(t, tab); break;
-    case TABLE_PE1: pe1_fill(p, tab); break;
-    default: softplus_fill(tab); break;
   }
 }
 
@@ -284,25 +270,19 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
   // the tendon's softplus and the length-only curves, tabulated from their exact values and
   // slopes (VMref §4); a table the fibre list holds twice (types with the same FL
   // coefficients) is copied within the model
-  uint64_t key[3] = {0, 0, 0};
-  table_get(TABLE_SOFTPLUS, key, NULL, NULL, m->softplus_table, (size_t)VM_SP_NODES * 4);
+  softplus_fill(m->softplus_table);
   m->table_nodes = VM_TABLE_NODES;
   const size_t fl_n = (size_t)VM_TABLE_NODES * 4;
   for (int t = 0; t < ntype; t++) {
-    key_of(key, types[t].omega, types[t].beta, types[t].rho);
     int same = -1;
-    for (int u = 0; u < t && same < 0; u++) {
-      uint64_t ku[3];
-      key_of(ku, types[u].omega, types[u].beta, types[u].rho);
-      if (!memcmp(ku, key, sizeof key)) same = u;
-    }
+    for (int u = 0; u < t && same < 0; u++)
+      if (same_fl(&types[u], &types[t])) same = u;
     if (same >= 0)
       memcpy(m->fl_table + (size_t)t * fl_n, m->fl_table + (size_t)same * fl_n, fl_n * sizeof(double));
     else
-      table_get(TABLE_FL, key, &types[t], NULL, m->fl_table + (size_t)t * fl_n, fl_n);
+      fl_fill(&types[t], m->fl_table + (size_t)t * fl_n);
   }
-  key_of(key, passive->c1, passive->k1, passive->lr1);
-  table_get(TABLE_PE1, key, NULL, passive, m->pe1_table, (size_t)VM_TABLE_NODES * 4);
+  pe1_fill(passive, m->pe1_table);
   int gi = 0, ui = 0;
   for (int i = 0; i < nmuscle; i++) {
     const vm_muscle_spec* s = &specs[i];
