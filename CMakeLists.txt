@@ -37,6 +37,23 @@ add_library(sinew
   src/vm/vm_step.c
   src/vm/vm_fastmath.c
   src/vm/spindle.c)
+# the lane steps (src/vm/vm_lanes.h): vector-extension C, one object per instruction set,
+# chosen at run time by CPU (vm_step.c), so a build runs on any x86-64 and uses what it has
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(sinew PRIVATE src/vm/vm_step_w2.c)
+  include(CheckCCompilerFlag)
+  check_c_compiler_flag(-mavx512f SINEW_HAVE_MAVX512F)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SINEW_HAVE_MAVX512F)
+    target_sources(sinew PRIVATE src/vm/vm_step_avx2.c src/vm/vm_step_avx2x8.c src/vm/vm_step_avx512.c)
+    target_compile_definitions(sinew PRIVATE SINEW_VM_X86_PATHS)
+    # -mavx2 without -mfma: and -ffp-contract=off above, so no path fuses a multiply-add
+    set_source_files_properties(src/vm/vm_step_avx2.c src/vm/vm_step_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2")
+    set_source_files_properties(src/vm/vm_step_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
+    # eight-lane vectors on AVX2 are two registers; GCC notes that their ABI differs from
+    # AVX-512's, which matters only across calls, and the lane steps inline every helper
+    set_source_files_properties(src/vm/vm_step_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-psabi")
+  endif()
+endif()
 target_include_directories(sinew PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include/sinew>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/vm>

@@ -17,13 +17,25 @@ vm_data* vm_data_new(const vm_model* m) {
   vm_data* d = calloc(1, sizeof *d);
   void* buf = calloc(1, data_buffer_size(m));
   void* scratch = calloc(nm, vm_step_scratch_size());
-  if (!d || !buf || !scratch) {
+  // the lane paths' vectors want their own alignment: 64 bytes covers AVX-512
+  size_t lane_bytes = (vm_path_scratch_size(m) + 63) / 64 * 64;
+  void* lanes = lane_bytes ? aligned_alloc(64, lane_bytes) : NULL;
+  if (!d || !buf || !scratch || (lane_bytes && !lanes)) {
     free(d);
     free(buf);
     free(scratch);
+    free(lanes);
     return NULL;
   }
+  if (lanes) memset(lanes, 0, lane_bytes);
   d->scratch_ = scratch;
+  d->lane_scratch_ = lanes;
+  d->path = vm_path_default(m);
+  const char* forced = getenv("SINEW_VM_PATH");  // for checking a path by hand; unknown: ignored
+  if (forced && *forced) {
+    int k = vm_path_find(forced);
+    if (k >= 0 && vm_path_available(k)) d->path = k;
+  }
   d->buffer_ = buf;
   double* p = buf;
   d->excitation = p; p += nm;
@@ -97,8 +109,16 @@ void vm_data_restore(const vm_model* m, vm_data* d, const void* in) {
   memcpy(&d->floor_hits, p, sizeof(long));
 }
 
+int vm_data_set_path(const vm_model* m, vm_data* d, int k) {
+  if (!vm_path_available(k)) return -1;
+  if (k != d->path && d->lane_scratch_) memset(d->lane_scratch_, 0, vm_path_scratch_size(m));  // constants for another width
+  d->path = k;
+  return 0;
+}
+
 void vm_data_free(vm_data* d) {
   if (!d) return;
+  free(d->lane_scratch_);
   free(d->scratch_);
   free(d->buffer_);
   free(d);

@@ -15,6 +15,8 @@
 
 // bytes of per-muscle scratch that vm_step needs (vm_data_new allocates it)
 size_t vm_step_scratch_size(void);
+// bytes of scratch that the lane paths need, the most over those available (vm_step.c)
+size_t vm_path_scratch_size(const vm_model* m);
 
 // ln(1 + e^x) without overflow for large x or loss of digits for very negative x
 static inline double vm_softplus(double x) {

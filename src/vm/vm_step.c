@@ -20,14 +20,13 @@
 //   evaluation of the transcendental factors per step, error O((V dt)^2). The tendon (stiff toe, curvature c_T/k_T ~ 6e3) and FV are evaluated
 //   exactly at every Newton iterate.
 #include <math.h>
+#include <string.h>
 
 #include "vm.h"
 #include "vm_fastmath.h"
 #include "vm_internal.h"
-
-#define SDIRK_GAMMA 0.29289321881345248  // 1 - 1/sqrt(2)
-#define NEWTON_MAX 20
-#define NEWTON_TOL 3e-2                  // on the Newton update of V [L0/s]; see solve_stages
+#include "vm_lanes_api.h"
+#include "vm_step_shared.h"
 
 // ---------------------------------------------------------------------------
 // per-step constants of one fibre group (muscle x fibre type), shared by its units
@@ -72,17 +71,6 @@ typedef struct {
   int    solved;
 } muscle_step;
 
-// x limited to [lo, hi]; plain comparisons, which inline (fmin/fmax may be calls)
-static inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
-
-// ln(1 + e^x) and its derivative 1/(1 + e^-x), sharing one exponential
-static inline double softplus_slope(double x, double* slope) {
-  double E = vm_exp(-fabs(x));
-  double inv = 1.0 / (1.0 + E);
-  *slope = x >= 0.0 ? inv : E * inv;
-  return (x > 0.0 ? x : 0.0) + vm_log1p(E);
-}
-
 // ---------------------------------------------------------------------------
 // activation
 
@@ -121,59 +109,6 @@ static VM_ALWAYS_INLINE void rise_fall(const group_step* g, double af, double* f
   }
   *fi = fi1;
   *fe = fe1;
-}
-
-// U_eff filter of the continuous model, VMref §2.2, exact for U = u0 + ud t. T_U is 0.03 s
-// while U >= U_eff and 0.15 s otherwise; with a linear U the error U - U_eff is monotone
-// within a regime, so it crosses zero at most once, at a time known in closed form.
-static double ueff_advance(double ueff, double u0, double ud, double dt, const double* decay_u) {
-  double e0 = u0 - ueff;
-  if (e0 == 0.0 && ud == 0.0) return ueff;
-  int rising = e0 > 0.0 || (e0 == 0.0 && ud >= 0.0);
-  double T = rising ? VM_TU_RISE : VM_TU_FALL, inv_T = rising ? 1.0 / VM_TU_RISE : 1.0 / VM_TU_FALL;
-  double tc = dt;
-  if (e0 != 0.0 && (e0 > 0.0) != (ud > 0.0) && ud != 0.0) {
-    double E = ud * T / (ud * T - e0);  // e(t) = ud T + (e0 - ud T) exp(-t/T) = 0
-    if (E > 0.0 && E < 1.0) tc = clamp(-T * vm_log(E), 0.0, dt);
-  }
-  double e = ud * T + (e0 - ud * T) * (tc == dt ? decay_u[rising ? 1 : 2] : vm_exp(-tc * inv_T));
-  if (tc < dt) {
-    // continue from U = U_eff in the other regime
-    double T2 = rising ? VM_TU_FALL : VM_TU_RISE;
-    e = ud * T2 * (1.0 - vm_exp(-(dt - tc) / T2));
-  }
-  return u0 + ud * dt - e;
-}
-
-// Continuous-model weights U_eff W_i (VMref §2.2, §5) into w (one per lumped unit).
-static void continuous_weights(const vm_model* m, int i, double ueff, double* w) {
-  int u0 = m->unit_adr[i], n = m->unit_num[i];
-  double sum = 0.0;
-  for (int k = 0; k < n; k++) {
-    double over = ueff - m->unit_threshold[u0 + k];
-    w[k] = over >= 0.0 ? over : 0.0;
-    sum += w[k];
-  }
-  double scale = sum > 0.0 ? ueff / sum : 0.0;
-  for (int k = 0; k < n; k++) w[k] *= scale;
-}
-
-// f_env of a unit as a function of the drive x: 0 below th, else c0 + c1 x (VMref §2)
-typedef struct { double th, c0, c1; } rate_code;
-
-static rate_code unit_rate_code(const vm_model* m, const vm_data* d, int i, int u, const vm_fibre_type* t) {
-  switch (d->drive[i]) {
-    case VM_DRIVE_FENV:
-      return (rate_code){-INFINITY, 0.0, 1.0};
-    case VM_DRIVE_FES:
-      // VMref §2.4: every recruited unit fires at the stimulus rate, in f0.5 units
-      return (rate_code){m->unit_threshold[u], d->fes_rate[i] / t->f05, 0.0};
-    default: {
-      // VMref §2.1: f_min + (f_max - f_min)(U - U_th)/(1 - U_th), raw U (VM4-C)
-      double th = m->unit_threshold[u], c1 = m->unit_rate_slope[u];
-      return (rate_code){th, VM_FMIN - c1 * th, c1};
-    }
-  }
 }
 
 // Advance one unit's f_int, f_eff, Y and S over the step (VMref §3).
@@ -235,17 +170,6 @@ static double af_and_slope_L(const group_step* g, double p, double* af_L) {
   double ez = vm_exp(-z);
   *af_L = ez * z * (lx - 1.0) * g->nf_L;  // dz/dn_f = z (ln x - 1)
   return 1.0 - ez;
-}
-
-// FL and dFL/dL at L, given ln L (VMref §4: exp(-|(L^beta - 1)/omega|^rho))
-static void fl_and_slope(const vm_fibre_type* t, double L, double lnL, double* fl, double* fl_L) {
-  double Lb = vm_exp(t->beta * lnL);
-  double s = (Lb - 1.0) / t->omega;
-  double as = fabs(s);
-  double p = as > 0.0 ? vm_exp(t->rho * vm_log(as)) : 0.0;
-  *fl = vm_exp(-p);
-  double dp_ds = as > 0.0 ? t->rho * p / s : 0.0;  // d|s|^rho/ds = rho |s|^rho / s
-  *fl_L = -(*fl) * dp_ds * t->beta * Lb / (L * t->omega);
 }
 
 // FV and dFV/dV at (L, V), exact (VMref §4)
@@ -381,21 +305,7 @@ static void prepare(const vm_model* m, vm_data* d, int i, double h, muscle_step*
   const double V_mid = d->clamped[i] ? ms->V : ms->V + 0.5 * h * d->ace[i] * inv_l0;
   ms->L_mid = L_mid;
   ms->t_mid = 0.5 * h;
-  // recruitment: the continuous model's U_eff and weights at the step's start and end
-  const int u0 = m->unit_adr[i], nu = m->unit_num[i];
-  if (m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION) {
-    if (d->weight_ueff_[i] == d->u_eff[i]) {  // the last step's end weights, unless U_eff was set since
-      for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u];
-    } else {
-      continuous_weights(m, i, d->u_eff[i], w0 + u0);
-    }
-    d->u_eff[i] = ueff_advance(d->u_eff[i], d->excitation[i], d->excitation_rate[i], h, d->decay_u_);
-    continuous_weights(m, i, d->u_eff[i], d->weight + u0);
-    d->weight_ueff_[i] = d->u_eff[i];
-  } else {
-    for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u] = m->unit_pcsa[u];
-    d->weight_ueff_[i] = NAN;
-  }
+  recruit_step(m, d, i, h, w0);
   const double inv_L = 1.0 / L_mid;
   for (int k = 0; k < ms->ngroup; k++) {
     group_step* g = &ms->g[k];
@@ -491,7 +401,7 @@ static void accumulate_af(vm_data* d, int u, double inv_h, const muscle_step* ms
 
 // ---------------------------------------------------------------------------
 
-int vm_step(const vm_model* m, vm_data* d, double h) {
+static int step_scalar(const vm_model* m, vm_data* d, double h) {
   d->newton_iters = 0;
   const vm_passive* p = &m->passive;
   muscle_step* S = d->scratch_;
@@ -553,18 +463,7 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
       d->force[i] = m->f0[i] * (ms->fse + ms->fse_L * (L1 - ms->L_eval));
       d->ace[i] = (V1 - ms->Vhat) * inv_gh * ms->l0;
       d->lmt[i] += d->vmt[i] * h;
-      // a slack musculotendon: nothing in VM resists further shortening of a passive
-      // fascicle (F_CE is clipped at 0, so even the eta V damping vanishes), and it would
-      // coast to zero length. A real fibre bunches; sinew holds the fascicle at L_floor,
-      // as OpenSim's compliant-tendon models hold a minimum fibre length.
-      if (L1 < VM_L_FLOOR) {
-        L1 = VM_L_FLOOR;
-        if (V1 < 0.0) V1 = 0.0;
-        d->ace[i] = 0.0;
-        double xt = ((d->lmt[i] - L1 * ms->l0 * ms->cosa) / ms->l0t - p->lrt) / p->kt, sig;
-        d->force[i] = m->f0[i] * p->ct * p->kt * vm_softplus_table(m->softplus_table, xt, &sig);
-        d->floor_hits++;
-      }
+      if (L1 < VM_L_FLOOR) slack_floor(m, d, i, &L1, &V1);
     }
     for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
       double af = d->af[u] + d->af_slope_[u] * (L1 - ms->L_mid);
@@ -575,8 +474,80 @@ int vm_step(const vm_model* m, vm_data* d, double h) {
     d->lce[i] = L1 * ms->l0;
     d->vce[i] = V1 * ms->l0;
     d->excitation[i] += d->excitation_rate[i] * h;
-    if (!failed && (!isfinite(L1) || !isfinite(V1) || !isfinite(d->force[i]) || L1 <= VM_L_MIN || L1 >= m->l_limit[i]))
-      failed = i + 1;
+    if (!failed && step_failed(m, d, i, L1, V1)) failed = i + 1;
   }
   return failed;
+}
+
+// ---------------------------------------------------------------------------
+// paths: the scalar step above, and the lane steps of vm_lanes.h for each instruction set,
+// all giving the same bits (tests/test_vm_paths.c). The table is constant; which path a data
+// uses is part of the data.
+
+typedef struct {
+  const char* name;
+  int (*step)(const vm_model*, vm_data*, double, void*);
+  size_t (*scratch)(int nmuscle);
+  int lanes;
+} step_path;
+
+static const step_path paths[] = {
+    {"scalar", NULL, NULL, 1},
+#if VM_HAVE_LANES
+#if defined(__x86_64__)
+    {"sse2", vm_step_w2, vm_step_w2_scratch, 2},
+#else
+    {"vec2", vm_step_w2, vm_step_w2_scratch, 2},
+#endif
+#if VM_HAVE_X86_LANES
+    {"avx2", vm_step_avx2, vm_step_avx2_scratch, 4},
+    {"avx2x8", vm_step_avx2x8, vm_step_avx2x8_scratch, 8},
+    {"avx512", vm_step_avx512, vm_step_avx512_scratch, 8},
+#endif
+#endif
+};
+enum { NPATH = (int)(sizeof paths / sizeof paths[0]) };
+
+int vm_path_count(void) { return NPATH; }
+
+const char* vm_path_name(int k) { return k >= 0 && k < NPATH ? paths[k].name : NULL; }
+
+int vm_path_available(int k) {
+  if (k < 0 || k >= NPATH) return 0;
+#if VM_HAVE_X86_LANES
+  // the compiler's CPU check also asks the OS whether it saves the wide registers
+  if (!strcmp(paths[k].name, "avx2") || !strcmp(paths[k].name, "avx2x8")) return __builtin_cpu_supports("avx2");
+  if (!strcmp(paths[k].name, "avx512")) return __builtin_cpu_supports("avx512f");
+#endif
+  return 1;
+}
+
+int vm_path_find(const char* name) {
+  for (int k = 0; k < NPATH; k++)
+    if (!strcmp(paths[k].name, name)) return k;
+  return -1;
+}
+
+int vm_path_default(const vm_model* m) {
+  // measured (sinew bench): one lane per muscle pays once a block holds two muscles; AVX2's
+  // four lanes beat eight-as-two-vectors and SSE2 on the arm (6 muscles) and the cat (31)
+  if (m->nmuscle < 2) return 0;
+  static const char* const order[] = {"avx512", "avx2", "sse2", "vec2"};
+  for (size_t j = 0; j < sizeof order / sizeof order[0]; j++) {
+    int k = vm_path_find(order[j]);
+    if (k >= 0 && vm_path_available(k)) return k;
+  }
+  return 0;
+}
+
+size_t vm_path_scratch_size(const vm_model* m) {
+  size_t most = 0;
+  for (int k = 1; k < NPATH; k++)
+    if (vm_path_available(k) && paths[k].scratch(m->nmuscle) > most) most = paths[k].scratch(m->nmuscle);
+  return most;
+}
+
+int vm_step(const vm_model* m, vm_data* d, double h) {
+  const step_path* path = &paths[d->path];
+  return path->step ? path->step(m, d, h, d->lane_scratch_) : step_scalar(m, d, h);
 }

@@ -189,6 +189,8 @@ typedef struct vm_data {
   double* group_fl_;            // FL of each fibre group at the last step's mid-point (ngroup)
   double  decay_u_[3];          // scratch: the step these are for, exp(-h/T_U) rising, falling
   void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
+  int     path;                 // the step's implementation: an index of vm_path_name (below)
+  void*   lane_scratch_;        // scratch of the lane paths
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles
   long    floor_hits;           // steps at which a fascicle on a slack tendon was held at
@@ -226,6 +228,19 @@ double vm_passive_lmt(const vm_model* m, int i, double lce);
 // the first muscle whose state is not finite or whose fascicle left (0.3, l_limit) L0.
 // A fascicle on a slack tendon is held at 0.4 L0 (counted in floor_hits).
 int vm_step(const vm_model* m, vm_data* d, double dt);
+
+// Paths: vm_step has a scalar implementation ("scalar") and lane implementations that step a
+// block of muscles in one vector per instruction set ("sse2", "avx2", "avx2x8", "avx512" on
+// x86-64; "vec2" elsewhere). Every path gives the same bits. vm_data_new picks the fastest
+// available for the model, or the one named by the environment variable SINEW_VM_PATH when
+// it is available; vm_data_set_path changes it.
+int vm_path_count(void);
+const char* vm_path_name(int k);        // NULL outside [0, vm_path_count())
+int vm_path_available(int k);           // 1 if this build and this CPU can run path k
+int vm_path_find(const char* name);     // its index, or -1
+int vm_path_default(const vm_model* m); // the path vm_data_new picks without SINEW_VM_PATH
+// Use path k from the next step on. Return 0, or -1 (nothing changed) if k is not available.
+int vm_data_set_path(const vm_model* m, vm_data* d, int k);
 
 // Tendon length [m] that carries force [N] in muscle i (SE inverted; clamped runs).
 double vm_tendon_length(const vm_model* m, int i, double force);

@@ -1,0 +1,613 @@
+// vm_lanes.h - vm_step over VL_W muscles at once, one muscle per vector lane.
+//
+// Included by vm_step_w*.c, each compiled for one instruction set, with VL_W (lanes: 2, 4
+// or 8) and VL_STEP (the function's name) defined. It is GCC/Clang vector-extension C, so
+// the same source becomes SSE2, AVX2 or AVX-512 code.
+//
+// Why lanes over muscles: a limb's muscles run the same equations in the same phases
+// (vm_step.c), so a block of W muscles is one vector in every phase: the SDIRK Newton, the
+// activation of each group's units, Af and the mid-step factors. Padding lanes repeat the
+// block's last muscle and are never stored; fibre-group slots that a muscle lacks carry no
+// units and a zero Af sum, which fce_eval skips exactly as the scalar step skips them.
+//
+// Bit for bit: every lane performs the operations of the reference step (vm_step.c) in the
+// same order (the build forbids FMA contraction; exp and log are the same polynomials, lane
+// by lane). A branch becomes both arms and a select, or, when its arm is rare (a rise/fall
+// switch inside the step, a recruitment threshold crossed, sag's switch, the tables'
+// out-of-range fallbacks, a clamped or slack fascicle), the arm runs for the vector only when
+// some lane takes it. Recruitment runs per muscle through the shared scalar code
+// (vm_step_shared.h). Newton updates only the lanes not yet converged, so each muscle takes
+// the iterations it takes alone, whatever shares its block. tests/test_vm_paths.c holds
+// every path to the scalar step's bytes.
+#include <stdint.h>
+#include <string.h>
+
+#include "vm.h"
+#include "vm_fastmath.h"
+#include "vm_internal.h"
+#include "vm_lanes_api.h"
+#include "vm_step_shared.h"
+
+#define W VL_W
+typedef double vd __attribute__((vector_size(8 * W)));
+typedef int64_t vi __attribute__((vector_size(8 * W)));
+typedef uint64_t vu __attribute__((vector_size(8 * W)));
+#define VL static inline __attribute__((always_inline))
+
+VL vd vsel(vi mask, vd a, vd b) { return (vd)(((vi)a & mask) | ((vi)b & ~mask)); }
+VL vd vbc(double x) {
+  vd r;
+  for (int l = 0; l < W; l++) r[l] = x;
+  return r;
+}
+VL vd vabs(vd x) { return (vd)((vu)x & 0x7fffffffffffffffULL); }
+VL int vany(vi m) {
+  int64_t r = 0;
+  for (int l = 0; l < W; l++) r |= m[l];
+  return r != 0;
+}
+VL vi vmask_of(int bits) {  // lane l set when bit l is
+  vi r;
+  for (int l = 0; l < W; l++) r[l] = (bits >> l) & 1 ? -1 : 0;
+  return r;
+}
+// clamp of vm_step_shared.h, lane by lane: x < lo ? lo : (x > hi ? hi : x)
+VL vd vclamp(vd x, vd lo, vd hi) { return vsel(x < lo, lo, vsel(x > hi, hi, x)); }
+
+// vm_exp and vm_log (vm_fastmath.h) over lanes: the same operations, table loads per lane
+VL vd vexp(vd x) {
+  const vi tiny = x < -708.0;
+  x = vsel(x > 709.0, vbc(709.0), x);
+  const double shift = 0x1.8p52;
+  vd kd = x * (64.0 / 0.6931471805599453) + shift;
+  vi k = ((vi)kd & 0xfffffffffffffLL) - (int64_t)0x8000000000000LL;
+  kd -= shift;
+  vd r = (x - kd * (6.93147180369123816490e-01 / 64.0)) - kd * (1.90821492927058770002e-10 / 64.0);
+  vd r2 = r * r;
+  vd p = (1.0 + r) + r2 * ((0.5 + r * (1.0 / 6.0)) + r2 * (1.0 / 24.0 + r * (1.0 / 120.0)));
+  vi j = k & (VM_FM_N - 1), e = (k - j) >> 6;  // k - j is a multiple of 64: the shift divides exactly
+  vu t;
+  for (int l = 0; l < W; l++) t[l] = vm_double_to_bits(vm_exp2_table[j[l]]);
+  t += (vu)e << 52;
+  return vsel(tiny, vbc(0.0), (vd)t * p);
+}
+
+VL vd vlog(vd x) {
+  vu u = (vu)x;
+  vi e = (vi)(u >> 52) - 1023;
+  vu mant = u & 0xfffffffffffffULL;
+  vi j = (vi)(mant >> (52 - 6));
+  vd m = (vd)(mant | 0x3ff0000000000000ULL);
+  vd invc, logc;
+  for (int l = 0; l < W; l++) {
+    invc[l] = vm_log_invc[j[l]];
+    logc[l] = vm_log_logc[j[l]];
+  }
+  vd r = m * invc - 1.0;
+  vd ed = __builtin_convertvector(e, vd);
+  vd r2 = r * r, r4 = r2 * r2;
+  vd l1p = r + r2 * (-0.5 + r * (1.0 / 3.0)) + r4 * ((-0.25 + r * 0.2) + r2 * (-1.0 / 6.0 + r * (1.0 / 7.0)));
+  return ed * 6.93147180369123816490e-01 + (logc + ed * 1.90821492927058770002e-10 + l1p);
+}
+
+// ---------------------------------------------------------------------------
+// the block's state across the step's phases (the lane form of vm_step.c's muscle_step)
+
+typedef struct {
+  // constants for a step size: the lane's fibre type (any valid one where the slot is absent)
+  vi has_sag, has_yield;
+  vd tf1, tf2, tf3, tf4, nf0, nf1, af, cy, inv_vy, y_decay, s_decay, as1, as2, ts;
+  vd vmax, cv0, cv1, av0, av1, av2, bv;
+  int gi[W];                   // group index, -1 where the lane's muscle has no such group
+  int unit_adr[W], unit_num[W];
+  const double* fl_tab[W];
+  const vm_fibre_type* t[W];
+  // per step (VMref §3), frozen at mid-step, and the force factors linearised about it
+  vd tf_rise_L, inv_L, nf, nf_L, inv_af_nf, y_target;
+  vd A, A_t, A_tt, A_L, fl, fl_L;
+} lane_group;
+
+typedef struct {
+  double h_const;              // the step size the constants are for (0: none yet)
+  int nreal;                   // lanes holding a muscle of their own
+  int first;                   // the block's first muscle
+  int ngroup;                  // most groups of a muscle in the block
+  int unit_max[VM_MAX_GROUPS]; // most units of slot k's group in the block
+  int muscle[W];               // lane's muscle (padding: the last real one)
+  vi real;
+  vd l0, l0t, cosa, inv_l0, inv_lmax, K, se_scale, se_slope, f0;
+  lane_group g[VM_MAX_GROUPS];
+  // per step
+  vi clamped, solved;
+  vd L, V, L_mid, pe1, pe1_L, pe2, pe2_L, lmt0, vmt;
+  vd Lhat, Vhat, Vs, fse, fse_L, L_eval;
+} lane_block;
+
+VL int nblocks(int nmuscle) { return (nmuscle + W - 1) / W; }
+
+// per-muscle array a at the block's lanes; stores skip padding lanes
+VL vd ld(const double* a, const lane_block* b) {
+  vd r;
+  if (b->nreal == W) {
+    memcpy(&r, a + b->first, sizeof r);
+  } else {
+    for (int l = 0; l < W; l++) r[l] = a[b->muscle[l]];
+  }
+  return r;
+}
+VL void st(double* a, vd v, const lane_block* b) {
+  if (b->nreal == W) {
+    memcpy(a + b->first, &v, sizeof v);
+  } else {
+    for (int l = 0; l < b->nreal; l++) a[b->muscle[l]] = v[l];
+  }
+}
+// per-unit array at unit indices u (-1: none, reads 0)
+VL vd ldu(const double* a, const int* u) {
+  vd r;
+  for (int l = 0; l < W; l++) r[l] = u[l] >= 0 ? a[u[l]] : 0.0;
+  return r;
+}
+VL void stu(double* a, vd v, const int* u) {
+  for (int l = 0; l < W; l++)
+    if (u[l] >= 0) a[u[l]] = v[l];
+}
+
+static void block_constants(const vm_model* m, int bi, double h, lane_block* b) {
+  const vm_passive* p = &m->passive;
+  const int n = m->nmuscle;
+  b->h_const = h;
+  b->first = bi * W;
+  b->nreal = n - b->first < W ? n - b->first : W;
+  b->ngroup = 0;
+  for (int l = 0; l < W; l++) {
+    int i = l < b->nreal ? b->first + l : n - 1;
+    b->muscle[l] = i;
+    b->real[l] = l < b->nreal ? -1 : 0;
+    if (m->group_num[i] > b->ngroup) b->ngroup = m->group_num[i];
+    b->l0[l] = m->l0[i];
+    b->l0t[l] = m->l0t[i];
+    b->cosa[l] = m->cos_penn[i];
+    b->inv_l0[l] = 1.0 / b->l0[l];
+    b->inv_lmax[l] = 1.0 / m->lmax[i];
+    b->K[l] = m->f0[i] / (m->m_eff[i] * b->cosa[l] * b->l0[l]);
+    b->se_scale[l] = 1.0 / (b->l0t[l] * p->kt);
+    b->se_slope[l] = p->ct * b->l0[l] * b->cosa[l] / b->l0t[l];
+    b->f0[l] = m->f0[i];
+  }
+  for (int k = 0; k < VM_MAX_GROUPS; k++) {
+    lane_group* g = &b->g[k];
+    b->unit_max[k] = 0;
+    for (int l = 0; l < W; l++) {
+      int i = b->muscle[l];
+      int present = k < m->group_num[i] && l < b->nreal;
+      int gi = present ? m->group_adr[i] + k : m->group_adr[i];  // absent: any valid group's type
+      int ti = m->group_type[gi];
+      const vm_fibre_type* t = &m->type[ti];
+      g->gi[l] = present ? gi : -1;
+      g->unit_adr[l] = m->group_unit_adr[gi];
+      g->unit_num[l] = present ? m->group_unit_num[gi] : 0;
+      if (g->unit_num[l] > b->unit_max[k]) b->unit_max[k] = g->unit_num[l];
+      g->t[l] = t;
+      g->fl_tab[l] = m->fl_table + (size_t)ti * VM_TABLE_NODES * 4;
+      int has_yield = t->cy != 0.0, has_sag = t->as1 != 1.0 || t->as2 != 1.0;
+      g->has_yield[l] = has_yield ? -1 : 0;
+      g->has_sag[l] = has_sag ? -1 : 0;
+      g->inv_vy[l] = has_yield ? 1.0 / t->vy : 0.0;
+      g->y_decay[l] = has_yield ? vm_exp(-h / t->ty) : 1.0;
+      g->s_decay[l] = has_sag ? vm_exp(-h / t->ts) : 1.0;
+      g->tf1[l] = t->tf1;
+      g->tf2[l] = t->tf2;
+      g->tf3[l] = t->tf3;
+      g->tf4[l] = t->tf4;
+      g->nf0[l] = t->nf0;
+      g->nf1[l] = t->nf1;
+      g->af[l] = t->af;
+      g->cy[l] = t->cy;
+      g->as1[l] = t->as1;
+      g->as2[l] = t->as2;
+      g->ts[l] = t->ts;
+      g->vmax[l] = t->vmax;
+      g->cv0[l] = t->cv0;
+      g->cv1[l] = t->cv1;
+      g->av0[l] = t->av0;
+      g->av1[l] = t->av1;
+      g->av2[l] = t->av2;
+      g->bv[l] = t->bv;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// phase 1: the block's fascicles, recruitment and mid-step factors (vm_step.c: prepare)
+
+// the cubic-Hermite table lookup of vm_internal.h per lane; lanes outside the table get
+// ok = 0 and are left to the caller's exact form
+VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x, vd* f, vd* f_x) {
+  vd u = (x - x0) * n;
+  vi ok = (u >= 0.0) & (u < (double)(nodes - 1));
+  vd c0, c1, c2, c3, t;
+  for (int l = 0; l < W; l++) {
+    int k = ok[l] ? (int)u[l] : 0;
+    t[l] = u[l] - k;
+    const double* c = tab[l] + 4 * k;
+    c0[l] = c[0];
+    c1[l] = c[1];
+    c2[l] = c[2];
+    c3[l] = c[3];
+  }
+  *f = c0 + t * (c1 + t * (c2 + t * c3));
+  *f_x = (c1 + t * (2.0 * c2 + 3.0 * t * c3)) * n;
+  return ok;
+}
+
+static void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+  const vm_passive* p = &m->passive;
+  const vd inv_l0 = b->inv_l0;
+  b->L = ld(d->lce, b) * inv_l0;
+  b->V = ld(d->vce, b) * inv_l0;
+  vi clamped;
+  for (int l = 0; l < W; l++) clamped[l] = d->clamped[b->muscle[l]] ? -1 : 0;
+  b->clamped = clamped;
+  const vd L_mid = b->L + 0.5 * h * b->V;
+  const vd V_mid = vsel(clamped, b->V, b->V + 0.5 * h * ld(d->ace, b) * inv_l0);
+  b->L_mid = L_mid;
+  for (int l = 0; l < b->nreal; l++) recruit_step(m, d, b->muscle[l], h, w0);
+  const vd inv_L = 1.0 / L_mid;
+  for (int k = 0; k < b->ngroup; k++) {
+    lane_group* g = &b->g[k];
+    g->tf_rise_L = g->tf1 * L_mid * L_mid;
+    g->inv_L = inv_L;
+    vd nf = g->nf0 + g->nf1 * (inv_L - 1.0);
+    nf = vsel(nf > VM_NF_FLOOR, nf, vbc(VM_NF_FLOOR));
+    g->nf = nf;
+    g->nf_L = vsel(nf > VM_NF_FLOOR, -g->nf1 * inv_L * inv_L, vbc(0.0));
+    g->inv_af_nf = 1.0 / (g->af * nf);
+    g->y_target = vsel(g->has_yield, 1.0 - g->cy * (1.0 - vexp(-vabs(V_mid) * g->inv_vy)), vbc(1.0));
+    vi ok = table_eval(g->fl_tab, VM_TABLE_NODES, VM_TABLE_L0, VM_TABLE_N, L_mid, &g->fl, &g->fl_L);
+    for (int l = 0; l < W; l++) {
+      if (!ok[l]) {
+        double fl, fl_L;
+        fl_and_slope(g->t[l], L_mid[l], vm_log(L_mid[l]), &fl, &fl_L);
+        g->fl[l] = fl;
+        g->fl_L[l] = fl_L;
+      }
+      if (g->gi[l] >= 0) d->group_fl_[g->gi[l]] = g->fl[l];
+    }
+    g->A = g->A_t = g->A_tt = g->A_L = vbc(0.0);
+  }
+  for (int k = b->ngroup; k < VM_MAX_GROUPS; k++) b->g[k].A = b->g[k].A_t = b->g[k].A_tt = b->g[k].A_L = vbc(0.0);
+  // passive elements about mid-step length (VMref §4)
+  const vd inv_lmax = b->inv_lmax;
+  const double* pe1_tab[W];
+  for (int l = 0; l < W; l++) pe1_tab[l] = m->pe1_table;
+  vd pe1_x;
+  vi ok = table_eval(pe1_tab, VM_TABLE_NODES, VM_TABLE_L0, VM_TABLE_N, L_mid * inv_lmax, &b->pe1, &pe1_x);
+  b->pe1_L = pe1_x * inv_lmax;
+  for (int l = 0; l < W; l++) {
+    if (ok[l]) continue;
+    double sig, lmax = m->lmax[b->muscle[l]];
+    b->pe1[l] = p->c1 * p->k1 * softplus_slope((L_mid[l] / lmax - p->lr1) / p->k1, &sig);
+    b->pe1_L[l] = p->c1 * sig / lmax;
+  }
+  const vi compressed = p->c2 * p->k2 * (L_mid - p->lr2) < 0.0;  // PE2 = min(0, ...) is non-zero only here
+  b->pe2 = b->pe2_L = vbc(0.0);
+  if (vany(compressed)) {
+    vd e2 = vexp(p->k2 * (L_mid - p->lr2));
+    b->pe2 = vsel(compressed, p->c2 * (e2 - 1.0), vbc(0.0));
+    b->pe2_L = vsel(compressed, p->c2 * p->k2 * e2, vbc(0.0));
+  }
+  b->lmt0 = ld(d->lmt, b);
+  b->vmt = ld(d->vmt, b);
+  b->solved = clamped | ~b->real;
+}
+
+// ---------------------------------------------------------------------------
+// phase 2: one unit slot of a group slot over the block: activation (VMref §3), then Af at
+// the step's end and its share of the group's force factors (vm_step.c: activate,
+// af_all_units, accumulate_af)
+
+// cascade of vm_step.c: f_int and f_eff advanced exactly over dt for f_env = a + b t
+VL void vcascade(vd* fi, vd* fe, vd a, vd b, vd T, vd dt) {
+  vd dt_T = dt / T;
+  vd E = vexp(-dt_T);
+  vd c1 = *fi - a + b * T;
+  vd c2 = *fe - (a - 2.0 * b * T);
+  *fi = a + b * (dt - T) + c1 * E;
+  *fe = a + b * (dt - 2.0 * T) + (c1 * dt_T + c2) * E;
+}
+
+// T_f of vm_step.c's tf_of, both arms, rising lanes taking the first
+VL vd vtf(const lane_group* g, vi rising, vd f_env, vd af) {
+  return vsel(rising, g->tf_rise_L + g->tf2 * f_env, (g->tf3 + g->tf4 * af) * g->inv_L);
+}
+
+// rise_fall of vm_step.c on the lanes of mask `on`
+VL void vrise_fall(const lane_group* g, vi on, vd af, vd* fi, vd* fe, vd a, vd b, vd dt) {
+  vd d0 = *fi - *fe;
+  vi rising = (d0 > 0.0) | ((d0 == 0.0) & (a >= *fi));
+  vd fi1 = *fi, fe1 = *fe;
+  vcascade(&fi1, &fe1, a, b, vtf(g, rising, a + 0.5 * b * dt, af), dt);
+  vd d1 = fi1 - fe1;
+  const vi crossed = (rising & (d1 < 0.0)) | (~rising & (d1 > 0.0));
+  const vi split = on & (d0 != 0.0) & crossed;
+  if (vany(split)) {
+    vd ts = dt * d0 / (d0 - d1);
+    vd fi2 = *fi, fe2 = *fe;
+    vcascade(&fi2, &fe2, a, b, vtf(g, rising, a + 0.5 * b * ts, af), ts);
+    vd a2 = a + b * ts, rest = dt - ts;
+    vcascade(&fi2, &fe2, a2, b, vtf(g, ~rising, a2 + 0.5 * b * rest, af), rest);
+    fi1 = vsel(split, fi2, fi1);
+    fe1 = vsel(split, fe2, fe1);
+  }
+  *fi = vsel(on, fi1, *fi);
+  *fe = vsel(on, fe1, *fe);
+}
+
+static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, lane_block* b, int k, int j,
+                        const double* w0) {
+  lane_group* g = &b->g[k];
+  int u[W];
+  vd th, c0, c1, x0, xd;
+  for (int l = 0; l < W; l++) {
+    u[l] = j < g->unit_num[l] ? g->unit_adr[l] + j : -1;
+    int i = b->muscle[l];
+    rate_code rc = u[l] >= 0 ? unit_rate_code(m, d, i, u[l], g->t[l]) : (rate_code){INFINITY, 0.0, 0.0};
+    th[l] = rc.th;
+    c0[l] = rc.c0;
+    c1[l] = rc.c1;
+    x0[l] = d->excitation[i];
+    xd[l] = d->excitation_rate[i];
+  }
+  vi has;
+  for (int l = 0; l < W; l++) has[l] = u[l] >= 0 ? -1 : 0;
+  // activate: falling T_f from Af at mid-step, extrapolated from the last step's rate
+  const vd af0 = ldu(d->af, u);
+  stu(d->af_start_, af0, u);
+  const vd af_mid = vclamp(af0 + 0.5 * h * ldu(d->af_rate_, u), vbc(0.0), vbc(1.0));
+  vd fi = ldu(d->f_int, u), fe = ldu(d->f_eff, u);
+  const vd fe_start = fe;
+  const vd dt = vbc(h);
+  const vd x1 = x0 + xd * h;
+  const vi on0 = x0 >= th, on1 = x1 >= th;
+  // a unit at rest that stays unrecruited has nothing to integrate but Y and S
+  const vi moving = has & (on0 | on1 | (fi != 0.0) | (fe != 0.0));
+  if (vany(moving)) {
+    const vi cross = on0 != on1;
+    vd tc = dt;  // threshold crossing: f_env jumps there
+    if (vany(cross & moving)) tc = vsel(cross, vclamp((th - x0) / xd, vbc(0.0), dt), dt);
+    vd a = vsel(on0, c0 + c1 * x0, vbc(0.0)), bb = vsel(on0, c1 * xd, vbc(0.0));
+    vrise_fall(g, moving & (tc > 0.0), af_mid, &fi, &fe, a, bb, tc);
+    const vi second = moving & (tc < dt);
+    if (vany(second)) {
+      vd xc = x0 + xd * tc;
+      a = vsel(on1, c0 + c1 * xc, vbc(0.0));
+      bb = vsel(on1, c1 * xd, vbc(0.0));
+      vrise_fall(g, second, af_mid, &fi, &fe, a, bb, dt - tc);
+    }
+  }
+  stu(d->f_int, fi, u);
+  stu(d->f_eff, fe, u);
+  vd fenv_end = c0 + c1 * x1;
+  fenv_end = vsel(on1, vclamp(fenv_end, vbc(0.0), vbc(INFINITY)), vbc(0.0));
+  stu(d->f_env, fenv_end, u);
+  // sag (fast types), VMref §3: S -> a_S with T_S; a_S switches where f_eff crosses 0.1
+  vd S = ldu(d->sag, u);
+  {
+    const vi hi0 = fe_start >= VM_SAG_SWITCH, hi1 = fe >= VM_SAG_SWITCH;
+    vd target = vsel(hi0, g->as2, g->as1);
+    vd S_same = target + (S - target) * g->s_decay;
+    const vi sw = g->has_sag & has & (hi0 != hi1);
+    if (vany(sw)) {
+      vd ts = dt * (VM_SAG_SWITCH - fe_start) / (fe - fe_start);
+      vd S2 = target + (S - target) * vexp(-ts / g->ts);
+      vd target2 = vsel(hi1, g->as2, g->as1);
+      S2 = target2 + (S2 - target2) * vexp(-(dt - ts) / g->ts);
+      S_same = vsel(sw, S2, S_same);
+    }
+    S = vsel(g->has_sag, S_same, S);
+  }
+  stu(d->sag, S, u);
+  // yield (slow types), VMref §3, target from |V| predicted at mid-step
+  vd Y = ldu(d->yield, u);
+  Y = g->y_target + (Y - g->y_target) * g->y_decay;
+  stu(d->yield, Y, u);
+
+  // Af at the step's end with its length slope through n_f (VMref §3)
+  const vd pY = Y * S * fe;
+  const vi firing = pY > 0.0;  // no firing: Af = 0 (a lane at 1 keeps the logarithm finite)
+  const vd lx = vlog(vsel(firing, pY, vbc(1.0)) * g->inv_af_nf);
+  const vd z = vexp(g->nf * lx);
+  const vd ez = vexp(-z);
+  const vd af_L = vsel(firing, ez * z * (lx - 1.0) * g->nf_L, vbc(0.0));
+  const vd af1 = vsel(firing, 1.0 - ez, vbc(0.0));
+  stu(d->af, af1, u);
+  stu(d->af_slope_, af_L, u);
+
+  // across the step Af is interpolated between its start and end values, and w(t) Af(t)
+  // expanded about mid-step (vm_step.c: accumulate_af)
+  const vd af_s = af0 + af_L * (b->L_mid - b->L);
+  const vd wa = ldu(w0, u), wb = ldu(d->weight, u);
+  const vd wm = 0.5 * (wa + wb), w_t = (wb - wa) * inv_h;
+  const vd am = 0.5 * (af_s + af1), a_t = (af1 - af_s) * inv_h;
+  g->A = vsel(has, g->A + wm * am, g->A);
+  g->A_t = vsel(has, g->A_t + (w_t * am + wm * a_t), g->A_t);
+  g->A_tt = vsel(has, g->A_tt + w_t * a_t, g->A_tt);
+  g->A_L = vsel(has, g->A_L + wm * af_L, g->A_L);
+}
+
+// ---------------------------------------------------------------------------
+// phase 3: the mechanics (VMref §5, §6; vm_step.c: fce_eval, accel, solve_stages)
+
+VL vd vfce(const lane_block* b, vd L, vd V, double tt, vd* F_V, vd* F_L, double eta, double t_mid) {
+  const vd dL = L - b->L_mid;
+  const double dt = tt - t_mid;
+  const vd pe2 = b->pe2 + b->pe2_L * dL;
+  vd F = b->pe1 + b->pe1_L * dL + eta * V;
+  vd fV = vbc(eta), fL = b->pe1_L;
+  for (int k = 0; k < b->ngroup; k++) {
+    const lane_group* g = &b->g[k];
+    vd A = g->A + (g->A_t + g->A_tt * dt) * dt + g->A_L * dL;
+    vi on = A != 0.0;
+    if (!vany(on)) continue;
+    vd fl = g->fl + g->fl_L * dL;
+    // FV and dFV/dV (VMref §4): shortening and lengthening arms
+    vd cv = g->cv0 + g->cv1 * L;
+    vd inv_s = 1.0 / (g->vmax + cv * V);
+    vd fvV_s = -g->vmax * (1.0 + cv) * inv_s * inv_s;
+    vd fv_s = (g->vmax - V) * inv_s;
+    vd av = g->av0 + g->av1 * L + g->av2 * L * L;
+    vd inv_l = 1.0 / (g->bv + V);
+    vd fvV_l = -g->bv * (av + 1.0) * inv_l * inv_l;
+    vd fv_l = (g->bv - av * V) * inv_l;
+    vi shortening = V <= 0.0;
+    vd fv = vsel(shortening, fv_s, fv_l), fv_V = vsel(shortening, fvV_s, fvV_l);
+    vd shape = fl * fv + pe2;
+    F = vsel(on, F + A * shape, F);
+    fV = vsel(on, fV + A * fl * fv_V, fV);
+    fL = vsel(on, fL + (g->A_L * shape + A * (g->fl_L * fv + b->pe2_L)), fL);
+  }
+  const vi none = F <= 0.0;  // VMref §5: max(0, ...)
+  *F_V = vsel(none, vbc(0.0), fV);
+  *F_L = vsel(none, vbc(0.0), fL);
+  return vsel(none, vbc(0.0), F);
+}
+
+// the tendon's softplus from its table, the exact forms where a lane is outside it
+VL vd vsoftplus(const vm_model* m, vd x, vd* slope) {
+  const double* tab[W];
+  for (int l = 0; l < W; l++) tab[l] = m->softplus_table;
+  vd f;
+  vi ok = table_eval(tab, VM_SP_NODES, -VM_SP_X, VM_SP_N, x, &f, slope);
+  if (!vany(~ok)) return f;
+  for (int l = 0; l < W; l++) {
+    if (ok[l]) continue;
+    (*slope)[l] = vm_sigmoid(x[l]);
+    f[l] = vm_softplus(x[l]);
+  }
+  return f;
+}
+
+static void solve_block(const vm_model* m, lane_block* b, double gh, double tt, double t_mid, int* iters) {
+  const vm_passive* p = &m->passive;
+  const double se_shift = p->lrt / p->kt, ctkt = p->ct * p->kt;
+  for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
+    const vi open = ~b->solved;
+    int nopen = 0;
+    for (int l = 0; l < W; l++) nopen += open[l] != 0;
+    if (!nopen) return;
+    *iters += nopen;
+    const vd V = b->Vs, L = b->Lhat + gh * V;
+    // accel of vm_step.c: m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6)
+    vd x = (b->lmt0 + b->vmt * tt - L * b->l0 * b->cosa) * b->se_scale - se_shift;
+    vd sig;
+    vd fse = ctkt * vsoftplus(m, x, &sig);
+    vd fse_L = -sig * b->se_slope;
+    vd F_V, F_L;
+    vd fce = vfce(b, L, V, tt, &F_V, &F_L, p->eta, t_mid);
+    vd a_L = b->K * (fse_L - b->cosa * F_L);
+    vd a_V = -b->K * b->cosa * F_V;
+    vd a = b->K * (fse - b->cosa * fce);
+    b->fse = vsel(open, fse, b->fse);
+    b->fse_L = vsel(open, fse_L, b->fse_L);
+    b->L_eval = vsel(open, L, b->L_eval);
+    vd r = V - b->Vhat - gh * a;
+    vd J = 1.0 - gh * (gh * a_L + a_V);
+    vd step = r / J;
+    b->Vs = vsel(open, V - step, V);
+    b->solved |= open & (vabs(step) < NEWTON_TOL * (1.0 + vabs(V)));
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+size_t VL_SCRATCH(int nmuscle) { return (size_t)nblocks(nmuscle) * sizeof(lane_block); }
+
+int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
+  d->newton_iters = 0;
+  lane_block* B = scratch;
+  double* w0 = d->weight_start_;
+  const int nb = nblocks(m->nmuscle);
+  const double inv_h = 1.0 / h, t_mid = 0.5 * h;
+  if (d->decay_u_[0] != h) {  // U_eff's decays over a whole step, as ueff_advance computes them
+    d->decay_u_[0] = h;
+    d->decay_u_[1] = vm_exp(-h * (1.0 / VM_TU_RISE));
+    d->decay_u_[2] = vm_exp(-h * (1.0 / VM_TU_FALL));
+  }
+  const double gh = SDIRK_GAMMA * h, inv_gh = 1.0 / gh;
+  int failed = 0;
+  for (int bi = 0; bi < nb; bi++) {
+    lane_block* b = &B[bi];
+    if (b->h_const != h) block_constants(m, bi, h, b);
+    prepare_block(m, d, h, b, w0);
+    for (int k = 0; k < b->ngroup; k++)
+      for (int j = 0; j < b->unit_max[k]; j++) units_block(m, d, h, inv_h, b, k, j, w0);
+
+    // mechanics: stage 1 at t + gamma h, from the guess V + gamma h a_n
+    b->Lhat = b->L;
+    b->Vhat = b->V;
+    b->Vs = b->V + gh * ld(d->ace, b) / b->l0;
+    solve_block(m, b, gh, gh, t_mid, &d->newton_iters);
+    // stage 2 at t + h (stiffly accurate: it is the step's result)
+    {
+      const vi moving = ~b->clamped;
+      vd V1 = b->Vs, acc1 = (V1 - b->V) * inv_gh;
+      b->Lhat = vsel(moving, b->L + (h - gh) * V1, b->Lhat);
+      b->Vhat = vsel(moving, b->V + (h - gh) * acc1, b->Vhat);
+      b->Vs = vsel(moving, V1 + (h - gh) * acc1, b->Vs);
+      b->solved = b->clamped | ~b->real;
+    }
+    solve_block(m, b, gh, h, t_mid, &d->newton_iters);
+
+    // the step's end
+    vd V1 = b->Vs, L1 = b->Lhat + gh * V1;
+    vd force = b->f0 * (b->fse + b->fse_L * (L1 - b->L_eval));
+    vd ace = (V1 - b->Vhat) * inv_gh * b->l0;
+    vd lmt = ld(d->lmt, b);
+    vd vmt = b->vmt;
+    lmt = vsel(b->clamped, lmt, lmt + vmt * h);
+    if (vany(b->clamped & b->real)) {
+      // fascicle prescribed: L = L + V t (VMref §11 validation protocols)
+      vd Lc = b->L + b->V * h, F_V, F_L;
+      vd Fc = b->f0 * vfce(b, Lc, b->V, h, &F_V, &F_L, m->passive.eta, t_mid);
+      L1 = vsel(b->clamped, Lc, L1);
+      V1 = vsel(b->clamped, b->V, V1);
+      force = vsel(b->clamped, Fc, force);
+      ace = vsel(b->clamped, vbc(0.0), ace);
+    }
+    st(d->force, force, b);
+    st(d->ace, ace, b);
+    st(d->lmt, lmt, b);
+    const vi slack = ~b->clamped & b->real & (L1 < VM_L_FLOOR);
+    if (vany(slack)) {
+      for (int l = 0; l < b->nreal; l++) {
+        if (!slack[l]) continue;
+        double Ll = L1[l], Vl = V1[l];
+        slack_floor(m, d, b->muscle[l], &Ll, &Vl);
+        L1[l] = Ll;
+        V1[l] = Vl;
+      }
+    }
+    for (int k = 0; k < b->ngroup; k++) {
+      const lane_group* g = &b->g[k];
+      for (int j = 0; j < b->unit_max[k]; j++) {
+        int u[W];
+        for (int l = 0; l < W; l++) u[l] = j < g->unit_num[l] ? g->unit_adr[l] + j : -1;
+        vd af = ldu(d->af, u) + ldu(d->af_slope_, u) * (L1 - b->L_mid);
+        af = vclamp(af, vbc(0.0), vbc(1.0));
+        stu(d->af_rate_, (af - ldu(d->af_start_, u)) * inv_h, u);
+        stu(d->af, af, u);
+      }
+    }
+    st(d->lce, L1 * b->l0, b);
+    st(d->vce, V1 * b->l0, b);
+    st(d->excitation, ld(d->excitation, b) + ld(d->excitation_rate, b) * h, b);
+    if (!failed)
+      for (int l = 0; l < b->nreal; l++)
+        if (step_failed(m, d, b->muscle[l], L1[l], V1[l])) {
+          failed = b->muscle[l] + 1;
+          break;
+        }
+  }
+  return failed;
+}
