@@ -34,23 +34,25 @@ typedef int64_t vi __attribute__((vector_size(8 * W)));
 typedef uint64_t vu __attribute__((vector_size(8 * W)));
 #define VL static inline __attribute__((always_inline))
 
+#if defined(__AVX__) && VL_W == 4
+#include <immintrin.h>
+// one blend instruction instead of and/andnot/or (the mask's sign bits decide)
+VL vd vsel(vi mask, vd a, vd b) { return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)mask); }
+VL int vany(vi m) { return _mm256_movemask_pd((__m256d)m) != 0; }
+#else
 VL vd vsel(vi mask, vd a, vd b) { return (vd)(((vi)a & mask) | ((vi)b & ~mask)); }
+VL int vany(vi m) {
+  int64_t r = 0;
+  for (int l = 0; l < W; l++) r |= m[l];
+  return r != 0;
+}
+#endif
 VL vd vbc(double x) {
   vd r;
   for (int l = 0; l < W; l++) r[l] = x;
   return r;
 }
 VL vd vabs(vd x) { return (vd)((vu)x & 0x7fffffffffffffffULL); }
-VL int vany(vi m) {
-  int64_t r = 0;
-  for (int l = 0; l < W; l++) r |= m[l];
-  return r != 0;
-}
-VL vi vmask_of(int bits) {  // lane l set when bit l is
-  vi r;
-  for (int l = 0; l < W; l++) r[l] = (bits >> l) & 1 ? -1 : 0;
-  return r;
-}
 // clamp of vm_step_shared.h, lane by lane: x < lo ? lo : (x > hi ? hi : x)
 VL vd vclamp(vd x, vd lo, vd hi) { return vsel(x < lo, lo, vsel(x > hi, hi, x)); }
 
@@ -107,6 +109,16 @@ typedef struct {
   vd A, A_t, A_tt, A_L, fl, fl_L;
 } lane_group;
 
+// A unit slot of a block: each lane's unit index (where a lane has none, some valid unit's,
+// so that loads need no branch; its values are never stored) and how many lanes have one.
+typedef struct {
+  int u[W];
+  int all;  // every lane has its own unit
+  vi has;
+} unit_slot;
+
+#define VL_SLOTS 12  // unit slots per group whose lane indices a block keeps
+
 typedef struct {
   double h_const;              // the step size the constants are for (0: none yet)
   int nreal;                   // lanes holding a muscle of their own
@@ -117,11 +129,39 @@ typedef struct {
   vi real;
   vd l0, l0t, cosa, inv_l0, inv_lmax, K, se_scale, se_slope, f0;
   lane_group g[VM_MAX_GROUPS];
+  unit_slot slot[VM_MAX_GROUPS][VL_SLOTS];
   // per step
   vi clamped, solved;
+  int plain_drive;             // every lane's drive is VM_DRIVE_EXCITATION
+  int continuous;              // every lane's muscle recruits continuously (VMref §2.2)
+  vd x0, xd;                   // the drive at the step's start and its rate
   vd L, V, L_mid, pe1, pe1_L, pe2, pe2_L, lmt0, vmt;
   vd Lhat, Vhat, Vs, fse, fse_L, L_eval;
 } lane_block;
+
+
+VL void unit_slot_fill(const lane_block* b, int k, int j, unit_slot* s) {
+  const lane_group* g = &b->g[k];
+  vi has;
+  s->all = 1;
+  for (int l = 0; l < W; l++) {
+    int own = j < g->unit_num[l];
+    s->u[l] = g->unit_adr[l] + (own ? j : 0);
+    has[l] = own ? -1 : 0;
+    s->all &= own;
+  }
+  s->has = has;
+}
+
+// the slot from the block's cache (the continuous model's one unit per group, and the first
+// units of discrete groups), else computed
+VL void unit_slot_of(const lane_block* b, int k, int j, unit_slot* s) {
+  if (j < VL_SLOTS) {
+    *s = b->slot[k][j];
+  } else {
+    unit_slot_fill(b, k, j, s);
+  }
+}
 
 VL int nblocks(int nmuscle) { return (nmuscle + W - 1) / W; }
 
@@ -142,15 +182,19 @@ VL void st(double* a, vd v, const lane_block* b) {
     for (int l = 0; l < b->nreal; l++) a[b->muscle[l]] = v[l];
   }
 }
-// per-unit array at unit indices u (-1: none, reads 0)
-VL vd ldu(const double* a, const int* u) {
+
+VL vd ldu(const double* a, const unit_slot* s) {
   vd r;
-  for (int l = 0; l < W; l++) r[l] = u[l] >= 0 ? a[u[l]] : 0.0;
+  for (int l = 0; l < W; l++) r[l] = a[s->u[l]];
   return r;
 }
-VL void stu(double* a, vd v, const int* u) {
-  for (int l = 0; l < W; l++)
-    if (u[l] >= 0) a[u[l]] = v[l];
+VL void stu(double* a, vd v, const unit_slot* s) {
+  if (s->all) {
+    for (int l = 0; l < W; l++) a[s->u[l]] = v[l];
+  } else {
+    for (int l = 0; l < W; l++)
+      if (s->has[l]) a[s->u[l]] = v[l];
+  }
 }
 
 static void block_constants(const vm_model* m, int bi, double h, lane_block* b) {
@@ -160,8 +204,10 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
   b->first = bi * W;
   b->nreal = n - b->first < W ? n - b->first : W;
   b->ngroup = 0;
+  b->continuous = 1;
   for (int l = 0; l < W; l++) {
     int i = l < b->nreal ? b->first + l : n - 1;
+    b->continuous &= m->recruitment[i] == VM_RECRUIT_CONTINUOUS;
     b->muscle[l] = i;
     b->real[l] = l < b->nreal ? -1 : 0;
     if (m->group_num[i] > b->ngroup) b->ngroup = m->group_num[i];
@@ -216,6 +262,8 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
       g->bv[l] = t->bv;
     }
   }
+  for (int k = 0; k < VM_MAX_GROUPS; k++)
+    for (int j = 0; j < VL_SLOTS; j++) unit_slot_fill(b, k, j, &b->slot[k][j]);
 }
 
 // ---------------------------------------------------------------------------
@@ -241,18 +289,91 @@ VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x,
   return ok;
 }
 
+// ueff_advance of vm_step_shared.h over lanes (VMref §2.2)
+VL vd vueff_advance(vd ueff, vd u0, vd ud, double dt, const double* decay_u) {
+  const vd e0 = u0 - ueff;
+  const vi still = (e0 == 0.0) & (ud == 0.0);
+  const vi rising = (e0 > 0.0) | ((e0 == 0.0) & (ud >= 0.0));
+  const vd T = vsel(rising, vbc(VM_TU_RISE), vbc(VM_TU_FALL));
+  const vd inv_T = vsel(rising, vbc(1.0 / VM_TU_RISE), vbc(1.0 / VM_TU_FALL));
+  vd tc = vbc(dt);
+  const vi turns = (e0 != 0.0) & ((e0 > 0.0) != (ud > 0.0)) & (ud != 0.0);
+  if (vany(turns)) {
+    vd E = ud * T / (ud * T - e0);  // e(t) = ud T + (e0 - ud T) exp(-t/T) = 0
+    vi inside = turns & (E > 0.0) & (E < 1.0);
+    if (vany(inside)) tc = vsel(inside, vclamp(-T * vlog(vsel(inside, E, vbc(1.0))), vbc(0.0), vbc(dt)), tc);
+  }
+  const vi whole = tc == dt;
+  vd decay = vsel(rising, vbc(decay_u[1]), vbc(decay_u[2]));
+  if (vany(~whole)) decay = vsel(whole, decay, vexp(-tc * inv_T));
+  vd e = ud * T + (e0 - ud * T) * decay;
+  const vi part = tc < dt;
+  if (vany(part)) {
+    // continue from U = U_eff in the other regime
+    vd T2 = vsel(rising, vbc(VM_TU_FALL), vbc(VM_TU_RISE));
+    e = vsel(part, ud * T2 * (1.0 - vexp(-(dt - tc) / T2)), e);
+  }
+  return vsel(still, ueff, u0 + ud * dt - e);
+}
+
+// continuous_weights of vm_step_shared.h over lanes: U_eff W_i per lumped unit, one per group
+VL void vcontinuous_weights(const vm_model* m, const lane_block* b, vd ueff, vd* w) {
+  vd sum = vbc(0.0);
+  for (int k = 0; k < b->ngroup; k++) {
+    unit_slot us;
+    unit_slot_of(b, k, 0, &us);
+    vd over = ueff - ldu(m->unit_threshold, &us);
+    w[k] = vsel(over >= 0.0, over, vbc(0.0));
+    sum = vsel(us.has, sum + w[k], sum);
+  }
+  vd scale = vsel(sum > 0.0, ueff / sum, vbc(0.0));
+  for (int k = 0; k < b->ngroup; k++) w[k] *= scale;
+}
+
+// recruit_step of vm_step_shared.h for a block of continuous muscles driven by excitation
+static void recruit_block(const vm_model* m, vm_data* d, double h, const lane_block* b, double* w0) {
+  vd ueff = ld(d->u_eff, b);
+  const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
+  vd w[VM_MAX_GROUPS];
+  vcontinuous_weights(m, b, ueff, w);
+  for (int k = 0; k < b->ngroup; k++) {
+    unit_slot us;
+    unit_slot_of(b, k, 0, &us);
+    stu(w0, vsel(same, ldu(d->weight, &us), w[k]), &us);
+  }
+  ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
+  st(d->u_eff, ueff, b);
+  vcontinuous_weights(m, b, ueff, w);
+  for (int k = 0; k < b->ngroup; k++) {
+    unit_slot us;
+    unit_slot_of(b, k, 0, &us);
+    stu(d->weight, w[k], &us);
+  }
+  st(d->weight_ueff_, ueff, b);
+}
+
 static void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
   const vm_passive* p = &m->passive;
   const vd inv_l0 = b->inv_l0;
   b->L = ld(d->lce, b) * inv_l0;
   b->V = ld(d->vce, b) * inv_l0;
   vi clamped;
-  for (int l = 0; l < W; l++) clamped[l] = d->clamped[b->muscle[l]] ? -1 : 0;
+  b->plain_drive = 1;
+  for (int l = 0; l < W; l++) {
+    clamped[l] = d->clamped[b->muscle[l]] ? -1 : 0;
+    b->plain_drive &= d->drive[b->muscle[l]] == VM_DRIVE_EXCITATION;
+  }
   b->clamped = clamped;
+  b->x0 = ld(d->excitation, b);
+  b->xd = ld(d->excitation_rate, b);
   const vd L_mid = b->L + 0.5 * h * b->V;
   const vd V_mid = vsel(clamped, b->V, b->V + 0.5 * h * ld(d->ace, b) * inv_l0);
   b->L_mid = L_mid;
-  for (int l = 0; l < b->nreal; l++) recruit_step(m, d, b->muscle[l], h, w0);
+  if (b->continuous && b->plain_drive) {
+    recruit_block(m, d, h, b, w0);
+  } else {
+    for (int l = 0; l < b->nreal; l++) recruit_step(m, d, b->muscle[l], h, w0);
+  }
   const vd inv_L = 1.0 / L_mid;
   for (int k = 0; k < b->ngroup; k++) {
     lane_group* g = &b->g[k];
@@ -347,20 +468,25 @@ VL void vrise_fall(const lane_group* g, vi on, vd af, vd* fi, vd* fe, vd a, vd b
 static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, lane_block* b, int k, int j,
                         const double* w0) {
   lane_group* g = &b->g[k];
-  int u[W];
-  vd th, c0, c1, x0, xd;
-  for (int l = 0; l < W; l++) {
-    u[l] = j < g->unit_num[l] ? g->unit_adr[l] + j : -1;
-    int i = b->muscle[l];
-    rate_code rc = u[l] >= 0 ? unit_rate_code(m, d, i, u[l], g->t[l]) : (rate_code){INFINITY, 0.0, 0.0};
-    th[l] = rc.th;
-    c0[l] = rc.c0;
-    c1[l] = rc.c1;
-    x0[l] = d->excitation[i];
-    xd[l] = d->excitation_rate[i];
+  unit_slot us;
+  unit_slot_of(b, k, j, &us);
+  const unit_slot* u = &us;
+  const vi has = us.has;
+  const vd x0 = b->x0, xd = b->xd;
+  // VMref §2.1 rate coding, f_min + (f_max - f_min)(U - U_th)/(1 - U_th); other drives per lane
+  vd th = ldu(m->unit_threshold, u), c1 = ldu(m->unit_rate_slope, u);
+  vd c0 = VM_FMIN - c1 * th;
+  if (!b->plain_drive) {
+    for (int l = 0; l < W; l++) {
+      int i = b->muscle[l];
+      if (!has[l] || d->drive[i] == VM_DRIVE_EXCITATION) continue;
+      rate_code rc = unit_rate_code(m, d, i, u->u[l], g->t[l]);
+      th[l] = rc.th;
+      c0[l] = rc.c0;
+      c1[l] = rc.c1;
+    }
   }
-  vi has;
-  for (int l = 0; l < W; l++) has[l] = u[l] >= 0 ? -1 : 0;
+  th = vsel(has, th, vbc(INFINITY));  // a lane without a unit is never recruited
   // activate: falling T_f from Af at mid-step, extrapolated from the last step's rate
   const vd af0 = ldu(d->af, u);
   stu(d->af_start_, af0, u);
@@ -589,10 +715,10 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
       }
     }
     for (int k = 0; k < b->ngroup; k++) {
-      const lane_group* g = &b->g[k];
       for (int j = 0; j < b->unit_max[k]; j++) {
-        int u[W];
-        for (int l = 0; l < W; l++) u[l] = j < g->unit_num[l] ? g->unit_adr[l] + j : -1;
+        unit_slot us;
+        unit_slot_of(b, k, j, &us);
+        const unit_slot* u = &us;
         vd af = ldu(d->af, u) + ldu(d->af_slope_, u) * (L1 - b->L_mid);
         af = vclamp(af, vbc(0.0), vbc(1.0));
         stu(d->af_rate_, (af - ldu(d->af_start_, u)) * inv_h, u);
