@@ -16,6 +16,13 @@ struct sim {
   dWorldID world;
   dBodyID* body;                // ODE body per limb body; NULL for the fixed root   (nbody)
   dJointID* joint;              //                                                   (njoint)
+  // ODE's own state of each body, where ODE keeps it (fixed for the body's life; NULL for the
+  // root): orientation quaternion, rotation (3 x 4 rows), angular velocity, position  (nbody each)
+  const dReal **body_q, **body_R, **body_w, **body_x;
+  double* hinge;                // per hinge, copies of what ODE keeps in the joint: the axis in
+                                // body 1's frame, then the initial relative rotation  (njoint x 8)
+  int hinge_inline;             // 1: read_kin computes the hinge angles from hinge (the copies
+                                // checked against dJointGetHingeAngle at build); 0: asks ODE
   vm_data* vm;
   vm_afferents* aff;            // spindles, tendon organs, energetics
   limb_kin* kin;
@@ -133,6 +140,85 @@ static void place_bodies(sim* s, const limb_kin* k) {
   }
 }
 
+// The hinge angle and rate as dJointGetHingeAngle and dJointGetHingeAngleRate compute them
+// (ODE 0.16: getHingeAngle, getHingeAngleFromRelativeQuat, dQMultiply1/2/3), operation for
+// operation and so bit for bit, from the bodies' own state and the joint's copied axis and
+// initial rotation: the calls' type checks, asserts and nesting were ~300 instructions of an
+// arm step. Joint j joins body j + 1 (ODE's body 1) to its parent (body 2, or the world).
+static double hinge_angle(const sim* s, int j) {
+  const int b = j + 1, p = s->m->body_parent[b];
+  const double *a = &s->hinge[8 * j], *qi = a + 4, *q1 = s->body_q[b];
+  double r[4];
+  if (p > 0) {
+    const double* q2 = s->body_q[p];
+    double qq[4];
+    qq[0] = q1[0] * q2[0] + q1[1] * q2[1] + q1[2] * q2[2] + q1[3] * q2[3];
+    qq[1] = q1[0] * q2[1] - q1[1] * q2[0] - q1[2] * q2[3] + q1[3] * q2[2];
+    qq[2] = q1[0] * q2[2] - q1[2] * q2[0] - q1[3] * q2[1] + q1[1] * q2[3];
+    qq[3] = q1[0] * q2[3] - q1[3] * q2[0] - q1[1] * q2[2] + q1[2] * q2[1];
+    r[0] = qq[0] * qi[0] + qq[1] * qi[1] + qq[2] * qi[2] + qq[3] * qi[3];
+    r[1] = qq[1] * qi[0] - qq[0] * qi[1] - qq[2] * qi[3] + qq[3] * qi[2];
+    r[2] = qq[2] * qi[0] - qq[0] * qi[2] - qq[3] * qi[1] + qq[1] * qi[3];
+    r[3] = qq[3] * qi[0] - qq[0] * qi[3] - qq[1] * qi[2] + qq[2] * qi[1];
+  } else {
+    r[0] = q1[0] * qi[0] - q1[1] * qi[1] - q1[2] * qi[2] - q1[3] * qi[3];
+    r[1] = -q1[0] * qi[1] - q1[1] * qi[0] + q1[2] * qi[3] - q1[3] * qi[2];
+    r[2] = -q1[0] * qi[2] - q1[2] * qi[0] + q1[3] * qi[1] - q1[1] * qi[3];
+    r[3] = -q1[0] * qi[3] - q1[3] * qi[0] + q1[1] * qi[2] - q1[2] * qi[1];
+  }
+  double sint2 = sqrt(r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+  double theta = r[1] * a[0] + r[2] * a[1] + r[3] * a[2] >= 0 ? 2 * atan2(sint2, r[0]) : 2 * atan2(sint2, -r[0]);
+  const double pi = 3.14159265358979323846;  // ODE's M_PI
+  if (theta > pi) theta -= 2 * pi;
+  return -theta;
+}
+
+static double hinge_rate(const sim* s, int j) {
+  const int b = j + 1, p = s->m->body_parent[b];
+  const double *a = &s->hinge[8 * j], *R = s->body_R[b], *w = s->body_w[b];
+  double ax0 = R[0] * a[0] + R[1] * a[1] + R[2] * a[2];
+  double ax1 = R[4] * a[0] + R[5] * a[1] + R[6] * a[2];
+  double ax2 = R[8] * a[0] + R[9] * a[1] + R[10] * a[2];
+  double rate = ax0 * w[0] + ax1 * w[1] + ax2 * w[2];
+  if (p > 0) {
+    const double* w2 = s->body_w[p];
+    rate -= ax0 * w2[0] + ax1 * w2[1] + ax2 * w2[2];
+  }
+  return rate;
+}
+
+// What dJointSetHingeAxis(joint j, axis) keeps (ODE 0.16 setAxes and
+// dxJointHinge::computeInitialRelativeRotation), computed the same way from the same bodies:
+// call right after it, before the bodies move.
+static void hinge_copy(sim* s, int j, const double* axis) {
+  const int b = j + 1, p = s->m->body_parent[b];
+  double* h = &s->hinge[8 * j];
+  dVector3 n = {axis[0], axis[1], axis[2], 0};
+  dNormalize3(n);
+  dMultiply1_331(h, dBodyGetRotation(s->body[b]), n);
+  const dReal* q1 = dBodyGetQuaternion(s->body[b]);
+  if (p > 0) {
+    dQMultiply1(h + 4, q1, dBodyGetQuaternion(s->body[p]));
+  } else {
+    h[4] = q1[0];
+    h[5] = -q1[1];
+    h[6] = -q1[2];
+    h[7] = -q1[3];
+  }
+}
+
+// Use the copies only if they give ODE's own angles and rates, bit for bit, at this instant
+// (ODE flags a joint attached to the world first as reversed; sim_build never does that).
+static void hinge_check(sim* s) {
+  s->hinge_inline = 0;
+  for (int j = 0; j < s->m->njoint; j++) {
+    double mine[2] = {hinge_angle(s, j), hinge_rate(s, j)};
+    double ode[2] = {dJointGetHingeAngle(s->joint[j]), dJointGetHingeAngleRate(s->joint[j])};
+    if (memcmp(mine, ode, sizeof mine)) return;
+  }
+  s->hinge_inline = 1;
+}
+
 // The instant's kinematics. The joint coordinates are read from ODE's hinges, and the bodies
 // placed from them by the limb's own forward kinematics: the paths (and so lmt, vmt and the
 // muscles' input) are then exactly those of q and qd, as sinew moment-arms computes them.
@@ -141,13 +227,20 @@ static void place_bodies(sim* s, const limb_kin* k) {
 // vmt. The COMs, about which the loads act, stay ODE's own.
 static void read_kin(sim* s) {
   const limb_model* m = s->m;
-  for (int j = 0; j < m->njoint; j++) {
-    s->q[j] = (dJointGetHingeAngle(s->joint[j]) - m->joint_offset[j]) / m->joint_sign[j];
-    s->qd[j] = dJointGetHingeAngleRate(s->joint[j]) / m->joint_sign[j];
+  if (s->hinge_inline) {
+    for (int j = 0; j < m->njoint; j++) {
+      s->q[j] = (hinge_angle(s, j) - m->joint_offset[j]) / m->joint_sign[j];
+      s->qd[j] = hinge_rate(s, j) / m->joint_sign[j];
+    }
+  } else {
+    for (int j = 0; j < m->njoint; j++) {
+      s->q[j] = (dJointGetHingeAngle(s->joint[j]) - m->joint_offset[j]) / m->joint_sign[j];
+      s->qd[j] = dJointGetHingeAngleRate(s->joint[j]) / m->joint_sign[j];
+    }
   }
   limb_forward(m, s->q, s->qd, s->kin);
   for (int b = 1; b < m->nbody; b++) {
-    const dReal* p = dBodyGetPosition(s->body[b]);
+    const dReal* p = s->body_x[b];
     for (int i = 0; i < 3; i++) s->com[3 * b + i] = p[i];
   }
 }
@@ -222,12 +315,17 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   s->load = s->com ? s->com + 3 * m->nbody : NULL;
   s->stop = calloc((size_t)(m->njoint > 0 ? m->njoint : 1) * 6, sizeof(double));
   s->stop_armed = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof(int));
+  s->body_q = calloc((size_t)m->nbody * 4, sizeof *s->body_q);
+  s->body_R = s->body_q ? s->body_q + m->nbody : NULL;
+  s->body_w = s->body_q ? s->body_R + m->nbody : NULL;
+  s->body_x = s->body_q ? s->body_w + m->nbody : NULL;
+  s->hinge = calloc((size_t)(m->njoint > 0 ? m->njoint : 1) * 8, sizeof(double));
   s->q = calloc((size_t)(3 * m->njoint + 3), sizeof(double));
   s->qd = s->q ? s->q + m->njoint + 1 : NULL;
   s->torque = s->q ? s->qd + m->njoint + 1 : NULL;
   double* q = s->q;  // scratch until read_kin fills it (no local allocation: an ODE error jumps out)
   if (!s->body || !s->joint || !s->kin || !s->path || (m->nmuscle > 0 && (!s->vm || !s->aff)) || !s->com || !s->stop ||
-      !s->stop_armed || !s->q) {
+      !s->stop_armed || !s->q || !s->body_q || !s->hinge) {
     return diag_set(err, m->file, 0, "out of memory");
   }
   // build at hinge angle 0 everywhere, so that ODE's hinge angles are the model's phi
@@ -243,6 +341,10 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     // component in the plane (it is zero for a principal z): the hinges carry all of it,
     // and ODE's implicit gyroscopic term is a cost with no effect on the motion
     if (m->planar) dBodySetGyroscopicMode(s->body[b], 0);
+    s->body_q[b] = dBodyGetQuaternion(s->body[b]);
+    s->body_R[b] = dBodyGetRotation(s->body[b]);
+    s->body_w[b] = dBodyGetAngularVel(s->body[b]);
+    s->body_x[b] = dBodyGetPosition(s->body[b]);
   }
   place_bodies(s, s->kin);
   for (int j = 0; j < m->njoint; j++) {
@@ -257,6 +359,7 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     for (int i = 0; i < 3; i++) a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
     dJointSetHingeAnchor(s->joint[j], x[0], x[1], x[2]);
     dJointSetHingeAxis(s->joint[j], a[0], a[1], a[2]);
+    hinge_copy(s, j, a);
     // limits on phi = sign q + offset
     double lo = m->joint_sign[j] > 0 ? m->joint_lo[j] : -m->joint_hi[j];
     double hi = m->joint_sign[j] > 0 ? m->joint_hi[j] : -m->joint_lo[j];
@@ -269,7 +372,9 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     dJointSetHingeParam(s->joint[j], dParamBounce, 0.0);
     s->stop_armed[j] = 1;
   }
-  return sim_posture(s, q0, err);
+  if (sim_posture(s, q0, err)) return -1;
+  hinge_check(s);
+  return 0;
 }
 
 // sim_build with ODE's errors coming back as -1
@@ -335,6 +440,8 @@ void sim_free(sim* s) {
   free(s->com);
   free(s->stop);
   free(s->stop_armed);
+  free(s->body_q);
+  free(s->hinge);
   free(s->q);
   free(s->aff_some);
   vm_data_free(s->vm);
@@ -490,8 +597,7 @@ int sim_step(sim* s, diag* err) {
   }
   s->t = (double)(++s->steps) * s->dt;
   for (int b = 1; b < m->nbody; b++) {
-    const dReal* p = dBodyGetPosition(s->body[b]);
-    const dReal* w = dBodyGetAngularVel(s->body[b]);
+    const dReal *p = s->body_x[b], *w = s->body_w[b];
     double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
     if (!isfinite(p[0] + p[1] + p[2]) || !(wn < 1e4)) {
       s->failed = 1;
