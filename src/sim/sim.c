@@ -20,7 +20,8 @@ struct sim {
   // root): orientation quaternion, rotation (3 x 4 rows), angular velocity, position  (nbody each)
   const dReal **body_q, **body_R, **body_w, **body_x;
   double* hinge;                // per hinge, copies of what ODE keeps in the joint: the axis in
-                                // body 1's frame, then the initial relative rotation  (njoint x 8)
+                                // body 1's frame, 1 if the next is the identity (else 0), the
+                                // initial relative rotation                        (njoint x 8)
   int hinge_inline;             // 1: read_kin computes the hinge angles from hinge (the copies
                                 // checked against dJointGetHingeAngle at build); 0: asks ODE
   vm_data* vm;
@@ -149,7 +150,24 @@ static double hinge_angle(const sim* s, int j) {
   const int b = j + 1, p = s->m->body_parent[b];
   const double *a = &s->hinge[8 * j], *qi = a + 4, *q1 = s->body_q[b];
   double r[4];
-  if (p > 0) {
+  if (a[3] != 0.0) {
+    // qi is (1, +-0, +-0, +-0) (sim_build sets every axis at hinge angle 0, all bodies
+    // unturned): its product is the identity but for the signs of zero components, which
+    // reach theta through nothing but squares, a test >= 0 and atan2(|v|, +-w) with |v| > 0
+    // when w is 0 (a unit quaternion), so the same theta with one product fewer
+    if (p > 0) {
+      const double* q2 = s->body_q[p];
+      r[0] = q1[0] * q2[0] + q1[1] * q2[1] + q1[2] * q2[2] + q1[3] * q2[3];
+      r[1] = q1[0] * q2[1] - q1[1] * q2[0] - q1[2] * q2[3] + q1[3] * q2[2];
+      r[2] = q1[0] * q2[2] - q1[2] * q2[0] - q1[3] * q2[1] + q1[1] * q2[3];
+      r[3] = q1[0] * q2[3] - q1[3] * q2[0] - q1[1] * q2[2] + q1[2] * q2[1];
+    } else {
+      r[0] = q1[0];
+      r[1] = -q1[1];
+      r[2] = -q1[2];
+      r[3] = -q1[3];
+    }
+  } else if (p > 0) {
     const double* q2 = s->body_q[p];
     double qq[4];
     qq[0] = q1[0] * q2[0] + q1[1] * q2[1] + q1[2] * q2[2] + q1[3] * q2[3];
@@ -205,6 +223,7 @@ static void hinge_copy(sim* s, int j, const double* axis) {
     h[6] = -q1[2];
     h[7] = -q1[3];
   }
+  h[3] = h[4] == 1.0 && h[5] == 0.0 && h[6] == 0.0 && h[7] == 0.0;  // hinge_angle's shortcut
 }
 
 // Use the copies only if they give ODE's own angles and rates, bit for bit, at this instant
