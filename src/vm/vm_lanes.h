@@ -32,14 +32,20 @@
 typedef double vd __attribute__((vector_size(8 * W)));
 typedef int64_t vi __attribute__((vector_size(8 * W)));
 typedef uint64_t vu __attribute__((vector_size(8 * W)));
+#ifdef VL_PROFILE
+#define VL static __attribute__((noinline))
+#else
 #define VL static inline __attribute__((always_inline))
+#endif
 
-#if defined(__AVX__) && VL_W == 4
+#if defined(__AVX2__) && VL_W == 4
+#define VL_AVX4 1
 #include <immintrin.h>
 // one blend instruction instead of and/andnot/or (the mask's sign bits decide)
 VL vd vsel(vi mask, vd a, vd b) { return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)mask); }
 VL int vany(vi m) { return _mm256_movemask_pd((__m256d)m) != 0; }
 #else
+#define VL_AVX4 0
 VL vd vsel(vi mask, vd a, vd b) { return (vd)(((vi)a & mask) | ((vi)b & ~mask)); }
 VL int vany(vi m) {
   int64_t r = 0;
@@ -119,6 +125,14 @@ typedef struct {
 
 #define VL_SLOTS 12  // unit slots per group whose lane indices a block keeps
 
+// What a block keeps per unit slot (j < VL_SLOTS) so that a step loads and stores each unit's
+// values once: the rate-coding constants, and within a step the force weights and Af.
+typedef struct {
+  vd th, rate_slope;           // U_th and (f_max - f_min) / (1 - U_th), VMref §2.1
+  vd w_start, w_end;           // force weights at the step's ends (continuous blocks)
+  vd af_start, af_end, af_L;   // Af at the step's start and end, and dAf/dL
+} slot_cache;
+
 typedef struct {
   double h_const;              // the step size the constants are for (0: none yet)
   int nreal;                   // lanes holding a muscle of their own
@@ -130,6 +144,8 @@ typedef struct {
   vd l0, l0t, cosa, inv_l0, inv_lmax, K, se_scale, se_slope, f0;
   lane_group g[VM_MAX_GROUPS];
   unit_slot slot[VM_MAX_GROUPS][VL_SLOTS];
+  slot_cache sc[VM_MAX_GROUPS][VL_SLOTS];
+  int weights_cached;          // this step's continuous weights are in sc[k][0]
   // per step
   vi clamped, solved;
   int plain_drive;             // every lane's drive is VM_DRIVE_EXCITATION
@@ -185,7 +201,7 @@ VL void st(double* a, vd v, const lane_block* b) {
 
 VL vd ldu(const double* a, const unit_slot* s) {
   vd r;
-  for (int l = 0; l < W; l++) r[l] = a[s->u[l]];
+  for (int l = 0; l < W; l++) r[l] = a[s->u[l]];  // (AVX2's gather is slower here: Zen 3, measured)
   return r;
 }
 VL void stu(double* a, vd v, const unit_slot* s) {
@@ -263,7 +279,11 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
     }
   }
   for (int k = 0; k < VM_MAX_GROUPS; k++)
-    for (int j = 0; j < VL_SLOTS; j++) unit_slot_fill(b, k, j, &b->slot[k][j]);
+    for (int j = 0; j < VL_SLOTS; j++) {
+      unit_slot_fill(b, k, j, &b->slot[k][j]);
+      b->sc[k][j].th = ldu(m->unit_threshold, &b->slot[k][j]);
+      b->sc[k][j].rate_slope = ldu(m->unit_rate_slope, &b->slot[k][j]);
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -275,6 +295,24 @@ VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x,
   vd u = (x - x0) * n;
   vi ok = (u >= 0.0) & (u < (double)(nodes - 1));
   vd c0, c1, c2, c3, t;
+#if VL_AVX4
+  // each lane's interval is 4 adjacent doubles: one load per lane and a 4 x 4 transpose,
+  // where lane-by-lane loads would take 16 loads and as many inserts
+  u = vsel(ok, u, vbc(0.0));
+  const vd kd = (vd)_mm256_round_pd((__m256d)u, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);  // (int)u, for u >= 0
+  t = u - kd;
+  const __m128i k = _mm256_cvttpd_epi32((__m256d)kd);
+  const __m256d r0 = _mm256_loadu_pd(tab[0] + 4 * _mm_extract_epi32(k, 0));
+  const __m256d r1 = _mm256_loadu_pd(tab[1] + 4 * _mm_extract_epi32(k, 1));
+  const __m256d r2 = _mm256_loadu_pd(tab[2] + 4 * _mm_extract_epi32(k, 2));
+  const __m256d r3 = _mm256_loadu_pd(tab[3] + 4 * _mm_extract_epi32(k, 3));
+  const __m256d lo01 = _mm256_unpacklo_pd(r0, r1), hi01 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d lo23 = _mm256_unpacklo_pd(r2, r3), hi23 = _mm256_unpackhi_pd(r2, r3);
+  c0 = (vd)_mm256_permute2f128_pd(lo01, lo23, 0x20);
+  c1 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x20);
+  c2 = (vd)_mm256_permute2f128_pd(lo01, lo23, 0x31);
+  c3 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x31);
+#else
   for (int l = 0; l < W; l++) {
     int k = ok[l] ? (int)u[l] : 0;
     t[l] = u[l] - k;
@@ -284,6 +322,7 @@ VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x,
     c2[l] = c[2];
     c3[l] = c[3];
   }
+#endif
   *f = c0 + t * (c1 + t * (c2 + t * c3));
   *f_x = (c1 + t * (2.0 * c2 + 3.0 * t * c3)) * n;
   return ok;
@@ -318,20 +357,19 @@ VL vd vueff_advance(vd ueff, vd u0, vd ud, double dt, const double* decay_u) {
 
 // continuous_weights of vm_step_shared.h over lanes: U_eff W_i per lumped unit, one per group
 VL void vcontinuous_weights(const vm_model* m, const lane_block* b, vd ueff, vd* w) {
+  (void)m;
   vd sum = vbc(0.0);
   for (int k = 0; k < b->ngroup; k++) {
-    unit_slot us;
-    unit_slot_of(b, k, 0, &us);
-    vd over = ueff - ldu(m->unit_threshold, &us);
+    vd over = ueff - b->sc[k][0].th;
     w[k] = vsel(over >= 0.0, over, vbc(0.0));
-    sum = vsel(us.has, sum + w[k], sum);
+    sum = vsel(b->slot[k][0].has, sum + w[k], sum);
   }
   vd scale = vsel(sum > 0.0, ueff / sum, vbc(0.0));
   for (int k = 0; k < b->ngroup; k++) w[k] *= scale;
 }
 
 // recruit_step of vm_step_shared.h for a block of continuous muscles driven by excitation
-static void recruit_block(const vm_model* m, vm_data* d, double h, const lane_block* b, double* w0) {
+static void recruit_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
   vd ueff = ld(d->u_eff, b);
   const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
   vd w[VM_MAX_GROUPS];
@@ -339,7 +377,8 @@ static void recruit_block(const vm_model* m, vm_data* d, double h, const lane_bl
   for (int k = 0; k < b->ngroup; k++) {
     unit_slot us;
     unit_slot_of(b, k, 0, &us);
-    stu(w0, vsel(same, ldu(d->weight, &us), w[k]), &us);
+    b->sc[k][0].w_start = vsel(same, ldu(d->weight, &us), w[k]);
+    stu(w0, b->sc[k][0].w_start, &us);
   }
   ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
   st(d->u_eff, ueff, b);
@@ -347,6 +386,7 @@ static void recruit_block(const vm_model* m, vm_data* d, double h, const lane_bl
   for (int k = 0; k < b->ngroup; k++) {
     unit_slot us;
     unit_slot_of(b, k, 0, &us);
+    b->sc[k][0].w_end = w[k];
     stu(d->weight, w[k], &us);
   }
   st(d->weight_ueff_, ueff, b);
@@ -369,7 +409,8 @@ static void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b
   const vd L_mid = b->L + 0.5 * h * b->V;
   const vd V_mid = vsel(clamped, b->V, b->V + 0.5 * h * ld(d->ace, b) * inv_l0);
   b->L_mid = L_mid;
-  if (b->continuous && b->plain_drive) {
+  b->weights_cached = b->continuous && b->plain_drive;
+  if (b->weights_cached) {
     recruit_block(m, d, h, b, w0);
   } else {
     for (int l = 0; l < b->nreal; l++) recruit_step(m, d, b->muscle[l], h, w0);
@@ -474,7 +515,8 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
   const vi has = us.has;
   const vd x0 = b->x0, xd = b->xd;
   // VMref §2.1 rate coding, f_min + (f_max - f_min)(U - U_th)/(1 - U_th); other drives per lane
-  vd th = ldu(m->unit_threshold, u), c1 = ldu(m->unit_rate_slope, u);
+  slot_cache* sc = j < VL_SLOTS ? &b->sc[k][j] : NULL;
+  vd th = sc ? sc->th : ldu(m->unit_threshold, u), c1 = sc ? sc->rate_slope : ldu(m->unit_rate_slope, u);
   vd c0 = VM_FMIN - c1 * th;
   if (!b->plain_drive) {
     for (int l = 0; l < W; l++) {
@@ -547,13 +589,20 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
   const vd ez = vexp(-z);
   const vd af_L = vsel(firing, ez * z * (lx - 1.0) * g->nf_L, vbc(0.0));
   const vd af1 = vsel(firing, 1.0 - ez, vbc(0.0));
-  stu(d->af, af1, u);
+  if (sc) {  // the step's end writes d->af
+    sc->af_start = af0;
+    sc->af_end = af1;
+    sc->af_L = af_L;
+  } else {
+    stu(d->af, af1, u);
+  }
   stu(d->af_slope_, af_L, u);
 
   // across the step Af is interpolated between its start and end values, and w(t) Af(t)
   // expanded about mid-step (vm_step.c: accumulate_af)
   const vd af_s = af0 + af_L * (b->L_mid - b->L);
-  const vd wa = ldu(w0, u), wb = ldu(d->weight, u);
+  const int cached = b->weights_cached && j == 0;
+  const vd wa = cached ? sc->w_start : ldu(w0, u), wb = cached ? sc->w_end : ldu(d->weight, u);
   const vd wm = 0.5 * (wa + wb), w_t = (wb - wa) * inv_h;
   const vd am = 0.5 * (af_s + af1), a_t = (af1 - af_s) * inv_h;
   g->A = vsel(has, g->A + wm * am, g->A);
@@ -614,34 +663,44 @@ VL vd vsoftplus(const vm_model* m, vd x, vd* slope) {
   return f;
 }
 
-static void solve_block(const vm_model* m, lane_block* b, double gh, double tt, double t_mid, int* iters) {
+// One Newton update of the block's stage on its open lanes; 0 if none was open. vm_step
+// sweeps the blocks in turn, as the scalar step sweeps muscles, so that independent
+// blocks' chains of iterations overlap in the CPU.
+static int newton_update(const vm_model* m, lane_block* b, double gh, double tt, double t_mid, int* iters) {
   const vm_passive* p = &m->passive;
   const double se_shift = p->lrt / p->kt, ctkt = p->ct * p->kt;
+  const vi open = ~b->solved;
+  int nopen = 0;
+  for (int l = 0; l < W; l++) nopen += open[l] != 0;
+  if (!nopen) return 0;
+  *iters += nopen;
+  const vd V = b->Vs, L = b->Lhat + gh * V;
+  // accel of vm_step.c: m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6)
+  vd x = (b->lmt0 + b->vmt * tt - L * b->l0 * b->cosa) * b->se_scale - se_shift;
+  vd sig;
+  vd fse = ctkt * vsoftplus(m, x, &sig);
+  vd fse_L = -sig * b->se_slope;
+  vd F_V, F_L;
+  vd fce = vfce(b, L, V, tt, &F_V, &F_L, p->eta, t_mid);
+  vd a_L = b->K * (fse_L - b->cosa * F_L);
+  vd a_V = -b->K * b->cosa * F_V;
+  vd a = b->K * (fse - b->cosa * fce);
+  b->fse = vsel(open, fse, b->fse);
+  b->fse_L = vsel(open, fse_L, b->fse_L);
+  b->L_eval = vsel(open, L, b->L_eval);
+  vd r = V - b->Vhat - gh * a;
+  vd J = 1.0 - gh * (gh * a_L + a_V);
+  vd step = r / J;
+  b->Vs = vsel(open, V - step, V);
+  b->solved |= open & (vabs(step) < NEWTON_TOL * (1.0 + vabs(V)));
+  return 1;
+}
+
+static void solve_blocks(const vm_model* m, lane_block* B, int nb, double gh, double tt, double t_mid, int* iters) {
   for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
-    const vi open = ~b->solved;
-    int nopen = 0;
-    for (int l = 0; l < W; l++) nopen += open[l] != 0;
-    if (!nopen) return;
-    *iters += nopen;
-    const vd V = b->Vs, L = b->Lhat + gh * V;
-    // accel of vm_step.c: m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6)
-    vd x = (b->lmt0 + b->vmt * tt - L * b->l0 * b->cosa) * b->se_scale - se_shift;
-    vd sig;
-    vd fse = ctkt * vsoftplus(m, x, &sig);
-    vd fse_L = -sig * b->se_slope;
-    vd F_V, F_L;
-    vd fce = vfce(b, L, V, tt, &F_V, &F_L, p->eta, t_mid);
-    vd a_L = b->K * (fse_L - b->cosa * F_L);
-    vd a_V = -b->K * b->cosa * F_V;
-    vd a = b->K * (fse - b->cosa * fce);
-    b->fse = vsel(open, fse, b->fse);
-    b->fse_L = vsel(open, fse_L, b->fse_L);
-    b->L_eval = vsel(open, L, b->L_eval);
-    vd r = V - b->Vhat - gh * a;
-    vd J = 1.0 - gh * (gh * a_L + a_V);
-    vd step = r / J;
-    b->Vs = vsel(open, V - step, V);
-    b->solved |= open & (vabs(step) < NEWTON_TOL * (1.0 + vabs(V)));
+    int open = 0;
+    for (int bi = 0; bi < nb; bi++) open |= newton_update(m, &B[bi], gh, tt, t_mid, iters);
+    if (!open) return;
   }
 }
 
@@ -661,30 +720,33 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
     d->decay_u_[2] = vm_exp(-h * (1.0 / VM_TU_FALL));
   }
   const double gh = SDIRK_GAMMA * h, inv_gh = 1.0 / gh;
-  int failed = 0;
   for (int bi = 0; bi < nb; bi++) {
     lane_block* b = &B[bi];
     if (b->h_const != h) block_constants(m, bi, h, b);
     prepare_block(m, d, h, b, w0);
     for (int k = 0; k < b->ngroup; k++)
       for (int j = 0; j < b->unit_max[k]; j++) units_block(m, d, h, inv_h, b, k, j, w0);
-
     // mechanics: stage 1 at t + gamma h, from the guess V + gamma h a_n
     b->Lhat = b->L;
     b->Vhat = b->V;
     b->Vs = b->V + gh * ld(d->ace, b) / b->l0;
-    solve_block(m, b, gh, gh, t_mid, &d->newton_iters);
-    // stage 2 at t + h (stiffly accurate: it is the step's result)
-    {
-      const vi moving = ~b->clamped;
-      vd V1 = b->Vs, acc1 = (V1 - b->V) * inv_gh;
-      b->Lhat = vsel(moving, b->L + (h - gh) * V1, b->Lhat);
-      b->Vhat = vsel(moving, b->V + (h - gh) * acc1, b->Vhat);
-      b->Vs = vsel(moving, V1 + (h - gh) * acc1, b->Vs);
-      b->solved = b->clamped | ~b->real;
-    }
-    solve_block(m, b, gh, h, t_mid, &d->newton_iters);
+  }
+  solve_blocks(m, B, nb, gh, gh, t_mid, &d->newton_iters);
+  // stage 2 at t + h (stiffly accurate: it is the step's result)
+  for (int bi = 0; bi < nb; bi++) {
+    lane_block* b = &B[bi];
+    const vi moving = ~b->clamped;
+    vd V1 = b->Vs, acc1 = (V1 - b->V) * inv_gh;
+    b->Lhat = vsel(moving, b->L + (h - gh) * V1, b->Lhat);
+    b->Vhat = vsel(moving, b->V + (h - gh) * acc1, b->Vhat);
+    b->Vs = vsel(moving, V1 + (h - gh) * acc1, b->Vs);
+    b->solved = b->clamped | ~b->real;
+  }
+  solve_blocks(m, B, nb, gh, h, t_mid, &d->newton_iters);
 
+  int failed = 0;
+  for (int bi = 0; bi < nb; bi++) {
+    lane_block* b = &B[bi];
     // the step's end
     vd V1 = b->Vs, L1 = b->Lhat + gh * V1;
     vd force = b->f0 * (b->fse + b->fse_L * (L1 - b->L_eval));
@@ -719,9 +781,10 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
         unit_slot us;
         unit_slot_of(b, k, j, &us);
         const unit_slot* u = &us;
-        vd af = ldu(d->af, u) + ldu(d->af_slope_, u) * (L1 - b->L_mid);
+        const slot_cache* sc = j < VL_SLOTS ? &b->sc[k][j] : NULL;
+        vd af = (sc ? sc->af_end : ldu(d->af, u)) + (sc ? sc->af_L : ldu(d->af_slope_, u)) * (L1 - b->L_mid);
         af = vclamp(af, vbc(0.0), vbc(1.0));
-        stu(d->af_rate_, (af - ldu(d->af_start_, u)) * inv_h, u);
+        stu(d->af_rate_, (af - (sc ? sc->af_start : ldu(d->af_start_, u))) * inv_h, u);
         stu(d->af, af, u);
       }
     }
