@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "vm.h"
 #include "steps.h"
 
 static const char usage[] =
@@ -33,6 +34,9 @@ static const char usage[] =
     "        render one pose off-screen to PNG\n"
     "  bench [muscle|arm|cat|render|spindle]\n"
     "        measure throughput; prints lines 'name value unit'\n"
+    "  paths\n"
+    "        the muscle core's implementations (scalar, SIMD lanes) and which this CPU runs;\n"
+    "        SINEW_VM_PATH=NAME forces one (every path gives the same bits)\n"
     "\n"
     "Run 'sinew <command> --help' for a command's options. Exit status: 0 ok, 1 the run\n"
     "failed (numerical blow-up, write error), 2 bad input or usage, 130/143 stopped by\n"
@@ -107,6 +111,33 @@ int cli_find_data(const char* rel, char* out, int size) {
   return -1;
 }
 
+// SINEW_VM_PATH, which the muscle core reads for every data, checked once for the user
+static int check_vm_path(void) {
+  const char* name = getenv("SINEW_VM_PATH");
+  if (!name || !*name) return 0;
+  int k = vm_path_find(name);
+  if (k < 0) {
+    fprintf(stderr, "sinew: SINEW_VM_PATH: unknown path '%s' (known:", name);
+    for (int j = 0; j < vm_path_count(); j++) fprintf(stderr, " %s", vm_path_name(j));
+    fprintf(stderr, ")\n");
+    return -1;
+  }
+  if (!vm_path_available(k)) {
+    fprintf(stderr, "sinew: SINEW_VM_PATH: path '%s' is not available on this CPU (see 'sinew paths')\n", name);
+    return -1;
+  }
+  return 0;
+}
+
+static int cmd_paths(void) {
+  for (int k = 0; k < vm_path_count(); k++)
+    printf("%s %d %s\n", vm_path_name(k), vm_path_lanes(k), vm_path_available(k) ? "available" : "unavailable");
+  // what vm_data_new picks without SINEW_VM_PATH, for one muscle and for more
+  printf("default_one_muscle %s\n", vm_path_name(vm_path_default(1)));
+  printf("default %s\n", vm_path_name(vm_path_default(2)));
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc < 2) {
     fputs(usage, stderr);
@@ -122,6 +153,8 @@ int main(int argc, char** argv) {
     printf("sinew %s\n", SINEW_VERSION);
     return 0;
   }
+  if (!strcmp(cmd, "paths")) return cmd_paths();
+  if (check_vm_path()) return EXIT_BAD_INPUT;
   if (!strcmp(cmd, "muscle")) return cmd_muscle(argc - 1, argv + 1);
   if (!strcmp(cmd, "bench")) return cmd_bench(argc - 1, argv + 1);
   if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);

@@ -30,7 +30,7 @@ vm_data* vm_data_new(const vm_model* m) {
   if (lanes) memset(lanes, 0, lane_bytes);
   d->scratch_ = scratch;
   d->lane_scratch_ = lanes;
-  d->path = vm_path_default(m);
+  d->path = vm_path_default(m->nmuscle);
   const char* forced = getenv("SINEW_VM_PATH");  // for checking a path by hand; unknown: ignored
   if (forced && *forced) {
     int k = vm_path_find(forced);

@@ -528,10 +528,12 @@ int vm_path_find(const char* name) {
   return -1;
 }
 
-int vm_path_default(const vm_model* m) {
+int vm_path_lanes(int k) { return k >= 0 && k < NPATH ? paths[k].lanes : 0; }
+
+int vm_path_default(int nmuscle) {
   // measured (sinew bench): one lane per muscle pays once a block holds two muscles; AVX2's
   // four lanes beat eight-as-two-vectors and SSE2 on the arm (6 muscles) and the cat (31)
-  if (m->nmuscle < 2) return 0;
+  if (nmuscle < 2) return 0;
   static const char* const order[] = {"avx512", "avx2", "sse2", "vec2"};
   for (size_t j = 0; j < sizeof order / sizeof order[0]; j++) {
     int k = vm_path_find(order[j]);

@@ -238,7 +238,8 @@ int vm_path_count(void);
 const char* vm_path_name(int k);        // NULL outside [0, vm_path_count())
 int vm_path_available(int k);           // 1 if this build and this CPU can run path k
 int vm_path_find(const char* name);     // its index, or -1
-int vm_path_default(const vm_model* m); // the path vm_data_new picks without SINEW_VM_PATH
+int vm_path_lanes(int k);               // muscles it steps at once (1: scalar), 0 outside the range
+int vm_path_default(int nmuscle);       // the path vm_data_new picks without SINEW_VM_PATH
 // Use path k from the next step on. Return 0, or -1 (nothing changed) if k is not available.
 int vm_data_set_path(const vm_model* m, vm_data* d, int k);
 

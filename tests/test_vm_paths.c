@@ -1,0 +1,271 @@
+// test_vm_paths.c - every available implementation of vm_step (the scalar step and the lane
+// steps per instruction set, src/vm/vm_lanes.h) gives the same bits: each is forced on the
+// same runs and compared byte for byte with the scalar step, in the muscle core and through
+// the command (SINEW_VM_PATH).
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_support.h"
+#include "vm.h"
+
+// A model that puts every branch of the lane steps in one block next to another: continuous,
+// discrete and FES muscles, one to three fibre groups, units past the blocks' cached slots,
+// and a count of muscles that leaves padding lanes for every width.
+enum { NMUSCLE = 13 };
+
+static vm_model* mixed_model(void) {
+  vm_fibre_type types[3] = {vm_fibre_type_set_a(0), vm_fibre_type_set_a(1), vm_fibre_type_set_a(1)};
+  // a third type: a faster, sagging one with yield, so that three groups differ
+  snprintf(types[2].name, sizeof types[2].name, "%s", "fast2");
+  types[2].vmax *= 1.2;
+  types[2].cy = 0.2;
+  types[2].vy = 0.1;
+  types[2].ty = 0.2;
+  vm_passive p = vm_passive_default();
+  vm_muscle_spec specs[NMUSCLE];
+  for (int i = 0; i < NMUSCLE; i++) {
+    vm_muscle_spec s = {0};
+    s.mass = 0.05 + 0.01 * i;
+    s.l0 = 0.08 + 0.005 * (i % 4);
+    s.l0t = 0.12 + 0.01 * (i % 3);
+    s.lmt_max = 0.26 + 0.01 * (i % 2);
+    s.pennation = 0.05 * (i % 3);
+    s.ur = 0.6 + 0.05 * (i % 5);
+    s.recruitment = i % 3 == 1 ? VM_RECRUIT_DISCRETE : i % 5 == 4 ? VM_RECRUIT_FES : VM_RECRUIT_CONTINUOUS;
+    int units = s.recruitment == VM_RECRUIT_CONTINUOUS ? 0 : (i == 4 ? 17 : 3 + i % 5);  // 17 > the cached slots
+    s.ngroup = 1 + i % 3;
+    for (int g = 0; g < s.ngroup; g++)
+      s.group[g] = (vm_group_spec){(g + i) % 3, 1.0 / s.ngroup, units, -1};
+    specs[i] = s;
+  }
+  vm_error err;
+  vm_model* m = vm_model_new(types, 3, &p, specs, NMUSCLE, &err);
+  if (!m) fail_msg("model: %s", err.msg);
+  return m;
+}
+
+// every output and state array of d, with the step's status, appended to out
+static size_t state_bytes(const vm_model* m, const vm_data* d, int status, unsigned char* out) {
+  size_t n = 0;
+#define PUT(ptr, bytes) (memcpy(out + n, (ptr), (bytes)), n += (bytes))
+  const size_t nm = (size_t)m->nmuscle * sizeof(double), nu = (size_t)m->nunit * sizeof(double);
+  PUT(&status, sizeof status);
+  PUT(&d->newton_iters, sizeof d->newton_iters);
+  PUT(&d->floor_hits, sizeof d->floor_hits);
+  const double* per_muscle[] = {d->excitation, d->lmt, d->lce, d->vce, d->ace, d->force, d->u_eff};
+  for (size_t k = 0; k < sizeof per_muscle / sizeof per_muscle[0]; k++) PUT(per_muscle[k], nm);
+  const double* per_unit[] = {d->f_env, d->f_int, d->f_eff, d->yield, d->sag,      d->af,
+                              d->weight, d->af_slope_, d->af_start_, d->af_rate_, d->weight_start_};
+  for (size_t k = 0; k < sizeof per_unit / sizeof per_unit[0]; k++) PUT(per_unit[k], nu);
+  PUT(d->group_fl_, (size_t)m->ngroup * sizeof(double));
+#undef PUT
+  return n;
+}
+
+enum { STEPS = 3000 };
+
+// The drive of step k: excitations and paths cycling at different rates per muscle, FES
+// muscles at a varying rate, one muscle clamped for a stretch and one run into a slack
+// tendon; every switch of the step is crossed many times.
+static void drive(const vm_model* m, vm_data* d, long k, const double* lmt_mid) {
+  const double dt = 1e-3, w = 2.0 * 3.14159265358979323846;
+  for (int i = 0; i < m->nmuscle; i++) {
+    double f = 0.7 + 0.37 * i, ph = w * f * (double)k * dt;
+    d->excitation[i] = 0.5 - 0.5 * cos(ph);
+    d->excitation_rate[i] = 0.5 * w * f * sin(ph);
+    if (i == 8 && (k / 400) % 2) {  // a stretch of zero drive: units de-recruit and rest
+      d->excitation[i] = 0.0;
+      d->excitation_rate[i] = 0.0;
+    }
+    d->fes_rate[i] = 20.0 + 10.0 * sin(0.5 * ph);
+    d->drive[i] = m->recruitment[i] == VM_RECRUIT_FES ? VM_DRIVE_FES : VM_DRIVE_EXCITATION;
+    double amp = 0.04 * m->l0[i] * (1 + i % 2);
+    d->lmt[i] = lmt_mid[i] + amp * sin(1.3 * ph);
+    d->vmt[i] = amp * w * f * 1.3 * cos(1.3 * ph);
+    if (i == 6 && k > STEPS / 2) {  // a slow 1 Hz swing far enough to slacken the tendon
+      double ps = w * (double)k * dt;
+      d->lmt[i] = lmt_mid[i] - 0.6 * m->l0[i] * (1.0 - cos(ps));
+      d->vmt[i] = -0.6 * m->l0[i] * w * sin(ps);
+    }
+  }
+  // a fascicle prescribed (VMref §11's protocols) beside free ones in its block
+  int clamped = k > 1000 && k < 1600;
+  d->clamped[2] = clamped;
+  if (clamped) d->vce[2] = 0.3 * m->l0[2] * sin(w * 2.0 * (double)k * dt);
+  // a muscle driven by f_env directly (VM_DRIVE_FENV) for a while
+  if (k > 2000 && k < 2600) {
+    d->drive[9] = VM_DRIVE_FENV;
+    d->excitation[9] = 1.2;
+    d->excitation_rate[9] = 0.0;
+  }
+}
+
+static void run_path(const vm_model* m, int path, unsigned char* trace, size_t* n) {
+  vm_data* d = vm_data_new(m);
+  assert_non_null(d);
+  assert_int_equal(vm_data_set_path(m, d, path), 0);
+  double lmt_mid[NMUSCLE];
+  for (int i = 0; i < m->nmuscle; i++) {
+    lmt_mid[i] = vm_passive_lmt(m, i, m->l0[i]);
+    d->lmt[i] = lmt_mid[i];
+    assert_int_equal(vm_equilibrate(m, d, i), 0);
+  }
+  size_t at = 0;
+  for (long k = 0; k < STEPS; k++) {
+    drive(m, d, k, lmt_mid);
+    int status = vm_step(m, d, 1e-3);
+    if (getenv("PATHS_DEBUG") && (status || k % 500 == 0))
+      print_message("k %ld status %d floor %ld L6 %.3f F6 %.3g\n", k, status, d->floor_hits, d->lce[6] / m->l0[6], d->force[6]);
+    at += state_bytes(m, d, status, trace + at);
+    if (k == STEPS / 3) vm_rest(m, d, 7);  // a state set between steps, as a user may
+  }
+  *n = at;
+  vm_data_free(d);
+}
+
+// the muscle core: every available path against the scalar step, step by step
+static void paths_match_scalar_step_by_step(void** state) {
+  (void)state;
+  vm_model* m = mixed_model();
+  vm_data* probe = vm_data_new(m);
+  unsigned char* scratch = malloc(1 << 16);
+  size_t per_step = state_bytes(m, probe, 0, scratch);  // sized once
+  free(scratch);
+  vm_data_free(probe);
+  unsigned char* ref = malloc(per_step * STEPS);
+  unsigned char* got = malloc(per_step * STEPS);
+  size_t nref = 0, ngot = 0;
+  run_path(m, vm_path_find("scalar"), ref, &nref);
+  // the run must exercise what it claims: slack floor hits and active force
+  long floor_hits;
+  memcpy(&floor_hits, ref + (nref - per_step) + 2 * sizeof(int), sizeof floor_hits);
+  assert_true(floor_hits > 0);
+  int compared = 0;
+  for (int k = 0; k < vm_path_count(); k++) {
+    if (!vm_path_available(k) || !strcmp(vm_path_name(k), "scalar")) continue;
+    run_path(m, k, got, &ngot);
+    assert_int_equal(ngot, nref);
+    if (memcmp(ref, got, nref)) {
+      size_t at = 0;
+      while (ref[at] == got[at]) at++;
+      fail_msg("path %s differs from the scalar step at step %zu (byte %zu of the step)", vm_path_name(k),
+               at / per_step, at % per_step);
+    }
+    compared++;
+  }
+  print_message("compared %d lane paths with the scalar step over %d steps of %d muscles\n", compared, STEPS,
+                NMUSCLE);
+  free(ref);
+  free(got);
+  vm_model_free(m);
+}
+
+// a data moves between paths mid-run and continues with the same bits
+static void switching_paths_mid_run_changes_nothing(void** state) {
+  (void)state;
+  vm_model* m = mixed_model();
+  vm_data* a = vm_data_new(m);
+  vm_data* b = vm_data_new(m);
+  assert_int_equal(vm_data_set_path(m, a, vm_path_find("scalar")), 0);
+  double lmt_mid[NMUSCLE];
+  for (int i = 0; i < m->nmuscle; i++) {
+    lmt_mid[i] = vm_passive_lmt(m, i, m->l0[i]);
+    a->lmt[i] = b->lmt[i] = lmt_mid[i];
+    vm_equilibrate(m, a, i);
+    vm_equilibrate(m, b, i);
+  }
+  unsigned char* sa = malloc(1 << 16);
+  unsigned char* sb = malloc(1 << 16);
+  for (long k = 0; k < 1200; k++) {
+    // b cycles through every available path, a new one each 100 steps
+    int path = (int)(k / 100) % vm_path_count();
+    if (vm_path_available(path)) assert_int_equal(vm_data_set_path(m, b, path), 0);
+    drive(m, a, k, lmt_mid);
+    drive(m, b, k, lmt_mid);
+    size_t na = state_bytes(m, a, vm_step(m, a, 1e-3), sa);
+    size_t nb = state_bytes(m, b, vm_step(m, b, 1e-3), sb);
+    assert_int_equal(na, nb);
+    if (memcmp(sa, sb, na)) fail_msg("step %ld on path %s differs", k, vm_path_name(path));
+  }
+  free(sa);
+  free(sb);
+  vm_data_free(a);
+  vm_data_free(b);
+  vm_model_free(m);
+}
+
+// the lookup functions and the refusal of unknown or unavailable paths
+static void path_table_is_consistent(void** state) {
+  (void)state;
+  assert_string_equal(vm_path_name(0), "scalar");
+  assert_int_equal(vm_path_available(0), 1);
+  assert_null(vm_path_name(vm_path_count()));
+  assert_int_equal(vm_path_find("no-such-path"), -1);
+  vm_model* m = mixed_model();
+  vm_data* d = vm_data_new(m);
+  int before = d->path;
+  assert_int_equal(vm_data_set_path(m, d, vm_path_count()), -1);
+  assert_int_equal(d->path, before);
+  assert_true(vm_path_available(vm_path_default(m->nmuscle)));
+  assert_int_equal(vm_path_default(1), 0);  // one muscle: the scalar step
+  vm_data_free(d);
+  vm_model_free(m);
+}
+
+// through the command: sinew run and sinew replay with SINEW_VM_PATH set to each available
+// path write the same bytes as with the scalar step
+static void command_outputs_equal_on_every_path(void** state) {
+  (void)state;
+  assert_int_equal(scratch_dir_make("paths"), 0);
+  static const char* const jobs[][2] = {
+      {"arm", "run limbs/planar_arm.xml --excitation limbs/planar_arm_excitation.csv --duration 2 --out %s/%s-arm"},
+      {"cat", "run limbs/cat_hindlimb.xml --excitation limbs/cat_walk_excitation.csv --duration 0.5 --out %s/%s-cat"},
+      {"walk", "replay limbs/cat_hindlimb.xml --kinematics limbs/cat_walk_kinematics.csv --excitation "
+               "limbs/cat_walk_excitation.csv --out %s/%s-walk"}};
+  static const char* const files[] = {"kinematics.csv", "muscles.csv", "afferents.csv"};
+  char args[1024], ref[1024], got[1024];
+  int compared = 0;
+  for (int k = 0; k < vm_path_count(); k++) {
+    if (!vm_path_available(k)) continue;
+    setenv("SINEW_VM_PATH", vm_path_name(k), 1);
+    for (size_t j = 0; j < sizeof jobs / sizeof jobs[0]; j++) {
+      snprintf(args, sizeof args, jobs[j][1], scratch_dir, vm_path_name(k));
+      if (run_sinew(args)) fail_msg("sinew %s failed on path %s", args, vm_path_name(k));
+      if (k == 0) continue;
+      for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+        snprintf(ref, sizeof ref, "%s/scalar-%s/%s", scratch_dir, jobs[j][0], files[f]);
+        snprintf(got, sizeof got, "%s/%s-%s/%s", scratch_dir, vm_path_name(k), jobs[j][0], files[f]);
+        if (!file_exists(ref)) continue;  // replay writes no kinematics
+        size_t nr, ng;
+        char* a = slurp(ref, &nr);
+        char* b = slurp(got, &ng);
+        assert_non_null(a);
+        assert_non_null(b);
+        if (nr != ng || memcmp(a, b, nr)) fail_msg("%s differs from %s", got, ref);
+        free(a);
+        free(b);
+        compared++;
+      }
+    }
+  }
+  unsetenv("SINEW_VM_PATH");
+  // an unknown path is refused, naming the variable
+  setenv("SINEW_VM_PATH", "no-such-path", 1);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.01 --out %s/refused", scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("SINEW_VM_PATH");
+  unsetenv("SINEW_VM_PATH");
+  print_message("compared %d output files of the lane paths with the scalar step's\n", compared);
+  scratch_dir_remove();
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(path_table_is_consistent),
+      cmocka_unit_test(paths_match_scalar_step_by_step),
+      cmocka_unit_test(switching_paths_mid_run_changes_nothing),
+      cmocka_unit_test(command_outputs_equal_on_every_path),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
