@@ -38,65 +38,7 @@ typedef uint64_t vu __attribute__((vector_size(8 * W)));
 #define VL static inline __attribute__((always_inline))
 #endif
 
-#if defined(__AVX2__) && VL_W == 4
-#define VL_AVX4 1
-#include <immintrin.h>
-// one blend instruction instead of and/andnot/or (the mask's sign bits decide)
-VL vd vsel(vi mask, vd a, vd b) { return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)mask); }
-VL int vany(vi m) { return _mm256_movemask_pd((__m256d)m) != 0; }
-#else
-#define VL_AVX4 0
-VL vd vsel(vi mask, vd a, vd b) { return (vd)(((vi)a & mask) | ((vi)b & ~mask)); }
-VL int vany(vi m) {
-  int64_t r = 0;
-  for (int l = 0; l < W; l++) r |= m[l];
-  return r != 0;
-}
-#endif
-VL vd vbc(double x) {
-  vd r;
-  for (int l = 0; l < W; l++) r[l] = x;
-  return r;
-}
-VL vd vabs(vd x) { return (vd)((vu)x & 0x7fffffffffffffffULL); }
-// clamp of vm_step_shared.h, lane by lane: x < lo ? lo : (x > hi ? hi : x)
-VL vd vclamp(vd x, vd lo, vd hi) { return vsel(x < lo, lo, vsel(x > hi, hi, x)); }
-
-// vm_exp and vm_log (vm_fastmath.h) over lanes: the same operations, table loads per lane
-VL vd vexp(vd x) {
-  const vi tiny = x < -708.0;
-  x = vsel(x > 709.0, vbc(709.0), x);
-  const double shift = 0x1.8p52;
-  vd kd = x * (64.0 / 0.6931471805599453) + shift;
-  vi k = ((vi)kd & 0xfffffffffffffLL) - (int64_t)0x8000000000000LL;
-  kd -= shift;
-  vd r = (x - kd * (6.93147180369123816490e-01 / 64.0)) - kd * (1.90821492927058770002e-10 / 64.0);
-  vd r2 = r * r;
-  vd p = (1.0 + r) + r2 * ((0.5 + r * (1.0 / 6.0)) + r2 * (1.0 / 24.0 + r * (1.0 / 120.0)));
-  vi j = k & (VM_FM_N - 1), e = (k - j) >> 6;  // k - j is a multiple of 64: the shift divides exactly
-  vu t;
-  for (int l = 0; l < W; l++) t[l] = vm_double_to_bits(vm_exp2_table[j[l]]);
-  t += (vu)e << 52;
-  return vsel(tiny, vbc(0.0), (vd)t * p);
-}
-
-VL vd vlog(vd x) {
-  vu u = (vu)x;
-  vi e = (vi)(u >> 52) - 1023;
-  vu mant = u & 0xfffffffffffffULL;
-  vi j = (vi)(mant >> (52 - 6));
-  vd m = (vd)(mant | 0x3ff0000000000000ULL);
-  vd invc, logc;
-  for (int l = 0; l < W; l++) {
-    invc[l] = vm_log_invc[j[l]];
-    logc[l] = vm_log_logc[j[l]];
-  }
-  vd r = m * invc - 1.0;
-  vd ed = __builtin_convertvector(e, vd);
-  vd r2 = r * r, r4 = r2 * r2;
-  vd l1p = r + r2 * (-0.5 + r * (1.0 / 3.0)) + r4 * ((-0.25 + r * 0.2) + r2 * (-1.0 / 6.0 + r * (1.0 / 7.0)));
-  return ed * 6.93147180369123816490e-01 + (logc + ed * 1.90821492927058770002e-10 + l1p);
-}
+#include "vm_lanes_math.h"  // vsel, vany, vbc, vabs, vclamp, vexp, vlog
 
 // ---------------------------------------------------------------------------
 // the block's state across the step's phases (the lane form of vm_step.c's muscle_step)
@@ -107,6 +49,7 @@ typedef struct {
   vd tf1, tf2, tf3, tf4, nf0, nf1, af, cy, inv_vy, y_decay, s_decay, as1, as2, ts;
   vd vmax, cv0, cv1, av0, av1, av2, bv;
   int gi[W];                   // group index, -1 where the lane's muscle has no such group
+  int all_present;             // every lane has the group
   int unit_adr[W], unit_num[W];
   const double* fl_tab[W];
   const vm_fibre_type* t[W];
@@ -171,12 +114,21 @@ VL void unit_slot_fill(const lane_block* b, int k, int j, unit_slot* s) {
 
 // the slot from the block's cache (the continuous model's one unit per group, and the first
 // units of discrete groups), else computed
-VL void unit_slot_of(const lane_block* b, int k, int j, unit_slot* s) {
-  if (j < VL_SLOTS) {
-    *s = b->slot[k][j];
-  } else {
-    unit_slot_fill(b, k, j, s);
-  }
+VL const unit_slot* unit_slot_of(const lane_block* b, int k, int j, unit_slot* room) {
+  if (j < VL_SLOTS) return &b->slot[k][j];
+  unit_slot_fill(b, k, j, room);
+  return room;
+}
+
+// lanes set in a mask
+VL int vcount(vi m) {
+#if VL_AVX4
+  return __builtin_popcount((unsigned)_mm256_movemask_pd((__m256d)m));
+#else
+  int n = 0;
+  for (int l = 0; l < W; l++) n += m[l] != 0;
+  return n;
+#endif
 }
 
 VL int nblocks(int nmuscle) { return (nmuscle + W - 1) / W; }
@@ -240,6 +192,7 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
   for (int k = 0; k < VM_MAX_GROUPS; k++) {
     lane_group* g = &b->g[k];
     b->unit_max[k] = 0;
+    g->all_present = 1;
     for (int l = 0; l < W; l++) {
       int i = b->muscle[l];
       int present = k < m->group_num[i] && l < b->nreal;
@@ -247,6 +200,7 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
       int ti = m->group_type[gi];
       const vm_fibre_type* t = &m->type[ti];
       g->gi[l] = present ? gi : -1;
+      g->all_present &= present;
       g->unit_adr[l] = m->group_unit_adr[gi];
       g->unit_num[l] = present ? m->group_unit_num[gi] : 0;
       if (g->unit_num[l] > b->unit_max[k]) b->unit_max[k] = g->unit_num[l];
@@ -278,6 +232,8 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
       g->bv[l] = t->bv;
     }
   }
+  // slots past the block's groups are never stepped: their force sums stay zero
+  for (int k = b->ngroup; k < VM_MAX_GROUPS; k++) b->g[k].A = b->g[k].A_t = b->g[k].A_tt = b->g[k].A_L = vbc(0.0);
   for (int k = 0; k < VM_MAX_GROUPS; k++)
     for (int j = 0; j < VL_SLOTS; j++) {
       unit_slot_fill(b, k, j, &b->slot[k][j]);
@@ -375,19 +331,16 @@ static void recruit_block(const vm_model* m, vm_data* d, double h, lane_block* b
   vd w[VM_MAX_GROUPS];
   vcontinuous_weights(m, b, ueff, w);
   for (int k = 0; k < b->ngroup; k++) {
-    unit_slot us;
-    unit_slot_of(b, k, 0, &us);
-    b->sc[k][0].w_start = vsel(same, ldu(d->weight, &us), w[k]);
-    stu(w0, b->sc[k][0].w_start, &us);
+    const unit_slot* us = &b->slot[k][0];
+    b->sc[k][0].w_start = vsel(same, ldu(d->weight, us), w[k]);
+    stu(w0, b->sc[k][0].w_start, us);
   }
   ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
   st(d->u_eff, ueff, b);
   vcontinuous_weights(m, b, ueff, w);
   for (int k = 0; k < b->ngroup; k++) {
-    unit_slot us;
-    unit_slot_of(b, k, 0, &us);
     b->sc[k][0].w_end = w[k];
-    stu(d->weight, w[k], &us);
+    stu(d->weight, w[k], &b->slot[k][0]);
   }
   st(d->weight_ueff_, ueff, b);
 }
@@ -427,18 +380,23 @@ static void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b
     g->inv_af_nf = 1.0 / (g->af * nf);
     g->y_target = vsel(g->has_yield, 1.0 - g->cy * (1.0 - vexp(-vabs(V_mid) * g->inv_vy)), vbc(1.0));
     vi ok = table_eval(g->fl_tab, VM_TABLE_NODES, VM_TABLE_L0, VM_TABLE_N, L_mid, &g->fl, &g->fl_L);
-    for (int l = 0; l < W; l++) {
-      if (!ok[l]) {
+    if (vany(~ok)) {
+      for (int l = 0; l < W; l++) {
+        if (ok[l]) continue;
         double fl, fl_L;
         fl_and_slope(g->t[l], L_mid[l], vm_log(L_mid[l]), &fl, &fl_L);
         g->fl[l] = fl;
         g->fl_L[l] = fl_L;
       }
-      if (g->gi[l] >= 0) d->group_fl_[g->gi[l]] = g->fl[l];
+    }
+    if (g->all_present) {
+      for (int l = 0; l < W; l++) d->group_fl_[g->gi[l]] = g->fl[l];
+    } else {
+      for (int l = 0; l < W; l++)
+        if (g->gi[l] >= 0) d->group_fl_[g->gi[l]] = g->fl[l];
     }
     g->A = g->A_t = g->A_tt = g->A_L = vbc(0.0);
   }
-  for (int k = b->ngroup; k < VM_MAX_GROUPS; k++) b->g[k].A = b->g[k].A_t = b->g[k].A_tt = b->g[k].A_L = vbc(0.0);
   // passive elements about mid-step length (VMref §4)
   const vd inv_lmax = b->inv_lmax;
   const double* pe1_tab[W];
@@ -509,10 +467,9 @@ VL void vrise_fall(const lane_group* g, vi on, vd af, vd* fi, vd* fe, vd a, vd b
 static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, lane_block* b, int k, int j,
                         const double* w0) {
   lane_group* g = &b->g[k];
-  unit_slot us;
-  unit_slot_of(b, k, j, &us);
-  const unit_slot* u = &us;
-  const vi has = us.has;
+  unit_slot room;
+  const unit_slot* u = unit_slot_of(b, k, j, &room);
+  const vi has = u->has;
   const vd x0 = b->x0, xd = b->xd;
   // VMref §2.1 rate coding, f_min + (f_max - f_min)(U - U_th)/(1 - U_th); other drives per lane
   slot_cache* sc = j < VL_SLOTS ? &b->sc[k][j] : NULL;
@@ -627,16 +584,13 @@ VL vd vfce(const lane_block* b, vd L, vd V, double tt, vd* F_V, vd* F_L, double 
     if (!vany(on)) continue;
     vd fl = g->fl + g->fl_L * dL;
     // FV and dFV/dV (VMref §4): shortening and lengthening arms
+    // (one division: each arm's denominator and numerators chosen per lane before it)
+    const vi shortening = V <= 0.0;
     vd cv = g->cv0 + g->cv1 * L;
-    vd inv_s = 1.0 / (g->vmax + cv * V);
-    vd fvV_s = -g->vmax * (1.0 + cv) * inv_s * inv_s;
-    vd fv_s = (g->vmax - V) * inv_s;
     vd av = g->av0 + g->av1 * L + g->av2 * L * L;
-    vd inv_l = 1.0 / (g->bv + V);
-    vd fvV_l = -g->bv * (av + 1.0) * inv_l * inv_l;
-    vd fv_l = (g->bv - av * V) * inv_l;
-    vi shortening = V <= 0.0;
-    vd fv = vsel(shortening, fv_s, fv_l), fv_V = vsel(shortening, fvV_s, fvV_l);
+    vd inv = 1.0 / vsel(shortening, g->vmax + cv * V, g->bv + V);
+    vd fv = vsel(shortening, g->vmax - V, g->bv - av * V) * inv;
+    vd fv_V = vsel(shortening, -g->vmax * (1.0 + cv), -g->bv * (av + 1.0)) * inv * inv;
     vd shape = fl * fv + pe2;
     F = vsel(on, F + A * shape, F);
     fV = vsel(on, fV + A * fl * fv_V, fV);
@@ -670,8 +624,7 @@ static int newton_update(const vm_model* m, lane_block* b, double gh, double tt,
   const vm_passive* p = &m->passive;
   const double se_shift = p->lrt / p->kt, ctkt = p->ct * p->kt;
   const vi open = ~b->solved;
-  int nopen = 0;
-  for (int l = 0; l < W; l++) nopen += open[l] != 0;
+  const int nopen = vcount(open);
   if (!nopen) return 0;
   *iters += nopen;
   const vd V = b->Vs, L = b->Lhat + gh * V;
@@ -778,9 +731,8 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
     }
     for (int k = 0; k < b->ngroup; k++) {
       for (int j = 0; j < b->unit_max[k]; j++) {
-        unit_slot us;
-        unit_slot_of(b, k, j, &us);
-        const unit_slot* u = &us;
+        unit_slot room;
+        const unit_slot* u = unit_slot_of(b, k, j, &room);
         const slot_cache* sc = j < VL_SLOTS ? &b->sc[k][j] : NULL;
         vd af = (sc ? sc->af_end : ldu(d->af, u)) + (sc ? sc->af_L : ldu(d->af_slope_, u)) * (L1 - b->L_mid);
         af = vclamp(af, vbc(0.0), vbc(1.0));
