@@ -50,6 +50,7 @@ typedef struct {
   vd vmax, cv0, cv1, av0, av1, av2, bv;
   int gi[W];                   // group index, -1 where the lane's muscle has no such group
   int all_present;             // every lane has the group
+  int any_sag, any_yield;      // some lane's fibre type has sag, yield
   int unit_adr[W], unit_num[W];
   const double* fl_tab[W];
   const vm_fibre_type* t[W];
@@ -193,6 +194,7 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
     lane_group* g = &b->g[k];
     b->unit_max[k] = 0;
     g->all_present = 1;
+    g->any_sag = g->any_yield = 0;
     for (int l = 0; l < W; l++) {
       int i = b->muscle[l];
       int present = k < m->group_num[i] && l < b->nreal;
@@ -209,6 +211,8 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
       int has_yield = t->cy != 0.0, has_sag = t->as1 != 1.0 || t->as2 != 1.0;
       g->has_yield[l] = has_yield ? -1 : 0;
       g->has_sag[l] = has_sag ? -1 : 0;
+      g->any_sag |= has_sag;
+      g->any_yield |= has_yield;
       g->inv_vy[l] = has_yield ? 1.0 / t->vy : 0.0;
       g->y_decay[l] = has_yield ? vm_exp(-h / t->ty) : 1.0;
       g->s_decay[l] = has_sag ? vm_exp(-h / t->ts) : 1.0;
@@ -378,7 +382,8 @@ static void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b
     g->nf = nf;
     g->nf_L = vsel(nf > VM_NF_FLOOR, -g->nf1 * inv_L * inv_L, vbc(0.0));
     g->inv_af_nf = 1.0 / (g->af * nf);
-    g->y_target = vsel(g->has_yield, 1.0 - g->cy * (1.0 - vexp(-vabs(V_mid) * g->inv_vy)), vbc(1.0));
+    g->y_target = vbc(1.0);
+    if (g->any_yield) g->y_target = vsel(g->has_yield, 1.0 - g->cy * (1.0 - vexp(-vabs(V_mid) * g->inv_vy)), vbc(1.0));
     vi ok = table_eval(g->fl_tab, VM_TABLE_NODES, VM_TABLE_L0, VM_TABLE_N, L_mid, &g->fl, &g->fl_L);
     if (vany(~ok)) {
       for (int l = 0; l < W; l++) {
@@ -518,7 +523,7 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
   stu(d->f_env, fenv_end, u);
   // sag (fast types), VMref §3: S -> a_S with T_S; a_S switches where f_eff crosses 0.1
   vd S = ldu(d->sag, u);
-  {
+  if (g->any_sag) {  // else S stays as loaded (and is not stored back)
     const vi hi0 = fe_start >= VM_SAG_SWITCH, hi1 = fe >= VM_SAG_SWITCH;
     vd target = vsel(hi0, g->as2, g->as1);
     vd S_same = target + (S - target) * g->s_decay;
@@ -531,8 +536,8 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
       S_same = vsel(sw, S2, S_same);
     }
     S = vsel(g->has_sag, S_same, S);
+    stu(d->sag, S, u);
   }
-  stu(d->sag, S, u);
   // yield (slow types), VMref §3, target from |V| predicted at mid-step
   vd Y = ldu(d->yield, u);
   Y = g->y_target + (Y - g->y_target) * g->y_decay;
