@@ -3,7 +3,9 @@
 #include "spindle.h"
 
 #include <math.h>
+#include <string.h>
 
+#include "spindle_lanes_api.h"
 #include "vm_fastmath.h"
 #include "vm_internal.h"
 
@@ -234,6 +236,13 @@ static double fibre_velocity_a03(double A, int stretch, double Cb, double c0, do
   return stretch ? u : -u;
 }
 
+// the scalar pieces the lane steps (spindle_lanes.h) hand their rare lanes to
+double spindle_fibre_velocity_general(const spindle_params* p, double F0, double beta, double x0, double dt,
+                                      double v_prev, double* y) {
+  return fibre_velocity(p, F0, beta, x0, dt, v_prev, y);
+}
+double spindle_drive_to_activation(double gamma, double freq, double p) { return drive_to_activation(gamma, freq, p); }
+
 void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd, double gs, double dt, spindle_out* out) {
   // Eq. 1 low-passes, advanced exactly for the step's drive
   double fd = drive_to_activation(gd, p->freq[SPINDLE_BAG1], p->p);
@@ -268,6 +277,52 @@ void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd
     potentials(p, sw, k, Ll, s->x[k], out);
   }
   rates(p, out);
+}
+
+// ---------------------------------------------------------------------------
+// paths: spindle_step above ("scalar"), and the lane steps of spindle_lanes.h under the muscle
+// core's path names (vm_path_name), all giving the same bits (tests/test_spindle_paths.c)
+
+typedef struct {
+  const char* name;
+  void (*step)(const spindle_lane_args*);
+} lane_path;
+
+static const lane_path lane_paths[] = {
+    {"scalar", NULL},
+#if VM_HAVE_LANES
+    {"sse2", spindle_lanes_w2},
+    {"vec2", spindle_lanes_w2},
+#if VM_HAVE_X86_LANES
+    {"avx2", spindle_lanes_avx2},
+    {"avx2x8", spindle_lanes_avx2x8},
+    {"avx512", spindle_lanes_avx512},
+#endif
+#endif
+};
+
+// the entry of lane_paths for vm path k; -1: the scalar loop (also for a name without a lane step)
+static int lane_path_of(int k) {
+  const char* name = vm_path_name(k);
+  for (size_t j = 0; name && j < sizeof lane_paths / sizeof lane_paths[0]; j++)
+    if (lane_paths[j].step && !strcmp(lane_paths[j].name, name)) return (int)j;
+  return -1;
+}
+
+int spindle_step_path(const spindle_params* p, int path, int n, spindle_state* s, const double* L, const double* gd,
+                      const double* gs, double dt, spindle_out* out) {
+  if (!vm_path_available(path)) return -1;
+  const int j = lane_path_of(path);
+  if (j < 0) {
+    for (int i = 0; i < n; i++) {
+      spindle_out o;
+      spindle_step(p, &s[i], L[i], gd[i], gs[i], dt, out ? &out[i] : &o);
+    }
+    return 0;
+  }
+  spindle_lane_args la = {.p = p, .s = s, .lce = L, .gd = gd, .gs = gs, .n = n, .dt = dt, .out = out};
+  lane_paths[j].step(&la);
+  return 0;
 }
 
 // ---------------------------------------------------------------------------
@@ -346,7 +401,6 @@ double vm_energy_rate(const vm_model* m, const vm_data* d, int i) {
 // every muscle's afferents and energetics
 
 #include <stdlib.h>
-#include <string.h>
 
 static size_t afferents_buffer_size(int n) {
   return (size_t)n * (sizeof(spindle_state) + sizeof(gto_state) + 7 * sizeof(double)) + 64;
@@ -374,7 +428,27 @@ vm_afferents* vm_afferents_new(const vm_model* m) {
   a->ib = p; p += n;
   a->power = p; p += n;
   a->energy = p;
+  // the muscle core's choice (vm_data_new): the same default, the same override by hand
+  vm_afferents_set_path(a, vm_path_default(m->nmuscle));
+  const char* forced = getenv("SINEW_VM_PATH");  // unknown or unavailable: ignored
+  if (forced) vm_afferents_set_path(a, vm_path_find(forced));
   return a;
+}
+
+int vm_afferents_set_path(vm_afferents* a, int k) {
+  if (!vm_path_available(k)) return -1;
+  a->path = k;
+  a->lane_path_ = lane_path_of(k);
+  return 0;
+}
+
+// the spindles of muscles idx[0..n) (idx NULL: all) by the path's lane step; 0 if it has none
+static int spindles_by_lanes(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* idx, int n) {
+  if (a->lane_path_ < 0) return 0;
+  spindle_lane_args la = {.p = &a->params, .s = a->spindle, .lce = d->lce, .l0 = m->l0, .gd = a->gamma_dynamic,
+                          .gs = a->gamma_static, .idx = idx, .n = n, .dt = dt, .ia = a->ia, .ii = a->ii};
+  lane_paths[a->lane_path_].step(&la);
+  return 1;
 }
 
 size_t vm_afferents_state_size(const vm_afferents* a) { return afferents_buffer_size(a->n); }
@@ -402,22 +476,27 @@ void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d) {
 
 void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* spindles,
                             int nspindle, const int* organs, int norgan) {
-  for (int k = 0; k < nspindle; k++) {
-    int i = spindles[k];
-    spindle_out o;
-    spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
-    a->ia[i] = o.ia;
-    a->ii[i] = o.ii;
+  if (!spindles_by_lanes(a, m, d, dt, spindles, nspindle)) {
+    for (int k = 0; k < nspindle; k++) {
+      int i = spindles[k];
+      spindle_out o;
+      spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
+      a->ia[i] = o.ia;
+      a->ii[i] = o.ii;
+    }
   }
   for (int k = 0; k < norgan; k++) a->ib[organs[k]] = gto_step(&a->gto[organs[k]], d->force[organs[k]], dt);
 }
 
 void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt) {
+  const int lanes = spindles_by_lanes(a, m, d, dt, NULL, a->n);
   for (int i = 0; i < a->n; i++) {
-    spindle_out o;
-    spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
-    a->ia[i] = o.ia;
-    a->ii[i] = o.ii;
+    if (!lanes) {
+      spindle_out o;
+      spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
+      a->ia[i] = o.ia;
+      a->ii[i] = o.ii;
+    }
     a->ib[i] = gto_step(&a->gto[i], d->force[i], dt);
     double p = vm_energy_rate(m, d, i);
     a->energy[i] += 0.5 * (a->power[i] + p) * dt;  // trapezoid; the rate is never negative

@@ -61,6 +61,13 @@ void spindle_equilibrium(const spindle_params* p, double L, double gd, double gs
 // stable and the |v|^0.3 viscosity cannot chatter. No allocation, no I/O.
 void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd, double gs, double dt, spindle_out* out);
 
+// spindle_step of n spindles s[0..n), spindle i to L[i] with drives gd[i], gs[i], by the
+// implementation of the muscle core's path k (vm_path_name): "scalar" steps them one by one,
+// the others in vector lanes across spindles. Every path gives the same bits. out[i] if out
+// is not NULL. Return 0, or -1 (nothing done) if k is not available.
+int spindle_step_path(const spindle_params* p, int path, int n, spindle_state* s, const double* L, const double* gd,
+                      const double* gs, double dt, spindle_out* out);
+
 // ---------------------------------------------------------------------------
 // Golgi tendon organ, Lin & Crago 2002 (SPref §12): r = G1 ln(F/G2 + 1), G1 = 60 pps,
 // G2 = 4 N, then H(s) = (1.7 s^2 + 2.58 s + 0.4)/(s^2 + 2.2 s + 0.4), unit DC gain (the
@@ -100,11 +107,18 @@ typedef struct vm_afferents {
   double* ib;                     // output: tendon organ rate [pps]                 (n)
   double* power;                  // output: Tsianos 2012 energy rate [W]            (n)
   double* energy;                 // output: its integral since the start [J]        (n)
+  int path;                       // the spindles' implementation: an index of vm_path_name
+  int lane_path_;                 // its lane step (spindle.c), -1: the scalar loop
   void* buffer_;
 } vm_afferents;
 
 // Allocate for m (drives 0); NULL if out of memory. vm_afferents_free(NULL) is a no-op.
+// The spindles' path is vm_path_default(nmuscle), or SINEW_VM_PATH if that names an
+// available one, as vm_data_new picks the muscle core's.
 vm_afferents* vm_afferents_new(const vm_model* m);
+// Step the spindles by path k from the next step on (every path gives the same bits).
+// Return 0, or -1 (nothing changed) if k is not available.
+int vm_afferents_set_path(vm_afferents* a, int k);
 void vm_afferents_free(vm_afferents* a);
 // The state as bytes (spindles, tendon organs, drives, outputs), for snapshots.
 size_t vm_afferents_state_size(const vm_afferents* a);

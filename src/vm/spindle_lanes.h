@@ -1,0 +1,234 @@
+// spindle_lanes.h - spindle_step (spindle.c) over SL_W spindles at once, one muscle's spindle
+// per vector lane.
+//
+// Included by spindle_lanes_*.c, each compiled for one instruction set, with SL_W (lanes: 2,
+// 4 or 8) and SL_STEP (the function's name) defined: GCC/Clang vector-extension C, the same
+// source for SSE2, AVX2 and AVX-512, as vm_lanes.h is for the muscle core.
+//
+// Why lanes over muscles: every spindle runs the same equations with the same parameters
+// (one spindle_params per vm_afferents), so a block of W spindles is one vector in every
+// phase: Eq. 1's activations, each fibre's force balance (SPref §4, §8) and its potentials
+// and rates (SPref §5). Padding lanes repeat the block's last spindle and are never stored.
+//
+// Bit for bit: every lane performs the operations of spindle_step in the same order (the
+// build forbids FMA contraction; exp is vm_exp, root10_bits/root3_bits the same integer
+// divisions). Branches become both arms and a select. The safeguarded Newton of each fibre
+// updates only the lanes still iterating, so each spindle takes the iterations it takes
+// alone, whatever shares its block. Lanes outside the a = 0.3 solve's range (a force that
+// is tiny or huge for the step, dt <= 0) and Eq. 1 for p != 2 run spindle.c's scalar code.
+// tests/test_spindle_paths.c holds every path to the scalar step's bytes.
+#include <stdint.h>
+#include <string.h>
+
+#include "spindle.h"
+#include "spindle_lanes_api.h"
+#include "vm_fastmath.h"
+
+#define VL_W SL_W
+#define W SL_W
+typedef double vd __attribute__((vector_size(8 * W)));
+typedef int64_t vi __attribute__((vector_size(8 * W)));
+typedef uint64_t vu __attribute__((vector_size(8 * W)));
+#define VL static inline __attribute__((always_inline))
+
+#include "vm_lanes_math.h"  // vsel, vany, vbc, vabs, vexp
+
+// spindle.c's lever_min: the floor of the viscous lever (x - R) [L0]
+static const double sl_lever_min = 0.01;
+
+// Eq. 1 (spindle.c drive_to_activation) for p = 2; other powers per lane by the scalar code
+VL vd vdrive(vd gamma, double freq, double pw) {
+  if (pw != 2.0) {
+    vd r;
+    for (int l = 0; l < W; l++) r[l] = spindle_drive_to_activation(gamma[l], freq, pw);
+    return r;
+  }
+  vd g = gamma * gamma;
+  double f = freq * freq;
+  return vsel(gamma > 0.0, g / (g + f), vbc(0.0));
+}
+
+// root10_bits and root3_bits of spindle.c over lanes
+VL vd vroot10(vd x) { return (vd)((vu)x / 10 + ((uint64_t)1023 << 52) / 10 * 9); }
+VL vd vroot3(vd x) { return (vd)((vu)x / 3 + ((uint64_t)682 << 52)); }
+
+// fibre_velocity_a03 of spindle.c over the lanes in act (SPref §8 massless implicit solve,
+// a = 0.3). Returns v and sets *y_out on those lanes; the others' values are meaningless.
+VL vd va03(vi act, vd A, vi stretch, vd Cb, vd c0, double kd, vd q, double inv_ksum, double dt, vd v_prev,
+           vd y_prev, vd* y_out) {
+  const vd sdt = vsel(stretch, vbc(dt), vbc(-dt));  // lam = c0 + sdt u, c0 = x0 - R
+  const vd t10 = vroot10(q), ye_lo = 0.8789 * t10;
+  vd hi = 1.0060 * t10, lo = vbc(0.0);
+  const vd lever0 = vsel(c0 > sl_lever_min, c0, vbc(sl_lever_min)), qv = A / (Cb * lever0);
+  {
+    // the viscous bounds where qv is normal (Cb > 0): both arms, selected
+    const vi qok = (qv > 1e-300) & (qv < 1e300);
+    vd t3 = vroot3(qv), hv = 1.0201 * t3;
+    hi = vsel(qok & stretch & (hv < hi), hv, hi);
+    vd e = vsel(stretch, qv * Cb * inv_ksum, vbc(0.0));
+    vd yv_lo = 0.7477 * (1.0 - e / 3.0) * t3;
+    vd l1 = vsel(yv_lo < ye_lo, yv_lo, ye_lo);
+    l1 = vsel((l1 > 0.0) & (l1 < hi), l1, vbc(0.0));
+    lo = vsel(qok, l1, lo);
+  }
+  vd z = vsel((v_prev * sdt > 0.0) & (y_prev > lo) & (y_prev < hi), y_prev, hi), step = hi - lo;
+  // the lanes still iterating: a lane leaves where its scalar loop breaks, so that from then on
+  // nothing of it changes
+  for (int it = 0; it < 100 && vany(act); it++) {
+    vd z2 = z * z, w = z2 * z, z5 = w * z2, u = z5 * z5;
+    vd lam = c0 + sdt * u, zdlam = 10.0 * sdt * u;
+    const vi at_min = ~(lam > sl_lever_min);
+    lam = vsel(at_min, vbc(sl_lever_min), lam);
+    zdlam = vsel(at_min, vbc(0.0), zdlam);
+    vd Cw = Cb * w;
+    vd h = A - kd * u - Cw * lam;
+    vd D = 10.0 * kd * u + Cw * (3.0 * lam + zdlam);
+    const vi pos = h > 0.0, neg = h < 0.0;
+    lo = vsel(act & pos, z, lo);
+    hi = vsel(act & neg, z, hi);
+    act &= pos | neg;  // h == 0 (or NaN): the scalar loop breaks before moving z
+    vd dz = z * (h / D), zn = z + dz, adz = vabs(dz);
+    const vi newton = act & (D > 0.0) & (zn >= lo) & (zn <= hi) & (adz <= 0.5 * step), bisect = act & ~newton;
+    z = vsel(newton, zn, vsel(bisect, 0.5 * (lo + hi), z));
+    step = vsel(newton, adz, vsel(bisect, 0.5 * (hi - lo), step));
+    act &= ~((newton & (step <= 1e-6 * z)) | (bisect & (hi - lo <= 1e-13 * hi)));
+  }
+  *y_out = z;
+  vd z2 = z * z, z4 = z2 * z2, u = z4 * z4 * z2;
+  return vsel(stretch, u, -u);
+}
+
+typedef struct {
+  vd ap_pri[SPINDLE_NFIBRE], ap_sec[SPINDLE_NFIBRE], tension[SPINDLE_NFIBRE], act[SPINDLE_NFIBRE];
+  vd ia, ii;
+} lane_out;
+
+// spindle_step for the block's spindles mus[0..W) (lanes from nreal on repeat the last)
+VL void block_step(const spindle_lane_args* a, const int* mus, int nreal) {
+  const spindle_params* p = a->p;
+  const double dt = a->dt;
+  vd L, gd, gs, f_dyn, f_stat, decay_dt, decay_dyn, decay_stat, x[SPINDLE_NFIBRE], v[SPINDLE_NFIBRE],
+      z[SPINDLE_NFIBRE];
+  for (int l = 0; l < W; l++) {
+    const int i = mus[l];
+    const spindle_state* s = &a->s[i];
+    L[l] = a->lce[i];
+    gd[l] = a->gd[i];
+    gs[l] = a->gs[i];
+    f_dyn[l] = s->f_dyn;
+    f_stat[l] = s->f_stat;
+    decay_dt[l] = s->decay_dt;
+    decay_dyn[l] = s->decay_dyn;
+    decay_stat[l] = s->decay_stat;
+    for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+      x[k][l] = s->x[k];
+      v[k][l] = s->v[k];
+      z[k][l] = s->z[k];
+    }
+  }
+  if (a->l0) {
+    vd l0;
+    for (int l = 0; l < W; l++) l0[l] = a->l0[mus[l]];
+    L = L / l0;
+  }
+  // Eq. 1 low-passes (SPref §3), advanced exactly for the step's drive
+  vd fd = vdrive(gd, p->freq[SPINDLE_BAG1], p->p);
+  vd fs = vdrive(gs, p->freq[SPINDLE_BAG2], p->p);
+  const vi renew = decay_dt != dt;  // the decays depend on dt alone: computed when it changes
+  if (vany(renew)) {
+    decay_dt = vsel(renew, vbc(dt), decay_dt);
+    decay_dyn = vsel(renew, vbc(vm_exp(-dt / p->tau[SPINDLE_BAG1])), decay_dyn);
+    decay_stat = vsel(renew, vbc(vm_exp(-dt / p->tau[SPINDLE_BAG2])), decay_stat);
+  }
+  f_dyn = fd + (f_dyn - fd) * decay_dyn;
+  f_stat = fs + (f_stat - fs) * decay_stat;
+  const vd f[SPINDLE_NFIBRE] = {f_dyn, f_stat, vdrive(gs, p->freq[SPINDLE_CHAIN], p->p)};  // chain: no low-pass
+  // secondary_weights (Eq. 8) and the step's constants, as spindle_step has them
+  const double w_sr = p->x_sec * (p->l_sec / p->l0_sr), w_pr = (1.0 - p->x_sec) * (p->l_sec / p->l0_pr);
+  const vd Ll = L - p->l0_sr;
+  const double k_sr = p->k_sr, k_pr = p->k_pr, l0_pr = p->l0_pr, r = p->r;
+  const double c_l = p->c_l, c_s = p->c_s, kd = (k_sr + k_pr) * dt, inv_kd = 1.0 / kd, inv_ksum = 1.0 / (k_sr + k_pr);
+  const int fast = p->a == 0.3;
+  lane_out o;
+  for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+    vd beta = p->beta0[k] + p->beta_act[k] * f[k], Gam = p->gamma_act[k] * f[k];
+    vd x0 = x[k];
+    // net elastic and active force on the polar region at x0 (SPref §4 x-form)
+    vd F0 = k_sr * (Ll - x0) - k_pr * (x0 - l0_pr) - Gam;
+    vd A = vabs(F0), q = A * inv_kd, vel = vbc(0.0), y = z[k];
+    const vi stretch = F0 > 0.0;
+    vi in_a03 = (A > 1e-280) & (q > 1e-300) & (q < 1e300);
+    if (!fast) in_a03 = (vi){0};
+    if (vany(in_a03)) {
+      vd y_new;
+      vel = va03(in_a03, A, stretch, vsel(stretch, vbc(c_l), vbc(c_s)) * beta, x0 - r, kd, q, inv_ksum, dt, v[k],
+                 z[k], &y_new);
+      y = vsel(in_a03, y_new, y);
+    }
+    for (int l = 0; l < nreal; l++) {  // the general solve, lane by lane (rare: see the header)
+      if (in_a03[l]) continue;
+      double yl = z[k][l];
+      vel[l] = spindle_fibre_velocity_general(p, F0[l], beta[l], x0[l], dt, v[k][l], &yl);
+      y[l] = yl;
+    }
+    z[k] = y;
+    v[k] = vel;
+    x[k] = x0 + dt * vel;
+    o.act[k] = f[k];
+    // potentials (SPref §5, Eq. 7, 8), clipped at 0, as spindle.c's potentials
+    vd sr_stretch = Ll - x[k] - (p->ln_sr - p->l0_sr);
+    o.tension[k] = k_sr * (Ll - x[k]);
+    vd pri = p->g_pri[k] * sr_stretch;
+    o.ap_pri[k] = vsel(pri > 0.0, pri, vbc(0.0));
+    o.ap_sec[k] = vbc(0.0);
+    if (k != SPINDLE_BAG1) {
+      vd sec = p->g_sec[k] * (w_sr * sr_stretch + w_pr * (x[k] - p->ln_pr));
+      o.ap_sec[k] = vsel(sec > 0.0, sec, vbc(0.0));
+    }
+  }
+  // rates: Ia with partial occlusion, II as the plain sum (SPref §5)
+  {
+    vd b1 = o.ap_pri[SPINDLE_BAG1], st = o.ap_pri[SPINDLE_BAG2] + o.ap_pri[SPINDLE_CHAIN];
+    const vi gt = b1 > st;
+    o.ia = vsel(gt, b1, st) + p->occlusion * vsel(gt, st, b1);
+    o.ii = o.ap_sec[SPINDLE_BAG2] + o.ap_sec[SPINDLE_CHAIN];
+  }
+  for (int l = 0; l < nreal; l++) {
+    const int i = mus[l];
+    spindle_state* s = &a->s[i];
+    s->f_dyn = f_dyn[l];
+    s->f_stat = f_stat[l];
+    s->decay_dt = decay_dt[l];
+    s->decay_dyn = decay_dyn[l];
+    s->decay_stat = decay_stat[l];
+    for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+      s->x[k] = x[k][l];
+      s->v[k] = v[k][l];
+      s->z[k] = z[k][l];
+    }
+    if (a->out) {
+      spindle_out* so = &a->out[i];
+      so->ia = o.ia[l];
+      so->ii = o.ii[l];
+      for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+        so->tension[k] = o.tension[k][l];
+        so->ap_pri[k] = o.ap_pri[k][l];
+        so->ap_sec[k] = o.ap_sec[k][l];
+        so->act[k] = o.act[k][l];
+      }
+    }
+    if (a->ia) a->ia[i] = o.ia[l];
+    if (a->ii) a->ii[i] = o.ii[l];
+  }
+}
+
+void SL_STEP(const spindle_lane_args* a) {
+  for (int first = 0; first < a->n; first += W) {
+    int mus[W], nreal = a->n - first < W ? a->n - first : W;
+    for (int l = 0; l < W; l++) {
+      int j = first + (l < nreal ? l : nreal - 1);
+      mus[l] = a->idx ? a->idx[j] : j;
+    }
+    block_step(a, mus, nreal);
+  }
+}
