@@ -26,7 +26,7 @@ static double now(void) {
 // copies of the muscle are stepped together, each with its own phase, as a limb steps its
 // muscles: vm_step runs each phase over all muscles, so independent muscles overlap.
 static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_recruitment rec, int units,
-                           int nbatch, double* iters_per_step) {
+                           int nbatch, int vm_path, double* iters_per_step) {
   spec.recruitment = rec;
   for (int g = 0; g < spec.ngroup; g++) {
     spec.group[g].units = rec == VM_RECRUIT_CONTINUOUS ? 0 : units;
@@ -38,6 +38,7 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
   vm_model* m = vm_model_new(table->type, table->ntype, &table->passive, specs, nbatch, &ve);
   if (!m) return NAN;
   vm_data* d = vm_data_new(m);
+  if (vm_path >= 0) vm_data_set_path(m, d, vm_path);  // else the data's own choice
   double lmt_mid = vm_passive_lmt(m, 0, m->l0[0]), amp = 0.05 * m->l0[0];
   const double dt = 1e-3, w = 2.0 * 3.14159265358979323846;
   const long n = 400000 / nbatch;
@@ -282,11 +283,14 @@ static int bench_limb(const char* prefix, const char* file) {
     d->lmt[i] = live->lmt[i];
     vm_equilibrate(m->vm, d, i);
   }
-  double vm_ns = INFINITY;
-  for (int rep = 0; rep < 5; rep++) {
+  // on the data's path (SINEW_VM_PATH or the CPU's best), then on the scalar step
+  double vm_ns = INFINITY, vm_scalar_ns = INFINITY;
+  const int own_path = d->path;
+  for (int rep = 0; rep < 10; rep++) {
+    vm_data_set_path(m->vm, d, rep % 2 ? 0 : own_path);
     double t0 = now();
     for (long k = 0; k < n; k++) {
-      long j0 = (rep * n + k) % CYCLE_MS;
+      long j0 = (rep / 2 * n + k) % CYCLE_MS;
       for (int i = 0; i < m->nmuscle; i++) {
         long j = cycle_row(cyc, j0, i);
         d->excitation[i] = cyc->u[j];
@@ -295,8 +299,14 @@ static int bench_limb(const char* prefix, const char* file) {
       }
       vm_step(m->vm, d, dt);
     }
-    vm_ns = fmin(vm_ns, (now() - t0) / (double)n * 1e9);
+    double ns = (now() - t0) / (double)n * 1e9;
+    if (rep % 2) {
+      vm_scalar_ns = fmin(vm_scalar_ns, ns);
+    } else {
+      vm_ns = fmin(vm_ns, ns);
+    }
   }
+  const char* vm_path = vm_path_name(own_path);
   vm_data_free(d);
   free(cyc);
   // the paths alone, as a step evaluates them, on the model's own kinematics of a moving posture
@@ -333,7 +343,8 @@ static int bench_limb(const char* prefix, const char* file) {
   printf("%s_load_ms %.2f ms (limb_load alone, best of 5: parse, checks, lmt_max sweeps, muscle tables; the "
          "process's first load %.2f ms)\n",
          prefix, load, t_first * 1e3);
-  printf("%s_muscle_core_ns %.0f ns (%d muscles)\n", prefix, vm_ns, m->nmuscle);
+  printf("%s_muscle_core_ns %.0f ns (%d muscles, path %s)\n", prefix, vm_ns, m->nmuscle, vm_path);
+  printf("%s_muscle_core_scalar_ns %.0f ns (the scalar path: %.2fx)\n", prefix, vm_scalar_ns, vm_scalar_ns / vm_ns);
   printf("%s_path_eval_ns %.0f ns\n", prefix, path_ns);
   printf("%s_ode_and_rest_ns %.0f ns\n", prefix, best * 1e9 - vm_ns - path_ns);
   sim_free(s);
@@ -471,15 +482,25 @@ int cmd_bench(int argc, char** argv) {
     return EXIT_BAD_INPUT;
   }
   double it_c, it_d, it;
-  // the headline figures: 8 copies of the example muscle stepped together
-  double ns_c = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 8, &it_c);
-  double ns_d = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 8, &it_d);
-  double ns_c1 = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 1, &it);
-  double ns_d1 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 1, &it);
-  printf("muscle_step_continuous_ns %.1f ns\n", ns_c);
-  printf("muscle_step_discrete_ns %.1f ns\n", ns_d);
+  // the headline figures: 8 copies of the example muscle stepped together, on the path a data
+  // picks (SINEW_VM_PATH or the CPU's best), then on the scalar step for the ratio
+  double ns_c = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 8, -1, &it_c);
+  double ns_d = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 8, -1, &it_d);
+  double ns_c0 = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 8, 0, &it);
+  double ns_d0 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 8, 0, &it);
+  double ns_c1 = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 1, -1, &it);
+  double ns_d1 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 1, -1, &it);
+  vm_model* probe = vm_model_new(table.type, table.ntype, &table.passive, (vm_muscle_spec[2]){spec, spec}, 2, NULL);
+  vm_data* probe_d = probe ? vm_data_new(probe) : NULL;
+  const char* path_name = probe_d ? vm_path_name(probe_d->path) : "?";
+  printf("muscle_step_continuous_ns %.1f ns (8 muscles stepped together, path %s)\n", ns_c, path_name);
+  printf("muscle_step_discrete_ns %.1f ns (8 muscles of 10 + 10 units, path %s)\n", ns_d, path_name);
+  printf("muscle_step_continuous_scalar_ns %.1f ns (the same on the scalar path: %.2fx)\n", ns_c0, ns_c0 / ns_c);
+  printf("muscle_step_discrete_scalar_ns %.1f ns (the same on the scalar path: %.2fx)\n", ns_d0, ns_d0 / ns_d);
   printf("muscle_step_continuous_single_ns %.1f ns\n", ns_c1);
   printf("muscle_step_discrete_single_ns %.1f ns\n", ns_d1);
+  vm_data_free(probe_d);
+  vm_model_free(probe);
   printf("muscle_newton_iters_continuous %.2f iters/step\n", it_c);
   printf("muscle_newton_iters_discrete %.2f iters/step\n", it_d);
   return 0;
