@@ -46,7 +46,7 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SINEW_HAVE_MAVX512F)
     target_sources(sinew PRIVATE src/vm/vm_step_avx2.c src/vm/vm_step_avx2x8.c src/vm/vm_step_avx512.c)
     # the spindles' lane steps (src/vm/spindle_lanes.h), the same instruction sets and options
-    target_sources(sinew PRIVATE src/vm/spindle_lanes_avx2.c src/vm/spindle_lanes_avx2x8.c src/vm/spindle_lanes_avx512.c)
+    target_sources(sinew PRIVATE src/vm/spindle_lanes_avx2.c src/vm/spindle_lanes_avx512.c)
     target_compile_definitions(sinew PRIVATE SINEW_VM_X86_PATHS)
     # -mavx2 without -mfma: and -ffp-contract=off above, so no path fuses a multiply-add
     set_source_files_properties(src/vm/vm_step_avx2.c src/vm/vm_step_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2")
@@ -55,7 +55,6 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     # AVX-512's, which matters only across calls, and the lane steps inline every helper
     set_source_files_properties(src/vm/vm_step_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-psabi")
     set_source_files_properties(src/vm/spindle_lanes_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2")
-    set_source_files_properties(src/vm/spindle_lanes_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-psabi")
     set_source_files_properties(src/vm/spindle_lanes_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
   endif()
 endif()

@@ -295,7 +295,10 @@ static const lane_path lane_paths[] = {
     {"vec2", spindle_lanes_w2},
 #if VM_HAVE_X86_LANES
     {"avx2", spindle_lanes_avx2},
-    {"avx2x8", spindle_lanes_avx2x8},
+    // eight lanes as two AVX2 vectors: GCC's emulated 512-bit compares and selects cost the
+    // spindle's masked Newton more than the second vector gains (callgrind: 4x the
+    // instructions of four lanes), so blocks of four
+    {"avx2x8", spindle_lanes_avx2},
     {"avx512", spindle_lanes_avx512},
 #endif
 #endif

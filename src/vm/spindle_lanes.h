@@ -31,10 +31,16 @@ typedef int64_t vi __attribute__((vector_size(8 * W)));
 typedef uint64_t vu __attribute__((vector_size(8 * W)));
 #define VL static inline __attribute__((always_inline))
 
-#include "vm_lanes_math.h"  // vsel, vany, vbc, vabs, vexp
+#include "vm_lanes_math.h"  // vsel, vany, vbc, vabs
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 // spindle.c's lever_min: the floor of the viscous lever (x - R) [L0]
 static const double sl_lever_min = 0.01;
+
+// Masks as values: x where m, else +0.0 (all bits zero), one AND instead of a select
+VL vd vand(vi m, vd x) { return (vd)(m & (vi)x); }
 
 // Eq. 1 (spindle.c drive_to_activation) for p = 2; other powers per lane by the scalar code
 VL vd vdrive(vd gamma, double freq, double pw) {
@@ -45,57 +51,96 @@ VL vd vdrive(vd gamma, double freq, double pw) {
   }
   vd g = gamma * gamma;
   double f = freq * freq;
-  return vsel(gamma > 0.0, g / (g + f), vbc(0.0));
+  return vand(gamma > 0.0, g / (g + f));
 }
 
 // root10_bits and root3_bits of spindle.c over lanes
 VL vd vroot10(vd x) { return (vd)((vu)x / 10 + ((uint64_t)1023 << 52) / 10 * 9); }
 VL vd vroot3(vd x) { return (vd)((vu)x / 3 + ((uint64_t)682 << 52)); }
 
-// fibre_velocity_a03 of spindle.c over the lanes in act (SPref §8 massless implicit solve,
-// a = 0.3). Returns v and sets *y_out on those lanes; the others' values are meaningless.
-VL vd va03(vi act, vd A, vi stretch, vd Cb, vd c0, double kd, vd q, double inv_ksum, double dt, vd v_prev,
-           vd y_prev, vd* y_out) {
-  const vd sdt = vsel(stretch, vbc(dt), vbc(-dt));  // lam = c0 + sdt u, c0 = x0 - R
+// !(x > lo) ? lo : x, i.e. x > lo ? x : lo: x86's max returns its second operand unless the
+// first is greater (NaN included), which is this expression exactly
+#if defined(__AVX512F__) && W == 8
+VL vd vmax_gt(vd x, vd lo) { return (vd)_mm512_max_pd((__m512d)x, (__m512d)lo); }
+#elif defined(__AVX__) && W == 4
+VL vd vmax_gt(vd x, vd lo) { return (vd)_mm256_max_pd((__m256d)x, (__m256d)lo); }
+#elif defined(__SSE2__) && W == 2
+VL vd vmax_gt(vd x, vd lo) { return (vd)_mm_max_pd((__m128d)x, (__m128d)lo); }
+#else
+VL vd vmax_gt(vd x, vd lo) { return vsel(x > lo, x, lo); }
+#endif
+// vany over the lanes' sign bits, one instruction where the ISA has one
+#if defined(__AVX512F__) && W == 8
+VL int sany(vi m) { return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0; }
+#elif defined(__AVX__) && W == 4
+VL int sany(vi m) { return _mm256_movemask_pd((__m256d)m) != 0; }
+#elif defined(__SSE2__) && W == 2
+VL int sany(vi m) { return _mm_movemask_pd((__m128d)m) != 0; }
+#else
+VL int sany(vi m) { return vany(m); }
+#endif
+
+// One fibre's fibre_velocity_a03 (spindle.c) over the lanes in act (SPref §8 massless
+// implicit solve, a = 0.3): its inputs, bracket and iterate. The three fibres of a block are
+// iterated together (more independent work in flight: the Newton step is a chain of
+// dependent operations with a division), each lane for exactly its own iterations.
+typedef struct {
+  vi act, stretch;
+  vd A, Cb, c0, sdt, lo, hi, z, step;
+} a03_solve;
+
+// the bracket and the start (lam = c0 + sdt u, c0 = x0 - R)
+VL void a03_start(a03_solve* f, vi act, vd A, vi stretch, vd Cb, vd c0, vd q, double inv_ksum, double dt, vd v_prev,
+                  vd y_prev) {
+  f->act = act, f->stretch = stretch, f->A = A, f->Cb = Cb, f->c0 = c0;
+  const vd sdt = vsel(stretch, vbc(dt), vbc(-dt));
   const vd t10 = vroot10(q), ye_lo = 0.8789 * t10;
   vd hi = 1.0060 * t10, lo = vbc(0.0);
-  const vd lever0 = vsel(c0 > sl_lever_min, c0, vbc(sl_lever_min)), qv = A / (Cb * lever0);
+  const vd lever0 = vmax_gt(c0, vbc(sl_lever_min)), qv = A / (Cb * lever0);
   {
     // the viscous bounds where qv is normal (Cb > 0): both arms, selected
     const vi qok = (qv > 1e-300) & (qv < 1e300);
     vd t3 = vroot3(qv), hv = 1.0201 * t3;
     hi = vsel(qok & stretch & (hv < hi), hv, hi);
-    vd e = vsel(stretch, qv * Cb * inv_ksum, vbc(0.0));
+    vd e = vand(stretch, qv * Cb * inv_ksum);
     vd yv_lo = 0.7477 * (1.0 - e / 3.0) * t3;
     vd l1 = vsel(yv_lo < ye_lo, yv_lo, ye_lo);
-    l1 = vsel((l1 > 0.0) & (l1 < hi), l1, vbc(0.0));
+    l1 = vand((l1 > 0.0) & (l1 < hi), l1);
     lo = vsel(qok, l1, lo);
   }
-  vd z = vsel((v_prev * sdt > 0.0) & (y_prev > lo) & (y_prev < hi), y_prev, hi), step = hi - lo;
-  // the lanes still iterating: a lane leaves where its scalar loop breaks, so that from then on
-  // nothing of it changes
-  for (int it = 0; it < 100 && vany(act); it++) {
-    vd z2 = z * z, w = z2 * z, z5 = w * z2, u = z5 * z5;
-    vd lam = c0 + sdt * u, zdlam = 10.0 * sdt * u;
-    const vi at_min = ~(lam > sl_lever_min);
-    lam = vsel(at_min, vbc(sl_lever_min), lam);
-    zdlam = vsel(at_min, vbc(0.0), zdlam);
-    vd Cw = Cb * w;
-    vd h = A - kd * u - Cw * lam;
-    vd D = 10.0 * kd * u + Cw * (3.0 * lam + zdlam);
-    const vi pos = h > 0.0, neg = h < 0.0;
-    lo = vsel(act & pos, z, lo);
-    hi = vsel(act & neg, z, hi);
-    act &= pos | neg;  // h == 0 (or NaN): the scalar loop breaks before moving z
-    vd dz = z * (h / D), zn = z + dz, adz = vabs(dz);
-    const vi newton = act & (D > 0.0) & (zn >= lo) & (zn <= hi) & (adz <= 0.5 * step), bisect = act & ~newton;
-    z = vsel(newton, zn, vsel(bisect, 0.5 * (lo + hi), z));
-    step = vsel(newton, adz, vsel(bisect, 0.5 * (hi - lo), step));
-    act &= ~((newton & (step <= 1e-6 * z)) | (bisect & (hi - lo <= 1e-13 * hi)));
-  }
-  *y_out = z;
-  vd z2 = z * z, z4 = z2 * z2, u = z4 * z4 * z2;
-  return vsel(stretch, u, -u);
+  f->sdt = sdt, f->lo = lo, f->hi = hi;
+  f->z = vsel((v_prev * sdt > 0.0) & (y_prev > lo) & (y_prev < hi), y_prev, hi);
+  f->step = hi - lo;
+}
+
+// One iteration of the lanes still in act; a lane leaves where its scalar loop breaks, and
+// from then on its z stays. lo, hi and step of a lane that has left are never used again,
+// so they are updated without its mask.
+VL void a03_iterate(a03_solve* f, double kd) {
+  const vd z = f->z, z2 = z * z, w = z2 * z, z5 = w * z2, u = z5 * z5;
+  vd lam = f->c0 + f->sdt * u, zdlam = 10.0 * f->sdt * u;
+  zdlam = vand(lam > sl_lever_min, zdlam);
+  lam = vmax_gt(lam, vbc(sl_lever_min));
+  vd Cw = f->Cb * w;
+  vd h = f->A - kd * u - Cw * lam;
+  vd D = 10.0 * kd * u + Cw * (3.0 * lam + zdlam);
+  const vi pos = h > 0.0, neg = h < 0.0;
+  vd lo = vsel(pos, z, f->lo), hi = vsel(neg, z, f->hi);
+  vi act = f->act & (pos | neg);  // h == 0 (or NaN): the scalar loop breaks before moving z
+  vd dz = z * (h / D), zn = z + dz, adz = vabs(dz);
+  const vi newton = (D > 0.0) & (zn >= lo) & (zn <= hi) & (adz <= 0.5 * f->step);
+  vd zb = 0.5 * (lo + hi), sb = 0.5 * (hi - lo);
+  const vi stop = (newton & (adz <= 1e-6 * zn)) | (~newton & (hi - lo <= 1e-13 * hi));
+  f->z = vsel(act, vsel(newton, zn, zb), z);
+  f->step = vsel(newton, adz, sb);
+  f->lo = lo, f->hi = hi;
+  f->act = act & ~stop;
+}
+
+// v of the solved lanes, y = z
+VL vd a03_velocity(const a03_solve* f) {
+  vd z = f->z, z2 = z * z, z4 = z2 * z2, u = z4 * z4 * z2;
+  return vsel(f->stretch, u, -u);
 }
 
 typedef struct {
@@ -150,25 +195,38 @@ VL void block_step(const spindle_lane_args* a, const int* mus, int nreal) {
   const double c_l = p->c_l, c_s = p->c_s, kd = (k_sr + k_pr) * dt, inv_kd = 1.0 / kd, inv_ksum = 1.0 / (k_sr + k_pr);
   const int fast = p->a == 0.3;
   lane_out o;
+  vd F0[SPINDLE_NFIBRE], beta[SPINDLE_NFIBRE];
+  vi in_a03[SPINDLE_NFIBRE];
+  a03_solve sv[SPINDLE_NFIBRE];
+  int any = 0;
   for (int k = 0; k < SPINDLE_NFIBRE; k++) {
-    vd beta = p->beta0[k] + p->beta_act[k] * f[k], Gam = p->gamma_act[k] * f[k];
-    vd x0 = x[k];
+    beta[k] = p->beta0[k] + p->beta_act[k] * f[k];
+    vd Gam = p->gamma_act[k] * f[k], x0 = x[k];
     // net elastic and active force on the polar region at x0 (SPref §4 x-form)
-    vd F0 = k_sr * (Ll - x0) - k_pr * (x0 - l0_pr) - Gam;
-    vd A = vabs(F0), q = A * inv_kd, vel = vbc(0.0), y = z[k];
-    const vi stretch = F0 > 0.0;
-    vi in_a03 = (A > 1e-280) & (q > 1e-300) & (q < 1e300);
-    if (!fast) in_a03 = (vi){0};
-    if (vany(in_a03)) {
-      vd y_new;
-      vel = va03(in_a03, A, stretch, vsel(stretch, vbc(c_l), vbc(c_s)) * beta, x0 - r, kd, q, inv_ksum, dt, v[k],
-                 z[k], &y_new);
-      y = vsel(in_a03, y_new, y);
+    F0[k] = k_sr * (Ll - x0) - k_pr * (x0 - l0_pr) - Gam;
+    vd A = vabs(F0[k]), q = A * inv_kd;
+    const vi stretch = F0[k] > 0.0;
+    in_a03[k] = (A > 1e-280) & (q > 1e-300) & (q < 1e300);
+    if (!fast) in_a03[k] = (vi){0};
+    a03_start(&sv[k], in_a03[k], A, stretch, vsel(stretch, vbc(c_l), vbc(c_s)) * beta[k], x0 - r, q, inv_ksum, dt, v[k],
+              z[k]);
+    any |= sany(in_a03[k]);
+  }
+  for (int it = 0; it < 100 && any; it++) {
+    // a fibre whose lanes have all left is skipped; the others iterate side by side
+    any = 0;
+    for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+      if (!sany(sv[k].act)) continue;
+      a03_iterate(&sv[k], kd);
+      any = 1;
     }
+  }
+  for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+    vd x0 = x[k], vel = a03_velocity(&sv[k]), y = vsel(in_a03[k], sv[k].z, z[k]);
     for (int l = 0; l < nreal; l++) {  // the general solve, lane by lane (rare: see the header)
-      if (in_a03[l]) continue;
+      if (in_a03[k][l]) continue;
       double yl = z[k][l];
-      vel[l] = spindle_fibre_velocity_general(p, F0[l], beta[l], x0[l], dt, v[k][l], &yl);
+      vel[l] = spindle_fibre_velocity_general(p, F0[k][l], beta[k][l], x0[l], dt, v[k][l], &yl);
       y[l] = yl;
     }
     z[k] = y;
@@ -179,11 +237,11 @@ VL void block_step(const spindle_lane_args* a, const int* mus, int nreal) {
     vd sr_stretch = Ll - x[k] - (p->ln_sr - p->l0_sr);
     o.tension[k] = k_sr * (Ll - x[k]);
     vd pri = p->g_pri[k] * sr_stretch;
-    o.ap_pri[k] = vsel(pri > 0.0, pri, vbc(0.0));
+    o.ap_pri[k] = vand(pri > 0.0, pri);
     o.ap_sec[k] = vbc(0.0);
     if (k != SPINDLE_BAG1) {
       vd sec = p->g_sec[k] * (w_sr * sr_stretch + w_pr * (x[k] - p->ln_pr));
-      o.ap_sec[k] = vsel(sec > 0.0, sec, vbc(0.0));
+      o.ap_sec[k] = vand(sec > 0.0, sec);
     }
   }
   // rates: Ia with partial occlusion, II as the plain sum (SPref §5)

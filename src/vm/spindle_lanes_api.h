@@ -24,7 +24,6 @@ typedef struct spindle_lane_args {
 void spindle_lanes_w2(const spindle_lane_args* a);
 #if VM_HAVE_X86_LANES
 void spindle_lanes_avx2(const spindle_lane_args* a);
-void spindle_lanes_avx2x8(const spindle_lane_args* a);
 void spindle_lanes_avx512(const spindle_lane_args* a);
 #endif
 #endif
