@@ -131,7 +131,8 @@ void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d);
 void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt);
 // The spindles (Ia, II) of the nspindle muscles listed and the tendon organs (Ib) of the
 // norgan listed only, no energetics: what reflex loops need when the other afferents are not
-// wanted. The same results for those as vm_afferents_step gives.
+// wanted. The same results for those as vm_afferents_step gives. Each list names a muscle at
+// most once (the lane paths step a list's spindles side by side).
 void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* spindles,
                             int nspindle, const int* organs, int norgan);
 
