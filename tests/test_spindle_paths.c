@@ -255,38 +255,8 @@ static void afferents_path_is_chosen_as_the_core_chooses(void** state) {
   vm_model_free(m);
 }
 
-// through the command: the cat's run and the walk replay write the same afferents.csv on
-// every path (SINEW_VM_PATH sets the spindles' path with the muscle core's)
-static void command_afferents_equal_on_every_path(void** state) {
-  (void)state;
-  assert_int_equal(scratch_dir_make("spindle-paths"), 0);
-  static const char* const jobs[][2] = {
-      {"cat", "run limbs/cat_hindlimb.xml --excitation limbs/cat_walk_excitation.csv --duration 0.5 --out %s/%s-cat"},
-      {"walk", "replay limbs/cat_hindlimb.xml --kinematics limbs/cat_walk_kinematics.csv --excitation "
-               "limbs/cat_walk_excitation.csv --out %s/%s-walk"}};
-  char args[1024], ref[1024], got[1024];
-  for (int k = 0; k < vm_path_count(); k++) {
-    if (!vm_path_available(k)) continue;
-    setenv("SINEW_VM_PATH", vm_path_name(k), 1);
-    for (size_t j = 0; j < sizeof jobs / sizeof jobs[0]; j++) {
-      snprintf(args, sizeof args, jobs[j][1], scratch_dir, vm_path_name(k));
-      if (run_sinew(args)) fail_msg("sinew %s failed on path %s", args, vm_path_name(k));
-      if (k == 0) continue;
-      snprintf(ref, sizeof ref, "%s/scalar-%s/afferents.csv", scratch_dir, jobs[j][0]);
-      snprintf(got, sizeof got, "%s/%s-%s/afferents.csv", scratch_dir, vm_path_name(k), jobs[j][0]);
-      size_t nr, ng;
-      char* x = slurp(ref, &nr);
-      char* y = slurp(got, &ng);
-      assert_non_null(x);
-      assert_non_null(y);
-      if (nr != ng || memcmp(x, y, nr)) fail_msg("%s differs from %s", got, ref);
-      free(x);
-      free(y);
-    }
-  }
-  unsetenv("SINEW_VM_PATH");
-  scratch_dir_remove();
-}
+// (through the command, every path's afferents.csv of the cat run and the walk replay is
+// compared with the scalar path's by test_vm_paths: SINEW_VM_PATH sets both paths)
 
 int main(void) {
   const struct CMUnitTest tests[] = {
@@ -295,7 +265,6 @@ int main(void) {
       cmocka_unit_test(unavailable_path_is_refused),
       cmocka_unit_test(afferents_match_scalar_step_by_step),
       cmocka_unit_test(afferents_path_is_chosen_as_the_core_chooses),
-      cmocka_unit_test(command_afferents_equal_on_every_path),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -214,7 +214,7 @@ static void path_table_is_consistent(void** state) {
 }
 
 // through the command: sinew run and sinew replay with SINEW_VM_PATH set to each available
-// path write the same bytes as with the scalar step
+// path (the muscle core's and the spindles') write the same bytes as with the scalar steps
 static void command_outputs_equal_on_every_path(void** state) {
   (void)state;
   assert_int_equal(scratch_dir_make("paths"), 0);
