@@ -180,6 +180,27 @@ long sinew_steps(const sinew_data* d) { return d->steps; }
 double sinew_dt(const sinew_data* d) { return sim_dt(d->s); }
 int sinew_failed(const sinew_data* d) { return sim_failed(d->s); }
 
+const char* sinew_path_name(int k) { return vm_path_name(k); }
+
+int sinew_path_available(int k) { return vm_path_available(k); }
+
+const char* sinew_data_path(const sinew_data* d) {
+  const vm_data* v = sim_muscles(d->s);
+  return vm_path_name(v ? v->path : vm_path_default(0));
+}
+
+int sinew_set_path(sinew_data* d, const char* name, sinew_error* err) {
+  int k = name ? vm_path_find(name) : -1;
+  if (k < 0) return diag_set(D(err), d->m->file, 0, "unknown muscle-core path '%s'", name ? name : "(null)");
+  if (!vm_path_available(k))
+    return diag_set(D(err), d->m->file, 0, "muscle-core path '%s' is not available on this CPU", name);
+  vm_data* v = sim_muscles_mut(d->s);
+  vm_afferents* a = sim_afferents_mut(d->s);
+  if (v) vm_data_set_path(d->m->vm, v, k);
+  if (a) vm_afferents_set_path(a, k);
+  return 0;
+}
+
 double* sinew_inputs(sinew_data* d, sinew_input which) {
   vm_afferents* a = sim_afferents_mut(d->s);
   switch (which) {

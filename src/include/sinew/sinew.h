@@ -102,6 +102,17 @@ SINEW_API double sinew_dt(const sinew_data* d);
 // 1 after a step failed (until sinew_reset or sinew_set_state).
 SINEW_API int sinew_failed(const sinew_data* d);
 
+// The muscle core's implementations, its "paths" (the scalar step and SIMD lanes over
+// muscles, <sinew/vm.h>), which give the same bits. Path k's name (NULL past the last), and
+// 1 if this build and CPU run it.
+SINEW_API const char* sinew_path_name(int k);
+SINEW_API int sinew_path_available(int k);
+// The path a data's muscles and spindles step on (the fastest available, or the one the
+// environment variable SINEW_VM_PATH names), and a change of it between steps: 0, or -1
+// with err (nothing changed) if name is unknown or not available here.
+SINEW_API const char* sinew_data_path(const sinew_data* d);
+SINEW_API int sinew_set_path(sinew_data* d, const char* name, sinew_error* err);
+
 // Inputs: writable arrays that the next step reads (and that keep their values until
 // written again, or until a schedule or reflex of this data sets them at a step's start).
 typedef enum sinew_input {

@@ -28,12 +28,12 @@ Units are SI (m, s, N, kg, rad; afferent rates and fusimotor drives in pps), exc
 
 from ._errors import Error, LoadError, SimulationError, Stopped
 from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS
-from ._core import AFFERENTS, DEG, KINEMATICS, MUSCLES, STO, Data, Model, Recorder, load
+from ._core import AFFERENTS, DEG, KINEMATICS, MUSCLES, STO, Data, Model, Recorder, load, paths
 from ._run import replay_cli, run, run_cli
 from .sweep import SweepError, sweep
 
 __version__ = "0.1.0"
 
-__all__ = ["Error", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "load", "run",
+__all__ = ["Error", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "load", "paths", "run",
            "run_cli", "replay_cli", "INPUTS", "OUTPUTS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "DEG",
            "LIBRARY_PATH", "sweep", "SweepError"]

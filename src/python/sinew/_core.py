@@ -44,6 +44,19 @@ class _ModelHandle:
         self._fin = weakref.finalize(self, L.sinew_model_free, ptr)
 
 
+def paths():
+    """The muscle core's implementations as (name, available) pairs: the scalar step and the
+    SIMD lane steps ("sse2", "avx2", ...); available says whether this CPU runs it."""
+    out = []
+    k = 0
+    while True:
+        name = L.sinew_path_name(k)
+        if name is None:
+            return out
+        out.append((name.decode(), bool(L.sinew_path_available(k))))
+        k += 1
+
+
 def load(path, overrides=None):
     """Load a limb file (``limbs/*.xml``) and return its :class:`Model`.
 
@@ -297,6 +310,17 @@ class Data:
     def failed(self):
         """True after a step failed, until :meth:`reset` or :meth:`set_state`."""
         return bool(L.sinew_failed(self._live()))
+
+    @property
+    def path(self):
+        """The muscle core's implementation this data steps its muscles and spindles on (see
+        :func:`paths`); every path gives the same bits. Assign a name to change it."""
+        return L.sinew_data_path(self._live()).decode()
+
+    @path.setter
+    def path(self, name):
+        if L.sinew_set_path(self._live(), str(name).encode(), self._errp):
+            raise from_c(Error, self._err)
 
     @property
     def ptr(self):
