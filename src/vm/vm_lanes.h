@@ -85,7 +85,7 @@ typedef struct {
   int unit_max[VM_MAX_GROUPS]; // most units of slot k's group in the block
   int muscle[W];               // lane's muscle (padding: the last real one)
   vi real;
-  vd l0, l0t, cosa, inv_l0, inv_lmax, K, se_scale, se_slope, f0;
+  vd l0, l0t, cosa, inv_l0, inv_lmax, K, se_scale, se_slope, f0, l_limit;
   lane_group g[VM_MAX_GROUPS];
   unit_slot slot[VM_MAX_GROUPS][VL_SLOTS];
   slot_cache sc[VM_MAX_GROUPS][VL_SLOTS];
@@ -189,6 +189,7 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
     b->se_scale[l] = 1.0 / (b->l0t[l] * p->kt);
     b->se_slope[l] = p->ct * b->l0[l] * b->cosa[l] / b->l0t[l];
     b->f0[l] = m->f0[i];
+    b->l_limit[l] = m->l_limit[i];
   }
   for (int k = 0; k < VM_MAX_GROUPS; k++) {
     lane_group* g = &b->g[k];
@@ -748,12 +749,17 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
     st(d->lce, L1 * b->l0, b);
     st(d->vce, V1 * b->l0, b);
     st(d->excitation, ld(d->excitation, b) + ld(d->excitation_rate, b) * h, b);
-    if (!failed)
-      for (int l = 0; l < b->nreal; l++)
-        if (step_failed(m, d, b->muscle[l], L1[l], V1[l])) {
-          failed = b->muscle[l] + 1;
-          break;
-        }
+    if (!failed) {  // step_failed of vm_step_shared.h over lanes, then the first lane by it
+      const vd F = ld(d->force, b);
+      const vi ok = (vabs(L1) < INFINITY) & (vabs(V1) < INFINITY) & (vabs(F) < INFINITY) & (L1 > VM_L_MIN) &
+                    (L1 < b->l_limit);
+      if (vany(~ok & b->real))
+        for (int l = 0; l < b->nreal; l++)
+          if (step_failed(m, d, b->muscle[l], L1[l], V1[l])) {
+            failed = b->muscle[l] + 1;
+            break;
+          }
+    }
   }
   return failed;
 }
