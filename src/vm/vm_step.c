@@ -19,6 +19,9 @@
 //   interpolated in time between its exact values at the step's start and end: one
 //   evaluation of the transcendental factors per step, error O((V dt)^2). The tendon (stiff toe, curvature c_T/k_T ~ 6e3) and FV are evaluated
 //   exactly at every Newton iterate.
+// This file is the reference (scalar) step. vm_lanes.h steps blocks of muscles in SIMD lanes
+// with the same operations lane by lane; vm_step below dispatches to the data's path, and
+// every path gives this step's bits (tests/test_vm_paths.c).
 #include <math.h>
 #include <string.h>
 
