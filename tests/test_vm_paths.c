@@ -10,18 +10,23 @@
 #include "vm.h"
 
 // A model that puts every branch of the lane steps in one block next to another: continuous,
-// discrete and FES muscles, one to three fibre groups, units past the blocks' cached slots,
+// discrete and FES muscles, one to four fibre groups, units past the blocks' cached slots,
 // and a count of muscles that leaves padding lanes for every width.
 enum { NMUSCLE = 13 };
 
 static vm_model* mixed_model(void) {
-  vm_fibre_type types[3] = {vm_fibre_type_set_a(0), vm_fibre_type_set_a(1), vm_fibre_type_set_a(1)};
-  // a third type: a faster, sagging one with yield, so that three groups differ
+  vm_fibre_type types[4] = {vm_fibre_type_set_a(0), vm_fibre_type_set_a(1), vm_fibre_type_set_a(1),
+                            vm_fibre_type_set_a(0)};
+  // a third type: a faster, sagging one with yield; a fourth: a slower one without yield, so
+  // that a muscle can have VM_MAX_GROUPS (4) groups that all differ
   snprintf(types[2].name, sizeof types[2].name, "%s", "fast2");
   types[2].vmax *= 1.2;
   types[2].cy = 0.2;
   types[2].vy = 0.1;
   types[2].ty = 0.2;
+  snprintf(types[3].name, sizeof types[3].name, "%s", "slow2");
+  types[3].vmax *= 0.8;
+  types[3].cy = 0.0;
   vm_passive p = vm_passive_default();
   vm_muscle_spec specs[NMUSCLE];
   for (int i = 0; i < NMUSCLE; i++) {
@@ -34,13 +39,13 @@ static vm_model* mixed_model(void) {
     s.ur = 0.6 + 0.05 * (i % 5);
     s.recruitment = i % 3 == 1 ? VM_RECRUIT_DISCRETE : i % 5 == 4 ? VM_RECRUIT_FES : VM_RECRUIT_CONTINUOUS;
     int units = s.recruitment == VM_RECRUIT_CONTINUOUS ? 0 : (i == 4 ? 17 : 3 + i % 5);  // 17 > the cached slots
-    s.ngroup = 1 + i % 3;
+    s.ngroup = 1 + i % VM_MAX_GROUPS;
     for (int g = 0; g < s.ngroup; g++)
-      s.group[g] = (vm_group_spec){(g + i) % 3, 1.0 / s.ngroup, units, -1};
+      s.group[g] = (vm_group_spec){(g + i) % 4, 1.0 / s.ngroup, units, -1};
     specs[i] = s;
   }
   vm_error err;
-  vm_model* m = vm_model_new(types, 3, &p, specs, NMUSCLE, &err);
+  vm_model* m = vm_model_new(types, 4, &p, specs, NMUSCLE, &err);
   if (!m) fail_msg("model: %s", err.msg);
   return m;
 }
