@@ -240,7 +240,7 @@ static void afferents_path_is_chosen_as_the_core_chooses(void** state) {
   vm_afferents* a = vm_afferents_new(m);
   vm_data* d = vm_data_new(m);
   assert_int_equal(a->path, vm_path_default(NMUSCLE));
-  assert_int_equal(a->path, d->path);
+  assert_int_equal(a->path, vm_data_path(d));
   vm_afferents_free(a);
   vm_data_free(d);
   setenv("SINEW_VM_PATH", "scalar", 1);

@@ -209,9 +209,9 @@ static void path_table_is_consistent(void** state) {
   assert_int_equal(vm_path_find("no-such-path"), -1);
   vm_model* m = mixed_model();
   vm_data* d = vm_data_new(m);
-  int before = d->path;
+  int before = vm_data_path(d);
   assert_int_equal(vm_data_set_path(m, d, vm_path_count()), -1);
-  assert_int_equal(d->path, before);
+  assert_int_equal(vm_data_path(d), before);
   assert_true(vm_path_available(vm_path_default(m->nmuscle)));
   assert_int_equal(vm_path_default(1), 0);  // one muscle: the scalar step
   vm_data_free(d);
@@ -265,12 +265,85 @@ static void command_outputs_equal_on_every_path(void** state) {
   scratch_dir_remove();
 }
 
+// A non-finite stimulus rate leaves a NaN firing rate in the state (no step fails on it):
+// every path, the scalar step's odd last unit included, must take it as no activation.
+// (Before, the scalar step's units went two at a time, NaN -> Af = 0, but a model's odd last
+// unit went alone, NaN -> Af = 1: found by review.)
+static void nan_firing_rate_is_no_activation_on_every_path(void** state) {
+  (void)state;
+  vm_fibre_type types[1] = {vm_fibre_type_set_a(0)};
+  vm_passive p = vm_passive_default();
+  vm_muscle_spec specs[2];
+  for (int i = 0; i < 2; i++) {
+    vm_muscle_spec s = {0};
+    s.mass = 0.05;
+    s.l0 = 0.08;
+    s.l0t = 0.12;
+    s.lmt_max = 0.26;
+    s.ur = 0.6;
+    s.recruitment = VM_RECRUIT_FES;
+    s.ngroup = 1;
+    s.group[0] = (vm_group_spec){0, 1.0, i == 0 ? 2 : 3, -1};  // 5 units: the last one alone
+    specs[i] = s;
+  }
+  vm_model* m = vm_model_new(types, 1, &p, specs, 2, NULL);
+  assert_non_null(m);
+  double ref_force = NAN, ref_af = NAN;
+  for (int k = 0; k < vm_path_count(); k++) {
+    if (!vm_path_available(k)) continue;
+    vm_data* d = vm_data_new(m);
+    assert_int_equal(vm_data_set_path(m, d, k), 0);
+    for (int i = 0; i < 2; i++) {
+      d->lmt[i] = vm_passive_lmt(m, i, m->l0[i]);
+      vm_equilibrate(m, d, i);
+      d->drive[i] = VM_DRIVE_FES;
+      d->excitation[i] = 1.0;
+      d->fes_rate[i] = 30.0;
+    }
+    for (int s = 0; s < 200; s++) {
+      d->fes_rate[1] = s == 100 ? NAN : 30.0;
+      assert_int_equal(vm_step(m, d, 1e-3), 0);
+    }
+    assert_true(isnan(d->f_eff[4]));
+    assert_true(d->af[4] == 0.0);
+    if (k == 0) {
+      ref_force = d->force[1];
+      ref_af = d->af[3];
+    } else if (memcmp(&ref_force, &d->force[1], sizeof ref_force) || memcmp(&ref_af, &d->af[3], sizeof ref_af)) {
+      fail_msg("path %s: force %.17g af %.17g, scalar %.17g %.17g", vm_path_name(k), d->force[1], d->af[3], ref_force,
+               ref_af);
+    }
+    vm_data_free(d);
+  }
+  vm_model_free(m);
+}
+
+// a step that is not a positive finite number is refused on every path, changing nothing
+static void bad_step_is_refused_on_every_path(void** state) {
+  (void)state;
+  vm_model* m = mixed_model();
+  for (int k = 0; k < vm_path_count(); k++) {
+    if (!vm_path_available(k)) continue;
+    vm_data* d = vm_data_new(m);
+    assert_int_equal(vm_data_set_path(m, d, k), 0);
+    double lce0 = d->lce[0];
+    const double bad[] = {0.0, -1e-3, NAN, INFINITY};
+    for (size_t j = 0; j < sizeof bad / sizeof bad[0]; j++) assert_int_equal(vm_step(m, d, bad[j]), -1);
+    assert_true(d->lce[0] == lce0);
+    assert_int_equal(vm_step(m, d, 1e-3), 0);
+    vm_data_free(d);
+  }
+  vm_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(path_table_is_consistent),
       cmocka_unit_test(paths_match_scalar_step_by_step),
       cmocka_unit_test(switching_paths_mid_run_changes_nothing),
       cmocka_unit_test(command_outputs_equal_on_every_path),
+      cmocka_unit_test(nan_firing_rate_is_no_activation_on_every_path),
+      cmocka_unit_test(bad_step_is_refused_on_every_path),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -186,7 +186,7 @@ int sinew_path_available(int k) { return vm_path_available(k); }
 
 const char* sinew_data_path(const sinew_data* d) {
   const vm_data* v = sim_muscles(d->s);
-  return vm_path_name(v ? v->path : vm_path_default(0));
+  return vm_path_name(v ? vm_data_path(v) : vm_path_default(0));
 }
 
 int sinew_set_path(sinew_data* d, const char* name, sinew_error* err) {

@@ -285,7 +285,7 @@ static int bench_limb(const char* prefix, const char* file) {
   }
   // on the data's path (SINEW_VM_PATH or the CPU's best), then on the scalar step
   double vm_ns = INFINITY, vm_scalar_ns = INFINITY;
-  const int own_path = d->path;
+  const int own_path = vm_data_path(d);
   for (int rep = 0; rep < 10; rep++) {
     vm_data_set_path(m->vm, d, rep % 2 ? 0 : own_path);
     double t0 = now();
@@ -492,7 +492,7 @@ int cmd_bench(int argc, char** argv) {
   double ns_d1 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 1, -1, &it);
   vm_model* probe = vm_model_new(table.type, table.ntype, &table.passive, (vm_muscle_spec[2]){spec, spec}, 2, NULL);
   vm_data* probe_d = probe ? vm_data_new(probe) : NULL;
-  const char* path_name = probe_d ? vm_path_name(probe_d->path) : "?";
+  const char* path_name = probe_d ? vm_path_name(vm_data_path(probe_d)) : "?";
   printf("muscle_step_continuous_ns %.1f ns (8 muscles stepped together, path %s)\n", ns_c, path_name);
   printf("muscle_step_discrete_ns %.1f ns (8 muscles of 10 + 10 units, path %s)\n", ns_d, path_name);
   printf("muscle_step_continuous_scalar_ns %.1f ns (the same on the scalar path: %.2fx)\n", ns_c0, ns_c0 / ns_c);

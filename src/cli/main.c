@@ -135,6 +135,13 @@ static int cmd_paths(void) {
   // what vm_data_new picks without SINEW_VM_PATH, for one muscle and for more
   printf("default_one_muscle %s\n", vm_path_name(vm_path_default(1)));
   printf("default %s\n", vm_path_name(vm_path_default(2)));
+  const char* forced = getenv("SINEW_VM_PATH");
+  if (forced && *forced) {
+    int k = vm_path_find(forced);
+    printf("SINEW_VM_PATH %s (%s)\n", forced, k < 0 ? "unknown: the other commands refuse it"
+                                          : !vm_path_available(k) ? "not available: the other commands refuse it"
+                                                                  : "every data steps on it");
+  }
   return 0;
 }
 

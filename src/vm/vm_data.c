@@ -30,11 +30,11 @@ vm_data* vm_data_new(const vm_model* m) {
   if (lanes) memset(lanes, 0, lane_bytes);
   d->scratch_ = scratch;
   d->lane_scratch_ = lanes;
-  d->path = vm_path_default(m->nmuscle);
+  d->path_ = vm_path_default(m->nmuscle);
   const char* forced = getenv("SINEW_VM_PATH");  // for checking a path by hand; unknown: ignored
   if (forced && *forced) {
     int k = vm_path_find(forced);
-    if (k >= 0 && vm_path_available(k)) d->path = k;
+    if (k >= 0 && vm_path_available(k)) d->path_ = k;
   }
   d->buffer_ = buf;
   double* p = buf;
@@ -111,10 +111,12 @@ void vm_data_restore(const vm_model* m, vm_data* d, const void* in) {
 
 int vm_data_set_path(const vm_model* m, vm_data* d, int k) {
   if (!vm_path_available(k)) return -1;
-  if (k != d->path && d->lane_scratch_) memset(d->lane_scratch_, 0, vm_path_scratch_size(m));  // constants for another width
-  d->path = k;
+  if (k != d->path_ && d->lane_scratch_) memset(d->lane_scratch_, 0, vm_path_scratch_size(m));  // constants for another width
+  d->path_ = k;
   return 0;
 }
+
+int vm_data_path(const vm_data* d) { return d->path_; }
 
 void vm_data_free(vm_data* d) {
   if (!d) return;

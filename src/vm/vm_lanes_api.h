@@ -9,7 +9,7 @@
 
 // Each returns what vm_step returns; scratch holds *_scratch(nmuscle) bytes, 64-aligned,
 // zeroed whenever the data's path changes.
-#if defined(__GNUC__)
+#if defined(SINEW_VM_LANES)  // the build compiled vm_step_w2.c (GCC or Clang: CMakeLists.txt)
 #define VM_HAVE_LANES 1
 int vm_step_w2(const vm_model* m, vm_data* d, double h, void* scratch);
 size_t vm_step_w2_scratch(int nmuscle);

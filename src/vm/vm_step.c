@@ -164,7 +164,7 @@ static void unit_advance(const group_step* g, rate_code rc, double x0, double xd
 
 // Af and its slope in L through n_f (VMref §3); p = Y S f_eff
 static double af_and_slope_L(const group_step* g, double p, double* af_L) {
-  if (p <= 0.0) {
+  if (!(p > 0.0)) {  // as the pairs of af_all_units take it: a NaN rate gives no activation
     *af_L = 0.0;
     return 0.0;
   }
@@ -553,6 +553,8 @@ size_t vm_path_scratch_size(const vm_model* m) {
 }
 
 int vm_step(const vm_model* m, vm_data* d, double h) {
-  const step_path* path = &paths[d->path];
+  // h = 0 would also meet the scratch's "no constants yet" (h_const = 0)
+  if (!(h > 0.0 && h < INFINITY)) return -1;
+  const step_path* path = &paths[d->path_];
   return path->step ? path->step(m, d, h, d->lane_scratch_) : step_scalar(m, d, h);
 }

@@ -19,7 +19,9 @@ build=${SINEW_FUZZ_BUILD:-$root/build-fuzz}
 cc=${CC_FUZZ:-clang}
 mkdir -p "$build/obj"
 
-flags=(-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -ffp-contract=off -fno-omit-frame-pointer
+# SINEW_VM_LANES: the muscle core's and spindles' 2-lane paths too (the x86 ones need their
+# own -m flags, which a one-flag-set build cannot give)
+flags=(-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -DSINEW_VM_LANES -ffp-contract=off -fno-omit-frame-pointer
        -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
        -DSINEW_ROOT="\"$root\"")
 # every library folder of src/ (not the command line), so that a new file needs no edit here:

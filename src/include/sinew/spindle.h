@@ -107,7 +107,8 @@ typedef struct vm_afferents {
   double* ib;                     // output: tendon organ rate [pps]                 (n)
   double* power;                  // output: Tsianos 2012 energy rate [W]            (n)
   double* energy;                 // output: its integral since the start [J]        (n)
-  int path;                       // the spindles' implementation: an index of vm_path_name
+  int path;                       // the spindles' implementation, an index of vm_path_name:
+                                  //   read-only (vm_afferents_set_path changes it)
   int lane_path_;                 // its lane step (spindle.c), -1: the scalar loop
   void* buffer_;
 } vm_afferents;

@@ -189,7 +189,7 @@ typedef struct vm_data {
   double* group_fl_;            // FL of each fibre group at the last step's mid-point (ngroup)
   double  decay_u_[3];          // scratch: the step these are for, exp(-h/T_U) rising, falling
   void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
-  int     path;                 // the step's implementation: an index of vm_path_name (below)
+  int     path_;                // the step's implementation (vm_data_path, vm_data_set_path)
   void*   lane_scratch_;        // scratch of the lane paths
   // bookkeeping
   int     newton_iters;         // Newton iterations in the last vm_step, all muscles
@@ -225,7 +225,8 @@ double vm_passive_lce(const vm_model* m, int i, double lmt);
 double vm_passive_lmt(const vm_model* m, int i, double lce);
 
 // Advance every muscle by dt [s]. No allocation, no I/O. Return 0, or 1 + the index of
-// the first muscle whose state is not finite or whose fascicle left (0.3, l_limit) L0.
+// the first muscle whose state is not finite or whose fascicle left (0.3, l_limit) L0, or
+// -1 (nothing changed) if dt is not a positive finite number.
 // A fascicle on a slack tendon is held at 0.4 L0 (counted in floor_hits).
 int vm_step(const vm_model* m, vm_data* d, double dt);
 
@@ -240,7 +241,9 @@ int vm_path_available(int k);           // 1 if this build and this CPU can run 
 int vm_path_find(const char* name);     // its index, or -1
 int vm_path_lanes(int k);               // muscles it steps at once (1: scalar), 0 outside the range
 int vm_path_default(int nmuscle);       // the path vm_data_new picks without SINEW_VM_PATH
-// Use path k from the next step on. Return 0, or -1 (nothing changed) if k is not available.
+// The path d steps on, and a change of it from the next step on: 0, or -1 (nothing changed)
+// if k is not available.
+int vm_data_path(const vm_data* d);
 int vm_data_set_path(const vm_model* m, vm_data* d, int k);
 
 // Tendon length [m] that carries force [N] in muscle i (SE inverted; clamped runs).
