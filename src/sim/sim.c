@@ -559,6 +559,10 @@ int sim_step(sim* s, diag* err) {
       s->vm->vmt[i] = s->path->vmt[i];
     }
     int bad = vm_step(m->vm, s->vm, s->dt);
+    if (bad < 0) {  // sim_new and sinew_data_new check dt: not reached
+      s->failed = 1;
+      return diag_set(err, m->file, 0, "t=%.15g s: the muscle core refused the step dt = %.17g s", s->t, s->dt);
+    }
     if (bad) {
       int i = bad - 1;
       s->failed = 1;
