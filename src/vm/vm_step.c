@@ -31,6 +31,17 @@
 #include "vm_lanes_api.h"
 #include "vm_step_shared.h"
 
+#if VM_HAVE_LANES
+// the units' Af two at a time (af_all_units), with the lane steps' math at two lanes
+#define VL_W 2
+#define W 2
+typedef double vd __attribute__((vector_size(16)));
+typedef int64_t vi __attribute__((vector_size(16)));
+typedef uint64_t vu __attribute__((vector_size(16)));
+#define VL static inline
+#include "vm_lanes_math.h"
+#endif
+
 // ---------------------------------------------------------------------------
 // per-step constants of one fibre group (muscle x fibre type), shared by its units
 
@@ -367,17 +378,17 @@ static inline const group_step* unit_group_step(const vm_model* m, const muscle_
 // two at a time (the results are those of af_and_slope_L to the bit).
 static void af_all_units(const vm_model* m, vm_data* d, const muscle_step* S) {
   int u = 0;
-#if VM_HAVE_D2
+#if VM_HAVE_LANES
   for (; u + 1 < m->nunit; u += 2) {
     const group_step *ga = unit_group_step(m, S, u), *gb = unit_group_step(m, S, u + 1);
-    vm_d2 p = {d->yield[u] * d->sag[u] * d->f_eff[u], d->yield[u + 1] * d->sag[u + 1] * d->f_eff[u + 1]};
-    vm_d2 c = {ga->inv_af_nf, gb->inv_af_nf}, nf = {ga->nf, gb->nf}, nf_L = {ga->nf_L, gb->nf_L};
-    const vm_i2 on = p > 0.0;  // no firing: Af = 0 (a lane at 1 keeps the logarithm finite)
-    vm_d2 lx = vm_log_d2(vm_d2_select(on, p, (vm_d2){1.0, 1.0}) * c);
-    vm_d2 z = vm_exp_d2(nf * lx);
-    vm_d2 ez = vm_exp_d2(-z);
-    vm_d2 af_L = vm_d2_select(on, ez * z * (lx - 1.0) * nf_L, (vm_d2){0.0, 0.0});
-    vm_d2 af = vm_d2_select(on, 1.0 - ez, (vm_d2){0.0, 0.0});
+    vd p = {d->yield[u] * d->sag[u] * d->f_eff[u], d->yield[u + 1] * d->sag[u + 1] * d->f_eff[u + 1]};
+    vd c = {ga->inv_af_nf, gb->inv_af_nf}, nf = {ga->nf, gb->nf}, nf_L = {ga->nf_L, gb->nf_L};
+    const vi on = p > 0.0;  // no firing: Af = 0 (a lane at 1 keeps the logarithm finite)
+    vd lx = vlog(vsel(on, p, vbc(1.0)) * c);
+    vd z = vexp(nf * lx);
+    vd ez = vexp(-z);
+    vd af_L = vsel(on, ez * z * (lx - 1.0) * nf_L, vbc(0.0));
+    vd af = vsel(on, 1.0 - ez, vbc(0.0));
     d->af[u] = af[0];
     d->af[u + 1] = af[1];
     d->af_slope_[u] = af_L[0];
