@@ -26,7 +26,8 @@ static double now(void) {
 // copies of the muscle are stepped together, each with its own phase, as a limb steps its
 // muscles: vm_step runs each phase over all muscles, so independent muscles overlap.
 static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_recruitment rec, int units,
-                           int nbatch, int vm_path, double* iters_per_step) {
+                           int nbatch, int vm_path, double* iters_per_step, const char** path_used) {
+  *path_used = "?";
   spec.recruitment = rec;
   for (int g = 0; g < spec.ngroup; g++) {
     spec.group[g].units = rec == VM_RECRUIT_CONTINUOUS ? 0 : units;
@@ -39,6 +40,7 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
   if (!m) return NAN;
   vm_data* d = vm_data_new(m);
   if (vm_path >= 0) vm_data_set_path(m, d, vm_path);  // else the data's own choice
+  *path_used = vm_path_name(vm_data_path(d));
   double lmt_mid = vm_passive_lmt(m, 0, m->l0[0]), amp = 0.05 * m->l0[0];
   const double dt = 1e-3, w = 2.0 * 3.14159265358979323846;
   const long n = 400000 / nbatch;
@@ -484,23 +486,19 @@ int cmd_bench(int argc, char** argv) {
   double it_c, it_d, it;
   // the headline figures: 8 copies of the example muscle stepped together, on the path a data
   // picks (SINEW_VM_PATH or the CPU's best), then on the scalar step for the ratio
-  double ns_c = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 8, -1, &it_c);
-  double ns_d = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 8, -1, &it_d);
-  double ns_c0 = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 8, 0, &it);
-  double ns_d0 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 8, 0, &it);
-  double ns_c1 = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 1, -1, &it);
-  double ns_d1 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 1, -1, &it);
-  vm_model* probe = vm_model_new(table.type, table.ntype, &table.passive, (vm_muscle_spec[2]){spec, spec}, 2, NULL);
-  vm_data* probe_d = probe ? vm_data_new(probe) : NULL;
-  const char* path_name = probe_d ? vm_path_name(vm_data_path(probe_d)) : "?";
+  const char *path_name = "?", *used = "?";  // the path a data of these muscles steps on
+  double ns_c = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 8, -1, &it_c, &path_name);
+  double ns_d = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 8, -1, &it_d, &used);
+  double ns_c0 = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 8, 0, &it, &used);
+  double ns_d0 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 8, 0, &it, &used);
+  double ns_c1 = bench_muscle(&table, spec, VM_RECRUIT_CONTINUOUS, 1, 1, -1, &it, &used);
+  double ns_d1 = bench_muscle(&table, spec, VM_RECRUIT_DISCRETE, 10, 1, -1, &it, &used);
   printf("muscle_step_continuous_ns %.1f ns (8 muscles stepped together, path %s)\n", ns_c, path_name);
   printf("muscle_step_discrete_ns %.1f ns (8 muscles of 10 + 10 units, path %s)\n", ns_d, path_name);
   printf("muscle_step_continuous_scalar_ns %.1f ns (the same on the scalar path: %.2fx)\n", ns_c0, ns_c0 / ns_c);
   printf("muscle_step_discrete_scalar_ns %.1f ns (the same on the scalar path: %.2fx)\n", ns_d0, ns_d0 / ns_d);
   printf("muscle_step_continuous_single_ns %.1f ns\n", ns_c1);
   printf("muscle_step_discrete_single_ns %.1f ns\n", ns_d1);
-  vm_data_free(probe_d);
-  vm_model_free(probe);
   printf("muscle_newton_iters_continuous %.2f iters/step\n", it_c);
   printf("muscle_newton_iters_discrete %.2f iters/step\n", it_d);
   return 0;

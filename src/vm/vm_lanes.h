@@ -317,8 +317,7 @@ VL vd vueff_advance(vd ueff, vd u0, vd ud, double dt, const double* decay_u) {
 }
 
 // continuous_weights of vm_step_shared.h over lanes: U_eff W_i per lumped unit, one per group
-VL void vcontinuous_weights(const vm_model* m, const lane_block* b, vd ueff, vd* w) {
-  (void)m;
+VL void vcontinuous_weights(const lane_block* b, vd ueff, vd* w) {
   vd sum = vbc(0.0);
   for (int k = 0; k < b->ngroup; k++) {
     vd over = ueff - b->sc[k][0].th;
@@ -330,11 +329,11 @@ VL void vcontinuous_weights(const vm_model* m, const lane_block* b, vd ueff, vd*
 }
 
 // recruit_step of vm_step_shared.h for a block of continuous muscles driven by excitation
-static void recruit_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+static void recruit_block(vm_data* d, double h, lane_block* b, double* w0) {
   vd ueff = ld(d->u_eff, b);
   const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
   vd w[VM_MAX_GROUPS];
-  vcontinuous_weights(m, b, ueff, w);
+  vcontinuous_weights(b, ueff, w);
   for (int k = 0; k < b->ngroup; k++) {
     const unit_slot* us = &b->slot[k][0];
     b->sc[k][0].w_start = vsel(same, ldu(d->weight, us), w[k]);
@@ -342,7 +341,7 @@ static void recruit_block(const vm_model* m, vm_data* d, double h, lane_block* b
   }
   ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
   st(d->u_eff, ueff, b);
-  vcontinuous_weights(m, b, ueff, w);
+  vcontinuous_weights(b, ueff, w);
   for (int k = 0; k < b->ngroup; k++) {
     b->sc[k][0].w_end = w[k];
     stu(d->weight, w[k], &b->slot[k][0]);
@@ -369,7 +368,7 @@ static void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b
   b->L_mid = L_mid;
   b->weights_cached = b->continuous && b->plain_drive;
   if (b->weights_cached) {
-    recruit_block(m, d, h, b, w0);
+    recruit_block(d, h, b, w0);
   } else {
     for (int l = 0; l < b->nreal; l++) recruit_step(m, d, b->muscle[l], h, w0);
   }
@@ -710,9 +709,7 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
     vd V1 = b->Vs, L1 = b->Lhat + gh * V1;
     vd force = b->f0 * (b->fse + b->fse_L * (L1 - b->L_eval));
     vd ace = (V1 - b->Vhat) * inv_gh * b->l0;
-    vd lmt = ld(d->lmt, b);
-    vd vmt = b->vmt;
-    lmt = vsel(b->clamped, lmt, lmt + vmt * h);
+    const vd lmt = vsel(b->clamped, b->lmt0, b->lmt0 + b->vmt * h);  // the loads of prepare_block
     if (vany(b->clamped & b->real)) {
       // fascicle prescribed: L = L + V t (VMref §11 validation protocols)
       vd Lc = b->L + b->V * h, F_V, F_L;
@@ -748,7 +745,7 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
     }
     st(d->lce, L1 * b->l0, b);
     st(d->vce, V1 * b->l0, b);
-    st(d->excitation, ld(d->excitation, b) + ld(d->excitation_rate, b) * h, b);
+    st(d->excitation, b->x0 + b->xd * h, b);
     if (!failed) {  // step_failed of vm_step_shared.h over lanes, then the first lane by it
       const vd F = ld(d->force, b);
       const vi ok = (vabs(L1) < INFINITY) & (vabs(V1) < INFINITY) & (vabs(F) < INFINITY) & (L1 > VM_L_MIN) &
