@@ -146,6 +146,14 @@ static void place_bodies(sim* s, const limb_kin* k) {
 // operation and so bit for bit, from the bodies' own state and the joint's copied axis and
 // initial rotation: the calls' type checks, asserts and nesting were ~300 instructions of an
 // arm step. Joint j joins body j + 1 (ODE's body 1) to its parent (body 2, or the world).
+// ODE's dQMultiply1: r = conj(qa) qb, in its order of operations
+static inline void q_multiply1(double* r, const double* qa, const double* qb) {
+  r[0] = qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3];
+  r[1] = qa[0] * qb[1] - qa[1] * qb[0] - qa[2] * qb[3] + qa[3] * qb[2];
+  r[2] = qa[0] * qb[2] - qa[2] * qb[0] - qa[3] * qb[1] + qa[1] * qb[3];
+  r[3] = qa[0] * qb[3] - qa[3] * qb[0] - qa[1] * qb[2] + qa[2] * qb[1];
+}
+
 static double hinge_angle(const sim* s, int j) {
   const int b = j + 1, p = s->m->body_parent[b];
   const double *a = &s->hinge[8 * j], *qi = a + 4, *q1 = s->body_q[b];
@@ -156,11 +164,7 @@ static double hinge_angle(const sim* s, int j) {
     // reach theta through nothing but squares, a test >= 0 and atan2(|v|, +-w) with |v| > 0
     // when w is 0 (a unit quaternion), so the same theta with one product fewer
     if (p > 0) {
-      const double* q2 = s->body_q[p];
-      r[0] = q1[0] * q2[0] + q1[1] * q2[1] + q1[2] * q2[2] + q1[3] * q2[3];
-      r[1] = q1[0] * q2[1] - q1[1] * q2[0] - q1[2] * q2[3] + q1[3] * q2[2];
-      r[2] = q1[0] * q2[2] - q1[2] * q2[0] - q1[3] * q2[1] + q1[1] * q2[3];
-      r[3] = q1[0] * q2[3] - q1[3] * q2[0] - q1[1] * q2[2] + q1[2] * q2[1];
+      q_multiply1(r, q1, s->body_q[p]);
     } else {
       r[0] = q1[0];
       r[1] = -q1[1];
@@ -168,12 +172,8 @@ static double hinge_angle(const sim* s, int j) {
       r[3] = -q1[3];
     }
   } else if (p > 0) {
-    const double* q2 = s->body_q[p];
     double qq[4];
-    qq[0] = q1[0] * q2[0] + q1[1] * q2[1] + q1[2] * q2[2] + q1[3] * q2[3];
-    qq[1] = q1[0] * q2[1] - q1[1] * q2[0] - q1[2] * q2[3] + q1[3] * q2[2];
-    qq[2] = q1[0] * q2[2] - q1[2] * q2[0] - q1[3] * q2[1] + q1[1] * q2[3];
-    qq[3] = q1[0] * q2[3] - q1[3] * q2[0] - q1[1] * q2[2] + q1[2] * q2[1];
+    q_multiply1(qq, q1, s->body_q[p]);
     r[0] = qq[0] * qi[0] + qq[1] * qi[1] + qq[2] * qi[2] + qq[3] * qi[3];
     r[1] = qq[1] * qi[0] - qq[0] * qi[1] - qq[2] * qi[3] + qq[3] * qi[2];
     r[2] = qq[2] * qi[0] - qq[0] * qi[2] - qq[3] * qi[1] + qq[1] * qi[3];

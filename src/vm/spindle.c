@@ -431,10 +431,7 @@ vm_afferents* vm_afferents_new(const vm_model* m) {
   a->ib = p; p += n;
   a->power = p; p += n;
   a->energy = p;
-  // the muscle core's choice (vm_data_new): the same default, the same override by hand
-  vm_afferents_set_path(a, vm_path_default(m->nmuscle));
-  const char* forced = getenv("SINEW_VM_PATH");  // unknown or unavailable: ignored
-  if (forced) vm_afferents_set_path(a, vm_path_find(forced));
+  vm_afferents_set_path(a, vm_path_initial(m->nmuscle));  // the muscle core's choice (vm_data_new)
   return a;
 }
 

@@ -30,12 +30,7 @@ vm_data* vm_data_new(const vm_model* m) {
   if (lanes) memset(lanes, 0, lane_bytes);
   d->scratch_ = scratch;
   d->lane_scratch_ = lanes;
-  d->path_ = vm_path_default(m->nmuscle);
-  const char* forced = getenv("SINEW_VM_PATH");  // for checking a path by hand; unknown: ignored
-  if (forced && *forced) {
-    int k = vm_path_find(forced);
-    if (k >= 0 && vm_path_available(k)) d->path_ = k;
-  }
+  d->path_ = vm_path_initial(m->nmuscle);
   d->buffer_ = buf;
   double* p = buf;
   d->excitation = p; p += nm;

@@ -23,6 +23,7 @@
 // with the same operations lane by lane; vm_step below dispatches to the data's path, and
 // every path gives this step's bits (tests/test_vm_paths.c).
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "vm.h"
@@ -554,6 +555,12 @@ int vm_path_default(int nmuscle) {
     if (k >= 0 && vm_path_available(k)) return k;
   }
   return 0;
+}
+
+int vm_path_initial(int nmuscle) {
+  const char* forced = getenv("SINEW_VM_PATH");
+  int k = forced && *forced ? vm_path_find(forced) : -1;
+  return k >= 0 && vm_path_available(k) ? k : vm_path_default(nmuscle);
 }
 
 size_t vm_path_scratch_size(const vm_model* m) {
