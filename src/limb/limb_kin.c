@@ -80,58 +80,12 @@ void limb_kin_free(limb_kin* k) {
   free(k);
 }
 
-// limb_forward of a planar chain: every hinge axis is exactly (+0, +0, +-1) (limb_load), so
-// of axis_angle's terms t x x, t x y, t x z, ... are +0 or a signed zero and t z z is t, and
-// the rotations keep the pattern [a b 0; c d 0; 0 0 e] (the zeros signed). What is left out
-// below is only ever a signed zero added to a nonzero value (R[8] and the axis' z component);
-// every other term stays in the general path's order, so R, x, v and w come out bit for bit
-// as the general path's, signed zeros included (at rest the velocities are signed zeros, and
-// their signs reach vmt). About a third of the general path's work per body.
-static void forward_planar(const limb_model* m, const double* q, const double* qd, limb_kin* k) {
-  for (int b = 1; b < m->nbody; b++) {
-    const int p = m->body_parent[b], j = b - 1;
-    const double z = m->joint_axis[3 * j + 2];
-    const double phi = m->joint_sign[j] * q[j] + m->joint_offset[j];
-    const double c = cos(phi), s = sin(phi), t = 1.0 - c;
-    // axis_angle: B0 = B4, B6 = B5, B7 = B2
-    const double sz = s * z, zt = (t * 0.0) * z, zs = s * 0.0;
-    const double B0 = 0.0 + c, B1 = 0.0 - sz, B2 = zt + zs, B3 = 0.0 + sz, B5 = zt - zs, B8 = t + c;
-    const double* A = &k->R[9 * p];
-    double* R = &k->R[9 * b];
-    R[0] = A[0] * B0 + A[1] * B3 + A[2] * B5;
-    R[1] = A[0] * B1 + A[1] * B0 + A[2] * B2;
-    R[2] = A[0] * B2 + A[1] * B5 + A[2] * B8;
-    R[3] = A[3] * B0 + A[4] * B3 + A[5] * B5;
-    R[4] = A[3] * B1 + A[4] * B0 + A[5] * B2;
-    R[5] = A[3] * B2 + A[4] * B5 + A[5] * B8;
-    R[6] = A[6] * B0 + A[7] * B3 + A[8] * B5;
-    R[7] = A[6] * B1 + A[7] * B0 + A[8] * B2;
-    R[8] = A[8] * B8;  // + A[6] B2 + A[7] B5, both +-0
-    double off[3], aw[3], wxr[3];
-    m3_mul(off, A, &m->body_pos[3 * b]);
-    for (int i = 0; i < 3; i++) k->x[3 * b + i] = k->x[3 * p + i] + off[i];
-    const double phid = qd ? m->joint_sign[j] * qd[j] : 0.0;
-    aw[0] = A[0] * 0.0 + A[1] * 0.0 + A[2] * z;
-    aw[1] = A[3] * 0.0 + A[4] * 0.0 + A[5] * z;
-    aw[2] = A[8] * z;  // + A[6] 0 + A[7] 0, both +-0
-    v3_cross(wxr, &k->w[3 * p], off);
-    for (int i = 0; i < 3; i++) {
-      k->w[3 * b + i] = k->w[3 * p + i] + aw[i] * phid;
-      k->v[3 * b + i] = k->v[3 * p + i] + wxr[i];
-    }
-  }
-}
-
 void limb_forward(const limb_model* m, const double* q, const double* qd, limb_kin* k) {
   static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   memcpy(k->R, I, sizeof I);
   memcpy(k->x, m->body_pos, 3 * sizeof(double));
   memset(k->v, 0, 3 * sizeof(double));
   memset(k->w, 0, 3 * sizeof(double));
-  if (m->planar) {
-    forward_planar(m, q, qd, k);
-    return;
-  }
   for (int b = 1; b < m->nbody; b++) {
     int p = m->body_parent[b], j = b - 1;
     const double* axis = &m->joint_axis[3 * j];
