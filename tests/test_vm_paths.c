@@ -14,7 +14,7 @@
 // and a count of muscles that leaves padding lanes for every width.
 enum { NMUSCLE = 13 };
 
-static vm_model* mixed_model(void) {
+static vm_model* model_of(int uniform) {
   vm_fibre_type types[4] = {vm_fibre_type_set_a(0), vm_fibre_type_set_a(1), vm_fibre_type_set_a(1),
                             vm_fibre_type_set_a(0)};
   // a third type: a faster, sagging one with yield; a fourth: a slower one without yield, so
@@ -38,8 +38,9 @@ static vm_model* mixed_model(void) {
     s.pennation = 0.05 * (i % 3);
     s.ur = 0.6 + 0.05 * (i % 5);
     s.recruitment = i % 3 == 1 ? VM_RECRUIT_DISCRETE : i % 5 == 4 ? VM_RECRUIT_FES : VM_RECRUIT_CONTINUOUS;
+    if (uniform) s.recruitment = VM_RECRUIT_CONTINUOUS;
     int units = s.recruitment == VM_RECRUIT_CONTINUOUS ? 0 : (i == 4 ? 17 : 3 + i % 5);  // 17 > the cached slots
-    s.ngroup = 1 + i % VM_MAX_GROUPS;
+    s.ngroup = uniform ? 2 : 1 + i % VM_MAX_GROUPS;
     for (int g = 0; g < s.ngroup; g++)
       s.group[g] = (vm_group_spec){(g + i) % 4, 1.0 / s.ngroup, units, -1};
     specs[i] = s;
@@ -49,6 +50,12 @@ static vm_model* mixed_model(void) {
   if (!m) fail_msg("model: %s", err.msg);
   return m;
 }
+static vm_model* mixed_model(void) { return model_of(0); }
+
+// The same muscles, all continuous with two groups, as limbs mostly are: vm_model interleaves
+// their lumped units in runs of VM_UNIT_RUN muscles, slot by slot, and the lane steps move a
+// block's slot as one vector (units_block_contig) where its units are consecutive.
+static vm_model* uniform_model(void) { return model_of(1); }
 
 // every output and state array of d, with the step's status, appended to out
 static size_t state_bytes(const vm_model* m, const vm_data* d, int status, unsigned char* out) {
@@ -129,10 +136,8 @@ static void run_path(const vm_model* m, int path, unsigned char* trace, size_t* 
   vm_data_free(d);
 }
 
-// the muscle core: every available path against the scalar step, step by step
-static void paths_match_scalar_step_by_step(void** state) {
-  (void)state;
-  vm_model* m = mixed_model();
+// every available path against the scalar step on model m, step by step
+static void compare_paths(vm_model* m) {
   vm_data* probe = vm_data_new(m);
   unsigned char* scratch = malloc(1 << 16);
   size_t per_step = state_bytes(m, probe, 0, scratch);  // sized once
@@ -163,6 +168,33 @@ static void paths_match_scalar_step_by_step(void** state) {
                 NMUSCLE);
   free(ref);
   free(got);
+}
+
+// the muscle core: every branch of the lane steps, mixed in blocks
+static void paths_match_scalar_step_by_step(void** state) {
+  (void)state;
+  vm_model* m = mixed_model();
+  compare_paths(m);
+  vm_model_free(m);
+}
+
+// blocks of continuous muscles whose units are consecutive (one vector per slot), the
+// partial last block beside them, a run boundary inside a block of 8 lanes
+static void contiguous_unit_blocks_match_scalar_step_by_step(void** state) {
+  (void)state;
+  vm_model* m = uniform_model();
+  // the layout: within a run, every muscle's first group, then every muscle's second
+  for (int i = 0; i < NMUSCLE; i++) {
+    int r0 = i / VM_UNIT_RUN * VM_UNIT_RUN, run = NMUSCLE - r0 < VM_UNIT_RUN ? NMUSCLE - r0 : VM_UNIT_RUN;
+    for (int k = 0; k < 2; k++) {
+      int g = m->group_adr[i] + k;
+      assert_int_equal(m->group_unit_num[g], 1);
+      assert_int_equal(m->group_unit_adr[g], 2 * r0 + k * run + (i - r0));
+      assert_int_equal(m->unit_group[m->group_unit_adr[g]], g);
+    }
+    assert_int_equal(m->unit_num[i], 2);
+  }
+  compare_paths(m);
   vm_model_free(m);
 }
 
@@ -340,6 +372,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(path_table_is_consistent),
       cmocka_unit_test(paths_match_scalar_step_by_step),
+      cmocka_unit_test(contiguous_unit_blocks_match_scalar_step_by_step),
       cmocka_unit_test(switching_paths_mid_run_changes_nothing),
       cmocka_unit_test(command_outputs_equal_on_every_path),
       cmocka_unit_test(nan_firing_rate_is_no_activation_on_every_path),

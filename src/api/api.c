@@ -80,7 +80,9 @@ static void compute_activation(sinew_data* d) {
   const vm_data* v = sim_muscles(d->s);
   for (int i = 0; i < m->nmuscle; i++) {
     double a = 0.0;
-    for (int u = m->vm->unit_adr[i]; u < m->vm->unit_adr[i] + m->vm->unit_num[i]; u++) a += v->weight[u] * v->af[u];
+    const vm_model* vm = m->vm;
+    for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++)
+      for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++) a += v->weight[u] * v->af[u];
     d->activation[i] = a;
   }
 }

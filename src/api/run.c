@@ -44,7 +44,9 @@ static void film_state(const limb_model* m, const sim* s, double* q, double* act
     double a = 0;
     if (vm->recruitment[i] == VM_RECRUIT_CONTINUOUS) a = d->u_eff[i];
     else
-      for (int u = vm->unit_adr[i]; u < vm->unit_adr[i] + vm->unit_num[i]; u++) a += vm->unit_pcsa[u] * fmin(1.0, d->f_env[u] / 2.0);
+      for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++)
+        for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++)
+          a += vm->unit_pcsa[u] * fmin(1.0, d->f_env[u] / 2.0);
     act[i] = a;
     fas[i] = d->lce[i] * vm->cos_penn[i];
   }

@@ -126,11 +126,13 @@ void vm_rest(const vm_model* m, vm_data* d, int i) {
   d->weight_ueff_[i] = NAN;
   d->vce[i] = 0.0;
   d->ace[i] = 0.0;
-  for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
-    const vm_fibre_type* t = &m->type[m->group_type[m->unit_group[u]]];
-    d->f_env[u] = d->f_int[u] = d->f_eff[u] = d->af[u] = d->weight[u] = d->af_rate_[u] = 0.0;
-    d->yield[u] = 1.0;     // VM convention: Y(0) = 1
-    d->sag[u] = t->as1;    // VM convention: S(0) = a_S1
+  for (int g = m->group_adr[i]; g < m->group_adr[i] + m->group_num[i]; g++) {
+    const vm_fibre_type* t = &m->type[m->group_type[g]];
+    for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++) {
+      d->f_env[u] = d->f_int[u] = d->f_eff[u] = d->af[u] = d->weight[u] = d->af_rate_[u] = 0.0;
+      d->yield[u] = 1.0;     // VM convention: Y(0) = 1
+      d->sag[u] = t->as1;    // VM convention: S(0) = a_S1
+    }
   }
 }
 

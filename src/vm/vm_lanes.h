@@ -63,7 +63,9 @@ typedef struct {
 // so that loads need no branch; its values are never stored) and how many lanes have one.
 typedef struct {
   int u[W];
-  int all;  // every lane has its own unit
+  int all;     // every lane has its own unit
+  int contig;  // ... and they are consecutive, u[l] = u[0] + l: a slot of continuous muscles
+               // (vm_model interleaves their units), loaded and stored as one vector
   vi has;
 } unit_slot;
 
@@ -90,6 +92,7 @@ typedef struct {
   unit_slot slot[VM_MAX_GROUPS][VL_SLOTS];
   slot_cache sc[VM_MAX_GROUPS][VL_SLOTS];
   int weights_cached;          // this step's continuous weights are in sc[k][0]
+  int contig_units;            // one unit per group slot, each slot's consecutive (unit_slot)
   // per step
   vi clamped, solved;
   int plain_drive;             // every lane's drive is VM_DRIVE_EXCITATION
@@ -111,6 +114,8 @@ VL void unit_slot_fill(const lane_block* b, int k, int j, unit_slot* s) {
     s->all &= own;
   }
   s->has = has;
+  s->contig = s->all;
+  for (int l = 1; l < W; l++) s->contig &= s->u[l] == s->u[0] + l;
 }
 
 // the slot from the block's cache (the continuous model's one unit per group, and the first
@@ -152,19 +157,28 @@ VL void st(double* a, vd v, const lane_block* b) {
   }
 }
 
-VL vd ldu(const double* a, const unit_slot* s) {
+// contig: the caller knows s->contig (1), or that it is 0 (0), or neither (-1)
+VL vd ldu_k(const double* a, const unit_slot* s, int contig) {
   vd r;
+  if (contig > 0 || (contig < 0 && s->contig)) {
+    memcpy(&r, a + s->u[0], sizeof r);
+    return r;
+  }
   for (int l = 0; l < W; l++) r[l] = a[s->u[l]];  // (AVX2's gather is slower here: Zen 3, measured)
   return r;
 }
-VL void stu(double* a, vd v, const unit_slot* s) {
-  if (s->all) {
+VL void stu_k(double* a, vd v, const unit_slot* s, int contig) {
+  if (contig > 0 || (contig < 0 && s->contig)) {
+    memcpy(a + s->u[0], &v, sizeof v);
+  } else if (s->all) {
     for (int l = 0; l < W; l++) a[s->u[l]] = v[l];
   } else {
     for (int l = 0; l < W; l++)
       if (s->has[l]) a[s->u[l]] = v[l];
   }
 }
+VL vd ldu(const double* a, const unit_slot* s) { return ldu_k(a, s, 0); }
+VL void stu(double* a, vd v, const unit_slot* s) { stu_k(a, v, s, 0); }
 
 static void block_constants(const vm_model* m, int bi, double h, lane_block* b) {
   const vm_passive* p = &m->passive;
@@ -245,6 +259,8 @@ static void block_constants(const vm_model* m, int bi, double h, lane_block* b) 
       b->sc[k][j].th = ldu(m->unit_threshold, &b->slot[k][j]);
       b->sc[k][j].rate_slope = ldu(m->unit_rate_slope, &b->slot[k][j]);
     }
+  b->contig_units = 1;
+  for (int k = 0; k < b->ngroup; k++) b->contig_units &= b->unit_max[k] == 1 && b->slot[k][0].contig;
 }
 
 // ---------------------------------------------------------------------------
@@ -336,15 +352,15 @@ static void recruit_block(vm_data* d, double h, lane_block* b, double* w0) {
   vcontinuous_weights(b, ueff, w);
   for (int k = 0; k < b->ngroup; k++) {
     const unit_slot* us = &b->slot[k][0];
-    b->sc[k][0].w_start = vsel(same, ldu(d->weight, us), w[k]);
-    stu(w0, b->sc[k][0].w_start, us);
+    b->sc[k][0].w_start = vsel(same, ldu_k(d->weight, us, -1), w[k]);
+    stu_k(w0, b->sc[k][0].w_start, us, -1);
   }
   ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
   st(d->u_eff, ueff, b);
   vcontinuous_weights(b, ueff, w);
   for (int k = 0; k < b->ngroup; k++) {
     b->sc[k][0].w_end = w[k];
-    stu(d->weight, w[k], &b->slot[k][0]);
+    stu_k(d->weight, w[k], &b->slot[k][0], -1);
   }
   st(d->weight_ueff_, ueff, b);
 }
@@ -469,16 +485,14 @@ VL void vrise_fall(const lane_group* g, vi on, vd af, vd* fi, vd* fe, vd a, vd b
   *fe = vsel(on, fe1, *fe);
 }
 
-static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, lane_block* b, int k, int j,
-                        const double* w0) {
+VL void units_block_k(const vm_model* m, vm_data* d, double h, double inv_h, lane_block* b, int k, int j,
+                      const double* w0, const unit_slot* u, int contig) {
   lane_group* g = &b->g[k];
-  unit_slot room;
-  const unit_slot* u = unit_slot_of(b, k, j, &room);
   const vi has = u->has;
   const vd x0 = b->x0, xd = b->xd;
   // VMref §2.1 rate coding, f_min + (f_max - f_min)(U - U_th)/(1 - U_th); other drives per lane
   slot_cache* sc = j < VL_SLOTS ? &b->sc[k][j] : NULL;
-  vd th = sc ? sc->th : ldu(m->unit_threshold, u), c1 = sc ? sc->rate_slope : ldu(m->unit_rate_slope, u);
+  vd th = sc ? sc->th : ldu_k(m->unit_threshold, u, contig), c1 = sc ? sc->rate_slope : ldu_k(m->unit_rate_slope, u, contig);
   vd c0 = VM_FMIN - c1 * th;
   if (!b->plain_drive) {
     for (int l = 0; l < W; l++) {
@@ -492,10 +506,10 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
   }
   th = vsel(has, th, vbc(INFINITY));  // a lane without a unit is never recruited
   // activate: falling T_f from Af at mid-step, extrapolated from the last step's rate
-  const vd af0 = ldu(d->af, u);
-  stu(d->af_start_, af0, u);
-  const vd af_mid = vclamp(af0 + 0.5 * h * ldu(d->af_rate_, u), vbc(0.0), vbc(1.0));
-  vd fi = ldu(d->f_int, u), fe = ldu(d->f_eff, u);
+  const vd af0 = ldu_k(d->af, u, contig);
+  stu_k(d->af_start_, af0, u, contig);
+  const vd af_mid = vclamp(af0 + 0.5 * h * ldu_k(d->af_rate_, u, contig), vbc(0.0), vbc(1.0));
+  vd fi = ldu_k(d->f_int, u, contig), fe = ldu_k(d->f_eff, u, contig);
   const vd fe_start = fe;
   const vd dt = vbc(h);
   const vd x1 = x0 + xd * h;
@@ -516,13 +530,13 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
       vrise_fall(g, second, af_mid, &fi, &fe, a, bb, dt - tc);
     }
   }
-  stu(d->f_int, fi, u);
-  stu(d->f_eff, fe, u);
+  stu_k(d->f_int, fi, u, contig);
+  stu_k(d->f_eff, fe, u, contig);
   vd fenv_end = c0 + c1 * x1;
   fenv_end = vsel(on1, vclamp(fenv_end, vbc(0.0), vbc(INFINITY)), vbc(0.0));
-  stu(d->f_env, fenv_end, u);
+  stu_k(d->f_env, fenv_end, u, contig);
   // sag (fast types), VMref §3: S -> a_S with T_S; a_S switches where f_eff crosses 0.1
-  vd S = ldu(d->sag, u);
+  vd S = ldu_k(d->sag, u, contig);
   if (g->any_sag) {  // else S stays as loaded (and is not stored back)
     const vi hi0 = fe_start >= VM_SAG_SWITCH, hi1 = fe >= VM_SAG_SWITCH;
     vd target = vsel(hi0, g->as2, g->as1);
@@ -536,12 +550,12 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
       S_same = vsel(sw, S2, S_same);
     }
     S = vsel(g->has_sag, S_same, S);
-    stu(d->sag, S, u);
+    stu_k(d->sag, S, u, contig);
   }
   // yield (slow types), VMref §3, target from |V| predicted at mid-step
-  vd Y = ldu(d->yield, u);
+  vd Y = ldu_k(d->yield, u, contig);
   Y = g->y_target + (Y - g->y_target) * g->y_decay;
-  stu(d->yield, Y, u);
+  stu_k(d->yield, Y, u, contig);
 
   // Af at the step's end with its length slope through n_f (VMref §3)
   const vd pY = Y * S * fe;
@@ -556,21 +570,34 @@ static void units_block(const vm_model* m, vm_data* d, double h, double inv_h, l
     sc->af_end = af1;
     sc->af_L = af_L;
   } else {
-    stu(d->af, af1, u);
+    stu_k(d->af, af1, u, contig);
   }
-  stu(d->af_slope_, af_L, u);
+  stu_k(d->af_slope_, af_L, u, contig);
 
   // across the step Af is interpolated between its start and end values, and w(t) Af(t)
   // expanded about mid-step (vm_step.c: accumulate_af)
   const vd af_s = af0 + af_L * (b->L_mid - b->L);
   const int cached = b->weights_cached && j == 0;
-  const vd wa = cached ? sc->w_start : ldu(w0, u), wb = cached ? sc->w_end : ldu(d->weight, u);
+  const vd wa = cached ? sc->w_start : ldu_k(w0, u, contig), wb = cached ? sc->w_end : ldu_k(d->weight, u, contig);
   const vd wm = 0.5 * (wa + wb), w_t = (wb - wa) * inv_h;
   const vd am = 0.5 * (af_s + af1), a_t = (af1 - af_s) * inv_h;
   g->A = vsel(has, g->A + wm * am, g->A);
   g->A_t = vsel(has, g->A_t + (w_t * am + wm * a_t), g->A_t);
   g->A_tt = vsel(has, g->A_tt + w_t * a_t, g->A_tt);
   g->A_L = vsel(has, g->A_L + wm * af_L, g->A_L);
+}
+
+
+// units_block_k lane by lane, and for the group slots of a block of continuous muscles whose
+// units are consecutive (b->contig_units), one vector each: two functions, so that each is
+// compiled for its own case (one with both branches inside costs discrete blocks 3 %)
+VL void units_block(const vm_model* m, vm_data* d, double h, double inv_h, lane_block* b, int k, int j,
+                    const double* w0) {
+  unit_slot room;
+  units_block_k(m, d, h, inv_h, b, k, j, w0, unit_slot_of(b, k, j, &room), 0);
+}
+static __attribute__((noinline)) void units_block_contig(const vm_model* m, vm_data* d, double h, double inv_h, lane_block* b, const double* w0) {
+  for (int k = 0; k < b->ngroup; k++) units_block_k(m, d, h, inv_h, b, k, 0, w0, &b->slot[k][0], 1);
 }
 
 // ---------------------------------------------------------------------------
@@ -662,6 +689,15 @@ static void solve_blocks(const vm_model* m, lane_block* B, int nb, double gh, do
   }
 }
 
+// a unit slot's Af at the step's end, moved to the solved length, and its rate
+VL void end_slot(vm_data* d, const lane_block* b, const unit_slot* u, const slot_cache* sc, vd L1, double inv_h,
+                 int contig) {
+  vd af = (sc ? sc->af_end : ldu_k(d->af, u, contig)) + (sc ? sc->af_L : ldu_k(d->af_slope_, u, contig)) * (L1 - b->L_mid);
+  af = vclamp(af, vbc(0.0), vbc(1.0));
+  stu_k(d->af_rate_, (af - (sc ? sc->af_start : ldu_k(d->af_start_, u, contig))) * inv_h, u, contig);
+  stu_k(d->af, af, u, contig);
+}
+
 // ---------------------------------------------------------------------------
 
 size_t VL_SCRATCH(int nmuscle) { return (size_t)nblocks(nmuscle) * sizeof(lane_block); }
@@ -682,8 +718,12 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
     lane_block* b = &B[bi];
     if (b->h_const != h) block_constants(m, bi, h, b);
     prepare_block(m, d, h, b, w0);
-    for (int k = 0; k < b->ngroup; k++)
-      for (int j = 0; j < b->unit_max[k]; j++) units_block(m, d, h, inv_h, b, k, j, w0);
+    if (b->contig_units) {
+      units_block_contig(m, d, h, inv_h, b, w0);
+    } else {
+      for (int k = 0; k < b->ngroup; k++)
+        for (int j = 0; j < b->unit_max[k]; j++) units_block(m, d, h, inv_h, b, k, j, w0);
+    }
     // mechanics: stage 1 at t + gamma h, from the guess V + gamma h a_n
     b->Lhat = b->L;
     b->Vhat = b->V;
@@ -732,15 +772,15 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
         V1[l] = Vl;
       }
     }
-    for (int k = 0; k < b->ngroup; k++) {
-      for (int j = 0; j < b->unit_max[k]; j++) {
-        unit_slot room;
-        const unit_slot* u = unit_slot_of(b, k, j, &room);
-        const slot_cache* sc = j < VL_SLOTS ? &b->sc[k][j] : NULL;
-        vd af = (sc ? sc->af_end : ldu(d->af, u)) + (sc ? sc->af_L : ldu(d->af_slope_, u)) * (L1 - b->L_mid);
-        af = vclamp(af, vbc(0.0), vbc(1.0));
-        stu(d->af_rate_, (af - (sc ? sc->af_start : ldu(d->af_start_, u))) * inv_h, u);
-        stu(d->af, af, u);
+    if (b->contig_units) {
+      for (int k = 0; k < b->ngroup; k++) end_slot(d, b, &b->slot[k][0], &b->sc[k][0], L1, inv_h, 1);
+    } else {
+      for (int k = 0; k < b->ngroup; k++) {
+        for (int j = 0; j < b->unit_max[k]; j++) {
+          unit_slot room;
+          const unit_slot* u = unit_slot_of(b, k, j, &room);
+          end_slot(d, b, u, j < VL_SLOTS ? &b->sc[k][j] : NULL, L1, inv_h, 0);
+        }
       }
     }
     st(d->lce, L1 * b->l0, b);

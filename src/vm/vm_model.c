@@ -109,7 +109,7 @@ static void layout(vm_model* m, arena* a, int ntype, int nmuscle, int ngroup, in
   TAKE(cos_penn, nmuscle); TAKE(ur, nmuscle); TAKE(recruitment, nmuscle); TAKE(pcsa, nmuscle);
   TAKE(f0, nmuscle); TAKE(lmax, nmuscle); TAKE(m_eff, nmuscle); TAKE(lmt_min, nmuscle);
   TAKE(l_limit, nmuscle); TAKE(group_adr, nmuscle); TAKE(group_num, nmuscle);
-  TAKE(unit_adr, nmuscle); TAKE(unit_num, nmuscle);
+  TAKE(unit_num, nmuscle);
   TAKE(group_type, ngroup); TAKE(group_muscle, ngroup); TAKE(group_fraction, ngroup);
   TAKE(group_unit_adr, ngroup); TAKE(group_unit_num, ngroup);
   TAKE(unit_group, nunit); TAKE(unit_pcsa, nunit); TAKE(unit_threshold, nunit);
@@ -233,6 +233,27 @@ static void softplus_fill(double* tab) {
   }
 }
 
+// Unit addresses (vm.h): each group's units are contiguous. Continuous muscles' lumped units
+// are interleaved in runs of VM_UNIT_RUN muscles, slot by slot (every muscle's first group,
+// then every muscle's second, ...), so that SIMD lanes over muscles (vm_lanes.h) load and
+// store a group slot of consecutive muscles as one vector instead of lane by lane; other
+// muscles' units follow their run's, muscle by muscle. Nothing computes by unit order.
+static void assign_units(vm_model* m, const vm_muscle_spec* specs) {
+  int ui = 0;
+  for (int r0 = 0; r0 < m->nmuscle; r0 += VM_UNIT_RUN) {
+    const int r1 = r0 + VM_UNIT_RUN < m->nmuscle ? r0 + VM_UNIT_RUN : m->nmuscle;
+    for (int k = 0; k < VM_MAX_GROUPS; k++)
+      for (int i = r0; i < r1; i++)
+        if (specs[i].recruitment == VM_RECRUIT_CONTINUOUS && k < m->group_num[i]) m->group_unit_adr[m->group_adr[i] + k] = ui++;
+    for (int i = r0; i < r1; i++)
+      if (specs[i].recruitment != VM_RECRUIT_CONTINUOUS)
+        for (int gi = m->group_adr[i]; gi < m->group_adr[i] + m->group_num[i]; gi++) {
+          m->group_unit_adr[gi] = ui;
+          ui += m->group_unit_num[gi];
+        }
+  }
+}
+
 vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* passive,
                        const vm_muscle_spec* specs, int nmuscle, vm_error* err) {
   if (ntype < 1 || nmuscle < 1) {
@@ -283,7 +304,7 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
       fl_fill(&types[t], m->fl_table + (size_t)t * fl_n);
   }
   pe1_fill(passive, m->pe1_table);
-  int gi = 0, ui = 0;
+  int gi = 0;
   for (int i = 0; i < nmuscle; i++) {
     const vm_muscle_spec* s = &specs[i];
     m->mass[i] = s->mass;
@@ -302,20 +323,23 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
     m->l_limit[i] = VM_L_MAX;
     m->group_adr[i] = gi;
     m->group_num[i] = s->ngroup;
-    m->unit_adr[i] = ui;
+    m->unit_num[i] = 0;
     for (int g = 0; g < s->ngroup; g++, gi++) {
       m->group_type[gi] = s->group[g].type;
       m->group_muscle[gi] = i;
       m->group_fraction[gi] = s->group[g].fraction;
-      m->group_unit_adr[gi] = ui;
       m->group_unit_num[gi] = units_of(s, g);
-      ui += m->group_unit_num[gi];
+      m->unit_num[i] += m->group_unit_num[gi];
     }
-    m->unit_num[i] = ui - m->unit_adr[i];
+  }
+  assign_units(m, specs);
+  for (int i = 0; i < nmuscle; i++) {
+    const vm_muscle_spec* s = &specs[i];
     fill_units(m, types, s, i);
     // VMref §2.1 rate coding f_min + (f_max - f_min)(U - U_th)/(1 - U_th)
-    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
-      m->unit_rate_slope[u] = m->unit_threshold[u] < 1.0 ? (VM_FMAX - VM_FMIN) / (1.0 - m->unit_threshold[u]) : 0.0;
+    for (int g = m->group_adr[i]; g < m->group_adr[i] + m->group_num[i]; g++)
+      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++)
+        m->unit_rate_slope[u] = m->unit_threshold[u] < 1.0 ? (VM_FMAX - VM_FMIN) / (1.0 - m->unit_threshold[u]) : 0.0;
     m->lmt_min[i] = vm_passive_lmt(m, i, 0.5 * s->l0);
   }
   return m;

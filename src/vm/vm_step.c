@@ -430,12 +430,17 @@ static int step_scalar(const vm_model* m, vm_data* d, double h) {
   }
   for (int i = 0; i < n; i++) prepare(m, d, i, h, &S[i], w0);
   for (int i = 0; i < n; i++)
-    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
-      activate(m, d, i, u, h, &S[i].g[m->unit_group[u] - m->group_adr[i]]);
+    for (int k = 0; k < m->group_num[i]; k++) {
+      const int g = m->group_adr[i] + k;
+      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++) activate(m, d, i, u, h, &S[i].g[k]);
+    }
   af_all_units(m, d, S);
   for (int i = 0; i < n; i++)
-    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++)
-      accumulate_af(d, u, inv_h, &S[i], &S[i].g[m->unit_group[u] - m->group_adr[i]], w0);
+    for (int k = 0; k < m->group_num[i]; k++) {
+      const int g = m->group_adr[i] + k;
+      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++)
+        accumulate_af(d, u, inv_h, &S[i], &S[i].g[k], w0);
+    }
 
   // mechanics: stage 1 at t + gamma h, from the guess V + gamma h a_n
   const double gh = SDIRK_GAMMA * h, inv_gh = 1.0 / gh;
@@ -480,12 +485,13 @@ static int step_scalar(const vm_model* m, vm_data* d, double h) {
       d->lmt[i] += d->vmt[i] * h;
       if (L1 < VM_L_FLOOR) slack_floor(m, d, i, &L1, &V1);
     }
-    for (int u = m->unit_adr[i]; u < m->unit_adr[i] + m->unit_num[i]; u++) {
-      double af = d->af[u] + d->af_slope_[u] * (L1 - ms->L_mid);
-      af = clamp(af, 0.0, 1.0);
-      d->af_rate_[u] = (af - d->af_start_[u]) * inv_h;
-      d->af[u] = af;
-    }
+    for (int g = m->group_adr[i]; g < m->group_adr[i] + m->group_num[i]; g++)
+      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++) {
+        double af = d->af[u] + d->af_slope_[u] * (L1 - ms->L_mid);
+        af = clamp(af, 0.0, 1.0);
+        d->af_rate_[u] = (af - d->af_start_[u]) * inv_h;
+        d->af[u] = af;
+      }
     d->lce[i] = L1 * ms->l0;
     d->vce[i] = V1 * ms->l0;
     d->excitation[i] += d->excitation_rate[i] * h;

@@ -49,17 +49,18 @@ static inline double ueff_advance(double ueff, double u0, double ud, double dt, 
   return u0 + ud * dt - e;
 }
 
-// Continuous-model weights U_eff W_i (VMref §2.2, §5) into w (one per lumped unit).
+// Continuous-model weights U_eff W_i (VMref §2.2, §5) of muscle i's lumped units (one per
+// group) into the per-unit array w.
 static inline void continuous_weights(const vm_model* m, int i, double ueff, double* w) {
-  int u0 = m->unit_adr[i], n = m->unit_num[i];
-  double sum = 0.0;
+  const int g0 = m->group_adr[i], n = m->group_num[i];
+  double wk[VM_MAX_GROUPS], sum = 0.0;
   for (int k = 0; k < n; k++) {
-    double over = ueff - m->unit_threshold[u0 + k];
-    w[k] = over >= 0.0 ? over : 0.0;
-    sum += w[k];
+    double over = ueff - m->unit_threshold[m->group_unit_adr[g0 + k]];
+    wk[k] = over >= 0.0 ? over : 0.0;
+    sum += wk[k];
   }
   double scale = sum > 0.0 ? ueff / sum : 0.0;
-  for (int k = 0; k < n; k++) w[k] *= scale;
+  for (int k = 0; k < n; k++) w[m->group_unit_adr[g0 + k]] = wk[k] * scale;
 }
 
 // f_env of a unit as a function of the drive x: 0 below th, else c0 + c1 x (VMref §2)
@@ -96,18 +97,20 @@ static inline void fl_and_slope(const vm_fibre_type* t, double L, double lnL, do
 // force weights at the step's start (into w0) and end (into d->weight); other modes' fixed
 // weights, the units' PCSA shares.
 static inline void recruit_step(const vm_model* m, vm_data* d, int i, double h, double* w0) {
-  const int u0 = m->unit_adr[i], nu = m->unit_num[i];
+  const int g0 = m->group_adr[i], g1 = g0 + m->group_num[i];
   if (m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION) {
     if (d->weight_ueff_[i] == d->u_eff[i]) {  // the last step's end weights, unless U_eff was set since
-      for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u];
+      for (int g = g0; g < g1; g++) w0[m->group_unit_adr[g]] = d->weight[m->group_unit_adr[g]];
     } else {
-      continuous_weights(m, i, d->u_eff[i], w0 + u0);
+      continuous_weights(m, i, d->u_eff[i], w0);
     }
     d->u_eff[i] = ueff_advance(d->u_eff[i], d->excitation[i], d->excitation_rate[i], h, d->decay_u_);
-    continuous_weights(m, i, d->u_eff[i], d->weight + u0);
+    continuous_weights(m, i, d->u_eff[i], d->weight);
     d->weight_ueff_[i] = d->u_eff[i];
   } else {
-    for (int u = u0; u < u0 + nu; u++) w0[u] = d->weight[u] = m->unit_pcsa[u];
+    for (int g = g0; g < g1; g++)
+      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++)
+        w0[u] = d->weight[u] = m->unit_pcsa[u];
     d->weight_ueff_[i] = NAN;
   }
 }

@@ -21,6 +21,7 @@ extern "C" {
 #define VM_NAME_MAX 32          // longest fibre-type name, including the NUL
 #define VM_MAX_GROUPS 4         // fibre types in one muscle
 #define VM_MAX_UNITS 200        // motor units of one fibre type in one muscle
+#define VM_UNIT_RUN 8           // muscles whose continuous units are interleaved (vm_model)
 
 // ---------------------------------------------------------------------------
 // parameters
@@ -85,7 +86,13 @@ typedef struct vm_error {
 } vm_error;
 
 // The compiled model: immutable after vm_model_new. Ragged data are flat arrays with
-// address/count, MuJoCo-style: units of muscle i are unit_adr[i] .. unit_adr[i]+unit_num[i]-1.
+// address/count, MuJoCo-style: the groups of muscle i are group_adr[i] .. group_adr[i] +
+// group_num[i] - 1, and the units of group g are group_unit_adr[g] .. group_unit_adr[g] +
+// group_unit_num[g] - 1. A muscle's units are those of its groups, and are not contiguous
+// in general: continuous muscles' lumped units are interleaved in runs of VM_UNIT_RUN
+// muscles, group slot by group slot, so that SIMD lanes over muscles move a slot as one
+// vector (within a run: every continuous muscle's first group, then every one's second, ...;
+// then the run's other muscles' units, muscle by muscle).
 typedef struct vm_model {
   int ntype;                    // fibre types in the table
   vm_fibre_type* type;          // (ntype)
@@ -107,8 +114,7 @@ typedef struct vm_model {
   double* l_limit;              // longest fascicle before a runaway is reported [L0] (nmuscle)
   int*    group_adr;            // first fibre group of each muscle                 (nmuscle)
   int*    group_num;            //                                                  (nmuscle)
-  int*    unit_adr;             // first motor unit of each muscle                  (nmuscle)
-  int*    unit_num;             //                                                  (nmuscle)
+  int*    unit_num;             // motor units of each muscle, all groups           (nmuscle)
 
   int ngroup;                   // (muscle, fibre type) pairs
   int*    group_type;           // fibre type index                                 (ngroup)
