@@ -652,7 +652,7 @@ VL vd vsoftplus(const vm_model* m, vd x, vd* slope) {
 // One Newton update of the block's stage on its open lanes; 0 if none was open. vm_step
 // sweeps the blocks in turn, as the scalar step sweeps muscles, so that independent
 // blocks' chains of iterations overlap in the CPU.
-static int newton_update(const vm_model* m, lane_block* b, double gh, double tt, double t_mid, int* iters) {
+VL int newton_update(const vm_model* m, lane_block* b, double gh, double tt, double t_mid, int* iters) {
   const vm_passive* p = &m->passive;
   const double se_shift = p->lrt / p->kt, ctkt = p->ct * p->kt;
   const vi open = ~b->solved;
