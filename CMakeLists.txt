@@ -68,6 +68,10 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # the core's loops run over a muscle's 1-4 units or groups: -O3's vectorised versions of
   # them (alias checks, peeled ends) cost more than they save (callgrind: 3 % of a limb step)
   target_compile_options(sinew PRIVATE -fvect-cost-model=very-cheap)
+  # it is compiled position-independent for the shared library: calls between its own exported
+  # functions (vm_energy_rate_per_kg, gto_step, spindle_step from vm_afferents_step) may then
+  # be inlined, as in libsinew-sim
+  target_compile_options(sinew PRIVATE -fno-semantic-interposition)
 endif()
 set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/include/sinew/vm.h;src/include/sinew/spindle.h"
                                        POSITION_INDEPENDENT_CODE ON)
