@@ -46,12 +46,12 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   check_c_compiler_flag(-mavx2 SINEW_HAVE_MAVX2)
   check_c_compiler_flag(-mavx512f SINEW_HAVE_MAVX512F)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SINEW_HAVE_MAVX2 AND SINEW_HAVE_MAVX512F)
-    target_sources(sinew PRIVATE src/vm/vm_step_avx2.c src/vm/vm_step_avx2x8.c src/vm/vm_step_avx512.c)
+    target_sources(sinew PRIVATE src/vm/vm_step_avx2.c src/vm/vm_step_avx2x8.c src/vm/vm_step_avx512.c src/vm/vm_step_avx2x2.c)
     # the spindles' lane steps (src/vm/spindle_lanes.h), the same instruction sets and options
     target_sources(sinew PRIVATE src/vm/spindle_lanes_avx2.c src/vm/spindle_lanes_avx512.c)
     target_compile_definitions(sinew PRIVATE SINEW_VM_X86_PATHS)
     # -mavx2 without -mfma: and -ffp-contract=off above, so no path fuses a multiply-add
-    set_source_files_properties(src/vm/vm_step_avx2.c src/vm/spindle_lanes_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2")
+    set_source_files_properties(src/vm/vm_step_avx2.c src/vm/vm_step_avx2x2.c src/vm/spindle_lanes_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2")
     # eight-lane vectors on AVX2 are two registers; GCC notes that their ABI differs from
     # AVX-512's, which matters only across calls, and the lane steps inline every helper
     set_source_files_properties(src/vm/vm_step_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-psabi")

@@ -299,6 +299,7 @@ static const lane_path lane_paths[] = {
     // spindle's masked Newton more than the second vector gains (callgrind: 4x the
     // instructions of four lanes), so blocks of four
     {"avx2x8", spindle_lanes_avx2},
+    {"avx2x2", spindle_lanes_w2},  // two lanes, as the muscle core's path
     {"avx512", spindle_lanes_avx512},
 #endif
 #endif

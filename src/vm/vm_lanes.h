@@ -1,7 +1,9 @@
 // vm_lanes.h - vm_step over VL_W muscles at once, one muscle per vector lane.
 //
-// Included by vm_step_w*.c, each compiled for one instruction set, with VL_W (lanes: 2, 4
-// or 8) and VL_STEP (the function's name) defined. It is GCC/Clang vector-extension C, so
+// Included by vm_step_*.c, each compiled for one instruction set, with VL_W (lanes: 2, 4
+// or 8), VL_STEP and VL_SCRATCH (the functions' names) defined; VL_RANGE to export the step
+// of a range of muscles, and VL_TAIL_RANGE and VL_TAIL_SCRATCH to hand a last one or two
+// muscles to such a narrower step. It is GCC/Clang vector-extension C, so
 // the same source becomes SSE2, AVX2 or AVX-512 code.
 //
 // Why lanes over muscles: a limb's muscles run the same equations in the same phases
@@ -180,11 +182,11 @@ VL void stu_k(double* a, vd v, const unit_slot* s, int contig) {
 VL vd ldu(const double* a, const unit_slot* s) { return ldu_k(a, s, 0); }
 VL void stu(double* a, vd v, const unit_slot* s) { stu_k(a, v, s, 0); }
 
-static void block_constants(const vm_model* m, int bi, double h, lane_block* b) {
+// block bi of the muscles [m0, n)
+static void block_constants(const vm_model* m, int m0, int n, int bi, double h, lane_block* b) {
   const vm_passive* p = &m->passive;
-  const int n = m->nmuscle;
   b->h_const = h;
-  b->first = bi * W;
+  b->first = m0 + bi * W;
   b->nreal = n - b->first < W ? n - b->first : W;
   b->ngroup = 0;
   b->continuous = 1;
@@ -700,13 +702,20 @@ VL void end_slot(vm_data* d, const lane_block* b, const unit_slot* u, const slot
 
 // ---------------------------------------------------------------------------
 
-size_t VL_SCRATCH(int nmuscle) { return (size_t)nblocks(nmuscle) * sizeof(lane_block); }
+// the blocks' scratch for n muscles, a multiple of 64 bytes
+static size_t range_scratch(int n) { return ((size_t)nblocks(n) * sizeof(lane_block) + 63) / 64 * 64; }
 
-int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
-  d->newton_iters = 0;
+// The step of muscles [m0, m0 + n) in blocks of W, adding to d->newton_iters: 1 + the first
+// failing muscle, or 0.
+#ifdef VL_RANGE  // exported: another lane step's tail (VL_TAIL_RANGE)
+int VL_RANGE(const vm_model* m, vm_data* d, double h, void* scratch, int m0, int n) {
+#else
+#define VL_RANGE step_range
+static int VL_RANGE(const vm_model* m, vm_data* d, double h, void* scratch, int m0, int n) {
+#endif
   lane_block* B = scratch;
   double* w0 = d->weight_start_;
-  const int nb = nblocks(m->nmuscle);
+  const int nb = nblocks(n);
   const double inv_h = 1.0 / h, t_mid = 0.5 * h;
   if (d->decay_u_[0] != h) {  // U_eff's decays over a whole step, as ueff_advance computes them
     d->decay_u_[0] = h;
@@ -716,7 +725,7 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
   const double gh = SDIRK_GAMMA * h, inv_gh = 1.0 / gh;
   for (int bi = 0; bi < nb; bi++) {
     lane_block* b = &B[bi];
-    if (b->h_const != h) block_constants(m, bi, h, b);
+    if (b->h_const != h) block_constants(m, m0, m0 + n, bi, h, b);
     prepare_block(m, d, h, b, w0);
     if (b->contig_units) {
       units_block_contig(m, d, h, inv_h, b, w0);
@@ -800,3 +809,33 @@ int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
   }
   return failed;
 }
+
+#ifdef VL_TAIL_RANGE
+// A last one or two muscles go to a narrower lane step of the same instruction set
+// (VL_TAIL_RANGE), which costs less than a block of W with padding (the planar arm's 6
+// muscles: callgrind, 2 650 instructions against 3 200 for a block of four holding two).
+static int tail_of(int nmuscle) {
+  const int r = nmuscle % W;
+  return r == 1 || r == 2 ? r : 0;
+}
+size_t VL_SCRATCH(int nmuscle) {
+  const int t = tail_of(nmuscle);
+  return range_scratch(nmuscle - t) + (t ? VL_TAIL_SCRATCH(t) : 0);
+}
+int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
+  d->newton_iters = 0;
+  const int t = tail_of(m->nmuscle), nw = m->nmuscle - t;
+  int failed = nw ? VL_RANGE(m, d, h, scratch, 0, nw) : 0;
+  if (t) {
+    int f = VL_TAIL_RANGE(m, d, h, (char*)scratch + range_scratch(nw), nw, t);
+    if (!failed) failed = f;
+  }
+  return failed;
+}
+#else
+size_t VL_SCRATCH(int nmuscle) { return range_scratch(nmuscle); }
+int VL_STEP(const vm_model* m, vm_data* d, double h, void* scratch) {
+  d->newton_iters = 0;
+  return VL_RANGE(m, d, h, scratch, 0, m->nmuscle);
+}
+#endif

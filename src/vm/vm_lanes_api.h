@@ -17,6 +17,10 @@ size_t vm_step_w2_scratch(int nmuscle);
 #define VM_HAVE_X86_LANES 1
 int vm_step_avx2(const vm_model* m, vm_data* d, double h, void* scratch);
 size_t vm_step_avx2_scratch(int nmuscle);
+int vm_step_avx2x2(const vm_model* m, vm_data* d, double h, void* scratch);
+size_t vm_step_avx2x2_scratch(int nmuscle);
+// muscles [m0, m0 + n) only, adding to d->newton_iters (the avx2 path's tail)
+int vm_step_avx2x2_range(const vm_model* m, vm_data* d, double h, void* scratch, int m0, int n);
 int vm_step_avx2x8(const vm_model* m, vm_data* d, double h, void* scratch);
 size_t vm_step_avx2x8_scratch(int nmuscle);
 int vm_step_avx512(const vm_model* m, vm_data* d, double h, void* scratch);

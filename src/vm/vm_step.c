@@ -521,8 +521,9 @@ static const step_path paths[] = {
     {"vec2", vm_step_w2, vm_step_w2_scratch, 2},
 #endif
 #if VM_HAVE_X86_LANES
-    {"avx2", vm_step_avx2, vm_step_avx2_scratch, 4},
+    {"avx2", vm_step_avx2, vm_step_avx2_scratch, 4},       // a last 1 or 2 muscles on avx2x2's step
     {"avx2x8", vm_step_avx2x8, vm_step_avx2x8_scratch, 8},
+    {"avx2x2", vm_step_avx2x2, vm_step_avx2x2_scratch, 2},
     {"avx512", vm_step_avx512, vm_step_avx512_scratch, 8},
 #endif
 #endif
@@ -537,7 +538,8 @@ int vm_path_available(int k) {
   if (k < 0 || k >= NPATH) return 0;
 #if VM_HAVE_X86_LANES
   // the compiler's CPU check also asks the OS whether it saves the wide registers
-  if (!strcmp(paths[k].name, "avx2") || !strcmp(paths[k].name, "avx2x8")) return __builtin_cpu_supports("avx2");
+  if (!strcmp(paths[k].name, "avx2") || !strcmp(paths[k].name, "avx2x8") || !strcmp(paths[k].name, "avx2x2"))
+    return __builtin_cpu_supports("avx2");
   if (!strcmp(paths[k].name, "avx512")) return __builtin_cpu_supports("avx512f");
 #endif
   return 1;
