@@ -291,6 +291,19 @@ VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x,
   c1 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x20);
   c2 = (vd)_mm256_permute2f128_pd(lo01, lo23, 0x31);
   c3 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x31);
+#elif VL_AVX2W2
+  // two lanes: one 4-double load per lane, and the two interleaved
+  u = vsel(ok, u, vbc(0.0));
+  const vd kd = (vd)_mm_round_pd((__m128d)u, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);  // (int)u, for u >= 0
+  t = u - kd;
+  const __m128i k = _mm_cvttpd_epi32((__m128d)kd);
+  const __m256d r0 = _mm256_loadu_pd(tab[0] + 4 * _mm_cvtsi128_si32(k));
+  const __m256d r1 = _mm256_loadu_pd(tab[1] + 4 * _mm_extract_epi32(k, 1));
+  const __m256d lo = _mm256_unpacklo_pd(r0, r1), hi = _mm256_unpackhi_pd(r0, r1);
+  c0 = (vd)_mm256_castpd256_pd128(lo);
+  c1 = (vd)_mm256_castpd256_pd128(hi);
+  c2 = (vd)_mm256_extractf128_pd(lo, 1);
+  c3 = (vd)_mm256_extractf128_pd(hi, 1);
 #else
   for (int l = 0; l < W; l++) {
     int k = ok[l] ? (int)u[l] : 0;

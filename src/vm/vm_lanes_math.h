@@ -13,12 +13,20 @@
 
 #if defined(__AVX2__) && VL_W == 4
 #define VL_AVX4 1
+#define VL_AVX2W2 0
 #include <immintrin.h>
 // one blend instruction instead of and/andnot/or (the mask's sign bits decide)
 VL vd vsel(vi mask, vd a, vd b) { return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)mask); }
 VL int vany(vi m) { return _mm256_movemask_pd((__m256d)m) != 0; }
+#elif defined(__AVX2__) && VL_W == 2
+#define VL_AVX4 0
+#define VL_AVX2W2 1  // two lanes with AVX2's instructions (vm_step_avx2x2.c)
+#include <immintrin.h>
+VL vd vsel(vi mask, vd a, vd b) { return (vd)_mm_blendv_pd((__m128d)b, (__m128d)a, (__m128d)mask); }
+VL int vany(vi m) { return _mm_movemask_pd((__m128d)m) != 0; }
 #else
 #define VL_AVX4 0
+#define VL_AVX2W2 0
 VL vd vsel(vi mask, vd a, vd b) { return (vd)(((vi)a & mask) | ((vi)b & ~mask)); }
 VL int vany(vi m) {
   int64_t r = 0;
