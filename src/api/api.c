@@ -75,16 +75,14 @@ void sinew_joint_range(const sinew_model* m, int j, double* lo, double* hi, doub
 // ---------------------------------------------------------------------------
 // data
 
+// the active state of each muscle, the sum of weight x Af over its units: in unit order,
+// which visits each muscle's units group by group (vm.h's layout), as a loop per muscle would
 static void compute_activation(sinew_data* d) {
   const limb_model* m = d->m;
+  const vm_model* vm = m->vm;
   const vm_data* v = sim_muscles(d->s);
-  for (int i = 0; i < m->nmuscle; i++) {
-    double a = 0.0;
-    const vm_model* vm = m->vm;
-    for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++)
-      for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++) a += v->weight[u] * v->af[u];
-    d->activation[i] = a;
-  }
+  for (int i = 0; i < m->nmuscle; i++) d->activation[i] = 0.0;
+  for (int u = 0; u < vm->nunit; u++) d->activation[vm->group_muscle[vm->unit_group[u]]] += v->weight[u] * v->af[u];
 }
 
 // the reflex history after a reset or restore: every slot holds a(t_0) until overwritten

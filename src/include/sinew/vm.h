@@ -92,7 +92,8 @@ typedef struct vm_error {
 // in general: continuous muscles' lumped units are interleaved in runs of VM_UNIT_RUN
 // muscles, group slot by group slot, so that SIMD lanes over muscles move a slot as one
 // vector (within a run: every continuous muscle's first group, then every one's second, ...;
-// then the run's other muscles' units, muscle by muscle).
+// then the run's other muscles' units, muscle by muscle). In index order, a muscle's units
+// are still its groups' in group order.
 typedef struct vm_model {
   int ntype;                    // fibre types in the table
   vm_fibre_type* type;          // (ntype)
