@@ -380,7 +380,7 @@ static void recruit_block(vm_data* d, double h, lane_block* b, double* w0) {
   st(d->weight_ueff_, ueff, b);
 }
 
-static void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
   const vm_passive* p = &m->passive;
   const vd inv_l0 = b->inv_l0;
   b->L = ld(d->lce, b) * inv_l0;
