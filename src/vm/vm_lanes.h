@@ -696,7 +696,7 @@ VL int newton_update(const vm_model* m, lane_block* b, double gh, double tt, dou
   return 1;
 }
 
-static void solve_blocks(const vm_model* m, lane_block* B, int nb, double gh, double tt, double t_mid, int* iters) {
+VL void solve_blocks(const vm_model* m, lane_block* B, int nb, double gh, double tt, double t_mid, int* iters) {
   for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
     int open = 0;
     for (int bi = 0; bi < nb; bi++) open |= newton_update(m, &B[bi], gh, tt, t_mid, iters);
