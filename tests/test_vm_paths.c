@@ -12,9 +12,9 @@
 // A model that puts every branch of the lane steps in one block next to another: continuous,
 // discrete and FES muscles, one to four fibre groups, units past the blocks' cached slots,
 // and a count of muscles that leaves padding lanes for every width.
-enum { NMUSCLE = 13 };
+enum { NMUSCLE = 13, NMUSCLE_MAX = 14 };
 
-static vm_model* model_of(int uniform) {
+static vm_model* model_of(int uniform, int n) {
   vm_fibre_type types[4] = {vm_fibre_type_set_a(0), vm_fibre_type_set_a(1), vm_fibre_type_set_a(1),
                             vm_fibre_type_set_a(0)};
   // a third type: a faster, sagging one with yield; a fourth: a slower one without yield, so
@@ -28,8 +28,8 @@ static vm_model* model_of(int uniform) {
   types[3].vmax *= 0.8;
   types[3].cy = 0.0;
   vm_passive p = vm_passive_default();
-  vm_muscle_spec specs[NMUSCLE];
-  for (int i = 0; i < NMUSCLE; i++) {
+  vm_muscle_spec specs[NMUSCLE_MAX];
+  for (int i = 0; i < n; i++) {
     vm_muscle_spec s = {0};
     s.mass = 0.05 + 0.01 * i;
     s.l0 = 0.08 + 0.005 * (i % 4);
@@ -46,16 +46,16 @@ static vm_model* model_of(int uniform) {
     specs[i] = s;
   }
   vm_error err;
-  vm_model* m = vm_model_new(types, 4, &p, specs, NMUSCLE, &err);
+  vm_model* m = vm_model_new(types, 4, &p, specs, n, &err);
   if (!m) fail_msg("model: %s", err.msg);
   return m;
 }
-static vm_model* mixed_model(void) { return model_of(0); }
+static vm_model* mixed_model(void) { return model_of(0, NMUSCLE); }
 
 // The same muscles, all continuous with two groups, as limbs mostly are: vm_model interleaves
 // their lumped units in runs of VM_UNIT_RUN muscles, slot by slot, and the lane steps move a
 // block's slot as one vector (units_block_contig) where its units are consecutive.
-static vm_model* uniform_model(void) { return model_of(1); }
+static vm_model* uniform_model(void) { return model_of(1, NMUSCLE); }
 
 // every output and state array of d, with the step's status, appended to out
 static size_t state_bytes(const vm_model* m, const vm_data* d, int status, unsigned char* out) {
@@ -117,7 +117,7 @@ static void run_path(const vm_model* m, int path, unsigned char* trace, size_t* 
   vm_data* d = vm_data_new(m);
   assert_non_null(d);
   assert_int_equal(vm_data_set_path(m, d, path), 0);
-  double lmt_mid[NMUSCLE];
+  double lmt_mid[NMUSCLE_MAX];
   for (int i = 0; i < m->nmuscle; i++) {
     lmt_mid[i] = vm_passive_lmt(m, i, m->l0[i]);
     d->lmt[i] = lmt_mid[i];
@@ -165,7 +165,7 @@ static void compare_paths(vm_model* m) {
     compared++;
   }
   print_message("compared %d lane paths with the scalar step over %d steps of %d muscles\n", compared, STEPS,
-                NMUSCLE);
+                m->nmuscle);
   free(ref);
   free(got);
 }
@@ -198,6 +198,19 @@ static void contiguous_unit_blocks_match_scalar_step_by_step(void** state) {
   vm_model_free(m);
 }
 
+// the avx2 path's last one or two muscles on the two-lane step (13 and 14 muscles), mixed and
+// uniform, and three in a padded block of four (11)
+static void tails_match_scalar_step_by_step(void** state) {
+  (void)state;
+  const int counts[] = {11, 14};
+  for (int c = 0; c < 2; c++)
+    for (int uniform = 0; uniform < 2; uniform++) {
+      vm_model* m = model_of(uniform, counts[c]);
+      compare_paths(m);
+      vm_model_free(m);
+    }
+}
+
 // a data moves between paths mid-run and continues with the same bits
 static void switching_paths_mid_run_changes_nothing(void** state) {
   (void)state;
@@ -205,7 +218,7 @@ static void switching_paths_mid_run_changes_nothing(void** state) {
   vm_data* a = vm_data_new(m);
   vm_data* b = vm_data_new(m);
   assert_int_equal(vm_data_set_path(m, a, vm_path_find("scalar")), 0);
-  double lmt_mid[NMUSCLE];
+  double lmt_mid[NMUSCLE_MAX];
   for (int i = 0; i < m->nmuscle; i++) {
     lmt_mid[i] = vm_passive_lmt(m, i, m->l0[i]);
     a->lmt[i] = b->lmt[i] = lmt_mid[i];
@@ -373,6 +386,7 @@ int main(void) {
       cmocka_unit_test(path_table_is_consistent),
       cmocka_unit_test(paths_match_scalar_step_by_step),
       cmocka_unit_test(contiguous_unit_blocks_match_scalar_step_by_step),
+      cmocka_unit_test(tails_match_scalar_step_by_step),
       cmocka_unit_test(switching_paths_mid_run_changes_nothing),
       cmocka_unit_test(command_outputs_equal_on_every_path),
       cmocka_unit_test(nan_firing_rate_is_no_activation_on_every_path),
