@@ -138,13 +138,7 @@ static vm_model* model(void) {
   vm_passive pas = vm_passive_default();
   vm_muscle_spec specs[NMUSCLE];
   for (int i = 0; i < NMUSCLE; i++) {
-    vm_muscle_spec s = {0};
-    s.mass = 0.05 + 0.01 * i;
-    s.l0 = 0.08 + 0.005 * (i % 4);
-    s.l0t = 0.12 + 0.01 * (i % 3);
-    s.lmt_max = 0.26 + 0.01 * (i % 2);
-    s.ur = 0.6;
-    s.recruitment = VM_RECRUIT_CONTINUOUS;
+    vm_muscle_spec s = varied_muscle(i);
     s.ngroup = 1 + i % 2;
     for (int g = 0; g < s.ngroup; g++) s.group[g] = (vm_group_spec){(g + i) % 2, 1.0 / s.ngroup, 0, -1};
     specs[i] = s;

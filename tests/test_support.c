@@ -32,6 +32,17 @@ vm_muscle_spec with_recruitment(vm_muscle_spec spec, vm_recruitment recruitment,
   return spec;
 }
 
+vm_muscle_spec varied_muscle(int i) {
+  vm_muscle_spec s = {0};
+  s.mass = 0.05 + 0.01 * i;
+  s.l0 = 0.08 + 0.005 * (i % 4);
+  s.l0t = 0.12 + 0.01 * (i % 3);
+  s.lmt_max = 0.26 + 0.01 * (i % 2);
+  s.ur = 0.6;
+  s.recruitment = VM_RECRUIT_CONTINUOUS;
+  return s;
+}
+
 vm_model* compile(const fibre_table* table, const vm_muscle_spec* spec) {
   vm_error e;
   vm_model* m = vm_model_new(table->type, table->ntype, &table->passive, spec, 1, &e);

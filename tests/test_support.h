@@ -33,6 +33,10 @@ vm_muscle_spec with_recruitment(vm_muscle_spec spec, vm_recruitment recruitment,
 
 vm_model* compile(const fibre_table* table, const vm_muscle_spec* spec);
 
+// Muscle i of a many-muscle test model: mass, l0, l0t and lmt_max varying with i (so that a
+// block of SIMD lanes holds different muscles), ur 0.6, continuous, no fibre groups yet.
+vm_muscle_spec varied_muscle(int i);
+
 // A drive table built in memory: columns named by a comma list, rows filled by the caller.
 void table_make(csv_table* t, const char* columns, int nrow);
 void table_set(csv_table* t, int row, const char* col, double v);

@@ -30,11 +30,7 @@ static vm_model* model_of(int uniform, int n) {
   vm_passive p = vm_passive_default();
   vm_muscle_spec specs[NMUSCLE_MAX];
   for (int i = 0; i < n; i++) {
-    vm_muscle_spec s = {0};
-    s.mass = 0.05 + 0.01 * i;
-    s.l0 = 0.08 + 0.005 * (i % 4);
-    s.l0t = 0.12 + 0.01 * (i % 3);
-    s.lmt_max = 0.26 + 0.01 * (i % 2);
+    vm_muscle_spec s = varied_muscle(i);
     s.pennation = 0.05 * (i % 3);
     s.ur = 0.6 + 0.05 * (i % 5);
     s.recruitment = i % 3 == 1 ? VM_RECRUIT_DISCRETE : i % 5 == 4 ? VM_RECRUIT_FES : VM_RECRUIT_CONTINUOUS;

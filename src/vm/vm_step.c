@@ -505,26 +505,30 @@ static int step_scalar(const vm_model* m, vm_data* d, double h) {
 // all giving the same bits (tests/test_vm_paths.c). The table is constant; which path a data
 // uses is part of the data.
 
+// what a path needs of the CPU beyond the build's baseline
+enum { NEEDS_NOTHING, NEEDS_AVX2, NEEDS_AVX512F };
+
 typedef struct {
   const char* name;
   int (*step)(const vm_model*, vm_data*, double, void*);
   size_t (*scratch)(int nmuscle);
   int lanes;
+  int needs;
 } step_path;
 
 static const step_path paths[] = {
-    {"scalar", NULL, NULL, 1},
+    {"scalar", NULL, NULL, 1, NEEDS_NOTHING},
 #if VM_HAVE_LANES
 #if defined(__x86_64__)
-    {"sse2", vm_step_w2, vm_step_w2_scratch, 2},
+    {"sse2", vm_step_w2, vm_step_w2_scratch, 2, NEEDS_NOTHING},
 #else
-    {"vec2", vm_step_w2, vm_step_w2_scratch, 2},
+    {"vec2", vm_step_w2, vm_step_w2_scratch, 2, NEEDS_NOTHING},
 #endif
 #if VM_HAVE_X86_LANES
-    {"avx2", vm_step_avx2, vm_step_avx2_scratch, 4},       // a last 1 or 2 muscles on avx2x2's step
-    {"avx2x8", vm_step_avx2x8, vm_step_avx2x8_scratch, 8},
-    {"avx2x2", vm_step_avx2x2, vm_step_avx2x2_scratch, 2},
-    {"avx512", vm_step_avx512, vm_step_avx512_scratch, 8},
+    {"avx2", vm_step_avx2, vm_step_avx2_scratch, 4, NEEDS_AVX2},  // a last 1 or 2 muscles on avx2x2's step
+    {"avx2x8", vm_step_avx2x8, vm_step_avx2x8_scratch, 8, NEEDS_AVX2},
+    {"avx2x2", vm_step_avx2x2, vm_step_avx2x2_scratch, 2, NEEDS_AVX2},
+    {"avx512", vm_step_avx512, vm_step_avx512_scratch, 8, NEEDS_AVX512F},
 #endif
 #endif
 };
@@ -538,9 +542,8 @@ int vm_path_available(int k) {
   if (k < 0 || k >= NPATH) return 0;
 #if VM_HAVE_X86_LANES
   // the compiler's CPU check also asks the OS whether it saves the wide registers
-  if (!strcmp(paths[k].name, "avx2") || !strcmp(paths[k].name, "avx2x8") || !strcmp(paths[k].name, "avx2x2"))
-    return __builtin_cpu_supports("avx2");
-  if (!strcmp(paths[k].name, "avx512")) return __builtin_cpu_supports("avx512f");
+  if (paths[k].needs == NEEDS_AVX2) return __builtin_cpu_supports("avx2");
+  if (paths[k].needs == NEEDS_AVX512F) return __builtin_cpu_supports("avx512f");
 #endif
   return 1;
 }
