@@ -148,12 +148,18 @@ static void planar_shortcuts_match_3d(void** state) {
   (void)state;
   limb_model general = *arm;  // the same arrays, read with the 3-D code
   general.planar = 0;
-  limb_kin* k = limb_kin_new(arm);
+  limb_kin *k = limb_kin_new(arm), *k3 = limb_kin_new(arm);
   limb_path *flat = limb_path_new(arm), *full = limb_path_new(arm);
   double worst = 0.0;
+  int kin_unequal = 0;
   for (int s = 0; s < 80; s++) {
     double q[2] = {(-60.0 + 1.8 * s) * DEG, (1.6 * s) * DEG}, qd[2] = {1.3, -0.7};
     limb_forward(arm, q, qd, k);
+    // the planar forward kinematics is the general one, exactly (== leaves only signs of zero)
+    limb_forward(&general, q, qd, k3);
+    for (int c = 0; c < 9 * arm->nbody; c++) kin_unequal += k->R[c] != k3->R[c];
+    for (int c = 0; c < 3 * arm->nbody; c++)
+      kin_unequal += (k->x[c] != k3->x[c]) + (k->v[c] != k3->v[c]) + (k->w[c] != k3->w[c]);
     limb_path_update(arm, k, flat);
     limb_path_update(&general, k, full);
     for (int i = 0; i < arm->nmuscle; i++) {
@@ -167,9 +173,12 @@ static void planar_shortcuts_match_3d(void** state) {
           worst = fmax(worst, fabs(flat->t1[c] - full->t1[c]) + fabs(flat->t2[c] - full->t2[c]));
       }
   }
-  printf("# planar shortcuts against the 3-D code: worst difference %.2g\n", worst);
+  printf("# planar shortcuts against the 3-D code: worst difference %.2g; kinematics unequal in %d values\n", worst,
+         kin_unequal);
   assert_true(worst < 1e-15);
+  assert_int_equal(kin_unequal, 0);
   limb_kin_free(k);
+  limb_kin_free(k3);
   limb_path_free(flat);
   limb_path_free(full);
 }

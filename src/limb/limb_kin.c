@@ -80,12 +80,52 @@ void limb_kin_free(limb_kin* k) {
   free(k);
 }
 
+// limb_forward of a planar limb. limb_load makes its hinges exactly about +z or -z and puts its
+// body origins at z = 0, so every R is [c -s 0; s c 0; 0 0 r] and omega is (0, 0, w_z). The
+// entries that are not zero take the general code's operations in its order, so they keep its
+// bits; the products with the zero entries, which add nothing, are skipped (a third of the
+// arithmetic). The zero entries are +0.
+static void forward_planar(const limb_model* m, const double* q, const double* qd, limb_kin* k) {
+  for (int b = 1; b < m->nbody; b++) {
+    const int p = m->body_parent[b], j = b - 1;
+    const double z = m->joint_axis[3 * j + 2];
+    const double phi = m->joint_sign[j] * q[j] + m->joint_offset[j];
+    const double c = cos(phi), s = sin(phi), t = 1.0 - c;
+    // axis_angle with n = (0, 0, z), z * z = 1: t x x + c = c, t x y -+ s z = 0 -+ s z, t z z + c
+    const double j1 = 0.0 - s * z, j3 = 0.0 + s * z, j8 = t + c;
+    const double* A = &k->R[9 * p];
+    double* R = &k->R[9 * b];
+    const double* P = &m->body_pos[3 * b];
+    // m3_mm(R, A, Rj) and m3_mul(off, A, P) on the block form
+    R[0] = A[0] * c + A[1] * j3;
+    R[1] = A[0] * j1 + A[1] * c;
+    R[3] = A[3] * c + A[4] * j3;
+    R[4] = A[3] * j1 + A[4] * c;
+    R[8] = A[8] * j8;
+    R[2] = R[5] = R[6] = R[7] = 0.0;
+    const double off0 = A[0] * P[0] + A[1] * P[1], off1 = A[3] * P[0] + A[4] * P[1];
+    k->x[3 * b] = k->x[3 * p] + off0;
+    k->x[3 * b + 1] = k->x[3 * p + 1] + off1;
+    k->x[3 * b + 2] = k->x[3 * p + 2];
+    const double phid = qd ? m->joint_sign[j] * qd[j] : 0.0, wz = k->w[3 * p + 2];
+    k->w[3 * b] = k->w[3 * b + 1] = 0.0;
+    k->w[3 * b + 2] = wz + A[8] * z * phid;
+    k->v[3 * b] = k->v[3 * p] - wz * off1;
+    k->v[3 * b + 1] = k->v[3 * p + 1] + wz * off0;
+    k->v[3 * b + 2] = 0.0;
+  }
+}
+
 void limb_forward(const limb_model* m, const double* q, const double* qd, limb_kin* k) {
   static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   memcpy(k->R, I, sizeof I);
   memcpy(k->x, m->body_pos, 3 * sizeof(double));
   memset(k->v, 0, 3 * sizeof(double));
   memset(k->w, 0, 3 * sizeof(double));
+  if (m->planar) {
+    forward_planar(m, q, qd, k);
+    return;
+  }
   for (int b = 1; b < m->nbody; b++) {
     int p = m->body_parent[b], j = b - 1;
     const double* axis = &m->joint_axis[3 * j];
