@@ -534,7 +534,13 @@ static void arm_stops(sim* s) {
   }
 }
 
-// ODE's step, guarded: an ODE error comes back as -1 with err filled
+// ODE's step, guarded: an ODE error comes back as -1 with err filled.
+// Its cost (callgrind, the planar arm: 14 460 instructions, 56 % of a step) is ODE's own.
+// ODE 0.16's step.cpp hands dxSolveLCP the number of purely unbounded *joints* as nub (2
+// for the arm's two hinges) where the solver means rows (10), so an all-unbounded system
+// takes the general Dantzig path (dLCP: about 1 600 instructions more than the
+// factor-and-solve shortcut would take, by the profile) for the same answer. No API
+// setting reaches this (dWorldSetStepIslandsProcessingMaxThreadCount(world, 1): +6).
 static int world_step(sim* s, diag* err) {
   sigjmp_buf jb;
   ode_saved sv;
