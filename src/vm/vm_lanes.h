@@ -602,7 +602,6 @@ VL void units_block_k(const vm_model* m, vm_data* d, double h, double inv_h, lan
   g->A_L = vsel(has, g->A_L + wm * af_L, g->A_L);
 }
 
-
 // units_block_k lane by lane, and for the group slots of a block of continuous muscles whose
 // units are consecutive (b->contig_units), one vector each: two functions, so that each is
 // compiled for its own case (one with both branches inside costs discrete blocks 3 %)

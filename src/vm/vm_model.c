@@ -334,14 +334,12 @@ vm_model* vm_model_new(const vm_fibre_type* types, int ntype, const vm_passive* 
   }
   assign_units(m, specs);
   for (int i = 0; i < nmuscle; i++) {
-    const vm_muscle_spec* s = &specs[i];
-    fill_units(m, types, s, i);
-    // VMref §2.1 rate coding f_min + (f_max - f_min)(U - U_th)/(1 - U_th)
-    for (int g = m->group_adr[i]; g < m->group_adr[i] + m->group_num[i]; g++)
-      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++)
-        m->unit_rate_slope[u] = m->unit_threshold[u] < 1.0 ? (VM_FMAX - VM_FMIN) / (1.0 - m->unit_threshold[u]) : 0.0;
-    m->lmt_min[i] = vm_passive_lmt(m, i, 0.5 * s->l0);
+    fill_units(m, types, &specs[i], i);
+    m->lmt_min[i] = vm_passive_lmt(m, i, 0.5 * specs[i].l0);
   }
+  // VMref §2.1 rate coding f_min + (f_max - f_min)(U - U_th)/(1 - U_th): a unit's own slope
+  for (int u = 0; u < m->nunit; u++)
+    m->unit_rate_slope[u] = m->unit_threshold[u] < 1.0 ? (VM_FMAX - VM_FMIN) / (1.0 - m->unit_threshold[u]) : 0.0;
   return m;
 }
 
