@@ -97,6 +97,7 @@ add_library(sinew_sim SHARED
   src/render/text.c
   src/render/plot.c
   src/api/api.c
+  src/api/hold.c
   src/api/reflex.c
   src/api/recorder.c
   src/api/run.c
@@ -140,7 +141,8 @@ add_executable(sinew_cli
   src/cli/cli_args.c
   src/cli/cmd_still.c
   src/cli/cmd_spindle.c
-  src/cli/cmd_sweep.c)
+  src/cli/cmd_sweep.c
+  src/cli/cmd_hold.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -174,6 +174,22 @@ int sinew_reset(sinew_data* d, const double* q0, sinew_error* err) {
   return 0;
 }
 
+// sinew_reset, then the muscles settled at the held excitations (sim_settle_muscles), which
+// become the base excitation input; the reflex history then holds the held afferents.
+int sinew_reset_held(sinew_data* d, const double* q0, const double* excitation, sinew_error* err) {
+  const limb_model* m = d->m;
+  for (int i = 0; i < m->nmuscle; i++)
+    if (!(excitation[i] >= 0.0 && excitation[i] <= 1.0))
+      return diag_set(D(err), m->file, 0, "muscle '%s': held excitation %.17g is outside [0, 1]", m->muscle_name[i],
+                      excitation[i]);
+  if (sinew_reset(d, q0, err)) return -1;
+  if (sim_settle_muscles(d->s, excitation, (long)ceil(SINEW_HOLD_SETTLE_S / sim_dt(d->s)), D(err))) return -1;
+  for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = excitation[i];
+  compute_activation(d);
+  history_push(d);
+  return 0;
+}
+
 const sinew_model* sinew_data_model(const sinew_data* d) { return d->model; }
 double sinew_time(const sinew_data* d) { return sim_time(d->s); }
 long sinew_steps(const sinew_data* d) { return d->steps; }

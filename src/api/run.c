@@ -165,6 +165,30 @@ static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, 
   return 0;
 }
 
+// --hold: the excitations that hold q0 (the model's init where NULL), and the data put at
+// that held state; 0, 1 (the pose cannot be held) or 2 (bad input)
+static int run_hold(const sinew_model* model, sinew_data* d, const sinew_run_options* o, sinew_error* e) {
+  const limb_model* m = model->limb;
+  if (o->excitation) {
+    diag_set((diag*)e, o->excitation, 0, "a held run takes the held excitations as its base: no excitation table");
+    return 2;
+  }
+  size_t nj = (size_t)(m->njoint > 0 ? m->njoint : 1), nm = (size_t)(m->nmuscle > 0 ? m->nmuscle : 1);
+  double* q = malloc(sizeof(double) * (nj + nm));
+  if (!q) {
+    diag_set((diag*)e, m->file, 0, "out of memory");
+    return 2;
+  }
+  double* u = q + nj;
+  for (int j = 0; j < m->njoint; j++) q[j] = o->q0 ? o->q0[j] : m->joint_init[j];
+  sinew_hold_options ho = {.cocontraction = o->cocontraction, .dt = sinew_dt(d)};
+  int rc = sinew_hold(model, q, &ho, u, NULL, NULL, e);
+  int status = rc < 0 ? 2 : rc > 0 ? 1 : 0;
+  if (!status && sinew_reset_held(d, q, u, e)) status = 1;
+  free(q);
+  return status;
+}
+
 int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
   diag* err = (diag*)e;
   const limb_model* m = model->limb;
@@ -181,6 +205,7 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
     status = 2;
     goto done;
   }
+  if (o->hold && (status = run_hold(model, d, o, e))) goto done;
   double duration = o->duration > 0 ? o->duration : d->exc.loaded ? limb_excitation_end(&d->exc) : 1.0;
   long nsteps, every;
   if (!(duration > 0)) {

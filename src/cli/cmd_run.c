@@ -14,8 +14,8 @@
 static const char help[] =
     "usage: sinew run LIMB.xml [--duration S] [--dt S] [--out-dt S] [--excitation EXC.csv]\n"
     "                 [--fusimotor F.csv] [--reflex REFLEX.xml] [--perturb PERTURB.csv]\n"
-    "                 [--init JOINT=DEG ...] [--out DIR] [--muscles-off] [--no-damping]\n"
-    "                 [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
+    "                 [--init JOINT=DEG ...] [--hold [--cocontraction C]] [--out DIR]\n"
+    "                 [--muscles-off] [--no-damping] [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
     "\n"
     "Simulates the limb (ODE, gravity, joint limits) driven by its Virtual Muscle muscles and\n"
     "writes DIR/kinematics.csv, DIR/muscles.csv, DIR/afferents.csv, and the first two again as\n"
@@ -32,6 +32,9 @@ static const char help[] =
     "  --set-param K=V  override a limb-file parameter (repeatable): <muscle>.<attr>,\n"
     "                   <muscle>.fibers.<type>.<attr>, <joint>.<attr>, <body>.<attr>\n"
     "  --init J=DEG     initial joint angle (repeatable; default: the model's init values)\n"
+    "  --hold           start at rest at the --init pose, held: the excitations that hold it\n"
+    "                   (sinew hold's static optimisation) as the base, every muscle settled\n"
+    "  --cocontraction C  the hold's floor on every excitation, in [0, 1) (default 0)\n"
     "  --out DIR        output folder (default: out)\n"
     "  --muscles-off    apply no muscle forces (passive mechanics)\n"
     "  --no-damping     ignore the joints' damping\n"
@@ -85,7 +88,8 @@ static int exit_status(int rc, const char* cmd, const sinew_error* e) {
   {"fps", required_argument, 0, 'p'},      {"size", required_argument, 0, 'z'},          \
   {"camera", required_argument, 0, 'c'},   {"fusimotor", required_argument, 0, 'g'},     \
   {"reflex", required_argument, 0, 'r'},   {"perturb", required_argument, 0, 'P'},       \
-  {"set-param", required_argument, 0, 'S'}, {"help", no_argument, 0, 'h'}
+  {"set-param", required_argument, 0, 'S'}, {"help", no_argument, 0, 'h'},        \
+  {"hold", no_argument, 0, 'H'},           {"cocontraction", required_argument, 0, 'C'}
 
 const struct option cli_run_long_options[] = {RUN_OPTIONS, {0, 0, 0, 0}};
 
@@ -113,6 +117,8 @@ int cli_run_arg(cli_run_args* a, int c, const char* arg) {
       return 0;
     case 'O': a->o.out_dir = arg; return 0;
     case 'M': a->o.muscles_off = 1; return 0;
+    case 'H': a->o.hold = 1; return 0;
+    case 'C': return cli_number("--cocontraction", arg, 0.0, 1.0 - 1e-12, &a->o.cocontraction) ? -1 : 0;
     case 'N': a->o.no_damping = 1; return 0;
     case 'V': a->o.movie = 1; return 0;
     case 'F': a->o.frames = 1; return 0;

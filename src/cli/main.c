@@ -22,6 +22,8 @@ static const char usage[] =
     "      [--fusimotor F.csv] [--reflex REFLEX.xml] [--perturb PERTURB.csv] [--set-param KEY=VALUE ...]\n"
     "      [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
     "        simulate a limb (ODE) driven by its muscles; writes kinematics and muscle CSV and .sto\n"
+    "  hold LIMB.xml --pose J=DEG ... --out FILE.csv [--cocontraction C] [--torque J=NM ...]\n"
+    "        the constant excitations that hold a pose (static optimisation, VM steady state)\n"
     "  moment-arms LIMB.xml --joint J [--from DEG --to DEG --step DEG] [--set J2=DEG ...]\n"
     "        path lengths and moment arms over a joint's range, as CSV on stdout\n"
     "  replay LIMB.xml --kinematics JOINTS.csv [--excitation EXC.csv] [--fusimotor F.csv] [--out DIR]\n"
@@ -170,6 +172,7 @@ int main(int argc, char** argv) {
   if (!strcmp(cmd, "spindle")) return cmd_spindle(argc - 1, argv + 1);
   if (!strcmp(cmd, "replay")) return cmd_replay(argc - 1, argv + 1);
   if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
+  if (!strcmp(cmd, "hold")) return cmd_hold(argc - 1, argv + 1);
   fprintf(stderr, "sinew: unknown command '%s'\n\n%s", cmd, usage);
   return EXIT_BAD_INPUT;
 }

@@ -824,3 +824,33 @@ int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* org
       }
   return 0;
 }
+
+// A held posture's muscles: the bodies stay where they are (at rest), and the muscle core
+// alone steps at this instant's path lengths, with vmt = 0, under constant excitations, until
+// the fibres' slowest state has settled (sinew_hold's steady state: VM's own force-length,
+// activation, sag and yield at that length, not a separate steady-state formula). Then the
+// spindles and tendon organs are put at their static equilibrium for the settled fascicle
+// and tendon force, with the energy at 0. Time and step count are untouched.
+int sim_settle_muscles(sim* s, const double* excitation, long nsteps, diag* err) {
+  const limb_model* m = s->m;
+  if (m->nmuscle == 0) return 0;
+  for (int i = 0; i < m->nmuscle; i++) {
+    s->vm->excitation[i] = excitation[i];
+    s->vm->excitation_rate[i] = 0.0;
+  }
+  for (long k = 0; k < nsteps; k++) {
+    for (int i = 0; i < m->nmuscle; i++) {
+      s->vm->lmt[i] = s->path->lmt[i];
+      s->vm->vmt[i] = 0.0;
+    }
+    int bad = vm_step(m->vm, s->vm, s->dt);
+    if (bad) {
+      s->failed = 1;
+      int i = bad > 0 ? bad - 1 : 0;
+      return diag_set(err, m->file, 0, "holding the posture: muscle '%s': numerical failure while settling (path %.6g m)",
+                      m->muscle_name[i], s->path->lmt[i]);
+    }
+  }
+  if (s->aff) vm_afferents_init(s->aff, m->vm, s->vm);
+  return 0;
+}

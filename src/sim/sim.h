@@ -80,5 +80,9 @@ int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* org
 size_t sim_state_size(const sim* s);
 void sim_save(sim* s, void* out);
 void sim_restore(sim* s, const void* in);
+// Settle the muscles at this instant's paths (the bodies held still) under constant
+// excitations (nmuscle) for nsteps muscle-core steps, then the spindles and tendon organs at
+// their static equilibrium, energy 0; time and bodies untouched. 0, or -1 with err.
+int sim_settle_muscles(sim* s, const double* excitation, long nsteps, diag* err);
 
 #endif  // SINEW_SIM_H_

@@ -73,6 +73,14 @@ SINEW_API double sinew_model_dt(const sinew_model* m);
 // Joint j's range and initial angle [rad, the model's named coordinate].
 SINEW_API void sinew_joint_range(const sinew_model* m, int j, double* lo, double* hi, double* init);
 
+// Muscle i's parameters as loaded (SI): optimal fascicle length L0 [m], maximal isometric
+// force F0 [N] (31.8 N/cm^2 x PCSA), tendon length at F0 L0T [m], longest path over the joint
+// ranges lmt_max [m], pennation at L0 [rad], mass [kg]. 0, or -1 if i is out of range.
+typedef struct sinew_muscle_params {
+  double l0, f0, l0t, lmt_max, pennation, mass;
+} sinew_muscle_params;
+SINEW_API int sinew_muscle_get_params(const sinew_model* m, int i, sinew_muscle_params* p);
+
 // ---------------------------------------------------------------------------
 // data: one simulation
 
@@ -251,6 +259,10 @@ typedef struct sinew_run_options {
   // called now and then: nonzero stops the run (exit status 130 + ...: sinew_run returns 3)
   int (*poll)(double t, double duration, void* user);
   void* user;
+  int hold;                     // 1: start held at q0 (sinew_hold with cocontraction, then
+                                // sinew_reset_held), the held excitations as the base (no
+                                // excitation table); a pose that cannot be held: returns 1
+  double cocontraction;         // the hold's floor on every excitation, in [0, 1)
 } sinew_run_options;
 
 typedef struct sinew_run_result {
@@ -316,6 +328,56 @@ typedef struct sinew_sweep_result {
 // gives with the same options. 0 (even when runs failed: see res and sweep.csv), 2 bad
 // input (the table, the limb), 3 stopped by poll.
 SINEW_API int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_error* err);
+
+// ---------------------------------------------------------------------------
+// held postures: the constant excitations that hold a pose, and a data started there
+
+// The muscles' settling time at a held posture [s]: every muscle-core state (filtered
+// excitation, firing rates, Af, sag, yield, fascicle) has settled to its steady state for the
+// held excitations well within it (the slowest, yield's 200 ms, is not excited at rest).
+#define SINEW_HOLD_SETTLE_S 2.0
+
+typedef struct sinew_hold_options {
+  double cocontraction;         // every muscle's excitation is at least this, in [0, 1) (0)
+  const double* joint_torque;   // external torque held against, per joint [N m], positive
+                                // along increasing q (NULL: none)
+  double tolerance;             // largest residual joint torque accepted [N m] (0: 1e-6)
+  double dt;                    // the muscle core's step while settling [s] (0: 1 ms); a
+                                // data with another dt settles to the same state within 1e-9
+} sinew_hold_options;
+
+typedef struct sinew_hold_result {
+  double max_residual;          // the largest |residual| over the joints [N m]
+  int worst_joint;              // the joint it is at
+  int iterations;               // linearised solves taken
+} sinew_hold_result;
+
+// Static optimisation with Virtual Muscle's own steady state: the constant excitations u
+// (nmuscle, written to excitation) that hold the limb at q (njoint, rad) at rest against
+// gravity and joint_torque, minimising the sum over muscles of the squared steady-state
+// activation (sum of weight x Af, SINEW_ACTIVATION) subject to the joints' moment balance
+//   sum_m r_mj(q) F_m(u_m) + tau_gravity_j(q) + tau_external_j = 0   for every joint j,
+// with cocontraction <= u_m <= 1, where F_m(u) is the tendon force after the muscle has settled
+// at its path length for SINEW_HOLD_SETTLE_S (sinew_reset_held) and r_mj = -dl_mt/dq_j. Solved
+// by sequential quadratic programming on exact steady states (each linearisation from a
+// settled force and its finite-difference slope; each box-bounded QP by semismooth Newton on
+// its multipliers). residual (njoint, NULL: not wanted) gets each joint's residual torque
+// [N m]. 0: held within the tolerance; 1: the pose cannot be held within [cocontraction, 1]
+// (excitation and residual hold the best found; err names the joint and the residual); -1:
+// bad input (err).
+SINEW_API int sinew_hold(const sinew_model* m, const double* q, const sinew_hold_options* opt, double* excitation,
+                         double* residual, sinew_hold_result* res, sinew_error* err);
+// sinew_reset to q0 at rest, then every muscle settled at the constant excitation
+// (nmuscle, in [0, 1]) for SINEW_HOLD_SETTLE_S with the bodies held still, the spindles and
+// tendon organs at their static equilibrium for that state, energy 0, t = 0; SINEW_EXCITATION
+// is set to excitation (rate 0) and the reflex history holds the held afferents. With
+// sinew_hold's excitations the data then stays at q0. 0, or -1 with err.
+SINEW_API int sinew_reset_held(sinew_data* d, const double* q0, const double* excitation, sinew_error* err);
+// Write constant excitations (nmuscle) as an excitation table for sinew_load_excitation and
+// `sinew run --excitation`: the header t,<muscle>..., then one row at t = 0 (a table holds
+// its last row's values after its end). Staged: the file appears complete or not at all.
+SINEW_API int sinew_write_excitation(const sinew_model* m, const double* excitation, const char* path,
+                                     sinew_error* err);
 
 #ifdef __cplusplus
 }
