@@ -8,7 +8,6 @@
 // run's own initial net joint torque. Muscles are independent at a fixed posture, so one
 // settle of every muscle at once gives all forces, and one more at u + h all the slopes.
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,21 +22,35 @@
 
 static diag* D(sinew_error* e) { return (diag*)e; }
 
-// r_mj = -dl_mt/dq_j (moment arms, m) and the gravity torque tau_g,j = sum_b m_b g . dc_b/dq_j
-// (N m) at q: both from the limb's forward kinematics with a unit rate of joint j, the path
-// velocity then being dl/dq and a COM's velocity dc/dq (c = x + R com, dc = v + w x R com).
-static int hold_geometry(const limb_model* m, const double* q, double* r, double* grav) {
+// Moment arms r_mj = -dl_mt/dq_j [m] and the gravity torque tau_g,j = sum_b m_b g . dc_b/dq_j
+// [N m] at q, both from the limb's forward kinematics with a unit rate of joint j: the path
+// velocity is then dl/dq and a COM's velocity dc/dq (c = x + R com, so dc = v + w x R com).
+int sinew_pose_geometry(const sinew_model* model, const double* q, double* lmt, double* moment_arm,
+                        double* gravity_torque, sinew_error* err) {
+  const limb_model* m = model->limb;
+  for (int j = 0; j < m->njoint; j++)
+    if (!isfinite(q[j])) return diag_set(D(err), m->file, 0, "joint '%s': the angle is not finite", m->joint_name[j]);
   limb_kin* k = limb_kin_new(m);
   limb_path* p = limb_path_new(m);
   double* qd = calloc((size_t)m->njoint + 1, sizeof(double));
   int rc = -1;
-  if (!k || !p || !qd) goto done;
-  for (int j = 0; j < m->njoint; j++) {
+  if (!k || !p || !qd) {
+    diag_set(D(err), m->file, 0, "out of memory");
+    goto done;
+  }
+  if (lmt) {
+    limb_forward(m, q, NULL, k);
+    limb_path_eval(m, k, p);
+    memcpy(lmt, p->lmt, sizeof(double) * (size_t)m->nmuscle);
+  }
+  for (int j = 0; j < m->njoint && (moment_arm || gravity_torque); j++) {
     memset(qd, 0, sizeof(double) * (size_t)m->njoint);
     qd[j] = 1.0;
     limb_forward(m, q, qd, k);
     limb_path_eval(m, k, p);
-    for (int i = 0; i < m->nmuscle; i++) r[(size_t)i * (size_t)m->njoint + (size_t)j] = -p->vmt[i];
+    for (int i = 0; moment_arm && i < m->nmuscle; i++)
+      moment_arm[(size_t)i * (size_t)m->njoint + (size_t)j] = -p->vmt[i] + 0.0;
+    if (!gravity_torque) continue;
     double g = 0.0;
     for (int b = 1; b < m->nbody; b++) {
       const double* R = &k->R[9 * b];
@@ -49,7 +62,7 @@ static int hold_geometry(const limb_model* m, const double* q, double* r, double
                      k->v[3 * b + 2] + w[0] * rc_[1] - w[1] * rc_[0]};
       g += m->body_mass[b] * (m->gravity[0] * v[0] + m->gravity[1] * v[1] + m->gravity[2] * v[2]);
     }
-    grav[j] = g;
+    gravity_torque[j] = g;
   }
   rc = 0;
 done:
@@ -232,10 +245,7 @@ int sinew_hold(const sinew_model* model, const double* q, const sinew_hold_optio
          *dl = g + snj, *ltry = dl + snj, *rbest = ltry + snj, *J = rbest + snj, *u = J + snj * snj, *F = u + snm,
          *A = F + snm, *u2 = A + snm, *F2 = u2 + snm, *A2 = F2 + snm, *dF = A2 + snm, *beta = dF + snm,
          *lo = beta + snm, *hi = lo + snm, *ubest = hi + snm, *y = ubest + snm, *ytry = y + snm;
-  if (hold_geometry(m, q, r, grav)) {
-    diag_set(D(err), m->file, 0, "out of memory");
-    goto done;
-  }
+  if (sinew_pose_geometry(model, q, NULL, r, grav, err)) goto done;
   // from a moderate drive: at u = 0 a muscle's recruitment gives no slope to follow
   for (int i = 0; i < nm; i++) u[i] = c > HOLD_START ? c : HOLD_START;
   double best = INFINITY;
@@ -250,7 +260,6 @@ int sinew_hold(const sinew_model* model, const double* q, const sinew_hold_optio
       memcpy(ubest, u, sizeof(double) * snm);
       memcpy(rbest, rs, sizeof(double) * snj);
     }
-    if (getenv("HOLD_DEBUG")) fprintf(stderr, "it %d mx %.3g worst %d\n", it, mx, w);
     if (mx <= tol || it >= HOLD_MAX_OUTER || nm == 0) break;
     // slopes, every muscle at once (they do not interact at a fixed posture)
     for (int i = 0; i < nm; i++) u2[i] = u[i] + HOLD_SLOPE_STEP <= 1.0 ? u[i] + HOLD_SLOPE_STEP : u[i] - HOLD_SLOPE_STEP;

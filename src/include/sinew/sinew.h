@@ -330,6 +330,16 @@ typedef struct sinew_sweep_result {
 SINEW_API int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_error* err);
 
 // ---------------------------------------------------------------------------
+// geometry of a pose, without a data or a step
+
+// At joint angles q (njoint, rad): every muscle's path length lmt [m] (nmuscle), its moment
+// arms r_mj = -dl_mt/dq_j [m] (nmuscle x njoint, muscle-major: r[m * njoint + j]; what `sinew
+// moment-arms` prints), and the gravity torque about each joint [N m] (njoint, positive along
+// increasing q). Any output may be NULL. 0, or -1 with err.
+SINEW_API int sinew_pose_geometry(const sinew_model* m, const double* q, double* lmt, double* moment_arm,
+                                  double* gravity_torque, sinew_error* err);
+
+// ---------------------------------------------------------------------------
 // held postures: the constant excitations that hold a pose, and a data started there
 
 // The muscles' settling time at a held posture [s]: every muscle-core state (filtered

@@ -90,7 +90,9 @@ class sinew_run_options(ctypes.Structure):
                 ("height", ctypes.c_int),
                 ("camera", ctypes.c_char_p),
                 ("poll", POLL),
-                ("user", ctypes.c_void_p)]
+                ("user", ctypes.c_void_p),
+                ("hold", ctypes.c_int),
+                ("cocontraction", ctypes.c_double)]
 
 
 class sinew_run_result(ctypes.Structure):
