@@ -98,6 +98,7 @@ add_library(sinew_sim SHARED
   src/render/plot.c
   src/api/api.c
   src/api/hold.c
+  src/api/renderer.c
   src/api/reflex.c
   src/api/recorder.c
   src/api/run.c

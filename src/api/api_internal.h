@@ -42,4 +42,9 @@ struct sinew_data {
 // the schedules, plus reflexes, clamped); what the recorders write as <muscle>.excitation.
 void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
 
+// What a frame draws of a sim's instant (run.c): joint angles, each muscle's colour (U_eff for
+// continuous recruitment, else the recruited PCSA weighted by firing rate) and its fascicle
+// along the path (lce cos(pennation)).
+void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas);
+
 #endif  // SINEW_API_INTERNAL_H_

@@ -36,7 +36,7 @@ typedef struct {
 // the colour shows the neural activation: U_eff for continuous recruitment, else the
 // recruited PCSA weighted by firing rate over f_max (VM's Af, the active state, also falls
 // steeply at short fascicle lengths, which would hide what the muscle is being told to do)
-static void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas) {
+void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas) {
   const vm_data* d = sim_muscles(s);
   const vm_model* vm = m->vm;
   sim_coords(s, q, NULL);

@@ -389,6 +389,30 @@ SINEW_API int sinew_reset_held(sinew_data* d, const double* q0, const double* ex
 SINEW_API int sinew_write_excitation(const sinew_model* m, const double* excitation, const char* path,
                                      sinew_error* err);
 
+// ---------------------------------------------------------------------------
+// frames and movies of any data, drawn as `sinew run --movie` draws them
+
+typedef struct sinew_renderer sinew_renderer;
+// An off-screen renderer (OSMesa) of width x height pixels (16 to 8192 a side) with the
+// camera file camera_file (renders/NAME.cam). NULL with err.
+SINEW_API sinew_renderer* sinew_renderer_new(const sinew_model* m, const char* camera_file, int width, int height,
+                                             sinew_error* err);
+SINEW_API void sinew_renderer_free(sinew_renderer* r);  // NULL is a no-op
+SINEW_API int sinew_renderer_size(const sinew_renderer* r, int* width, int* height);
+// Draw the data's instant (bodies, muscles coloured by activation, fascicles, time stamp):
+// RGBA pixels, row 0 at the top, width x height x 4 bytes owned by the renderer and valid
+// until its next frame. NULL with err. sinew_render_png writes the frame as a PNG (staged).
+SINEW_API const unsigned char* sinew_render(sinew_renderer* r, const sinew_data* d, sinew_error* err);
+SINEW_API int sinew_render_png(sinew_renderer* r, const sinew_data* d, const char* path, sinew_error* err);
+
+typedef struct sinew_movie sinew_movie;
+// An H.264 MP4 (yuv420p, even sizes) through ffmpeg, staged: the file appears at
+// sinew_movie_close only if ffmpeg succeeded; sinew_movie_free before that removes it.
+SINEW_API sinew_movie* sinew_movie_open(const char* path, int width, int height, int fps, sinew_error* err);
+SINEW_API int sinew_movie_frame(sinew_movie* mv, const unsigned char* rgba, sinew_error* err);
+SINEW_API int sinew_movie_close(sinew_movie* mv, sinew_error* err);
+SINEW_API void sinew_movie_free(sinew_movie* mv);  // NULL is a no-op
+
 #ifdef __cplusplus
 }
 #endif
