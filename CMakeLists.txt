@@ -99,15 +99,19 @@ add_library(sinew_sim SHARED
   src/api/api.c
   src/api/hold.c
   src/api/renderer.c
+  src/api/version.c
   src/api/reflex.c
   src/api/recorder.c
   src/api/run.c
   src/api/sweep.c)
+# sinew/version.h: the headers' version, which sinew_check_header compares with the library's
+configure_file(src/include/sinew/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h @ONLY)
 set_target_properties(sinew_sim PROPERTIES OUTPUT_NAME sinew-sim VERSION ${PROJECT_VERSION} SOVERSION 0
-                                           PUBLIC_HEADER "src/include/sinew/sinew.h"
+                                           PUBLIC_HEADER "src/include/sinew/sinew.h;${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h"
                                            INSTALL_RPATH "$ORIGIN")
 target_include_directories(sinew_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/base>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/load>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/out>

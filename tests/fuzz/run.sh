@@ -33,6 +33,13 @@ for d in "$root"/src/*/; do
 done
 while IFS= read -r d; do flags+=(-I"$d"); done < <(find "$root/src" -name '*.h' -printf '%h\n' | sort -u)
 [ -d "$root/src/include" ] && flags+=(-I"$root/src/include")   # <sinew/vm.h>
+# <sinew/version.h>, which CMake generates from version.h.in: the same substitution here
+ver=$(sed -n 's/^project(sinew VERSION \([0-9.]*\).*/\1/p' "$root/CMakeLists.txt")
+mkdir -p "$build/include/sinew"
+IFS=. read -r vmaj vmin vpat <<<"$ver"
+sed -e "s/@PROJECT_VERSION_MAJOR@/$vmaj/" -e "s/@PROJECT_VERSION_MINOR@/$vmin/" -e "s/@PROJECT_VERSION_PATCH@/$vpat/" \
+    -e "s/@PROJECT_VERSION@/$ver/" "$root/src/include/sinew/version.h.in" >"$build/include/sinew/version.h"
+flags+=(-I"$build/include")
 read -r -a xml_cflags <<<"$(pkg-config --cflags libxml-2.0)"
 read -r -a xml_libs <<<"$(pkg-config --libs libxml-2.0)"
 read -r -a gl_cflags <<<"$(pkg-config --cflags osmesa ode)"

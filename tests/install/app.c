@@ -6,6 +6,11 @@
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
   sinew_error err;
+  // the installed headers and the installed library agree (version, struct sizes)
+  if (sinew_check_header(&err)) {
+    fprintf(stderr, "%s\n", err.msg);
+    return 1;
+  }
   sinew_model* m = sinew_load(argv[1], &err);
   if (!m) {
     fprintf(stderr, "%s:%d: %s\n", err.file, err.line, err.msg);

@@ -20,6 +20,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "sinew/version.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -32,9 +34,9 @@ extern "C" {
 #define SINEW_API
 #endif
 
-#ifndef SINEW_PATH_MAX
+// Fixed: the library is built with it, and sinew_error's size depends on it (a program
+// built with another value would have the library write past its sinew_error).
 #define SINEW_PATH_MAX 4096
-#endif
 
 // What went wrong: bad input names its file and line (line 0: not tied to a line; file "":
 // not tied to a file); a numerical failure names the time and the muscle or body in msg.
@@ -46,6 +48,16 @@ typedef struct sinew_error {
 
 typedef struct sinew_model sinew_model;
 typedef struct sinew_data sinew_data;
+
+// ---------------------------------------------------------------------------
+// version
+
+// The library's version ("MAJOR.MINOR.PATCH").
+SINEW_API const char* sinew_version(void);
+// 0 if a program built with headers of version major.minor, whose public structs have the n
+// sizes in bytes listed in sinew_check_header's order, can use this library; else -1 with
+// err saying what differs. Bindings that mirror the structs (Python's ctypes) call it too.
+SINEW_API int sinew_abi_check(int major, int minor, int n, const size_t* sizes, sinew_error* err);
 
 // ---------------------------------------------------------------------------
 // models
@@ -412,6 +424,18 @@ SINEW_API sinew_movie* sinew_movie_open(const char* path, int width, int height,
 SINEW_API int sinew_movie_frame(sinew_movie* mv, const unsigned char* rgba, sinew_error* err);
 SINEW_API int sinew_movie_close(sinew_movie* mv, sinew_error* err);
 SINEW_API void sinew_movie_free(sinew_movie* mv);  // NULL is a no-op
+
+// ---------------------------------------------------------------------------
+// Call once at start-up: 0 if these headers and the library loaded agree (version and the
+// sizes of every public struct), else -1 with err. A mismatched build fails loudly here
+// instead of writing past a struct later.
+static inline int sinew_check_header(sinew_error* err) {
+  const size_t sizes[] = {sizeof(sinew_error),         sizeof(sinew_options),        sizeof(sinew_run_options),
+                          sizeof(sinew_run_result),    sizeof(sinew_replay_options), sizeof(sinew_replay_result),
+                          sizeof(sinew_sweep_options), sizeof(sinew_sweep_result),   sizeof(sinew_hold_options),
+                          sizeof(sinew_hold_result),   sizeof(sinew_muscle_params)};
+  return sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, (int)(sizeof sizes / sizeof sizes[0]), sizes, err);
+}
 
 #ifdef __cplusplus
 }

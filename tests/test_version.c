@@ -1,0 +1,40 @@
+// test_version.c - the headers and the library agree, and a mismatch is named, not silent.
+#include <stdio.h>
+#include <string.h>
+
+#include "sinew/sinew.h"
+#include "test_support.h"
+
+static void header_matches_library(void** state) {
+  (void)state;
+  sinew_error err;
+  assert_int_equal(sinew_check_header(&err), 0);
+  char v[32];
+  snprintf(v, sizeof v, "%d.%d.%d", SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, SINEW_VERSION_PATCH);
+  assert_string_equal(sinew_version(), v);
+  assert_string_equal(sinew_version(), SINEW_VERSION_STRING);
+}
+
+static void mismatches_are_named(void** state) {
+  (void)state;
+  sinew_error err;
+  size_t sizes[11] = {sizeof(sinew_error),         sizeof(sinew_options),        sizeof(sinew_run_options),
+                      sizeof(sinew_run_result),    sizeof(sinew_replay_options), sizeof(sinew_replay_result),
+                      sizeof(sinew_sweep_options), sizeof(sinew_sweep_result),   sizeof(sinew_hold_options),
+                      sizeof(sinew_hold_result),   sizeof(sinew_muscle_params)};
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, 11, sizes, &err), 0);
+  // a program built with a larger SINEW_PATH_MAX (the override the header no longer has)
+  sizes[0] += 4096;
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, 11, sizes, &err), -1);
+  assert_non_null(strstr(err.msg, "struct sinew_error is"));
+  sizes[0] -= 4096;
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR + 1, SINEW_VERSION_MINOR, 11, sizes, &err), -1);
+  assert_non_null(strstr(err.msg, "rebuild the program"));
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, 10, sizes, &err), -1);
+  assert_non_null(strstr(err.msg, "public structs"));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(header_matches_library), cmocka_unit_test(mismatches_are_named)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
