@@ -217,6 +217,11 @@ SINEW_API int sinew_reflex_min_delay(const sinew_data* d);
 SINEW_API size_t sinew_state_size(const sinew_data* d);
 SINEW_API int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err);
 SINEW_API int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew_error* err);
+// The state in a file (staged: complete or not at all) and back: a file saved by one process
+// restores into a data of a model loaded from the same limb file and overrides in another
+// process of the same build. 0, or -1 with err (a file of another model or build is refused).
+SINEW_API int sinew_state_save(sinew_data* d, const char* path, sinew_error* err);
+SINEW_API int sinew_state_load(sinew_data* d, const char* path, sinew_error* err);
 
 // ---------------------------------------------------------------------------
 // kinematic drive: prescribed joint angles, no dynamics
