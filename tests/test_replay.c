@@ -161,8 +161,40 @@ static void run_writes_afferents(void** state) {
   csv_free(&m);
 }
 
+// replay films the prescribed motion: floor(span fps) + 1 frames, the muscles' files unchanged
+// by filming (the same bytes as without frames)
+static void replay_frames(void** state) {
+  (void)state;
+  char args[1024], p[256];
+  snprintf(p, sizeof p, "%s/short.csv", scratch_dir);
+  write_text(p, "t,hip_flexion,knee_extension,ankle_extension\n0,-30.46,-52.56,-58.16\n0.2,-25,-50,-55\n");
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, "replay limbs/cat_hindlimb.xml --kinematics %s/short.csv --out %s/film%d %s", scratch_dir,
+             scratch_dir, k, k ? "--frames --fps 20 --size 160x120" : "");
+    assert_int_equal(run_sinew(args), 0);
+  }
+  // 0.2 s at 20 fps: frames at t = 0, 0.05, ..., 0.2
+  for (int f = 0; f <= 4; f++) {
+    snprintf(p, sizeof p, "%s/film1/frames/%06d.png", scratch_dir, f);
+    assert_true(file_exists(p));
+  }
+  snprintf(p, sizeof p, "%s/film1/frames/000005.png", scratch_dir);
+  assert_false(file_exists(p));
+  char a[256], b[256];
+  snprintf(a, sizeof a, "%s/film0/muscles.csv", scratch_dir);
+  snprintf(b, sizeof b, "%s/film1/muscles.csv", scratch_dir);
+  size_t na, nb;
+  char *x = slurp(a, &na), *y = slurp(b, &nb);
+  assert_non_null(x);
+  assert_non_null(y);
+  assert_true(na == nb && memcmp(x, y, na) == 0);
+  free(x);
+  free(y);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(replay_frames),
       cmocka_unit_test(cat_walk),
       cmocka_unit_test(replay_bad_input),
       cmocka_unit_test(spindle_command),

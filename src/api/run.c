@@ -339,6 +339,7 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   limb_excitation exc = {0};
   limb_fusimotor fus = {0};
   trace tr = {0};
+  filming fm = {0};
   sinew_recorder* rec = NULL;
   sinew_data* d = NULL;
   int nj = m->njoint + 1;
@@ -389,6 +390,11 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
     status = 2;
     goto done;
   }
+  // frames and movie as sinew run films them, of the prescribed motion
+  sinew_run_options fo = {.out_dir = o->out_dir, .movie = o->movie, .frames = o->frames, .fps = o->fps,
+                          .width = o->width, .height = o->height, .camera = o->camera};
+  if ((o->movie || o->frames) && (status = film_open(&fm, m, d->s, &fo, t_end - t0, recorder_stage(rec), err)))
+    goto done;
   // the two muscles of the plot
   int pm[2] = {limb_muscle(m, "sol"), limb_muscle(m, "mg")};
   if (pm[0] < 0 || pm[1] < 0) {
@@ -441,6 +447,18 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
       status = 1;
       goto done;
     }
+    if (fm.r && film_step(&fm, m, d->s, (double)(s + 1) * dt, dt, err)) {
+      status = 1;
+      goto done;
+    }
+  }
+  if (fm.movie) {
+    render_movie* mv = fm.movie;
+    fm.movie = NULL;
+    if (render_movie_finish(mv, err)) {
+      status = 1;
+      goto done;
+    }
   }
   if (replay_plot(m, &tr, pm, rec, err)) {
     status = 1;
@@ -458,7 +476,9 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   rr.plotted[0] = pm[0];
   rr.plotted[1] = pm[1];
   for (int c2 = 0; c2 < 2; c2++) rr.rigid_mean[c2] /= (double)(rr.rows > 0 ? rr.rows : 1);
+  rr.frames = fm.next;
 done:
+  film_free(&fm);
   limb_excitation_free(&exc);
   limb_fusimotor_free(&fus);
   sinew_recorder_free(rec);

@@ -236,21 +236,29 @@ done:
 
 static const char replay_help[] =
     "usage: sinew replay LIMB.xml --kinematics JOINTS.csv [--excitation EXC.csv] [--fusimotor F.csv]\n"
-    "                    [--dt S] [--out-dt S] [--out DIR]\n"
+    "                    [--dt S] [--out-dt S] [--out DIR] [--movie] [--frames] [--fps N]\n"
+    "                    [--size WxH] [--camera NAME]\n"
     "\n"
     "JOINTS.csv: t [s], then one column per joint [deg, the model's named coordinates],\n"
     "linearly interpolated. sinew computes every path's length and velocity from them, runs each\n"
     "muscle's musculotendon dynamics with the given excitations (0 when none) and its spindle and\n"
     "tendon organ, and writes DIR/muscles.csv, DIR/afferents.csv and DIR/fascicles.png\n"
-    "(path and fascicle lengths of sol and mg, or of the first two muscles, with Ia below).\n";
+    "(path and fascicle lengths of sol and mg, or of the first two muscles, with Ia below).\n"
+    "  --movie, --frames, --fps N, --size WxH, --camera NAME: film the prescribed motion as\n"
+    "                   sinew run does (DIR/movie.mp4, DIR/frames/)\n";
 
 int cmd_replay(int argc, char** argv) {
   static const struct option opts[] = {
       {"kinematics", required_argument, 0, 'k'}, {"excitation", required_argument, 0, 'e'},
       {"fusimotor", required_argument, 0, 'g'},  {"dt", required_argument, 0, 't'},
       {"out-dt", required_argument, 0, 'o'},     {"out", required_argument, 0, 'O'},
-      {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
-  sinew_replay_options o = {.out_dir = "out"};
+      {"movie", no_argument, 0, 'V'},            {"frames", no_argument, 0, 'F'},
+      {"fps", required_argument, 0, 'p'},        {"size", required_argument, 0, 'z'},
+      {"camera", required_argument, 0, 'c'},     {"help", no_argument, 0, 'h'},
+      {0, 0, 0, 0}};
+  sinew_replay_options o = {.out_dir = "out", .fps = 30, .width = 640, .height = 480};
+  const char* camera = NULL;
+  char cam[4200];
   double dt = 1e-3, out_dt = -1;
   optind = 1;
   int c;
@@ -262,6 +270,19 @@ int cmd_replay(int argc, char** argv) {
       case 't': if (cli_positive("--dt", optarg, &dt)) return EXIT_BAD_INPUT; break;
       case 'o': if (cli_positive("--out-dt", optarg, &out_dt)) return EXIT_BAD_INPUT; break;
       case 'O': o.out_dir = optarg; break;
+      case 'V': o.movie = 1; break;
+      case 'F': o.frames = 1; break;
+      case 'p': {
+        double fps;
+        if (cli_number("--fps", optarg, 1, 1000, &fps) || fps != floor(fps)) {
+          fputs("sinew replay: --fps takes a whole number in [1, 1000]\n", stderr);
+          return EXIT_BAD_INPUT;
+        }
+        o.fps = (int)fps;
+        break;
+      }
+      case 'z': if (cli_parse_size(optarg, &o.width, &o.height)) return EXIT_BAD_INPUT; break;
+      case 'c': camera = optarg; break;
       case 'h': fputs(replay_help, stdout); return 0;
       default: fputs(replay_help, stderr); return EXIT_BAD_INPUT;
     }
@@ -281,6 +302,17 @@ int cmd_replay(int argc, char** argv) {
   }
   o.dt = dt;
   o.out_dt = out_dt;
+  if (o.movie && !cli_have_ffmpeg()) {
+    fputs("sinew replay: ffmpeg not found, so no movie: install it (apt-get install ffmpeg); writing frames/ instead\n",
+          stderr);
+    o.movie = 0;
+    o.frames = 1;
+  }
+  if ((o.movie || o.frames) && cli_camera_file(sinew_model_title(m), camera, cam, sizeof cam)) {
+    sinew_model_free(m);
+    return EXIT_BAD_INPUT;
+  }
+  o.camera = cam;
   progress pr = {"sinew replay", isatty(STDERR_FILENO), wall()};
   o.poll = poll_run;
   o.user = &pr;
@@ -293,8 +325,9 @@ int cmd_replay(int argc, char** argv) {
       fprintf(stderr, "sinew replay: %s: fascicle vs rigid tendon (lmt - l0t): mean |diff| %.2f mm, max %.2f mm\n",
               sinew_model_name(m, SINEW_MUSCLE, i), 1e3 * res.rigid_mean[c2], 1e3 * res.rigid_max[c2]);
     }
-    fprintf(stderr, "sinew replay: %s: %.4g s replayed, %d muscles -> %s/ (muscles.csv, afferents.csv, fascicles.png)\n",
-            sinew_model_title(m), res.span, sinew_model_count(m, SINEW_MUSCLE), o.out_dir);
+    fprintf(stderr, "sinew replay: %s: %.4g s replayed, %d muscles -> %s/ (muscles.csv, afferents.csv, fascicles.png%s)\n",
+            sinew_model_title(m), res.span, sinew_model_count(m, SINEW_MUSCLE), o.out_dir,
+            o.movie ? ", movie.mp4" : o.frames ? ", frames/" : "");
   }
   sinew_model_free(m);
   return status;

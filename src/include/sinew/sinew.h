@@ -304,12 +304,16 @@ typedef struct sinew_replay_options {
   const char* out_dir;
   int (*poll)(double t, double duration, void* user);
   void* user;
+  int movie, frames;            // DIR/movie.mp4, DIR/frames/NNNNNN.png of the prescribed
+  int fps, width, height;       // motion, as sinew_run films (0: 30 fps, 640x480)
+  const char* camera;           // a .cam file (required for movie or frames)
 } sinew_replay_options;
 typedef struct sinew_replay_result {
   long rows;
   double span;
   int plotted[2];               // the plotted muscles
   double rigid_mean[2], rigid_max[2];  // |fascicle - rigid-tendon fascicle| [m], mean and max
+  long frames;                  // frames drawn (movie or frames)
 } sinew_replay_result;
 SINEW_API int sinew_replay(const sinew_model* m, const sinew_replay_options* o, sinew_replay_result* res,
                            sinew_error* err);
