@@ -111,7 +111,13 @@ class sinew_replay_options(ctypes.Structure):
                 ("out_dt", ctypes.c_double),
                 ("out_dir", ctypes.c_char_p),
                 ("poll", POLL),
-                ("user", ctypes.c_void_p)]
+                ("user", ctypes.c_void_p),
+                ("movie", ctypes.c_int),
+                ("frames", ctypes.c_int),
+                ("fps", ctypes.c_int),
+                ("width", ctypes.c_int),
+                ("height", ctypes.c_int),
+                ("camera", ctypes.c_char_p)]
 
 
 class sinew_replay_result(ctypes.Structure):
@@ -119,7 +125,8 @@ class sinew_replay_result(ctypes.Structure):
                 ("span", ctypes.c_double),
                 ("plotted", ctypes.c_int * 2),
                 ("rigid_mean", ctypes.c_double * 2),
-                ("rigid_max", ctypes.c_double * 2)]
+                ("rigid_max", ctypes.c_double * 2),
+                ("frames", ctypes.c_long)]
 
 
 def _candidates():
