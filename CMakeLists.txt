@@ -171,20 +171,25 @@ configure_file(src/sinew-sim.pc.in ${CMAKE_CURRENT_BINARY_DIR}/sinew-sim.pc @ONL
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc ${CMAKE_CURRENT_BINARY_DIR}/sinew-sim.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-# the Python package: build/python/sinew beside the library it loads, and installed to
-# <prefix>/lib/python3/dist-packages/sinew (with the path of the installed library)
-set(SINEW_PY_FILES __init__.py _lib.py _errors.py _core.py _run.py sweep.py)
+# the Python package: build/python/sinew beside the library it loads. cmake --install puts it
+# where the target interpreter (SINEW_PYTHON3, Debian's /usr/bin/python3 by default) looks for
+# packages of the install prefix (/usr/local -> /usr/local/lib/python3.X/dist-packages), with
+# the path of the installed library; SINEW_PY_INSTALL_DIR (relative to the prefix) overrides it.
+file(GLOB SINEW_PY_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/src/python/sinew
+     CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/python/sinew/*.py)
 set(SINEW_PY_OUT ${CMAKE_CURRENT_BINARY_DIR}/python/sinew)
 foreach(f ${SINEW_PY_FILES})
   configure_file(src/python/sinew/${f} ${SINEW_PY_OUT}/${f} COPYONLY)
 endforeach()
 add_custom_command(TARGET sinew_sim POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:sinew_sim> ${SINEW_PY_OUT}/libsinew-sim.so)
-set(SINEW_PY_INSTALL_DIR lib/python3/dist-packages/sinew CACHE STRING "where cmake --install puts the Python package")
-foreach(f ${SINEW_PY_FILES})
-  install(FILES src/python/sinew/${f} DESTINATION ${SINEW_PY_INSTALL_DIR})
-endforeach()
-install(CODE "set(SINEW_INSTALL_LIBDIR \"${CMAKE_INSTALL_LIBDIR}\")\nset(SINEW_PY_INSTALL_DIR \"${SINEW_PY_INSTALL_DIR}\")")
+find_program(SINEW_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(SINEW_PY_INSTALL_DIR "" CACHE STRING "where cmake --install puts the Python package, relative to the prefix (empty: the interpreter's)")
+install(CODE "set(SINEW_INSTALL_LIBDIR \"${CMAKE_INSTALL_LIBDIR}\")
+set(SINEW_PY_INSTALL_DIR \"${SINEW_PY_INSTALL_DIR}\")
+set(SINEW_PYTHON3 \"${SINEW_PYTHON3}\")
+set(SINEW_PY_SRC \"${CMAKE_CURRENT_SOURCE_DIR}/src/python/sinew\")
+set(SINEW_PY_FILES \"${SINEW_PY_FILES}\")")
 install(SCRIPT src/python/install_paths.cmake)
 
 enable_testing()

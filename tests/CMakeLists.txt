@@ -53,6 +53,11 @@ add_dependencies(test_replay sinew_cli)
 # in the sanitizer build, whose library needs the sanitizer runtimes in every program.
 if(NOT SINEW_SANITIZE)
   add_test(NAME install_prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR})
+  # pip install ./src/python into a fresh virtual environment (needs python3-venv)
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME install_pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/pip_test.sh ${PROJECT_BINARY_DIR})
+    set_tests_properties(install_pip PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 
 # the Python package (tests/python, pytest) against this build's library and command. Not

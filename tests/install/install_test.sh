@@ -19,7 +19,10 @@ export PKG_CONFIG_PATH="$(dirname "$pc")"
 cc -std=c11 -Wall -Werror "$here/app.c" -o "$prefix/app" $(pkg-config --cflags --libs sinew-sim)
 out=$("$prefix/app" "$root/limbs/planar_arm.xml")
 echo "install: $pc; $nsyms sinew_ symbols exported; app: $out"
-# the Python package knows where the installed library is
-py=$(ls -d "$prefix"/lib/python3/dist-packages/sinew)
+# the Python package, in the interpreter's package folder for the prefix, knows where the
+# installed library is, and imports from outside the tree
+py=$(ls -d "$prefix"/lib/python3*/*-packages/sinew)
 grep -q "LIBDIR = '$prefix/lib" "$py/_paths.py"
-echo "install: python package at $py"
+ver=$(cd / && env PYTHONPATH="$(dirname "$py")" /usr/bin/python3 -c "import sinew; print(sinew.__version__, sinew.LIBRARY_PATH)")
+case "$ver" in "0."*" $prefix/lib"*) ;; *) echo "install: import gave '$ver'"; exit 1 ;; esac
+echo "install: python package at $py ($ver)"
