@@ -101,6 +101,7 @@ add_library(sinew_sim SHARED
   src/api/renderer.c
   src/api/version.c
   src/api/state_file.c
+  src/api/geometry.c
   src/api/reflex.c
   src/api/recorder.c
   src/api/run.c

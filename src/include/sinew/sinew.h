@@ -360,6 +360,20 @@ SINEW_API int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res,
 SINEW_API int sinew_pose_geometry(const sinew_model* m, const double* q, double* lmt, double* moment_arm,
                                   double* gravity_torque, sinew_error* err);
 
+// Where the bodies are at the data's instant: body b's origin [m] (3) and rotation (body to
+// world, row-major 3 x 3) (9), either NULL; a point fixed on body b at local (body frame, m):
+// its world position [m] and velocity [m/s] (either NULL). Body 0 is the fixed root; bodies
+// are named by sinew_model_name(m, SINEW_BODY, b). 0, or -1 with err if b is out of range.
+SINEW_API int sinew_body_pose(const sinew_data* d, int b, double* pos, double* R, sinew_error* err);
+SINEW_API int sinew_point(const sinew_data* d, int b, const double* local, double* pos, double* vel,
+                          sinew_error* err);
+// The Jacobian of that point's world position with respect to q at joint angles q: 3 x njoint,
+// row-major (jac[i * njoint + j] = d pos_i / d q_j) [m/rad]. 0, or -1 with err.
+SINEW_API int sinew_point_jacobian(const sinew_model* m, const double* q, int b, const double* local, double* jac,
+                                   sinew_error* err);
+// The moment arms at the data's joint angles, as sinew_pose_geometry gives them.
+SINEW_API int sinew_moment_arms(const sinew_data* d, double* moment_arm, sinew_error* err);
+
 // ---------------------------------------------------------------------------
 // held postures: the constant excitations that hold a pose, and a data started there
 
