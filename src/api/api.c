@@ -89,11 +89,10 @@ static void compute_activation(sinew_data* d) {
 static void history_push(sinew_data* d) {
   if (!d->hist_len) return;
   const vm_afferents* a = sim_afferents(d->s);
-  int nm = d->m->nmuscle;
-  double* h = &d->hist[(size_t)(d->steps % d->hist_len) * 3 * (size_t)nm];
-  memcpy(h, a->ia, sizeof(double) * (size_t)nm);
-  memcpy(h + nm, a->ii, sizeof(double) * (size_t)nm);
-  memcpy(h + 2 * nm, a->ib, sizeof(double) * (size_t)nm);
+  const reflex_set* r = &d->rx;
+  const double* const aff[3] = {a->ia, a->ii, a->ib};  // indexed by reflex_afferent
+  for (int k = 0; k < r->nsrc; k++)
+    d->hist[r->src_off[k] + d->steps % r->src_len[k]] = aff[r->src_afferent[k]][r->src_muscle[k]];
 }
 
 // after a reset: inputs at their defaults, time 0, the reflex history at a(t_0)
@@ -112,13 +111,13 @@ static void data_rewind(sinew_data* d) {
   history_push(d);
 }
 
-static int alloc_history(sinew_data* d, int max_delay) {
+static int alloc_history(sinew_data* d, long size) {
   free(d->hist);
   d->hist = NULL;
   d->hist_len = 0;
-  if (max_delay <= 0) return 0;
-  d->hist_len = max_delay + 1;
-  d->hist = calloc((size_t)d->hist_len * 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1), sizeof(double));
+  if (size <= 0) return 0;
+  d->hist_len = size;
+  d->hist = calloc((size_t)d->hist_len, sizeof(double));
   return d->hist ? 0 : -1;
 }
 
@@ -272,8 +271,8 @@ static void excitation_compose(const sinew_data* d, const double* base, const do
   for (int k = 0; k < r->n; k++) {
     long j = d->steps - r->delay[k];
     if (j < 0) j = 0;  // before the start: a(t_0)
-    const double* h = &d->hist[(size_t)(j % d->hist_len) * 3 * (size_t)nm];
-    double a = h[r->afferent[k] * nm + r->from[k]] - r->threshold[k];
+    int src = r->src[k];
+    double a = d->hist[r->src_off[src] + j % r->src_len[src]] - r->threshold[k];
     if (a > 0.0) e[r->to[k]] += r->gain[k] * a;
   }
   for (int i = 0; i < nm; i++) {
@@ -417,15 +416,18 @@ int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
     return diag_set(D(err), path, 0, "out of memory");
   }
   free(need);
-  if (alloc_history(d, d->rx.max_delay)) {
+  if (alloc_history(d, d->rx.hist_size)) {
     reflex_free(&d->rx);
     return diag_set(D(err), path, 0, "out of memory");
   }
   // the history before now is this instant's afferents: every slot holds them
   history_push(d);
-  size_t slot = 3 * (size_t)d->m->nmuscle, now = (size_t)(d->steps % d->hist_len) * slot;
-  for (long k = 0; k < d->hist_len; k++)
-    if ((size_t)k * slot != now) memcpy(&d->hist[(size_t)k * slot], &d->hist[now], sizeof(double) * slot);
+  const reflex_set* r = &d->rx;
+  for (int k = 0; k < r->nsrc; k++) {
+    double* ring = &d->hist[r->src_off[k]];
+    double now = ring[d->steps % r->src_len[k]];
+    for (int j = 0; j < r->src_len[k]; j++) ring[j] = now;
+  }
   return 0;
 }
 
@@ -451,7 +453,7 @@ static size_t inputs_doubles(const sinew_data* d) { return 3 * (size_t)(d->m->nm
 
 size_t sinew_state_size(const sinew_data* d) {
   return sizeof(state_head) + sim_state_size(d->s) + sizeof(double) * inputs_doubles(d) +
-         sizeof(double) * (size_t)d->hist_len * 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1);
+         sizeof(double) * (size_t)d->hist_len;
 }
 
 int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err) {
@@ -465,7 +467,7 @@ int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err) {
   p += sim_state_size(d->s);
   memcpy(p, d->buf, sizeof(double) * inputs_doubles(d));
   p += sizeof(double) * inputs_doubles(d);
-  if (d->hist_len) memcpy(p, d->hist, sizeof(double) * (size_t)d->hist_len * 3 * (size_t)d->m->nmuscle);
+  if (d->hist_len) memcpy(p, d->hist, sizeof(double) * (size_t)d->hist_len);
   return 0;
 }
 
@@ -482,7 +484,7 @@ int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew_error* er
   p += sim_state_size(d->s);
   memcpy(d->buf, p, sizeof(double) * inputs_doubles(d));
   p += sizeof(double) * inputs_doubles(d);
-  if (d->hist_len) memcpy(d->hist, p, sizeof(double) * (size_t)d->hist_len * 3 * (size_t)d->m->nmuscle);
+  if (d->hist_len) memcpy(d->hist, p, sizeof(double) * (size_t)d->hist_len);
   d->steps = h.steps;
   return 0;
 }

@@ -32,8 +32,8 @@ struct sinew_data {
   limb_fusimotor fus;
   limb_perturb pert;
   reflex_set rx;
-  double* hist;                 // afferents (ia, ii, ib per muscle) of the last hist_len instants
-  long hist_len;                // max reflex delay + 1; 0 without reflexes
+  double* hist;                 // the reflexes' delay lines (rx.src_*: a ring per source read)
+  long hist_len;                // values in hist (rx.hist_size); 0 without reflexes
   sinew_controller controller;
   void* controller_user;
 };

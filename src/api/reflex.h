@@ -16,12 +16,25 @@ typedef struct reflex_set {
   double* gain;                 // excitation per pps                              (n)
   double* threshold;            // [pps]                                           (n)
   int max_delay, min_delay;     // over the loops [steps]
+  // the delay lines: one ring per source (muscle, afferent) that a loop reads, as long as
+  // that source's longest delay + 1 steps, end to end in one array of hist_size values
+  int* src;                     // the loop's source                               (n)
+  int nsrc;
+  int* src_muscle;              //                                                 (nsrc)
+  int* src_afferent;            // reflex_afferent                                 (nsrc)
+  int* src_len;                 // ring length [steps]                             (nsrc)
+  int* src_off;                 // its first value in the array                    (nsrc)
+  long hist_size;               // sum of src_len; 0 without loops
 } reflex_set;
+
+// The most values the delay lines may hold (128 MiB of doubles): past it, a file:line error.
+#define REFLEX_HISTORY_MAX 16777216L
 
 // <reflexes><reflex from="M" afferent="ia|ii|ib" to="M" gain="G" delay="S" threshold="T"/>
 // </reflexes>: gain [excitation per pps] of either sign, delay [s] >= 0 (d = max(1,
-// round(delay / dt)) steps), threshold [pps] >= 0 (default 0). Unknown muscles, afferents or
-// attributes are file:line errors. 0, or -1 with err.
+// round(delay / dt)) steps), threshold [pps] >= 0 (default 0). Unknown muscles, afferents,
+// attributes or elements (a <reflex> takes none) are file:line errors, and so are delay lines
+// longer than REFLEX_HISTORY_MAX values in all. No <reflex>: no loops. 0, or -1 with err.
 int reflex_load(reflex_set* r, const char* path, const limb_model* m, double dt, diag* err);
 void reflex_free(reflex_set* r);
 
