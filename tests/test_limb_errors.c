@@ -1,4 +1,5 @@
 // test_limb_errors.c - bad limb files name the file, the line and the field.
+#include <stdio.h>
 #include <string.h>
 
 #include "limb.h"
@@ -74,7 +75,91 @@ static void good_limbs(void** state) {
   limb_free(m);
 }
 
+// a two-body limb with one muscle, names given (written into the scratch folder)
+static const char* clash_limb(const char* body, const char* joint, const char* muscle) {
+  static char path[128];
+  snprintf(path, sizeof path, "%s/clash.xml", scratch_dir);
+  char text[2048];
+  snprintf(text, sizeof text,
+           "<limb name=\"clash\" planar=\"true\" fiber_types=\"%s/muscles/fiber_types.xml\">\n"
+           "  <body name=\"base\">\n"
+           "    <body name=\"%s\" pos=\"0 0 0\" mass=\"1\" com=\"0 -0.1 0\" inertia=\"0.01 0.01 0.01\">\n"
+           "      <joint name=\"%s\" axis=\"0 0 1\" range=\"-90 90\"/>\n"
+           "    </body>\n"
+           "  </body>\n"
+           "  <muscle name=\"%s\" mass=\"0.1\" l0=\"0.05\" l0t=\"0.02\" lmt_max=\"0.095\" pennation=\"0\" ur=\"0.6\"\n"
+           "          recruitment=\"continuous\"><fibers type=\"slow\" fraction=\"0.5\"/><fibers type=\"fast\" fraction=\"0.5\"/>\n"
+           "    <path><point body=\"base\" pos=\"0.02 -0.05 0\"/><point body=\"%s\" pos=\"0.03 -0.05 0\"/></path>\n"
+           "  </muscle>\n"
+           "</limb>\n",
+           SINEW_ROOT, body, joint, muscle, body);
+  write_text(path, text);
+  return path;
+}
+
+// issue 18.7: a muscle and a body (or joint) of one name made --set-param NAME.attr go to the
+// muscle silently; names are unique across kinds
+static void names_are_unique_across_kinds(void** state) {
+  (void)state;
+  assert_int_equal(scratch_dir_make("limb_errors"), 0);
+  diag err;
+  limb_model* m = limb_load(clash_limb("arm", "elbow", "flexor"), &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_free(m);
+  bad_limb(clash_limb("arm", "elbow", "arm"), 8, "muscle 'arm' has the name of the body on line 3");
+  bad_limb(clash_limb("arm", "elbow", "elbow"), 8, "muscle 'elbow' has the name of the joint on line 4");
+  bad_limb(clash_limb("arm", "arm", "flexor"), 4, "joint 'arm' has the name of the body on line 3");
+  // the shipped limbs have names of their own
+  static const char* const shipped[] = {SINEW_ROOT "/limbs/planar_arm.xml", SINEW_ROOT "/limbs/cat_hindlimb.xml"};
+  for (int k = 0; k < 2; k++) {
+    m = limb_load(shipped[k], &err);
+    if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+    limb_free(m);
+  }
+  assert_int_equal(scratch_dir_remove(), 0);
+}
+
+static void bad_override(const char* file, const char* const* keys, const double* values, int n, int line,
+                         const char* what) {
+  diag err = {0};
+  limb_model* m = limb_load_overrides(file, keys, values, n, &err);
+  assert_null(m);
+  if (err.line != line) fail_msg("line %d, want %d (%s)", err.line, line, err.msg);
+  if (!strstr(err.msg, what)) fail_msg("'%s' lacks '%s'", err.msg, what);
+}
+
+// issue 18, low: two keys on one element blamed the first; a <muscle file> override was
+// refused as an unknown attribute of the limb file
+static void overrides_blame_their_own_key(void** state) {
+  (void)state;
+  const char* arm = SINEW_ROOT "/limbs/planar_arm.xml";
+  const char* k1[] = {"BIClong.mass", "BIClong.l0"};
+  const double v1[] = {0.3, 100};
+  bad_override(arm, k1, v1, 2, 90, "field 'l0': l0 must be in (0, 2] m, got 100 (set by the override 'BIClong.l0')");
+  const char* k2[] = {"BIClong.l0", "BIClong.mass"};
+  bad_override(arm, k2, v1 + 1, 1, 90, "(set by the override 'BIClong.l0')");
+  const double v2[] = {100, 0.3};
+  bad_override(arm, k2, v2, 2, 90, "(set by the override 'BIClong.l0')");
+  const char* k3[] = {"flexor.mass"};
+  const double v3[] = {0.3};
+  bad_override(TESTS_DATA "/limb_muscle_file.xml", k3, v3, 1, 16,
+               "override 'flexor.mass': muscle 'flexor' takes its parameters from its muscle file "
+               "'../../muscles/vm4_example.xml', which overrides do not change");
+  const char* k4[] = {"flexor.fibers.slow.fraction"};
+  bad_override(TESTS_DATA "/limb_muscle_file.xml", k4, v3, 1, 16, "takes its parameters from its muscle file");
+  // its gammas are the limb file's own
+  const char* k5[] = {"flexor.gamma_static"};
+  const double v5[] = {30};
+  diag err;
+  limb_model* m = limb_load_overrides(TESTS_DATA "/limb_muscle_file.xml", k5, v5, 1, &err);
+  if (!m) fail_msg("%s", err.msg);
+  assert_near(m->gamma_static[0], 30.0, 0.0);
+  limb_free(m);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(bad_limbs), cmocka_unit_test(good_limbs)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(bad_limbs), cmocka_unit_test(good_limbs),
+                                     cmocka_unit_test(names_are_unique_across_kinds),
+                                     cmocka_unit_test(overrides_blame_their_own_key)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

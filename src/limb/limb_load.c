@@ -682,6 +682,34 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
   return m;
 }
 
+// a name is one body's, one joint's or one muscle's: an override key <name>.<attr> then
+// names one element (each kind's own duplicates are refused where it is read)
+static int unique_names(const limb_spec* s, const char* file, diag* err) {
+  for (int b = 0; b < s->nbody; b++) {
+    const body_spec* bs = &s->body[b];
+    for (int k = 0; k < s->nbody; k++)
+      if (s->body[k].joint[0] && !strcmp(bs->name, s->body[k].joint)) {
+        int later = bs->line > s->body[k].joint_line;
+        return diag_set(err, file, later ? bs->line : s->body[k].joint_line,
+                        "%s '%s' has the name of the %s on line %d: bodies, joints and muscles need names of their own",
+                        later ? "body" : "joint", bs->name, later ? "joint" : "body",
+                        later ? s->body[k].joint_line : bs->line);
+      }
+  }
+  for (int i = 0; i < s->nmuscle; i++) {
+    const muscle_spec* ms = &s->muscle[i];
+    for (int b = 0; b < s->nbody; b++) {
+      const body_spec* bs = &s->body[b];
+      const char* kind = !strcmp(ms->name, bs->name) ? "body" : bs->joint[0] && !strcmp(ms->name, bs->joint) ? "joint" : NULL;
+      if (kind)
+        return diag_set(err, file, ms->line,
+                        "muscle '%s' has the name of the %s on line %d: bodies, joints and muscles need names of their own",
+                        ms->name, kind, *kind == 'b' ? bs->line : bs->joint_line);
+    }
+  }
+  return 0;
+}
+
 // the model of a parsed limb file (freed here)
 static limb_model* load_doc(xmlDoc* doc, const char* path, diag* err) {
   limb_spec* s = calloc(1, sizeof *s);
@@ -736,7 +764,7 @@ static limb_model* load_doc(xmlDoc* doc, const char* path, diag* err) {
       rc = diag_set(err, path, xml_line(c), "<limb>: unknown element <%s>", (const char*)c->name);
     }
   }
-  if (rc) goto done;
+  if (rc || (rc = unique_names(s, path, err))) goto done;
   if (s->nbody < 2) {
     rc = diag_set(err, path, xml_line(root), "a limb needs a root <body> with at least one body on a joint");
     goto done;
@@ -824,6 +852,20 @@ static int scalar_attr(const char* tag, const char* attr) {
   return 0;
 }
 
+// a <muscle file="..."> takes its parameters from its muscle file, which overrides do not
+// reach: say so (-1 with err), 0 for a muscle given in the limb file
+static int muscle_in_file(xmlNode* mus, const char* key, const char* name, const char* path, diag* err) {
+  xmlChar* ref = xmlGetProp(mus, (const xmlChar*)"file");
+  if (!ref) return 0;
+  diag_set(err, path, xml_line(mus),
+           "override '%s': muscle '%s' takes its parameters from its muscle file '%s', which overrides do not "
+           "change (only gamma_dynamic and gamma_static of such a muscle): edit that file or give the muscle's "
+           "attributes in the limb file",
+           key, name, (const char*)ref);
+  xmlFree(ref);
+  return -1;
+}
+
 // apply "<name>.<attr>" or "<muscle>.fibers.<type>.<attr>" = value; the node it set in *set
 static int apply_override(xmlNode* root, const char* key, double value, const char* path, xmlNode** set, diag* err) {
   char k[256];
@@ -842,6 +884,7 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
     char* d2 = strchr(attr + 7, '.');
     xmlNode* mus = find_named(root, "muscle", name);
     if (!mus) return diag_set(err, path, 0, "override '%s': the limb has no muscle '%s'", key, name);
+    if (muscle_in_file(mus, key, name, path, err)) return -1;
     if (!d2 || d2 == attr + 7 || !d2[1])
       return diag_set(err, path, 0, "override '%s': a fibre key is <muscle>.fibers.<type>.<attribute>", key);
     *d2 = '\0';
@@ -854,6 +897,9 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
     for (int t = 0; t < 3 && !node; t++)
       if ((node = find_named(root, tags[t], name))) tag = tags[t];
     if (!node) return diag_set(err, path, 0, "override '%s': the limb has no muscle, joint or body '%s'", key, name);
+    if (!strcmp(tag, "muscle") && strcmp(attr, "gamma_dynamic") && strcmp(attr, "gamma_static") &&
+        muscle_in_file(node, key, name, path, err))
+      return -1;
   }
   if (!scalar_attr(tag, attr))
     return diag_set(err, path, xml_line(node), "override '%s': <%s> has no attribute '%s' that takes one number", key, tag,
@@ -888,13 +934,21 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
   free(set);
   limb_model* m = load_doc(doc, path, err);
   if (!m) {
-    // a bad overridden value: the loader named the line and field; say which key set it
-    for (int k = 0; k < nl; k++)
-      if (lines[k] == err->line && !strcmp(err->file, path)) {
-        size_t len = strlen(err->msg);
-        snprintf(err->msg + len, sizeof err->msg - len, " (set by the override '%s')", keys[k]);
-        break;
+    // a bad overridden value: the loader named the line and field; say which key set it:
+    // of the keys on that line, the last (it wins) that sets the field named, else the last
+    int blame = -1;
+    for (int pass = 0; pass < 2 && blame < 0 && !strcmp(err->file, path); pass++)
+      for (int k = nl - 1; k >= 0 && blame < 0; k--) {
+        if (lines[k] != err->line) continue;
+        const char* attr = strrchr(keys[k], '.');
+        char quoted[80];
+        snprintf(quoted, sizeof quoted, "'%s'", attr ? attr + 1 : keys[k]);
+        if (pass == 1 || strstr(err->msg, quoted)) blame = k;
       }
+    if (blame >= 0) {
+      size_t len = strlen(err->msg);
+      snprintf(err->msg + len, sizeof err->msg - len, " (set by the override '%s')", keys[blame]);
+    }
   }
   return m;
 }
