@@ -3,7 +3,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include "sinew/sinew.h"
 #include "test_support.h"
 
 static int setup(void** state) {
@@ -173,8 +178,131 @@ static void bad_cells_are_bad_input(void** state) {
   assert_stderr_has("bad.csv:2: 1 fields, the header has 2");
 }
 
+static const char* const run_files[] = {"kinematics.csv", "muscles.csv", "afferents.csv", "kinematics.sto", "muscles.sto"};
+
+static void assert_same_run(const char* a_dir, const char* b_dir) {
+  for (int f = 0; f < 5; f++) {
+    char a[1024], b[1024];
+    snprintf(a, sizeof a, "%s/%s", a_dir, run_files[f]);
+    snprintf(b, sizeof b, "%s/%s", b_dir, run_files[f]);
+    if (!same_file(a, b)) fail_msg("%s differs from %s", a, b);
+  }
+}
+
+// issue 18.5: with --init on the command line, a row's <joint>.init was dropped (the
+// shoulder at 0 instead of 30 deg); the row's value wins, as for the other columns
+static void row_init_override_wins_over_init(void** state) {
+  (void)state;
+  char p[1024], args[4096], a[1024], b[1024];
+  snprintf(p, sizeof p, "%s/init.csv", scratch_dir);
+  write_text(p, "r_shoulder_elev.init,BIClong.l0t\n30,0.27\n-10,0.26\n");
+  snprintf(args, sizeof args,
+           "sweep limbs/planar_arm.xml --params %s --init r_elbow_flex=20 --init r_shoulder_elev=5 --duration 0.2 --out %s/si",
+           p, scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  static const char* const shoulder[] = {"30", "-10"}, *const l0t[] = {"0.27", "0.26"};
+  for (int r = 0; r < 2; r++) {
+    snprintf(args, sizeof args,
+             "run limbs/planar_arm.xml --set-param r_shoulder_elev.init=%s --set-param BIClong.l0t=%s --init r_elbow_flex=20 "
+             "--duration 0.2 --out %s/ri_%d",
+             shoulder[r], l0t[r], scratch_dir, r);
+    assert_int_equal(run_sinew(args), 0);
+    snprintf(a, sizeof a, "%s/si/run_%04d", scratch_dir, r);
+    snprintf(b, sizeof b, "%s/ri_%d", scratch_dir, r);
+    assert_same_run(a, b);
+  }
+  // init.<joint> over both
+  write_text(p, "r_shoulder_elev.init,init.r_shoulder_elev\n30,45\n");
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --init r_elbow_flex=20 --duration 0.2 --out %s/sj", p,
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(args, sizeof args,
+           "run limbs/planar_arm.xml --set-param r_shoulder_elev.init=30 --init r_shoulder_elev=45 --init r_elbow_flex=20 "
+           "--duration 0.2 --out %s/rj",
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(a, sizeof a, "%s/sj/run_0000", scratch_dir);
+  snprintf(b, sizeof b, "%s/rj", scratch_dir);
+  assert_same_run(a, b);
+}
+
+// issue 18, low: a blank row of a one-column table was dropped; it is a run with the
+// command line's file
+static void blank_row_runs_the_command_line(void** state) {
+  (void)state;
+  char p[1024], args[4096], a[1024], b[1024];
+  snprintf(p, sizeof p, "%s/blank.csv", scratch_dir);
+  snprintf(args, sizeof args, "excitation\n%s/limbs/planar_arm_tonic.csv\n\n# a comment is not a row\n", SINEW_ROOT);
+  write_text(p, args);
+  snprintf(args, sizeof args,
+           "sweep limbs/planar_arm.xml --params %s --excitation limbs/planar_arm_excitation.csv --duration 0.2 --out %s/sb", p,
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  assert_stderr_has("2 runs, 2 done, 0 failed");
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --excitation limbs/planar_arm_excitation.csv --duration 0.2 --out %s/rb",
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(a, sizeof a, "%s/sb/run_0001", scratch_dir);
+  snprintf(b, sizeof b, "%s/rb", scratch_dir);
+  assert_same_run(a, b);
+}
+
+// issue 18.13: two sweeps into one folder both ran, and sweep.csv described the other's
+// runs; a sweep holds the folder, and a second one is bad input naming it
+static void one_sweep_per_folder(void** state) {
+  (void)state;
+  char dir[512], p[1024], args[4096];
+  snprintf(dir, sizeof dir, "%s/busy", scratch_dir);
+  assert_int_equal(mkdir(dir, 0755), 0);
+  int fd = open(dir, O_RDONLY | O_DIRECTORY);
+  assert_true(fd >= 0);
+  assert_int_equal(flock(fd, LOCK_EX | LOCK_NB), 0);  // as a running sweep holds it
+  snprintf(p, sizeof p, "%s/one.csv", scratch_dir);
+  write_text(p, "BIClong.mass\n0.25\n");
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --duration 0.05 --out %s", p, dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("busy: another sweep is writing into this folder");
+  snprintf(p, sizeof p, "%s/sweep.csv", dir);
+  assert_false(file_exists(p));
+  snprintf(p, sizeof p, "%s/run_0000", dir);
+  assert_false(file_exists(p));
+  close(fd);  // the first sweep ends: the folder is free again
+  snprintf(p, sizeof p, "%s/one.csv", scratch_dir);
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --duration 0.05 --out %s", p, dir);
+  assert_int_equal(run_sinew(args), 0);
+}
+
+// issue 18, low: n_params = -3 corrupted the heap; the options are checked
+static void sweep_options_are_checked(void** state) {
+  (void)state;
+  char p[1024], dir[1024];
+  snprintf(p, sizeof p, "%s/opt.csv", scratch_dir);
+  write_text(p, "BIClong.mass\n0.25\n");
+  snprintf(dir, sizeof dir, "%s/opt", scratch_dir);
+  sinew_sweep_options o = {.limb = SINEW_ROOT "/limbs/planar_arm.xml", .params_csv = p, .out_dir = dir, .n_params = -3};
+  o.run.duration = 0.01;
+  sinew_sweep_result res;
+  sinew_error err = {0};
+  assert_int_equal(sinew_sweep(&o, &res, &err), 2);
+  if (!strstr(err.msg, "n_params -3 is outside [0, 512]")) fail_msg("%s", err.msg);
+  assert_int_equal(res.runs, 0);
+  o.n_params = 2;
+  assert_int_equal(sinew_sweep(&o, &res, &err), 2);
+  if (!strstr(err.msg, "2 params but the param_keys are NULL")) fail_msg("%s", err.msg);
+  o.n_params = 0;
+  o.params_csv = NULL;
+  assert_int_equal(sinew_sweep(&o, &res, &err), 2);
+  if (!strstr(err.msg, "the params_csv is NULL")) fail_msg("%s", err.msg);
+  assert_int_equal(sinew_sweep(NULL, &res, &err), 2);
+  if (!strstr(err.msg, "the options are NULL")) fail_msg("%s", err.msg);
+  assert_false(file_exists(dir));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(sweep_equals_single_runs), cmocka_unit_test(bad_cells_are_bad_input),
-                                     cmocka_unit_test(override_equals_edited_file)};
+                                     cmocka_unit_test(override_equals_edited_file),
+                                     cmocka_unit_test(row_init_override_wins_over_init),
+                                     cmocka_unit_test(blank_row_runs_the_command_line), cmocka_unit_test(one_sweep_per_folder),
+                                     cmocka_unit_test(sweep_options_are_checked)};
   return cmocka_run_group_tests(tests, setup, teardown);
 }

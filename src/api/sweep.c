@@ -1,11 +1,14 @@
 // sweep.c - many runs of one limb: a table of parameter sets (overrides, tables, initial
 // angles), one `sinew run` each into DIR/run_NNNN/, on several threads, and a summary table.
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "api_internal.h"
 #include "csv.h"
@@ -21,7 +24,7 @@ typedef struct {
   int ncol, nrow;
   char** name;                  // column names                                      (ncol)
   col_kind* kind;               //                                                   (ncol)
-  int* joint;                   // COL_INIT: the joint                               (ncol)
+  int* joint;                   // COL_INIT, and COL_OVERRIDE <joint>.init: the joint  (ncol)
   char** cell;                  // row-major text of every cell                     (nrow x ncol)
   double* value;                // numeric columns' values                           (nrow x ncol)
   int* line;                    // file line of each row                             (nrow)
@@ -82,7 +85,9 @@ static int table_load(const char* path, const sinew_model* model, sweep_table* t
     char* s = line;
     if (lineno == 1 && !strncmp(s, "\xEF\xBB\xBF", 3)) s += 3;  // a UTF-8 byte-order mark
     char* tr = trim(s);
-    if (!*tr || *tr == '#') continue;
+    // a blank line is a row of one empty cell in a one-column table (the command line's
+    // file), and nothing in a wider one
+    if (*tr == '#' || (!*tr && !(t->name && t->ncol == 1))) continue;
     int n = split(tr, field, SWEEP_MAX_COLS);
     if (n > SWEEP_MAX_COLS) {
       rc = diag_set(err, path, lineno, "more than %d columns", SWEEP_MAX_COLS);
@@ -119,6 +124,14 @@ static int table_load(const char* path, const sinew_model* model, sweep_table* t
             rc = diag_set(err, path, lineno, "column '%s': %s has no joint '%s'", f, sinew_model_file(model), f + 5);
         } else {
           t->kind[c] = COL_OVERRIDE;  // checked when each run's model is loaded
+          // <joint>.init: the row's initial angle of that joint (over --init's)
+          size_t flen = strlen(f);
+          if (flen > 5 && !strcmp(f + flen - 5, ".init") && flen - 5 < LIMB_NAME_MAX) {
+            char joint[LIMB_NAME_MAX];
+            memcpy(joint, f, flen - 5);
+            joint[flen - 5] = '\0';
+            t->joint[c] = sinew_model_index(model, SINEW_JOINT, joint);
+          }
         }
       }
       continue;
@@ -275,9 +288,13 @@ static void run_one(sweep_ctx* c, int r) {
     out->status = 2;
     goto done;
   }
+  // the initial angles: the run options' (the command line's --init over the limb's init), a
+  // row's <joint>.init over them, its init.<joint> over both
   for (int j = 0; j < nj; j++) q0[j] = o->run.q0 ? o->run.q0[j] : 0.0;
   if (!o->run.q0)
     for (int j = 0; j < nj; j++) sinew_joint_range(m, j, NULL, NULL, &q0[j]);
+  for (int col = 0; col < t->ncol; col++)
+    if (t->kind[col] == COL_OVERRIDE && t->joint[col] >= 0) sinew_joint_range(m, t->joint[col], NULL, NULL, &q0[t->joint[col]]);
   for (int col = 0; col < t->ncol; col++)
     if (t->kind[col] == COL_INIT) {
       // degrees to radians exactly as `sinew run --init` converts them
@@ -365,9 +382,41 @@ static int write_summary(const sweep_ctx* c, diag* err) {
   return rc;
 }
 
+// the options' own consistency (the runs' options are sinew_run's to check)
+static int check_options(const sinew_sweep_options* o, diag* err) {
+  if (!o) return diag_set(err, "", 0, "sinew_sweep: the options are NULL");
+  if (!o->limb || !o->params_csv || !o->out_dir)
+    return diag_set(err, "", 0, "sinew_sweep: the %s is NULL", !o->limb ? "limb" : !o->params_csv ? "params_csv" : "out_dir");
+  if (o->n_params < 0 || o->n_params > SWEEP_MAX_COLS)
+    return diag_set(err, "", 0, "sinew_sweep: n_params %d is outside [0, %d]", o->n_params, SWEEP_MAX_COLS);
+  if (o->n_params > 0 && (!o->param_keys || !o->param_values))
+    return diag_set(err, "", 0, "sinew_sweep: %d params but the %s are NULL", o->n_params,
+                    !o->param_keys ? "param_keys" : "param_values");
+  for (int k = 0; k < o->n_params; k++)
+    if (!o->param_keys[k]) return diag_set(err, "", 0, "sinew_sweep: param_keys[%d] is NULL", k);
+  if (o->jobs < 0 || o->jobs > 256) return diag_set(err, "", 0, "sinew_sweep: jobs %d is outside [0, 256]", o->jobs);
+  return 0;
+}
+
+// one sweep at a time in a folder: an exclusive flock on the folder itself (nothing left
+// behind), held until the sweep returns; the descriptor, or -1 with err
+static int lock_folder(const char* dir, diag* err) {
+  int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return diag_set(err, dir, 0, "cannot open the output folder: %s", strerror(errno));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (errno == EWOULDBLOCK) diag_set(err, dir, 0, "another sweep is writing into this folder: give each sweep its own --out");
+    else diag_set(err, dir, 0, "cannot lock the output folder: %s", strerror(errno));
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
 int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_error* e) {
   diag* err = (diag*)e;
   sinew_sweep_result rr = {0};
+  if (res) *res = rr;
+  if (check_options(o, err)) return 2;
   sinew_model* model = sinew_load_overrides(o->limb, o->param_keys, o->param_values, o->n_params, e);
   if (!model) return 2;
   sweep_table t;
@@ -375,7 +424,7 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
     sinew_model_free(model);
     return 2;
   }
-  int status = 0;
+  int status = 0, lock = -1;
   int nj = sinew_model_count(model, SINEW_JOINT), nm = sinew_model_count(model, SINEW_MUSCLE);
   sweep_ctx c = {.o = o, .model = model, .t = &t};
   pthread_mutex_init(&c.lock, NULL);
@@ -393,6 +442,10 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
   }
   if (make_dirs(o->out_dir) != 0) {
     diag_set(err, o->out_dir, 0, "cannot create the output folder: %s", strerror(errno));
+    status = 2;
+    goto done;
+  }
+  if ((lock = lock_folder(o->out_dir, err)) < 0) {
     status = 2;
     goto done;
   }
@@ -421,11 +474,12 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
   // the first failure, for the caller's message (the others are in sweep.csv)
   for (int r = 0; r < t.nrow; r++)
     if (c.out[r].status) {
-      *e = c.out[r].err;
+      if (e) *e = c.out[r].err;
       rr.first_failed = r;
       break;
     }
 done:
+  if (lock >= 0) close(lock);  // and the lock with it
   pthread_mutex_destroy(&c.lock);
   free(c.out);
   free(numbers);

@@ -17,6 +17,8 @@ static const char help[] =
     "SWEEP.csv: a header of override keys (<muscle>.<attr>, <muscle>.fibers.<type>.<attr>,\n"
     "<joint>.<attr>, <body>.<attr>) and the optional columns excitation, reflex, perturb,\n"
     "fusimotor (file names; empty: the command line's) and init.<joint> (deg); one row per run.\n"
+    "A row's values win over the command line's (<joint>.init over --init, init.<joint> over\n"
+    "both). One sweep at a time per DIR (a busy DIR: exit 2).\n"
     "  --jobs N   runs at once (default 1), each on its own thread\n"
     "Every other option is sinew run's and applies to every run (see sinew run --help).\n";
 
@@ -96,7 +98,8 @@ int cmd_sweep(int argc, char** argv) {
   sinew_sweep_options so = {.limb = argv[optind], .params_csv = params, .out_dir = a.o.out_dir, .jobs = (int)jobs,
                             .param_keys = a.params.key, .param_values = a.params.value, .n_params = a.params.n,
                             .run = a.o, .poll = poll_sweep, .user = &pr};
-  // the initial angles: the command line's --init where given (the rows' init.<joint> win)
+  // the initial angles: the command line's --init where given (a row's <joint>.init and
+  // init.<joint> win)
   so.run.q0 = a.ninit ? a.q : NULL;
   sinew_sweep_result res;
   int rc = sinew_sweep(&so, &res, &err);

@@ -912,6 +912,15 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
 }
 
 limb_model* limb_load_overrides(const char* path, const char* const* keys, const double* values, int n, diag* err) {
+  if (n < 0 || (n > 0 && (!keys || !values))) {
+    diag_set(err, path, 0, n < 0 ? "a negative count of overrides" : "overrides without keys or values");
+    return NULL;
+  }
+  for (int k = 0; k < n; k++)
+    if (!keys[k]) {
+      diag_set(err, path, 0, "override %d has no key", k + 1);
+      return NULL;
+    }
   xmlDoc* doc = read_limb_file(path, err);
   if (!doc) return NULL;
   xmlNode* root = xmlDocGetRootElement(doc);
