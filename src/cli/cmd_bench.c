@@ -446,33 +446,49 @@ static void bench_spindle(void) {
   printf("spindle_step_ns %.1f ns (mean Ia %.1f pps)\n", best * 1e9, sink / (3.0 * n));
 }
 
+static int bench_muscles(void);
+
 int cmd_bench(int argc, char** argv) {
-  const char* which = argc > 1 ? argv[1] : "all";
-  if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
-    puts("usage: sinew bench [muscle|arm|cat|render|spindle]\n"
-         "prints 'name value unit' lines, one core, the best of several repeats");
-    return 0;
+  // the benchmarks named (all of them without a name), run in this order
+  static const char* const known[] = {"arm", "cat", "spindle", "render", "muscle"};
+  enum { NBENCH = 5 };
+  int want[NBENCH] = {0}, named = 0;
+  for (int k = 1; k < argc; k++) {
+    const char* which = argv[k];
+    if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
+      puts("usage: sinew bench [muscle|arm|cat|render|spindle ...]\n"
+           "prints 'name value unit' lines, one core, the best of several repeats; several names run each");
+      return 0;
+    }
+    int b = 0;
+    while (b < NBENCH && strcmp(which, known[b])) b++;
+    if (b == NBENCH && strcmp(which, "all")) {
+      fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: all, muscle, arm, cat, render, spindle)\n", which);
+      return EXIT_BAD_INPUT;
+    }
+    for (int j = 0; j < NBENCH; j++)
+      if (j == b || b == NBENCH) want[j] = 1;
+    named = 1;
   }
-  if (strcmp(which, "all") && strcmp(which, "muscle") && strcmp(which, "arm") && strcmp(which, "cat") &&
-      strcmp(which, "render") && strcmp(which, "spindle")) {
-    fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: muscle, arm, cat, render, spindle)\n", which);
-    return EXIT_BAD_INPUT;
-  }
-  int all = !strcmp(which, "all");
-  if (all || !strcmp(which, "arm")) {
+  for (int j = 0; j < NBENCH && !named; j++) want[j] = 1;
+  if (want[0]) {
     int rc = bench_limb("arm", "limbs/planar_arm.xml");
     if (rc) return rc;
   }
-  if (all || !strcmp(which, "cat")) {
+  if (want[1]) {
     int rc = bench_limb("cat", "limbs/cat_hindlimb.xml");
     if (rc) return rc;
   }
-  if (all || !strcmp(which, "spindle")) bench_spindle();
-  if (all || !strcmp(which, "render")) {
+  if (want[2]) bench_spindle();
+  if (want[3]) {
     int rc = bench_render();
     if (rc) return rc;
   }
-  if (!all && strcmp(which, "muscle")) return 0;
+  return want[4] ? bench_muscles() : 0;
+}
+
+// the muscle core alone: the example muscle in every recruitment mode and on every path
+static int bench_muscles(void) {
   char path[1024];
   cli_find_data("muscles/vm4_example.xml", path, sizeof path);
   fibre_table table;  // a few kB, on the stack: no state outlives the command
