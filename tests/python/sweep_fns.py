@@ -65,3 +65,9 @@ def mixed_run(case, value):
     if case == "exit":
         os._exit(int(value))
     raise KeyError(case)
+
+
+def exiting_run(code):
+    """Calls sys.exit(code): a run that ends its process, for the sweep's one behaviour."""
+    import sys
+    sys.exit(code)

@@ -2,7 +2,9 @@
 
 import ctypes
 import math
+import numbers
 import weakref
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -12,11 +14,34 @@ from ._errors import Error, LoadError, SimulationError, from_c
 DEG = math.pi / 180.0  # the CLI's degrees-to-radians factor, bit for bit (CLI_DEG)
 
 
-def _as_c_doubles(values, n, what):
+def _as_c_doubles(values, n, what, finite=True):
     a = np.ascontiguousarray(values, dtype=np.float64)
     if a.shape != (n,):
         raise ValueError(f"{what} needs {n} values, got shape {a.shape}")
+    if finite and not np.all(np.isfinite(a)):
+        raise ValueError(f"{what} must be finite")
     return a
+
+
+def _real(x, what):
+    """x as a finite float: TypeError unless a real number (not a bool, not a str)."""
+    if isinstance(x, bool) or not isinstance(x, numbers.Real):
+        raise TypeError(f"{what} must be a real number, not {type(x).__name__}")
+    v = float(x)
+    if not math.isfinite(v):
+        raise ValueError(f"{what} must be finite, got {v!r}")
+    return v
+
+
+def _mapping(x, what):
+    if not isinstance(x, Mapping):
+        raise TypeError(f"{what} must be a dict, not {type(x).__name__}")
+    return x
+
+
+# steps per call of sinew_step: each call's n fits C's int, and Python handles a pending
+# signal (Ctrl-C: KeyboardInterrupt) between calls, with the data between two steps
+_STEP_CHUNK = 10000
 
 
 def _view(ptr, n, owner, writeable):
@@ -85,10 +110,12 @@ class Model:
 
     def __init__(self, path, overrides=None):
         err = L.sinew_error()
-        p = L.fspath(path)
+        p = L.fspath(path, "the limb path", none_ok=False)
+        if overrides is not None:
+            _mapping(overrides, "overrides")
         if overrides:
-            keys = [str(k).encode() for k in overrides]
-            vals = [float(v) for v in overrides.values()]
+            keys = [L.c_name(k, "an override key") for k in overrides]
+            vals = [_real(v, f"override {k!r}") for k, v in overrides.items()]
             n = len(keys)
             karr = (ctypes.c_char_p * n)(*keys)
             varr = (ctypes.c_double * n)(*vals)
@@ -146,18 +173,24 @@ class Model:
         """Initial joint angles [rad]: the model's init, with ``init`` (a dict joint name ->
         DEGREES) applied, converted exactly as ``sinew run --init`` does."""
         q = np.array(self.joint_init, dtype=np.float64)
-        for name, deg in (init or {}).items():
+        for name, deg in _mapping(init if init is not None else {}, "init").items():
             j = self.joint_index(name)
-            rad = float(deg) * DEG
+            rad = _real(deg, f"init {name!r}") * DEG
             if not (math.isfinite(rad) and self.joint_lo[j] - 1e-9 <= rad <= self.joint_hi[j] + 1e-9):
                 raise ValueError(f"{name} = {deg} deg is outside the joint's range "
                                  f"[{self.joint_lo[j] / DEG:.17g}, {self.joint_hi[j] / DEG:.17g}] deg")
             q[j] = rad
         return q
 
+    def _handle(self):
+        if self._h is None:
+            raise Error(f"this sinew.Model ({self.file}) is closed")
+        return self._h
+
     def close(self):
-        """Free the C model now (only when no Data of it is in use any longer)."""
-        self._h._fin()
+        """Let the C model go: it is freed now, or when the last :class:`Data` of it goes
+        (a data holds its model). A closed model makes no more data."""
+        self._h = None
 
     def __repr__(self):
         return (f"<sinew.Model {self.name!r} from {self.file!r}: {self.njoint} joints, "
@@ -188,8 +221,14 @@ class _DataHandle:
         return self._fin.alive
 
 
+def _closed_error():
+    return Error("this sinew.Data is closed")
+
+
 def _output_property(name, idx):
     def get(self):
+        if self._h is None:
+            raise _closed_error()
         return self._out[idx]
     get.__name__ = name
     unit = {"q": "rad", "qd": "rad/s", "lmt": "m", "vmt": "m/s", "lce": "m", "vce": "m/s", "ace": "m/s^2",
@@ -202,9 +241,13 @@ def _output_property(name, idx):
 
 def _input_property(name, idx):
     def get(self):
+        if self._h is None:
+            raise _closed_error()
         return self._in[idx]
 
     def set_(self, value):
+        if self._h is None:
+            raise _closed_error()
         self._in[idx][...] = value
     unit = {"excitation": "0..1", "excitation_rate": "1/s", "gamma_dynamic": "pps", "gamma_static": "pps",
             "joint_torque": "N m"}[name]
@@ -230,8 +273,9 @@ class Data:
 
     Outputs (read-only views updated in place): ``q``, ``qd`` (per joint), and per muscle
     ``lmt vmt lce vce ace force activation u_eff ia ii ib power energy excitation_used``;
-    ``time`` (s). Views stay valid while the data lives; after :meth:`close` they must not
-    be used.
+    ``time`` (s). A view keeps the C memory it shows alive: after :meth:`close` (or the
+    ``with`` block) it still reads the last values and writes go nowhere, while the data
+    itself raises :class:`sinew.Error`.
 
     A data belongs to one thread at a time; different data step in parallel (the GIL is
     released while C runs). Use as a context manager to free the C memory at exit.
@@ -241,16 +285,22 @@ class Data:
                  q0=None):
         if not isinstance(model, Model):
             raise TypeError("Data needs a sinew.Model (see sinew.load)")
+        self._h = None  # closed until made
+        mh = model._handle()
         self.model = model
         self._q0_arg = None
-        opt = L.sinew_options(dt=float(dt) if dt else 0.0, muscles_off=int(bool(muscles_off)),
+        if dt is not None:
+            dt = _real(dt, "dt")
+            if not dt > 0:
+                raise ValueError(f"dt must be positive, got {dt!r} (None: the model's)")
+        opt = L.sinew_options(dt=dt if dt is not None else 0.0, muscles_off=int(bool(muscles_off)),
                               no_damping=int(bool(no_damping)), no_afferents=int(bool(no_afferents)))
         q = self._initial(init, q0)
         err = L.sinew_error()
-        ptr = L.sinew_data_new(model._h.ptr, q.ctypes.data_as(L.c_double_p), ctypes.byref(opt), ctypes.byref(err))
+        ptr = L.sinew_data_new(mh.ptr, q.ctypes.data_as(L.c_double_p), ctypes.byref(opt), ctypes.byref(err))
         if not ptr:
             raise from_c(LoadError, err)
-        self._h = _DataHandle(ptr, model._h)
+        self._h = _DataHandle(ptr, mh)
         self._ptr = ptr
         self._err = L.sinew_error()
         self._errp = ctypes.byref(self._err)
@@ -267,25 +317,27 @@ class Data:
         if q0 is not None:
             if init is not None:
                 raise ValueError("give init (degrees by name) or q0 (rad), not both")
-            q = _as_c_doubles(q0, self.model.njoint, "q0")
-            if not np.all(np.isfinite(q)):
-                raise ValueError("q0 must be finite")
-            return q.copy()
+            return _as_c_doubles(q0, self.model.njoint, "q0").copy()
         return self.model.q0(init)
 
     # -- lifetime ------------------------------------------------------------
 
     def close(self):
-        """Free the C data now. The views of its arrays must not be used afterwards."""
-        if self._h.alive:
+        """Close the data: every later use of it raises :class:`sinew.Error`. Its C memory is
+        freed now, or, while NumPy views of its arrays are still held, when the last of
+        them goes (a view keeps the memory it shows alive, frozen at the last step)."""
+        h = self._h
+        if h is not None:
             L.sinew_set_controller(self._ptr, L.CONTROLLER(), None)
             self._controller = None
-            self._h._fin()
+            self._h = None
+            self._out = self._in = ()
+            del h  # the last reference but the views': freed here unless one is held
 
     @property
     def closed(self):
         """True after :meth:`close`."""
-        return not self._h.alive
+        return self._h is None
 
     def __enter__(self):
         return self
@@ -295,7 +347,7 @@ class Data:
         return False
 
     def _live(self):
-        if not self._h.alive:
+        if self._h is None:
             raise Error("this sinew.Data is closed")
         return self._ptr
 
@@ -319,7 +371,7 @@ class Data:
 
     @path.setter
     def path(self, name):
-        if L.sinew_set_path(self._live(), str(name).encode(), self._errp):
+        if L.sinew_set_path(self._live(), L.c_name(name, "the path name"), self._errp):
             raise from_c(Error, self._err)
 
     @property
@@ -348,24 +400,41 @@ class Data:
 
     def set_state(self, state):
         """Restore a state from :meth:`get_state`."""
-        buf = np.ascontiguousarray(state, dtype=np.uint8)
+        if not isinstance(state, (np.ndarray, bytes, bytearray, memoryview)):
+            raise TypeError(f"set_state needs the array get_state gave, not {type(state).__name__}")
+        buf = np.ascontiguousarray(np.frombuffer(state, dtype=np.uint8) if not isinstance(state, np.ndarray) else state)
+        if buf.dtype != np.uint8 or buf.ndim != 1:
+            raise TypeError(f"set_state needs a 1-D uint8 array (get_state's), got {buf.dtype} of shape {buf.shape}")
         if L.sinew_set_state(self._live(), buf.ctypes.data, buf.nbytes, self._errp):
             raise from_c(Error, self._err)
 
     # -- stepping ------------------------------------------------------------
 
     def step(self, n=1):
-        """Advance n steps (the GIL is released while C runs).
+        """Advance n steps, an int >= 0 (the GIL is released while C runs).
 
         Raises :class:`sinew.SimulationError` naming the time and the muscle or body when a
         step fails (the data is then failed until reset), or the controller's own exception
-        if it raised one."""
-        if L.sinew_step(self._live(), n, self._errp):
-            exc = self._controller_exc
-            if exc is not None:
-                self._controller_exc = None
-                raise exc
-            raise from_c(SimulationError, self._err)
+        if it raised one. Ctrl-C stops a long call within 10 000 steps with
+        KeyboardInterrupt, the data whole at the step it reached (``time`` says which)."""
+        if n.__class__ is not int:  # an int subclass, a NumPy integer; not a bool or a float
+            if isinstance(n, bool) or not isinstance(n, numbers.Integral):
+                raise TypeError(f"step takes a whole number of steps, not {type(n).__name__}")
+            n = int(n)
+        if n < 0:
+            raise ValueError(f"step takes n >= 0 steps, got {n}")
+        ptr = self._live()
+        while True:
+            k = n if n <= _STEP_CHUNK else _STEP_CHUNK
+            if L.sinew_step(ptr, k, self._errp):
+                exc = self._controller_exc
+                if exc is not None:
+                    self._controller_exc = None
+                    raise exc
+                raise from_c(SimulationError, self._err)
+            n -= k
+            if n <= 0:
+                return
 
     def set_controller(self, fn):
         """Call ``fn(data)`` once per step, after the tables and reflexes have set the inputs
@@ -400,8 +469,9 @@ class Data:
         steps advance muscles, spindles and tendon organs on these paths, not the bodies,
         until the next call; :meth:`reset` makes it dynamic again."""
         nj = self.model.njoint
-        qa = _as_c_doubles(q, nj, "q")
-        qda = None if qd is None else _as_c_doubles(qd, nj, "qd")
+        # non-finite values are the C call's to refuse (SimulationError, naming the joint)
+        qa = _as_c_doubles(q, nj, "q", finite=False)
+        qda = None if qd is None else _as_c_doubles(qd, nj, "qd", finite=False)
         if L.sinew_set_kinematics(self._live(), qa.ctypes.data_as(L.c_double_p),
                                   None if qda is None else qda.ctypes.data_as(L.c_double_p), self._errp):
             raise from_c(SimulationError, self._err)
@@ -409,7 +479,7 @@ class Data:
     # -- tables and reflexes -------------------------------------------------
 
     def _load(self, fn, path):
-        if fn(self._live(), L.fspath(path), self._errp):
+        if fn(self._live(), L.fspath(path), self._errp):  # None removes
             raise from_c(LoadError, self._err)
 
     def load_excitation(self, path):
@@ -436,7 +506,7 @@ class Data:
         return L.sinew_reflex_min_delay(self._live())
 
     def __repr__(self):
-        if not self._h.alive:
+        if self._h is None:
             return "<sinew.Data (closed)>"
         return f"<sinew.Data of {self.model.name!r} at t={self.time:.6g} s, dt={self.dt:g} s>"
 
@@ -468,9 +538,18 @@ class Recorder:
     """
 
     def __init__(self, data, dir, what=KINEMATICS | MUSCLES | AFFERENTS, nrows=0):
+        if not isinstance(data, Data):
+            raise TypeError(f"Recorder needs a sinew.Data, not {type(data).__name__}")
+        for v, name in ((what, "what"), (nrows, "nrows")):
+            if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+                raise TypeError(f"{name} must be an int, not {type(v).__name__}")
+        if nrows < 0:
+            raise ValueError(f"nrows must be >= 0, got {nrows}")
         self._data = data
         self._err = L.sinew_error()
-        ptr = L.sinew_recorder_open(data._live(), L.fspath(dir), int(what), int(nrows), ctypes.byref(self._err))
+        ptr = L.sinew_recorder_open(data._live(), L.fspath(dir, "the recorder's folder", none_ok=False), int(what),
+                                    int(nrows), ctypes.byref(self._err))
+        self._dh = data._h  # the C data lives as long as its recorder
         if not ptr:
             raise from_c(LoadError, self._err)
         self._ptr = ptr

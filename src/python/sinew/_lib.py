@@ -233,8 +233,25 @@ def check_names():
 check_names()
 
 
-def fspath(p):
-    """A path (str, bytes or os.PathLike) as bytes for C, or None."""
+def fspath(p, what="path", none_ok=True):
+    """A path (str, bytes or os.PathLike) as bytes for C; None stays None where none_ok.
+    TypeError for anything else, ValueError for a NUL byte (C would cut the path there)."""
     if p is None:
-        return None
-    return os.fsencode(os.fspath(p))
+        if none_ok:
+            return None
+        raise TypeError(f"{what} must be a str or os.PathLike, not None")
+    if not isinstance(p, (str, bytes, os.PathLike)):
+        raise TypeError(f"{what} must be a str or os.PathLike, not {type(p).__name__}")
+    b = os.fsencode(os.fspath(p))
+    if b"\0" in b:
+        raise ValueError(f"{what} {p!r} contains a NUL byte")
+    return b
+
+
+def c_name(s, what):
+    """A name or key (str without NUL) as bytes for C."""
+    if not isinstance(s, str):
+        raise TypeError(f"{what} must be a str, not {type(s).__name__}")
+    if "\0" in s:
+        raise ValueError(f"{what} {s!r} contains a NUL byte")
+    return s.encode()

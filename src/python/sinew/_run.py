@@ -8,7 +8,7 @@ import os
 import numpy as np
 
 from . import _lib as L
-from ._core import Data, Model, load
+from ._core import Data, Model, _real, load
 from ._errors import Error, LoadError, SimulationError, Stopped, from_c
 
 DEFAULT_RECORD = ("q", "qd", "lmt", "lce", "force", "activation", "ia", "ii", "ib")
@@ -157,19 +157,20 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     q = model.q0(init)
     box = []
     o = L.sinew_run_options()
-    o.duration, o.dt, o.out_dt = float(duration), float(dt), float(out_dt)
+    o.duration, o.dt, o.out_dt = _real(duration, "duration"), _real(dt, "dt"), _real(out_dt, "out_dt")
     o.q0 = q.ctypes.data_as(L.c_double_p)
-    o.excitation, o.fusimotor = L.fspath(excitation), L.fspath(fusimotor)
-    o.reflex, o.perturb, o.out_dir = L.fspath(reflex), L.fspath(perturb), L.fspath(out_dir)
+    o.excitation, o.fusimotor = L.fspath(excitation, "excitation"), L.fspath(fusimotor, "fusimotor")
+    o.reflex, o.perturb = L.fspath(reflex, "reflex"), L.fspath(perturb, "perturb")
+    o.out_dir = L.fspath(out_dir, "out_dir", none_ok=False)
     o.muscles_off, o.no_damping = int(bool(muscles_off)), int(bool(no_damping))
     o.movie, o.frames = int(bool(movie)), int(bool(frames))
     o.fps, o.width, o.height = int(fps), int(width), int(height)
-    o.camera = L.fspath(camera)
+    o.camera = L.fspath(camera, "camera")
     cb = _poll(poll, box)
     o.poll = cb
     res = L.sinew_run_result()
     err = L.sinew_error()
-    rc = L.sinew_run(model._h.ptr, ctypes.byref(o), ctypes.byref(res), ctypes.byref(err))
+    rc = L.sinew_run(model._handle().ptr, ctypes.byref(o), ctypes.byref(res), ctypes.byref(err))
     _status(rc, err, box)
     return {"rows": res.rows, "frames": res.frames, "steps": res.steps, "wall_s": res.wall_s,
             "movie": bool(res.movie)}
@@ -183,13 +184,15 @@ def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None,
     model = _model(limb)
     box = []
     o = L.sinew_replay_options()
-    o.kinematics, o.excitation, o.fusimotor = L.fspath(kinematics), L.fspath(excitation), L.fspath(fusimotor)
-    o.dt, o.out_dt, o.out_dir = float(dt), float(out_dt), L.fspath(out_dir)
+    o.kinematics = L.fspath(kinematics, "kinematics", none_ok=False)
+    o.excitation, o.fusimotor = L.fspath(excitation, "excitation"), L.fspath(fusimotor, "fusimotor")
+    o.dt, o.out_dt = _real(dt, "dt"), _real(out_dt, "out_dt")
+    o.out_dir = L.fspath(out_dir, "out_dir", none_ok=False)
     cb = _poll(poll, box)
     o.poll = cb
     res = L.sinew_replay_result()
     err = L.sinew_error()
-    rc = L.sinew_replay(model._h.ptr, ctypes.byref(o), ctypes.byref(res), ctypes.byref(err))
+    rc = L.sinew_replay(model._handle().ptr, ctypes.byref(o), ctypes.byref(res), ctypes.byref(err))
     _status(rc, err, box)
     plotted = [model.muscle_names[i] if 0 <= i < model.nmuscle else None for i in res.plotted]
     return {"rows": res.rows, "span": res.span, "plotted": plotted,

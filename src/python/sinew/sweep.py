@@ -61,7 +61,9 @@ def _call(fn, index, params):
     """One run, in the worker: fn(**params), or a SweepError for it."""
     try:
         return fn(**params)
-    except Exception as e:  # noqa: BLE001 - every failure comes back as that run's SweepError
+    # sys.exit() in fn too: in a worker process the pool makes it the run's error, so here
+    # as well (workers=0), rather than ending the caller; Ctrl-C still stops the sweep
+    except (Exception, SystemExit) as e:  # noqa: BLE001 - every failure comes back as that run's SweepError
         return SweepError(index, params, _picklable(e), traceback.format_exc())
 
 
