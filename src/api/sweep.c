@@ -13,6 +13,7 @@
 #include "api_internal.h"
 #include "csv.h"
 #include "stage.h"
+#include "sweep.h"
 
 #define SWEEP_MAX_COLS 512
 #define SWEEP_MAX_ROWS 100000
@@ -190,6 +191,15 @@ static int table_load(const char* path, const sinew_model* model, sweep_table* t
   fclose(fp);
   if (rc) table_free(t);
   return rc;
+}
+
+int sweep_table_probe(const char* path, const sinew_model* model, int* nrow, int* ncol, diag* err) {
+  sweep_table t;
+  if (table_load(path, model, &t, err)) return -1;
+  *nrow = t.nrow;
+  *ncol = t.ncol;
+  table_free(&t);
+  return 0;
 }
 
 // what one run needs and gives

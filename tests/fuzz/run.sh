@@ -14,7 +14,7 @@ root=$(cd "$here/../.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs)
+[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs reflex_sweep)
 build=${SINEW_FUZZ_BUILD:-$root/build-fuzz}
 cc=${CC_FUZZ:-clang}
 mkdir -p "$build/obj"
