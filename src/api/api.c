@@ -413,11 +413,45 @@ int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
   return path && limb_perturb_load(&d->pert, path, d->m, D(err)) ? (limb_perturb_free(&d->pert), -1) : 0;
 }
 
+static int reflexes_installed(sinew_data* d, const char* path, sinew_error* err);
+
 int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
   reflex_free(&d->rx);
   sim_need_afferents(d->s, NULL, 0, NULL, 0);
   if (!path) return alloc_history(d, 0);
   if (reflex_load(&d->rx, path, d->m, sim_dt(d->s), D(err))) return -1;
+  return reflexes_installed(d, path, err);
+}
+
+int sinew_set_reflexes(sinew_data* d, const sinew_reflex* loops, int n, sinew_error* err) {
+  const limb_model* m = d->m;
+  if (n < 0 || (n > 0 && !loops)) return diag_set(D(err), "", 0, "reflexes: %d loops%s", n, n > 0 ? " and no list" : "");
+  reflex_free(&d->rx);
+  sim_need_afferents(d->s, NULL, 0, NULL, 0);
+  alloc_history(d, 0);
+  if (n == 0) return 0;
+  reflex_spec* spec = calloc((size_t)n, sizeof *spec);
+  if (!spec) return diag_set(D(err), "", 0, "out of memory");
+  int rc = 0;
+  for (int k = 0; k < n && !rc; k++) {
+    const sinew_reflex* l = &loops[k];
+    spec[k] = (reflex_spec){.gain = l->gain, .delay = l->delay, .threshold = l->threshold};
+    spec[k].from = l->from ? limb_muscle(m, l->from) : -1;
+    spec[k].to = l->to ? limb_muscle(m, l->to) : -1;
+    spec[k].afferent = l->afferent ? reflex_afferent_of(l->afferent) : -1;
+    if (spec[k].from < 0 || spec[k].to < 0)
+      rc = diag_set(D(err), "", 0, "reflex %d: %s has no muscle '%s'", k, m->file,
+                    spec[k].from < 0 ? (l->from ? l->from : "(null)") : (l->to ? l->to : "(null)"));
+    else if (spec[k].afferent < 0)
+      rc = diag_set(D(err), "", 0, "reflex %d: afferent '%s' is not ia, ii or ib", k, l->afferent ? l->afferent : "(null)");
+  }
+  if (!rc) rc = reflex_compile(&d->rx, spec, n, m, sim_dt(d->s), "", 0, D(err));
+  free(spec);
+  return rc ? -1 : reflexes_installed(d, "", err);
+}
+
+// a loaded reflex set in place: the afferents it reads kept stepping, its delay lines made
+static int reflexes_installed(sinew_data* d, const char* path, sinew_error* err) {
   // a data made without afferents still steps the spindles (ia, ii) and tendon organs (ib)
   // that the loops read
   int* need = malloc(sizeof(int) * 2 * (size_t)(d->rx.n > 0 ? d->rx.n : 1));

@@ -35,7 +35,22 @@ typedef struct reflex_set {
 // round(delay / dt)) steps), threshold [pps] >= 0 (default 0). Unknown muscles, afferents,
 // attributes or elements (a <reflex> takes none) are file:line errors, and so are delay lines
 // longer than REFLEX_HISTORY_MAX values in all. No <reflex>: no loops. 0, or -1 with err.
+// The model's reflex overrides (limb.h) set the attributes of every loop they match, and a
+// key that matches no loop is an error.
 int reflex_load(reflex_set* r, const char* path, const limb_model* m, double dt, diag* err);
+// One loop as read or given: muscles, afferent (reflex_afferent), gain, delay [s], threshold
+// [pps], and its file line (0: an item of a list, named by its index in messages).
+typedef struct reflex_spec {
+  int from, to, afferent;
+  double gain, delay, threshold;
+  int line;
+} reflex_spec;
+// The same checks and overrides for loops given in memory (path names them in messages;
+// set_line is the line of errors about the whole set).
+int reflex_compile(reflex_set* r, const reflex_spec* spec, int n, const limb_model* m, double dt, const char* path,
+                   int set_line, diag* err);
+// "ia", "ii", "ib" -> reflex_afferent, else -1
+int reflex_afferent_of(const char* name);
 void reflex_free(reflex_set* r);
 
 #endif  // SINEW_REFLEX_H_

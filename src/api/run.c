@@ -205,6 +205,12 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
     status = 2;
     goto done;
   }
+  if (m->nreflex_override > 0 && !o->reflex) {
+    diag_set(err, m->file, 0, "the override '%s' sets a reflex loop, but the run has no reflex file",
+             m->reflex_override[0].key);
+    status = 2;
+    goto done;
+  }
   if (o->hold && (status = run_hold(model, d, o, e))) goto done;
   double duration = o->duration > 0 ? o->duration : d->exc.loaded ? limb_excitation_end(&d->exc) : 1.0;
   long nsteps, every;

@@ -78,8 +78,24 @@ typedef struct limb_model {
   double* wrap_radius;          // [m]                                          (nwrap)
   int* wrap_dir;                // +1: the path turns counter-clockwise about the axis from
                                 // origin to insertion; -1 clockwise            (nwrap)
+  // reflex parameter overrides, "reflex.<from>.<afferent>.<to>.<gain|delay|threshold>": kept
+  // with the model and applied to every matching loop of the reflexes a data loads (reflex.h)
+  int nreflex_override;
+  struct limb_reflex_override* reflex_override;  //                             (nreflex_override)
   void* buffer_;
 } limb_model;
+
+typedef enum { LIMB_REFLEX_GAIN = 0, LIMB_REFLEX_DELAY, LIMB_REFLEX_THRESHOLD } limb_reflex_attr;
+typedef struct limb_reflex_override {
+  int from, to, afferent;       // muscles; afferent 0 ia, 1 ii, 2 ib
+  int attr;                     // limb_reflex_attr
+  double value;                 // range-checked at load as a reflex file's value
+  char key[160];
+} limb_reflex_override;
+
+// A reflex override's value against its attribute's range (gain [-1, 1] per pps, delay
+// [0, 1] s, threshold [0, 1000] pps): 0, or -1 with err naming where (file, line) and what.
+int limb_reflex_value_check(int attr, double value, const char* file, int line, const char* what, diag* err);
 
 // Load and compile a limb model file. Return the model, or NULL with *err naming the file,
 // line and field; nothing stays allocated on failure. muscles_dir is where muscle files
@@ -89,7 +105,10 @@ limb_model* limb_load(const char* path, diag* err);
 // that each is checked as the file's own value would be: keys "<muscle>.<attr>",
 // "<muscle>.fibers.<type>.<attr>", "<joint>.<attr>", "<body>.<attr>" for the attributes that
 // hold one number (muscle mass l0 l0t lmt_max pennation ur gamma_dynamic gamma_static; fibers
-// fraction units threshold; joint init damping sign offset; body mass), in the file's units.
+// fraction units threshold; joint init damping sign offset; body mass), in the file's units,
+// and "reflex.<from>.<afferent>.<to>.<gain|delay|threshold>" for the loops of any reflex file
+// (or list) a data of this model loads: each sets that attribute of every loop from muscle
+// <from>'s afferent (ia, ii, ib) to muscle <to>, and must match at least one loop there.
 // An unknown key or a bad value is an error naming the key.
 limb_model* limb_load_overrides(const char* path, const char* const* keys, const double* values, int n, diag* err);
 void limb_free(limb_model* m);  // limb_free(NULL) is a no-op

@@ -911,6 +911,60 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
   return 0;
 }
 
+int limb_reflex_value_check(int attr, double value, const char* file, int line, const char* what, diag* err) {
+  static const char* const names[] = {"gain", "delay", "threshold"};
+  static const double lo[] = {-1.0, 0.0, 0.0}, hi[] = {1.0, 1.0, 1000.0};
+  static const char* const units[] = {"(excitation per pps)", "s", "pps"};
+  // excitation per pps: a gain of 1 would saturate a muscle on a single pulse per second
+  if (!(value >= lo[attr] && value <= hi[attr]))
+    return diag_set(err, file, line, "%s field '%s': %.17g is outside [%g, %g] %s", what, names[attr], value, lo[attr],
+                    hi[attr], units[attr]);
+  return 0;
+}
+
+// "reflex.<from>.<afferent>.<to>.<attr>" against the model: its muscles, afferent, attribute
+// and value; -1 with err naming the key
+static int parse_reflex_override(const limb_model* m, const char* key, double value, limb_reflex_override* o,
+                                 const char* path, diag* err) {
+  // five dot-separated names (names hold no dots: xml_name_ok)
+  char buf[5 * LIMB_NAME_MAX];
+  const char* part[5];
+  int np = 0;
+  if (strlen(key) < sizeof buf) {
+    strcpy(buf, key);
+    for (char *p = buf, *dot; np < 5; p = dot + 1) {
+      part[np++] = p;
+      if (!(dot = strchr(p, '.'))) break;
+      *dot = '\0';
+      if (np == 5) np = 6;  // a sixth part
+    }
+  }
+  for (int k = 0; k < np && k < 5; k++)
+    if (!*part[k] || strlen(part[k]) >= LIMB_NAME_MAX) np = 0;
+  if (np != 5 || strcmp(part[0], "reflex"))
+    return diag_set(err, path, 0, "override '%s': a reflex key is reflex.<from>.<afferent>.<to>.<gain|delay|threshold>",
+                    key);
+  o->from = limb_muscle(m, part[1]);
+  o->to = limb_muscle(m, part[3]);
+  if (o->from < 0 || o->to < 0)
+    return diag_set(err, path, 0, "override '%s': %s has no muscle '%s'", key, path, o->from < 0 ? part[1] : part[3]);
+  static const char* const aff[] = {"ia", "ii", "ib"};
+  static const char* const attrs[] = {"gain", "delay", "threshold"};
+  o->afferent = o->attr = -1;
+  for (int k = 0; k < 3; k++) {
+    if (!strcmp(part[2], aff[k])) o->afferent = k;
+    if (!strcmp(part[4], attrs[k])) o->attr = k;
+  }
+  if (o->afferent < 0) return diag_set(err, path, 0, "override '%s': '%s' is not ia, ii or ib", key, part[2]);
+  if (o->attr < 0) return diag_set(err, path, 0, "override '%s': '%s' is not gain, delay or threshold", key, part[4]);
+  char what[200];
+  snprintf(what, sizeof what, "override '%s':", key);
+  if (limb_reflex_value_check(o->attr, value, path, 0, what, err)) return -1;
+  o->value = value;
+  snprintf(o->key, sizeof o->key, "%s", key);
+  return 0;
+}
+
 limb_model* limb_load_overrides(const char* path, const char* const* keys, const double* values, int n, diag* err) {
   if (n < 0 || (n > 0 && (!keys || !values))) {
     diag_set(err, path, 0, n < 0 ? "a negative count of overrides" : "overrides without keys or values");
@@ -931,7 +985,7 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
     return NULL;
   }
   for (int k = 0; k < n; k++)
-    if (!root || apply_override(root, keys[k], values[k], path, &set[k], err)) {
+    if (!root || (strncmp(keys[k], "reflex.", 7) && apply_override(root, keys[k], values[k], path, &set[k], err))) {
       if (!root) diag_set(err, path, 1, "the file has no root element");
       free(set);
       xmlFreeDoc(doc);
@@ -939,9 +993,26 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
     }
   int lines[64];
   int nl = n < 64 ? n : 64;
-  for (int k = 0; k < nl; k++) lines[k] = xml_line(set[k]);
+  for (int k = 0; k < nl; k++) lines[k] = set[k] ? xml_line(set[k]) : -1;
   free(set);
   limb_model* m = load_doc(doc, path, err);
+  // the reflex keys, against the loaded model's muscles
+  int nrx = 0;
+  for (int k = 0; m && k < n; k++) nrx += !strncmp(keys[k], "reflex.", 7);
+  if (m && nrx) {
+    m->reflex_override = calloc((size_t)nrx, sizeof *m->reflex_override);
+    if (!m->reflex_override) {
+      diag_set(err, path, 0, "out of memory");
+      limb_free(m);
+      return NULL;
+    }
+    for (int k = 0; k < n; k++)
+      if (!strncmp(keys[k], "reflex.", 7) &&
+          parse_reflex_override(m, keys[k], values[k], &m->reflex_override[m->nreflex_override++], path, err)) {
+        limb_free(m);
+        return NULL;
+      }
+  }
   if (!m) {
     // a bad overridden value: the loader named the line and field; say which key set it:
     // of the keys on that line, the last (it wins) that sets the field named, else the last
@@ -964,6 +1035,7 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
 
 void limb_free(limb_model* m) {
   if (!m) return;
+  free(m->reflex_override);
   vm_model_free(m->vm);
   free(m->buffer_);
   free(m);

@@ -202,6 +202,19 @@ SINEW_API int sinew_load_perturbation(sinew_data* d, const char* path, sinew_err
 // SINEW_EXCITATION after the schedule, a_from(t_j) the afferent rate after j steps, and
 // a_from(t_j) = a_from(t_0) for j < 0. NULL removes the reflexes.
 SINEW_API int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err);
+// The same loops given in memory instead of a file (n 0: none): from and to name muscles,
+// afferent is "ia", "ii" or "ib", and the values are checked as a file's are. The model's
+// reflex overrides ("reflex.<from>.<afferent>.<to>.<attr>", sinew_load_overrides) apply to
+// file and list alike. 0, or -1 with err (no loops then).
+typedef struct sinew_reflex {
+  const char* from;
+  const char* afferent;
+  const char* to;
+  double gain;                  // excitation per pps, in [-1, 1]
+  double delay;                 // [s], in [0, 1]
+  double threshold;             // [pps], in [0, 1000]
+} sinew_reflex;
+SINEW_API int sinew_set_reflexes(sinew_data* d, const sinew_reflex* loops, int n, sinew_error* err);
 // The shortest reflex delay in steps (0 when there are none).
 SINEW_API int sinew_reflex_min_delay(const sinew_data* d);
 
