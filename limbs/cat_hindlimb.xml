@@ -38,6 +38,8 @@
               inertia="7.58e-7 1.7534e-5 1.7533e-5">
           <joint name="ankle_extension" axis="0 0 1" sign="-1" offset="1.838" range="-118.0 -8.1" init="-78.0" damping="0.002"/>
           <geom type="capsule" from="0 0 0" to="0.07183 0 0" radius="0.005"/>
+          <!-- the paw: the metatarsophalangeal joint at the foot segment's distal end (B.3) -->
+          <site name="paw" pos="0.07183 0 0"/>
         </body>
       </body>
     </body>

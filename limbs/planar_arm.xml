@@ -40,6 +40,8 @@
             inertia="0.019281 0.001571 0.020062">
         <joint name="r_elbow_flex" axis="0 0 1" range="0 130" init="90" damping="0.05"/>
         <geom type="capsule" from="0 0 0" to="0.007 -0.261 0" radius="0.018"/>
+        <!-- the hand: MyoSuite's wrist site, where the forearm's capsule ends -->
+        <site name="hand" pos="0.007 -0.261 0"/>
       </body>
     </body>
   </body>

@@ -44,17 +44,24 @@ void sinew_model_free(sinew_model* m) {
 
 int sinew_model_count(const sinew_model* m, sinew_kind kind) {
   const limb_model* l = m->limb;
-  return kind == SINEW_JOINT ? l->njoint : kind == SINEW_MUSCLE ? l->nmuscle : kind == SINEW_BODY ? l->nbody : 0;
+  return kind == SINEW_JOINT ? l->njoint : kind == SINEW_MUSCLE ? l->nmuscle : kind == SINEW_BODY ? l->nbody
+         : kind == SINEW_SITE ? l->nsite : 0;
 }
 
 const char* sinew_model_name(const sinew_model* m, sinew_kind kind, int i) {
   if (i < 0 || i >= sinew_model_count(m, kind)) return NULL;
   const limb_model* l = m->limb;
-  return kind == SINEW_JOINT ? l->joint_name[i] : kind == SINEW_MUSCLE ? l->muscle_name[i] : l->body_name[i];
+  return kind == SINEW_JOINT ? l->joint_name[i] : kind == SINEW_MUSCLE ? l->muscle_name[i]
+         : kind == SINEW_SITE ? l->site_name[i] : l->body_name[i];
 }
 
 int sinew_model_index(const sinew_model* m, sinew_kind kind, const char* name) {
   const limb_model* l = m->limb;
+  if (kind == SINEW_SITE) {
+    for (int k = 0; name && k < l->nsite; k++)
+      if (!strcmp(l->site_name[k], name)) return k;
+    return -1;
+  }
   return kind == SINEW_JOINT ? limb_joint(l, name) : kind == SINEW_MUSCLE ? limb_muscle(l, name) : limb_body(l, name);
 }
 

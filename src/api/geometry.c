@@ -78,3 +78,29 @@ done:
 int sinew_moment_arms(const sinew_data* d, double* moment_arm, sinew_error* err) {
   return sinew_pose_geometry(d->model, sinew_outputs(d, SINEW_Q), NULL, moment_arm, NULL, err);
 }
+
+int sinew_site_frame(const sinew_model* model, int s, int* body, double* local) {
+  const limb_model* m = model->limb;
+  if (s < 0 || s >= m->nsite) return -1;
+  if (body) *body = m->site_body[s];
+  if (local) memcpy(local, &m->site_pos[3 * s], 3 * sizeof(double));
+  return 0;
+}
+
+static int site_ok(const limb_model* m, int s, sinew_error* err) {
+  if (s < 0 || s >= m->nsite) return diag_set(D(err), m->file, 0, "site %d is out of range [0, %d)", s, m->nsite);
+  return 0;
+}
+
+int sinew_site(const sinew_data* d, int s, double* pos, double* vel, sinew_error* err) {
+  const limb_model* m = d->m;
+  if (site_ok(m, s, err)) return -1;
+  point_of(sim_kin(d->s), m->site_body[s], &m->site_pos[3 * s], pos, vel);
+  return 0;
+}
+
+int sinew_site_jacobian(const sinew_model* model, const double* q, int s, double* jac, sinew_error* err) {
+  const limb_model* m = model->limb;
+  if (site_ok(m, s, err)) return -1;
+  return sinew_point_jacobian(model, q, m->site_body[s], &m->site_pos[3 * s], jac, err);
+}

@@ -78,6 +78,11 @@ typedef struct limb_model {
   double* wrap_radius;          // [m]                                          (nwrap)
   int* wrap_dir;                // +1: the path turns counter-clockwise about the axis from
                                 // origin to insertion; -1 clockwise            (nwrap)
+  int nsite;                    // named points fixed on bodies (<site>): the hand, the paw
+  char (*site_name)[LIMB_NAME_MAX];  //                                         (nsite)
+  int* site_body;               //                                              (nsite)
+  double* site_pos;             // in the body frame [m]                        (nsite x 3)
+
   // reflex parameter overrides, "reflex.<from>.<afferent>.<to>.<gain|delay|threshold>": kept
   // with the model and applied to every matching loop of the reflexes a data loads (reflex.h)
   int nreflex_override;

@@ -15,6 +15,7 @@
 #define MAX_MUSCLES 128
 #define MAX_POINTS 2048
 #define MAX_WRAPS 64
+#define MAX_SITES 256
 #define DEG (3.14159265358979323846 / 180.0)
 
 typedef struct {
@@ -37,6 +38,12 @@ typedef struct {
 
 typedef struct {
   char name[LIMB_NAME_MAX];
+  int body, line;
+  double pos[3];
+} site_spec;
+
+typedef struct {
+  char name[LIMB_NAME_MAX];
   int line, has_lmt_max;
   vm_muscle_spec vm;
   int point_adr, point_num;
@@ -47,9 +54,10 @@ typedef struct {
   char name[LIMB_NAME_MAX];
   int planar;
   double gravity[3];
-  int nbody, nwrap, nmuscle, npoint;
+  int nbody, nwrap, nmuscle, npoint, nsite;
   body_spec body[MAX_BODIES];
   wrap_spec wrap[MAX_WRAPS];
+  site_spec site[MAX_SITES];
   muscle_spec muscle[MAX_MUSCLES];
   int point_body[MAX_POINTS], point_wrap_surface[MAX_POINTS], point_wrap_dir[MAX_POINTS], point_line[MAX_POINTS];
   double point_pos[MAX_POINTS][3];
@@ -281,6 +289,27 @@ static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, i
   return 0;
 }
 
+// <site name="..." pos="x y z"/>: a named point fixed on its body (the hand, the paw)
+static int read_site(const xmlNode* e, const char* file, limb_spec* s, int body, diag* err) {
+  static const char* const allowed[] = {"name", "pos", NULL};
+  if (xml_check_attrs(e, allowed, file, err)) return -1;
+  if (s->nsite == MAX_SITES) return diag_set(err, file, xml_line(e), "more than %d sites", MAX_SITES);
+  for (const xmlNode* c = e->children; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE)
+      return diag_set(err, file, xml_line(c), "<site> takes no elements, got <%s>", (const char*)c->name);
+  site_spec* st = &s->site[s->nsite];
+  memset(st, 0, sizeof *st);
+  st->body = body;
+  st->line = xml_line(e);
+  if (xml_name(e, "name", 1, st->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+  for (int k = 0; k < s->nsite; k++)
+    if (!strcmp(s->site[k].name, st->name))
+      return diag_set(err, file, st->line, "site '%s' is defined twice (first on line %d)", st->name, s->site[k].line);
+  if (read_pos(e, "pos", 1, st->pos, file, err) < 0) return -1;
+  s->nsite++;
+  return 0;
+}
+
 static int read_body(const xmlNode* node, const char* file, limb_spec* s, int parent, diag* err) {
   static const char* const allowed[] = {"name", "pos", "mass", "com", "inertia", NULL};
   if (xml_check_attrs(node, allowed, file, err)) return -1;
@@ -328,6 +357,8 @@ static int read_body(const xmlNode* node, const char* file, limb_spec* s, int pa
       if (read_geom(c, file, b, err)) return -1;
     } else if (xml_is(c, "wrap")) {
       if (read_wrap_surface(c, file, s, me, err)) return -1;
+    } else if (xml_is(c, "site")) {
+      if (read_site(c, file, s, me, err)) return -1;
     } else if (xml_is(c, "body")) {
       if (read_body(c, file, s, me, err)) return -1;
       b = &s->body[me];
@@ -460,7 +491,7 @@ static void* take(arena* a, size_t bytes) {
   return a->p ? a->p + at : NULL;
 }
 
-static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
+static void layout(limb_model* m, arena* a, int nb, int nm, int np, int ns) {
   int nj = nb - 1 > 0 ? nb - 1 : 1;
 #define TAKE(f, n) m->f = take(a, sizeof(*m->f) * (size_t)(n))
   TAKE(body_name, nb); TAKE(body_parent, nb); TAKE(body_pos, 3 * nb); TAKE(body_mass, nb); TAKE(body_com, 3 * nb);
@@ -475,6 +506,7 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np) {
   TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
   TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
   TAKE(wrap_dir, np);
+  TAKE(site_name, ns); TAKE(site_body, ns); TAKE(site_pos, 3 * ns);
 #undef TAKE
 }
 
@@ -526,7 +558,7 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
   int nb = s->nbody, nm = s->nmuscle, np = s->npoint;
   limb_model probe = {0};
   arena a = {0};
-  layout(&probe, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1);
+  layout(&probe, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1, s->nsite > 0 ? s->nsite : 1);
   limb_model* m = calloc(1, sizeof *m);
   char* buf = calloc(1, a.used + 16);
   if (!m || !buf) {
@@ -536,8 +568,14 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
     return NULL;
   }
   a = (arena){buf, 0};
-  layout(m, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1);
+  layout(m, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1, s->nsite > 0 ? s->nsite : 1);
   m->buffer_ = buf;
+  m->nsite = s->nsite;
+  for (int k = 0; k < s->nsite; k++) {
+    memcpy(m->site_name[k], s->site[k].name, LIMB_NAME_MAX);
+    m->site_body[k] = s->site[k].body;
+    memcpy(&m->site_pos[3 * k], s->site[k].pos, 3 * sizeof(double));
+  }
   snprintf(m->name, sizeof m->name, "%s", s->name);
   snprintf(m->file, sizeof m->file, "%s", file);
   m->planar = s->planar;
@@ -706,6 +744,24 @@ static int unique_names(const limb_spec* s, const char* file, diag* err) {
                         "muscle '%s' has the name of the %s on line %d: bodies, joints and muscles need names of their own",
                         ms->name, kind, *kind == 'b' ? bs->line : bs->joint_line);
     }
+  }
+  for (int k = 0; k < s->nsite; k++) {
+    const site_spec* st = &s->site[k];
+    for (int b = 0; b < s->nbody; b++) {
+      const body_spec* bs = &s->body[b];
+      int line = !strcmp(st->name, bs->name) ? bs->line : bs->joint[0] && !strcmp(st->name, bs->joint) ? bs->joint_line : 0;
+      if (line)
+        return diag_set(err, file, st->line,
+                        "site '%s' has the name of the body or joint on line %d: bodies, joints, muscles and sites "
+                        "need names of their own",
+                        st->name, line);
+    }
+    for (int i = 0; i < s->nmuscle; i++)
+      if (!strcmp(st->name, s->muscle[i].name))
+        return diag_set(err, file, st->line,
+                        "site '%s' has the name of the muscle on line %d: bodies, joints, muscles and sites need "
+                        "names of their own",
+                        st->name, s->muscle[i].line);
   }
   return 0;
 }

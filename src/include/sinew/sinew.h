@@ -72,7 +72,8 @@ SINEW_API sinew_model* sinew_load_overrides(const char* path, const char* const*
                                             sinew_error* err);
 SINEW_API void sinew_model_free(sinew_model* m);  // NULL is a no-op
 
-typedef enum sinew_kind { SINEW_JOINT = 0, SINEW_MUSCLE = 1, SINEW_BODY = 2 } sinew_kind;
+// SINEW_SITE: the named points of the limb file (<site name body pos/>: the hand, the paw).
+typedef enum sinew_kind { SINEW_JOINT = 0, SINEW_MUSCLE = 1, SINEW_BODY = 2, SINEW_SITE = 3 } sinew_kind;
 SINEW_API int sinew_model_count(const sinew_model* m, sinew_kind kind);
 // The name of joint, muscle or body i (NULL if out of range); the index of name, or -1.
 SINEW_API const char* sinew_model_name(const sinew_model* m, sinew_kind kind, int i);
@@ -384,6 +385,12 @@ SINEW_API int sinew_point(const sinew_data* d, int b, const double* local, doubl
 // row-major (jac[i * njoint + j] = d pos_i / d q_j) [m/rad]. 0, or -1 with err.
 SINEW_API int sinew_point_jacobian(const sinew_model* m, const double* q, int b, const double* local, double* jac,
                                    sinew_error* err);
+// Site s's world position [m] and velocity [m/s] at the data's instant (either NULL), its
+// body and its place on it (local, body frame [m]; either NULL), and its Jacobian at joint
+// angles q as sinew_point_jacobian gives it. 0, or -1 with err if s is out of range.
+SINEW_API int sinew_site(const sinew_data* d, int s, double* pos, double* vel, sinew_error* err);
+SINEW_API int sinew_site_frame(const sinew_model* m, int s, int* body, double* local);
+SINEW_API int sinew_site_jacobian(const sinew_model* m, const double* q, int s, double* jac, sinew_error* err);
 // The moment arms at the data's joint angles, as sinew_pose_geometry gives them.
 SINEW_API int sinew_moment_arms(const sinew_data* d, double* moment_arm, sinew_error* err);
 
