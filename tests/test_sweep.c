@@ -247,6 +247,32 @@ static void blank_row_runs_the_command_line(void** state) {
   assert_same_run(a, b);
 }
 
+// issue 19: a file named in SWEEP.csv is found beside the table, wherever the sweep runs from
+static void table_files_resolve_beside_the_table(void** state) {
+  (void)state;
+  char p[1024], args[4096], a[1024], b[1024];
+  snprintf(p, sizeof p, "%s/sub", scratch_dir);
+  assert_int_equal(mkdir(p, 0755), 0);
+  snprintf(p, sizeof p, "%s/sub/exc.csv", scratch_dir);
+  write_text(p, "t,BIClong,BRA\n0,0.1,0.2\n0.2,0.4,0.1\n");
+  snprintf(p, sizeof p, "%s/sub/rel.csv", scratch_dir);
+  write_text(p, "excitation\nexc.csv\n");
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --duration 0.2 --out %s/rel", p, scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --excitation %s/sub/exc.csv --duration 0.2 --out %s/relrun",
+           scratch_dir, scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(a, sizeof a, "%s/rel/run_0000", scratch_dir);
+  snprintf(b, sizeof b, "%s/relrun", scratch_dir);
+  assert_same_run(a, b);
+  // sweep.csv keeps the name as the table wrote it
+  snprintf(p, sizeof p, "%s/rel/sweep.csv", scratch_dir);
+  char* text = slurp(p, NULL);
+  assert_non_null(text);
+  assert_non_null(strstr(text, "\n0,exc.csv,0,"));
+  free(text);
+}
+
 // issue 18.13: two sweeps into one folder both ran, and sweep.csv described the other's
 // runs; a sweep holds the folder, and a second one is bad input naming it
 static void one_sweep_per_folder(void** state) {
@@ -303,6 +329,7 @@ int main(void) {
                                      cmocka_unit_test(override_equals_edited_file),
                                      cmocka_unit_test(row_init_override_wins_over_init),
                                      cmocka_unit_test(blank_row_runs_the_command_line), cmocka_unit_test(one_sweep_per_folder),
-                                     cmocka_unit_test(sweep_options_are_checked)};
+                                     cmocka_unit_test(sweep_options_are_checked),
+                                     cmocka_unit_test(table_files_resolve_beside_the_table)};
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -29,6 +29,7 @@ typedef struct {
   char** cell;                  // row-major text of every cell                     (nrow x ncol)
   double* value;                // numeric columns' values                           (nrow x ncol)
   int* line;                    // file line of each row                             (nrow)
+  char* dir;                    // the table's folder: relative file names are resolved there
 } sweep_table;
 
 static void table_free(sweep_table* t) {
@@ -38,6 +39,7 @@ static void table_free(sweep_table* t) {
   free(t->name);
   free(t->kind);
   free(t->joint);
+  free(t->dir);
   free(t->cell);
   free(t->value);
   free(t->line);
@@ -70,6 +72,9 @@ static int split(char* line, char** field, int max) {
 // fusimotor (file names, empty for none) and init.<joint> (degrees), then one row per run
 static int table_load(const char* path, const sinew_model* model, sweep_table* t, diag* err) {
   memset(t, 0, sizeof *t);
+  const char* slash = strrchr(path, '/');
+  t->dir = slash ? strndup(path, (size_t)(slash - path + (slash == path))) : strdup(".");
+  if (!t->dir) return diag_set(err, path, 0, "out of memory");
   FILE* fp = fopen(path, "r");
   if (!fp) return diag_set(err, path, 0, "cannot open: %s", strerror(errno));
   char* line = malloc(SWEEP_LINE_MAX);
@@ -271,6 +276,7 @@ static void run_one(sweep_ctx* c, int r) {
   const char** keys = malloc(sizeof(char*) * (size_t)(o->n_params + t->ncol + 1));
   double* values = malloc(sizeof(double) * (size_t)(o->n_params + t->ncol + 1));
   double* q0 = calloc((size_t)nj + 1, sizeof(double));
+  char* files[4] = {NULL, NULL, NULL, NULL};  // the row's files, resolved (one column each kind)
   char dirname[32];
   snprintf(dirname, sizeof dirname, "run_%04d", r);
   char* dir = path_join(o->out_dir, dirname);
@@ -284,12 +290,26 @@ static void run_one(sweep_ctx* c, int r) {
   for (int col = 0; col < t->ncol; col++) {
     size_t cell = (size_t)r * (size_t)t->ncol + (size_t)col;
     const char* text = t->cell[cell];
+    // a file named in the table: relative to the table's folder, as a reader of the table
+    // would take it (the command line's own files stay relative to the working folder)
+    const char* file = NULL;
+    if (t->kind[col] != COL_OVERRIDE && t->kind[col] != COL_INIT && *text) {
+      int k = 0;
+      while (k < 4 && files[k]) k++;
+      files[k] = text[0] == '/' ? strdup(text) : path_join(t->dir, text);
+      if (!files[k]) {
+        out->status = 1;
+        diag_set((diag*)&out->err, "", 0, "out of memory");
+        goto done;
+      }
+      file = files[k];
+    }
     switch (t->kind[col]) {
       case COL_OVERRIDE: keys[nk] = t->name[col], values[nk++] = t->value[cell]; break;
-      case COL_EXCITATION: ro.excitation = *text ? text : o->run.excitation; break;
-      case COL_REFLEX: ro.reflex = *text ? text : o->run.reflex; break;
-      case COL_PERTURB: ro.perturb = *text ? text : o->run.perturb; break;
-      case COL_FUSIMOTOR: ro.fusimotor = *text ? text : o->run.fusimotor; break;
+      case COL_EXCITATION: ro.excitation = file ? file : o->run.excitation; break;
+      case COL_REFLEX: ro.reflex = file ? file : o->run.reflex; break;
+      case COL_PERTURB: ro.perturb = file ? file : o->run.perturb; break;
+      case COL_FUSIMOTOR: ro.fusimotor = file ? file : o->run.fusimotor; break;
       case COL_INIT: break;
     }
   }
@@ -329,6 +349,7 @@ static void run_one(sweep_ctx* c, int r) {
   if (rc == 0) summarise(dir, m, out);
   sinew_model_free(m);
 done:
+  for (int k = 0; k < 4; k++) free(files[k]);
   free(keys);
   free(values);
   free(q0);
