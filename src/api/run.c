@@ -86,6 +86,13 @@ static int film_until(filming* fm, const limb_model* m, diag* err) {
   return 0;
 }
 
+// the movie's end: ffmpeg closed and waited for, its file checked; 0 or -1
+static int film_finish(filming* fm, diag* err) {
+  render_movie* mv = fm->movie;
+  fm->movie = NULL;
+  return render_movie_finish(mv, err);
+}
+
 static void film_free(filming* fm) {
   render_movie_cancel(fm->movie);
   fm->movie = NULL;
@@ -253,9 +260,7 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
     }
   }
   if (fm.movie) {
-    render_movie* mv = fm.movie;
-    fm.movie = NULL;
-    if (render_movie_finish(mv, err)) {
+    if (film_finish(&fm, err)) {
       status = 1;
       goto done;
     }
@@ -458,13 +463,9 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
       goto done;
     }
   }
-  if (fm.movie) {
-    render_movie* mv = fm.movie;
-    fm.movie = NULL;
-    if (render_movie_finish(mv, err)) {
-      status = 1;
-      goto done;
-    }
+  if (fm.movie && film_finish(&fm, err)) {
+    status = 1;
+    goto done;
   }
   if (replay_plot(m, &tr, pm, rec, err)) {
     status = 1;
