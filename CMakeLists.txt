@@ -85,6 +85,7 @@ add_library(sinew_sim SHARED
   src/load/muscle_load.c
   src/out/csv_read.c
   src/out/csv_write.c
+  src/out/dtoa.c
   src/out/stage.c
   src/run/muscle_run.c
   src/run/limb_inputs.c
