@@ -1,6 +1,7 @@
 // test_honest.c - a run writes correct results or fails loudly and leaves nothing behind:
 // rows of one instant, bounded afferents, bounded steps, finite options, no shell, exclusive
 // temporaries, devices left alone, long paths, all-or-nothing commits, signals.
+#define _DEFAULT_SOURCE  // wait4: a child's own peak resident size
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -9,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mount.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -577,6 +579,107 @@ static void still_messages(void** state) {
   assert_stderr_has("/nonexistent-folder/s.png");
 }
 
+// ---------------------------------------------------------------------------
+// 18. input tables are read with bounds: regular files only, the line and size limits
+// enforced while reading, and a signal stops a long read (issue 18)
+
+// `sinew args` from the source tree, stderr to scratch/stderr, killed after limit_s; its exit
+// status (-1 if it did not exit), peak resident size [kB] and wall time [s]
+static int run_measured(const char* args, double limit_s, long* rss_kb, double* wall_s, int sig, int sig_after_ms) {
+  char cmd[8192];
+  snprintf(cmd, sizeof cmd, "exec '%s' %s 2>'%s/stderr' >'%s/stdout'", SINEW_BIN, args, scratch_dir, scratch_dir);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    if (chdir(SINEW_ROOT) != 0) _exit(99);
+    execl("/bin/sh", "sh", "-c", cmd, (char*)NULL);
+    _exit(98);
+  }
+  int status = 0, waited = 0;
+  struct rusage ru;
+  memset(&ru, 0, sizeof ru);
+  for (int ms = 0; !waited; ms += 5) {
+    if (sig && ms == sig_after_ms) kill(pid, sig);
+    if (ms > limit_s * 1000) kill(pid, SIGKILL);
+    waited = wait4(pid, &status, WNOHANG, &ru) == pid;
+    if (!waited) sleep_ms(5);
+  }
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  if (rss_kb) *rss_kb = ru.ru_maxrss;
+  if (wall_s) *wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static void inputs_are_bounded(void** state) {
+  (void)state;
+  char fifo[1024];
+  snprintf(fifo, sizeof fifo, "%s", scratch("in.fifo"));
+  assert_int_equal(mkfifo(fifo, 0600), 0);
+  const char* forms[] = {
+      "run limbs/planar_arm.xml --duration 0.01 --excitation %s --out %s",
+      "run limbs/planar_arm.xml --duration 0.01 --fusimotor %s --out %s",
+      "run limbs/planar_arm.xml --duration 0.01 --perturb %s --out %s",
+      "replay limbs/planar_arm.xml --kinematics %s --out %s",
+      "muscle muscles/vm4_example.xml --drive %s --out %s",
+      "spindle --drive %s --out %s",
+  };
+  const char* inputs[] = {"/dev/zero", fifo};
+  char args[4096], want[1200];
+  for (size_t f = 0; f < sizeof forms / sizeof forms[0]; f++)
+    for (int k = 0; k < 2; k++) {
+      snprintf(args, sizeof args, forms[f], inputs[k], scratch("bounded"));
+      double wall;
+      int rc = run_measured(args, 20, NULL, &wall, 0, 0);
+      if (rc != 2) fail_msg("sinew %s: exit %d after %.1f s, want 2", args, rc, wall);
+      snprintf(want, sizeof want, "%s: cannot open: not a regular file", inputs[k]);
+      assert_stderr_has(want);
+      assert_false(file_exists(scratch("bounded")));
+    }
+  // one 64 MB line: refused at the limit, with no more than the limit buffered
+  char big[1024];
+  snprintf(big, sizeof big, "%s", scratch("big.csv"));
+  FILE* fp = fopen(big, "w");
+  assert_non_null(fp);
+  static char block[1 << 20];
+  memset(block, '1', sizeof block);
+  fputs("t,", fp);
+  for (int k = 0; k < 64; k++) fwrite(block, 1, sizeof block, fp);
+  assert_int_equal(fclose(fp), 0);
+  write_text(scratch("small.csv"), "t,l\n0,x\n");
+  long rss_small, rss_big;
+  snprintf(args, sizeof args, "spindle --drive %s", scratch("small.csv"));
+  assert_int_equal(run_measured(args, 60, &rss_small, NULL, 0, 0), 2);
+  snprintf(args, sizeof args, "spindle --drive %s", big);
+  assert_int_equal(run_measured(args, 60, &rss_big, NULL, 0, 0), 2);
+  assert_stderr_has(":1: line longer than 4194304 characters");
+  print_message("# a 64 MB line: peak %ld kB, a small file %ld kB\n", rss_big, rss_small);
+  assert_true(rss_big - rss_small < 24 * 1024);
+  // a long read stops on SIGINT and SIGTERM: 250 MB of well-formed rows
+  fp = fopen(big, "w");
+  assert_non_null(fp);
+  fputs("t,BIClong\n", fp);
+  const char* row = "0.000000000000000000000000000000000000000000000000000000000,0.50000000000000000000000000000000000000\n";
+  size_t n = 0, len = strlen(row);
+  for (; n + len <= sizeof block; n += len) memcpy(block + n, row, len);
+  for (int k = 0; k < 250; k++) fwrite(block, 1, n, fp);
+  assert_int_equal(fclose(fp), 0);
+  const int sigs[2] = {SIGINT, SIGTERM};
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, k ? "muscle muscles/vm4_example.xml --drive %s --out %s"
+                                  : "run limbs/planar_arm.xml --excitation %s --out %s", big, scratch("stopped"));
+    double wall;
+    int rc = run_measured(args, 60, NULL, &wall, sigs[k], 300);
+    print_message("# %s during a 250 MB read: exit %d after %.2f s\n", k ? "SIGTERM" : "SIGINT", rc, wall);
+    assert_int_equal(rc, 128 + sigs[k]);
+    assert_true(wall < 2.0);
+    assert_stderr_has(k ? "stopped by SIGTERM" : "stopped by SIGINT");
+    assert_false(file_exists(scratch("stopped")));
+  }
+  unlink(big);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(rows_are_one_instant),       cmocka_unit_test(afferents_stay_physiological),
@@ -586,7 +689,7 @@ int main(void) {
       cmocka_unit_test(long_paths_are_whole),       cmocka_unit_test(replay_without_muscles),
       cmocka_unit_test(full_disk_leaves_nothing),   cmocka_unit_test(failed_movie_leaves_nothing),
       cmocka_unit_test(failed_runs_leave_no_frames), cmocka_unit_test(signals_clean_up),
-      cmocka_unit_test(still_messages),
+      cmocka_unit_test(still_messages),             cmocka_unit_test(inputs_are_bounded),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

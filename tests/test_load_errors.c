@@ -1,5 +1,8 @@
 // test_load_errors.c - bad muscle files and drive tables name the file, line and field.
+#include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "muscle_run.h"
 #include "test_support.h"
@@ -151,6 +154,69 @@ static void drive_tables(void** state) {
   bad_drive(TESTS_DATA "/bad_column.csv", 1, "unknown column 'gamma'");
   // enough digits to see why a value is out of range (issue 9.17: "1 is outside [0, 1]")
   bad_drive(TESTS_DATA "/bad_u_digits.csv", 3, "column 'u': 1.0000001 is outside [0, 1]");
+  // rows an ulp apart (or 5e-324 s) are refused at load, not by a failing run (issue 18)
+  bad_drive(TESTS_DATA "/bad_t_spacing.csv", 4, "column 't': 0.5000000000000001 is only 1.1102230246251565e-16 after");
+  bad_drive(TESTS_DATA "/bad_t_spacing.csv", 4, "rows must be at least 1e-09 s apart");
+  bad_drive(TESTS_DATA "/bad_t_denormal.csv", 3, "is only 4.94066e-324 after the previous row's 0");
+}
+
+// only regular files are read: a FIFO (whose open would wait for a writer) and a device
+// (/dev/zero never ends) are refused before anything is read, naming the file (issue 18)
+static void csv_not_regular(void** state) {
+  (void)state;
+  char fifo[64];
+  snprintf(fifo, sizeof fifo, "/tmp/sinew-load-errors-%d.fifo", (int)getpid());
+  unlink(fifo);
+  assert_int_equal(mkfifo(fifo, 0600), 0);
+  const char* paths[] = {"/dev/zero", fifo};
+  for (int k = 0; k < 2; k++) {
+    csv_table t;
+    diag err = {0};
+    assert_int_equal(csv_load(paths[k], &t, &err), -1);
+    assert_string_equal(err.file, paths[k]);
+    assert_contains(err.msg, "cannot open: not a regular file");
+  }
+  unlink(fifo);
+}
+
+// past the line limit the read stops there: a 16 MB line is refused with at most the limit
+// buffered, and a poll that asks to stop ends the read with CSV_STOPPED
+static int stop_now(void* user) { return ++*(int*)user >= 3; }
+
+static void csv_bounded(void** state) {
+  (void)state;
+  char path[64];
+  snprintf(path, sizeof path, "/tmp/sinew-load-errors-%d.csv", (int)getpid());
+  FILE* fp = fopen(path, "w");
+  assert_non_null(fp);
+  static char block[1 << 20];
+  memset(block, '1', sizeof block);
+  fputs("t,", fp);
+  for (int k = 0; k < 16; k++) fwrite(block, 1, sizeof block, fp);
+  fputs("\n", fp);
+  assert_int_equal(fclose(fp), 0);
+  csv_table t;
+  diag err = {0};
+  assert_int_equal(csv_load(path, &t, &err), -1);
+  assert_int_equal(err.line, 1);
+  assert_contains(err.msg, "line longer than 4194304 characters");
+  // rows: the poll is asked between 64 kB blocks, and the third time says stop
+  fp = fopen(path, "w");
+  assert_non_null(fp);
+  fputs("t,u\n", fp);
+  for (int k = 0; k < 100000; k++) fprintf(fp, "%d,0.5\n", k);
+  assert_int_equal(fclose(fp), 0);
+  int calls = 0;
+  csv_poll poll = {stop_now, &calls};
+  assert_int_equal(csv_load_poll(path, &t, &poll, &err), CSV_STOPPED);
+  assert_int_equal(calls, 3);
+  assert_contains(err.msg, "stopped while reading");
+  assert_null(t.value);
+  calls = -1000000;
+  assert_int_equal(csv_load_poll(path, &t, &poll, &err), 0);
+  assert_int_equal(t.nrow, 100000);
+  csv_free(&t);
+  unlink(path);
 }
 
 // a UTF-8 byte-order mark (spreadsheet exports) is skipped, not part of the first name
@@ -231,6 +297,8 @@ int main(void) {
       cmocka_unit_test(fibre_tables),
       cmocka_unit_test(csv_bom),
       cmocka_unit_test(csv_wide),
+      cmocka_unit_test(csv_not_regular),
+      cmocka_unit_test(csv_bounded),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

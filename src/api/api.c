@@ -371,17 +371,20 @@ int sinew_set_kinematics(sinew_data* d, const double* q, const double* qd, sinew
 // ---------------------------------------------------------------------------
 // tables and reflexes
 
-int sinew_load_excitation(sinew_data* d, const char* path, sinew_error* err) {
+int data_load_excitation(sinew_data* d, const char* path, const csv_poll* poll, diag* err) {
   limb_excitation_free(&d->exc);
-  return path && limb_excitation_load(&d->exc, path, d->m, D(err)) ? (limb_excitation_free(&d->exc), -1) : 0;
+  int rc = path ? limb_excitation_load(&d->exc, path, d->m, poll, err) : 0;
+  if (rc) limb_excitation_free(&d->exc);
+  return rc;
 }
 
-int sinew_load_fusimotor(sinew_data* d, const char* path, sinew_error* err) {
+int data_load_fusimotor(sinew_data* d, const char* path, const csv_poll* poll, diag* err) {
   limb_fusimotor_free(&d->fus);
   if (!path) return 0;
-  if (limb_fusimotor_load(&d->fus, path, d->m, D(err))) {
+  int rc = limb_fusimotor_load(&d->fus, path, d->m, poll, err);
+  if (rc) {
     limb_fusimotor_free(&d->fus);
-    return -1;
+    return rc;
   }
   // before the first step, the spindles settle at the drive of the table's first row
   if (d->steps == 0 && d->m->nmuscle > 0) {
@@ -393,9 +396,23 @@ int sinew_load_fusimotor(sinew_data* d, const char* path, sinew_error* err) {
   return 0;
 }
 
-int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
+int data_load_perturbation(sinew_data* d, const char* path, const csv_poll* poll, diag* err) {
   limb_perturb_free(&d->pert);
-  return path && limb_perturb_load(&d->pert, path, d->m, D(err)) ? (limb_perturb_free(&d->pert), -1) : 0;
+  int rc = path ? limb_perturb_load(&d->pert, path, d->m, poll, err) : 0;
+  if (rc) limb_perturb_free(&d->pert);
+  return rc;
+}
+
+int sinew_load_excitation(sinew_data* d, const char* path, sinew_error* err) {
+  return data_load_excitation(d, path, NULL, D(err)) ? -1 : 0;
+}
+
+int sinew_load_fusimotor(sinew_data* d, const char* path, sinew_error* err) {
+  return data_load_fusimotor(d, path, NULL, D(err)) ? -1 : 0;
+}
+
+int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
+  return data_load_perturbation(d, path, NULL, D(err)) ? -1 : 0;
 }
 
 int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {

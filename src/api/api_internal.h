@@ -42,4 +42,10 @@ struct sinew_data {
 // the schedules, plus reflexes, clamped); what the recorders write as <muscle>.excitation.
 void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
 
+// sinew_load_excitation, _fusimotor and _perturbation with a poll (csv.h) that may stop a
+// long read (sinew_run's): 0, -1 with err, or CSV_STOPPED.
+int data_load_excitation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
+int data_load_fusimotor(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
+int data_load_perturbation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
+
 #endif  // SINEW_API_INTERNAL_H_

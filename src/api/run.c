@@ -165,6 +165,18 @@ static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, 
   return 0;
 }
 
+// a table being read asks the run's poll whether to stop (at t = 0: the run has not started)
+typedef struct {
+  int (*poll)(double t, double duration, void* user);
+  void* user;
+  double duration;
+} table_poll;
+
+static int table_stop(void* user) {
+  const table_poll* p = user;
+  return p->poll && p->poll(0.0, p->duration, p->user);
+}
+
 int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
   diag* err = (diag*)e;
   const limb_model* m = model->limb;
@@ -176,9 +188,14 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
   sinew_options so = {.dt = dt, .muscles_off = o->muscles_off, .no_damping = o->no_damping};
   sinew_data* d = sinew_data_new(model, o->q0, &so, e);
   if (!d) return 2;
-  if (sinew_load_excitation(d, o->excitation, e) || sinew_load_fusimotor(d, o->fusimotor, e) ||
-      sinew_load_reflexes(d, o->reflex, e) || sinew_load_perturbation(d, o->perturb, e)) {
-    status = 2;
+  table_poll tp = {o->poll, o->user, o->duration > 0 ? o->duration : 1.0};
+  csv_poll cp = {table_stop, &tp};
+  int rc = data_load_excitation(d, o->excitation, &cp, err);
+  if (rc == 0) rc = data_load_fusimotor(d, o->fusimotor, &cp, err);
+  if (rc == 0) rc = sinew_load_reflexes(d, o->reflex, e);
+  if (rc == 0) rc = data_load_perturbation(d, o->perturb, &cp, err);
+  if (rc) {
+    status = rc == CSV_STOPPED ? 3 : 2;
     goto done;
   }
   double duration = o->duration > 0 ? o->duration : d->exc.loaded ? limb_excitation_end(&d->exc) : 1.0;
@@ -325,8 +342,11 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
     status = 2;
     goto done;
   }
-  if (limb_kinematics_load(&kin, o->kinematics, m, err)) {
-    status = 2;
+  table_poll tp = {o->poll, o->user, 1.0};
+  csv_poll cp = {table_stop, &tp};
+  int rc = limb_kinematics_load(&kin, o->kinematics, m, &cp, err);
+  if (rc) {
+    status = rc == CSV_STOPPED ? 3 : 2;
     goto done;
   }
   const double t0 = csv_at(&kin.t, 0, 0), t_end = csv_at(&kin.t, kin.t.nrow - 1, 0);
@@ -345,9 +365,10 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
     goto done;
   }
   // the tables run in the replay's time (from t0), so the replay applies them itself
-  if ((o->excitation && limb_excitation_load(&exc, o->excitation, m, err)) ||
-      (o->fusimotor && limb_fusimotor_load(&fus, o->fusimotor, m, err))) {
-    status = 2;
+  rc = o->excitation ? limb_excitation_load(&exc, o->excitation, m, &cp, err) : 0;
+  if (rc == 0 && o->fusimotor) rc = limb_fusimotor_load(&fus, o->fusimotor, m, &cp, err);
+  if (rc) {
+    status = rc == CSV_STOPPED ? 3 : 2;
     goto done;
   }
   vm_afferents* aff = sim_afferents_mut(d->s);

@@ -96,6 +96,9 @@ void cli_signals_install(void);
 int cli_interrupted(void);
 // Report an interruption and return its exit status (128 + signal).
 int cli_interrupted_exit(const char* cmd);
+// A table reader's poll (csv_load_poll) that stops the read on that flag.
+struct csv_poll;
+const struct csv_poll* cli_csv_poll(void);
 
 // The options of the drive-table commands (sinew muscle, sinew spindle): --drive, --dt,
 // --out-dt, --out, --help. dt and out_dt keep the caller's defaults unless given; first is

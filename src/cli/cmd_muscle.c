@@ -59,9 +59,11 @@ int cmd_muscle(int argc, char** argv) {
   }
   csv_table drive;
   muscle_drive dr;
-  if (csv_load(drive_path, &drive, &err)) {
-    diag_print(&err);
+  int loaded = csv_load_poll(drive_path, &drive, cli_csv_poll(), &err);
+  if (loaded) {
     vm_model_free(m);
+    if (loaded == CSV_STOPPED) return cli_interrupted_exit("muscle");
+    diag_print(&err);
     return EXIT_BAD_INPUT;
   }
   int status = 0;

@@ -41,7 +41,9 @@ int cmd_spindle(int argc, char** argv) {
   if (cli_check_steps("spindle", dt, out_dt, 0.0, 1, NULL, NULL)) return EXIT_BAD_INPUT;
   diag err = {0};
   csv_table t;
-  if (csv_load(drive_path, &t, &err)) {
+  int loaded = csv_load_poll(drive_path, &t, cli_csv_poll(), &err);
+  if (loaded) {
+    if (loaded == CSV_STOPPED) return cli_interrupted_exit("spindle");
     diag_print(&err);
     return EXIT_BAD_INPUT;
   }

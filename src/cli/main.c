@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "csv.h"
 #include "vm.h"
 #include "steps.h"
 
@@ -93,6 +94,16 @@ void cli_signals_install(void) {
 }
 
 int cli_interrupted(void) { return stop_signal; }
+
+static int stop_requested(void* user) {
+  (void)user;
+  return stop_signal;
+}
+
+const csv_poll* cli_csv_poll(void) {
+  static const csv_poll poll = {stop_requested, NULL};
+  return &poll;
+}
 
 int cli_interrupted_exit(const char* cmd) {
   int sig = stop_signal;

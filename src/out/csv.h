@@ -17,8 +17,18 @@ typedef struct csv_table {
 } csv_table;
 
 // Read a CSV file with a header row and numeric fields. Blank lines and lines starting
-// with '#' are skipped. Return 0, or -1 with err naming the file, line and column.
+// with '#' are skipped. Return 0, or -1 with err naming the file, line and column. Only a
+// regular file is read (a FIFO or a device is refused), of at most 512 MB, lines of at most
+// 4 MiB characters, 5e7 values: past a limit the read stops there, having buffered no more.
 int csv_load(const char* path, csv_table* t, diag* err);
+// The same, asking poll (if not NULL) between blocks of the file whether to stop: then
+// CSV_STOPPED (err says so) and nothing loaded. A signal's flag, so that a long read ends.
+typedef struct csv_poll {
+  int (*stop)(void* user);      // nonzero: stop
+  void* user;
+} csv_poll;
+#define CSV_STOPPED 1
+int csv_load_poll(const char* path, csv_table* t, const csv_poll* poll, diag* err);
 void csv_free(csv_table* t);
 
 // Index of the column called name, or -1.
@@ -30,7 +40,8 @@ static inline double csv_at(const csv_table* t, int row, int col) { return t->va
 // makes sweeps cheap; any tt works (the cursor walks back when tt goes back).
 double csv_interp(const csv_table* t, int ct, int c, double tt, int* row, double* slope);
 
-// Fail unless column col strictly increases.
+// Fail unless column col (a time [s]) increases by at least CSV_MIN_SPACING from row to row.
+#define CSV_MIN_SPACING 1e-9
 int csv_check_increasing(const csv_table* t, int col, diag* err);
 // Fail unless every value of column col is in [lo, hi].
 int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err);

@@ -1,11 +1,13 @@
 // csv_read.c - numeric CSV tables with file:line:column errors.
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include "csv.h"
 
@@ -40,6 +42,8 @@ void csv_free(csv_table* t) {
 #define CSV_MAX_COLS 10000
 #define CSV_MAX_LINE (4L << 20)
 #define CSV_MAX_VALUES (50L * 1000 * 1000)
+// and bytes in the file (50 million values of ten characters)
+#define CSV_FILE_MAX (512L << 20)
 
 // the shortest %g that reads back as x, for messages (1.0000001 must not print as 1)
 static const char* num(double x, char* buf) {
@@ -100,27 +104,111 @@ static int read_header(char* s, csv_table* t, const char* path, int lineno, diag
   return 0;
 }
 
-int csv_load(const char* path, csv_table* t, diag* err) {
+// The file is read in blocks, a line assembled from them up to CSV_MAX_LINE characters, so
+// that no more than that is ever buffered, whatever the file holds (one endless line, say).
+#define CSV_BLOCK (64 << 10)
+
+typedef struct {
+  FILE* fp;
+  const char* path;
+  const csv_poll* poll;
+  char* block;                  // CSV_BLOCK bytes read ahead
+  size_t pos, end;
+  char* line;                   // the line being assembled, NUL-terminated, no newline
+  size_t len, cap;
+  long long total;              // bytes read so far
+  int stopped;
+} line_reader;
+
+// The next line into r->line: 1, 0 at the end of the file, -1 with err (CSV_STOPPED in
+// r->stopped when the poll asked to stop).
+static int next_line(line_reader* r, int lineno, diag* err) {
+  r->len = 0;
+  int any = 0;
+  for (;;) {
+    if (r->pos == r->end) {
+      // between blocks: a signal stops a long read here
+      if (r->poll && r->poll->stop && r->poll->stop(r->poll->user)) {
+        r->stopped = 1;
+        return diag_set(err, r->path, lineno, "stopped while reading the file");
+      }
+      r->end = fread(r->block, 1, CSV_BLOCK, r->fp);
+      r->pos = 0;
+      if (r->end == 0) {
+        if (ferror(r->fp)) return diag_set(err, r->path, lineno, "read error: %s", strerror(errno));
+        if (any) r->line[r->len] = '\0';  // a last line without a newline (any: r->line is allocated)
+        return any;
+      }
+      r->total += (long long)r->end;
+      if (r->total > CSV_FILE_MAX)
+        return diag_set(err, r->path, lineno, "the file is larger than %ld MB", CSV_FILE_MAX >> 20);
+    }
+    any = 1;
+    char* from = r->block + r->pos;
+    char* nl = memchr(from, '\n', r->end - r->pos);
+    size_t take = nl ? (size_t)(nl - from) : r->end - r->pos;
+    if (r->len + take > CSV_MAX_LINE)
+      return diag_set(err, r->path, lineno, "line longer than %ld characters", CSV_MAX_LINE);
+    if (r->len + take + 1 > r->cap) {
+      size_t cap = r->cap ? r->cap : 256;
+      while (cap < r->len + take + 1) cap *= 2;
+      if (cap > CSV_MAX_LINE + 1) cap = CSV_MAX_LINE + 1;
+      char* q = realloc(r->line, cap);
+      if (!q) return diag_set(err, r->path, lineno, "out of memory");
+      r->line = q;
+      r->cap = cap;
+    }
+    memcpy(r->line + r->len, from, take);
+    r->len += take;
+    r->pos += take;
+    if (nl) {
+      r->pos++;
+      r->line[r->len] = '\0';
+      return 1;
+    }
+  }
+}
+
+// Only regular files: a FIFO would block the open and a device (/dev/zero) never ends. The
+// open file is checked again (fstat), so that a name swapped after the stat gains nothing.
+static FILE* open_regular(const char* path, diag* err) {
+  struct stat st;
+  if (stat(path, &st) != 0) return diag_set(err, path, 0, "cannot open: %s", strerror(errno)), NULL;
+  if (S_ISDIR(st.st_mode)) return diag_set(err, path, 0, "cannot open: it is a directory"), NULL;
+  if (!S_ISREG(st.st_mode)) return diag_set(err, path, 0, "cannot open: not a regular file"), NULL;
+  if (st.st_size > CSV_FILE_MAX) return diag_set(err, path, 0, "the file is larger than %ld MB", CSV_FILE_MAX >> 20), NULL;
+  // O_NONBLOCK: should the name become a FIFO after the stat, the open does not wait for a writer
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) return diag_set(err, path, 0, "cannot open: %s", strerror(errno)), NULL;
+  struct stat now;
+  FILE* fp = NULL;
+  if (fstat(fd, &now) != 0 || !S_ISREG(now.st_mode)) diag_set(err, path, 0, "cannot open: not a regular file");
+  else if (!(fp = fdopen(fd, "r"))) diag_set(err, path, 0, "cannot open: %s", strerror(errno));
+  if (!fp) close(fd);
+  return fp;
+}
+
+int csv_load(const char* path, csv_table* t, diag* err) { return csv_load_poll(path, t, NULL, err); }
+
+int csv_load_poll(const char* path, csv_table* t, const csv_poll* poll, diag* err) {
   memset(t, 0, sizeof *t);
   if (strlen(path) >= sizeof t->file)
     return diag_set(err, path, 0, "the path is longer than %d characters", (int)sizeof t->file - 1);
   snprintf(t->file, sizeof t->file, "%s", path);
-  FILE* fp = fopen(path, "r");
-  if (!fp) return diag_set(err, path, 0, "cannot open: %s", strerror(errno));
-  struct stat st;
-  if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
-    fclose(fp);
-    return diag_set(err, path, 0, "cannot open: it is a directory");
-  }
-  char* buf = NULL;
-  size_t bufcap = 0, valcap = 0, linecap = 0;
-  int lineno = 0, rc = 0;
-  ssize_t len;
-  while ((len = getline(&buf, &bufcap, fp)) > 0) {
+  FILE* fp = open_regular(path, err);
+  if (!fp) return -1;
+  line_reader lr = {.fp = fp, .path = path, .poll = poll, .block = malloc(CSV_BLOCK)};
+  size_t valcap = 0, linecap = 0;
+  int lineno = 0, rc = 0, got;
+  if (!lr.block) rc = diag_set(err, path, 0, "out of memory");
+  while (rc == 0 && (got = next_line(&lr, lineno + 1, err)) != 0) {
+    if (got < 0) {
+      rc = -1;
+      break;
+    }
     lineno++;
-    if (len > CSV_MAX_LINE) { rc = diag_set(err, path, lineno, "line longer than %ld characters", CSV_MAX_LINE); break; }
-    if ((size_t)len != strlen(buf)) { rc = diag_set(err, path, lineno, "a NUL byte in the line"); break; }
-    char* s = buf;
+    if (memchr(lr.line, '\0', lr.len)) { rc = diag_set(err, path, lineno, "a NUL byte in the line"); break; }
+    char* s = lr.line;
     // a UTF-8 byte-order mark (spreadsheet exports) is not part of the first name
     if (lineno == 1 && !memcmp(s, "\xEF\xBB\xBF", 3)) s += 3;
     s = trim(s);
@@ -163,13 +251,13 @@ int csv_load(const char* path, csv_table* t, diag* err) {
     if (k < t->ncol) { rc = diag_set(err, path, lineno, "%d fields, the header has %d columns", k, t->ncol); break; }
     t->line[t->nrow++] = lineno;
   }
-  if (rc == 0 && ferror(fp)) rc = diag_set(err, path, lineno, "read error: %s", strerror(errno));
-  free(buf);
+  free(lr.block);
+  free(lr.line);
   fclose(fp);
   if (rc == 0 && t->ncol == 0) rc = diag_set(err, path, 0, "the file is empty: it needs a header row");
   if (rc == 0 && t->nrow == 0) rc = diag_set(err, path, lineno, "the file has a header but no rows");
   if (rc) csv_free(t);
-  return rc;
+  return rc && lr.stopped ? CSV_STOPPED : rc;
 }
 
 int csv_col(const csv_table* t, const char* name) {
@@ -194,13 +282,19 @@ double csv_interp(const csv_table* t, int ct, int c, double tt, int* row, double
 }
 
 int csv_check_increasing(const csv_table* t, int col, diag* err) {
-  for (int r = 1; r < t->nrow; r++)
-    if (!(csv_at(t, r, col) > csv_at(t, r - 1, col)))
-    {
-      char a[32], b[32];
+  for (int r = 1; r < t->nrow; r++) {
+    double a = csv_at(t, r - 1, col), b = csv_at(t, r, col);
+    char x[32], y[32], z[32], w[32];
+    if (!(b > a))
       return diag_set(err, t->file, t->line[r], "column '%s': %s does not increase on the previous row's %s",
-                      t->name[col], num(csv_at(t, r, col), a), num(csv_at(t, r - 1, col), b));
-    }
+                      t->name[col], num(b, x), num(a, y));
+    // rows closer than that are no segment a step could resolve, and their slopes overflow
+    if (!(b - a >= CSV_MIN_SPACING))
+      return diag_set(err, t->file, t->line[r],
+                      "column '%s': %s is only %s after the previous row's %s; rows must be at least %s s apart (a "
+                      "thousandth of the shortest step, 1e-6 s)",
+                      t->name[col], num(b, x), num(b - a, z), num(a, y), num(CSV_MIN_SPACING, w));
+  }
   return 0;
 }
 

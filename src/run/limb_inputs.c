@@ -12,9 +12,11 @@ static int first_column_t(const csv_table* t, const char* path, diag* err) {
   return csv_check_increasing(t, 0, err);
 }
 
-int limb_excitation_load(limb_excitation* e, const char* path, const limb_model* m, diag* err) {
+int limb_excitation_load(limb_excitation* e, const char* path, const limb_model* m, const csv_poll* poll,
+                        diag* err) {
   memset(e, 0, sizeof *e);
-  if (csv_load(path, &e->t, err)) return -1;
+  int rc = csv_load_poll(path, &e->t, poll, err);
+  if (rc) return rc;
   e->loaded = 1;
   if (first_column_t(&e->t, path, err)) return -1;
   e->muscle_of_col = calloc((size_t)e->t.ncol, sizeof(int));
@@ -51,9 +53,11 @@ void limb_excitation_at(limb_excitation* e, double tt, double* value, double* ra
 
 double limb_excitation_end(const limb_excitation* e) { return e->loaded ? csv_at(&e->t, e->t.nrow - 1, 0) : 0.0; }
 
-int limb_fusimotor_load(limb_fusimotor* f, const char* path, const limb_model* m, diag* err) {
+int limb_fusimotor_load(limb_fusimotor* f, const char* path, const limb_model* m, const csv_poll* poll,
+                        diag* err) {
   memset(f, 0, sizeof *f);
-  if (csv_load(path, &f->t, err)) return -1;
+  int rc = csv_load_poll(path, &f->t, poll, err);
+  if (rc) return rc;
   f->loaded = 1;
   if (first_column_t(&f->t, path, err)) return -1;
   f->muscle_of_col = calloc((size_t)f->t.ncol, sizeof(int));
@@ -91,9 +95,11 @@ void limb_fusimotor_at(limb_fusimotor* f, double tt, double* gamma_dynamic, doub
   }
 }
 
-int limb_kinematics_load(limb_kinematics* k, const char* path, const limb_model* m, diag* err) {
+int limb_kinematics_load(limb_kinematics* k, const char* path, const limb_model* m, const csv_poll* poll,
+                        diag* err) {
   memset(k, 0, sizeof *k);
-  if (csv_load(path, &k->t, err)) return -1;
+  int rc = csv_load_poll(path, &k->t, poll, err);
+  if (rc) return rc;
   k->loaded = 1;
   if (first_column_t(&k->t, path, err)) return -1;
   for (int c = 1; c < k->t.ncol; c++)
@@ -135,9 +141,11 @@ void limb_kinematics_at(limb_kinematics* k, const limb_model* m, double tt, doub
 
 int limb_kinematics_line(const limb_kinematics* k) { return k->t.line[k->row]; }
 
-int limb_perturb_load(limb_perturb* p, const char* path, const limb_model* m, diag* err) {
+int limb_perturb_load(limb_perturb* p, const char* path, const limb_model* m, const csv_poll* poll,
+                        diag* err) {
   memset(p, 0, sizeof *p);
-  if (csv_load(path, &p->t, err)) return -1;
+  int rc = csv_load_poll(path, &p->t, poll, err);
+  if (rc) return rc;
   p->loaded = 1;
   if (first_column_t(&p->t, path, err)) return -1;
   p->joint_of_col = calloc((size_t)p->t.ncol, sizeof(int));

@@ -1,7 +1,8 @@
 // limb_inputs.h - the input tables of the limb commands, read and checked against a model:
 // excitations (sinew run, replay), fusimotor drives, and prescribed joint angles (replay).
 // Every loader validates once (columns, names, ranges, increasing t) and returns -1 with
-// err naming the file, the line and the column; the tables are then read-only.
+// err naming the file, the line and the column; the tables are then read-only. poll (may be
+// NULL) is asked now and then during the read whether to stop: then CSV_STOPPED (csv.h).
 #ifndef SINEW_LIMB_INPUTS_H_
 #define SINEW_LIMB_INPUTS_H_
 
@@ -18,7 +19,7 @@ typedef struct limb_excitation {
   int row;                      // the running segment of limb_excitation_step
 } limb_excitation;
 
-int limb_excitation_load(limb_excitation* e, const char* path, const limb_model* m, diag* err);
+int limb_excitation_load(limb_excitation* e, const char* path, const limb_model* m, const csv_poll* poll, diag* err);
 void limb_excitation_free(limb_excitation* e);  // also on a failed or never-loaded table
 // Every muscle's excitation at time tt (0 without a column, or without a file); rate, if
 // not NULL, gets each one's slope [1/s]. Moves the running segment (tt may go back).
@@ -36,7 +37,7 @@ typedef struct limb_fusimotor {
   int row;
 } limb_fusimotor;
 
-int limb_fusimotor_load(limb_fusimotor* f, const char* path, const limb_model* m, diag* err);
+int limb_fusimotor_load(limb_fusimotor* f, const char* path, const limb_model* m, const csv_poll* poll, diag* err);
 void limb_fusimotor_free(limb_fusimotor* f);
 // Overwrite the drives of the muscles with columns by their values at tt.
 void limb_fusimotor_at(limb_fusimotor* f, double tt, double* gamma_dynamic, double* gamma_static);
@@ -50,7 +51,7 @@ typedef struct limb_kinematics {
   int row;
 } limb_kinematics;
 
-int limb_kinematics_load(limb_kinematics* k, const char* path, const limb_model* m, diag* err);
+int limb_kinematics_load(limb_kinematics* k, const char* path, const limb_model* m, const csv_poll* poll, diag* err);
 void limb_kinematics_free(limb_kinematics* k);
 // q [rad] at tt, linear between rows, and qd [rad/s], the rate of the segment that starts at
 // or before tt (the last segment at the end).
@@ -67,7 +68,7 @@ typedef struct limb_perturb {
   int row;
 } limb_perturb;
 
-int limb_perturb_load(limb_perturb* p, const char* path, const limb_model* m, diag* err);
+int limb_perturb_load(limb_perturb* p, const char* path, const limb_model* m, const csv_poll* poll, diag* err);
 void limb_perturb_free(limb_perturb* p);
 void limb_perturb_at(limb_perturb* p, double tt, double* torque, int njoint);
 
