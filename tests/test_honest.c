@@ -464,14 +464,42 @@ static void full_disk_leaves_nothing(void** state) {
     snprintf(msg[k], sizeof msg[k], "%s", e ? e : "");
     free(e);
   }
+  // the disk full to the last byte: sinew still fails its run (exit 1, as everywhere, not 2)
+  // and the PNGs' messages name the file and the reason (issue 18)
+  char filler[1100], still_msg[4096], replay_msg[4096];
+  snprintf(filler, sizeof filler, "%s/filler", mnt);
+  FILE* fp = fopen(filler, "w");
+  assert_non_null(fp);
+  static char zeros[4096];
+  while (fwrite(zeros, 1, sizeof zeros, fp) == sizeof zeros) {}
+  fclose(fp);
+  snprintf(args[0], sizeof args[0], "still limbs/planar_arm.xml --out %s/s.png", mnt);
+  int rc_still = run_sinew(args[0]);
+  char* e = slurp(scratch("stderr"), NULL);
+  snprintf(still_msg, sizeof still_msg, "%s", e ? e : "");
+  free(e);
+  snprintf(args[0], sizeof args[0], "replay limbs/cat_hindlimb.xml --kinematics limbs/cat_walk_kinematics.csv --out %s", mnt);
+  int rc_replay = run_sinew(args[0]);
+  e = slurp(scratch("stderr"), NULL);
+  snprintf(replay_msg, sizeof replay_msg, "%s", e ? e : "");
+  free(e);
+  unlink(filler);
   char* old = slurp(scratch("small/kinematics.csv"), NULL);
   if (umount(mnt) != 0) umount2(mnt, MNT_DETACH);
+  print_message("# full disk: still exit %d: %s# replay exit %d: %s", rc_still, still_msg, rc_replay, replay_msg);
+  assert_int_equal(rc_still, 1);
+  char want[1200];
+  snprintf(want, sizeof want, "%s/s.png: write failed: No space left on device", mnt);
+  assert_non_null(strstr(still_msg, want));
+  assert_int_equal(rc_replay, 1);
+  snprintf(want, sizeof want, "%s/fascicles.png: write failed: No space left on device", mnt);
+  assert_non_null(strstr(replay_msg, want));
   print_message("# full disk: exit %d, %d; %s", rc[0], rc[1], msg[0]);
   for (int k = 0; k < 2; k++) {
     assert_int_equal(rc[k], 1);
     assert_string_equal(list[k], "kinematics.csv ");
   }
-  assert_non_null(strstr(msg[0], "write failed"));
+  assert_non_null(strstr(msg[0], "write failed: No space left on device"));
   assert_string_equal(old, "old\n");
   free(old);
 }
@@ -577,6 +605,16 @@ static void still_messages(void** state) {
   snprintf(args, sizeof args, "still limbs/planar_arm.xml --out /nonexistent-folder/s.png");
   assert_int_equal(run_sinew(args), 2);
   assert_stderr_has("/nonexistent-folder/s.png");
+  // a size is WxH and nothing else (sscanf took both)
+  const char* sizes[] = {"640x480abc", "16x16x16", "64x", "x48", " 64x48", "64x48 "};
+  for (int k = 0; k < 6; k++) {
+    snprintf(args, sizeof args, "still limbs/planar_arm.xml --size '%s' --out %s", sizes[k], scratch("s.png"));
+    assert_int_equal(run_sinew(args), 2);
+    char want[128];
+    snprintf(want, sizeof want, "--size takes WxH (16..8192), got '%s'", sizes[k]);
+    assert_stderr_has(want);
+    assert_false(file_exists(scratch("s.png")));
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -680,6 +718,51 @@ static void inputs_are_bounded(void** state) {
   unlink(big);
 }
 
+// ---------------------------------------------------------------------------
+// 19. a degenerate camera is refused at load (it hung the render, deaf to signals), and a
+// signal stops a run between frames, not only between blocks of steps (issue 18)
+
+static void cameras_never_hang(void** state) {
+  (void)state;
+  const char* orthos[] = {"0", "1e-30", "1e-300"};
+  char cam[1024], args[4096];
+  snprintf(cam, sizeof cam, "%s", scratch("tiny.cam"));
+  for (int k = 0; k < 3; k++) {
+    char text[256];
+    snprintf(text, sizeof text, "eye = 0.05 0.69 3.0\ntarget = 0.05 0.69 0\nup = 0 1 0\northo = %s\n", orthos[k]);
+    write_text(cam, text);
+    char want[1200];
+    snprintf(want, sizeof want, "%s:4: field 'ortho' must be at least 0.001 m, got %s", cam, orthos[k]);
+    snprintf(args, sizeof args, "still limbs/planar_arm.xml --camera %s --size 64x48 --out %s", cam, scratch("tiny.png"));
+    double wall;
+    assert_int_equal(run_measured(args, 20, NULL, &wall, 0, 0), 2);
+    assert_stderr_has(want);
+    assert_false(file_exists(scratch("tiny.png")));
+    assert_int_equal(mkdir(scratch("tinyrun"), 0777), 0);
+    snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.1 --frames --camera %s --size 64x48 --out %s", cam,
+             scratch("tinyrun"));
+    assert_int_equal(run_measured(args, 20, NULL, &wall, 0, 0), 2);
+    assert_stderr_has(want);
+    assert_dir_holds(scratch("tinyrun"), "");
+    assert_int_equal(rmdir(scratch("tinyrun")), 0);
+  }
+}
+
+static void signal_stops_frames(void** state) {
+  (void)state;
+  // ten frames per step: between two of the loop's polls (256 steps) lie 2560 frames
+  char args[4096];
+  assert_int_equal(mkdir(scratch("manyframes"), 0777), 0);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 100 --dt 0.01 --fps 1000 --frames --size 320x240 --out %s",
+           scratch("manyframes"));
+  double wall;
+  int rc = run_measured(args, 60, NULL, &wall, SIGINT, 1500);
+  print_message("# SIGINT among frames: exit %d after %.2f s\n", rc, wall);
+  assert_int_equal(rc, 130);
+  assert_true(wall < 1.5 + 1.0);
+  assert_dir_holds(scratch("manyframes"), "");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(rows_are_one_instant),       cmocka_unit_test(afferents_stay_physiological),
@@ -690,6 +773,7 @@ int main(void) {
       cmocka_unit_test(full_disk_leaves_nothing),   cmocka_unit_test(failed_movie_leaves_nothing),
       cmocka_unit_test(failed_runs_leave_no_frames), cmocka_unit_test(signals_clean_up),
       cmocka_unit_test(still_messages),             cmocka_unit_test(inputs_are_bounded),
+      cmocka_unit_test(cameras_never_hang),         cmocka_unit_test(signal_stops_frames),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -31,6 +31,9 @@ typedef struct {
   limb_path* path;
   double *q0, *q1, *a0, *a1, *f0, *f1, *q, *a, *f;  // previous/current step; interpolated
   double t0, t1;
+  double duration;
+  int (*poll)(double t, double duration, void* user);  // the run's, asked before each frame
+  void* user;
 } filming;
 
 // the colour shows the neural activation: U_eff for continuous recruitment, else the
@@ -52,11 +55,13 @@ static void film_state(const limb_model* m, const sim* s, double* q, double* act
   }
 }
 
-// render every frame whose time lies in (t0, t1] (t0 included for the first)
+// render every frame whose time lies in (t0, t1] (t0 included for the first): 0, -1 with err,
+// or 1 when the poll asked to stop (a frame can take long: a signal is seen between frames)
 static int film_until(filming* fm, const limb_model* m, diag* err) {
   while (fm->next < fm->count) {
     double t = (double)fm->next / fm->fps;
     if (t > fm->t1 + 1e-9) break;
+    if (fm->poll && fm->poll(t, fm->duration, fm->user)) return 1;
     double w = fm->t1 > fm->t0 ? (t - fm->t0) / (fm->t1 - fm->t0) : 1.0;
     if (w < 0) w = 0;
     for (int j = 0; j < m->njoint; j++) fm->q[j] = fm->q0[j] + w * (fm->q1[j] - fm->q0[j]);
@@ -112,6 +117,9 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
   fm->q0 = calloc((size_t)(3 * nj + 6 * nm), sizeof(double));
   if (!fm->kin || !fm->path || !fm->q0) return diag_set(err, "", 0, "out of memory"), 1;
   fm->fps = o->fps > 0 ? o->fps : 30;
+  fm->duration = duration;
+  fm->poll = o->poll;
+  fm->user = o->user;
   fm->w = w;
   fm->h = h;
   fm->count = (long)floor(duration * fm->fps + 1e-9) + 1;
@@ -142,7 +150,8 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
   memcpy(fm->q0, fm->q1, sizeof(double) * (size_t)nj);
   memcpy(fm->a0, fm->a1, sizeof(double) * (size_t)nm);
   memcpy(fm->f0, fm->f1, sizeof(double) * (size_t)nm);
-  return film_until(fm, m, err) ? 1 : 0;
+  int rc = film_until(fm, m, err);
+  return rc > 0 ? 3 : rc ? 1 : 0;
 }
 
 // after the step that ended at t1: draw the frames that fall in it
@@ -229,8 +238,9 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
       status = 1;
       goto done;
     }
-    if (fm.r && film_step(&fm, m, d->s, (double)(k + 1) * dt, dt, err)) {
-      status = 1;
+    int filmed = fm.r ? film_step(&fm, m, d->s, (double)(k + 1) * dt, dt, err) : 0;
+    if (filmed) {
+      status = filmed > 0 ? 3 : 1;
       goto done;
     }
     if ((k + 1) % every == 0) {
@@ -301,7 +311,8 @@ static void trace_free(trace* tr) {
 }
 
 // path and fascicle lengths [mm] of the two muscles, Ia below, into DIR/fascicles.png
-static int replay_plot(const limb_model* m, const trace* tr, const int* pm, sinew_recorder* rec, diag* err) {
+static int replay_plot(const limb_model* m, const trace* tr, const int* pm, sinew_recorder* rec, const char* dir,
+                       diag* err) {
   char la[2][96], lb[2][96], lc[2][96];
   plot_series top[4], low[2];
   static const uint8_t col[2][3] = {{30, 90, 200}, {230, 110, 20}};
@@ -317,7 +328,10 @@ static int replay_plot(const limb_model* m, const trace* tr, const int* pm, sine
   const int counts[2] = {4, 2};
   const char* ylab[2] = {"length (mm)", "Ia (pps)"};
   FILE* fp = sinew_recorder_extra(rec, "fascicles.png", (sinew_error*)err);
-  return fp ? plot_write_png(fp, "fascicles.png", 900, 640, 2, panels, counts, ylab, "t (s)", err) : -1;
+  char* path = path_join(dir, "fascicles.png");  // messages name the file by its path
+  int rc = !fp ? -1 : plot_write_png(fp, path ? path : "fascicles.png", 900, 640, 2, panels, counts, ylab, "t (s)", err);
+  free(path);
+  return rc;
 }
 
 int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_replay_result* res, sinew_error* e) {
@@ -438,7 +452,7 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
       goto done;
     }
   }
-  if (replay_plot(m, &tr, pm, rec, err)) {
+  if (replay_plot(m, &tr, pm, rec, o->out_dir, err)) {
     status = 1;
     goto done;
   }

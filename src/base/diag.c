@@ -1,8 +1,10 @@
 // diag.c - the error record for bad input.
 #include "diag.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 int diag_set(diag* err, const char* file, int line, const char* fmt, ...) {
   if (!err) return -1;
@@ -13,6 +15,14 @@ int diag_set(diag* err, const char* file, int line, const char* fmt, ...) {
   vsnprintf(err->msg, sizeof err->msg, fmt, ap);
   va_end(ap);
   return -1;
+}
+
+const char* diag_num(double x, char* buf) {
+  for (int digits = 6; digits <= 17; digits++) {
+    snprintf(buf, DIAG_NUM_SIZE, "%.*g", digits, x);
+    if (!isfinite(x) || strtod(buf, NULL) == x) break;
+  }
+  return buf;
 }
 
 void diag_print(const diag* err) {

@@ -21,4 +21,10 @@ int diag_set(diag* err, const char* file, int line, const char* fmt, ...)
 // Print as "file:line: msg" (GCC style) to stderr, with the program name in front.
 void diag_print(const diag* err);
 
+// x with the fewest significant digits (6 to 17) that read back as x, into buf (at least
+// DIAG_NUM_SIZE bytes), for messages that judge a value against a bound: %g would print
+// 1.0000001 as 1, "1 is outside [0, 1]". Returns buf.
+#define DIAG_NUM_SIZE 32
+const char* diag_num(double x, char* buf);
+
 #endif  // SINEW_DIAG_H_

@@ -407,7 +407,7 @@ static int bench_render(void) {
       for (int i = 0; i < m->nmuscle; i++) act[i] = 0.5 + 0.5 * sin(0.2 * f + i);
       render_scene sc = {.kin = k, .path = p, .activation = act, .fascicle = fas, .time = f / 30.0, .show_time = 1};
       const uint8_t* px = render_frame(r, &sc);
-      if (mode == 1 && render_write_png(png, px, w, h, &err)) break;
+      if (mode == 1 && render_write_png(png, px, w, h, NULL, &err)) break;
       if (mode == 2 && render_movie_frame(mv, px, &err)) break;
     }
     if (mode == 2) render_movie_finish(mv, &err);

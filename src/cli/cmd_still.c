@@ -10,12 +10,27 @@
 #include "limb.h"
 #include "render.h"
 
+// digits only, then exactly one 'x', then digits only: nothing after the height (sscanf's
+// "%d%c%d" took "640x480abc" and "16x16x16")
+static int size_part(const char* s, const char** end, long* v) {
+  if (*s < '0' || *s > '9') return -1;
+  char* e;
+  *v = strtol(s, &e, 10);
+  *end = e;
+  return 0;
+}
+
 int cli_parse_size(const char* text, int* w, int* h) {
-  char x;
-  if (sscanf(text, "%d%c%d", w, &x, h) != 3 || (x != 'x' && x != 'X') || *w < 16 || *h < 16 || *w > 8192 || *h > 8192) {
+  const char* s = text;
+  long a = 0, b = 0;
+  int ok = size_part(s, &s, &a) == 0 && (*s == 'x' || *s == 'X') && size_part(s + 1, &s, &b) == 0 && *s == '\0' &&
+           a >= 16 && b >= 16 && a <= 8192 && b <= 8192;
+  if (!ok) {
     fprintf(stderr, "sinew: --size takes WxH (16..8192), got '%s'\n", text);
     return -1;
   }
+  *w = (int)a;
+  *h = (int)b;
   return 0;
 }
 
@@ -116,10 +131,14 @@ int cmd_still(int argc, char** argv) {
   }
   render_scene sc = {.kin = k, .path = p, .activation = act, .fascicle = fas, .time = 0, .show_time = 0};
   const uint8_t* px = render_frame(r, &sc);
-  if (render_write_png(out, px, w, h, &err)) {
+  int rc = render_write_png(out, px, w, h, cli_interrupted, &err);
+  if (rc == 2) {
+    status = cli_interrupted_exit("still");
+  } else if (rc) {
     diag_print(&err);
-    // an output that cannot be created is bad usage, as in every other command
-    status = EXIT_BAD_INPUT;
+    // an output that cannot be created is bad usage, as in every other command; one that
+    // cannot be written (a full disk) is a failed run
+    status = rc < 0 ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
   }
 done:
   render_free(r);

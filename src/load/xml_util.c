@@ -219,10 +219,7 @@ int xml_name(const xmlNode* node, const char* name, int required, char* out, int
 }
 
 const char* xml_num(double x, char* buf, int size) {
-  // the shortest %g that reads back as x (at most 17 digits)
-  for (int digits = 6; digits <= 17; digits++) {
-    snprintf(buf, (size_t)size, "%.*g", digits, x);
-    if (strtod(buf, NULL) == x || !isfinite(x)) break;
-  }
+  char tmp[DIAG_NUM_SIZE];
+  snprintf(buf, (size_t)size, "%s", diag_num(x, tmp));
   return buf;
 }

@@ -55,6 +55,7 @@ typedef struct csv_writer {
   char* path;                   // for messages
   int ncol, col;
   int failed;                   // an allocation failed while writing
+  int write_errno;              // why the first failed write failed (0: none seen)
   char sep;                     // ',' for CSV, '\t' for OpenSim .sto
   long sto_rows;                // .sto: the nRows of the header; -1 for CSV
   char* header;                 // .sto: the column names, held until the header row ends

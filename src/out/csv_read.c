@@ -45,15 +45,6 @@ void csv_free(csv_table* t) {
 // and bytes in the file (50 million values of ten characters)
 #define CSV_FILE_MAX (512L << 20)
 
-// the shortest %g that reads back as x, for messages (1.0000001 must not print as 1)
-static const char* num(double x, char* buf) {
-  for (int digits = 6; digits <= 17; digits++) {
-    snprintf(buf, 32, "%.*g", digits, x);
-    if (!isfinite(x) || strtod(buf, NULL) == x) break;
-  }
-  return buf;
-}
-
 static int by_name(const void* a, const void* b, void* names) {
   char (*n)[CSV_NAME_MAX] = names;
   return strcmp(n[*(const int*)a], n[*(const int*)b]);
@@ -287,13 +278,13 @@ int csv_check_increasing(const csv_table* t, int col, diag* err) {
     char x[32], y[32], z[32], w[32];
     if (!(b > a))
       return diag_set(err, t->file, t->line[r], "column '%s': %s does not increase on the previous row's %s",
-                      t->name[col], num(b, x), num(a, y));
+                      t->name[col], diag_num(b, x), diag_num(a, y));
     // rows closer than that are no segment a step could resolve, and their slopes overflow
     if (!(b - a >= CSV_MIN_SPACING))
       return diag_set(err, t->file, t->line[r],
                       "column '%s': %s is only %s after the previous row's %s; rows must be at least %s s apart (a "
                       "thousandth of the shortest step, 1e-6 s)",
-                      t->name[col], num(b, x), num(b - a, z), num(a, y), num(CSV_MIN_SPACING, w));
+                      t->name[col], diag_num(b, x), diag_num(b - a, z), diag_num(a, y), diag_num(CSV_MIN_SPACING, w));
   }
   return 0;
 }
@@ -303,8 +294,8 @@ int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err
     double x = csv_at(t, r, col);
     if (!(x >= lo && x <= hi)) {
       char a[32], b[32], c[32];
-      return diag_set(err, t->file, t->line[r], "column '%s': %s is outside [%s, %s]", t->name[col], num(x, a),
-                      num(lo, b), num(hi, c));
+      return diag_set(err, t->file, t->line[r], "column '%s': %s is outside [%s, %s]", t->name[col], diag_num(x, a),
+                      diag_num(lo, b), diag_num(hi, c));
     }
   }
   return 0;

@@ -1,4 +1,5 @@
 // csv_write.c - result tables, written through a stage (complete, or not at all).
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -107,13 +108,17 @@ void csv_end_row(csv_writer* w) {
   }
   fputc('\n', w->fp);
   w->col = 0;
+  // the reason, while errno still holds it (stdio keeps only the error flag)
+  if (!w->write_errno && ferror(w->fp)) w->write_errno = errno ? errno : EIO;
 }
 
 int csv_writer_close(csv_writer* w, diag* err) {
   free(w->header);
   w->header = NULL;
   int bad = w->failed || (w->fp && ferror(w->fp));
-  if (bad) diag_set(err, w->path ? w->path : "", 0, "write failed");
+  if (bad)
+    diag_set(err, w->path ? w->path : "", 0, "write failed: %s",
+             w->failed ? "out of memory" : w->write_errno ? strerror(w->write_errno) : out_stream_error(w->fp));
   w->fp = NULL;
   free(w->path);
   w->path = NULL;

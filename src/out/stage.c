@@ -219,6 +219,12 @@ void out_stage_abort(out_stage* st) {
   }
 }
 
+const char* out_stream_error(FILE* fp) {
+  errno = 0;
+  if (fp && fflush(fp) != 0 && errno) return strerror(errno);
+  return "I/O error";
+}
+
 static int copy_to_stdout(FILE* fp) {
   char buf[1 << 16];
   size_t n;
@@ -232,6 +238,7 @@ int out_stage_commit(out_stage* st, diag* err) {
   for (int k = 0; k < st->n; k++) {
     stage_entry* e = &st->e[k];
     if (!e->fp || e->kind == STAGE_STDOUT) continue;
+    errno = 0;  // a stale errno is no reason
     int bad = fflush(e->fp) != 0 || ferror(e->fp);
     int er = errno;
     bad |= fclose(e->fp) != 0;

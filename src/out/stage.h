@@ -36,6 +36,10 @@ int out_stage_commit(out_stage* st, diag* err);
 // Remove every temporary that was not committed. Safe to call more than once.
 void out_stage_abort(out_stage* st);
 
+// Why writes to fp failed, once ferror(fp) is set: the stream is flushed again to learn the
+// reason (the errno of the failed write is long gone); "I/O error" if it says nothing.
+const char* out_stream_error(FILE* fp);
+
 // dir + "/" + name in a new string (free it), NULL when out of memory.
 char* path_join(const char* dir, const char* name);
 // Create dir and its missing parents. 0, or -1 with errno set.

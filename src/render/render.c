@@ -15,6 +15,7 @@
 #define SLICES 18                // around a cylinder or sphere
 #define STACKS 10                // pole to pole on a sphere
 #define MAX_POLY 512             // points of one muscle's drawn path
+#define GRID_LINES 200           // of the background grid, each way (span / step is at most 80)
 
 struct render {
   const limb_model* m;
@@ -54,29 +55,52 @@ static int camera_numbers(const char* s, int n, double* v) {
 }
 
 // A preset is small: lines longer than this are an error, not split (a fixed buffer would
-// split them silently).
+// split them silently), and so is a file longer than CAMERA_FILE_MAX (only regular files are
+// read, so that getline never holds more than that).
 #define CAMERA_LINE_MAX 1024
+#define CAMERA_FILE_MAX (64 << 10)
+
+// The smallest view [m]: an orthographic half-height, or the eye's distance from the target.
+// Below it the frame would show GL's single-precision rounding rather than a limb (the thinnest
+// drawn part, a tendon, is about a millimetre), and the background grid's spacing, a tenth of
+// the view, falls under the coordinates' resolution. With it and the +-1e6 bound on every
+// number, no entry of the projection or view matrix exceeds 1e7.
+#define CAMERA_VIEW_MIN 1e-3
+// A view smaller than this fraction of the target's distance from the origin would be drawn
+// at single precision's rounding too (2^-24 of the coordinates, against a pixel of the view).
+#define CAMERA_VIEW_REL 1e-4
 
 int render_camera_load(const char* path, render_camera* cam, diag* err) {
   memset(cam, 0, sizeof *cam);
   cam->up[1] = 1.0;
   cam->fov_deg = 40.0;
+  struct stat st;
+  if (stat(path, &st) != 0) return diag_set(err, path, 0, "cannot open the camera preset: %s", strerror(errno));
+  if (S_ISDIR(st.st_mode)) return diag_set(err, path, 0, "cannot open the camera preset: it is a directory");
+  if (!S_ISREG(st.st_mode)) return diag_set(err, path, 0, "cannot open the camera preset: not a regular file");
+  if (st.st_size > CAMERA_FILE_MAX)
+    return diag_set(err, path, 0, "the camera preset is larger than %d kB", CAMERA_FILE_MAX >> 10);
   FILE* fp = fopen(path, "r");
   if (!fp) return diag_set(err, path, 0, "cannot open the camera preset: %s", strerror(errno));
-  struct stat st;
-  if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+  if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > CAMERA_FILE_MAX) {
     fclose(fp);
-    return diag_set(err, path, 0, "cannot open the camera preset: it is a directory");
+    return diag_set(err, path, 0, "cannot open the camera preset: not a regular file of at most %d kB", CAMERA_FILE_MAX >> 10);
   }
   static const char* const keys[] = {"eye", "target", "up", "fov", "ortho"};
   char* line = NULL;
   size_t cap = 0;
   ssize_t len;
+  long total = 0;
   int lineno = 0, seen[5] = {0}, rc = 0;
   while (rc == 0 && (len = getline(&line, &cap, fp)) >= 0) {
     lineno++;
+    total += (long)len;
     if (len > CAMERA_LINE_MAX) {
       rc = diag_set(err, path, lineno, "line longer than %d characters", CAMERA_LINE_MAX);
+      break;
+    }
+    if (total > CAMERA_FILE_MAX) {  // the file grew after the check
+      rc = diag_set(err, path, lineno, "the camera preset is larger than %d kB", CAMERA_FILE_MAX >> 10);
       break;
     }
     if ((size_t)len != strlen(line)) {
@@ -103,7 +127,7 @@ int render_camera_load(const char* path, render_camera* cam, diag* err) {
       rc = diag_set(err, path, lineno, "field '%s' is given twice", keys[key]);
       break;
     }
-    seen[key] = 1;
+    seen[key] = lineno;
     int want = key < 3 ? 3 : 1;
     double v[3];
     if (camera_numbers(s + 1, want, v)) {
@@ -121,9 +145,22 @@ int render_camera_load(const char* path, render_camera* cam, diag* err) {
   fclose(fp);
   if (rc) return rc;
   if (!seen[0] || !seen[1]) return diag_set(err, path, lineno, "a camera needs eye and target");
-  if (!(cam->fov_deg > 1 && cam->fov_deg < 170))
-    return diag_set(err, path, lineno, "field 'fov' must be in (1, 170) deg, got %.17g", cam->fov_deg);
-  if (!(cam->ortho >= 0)) return diag_set(err, path, lineno, "field 'ortho' must be >= 0, got %.17g", cam->ortho);
+  // each check names the line of the field it judges (the later of eye and target for both)
+  int at_view = seen[0] > seen[1] ? seen[0] : seen[1];
+  char a[32], b[32];
+  if (seen[3] && !(cam->fov_deg >= 1 && cam->fov_deg <= 170))
+    return diag_set(err, path, seen[3],
+                    "field 'fov' must be in [1, 170] deg, got %s (narrower views lose the depth buffer's precision, "
+                    "wider ones are no perspective)",
+                    diag_num(cam->fov_deg, a));
+  double tmax = fmax(fabs(cam->target[0]), fmax(fabs(cam->target[1]), fabs(cam->target[2])));
+  double view_min = fmax(CAMERA_VIEW_MIN, CAMERA_VIEW_REL * tmax);
+  if (seen[4] && !(cam->ortho >= view_min))
+    return diag_set(err, path, seen[4],
+                    "field 'ortho' must be at least %s m, got %s (%s; leave 'ortho' out for a perspective view)",
+                    diag_num(view_min, b), diag_num(cam->ortho, a),
+                    view_min > CAMERA_VIEW_MIN ? "1e-4 of the target's distance from the origin: GL draws in single precision"
+                                               : "a smaller view shows rounding, not a limb");
   // the view direction and up must span a plane, or the view matrix is NaN
   double f[3], u[3], c[3];
   for (int i = 0; i < 3; i++) f[i] = cam->target[i] - cam->eye[i], u[i] = cam->up[i];
@@ -131,9 +168,12 @@ int render_camera_load(const char* path, render_camera* cam, diag* err) {
   c[1] = f[2] * u[0] - f[0] * u[2];
   c[2] = f[0] * u[1] - f[1] * u[0];
   double nf = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), nu = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-  if (!(nf > 1e-9)) return diag_set(err, path, lineno, "fields 'eye' and 'target' must differ");
+  if (!(nf > 0)) return diag_set(err, path, at_view, "fields 'eye' and 'target' must differ");
+  if (!(nf >= view_min))
+    return diag_set(err, path, at_view, "fields 'eye' and 'target' must be at least %s m apart, got %s m (a smaller "
+                    "view shows rounding, not a limb)", diag_num(view_min, b), diag_num(nf, a));
   if (!(nu > 1e-12) || !(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) > 1e-6 * nf * nu))
-    return diag_set(err, path, lineno, "field 'up' must be nonzero and not along the view direction");
+    return diag_set(err, path, seen[2] ? seen[2] : at_view, "field 'up' must be nonzero and not along the view direction");
   return 0;
 }
 
@@ -520,11 +560,15 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
   glLineWidth(1.0f);
   glColor3f(0.88f, 0.88f, 0.86f);
   glBegin(GL_LINES);
-  for (double g = floor((tg[0] - span) / step) * step; g <= tg[0] + span; g += step) {
+  // at most GRID_LINES lines each way: a step below the coordinates' resolution would
+  // otherwise never move g (the camera loader refuses such views; this keeps a frame finite)
+  int lines = 0;
+  for (double g = floor((tg[0] - span) / step) * step; g <= tg[0] + span && lines < GRID_LINES; g += step, lines++) {
     glVertex3d(g, tg[1] - span, back);
     glVertex3d(g, tg[1] + span, back);
   }
-  for (double g = floor((tg[1] - span) / step) * step; g <= tg[1] + span; g += step) {
+  lines = 0;
+  for (double g = floor((tg[1] - span) / step) * step; g <= tg[1] + span && lines < GRID_LINES; g += step, lines++) {
     glVertex3d(tg[0] - span, g, back);
     glVertex3d(tg[0] + span, g, back);
   }

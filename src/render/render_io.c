@@ -17,14 +17,48 @@
 
 extern char** environ;
 
+// libpng's output through stdio, keeping the errno of a failed write for the message
+typedef struct {
+  FILE* fp;
+  int write_errno;
+  char what[128];               // libpng's own message
+} png_sink;
+
+static void png_sink_write(png_structp png, png_bytep data, size_t n) {
+  png_sink* s = png_get_io_ptr(png);
+  if (fwrite(data, 1, n, s->fp) != n) {
+    if (!s->write_errno) s->write_errno = errno ? errno : EIO;
+    png_error(png, "write error");
+  }
+}
+
+static void png_sink_flush(png_structp png) {
+  png_sink* s = png_get_io_ptr(png);
+  if (fflush(s->fp) != 0 && !s->write_errno) s->write_errno = errno ? errno : EIO;
+}
+
+// libpng would print its message to stderr itself: keep it for ours instead
+static void png_sink_error(png_structp png, png_const_charp msg) {
+  png_sink* s = png_get_error_ptr(png);
+  snprintf(s->what, sizeof s->what, "%s", msg ? msg : "");
+  png_longjmp(png, 1);
+}
+
+static void png_sink_warning(png_structp png, png_const_charp msg) {
+  (void)png;
+  (void)msg;
+}
+
 int render_write_png_fp(FILE* fp, const char* name, const uint8_t* rgba, int width, int height, diag* err) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+  png_sink sink = {.fp = fp};
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_sink_error, png_sink_warning);
   png_infop info = png ? png_create_info_struct(png) : NULL;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    return diag_set(err, name, 0, "PNG encoding failed");
+    if (sink.write_errno) return diag_set(err, name, 0, "write failed: %s", strerror(sink.write_errno));
+    return diag_set(err, name, 0, "PNG encoding failed%s%s", sink.what[0] ? ": " : "", sink.what);
   }
-  png_init_io(png, fp);
+  png_set_write_fn(png, &sink, png_sink_write, png_sink_flush);
   // the encoder, not the rasteriser, dominates a frame written to disk: zlib level 1 with
   // the SUB filter (flat shading compresses well along rows) keeps it fast
   png_set_compression_level(png, 1);
@@ -35,14 +69,19 @@ int render_write_png_fp(FILE* fp, const char* name, const uint8_t* rgba, int wid
   for (int y = 0; y < height; y++) png_write_row(png, rgba + (size_t)y * width * 4);
   png_write_end(png, NULL);
   png_destroy_write_struct(&png, &info);
-  return ferror(fp) ? diag_set(err, name, 0, "write failed") : 0;
+  if (!sink.write_errno && ferror(fp)) sink.write_errno = errno ? errno : EIO;
+  return sink.write_errno ? diag_set(err, name, 0, "write failed: %s", strerror(sink.write_errno)) : 0;
 }
 
-int render_write_png(const char* path, const uint8_t* rgba, int width, int height, diag* err) {
+int render_write_png(const char* path, const uint8_t* rgba, int width, int height, int (*stop)(void), diag* err) {
   out_stage* st = out_stage_new();
-  if (!st) return diag_set(err, path, 0, "out of memory");
+  if (!st) return diag_set(err, path, 0, "out of memory"), 1;
   FILE* fp = out_stage_file(st, path, err);
-  int rc = !fp || render_write_png_fp(fp, path, rgba, width, height, err) || out_stage_commit(st, err) ? -1 : 0;
+  int rc = !fp ? -1
+           : render_write_png_fp(fp, path, rgba, width, height, err) ? 1
+           : stop && stop() ? 2
+           : out_stage_commit(st, err) ? 1
+                                       : 0;
   out_stage_free(st);
   return rc;
 }

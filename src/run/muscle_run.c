@@ -186,8 +186,10 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
     double len_now = dr->clamped ? d->lce[i] : d->lmt[i];
     double lo = dr->clamped ? 0.5 * l0 : m->lmt_min[i], hi = dr->clamped ? m->l_limit[i] * l0 : m->lmt_max[i];
     if (len_now < lo * (1 - 1e-9) || len_now > hi * (1 + 1e-9)) {
-      diag_set(err, t->file, t->line[r], "t=%.15g s: muscle '%s': %s %.6g m is outside the valid range [%.6g, %.6g] m",
-               t0 + tt, name, dr->clamped ? "fascicle length lce" : "path length lmt", len_now, lo, hi);
+      char x[DIAG_NUM_SIZE], xl[DIAG_NUM_SIZE], xh[DIAG_NUM_SIZE];
+      diag_set(err, t->file, t->line[r], "t=%.15g s: muscle '%s': %s %s m is outside the valid range [%s, %s] m",
+               t0 + tt, name, dr->clamped ? "fascicle length lce" : "path length lmt", diag_num(len_now, x),
+               diag_num(lo, xl), diag_num(hi, xh));
       rc = 1;
       break;
     }
