@@ -521,13 +521,13 @@ static void failed_movie_leaves_nothing(void** state) {
   int rc = system(cmd);
   assert_int_equal(WEXITSTATUS(rc), 1);
   assert_stderr_has("no 'moov'");
-  assert_dir_holds(scratch("mv"), "");
+  assert_false(file_exists(scratch("mv")));  // the folder the run made goes with it
   // ffmpeg failing outright
   write_text(scratch("fakebin/ffmpeg"), "#!/bin/sh\ncat > /dev/null\nexit 3\n");
   rc = system(cmd);
   assert_int_equal(WEXITSTATUS(rc), 1);
   assert_stderr_has("exit status 3");
-  assert_dir_holds(scratch("mv"), "");
+  assert_false(file_exists(scratch("mv")));
 }
 
 static void failed_runs_leave_no_frames(void** state) {
@@ -536,7 +536,7 @@ static void failed_runs_leave_no_frames(void** state) {
   snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --frames --camera planar_arm --size 64x48 --out %s",
            scratch("boom"));
   assert_int_equal(run_sinew(args), 1);
-  assert_dir_holds(scratch("boom"), "");
+  assert_false(file_exists(scratch("boom")));  // the folder the run made goes with it
   // a replay whose plot cannot be written keeps none of its CSVs
   assert_int_equal(mkdir(scratch("rp"), 0777), 0);
   assert_int_equal(mkdir(scratch("rp/fascicles.png"), 0777), 0);
@@ -624,7 +624,7 @@ static void still_messages(void** state) {
 // `sinew args` from the source tree, stderr to scratch/stderr, killed after limit_s; its exit
 // status (-1 if it did not exit), peak resident size [kB] and wall time [s]
 static int run_measured(const char* args, double limit_s, long* rss_kb, double* wall_s, int sig, int sig_after_ms) {
-  char cmd[8192];
+  char cmd[20000];
   snprintf(cmd, sizeof cmd, "exec '%s' %s 2>'%s/stderr' >'%s/stdout'", SINEW_BIN, args, scratch_dir, scratch_dir);
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -763,6 +763,134 @@ static void signal_stops_frames(void** state) {
   assert_dir_holds(scratch("manyframes"), "");
 }
 
+// ---------------------------------------------------------------------------
+// 20. a commit is all or nothing even when a rename fails: the targets already replaced get
+// their earlier bytes back (issue 18)
+
+static void stage_write(out_stage* st, const char* path, const char* text) {
+  diag err;
+  FILE* fp = out_stage_file(st, path, &err);
+  if (!fp) fail_msg("%s: %s", err.file, err.msg);
+  fputs(text, fp);
+}
+
+static void commit_rolls_back(void** state) {
+  (void)state;
+  char d[1024];
+  snprintf(d, sizeof d, "%s", scratch("roll"));
+  assert_int_equal(mkdir(d, 0777), 0);
+  char a[1100], b[1100], c[1100], fr[1100], inside[1200];
+  snprintf(a, sizeof a, "%s/kinematics.csv", d);
+  snprintf(b, sizeof b, "%s/kinematics.sto", d);
+  snprintf(c, sizeof c, "%s/muscles.csv", d);
+  snprintf(fr, sizeof fr, "%s/frames", d);
+  write_text(a, "old kinematics\n");
+  assert_int_equal(mkdir(fr, 0777), 0);
+  snprintf(inside, sizeof inside, "%s/000000.png", fr);
+  write_text(inside, "old frame\n");
+  out_stage* st = out_stage_new();
+  diag err;
+  const char* tmp_frames = out_stage_dir(st, fr, &err);
+  assert_non_null(tmp_frames);
+  char newframe[1200];
+  snprintf(newframe, sizeof newframe, "%s/000001.png", tmp_frames);
+  write_text(newframe, "new frame\n");
+  stage_write(st, a, "new kinematics\n");
+  stage_write(st, b, "new sto\n");  // no earlier file: must not stay
+  stage_write(st, c, "new muscles\n");
+  // the last target turns into a full folder after staging: rename(2) refuses to replace it
+  assert_int_equal(mkdir(c, 0777), 0);
+  char keep[1200];
+  snprintf(keep, sizeof keep, "%s/keep", c);
+  write_text(keep, "x\n");
+  assert_int_equal(out_stage_commit(st, &err), -1);
+  assert_string_equal(err.file, c);
+  if (!strstr(err.msg, "cannot move into place")) fail_msg("%s", err.msg);
+  out_stage_free(st);
+  char* s = slurp(a, NULL);
+  assert_string_equal(s, "old kinematics\n");
+  free(s);
+  assert_false(file_exists(b));
+  assert_dir_holds(fr, "000000.png");
+  s = slurp(inside, NULL);
+  assert_string_equal(s, "old frame\n");
+  free(s);
+  assert_dir_holds(c, "keep");
+  assert_dir_holds(d, "kinematics.csv frames muscles.csv");
+  // and when nothing is in the way, everything moves and no backup stays
+  assert_int_equal(unlink(keep), 0);
+  assert_int_equal(rmdir(c), 0);
+  st = out_stage_new();
+  stage_write(st, a, "new kinematics\n");
+  stage_write(st, c, "new muscles\n");
+  assert_int_equal(out_stage_commit(st, &err), 0);
+  out_stage_free(st);
+  s = slurp(a, NULL);
+  assert_string_equal(s, "new kinematics\n");
+  free(s);
+  assert_dir_holds(d, "kinematics.csv frames muscles.csv");
+}
+
+// ---------------------------------------------------------------------------
+// 21. failed runs remove the folders they made (only those); a name of 244-255 bytes is a
+// valid output (its temporary is cut short, not past NAME_MAX); a signal while blocked
+// opening an output FIFO is a stop (130), not bad input (issue 18)
+
+static void failures_remove_their_folders(void** state) {
+  (void)state;
+  char args[16384];
+  // a blow-up, and a missing camera, into folders that did not exist
+  assert_int_equal(mkdir(scratch("mk"), 0777), 0);
+  snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --out %s",
+           scratch("mk/a/b/c"));
+  assert_int_equal(run_sinew(args), 1);
+  assert_dir_holds(scratch("mk"), "");
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.1 --frames --camera %s --out %s",
+           scratch("none.cam"), scratch("mk/a/b"));
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("none.cam");
+  assert_dir_holds(scratch("mk"), "");
+  // an --out past PATH_MAX: the 255-byte folders made before the limit are removed again
+  char comp[256];
+  memset(comp, 'd', 255);
+  comp[255] = '\0';
+  int n = snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.01 --out %s", scratch("mk"));
+  for (int k = 0; k < 17; k++) n += snprintf(args + n, sizeof args - (size_t)n, "/%s", comp);
+  assert_int_equal(run_measured(args, 60, NULL, NULL, 0, 0), 2);  // run_sinew's command is too short
+  assert_dir_holds(scratch("mk"), "");
+  // a folder that was there stays, empty or not
+  snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --out %s", scratch("mk"));
+  assert_int_equal(run_sinew(args), 1);
+  assert_dir_holds(scratch("mk"), "");
+  // names of 244 to 255 bytes
+  char name[300];
+  for (int len = 244; len <= 255; len += 11) {
+    memset(name, 'p', (size_t)len - 4);
+    memcpy(name + len - 4, ".png", 5);
+    char out[1400];
+    snprintf(out, sizeof out, "%s/%s", scratch("mk"), name);
+    snprintf(args, sizeof args, "still limbs/planar_arm.xml --size 64x48 --out %s", out);
+    if (run_sinew(args) != 0) fail_msg("a %d-byte name: %s", len, slurp(scratch("stderr"), NULL));
+    assert_true(file_exists(out));
+    unlink(out);
+  }
+  assert_dir_holds(scratch("mk"), "");
+  // SIGINT while the open of an output FIFO waits for a reader
+  char fifo[1100];
+  snprintf(fifo, sizeof fifo, "%s/out.fifo", scratch("mk"));
+  assert_int_equal(mkfifo(fifo, 0600), 0);
+  write_text(scratch("sd2.csv"), "t,l\n0,1\n0.1,1.1\n");
+  const char* forms[] = {"spindle --drive %s --out %s", "muscle muscles/vm4_example.xml --drive %s --out %s"};
+  write_text(scratch("md2.csv"), "t,u,lmt\n0,0.1,0.293\n0.1,0.1,0.293\n");
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, forms[k], scratch(k ? "md2.csv" : "sd2.csv"), fifo);
+    double wall;
+    int rc = run_measured(args, 20, NULL, &wall, SIGINT, 500);
+    if (rc != 130) fail_msg("sinew %s: exit %d, want 130", args, rc);
+    assert_stderr_has("stopped by SIGINT");
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(rows_are_one_instant),       cmocka_unit_test(afferents_stay_physiological),
@@ -774,6 +902,7 @@ int main(void) {
       cmocka_unit_test(failed_runs_leave_no_frames), cmocka_unit_test(signals_clean_up),
       cmocka_unit_test(still_messages),             cmocka_unit_test(inputs_are_bounded),
       cmocka_unit_test(cameras_never_hang),         cmocka_unit_test(signal_stops_frames),
+      cmocka_unit_test(commit_rolls_back),          cmocka_unit_test(failures_remove_their_folders),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

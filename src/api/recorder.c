@@ -87,7 +87,7 @@ sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int wh
   }
   r->rate = r->exc + nm;
   r->what = what;
-  if (make_dirs(dir) != 0) {
+  if (out_stage_make_dirs(r->st, dir) != 0) {
     diag_set(err, dir, 0, "cannot create the output folder: %s", strerror(errno));
     sinew_recorder_free(r);
     return NULL;

@@ -78,8 +78,13 @@ int cmd_muscle(int argc, char** argv) {
   out_stage* st = status ? NULL : out_stage_new();
   csv_writer w;
   if (status == 0 && (!st || csv_writer_open(&w, st, out_path, &err))) {
-    if (st) diag_print(&err);
-    status = st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    // a signal while blocked opening a FIFO (EINTR) is the stop it asked for
+    if (cli_interrupted()) {
+      status = cli_interrupted_exit("muscle");
+    } else {
+      if (st) diag_print(&err);
+      status = st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    }
   } else if (status == 0) {
     int tty = isatty(STDERR_FILENO);
     int rc = muscle_run(m, 0, name, &dr, dt, out_dt, &w, &err, tty ? tty_progress : quiet_progress);

@@ -70,7 +70,8 @@ static void print_error(const sinew_error* e) { diag_print((const diag*)e); }
 
 static int exit_status(int rc, const char* cmd, const sinew_error* e) {
   if (isatty(STDERR_FILENO)) fputs("\r\033[K", stderr);
-  if (rc == 3) return cli_interrupted_exit(cmd);
+  // a failure after a signal (EINTR while blocked opening an output FIFO) is its stop
+  if (rc == 3 || (rc && cli_interrupted())) return cli_interrupted_exit(cmd);
   if (rc) print_error(e);
   return rc == 1 ? EXIT_RUN_FAILED : rc == 2 ? EXIT_BAD_INPUT : 0;
 }

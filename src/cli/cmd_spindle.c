@@ -63,10 +63,12 @@ int cmd_spindle(int argc, char** argv) {
   out_stage* st = out_stage_new();
   csv_writer w;
   if (!st || csv_writer_open(&w, st, out_path, &err)) {
-    if (st) diag_print(&err);
+    // a signal while blocked opening a FIFO (EINTR) is the stop it asked for
+    int rc = cli_interrupted() ? cli_interrupted_exit("spindle") : st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    if (st && !cli_interrupted()) diag_print(&err);
     out_stage_free(st);
     csv_free(&t);
-    return st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    return rc;
   }
   static const char* const fibre[] = {"bag1", "bag2", "chain"};
   static const char* const base[] = {"t", "l", "v", "a", "ia", "ii"};

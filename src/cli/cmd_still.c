@@ -132,7 +132,7 @@ int cmd_still(int argc, char** argv) {
   render_scene sc = {.kin = k, .path = p, .activation = act, .fascicle = fas, .time = 0, .show_time = 0};
   const uint8_t* px = render_frame(r, &sc);
   int rc = render_write_png(out, px, w, h, cli_interrupted, &err);
-  if (rc == 2) {
+  if (rc == 2 || (rc && cli_interrupted())) {  // EINTR opening a FIFO: the signal's stop
     status = cli_interrupted_exit("still");
   } else if (rc) {
     diag_print(&err);

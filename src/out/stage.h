@@ -42,7 +42,11 @@ const char* out_stream_error(FILE* fp);
 
 // dir + "/" + name in a new string (free it), NULL when out of memory.
 char* path_join(const char* dir, const char* name);
-// Create dir and its missing parents. 0, or -1 with errno set.
+// Create dir and its missing parents. 0, or -1 with errno set (and the folders it made
+// removed again).
 int make_dirs(const char* dir);
+// The same for the outputs of st: the folders made are removed again (deepest first, each
+// only if empty) when st is aborted or freed uncommitted, kept once it commits.
+int out_stage_make_dirs(out_stage* st, const char* dir);
 
 #endif  // SINEW_STAGE_H_
