@@ -605,6 +605,13 @@ static void still_messages(void** state) {
   snprintf(args, sizeof args, "still limbs/planar_arm.xml --out /nonexistent-folder/s.png");
   assert_int_equal(run_sinew(args), 2);
   assert_stderr_has("/nonexistent-folder/s.png");
+  // a value judged against a bound prints with the digits that tell them apart (%.6g gave
+  // "lmt 0.318 m is outside the valid range [..., 0.318] m")
+  write_text(scratch("past.csv"), "t,u,lmt\n0,0,0.3\n0.01,0,0.31800001\n0.02,0,0.31800001\n");
+  snprintf(args, sizeof args, "muscle muscles/vm4_example.xml --drive %s --out %s", scratch("past.csv"), scratch("past_out.csv"));
+  assert_int_equal(run_sinew(args), 1);
+  assert_stderr_has("past.csv:3: t=0.01 s: muscle 'vm4_example': path length lmt 0.31800001 m is outside the valid range [");
+  assert_stderr_has(", 0.318] m");
   // a size is WxH and nothing else (sscanf took both)
   const char* sizes[] = {"640x480abc", "16x16x16", "64x", "x48", " 64x48", "64x48 "};
   for (int k = 0; k < 6; k++) {
