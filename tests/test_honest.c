@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <grp.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -838,6 +839,53 @@ static void commit_rolls_back(void** state) {
   assert_dir_holds(d, "kinematics.csv frames muscles.csv");
 }
 
+// the case of the issue: an unprivileged user's run into a sticky shared folder that holds
+// another user's muscles.csv (its rename over it is refused) keeps the earlier kinematics.csv
+static void sticky_folder_rolls_back(void** state) {
+  (void)state;
+  if (geteuid() != 0) {
+    print_message("# not root: no second user to test with\n");
+    skip();
+  }
+  char d[1024];
+  snprintf(d, sizeof d, "%s", scratch("shared"));
+  assert_int_equal(mkdir(d, 0777), 0);
+  assert_int_equal(chmod(d, 01777), 0);
+  char mus[1100], kin[1100];
+  snprintf(mus, sizeof mus, "%s/muscles.csv", d);
+  snprintf(kin, sizeof kin, "%s/kinematics.csv", d);
+  write_text(mus, "root's muscles\n");
+  write_text(kin, "nobody's old kinematics\n");
+  assert_int_equal(chown(kin, 65534, 65534), 0);
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    char err_path[1100];
+    snprintf(err_path, sizeof err_path, "%s/stderr", scratch_dir);
+    int fd = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0 || dup2(fd, 2) < 0 || chdir(SINEW_ROOT) != 0) _exit(99);
+    if (setgroups(0, NULL) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(97);
+    execl(SINEW_BIN, "sinew", "run", "limbs/planar_arm.xml", "--duration", "0.05", "--out", d, (char*)NULL);
+    _exit(98);
+  }
+  int status;
+  assert_int_equal(waitpid(pid, &status, 0), pid);
+  assert_true(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 97) {
+    print_message("# cannot become another user here\n");
+    skip();
+  }
+  assert_int_equal(WEXITSTATUS(status), 1);
+  assert_stderr_has("muscles.csv: cannot replace it: Operation not permitted");
+  assert_dir_holds(d, "muscles.csv kinematics.csv");
+  char* s = slurp(kin, NULL);
+  assert_string_equal(s, "nobody's old kinematics\n");
+  free(s);
+  s = slurp(mus, NULL);
+  assert_string_equal(s, "root's muscles\n");
+  free(s);
+}
+
 // ---------------------------------------------------------------------------
 // 21. failed runs remove the folders they made (only those); a name of 244-255 bytes is a
 // valid output (its temporary is cut short, not past NAME_MAX); a signal while blocked
@@ -909,7 +957,8 @@ int main(void) {
       cmocka_unit_test(failed_runs_leave_no_frames), cmocka_unit_test(signals_clean_up),
       cmocka_unit_test(still_messages),             cmocka_unit_test(inputs_are_bounded),
       cmocka_unit_test(cameras_never_hang),         cmocka_unit_test(signal_stops_frames),
-      cmocka_unit_test(commit_rolls_back),          cmocka_unit_test(failures_remove_their_folders),
+      cmocka_unit_test(commit_rolls_back),          cmocka_unit_test(sticky_folder_rolls_back),
+      cmocka_unit_test(failures_remove_their_folders),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
