@@ -917,6 +917,13 @@ static void failures_remove_their_folders(void** state) {
   snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --out %s", scratch("mk"));
   assert_int_equal(run_sinew(args), 1);
   assert_dir_holds(scratch("mk"), "");
+  // a sweep's failed row leaves no run_NNNN folder (its run's stage made it)
+  write_text(scratch("sweep_rows.csv"), "excitation\ntests/data/runaway_exc.csv\n");
+  snprintf(args, sizeof args, "sweep tests/data/runaway.xml --params %s --duration 0.5 --out %s", scratch("sweep_rows.csv"),
+           scratch("mk"));
+  run_sinew(args);
+  assert_dir_holds(scratch("mk"), "sweep.csv");
+  unlink(scratch("mk/sweep.csv"));
   // names of 244 to 255 bytes
   char name[300];
   for (int len = 244; len <= 255; len += 11) {
@@ -944,6 +951,13 @@ static void failures_remove_their_folders(void** state) {
     if (rc != 130) fail_msg("sinew %s: exit %d, want 130", args, rc);
     assert_stderr_has("stopped by SIGINT");
   }
+  // and sinew run, its kinematics.csv a FIFO
+  assert_int_equal(mkdir(scratch("fifodir"), 0777), 0);
+  assert_int_equal(mkfifo(scratch("fifodir/kinematics.csv"), 0600), 0);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.01 --out %s", scratch("fifodir"));
+  assert_int_equal(run_measured(args, 20, NULL, NULL, SIGTERM, 500), 143);
+  assert_stderr_has("stopped by SIGTERM");
+  assert_dir_holds(scratch("fifodir"), "kinematics.csv");
 }
 
 int main(void) {

@@ -44,6 +44,7 @@ char* path_join(const char* dir, const char* name) {
 // dir and its missing parents; the folders this call made go to *made (*nmade of them, in
 // the order made) when made is not NULL. On failure the folders it made are removed again.
 static int mkdirs(const char* dir, char*** made, int* nmade) {
+  if (!*dir) return errno = ENOENT, -1;
   char* p = strdup(dir);
   if (!p) return -1;
   char** list = NULL;
