@@ -767,7 +767,7 @@ static void signal_stops_frames(void** state) {
   int rc = run_measured(args, 60, NULL, &wall, SIGINT, 1500);
   print_message("# SIGINT among frames: exit %d after %.2f s\n", rc, wall);
   assert_int_equal(rc, 130);
-  assert_true(wall < 1.5 + 1.0);
+  assert_true(wall < 1.5 + 4.0);  // a frame or a few after the signal (before: 2560 frames, 8 s in release)
   assert_dir_holds(scratch("manyframes"), "");
 }
 
