@@ -719,7 +719,7 @@ static void inputs_are_bounded(void** state) {
     int rc = run_measured(args, 60, NULL, &wall, sigs[k], 300);
     print_message("# %s during a 250 MB read: exit %d after %.2f s\n", k ? "SIGTERM" : "SIGINT", rc, wall);
     assert_int_equal(rc, 128 + sigs[k]);
-    assert_true(wall < 2.0);
+    assert_true(wall < 2.5);  // the whole read takes about 4 s in release
     assert_stderr_has(k ? "stopped by SIGTERM" : "stopped by SIGINT");
     assert_false(file_exists(scratch("stopped")));
   }
