@@ -1,6 +1,7 @@
 // test_honest.c - a run writes correct results or fails loudly and leaves nothing behind:
 // rows of one instant, bounded afferents, bounded steps, finite options, no shell, exclusive
 // temporaries, devices left alone, long paths, all-or-nothing commits, signals.
+#define _DEFAULT_SOURCE  // wait4: a child's own peak resident size
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -8,7 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <grp.h>
 #include <sys/mount.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -462,14 +465,42 @@ static void full_disk_leaves_nothing(void** state) {
     snprintf(msg[k], sizeof msg[k], "%s", e ? e : "");
     free(e);
   }
+  // the disk full to the last byte: sinew still fails its run (exit 1, as everywhere, not 2)
+  // and the PNGs' messages name the file and the reason (issue 18)
+  char filler[1100], still_msg[4096], replay_msg[4096];
+  snprintf(filler, sizeof filler, "%s/filler", mnt);
+  FILE* fp = fopen(filler, "w");
+  assert_non_null(fp);
+  static char zeros[4096];
+  while (fwrite(zeros, 1, sizeof zeros, fp) == sizeof zeros) {}
+  fclose(fp);
+  snprintf(args[0], sizeof args[0], "still limbs/planar_arm.xml --out %s/s.png", mnt);
+  int rc_still = run_sinew(args[0]);
+  char* e = slurp(scratch("stderr"), NULL);
+  snprintf(still_msg, sizeof still_msg, "%s", e ? e : "");
+  free(e);
+  snprintf(args[0], sizeof args[0], "replay limbs/cat_hindlimb.xml --kinematics limbs/cat_walk_kinematics.csv --out %s", mnt);
+  int rc_replay = run_sinew(args[0]);
+  e = slurp(scratch("stderr"), NULL);
+  snprintf(replay_msg, sizeof replay_msg, "%s", e ? e : "");
+  free(e);
+  unlink(filler);
   char* old = slurp(scratch("small/kinematics.csv"), NULL);
   if (umount(mnt) != 0) umount2(mnt, MNT_DETACH);
+  print_message("# full disk: still exit %d: %s# replay exit %d: %s", rc_still, still_msg, rc_replay, replay_msg);
+  assert_int_equal(rc_still, 1);
+  char want[1200];
+  snprintf(want, sizeof want, "%s/s.png: write failed: No space left on device", mnt);
+  assert_non_null(strstr(still_msg, want));
+  assert_int_equal(rc_replay, 1);
+  snprintf(want, sizeof want, "%s/fascicles.png: write failed: No space left on device", mnt);
+  assert_non_null(strstr(replay_msg, want));
   print_message("# full disk: exit %d, %d; %s", rc[0], rc[1], msg[0]);
   for (int k = 0; k < 2; k++) {
     assert_int_equal(rc[k], 1);
     assert_string_equal(list[k], "kinematics.csv ");
   }
-  assert_non_null(strstr(msg[0], "write failed"));
+  assert_non_null(strstr(msg[0], "write failed: No space left on device"));
   assert_string_equal(old, "old\n");
   free(old);
 }
@@ -491,13 +522,13 @@ static void failed_movie_leaves_nothing(void** state) {
   int rc = system(cmd);
   assert_int_equal(WEXITSTATUS(rc), 1);
   assert_stderr_has("no 'moov'");
-  assert_dir_holds(scratch("mv"), "");
+  assert_false(file_exists(scratch("mv")));  // the folder the run made goes with it
   // ffmpeg failing outright
   write_text(scratch("fakebin/ffmpeg"), "#!/bin/sh\ncat > /dev/null\nexit 3\n");
   rc = system(cmd);
   assert_int_equal(WEXITSTATUS(rc), 1);
   assert_stderr_has("exit status 3");
-  assert_dir_holds(scratch("mv"), "");
+  assert_false(file_exists(scratch("mv")));
 }
 
 static void failed_runs_leave_no_frames(void** state) {
@@ -506,7 +537,7 @@ static void failed_runs_leave_no_frames(void** state) {
   snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --frames --camera planar_arm --size 64x48 --out %s",
            scratch("boom"));
   assert_int_equal(run_sinew(args), 1);
-  assert_dir_holds(scratch("boom"), "");
+  assert_false(file_exists(scratch("boom")));  // the folder the run made goes with it
   // a replay whose plot cannot be written keeps none of its CSVs
   assert_int_equal(mkdir(scratch("rp"), 0777), 0);
   assert_int_equal(mkdir(scratch("rp/fascicles.png"), 0777), 0);
@@ -575,6 +606,358 @@ static void still_messages(void** state) {
   snprintf(args, sizeof args, "still limbs/planar_arm.xml --out /nonexistent-folder/s.png");
   assert_int_equal(run_sinew(args), 2);
   assert_stderr_has("/nonexistent-folder/s.png");
+  // a value judged against a bound prints with the digits that tell them apart (%.6g gave
+  // "lmt 0.318 m is outside the valid range [..., 0.318] m")
+  write_text(scratch("past.csv"), "t,u,lmt\n0,0,0.3\n0.01,0,0.31800001\n0.02,0,0.31800001\n");
+  snprintf(args, sizeof args, "muscle muscles/vm4_example.xml --drive %s --out %s", scratch("past.csv"), scratch("past_out.csv"));
+  assert_int_equal(run_sinew(args), 1);
+  assert_stderr_has("past.csv:3: t=0.01 s: muscle 'vm4_example': path length lmt 0.31800001 m is outside the valid range [");
+  assert_stderr_has(", 0.318] m");
+  // a size is WxH and nothing else (sscanf took both)
+  const char* sizes[] = {"640x480abc", "16x16x16", "64x", "x48", " 64x48", "64x48 "};
+  for (int k = 0; k < 6; k++) {
+    snprintf(args, sizeof args, "still limbs/planar_arm.xml --size '%s' --out %s", sizes[k], scratch("s.png"));
+    assert_int_equal(run_sinew(args), 2);
+    char want[128];
+    snprintf(want, sizeof want, "--size takes WxH (16..8192), got '%s'", sizes[k]);
+    assert_stderr_has(want);
+    assert_false(file_exists(scratch("s.png")));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// 18. input tables are read with bounds: regular files only, the line and size limits
+// enforced while reading, and a signal stops a long read (issue 18)
+
+// `sinew args` from the source tree, stderr to scratch/stderr, killed after limit_s; its exit
+// status (-1 if it did not exit), peak resident size [kB] and wall time [s]
+static int run_measured(const char* args, double limit_s, long* rss_kb, double* wall_s, int sig, int sig_after_ms) {
+  char cmd[20000];
+  snprintf(cmd, sizeof cmd, "exec '%s' %s 2>'%s/stderr' >'%s/stdout'", SINEW_BIN, args, scratch_dir, scratch_dir);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    if (chdir(SINEW_ROOT) != 0) _exit(99);
+    execl("/bin/sh", "sh", "-c", cmd, (char*)NULL);
+    _exit(98);
+  }
+  int status = 0, waited = 0;
+  struct rusage ru;
+  memset(&ru, 0, sizeof ru);
+  for (int ms = 0; !waited; ms += 5) {
+    if (sig && ms == sig_after_ms) kill(pid, sig);
+    if (ms > limit_s * 1000) kill(pid, SIGKILL);
+    waited = wait4(pid, &status, WNOHANG, &ru) == pid;
+    if (!waited) sleep_ms(5);
+  }
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  if (rss_kb) *rss_kb = ru.ru_maxrss;
+  if (wall_s) *wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static void inputs_are_bounded(void** state) {
+  (void)state;
+  char fifo[1024];
+  snprintf(fifo, sizeof fifo, "%s", scratch("in.fifo"));
+  assert_int_equal(mkfifo(fifo, 0600), 0);
+  const char* forms[] = {
+      "run limbs/planar_arm.xml --duration 0.01 --excitation %s --out %s",
+      "run limbs/planar_arm.xml --duration 0.01 --fusimotor %s --out %s",
+      "run limbs/planar_arm.xml --duration 0.01 --perturb %s --out %s",
+      "replay limbs/planar_arm.xml --kinematics %s --out %s",
+      "muscle muscles/vm4_example.xml --drive %s --out %s",
+      "spindle --drive %s --out %s",
+  };
+  const char* inputs[] = {"/dev/zero", fifo};
+  char args[4096], want[1200];
+  for (size_t f = 0; f < sizeof forms / sizeof forms[0]; f++)
+    for (int k = 0; k < 2; k++) {
+      snprintf(args, sizeof args, forms[f], inputs[k], scratch("bounded"));
+      double wall;
+      int rc = run_measured(args, 20, NULL, &wall, 0, 0);
+      if (rc != 2) fail_msg("sinew %s: exit %d after %.1f s, want 2", args, rc, wall);
+      snprintf(want, sizeof want, "%s: cannot open: not a regular file", inputs[k]);
+      assert_stderr_has(want);
+      assert_false(file_exists(scratch("bounded")));
+    }
+  // one 64 MB line: refused at the limit, with no more than the limit buffered
+  char big[1024];
+  snprintf(big, sizeof big, "%s", scratch("big.csv"));
+  FILE* fp = fopen(big, "w");
+  assert_non_null(fp);
+  static char block[1 << 20];
+  memset(block, '1', sizeof block);
+  fputs("t,", fp);
+  for (int k = 0; k < 64; k++) fwrite(block, 1, sizeof block, fp);
+  assert_int_equal(fclose(fp), 0);
+  write_text(scratch("small.csv"), "t,l\n0,x\n");
+  long rss_small, rss_big;
+  snprintf(args, sizeof args, "spindle --drive %s", scratch("small.csv"));
+  assert_int_equal(run_measured(args, 60, &rss_small, NULL, 0, 0), 2);
+  snprintf(args, sizeof args, "spindle --drive %s", big);
+  assert_int_equal(run_measured(args, 60, &rss_big, NULL, 0, 0), 2);
+  assert_stderr_has(":1: line longer than 4194304 characters");
+  print_message("# a 64 MB line: peak %ld kB, a small file %ld kB\n", rss_big, rss_small);
+  assert_true(rss_big - rss_small < 24 * 1024);
+  // a long read stops on SIGINT and SIGTERM: 250 MB of well-formed rows
+  fp = fopen(big, "w");
+  assert_non_null(fp);
+  fputs("t,BIClong\n", fp);
+  const char* row = "0.000000000000000000000000000000000000000000000000000000000,0.50000000000000000000000000000000000000\n";
+  size_t n = 0, len = strlen(row);
+  for (; n + len <= sizeof block; n += len) memcpy(block + n, row, len);
+  for (int k = 0; k < 250; k++) fwrite(block, 1, n, fp);
+  assert_int_equal(fclose(fp), 0);
+  const int sigs[2] = {SIGINT, SIGTERM};
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, k ? "muscle muscles/vm4_example.xml --drive %s --out %s"
+                                  : "run limbs/planar_arm.xml --excitation %s --out %s", big, scratch("stopped"));
+    double wall;
+    int rc = run_measured(args, 60, NULL, &wall, sigs[k], 300);
+    print_message("# %s during a 250 MB read: exit %d after %.2f s\n", k ? "SIGTERM" : "SIGINT", rc, wall);
+    assert_int_equal(rc, 128 + sigs[k]);
+    assert_true(wall < 2.5);  // the whole read takes about 4 s in release
+    assert_stderr_has(k ? "stopped by SIGTERM" : "stopped by SIGINT");
+    assert_false(file_exists(scratch("stopped")));
+  }
+  unlink(big);
+}
+
+// ---------------------------------------------------------------------------
+// 19. a degenerate camera is refused at load (it hung the render, deaf to signals), and a
+// signal stops a run between frames, not only between blocks of steps (issue 18)
+
+static void cameras_never_hang(void** state) {
+  (void)state;
+  const char* orthos[] = {"0", "1e-30", "1e-300"};
+  char cam[1024], args[4096];
+  snprintf(cam, sizeof cam, "%s", scratch("tiny.cam"));
+  for (int k = 0; k < 3; k++) {
+    char text[256];
+    snprintf(text, sizeof text, "eye = 0.05 0.69 3.0\ntarget = 0.05 0.69 0\nup = 0 1 0\northo = %s\n", orthos[k]);
+    write_text(cam, text);
+    char want[1200];
+    snprintf(want, sizeof want, "%s:4: field 'ortho' must be at least 0.001 m, got %s", cam, orthos[k]);
+    snprintf(args, sizeof args, "still limbs/planar_arm.xml --camera %s --size 64x48 --out %s", cam, scratch("tiny.png"));
+    double wall;
+    assert_int_equal(run_measured(args, 20, NULL, &wall, 0, 0), 2);
+    assert_stderr_has(want);
+    assert_false(file_exists(scratch("tiny.png")));
+    assert_int_equal(mkdir(scratch("tinyrun"), 0777), 0);
+    snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.1 --frames --camera %s --size 64x48 --out %s", cam,
+             scratch("tinyrun"));
+    assert_int_equal(run_measured(args, 20, NULL, &wall, 0, 0), 2);
+    assert_stderr_has(want);
+    assert_dir_holds(scratch("tinyrun"), "");
+    assert_int_equal(rmdir(scratch("tinyrun")), 0);
+  }
+}
+
+static void signal_stops_frames(void** state) {
+  (void)state;
+  // ten frames per step: between two of the loop's polls (256 steps) lie 2560 frames
+  char args[4096];
+  assert_int_equal(mkdir(scratch("manyframes"), 0777), 0);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 100 --dt 0.01 --fps 1000 --frames --size 320x240 --out %s",
+           scratch("manyframes"));
+  double wall;
+  int rc = run_measured(args, 60, NULL, &wall, SIGINT, 1500);
+  print_message("# SIGINT among frames: exit %d after %.2f s\n", rc, wall);
+  assert_int_equal(rc, 130);
+  assert_true(wall < 1.5 + 4.0);  // a frame or a few after the signal (before: 2560 frames, 8 s in release)
+  assert_dir_holds(scratch("manyframes"), "");
+}
+
+// ---------------------------------------------------------------------------
+// 20. a commit is all or nothing even when a rename fails: the targets already replaced get
+// their earlier bytes back (issue 18)
+
+static void stage_write(out_stage* st, const char* path, const char* text) {
+  diag err;
+  FILE* fp = out_stage_file(st, path, &err);
+  if (!fp) fail_msg("%s: %s", err.file, err.msg);
+  fputs(text, fp);
+}
+
+static void commit_rolls_back(void** state) {
+  (void)state;
+  char d[1024];
+  snprintf(d, sizeof d, "%s", scratch("roll"));
+  assert_int_equal(mkdir(d, 0777), 0);
+  char a[1100], b[1100], c[1100], fr[1100], inside[1200];
+  snprintf(a, sizeof a, "%s/kinematics.csv", d);
+  snprintf(b, sizeof b, "%s/kinematics.sto", d);
+  snprintf(c, sizeof c, "%s/muscles.csv", d);
+  snprintf(fr, sizeof fr, "%s/frames", d);
+  write_text(a, "old kinematics\n");
+  assert_int_equal(mkdir(fr, 0777), 0);
+  snprintf(inside, sizeof inside, "%s/000000.png", fr);
+  write_text(inside, "old frame\n");
+  out_stage* st = out_stage_new();
+  diag err;
+  const char* tmp_frames = out_stage_dir(st, fr, &err);
+  assert_non_null(tmp_frames);
+  char newframe[1200];
+  snprintf(newframe, sizeof newframe, "%s/000001.png", tmp_frames);
+  write_text(newframe, "new frame\n");
+  stage_write(st, a, "new kinematics\n");
+  stage_write(st, b, "new sto\n");  // no earlier file: must not stay
+  stage_write(st, c, "new muscles\n");
+  // the last target turns into a full folder after staging: rename(2) refuses to replace it
+  assert_int_equal(mkdir(c, 0777), 0);
+  char keep[1200];
+  snprintf(keep, sizeof keep, "%s/keep", c);
+  write_text(keep, "x\n");
+  assert_int_equal(out_stage_commit(st, &err), -1);
+  assert_string_equal(err.file, c);
+  if (!strstr(err.msg, "cannot move into place")) fail_msg("%s", err.msg);
+  out_stage_free(st);
+  char* s = slurp(a, NULL);
+  assert_string_equal(s, "old kinematics\n");
+  free(s);
+  assert_false(file_exists(b));
+  assert_dir_holds(fr, "000000.png");
+  s = slurp(inside, NULL);
+  assert_string_equal(s, "old frame\n");
+  free(s);
+  assert_dir_holds(c, "keep");
+  assert_dir_holds(d, "kinematics.csv frames muscles.csv");
+  // and when nothing is in the way, everything moves and no backup stays
+  assert_int_equal(unlink(keep), 0);
+  assert_int_equal(rmdir(c), 0);
+  st = out_stage_new();
+  stage_write(st, a, "new kinematics\n");
+  stage_write(st, c, "new muscles\n");
+  assert_int_equal(out_stage_commit(st, &err), 0);
+  out_stage_free(st);
+  s = slurp(a, NULL);
+  assert_string_equal(s, "new kinematics\n");
+  free(s);
+  assert_dir_holds(d, "kinematics.csv frames muscles.csv");
+}
+
+// the case of the issue: an unprivileged user's run into a sticky shared folder that holds
+// another user's muscles.csv (its rename over it is refused) keeps the earlier kinematics.csv
+static void sticky_folder_rolls_back(void** state) {
+  (void)state;
+  if (geteuid() != 0) {
+    print_message("# not root: no second user to test with\n");
+    skip();
+  }
+  char d[1024];
+  snprintf(d, sizeof d, "%s", scratch("shared"));
+  assert_int_equal(mkdir(d, 0777), 0);
+  assert_int_equal(chmod(d, 01777), 0);
+  char mus[1100], kin[1100];
+  snprintf(mus, sizeof mus, "%s/muscles.csv", d);
+  snprintf(kin, sizeof kin, "%s/kinematics.csv", d);
+  write_text(mus, "root's muscles\n");
+  write_text(kin, "nobody's old kinematics\n");
+  assert_int_equal(chown(kin, 65534, 65534), 0);
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    char err_path[1100];
+    snprintf(err_path, sizeof err_path, "%s/stderr", scratch_dir);
+    int fd = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0 || dup2(fd, 2) < 0 || chdir(SINEW_ROOT) != 0) _exit(99);
+    if (setgroups(0, NULL) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(97);
+    execl(SINEW_BIN, "sinew", "run", "limbs/planar_arm.xml", "--duration", "0.05", "--out", d, (char*)NULL);
+    _exit(98);
+  }
+  int status;
+  assert_int_equal(waitpid(pid, &status, 0), pid);
+  assert_true(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 97) {
+    print_message("# cannot become another user here\n");
+    skip();
+  }
+  assert_int_equal(WEXITSTATUS(status), 1);
+  assert_stderr_has("muscles.csv: cannot replace it: Operation not permitted");
+  assert_dir_holds(d, "muscles.csv kinematics.csv");
+  char* s = slurp(kin, NULL);
+  assert_string_equal(s, "nobody's old kinematics\n");
+  free(s);
+  s = slurp(mus, NULL);
+  assert_string_equal(s, "root's muscles\n");
+  free(s);
+}
+
+// ---------------------------------------------------------------------------
+// 21. failed runs remove the folders they made (only those); a name of 244-255 bytes is a
+// valid output (its temporary is cut short, not past NAME_MAX); a signal while blocked
+// opening an output FIFO is a stop (130), not bad input (issue 18)
+
+static void failures_remove_their_folders(void** state) {
+  (void)state;
+  char args[16384];
+  // a blow-up, and a missing camera, into folders that did not exist
+  assert_int_equal(mkdir(scratch("mk"), 0777), 0);
+  snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --out %s",
+           scratch("mk/a/b/c"));
+  assert_int_equal(run_sinew(args), 1);
+  assert_dir_holds(scratch("mk"), "");
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.1 --frames --camera %s --out %s",
+           scratch("none.cam"), scratch("mk/a/b"));
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("none.cam");
+  assert_dir_holds(scratch("mk"), "");
+  // an --out past PATH_MAX: the 255-byte folders made before the limit are removed again
+  char comp[256];
+  memset(comp, 'd', 255);
+  comp[255] = '\0';
+  int n = snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.01 --out %s", scratch("mk"));
+  for (int k = 0; k < 17; k++) n += snprintf(args + n, sizeof args - (size_t)n, "/%s", comp);
+  assert_int_equal(run_measured(args, 60, NULL, NULL, 0, 0), 2);  // run_sinew's command is too short
+  assert_dir_holds(scratch("mk"), "");
+  // a folder that was there stays, empty or not
+  snprintf(args, sizeof args, "run tests/data/runaway.xml --excitation tests/data/runaway_exc.csv --out %s", scratch("mk"));
+  assert_int_equal(run_sinew(args), 1);
+  assert_dir_holds(scratch("mk"), "");
+  // a sweep's failed row leaves no run_NNNN folder (its run's stage made it)
+  write_text(scratch("sweep_rows.csv"), "excitation\ntests/data/runaway_exc.csv\n");
+  snprintf(args, sizeof args, "sweep tests/data/runaway.xml --params %s --duration 0.5 --out %s", scratch("sweep_rows.csv"),
+           scratch("mk"));
+  run_sinew(args);
+  assert_dir_holds(scratch("mk"), "sweep.csv");
+  unlink(scratch("mk/sweep.csv"));
+  // names of 244 to 255 bytes
+  char name[300];
+  for (int len = 244; len <= 255; len += 11) {
+    memset(name, 'p', (size_t)len - 4);
+    memcpy(name + len - 4, ".png", 5);
+    char out[1400];
+    snprintf(out, sizeof out, "%s/%s", scratch("mk"), name);
+    snprintf(args, sizeof args, "still limbs/planar_arm.xml --size 64x48 --out %s", out);
+    if (run_sinew(args) != 0) fail_msg("a %d-byte name: %s", len, slurp(scratch("stderr"), NULL));
+    assert_true(file_exists(out));
+    unlink(out);
+  }
+  assert_dir_holds(scratch("mk"), "");
+  // SIGINT while the open of an output FIFO waits for a reader
+  char fifo[1100];
+  snprintf(fifo, sizeof fifo, "%s/out.fifo", scratch("mk"));
+  assert_int_equal(mkfifo(fifo, 0600), 0);
+  write_text(scratch("sd2.csv"), "t,l\n0,1\n0.1,1.1\n");
+  const char* forms[] = {"spindle --drive %s --out %s", "muscle muscles/vm4_example.xml --drive %s --out %s"};
+  write_text(scratch("md2.csv"), "t,u,lmt\n0,0.1,0.293\n0.1,0.1,0.293\n");
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, forms[k], scratch(k ? "md2.csv" : "sd2.csv"), fifo);
+    double wall;
+    int rc = run_measured(args, 20, NULL, &wall, SIGINT, 500);
+    if (rc != 130) fail_msg("sinew %s: exit %d, want 130", args, rc);
+    assert_stderr_has("stopped by SIGINT");
+  }
+  // and sinew run, its kinematics.csv a FIFO
+  assert_int_equal(mkdir(scratch("fifodir"), 0777), 0);
+  assert_int_equal(mkfifo(scratch("fifodir/kinematics.csv"), 0600), 0);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --duration 0.01 --out %s", scratch("fifodir"));
+  assert_int_equal(run_measured(args, 20, NULL, NULL, SIGTERM, 500), 143);
+  assert_stderr_has("stopped by SIGTERM");
+  assert_dir_holds(scratch("fifodir"), "kinematics.csv");
 }
 
 int main(void) {
@@ -586,7 +969,10 @@ int main(void) {
       cmocka_unit_test(long_paths_are_whole),       cmocka_unit_test(replay_without_muscles),
       cmocka_unit_test(full_disk_leaves_nothing),   cmocka_unit_test(failed_movie_leaves_nothing),
       cmocka_unit_test(failed_runs_leave_no_frames), cmocka_unit_test(signals_clean_up),
-      cmocka_unit_test(still_messages),
+      cmocka_unit_test(still_messages),             cmocka_unit_test(inputs_are_bounded),
+      cmocka_unit_test(cameras_never_hang),         cmocka_unit_test(signal_stops_frames),
+      cmocka_unit_test(commit_rolls_back),          cmocka_unit_test(sticky_folder_rolls_back),
+      cmocka_unit_test(failures_remove_their_folders),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

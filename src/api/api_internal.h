@@ -47,4 +47,10 @@ void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
 // along the path (lce cos(pennation)).
 void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas);
 
+// sinew_load_excitation, _fusimotor and _perturbation with a poll (csv.h) that may stop a
+// long read (sinew_run's): 0, -1 with err, or CSV_STOPPED.
+int data_load_excitation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
+int data_load_fusimotor(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
+int data_load_perturbation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
+
 #endif  // SINEW_API_INTERNAL_H_
