@@ -119,6 +119,20 @@ static void names_are_unique_across_kinds(void** state) {
   assert_int_equal(scratch_dir_remove(), 0);
 }
 
+// the line on which the start tag that opens with `open` ends in file (libxml2 reports an
+// element at the end of its start tag)
+static int tag_end_line(const char* file, const char* open) {
+  char* text = slurp(file, NULL);
+  assert_non_null(text);
+  char* at = strstr(text, open);
+  assert_non_null(at);
+  char* end = strchr(at, '>');
+  int line = 1;
+  for (char* c = text; c < end; c++) line += *c == '\n';
+  free(text);
+  return line;
+}
+
 static void bad_override(const char* file, const char* const* keys, const double* values, int n, int line,
                          const char* what) {
   diag err = {0};
@@ -135,11 +149,12 @@ static void overrides_blame_their_own_key(void** state) {
   const char* arm = SINEW_ROOT "/limbs/planar_arm.xml";
   const char* k1[] = {"BIClong.mass", "BIClong.l0"};
   const double v1[] = {0.3, 100};
-  bad_override(arm, k1, v1, 2, 90, "field 'l0': l0 must be in (0, 2] m, got 100 (set by the override 'BIClong.l0')");
+  const int bic = tag_end_line(arm, "<muscle name=\"BIClong\"");
+  bad_override(arm, k1, v1, 2, bic, "field 'l0': l0 must be in (0, 2] m, got 100 (set by the override 'BIClong.l0')");
   const char* k2[] = {"BIClong.l0", "BIClong.mass"};
-  bad_override(arm, k2, v1 + 1, 1, 90, "(set by the override 'BIClong.l0')");
+  bad_override(arm, k2, v1 + 1, 1, bic, "(set by the override 'BIClong.l0')");
   const double v2[] = {100, 0.3};
-  bad_override(arm, k2, v2, 2, 90, "(set by the override 'BIClong.l0')");
+  bad_override(arm, k2, v2, 2, bic, "(set by the override 'BIClong.l0')");
   const char* k3[] = {"flexor.mass"};
   const double v3[] = {0.3};
   bad_override(TESTS_DATA "/limb_muscle_file.xml", k3, v3, 1, 16,

@@ -88,7 +88,7 @@ int sinew_renderer_size(const sinew_renderer* r, int* width, int* height) {
 int sinew_render_png(sinew_renderer* r, const sinew_data* d, const char* path, sinew_error* err) {
   const unsigned char* px = sinew_render(r, d, err);
   if (!px) return -1;
-  return render_write_png(path, px, r->width, r->height, D(err));
+  return render_write_png(path, px, r->width, r->height, NULL, D(err));
 }
 
 // a movie staged as a file of its own: ffmpeg writes the temporary, renamed at the close
