@@ -61,6 +61,8 @@ typedef struct csv_writer {
   char* header;                 // .sto: the column names, held until the header row ends
   size_t header_len, header_cap;
   char sto_name[64];
+  char* row;                    // the row being formatted, written whole at its end
+  size_t row_len, row_cap;
 } csv_writer;
 
 // Stage path ("-" for stdout) in st and write a CSV table to it. 0, or -1 with err.

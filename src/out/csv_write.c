@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "csv.h"
+#include "dtoa.h"
 #include "stage.h"
 
 int csv_writer_open(csv_writer* w, out_stage* st, const char* path, diag* err) {
@@ -54,48 +55,39 @@ void csv_header(csv_writer* w, const char* name) {
 }
 
 int csv_format_double(char* buf, size_t size, double x) {
-  // 17 significant digits always read back to the same double (IEEE 754 binary64); a shorter
-  // form is tried only where the 17-digit one hints that it exists (its last digits close to a
-  // round number: 0.1 prints as 0.1, not 0.10000000000000001), so that most values cost one
-  // conversion. Every form written reads back exactly; a few could be a digit shorter.
-  if (x == 0.0) return snprintf(buf, size, "0");
-  int n = snprintf(buf, size, "%.17g", x);
-  int nd = 0, started = 0, d16 = 0, d17 = 0;
-  for (const char* c = buf; *c && *c != 'e'; c++) {
-    if (*c < '0' || *c > '9') continue;
-    if (*c != '0') started = 1;
-    if (!started) continue;
-    nd++;
-    if (nd == 16) d16 = *c - '0';
-    if (nd == 17) d17 = *c - '0';
-  }
-  if (nd < 17) return n;  // %g dropped trailing zeros: short already
-  // a 15-digit form lies within half an ulp (at most 11 units of the 17th digit) of x
-  int tail = 10 * d16 + d17;
-  char alt[40];
-  if (tail <= 11 || tail >= 89) {
-    int m = snprintf(alt, sizeof alt, "%.15g", x);
-    if (strtod(alt, NULL) == x && (size_t)m < size) {
-      memcpy(buf, alt, (size_t)m + 1);
-      return m;
-    }
-  }
-  if (d17 <= 1 || d17 >= 9) {
-    int m = snprintf(alt, sizeof alt, "%.16g", x);
-    if (strtod(alt, NULL) == x && (size_t)m < size) {
-      memcpy(buf, alt, (size_t)m + 1);
-      return m;
-    }
+  // the shortest text that reads back to x (dtoa.h: Ryu's digits in %g's layout)
+  if (size >= DTOA_MAX) return dtoa_shortest(x, buf);
+  char tmp[DTOA_MAX];
+  int n = dtoa_shortest(x, tmp);
+  if (size > 0) {
+    size_t k = (size_t)n < size - 1 ? (size_t)n : size - 1;  // cut short, as snprintf would
+    memcpy(buf, tmp, k);
+    buf[k] = '\0';
   }
   return n;
 }
 
+// a row is formatted into the writer's buffer and written whole at its end: one stdio call
+// per row instead of two per value
+static int row_room(csv_writer* w, size_t need) {
+  if (w->row_len + need <= w->row_cap) return 1;
+  size_t cap = w->row_cap ? 2 * w->row_cap : 4096;
+  while (cap < w->row_len + need) cap *= 2;
+  char* r = realloc(w->row, cap);
+  if (!r) {
+    w->failed = 1;
+    return 0;
+  }
+  w->row = r;
+  w->row_cap = cap;
+  return 1;
+}
+
 void csv_value(csv_writer* w, double x) {
-  if (w->col) fputc(w->sep, w->fp);
+  if (!row_room(w, DTOA_MAX + 1)) return;
+  if (w->col) w->row[w->row_len++] = w->sep;
   if (x == 0.0) x = 0.0;  // -0 prints as 0, so identical states give identical bytes
-  char buf[40];
-  csv_format_double(buf, sizeof buf, x);
-  fputs(buf, w->fp);
+  w->row_len += (size_t)dtoa_shortest(x, w->row + w->row_len);
   w->col++;
 }
 
@@ -106,7 +98,11 @@ void csv_end_row(csv_writer* w) {
     free(w->header);
     w->header = NULL;
   }
-  fputc('\n', w->fp);
+  if (row_room(w, 1)) {
+    w->row[w->row_len++] = '\n';
+    fwrite(w->row, 1, w->row_len, w->fp);
+  }
+  w->row_len = 0;
   w->col = 0;
   // the reason, while errno still holds it (stdio keeps only the error flag)
   if (!w->write_errno && ferror(w->fp)) w->write_errno = errno ? errno : EIO;
@@ -115,6 +111,9 @@ void csv_end_row(csv_writer* w) {
 int csv_writer_close(csv_writer* w, diag* err) {
   free(w->header);
   w->header = NULL;
+  free(w->row);
+  w->row = NULL;
+  w->row_len = w->row_cap = 0;
   int bad = w->failed || (w->fp && ferror(w->fp));
   if (bad)
     diag_set(err, w->path ? w->path : "", 0, "write failed: %s",

@@ -137,12 +137,31 @@ static void shortest(uint64_t ieee_m, uint32_t ieee_e, uint64_t* out, int32_t* e
 }
 
 static int decimal_length(uint64_t v) {
-  int n = 1;
-  while (v >= 10) {
-    v /= 10;
-    n++;
-  }
+  static const uint64_t pow10[17] = {1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull, 10000000ull,
+                                     100000000ull, 1000000000ull, 10000000000ull, 100000000000ull,
+                                     1000000000000ull, 10000000000000ull, 100000000000000ull,
+                                     1000000000000000ull, 10000000000000000ull};
+  // from the top: most values of a simulation carry 16 or 17 digits
+  int n = 17;
+  while (n > 1 && v < pow10[n - 1]) n--;
   return n;
+}
+
+// the n digits of v into d, two at a time from a table
+static void write_digits(uint64_t v, int n, char* d) {
+  static const char pairs[201] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  int k = n;
+  while (k >= 2) {
+    uint32_t r = (uint32_t)(v % 100);
+    v /= 100;
+    d[k - 2] = pairs[2 * r];
+    d[k - 1] = pairs[2 * r + 1];
+    k -= 2;
+  }
+  if (k == 1) d[0] = (char)('0' + v);
 }
 
 int dtoa_shortest(double x, char* buf) {
@@ -166,31 +185,27 @@ int dtoa_shortest(double x, char* buf) {
   shortest(ieee_m, ieee_e, &digits, &e10);
   char d[17];
   const int n = decimal_length(digits);
-  for (int k = n - 1; k >= 0; k--) {
-    d[k] = (char)('0' + digits % 10);
-    digits /= 10;
-  }
+  write_digits(digits, n, d);
   // %g's choice with precision P: the exponent X of the first digit
   const int X = e10 + n - 1, P = n > 15 ? n : 15;
   if (X >= -4 && X < P) {
-    if (X < 0) {
-      *p++ = '0';
-      *p++ = '.';
-      for (int k = 0; k < -X - 1; k++) *p++ = '0';
+    if (X < 0) {  // 0.000ddd
+      memcpy(p, "0.0000", (size_t)(1 - X));
+      p += 1 - X;
       memcpy(p, d, (size_t)n);
       p += n;
-    } else if (X + 1 >= n) {
+    } else if (X + 1 >= n) {  // ddd000
       memcpy(p, d, (size_t)n);
       p += n;
       for (int k = n; k < X + 1; k++) *p++ = '0';
-    } else {
+    } else {  // ddd.ddd
       memcpy(p, d, (size_t)(X + 1));
       p += X + 1;
       *p++ = '.';
       memcpy(p, d + X + 1, (size_t)(n - X - 1));
       p += n - X - 1;
     }
-  } else {
+  } else {  // d.ddde+XX
     *p++ = d[0];
     if (n > 1) {
       *p++ = '.';
