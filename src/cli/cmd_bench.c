@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "csv.h"
 #include "sinew/sinew.h"
 #include "limb.h"
 #include "muscle_load.h"
@@ -446,24 +447,101 @@ static void bench_spindle(void) {
   printf("spindle_step_ns %.1f ns (mean Ia %.1f pps)\n", best * 1e9, sink / (3.0 * n));
 }
 
+// writing results: one CSV value (shortest round-trip text, rows formatted in memory) into
+// /dev/null, and the quick start's run (no movie) with every file it writes, into a
+// temporary folder that is removed after
+static int bench_output(void) {
+  FILE* f = fopen("/dev/null", "w");
+  if (!f) return EXIT_RUN_FAILED;
+  csv_writer w;
+  memset(&w, 0, sizeof w);
+  w.fp = f;
+  w.sep = ',';
+  w.sto_rows = -1;
+  const long rows = 20000, cols = 100;
+  double best = INFINITY, x = 0.0;
+  for (int rep = 0; rep < 5; rep++) {
+    double t0 = now();
+    for (long r = 0; r < rows; r++) {
+      for (long c = 0; c < cols; c++) {
+        x += 1e-3;
+        csv_value(&w, sin(x) * (double)(c + 1));  // values of a run's spread of sizes and digits
+      }
+      csv_end_row(&w);
+    }
+    best = fmin(best, (now() - t0) / (double)(rows * cols));
+  }
+  free(w.row);
+  fclose(f);
+  // the sines' cost, so that the line is the writer's alone
+  double sines = INFINITY, sink = 0.0;
+  for (int rep = 0; rep < 5; rep++) {
+    double t0 = now();
+    for (long k = 0; k < rows * cols; k++) {
+      x += 1e-3;
+      sink += sin(x) * (double)(k % cols + 1);
+    }
+    sines = fmin(sines, (now() - t0) / (double)(rows * cols));
+  }
+  volatile double keep = sink;  // the sines' loop is not optimised away
+  (void)keep;
+  printf("csv_value_ns %.1f ns (per value written: shortest round-trip text, rows formatted in memory)\n",
+         (best - sines) * 1e9);
+  sinew_error err;
+  sinew_model* m = sinew_load("limbs/planar_arm.xml", &err);
+  if (!m) {
+    diag_print((const diag*)&err);
+    return EXIT_BAD_INPUT;
+  }
+  char dir[64];
+  snprintf(dir, sizeof dir, "/tmp/sinew-bench-out-%d", (int)getpid());
+  double best_rate = 0.0;
+  for (int rep = 0; rep < 3; rep++) {
+    sinew_run_options o = {.excitation = "limbs/planar_arm_excitation.csv", .out_dir = dir};
+    sinew_run_result res;
+    double t0 = now();
+    int rc = sinew_run(m, &o, &res, &err);
+    double wall_s = now() - t0;
+    if (rc) {
+      diag_print((const diag*)&err);
+      sinew_model_free(m);
+      return EXIT_RUN_FAILED;
+    }
+    best_rate = fmax(best_rate, (double)res.steps * 1e-3 / wall_s);
+    static const char* const files[] = {"kinematics.csv", "muscles.csv", "afferents.csv", "kinematics.sto",
+                                        "muscles.sto"};
+    for (int k = 0; k < 5; k++) {
+      char p[128];
+      snprintf(p, sizeof p, "%s/%s", dir, files[k]);
+      remove(p);
+    }
+    rmdir(dir);
+  }
+  sinew_model_free(m);
+  printf("quickstart_run_sim_s_per_wall_s %.1f sim-s/wall-s (the quick start without its movie: every step "
+         "written, 5 files)\n",
+         best_rate);
+  return 0;
+}
+
 static int bench_muscles(void);
 
 int cmd_bench(int argc, char** argv) {
   // the benchmarks named (all of them without a name), run in this order
-  static const char* const known[] = {"arm", "cat", "spindle", "render", "muscle"};
-  enum { NBENCH = 5 };
+  static const char* const known[] = {"arm", "cat", "spindle", "render", "muscle", "output"};
+  enum { NBENCH = 6 };
   int want[NBENCH] = {0}, named = 0;
   for (int k = 1; k < argc; k++) {
     const char* which = argv[k];
     if (!strcmp(which, "--help") || !strcmp(which, "-h")) {
-      puts("usage: sinew bench [muscle|arm|cat|render|spindle ...]\n"
+      puts("usage: sinew bench [muscle|arm|cat|render|spindle|output ...]\n"
            "prints 'name value unit' lines, one core, the best of several repeats; several names run each");
       return 0;
     }
     int b = 0;
     while (b < NBENCH && strcmp(which, known[b])) b++;
     if (b == NBENCH && strcmp(which, "all")) {
-      fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: all, muscle, arm, cat, render, spindle)\n", which);
+      fprintf(stderr, "sinew bench: unknown benchmark '%s' (known: all, muscle, arm, cat, render, spindle, output)\n", which);
       return EXIT_BAD_INPUT;
     }
     for (int j = 0; j < NBENCH; j++)
@@ -484,7 +562,11 @@ int cmd_bench(int argc, char** argv) {
     int rc = bench_render();
     if (rc) return rc;
   }
-  return want[4] ? bench_muscles() : 0;
+  if (want[4]) {
+    int rc = bench_muscles();
+    if (rc) return rc;
+  }
+  return want[5] ? bench_output() : 0;
 }
 
 // the muscle core alone: the example muscle in every recruitment mode and on every path
