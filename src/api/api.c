@@ -81,6 +81,7 @@ static void compute_activation(sinew_data* d) {
   const limb_model* m = d->m;
   const vm_model* vm = m->vm;
   const vm_data* v = sim_muscles(d->s);
+  if (!v) return;  // a limb without muscles (no vm model): no units, nothing active
   for (int i = 0; i < m->nmuscle; i++) d->activation[i] = 0.0;
   for (int u = 0; u < vm->nunit; u++) d->activation[vm->group_muscle[vm->unit_group[u]]] += v->weight[u] * v->af[u];
 }
