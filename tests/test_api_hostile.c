@@ -73,9 +73,234 @@ static void no_muscle_limb_runs(void** state) {
   assert_int_equal(scratch_dir_remove(), 0);
 }
 
+
+// the state of a data after n steps of a cyclic excitation (malloc'd, size in *n_out)
+static void* take_state(sinew_data* d, size_t* n_out) {
+  sinew_error err;
+  size_t n = sinew_state_size(d);
+  void* buf = malloc(n);
+  if (sinew_get_state(d, buf, n, &err)) fail_msg("%s", err.msg);
+  *n_out = n;
+  return buf;
+}
+
+// High 3: a failed data's state is refused (ODE used to abort renormalising its NaN
+// quaternions); set_state checks every value before ODE sees it
+static void failed_and_corrupt_states_are_refused(void** state) {
+  (void)state;
+  sinew_error err;
+  sinew_model* m = load_model("tests/data/runaway.xml");
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  size_t n;
+  void* good = take_state(d, &n);
+  sinew_inputs(d, SINEW_EXCITATION)[0] = 1.0;
+  assert_int_equal(sinew_step(d, 2000, &err), -1);
+  assert_true(sinew_failed(d));
+  void* buf = malloc(n);
+  assert_int_equal(sinew_get_state(d, buf, n, &err), -1);
+  assert_msg_has(err, "failed");
+  // a good state still restores into the failed data
+  assert_int_equal(sinew_set_state(d, good, n, &err), 0);
+  assert_false(sinew_failed(d));
+  free(buf);
+  free(good);
+  sinew_data_free(d);
+  sinew_model_free(m);
+
+  m = load_model("limbs/planar_arm.xml");
+  d = sinew_data_new(m, NULL, NULL, &err);
+  sinew_inputs(d, SINEW_EXCITATION)[3] = 0.5;
+  assert_int_equal(sinew_step(d, 100, &err), 0);
+  good = take_state(d, &n);
+  buf = malloc(n);
+  double t = sinew_time(d);
+  // every double of the state made NaN, one at a time (and a zero quaternion): refused
+  // with nothing changed, or (a value a step reads afresh) taken and stepped without a crash
+  size_t refused = 0, nd = n / sizeof(double);
+  for (size_t k = 0; k < nd; k++) {
+    memcpy(buf, good, n);
+    double nan = NAN;
+    memcpy((char*)buf + k * sizeof(double), &nan, sizeof nan);
+    if (sinew_set_state(d, buf, n, &err)) {
+      refused++;
+      assert_near(sinew_time(d), t, 0.0);
+    } else {
+      sinew_step(d, 2, &err);
+    }
+    assert_int_equal(sinew_set_state(d, good, n, &err), 0);
+  }
+  print_message("# %zu of %zu NaN doubles refused\n", refused, nd);
+  assert_true(refused > nd / 2);
+  // the first body's quaternion (after the headers, joints' q, qd, torque and stop flags)
+  size_t body0 = 40 + 24 + 3 * 2 * sizeof(double) + 2 * sizeof(int);
+  memcpy(buf, good, n);
+  memset((char*)buf + body0 + 3 * sizeof(double), 0, 4 * sizeof(double));
+  assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
+  assert_msg_has(err, "body 'r_humerus'");
+  memcpy(buf, good, n);
+  double twice = 2.0;
+  memcpy((char*)buf + body0 + 3 * sizeof(double), &twice, sizeof twice);
+  assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
+  assert_msg_has(err, "not a unit rotation");
+  free(buf);
+  free(good);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
+// Medium 9: every header field and count of a state is checked (a negative step count wrote
+// out of bounds in history_push)
+static void state_header_is_checked(void** state) {
+  (void)state;
+  sinew_error err;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  char rx[512];
+  snprintf(rx, sizeof rx, "%s/limbs/planar_arm_reflex.xml", SINEW_ROOT);
+  assert_int_equal(sinew_load_reflexes(d, rx, &err), 0);
+  assert_int_equal(sinew_step(d, 50, &err), 0);
+  size_t n;
+  char* good = take_state(d, &n);
+  char* buf = malloc(n);
+  // magic, version, size, model, steps, hist_len: 4 + 4 + 8 + 8 + 8 + 8 bytes
+  struct {
+    size_t at, width;
+    long long value;
+    const char* says;
+  } bad[] = {{0, 4, 1, "not a sinew state"},          {4, 4, 7, "version"},
+             {8, 8, 12, "size"},                      {16, 8, 99, "another model"},
+             {24, 8, -5, "step count"},               {24, 8, 49, "step count"},
+             {24, 8, (long long)1 << 62, "step count"}, {32, 8, -1, "size"},
+             {32, 8, 3, "size"}};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    memcpy(buf, good, n);
+    if (bad[k].width == 4) {
+      int v = (int)bad[k].value;
+      memcpy(buf + bad[k].at, &v, 4);
+    } else {
+      memcpy(buf + bad[k].at, &bad[k].value, 8);
+    }
+    if (sinew_set_state(d, buf, n, &err) != -1) fail_msg("bad header %zu taken", k);
+    assert_msg_has(err, bad[k].says);
+  }
+  // the sim's own header: steps, time and flags
+  memcpy(buf, good, n);
+  long neg = -3;
+  memcpy(buf + 40 + 8, &neg, sizeof neg);
+  assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
+  memcpy(buf, good, n);
+  int flag = 7;
+  memcpy(buf + 40 + 16, &flag, sizeof flag);
+  assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
+  assert_msg_has(err, "inconsistent");
+  // a short buffer, and NULL
+  assert_int_equal(sinew_set_state(d, good, n - 1, &err), -1);
+  assert_int_equal(sinew_set_state(d, NULL, n, &err), -1);
+  assert_int_equal(sinew_set_state(d, good, n, &err), 0);
+  assert_int_equal(sinew_step(d, 10, &err), 0);
+  free(buf);
+  free(good);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
+// Low: a state names its model by a hash of the parameters: a model loaded again from the
+// same file takes it, another model (also one at a freed model's address) refuses it
+static void state_model_identity(void** state) {
+  (void)state;
+  sinew_error err;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  assert_int_equal(sinew_step(d, 20, &err), 0);
+  size_t n;
+  void* snap = take_state(d, &n);
+  sinew_data_free(d);
+  sinew_model_free(m);
+  // the same file again: the same model
+  m = load_model("limbs/planar_arm.xml");
+  d = sinew_data_new(m, NULL, NULL, &err);
+  assert_int_equal(sinew_set_state(d, snap, n, &err), 0);
+  assert_near(sinew_time(d), 0.02, 1e-15);
+  sinew_data_free(d);
+  sinew_model_free(m);
+  // one parameter changed: another model, of the same size (at the freed one's address, maybe)
+  char path[512];
+  snprintf(path, sizeof path, "%s/limbs/planar_arm.xml", SINEW_ROOT);
+  const char* key = "BIClong.mass";
+  double value = 0.3;
+  m = sinew_load_overrides(path, &key, &value, 1, &err);
+  assert_non_null(m);
+  d = sinew_data_new(m, NULL, NULL, &err);
+  assert_int_equal(sinew_state_size(d), n);
+  assert_int_equal(sinew_set_state(d, snap, n, &err), -1);
+  assert_msg_has(err, "another model");
+  sinew_data_free(d);
+  sinew_model_free(m);
+  free(snap);
+}
+
+// Medium 15: the excitation stays in [0, 1] within the step whatever the rate
+static void excitation_rate_is_limited(void** state) {
+  (void)state;
+  sinew_error err;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  double* e = sinew_inputs(d, SINEW_EXCITATION);
+  double* r = sinew_inputs(d, SINEW_EXCITATION_RATE);
+  e[3] = 0.9;
+  r[3] = 1000.0;
+  e[4] = 0.1;
+  r[4] = -1000.0;
+  assert_int_equal(sinew_step(d, 1, &err), 0);
+  assert_near(sinew_outputs(d, SINEW_EXCITATION_USED)[3], 1.0, 1e-12);
+  assert_near(sinew_outputs(d, SINEW_EXCITATION_USED)[4], 0.0, 1e-12);
+  for (int k = 0; k < 200; k++) assert_int_equal(sinew_step(d, 1, &err), 0);
+  assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[3] <= 1.0);
+  assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[4] >= 0.0);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
+// Low: q0, the kinematic drive's angles and opt->dt are checked; the error names the joint
+static void angles_and_dt_are_checked(void** state) {
+  (void)state;
+  sinew_error err;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  double q[2] = {0, 1000};
+  assert_null(sinew_data_new(m, q, NULL, &err));
+  assert_msg_has(err, "joint 'r_elbow_flex'");
+  assert_msg_has(err, "outside");
+  sinew_options bad_dt[] = {{.dt = NAN}, {.dt = -1}, {.dt = 1.0}};
+  for (int k = 0; k < 3; k++) {
+    assert_null(sinew_data_new(m, NULL, &bad_dt[k], &err));
+    print_message("# dt %g: %s\n", bad_dt[k].dt, err.msg);
+  }
+  sinew_options zero = {.dt = 0};
+  sinew_data* d = sinew_data_new(m, NULL, &zero, &err);
+  assert_non_null(d);
+  assert_near(sinew_dt(d), 1e-3, 0.0);
+  assert_int_equal(sinew_reset(d, q, &err), -1);
+  assert_msg_has(err, "joint 'r_elbow_flex'");
+  assert_int_equal(sinew_set_kinematics(d, q, NULL, &err), -1);
+  assert_msg_has(err, "joint 'r_elbow_flex'");
+  q[1] = NAN;
+  assert_int_equal(sinew_set_kinematics(d, q, NULL, &err), -1);
+  assert_msg_has(err, "not finite");
+  q[1] = 1.0;
+  assert_int_equal(sinew_set_kinematics(d, q, NULL, &err), 0);
+  assert_near(sinew_outputs(d, SINEW_Q)[1], 1.0, 0.0);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(no_muscle_limb_runs),
+      cmocka_unit_test(failed_and_corrupt_states_are_refused),
+      cmocka_unit_test(state_header_is_checked),
+      cmocka_unit_test(state_model_identity),
+      cmocka_unit_test(excitation_rate_is_limited),
+      cmocka_unit_test(angles_and_dt_are_checked),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 // api.c - the public simulator API (sinew/sinew.h) over the limb model, the ODE bridge and
 // the muscle core: models, data, inputs and outputs, schedules, reflexes, controllers,
 // snapshots and the kinematic drive.
+#include <assert.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -19,8 +20,88 @@ static diag* D(sinew_error* e) { return (diag*)e; }
 // ---------------------------------------------------------------------------
 // models
 
+// FNV-1a, 64 bits, over bytes
+static uint64_t fnv(uint64_t h, const void* p, size_t n) {
+  const unsigned char* b = p;
+  for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 0x100000001b3ull;
+  return h;
+}
+static uint64_t fnv_d(uint64_t h, const double* v, size_t n) { return v ? fnv(h, v, sizeof(double) * n) : h; }
+static uint64_t fnv_i(uint64_t h, const int* v, size_t n) { return v ? fnv(h, v, sizeof(int) * n) : h; }
+static uint64_t fnv_s(uint64_t h, const char* name) { return fnv(h, name, strlen(name) + 1); }
+
+// The model's identity for its states: the parsed parameters' values (names, counts, every
+// body, joint, path point and wrap, the muscle core's per-muscle, group and unit values and
+// tables), never an address, so that a model loaded again from the same file (in this or
+// another process) has the same hash and a model at a freed model's address another.
+static uint64_t model_hash(const limb_model* l) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  size_t nb = (size_t)l->nbody, nj = (size_t)l->njoint, nm = (size_t)l->nmuscle, np = (size_t)l->npoint,
+         nw = (size_t)l->nwrap;
+  int counts[] = {l->planar, l->nbody, l->njoint, l->nmuscle, l->npoint, l->nwrap};
+  h = fnv_s(h, l->name);
+  h = fnv_i(h, counts, sizeof counts / sizeof counts[0]);
+  h = fnv_d(h, l->gravity, 3);
+  for (size_t b = 0; b < nb; b++) h = fnv_s(h, l->body_name[b]);
+  h = fnv_i(h, l->body_parent, nb);
+  h = fnv_d(h, l->body_pos, 3 * nb);
+  h = fnv_d(h, l->body_mass, nb);
+  h = fnv_d(h, l->body_com, 3 * nb);
+  h = fnv_d(h, l->body_inertia, 6 * nb);
+  for (size_t j = 0; j < nj; j++) h = fnv_s(h, l->joint_name[j]);
+  h = fnv_d(h, l->joint_axis, 3 * nj);
+  h = fnv_d(h, l->joint_sign, nj);
+  h = fnv_d(h, l->joint_offset, nj);
+  h = fnv_d(h, l->joint_lo, nj);
+  h = fnv_d(h, l->joint_hi, nj);
+  h = fnv_d(h, l->joint_init, nj);
+  h = fnv_d(h, l->joint_damping, nj);
+  for (size_t i = 0; i < nm; i++) h = fnv_s(h, l->muscle_name[i]);
+  h = fnv_i(h, l->point_adr, nm);
+  h = fnv_i(h, l->point_num, nm);
+  h = fnv_i(h, l->point_body, np);
+  h = fnv_d(h, l->point_pos, 3 * np);
+  h = fnv_i(h, l->point_wrap, np);
+  h = fnv_d(h, l->gamma_dynamic, nm);
+  h = fnv_d(h, l->gamma_static, nm);
+  for (size_t w = 0; w < nw; w++) h = fnv_s(h, l->wrap_name[w]);
+  h = fnv_i(h, l->wrap_body, nw);
+  h = fnv_d(h, l->wrap_center, 3 * nw);
+  h = fnv_d(h, l->wrap_axis, 3 * nw);
+  h = fnv_d(h, l->wrap_radius, nw);
+  h = fnv_i(h, l->wrap_dir, nw);
+  const vm_model* v = l->vm;
+  if (v) {
+    size_t m = (size_t)v->nmuscle, g = (size_t)v->ngroup, u = (size_t)v->nunit;
+    int vc[] = {v->ntype, v->nmuscle, v->ngroup, v->nunit, v->table_nodes};
+    h = fnv_i(h, vc, sizeof vc / sizeof vc[0]);
+    const double* pm[] = {v->mass, v->l0, v->l0t, v->lmt_max, v->cos_penn, v->ur, v->f0, v->lmax, v->m_eff, v->l_limit};
+    for (size_t k = 0; k < sizeof pm / sizeof pm[0]; k++) h = fnv_d(h, pm[k], m);
+    h = fnv_i(h, v->recruitment, m);
+    h = fnv_i(h, v->group_adr, m);
+    h = fnv_i(h, v->group_num, m);
+    h = fnv_i(h, v->group_type, g);
+    h = fnv_d(h, v->group_fraction, g);
+    h = fnv_i(h, v->unit_group, u);
+    h = fnv_d(h, v->unit_pcsa, u);
+    h = fnv_d(h, v->unit_threshold, u);
+    h = fnv_d(h, v->unit_rate_slope, u);
+    // the fibre types' and passive curves, as the step's tables hold them
+    h = fnv_d(h, v->fl_table, (size_t)v->ntype * (size_t)v->table_nodes * 4);
+    h = fnv_d(h, v->pe1_table, (size_t)v->table_nodes * 4);
+  }
+  return h;
+}
+
 sinew_model* sinew_load_overrides(const char* path, const char* const* keys, const double* values, int n,
                                   sinew_error* err) {
+  if (!path) return diag_set(D(err), "", 0, "no limb file given (NULL path)"), NULL;
+  if (n < 0 || (n > 0 && (!keys || !values)))
+    return diag_set(D(err), path, 0, "%d parameter overrides with keys %s and values %s", n, keys ? "given" : "NULL",
+                    values ? "given" : "NULL"),
+           NULL;
+  for (int k = 0; k < n; k++)
+    if (!keys[k]) return diag_set(D(err), path, 0, "parameter override %d: the key is NULL", k), NULL;
   sinew_model* m = calloc(1, sizeof *m);
   if (!m) {
     diag_set(D(err), path, 0, "out of memory");
@@ -31,6 +112,7 @@ sinew_model* sinew_load_overrides(const char* path, const char* const* keys, con
     free(m);
     return NULL;
   }
+  m->hash = model_hash(m->limb);
   return m;
 }
 
@@ -43,6 +125,7 @@ void sinew_model_free(sinew_model* m) {
 }
 
 int sinew_model_count(const sinew_model* m, sinew_kind kind) {
+  if (!m) return 0;
   const limb_model* l = m->limb;
   return kind == SINEW_JOINT ? l->njoint : kind == SINEW_MUSCLE ? l->nmuscle : kind == SINEW_BODY ? l->nbody : 0;
 }
@@ -54,22 +137,24 @@ const char* sinew_model_name(const sinew_model* m, sinew_kind kind, int i) {
 }
 
 int sinew_model_index(const sinew_model* m, sinew_kind kind, const char* name) {
+  if (!m || !name) return -1;
   const limb_model* l = m->limb;
   return kind == SINEW_JOINT ? limb_joint(l, name) : kind == SINEW_MUSCLE ? limb_muscle(l, name) : limb_body(l, name);
 }
 
-const char* sinew_model_title(const sinew_model* m) { return m->limb->name; }
-const char* sinew_model_file(const sinew_model* m) { return m->limb->file; }
+const char* sinew_model_title(const sinew_model* m) { return m ? m->limb->name : NULL; }
+const char* sinew_model_file(const sinew_model* m) { return m ? m->limb->file : NULL; }
 double sinew_model_dt(const sinew_model* m) {
   (void)m;
   return 1e-3;
 }
 
 void sinew_joint_range(const sinew_model* m, int j, double* lo, double* hi, double* init) {
-  const limb_model* l = m->limb;
-  if (lo) *lo = l->joint_lo[j];
-  if (hi) *hi = l->joint_hi[j];
-  if (init) *init = l->joint_init[j];
+  int ok = m && j >= 0 && j < m->limb->njoint;  // else NaN: no joint j
+  const limb_model* l = ok ? m->limb : NULL;
+  if (lo) *lo = ok ? l->joint_lo[j] : NAN;
+  if (hi) *hi = ok ? l->joint_hi[j] : NAN;
+  if (init) *init = ok ? l->joint_init[j] : NAN;
 }
 
 // ---------------------------------------------------------------------------
@@ -124,8 +209,10 @@ static int alloc_history(sinew_data* d, int max_delay) {
 }
 
 sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sinew_options* opt, sinew_error* err) {
+  if (!model) return diag_set(D(err), "", 0, "no model given (NULL)"), NULL;
   const limb_model* m = model->limb;
-  double dt = opt && opt->dt > 0 ? opt->dt : 1e-3;
+  // 0 is "the model's step"; anything else (negative, NaN) is checked as given
+  double dt = opt && opt->dt != 0.0 ? opt->dt : 1e-3;
   if (steps_check(dt, dt, 0.0, 0, NULL, NULL, D(err))) return NULL;
   sinew_data* d = calloc(1, sizeof *d);
   if (!d) {
@@ -157,8 +244,7 @@ sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sin
   return d;
 }
 
-void sinew_data_free(sinew_data* d) {
-  if (!d) return;
+static void data_free_now(sinew_data* d) {
   sim_free(d->s);
   limb_excitation_free(&d->exc);
   limb_fusimotor_free(&d->fus);
@@ -169,28 +255,62 @@ void sinew_data_free(sinew_data* d) {
   free(d);
 }
 
-int sinew_reset(sinew_data* d, const double* q0, sinew_error* err) {
-  if (sim_reset(d->s, q0, D(err))) return -1;
-  data_rewind(d);
+// Every call that changes a data holds its busy flag: a second call meanwhile (another
+// thread's, or a controller's on its own data) fails loudly instead of racing. A free
+// meanwhile (a controller freeing its own data) is deferred to the end of the call.
+static int data_enter(sinew_data* d, diag* err) {
+  if (!atomic_exchange(&d->busy, 1)) return 0;
+  return diag_set(err, d->m->file, 0,
+                  "the data is in use by another call (a data belongs to one thread at a time, and a controller "
+                  "may not step, reset or restore its own data)");
+}
+
+// 1 if a free came during the call: the data is gone
+static int data_leave(sinew_data* d) {
+  if (atomic_load(&d->free_pending)) {
+    data_free_now(d);
+    return 1;
+  }
+  atomic_store(&d->busy, 0);
   return 0;
 }
 
-const sinew_model* sinew_data_model(const sinew_data* d) { return d->model; }
-double sinew_time(const sinew_data* d) { return sim_time(d->s); }
-long sinew_steps(const sinew_data* d) { return d->steps; }
-double sinew_dt(const sinew_data* d) { return sim_dt(d->s); }
-int sinew_failed(const sinew_data* d) { return sim_failed(d->s); }
+void sinew_data_free(sinew_data* d) {
+  if (!d) return;
+  if (atomic_exchange(&d->busy, 1)) {
+    atomic_store(&d->free_pending, 1);
+    return;
+  }
+  data_free_now(d);
+}
+
+int sinew_reset(sinew_data* d, const double* q0, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
+  if (data_enter(d, D(err))) return -1;
+  int rc = sim_reset(d->s, q0, D(err));
+  if (!rc) data_rewind(d);
+  return data_leave(d) ? -1 : rc;
+}
+
+// the getters' precondition: a data (sinew.h)
+const sinew_model* sinew_data_model(const sinew_data* d) { return d ? d->model : NULL; }
+double sinew_time(const sinew_data* d) { return d ? sim_time(d->s) : NAN; }
+long sinew_steps(const sinew_data* d) { return d ? d->steps : -1; }
+double sinew_dt(const sinew_data* d) { return d ? sim_dt(d->s) : NAN; }
+int sinew_failed(const sinew_data* d) { return d ? sim_failed(d->s) : 1; }
 
 const char* sinew_path_name(int k) { return vm_path_name(k); }
 
 int sinew_path_available(int k) { return vm_path_available(k); }
 
 const char* sinew_data_path(const sinew_data* d) {
+  if (!d) return NULL;
   const vm_data* v = sim_muscles(d->s);
   return vm_path_name(v ? vm_data_path(v) : vm_path_default(0));
 }
 
 int sinew_set_path(sinew_data* d, const char* name, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
   int k = name ? vm_path_find(name) : -1;
   if (k < 0) return diag_set(D(err), d->m->file, 0, "unknown muscle-core path '%s'", name ? name : "(null)");
   if (!vm_path_available(k))
@@ -203,6 +323,7 @@ int sinew_set_path(sinew_data* d, const char* name, sinew_error* err) {
 }
 
 double* sinew_inputs(sinew_data* d, sinew_input which) {
+  if (!d) return NULL;
   vm_afferents* a = sim_afferents_mut(d->s);
   switch (which) {
     case SINEW_EXCITATION: return d->in_excitation;
@@ -216,6 +337,7 @@ double* sinew_inputs(sinew_data* d, sinew_input which) {
 }
 
 const double* sinew_outputs(const sinew_data* d, sinew_output which) {
+  if (!d || (int)which < 0 || which >= SINEW_NOUTPUT) return NULL;
   const vm_data* v = sim_muscles(d->s);
   const vm_afferents* a = sim_afferents(d->s);
   const limb_path* p = sim_path(d->s);
@@ -255,16 +377,22 @@ const char* sinew_input_name(sinew_input which) {
 }
 
 void sinew_set_controller(sinew_data* d, sinew_controller fn, void* user) {
+  if (!d) return;
   d->controller = fn;
   d->controller_user = user;
 }
 
+#define EXC_TOL 1e-9
+
 // base + reflexes, clamped: the excitation the step from t_k uses; rate is the base's slope
-// where the value is not clamped (the reflex term is held over the step)
+// where the value is not clamped (the reflex term is held over the step), limited so that
+// the excitation stays in [0, 1] across the step: (0 - e)/dt <= rate <= (1 - e)/dt
+// (to EXC_TOL)
 static void excitation_compose(const sinew_data* d, const double* base, const double* base_rate, double* e,
                                double* rate) {
   const limb_model* m = d->m;
   int nm = m->nmuscle;
+  double dt = sim_dt(d->s);
   for (int i = 0; i < nm; i++) {
     e[i] = base[i];
     rate[i] = base_rate[i];
@@ -281,6 +409,11 @@ static void excitation_compose(const sinew_data* d, const double* base, const do
     double c = e[i] < 0.0 ? 0.0 : e[i] > 1.0 ? 1.0 : e[i];
     if (c != e[i]) rate[i] = 0.0;
     e[i] = c;
+    // the step ends at e + rate dt (vm_step's linear ramp): not past 0 or 1 by more than
+    // EXC_TOL (a table's ramp into a corner ends off by rounding, 1e-17: left as it was)
+    double end = c + rate[i] * dt;
+    if (end > 1.0 + EXC_TOL) rate[i] = (1.0 - c) / dt;
+    else if (end < -EXC_TOL) rate[i] = -c / dt;
   }
 }
 
@@ -344,20 +477,24 @@ static int check_inputs(sinew_data* d, diag* err) {
   return isfinite(sum) && !out ? 0 : bad_input(d, err);
 }
 
-int sinew_step(sinew_data* d, int n, sinew_error* err) {
+static int step_n(sinew_data* d, int n, diag* err) {
   const limb_model* m = d->m;
   vm_data* v = sim_muscles_mut(d->s);
   for (int k = 0; k < n; k++) {
     if (sim_failed(d->s))
-      return diag_set(D(err), m->file, 0, "t=%.15g s: the simulation failed earlier; reset it", sim_time(d->s));
+      return diag_set(err, m->file, 0, "t=%.15g s: the simulation failed earlier; reset it", sim_time(d->s));
     double t = (double)d->steps * sim_dt(d->s);
     apply_schedules(d, t);
-    if (d->controller && d->controller(d, d->controller_user))
-      return diag_set(D(err), m->file, 0, "t=%.15g s: the controller stopped the run", t);
-    if (check_inputs(d, D(err))) return -1;
+    if (d->controller) {
+      int stop = d->controller(d, d->controller_user);
+      if (atomic_load(&d->free_pending))
+        return diag_set(err, "", 0, "t=%.15g s: the controller freed its own data (the data is gone)", t);
+      if (stop) return diag_set(err, m->file, 0, "t=%.15g s: the controller stopped the run", t);
+    }
+    if (check_inputs(d, err)) return -1;
     // straight into the muscle core's inputs, which SINEW_EXCITATION_USED shows
     if (v) excitation_compose(d, d->in_excitation, d->in_rate, v->excitation, v->excitation_rate);
-    if (sim_step(d->s, D(err))) return -1;
+    if (sim_step(d->s, err)) return -1;
     d->steps++;
     compute_activation(d);
     history_push(d);
@@ -365,19 +502,38 @@ int sinew_step(sinew_data* d, int n, sinew_error* err) {
   return 0;
 }
 
+int sinew_step(sinew_data* d, int n, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
+  if (n < 0) return diag_set(D(err), d->m->file, 0, "a negative step count (%d)", n);
+  if (data_enter(d, D(err))) return -1;
+  int rc = step_n(d, n, D(err));
+  return data_leave(d) ? -1 : rc;
+}
+
 int sinew_set_kinematics(sinew_data* d, const double* q, const double* qd, sinew_error* err) {
-  return sim_set_kinematics(d->s, q, qd, D(err));
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
+  if (!q) return diag_set(D(err), d->m->file, 0, "no joint angles given (NULL q)");
+  if (data_enter(d, D(err))) return -1;
+  int rc = sim_set_kinematics(d->s, q, qd, D(err));
+  return data_leave(d) ? -1 : rc;
 }
 
 // ---------------------------------------------------------------------------
 // tables and reflexes
 
-int sinew_load_excitation(sinew_data* d, const char* path, sinew_error* err) {
+// the loaders' shared guard: a data, not busy
+#define LOAD_GUARD(fn)                                                 \
+  if (!d) return diag_set(D(err), path ? path : "", 0, "no data given (NULL)"); \
+  if (data_enter(d, D(err))) return -1;                                \
+  int rc = fn(d, path, err);                                           \
+  return data_leave(d) ? -1 : rc
+
+static int load_excitation(sinew_data* d, const char* path, sinew_error* err) {
   limb_excitation_free(&d->exc);
   return path && limb_excitation_load(&d->exc, path, d->m, D(err)) ? (limb_excitation_free(&d->exc), -1) : 0;
 }
 
-int sinew_load_fusimotor(sinew_data* d, const char* path, sinew_error* err) {
+static int load_fusimotor(sinew_data* d, const char* path, sinew_error* err) {
   limb_fusimotor_free(&d->fus);
   if (!path) return 0;
   if (limb_fusimotor_load(&d->fus, path, d->m, D(err))) {
@@ -394,12 +550,12 @@ int sinew_load_fusimotor(sinew_data* d, const char* path, sinew_error* err) {
   return 0;
 }
 
-int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
+static int load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
   limb_perturb_free(&d->pert);
   return path && limb_perturb_load(&d->pert, path, d->m, D(err)) ? (limb_perturb_free(&d->pert), -1) : 0;
 }
 
-int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
+static int load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
   reflex_free(&d->rx);
   sim_need_afferents(d->s, NULL, 0, NULL, 0);
   if (!path) return alloc_history(d, 0);
@@ -430,7 +586,12 @@ int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
   return 0;
 }
 
-int sinew_reflex_min_delay(const sinew_data* d) { return d->rx.min_delay; }
+int sinew_load_excitation(sinew_data* d, const char* path, sinew_error* err) { LOAD_GUARD(load_excitation); }
+int sinew_load_fusimotor(sinew_data* d, const char* path, sinew_error* err) { LOAD_GUARD(load_fusimotor); }
+int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) { LOAD_GUARD(load_perturbation); }
+int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) { LOAD_GUARD(load_reflexes); }
+
+int sinew_reflex_min_delay(const sinew_data* d) { return d ? d->rx.min_delay : 0; }
 
 // ---------------------------------------------------------------------------
 // snapshots: a header naming the model, the sim, the data's inputs and reflex history
@@ -439,51 +600,91 @@ typedef struct {
   uint32_t magic;
   uint32_t version;
   uint64_t size;
-  const void* model;            // restored only into a data of the same model, in this process
-  long steps;
-  long hist_len;
+  uint64_t model;               // the model's hash (model_hash): restored only into its data
+  int64_t steps;
+  int64_t hist_len;
 } state_head;
 
 #define STATE_MAGIC 0x534e5731u  // "SNW1"
+#define STATE_VERSION 2          // 2: the model's hash, not its address; no muscle-core scratch
 
 // the data's own state: base excitation, its rate, the activation output (not the zeros or
 // the scratch after them)
 static size_t inputs_doubles(const sinew_data* d) { return 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1); }
+static size_t hist_doubles(const sinew_data* d) { return (size_t)d->hist_len * 3 * (size_t)d->m->nmuscle; }
 
 size_t sinew_state_size(const sinew_data* d) {
+  if (!d) return 0;
   return sizeof(state_head) + sim_state_size(d->s) + sizeof(double) * inputs_doubles(d) +
          sizeof(double) * (size_t)d->hist_len * 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1);
 }
 
-int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err) {
+static int get_state(sinew_data* d, void* buf, size_t size, diag* err) {
   size_t need = sinew_state_size(d);
-  if (size < need) return diag_set(D(err), "", 0, "the state needs %zu bytes, the buffer has %zu", need, size);
+  if (size < need) return diag_set(err, "", 0, "the state needs %zu bytes, the buffer has %zu", need, size);
+  // a failed data's bodies may be anything (ODE would assert renormalising them)
+  if (sim_failed(d->s))
+    return diag_set(err, d->m->file, 0, "t=%.15g s: the simulation failed; a failed data has no state to take (reset it)",
+                    sim_time(d->s));
   char* p = buf;
-  state_head h = {STATE_MAGIC, 1, need, d->model, d->steps, d->hist_len};
+  state_head h = {STATE_MAGIC, STATE_VERSION, need, d->model->hash, d->steps, d->hist_len};
   memcpy(p, &h, sizeof h);
   p += sizeof h;
   sim_save(d->s, p);
   p += sim_state_size(d->s);
   memcpy(p, d->buf, sizeof(double) * inputs_doubles(d));
   p += sizeof(double) * inputs_doubles(d);
-  if (d->hist_len) memcpy(p, d->hist, sizeof(double) * (size_t)d->hist_len * 3 * (size_t)d->m->nmuscle);
+  if (d->hist_len) memcpy(p, d->hist, sizeof(double) * hist_doubles(d));
   return 0;
 }
 
-int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew_error* err) {
+// n doubles at p all finite
+static int all_finite(const char* p, size_t n) {
+  for (size_t k = 0; k < n; k++) {
+    double v;
+    memcpy(&v, p + k * sizeof v, sizeof v);
+    if (!isfinite(v)) return 0;
+  }
+  return 1;
+}
+
+// every header field and count checked, then every value (sim_restore checks the sim's
+// before any reaches ODE); nothing changes unless all pass
+static int set_state(sinew_data* d, const void* buf, size_t size, diag* err) {
   state_head h;
-  if (size < sizeof h) return diag_set(D(err), "", 0, "not a sinew state (%zu bytes)", size);
+  if (!buf || size < sizeof h) return diag_set(err, "", 0, "not a sinew state (%zu bytes)", buf ? size : 0);
   memcpy(&h, buf, sizeof h);
-  if (h.magic != STATE_MAGIC || h.version != 1) return diag_set(D(err), "", 0, "not a sinew state");
-  if (h.model != (const void*)d->model) return diag_set(D(err), "", 0, "the state belongs to another model");
-  if (h.size != sinew_state_size(d) || h.size > size || h.hist_len != d->hist_len)
-    return diag_set(D(err), "", 0, "the state's size does not match this data (reflexes loaded since?)");
+  if (h.magic != STATE_MAGIC) return diag_set(err, "", 0, "not a sinew state");
+  if (h.version != STATE_VERSION)
+    return diag_set(err, "", 0, "a sinew state of version %u (this library reads %u)", (unsigned)h.version, STATE_VERSION);
+  if (h.model != d->model->hash) return diag_set(err, "", 0, "the state belongs to another model");
+  size_t need = sinew_state_size(d);
+  if (h.size != need || size < need || h.hist_len != d->hist_len)
+    return diag_set(err, "", 0, "the state's size does not match this data (reflexes loaded since?)");
   const char* p = (const char*)buf + sizeof h;
-  sim_restore(d->s, p);
-  p += sim_state_size(d->s);
-  memcpy(d->buf, p, sizeof(double) * inputs_doubles(d));
-  p += sizeof(double) * inputs_doubles(d);
-  if (d->hist_len) memcpy(d->hist, p, sizeof(double) * (size_t)d->hist_len * 3 * (size_t)d->m->nmuscle);
-  d->steps = h.steps;
+  if (h.steps < 0 || h.steps != sim_state_steps(p))
+    return diag_set(err, "", 0, "the state's step count (%lld) is inconsistent", (long long)h.steps);
+  const char* in = p + sim_state_size(d->s);
+  if (!all_finite(in, inputs_doubles(d) + hist_doubles(d)))
+    return diag_set(err, "", 0, "the state's inputs or reflex history are not finite");
+  if (sim_restore(d->s, p, err)) return -1;
+  memcpy(d->buf, in, sizeof(double) * inputs_doubles(d));
+  in += sizeof(double) * inputs_doubles(d);
+  if (d->hist_len) memcpy(d->hist, in, sizeof(double) * hist_doubles(d));
+  d->steps = (long)h.steps;
   return 0;
+}
+
+int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err) {
+  if (!d || !buf) return diag_set(D(err), "", 0, "no %s given (NULL)", d ? "buffer" : "data");
+  if (data_enter(d, D(err))) return -1;
+  int rc = get_state(d, buf, size, D(err));
+  return data_leave(d) ? -1 : rc;
+}
+
+int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
+  if (data_enter(d, D(err))) return -1;
+  int rc = set_state(d, buf, size, D(err));
+  return data_leave(d) ? -1 : rc;
 }

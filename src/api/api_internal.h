@@ -2,6 +2,9 @@
 #ifndef SINEW_API_INTERNAL_H_
 #define SINEW_API_INTERNAL_H_
 
+#include <stdatomic.h>
+#include <stdint.h>
+
 #include "sinew/sinew.h"
 
 #include "diag.h"
@@ -13,6 +16,8 @@
 
 struct sinew_model {
   limb_model* limb;             // immutable after load
+  uint64_t hash;                // FNV-1a of the parsed parameters (model_hash): a state's
+                                // model identity, the same in every process for one file
 };
 
 struct sinew_data {
@@ -36,6 +41,9 @@ struct sinew_data {
   long hist_len;                // max reflex delay + 1; 0 without reflexes
   sinew_controller controller;
   void* controller_user;
+  atomic_int busy;              // 1 while a call changes the data (data_enter): a second
+                                // call then, from another thread or a controller, fails
+  atomic_int free_pending;      // sinew_data_free while busy: freed when the call ends
 };
 
 // The excitation and its rate that the step from this instant will use (base input after

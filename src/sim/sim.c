@@ -410,9 +410,23 @@ static int sim_build_guarded(sim* s, const limb_model* m, const double* q0, cons
   return rc;
 }
 
+// how far past its range a given angle may be [rad]: a joint-angle table's range check
+// allows 1e-9 deg, which the conversion to radians rounds
+#define RANGE_TOL 1e-9
+
+static int in_range(const limb_model* m, int j, double q) {
+  return q >= m->joint_lo[j] - RANGE_TOL && q <= m->joint_hi[j] + RANGE_TOL;
+}
+
+// given angles, finite and within their joints' ranges (ODE's hinge reads an angle out of
+// range back as another one)
 static int check_angles(const limb_model* m, const double* q, diag* err) {
-  for (int j = 0; q && j < m->njoint; j++)
+  for (int j = 0; q && j < m->njoint; j++) {
     if (!isfinite(q[j])) return diag_set(err, m->file, 0, "joint '%s': the angle is not finite", m->joint_name[j]);
+    if (!in_range(m, j, q[j]))
+      return diag_set(err, m->file, 0, "joint '%s': the angle %.17g rad is outside the joint's range [%.17g, %.17g] rad",
+                      m->joint_name[j], q[j], m->joint_lo[j], m->joint_hi[j]);
+  }
   return 0;
 }
 
@@ -694,10 +708,15 @@ vm_afferents* sim_afferents_mut(sim* s) { return s->aff; }
 
 int sim_set_kinematics(sim* s, const double* q, const double* qd, diag* err) {
   const limb_model* m = s->m;
-  for (int j = 0; j < m->njoint; j++)
+  for (int j = 0; j < m->njoint; j++) {
     if (!isfinite(q[j]) || (qd && !isfinite(qd[j])))
       return diag_set(err, m->file, 0, "t=%.15g s: joint '%s': the prescribed angle or rate is not finite", s->t,
                       m->joint_name[j]);
+    if (!in_range(m, j, q[j]))
+      return diag_set(err, m->file, 0,
+                      "t=%.15g s: joint '%s': the prescribed angle %.17g rad is outside the joint's range [%.17g, %.17g] rad",
+                      s->t, m->joint_name[j], q[j], m->joint_lo[j], m->joint_hi[j]);
+  }
   for (int j = 0; j < m->njoint; j++) {
     s->q[j] = q[j];
     s->qd[j] = qd ? qd[j] : 0.0;
@@ -752,12 +771,74 @@ void sim_save(sim* s, void* out) {
   }
   // ODE normalises an orientation it is given, so a restored body is that rounding away from
   // the saved one: the sim takes its own snapshot the same way, and the two go on alike
-  sim_restore(s, out);
+  // (the callers save only a sim that has not failed, whose state passes the checks)
+  diag ignore;
+  sim_restore(s, out, &ignore);
 }
 
-void sim_restore(sim* s, const void* in) {
+long sim_state_steps(const void* in) {
+  sim_head h;
+  memcpy(&h, in, sizeof h);
+  return h.steps;
+}
+
+// a state's orientation quaternion has norm 1 within this (ODE renormalises what it is
+// given, and asserts on a zero or non-finite one; its own are unit to an ulp or two)
+#define QUAT_TOL 1e-9
+
+// every value of a state before any reaches ODE or the muscle core: finite, flags 0 or 1,
+// the time that of its step count, unit quaternions, rates short of a runaway
+static int state_check(const sim* s, const char* p, diag* err) {
   const limb_model* m = s->m;
-  const char* p = in;
+  sim_head h;
+  memcpy(&h, p, sizeof h);
+  p += sizeof h;
+  if (h.steps < 0 || h.failed != 0 || (h.kinematic != 0 && h.kinematic != 1) || !(h.t == (double)h.steps * s->dt))
+    return diag_set(err, "", 0, "the state's header is inconsistent (steps %ld, t %.17g s, dt %.17g s, flags %d %d)",
+                    h.steps, h.t, s->dt, h.failed, h.kinematic);
+  size_t nj = (size_t)m->njoint;
+  const char* q = p;
+  for (int k = 0; k < 3; k++)
+    for (size_t j = 0; j < nj; j++) {
+      double v;
+      memcpy(&v, p, sizeof v);
+      p += sizeof v;
+      if (!isfinite(v))
+        return diag_set(err, "", 0, "joint '%s': the state's %s is not finite", m->joint_name[j],
+                        k == 0 ? "angle" : k == 1 ? "rate" : "torque");
+    }
+  if (h.kinematic)  // prescribed angles: within the range, as sim_set_kinematics takes them
+    for (size_t j = 0; j < nj; j++) {
+      double v;
+      memcpy(&v, q + sizeof(double) * j, sizeof v);
+      if (!in_range(m, (int)j, v))
+        return diag_set(err, "", 0, "joint '%s': the state's angle %.17g rad is outside its range", m->joint_name[j], v);
+    }
+  p += sizeof(int) * nj;
+  for (int b = 1; b < m->nbody; b++) {
+    double v[13];
+    memcpy(v, p, sizeof v);
+    p += sizeof v;
+    int finite = 1;
+    for (int i = 0; i < 13; i++) finite &= isfinite(v[i]) != 0;
+    double qn = sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+    double wn = sqrt(v[10] * v[10] + v[11] * v[11] + v[12] * v[12]);
+    if (!finite || !(fabs(qn - 1.0) <= QUAT_TOL) || !(wn < 1e4))
+      return diag_set(err, "", 0, "body '%s': the state's pose or velocity is not finite, not a unit rotation or runs away",
+                      m->body_name[b]);
+  }
+  if (m->nmuscle > 0) {
+    int bad = vm_data_state_check(m->vm, p);
+    if (bad) return diag_set(err, "", 0, "muscle '%s': the state's muscle values are not finite or out of range", m->muscle_name[bad - 1]);
+    p += vm_data_state_size(m->vm);
+    bad = vm_afferents_state_check(s->aff, p);
+    if (bad) return diag_set(err, "", 0, "muscle '%s': the state's spindle or tendon organ values are not finite", m->muscle_name[bad - 1]);
+  }
+  return 0;
+}
+
+static void state_apply(sim* s, const char* p) {
+  const limb_model* m = s->m;
   sim_head h;
   memcpy(&h, p, sizeof h);
   p += sizeof h;
@@ -800,6 +881,21 @@ void sim_restore(sim* s, const void* in) {
     read_kin(s);
   }
   if (!s->bodies_only) limb_path_update(m, s->kin, s->path);
+}
+
+int sim_restore(sim* s, const void* in, diag* err) {
+  if (state_check(s, in, err)) return -1;
+  sigjmp_buf jb;
+  ode_saved sv;
+  ode_guard_enter(&sv, &jb);
+  if (sigsetjmp(jb, 0)) {  // not expected after the checks; the sim is then unusable
+    ode_guard_leave(&sv);
+    s->failed = 1;
+    return diag_set(err, s->m->file, 0, "%s", ode_text);
+  }
+  state_apply(s, in);
+  ode_guard_leave(&sv);
+  return 0;
 }
 
 int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* organs, int norgan) {

@@ -77,8 +77,12 @@ int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* org
 // The whole state as bytes; restored into a sim of the same model, stepping continues bit
 // for bit as this sim does after the save (ODE renormalises the orientations it is given, so
 // the save passes this sim through the same restore: its bodies move by at most an ulp).
+// sim_save takes only a sim that has not failed. sim_restore checks every value first (the
+// header consistent with this sim's dt, finite values, unit quaternions, flags 0 or 1): 0, or
+// -1 with err and nothing changed. sim_state_steps: the steps a state records.
 size_t sim_state_size(const sim* s);
 void sim_save(sim* s, void* out);
-void sim_restore(sim* s, const void* in);
+int sim_restore(sim* s, const void* in, diag* err);
+long sim_state_steps(const void* in);
 
 #endif  // SINEW_SIM_H_

@@ -456,6 +456,22 @@ size_t vm_afferents_state_size(const vm_afferents* a) { return afferents_buffer_
 void vm_afferents_save(const vm_afferents* a, void* out) { memcpy(out, a->buffer_, afferents_buffer_size(a->n)); }
 void vm_afferents_restore(vm_afferents* a, const void* in) { memcpy(a->buffer_, in, afferents_buffer_size(a->n)); }
 
+int vm_afferents_state_check(const vm_afferents* a, const void* in) {
+  // the buffer is doubles throughout (spindle and organ states, then 7 arrays), padded by 64 bytes
+  size_t n = (size_t)a->n, per_s = sizeof(spindle_state) / sizeof(double), per_g = sizeof(gto_state) / sizeof(double);
+  size_t nd = n * (per_s + per_g + 7);
+  const char* p = in;
+  for (size_t k = 0; k < nd; k++) {
+    double v;
+    memcpy(&v, p + k * sizeof v, sizeof v);
+    if (!isfinite(v)) {
+      size_t i = k < n * per_s ? k / per_s : k < n * (per_s + per_g) ? (k - n * per_s) / per_g : (k - n * (per_s + per_g)) % n;
+      return 1 + (int)i;
+    }
+  }
+  return 0;
+}
+
 void vm_afferents_free(vm_afferents* a) {
   if (!a) return;
   free(a->buffer_);

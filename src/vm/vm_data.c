@@ -75,21 +75,16 @@ void vm_data_init(const vm_model* m, vm_data* d) {
   }
 }
 
-// the scratch too: it holds pointers into the model only, and a restore needs the same model
-static size_t scratch_size(const vm_model* m) { return (size_t)m->nmuscle * vm_step_scratch_size(); }
-
-size_t vm_data_state_size(const vm_model* m) {
-  return data_buffer_size(m) + scratch_size(m) + 3 * sizeof(double) + sizeof(long);
-}
+// the state is the buffer and the floor count: the scratch (vm_step's per-muscle constants,
+// pointers into the model, keyed by the step size) and the decays keyed by the step size are
+// the data's own, recomputed as the next step needs them, so no bytes of a snapshot can make
+// them point elsewhere
+size_t vm_data_state_size(const vm_model* m) { return data_buffer_size(m) + sizeof(long); }
 
 void vm_data_save(const vm_model* m, const vm_data* d, void* out) {
   char* p = out;
   memcpy(p, d->buffer_, data_buffer_size(m));
   p += data_buffer_size(m);
-  memcpy(p, d->scratch_, scratch_size(m));
-  p += scratch_size(m);
-  memcpy(p, d->decay_u_, 3 * sizeof(double));
-  p += 3 * sizeof(double);
   memcpy(p, &d->floor_hits, sizeof(long));
 }
 
@@ -97,11 +92,37 @@ void vm_data_restore(const vm_model* m, vm_data* d, const void* in) {
   const char* p = in;
   memcpy(d->buffer_, p, data_buffer_size(m));
   p += data_buffer_size(m);
-  memcpy(d->scratch_, p, scratch_size(m));
-  p += scratch_size(m);
-  memcpy(d->decay_u_, p, 3 * sizeof(double));
-  p += 3 * sizeof(double);
   memcpy(&d->floor_hits, p, sizeof(long));
+}
+
+// the muscle that owns double k of the buffer (vm_data_new's layout)
+static int owner(const vm_model* m, size_t k) {
+  size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit;
+  if (k < 11 * nm) return (int)(k % nm);
+  k -= 11 * nm;
+  if (k < 11 * nu) return m->group_muscle[m->unit_group[k % nu]];
+  return m->group_muscle[k - 11 * nu];
+}
+
+int vm_data_state_check(const vm_model* m, const void* in) {
+  size_t nm = (size_t)m->nmuscle, nd = 11 * nm + 11 * (size_t)m->nunit + (size_t)m->ngroup;
+  const char* p = in;
+  for (size_t k = 0; k < nd; k++) {
+    double v;
+    memcpy(&v, p + k * sizeof v, sizeof v);
+    // weight_ueff_ (the eleventh array) is only compared with U_eff; NaN means "none"
+    if (!isfinite(v) && !(k >= 10 * nm && k < 11 * nm)) return 1 + owner(m, k);
+  }
+  for (size_t i = 0; i < nm; i++) {
+    int drive, clamped;
+    double lce;
+    memcpy(&drive, p + nd * sizeof(double) + i * sizeof(int), sizeof drive);
+    memcpy(&clamped, p + nd * sizeof(double) + (nm + i) * sizeof(int), sizeof clamped);
+    memcpy(&lce, p + (5 * nm + i) * sizeof(double), sizeof lce);  // the sixth array
+    if (drive < VM_DRIVE_EXCITATION || drive > VM_DRIVE_FENV || (clamped != 0 && clamped != 1) || !(lce > 0.0))
+      return 1 + (int)i;
+  }
+  return 0;
 }
 
 int vm_data_set_path(const vm_model* m, vm_data* d, int k) {

@@ -12,7 +12,7 @@ cmake --install "$build" --prefix "$prefix" >/dev/null
 test -f "$prefix/include/sinew/sinew.h"
 pc=$(ls "$prefix"/lib*/pkgconfig/sinew-sim.pc)
 lib=$(ls "$prefix"/lib*/libsinew-sim.so)
-nm -D --defined-only "$lib" | grep -q ' T sinew_step$'
+nm -D --defined-only "$lib" | grep ' T sinew_step$' >/dev/null  # not -q: nm's SIGPIPE fails the pipefail pipeline
 nsyms=$(nm -D --defined-only "$lib" | grep -c ' T sinew_')
 export PKG_CONFIG_PATH="$(dirname "$pc")"
 cc -std=c11 -Wall -Werror "$here/app.c" -o "$prefix/app" $(pkg-config --cflags --libs sinew-sim)

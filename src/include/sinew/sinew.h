@@ -10,6 +10,13 @@
 // back as -1 (or NULL) with a sinew_error naming the file, the line and the field for bad
 // input, or the time and the muscle or body for a numerical failure.
 //
+// Preconditions that no call can check: a model outlives its data, recorders and runs; a
+// pointer argument points to as many values as the model's count says. A NULL model, data,
+// path or buffer where one is needed is an error (-1 or NULL with err), and a getter given
+// NULL returns 0, NULL, -1 or NaN. One data is used by one thread at a time: a call that
+// changes a data while another call is changing it (another thread's, or a controller's on
+// its own data) fails with an error saying so, rather than racing.
+//
 // Units are SI at this boundary: m, s, N, kg, rad; afferent rates and fusimotor drives in
 // pulses per second (pps); excitations in [0, 1]. Arrays are flat, in model order (joints,
 // muscles or bodies as sinew_model_name lists them). The muscle core's own API (normalised
@@ -70,14 +77,16 @@ SINEW_API const char* sinew_model_title(const sinew_model* m);
 SINEW_API const char* sinew_model_file(const sinew_model* m);
 // The default step [s] (1 ms).
 SINEW_API double sinew_model_dt(const sinew_model* m);
-// Joint j's range and initial angle [rad, the model's named coordinate].
+// Joint j's range and initial angle [rad, the model's named coordinate]; NaN for each if j
+// is not a joint of m.
 SINEW_API void sinew_joint_range(const sinew_model* m, int j, double* lo, double* hi, double* init);
 
 // ---------------------------------------------------------------------------
 // data: one simulation
 
 typedef struct sinew_options {
-  double dt;                    // step [s]; 0: the model's (1 ms). Within [1e-6, 1e-2].
+  double dt;                    // step [s]; 0: the model's (1 ms). Within [1e-6, 1e-2]
+                                // (anything else, NaN included, is an error).
   int muscles_off;              // 1: no muscle forces (passive mechanics)
   int no_damping;               // 1: ignore the joints' damping
   int no_afferents;             // 1: skip spindles, tendon organs and energetics (faster):
@@ -87,10 +96,14 @@ typedef struct sinew_options {
 
 // A new simulation of m at joint angles q0 [rad] (NULL: the model's init), at rest, every
 // muscle at passive equilibrium and every spindle at static equilibrium for the limb file's
-// fusimotor drives. opt may be NULL. NULL with err on failure.
+// fusimotor drives. opt may be NULL. NULL with err on failure (an angle not finite or
+// outside its joint's range, by more than 1e-9 rad, names the joint). A limb without
+// muscles runs its passive mechanics (its muscle outputs are empty).
 SINEW_API sinew_data* sinew_data_new(const sinew_model* m, const double* q0, const sinew_options* opt,
                                      sinew_error* err);
-SINEW_API void sinew_data_free(sinew_data* d);  // NULL is a no-op
+// NULL is a no-op. A controller that frees its own data: the free waits for the step to
+// end, which then returns -1 (the data is gone: do not use it again).
+SINEW_API void sinew_data_free(sinew_data* d);
 // Back to t = 0 at q0 (NULL: the model's init), as sinew_data_new leaves a data; inputs back
 // to their defaults, reflex delay lines and schedules rewound, a failure cleared.
 SINEW_API int sinew_reset(sinew_data* d, const double* q0, sinew_error* err);
@@ -117,7 +130,10 @@ SINEW_API int sinew_set_path(sinew_data* d, const char* name, sinew_error* err);
 // written again, or until a schedule or reflex of this data sets them at a step's start).
 typedef enum sinew_input {
   SINEW_EXCITATION = 0,         // per muscle, in [0, 1], held over the step (clamped)
-  SINEW_EXCITATION_RATE,        // per muscle [1/s]: the excitation's slope across the step (0)
+  SINEW_EXCITATION_RATE,        // per muscle [1/s]: the excitation's slope across the step (0),
+                                // limited so that the excitation u stays in [0, 1] over the
+                                // step: to (1 - u)/dt where u + rate dt > 1, to -u/dt where
+                                // u + rate dt < 0 (within 1e-9; 0 where u was clamped)
   SINEW_GAMMA_DYNAMIC,          // per muscle [pps], in [0, 1000]
   SINEW_GAMMA_STATIC,           // per muscle [pps]
   SINEW_JOINT_TORQUE,           // per joint [N m], about the hinge, positive along increasing q
@@ -154,14 +170,16 @@ SINEW_API const double* sinew_outputs(const sinew_data* d, sinew_output which);
 SINEW_API const char* sinew_output_name(sinew_output which);
 SINEW_API const char* sinew_input_name(sinew_input which);
 
-// Advance n steps. 0, or -1 with err naming the time and the muscle or body whose state
+// Advance n >= 0 steps. 0, or -1 with err naming the time and the muscle or body whose state
 // stopped being finite or ran away (the data is then failed until reset or restore).
 SINEW_API int sinew_step(sinew_data* d, int n, sinew_error* err);
 
 // A controller: called once per step, after the data's schedules and reflexes have set the
 // inputs and before the muscle core runs, with the outputs of the step's start instant
 // readable; it may write any input. Nonzero stops the step with an error. One per data
-// (NULL removes it), with its own user pointer: simulations never share it.
+// (NULL removes it), with its own user pointer: simulations never share it. It may not
+// step, reset, restore or load into its own data (those calls fail: the data is busy), nor
+// free the model.
 typedef int (*sinew_controller)(sinew_data* d, void* user);
 SINEW_API void sinew_set_controller(sinew_data* d, sinew_controller fn, void* user);
 
@@ -193,7 +211,13 @@ SINEW_API int sinew_reflex_min_delay(const sinew_data* d);
 // continues bit for bit as the original does after sinew_get_state. (ODE renormalises every
 // orientation it is given; taking a state passes the data through the same rounding, which
 // moves a body by at most an ulp, so that original and copies go on identically.) Inputs are
-// part of it; callbacks and loaded tables are not.
+// part of it; callbacks and loaded tables are not. A state names its model by a 64-bit hash
+// of the model's parameter values (the same for the same file loaded again), not by address.
+// sinew_get_state refuses a failed data (its bodies may be anything). sinew_set_state checks
+// every header field (magic, version, size, model, step count, reflex history length) and
+// every value before any reaches ODE (finite; unit quaternions within 1e-9; the time that of
+// the step count; angular rates short of a runaway; a kinematic state's angles in range):
+// -1 with err, and the data unchanged, if one is wrong.
 SINEW_API size_t sinew_state_size(const sinew_data* d);
 SINEW_API int sinew_get_state(sinew_data* d, void* buf, size_t size, sinew_error* err);
 SINEW_API int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew_error* err);
@@ -201,7 +225,8 @@ SINEW_API int sinew_set_state(sinew_data* d, const void* buf, size_t size, sinew
 // ---------------------------------------------------------------------------
 // kinematic drive: prescribed joint angles, no dynamics
 
-// Put the limb at q [rad], qd [rad/s] for this instant (paths, lmt and vmt follow) and make
+// Put the limb at q [rad], qd [rad/s] (qd NULL: 0) for this instant (paths, lmt and vmt
+// follow; an angle not finite or outside its joint's range is an error naming it) and make
 // the data kinematic: later steps advance the muscles, spindles and tendon organs on these
 // paths and the time, but not the bodies, until the next call. sinew_reset makes the data
 // dynamic again.

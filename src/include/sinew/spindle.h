@@ -125,6 +125,8 @@ void vm_afferents_free(vm_afferents* a);
 size_t vm_afferents_state_size(const vm_afferents* a);
 void vm_afferents_save(const vm_afferents* a, void* out);
 void vm_afferents_restore(vm_afferents* a, const void* in);
+// 0 if every value of such bytes is finite, else 1 + the first bad muscle's index.
+int vm_afferents_state_check(const vm_afferents* a, const void* in);
 // Spindles at static equilibrium at the current fascicle lengths and drives, tendon organs
 // at steady state for the current forces, energy 0.
 void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d);

@@ -212,11 +212,14 @@ void vm_data_free(vm_data* d);    // vm_data_free(NULL) is a no-op
 // Put d back as vm_data_new leaves it (every muscle at rest, fascicles at L0).
 void vm_data_init(const vm_model* m, vm_data* d);
 // The state as bytes, for snapshots: vm_data_restore into a data of the same model makes the
-// next vm_step give the bits the saved data's would (the scratch holds nothing but constants
-// keyed by the step size and what each step recomputes).
+// next vm_step give the bits the saved data's would (the scratch, not saved, holds nothing
+// but constants keyed by the step size and what each step recomputes). vm_data_state_check:
+// 0 if every value is finite, every drive and clamp flag valid and every fascicle length
+// positive, else 1 + the first bad muscle's index.
 size_t vm_data_state_size(const vm_model* m);
 void vm_data_save(const vm_model* m, const vm_data* d, void* out);
 void vm_data_restore(const vm_model* m, vm_data* d, const void* in);
+int vm_data_state_check(const vm_model* m, const void* in);
 
 // Reset muscle i's activation state to rest: U_eff = f = 0, Y = 1, S = a_S1 (VM convention).
 void vm_rest(const vm_model* m, vm_data* d, int i);
