@@ -7,14 +7,15 @@
 # from tests/fuzz/corpus/<target>/ (read only: new inputs go to the build folder) and
 # crash reproducers land in the build folder as <target>-crash-*. SECONDS 0 only builds.
 # Targets: fibre_types, muscle, limb, camera, csv (csv_load, the sinew muscle and sinew
-# spindle drives), limb_inputs (excitation, fusimotor and kinematics tables).
+# spindle drives), limb_inputs (excitation, fusimotor and kinematics tables), api (call
+# sequences of the C API: data, steps, states with mutated bytes, hostile inputs).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs)
+[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs api)
 build=${SINEW_FUZZ_BUILD:-$root/build-fuzz}
 cc=${CC_FUZZ:-clang}
 mkdir -p "$build/obj"
@@ -78,6 +79,8 @@ for t in "${targets[@]}"; do
   # slow to load; 8 kB still holds a limb of several bodies, joints and muscles
   max_len=65536
   [ "$t" = limb ] && max_len=8192
+  # an api input is a program of at most 64 calls, each a few bytes
+  [ "$t" = api ] && max_len=1024
   case $t in
     fibre_types|muscle|limb) dict=(-dict="$here/xml.dict") ;;
     csv|limb_inputs) dict=(-dict="$here/csv.dict") ;;
