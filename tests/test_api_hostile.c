@@ -1,6 +1,9 @@
 // test_api_hostile.c - the C API (sinew/sinew.h) used as a careless or hostile caller would
 // (issue 18): every call either does its job or returns an error naming what was wrong,
 // and none ends the process or corrupts memory.
+#include <pthread.h>
+#include <sched.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -293,6 +296,223 @@ static void angles_and_dt_are_checked(void** state) {
   sinew_model_free(m);
 }
 
+// Low: NULL arguments give errors, not crashes; indices out of range give NaN or NULL
+static void null_arguments_are_errors(void** state) {
+  (void)state;
+  sinew_error err;
+  err.msg[0] = 0;
+  assert_null(sinew_load(NULL, &err));
+  assert_msg_has(err, "NULL");
+  char path[512];
+  snprintf(path, sizeof path, "%s/limbs/planar_arm.xml", SINEW_ROOT);
+  assert_null(sinew_load_overrides(path, NULL, NULL, 2, &err));
+  const char* keys[] = {NULL};
+  double values[] = {1};
+  assert_null(sinew_load_overrides(path, keys, values, 1, &err));
+  assert_msg_has(err, "NULL");
+  assert_null(sinew_load_overrides(path, keys, values, -3, &err));
+  assert_null(sinew_data_new(NULL, NULL, NULL, &err));
+  assert_int_equal(sinew_step(NULL, 1, &err), -1);
+  assert_int_equal(sinew_reset(NULL, NULL, &err), -1);
+  double buf[8];
+  assert_int_equal(sinew_get_state(NULL, buf, sizeof buf, &err), -1);
+  assert_int_equal(sinew_set_state(NULL, buf, sizeof buf, &err), -1);
+  assert_int_equal(sinew_set_kinematics(NULL, buf, NULL, &err), -1);
+  assert_int_equal(sinew_load_excitation(NULL, "x.csv", &err), -1);
+  assert_int_equal(sinew_load_fusimotor(NULL, NULL, &err), -1);
+  assert_int_equal(sinew_load_perturbation(NULL, NULL, &err), -1);
+  assert_int_equal(sinew_load_reflexes(NULL, NULL, &err), -1);
+  assert_null(sinew_recorder_open(NULL, "/tmp", SINEW_RECORD_KINEMATICS, 0, &err));
+  sinew_run_result rr;
+  assert_int_equal(sinew_run(NULL, NULL, &rr, &err), 2);
+  sinew_replay_result pr;
+  assert_int_equal(sinew_replay(NULL, NULL, &pr, &err), 2);
+  assert_int_equal(sinew_model_count(NULL, SINEW_JOINT), 0);
+  assert_null(sinew_inputs(NULL, SINEW_EXCITATION));
+  assert_null(sinew_outputs(NULL, SINEW_Q));
+  // and with a model and data
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  double lo = 0, hi = 0, init = 0;
+  sinew_joint_range(m, 99, &lo, &hi, &init);
+  assert_true(isnan(lo) && isnan(hi) && isnan(init));
+  sinew_joint_range(m, -1, &lo, NULL, NULL);
+  assert_true(isnan(lo));
+  sinew_joint_range(m, 1, &lo, &hi, &init);
+  assert_near(hi, 130 * DEG, 1e-12);
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  assert_int_equal(sinew_set_kinematics(d, NULL, NULL, &err), -1);
+  assert_int_equal(sinew_get_state(d, NULL, 100, &err), -1);
+  assert_int_equal(sinew_step(d, -1, &err), -1);
+  assert_null(sinew_outputs(d, SINEW_NOUTPUT));
+  assert_null(sinew_outputs(d, (sinew_output)-1));
+  assert_int_equal(sinew_step(d, 5, &err), 0);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
+// Low: a controller may not step its own data (busy), and one that frees it ends the step
+// with an error instead of a use after free
+static int stepping_controller(sinew_data* d, void* user) {
+  sinew_error* err = user;
+  return sinew_step(d, 1, err) == -1 ? 0 : 1;  // 0: refused, as it must be
+}
+static int freeing_controller(sinew_data* d, void* user) {
+  (void)user;
+  sinew_data_free(d);
+  return 0;
+}
+
+static void controller_misuse(void** state) {
+  (void)state;
+  sinew_error err, inner;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  sinew_set_controller(d, stepping_controller, &inner);
+  assert_int_equal(sinew_step(d, 3, &err), 0);
+  assert_non_null(strstr(inner.msg, "in use"));
+  assert_int_equal(sinew_steps(d), 3);
+  sinew_set_controller(d, freeing_controller, NULL);
+  assert_int_equal(sinew_step(d, 3, &err), -1);
+  assert_msg_has(err, "freed its own data");
+  // d is gone (ASan: no use after free, no leak)
+  sinew_model_free(m);
+}
+
+// Low: one data stepped from four threads at once: every call but one at a time fails
+// loudly ("in use") instead of giving a silently different result
+typedef struct {
+  sinew_data* d;
+  int ok, busy;
+} job;
+
+static void* stepper(void* arg) {
+  job* j = arg;
+  sinew_error err;
+  for (int k = 0; k < 400; k++) {
+    if (sinew_step(j->d, 1, &err) == 0) j->ok++;
+    else if (strstr(err.msg, "in use")) j->busy++;
+    else fail_msg("%s", err.msg);
+  }
+  return NULL;
+}
+
+// a controller that holds its step open until the main thread has tried the data
+static atomic_int inside, tried;
+static int holding_controller(sinew_data* d, void* user) {
+  (void)d, (void)user;
+  atomic_store(&inside, 1);
+  while (!atomic_load(&tried)) sched_yield();
+  return 0;
+}
+static void* one_step(void* arg) {
+  sinew_error err;
+  if (sinew_step(arg, 1, &err)) fail_msg("%s", err.msg);
+  return NULL;
+}
+
+static void concurrent_use_fails_loudly(void** state) {
+  (void)state;
+  sinew_error err;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  // a call while another thread's step is under way fails, naming the reason
+  sinew_set_controller(d, holding_controller, NULL);
+  pthread_t t;
+  pthread_create(&t, NULL, one_step, d);
+  while (!atomic_load(&inside)) sched_yield();
+  assert_int_equal(sinew_step(d, 1, &err), -1);
+  assert_msg_has(err, "in use by another call");
+  size_t n = sinew_state_size(d);
+  void* buf = malloc(n);
+  assert_int_equal(sinew_get_state(d, buf, n, &err), -1);
+  assert_int_equal(sinew_reset(d, NULL, &err), -1);
+  atomic_store(&tried, 1);
+  pthread_join(t, NULL);
+  assert_int_equal(sinew_steps(d), 1);
+  assert_int_equal(sinew_get_state(d, buf, n, &err), 0);
+  free(buf);
+  sinew_set_controller(d, NULL, NULL);
+  assert_int_equal(sinew_reset(d, NULL, &err), 0);
+  job jobs[4];
+  pthread_t th[4];
+  for (int k = 0; k < 4; k++) {
+    jobs[k] = (job){d, 0, 0};
+    pthread_create(&th[k], NULL, stepper, &jobs[k]);
+  }
+  int ok = 0, busy = 0;
+  for (int k = 0; k < 4; k++) {
+    pthread_join(th[k], NULL);
+    ok += jobs[k].ok;
+    busy += jobs[k].busy;
+  }
+  print_message("# %d steps taken, %d refused as concurrent\n", ok, busy);
+  assert_int_equal(ok + busy, 1600);
+  assert_int_equal(sinew_steps(d), ok);  // every step taken counted once: none raced
+  // the steps taken are those of one thread's run of as many steps
+  sinew_data* ref = sinew_data_new(m, NULL, NULL, &err);
+  assert_int_equal(sinew_step(ref, ok, &err), 0);
+  assert_memory_equal(sinew_outputs(ref, SINEW_Q), sinew_outputs(d, SINEW_Q), 2 * sizeof(double));
+  sinew_data_free(ref);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
+// Low: the recorder: no file outside its folder, rows only of its model's data, .sto headers
+// that announce the rows written
+static void recorder_misuse(void** state) {
+  (void)state;
+  sinew_error err;
+  assert_int_equal(scratch_dir_make("api-rec"), 0);
+  sinew_model* arm = load_model("limbs/planar_arm.xml");
+  sinew_model* cat = load_model("limbs/cat_hindlimb.xml");
+  sinew_data* d = sinew_data_new(arm, NULL, NULL, &err);
+  sinew_data* dc = sinew_data_new(cat, NULL, NULL, &err);
+  char dir[256], path[512];
+  snprintf(dir, sizeof dir, "%s/rec", scratch_dir);
+  sinew_recorder* r = sinew_recorder_open(d, dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_MUSCLES, 0, &err);
+  assert_non_null(r);
+  const char* bad[] = {"../x", "a/b", "", ".", "..", "/etc/x"};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    assert_null(sinew_recorder_extra(r, bad[k], &err));
+    assert_msg_has(err, "not a file name");
+  }
+  snprintf(path, sizeof path, "%s/x", scratch_dir);
+  assert_false(file_exists(path));
+  sinew_recorder_row(r, d);
+  sinew_recorder_row(r, dc);  // another model's data: refused (it overflowed the heap)
+  assert_int_equal(sinew_recorder_commit(r, &err), -1);
+  assert_msg_has(err, "another model");
+  sinew_recorder_free(r);
+  snprintf(path, sizeof path, "%s/kinematics.csv", dir);
+  assert_false(file_exists(path));
+  // .sto without a row count, and with another count than written
+  assert_null(sinew_recorder_open(d, dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_STO, 0, &err));
+  assert_msg_has(err, "nrows");
+  r = sinew_recorder_open(d, dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_STO, 3, &err);
+  assert_non_null(r);
+  sinew_recorder_row(r, d);
+  assert_int_equal(sinew_recorder_commit(r, &err), -1);
+  assert_msg_has(err, "announce 3 rows, 1 were written");
+  sinew_recorder_free(r);
+  snprintf(path, sizeof path, "%s/kinematics.sto", dir);
+  assert_false(file_exists(path));
+  r = sinew_recorder_open(d, dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_STO, 2, &err);
+  sinew_recorder_row(r, d);
+  assert_int_equal(sinew_step(d, 1, &err), 0);
+  sinew_recorder_row(r, d);
+  assert_int_equal(sinew_recorder_commit(r, &err), 0);
+  sinew_recorder_free(r);
+  char* sto = slurp(path, NULL);
+  assert_non_null(sto);
+  assert_non_null(strstr(sto, "nRows=2"));
+  free(sto);
+  sinew_data_free(dc);
+  sinew_data_free(d);
+  sinew_model_free(cat);
+  sinew_model_free(arm);
+  assert_int_equal(scratch_dir_remove(), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(no_muscle_limb_runs),
@@ -301,6 +521,10 @@ int main(void) {
       cmocka_unit_test(state_model_identity),
       cmocka_unit_test(excitation_rate_is_limited),
       cmocka_unit_test(angles_and_dt_are_checked),
+      cmocka_unit_test(null_arguments_are_errors),
+      cmocka_unit_test(controller_misuse),
+      cmocka_unit_test(concurrent_use_fails_loudly),
+      cmocka_unit_test(recorder_misuse),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -14,6 +14,9 @@ struct sinew_recorder {
   int what;
   csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv;
   double *exc, *rate;           // the excitation the next step will use, per muscle
+  uint64_t model;               // the model's hash: rows only of its data (same layout)
+  long nrows, rows;             // the rows the .sto headers announce, and those written
+  int bad;                      // a row refused (another model's data): commit fails
 };
 
 static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
@@ -72,6 +75,10 @@ static void headers(sinew_recorder* r, const limb_model* m) {
 
 sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int what, long nrows, sinew_error* e) {
   diag* err = (diag*)e;
+  if (!d || !dir) return diag_set(err, dir ? dir : "", 0, "no %s given (NULL)", d ? "folder" : "data"), NULL;
+  // the .sto headers announce the rows before any is written: a count is needed
+  if ((what & SINEW_RECORD_STO) && nrows < 1)
+    return diag_set(err, dir, 0, ".sto files need the number of rows they will hold (nrows %ld)", nrows), NULL;
   const limb_model* m = d->m;
   sinew_recorder* r = calloc(1, sizeof *r);
   size_t nm = (size_t)(m->nmuscle > 0 ? m->nmuscle : 1);
@@ -87,6 +94,8 @@ sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int wh
   }
   r->rate = r->exc + nm;
   r->what = what;
+  r->model = d->model->hash;
+  r->nrows = nrows;
   if (make_dirs(dir) != 0) {
     diag_set(err, dir, 0, "cannot create the output folder: %s", strerror(errno));
     sinew_recorder_free(r);
@@ -107,6 +116,12 @@ sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int wh
 }
 
 void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
+  if (!r) return;
+  if (!d || d->model->hash != r->model) {  // another model's arrays have other lengths
+    r->bad = 1;
+    return;
+  }
+  r->rows++;
   const limb_model* m = d->m;
   double t = sim_time(d->s);
   const double *q = sim_q(d->s), *qd = sim_qd(d->s);
@@ -158,6 +173,11 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
 }
 
 FILE* sinew_recorder_extra(sinew_recorder* r, const char* name, sinew_error* e) {
+  if (!r || !name) return diag_set((diag*)e, "", 0, "no %s given (NULL)", r ? "file name" : "recorder"), NULL;
+  // a file of the recorder's folder, not of another
+  if (!name[0] || strchr(name, '/') || !strcmp(name, ".") || !strcmp(name, ".."))
+    return diag_set((diag*)e, r->dir, 0, "'%s' is not a file name in the recorder's folder (no '/', '.' or '..')", name),
+           NULL;
   char* p = path_join(r->dir, name);
   if (!p) {
     diag_set((diag*)e, r->dir, 0, "out of memory");
@@ -181,6 +201,16 @@ static int close_all(sinew_recorder* r, diag* err) {
 
 int sinew_recorder_commit(sinew_recorder* r, sinew_error* e) {
   diag* err = (diag*)e;
+  if (!r) return diag_set(err, "", 0, "no recorder given (NULL)");
+  int sto_off = (r->what & SINEW_RECORD_STO) && r->rows != r->nrows;
+  if (r->bad || sto_off) {
+    diag ignore;
+    close_all(r, &ignore);
+    out_stage_abort(r->st);
+    if (r->bad) return diag_set(err, r->dir, 0, "a row was given no data or the data of another model: nothing written");
+    return diag_set(err, r->dir, 0, "the .sto headers announce %ld rows, %ld were written: nothing written", r->nrows,
+                    r->rows);
+  }
   if (close_all(r, err)) {
     out_stage_abort(r->st);
     return -1;

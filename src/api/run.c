@@ -167,6 +167,7 @@ static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, 
 
 int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
   diag* err = (diag*)e;
+  if (!model || !o) return diag_set(err, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
   const limb_model* m = model->limb;
   double dt = o->dt > 0 ? o->dt : 1e-3, out_dt = o->out_dt > 0 ? o->out_dt : dt;
   sinew_run_result rr = {0};
@@ -305,6 +306,7 @@ static int replay_plot(const limb_model* m, const trace* tr, const int* pm, sine
 
 int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_replay_result* res, sinew_error* e) {
   diag* err = (diag*)e;
+  if (!model || !o) return diag_set(err, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
   const limb_model* m = model->limb;
   sinew_replay_result rr = {0};
   if (m->nmuscle == 0) return diag_set(err, m->file, 0, "the limb has no muscles: there is nothing to replay"), 2;

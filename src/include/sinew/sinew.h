@@ -244,13 +244,16 @@ typedef enum sinew_record {
 
 typedef struct sinew_recorder sinew_recorder;
 // Stage the files of `what` in the folder dir (made if missing); nrows is the number of rows
-// the .sto headers announce. NULL with err.
+// the .sto headers announce (with SINEW_RECORD_STO at least 1, and commit fails unless that
+// many rows were written). NULL with err.
 SINEW_API sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int what, long nrows,
                                               sinew_error* err);
-// One row of every file: the data's instant.
+// One row of every file: the data's instant. d is a data of the recorder's model (or of a
+// model loaded from the same parameters); another makes the commit fail.
 SINEW_API void sinew_recorder_row(sinew_recorder* r, const sinew_data* d);
 // Stage one more file (a PNG, say) with the recorder's others: a stream owned by the
-// recorder, moved into place with them. NULL with err.
+// recorder, moved into place with them. name is a file name in the recorder's folder (no
+// '/', not "." or ".."). NULL with err.
 SINEW_API FILE* sinew_recorder_extra(sinew_recorder* r, const char* name, sinew_error* err);
 // Close and move everything into place. 0, or -1 with err (then nothing was moved).
 SINEW_API int sinew_recorder_commit(sinew_recorder* r, sinew_error* err);
