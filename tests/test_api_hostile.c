@@ -513,6 +513,46 @@ static void recorder_misuse(void** state) {
   assert_int_equal(scratch_dir_remove(), 0);
 }
 
+// fuzz_api: a finite but huge torque overflowed ODE's step to NaN, whose assertion left the
+// world's threading unfreeable (abort at sinew_data_free); the torque, and a state's far
+// positions and speeds, are refused
+static void huge_torques_and_speeds_are_refused(void** state) {
+  (void)state;
+  sinew_error err;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  size_t n;
+  char* good = take_state(d, &n);
+  sinew_inputs(d, SINEW_JOINT_TORQUE)[1] = 1e308;
+  assert_int_equal(sinew_step(d, 1, &err), -1);
+  assert_msg_has(err, "joint 'r_elbow_flex'");
+  assert_msg_has(err, "[-1e4, 1e4] N m");
+  assert_false(sinew_failed(d));
+  sinew_inputs(d, SINEW_JOINT_TORQUE)[1] = 1e4;
+  assert_int_equal(sinew_step(d, 1, &err), 0);
+  // the first body's position and linear velocity (see failed_and_corrupt_states_are_refused)
+  size_t body0 = 40 + 24 + 3 * 2 * sizeof(double) + 2 * sizeof(int);
+  char* buf = malloc(n);
+  size_t at[] = {0, 7};
+  for (int k = 0; k < 2; k++) {
+    memcpy(buf, good, n);
+    double huge = 1e300;
+    memcpy(buf + body0 + at[k] * sizeof(double), &huge, sizeof huge);
+    assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
+    assert_msg_has(err, "body 'r_humerus'");
+  }
+  // a state's torque too
+  memcpy(buf, good, n);
+  double tq = -2e4;
+  memcpy(buf + 40 + 24 + 4 * sizeof(double), &tq, sizeof tq);
+  assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
+  assert_msg_has(err, "torque");
+  free(buf);
+  free(good);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(no_muscle_limb_runs),
@@ -525,6 +565,7 @@ int main(void) {
       cmocka_unit_test(controller_misuse),
       cmocka_unit_test(concurrent_use_fails_loudly),
       cmocka_unit_test(recorder_misuse),
+      cmocka_unit_test(huge_torques_and_speeds_are_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,6 @@
 // api.c - the public simulator API (sinew/sinew.h) over the limb model, the ODE bridge and
 // the muscle core: models, data, inputs and outputs, schedules, reflexes, controllers,
 // snapshots and the kinematic drive.
-#include <assert.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -315,11 +314,12 @@ int sinew_set_path(sinew_data* d, const char* name, sinew_error* err) {
   if (k < 0) return diag_set(D(err), d->m->file, 0, "unknown muscle-core path '%s'", name ? name : "(null)");
   if (!vm_path_available(k))
     return diag_set(D(err), d->m->file, 0, "muscle-core path '%s' is not available on this CPU", name);
+  if (data_enter(d, D(err))) return -1;
   vm_data* v = sim_muscles_mut(d->s);
   vm_afferents* a = sim_afferents_mut(d->s);
   if (v) vm_data_set_path(d->m->vm, v, k);
   if (a) vm_afferents_set_path(a, k);
-  return 0;
+  return data_leave(d) ? -1 : 0;
 }
 
 double* sinew_inputs(sinew_data* d, sinew_input which) {
@@ -455,8 +455,9 @@ static int bad_input(sinew_data* d, diag* err) {
   }
   const double* tq = sim_joint_torque(d->s);
   for (int j = 0; j < m->njoint; j++)
-    if (!isfinite(tq[j]))
-      return diag_set(err, m->file, 0, "t=%.15g s: joint '%s': the external torque is not finite", t, m->joint_name[j]);
+    if (!(fabs(tq[j]) <= SIM_MAX_TORQUE))
+      return diag_set(err, m->file, 0, "t=%.15g s: joint '%s': the external torque %.17g N m is not within [-1e4, 1e4] N m",
+                      t, m->joint_name[j], tq[j]);
   return 0;  // finite values whose sum overflowed: nothing is wrong
 }
 
@@ -473,7 +474,7 @@ static int check_inputs(sinew_data* d, diag* err) {
            !(a->gamma_static[i] <= 1000.0);
   }
   const double* tq = sim_joint_torque(d->s);
-  for (int j = 0; j < m->njoint; j++) sum += tq[j];
+  for (int j = 0; j < m->njoint; j++) out |= !(fabs(tq[j]) <= SIM_MAX_TORQUE);
   return isfinite(sum) && !out ? 0 : bad_input(d, err);
 }
 

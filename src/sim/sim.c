@@ -785,6 +785,8 @@ long sim_state_steps(const void* in) {
 // a state's orientation quaternion has norm 1 within this (ODE renormalises what it is
 // given, and asserts on a zero or non-finite one; its own are unit to an ulp or two)
 #define QUAT_TOL 1e-9
+#define SIM_MAX_X 1e4  // [m], from the world's origin
+#define SIM_MAX_V 1e5  // [m/s]
 
 // every value of a state before any reaches ODE or the muscle core: finite, flags 0 or 1,
 // the time that of its step count, unit quaternions, rates short of a runaway
@@ -803,9 +805,9 @@ static int state_check(const sim* s, const char* p, diag* err) {
       double v;
       memcpy(&v, p, sizeof v);
       p += sizeof v;
-      if (!isfinite(v))
-        return diag_set(err, "", 0, "joint '%s': the state's %s is not finite", m->joint_name[j],
-                        k == 0 ? "angle" : k == 1 ? "rate" : "torque");
+      if (!isfinite(v) || (k == 2 && !(fabs(v) <= SIM_MAX_TORQUE)))
+        return diag_set(err, "", 0, "joint '%s': the state's %s is not finite%s", m->joint_name[j],
+                        k == 0 ? "angle" : k == 1 ? "rate" : "torque", k == 2 ? " or outside [-1e4, 1e4] N m" : "");
     }
   if (h.kinematic)  // prescribed angles: within the range, as sim_set_kinematics takes them
     for (size_t j = 0; j < nj; j++) {
@@ -823,7 +825,10 @@ static int state_check(const sim* s, const char* p, diag* err) {
     for (int i = 0; i < 13; i++) finite &= isfinite(v[i]) != 0;
     double qn = sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
     double wn = sqrt(v[10] * v[10] + v[11] * v[11] + v[12] * v[12]);
-    if (!finite || !(fabs(qn - 1.0) <= QUAT_TOL) || !(wn < 1e4))
+    double xn = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), vn = sqrt(v[7] * v[7] + v[8] * v[8] + v[9] * v[9]);
+    // ODE asserts (and its threading cannot be freed after) on the NaN that an overflow in its
+    // step makes: positions and speeds far beyond any limb's are refused with the runaways
+    if (!finite || !(fabs(qn - 1.0) <= QUAT_TOL) || !(wn < 1e4) || !(xn < SIM_MAX_X) || !(vn < SIM_MAX_V))
       return diag_set(err, "", 0, "body '%s': the state's pose or velocity is not finite, not a unit rotation or runs away",
                       m->body_name[b]);
   }

@@ -58,7 +58,10 @@ double sim_energy(const sim* s);
 // Back to t = 0 at q0 (NULL: the model's init), at rest, as sim_new leaves a sim; the arrays
 // that the accessors return stay where they are. 0, or -1 with err.
 int sim_reset(sim* s, const double* q0, diag* err);
-// Input: the external torque about each hinge [N m], positive along increasing q (njoint).
+// Input: the external torque about each hinge [N m], positive along increasing q (njoint);
+// the API keeps it within +-SIM_MAX_TORQUE (a perturbation table's range): ODE overflows to
+// NaN under torques far beyond, and asserts.
+#define SIM_MAX_TORQUE 1e4
 double* sim_joint_torque(sim* s);
 // This instant's joint coordinates and rates (njoint each).
 const double* sim_q(const sim* s);

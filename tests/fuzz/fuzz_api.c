@@ -117,6 +117,8 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!models[k]) abort();
     }
   }
+  static int trace = -1;  // FUZZ_API_TRACE=1: each call and its error, for a reproducer
+  if (trace < 0) trace = getenv("FUZZ_API_TRACE") != NULL;
   reader rd = {data, size};
   world w;
   memset(&w, 0, sizeof w);
@@ -297,12 +299,14 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         break;
       }
       default:  // NULL everywhere a pointer is wanted
+        rc = 0;
         if (sinew_step(NULL, 1, &err) != -1 || sinew_get_state(NULL, q, 8, &err) != -1 ||
             sinew_set_state(NULL, q, 8, &err) != -1 || sinew_data_new(NULL, NULL, NULL, &err) ||
             sinew_load(NULL, &err) || sinew_set_kinematics(d, NULL, NULL, &err) != -1)
           abort();
         break;
     }
+    if (trace) fprintf(stderr, "op %u slot %u: %s\n", code, s, err.msg[0] ? err.msg : "ok");
   }
   for (int s = 0; s < NSLOT; s++)
     if (w.d[s]) drop(&w, s);

@@ -136,7 +136,8 @@ typedef enum sinew_input {
                                 // u + rate dt < 0 (within 1e-9; 0 where u was clamped)
   SINEW_GAMMA_DYNAMIC,          // per muscle [pps], in [0, 1000]
   SINEW_GAMMA_STATIC,           // per muscle [pps]
-  SINEW_JOINT_TORQUE,           // per joint [N m], about the hinge, positive along increasing q
+  SINEW_JOINT_TORQUE,           // per joint [N m], about the hinge, positive along increasing q,
+                                // within [-1e4, 1e4] N m (a perturbation table's range)
   SINEW_NINPUT
 } sinew_input;
 SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
