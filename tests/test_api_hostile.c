@@ -260,6 +260,11 @@ static void excitation_rate_is_limited(void** state) {
   for (int k = 0; k < 200; k++) assert_int_equal(sinew_step(d, 1, &err), 0);
   assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[3] <= 1.0);
   assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[4] >= 0.0);
+  // a small overshoot too (fuzz_api: 1e-9 past 1 was let through)
+  e[3] = 1.0;
+  r[3] = 1e-6;
+  assert_int_equal(sinew_step(d, 1, &err), 0);
+  assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[3] <= 1.0 + 1e-12);
   sinew_data_free(d);
   sinew_model_free(m);
 }

@@ -382,7 +382,7 @@ void sinew_set_controller(sinew_data* d, sinew_controller fn, void* user) {
   d->controller_user = user;
 }
 
-#define EXC_TOL 1e-9
+#define EXC_TOL 1e-12
 
 // base + reflexes, clamped: the excitation the step from t_k uses; rate is the base's slope
 // where the value is not clamped (the reflex term is held over the step), limited so that

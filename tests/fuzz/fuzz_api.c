@@ -100,7 +100,7 @@ static void check_excitation(const sinew_data* d) {
   int nm = sinew_model_count(sinew_data_model(d), SINEW_MUSCLE);
   const double* u = sinew_outputs(d, SINEW_EXCITATION_USED);
   for (int i = 0; i < nm; i++)
-    if (!(u[i] >= 0.0 && u[i] <= 1.0 + 1e-12)) abort();  // (1 - u)/dt x dt: to rounding
+    if (!(u[i] >= -2e-12 && u[i] <= 1.0 + 2e-12)) abort();  // the rule's 1e-12, and rounding
 }
 
 static void drop(world* w, int s) {

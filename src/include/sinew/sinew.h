@@ -133,7 +133,7 @@ typedef enum sinew_input {
   SINEW_EXCITATION_RATE,        // per muscle [1/s]: the excitation's slope across the step (0),
                                 // limited so that the excitation u stays in [0, 1] over the
                                 // step: to (1 - u)/dt where u + rate dt > 1, to -u/dt where
-                                // u + rate dt < 0 (within 1e-9; 0 where u was clamped)
+                                // u + rate dt < 0 (within 1e-12; 0 where u was clamped)
   SINEW_GAMMA_DYNAMIC,          // per muscle [pps], in [0, 1000]
   SINEW_GAMMA_STATIC,           // per muscle [pps]
   SINEW_JOINT_TORQUE,           // per joint [N m], about the hinge, positive along increasing q,
