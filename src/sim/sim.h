@@ -58,7 +58,10 @@ double sim_energy(const sim* s);
 // Back to t = 0 at q0 (NULL: the model's init), at rest, as sim_new leaves a sim; the arrays
 // that the accessors return stay where they are. 0, or -1 with err.
 int sim_reset(sim* s, const double* q0, diag* err);
-// Input: the external torque about each hinge [N m], positive along increasing q (njoint).
+// Input: the external torque about each hinge [N m], positive along increasing q (njoint);
+// the API keeps it within +-SIM_MAX_TORQUE (a perturbation table's range): ODE overflows to
+// NaN under torques far beyond, and asserts.
+#define SIM_MAX_TORQUE 1e4
 double* sim_joint_torque(sim* s);
 // This instant's joint coordinates and rates (njoint each).
 const double* sim_q(const sim* s);
@@ -77,9 +80,13 @@ int sim_need_afferents(sim* s, const int* spindles, int nspindle, const int* org
 // The whole state as bytes; restored into a sim of the same model, stepping continues bit
 // for bit as this sim does after the save (ODE renormalises the orientations it is given, so
 // the save passes this sim through the same restore: its bodies move by at most an ulp).
+// sim_save takes only a sim that has not failed. sim_restore checks every value first (the
+// header consistent with this sim's dt, finite values, unit quaternions, flags 0 or 1): 0, or
+// -1 with err and nothing changed. sim_state_steps: the steps a state records.
 size_t sim_state_size(const sim* s);
 void sim_save(sim* s, void* out);
-void sim_restore(sim* s, const void* in);
+int sim_restore(sim* s, const void* in, diag* err);
+long sim_state_steps(const void* in);
 // Settle the muscles at this instant's paths (the bodies held still) under constant
 // excitations (nmuscle) for nsteps muscle-core steps, then the spindles and tendon organs at
 // their static equilibrium, energy 0; time and bodies untouched. 0, or -1 with err.
