@@ -13,27 +13,42 @@ Quick start::
 
 - :func:`load` -> :class:`Model` (names, ranges, default step);
 - :class:`Data` (one simulation: inputs, outputs, step, reset, get_state/set_state,
-  set_controller, set_kinematics, load_excitation/fusimotor/perturbation/reflexes);
+  save_state/load_state, set_controller, set_kinematics,
+  load_excitation/fusimotor/perturbation/reflexes, hold/reset_held, body_pos/body_rot/point,
+  moment_arms);
+- :func:`hold` (the constant excitations that hold a pose: static optimisation on Virtual
+  Muscle's steady state) -> :class:`Hold`; ``Data(..., hold=True)`` starts a data there;
+- geometry without a data: :meth:`Model.moment_arms`, :meth:`Model.path_lengths`,
+  :meth:`Model.gravity_torque`, :meth:`Model.point_jacobian`; muscle parameters
+  (``Model.l0``, ``f0``, ``l0t``, ``lmt_max``, ``pennation``, ``mass``);
+- :class:`Renderer` (a data's instant as an RGB image, drawn as ``sinew run --frames``) and
+  :class:`MovieWriter` (an MP4 of such frames);
 - :func:`run` (a whole run in memory, NumPy arrays back), :func:`run_cli` and
   :func:`replay_cli` (``sinew run`` / ``sinew replay``, writing their files);
 - :class:`Recorder` (the CSV/.sto files of ``sinew run`` for a Data);
 - :func:`sweep` (one function over many parameter sets, in local processes or on a Dask
   cluster; a failed run comes back as a :class:`SweepError` in its place);
 - errors: :class:`Error`, :class:`LoadError` (``file:line: message``),
-  :class:`SimulationError` (names the time and the muscle or body), :class:`Stopped`.
+  :class:`SimulationError` (names the time and the muscle or body), :class:`HoldError` (a
+  pose that cannot be held: names the joint), :class:`Stopped`.
 
 Units are SI (m, s, N, kg, rad; afferent rates and fusimotor drives in pps), except the
 ``init`` dicts, which give joint angles in degrees as ``sinew run --init`` does.
 """
 
-from ._errors import Error, LoadError, SimulationError, Stopped
-from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS
-from ._core import AFFERENTS, DEG, KINEMATICS, MUSCLES, STO, Data, Model, Recorder, load, paths
+from ._errors import Error, HoldError, LoadError, SimulationError, Stopped
+from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS, version as _version
+from ._core import (AFFERENTS, DEG, KINEMATICS, MUSCLES, STO, Data, Hold, Model, MuscleParams, Recorder, hold, load,
+                    paths)
+from ._render import MovieWriter, Renderer, camera_file
 from ._run import replay_cli, run, run_cli
 from .sweep import SweepError, sweep
 
-__version__ = "0.1.0"
+# the library's own version (sinew_version): the package is checked against it at import
+# (sinew_abi_check with the sizes of its struct mirrors; a mismatch is an ImportError)
+__version__ = _version()
 
-__all__ = ["Error", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "load", "paths", "run",
-           "run_cli", "replay_cli", "INPUTS", "OUTPUTS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "DEG",
-           "LIBRARY_PATH", "sweep", "SweepError"]
+__all__ = ["Error", "HoldError", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "Hold",
+           "MuscleParams", "Renderer", "MovieWriter", "camera_file", "hold", "load", "paths", "run", "run_cli",
+           "replay_cli", "INPUTS", "OUTPUTS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "DEG", "LIBRARY_PATH",
+           "sweep", "SweepError"]

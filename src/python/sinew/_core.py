@@ -3,13 +3,15 @@
 import ctypes
 import math
 import numbers
+import os
 import weakref
+from collections import namedtuple
 from collections.abc import Mapping
 
 import numpy as np
 
 from . import _lib as L
-from ._errors import Error, LoadError, SimulationError, from_c
+from ._errors import Error, HoldError, LoadError, SimulationError, from_c
 
 DEG = math.pi / 180.0  # the CLI's degrees-to-radians factor, bit for bit (CLI_DEG)
 
@@ -37,6 +39,31 @@ def _mapping(x, what):
     if not isinstance(x, Mapping):
         raise TypeError(f"{what} must be a dict, not {type(x).__name__}")
     return x
+
+
+def _dp(a):
+    """A float64 array as a C double*."""
+    return a.ctypes.data_as(L.c_double_p)
+
+
+def _readonly(a):
+    a.flags.writeable = False
+    return a
+
+
+MuscleParams = namedtuple("MuscleParams", "l0 f0 l0t lmt_max pennation mass")
+MuscleParams.__doc__ = """Muscle parameters as loaded (SI): optimal fascicle length ``l0`` [m], maximal
+isometric force ``f0`` [N], tendon length at F0 ``l0t`` [m], longest path over the joint ranges
+``lmt_max`` [m], pennation at L0 ``pennation`` [rad], ``mass`` [kg]."""
+
+Hold = namedtuple("Hold", "excitation residual max_residual worst_joint iterations q cocontraction")
+Hold.__doc__ = """The constant excitations that hold a pose (:func:`sinew.hold`):
+
+- ``excitation``: per muscle, in [cocontraction, 1] (NumPy array, model order);
+- ``residual``: per joint, the torque left unbalanced [N m];
+- ``max_residual``: its largest magnitude [N m], at joint ``worst_joint`` (a name);
+- ``iterations``: linearised solves taken;
+- ``q``: the pose held [rad], per joint; ``cocontraction``: the floor used."""
 
 
 # steps per call of sinew_step: each call's n fits C's int, and Python handles a pending
@@ -144,9 +171,101 @@ class Model:
             a.flags.writeable = False
         self.joint_lo, self.joint_hi, self.joint_init = lo, hi, init
         self.joint_range = {n: (lo[j], hi[j]) for j, n in enumerate(self.joint_names)}
+        self.joint_lo_deg, self.joint_hi_deg, self.joint_init_deg = (_readonly(a / DEG) for a in (lo, hi, init))
+        self.joint_range_deg = {n: (lo[j] / DEG, hi[j] / DEG) for j, n in enumerate(self.joint_names)}
         self._jidx = {n: j for j, n in enumerate(self.joint_names)}
         self._midx = {n: i for i, n in enumerate(self.muscle_names)}
         self._bidx = {n: i for i, n in enumerate(self.body_names)}
+        params = []
+        for i in range(self.nmuscle):
+            mp = L.sinew_muscle_params()
+            if L.sinew_muscle_get_params(ptr, i, ctypes.byref(mp)):
+                raise Error(f"{self.file}: no parameters for muscle {i}")
+            params.append(MuscleParams(*(getattr(mp, f) for f in MuscleParams._fields)))
+        self._params = params
+        for k, f in enumerate(MuscleParams._fields):
+            setattr(self, f, _readonly(np.array([p[k] for p in params], dtype=np.float64)))
+
+    def muscle_params(self, muscle):
+        """Muscle ``muscle``'s (a name or an index) parameters as loaded: a
+        :class:`MuscleParams` (l0 [m], f0 [N], l0t [m], lmt_max [m], pennation [rad],
+        mass [kg]). The same values, per muscle in model order, are the arrays ``l0``, ``f0``,
+        ``l0t``, ``lmt_max``, ``pennation`` and ``mass`` of the model."""
+        return self._params[self._muscle(muscle)]
+
+    def _index(self, x, n, what, name_index):
+        if isinstance(x, str):
+            return name_index(x)
+        if isinstance(x, bool) or not isinstance(x, numbers.Integral):
+            raise TypeError(f"a {what} is a name or an index, not {type(x).__name__}")
+        if not 0 <= x < n:
+            raise IndexError(f"{what} index {x} is out of range: {self.file} has {n} {what}s")
+        return int(x)
+
+    def _muscle(self, x):
+        return self._index(x, self.nmuscle, "muscle", self.muscle_index)
+
+    def _body(self, x):
+        return self._index(x, self.nbody, "body", self.body_index)
+
+    def pose(self, pose=None):
+        """Joint angles [rad] from ``pose``: None (the model's init), a dict joint name ->
+        DEGREES (others at the init, as ``init=``), or all the angles in rad (a sequence)."""
+        if pose is None or isinstance(pose, Mapping):
+            return self.q0(pose)
+        return _as_c_doubles(pose, self.njoint, "the pose (rad)").copy()
+
+    def _geometry(self, q, lmt=False, arms=False, grav=False):
+        qa = self.pose(q)
+        a = np.empty(self.nmuscle) if lmt else None
+        r = np.empty((self.nmuscle, self.njoint)) if arms else None
+        g = np.empty(self.njoint) if grav else None
+        err = L.sinew_error()
+        if L.sinew_pose_geometry(self._handle().ptr, _dp(qa), None if a is None else _dp(a),
+                                 None if r is None else _dp(r), None if g is None else _dp(g), ctypes.byref(err)):
+            raise from_c(Error, err)
+        return a, r, g
+
+    def moment_arms(self, q=None):
+        """Every muscle's moment arms about every joint at pose q (see :meth:`pose`):
+        r[m, j] = -d lmt_m / d q_j [m], shape (nmuscle, njoint), what ``sinew moment-arms``
+        prints. No data or step is involved."""
+        return self._geometry(q, arms=True)[1]
+
+    def path_lengths(self, q=None):
+        """Every muscle's path length lmt [m] at pose q (see :meth:`pose`), without stepping."""
+        return self._geometry(q, lmt=True)[0]
+
+    def gravity_torque(self, q=None):
+        """Gravity's torque about each joint at pose q [N m], positive along increasing q."""
+        return self._geometry(q, grav=True)[2]
+
+    def point_jacobian(self, q, body, local=(0.0, 0.0, 0.0)):
+        """The Jacobian of a point's world position with respect to the joint angles at pose q
+        (see :meth:`pose`): the point fixed on ``body`` (a name or an index) at ``local`` (body
+        frame, m). Shape (3, njoint), jac[i, j] = d pos_i / d q_j [m/rad]."""
+        qa = self.pose(q)
+        b = self._body(body)
+        loc = _as_c_doubles(local, 3, "local")
+        jac = np.empty((3, self.njoint))
+        err = L.sinew_error()
+        if L.sinew_point_jacobian(self._handle().ptr, _dp(qa), b, _dp(loc), _dp(jac), ctypes.byref(err)):
+            raise from_c(Error, err)
+        return jac
+
+    def write_excitation(self, excitation, path):
+        """Write constant excitations (per muscle, in [0, 1]) as an excitation table (header
+        t,<muscle>..., one row at t = 0) for ``sinew run --excitation`` and
+        :meth:`Data.load_excitation`; staged (complete or not at all), as ``sinew hold --out``."""
+        u = _as_c_doubles(excitation, self.nmuscle, "excitation")
+        err = L.sinew_error()
+        if L.sinew_write_excitation(self._handle().ptr, _dp(u), L.fspath(path, "path", none_ok=False),
+                                    ctypes.byref(err)):
+            raise from_c(Error, err)
+
+    def hold(self, pose=None, cocontraction=0.0, torque=None, tolerance=None, dt=None):
+        """The constant excitations that hold this limb at ``pose`` at rest: see :func:`sinew.hold`."""
+        return hold(self, pose, cocontraction, torque, tolerance, dt)
 
     def joint_index(self, name):
         """The index of joint name (KeyError if the model has none)."""
@@ -195,6 +314,68 @@ class Model:
     def __repr__(self):
         return (f"<sinew.Model {self.name!r} from {self.file!r}: {self.njoint} joints, "
                 f"{self.nmuscle} muscles, {self.nbody} bodies>")
+
+
+# ---------------------------------------------------------------------------
+# held postures
+
+def _per_joint(model, value, what):
+    """A per-joint vector from None (zeros), a dict joint name -> value or a sequence."""
+    if value is None:
+        return np.zeros(model.njoint)
+    if isinstance(value, Mapping):
+        v = np.zeros(model.njoint)
+        for k, x in value.items():
+            v[model.joint_index(k)] = _real(x, f"{what} {k!r}")
+        return v
+    return _as_c_doubles(value, model.njoint, what).copy()
+
+
+def hold(model, pose=None, cocontraction=0.0, torque=None, tolerance=None, dt=None):
+    """The constant excitations that hold ``model`` at ``pose`` at rest (sinew_hold).
+
+    Static optimisation on Virtual Muscle's own steady state: the least sum of squared
+    steady-state activations such that every joint's moment balance holds against gravity and
+    ``torque``, with every excitation in [cocontraction, 1]; as ``sinew hold`` finds them.
+
+    - ``pose``: a dict joint name -> DEGREES (others at the model's init, as ``init=``), all
+      the joint angles in rad (a sequence), or None (the model's init);
+    - ``cocontraction``: the floor on every excitation, in [0, 1);
+    - ``torque``: external joint torques held against [N m], positive along increasing q (a
+      dict joint name -> N m or a per-joint sequence; None: none);
+    - ``tolerance``: the largest residual torque accepted [N m] (None: 1e-6);
+    - ``dt``: the muscle core's step while settling [s] (None: 1 ms).
+
+    Returns a :class:`Hold` (excitation, residual, max_residual, worst_joint, iterations, q,
+    cocontraction). Raises :class:`sinew.HoldError` naming the joint and its residual torque
+    when the pose cannot be held (its ``result`` is the best found), :class:`sinew.Error` for
+    bad input (a pose outside a joint's range, a co-contraction outside [0, 1)).
+    """
+    if not isinstance(model, Model):
+        raise TypeError(f"hold needs a sinew.Model, not {type(model).__name__}")
+    q = model.pose(pose)
+    tau = _per_joint(model, torque, "torque")
+    opt = L.sinew_hold_options(cocontraction=_real(cocontraction, "cocontraction"), joint_torque=_dp(tau),
+                               tolerance=0.0 if tolerance is None else _real(tolerance, "tolerance"),
+                               dt=0.0 if dt is None else _real(dt, "dt"))
+    if tolerance is not None and not opt.tolerance > 0:
+        raise ValueError(f"tolerance must be positive, got {tolerance!r} (None: 1e-6 N m)")
+    if dt is not None and not opt.dt > 0:
+        raise ValueError(f"dt must be positive, got {dt!r} (None: 1 ms)")
+    u = np.empty(model.nmuscle)
+    res = np.empty(model.njoint)
+    hr = L.sinew_hold_result()
+    err = L.sinew_error()
+    rc = L.sinew_hold(model._handle().ptr, _dp(q), ctypes.byref(opt), _dp(u), _dp(res), ctypes.byref(hr),
+                      ctypes.byref(err))
+    if rc < 0:
+        raise from_c(Error, err)
+    worst = model.joint_names[hr.worst_joint] if 0 <= hr.worst_joint < model.njoint else None
+    out = Hold(_readonly(u), _readonly(res), hr.max_residual, worst, hr.iterations, _readonly(q), opt.cocontraction)
+    if rc > 0:
+        raise HoldError(err.text(), err.file.decode("utf-8", "replace"), err.line, err.msg.decode("utf-8", "replace"),
+                        joint=worst, result=out)
+    return out
 
 
 # ---------------------------------------------------------------------------
@@ -265,7 +446,10 @@ class Data:
       all joint angles in rad;
     - ``dt``: the step [s] (default: the model's, 1 ms), within [1e-6, 0.01];
     - ``muscles_off``: no muscle forces; ``no_damping``: no joint damping; ``no_afferents``:
-      skip spindles, tendon organs and energetics.
+      skip spindles, tendon organs and energetics;
+    - ``hold``: start at the held state of the initial angles (as ``sinew run --hold``: see
+      :meth:`hold`), with ``cocontraction`` the floor on every excitation; a pose that cannot
+      be held raises :class:`sinew.HoldError` naming the joint.
 
     Inputs (writable NumPy float64 views of C memory, read by the next step; assigning an
     array copies into the view): ``excitation``, ``excitation_rate``, ``gamma_dynamic``,
@@ -282,7 +466,7 @@ class Data:
     """
 
     def __init__(self, model, init=None, dt=None, muscles_off=False, no_damping=False, no_afferents=False,
-                 q0=None):
+                 q0=None, hold=False, cocontraction=0.0):
         if not isinstance(model, Model):
             raise TypeError("Data needs a sinew.Model (see sinew.load)")
         self._h = None  # closed until made
@@ -312,6 +496,15 @@ class Data:
         self._controller = None      # (python fn, ctypes callback)
         self._controller_exc = None
         self.dt = L.sinew_dt(ptr)
+        self.held = None
+        if hold:
+            try:
+                self.hold(q, cocontraction)  # as sinew run --hold: at the init angles exactly
+            except BaseException:
+                self.close()
+                raise
+        elif cocontraction:
+            raise ValueError("cocontraction is the hold's: give it with hold=True")
 
     def _initial(self, init, q0):
         if q0 is not None:
@@ -407,6 +600,83 @@ class Data:
             raise TypeError(f"set_state needs a 1-D uint8 array (get_state's), got {buf.dtype} of shape {buf.shape}")
         if L.sinew_set_state(self._live(), buf.ctypes.data, buf.nbytes, self._errp):
             raise from_c(Error, self._err)
+
+    def save_state(self, path):
+        """Save the state (:meth:`get_state`) to a file, staged (complete or not at all): a
+        data of a model loaded from the same limb file and overrides restores it with
+        :meth:`load_state`, in this process or another of the same build."""
+        if L.sinew_state_save(self._live(), L.fspath(path, "the state file", none_ok=False), self._errp):
+            raise from_c(Error, self._err)
+
+    def load_state(self, path):
+        """Restore a state saved by :meth:`save_state` (a file of another model or build is
+        refused with :class:`sinew.Error`; the data is then unchanged)."""
+        if L.sinew_state_load(self._live(), L.fspath(path, "the state file", none_ok=False), self._errp):
+            raise from_c(Error, self._err)
+
+    # -- held postures -------------------------------------------------------
+
+    def hold(self, pose=None, cocontraction=0.0, torque=None, tolerance=None):
+        """Find the excitations that hold ``pose`` (:func:`sinew.hold`, settling at this
+        data's dt) and start this data there (:meth:`reset_held`): t = 0, at rest, every muscle
+        settled at them, ``excitation`` set to them; ``torque`` (held against) is written to
+        ``joint_torque``. ``pose``: a dict joint -> DEGREES (others at the model's init),
+        the angles in rad, or None (this data's current angles). Loaded tables, reflexes and
+        the controller stay (the reflexes' history holds the held afferents).
+
+        Returns the :class:`Hold` (also kept as ``held``). Raises :class:`sinew.HoldError`
+        naming the joint when the pose cannot be held (the data is then unchanged)."""
+        self._live()
+        q = np.array(self.q) if pose is None else self.model.pose(pose)
+        h = hold(self.model, q, cocontraction, torque, tolerance, self.dt)
+        self.reset_held(h.q, h.excitation)
+        if torque is not None:
+            self.joint_torque = _per_joint(self.model, torque, "torque")
+        self.held = h
+        return h
+
+    def reset_held(self, q, excitation):
+        """Back to t = 0 at joint angles q (rad, or a dict joint -> DEGREES) at rest with every
+        muscle settled at the constant ``excitation`` (per muscle, in [0, 1]) for
+        SINEW_HOLD_SETTLE_S (2 s) with the bodies held still, the spindles and tendon organs at
+        their static equilibrium, energy 0; ``excitation`` is set to it (rate 0)."""
+        qa = self.model.pose(q)
+        u = _as_c_doubles(excitation, self.model.nmuscle, "excitation")
+        if L.sinew_reset_held(self._live(), _dp(qa), _dp(u), self._errp):
+            raise from_c(SimulationError, self._err)
+
+    # -- geometry ------------------------------------------------------------
+
+    def body_pos(self, body):
+        """Body ``body``'s (a name or an index; 0 is the fixed root) origin in the world [m], (3,)."""
+        pos = np.empty(3)
+        if L.sinew_body_pose(self._live(), self.model._body(body), _dp(pos), None, self._errp):
+            raise from_c(Error, self._err)
+        return pos
+
+    def body_rot(self, body):
+        """Body ``body``'s rotation, body to world: a (3, 3) matrix (world = R @ local)."""
+        R = np.empty((3, 3))
+        if L.sinew_body_pose(self._live(), self.model._body(body), None, _dp(R), self._errp):
+            raise from_c(Error, self._err)
+        return R
+
+    def point(self, body, local=(0.0, 0.0, 0.0)):
+        """The point fixed on ``body`` at ``local`` (body frame, m): its world position [m] and
+        velocity [m/s] at this instant, as a pair of (3,) arrays."""
+        loc = _as_c_doubles(local, 3, "local")
+        pos, vel = np.empty(3), np.empty(3)
+        if L.sinew_point(self._live(), self.model._body(body), _dp(loc), _dp(pos), _dp(vel), self._errp):
+            raise from_c(Error, self._err)
+        return pos, vel
+
+    def moment_arms(self):
+        """The moment arms at this data's joint angles [m], (nmuscle, njoint), as
+        :meth:`Model.moment_arms` gives them."""
+        r = np.empty((self.model.nmuscle, self.model.njoint))
+        if L.sinew_moment_arms(self._live(), _dp(r), self._errp):
+            raise from_c(Error, self._err)
+        return r
 
     # -- stepping ------------------------------------------------------------
 

@@ -129,6 +129,54 @@ class sinew_replay_result(ctypes.Structure):
                 ("frames", ctypes.c_long)]
 
 
+class sinew_sweep_options(ctypes.Structure):
+    _fields_ = [("limb", ctypes.c_char_p),
+                ("params_csv", ctypes.c_char_p),
+                ("out_dir", ctypes.c_char_p),
+                ("jobs", ctypes.c_int),
+                ("param_keys", ctypes.POINTER(ctypes.c_char_p)),
+                ("param_values", c_double_p),
+                ("n_params", ctypes.c_int),
+                ("run", sinew_run_options),
+                ("poll", ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_void_p)),
+                ("user", ctypes.c_void_p)]
+
+
+class sinew_sweep_result(ctypes.Structure):
+    _fields_ = [("runs", ctypes.c_int),
+                ("ok", ctypes.c_int),
+                ("failed", ctypes.c_int),
+                ("first_failed", ctypes.c_int)]
+
+
+class sinew_hold_options(ctypes.Structure):
+    _fields_ = [("cocontraction", ctypes.c_double),
+                ("joint_torque", c_double_p),
+                ("tolerance", ctypes.c_double),
+                ("dt", ctypes.c_double)]
+
+
+class sinew_hold_result(ctypes.Structure):
+    _fields_ = [("max_residual", ctypes.c_double),
+                ("worst_joint", ctypes.c_int),
+                ("iterations", ctypes.c_int)]
+
+
+class sinew_muscle_params(ctypes.Structure):
+    _fields_ = [("l0", ctypes.c_double),
+                ("f0", ctypes.c_double),
+                ("l0t", ctypes.c_double),
+                ("lmt_max", ctypes.c_double),
+                ("pennation", ctypes.c_double),
+                ("mass", ctypes.c_double)]
+
+
+# the public structs in sinew_check_header's order (sinew.h): their sizes go to sinew_abi_check
+ABI_STRUCTS = (sinew_error, sinew_options, sinew_run_options, sinew_run_result, sinew_replay_options,
+               sinew_replay_result, sinew_sweep_options, sinew_sweep_result, sinew_hold_options, sinew_hold_result,
+               sinew_muscle_params)
+
+
 def _candidates():
     env = os.environ.get("SINEW_LIBRARY")
     if env:
@@ -225,6 +273,59 @@ sinew_recorder_free = _proto("sinew_recorder_free", None, _P)
 sinew_run = _proto("sinew_run", _I, _P, ctypes.POINTER(sinew_run_options), ctypes.POINTER(sinew_run_result), _E)
 sinew_replay = _proto("sinew_replay", _I, _P, ctypes.POINTER(sinew_replay_options),
                       ctypes.POINTER(sinew_replay_result), _E)
+
+sinew_muscle_get_params = _proto("sinew_muscle_get_params", _I, _P, _I, ctypes.POINTER(sinew_muscle_params))
+sinew_steps = _proto("sinew_steps", ctypes.c_long, _P)
+
+sinew_version = _proto("sinew_version", _S)
+sinew_abi_check = _proto("sinew_abi_check", _I, _I, _I, _I, ctypes.POINTER(ctypes.c_size_t), _E)
+
+sinew_state_save = _proto("sinew_state_save", _I, _P, _S, _E)
+sinew_state_load = _proto("sinew_state_load", _I, _P, _S, _E)
+
+sinew_pose_geometry = _proto("sinew_pose_geometry", _I, _P, c_double_p, c_double_p, c_double_p, c_double_p, _E)
+sinew_body_pose = _proto("sinew_body_pose", _I, _P, _I, c_double_p, c_double_p, _E)
+sinew_point = _proto("sinew_point", _I, _P, _I, c_double_p, c_double_p, c_double_p, _E)
+sinew_point_jacobian = _proto("sinew_point_jacobian", _I, _P, c_double_p, _I, c_double_p, c_double_p, _E)
+sinew_moment_arms = _proto("sinew_moment_arms", _I, _P, c_double_p, _E)
+
+sinew_hold = _proto("sinew_hold", _I, _P, c_double_p, ctypes.POINTER(sinew_hold_options), c_double_p, c_double_p,
+                    ctypes.POINTER(sinew_hold_result), _E)
+sinew_reset_held = _proto("sinew_reset_held", _I, _P, c_double_p, c_double_p, _E)
+sinew_write_excitation = _proto("sinew_write_excitation", _I, _P, c_double_p, _S, _E)
+
+sinew_renderer_new = _proto("sinew_renderer_new", _P, _P, _S, _I, _I, _E)
+sinew_renderer_free = _proto("sinew_renderer_free", None, _P)
+sinew_renderer_size = _proto("sinew_renderer_size", _I, _P, ctypes.POINTER(_I), ctypes.POINTER(_I))
+sinew_render = _proto("sinew_render", ctypes.POINTER(ctypes.c_ubyte), _P, _P, _E)
+sinew_render_png = _proto("sinew_render_png", _I, _P, _P, _S, _E)
+sinew_movie_open = _proto("sinew_movie_open", _P, _S, _I, _I, _I, _E)
+sinew_movie_frame = _proto("sinew_movie_frame", _I, _P, _P, _E)
+sinew_movie_close = _proto("sinew_movie_close", _I, _P, _E)
+sinew_movie_free = _proto("sinew_movie_free", None, _P)
+
+
+def version():
+    """The library's version string (sinew_version)."""
+    return sinew_version().decode()
+
+
+def abi_check(structs=ABI_STRUCTS, ver=None):
+    """sinew_abi_check with this module's struct mirrors: ImportError with the library's
+    message if the library's public structs differ from the package's (a mismatched build),
+    so that no call writes past a mirrored struct."""
+    ver = version() if ver is None else ver
+    try:
+        major, minor = (int(x) for x in ver.split(".")[:2])
+    except ValueError:
+        raise ImportError(f"sinew: libsinew-sim reports the version {ver!r}, not MAJOR.MINOR.PATCH") from None
+    sizes = (ctypes.c_size_t * len(structs))(*(ctypes.sizeof(s) for s in structs))
+    err = sinew_error()
+    if sinew_abi_check(major, minor, len(structs), sizes, ctypes.byref(err)):
+        raise ImportError(f"sinew: the package does not match {LIBRARY_PATH}: {err.text()}")
+
+
+abi_check()
 
 
 def check_names():

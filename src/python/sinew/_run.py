@@ -4,12 +4,14 @@ writing the command's files)."""
 
 import ctypes
 import os
+import re
 
 import numpy as np
 
 from . import _lib as L
 from ._core import Data, Model, _real, load
-from ._errors import Error, LoadError, SimulationError, Stopped, from_c
+from ._render import camera_file
+from ._errors import Error, HoldError, LoadError, SimulationError, Stopped, from_c
 
 DEFAULT_RECORD = ("q", "qd", "lmt", "lce", "force", "activation", "ia", "ii", "ib")
 
@@ -31,7 +33,7 @@ def _per_muscle(model, value, what):
 
 def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECORD, every=1, fusimotor=None,
         reflexes=None, perturbation=None, controller=None, muscles_off=False, no_damping=False,
-        no_afferents=False):
+        no_afferents=False, hold=False, cocontraction=0.0):
     """Simulate a limb in memory and return its outputs over time as NumPy arrays.
 
     - ``limb``: a :class:`Model` or the path of a limb file.
@@ -50,6 +52,9 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
     - ``controller``: a callable ``fn(data)`` called inside every step (see
       :meth:`Data.set_controller`).
     - ``muscles_off``, ``no_damping``, ``no_afferents``: as for :class:`Data`.
+    - ``hold``: start held at the initial angles, as ``sinew run --hold`` (the excitations
+      that hold them, :func:`sinew.hold` with ``cocontraction``, are the base: no
+      ``excitation``); a pose that cannot be held raises :class:`sinew.HoldError`.
 
     Returns a dict: ``"t"`` (nrows,) and, per recorded name, an array (nrows, n) with n the
     joints or muscles in model order. A failing step raises :class:`SimulationError`.
@@ -62,7 +67,12 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
     for n in names:
         if n not in L.OUTPUTS and n not in L.INPUTS:
             raise ValueError(f"cannot record {n!r}: outputs {', '.join(L.OUTPUTS)}; inputs {', '.join(L.INPUTS)}")
-    with Data(model, init=init, dt=dt, muscles_off=muscles_off, no_damping=no_damping,
+    if hold and excitation is not None:
+        raise ValueError("a held run takes the held excitations as its base: no excitation")
+    if cocontraction and not hold:
+        raise ValueError("cocontraction is the hold's: give it with hold=True")
+    q0 = model.q0(init)
+    with Data(model, q0=q0, dt=dt, muscles_off=muscles_off, no_damping=no_damping,
               no_afferents=no_afferents) as d:
         nsteps = int(round(float(duration) / d.dt))
         if nsteps < 0:
@@ -82,6 +92,8 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
             d.load_reflexes(reflexes)
         if perturbation is not None:
             d.load_perturbation(perturbation)
+        if hold:  # after the reflexes, as sinew_run: their history holds the held afferents
+            d.hold(q0, cocontraction)
         if fn is not None or controller is not None:
             exc_view = d.excitation
 
@@ -126,11 +138,16 @@ def _poll(user_poll, box):
     return L.POLL(poll)
 
 
-def _status(rc, err, box):
+def _status(rc, err, box, hold=False):
     if box:
         raise box[0]
     if rc == 0:
         return
+    if rc == 1 and hold and err.msg.startswith(b"hold: "):  # sinew_hold's own failure: the pose
+        e = from_c(HoldError, err)
+        named = re.search(r"joint '([^']*)'", e.msg)
+        e.joint = named.group(1) if named else None
+        raise e
     if rc == 1:
         raise from_c(SimulationError, err)
     if rc == 2:
@@ -142,11 +159,15 @@ def _status(rc, err, box):
 
 def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, excitation=None, fusimotor=None,
             reflex=None, perturb=None, muscles_off=False, no_damping=False, movie=False, frames=False, fps=0,
-            width=0, height=0, camera=None, poll=None):
+            width=0, height=0, camera=None, poll=None, hold=False, cocontraction=0.0):
     """Run a limb as ``sinew run`` does (sinew_run), writing its files into ``out_dir``:
     kinematics.csv, muscles.csv, afferents.csv and the .sto twins (and movie.mp4 or
-    frames/ with a ``camera`` file). Arguments are the command's options (0: defaults);
-    ``init`` is a dict joint -> DEGREES. ``poll(t, duration)`` is called now and then;
+    frames/NNNNNN.png, filmed with ``camera``: a preset name or a .cam file, see
+    :func:`sinew.camera_file`; None: the limb's own preset, as the command's default).
+    Arguments are the command's options (0: defaults); ``init`` is a dict joint -> DEGREES;
+    ``hold`` starts held at the initial angles with the floor ``cocontraction`` (``--hold
+    --cocontraction C``: no excitation table; a pose that cannot be held raises
+    :class:`sinew.HoldError` naming the joint). ``poll(t, duration)`` is called now and then;
     truthy stops the run (:class:`Stopped`); Ctrl-C (KeyboardInterrupt) stops it too.
     Nothing is written unless the run succeeds.
 
@@ -165,22 +186,27 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     o.muscles_off, o.no_damping = int(bool(muscles_off)), int(bool(no_damping))
     o.movie, o.frames = int(bool(movie)), int(bool(frames))
     o.fps, o.width, o.height = int(fps), int(width), int(height)
-    o.camera = L.fspath(camera, "camera")
+    o.camera = L.fspath(camera_file(model, camera) if movie or frames else camera, "camera")
+    o.hold, o.cocontraction = int(bool(hold)), _real(cocontraction, "cocontraction")
     cb = _poll(poll, box)
     o.poll = cb
     res = L.sinew_run_result()
     err = L.sinew_error()
     rc = L.sinew_run(model._handle().ptr, ctypes.byref(o), ctypes.byref(res), ctypes.byref(err))
-    _status(rc, err, box)
+    _status(rc, err, box, hold)
     return {"rows": res.rows, "frames": res.frames, "steps": res.steps, "wall_s": res.wall_s,
             "movie": bool(res.movie)}
 
 
-def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None, dt=0.0, out_dt=0.0, poll=None):
+def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None, dt=0.0, out_dt=0.0, poll=None,
+               movie=False, frames=False, fps=0, width=0, height=0, camera=None):
     """``sinew replay`` (sinew_replay): the joint-angle table ``kinematics`` (t, one column
     per joint [deg]) drives the limb kinematically; writes muscles.csv, afferents.csv and
-    fascicles.png into ``out_dir``. Returns a dict: rows, span, plotted (muscle names),
-    rigid_mean, rigid_max ([m]). Errors as :func:`run_cli`."""
+    fascicles.png into ``out_dir``, and with ``movie`` / ``frames`` the prescribed motion
+    filmed as :func:`run_cli` films (movie.mp4, frames/NNNNNN.png; ``fps``, ``width``,
+    ``height``: 0 for 30 fps, 640x480; ``camera`` as for run_cli). Returns a dict: rows,
+    span, plotted (muscle names), rigid_mean, rigid_max ([m]), frames (drawn). Errors as
+    :func:`run_cli`."""
     model = _model(limb)
     box = []
     o = L.sinew_replay_options()
@@ -188,6 +214,9 @@ def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None,
     o.excitation, o.fusimotor = L.fspath(excitation, "excitation"), L.fspath(fusimotor, "fusimotor")
     o.dt, o.out_dt = _real(dt, "dt"), _real(out_dt, "out_dt")
     o.out_dir = L.fspath(out_dir, "out_dir", none_ok=False)
+    o.movie, o.frames = int(bool(movie)), int(bool(frames))
+    o.fps, o.width, o.height = int(fps), int(width), int(height)
+    o.camera = L.fspath(camera_file(model, camera) if movie or frames else camera, "camera")
     cb = _poll(poll, box)
     o.poll = cb
     res = L.sinew_replay_result()
@@ -196,4 +225,4 @@ def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None,
     _status(rc, err, box)
     plotted = [model.muscle_names[i] if 0 <= i < model.nmuscle else None for i in res.plotted]
     return {"rows": res.rows, "span": res.span, "plotted": plotted,
-            "rigid_mean": list(res.rigid_mean), "rigid_max": list(res.rigid_max)}
+            "rigid_mean": list(res.rigid_mean), "rigid_max": list(res.rigid_max), "frames": res.frames}
