@@ -176,3 +176,32 @@ def test_bad_geometry_input(arm):
             d.point(2, (0.0, 1.0))
     with pytest.raises(ValueError, match="must be finite"):
         arm.moment_arms([0.0, float("nan")])
+
+
+def test_sites(root, arm):
+    """The limb file's named points: the arm's hand is the forearm point HAND."""
+    assert arm.site_names == ["hand"] and arm.nsite == 1
+    body, local = arm.site_frame("hand")
+    assert body == "r_ulna_radius_hand"
+    np.testing.assert_array_equal(local, HAND)
+    with sinew.Data(arm) as d:
+        for sh, el in POSES:
+            q = np.array([sh, el]) * DEG
+            d.set_kinematics(q, [0.4, 0.9])
+            pos, vel = d.site("hand")
+            np.testing.assert_allclose(pos, _by_hand(q)[1], rtol=0, atol=1e-12)
+            p2, v2 = d.point(body, local)
+            np.testing.assert_array_equal(pos, p2)
+            np.testing.assert_array_equal(vel, v2)
+            np.testing.assert_array_equal(d.site_pos(0), pos)
+            np.testing.assert_array_equal(d.site_vel("hand"), vel)
+            np.testing.assert_array_equal(arm.site_jacobian(q, "hand"), arm.point_jacobian(q, body, local))
+            np.testing.assert_allclose(arm.site_jacobian(q, "hand") @ [0.4, 0.9], vel, rtol=0, atol=1e-12)
+        with pytest.raises(KeyError, match="no site 'paw'"):
+            d.site("paw")
+        with pytest.raises(IndexError, match="site index 1 is out of range"):
+            d.site(1)
+    cat = sinew.load(str(root / "limbs" / "cat_hindlimb.xml"))
+    assert "paw" in cat.site_names
+    with sinew.Data(cat) as d:
+        assert np.all(np.isfinite(d.site_pos("paw")))

@@ -130,8 +130,8 @@ class Model:
     gone (or at :meth:`close`, which must then be the last use).
 
     Attributes: ``name`` (the limb's own name), ``file``, ``dt`` (the default step, s),
-    ``joint_names``, ``muscle_names``, ``body_names`` (lists of str, model order),
-    ``njoint``, ``nmuscle``, ``nbody``, ``joint_lo``, ``joint_hi``, ``joint_init`` (NumPy
+    ``joint_names``, ``muscle_names``, ``body_names``, ``site_names`` (lists of str, model
+    order), ``njoint``, ``nmuscle``, ``nbody``, ``nsite``, ``joint_lo``, ``joint_hi``, ``joint_init`` (NumPy
     arrays, rad, the model's named coordinates), ``joint_range`` (dict name -> (lo, hi) rad).
     """
 
@@ -176,6 +176,9 @@ class Model:
         self._jidx = {n: j for j, n in enumerate(self.joint_names)}
         self._midx = {n: i for i, n in enumerate(self.muscle_names)}
         self._bidx = {n: i for i, n in enumerate(self.body_names)}
+        self.site_names = [L.sinew_model_name(ptr, L.SITE, i).decode() for i in range(L.sinew_model_count(ptr, L.SITE))]
+        self.nsite = len(self.site_names)
+        self._sidx = {n: i for i, n in enumerate(self.site_names)}
         params = []
         for i in range(self.nmuscle):
             mp = L.sinew_muscle_params()
@@ -201,6 +204,34 @@ class Model:
         if not 0 <= x < n:
             raise IndexError(f"{what} index {x} is out of range: {self.file} has {n} {what}s")
         return int(x)
+
+    def site_index(self, name):
+        """The index of site name (KeyError if the model has none)."""
+        try:
+            return self._sidx[name]
+        except KeyError:
+            raise KeyError(f"{self.file} has no site {name!r} (sites: {', '.join(self.site_names) or 'none'})") from None
+
+    def _site(self, x):
+        return self._index(x, self.nsite, "site", self.site_index)
+
+    def site_frame(self, site):
+        """Where site ``site`` (a name or an index) is fixed: (its body's name, its place on
+        the body: (3,) [m], body frame), as the limb file's ``<site pos>`` gives it."""
+        b = ctypes.c_int()
+        local = np.empty(3)
+        L.sinew_site_frame(self._handle().ptr, self._site(site), ctypes.byref(b), _dp(local))
+        return self.body_names[b.value], _readonly(local)
+
+    def site_jacobian(self, q, site):
+        """The Jacobian of site ``site``'s world position with respect to the joint angles at
+        pose q (see :meth:`pose`): (3, njoint) [m/rad], as :meth:`point_jacobian` gives it."""
+        qa = self.pose(q)
+        jac = np.empty((3, self.njoint))
+        err = L.sinew_error()
+        if L.sinew_site_jacobian(self._handle().ptr, _dp(qa), self._site(site), _dp(jac), ctypes.byref(err)):
+            raise from_c(Error, err)
+        return jac
 
     def _muscle(self, x):
         return self._index(x, self.nmuscle, "muscle", self.muscle_index)
@@ -670,6 +701,22 @@ class Data:
             raise from_c(Error, self._err)
         return pos, vel
 
+    def site(self, site):
+        """Site ``site`` (a name such as ``"hand"``, or an index): its world position [m] and
+        velocity [m/s] at this instant, as a pair of (3,) arrays."""
+        pos, vel = np.empty(3), np.empty(3)
+        if L.sinew_site(self._live(), self.model._site(site), _dp(pos), _dp(vel), self._errp):
+            raise from_c(Error, self._err)
+        return pos, vel
+
+    def site_pos(self, site):
+        """Site ``site``'s world position [m], (3,)."""
+        return self.site(site)[0]
+
+    def site_vel(self, site):
+        """Site ``site``'s world velocity [m/s], (3,)."""
+        return self.site(site)[1]
+
     def moment_arms(self):
         """The moment arms at this data's joint angles [m], (nmuscle, njoint), as
         :meth:`Model.moment_arms` gives them."""
@@ -769,6 +816,37 @@ class Data:
         """Reflex loops (XML ``<reflexes><reflex from to afferent gain delay threshold/>``).
         None removes them."""
         self._load(L.sinew_load_reflexes, path)
+
+    def set_reflexes(self, loops):
+        """Reflex loops given in memory instead of a file (sinew_set_reflexes): a list of
+        dicts with the reflex file's attributes, ``{"from": "BIClong", "afferent": "ia", "to":
+        "BIClong", "gain": 0.004, "delay": 0.025, "threshold": 60}`` (threshold optional, 0),
+        or of tuples (from, afferent, to, gain, delay[, threshold]). The values are checked as
+        a file's are and the model's reflex overrides apply; an empty list (or None) removes
+        the loops. Raises :class:`sinew.LoadError` naming the loop (then no loops are set)."""
+        items = [] if loops is None else list(loops)
+        arr = (L.sinew_reflex * max(len(items), 1))()
+        for k, it in enumerate(items):
+            if isinstance(it, Mapping):
+                unknown = set(it) - {"from", "afferent", "to", "gain", "delay", "threshold"}
+                if unknown:
+                    raise ValueError(f"reflex {k}: unknown key(s) {', '.join(sorted(map(str, unknown)))} (from, "
+                                     f"afferent, to, gain, delay, threshold)")
+                missing = [x for x in ("from", "afferent", "to", "gain", "delay") if x not in it]
+                if missing:
+                    raise ValueError(f"reflex {k}: missing {', '.join(missing)}")
+                v = (it["from"], it["afferent"], it["to"], it["gain"], it["delay"], it.get("threshold", 0.0))
+            else:
+                v = tuple(it)
+                if len(v) == 5:
+                    v += (0.0,)
+                if len(v) != 6:
+                    raise ValueError(f"reflex {k}: (from, afferent, to, gain, delay[, threshold]), got {len(v)} values")
+            arr[k] = L.sinew_reflex(L.c_name(v[0], f"reflex {k} from"), L.c_name(v[1], f"reflex {k} afferent"),
+                                    L.c_name(v[2], f"reflex {k} to"), _real(v[3], f"reflex {k} gain"),
+                                    _real(v[4], f"reflex {k} delay"), _real(v[5], f"reflex {k} threshold"))
+        if L.sinew_set_reflexes(self._live(), arr, len(items), self._errp):
+            raise from_c(LoadError, self._err)
 
     @property
     def reflex_min_delay(self):

@@ -27,7 +27,7 @@ c_double_p = ctypes.POINTER(ctypes.c_double)
 SINEW_PATH_MAX = 4096
 
 # sinew_kind
-JOINT, MUSCLE, BODY = 0, 1, 2
+JOINT, MUSCLE, BODY, SITE = 0, 1, 2, 3
 
 # sinew_input
 INPUTS = ("excitation", "excitation_rate", "gamma_dynamic", "gamma_static", "joint_torque")
@@ -127,6 +127,15 @@ class sinew_replay_result(ctypes.Structure):
                 ("rigid_mean", ctypes.c_double * 2),
                 ("rigid_max", ctypes.c_double * 2),
                 ("frames", ctypes.c_long)]
+
+
+class sinew_reflex(ctypes.Structure):
+    _fields_ = [("from_", ctypes.c_char_p),
+                ("afferent", ctypes.c_char_p),
+                ("to", ctypes.c_char_p),
+                ("gain", ctypes.c_double),
+                ("delay", ctypes.c_double),
+                ("threshold", ctypes.c_double)]
 
 
 class sinew_sweep_options(ctypes.Structure):
@@ -288,6 +297,10 @@ sinew_body_pose = _proto("sinew_body_pose", _I, _P, _I, c_double_p, c_double_p, 
 sinew_point = _proto("sinew_point", _I, _P, _I, c_double_p, c_double_p, c_double_p, _E)
 sinew_point_jacobian = _proto("sinew_point_jacobian", _I, _P, c_double_p, _I, c_double_p, c_double_p, _E)
 sinew_moment_arms = _proto("sinew_moment_arms", _I, _P, c_double_p, _E)
+sinew_site = _proto("sinew_site", _I, _P, _I, c_double_p, c_double_p, _E)
+sinew_site_frame = _proto("sinew_site_frame", _I, _P, _I, ctypes.POINTER(_I), c_double_p)
+sinew_site_jacobian = _proto("sinew_site_jacobian", _I, _P, c_double_p, _I, c_double_p, _E)
+sinew_set_reflexes = _proto("sinew_set_reflexes", _I, _P, ctypes.POINTER(sinew_reflex), _I, _E)
 
 sinew_hold = _proto("sinew_hold", _I, _P, c_double_p, ctypes.POINTER(sinew_hold_options), c_double_p, c_double_p,
                     ctypes.POINTER(sinew_hold_result), _E)
