@@ -4,6 +4,7 @@ sinew.Error prints its message."""
 import ctypes
 import os
 import pickle
+import re
 import subprocess
 import sys
 
@@ -46,7 +47,7 @@ def test_a_mismatch_is_an_import_error_naming_the_struct():
         L.abi_check(tuple(structs))
     with pytest.raises(ImportError, match=r"has 11 public structs, the program's headers 10"):
         L.abi_check(tuple(structs[:10]))
-    with pytest.raises(ImportError, match=r"sinew headers 9\.1 against library " + sinew.__version__.replace(".", r"\.")):
+    with pytest.raises(ImportError, match=r"sinew headers 9\.1 against library " + re.escape(sinew.__version__)):
         L.abi_check(ver="9.1.0")
 
 

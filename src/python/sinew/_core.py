@@ -3,7 +3,6 @@
 import ctypes
 import math
 import numbers
-import os
 import weakref
 from collections import namedtuple
 from collections.abc import Mapping
@@ -210,7 +209,8 @@ class Model:
         try:
             return self._sidx[name]
         except KeyError:
-            raise KeyError(f"{self.file} has no site {name!r} (sites: {', '.join(self.site_names) or 'none'})") from None
+            sites = ", ".join(self.site_names) or "none"
+            raise KeyError(f"{self.file} has no site {name!r} (sites: {sites})") from None
 
     def _site(self, x):
         return self._index(x, self.nsite, "site", self.site_index)
