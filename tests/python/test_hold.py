@@ -121,11 +121,13 @@ def test_bad_hold_input(arm):
 
 def test_hold_where_the_data_is_and_reset_held(arm, held90):
     with sinew.Data(arm, init=POSE90) as d:
+        assert d.held is None
         h = d.hold(cocontraction=0.05)  # pose None: the data's current angles (read back from ODE)
+        assert d.held is h
         np.testing.assert_allclose(h.excitation, held90.excitation, atol=1e-9)
         d.step(100)
         d.reset_held(POSE90, held90.excitation)
-        assert d.time == 0.0
+        assert d.time == 0.0 and d.held is None  # given excitations, not a hold's
         np.testing.assert_array_equal(d.excitation, held90.excitation)
         with sinew.Data(arm, init=POSE90, hold=True, cocontraction=0.05) as e:
             for name in ("q", "force", "lce", "activation", "ia", "ib"):
@@ -135,6 +137,9 @@ def test_hold_where_the_data_is_and_reset_held(arm, held90):
             np.testing.assert_array_equal(d.q, e.q)
         with pytest.raises(sinew.Error, match="outside"):
             d.reset_held(POSE90, np.full(arm.nmuscle, 1.5))
+        d.hold(POSE90)
+        d.reset()
+        assert d.held is None
 
 
 def test_run_and_run_cli_hold_equal_the_command(root, sinew_bin, arm, tmp_path):

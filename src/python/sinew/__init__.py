@@ -33,7 +33,8 @@ Quick start::
   pose that cannot be held: names the joint), :class:`Stopped`.
 
 Units are SI (m, s, N, kg, rad; afferent rates and fusimotor drives in pps), except the
-``init`` dicts, which give joint angles in degrees as ``sinew run --init`` does.
+``init`` dicts, which give joint angles in degrees as ``sinew run --init`` does (a bare
+number is degrees; a string names its unit: ``"90deg"``, ``"1.571rad"``).
 """
 
 from ._errors import Error, HoldError, LoadError, SimulationError, Stopped

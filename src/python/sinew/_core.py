@@ -34,6 +34,27 @@ def _real(x, what):
     return v
 
 
+_UNITS = {"deg": DEG, "rad": 1.0}
+
+
+def _angle(value, what):
+    """(rad, text) from a number in degrees or a string "<number>deg" / "<number>rad"."""
+    if isinstance(value, str):
+        text = value.strip()
+        unit = text[-3:]
+        if unit not in _UNITS or "_" in text:  # float() would take 1_0
+            raise ValueError(f"{what}: {value!r} is not an angle (a number in degrees, or '90deg', '1.571rad')")
+        try:
+            x = float(text[:-3])
+        except ValueError:
+            raise ValueError(f"{what}: {value!r} is not an angle (a number in degrees, or '90deg', "
+                             f"'1.571rad')") from None
+        if not math.isfinite(x):
+            raise ValueError(f"{what} must be finite, got {value!r}")
+        return (x * DEG if unit == "deg" else x), text
+    return _real(value, what) * DEG, f"{value} deg"
+
+
 def _mapping(x, what):
     if not isinstance(x, Mapping):
         raise TypeError(f"{what} must be a dict, not {type(x).__name__}")
@@ -321,13 +342,14 @@ class Model:
 
     def q0(self, init=None):
         """Initial joint angles [rad]: the model's init, with ``init`` (a dict joint name ->
-        DEGREES) applied, converted exactly as ``sinew run --init`` does."""
+        angle) applied. An angle is a number in DEGREES, converted exactly as ``sinew run
+        --init`` does, or a string with its unit: ``"90deg"``, ``"1.571rad"``."""
         q = np.array(self.joint_init, dtype=np.float64)
-        for name, deg in _mapping(init if init is not None else {}, "init").items():
+        for name, value in _mapping(init if init is not None else {}, "init").items():
             j = self.joint_index(name)
-            rad = _real(deg, f"init {name!r}") * DEG
+            rad, shown = _angle(value, f"init {name!r}")
             if not (math.isfinite(rad) and self.joint_lo[j] - 1e-9 <= rad <= self.joint_hi[j] + 1e-9):
-                raise ValueError(f"{name} = {deg} deg is outside the joint's range "
+                raise ValueError(f"{name} = {shown} is outside the joint's range "
                                  f"[{self.joint_lo[j] / DEG:.17g}, {self.joint_hi[j] / DEG:.17g}] deg")
             q[j] = rad
         return q
@@ -473,8 +495,8 @@ class Data:
 
     ``Data(model, init=None, dt=None, muscles_off=False, no_damping=False, no_afferents=False, q0=None)``
 
-    - ``init``: dict joint name -> angle in DEGREES (others at the model's init), or ``q0``:
-      all joint angles in rad;
+    - ``init``: dict joint name -> angle in DEGREES, or a string with its unit (``"90deg"``,
+      ``"1.571rad"``) (others at the model's init), or ``q0``: all joint angles in rad;
     - ``dt``: the step [s] (default: the model's, 1 ms), within [1e-6, 0.01];
     - ``muscles_off``: no muscle forces; ``no_damping``: no joint damping; ``no_afferents``:
       skip spindles, tendon organs and energetics;
@@ -608,6 +630,7 @@ class Data:
         (rad), at rest; inputs to their defaults, delay lines and tables rewound, a failure
         cleared. Loaded tables, reflexes and the controller stay."""
         q = self._initial(init, q0)
+        self.held = None
         if L.sinew_reset(self._live(), q.ctypes.data_as(L.c_double_p), self._errp):
             raise from_c(SimulationError, self._err)
 
@@ -631,6 +654,7 @@ class Data:
             raise TypeError(f"set_state needs a 1-D uint8 array (get_state's), got {buf.dtype} of shape {buf.shape}")
         if L.sinew_set_state(self._live(), buf.ctypes.data, buf.nbytes, self._errp):
             raise from_c(Error, self._err)
+        self.held = None
 
     def save_state(self, path):
         """Save the state (:meth:`get_state`) to a file, staged (complete or not at all): a
@@ -644,6 +668,7 @@ class Data:
         refused with :class:`sinew.Error`; the data is then unchanged)."""
         if L.sinew_state_load(self._live(), L.fspath(path, "the state file", none_ok=False), self._errp):
             raise from_c(Error, self._err)
+        self.held = None
 
     # -- held postures -------------------------------------------------------
 
@@ -655,7 +680,8 @@ class Data:
         the angles in rad, or None (this data's current angles). Loaded tables, reflexes and
         the controller stay (the reflexes' history holds the held afferents).
 
-        Returns the :class:`Hold` (also kept as ``held``). Raises :class:`sinew.HoldError`
+        Returns the :class:`Hold` (also kept as ``held`` until the next reset, restore or
+        :meth:`reset_held`). Raises :class:`sinew.HoldError`
         naming the joint when the pose cannot be held (the data is then unchanged)."""
         self._live()
         q = np.array(self.q) if pose is None else self.model.pose(pose)
@@ -675,6 +701,7 @@ class Data:
         u = _as_c_doubles(excitation, self.model.nmuscle, "excitation")
         if L.sinew_reset_held(self._live(), _dp(qa), _dp(u), self._errp):
             raise from_c(SimulationError, self._err)
+        self.held = None
 
     # -- geometry ------------------------------------------------------------
 
