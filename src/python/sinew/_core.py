@@ -523,6 +523,8 @@ class Data:
         if not isinstance(model, Model):
             raise TypeError("Data needs a sinew.Model (see sinew.load)")
         self._h = None  # closed until made
+        if cocontraction and not hold:
+            raise ValueError("cocontraction is the hold's: give it with hold=True")
         mh = model._handle()
         self.model = model
         self._q0_arg = None
@@ -556,8 +558,6 @@ class Data:
             except BaseException:
                 self.close()
                 raise
-        elif cocontraction:
-            raise ValueError("cocontraction is the hold's: give it with hold=True")
 
     def _initial(self, init, q0):
         if q0 is not None:
