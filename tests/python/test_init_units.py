@@ -25,7 +25,10 @@ def test_units(arm, sinew_bin, root, tmp_path):
 
 
 def test_bad_units(arm):
-    for bad in ("90", "90 degrees", "deg", "1_0deg", "90grad", "nanrad"):
+    for bad in ("90", "90 degrees", "90 gon"):  # no unit: a number is wanted
+        with pytest.raises(TypeError, match="init 'r_elbow_flex' must be a real number .* or a string with its unit"):
+            arm.q0({"r_elbow_flex": bad})
+    for bad in ("deg", "1_0deg", "ninety deg", "90grad", "nanrad"):
         with pytest.raises(ValueError, match="r_elbow_flex"):
             arm.q0({"r_elbow_flex": bad})
     with pytest.raises(ValueError, match=r"r_elbow_flex = 3rad is outside the joint's range \[0, 130"):

@@ -87,3 +87,11 @@ def test_errors_pickle_with_their_parts():
         b = pickle.loads(pickle.dumps(e))
         assert type(b) is cls and str(b) == "f.xml:3: bad" and (b.file, b.line, b.msg) == ("f.xml", 3, "bad")
     assert str(sinew.Error("plain")) == "plain" and sinew.Error("plain").msg == "plain"
+
+
+def test_every_output_and_input_has_its_unit():
+    assert set(sinew.UNITS) == set(sinew.OUTPUTS) | set(sinew.INPUTS)
+    assert (sinew.UNITS["q"], sinew.UNITS["force"], sinew.UNITS["ia"], sinew.UNITS["joint_torque"]) == \
+        ("rad", "N", "pps", "N m")
+    for name in sinew.OUTPUTS + sinew.INPUTS:
+        assert f"[{sinew.UNITS[name]}" in getattr(sinew.Data, name).__doc__

@@ -38,7 +38,7 @@ number is degrees; a string names its unit: ``"90deg"``, ``"1.571rad"``).
 """
 
 from ._errors import Error, HoldError, LoadError, SimulationError, Stopped
-from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS, version as _version
+from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS, UNITS, version as _version
 from ._core import (AFFERENTS, DEG, KINEMATICS, MUSCLES, STO, Data, Hold, Model, MuscleParams, Recorder, hold, load,
                     paths)
 from ._render import MovieWriter, Renderer, camera_file
@@ -51,5 +51,5 @@ __version__ = _version()
 
 __all__ = ["Error", "HoldError", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "Hold",
            "MuscleParams", "Renderer", "MovieWriter", "camera_file", "hold", "load", "paths", "run", "run_cli",
-           "replay_cli", "INPUTS", "OUTPUTS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "DEG", "LIBRARY_PATH",
-           "sweep", "SweepError"]
+           "replay_cli", "INPUTS", "OUTPUTS", "UNITS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "DEG",
+           "LIBRARY_PATH", "sweep", "SweepError"]

@@ -42,9 +42,12 @@ def _angle(value, what):
     if isinstance(value, str):
         text = value.strip()
         unit = text[-3:]
-        if unit not in _UNITS or "_" in text:  # float() would take 1_0
-            raise ValueError(f"{what}: {value!r} is not an angle (a number in degrees, or '90deg', '1.571rad')")
+        if unit not in _UNITS:
+            raise TypeError(f"{what} must be a real number (degrees), or a string with its unit ('90deg', "
+                            f"'1.571rad'), not {value!r}")
         try:
+            if "_" in text:  # float() would take 1_0
+                raise ValueError
             x = float(text[:-3])
         except ValueError:
             raise ValueError(f"{what}: {value!r} is not an angle (a number in degrees, or '90deg', "
@@ -465,9 +468,7 @@ def _output_property(name, idx):
             raise _closed_error()
         return self._out[idx]
     get.__name__ = name
-    unit = {"q": "rad", "qd": "rad/s", "lmt": "m", "vmt": "m/s", "lce": "m", "vce": "m/s", "ace": "m/s^2",
-            "force": "N", "activation": "-", "u_eff": "-", "ia": "pps", "ii": "pps", "ib": "pps",
-            "power": "W", "energy": "J", "excitation_used": "-"}[name]
+    unit = L.UNITS[name]
     per = "per joint" if name in L.OUTPUT_PER_JOINT else "per muscle"
     return property(get, doc=f"Output {name!r} [{unit}], {per}: a read-only NumPy view of C memory, "
                              f"updated in place by every step, reset and restore.")
@@ -483,8 +484,7 @@ def _input_property(name, idx):
         if self._h is None:
             raise _closed_error()
         self._in[idx][...] = value
-    unit = {"excitation": "0..1", "excitation_rate": "1/s", "gamma_dynamic": "pps", "gamma_static": "pps",
-            "joint_torque": "N m"}[name]
+    unit = L.UNITS[name] + (", in [0, 1]" if name == "excitation" else "")
     per = "per joint" if name in L.INPUT_PER_JOINT else "per muscle"
     return property(get, set_, doc=f"Input {name!r} [{unit}], {per}: a writable NumPy view of C memory that "
                                    f"the next step reads (assigning copies into it).")

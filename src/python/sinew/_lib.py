@@ -38,6 +38,12 @@ OUTPUTS = ("q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force", "activation", 
            "ia", "ii", "ib", "power", "energy", "excitation_used")
 OUTPUT_PER_JOINT = {"q", "qd"}
 
+# the unit of every output and input (sinew.h's comments on sinew_output and sinew_input)
+UNITS = {"q": "rad", "qd": "rad/s", "lmt": "m", "vmt": "m/s", "lce": "m", "vce": "m/s", "ace": "m/s^2",
+         "force": "N", "activation": "1", "u_eff": "1", "ia": "pps", "ii": "pps", "ib": "pps", "power": "W",
+         "energy": "J", "excitation_used": "1", "excitation": "1", "excitation_rate": "1/s", "gamma_dynamic": "pps",
+         "gamma_static": "pps", "joint_torque": "N m"}
+
 # sinew_record
 RECORD_KINEMATICS, RECORD_MUSCLES, RECORD_AFFERENTS, RECORD_STO = 1, 2, 4, 8
 
