@@ -59,9 +59,11 @@ int cmd_muscle(int argc, char** argv) {
   }
   csv_table drive;
   muscle_drive dr;
-  if (csv_load(drive_path, &drive, &err)) {
-    diag_print(&err);
+  int loaded = csv_load_poll(drive_path, &drive, cli_csv_poll(), &err);
+  if (loaded) {
     vm_model_free(m);
+    if (loaded == CSV_STOPPED) return cli_interrupted_exit("muscle");
+    diag_print(&err);
     return EXIT_BAD_INPUT;
   }
   int status = 0;
@@ -76,8 +78,13 @@ int cmd_muscle(int argc, char** argv) {
   out_stage* st = status ? NULL : out_stage_new();
   csv_writer w;
   if (status == 0 && (!st || csv_writer_open(&w, st, out_path, &err))) {
-    if (st) diag_print(&err);
-    status = st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    // a signal while blocked opening a FIFO (EINTR) is the stop it asked for
+    if (cli_interrupted()) {
+      status = cli_interrupted_exit("muscle");
+    } else {
+      if (st) diag_print(&err);
+      status = st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    }
   } else if (status == 0) {
     int tty = isatty(STDERR_FILENO);
     int rc = muscle_run(m, 0, name, &dr, dt, out_dt, &w, &err, tty ? tty_progress : quiet_progress);

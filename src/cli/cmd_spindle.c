@@ -41,7 +41,9 @@ int cmd_spindle(int argc, char** argv) {
   if (cli_check_steps("spindle", dt, out_dt, 0.0, 1, NULL, NULL)) return EXIT_BAD_INPUT;
   diag err = {0};
   csv_table t;
-  if (csv_load(drive_path, &t, &err)) {
+  int loaded = csv_load_poll(drive_path, &t, cli_csv_poll(), &err);
+  if (loaded) {
+    if (loaded == CSV_STOPPED) return cli_interrupted_exit("spindle");
     diag_print(&err);
     return EXIT_BAD_INPUT;
   }
@@ -61,10 +63,12 @@ int cmd_spindle(int argc, char** argv) {
   out_stage* st = out_stage_new();
   csv_writer w;
   if (!st || csv_writer_open(&w, st, out_path, &err)) {
-    if (st) diag_print(&err);
+    // a signal while blocked opening a FIFO (EINTR) is the stop it asked for
+    int rc = cli_interrupted() ? cli_interrupted_exit("spindle") : st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    if (st && !cli_interrupted()) diag_print(&err);
     out_stage_free(st);
     csv_free(&t);
-    return st ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    return rc;
   }
   static const char* const fibre[] = {"bag1", "bag2", "chain"};
   static const char* const base[] = {"t", "l", "v", "a", "ia", "ii"};
