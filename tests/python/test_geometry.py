@@ -57,8 +57,11 @@ def test_hand_point_equals_forward_kinematics(arm):
 def test_jacobian_equals_finite_differences(arm):
     h = 1e-6
     with sinew.Data(arm) as d:
+        # the differences stay inside the joints' ranges (set_kinematics refuses angles past them):
+        # poses at a range's end step inwards by 2h
+        lo, hi = arm.joint_lo, arm.joint_hi
         for sh, el in POSES:
-            q = np.array([sh, el]) * DEG
+            q = np.clip(np.array([sh, el]) * DEG, lo + 2 * h, hi - 2 * h)
             jac = arm.point_jacobian(q, "r_ulna_radius_hand", HAND)
             assert jac.shape == (3, arm.njoint)
             fd = np.empty_like(jac)
