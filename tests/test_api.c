@@ -193,7 +193,8 @@ static void kinematic_drive_matches_geometry(void** state) {
   sinew_model_free(m);
 }
 
-// the reflex experiment of the README through sinew_run
+// the reflex loop through sinew_run on an arm that is not held (the tonic table lets it fall):
+// the loop still opposes the step. The README's experiment, from a held elbow, is test_hold.c's
 static double elbow_deflection(sinew_model* m, const char* reflex, double* exc_nopulse_until, double* min_delay_s) {
   const char* dirs[2] = {"/tmp/sinew-api-np", "/tmp/sinew-api-p"};
   double q0[2] = {0.0, 90 * DEG};
@@ -339,8 +340,49 @@ static void threads_match_serial_runs(void** state) {
   }
 }
 
+// issue 19: taking a state does not change the run that continues from it, and a copy made
+// from it continues as the original does, bit for bit (arm and cat, mid-movement)
+static void get_state_is_read_only(void** state) {
+  (void)state;
+  const char* limbs[2] = {"limbs/planar_arm.xml", "limbs/cat_hindlimb.xml"};
+  const char* tables[2] = {SINEW_ROOT "/limbs/planar_arm_excitation.csv", SINEW_ROOT "/limbs/cat_walk_excitation.csv"};
+  for (int l = 0; l < 2; l++) {
+    sinew_model* m = load_model(limbs[l]);
+    sinew_error err;
+    sinew_data *a = sinew_data_new(m, NULL, NULL, &err), *b = sinew_data_new(m, NULL, NULL, &err),
+               *c = sinew_data_new(m, NULL, NULL, &err);
+    assert_int_equal(sinew_load_excitation(a, tables[l], &err), 0);
+    assert_int_equal(sinew_load_excitation(b, tables[l], &err), 0);
+    assert_int_equal(sinew_load_excitation(c, tables[l], &err), 0);
+    assert_int_equal(sinew_step(a, 700, &err), 0);
+    assert_int_equal(sinew_step(b, 700, &err), 0);
+    size_t n = sinew_state_size(a);
+    char* buf = malloc(n);
+    for (int k = 0; k < 3; k++) assert_int_equal(sinew_get_state(a, buf, n, &err), 0);  // a only
+    assert_int_equal(sinew_set_state(c, buf, n, &err), 0);
+    free(buf);
+    int nj = sinew_model_count(m, SINEW_JOINT), nm = sinew_model_count(m, SINEW_MUSCLE);
+    for (int k = 0; k < 300; k++) {
+      assert_int_equal(sinew_step(a, 1, &err), 0);
+      assert_int_equal(sinew_step(b, 1, &err), 0);
+      assert_int_equal(sinew_step(c, 1, &err), 0);
+      for (sinew_output o = SINEW_Q; o < SINEW_NOUTPUT; o++) {
+        int len = o <= SINEW_QD ? nj : nm;
+        const double *x = sinew_outputs(a, o), *y = sinew_outputs(b, o), *z = sinew_outputs(c, o);
+        if (memcmp(x, y, sizeof(double) * (size_t)len) || memcmp(x, z, sizeof(double) * (size_t)len))
+          fail_msg("%s: output %s differs %d steps after the state", limbs[l], sinew_output_name(o), k + 1);
+      }
+    }
+    sinew_data_free(a);
+    sinew_data_free(b);
+    sinew_data_free(c);
+    sinew_model_free(m);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(get_state_is_read_only),
       cmocka_unit_test(state_restores_bit_for_bit), cmocka_unit_test(data_are_independent),
       cmocka_unit_test(errors_come_back),           cmocka_unit_test(kinematic_drive_matches_geometry),
       cmocka_unit_test(reflex_resists_the_pulse),   cmocka_unit_test(threads_match_serial_runs),

@@ -248,24 +248,35 @@ static void excitation_rate_is_limited(void** state) {
   sinew_error err;
   sinew_model* m = load_model("limbs/planar_arm.xml");
   sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  sinew_data* lim = sinew_data_new(m, NULL, NULL, &err);
   double* e = sinew_inputs(d, SINEW_EXCITATION);
   double* r = sinew_inputs(d, SINEW_EXCITATION_RATE);
   e[3] = 0.9;
   r[3] = 1000.0;
   e[4] = 0.1;
   r[4] = -1000.0;
+  // the same step with the rates at their limits, (1 - u)/dt and -u/dt: the same bits
+  sinew_inputs(lim, SINEW_EXCITATION)[3] = 0.9;
+  sinew_inputs(lim, SINEW_EXCITATION_RATE)[3] = (1.0 - 0.9) / 1e-3;
+  sinew_inputs(lim, SINEW_EXCITATION)[4] = 0.1;
+  sinew_inputs(lim, SINEW_EXCITATION_RATE)[4] = -0.1 / 1e-3;
+  for (int k = 0; k < 20; k++) {
+    assert_int_equal(sinew_step(d, 1, &err), 0);
+    assert_int_equal(sinew_step(lim, 1, &err), 0);
+    for (int i = 3; i <= 4; i++) {
+      assert_near(sinew_outputs(d, SINEW_FORCE)[i], sinew_outputs(lim, SINEW_FORCE)[i], 0.0);
+      assert_near(sinew_outputs(d, SINEW_U_EFF)[i], sinew_outputs(lim, SINEW_U_EFF)[i], 0.0);
+    }
+  }
+  // issue 19: what the step used is its start value (not the ramp's end)
+  assert_near(sinew_outputs(d, SINEW_EXCITATION_USED)[3], 0.9, 0.0);
+  assert_near(sinew_outputs(d, SINEW_EXCITATION_USED)[4], 0.1, 0.0);
+  e[3] = 0.2;
+  r[3] = 10.0;
   assert_int_equal(sinew_step(d, 1, &err), 0);
-  assert_near(sinew_outputs(d, SINEW_EXCITATION_USED)[3], 1.0, 1e-12);
-  assert_near(sinew_outputs(d, SINEW_EXCITATION_USED)[4], 0.0, 1e-12);
-  for (int k = 0; k < 200; k++) assert_int_equal(sinew_step(d, 1, &err), 0);
-  assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[3] <= 1.0);
-  assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[4] >= 0.0);
-  // a small overshoot too (fuzz_api: 1e-9 past 1 was let through)
-  e[3] = 1.0;
-  r[3] = 1e-6;
-  assert_int_equal(sinew_step(d, 1, &err), 0);
-  assert_true(sinew_outputs(d, SINEW_EXCITATION_USED)[3] <= 1.0 + 1e-12);
+  assert_near(sinew_outputs(d, SINEW_EXCITATION_USED)[3], 0.2, 0.0);
   sinew_data_free(d);
+  sinew_data_free(lim);
   sinew_model_free(m);
 }
 

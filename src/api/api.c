@@ -191,7 +191,7 @@ static void history_push(sinew_data* d) {
 static void data_rewind(sinew_data* d) {
   const limb_model* m = d->m;
   d->steps = 0;
-  for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = 0.0;
+  for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = d->exc_used[i] = 0.0;
   d->exc.row = d->fus.row = d->pert.row = 0;
   if (d->fus.loaded && m->nmuscle > 0) {
     // the spindles settle at the drive of the fusimotor table's first row, as after loading it
@@ -234,7 +234,7 @@ sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sin
   }
   d->s = sim_new(m, q0, &so, D(err));
   size_t nm = (size_t)(m->nmuscle > 0 ? m->nmuscle : 1);
-  d->buf = calloc(5 * nm, sizeof(double));
+  d->buf = calloc(6 * nm, sizeof(double));
   if (!d->s || !d->buf) {
     if (d->s) diag_set(D(err), m->file, 0, "out of memory");
     sinew_data_free(d);
@@ -243,7 +243,8 @@ sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sin
   d->in_excitation = d->buf;
   d->in_rate = d->in_excitation + nm;
   d->activation = d->in_rate + nm;
-  d->zeros = d->activation + nm;
+  d->exc_used = d->activation + nm;
+  d->zeros = d->exc_used + nm;
   d->scratch = d->zeros + nm;
   data_rewind(d);
   return d;
@@ -385,7 +386,7 @@ const double* sinew_outputs(const sinew_data* d, sinew_output which) {
     case SINEW_IB: return a->ib;
     case SINEW_POWER: return a->power;
     case SINEW_ENERGY: return a->energy;
-    case SINEW_EXCITATION_USED: return v ? v->excitation : d->zeros;  // what vm_step took
+    case SINEW_EXCITATION_USED: return v ? d->exc_used : d->zeros;  // the step's start value
     default: return NULL;
   }
 }
@@ -521,7 +522,11 @@ static int step_n(sinew_data* d, int n, diag* err) {
     }
     if (check_inputs(d, err)) return -1;
     // straight into the muscle core's inputs, which SINEW_EXCITATION_USED shows
-    if (v) excitation_compose(d, d->in_excitation, d->in_rate, v->excitation, v->excitation_rate);
+    if (v) {
+      excitation_compose(d, d->in_excitation, d->in_rate, v->excitation, v->excitation_rate);
+      // vm_step moves its input along the rate to the step's end: what the step used is this
+      memcpy(d->exc_used, v->excitation, sizeof(double) * (size_t)m->nmuscle);
+    }
     if (sim_step(d->s, err)) return -1;
     d->steps++;
     compute_activation(d);
@@ -689,11 +694,11 @@ typedef struct {
 } state_head;
 
 #define STATE_MAGIC 0x534e5731u  // "SNW1"
-#define STATE_VERSION 2          // 2: the model's hash, not its address; no muscle-core scratch
+#define STATE_VERSION 3          // 2: the model's hash, not its address; no muscle-core scratch; 3: the excitation used
 
-// the data's own state: base excitation, its rate, the activation output (not the zeros or
-// the scratch after them)
-static size_t inputs_doubles(const sinew_data* d) { return 3 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1); }
+// the data's own state: base excitation, its rate, the activation output and the excitation
+// the last step used (not the zeros or the scratch after them)
+static size_t inputs_doubles(const sinew_data* d) { return 4 * (size_t)(d->m->nmuscle > 0 ? d->m->nmuscle : 1); }
 // the reflex delay lines' values (hist_len counts doubles: one ring per source the loops read)
 static size_t hist_doubles(const sinew_data* d) { return (size_t)d->hist_len; }
 

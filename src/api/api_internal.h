@@ -29,6 +29,7 @@ struct sinew_data {
   double* in_excitation;        // base excitation, per muscle
   double* in_rate;              // its rate across the step
   double* activation;           // sum of weight x Af, this instant
+  double* exc_used;             // the excitation the last step used (its start value), per muscle
   double* zeros;                // stands in for absent arrays (a limb without muscles)
   double* scratch;              // per-muscle scratch of a step
   double* buf;

@@ -769,11 +769,8 @@ void sim_save(sim* s, void* out) {
     p += vm_data_state_size(m->vm);
     vm_afferents_save(s->aff, p);
   }
-  // ODE normalises an orientation it is given, so a restored body is that rounding away from
-  // the saved one: the sim takes its own snapshot the same way, and the two go on alike
-  // (the callers save only a sim that has not failed, whose state passes the checks)
-  diag ignore;
-  sim_restore(s, out, &ignore);
+  // read-only: a restore puts these exact bits back (state_apply), so the data saved and its
+  // copies go on alike without the save touching the data
 }
 
 long sim_state_steps(const void* in) {
@@ -863,6 +860,14 @@ static void state_apply(sim* s, const char* p) {
     dQuaternion qt = {v[3], v[4], v[5], v[6]};
     dBodySetPosition(s->body[b], v[0], v[1], v[2]);
     dBodySetQuaternion(s->body[b], qt);
+    // dBodySetQuaternion renormalises, which can move the last bit of an orientation ODE's
+    // own step had already normalised: the saved bits go back in ODE's storage (the pointers
+    // its getters return; state_check passed them as unit within 1e-9), with the rotation
+    // matrix ODE's step derives from them (dRfromQ, as dxStepBody's dQtoR), so that a restored
+    // copy is the saved data bit for bit and saving need not touch the data
+    dReal* q_ode = (dReal*)dBodyGetQuaternion(s->body[b]);
+    for (int i = 0; i < 4; i++) q_ode[i] = qt[i];
+    dRfromQ((dReal*)dBodyGetRotation(s->body[b]), qt);
     dBodySetLinearVel(s->body[b], v[7], v[8], v[9]);
     dBodySetAngularVel(s->body[b], v[10], v[11], v[12]);
   }

@@ -182,9 +182,11 @@ typedef enum sinew_output {
   SINEW_IB,                     // tendon organ rate [pps]
   SINEW_POWER,                  // Tsianos 2012 energy rate [W]
   SINEW_ENERGY,                 // its integral since t = 0 [J]
-  SINEW_EXCITATION_USED,        // the excitation the last step used (after reflexes, clamped);
-                                // muscles.csv's <muscle>.excitation at t is instead the one the
-                                // step from t uses (the recorder composes it)
+  SINEW_EXCITATION_USED,        // the excitation the last step used (after reflexes, clamped),
+                                // its value at the step's start (with a rate, the step ramps
+                                // from it); 0 before the first step. muscles.csv's
+                                // <muscle>.excitation at t is instead the one the step from t
+                                // uses (the recorder composes it)
   SINEW_NOUTPUT
 } sinew_output;
 SINEW_API const double* sinew_outputs(const sinew_data* d, sinew_output which);
@@ -243,9 +245,8 @@ SINEW_API int sinew_reflex_min_delay(const sinew_data* d);
 
 // The whole state (joints, bodies, muscles, spindles, tendon organs, reflex delay lines,
 // time) as bytes: restored into a data of the same model (in this process), stepping
-// continues bit for bit as the original does after sinew_get_state. (ODE renormalises every
-// orientation it is given; taking a state passes the data through the same rounding, which
-// moves a body by at most an ulp, so that original and copies go on identically.) Inputs are
+// continues bit for bit as the original does after sinew_get_state, and taking a state does
+// not change the data (the restore puts ODE's orientations back bit for bit). Inputs are
 // part of it; callbacks and loaded tables are not. A state names its model by a 64-bit hash
 // of the model's parameter values (the same for the same file loaded again), not by address.
 // sinew_get_state refuses a failed data (its bodies may be anything). sinew_set_state checks
