@@ -161,8 +161,37 @@ static void moment_arms_contract(void** state) {
   csv_free(&t);
 }
 
+// issue 19: --init takes an explicit unit; a bare number is degrees
+static void init_units(void** state) {
+  (void)state;
+  const char* forms[3] = {"90", "90deg", "1.5707963267948966rad"};
+  char args[512], p[256];
+  char* first = NULL;
+  for (int k = 0; k < 3; k++) {
+    snprintf(args, sizeof args, "run limbs/planar_arm.xml --init r_elbow_flex=%s --duration 0.01 --out %s/iu%d", forms[k],
+             scratch_dir, k);
+    assert_int_equal(run_sinew(args), 0);
+    snprintf(p, sizeof p, "%s/iu%d/kinematics.csv", scratch_dir, k);
+    char* text = slurp(p, NULL);
+    assert_non_null(text);
+    if (!first) first = text;
+    else {
+      assert_string_equal(text, first);
+      free(text);
+    }
+  }
+  free(first);
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --init r_elbow_flex=90x --duration 0.01 --out %s/bad", scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("'90x' is not a finite angle");
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --init r_elbow_flex=3rad --duration 0.01 --out %s/bad", scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("[0, 2.2689280275926285] rad");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(init_units),
       cmocka_unit_test(outputs_and_columns), cmocka_unit_test(deterministic),
       cmocka_unit_test(bad_input_exits_2),   cmocka_unit_test(blow_up_exits_1),
       cmocka_unit_test(moment_arms_contract),

@@ -192,8 +192,46 @@ static void replay_frames(void** state) {
   free(y);
 }
 
+// issue 19: a run's kinematics.csv (radians, <joint>.q) replays directly: the replay's paths
+// are the run's at every row; a table mixing the two layouts is refused
+static void replay_of_a_run(void** state) {
+  (void)state;
+  char args[1024], p[256];
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --excitation limbs/planar_arm_excitation.csv --duration 0.3 --out %s/r",
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(args, sizeof args, "replay limbs/planar_arm.xml --kinematics %s/r/kinematics.csv --out %s/rr", scratch_dir,
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  csv_table a, b;
+  diag err;
+  snprintf(p, sizeof p, "%s/r/muscles.csv", scratch_dir);
+  assert_int_equal(csv_load(p, &a, &err), 0);
+  snprintf(p, sizeof p, "%s/rr/muscles.csv", scratch_dir);
+  assert_int_equal(csv_load(p, &b, &err), 0);
+  assert_int_equal(a.nrow, b.nrow);
+  int compared = 0;
+  for (int c = 0; c < a.ncol; c++) {
+    size_t len = strlen(a.name[c]);
+    if (len < 4 || strcmp(a.name[c] + len - 4, ".lmt")) continue;
+    int cb = csv_col(&b, a.name[c]);
+    assert_true(cb >= 0);
+    for (int r = 0; r < a.nrow; r++) assert_near(csv_at(&b, r, cb), csv_at(&a, r, c), 1e-12);
+    compared++;
+  }
+  assert_int_equal(compared, 6);
+  csv_free(&a);
+  csv_free(&b);
+  snprintf(p, sizeof p, "%s/mixed.csv", scratch_dir);
+  write_text(p, "t,r_shoulder_elev.q,r_elbow_flex\n0,0,90\n1,0,91\n");
+  snprintf(args, sizeof args, "replay limbs/planar_arm.xml --kinematics %s/mixed.csv --out %s/mx", scratch_dir, scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("mixes <joint> columns (degrees) and <joint>.q columns (radians)");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(replay_of_a_run),
       cmocka_unit_test(replay_frames),
       cmocka_unit_test(cat_walk),
       cmocka_unit_test(replay_bad_input),

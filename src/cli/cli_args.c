@@ -37,7 +37,7 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
   const char* eq = strchr(text, '=');
   char name[LIMB_NAME_MAX];
   if (!eq || eq == text || (size_t)(eq - text) >= sizeof name) {
-    fprintf(stderr, "sinew: %s takes JOINT=DEG, got '%s'\n", opt, text);
+    fprintf(stderr, "sinew: %s takes JOINT=DEG (or JOINT=90deg, JOINT=1.571rad), got '%s'\n", opt, text);
     return -1;
   }
   memcpy(name, text, (size_t)(eq - text));
@@ -51,18 +51,20 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
     fprintf(stderr, ")\n");
     return -1;
   }
+  // a number of degrees, or with its unit: 90deg, 1.571rad (a bare number is degrees)
   char* end;
-  double deg = strtod(eq + 1, &end);
-  if (end == eq + 1 || *end || !isfinite(deg)) {
-    fprintf(stderr, "sinew: %s: '%s' is not a finite number of degrees\n", opt, eq + 1);
+  double x = strtod(eq + 1, &end);
+  int in_rad = !strcmp(end, "rad");
+  if (end == eq + 1 || (*end && strcmp(end, "deg") && !in_rad) || !isfinite(x)) {
+    fprintf(stderr, "sinew: %s: '%s' is not a finite angle (degrees, or a number with 'deg' or 'rad')\n", opt, eq + 1);
     return -1;
   }
-  double rad = deg * CLI_DEG, lo, hi;
+  double rad = in_rad ? x : x * CLI_DEG, lo, hi;
   v->range(v->m, j, &lo, &hi);
   // written so that a NaN fails too
   if (!(rad >= lo - 1e-9 && rad <= hi + 1e-9)) {
-    fprintf(stderr, "sinew: %s: %s = %s deg is outside the joint's range [%.17g, %.17g] deg\n", opt, name, eq + 1,
-            lo / CLI_DEG, hi / CLI_DEG);
+    fprintf(stderr, "sinew: %s: %s = %s is outside the joint's range [%.17g, %.17g] deg ([%.17g, %.17g] rad)\n", opt,
+            name, eq + 1, lo / CLI_DEG, hi / CLI_DEG, lo, hi);
     return -1;
   }
   q[j] = rad;

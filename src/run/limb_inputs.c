@@ -102,17 +102,38 @@ int limb_kinematics_load(limb_kinematics* k, const char* path, const limb_model*
   if (rc) return rc;
   k->loaded = 1;
   if (first_column_t(&k->t, path, err)) return -1;
-  for (int c = 1; c < k->t.ncol; c++)
-    if (limb_joint(m, k->t.name[c]) < 0)
-      return diag_set(err, path, 1, "column '%s': %s has no joint of that name", k->t.name[c], m->file);
+  // two layouts: <joint> columns in degrees (a table written by hand), or a run's
+  // kinematics.csv, <joint>.q in radians (its <joint>.qd columns are read over: the rates are
+  // the interpolation's, as for the other layout); one layout per file
+  int rad = 0, deg = 0;
+  for (int c = 1; c < k->t.ncol; c++) {
+    const char* name = k->t.name[c];
+    size_t len = strlen(name);
+    char joint[LIMB_NAME_MAX];
+    int suffix = len > 3 && len - 3 < sizeof joint && (!strcmp(name + len - 2, ".q") || !strcmp(name + len - 3, ".qd"));
+    if (suffix) {
+      size_t jl = name[len - 1] == 'd' ? len - 3 : len - 2;
+      memcpy(joint, name, jl);
+      joint[jl] = '\0';
+    }
+    if (suffix && limb_joint(m, joint) >= 0) rad = 1;
+    else if (limb_joint(m, name) >= 0) deg = 1;
+    else return diag_set(err, path, 1, "column '%s': %s has no joint of that name", name, m->file);
+  }
+  if (rad && deg)
+    return diag_set(err, path, 1, "the table mixes <joint> columns (degrees) and <joint>.q columns (radians): use one");
+  k->scale = rad ? 1.0 : DEG;
   k->col_of_joint = calloc((size_t)m->njoint + 1, sizeof(int));
   if (!k->col_of_joint) return diag_set(err, path, 0, "out of memory");
   for (int j = 0; j < m->njoint; j++) {
-    k->col_of_joint[j] = csv_col(&k->t, m->joint_name[j]);
-    if (k->col_of_joint[j] < 0) return diag_set(err, path, 1, "missing column '%s' (every joint needs one)", m->joint_name[j]);
-    if (csv_check_range(&k->t, k->col_of_joint[j], m->joint_lo[j] / DEG - 1e-9, m->joint_hi[j] / DEG + 1e-9, err)) {
+    char col[LIMB_NAME_MAX + 4];
+    snprintf(col, sizeof col, rad ? "%s.q" : "%s", m->joint_name[j]);
+    k->col_of_joint[j] = csv_col(&k->t, col);
+    if (k->col_of_joint[j] < 0) return diag_set(err, path, 1, "missing column '%s' (every joint needs one)", col);
+    double lo = m->joint_lo[j] / k->scale, hi = m->joint_hi[j] / k->scale, slack = rad ? 1e-9 * DEG : 1e-9;
+    if (csv_check_range(&k->t, k->col_of_joint[j], lo - slack, hi + slack, err)) {
       size_t n = strlen(err->msg);
-      snprintf(err->msg + n, sizeof err->msg - n, " (the joint's range, deg)");
+      snprintf(err->msg + n, sizeof err->msg - n, rad ? " (the joint's range, rad)" : " (the joint's range, deg)");
       return -1;
     }
   }
@@ -132,7 +153,7 @@ void limb_kinematics_at(limb_kinematics* k, const limb_model* m, double tt, doub
   while (k->row + 2 < t->nrow && csv_at(t, k->row + 1, 0) <= tt + 1e-12) k->row++;
   double ta = csv_at(t, k->row, 0), tb = csv_at(t, k->row + 1, 0);
   for (int j = 0; j < m->njoint; j++) {
-    double a = csv_at(t, k->row, k->col_of_joint[j]) * DEG, b = csv_at(t, k->row + 1, k->col_of_joint[j]) * DEG;
+    double a = csv_at(t, k->row, k->col_of_joint[j]) * k->scale, b = csv_at(t, k->row + 1, k->col_of_joint[j]) * k->scale;
     double rate = (b - a) / (tb - ta);
     q[j] = a + rate * (tt - ta);
     if (qd) qd[j] = rate;

@@ -48,6 +48,7 @@ typedef struct limb_kinematics {
   csv_table t;
   int loaded;
   int* col_of_joint;            // column of each joint                             (njoint)
+  double scale;                 // to radians: pi/180 for <joint> columns, 1 for <joint>.q
   int row;
 } limb_kinematics;
 
