@@ -63,8 +63,8 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
   v->range(v->m, j, &lo, &hi);
   // written so that a NaN fails too
   if (!(rad >= lo - 1e-9 && rad <= hi + 1e-9)) {
-    fprintf(stderr, "sinew: %s: %s = %s is outside the joint's range [%.17g, %.17g] deg ([%.17g, %.17g] rad)\n", opt,
-            name, eq + 1, lo / CLI_DEG, hi / CLI_DEG, lo, hi);
+    fprintf(stderr, "sinew: %s: %s = %s%s is outside the joint's range [%.17g, %.17g] deg ([%.17g, %.17g] rad)\n",
+            opt, name, eq + 1, *end ? "" : " deg", lo / CLI_DEG, hi / CLI_DEG, lo, hi);
     return -1;
   }
   q[j] = rad;
