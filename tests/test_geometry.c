@@ -127,7 +127,54 @@ static void bad_sites(void** state) {
   scratch_dir_remove();
 }
 
+// units and parameters through the API, and NULL arguments as errors
+static void units_parameters_and_nulls(void** state) {
+  (void)state;
+  assert_string_equal(sinew_output_unit(SINEW_Q), "rad");
+  assert_string_equal(sinew_output_unit(SINEW_FORCE), "N");
+  assert_string_equal(sinew_output_unit(SINEW_ACE), "m/s^2");
+  assert_string_equal(sinew_output_unit(SINEW_IB), "pps");
+  assert_string_equal(sinew_output_unit(SINEW_ENERGY), "J");
+  assert_string_equal(sinew_input_unit(SINEW_JOINT_TORQUE), "N m");
+  assert_string_equal(sinew_input_unit(SINEW_EXCITATION_RATE), "1/s");
+  assert_null(sinew_output_unit(SINEW_NOUTPUT));
+  for (int o = 0; o < SINEW_NOUTPUT; o++) assert_non_null(sinew_output_unit((sinew_output)o));
+  sinew_model* m = arm();
+  int bra = sinew_model_index(m, SINEW_MUSCLE, "BRA");
+  sinew_muscle_params mp;
+  assert_int_equal(sinew_muscle_get_params(m, bra, &mp), 0);
+  // limbs/planar_arm.xml: BRA mass 0.282356 kg, l0 0.0858 m; F0 = 31.8 N/cm^2 x mass / (1.06 g/cm^3 l0)
+  assert_near(mp.l0, 0.0858, 1e-15);
+  assert_near(mp.mass, 0.282356, 1e-15);
+  assert_near(mp.f0, 31.8e4 * 0.282356 / (1060.0 * 0.0858), 1e-9);
+  assert_int_equal(sinew_muscle_fibre_count(m, bra), 2);
+  const char* type;
+  double frac, sum = 0;
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(sinew_muscle_fibre(m, bra, k, &type, &frac), 0);
+    assert_near(frac, 0.5, 1e-15);  // BRA: slow 0.5, fast 0.5
+    sum += frac;
+  }
+  assert_near(sum, 1.0, 1e-15);
+  assert_int_equal(sinew_muscle_fibre(m, bra, 2, &type, &frac), -1);
+  assert_int_equal(sinew_muscle_fibre_count(m, 99), -1);
+  sinew_error err;
+  double q[2] = {0, 1}, u[6], jac[6];
+  assert_int_equal(sinew_hold(NULL, q, NULL, u, NULL, NULL, &err), -1);
+  assert_int_equal(sinew_hold(m, NULL, NULL, u, NULL, NULL, &err), -1);
+  assert_int_equal(sinew_pose_geometry(m, NULL, NULL, NULL, NULL, &err), -1);
+  assert_int_equal(sinew_point_jacobian(m, q, 2, NULL, jac, &err), -1);
+  assert_int_equal(sinew_site(NULL, 0, NULL, NULL, &err), -1);
+  assert_null(sinew_renderer_new(NULL, "x.cam", 64, 64, &err));
+  assert_null(sinew_render(NULL, NULL, &err));
+  assert_int_equal(sinew_state_save(NULL, "/tmp/x", &err), -1);
+  assert_int_equal(sinew_reset_held(NULL, q, u, &err), -1);
+  assert_int_equal(sinew_set_reflexes(NULL, NULL, 0, &err), -1);
+  sinew_model_free(m);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(hand_site_is_forward_kinematics), cmocka_unit_test(bad_sites)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(hand_site_is_forward_kinematics), cmocka_unit_test(bad_sites),
+                                     cmocka_unit_test(units_parameters_and_nulls)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

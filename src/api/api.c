@@ -404,6 +404,17 @@ const char* sinew_input_name(sinew_input which) {
   return (int)which >= 0 && which < SINEW_NINPUT ? input_names[which] : NULL;
 }
 
+// the units of sinew.h's comments, as text ("1": dimensionless)
+static const char* const output_units[SINEW_NOUTPUT] = {"rad", "rad/s", "m",   "m/s", "m",  "m/s", "m/s^2", "N",
+                                                        "1",   "1",     "pps", "pps", "pps", "W", "J",     "1"};
+static const char* const input_units[SINEW_NINPUT] = {"1", "1/s", "pps", "pps", "N m"};
+const char* sinew_output_unit(sinew_output which) {
+  return (int)which >= 0 && which < SINEW_NOUTPUT ? output_units[which] : NULL;
+}
+const char* sinew_input_unit(sinew_input which) {
+  return (int)which >= 0 && which < SINEW_NINPUT ? input_units[which] : NULL;
+}
+
 void sinew_set_controller(sinew_data* d, sinew_controller fn, void* user) {
   if (!d) return;
   d->controller = fn;

@@ -31,6 +31,7 @@ static void point_of(const limb_kin* k, int b, const double* local, double* pos,
 }
 
 int sinew_body_pose(const sinew_data* d, int b, double* pos, double* R, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
   const limb_model* m = d->m;
   if (body_ok(m, b, err)) return -1;
   const limb_kin* k = sim_kin(d->s);
@@ -40,6 +41,7 @@ int sinew_body_pose(const sinew_data* d, int b, double* pos, double* R, sinew_er
 }
 
 int sinew_point(const sinew_data* d, int b, const double* local, double* pos, double* vel, sinew_error* err) {
+  if (!d || !local) return diag_set(D(err), "", 0, "no %s given (NULL)", d ? "point" : "data");
   if (body_ok(d->m, b, err)) return -1;
   point_of(sim_kin(d->s), b, local, pos, vel);
   return 0;
@@ -47,6 +49,7 @@ int sinew_point(const sinew_data* d, int b, const double* local, double* pos, do
 
 int sinew_point_jacobian(const sinew_model* model, const double* q, int b, const double* local, double* jac,
                          sinew_error* err) {
+  if (!model || !q || !local || !jac) return diag_set(D(err), "", 0, "point_jacobian: a NULL argument");
   const limb_model* m = model->limb;
   if (body_ok(m, b, err)) return -1;
   for (int j = 0; j < m->njoint; j++)
@@ -76,10 +79,12 @@ done:
 }
 
 int sinew_moment_arms(const sinew_data* d, double* moment_arm, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
   return sinew_pose_geometry(d->model, sinew_outputs(d, SINEW_Q), NULL, moment_arm, NULL, err);
 }
 
 int sinew_site_frame(const sinew_model* model, int s, int* body, double* local) {
+  if (!model) return -1;
   const limb_model* m = model->limb;
   if (s < 0 || s >= m->nsite) return -1;
   if (body) *body = m->site_body[s];
@@ -93,6 +98,7 @@ static int site_ok(const limb_model* m, int s, sinew_error* err) {
 }
 
 int sinew_site(const sinew_data* d, int s, double* pos, double* vel, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
   const limb_model* m = d->m;
   if (site_ok(m, s, err)) return -1;
   point_of(sim_kin(d->s), m->site_body[s], &m->site_pos[3 * s], pos, vel);
@@ -100,6 +106,7 @@ int sinew_site(const sinew_data* d, int s, double* pos, double* vel, sinew_error
 }
 
 int sinew_site_jacobian(const sinew_model* model, const double* q, int s, double* jac, sinew_error* err) {
+  if (!model || !q || !jac) return diag_set(D(err), "", 0, "site_jacobian: a NULL argument");
   const limb_model* m = model->limb;
   if (site_ok(m, s, err)) return -1;
   return sinew_point_jacobian(model, q, m->site_body[s], &m->site_pos[3 * s], jac, err);

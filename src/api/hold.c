@@ -27,6 +27,7 @@ static diag* D(sinew_error* e) { return (diag*)e; }
 // velocity is then dl/dq and a COM's velocity dc/dq (c = x + R com, so dc = v + w x R com).
 int sinew_pose_geometry(const sinew_model* model, const double* q, double* lmt, double* moment_arm,
                         double* gravity_torque, sinew_error* err) {
+  if (!model || !q) return diag_set(D(err), "", 0, "pose geometry: no %s given (NULL)", model ? "angles" : "model");
   const limb_model* m = model->limb;
   for (int j = 0; j < m->njoint; j++)
     if (!isfinite(q[j])) return diag_set(D(err), m->file, 0, "joint '%s': the angle is not finite", m->joint_name[j]);
@@ -204,6 +205,10 @@ static void qp_solve(qp* p) {
 
 int sinew_hold(const sinew_model* model, const double* q, const sinew_hold_options* opt, double* excitation,
                double* residual, sinew_hold_result* res, sinew_error* err) {
+  if (!model || !q || !excitation) {
+    diag_set(D(err), "", 0, "hold: no %s given (NULL)", !model ? "model" : !q ? "pose" : "excitation array");
+    return -1;
+  }
   const limb_model* m = model->limb;
   int nj = m->njoint, nm = m->nmuscle;
   double c = opt ? opt->cocontraction : 0.0;
@@ -305,6 +310,7 @@ done:
 }
 
 int sinew_write_excitation(const sinew_model* model, const double* excitation, const char* path, sinew_error* err) {
+  if (!model || !excitation || !path) return diag_set(D(err), "", 0, "write_excitation: a NULL argument");
   const limb_model* m = model->limb;
   for (int i = 0; i < m->nmuscle; i++)
     if (!(excitation[i] >= 0.0 && excitation[i] <= 1.0))
@@ -331,10 +337,26 @@ int sinew_write_excitation(const sinew_model* model, const double* excitation, c
 }
 
 int sinew_muscle_get_params(const sinew_model* model, int i, sinew_muscle_params* p) {
+  if (!model) return -1;
   const limb_model* m = model->limb;
   if (i < 0 || i >= m->nmuscle || !p) return -1;
   const vm_model* vm = m->vm;
   *p = (sinew_muscle_params){.l0 = vm->l0[i], .f0 = vm->f0[i], .l0t = vm->l0t[i], .lmt_max = vm->lmt_max[i],
                              .pennation = acos(vm->cos_penn[i]), .mass = vm->mass[i]};
+  return 0;
+}
+
+int sinew_muscle_fibre_count(const sinew_model* model, int i) {
+  if (!model) return -1;
+  const limb_model* m = model->limb;
+  return i >= 0 && i < m->nmuscle ? m->vm->group_num[i] : -1;
+}
+
+int sinew_muscle_fibre(const sinew_model* model, int i, int k, const char** type, double* fraction) {
+  if (sinew_muscle_fibre_count(model, i) <= k || k < 0) return -1;
+  const vm_model* vm = model->limb->vm;
+  int g = vm->group_adr[i] + k;
+  if (type) *type = vm->type[vm->group_type[g]].name;
+  if (fraction) *fraction = vm->group_fraction[g];
   return 0;
 }

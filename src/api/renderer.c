@@ -20,6 +20,10 @@ struct sinew_renderer {
 
 sinew_renderer* sinew_renderer_new(const sinew_model* model, const char* camera_file, int width, int height,
                                    sinew_error* err) {
+  if (!model) {
+    diag_set(D(err), "", 0, "no model given (NULL)");
+    return NULL;
+  }
   const limb_model* m = model->limb;
   if (!camera_file) {
     diag_set(D(err), "", 0, "a renderer needs a camera file (renders/NAME.cam)");
@@ -67,6 +71,10 @@ void sinew_renderer_free(sinew_renderer* r) {
 }
 
 const unsigned char* sinew_render(sinew_renderer* r, const sinew_data* d, sinew_error* err) {
+  if (!r || !d) {
+    diag_set(D(err), "", 0, "no %s given (NULL)", r ? "data" : "renderer");
+    return NULL;
+  }
   if (d->m != r->m) {
     diag_set(D(err), r->m->file, 0, "the data is of another model (%s) than the renderer's", d->m->file);
     return NULL;
@@ -80,12 +88,14 @@ const unsigned char* sinew_render(sinew_renderer* r, const sinew_data* d, sinew_
 }
 
 int sinew_renderer_size(const sinew_renderer* r, int* width, int* height) {
+  if (!r) return -1;
   if (width) *width = r->width;
   if (height) *height = r->height;
   return 0;
 }
 
 int sinew_render_png(sinew_renderer* r, const sinew_data* d, const char* path, sinew_error* err) {
+  if (!path) return diag_set(D(err), "", 0, "no path given (NULL)");
   const unsigned char* px = sinew_render(r, d, err);
   if (!px) return -1;
   return render_write_png(path, px, r->width, r->height, NULL, D(err));
@@ -99,6 +109,10 @@ struct sinew_movie {
 };
 
 sinew_movie* sinew_movie_open(const char* path, int width, int height, int fps, sinew_error* err) {
+  if (!path) {
+    diag_set(D(err), "", 0, "no path given (NULL)");
+    return NULL;
+  }
   if (width < 16 || height < 16 || width > 8192 || height > 8192 || width % 2 || height % 2) {
     diag_set(D(err), path, 0, "a movie needs an even size (H.264, yuv420p) of 16 to 8192 pixels a side, got %dx%d",
              width, height);
@@ -129,11 +143,13 @@ sinew_movie* sinew_movie_open(const char* path, int width, int height, int fps, 
 }
 
 int sinew_movie_frame(sinew_movie* mv, const unsigned char* rgba, sinew_error* err) {
+  if (!mv || !rgba) return diag_set(D(err), "", 0, "no %s given (NULL)", mv ? "frame" : "movie");
   if (!mv->mv) return diag_set(D(err), "", 0, "the movie is closed");
   return render_movie_frame(mv->mv, rgba, D(err));
 }
 
 int sinew_movie_close(sinew_movie* mv, sinew_error* err) {
+  if (!mv) return diag_set(D(err), "", 0, "no movie given (NULL)");
   if (!mv->mv) return diag_set(D(err), "", 0, "the movie is closed");
   render_movie* m = mv->mv;
   mv->mv = NULL;

@@ -17,6 +17,7 @@ static diag* D(sinew_error* e) { return (diag*)e; }
 static const char magic[16] = "sinew-state-v1\n";  // 15 characters and a NUL
 
 int sinew_state_save(sinew_data* d, const char* path, sinew_error* err) {
+  if (!d || !path) return diag_set(D(err), "", 0, "state_save: no %s given (NULL)", d ? "path" : "data");
   size_t n = sinew_state_size(d);
   unsigned char* buf = malloc(n ? n : 1);
   if (!buf) return diag_set(D(err), path, 0, "out of memory");
@@ -41,6 +42,7 @@ done:
 }
 
 int sinew_state_load(sinew_data* d, const char* path, sinew_error* err) {
+  if (!d || !path) return diag_set(D(err), "", 0, "state_load: no %s given (NULL)", d ? "path" : "data");
   size_t n = sinew_state_size(d);
   FILE* f = fopen(path, "rb");
   if (!f) return diag_set(D(err), path, 0, "cannot open the state file: %s", strerror(errno));

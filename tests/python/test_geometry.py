@@ -208,3 +208,11 @@ def test_sites(root, arm):
     assert "paw" in cat.site_names
     with sinew.Data(cat) as d:
         assert np.all(np.isfinite(d.site_pos("paw")))
+
+
+def test_fibres_and_units_from_the_library(arm):
+    """Fibre fractions as the limb file gives them; units are the library's own table."""
+    assert arm.fibres("BRA") == {"slow": 0.5, "fast": 0.5}
+    assert arm.fibres(0) == {"slow": 0.35, "fast": 0.65}  # TRIlong
+    assert sinew.UNITS["force"] == "N" and sinew.UNITS["joint_torque"] == "N m" and sinew.UNITS["q"] == "rad"
+    assert set(sinew.UNITS) == set(sinew.OUTPUTS) | set(sinew.INPUTS)

@@ -101,6 +101,10 @@ typedef struct sinew_muscle_params {
   double l0, f0, l0t, lmt_max, pennation, mass;
 } sinew_muscle_params;
 SINEW_API int sinew_muscle_get_params(const sinew_model* m, int i, sinew_muscle_params* p);
+// Muscle i's fibre groups: their count (-1 if i is out of range), and group k's fibre-type
+// name and share of the muscle's PCSA (0, or -1 if k is out of range).
+SINEW_API int sinew_muscle_fibre_count(const sinew_model* m, int i);
+SINEW_API int sinew_muscle_fibre(const sinew_model* m, int i, int k, const char** type, double* fraction);
 
 // ---------------------------------------------------------------------------
 // data: one simulation
@@ -193,6 +197,9 @@ SINEW_API const double* sinew_outputs(const sinew_data* d, sinew_output which);
 // The name of an output or input ("q", "lmt", ..., "excitation"), for recorders and bindings.
 SINEW_API const char* sinew_output_name(sinew_output which);
 SINEW_API const char* sinew_input_name(sinew_input which);
+// Their units as text: "rad", "m/s", "N", "pps", "N m", ...; "1" for dimensionless ones.
+SINEW_API const char* sinew_output_unit(sinew_output which);
+SINEW_API const char* sinew_input_unit(sinew_input which);
 
 // Advance n >= 0 steps. 0, or -1 with err naming the time and the muscle or body whose state
 // stopped being finite or ran away (the data is then failed until reset or restore).

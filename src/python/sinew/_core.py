@@ -209,6 +209,14 @@ class Model:
                 raise Error(f"{self.file}: no parameters for muscle {i}")
             params.append(MuscleParams(*(getattr(mp, f) for f in MuscleParams._fields)))
         self._params = params
+        self._fibres = []
+        for i in range(self.nmuscle):
+            groups = {}
+            for k in range(L.sinew_muscle_fibre_count(ptr, i)):
+                name, frac = ctypes.c_char_p(), ctypes.c_double()
+                L.sinew_muscle_fibre(ptr, i, k, ctypes.byref(name), ctypes.byref(frac))
+                groups[name.value.decode()] = frac.value
+            self._fibres.append(groups)
         for k, f in enumerate(MuscleParams._fields):
             setattr(self, f, _readonly(np.array([p[k] for p in params], dtype=np.float64)))
 
@@ -218,6 +226,11 @@ class Model:
         mass [kg]). The same values, per muscle in model order, are the arrays ``l0``, ``f0``,
         ``l0t``, ``lmt_max``, ``pennation`` and ``mass`` of the model."""
         return self._params[self._muscle(muscle)]
+
+    def fibres(self, muscle):
+        """Muscle ``muscle``'s (a name or an index) fibre groups as loaded: a dict of fibre-type
+        name -> share of the muscle's PCSA (the fractions sum to 1)."""
+        return dict(self._fibres[self._muscle(muscle)])
 
     def _index(self, x, n, what, name_index):
         if isinstance(x, str):

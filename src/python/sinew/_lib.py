@@ -38,12 +38,6 @@ OUTPUTS = ("q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force", "activation", 
            "ia", "ii", "ib", "power", "energy", "excitation_used")
 OUTPUT_PER_JOINT = {"q", "qd"}
 
-# the unit of every output and input (sinew.h's comments on sinew_output and sinew_input)
-UNITS = {"q": "rad", "qd": "rad/s", "lmt": "m", "vmt": "m/s", "lce": "m", "vce": "m/s", "ace": "m/s^2",
-         "force": "N", "activation": "1", "u_eff": "1", "ia": "pps", "ii": "pps", "ib": "pps", "power": "W",
-         "energy": "J", "excitation_used": "1", "excitation": "1", "excitation_rate": "1/s", "gamma_dynamic": "pps",
-         "gamma_static": "pps", "joint_torque": "N m"}
-
 # sinew_record
 RECORD_KINEMATICS, RECORD_MUSCLES, RECORD_AFFERENTS, RECORD_STO = 1, 2, 4, 8
 
@@ -264,6 +258,11 @@ sinew_set_path = _proto("sinew_set_path", _I, _P, _S, _E)
 sinew_inputs = _proto("sinew_inputs", c_double_p, _P, _I)
 sinew_outputs = _proto("sinew_outputs", c_double_p, _P, _I)
 sinew_output_name = _proto("sinew_output_name", _S, _I)
+sinew_output_unit = _proto("sinew_output_unit", _S, _I)
+sinew_input_unit = _proto("sinew_input_unit", _S, _I)
+# the unit of every output and input, from the library ("1": dimensionless)
+UNITS = {**{n: sinew_output_unit(k).decode() for k, n in enumerate(OUTPUTS)},
+         **{n: sinew_input_unit(k).decode() for k, n in enumerate(INPUTS)}}
 sinew_input_name = _proto("sinew_input_name", _S, _I)
 sinew_step = _proto("sinew_step", _I, _P, _I, _E)
 sinew_set_controller = _proto("sinew_set_controller", None, _P, CONTROLLER, _P)
@@ -290,6 +289,9 @@ sinew_replay = _proto("sinew_replay", _I, _P, ctypes.POINTER(sinew_replay_option
                       ctypes.POINTER(sinew_replay_result), _E)
 
 sinew_muscle_get_params = _proto("sinew_muscle_get_params", _I, _P, _I, ctypes.POINTER(sinew_muscle_params))
+sinew_muscle_fibre_count = _proto("sinew_muscle_fibre_count", _I, _P, _I)
+sinew_muscle_fibre = _proto("sinew_muscle_fibre", _I, _P, _I, _I, ctypes.POINTER(ctypes.c_char_p),
+                            ctypes.POINTER(ctypes.c_double))
 sinew_steps = _proto("sinew_steps", ctypes.c_long, _P)
 
 sinew_version = _proto("sinew_version", _S)
