@@ -191,6 +191,7 @@ static void history_push(sinew_data* d) {
 static void data_rewind(sinew_data* d) {
   const limb_model* m = d->m;
   d->steps = 0;
+  d->clamped_steps = 0;
   for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = d->exc_used[i] = 0.0;
   d->exc.row = d->fus.row = d->pert.row = 0;
   if (d->fus.loaded && m->nmuscle > 0) {
@@ -302,6 +303,7 @@ int sinew_reset(sinew_data* d, const double* q0, sinew_error* err) {
 const sinew_model* sinew_data_model(const sinew_data* d) { return d ? d->model : NULL; }
 double sinew_time(const sinew_data* d) { return d ? sim_time(d->s) : NAN; }
 long sinew_steps(const sinew_data* d) { return d ? d->steps : -1; }
+long sinew_clamped_steps(const sinew_data* d) { return d ? d->clamped_steps : -1; }
 double sinew_dt(const sinew_data* d) { return d ? sim_dt(d->s) : NAN; }
 int sinew_failed(const sinew_data* d) { return d ? sim_failed(d->s) : 1; }
 
@@ -534,6 +536,11 @@ static int step_n(sinew_data* d, int n, diag* err) {
     if (check_inputs(d, err)) return -1;
     // straight into the muscle core's inputs, which SINEW_EXCITATION_USED shows
     if (v) {
+      // an excitation written outside [0, 1] is clamped (sinew.h), and counted: not silent
+      int outside = 0;
+      for (int i = 0; i < m->nmuscle; i++)
+        outside |= !(d->in_excitation[i] >= -EXC_TOL && d->in_excitation[i] <= 1.0 + EXC_TOL);  // not a table's rounding
+      d->clamped_steps += outside;
       excitation_compose(d, d->in_excitation, d->in_rate, v->excitation, v->excitation_rate);
       // vm_step moves its input along the rate to the step's end: what the step used is this
       memcpy(d->exc_used, v->excitation, sizeof(double) * (size_t)m->nmuscle);

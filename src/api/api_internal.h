@@ -25,6 +25,7 @@ struct sinew_data {
   const limb_model* m;
   sim* s;
   long steps;                   // steps since the reset
+  long clamped_steps;           // steps whose base excitation input lay outside [0, 1]
   // inputs and outputs that the sim does not hold, in one block (buf)
   double* in_excitation;        // base excitation, per muscle
   double* in_rate;              // its rate across the step

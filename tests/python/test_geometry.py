@@ -216,3 +216,19 @@ def test_fibres_and_units_from_the_library(arm):
     assert arm.fibres(0) == {"slow": 0.35, "fast": 0.65}  # TRIlong
     assert sinew.UNITS["force"] == "N" and sinew.UNITS["joint_torque"] == "N m" and sinew.UNITS["q"] == "rad"
     assert set(sinew.UNITS) == set(sinew.OUTPUTS) | set(sinew.INPUTS)
+
+
+def test_clamped_excitations_are_counted(arm):
+    """An excitation written outside [0, 1] is clamped, and the clamp is counted."""
+    with sinew.Data(arm) as d, sinew.Data(arm) as e:
+        d.excitation[3] = 1.5
+        e.excitation[3] = 1.0
+        d.step(10)
+        e.step(10)
+        assert d.clamped_steps == 10 and e.clamped_steps == 0
+        np.testing.assert_array_equal(d.force, e.force)   # the clamp: 1.5 acts as 1
+        d.excitation[3] = 0.5
+        d.step(5)
+        assert d.clamped_steps == 10
+        d.reset()
+        assert d.clamped_steps == 0

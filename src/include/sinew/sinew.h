@@ -136,6 +136,10 @@ SINEW_API const sinew_model* sinew_data_model(const sinew_data* d);
 SINEW_API double sinew_time(const sinew_data* d);
 // Steps since the last reset (the time is steps x dt; tables and reflexes run on it).
 SINEW_API long sinew_steps(const sinew_data* d);
+// Steps since the last reset whose base excitation input (SINEW_EXCITATION, before reflexes)
+// lay outside [0, 1] for some muscle and was clamped into it: a clamp is documented, and
+// counted here so that it is never silent (`sinew run` tables are checked at load instead).
+SINEW_API long sinew_clamped_steps(const sinew_data* d);
 SINEW_API double sinew_dt(const sinew_data* d);
 // 1 after a step failed (until sinew_reset or sinew_set_state).
 SINEW_API int sinew_failed(const sinew_data* d);

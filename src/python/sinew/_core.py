@@ -793,6 +793,12 @@ class Data:
             if n <= 0:
                 return
 
+    @property
+    def clamped_steps(self):
+        """Steps since the last reset whose ``excitation`` input lay outside [0, 1] for some
+        muscle and was clamped into it (the documented rule: a clamp, counted, never silent)."""
+        return L.sinew_clamped_steps(self._live())
+
     def set_controller(self, fn):
         """Call ``fn(data)`` once per step, after the tables and reflexes have set the inputs
         and before the muscle core runs (outputs of the step's start readable; any input may

@@ -259,6 +259,7 @@ sinew_inputs = _proto("sinew_inputs", c_double_p, _P, _I)
 sinew_outputs = _proto("sinew_outputs", c_double_p, _P, _I)
 sinew_output_name = _proto("sinew_output_name", _S, _I)
 sinew_output_unit = _proto("sinew_output_unit", _S, _I)
+sinew_clamped_steps = _proto("sinew_clamped_steps", ctypes.c_long, _P)
 sinew_input_unit = _proto("sinew_input_unit", _S, _I)
 # the unit of every output and input, from the library ("1": dimensionless)
 UNITS = {**{n: sinew_output_unit(k).decode() for k, n in enumerate(OUTPUTS)},
