@@ -206,10 +206,16 @@ render_movie* render_movie_open(const char* file_path, int width, int height, in
   char size[32], rate[16];
   snprintf(size, sizeof size, "%dx%d", width, height);
   snprintf(rate, sizeof rate, "%d", fps);
-  // an argument vector, no shell: no character of a path can run anything
+  // an argument vector, no shell: no character of a path can run anything. x264's settings,
+  // measured on 2 cores (sinew bench render, 640x480; the renderer takes one core): preset
+  // veryfast with x264's own thread count gave movie_fps 0.61-0.64 of render_raster_fps (its
+  // threads compete with the renderer), superfast 0.67-0.68, ultrafast 0.78-0.79, and
+  // ultrafast on one thread 0.93-0.98: the encoder keeps to the other core. Its files are
+  // about three times larger at the same crf 20 (the quick start's 3.5 s: 0.37 MB, was
+  // 0.13 MB) and look the same
   char* argv[] = {"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
                   "rgba", "-video_size", size, "-framerate", rate, "-i", "pipe:0", "-c:v", "libx264", "-preset",
-                  "veryfast", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", target,
+                  "ultrafast", "-threads", "1", "-crf", "20", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", target,
                   NULL};
   int fds[2] = {-1, -1};
   posix_spawn_file_actions_t fa;
