@@ -7,8 +7,8 @@
 # from tests/fuzz/corpus/<target>/ (read only: new inputs go to the build folder) and
 # crash reproducers land in the build folder as <target>-crash-*. SECONDS 0 only builds.
 # Targets: fibre_types, muscle, limb, camera, csv (csv_load, the sinew muscle and sinew
-# spindle drives), limb_inputs (excitation, fusimotor and kinematics tables), api (call
-# sequences of the C API: data, steps, states with mutated bytes, hostile inputs).
+# spindle drives), limb_inputs (excitation, fusimotor and kinematics tables), reflex_sweep (reflex
+# files and SWEEP.csv), api (C API call sequences with hostile values and states).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
