@@ -22,7 +22,7 @@ static uint64_t next_bits(void) {  // xorshift64*: fixed seed, the same doubles 
 // the fewest significant digits p for which printf's %.{p}g reads back to x (monotone in p),
 // tried first at the guess and one below it (the usual answer: two conversions)
 static int printf_shortest(double x, int guess) {
-  char b[48];
+  char b[400];  // %g of any double, with room to spare
   if (guess >= 2 && guess <= 17) {
     snprintf(b, sizeof b, "%.*g", guess, x);
     if (strtod(b, NULL) == x) {
@@ -57,7 +57,7 @@ typedef struct {
 } tally;
 
 static void check(double x, tally* t) {
-  char mine[DTOA_MAX], ref[48];
+  char mine[DTOA_MAX], ref[400];
   int len = dtoa_shortest(x, mine);
   assert_int_equal((int)strlen(mine), len);
   assert_true(len < DTOA_MAX);
