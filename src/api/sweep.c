@@ -456,6 +456,7 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
     return 2;
   }
   int status = 0, lock = -1;
+  out_stage* folders = NULL;
   int nj = sinew_model_count(model, SINEW_JOINT), nm = sinew_model_count(model, SINEW_MUSCLE);
   sweep_ctx c = {.o = o, .model = model, .t = &t};
   pthread_mutex_init(&c.lock, NULL);
@@ -471,8 +472,11 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
     c.out[r].force_peak = c.out[r].q_final + nj;
     for (int k = 0; k < nj + nm; k++) c.out[r].q_final[k] = NAN;
   }
-  if (make_dirs(o->out_dir) != 0) {
-    diag_set(err, o->out_dir, 0, "cannot create the output folder: %s", strerror(errno));
+  // the folders made for the sweep go again if it stops or fails before its summary (each
+  // only if empty: the runs done stay, complete)
+  folders = out_stage_new();
+  if (!folders || out_stage_make_dirs(folders, o->out_dir) != 0) {
+    diag_set(err, o->out_dir, 0, "cannot create the output folder: %s", folders ? strerror(errno) : "out of memory");
     status = 2;
     goto done;
   }
@@ -502,6 +506,7 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
     status = 1;
     goto done;
   }
+  out_stage_commit(folders, err);  // nothing staged but the folders: they stay
   // the first failure, for the caller's message (the others are in sweep.csv)
   for (int r = 0; r < t.nrow; r++)
     if (c.out[r].status) {
@@ -511,6 +516,7 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
     }
 done:
   if (lock >= 0) close(lock);  // and the lock with it
+  out_stage_free(folders);     // uncommitted: the folders made, where empty, removed
   pthread_mutex_destroy(&c.lock);
   free(c.out);
   free(numbers);
