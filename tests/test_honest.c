@@ -756,6 +756,20 @@ static void cameras_never_hang(void** state) {
   }
 }
 
+// a sweep stopped before any run finished leaves none of the folders it made
+static void stopped_sweep_leaves_no_folders(void** state) {
+  (void)state;
+  char p[1024], args[4096];
+  snprintf(p, sizeof p, "%s/sw_int.csv", scratch_dir);
+  write_text(p, "BIClong.mass\n0.25\n0.26\n");
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --duration 300 --out %s/swint/a/b", p, scratch_dir);
+  int rc = run_measured(args, 60, NULL, NULL, SIGINT, 700);
+  assert_int_equal(rc, 130);
+  snprintf(p, sizeof p, "%s/swint", scratch_dir);
+  struct stat sb;
+  assert_int_equal(stat(p, &sb), -1);
+}
+
 static void signal_stops_frames(void** state) {
   (void)state;
   // ten frames per step: between two of the loop's polls (256 steps) lie 2560 frames
@@ -971,6 +985,7 @@ int main(void) {
       cmocka_unit_test(failed_runs_leave_no_frames), cmocka_unit_test(signals_clean_up),
       cmocka_unit_test(still_messages),             cmocka_unit_test(inputs_are_bounded),
       cmocka_unit_test(cameras_never_hang),         cmocka_unit_test(signal_stops_frames),
+      cmocka_unit_test(stopped_sweep_leaves_no_folders),
       cmocka_unit_test(commit_rolls_back),          cmocka_unit_test(sticky_folder_rolls_back),
       cmocka_unit_test(failures_remove_their_folders),
   };
