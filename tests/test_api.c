@@ -380,9 +380,39 @@ static void get_state_is_read_only(void** state) {
   }
 }
 
+// a state of the cat refused by the arm, with a message naming both models; a state restores
+// into a data of a second load of the same file (the model named by its parameters)
+static void states_across_models(void** state) {
+  (void)state;
+  sinew_model *arm = load_model("limbs/planar_arm.xml"), *cat = load_model("limbs/cat_hindlimb.xml"),
+              *arm2 = load_model("limbs/planar_arm.xml");
+  sinew_error err;
+  sinew_data *da = sinew_data_new(arm, NULL, NULL, &err), *dc = sinew_data_new(cat, NULL, NULL, &err),
+             *da2 = sinew_data_new(arm2, NULL, NULL, &err);
+  size_t nc = sinew_state_size(dc), na = sinew_state_size(da);
+  char* buf = malloc(nc > na ? nc : na);
+  assert_int_equal(sinew_get_state(dc, buf, nc, &err), 0);
+  assert_int_equal(sinew_set_state(da, buf, nc, &err), -1);
+  if (!strstr(err.msg, "of 'cat_hindlimb'") || !strstr(err.msg, "this data of 'planar_arm'"))
+    fail_msg("%s", err.msg);
+  assert_int_equal(sinew_step(da, 100, &err), 0);
+  assert_int_equal(sinew_get_state(da, buf, na, &err), 0);
+  assert_int_equal(sinew_set_state(da2, buf, na, &err), 0);
+  assert_int_equal(sinew_step(da, 50, &err), 0);
+  assert_int_equal(sinew_step(da2, 50, &err), 0);
+  assert_int_equal(memcmp(sinew_outputs(da, SINEW_Q), sinew_outputs(da2, SINEW_Q), 2 * sizeof(double)), 0);
+  free(buf);
+  sinew_data_free(da);
+  sinew_data_free(dc);
+  sinew_data_free(da2);
+  sinew_model_free(arm);
+  sinew_model_free(cat);
+  sinew_model_free(arm2);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(get_state_is_read_only),
+      cmocka_unit_test(get_state_is_read_only), cmocka_unit_test(states_across_models),
       cmocka_unit_test(state_restores_bit_for_bit), cmocka_unit_test(data_are_independent),
       cmocka_unit_test(errors_come_back),           cmocka_unit_test(kinematic_drive_matches_geometry),
       cmocka_unit_test(reflex_resists_the_pulse),   cmocka_unit_test(threads_match_serial_runs),

@@ -13,6 +13,10 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
+
+// the data's state header (api.c's state_head): magic, version, size, model hash, steps,
+// history length (40 bytes), and the model's name (64)
+#define STATE_HEAD (40 + 64)
 static sinew_model* load_model(const char* rel) {
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", SINEW_ROOT, rel);
@@ -135,7 +139,7 @@ static void failed_and_corrupt_states_are_refused(void** state) {
   print_message("# %zu of %zu NaN doubles refused\n", refused, nd);
   assert_true(refused > nd / 2);
   // the first body's quaternion (after the headers, joints' q, qd, torque and stop flags)
-  size_t body0 = 40 + 24 + 3 * 2 * sizeof(double) + 2 * sizeof(int);
+  size_t body0 = STATE_HEAD + 24 + 3 * 2 * sizeof(double) + 2 * sizeof(int);
   memcpy(buf, good, n);
   memset((char*)buf + body0 + 3 * sizeof(double), 0, 4 * sizeof(double));
   assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
@@ -189,11 +193,11 @@ static void state_header_is_checked(void** state) {
   // the sim's own header: steps, time and flags
   memcpy(buf, good, n);
   long neg = -3;
-  memcpy(buf + 40 + 8, &neg, sizeof neg);
+  memcpy(buf + STATE_HEAD + 8, &neg, sizeof neg);
   assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
   memcpy(buf, good, n);
   int flag = 7;
-  memcpy(buf + 40 + 16, &flag, sizeof flag);
+  memcpy(buf + STATE_HEAD + 16, &flag, sizeof flag);
   assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
   assert_msg_has(err, "inconsistent");
   // a short buffer, and NULL
@@ -547,7 +551,7 @@ static void huge_torques_and_speeds_are_refused(void** state) {
   sinew_inputs(d, SINEW_JOINT_TORQUE)[1] = 1e4;
   assert_int_equal(sinew_step(d, 1, &err), 0);
   // the first body's position and linear velocity (see failed_and_corrupt_states_are_refused)
-  size_t body0 = 40 + 24 + 3 * 2 * sizeof(double) + 2 * sizeof(int);
+  size_t body0 = STATE_HEAD + 24 + 3 * 2 * sizeof(double) + 2 * sizeof(int);
   char* buf = malloc(n);
   size_t at[] = {0, 7};
   for (int k = 0; k < 2; k++) {
@@ -560,7 +564,7 @@ static void huge_torques_and_speeds_are_refused(void** state) {
   // a state's torque too
   memcpy(buf, good, n);
   double tq = -2e4;
-  memcpy(buf + 40 + 24 + 4 * sizeof(double), &tq, sizeof tq);
+  memcpy(buf + STATE_HEAD + 24 + 4 * sizeof(double), &tq, sizeof tq);
   assert_int_equal(sinew_set_state(d, buf, n, &err), -1);
   assert_msg_has(err, "torque");
   free(buf);

@@ -709,10 +709,13 @@ typedef struct {
   uint64_t model;               // the model's hash (model_hash): restored only into its data
   int64_t steps;
   int64_t hist_len;
+  char title[LIMB_NAME_MAX];    // the model's <limb name>, for the message of a mismatch
 } state_head;
 
 #define STATE_MAGIC 0x534e5731u  // "SNW1"
-#define STATE_VERSION 3          // 2: the model's hash, not its address; no muscle-core scratch; 3: the excitation used
+// 2: the model's hash, not its address; no muscle-core scratch; 3: the excitation used, the
+// model's name
+#define STATE_VERSION 3
 
 // the data's own state: base excitation, its rate, the activation output and the excitation
 // the last step used (not the zeros or the scratch after them)
@@ -734,7 +737,8 @@ static int get_state(sinew_data* d, void* buf, size_t size, diag* err) {
     return diag_set(err, d->m->file, 0, "t=%.15g s: the simulation failed; a failed data has no state to take (reset it)",
                     sim_time(d->s));
   char* p = buf;
-  state_head h = {STATE_MAGIC, STATE_VERSION, need, d->model->hash, d->steps, d->hist_len};
+  state_head h = {STATE_MAGIC, STATE_VERSION, need, d->model->hash, d->steps, d->hist_len, {0}};
+  snprintf(h.title, sizeof h.title, "%s", d->m->name);
   memcpy(p, &h, sizeof h);
   p += sizeof h;
   sim_save(d->s, p);
@@ -764,7 +768,15 @@ static int set_state(sinew_data* d, const void* buf, size_t size, diag* err) {
   if (h.magic != STATE_MAGIC) return diag_set(err, "", 0, "not a sinew state");
   if (h.version != STATE_VERSION)
     return diag_set(err, "", 0, "a sinew state of version %u (this library reads %u)", (unsigned)h.version, STATE_VERSION);
-  if (h.model != d->model->hash) return diag_set(err, "", 0, "the state belongs to another model");
+  if (h.model != d->model->hash) {
+    h.title[sizeof h.title - 1] = '\0';
+    for (char* c = h.title; *c; c++)
+      if ((unsigned char)*c < 0x20 || (unsigned char)*c > 0x7e) *c = '?';  // a name read from bytes
+    return diag_set(err, "", 0,
+                    "the state belongs to another model: it is of '%s' (parameters hash %016llx), this data of "
+                    "'%s' (%s, hash %016llx)",
+                    h.title, (unsigned long long)h.model, d->m->name, d->m->file, (unsigned long long)d->model->hash);
+  }
   size_t need = sinew_state_size(d);
   if (h.size != need || size < need || h.hist_len != d->hist_len)
     return diag_set(err, "", 0, "the state's size does not match this data (reflexes loaded since?)");
