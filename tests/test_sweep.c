@@ -273,6 +273,84 @@ static void table_files_resolve_beside_the_table(void** state) {
   free(text);
 }
 
+// issue 22: the summary's metrics are computed while each run steps, and equal what the
+// run's own files say (every step written); an unknown metric is bad input, nothing written
+static void summary_metrics_equal_the_files(void** state) {
+  (void)state;
+  char p[1024], args[4096];
+  snprintf(p, sizeof p, "%s/summ.csv", scratch_dir);
+  write_text(p, "BIClong.mass\n0.24\n0.26\n");
+  snprintf(args, sizeof args,
+           "sweep limbs/planar_arm.xml --params %s --excitation limbs/planar_arm_excitation.csv --duration 0.4 "
+           "--summary force_mean,q_final,excursion,ia_mean,ib_mean,force_peak --out %s/summ",
+           p, scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  csv_table sw, k, mu, af;
+  diag err;
+  snprintf(p, sizeof p, "%s/summ/sweep.csv", scratch_dir);
+  assert_int_equal(csv_load(p, &sw, &err), 0);
+  assert_int_equal(sw.nrow, 2);
+  assert_true(csv_col(&sw, "BIClong.force_mean") < csv_col(&sw, "r_elbow_flex.q_final"));  // in the order named
+  int compared = 0;
+  for (int r = 0; r < 2; r++) {
+    snprintf(p, sizeof p, "%s/summ/run_%04d/kinematics.csv", scratch_dir, r);
+    assert_int_equal(csv_load(p, &k, &err), 0);
+    snprintf(p, sizeof p, "%s/summ/run_%04d/muscles.csv", scratch_dir, r);
+    assert_int_equal(csv_load(p, &mu, &err), 0);
+    snprintf(p, sizeof p, "%s/summ/run_%04d/afferents.csv", scratch_dir, r);
+    assert_int_equal(csv_load(p, &af, &err), 0);
+    const char* joints[2] = {"r_shoulder_elev", "r_elbow_flex"};
+    for (int j = 0; j < 2; j++) {
+      char col[96];
+      snprintf(col, sizeof col, "%s.q", joints[j]);
+      int c = csv_col(&k, col);
+      double lo = INFINITY, hi = -INFINITY;
+      for (int row = 0; row < k.nrow; row++) lo = fmin(lo, csv_at(&k, row, c)), hi = fmax(hi, csv_at(&k, row, c));
+      snprintf(col, sizeof col, "%s.q_final", joints[j]);
+      assert_near(csv_at(&sw, r, csv_col(&sw, col)), csv_at(&k, k.nrow - 1, c), 0.0);
+      snprintf(col, sizeof col, "%s.excursion", joints[j]);
+      assert_near(csv_at(&sw, r, csv_col(&sw, col)), hi - lo, 0.0);
+      compared += 2;
+    }
+    const char* muscles[3] = {"BIClong", "BRA", "TRIlong"};
+    for (int i = 0; i < 3; i++) {
+      char col[96];
+      snprintf(col, sizeof col, "%s.force", muscles[i]);
+      int cf = csv_col(&mu, col);
+      snprintf(col, sizeof col, "%s.ia", muscles[i]);
+      int ca = csv_col(&af, col);
+      snprintf(col, sizeof col, "%s.ib", muscles[i]);
+      int cb = csv_col(&af, col);
+      double fs = 0, fp = -INFINITY, as = 0, bs = 0;
+      for (int row = 0; row < mu.nrow; row++) {
+        fs += csv_at(&mu, row, cf);
+        fp = fmax(fp, csv_at(&mu, row, cf));
+        as += csv_at(&af, row, ca);
+        bs += csv_at(&af, row, cb);
+      }
+      snprintf(col, sizeof col, "%s.force_mean", muscles[i]);
+      assert_near(csv_at(&sw, r, csv_col(&sw, col)), fs / mu.nrow, 1e-12 * fabs(fs / mu.nrow));
+      snprintf(col, sizeof col, "%s.force_peak", muscles[i]);
+      assert_near(csv_at(&sw, r, csv_col(&sw, col)), fp, 0.0);
+      snprintf(col, sizeof col, "%s.ia_mean", muscles[i]);
+      assert_near(csv_at(&sw, r, csv_col(&sw, col)), as / af.nrow, 1e-12 * fabs(as / af.nrow) + 1e-300);
+      snprintf(col, sizeof col, "%s.ib_mean", muscles[i]);
+      assert_near(csv_at(&sw, r, csv_col(&sw, col)), bs / af.nrow, 1e-12 * fabs(bs / af.nrow) + 1e-300);
+      compared += 4;
+    }
+    csv_free(&k), csv_free(&mu), csv_free(&af);
+  }
+  csv_free(&sw);
+  assert_int_equal(compared, 2 * (4 + 12));
+  snprintf(p, sizeof p, "%s/summ.csv", scratch_dir);
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --summary q_final,nope --out %s/summ_bad", p,
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("unknown metric 'nope'");
+  snprintf(p, sizeof p, "%s/summ_bad", scratch_dir);
+  assert_false(file_exists(p));
+}
+
 // issue 18.13: two sweeps into one folder both ran, and sweep.csv described the other's
 // runs; a sweep holds the folder, and a second one is bad input naming it
 static void one_sweep_per_folder(void** state) {
@@ -330,6 +408,7 @@ int main(void) {
                                      cmocka_unit_test(row_init_override_wins_over_init),
                                      cmocka_unit_test(blank_row_runs_the_command_line), cmocka_unit_test(one_sweep_per_folder),
                                      cmocka_unit_test(sweep_options_are_checked),
-                                     cmocka_unit_test(table_files_resolve_beside_the_table)};
+                                     cmocka_unit_test(table_files_resolve_beside_the_table),
+                                     cmocka_unit_test(summary_metrics_equal_the_files)};
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -63,4 +63,15 @@ int data_load_excitation(sinew_data* d, const char* path, const csv_poll* poll, 
 int data_load_fusimotor(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
 int data_load_perturbation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
 
+// A run's statistics over every instant (t = 0 and after each step), for sweep summaries:
+// caller-owned arrays (njoint or nmuscle each), n the instants counted.
+typedef struct run_stats {
+  double *q_final, *q_min, *q_max;              // per joint [rad]
+  double *force_peak, *force_sum, *ia_sum, *ib_sum;  // per muscle [N, N, pps, pps]
+  long n;
+} run_stats;
+// sinew_run, filling stats (NULL: none) while it steps.
+int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e,
+                   run_stats* stats);
+
 #endif  // SINEW_API_INTERNAL_H_

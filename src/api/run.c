@@ -217,7 +217,33 @@ static int table_stop(void* user) {
   return p->poll && p->poll(0.0, p->duration, p->user);
 }
 
+// the run's statistics at one instant (sweep summaries: run_stats in api_internal.h)
+static void stats_update(run_stats* st, const sinew_data* d) {
+  if (!st) return;
+  const limb_model* m = d->m;
+  const double *q = sinew_outputs(d, SINEW_Q), *f = sinew_outputs(d, SINEW_FORCE), *ia = sinew_outputs(d, SINEW_IA),
+               *ib = sinew_outputs(d, SINEW_IB);
+  for (int j = 0; j < m->njoint; j++) {
+    st->q_final[j] = q[j];
+    if (st->n == 0 || q[j] < st->q_min[j]) st->q_min[j] = q[j];
+    if (st->n == 0 || q[j] > st->q_max[j]) st->q_max[j] = q[j];
+  }
+  for (int i = 0; i < m->nmuscle; i++) {
+    if (st->n == 0 || f[i] > st->force_peak[i]) st->force_peak[i] = f[i];
+    if (st->n == 0) st->force_sum[i] = st->ia_sum[i] = st->ib_sum[i] = 0.0;
+    st->force_sum[i] += f[i];
+    st->ia_sum[i] += ia[i];
+    st->ib_sum[i] += ib[i];
+  }
+  st->n++;
+}
+
 int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
+  return run_with_stats(model, o, res, e, NULL);
+}
+
+int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e,
+                   run_stats* stats) {
   diag* err = (diag*)e;
   if (!model || !o) return diag_set(err, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
   const limb_model* m = model->limb;
@@ -268,6 +294,8 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
   double w0 = wall();
   sinew_recorder_row(rec, d);
   rr.rows = 1;
+  if (stats) stats->n = 0;
+  stats_update(stats, d);
   for (long k = 0; k < nsteps; k++) {
     if ((k & 255) == 0 && o->poll && o->poll((double)k * dt, duration, o->user)) {
       status = 3;
@@ -277,6 +305,7 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
       status = 1;
       goto done;
     }
+    stats_update(stats, d);
     int filmed = fm.r ? film_step(&fm, m, d->s, (double)(k + 1) * dt, dt, err) : 0;
     if (filmed) {
       status = filmed > 0 ? 3 : 1;

@@ -210,16 +210,61 @@ int sweep_table_probe(const char* path, const sinew_model* model, int* nrow, int
 // what one run needs and gives
 typedef struct {
   int status;                   // 0, 1, 2 as sinew run's exit status (3: stopped)
-  double* q_final;              // (njoint)
-  double* force_peak;           // (nmuscle)
+  run_stats stats;              // over every instant of the run, gathered while it steps
   sinew_error err;
 } run_outcome;
+
+// the summary's metrics: name, per joint (1) or muscle (0), and value from a run's statistics
+typedef enum { M_Q_FINAL, M_EXCURSION, M_FORCE_PEAK, M_FORCE_MEAN, M_IA_MEAN, M_IB_MEAN, M_COUNT } metric;
+static const char* const metric_names[M_COUNT] = {"q_final",    "excursion", "force_peak",
+                                                  "force_mean", "ia_mean",   "ib_mean"};
+static const int metric_per_joint[M_COUNT] = {1, 1, 0, 0, 0, 0};
+
+static double metric_value(const run_stats* st, metric k, int i) {
+  double n = (double)(st->n > 0 ? st->n : 1);
+  switch (k) {
+    case M_Q_FINAL: return st->q_final[i];
+    case M_EXCURSION: return st->q_max[i] - st->q_min[i];
+    case M_FORCE_PEAK: return st->force_peak[i];
+    case M_FORCE_MEAN: return st->force_sum[i] / n;
+    case M_IA_MEAN: return st->ia_sum[i] / n;
+    case M_IB_MEAN: return st->ib_sum[i] / n;
+    default: return NAN;
+  }
+}
+
+// "q_final,force_peak" (NULL: that default) into the metrics in order; -1 with err naming an
+// unknown one
+static int parse_summary(const char* list, metric* out, int* n, diag* err) {
+  const char* s = list ? list : "q_final,force_peak";
+  *n = 0;
+  while (*s) {
+    const char* comma = strchr(s, ',');
+    size_t len = comma ? (size_t)(comma - s) : strlen(s);
+    int k = 0;
+    while (k < M_COUNT && (strlen(metric_names[k]) != len || strncmp(s, metric_names[k], len))) k++;
+    if (k == M_COUNT || *n == M_COUNT)
+      return diag_set(err, "", 0,
+                      "sweep summary: %s '%.*s' (known: q_final, excursion, force_peak, force_mean, ia_mean, ib_mean, each "
+                      "once)",
+                      k == M_COUNT ? "unknown metric" : "too many metrics at", (int)len, s);
+    for (int j = 0; j < *n; j++)
+      if (out[j] == (metric)k) return diag_set(err, "", 0, "sweep summary: metric '%s' named twice", metric_names[k]);
+    out[(*n)++] = (metric)k;
+    s += len + (comma ? 1 : 0);
+    if (comma && !*s) return diag_set(err, "", 0, "sweep summary: a metric list may not end with ','");
+  }
+  if (*n == 0) return diag_set(err, "", 0, "sweep summary: no metrics named");
+  return 0;
+}
 
 typedef struct {
   const sinew_sweep_options* o;
   const sinew_model* model;     // the limb without overrides (names, counts)
   const sweep_table* t;
   run_outcome* out;
+  metric metric[M_COUNT];       // the summary's metrics, in the order named
+  int nmetric;
   pthread_mutex_t lock;
   int next, done, stop;
 } sweep_ctx;
@@ -237,35 +282,6 @@ static int run_poll(double t, double duration, void* user) {
 }
 
 // final angles and peak forces, read back from the run's own files
-static void summarise(const char* dir, const sinew_model* m, run_outcome* r) {
-  diag err;
-  csv_table k, mu;
-  char* p = path_join(dir, "kinematics.csv");
-  if (p && csv_load(p, &k, &err) == 0) {
-    for (int j = 0; j < sinew_model_count(m, SINEW_JOINT); j++) {
-      char name[160];
-      snprintf(name, sizeof name, "%s.q", sinew_model_name(m, SINEW_JOINT, j));
-      int c = csv_col(&k, name);
-      r->q_final[j] = c >= 0 ? csv_at(&k, k.nrow - 1, c) : NAN;
-    }
-    csv_free(&k);
-  }
-  free(p);
-  p = path_join(dir, "muscles.csv");
-  if (p && csv_load(p, &mu, &err) == 0) {
-    for (int i = 0; i < sinew_model_count(m, SINEW_MUSCLE); i++) {
-      char name[160];
-      snprintf(name, sizeof name, "%s.force", sinew_model_name(m, SINEW_MUSCLE, i));
-      int c = csv_col(&mu, name);
-      double peak = -INFINITY;
-      for (int row = 0; c >= 0 && row < mu.nrow; row++) peak = fmax(peak, csv_at(&mu, row, c));
-      r->force_peak[i] = c >= 0 ? peak : NAN;
-    }
-    csv_free(&mu);
-  }
-  free(p);
-}
-
 static void run_one(sweep_ctx* c, int r) {
   const sinew_sweep_options* o = c->o;
   const sweep_table* t = c->t;
@@ -344,9 +360,8 @@ static void run_one(sweep_ctx* c, int r) {
   ro.out_dir = dir;
   ro.poll = run_poll;
   ro.user = c;
-  int rc = sinew_run(m, &ro, NULL, &out->err);
+  int rc = run_with_stats(m, &ro, NULL, &out->err, &out->stats);
   out->status = rc;
-  if (rc == 0) summarise(dir, m, out);
   sinew_model_free(m);
 done:
   for (int k = 0; k < 4; k++) free(files[k]);
@@ -388,8 +403,12 @@ static int write_summary(const sweep_ctx* c, diag* err) {
   fputs("run", fp);
   for (int col = 0; col < t->ncol; col++) fprintf(fp, ",%s", t->name[col]);
   fputs(",status", fp);
-  for (int j = 0; j < nj; j++) fprintf(fp, ",%s.q_final", sinew_model_name(m, SINEW_JOINT, j));
-  for (int i = 0; i < nm; i++) fprintf(fp, ",%s.force_peak", sinew_model_name(m, SINEW_MUSCLE, i));
+  for (int k = 0; k < c->nmetric; k++) {
+    metric mk = c->metric[k];
+    int per_joint = metric_per_joint[mk], n = per_joint ? nj : nm;
+    for (int i = 0; i < n; i++)
+      fprintf(fp, ",%s.%s", sinew_model_name(m, per_joint ? SINEW_JOINT : SINEW_MUSCLE, i), metric_names[mk]);
+  }
   fputc('\n', fp);
   char b[40];
   for (int r = 0; r < t->nrow; r++) {
@@ -397,13 +416,13 @@ static int write_summary(const sweep_ctx* c, diag* err) {
     fprintf(fp, "%d", r);
     for (int col = 0; col < t->ncol; col++) fprintf(fp, ",%s", t->cell[(size_t)r * (size_t)t->ncol + (size_t)col]);
     fprintf(fp, ",%d", o->status == 3 ? 130 : o->status);
-    for (int j = 0; j < nj; j++) {
-      csv_format_double(b, sizeof b, o->q_final[j]);
-      fprintf(fp, ",%s", o->status == 0 ? b : "nan");
-    }
-    for (int i = 0; i < nm; i++) {
-      csv_format_double(b, sizeof b, o->force_peak[i]);
-      fprintf(fp, ",%s", o->status == 0 ? b : "nan");
+    for (int k = 0; k < c->nmetric; k++) {
+      metric mk = c->metric[k];
+      int n = metric_per_joint[mk] ? nj : nm;
+      for (int i = 0; i < n; i++) {
+        csv_format_double(b, sizeof b, metric_value(&o->stats, mk, i));
+        fprintf(fp, ",%s", o->status == 0 ? b : "nan");
+      }
     }
     fputc('\n', fp);
   }
@@ -448,6 +467,9 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
   sinew_sweep_result rr = {0};
   if (res) *res = rr;
   if (check_options(o, err)) return 2;
+  metric metrics[M_COUNT];
+  int nmetric;
+  if (parse_summary(o->summary, metrics, &nmetric, err)) return 2;
   sinew_model* model = sinew_load_overrides(o->limb, o->param_keys, o->param_values, o->n_params, e);
   if (!model) return 2;
   sweep_table t;
@@ -458,19 +480,26 @@ int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_err
   int status = 0, lock = -1;
   out_stage* folders = NULL;
   int nj = sinew_model_count(model, SINEW_JOINT), nm = sinew_model_count(model, SINEW_MUSCLE);
-  sweep_ctx c = {.o = o, .model = model, .t = &t};
+  sweep_ctx c = {.o = o, .model = model, .t = &t, .nmetric = nmetric};
+  memcpy(c.metric, metrics, sizeof metrics);
   pthread_mutex_init(&c.lock, NULL);
   c.out = calloc((size_t)t.nrow, sizeof(run_outcome));
-  double* numbers = calloc((size_t)t.nrow * (size_t)(nj + nm + 1), sizeof(double));
+  const size_t per_run = 3 * (size_t)nj + 4 * (size_t)nm + 1;
+  double* numbers = calloc((size_t)t.nrow * per_run, sizeof(double));
   if (!c.out || !numbers) {
     diag_set(err, "", 0, "out of memory");
     status = 1;
     goto done;
   }
   for (int r = 0; r < t.nrow; r++) {
-    c.out[r].q_final = numbers + (size_t)r * (size_t)(nj + nm + 1);
-    c.out[r].force_peak = c.out[r].q_final + nj;
-    for (int k = 0; k < nj + nm; k++) c.out[r].q_final[k] = NAN;
+    run_stats* st = &c.out[r].stats;
+    st->q_final = numbers + (size_t)r * per_run;
+    st->q_min = st->q_final + nj;
+    st->q_max = st->q_min + nj;
+    st->force_peak = st->q_max + nj;
+    st->force_sum = st->force_peak + nm;
+    st->ia_sum = st->force_sum + nm;
+    st->ib_sum = st->ia_sum + nm;
   }
   // the folders made for the sweep go again if it stops or fails before its summary (each
   // only if empty: the runs done stay, complete)

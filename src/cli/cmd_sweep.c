@@ -9,7 +9,8 @@
 #include "sinew/sinew.h"
 
 static const char help[] =
-    "usage: sinew sweep LIMB.xml --params SWEEP.csv [--jobs N] --out DIR [sinew run's options]\n"
+    "usage: sinew sweep LIMB.xml --params SWEEP.csv [--jobs N] [--summary LIST] --out DIR\n"
+    "                   [sinew run's options]\n"
     "\n"
     "One sinew run per row of SWEEP.csv, into DIR/run_0000/, DIR/run_0001/, ..., and\n"
     "DIR/sweep.csv with one row per run: its parameters, its exit status, the final joint\n"
@@ -20,6 +21,9 @@ static const char help[] =
     "A row's values win over the command line's (<joint>.init over --init, init.<joint> over\n"
     "both). One sweep at a time per DIR (a busy DIR: exit 2).\n"
     "  --jobs N   runs at once (default 1), each on its own thread\n"
+    "  --summary LIST  sweep.csv's metrics, over every instant of each run (default\n"
+    "             q_final,force_peak): q_final, excursion (max - min of q) per joint [rad];\n"
+    "             force_peak, force_mean [N], ia_mean, ib_mean [pps] per muscle\n"
     "Every other option is sinew run's and applies to every run (see sinew run --help).\n";
 
 // called under the sweep's lock, from whichever thread is running
@@ -37,19 +41,22 @@ static int poll_sweep(int done, int total, void* user) {
 }
 
 int cmd_sweep(int argc, char** argv) {
-  enum { OPT_PARAMS = 1000, OPT_JOBS };
+  enum { OPT_PARAMS = 1000, OPT_JOBS, OPT_SUMMARY };
   static const struct option extra[] = {{"params", required_argument, 0, OPT_PARAMS},
-                                        {"jobs", required_argument, 0, OPT_JOBS}};
-  // sinew run's table with --params and --jobs in front
+                                        {"jobs", required_argument, 0, OPT_JOBS},
+                                        {"summary", required_argument, 0, OPT_SUMMARY}};
+  // sinew run's table with --params, --jobs and --summary in front
   size_t nrun = 0;
   while (cli_run_long_options[nrun].name) nrun++;
-  struct option* opts = calloc(nrun + 3, sizeof *opts);
+  const size_t nextra = sizeof extra / sizeof extra[0];
+  struct option* opts = calloc(nrun + nextra + 1, sizeof *opts);
   if (!opts) return EXIT_RUN_FAILED;
   memcpy(opts, extra, sizeof extra);
-  memcpy(opts + 2, cli_run_long_options, (nrun + 1) * sizeof *opts);
+  memcpy(opts + nextra, cli_run_long_options, (nrun + 1) * sizeof *opts);
   cli_run_args a;
   cli_run_args_init(&a);
   const char* params = NULL;
+  const char* summary = NULL;
   long jobs = 1;
   int status = EXIT_BAD_INPUT;
   optind = 1;
@@ -62,6 +69,10 @@ int cmd_sweep(int argc, char** argv) {
     }
     if (c == OPT_PARAMS) {
       params = optarg;
+      continue;
+    }
+    if (c == OPT_SUMMARY) {
+      summary = optarg;
       continue;
     }
     if (c == OPT_JOBS) {
@@ -101,6 +112,7 @@ int cmd_sweep(int argc, char** argv) {
   // the initial angles: the command line's --init where given (a row's <joint>.init and
   // init.<joint> win)
   so.run.q0 = a.ninit ? a.q : NULL;
+  so.summary = summary;
   sinew_sweep_result res;
   int rc = sinew_sweep(&so, &res, &err);
   if (pr.tty) fputs("\r\033[K", stderr);

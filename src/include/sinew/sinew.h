@@ -391,6 +391,10 @@ typedef struct sinew_sweep_options {
   // called after each run with the count done: nonzero stops the sweep (returns 3)
   int (*poll)(int done, int total, void* user);
   void* user;
+  const char* summary;          // sweep.csv's metrics, comma-separated (NULL: "q_final,force_peak"):
+                                // q_final, excursion (max - min of q) per joint [rad];
+                                // force_peak, force_mean [N], ia_mean, ib_mean [pps] per muscle;
+                                // over every instant of the run, gathered while it steps
 } sinew_sweep_options;
 
 typedef struct sinew_sweep_result {
@@ -399,8 +403,8 @@ typedef struct sinew_sweep_result {
 } sinew_sweep_result;
 
 // Run every row of the table; DIR/sweep.csv gets one row per run: run, the row's parameters,
-// its exit status (as `sinew run` would exit), the final joint angles <joint>.q_final [rad]
-// and peak tendon forces <muscle>.force_peak [N]. Each run is byte for byte what `sinew run`
+// its exit status (as `sinew run` would exit), then the summary's metrics (by default the final
+// joint angles <joint>.q_final [rad] and peak tendon forces <muscle>.force_peak [N]). Each run is byte for byte what `sinew run`
 // gives with the same options. 0 (even when runs failed: see res and sweep.csv), 2 bad
 // input (the table, the limb), 3 stopped by poll.
 SINEW_API int sinew_sweep(const sinew_sweep_options* o, sinew_sweep_result* res, sinew_error* err);

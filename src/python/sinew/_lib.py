@@ -148,7 +148,8 @@ class sinew_sweep_options(ctypes.Structure):
                 ("n_params", ctypes.c_int),
                 ("run", sinew_run_options),
                 ("poll", ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_void_p)),
-                ("user", ctypes.c_void_p)]
+                ("user", ctypes.c_void_p),
+                ("summary", ctypes.c_char_p)]
 
 
 class sinew_sweep_result(ctypes.Structure):
