@@ -8,6 +8,12 @@
 
 #include "test_support.h"
 
+// the quick start's files and their FNV-1a hashes (quick_start_golden_hashes)
+#define QUICK_START_HASHES                                                                        \
+  {"kinematics.csv", 0x63ee2f9dd496ecaaull}, {"muscles.csv", 0x832bea6500109e1dull},             \
+      {"afferents.csv", 0xd8bb1992a1684c5aull}, {"kinematics.sto", 0xc278d9b8aa1b2f73ull}, \
+      {"muscles.sto", 0x7451eef0e2a235d5ull}
+
 static int setup(void** state) {
   (void)state;
   return scratch_dir_make("run");
@@ -161,6 +167,35 @@ static void moment_arms_contract(void** state) {
   csv_free(&t);
 }
 
+// the quick start's files, byte for byte: a golden FNV-1a hash of each (Box2D's
+// EXPECTED_HASH idea), so that any change to the numbers or their text fails here until the
+// hashes are updated on purpose
+static void quick_start_golden_hashes(void** state) {
+  (void)state;
+  char args[512], p[256];
+  snprintf(args, sizeof args, "run limbs/planar_arm.xml --excitation limbs/planar_arm_excitation.csv --out %s/qs",
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  static const struct {
+    const char* file;
+    uint64_t hash;
+  } golden[] = {QUICK_START_HASHES};
+  for (size_t k = 0; k < sizeof golden / sizeof golden[0]; k++) {
+    snprintf(p, sizeof p, "%s/qs/%s", scratch_dir, golden[k].file);
+    size_t n;
+    unsigned char* bytes = (unsigned char*)slurp(p, &n);
+    assert_non_null(bytes);
+    uint64_t h = 14695981039346656037ull;
+    for (size_t i = 0; i < n; i++) h = (h ^ bytes[i]) * 1099511628211ull;
+    free(bytes);
+    print_message("# %s: %zu bytes, hash %016llx\n", golden[k].file, n, (unsigned long long)h);
+    if (h != golden[k].hash)
+      fail_msg("%s: hash %016llx, golden %016llx (the quick start's output changed: update QUICK_START_HASHES on "
+               "purpose)",
+               golden[k].file, (unsigned long long)h, (unsigned long long)golden[k].hash);
+  }
+}
+
 // issue 19: --init takes an explicit unit; a bare number is degrees
 static void init_units(void** state) {
   (void)state;
@@ -191,7 +226,7 @@ static void init_units(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(init_units),
+      cmocka_unit_test(init_units),      cmocka_unit_test(quick_start_golden_hashes),
       cmocka_unit_test(outputs_and_columns), cmocka_unit_test(deterministic),
       cmocka_unit_test(bad_input_exits_2),   cmocka_unit_test(blow_up_exits_1),
       cmocka_unit_test(moment_arms_contract),

@@ -7,12 +7,41 @@
 #include <string.h>
 
 #include "test_support.h"
+
+// {uniform, muscles, hash} of every state byte over STEPS steps (compare_paths_of)
+#define GOLDEN_HASHES                                                                     \
+  {0, 13, 0x63a861776ccc109bull}, {1, 13, 0x2acef8ea360f6288ull}, {0, 11, 0xb09c48d56d775707ull}, \
+      {1, 11, 0xb535f8e5bb480a6dull}, {0, 14, 0x4ffc44a770352a4eull}, {1, 14, 0x834659752109fc98ull}
 #include "vm.h"
 
 // A model that puts every branch of the lane steps in one block next to another: continuous,
 // discrete and FES muscles, one to four fibre groups, units past the blocks' cached slots,
 // and a count of muscles that leaves padding lanes for every width.
 enum { NMUSCLE = 13, NMUSCLE_MAX = 14 };
+
+// the lane paths this CPU runs, by the paths' own requirements (vm_step.c's path table:
+// sse2 with the lanes built; avx2, avx2x8, avx2x2 with AVX2; avx512 with AVX-512F), named, so
+// that a path the dispatch drops or adds on this CPU fails here
+static int expected_lane_paths(void) {
+  const char* want[8];
+  int n = 0;
+#if defined(SINEW_VM_LANES) || defined(__x86_64__)
+  if (vm_path_find("sse2") >= 0) want[n++] = "sse2";
+#endif
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx2")) want[n++] = "avx2", want[n++] = "avx2x8", want[n++] = "avx2x2";
+  if (__builtin_cpu_supports("avx512f")) want[n++] = "avx512";
+#endif
+  int got = 0;
+  for (int k = 0; k < vm_path_count(); k++)
+    if (vm_path_available(k) && strcmp(vm_path_name(k), "scalar")) got++;
+  for (int k = 0; k < n; k++) {
+    int p = vm_path_find(want[k]);
+    if (p < 0 || !vm_path_available(p)) fail_msg("path %s should run on this CPU", want[k]);
+  }
+  if (got != n) fail_msg("%d lane paths run on this CPU, %d expected from its features", got, n);
+  return n;
+}
 
 static vm_model* model_of(int uniform, int n) {
   vm_fibre_type types[4] = {vm_fibre_type_set_a(0), vm_fibre_type_set_a(1), vm_fibre_type_set_a(1),
@@ -132,8 +161,28 @@ static void run_path(const vm_model* m, int path, unsigned char* trace, size_t* 
   vm_data_free(d);
 }
 
+// FNV-1a over bytes (Box2D's EXPECTED_HASH idea): a change to the numbers, on every path at
+// once, fails the golden values below until they are updated on purpose
+static uint64_t fnv1a(const unsigned char* p, size_t n) {
+  uint64_t h = 14695981039346656037ull;
+  for (size_t k = 0; k < n; k++) h = (h ^ p[k]) * 1099511628211ull;
+  return h;
+}
+
+// the golden hash of every state byte over STEPS steps of each test model (any path gives
+// the same bits, so these hold on every CPU); 0: not known (printed, so it can be filled in)
+static uint64_t golden_hash(int uniform, int nmuscle) {
+  static const struct {
+    int uniform, nmuscle;
+    uint64_t hash;
+  } golden[] = {GOLDEN_HASHES};
+  for (size_t k = 0; k < sizeof golden / sizeof golden[0]; k++)
+    if (golden[k].uniform == uniform && golden[k].nmuscle == nmuscle) return golden[k].hash;
+  return 0;
+}
+
 // every available path against the scalar step on model m, step by step
-static void compare_paths(vm_model* m) {
+static void compare_paths_of(vm_model* m, int uniform) {
   vm_data* probe = vm_data_new(m);
   unsigned char* scratch = malloc(1 << 16);
   size_t per_step = state_bytes(m, probe, 0, scratch);  // sized once
@@ -160,8 +209,14 @@ static void compare_paths(vm_model* m) {
     }
     compared++;
   }
-  print_message("compared %d lane paths with the scalar step over %d steps of %d muscles\n", compared, STEPS,
-                m->nmuscle);
+  uint64_t h = fnv1a(ref, nref), want = golden_hash(uniform, m->nmuscle);
+  print_message("compared %d lane paths with the scalar step over %d steps of %d muscles (%s); state hash %016llx\n",
+                compared, STEPS, m->nmuscle, uniform ? "uniform" : "mixed", (unsigned long long)h);
+  if (h != want)
+    fail_msg("the %s model of %d muscles: state hash %016llx, golden %016llx (a change to the numbers: update "
+             "GOLDEN_HASHES on purpose)",
+             uniform ? "uniform" : "mixed", m->nmuscle, (unsigned long long)h, (unsigned long long)want);
+  assert_int_equal(compared, expected_lane_paths());
   free(ref);
   free(got);
 }
@@ -170,7 +225,7 @@ static void compare_paths(vm_model* m) {
 static void paths_match_scalar_step_by_step(void** state) {
   (void)state;
   vm_model* m = mixed_model();
-  compare_paths(m);
+  compare_paths_of(m, 0);
   vm_model_free(m);
 }
 
@@ -190,7 +245,7 @@ static void contiguous_unit_blocks_match_scalar_step_by_step(void** state) {
     }
     assert_int_equal(m->unit_num[i], 2);
   }
-  compare_paths(m);
+  compare_paths_of(m, 1);
   vm_model_free(m);
 }
 
@@ -202,7 +257,7 @@ static void tails_match_scalar_step_by_step(void** state) {
   for (int c = 0; c < 2; c++)
     for (int uniform = 0; uniform < 2; uniform++) {
       vm_model* m = model_of(uniform, counts[c]);
-      compare_paths(m);
+      compare_paths_of(m, uniform);
       vm_model_free(m);
     }
 }
