@@ -107,6 +107,43 @@ static void paths_match_scalar_step_by_step(void** state) {
   print_message("%d paths held to the scalar step's bytes\n", paths_tried);
 }
 
+// the spindle's numbers themselves: an FNV-1a hash of every state and output byte of 17
+// spindles over STEPS scalar steps (the paths give the same bytes), golden, so that a change
+// fails until SPINDLE_HASH is updated on purpose; and the paths tried are this CPU's
+#define SPINDLE_HASH 0x4580a3c07d6d9e93ull
+static void golden_hash_and_paths(void** state) {
+  (void)state;
+  const spindle_params p = spindle_params_default();
+  enum { N = 17 };
+  spindle_state s[NMAX];
+  spindle_out o[NMAX];
+  double L[NMAX], gd[NMAX], gs[NMAX], dt = 1e-3;
+  start(&p, N, s);
+  uint64_t h = 14695981039346656037ull;
+  for (long k = 0; k < STEPS; k++) {
+    for (int i = 0; i < N; i++) inputs(&p, i, k, &L[i], &gd[i], &gs[i], &dt);
+    memset(o, 0, sizeof o);
+    for (int i = 0; i < N; i++) spindle_step(&p, &s[i], L[i], gd[i], gs[i], dt, &o[i]);
+    const unsigned char* b = (const unsigned char*)s;
+    for (size_t j = 0; j < N * sizeof s[0]; j++) h = (h ^ b[j]) * 1099511628211ull;
+    b = (const unsigned char*)o;
+    for (size_t j = 0; j < N * sizeof o[0]; j++) h = (h ^ b[j]) * 1099511628211ull;
+  }
+  print_message("# 17 spindles over %d steps: hash %016llx\n", STEPS, (unsigned long long)h);
+  if (h != SPINDLE_HASH)
+    fail_msg("spindle hash %016llx, golden %016llx (the spindle's numbers changed: update SPINDLE_HASH on purpose)",
+             (unsigned long long)h, (unsigned long long)SPINDLE_HASH);
+  int want = 1;  // scalar
+#if defined(__x86_64__)
+  want += vm_path_find("sse2") >= 0;
+  if (__builtin_cpu_supports("avx2")) want += 3;  // avx2, avx2x8, avx2x2
+  if (__builtin_cpu_supports("avx512f")) want += 1;
+#endif
+  int avail = 0;
+  for (int k = 0; k < vm_path_count(); k++) avail += vm_path_available(k) != 0;
+  assert_int_equal(avail, want);
+}
+
 // parameters off Table 1: a != 0.3 (the general solve in every lane) and p != 2 (Eq. 1 by pow)
 static void other_parameters_match_too(void** state) {
   (void)state;
@@ -254,7 +291,7 @@ static void afferents_path_is_chosen_as_the_core_chooses(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(paths_match_scalar_step_by_step),
+      cmocka_unit_test(paths_match_scalar_step_by_step), cmocka_unit_test(golden_hash_and_paths),
       cmocka_unit_test(other_parameters_match_too),
       cmocka_unit_test(unavailable_path_is_refused),
       cmocka_unit_test(afferents_match_scalar_step_by_step),
