@@ -17,6 +17,8 @@ pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)           # Debian: double precision
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)     # exports the gl* symbols too
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# run.h5 (--format h5): Debian's serial libhdf5 (libhdf5-dev) names its .pc hdf5-serial, others hdf5
+pkg_search_module(HDF5 REQUIRED IMPORTED_TARGET hdf5 hdf5-serial)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)   # Debian ships no CMake config for cmocka
 
 # same floating-point results at every optimisation level: no fused multiply-add contraction
@@ -87,6 +89,7 @@ add_library(sinew_sim SHARED
   src/out/csv_write.c
   src/out/dtoa.c
   src/out/stage.c
+  src/out/h5_write.c
   src/run/muscle_run.c
   src/run/limb_inputs.c
   src/run/steps.c
@@ -126,7 +129,7 @@ target_include_directories(sinew_sim PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(sinew_sim PUBLIC _POSIX_C_SOURCE=200809L)
 find_package(Threads REQUIRED)
-target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG
+target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG PkgConfig::HDF5
                       Threads::Threads m)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # calls inside the library (the step's hot path) go direct, not through the PLT

@@ -1,27 +1,178 @@
-// recorder.c - the tables of a run (kinematics, muscles, afferents; CSV and OpenSim .sto),
+// recorder.c - the tables of a run (kinematics, muscles, afferents; CSV and OpenSim .sto, or
+// one HDF5 file run.h5), of all their columns or of those chosen,
 // staged together so that they appear complete or not at all.
 #include <errno.h>
+#include <fnmatch.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "api_internal.h"
 #include "csv.h"
+#include "h5_write.h"
 #include "stage.h"
+
+// one table of the run (kinematics, muscles or afferents): its columns after t, which of them
+// are written (--outputs), and the row of the instant being recorded
+typedef struct {
+  const char* name;             // "kinematics": the file's stem and the HDF5 group
+  int ncol, nkeep;
+  char** col;                   // column names                                (ncol)
+  const char** unit;            // their units                                 (ncol)
+  unsigned char* keep;          //                                             (ncol)
+  double* row;                  // t, then every column                        (1 + ncol)
+  double* out;                  // t, then the kept columns (HDF5)             (1 + nkeep)
+  int h5;                       // its group in run.h5, -1 when none
+} rec_table;
 
 struct sinew_recorder {
   out_stage* st;
   char* dir;
   int what;
   csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv;
+  rec_table tab[3];             // kinematics, muscles, afferents
+  h5_out* h5;                   // DIR/run.h5 (SINEW_RECORD_H5), or NULL
   double *exc, *rate;           // the excitation the next step will use, per muscle
   uint64_t model;               // the model's hash: rows only of its data (same layout)
   long nrows, rows;             // the rows the .sto headers announce, and those written
   int bad;                      // a row refused (another model's data): commit fails
 };
 
+enum { TAB_KIN, TAB_MUS, TAB_AFF };
+
 static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
                                             "vce_norm", "force", "force_norm", "u_eff", "activation",
                                             "power", "energy"};
+#define NFIELD ((int)(sizeof muscle_fields / sizeof muscle_fields[0]))
+static const char* const aff_fields[] = {"ia", "ii", "ib"};
+
+// the unit of muscles.csv's field f: the library's unit of the output it shows
+static const char* muscle_unit(int f) {
+  static const int out[] = {-1, SINEW_LMT, SINEW_VMT, SINEW_LCE, SINEW_VCE, SINEW_ACE, -2,
+                            -3, SINEW_FORCE, -2, SINEW_U_EFF, SINEW_ACTIVATION, SINEW_POWER, SINEW_ENERGY};
+  return out[f] == -1 ? sinew_input_unit(SINEW_EXCITATION) : out[f] == -2 ? "1" : out[f] == -3 ? "1/s"
+                                                                                   : sinew_output_unit(out[f]);
+}
+
+static void table_free(rec_table* t) {
+  for (int c = 0; c < t->ncol && t->col; c++) free(t->col[c]);
+  free(t->col);
+  free(t->unit);
+  free(t->keep);
+  free(t->row);
+  free(t->out);
+  memset(t, 0, sizeof *t);
+}
+
+static int table_add(rec_table* t, int c, const char* a, const char* b, const char* unit) {
+  size_t n = strlen(a) + strlen(b) + 2;
+  t->col[c] = malloc(n);
+  if (!t->col[c]) return -1;
+  snprintf(t->col[c], n, "%s.%s", a, b);
+  t->unit[c] = unit;
+  return 0;
+}
+
+// every column of the three tables, in the CSV files' order
+static int tables_make(sinew_recorder* r, const limb_model* m) {
+  const vm_model* vm = m->vm;
+  int ngroup = 0;
+  for (int i = 0; i < m->nmuscle; i++) ngroup += vm->group_num[i];
+  int n[3] = {2 * m->njoint, NFIELD * m->nmuscle + ngroup, 3 * m->nmuscle};
+  static const char* const names[3] = {"kinematics", "muscles", "afferents"};
+  for (int k = 0; k < 3; k++) {
+    rec_table* t = &r->tab[k];
+    t->name = names[k];
+    t->h5 = -1;
+    t->col = calloc((size_t)n[k] + 1, sizeof *t->col);
+    t->unit = calloc((size_t)n[k] + 1, sizeof *t->unit);
+    t->keep = malloc((size_t)n[k] + 1);
+    t->row = calloc((size_t)n[k] + 1, sizeof *t->row);
+    t->out = calloc((size_t)n[k] + 1, sizeof *t->out);
+    if (!t->col || !t->unit || !t->keep || !t->row || !t->out) return -1;
+    t->ncol = n[k];
+    t->nkeep = n[k];
+    memset(t->keep, 1, (size_t)n[k] + 1);
+  }
+  int c = 0;
+  for (int j = 0; j < m->njoint; j++)
+    if (table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "q", sinew_output_unit(SINEW_Q)) ||
+        table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "qd", sinew_output_unit(SINEW_QD)))
+      return -1;
+  c = 0;
+  char af[LIMB_NAME_MAX + 8];
+  for (int i = 0; i < m->nmuscle; i++) {
+    for (int f = 0; f < NFIELD; f++)
+      if (table_add(&r->tab[TAB_MUS], c++, m->muscle_name[i], muscle_fields[f], muscle_unit(f))) return -1;
+    for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++) {
+      snprintf(af, sizeof af, "af_%s", vm->type[vm->group_type[g]].name);
+      if (table_add(&r->tab[TAB_MUS], c++, m->muscle_name[i], af, "1")) return -1;
+    }
+  }
+  c = 0;
+  for (int i = 0; i < m->nmuscle; i++)
+    for (int f = 0; f < 3; f++)
+      if (table_add(&r->tab[TAB_AFF], c++, m->muscle_name[i], aff_fields[f], sinew_output_unit(SINEW_IA + f)))
+        return -1;
+  return 0;
+}
+
+// the field of a column: what follows the name of its joint or muscle
+static const char* column_field(const char* col) {
+  const char* dot = strrchr(col, '.');
+  return dot ? dot + 1 : col;
+}
+
+// --outputs: a comma-separated list of fields ("q", "force", "ia": that column of every joint
+// or muscle), column names ("r_elbow_flex.q") or patterns with '*' ("BIClong.*"). Every item
+// must match a column of a recorded table; t is always written. 0, or -1 with err naming it.
+static int tables_select(sinew_recorder* r, const char* outputs, diag* err) {
+  for (int k = 0; k < 3; k++) memset(r->tab[k].keep, 0, (size_t)r->tab[k].ncol + 1);
+  int tabs[3] = {r->what & SINEW_RECORD_KINEMATICS, r->what & SINEW_RECORD_MUSCLES, r->what & SINEW_RECORD_AFFERENTS};
+  const char* p = outputs;
+  char item[256];
+  for (;;) {
+    const char* e = strchr(p, ',');
+    size_t n = e ? (size_t)(e - p) : strlen(p);
+    while (n > 0 && (*p == ' ')) p++, n--;
+    while (n > 0 && p[n - 1] == ' ') n--;
+    if (n == 0 || n >= sizeof item)
+      return diag_set(err, "--outputs", 0, n ? "'%.40s...' is too long" : "an empty name in '%s'", n ? p : outputs);
+    memcpy(item, p, n);
+    item[n] = '\0';
+    int bare = !strchr(item, '.') && !strchr(item, '*'), hits = 0;
+    for (int k = 0; k < 3; k++) {
+      if (!tabs[k]) continue;
+      rec_table* t = &r->tab[k];
+      for (int c = 0; c < t->ncol; c++) {
+        int hit = bare ? !strcmp(column_field(t->col[c]), item) : !fnmatch(item, t->col[c], 0);
+        if (hit) {
+          t->keep[c] = 1;
+          hits++;
+        }
+      }
+    }
+    if (!strcmp(item, "t")) hits = 1;
+    if (!hits)
+      return diag_set(err, "--outputs", 0,
+                      bare ? "unknown output '%s' (a field such as q, qd, force, lce, ia, ib, a column such as "
+                             "<muscle>.force, or a pattern such as <muscle>.*)"
+                           : "'%s' matches no column of the recorded tables",
+                      item);
+    if (!e) break;
+    p = e + 1;
+  }
+  for (int k = 0; k < 3; k++) {
+    rec_table* t = &r->tab[k];
+    t->nkeep = 0;
+    for (int c = 0; c < t->ncol; c++) t->nkeep += t->keep[c];
+  }
+  return 0;
+}
+
+// a table none of whose columns was chosen is not written
+static int table_on(const sinew_recorder* r, int k, int flag) {
+  return (r->what & flag) && (r->tab[k].nkeep > 0 || r->tab[k].ncol == 0);
+}
 
 static int open_one(sinew_recorder* r, csv_writer* w, const char* name, const char* sto_name, long nrows, diag* err) {
   char* p = path_join(r->dir, name);
@@ -31,49 +182,54 @@ static int open_one(sinew_recorder* r, csv_writer* w, const char* name, const ch
   return rc;
 }
 
-static void headers(sinew_recorder* r, const limb_model* m) {
-  char name[2 * LIMB_NAME_MAX + 16];
-  csv_writer* kw[2] = {&r->kin_csv, &r->kin_sto};
-  for (int k = 0; k < 2; k++) {
-    if (!kw[k]->fp) continue;
-    csv_header(kw[k], k ? "time" : "t");
-    for (int j = 0; j < m->njoint; j++) {
-      snprintf(name, sizeof name, "%s.q", m->joint_name[j]);
-      csv_header(kw[k], name);
-      snprintf(name, sizeof name, "%s.qd", m->joint_name[j]);
-      csv_header(kw[k], name);
+static void headers(sinew_recorder* r) {
+  csv_writer* w[3][2] = {{&r->kin_csv, &r->kin_sto}, {&r->mus_csv, &r->mus_sto}, {&r->aff_csv, NULL}};
+  for (int t = 0; t < 3; t++)
+    for (int k = 0; k < 2; k++) {
+      if (!w[t][k] || !w[t][k]->fp) continue;
+      csv_header(w[t][k], k ? "time" : "t");
+      for (int c = 0; c < r->tab[t].ncol; c++)
+        if (r->tab[t].keep[c]) csv_header(w[t][k], r->tab[t].col[c]);
+      csv_end_row(w[t][k]);
     }
-    csv_end_row(kw[k]);
-  }
-  csv_writer* mw[2] = {&r->mus_csv, &r->mus_sto};
-  for (int k = 0; k < 2; k++) {
-    if (!mw[k]->fp) continue;
-    csv_header(mw[k], k ? "time" : "t");
-    for (int i = 0; i < m->nmuscle; i++) {
-      for (size_t f = 0; f < sizeof muscle_fields / sizeof muscle_fields[0]; f++) {
-        snprintf(name, sizeof name, "%s.%s", m->muscle_name[i], muscle_fields[f]);
-        csv_header(mw[k], name);
-      }
-      for (int g = m->vm->group_adr[i]; g < m->vm->group_adr[i] + m->vm->group_num[i]; g++) {
-        snprintf(name, sizeof name, "%s.af_%s", m->muscle_name[i], m->vm->type[m->vm->group_type[g]].name);
-        csv_header(mw[k], name);
-      }
+}
+
+// run.h5's groups: t and the kept columns of each table written
+static int h5_groups(sinew_recorder* r, diag* err) {
+  static const int flag[3] = {SINEW_RECORD_KINEMATICS, SINEW_RECORD_MUSCLES, SINEW_RECORD_AFFERENTS};
+  for (int k = 0; k < 3; k++) {
+    rec_table* t = &r->tab[k];
+    if (!table_on(r, k, flag[k])) continue;
+    const char** names = malloc(sizeof *names * ((size_t)t->nkeep + 1));
+    const char** units = malloc(sizeof *units * ((size_t)t->nkeep + 1));
+    int rc = -1;
+    if (names && units) {
+      names[0] = "t";
+      units[0] = "s";
+      int n = 1;
+      for (int c = 0; c < t->ncol; c++)
+        if (t->keep[c]) {
+          names[n] = t->col[c];
+          units[n++] = t->unit[c];
+        }
+      t->h5 = h5_out_group(r->h5, t->name, n, names, units, err);
+      rc = t->h5 < 0 ? -1 : 0;
+    } else {
+      diag_set(err, r->dir, 0, "out of memory");
     }
-    csv_end_row(mw[k]);
+    free(names);
+    free(units);
+    if (rc) return -1;
   }
-  if (r->aff_csv.fp) {
-    static const char* const aff[] = {"ia", "ii", "ib"};
-    csv_header(&r->aff_csv, "t");
-    for (int i = 0; i < m->nmuscle; i++)
-      for (int f = 0; f < 3; f++) {
-        snprintf(name, sizeof name, "%s.%s", m->muscle_name[i], aff[f]);
-        csv_header(&r->aff_csv, name);
-      }
-    csv_end_row(&r->aff_csv);
-  }
+  return 0;
 }
 
 sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int what, long nrows, sinew_error* e) {
+  return sinew_recorder_open_outputs(d, dir, what, nrows, NULL, e);
+}
+
+sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir, int what, long nrows,
+                                            const char* outputs, sinew_error* e) {
   diag* err = (diag*)e;
   if (!d || !dir) return diag_set(err, dir ? dir : "", 0, "no %s given (NULL)", d ? "folder" : "data"), NULL;
   // the .sto headers announce the rows before any is written: a count is needed
@@ -86,14 +242,19 @@ sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int wh
     r->st = out_stage_new();
     r->dir = strdup(dir);
     r->exc = calloc(2 * nm, sizeof(double));
+    r->what = what;
   }
-  if (!r || !r->st || !r->dir || !r->exc) {
+  if (!r || !r->st || !r->dir || !r->exc || tables_make(r, m)) {
     diag_set(err, dir, 0, "out of memory");
     sinew_recorder_free(r);
     return NULL;
   }
+  // the choice is checked before anything is made: a bad name leaves no folder behind
+  if (outputs && tables_select(r, outputs, err)) {
+    sinew_recorder_free(r);
+    return NULL;
+  }
   r->rate = r->exc + nm;
-  r->what = what;
   r->model = d->model->hash;
   r->nrows = nrows;
   if (out_stage_make_dirs(r->st, dir) != 0) {
@@ -101,18 +262,70 @@ sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int wh
     sinew_recorder_free(r);
     return NULL;
   }
-  int sto = what & SINEW_RECORD_STO;
-  if (((what & SINEW_RECORD_KINEMATICS) &&
-       (open_one(r, &r->kin_csv, "kinematics.csv", NULL, 0, err) ||
-        (sto && open_one(r, &r->kin_sto, "kinematics.sto", "kinematics", nrows, err)))) ||
-      ((what & SINEW_RECORD_MUSCLES) && (open_one(r, &r->mus_csv, "muscles.csv", NULL, 0, err) ||
-                                         (sto && open_one(r, &r->mus_sto, "muscles.sto", "muscles", nrows, err)))) ||
-      ((what & SINEW_RECORD_AFFERENTS) && open_one(r, &r->aff_csv, "afferents.csv", NULL, 0, err))) {
+  int sto = what & SINEW_RECORD_STO, csv = !(what & SINEW_RECORD_H5);
+  int kin = table_on(r, TAB_KIN, SINEW_RECORD_KINEMATICS), mus = table_on(r, TAB_MUS, SINEW_RECORD_MUSCLES),
+      aff = table_on(r, TAB_AFF, SINEW_RECORD_AFFERENTS);
+  if ((kin && ((csv && open_one(r, &r->kin_csv, "kinematics.csv", NULL, 0, err)) ||
+               (sto && open_one(r, &r->kin_sto, "kinematics.sto", "kinematics", nrows, err)))) ||
+      (mus && ((csv && open_one(r, &r->mus_csv, "muscles.csv", NULL, 0, err)) ||
+               (sto && open_one(r, &r->mus_sto, "muscles.sto", "muscles", nrows, err)))) ||
+      (aff && csv && open_one(r, &r->aff_csv, "afferents.csv", NULL, 0, err))) {
     sinew_recorder_free(r);
     return NULL;
   }
-  headers(r, m);
+  if (!csv) {
+    char* p = path_join(dir, "run.h5");
+    // gzip level 1 after a byte shuffle: the shuffle gives most of the gain on doubles, and
+    // higher levels cost several times the time for a few per cent more
+    r->h5 = p ? h5_out_open(r->st, p, (what & SINEW_RECORD_COMPRESS) ? 1 : 0, err) : NULL;
+    if (!p) diag_set(err, dir, 0, "out of memory");
+    free(p);
+    if (!r->h5 || h5_groups(r, err)) {
+      sinew_recorder_free(r);
+      return NULL;
+    }
+    h5_out_attr(r->h5, "sinew_version", sinew_version());
+    h5_out_attr(r->h5, "limb", m->file);
+    h5_out_attr(r->h5, "outputs", outputs ? outputs : "");
+  }
+  headers(r);
   return r;
+}
+
+int sinew_recorder_attr(sinew_recorder* r, const char* key, const char* value, sinew_error* e) {
+  if (!r || !key) return diag_set((diag*)e, "", 0, "no %s given (NULL)", r ? "key" : "recorder");
+  if (r->h5) h5_out_attr(r->h5, key, value ? value : "");
+  return 0;
+}
+
+int sinew_recorder_attr_num(sinew_recorder* r, const char* key, double value, sinew_error* e) {
+  if (!r || !key) return diag_set((diag*)e, "", 0, "no %s given (NULL)", r ? "key" : "recorder");
+  if (r->h5) h5_out_attr_num(r->h5, key, value);
+  return 0;
+}
+
+// t and the kept values of table k to its files
+static void table_write(sinew_recorder* r, int k, csv_writer* a, csv_writer* b) {
+  rec_table* t = &r->tab[k];
+  csv_writer* w[2] = {a, b};
+  for (int s = 0; s < 2; s++) {
+    if (!w[s] || !w[s]->fp) continue;
+    csv_value(w[s], t->row[0]);
+    for (int c = 0; c < t->ncol; c++)
+      if (t->keep[c]) csv_value(w[s], t->row[1 + c]);
+    csv_end_row(w[s]);
+  }
+  if (t->h5 >= 0) {
+    int n = 1;
+    t->out[0] = t->row[0];
+    for (int c = 0; c < t->ncol; c++)
+      if (t->keep[c]) t->out[n++] = t->row[1 + c];
+    h5_out_row(r->h5, t->h5, t->out);
+  }
+}
+
+static int table_live(const sinew_recorder* r, int k, const csv_writer* a, const csv_writer* b) {
+  return (a && a->fp) || (b && b->fp) || r->tab[k].h5 >= 0;
 }
 
 void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
@@ -125,50 +338,50 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
   const limb_model* m = d->m;
   double t = sim_time(d->s);
   const double *q = sim_q(d->s), *qd = sim_qd(d->s);
-  csv_writer* kw[2] = {&r->kin_csv, &r->kin_sto};
-  for (int k = 0; k < 2; k++) {
-    if (!kw[k]->fp) continue;
-    csv_value(kw[k], t);
+  if (table_live(r, TAB_KIN, &r->kin_csv, &r->kin_sto)) {
+    double* row = r->tab[TAB_KIN].row;
+    row[0] = t;
     for (int j = 0; j < m->njoint; j++) {
-      csv_value(kw[k], q[j]);
-      csv_value(kw[k], qd[j]);
+      row[1 + 2 * j] = q[j];
+      row[2 + 2 * j] = qd[j];
     }
-    csv_end_row(kw[k]);
+    table_write(r, TAB_KIN, &r->kin_csv, &r->kin_sto);
   }
   const vm_model* vm = m->vm;
   const vm_data* v = sim_muscles(d->s);
   const vm_afferents* a = sim_afferents(d->s);
   const limb_path* p = sim_path(d->s);
-  csv_writer* mw[2] = {&r->mus_csv, &r->mus_sto};
-  if (mw[0]->fp || mw[1]->fp) data_excitation_for_step(d, r->exc, r->rate);  // used from this row's time
-  for (int k = 0; k < 2; k++) {
-    if (!mw[k]->fp) continue;
-    csv_value(mw[k], t);
+  if (table_live(r, TAB_MUS, &r->mus_csv, &r->mus_sto)) {
+    data_excitation_for_step(d, r->exc, r->rate);  // used from this row's time
+    double* row = r->tab[TAB_MUS].row;
+    int c = 0;
+    row[c++] = t;
     for (int i = 0; i < m->nmuscle; i++) {
       double l0 = vm->l0[i];
-      double row[] = {r->exc[i],   p->lmt[i],        p->vmt[i],        v->lce[i],  v->vce[i],
-                      v->ace[i],   v->lce[i] / l0,   v->vce[i] / l0,   v->force[i], v->force[i] / vm->f0[i],
-                      v->u_eff[i], d->activation[i], a->power[i],      a->energy[i]};
-      for (size_t f = 0; f < sizeof row / sizeof row[0]; f++) csv_value(mw[k], row[f]);
+      double f[] = {r->exc[i],   p->lmt[i],        p->vmt[i],        v->lce[i],  v->vce[i],
+                    v->ace[i],   v->lce[i] / l0,   v->vce[i] / l0,   v->force[i], v->force[i] / vm->f0[i],
+                    v->u_eff[i], d->activation[i], a->power[i],      a->energy[i]};
+      for (int k = 0; k < NFIELD; k++) row[c++] = f[k];
       for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++) {
         double w = 0, af = 0;  // PCSA-weighted mean Af over the type's units
         for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++) {
           w += vm->unit_pcsa[u];
           af += vm->unit_pcsa[u] * v->af[u];
         }
-        csv_value(mw[k], af / w);
+        row[c++] = af / w;
       }
     }
-    csv_end_row(mw[k]);
+    table_write(r, TAB_MUS, &r->mus_csv, &r->mus_sto);
   }
-  if (r->aff_csv.fp) {
-    csv_value(&r->aff_csv, t);
+  if (table_live(r, TAB_AFF, &r->aff_csv, NULL)) {
+    double* row = r->tab[TAB_AFF].row;
+    row[0] = t;
     for (int i = 0; i < m->nmuscle; i++) {
-      csv_value(&r->aff_csv, a->ia[i]);
-      csv_value(&r->aff_csv, a->ii[i]);
-      csv_value(&r->aff_csv, a->ib[i]);
+      row[1 + 3 * i] = a->ia[i];
+      row[2 + 3 * i] = a->ii[i];
+      row[3 + 3 * i] = a->ib[i];
     }
-    csv_end_row(&r->aff_csv);
+    table_write(r, TAB_AFF, &r->aff_csv, NULL);
   }
 }
 
@@ -196,6 +409,8 @@ static int close_all(sinew_recorder* r, diag* err) {
   int rc = 0;
   for (size_t k = 0; k < sizeof w / sizeof w[0]; k++)
     if (csv_writer_close(w[k], err)) rc = -1;
+  if (r->h5 && h5_out_close(r->h5, err)) rc = -1;
+  r->h5 = NULL;
   return rc;
 }
 
@@ -223,6 +438,8 @@ void sinew_recorder_free(sinew_recorder* r) {
   diag ignore;
   close_all(r, &ignore);
   out_stage_free(r->st);
+  h5_out_free(r->h5);
+  for (int k = 0; k < 3; k++) table_free(&r->tab[k]);
   free(r->dir);
   free(r->exc);
   free(r);

@@ -217,6 +217,20 @@ static int table_stop(void* user) {
   return p->poll && p->poll(0.0, p->duration, p->user);
 }
 
+// run.h5 names the run's inputs and options, so that a reader needs nothing else
+static void run_attrs(sinew_recorder* rec, const sinew_run_options* o, double duration, double dt, double out_dt) {
+  const char* files[][2] = {{"excitation", o->excitation}, {"fusimotor", o->fusimotor},
+                            {"reflex", o->reflex},         {"perturb", o->perturb}};
+  for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) sinew_recorder_attr(rec, files[k][0], files[k][1], NULL);
+  const struct {
+    const char* key;
+    double v;
+  } nums[] = {{"duration", duration},     {"dt", dt},           {"out_dt", out_dt},
+              {"muscles_off", o->muscles_off}, {"no_damping", o->no_damping}, {"hold", o->hold},
+              {"cocontraction", o->cocontraction}, {"compress", o->compress}};
+  for (size_t k = 0; k < sizeof nums / sizeof nums[0]; k++) sinew_recorder_attr_num(rec, nums[k].key, nums[k].v, NULL);
+}
+
 int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
   diag* err = (diag*)e;
   if (!model || !o) return diag_set(err, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
@@ -258,12 +272,22 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
     goto done;
   }
   long nrows = nsteps / every + 1;
-  rec = sinew_recorder_open(d, o->out_dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_MUSCLES | SINEW_RECORD_AFFERENTS |
-                                               SINEW_RECORD_STO, nrows, e);
+  if (o->format != SINEW_FORMAT_CSV && o->format != SINEW_FORMAT_H5) {
+    diag_set(err, "", 0, "unknown output format %d (SINEW_FORMAT_CSV or SINEW_FORMAT_H5)", o->format);
+    status = 2;
+    goto done;
+  }
+  int h5 = o->format == SINEW_FORMAT_H5, sto = o->sto > 0 || (o->sto == 0 && !h5);
+  rec = sinew_recorder_open_outputs(d, o->out_dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_MUSCLES |
+                                                       SINEW_RECORD_AFFERENTS | (sto ? SINEW_RECORD_STO : 0) |
+                                                       (h5 ? SINEW_RECORD_H5 : 0) |
+                                                       (o->compress ? SINEW_RECORD_COMPRESS : 0),
+                                    nrows, o->outputs, e);
   if (!rec) {
     status = 2;
     goto done;
   }
+  if (h5) run_attrs(rec, o, duration, dt, out_dt);
   if ((o->movie || o->frames) && (status = film_open(&fm, m, d->s, o, duration, recorder_stage(rec), err))) goto done;
   double w0 = wall();
   sinew_recorder_row(rec, d);

@@ -16,6 +16,7 @@ static const char help[] =
     "                 [--fusimotor F.csv] [--reflex REFLEX.xml] [--perturb PERTURB.csv]\n"
     "                 [--init JOINT=DEG ...] [--hold [--cocontraction C]] [--out DIR]\n"
     "                 [--muscles-off] [--no-damping] [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
+    "                 [--format csv|h5] [--compress] [--outputs LIST] [--sto|--no-sto]\n"
     "\n"
     "Simulates the limb (ODE, gravity, joint limits) driven by its Virtual Muscle muscles and\n"
     "writes DIR/kinematics.csv, DIR/muscles.csv, DIR/afferents.csv, and the first two again as\n"
@@ -42,7 +43,13 @@ static const char help[] =
     "  --frames         also write DIR/frames/000000.png, ...\n"
     "  --fps N          frames per second of simulated time (default 30); frame k shows t = k/N\n"
     "  --size WxH       frame size (default 640x480; even for movies)\n"
-    "  --camera NAME    renders/NAME.cam, or a .cam file (default: the limb's name)\n";
+    "  --camera NAME    renders/NAME.cam, or a .cam file (default: the limb's name)\n"
+    "  --format csv|h5  the tables as CSV files (default) or one HDF5 file DIR/run.h5: a group per\n"
+    "                   table, a float64 dataset per column with its unit, the run's inputs\n"
+    "  --compress       gzip run.h5's datasets (level 1, byte-shuffled)\n"
+    "  --outputs LIST   only these columns (t always): fields (q,qd,force,lce,ia,ib: that column\n"
+    "                   of every joint or muscle), columns (r_elbow_flex.q), patterns (BIClong.*)\n"
+    "  --sto, --no-sto  the OpenSim .sto twins (default: with csv, not with h5)\n";
 
 // a progress line on a terminal (at most four a second), and the signal flag
 typedef struct {
@@ -90,7 +97,10 @@ static int exit_status(int rc, const char* cmd, const sinew_error* e) {
   {"camera", required_argument, 0, 'c'},   {"fusimotor", required_argument, 0, 'g'},     \
   {"reflex", required_argument, 0, 'r'},   {"perturb", required_argument, 0, 'P'},       \
   {"set-param", required_argument, 0, 'S'}, {"help", no_argument, 0, 'h'},        \
-  {"hold", no_argument, 0, 'H'},           {"cocontraction", required_argument, 0, 'C'}
+  {"hold", no_argument, 0, 'H'},           {"cocontraction", required_argument, 0, 'C'},   \
+  {"format", required_argument, 0, 0x2e01}, {"compress", no_argument, 0, 0x2e02},            \
+  {"outputs", required_argument, 0, 0x2e03}, {"sto", no_argument, 0, 0x2e04},                \
+  {"no-sto", no_argument, 0, 0x2e05}
 
 const struct option cli_run_long_options[] = {RUN_OPTIONS, {0, 0, 0, 0}};
 
@@ -138,6 +148,17 @@ int cli_run_arg(cli_run_args* a, int c, const char* arg) {
     case 'g': a->o.fusimotor = arg; return 0;
     case 'r': a->o.reflex = arg; return 0;
     case 'P': a->o.perturb = arg; return 0;
+    case 0x2e01:
+      if (strcmp(arg, "csv") && strcmp(arg, "h5")) {
+        fprintf(stderr, "sinew: --format takes csv or h5, got '%s'\n", arg);
+        return -1;
+      }
+      a->o.format = strcmp(arg, "h5") ? SINEW_FORMAT_CSV : SINEW_FORMAT_H5;
+      return 0;
+    case 0x2e02: a->o.compress = 1; return 0;
+    case 0x2e03: a->o.outputs = arg; return 0;
+    case 0x2e04: a->o.sto = 1; return 0;
+    case 0x2e05: a->o.sto = -1; return 0;
     default: return 1;
   }
 }

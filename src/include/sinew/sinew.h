@@ -292,6 +292,10 @@ typedef enum sinew_record {
   SINEW_RECORD_MUSCLES = 2,     // DIR/muscles.csv (t, per muscle excitation, lmt, ..., energy, af_<type>)
   SINEW_RECORD_AFFERENTS = 4,   // DIR/afferents.csv (t, per muscle ia, ii, ib)
   SINEW_RECORD_STO = 8,         // the first two again as .sto (needs nrows)
+  SINEW_RECORD_H5 = 16,         // DIR/run.h5 instead of the CSV files: a group per table, a float64
+                                // dataset per column (its "unit" attribute), the run's inputs as
+                                // the file's attributes (sinew_version, limb, ...)
+  SINEW_RECORD_COMPRESS = 32,   // run.h5's datasets gzipped (level 1, after a byte shuffle)
 } sinew_record;
 
 typedef struct sinew_recorder sinew_recorder;
@@ -300,6 +304,16 @@ typedef struct sinew_recorder sinew_recorder;
 // many rows were written). NULL with err.
 SINEW_API sinew_recorder* sinew_recorder_open(const sinew_data* d, const char* dir, int what, long nrows,
                                               sinew_error* err);
+// The same, writing only the columns `outputs` names (NULL: all): a comma-separated list of
+// fields ("q,qd,force,lce,ia,ib": that column of every joint or muscle), column names
+// ("r_elbow_flex.q") or patterns with '*' ("BIClong.*"); t is always written, and a table
+// none of whose columns is named is not written. A name that matches no column: NULL with
+// err naming it, and nothing made.
+SINEW_API sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir, int what, long nrows,
+                                                      const char* outputs, sinew_error* err);
+// An attribute of run.h5 (the run's inputs: "excitation", "dt", ...); nothing for CSV files.
+SINEW_API int sinew_recorder_attr(sinew_recorder* r, const char* key, const char* value, sinew_error* err);
+SINEW_API int sinew_recorder_attr_num(sinew_recorder* r, const char* key, double value, sinew_error* err);
 // One row of every file: the data's instant. d is a data of the recorder's model (or of a
 // model loaded from the same parameters); another makes the commit fail.
 SINEW_API void sinew_recorder_row(sinew_recorder* r, const sinew_data* d);
@@ -335,7 +349,14 @@ typedef struct sinew_run_options {
                                 // sinew_reset_held), the held excitations as the base (no
                                 // excitation table); a pose that cannot be held: returns 1
   double cocontraction;         // the hold's floor on every excitation, in [0, 1)
+  int format;                   // SINEW_FORMAT_CSV (0): the CSV files; SINEW_FORMAT_H5: DIR/run.h5
+  int compress;                 // 1: gzip run.h5's datasets (SINEW_RECORD_COMPRESS)
+  const char* outputs;          // the columns written (sinew_recorder_open_outputs), NULL: all
+  int sto;                      // the .sto twins: 0 the format's default (with CSV yes, with
+                                // HDF5 no), 1 always, -1 never
 } sinew_run_options;
+#define SINEW_FORMAT_CSV 0
+#define SINEW_FORMAT_H5 1
 
 typedef struct sinew_run_result {
   long rows, frames, steps;

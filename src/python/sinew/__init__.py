@@ -25,7 +25,8 @@ Quick start::
   :class:`MovieWriter` (an MP4 of such frames);
 - :func:`run` (a whole run in memory, NumPy arrays back), :func:`run_cli` and
   :func:`replay_cli` (``sinew run`` / ``sinew replay``, writing their files);
-- :class:`Recorder` (the CSV/.sto files of ``sinew run`` for a Data);
+- :class:`Recorder` (the CSV/.sto files of ``sinew run`` for a Data, or its run.h5);
+  :func:`read` (a run's folder back as NumPy arrays, from either format);
 - :func:`sweep` (one function over many parameter sets, in local processes or on a Dask
   cluster; a failed run comes back as a :class:`SweepError` in its place);
 - errors: :class:`Error`, :class:`LoadError` (``file:line: message``),
@@ -39,10 +40,11 @@ number is degrees; a string names its unit: ``"90deg"``, ``"1.571rad"``).
 
 from ._errors import Error, HoldError, LoadError, SimulationError, Stopped
 from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS, UNITS, version as _version
-from ._core import (AFFERENTS, DEG, KINEMATICS, MUSCLES, STO, Data, Hold, Model, MuscleParams, Recorder, hold, load,
-                    paths)
+from ._core import (AFFERENTS, COMPRESS, DEG, H5, KINEMATICS, MUSCLES, STO, Data, Hold, Model, MuscleParams,
+                    Recorder, hold, load, paths)
 from ._render import MovieWriter, Renderer, camera_file
 from ._run import replay_cli, run, run_cli
+from ._read import read
 from .sweep import SweepError, sweep
 
 # the library's own version (sinew_version): the package is checked against it at import
@@ -51,5 +53,5 @@ __version__ = _version()
 
 __all__ = ["Error", "HoldError", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "Hold",
            "MuscleParams", "Renderer", "MovieWriter", "camera_file", "hold", "load", "paths", "run", "run_cli",
-           "replay_cli", "INPUTS", "OUTPUTS", "UNITS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "DEG",
-           "LIBRARY_PATH", "sweep", "SweepError"]
+           "replay_cli", "INPUTS", "OUTPUTS", "UNITS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "H5", "COMPRESS", "DEG",
+           "LIBRARY_PATH", "sweep", "SweepError", "read"]

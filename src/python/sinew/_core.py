@@ -919,6 +919,8 @@ KINEMATICS = L.RECORD_KINEMATICS
 MUSCLES = L.RECORD_MUSCLES
 AFFERENTS = L.RECORD_AFFERENTS
 STO = L.RECORD_STO
+H5 = L.RECORD_H5
+COMPRESS = L.RECORD_COMPRESS
 
 
 class Recorder:
@@ -929,9 +931,12 @@ class Recorder:
     :meth:`row` at every instant to record, then :meth:`commit`. As a context manager it
     commits on a normal exit and discards everything on an exception.
     ``nrows`` is the number of rows the .sto headers announce (needed with ``STO``).
+    ``what | H5`` writes one HDF5 file ``dir/run.h5`` instead of the CSV files (``| COMPRESS``:
+    gzipped); ``outputs`` ("q,force" or "BIClong.*,r_elbow_flex.q") writes only those
+    columns, as ``sinew run --outputs`` (a name matching nothing raises :class:`LoadError`).
     """
 
-    def __init__(self, data, dir, what=KINEMATICS | MUSCLES | AFFERENTS, nrows=0):
+    def __init__(self, data, dir, what=KINEMATICS | MUSCLES | AFFERENTS, nrows=0, outputs=None):
         if not isinstance(data, Data):
             raise TypeError(f"Recorder needs a sinew.Data, not {type(data).__name__}")
         for v, name in ((what, "what"), (nrows, "nrows")):
@@ -941,8 +946,11 @@ class Recorder:
             raise ValueError(f"nrows must be >= 0, got {nrows}")
         self._data = data
         self._err = L.sinew_error()
-        ptr = L.sinew_recorder_open(data._live(), L.fspath(dir, "the recorder's folder", none_ok=False), int(what),
-                                    int(nrows), ctypes.byref(self._err))
+        if outputs is not None and not isinstance(outputs, str):
+            outputs = ",".join(outputs)
+        ptr = L.sinew_recorder_open_outputs(data._live(), L.fspath(dir, "the recorder's folder", none_ok=False),
+                                            int(what), int(nrows), L.fspath(outputs, "outputs"),
+                                            ctypes.byref(self._err))
         self._dh = data._h  # the C data lives as long as its recorder
         if not ptr:
             raise from_c(LoadError, self._err)

@@ -40,6 +40,7 @@ OUTPUT_PER_JOINT = {"q", "qd"}
 
 # sinew_record
 RECORD_KINEMATICS, RECORD_MUSCLES, RECORD_AFFERENTS, RECORD_STO = 1, 2, 4, 8
+RECORD_H5, RECORD_COMPRESS = 16, 32
 
 
 class sinew_error(ctypes.Structure):
@@ -92,7 +93,13 @@ class sinew_run_options(ctypes.Structure):
                 ("poll", POLL),
                 ("user", ctypes.c_void_p),
                 ("hold", ctypes.c_int),
-                ("cocontraction", ctypes.c_double)]
+                ("cocontraction", ctypes.c_double),
+                ("format", ctypes.c_int),
+                ("compress", ctypes.c_int),
+                ("outputs", ctypes.c_char_p),
+                ("sto", ctypes.c_int)]
+
+FORMAT_CSV, FORMAT_H5 = 0, 1
 
 
 class sinew_run_result(ctypes.Structure):
@@ -281,6 +288,8 @@ sinew_set_state = _proto("sinew_set_state", _I, _P, _P, ctypes.c_size_t, _E)
 sinew_set_kinematics = _proto("sinew_set_kinematics", _I, _P, c_double_p, c_double_p, _E)
 
 sinew_recorder_open = _proto("sinew_recorder_open", _P, _P, _S, _I, ctypes.c_long, _E)
+sinew_recorder_open_outputs = _proto("sinew_recorder_open_outputs", _P, _P, _S, _I, ctypes.c_long, _S, _E)
+sinew_recorder_attr = _proto("sinew_recorder_attr", _I, _P, _S, _S, _E)
 sinew_recorder_row = _proto("sinew_recorder_row", None, _P, _P)
 sinew_recorder_commit = _proto("sinew_recorder_commit", _I, _P, _E)
 sinew_recorder_free = _proto("sinew_recorder_free", None, _P)

@@ -159,7 +159,8 @@ def _status(rc, err, box, hold=False):
 
 def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, excitation=None, fusimotor=None,
             reflex=None, perturb=None, muscles_off=False, no_damping=False, movie=False, frames=False, fps=0,
-            width=0, height=0, camera=None, poll=None, hold=False, cocontraction=0.0):
+            width=0, height=0, camera=None, poll=None, hold=False, cocontraction=0.0, format="csv", compress=False,
+            outputs=None, sto=None):
     """Run a limb as ``sinew run`` does (sinew_run), writing its files into ``out_dir``:
     kinematics.csv, muscles.csv, afferents.csv and the .sto twins (and movie.mp4 or
     frames/NNNNNN.png, filmed with ``camera``: a preset name or a .cam file, see
@@ -169,7 +170,10 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     --cocontraction C``: no excitation table; a pose that cannot be held raises
     :class:`sinew.HoldError` naming the joint). ``poll(t, duration)`` is called now and then;
     truthy stops the run (:class:`Stopped`); Ctrl-C (KeyboardInterrupt) stops it too.
-    Nothing is written unless the run succeeds.
+    Nothing is written unless the run succeeds. ``format="h5"`` writes ``out_dir/run.h5``
+    instead of the CSV files (``compress``: gzipped); ``outputs`` (a string "q,force" or a
+    list of names and patterns) only those columns; ``sto`` True/False forces the .sto twins
+    on or off (None: with csv, not with h5). Read either back with :func:`sinew.read`.
 
     Returns a dict: rows, frames, steps, wall_s, movie. Raises :class:`LoadError` (bad
     input) or :class:`SimulationError` (the run failed).
@@ -188,6 +192,13 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     o.fps, o.width, o.height = int(fps), int(width), int(height)
     o.camera = L.fspath(camera_file(model, camera) if movie or frames else camera, "camera")
     o.hold, o.cocontraction = int(bool(hold)), _real(cocontraction, "cocontraction")
+    if format not in ("csv", "h5"):
+        raise ValueError(f"format must be 'csv' or 'h5', got {format!r}")
+    o.format, o.compress = L.FORMAT_H5 if format == "h5" else L.FORMAT_CSV, int(bool(compress))
+    if outputs is not None and not isinstance(outputs, str):
+        outputs = ",".join(outputs)
+    o.outputs = L.fspath(outputs, "outputs")
+    o.sto = 0 if sto is None else 1 if sto else -1
     cb = _poll(poll, box)
     o.poll = cb
     res = L.sinew_run_result()

@@ -1,0 +1,197 @@
+// h5_write.c - run.h5: the doubles themselves, column by column, in chunks (h5_write.h).
+#include "h5_write.h"
+
+#include <hdf5.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stage.h"
+
+// rows per chunk: 4096 doubles = 32 KiB per column, in HDF5's recommended chunk range, and
+// the rows buffered before the columns are written (no I/O between)
+#define H5_CHUNK 4096
+
+// Debian's libhdf5 is the serial build, not thread-safe: the runs of a sweep on several
+// threads take turns inside it. The only process-wide state here, and it is HDF5's.
+static pthread_mutex_t h5_lock = PTHREAD_MUTEX_INITIALIZER;
+
+typedef struct {
+  hid_t grp;
+  int ncol;
+  hid_t* ds;                    // one dataset per column                     (ncol)
+  double* buf;                  // column-major: buf[c * H5_CHUNK + row]      (ncol x H5_CHUNK)
+  int nbuf;                     // rows buffered
+  hsize_t nrows;                // rows written
+} h5_group;
+
+struct h5_out {
+  hid_t file;
+  int gzip;
+  int ngroup;
+  h5_group group[8];
+  int failed;                   // a write or an allocation failed: the close reports it
+  char* path;
+};
+
+h5_out* h5_out_open(out_stage* st, const char* path, int gzip, diag* err) {
+  const char* tmp = out_stage_external(st, path, err);
+  if (!tmp) return NULL;
+  h5_out* h = calloc(1, sizeof *h);
+  if (!h || !(h->path = strdup(path))) {
+    free(h);
+    diag_set(err, path, 0, "out of memory");
+    return NULL;
+  }
+  h->gzip = gzip;
+  pthread_mutex_lock(&h5_lock);
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);  // errors come back as our messages, not HDF5's dump
+  h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  pthread_mutex_unlock(&h5_lock);
+  if (h->file < 0) {
+    diag_set(err, path, 0, "cannot create the HDF5 file");
+    free(h->path);
+    free(h);
+    return NULL;
+  }
+  return h;
+}
+
+static void attr_str(hid_t obj, const char* key, const char* value) {
+  // variable-length UTF-8: h5py reads it back as str, not bytes
+  hid_t ty = H5Tcopy(H5T_C_S1);
+  H5Tset_size(ty, H5T_VARIABLE);
+  H5Tset_cset(ty, H5T_CSET_UTF8);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(obj, key, ty, sp, H5P_DEFAULT, H5P_DEFAULT);
+  if (a >= 0) {
+    H5Awrite(a, ty, &value);
+    H5Aclose(a);
+  }
+  H5Sclose(sp);
+  H5Tclose(ty);
+}
+
+int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
+                 diag* err) {
+  if (h->ngroup == (int)(sizeof h->group / sizeof h->group[0])) return diag_set(err, h->path, 0, "too many groups");
+  h5_group* g = &h->group[h->ngroup];
+  memset(g, 0, sizeof *g);
+  g->ncol = ncol;
+  g->ds = calloc((size_t)ncol, sizeof *g->ds);
+  g->buf = malloc(sizeof(double) * (size_t)ncol * H5_CHUNK);
+  if (!g->ds || !g->buf) {
+    free(g->ds);
+    free(g->buf);
+    return diag_set(err, h->path, 0, "out of memory");
+  }
+  h->ngroup++;  // from here on, the close frees it
+  int rc = 0;
+  pthread_mutex_lock(&h5_lock);
+  // the columns listed in the CSV files' order (h5py iterates by creation order when tracked)
+  hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  g->grp = H5Gcreate2(h->file, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  hsize_t dim = 0, maxdim = H5S_UNLIMITED, chunk = H5_CHUNK;
+  hid_t sp = H5Screate_simple(1, &dim, &maxdim);
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, 1, &chunk);
+  if (h->gzip > 0) {
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, (unsigned)h->gzip);
+  }
+  for (int c = 0; c < ncol; c++) g->ds[c] = -1;
+  if (g->grp < 0) rc = -1;
+  for (int c = 0; c < ncol && !rc; c++) {
+    g->ds[c] = H5Dcreate2(g->grp, names[c], H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    if (g->ds[c] < 0) rc = -1;
+    else if (units[c]) attr_str(g->ds[c], "unit", units[c]);
+  }
+  H5Pclose(dcpl);
+  H5Sclose(sp);
+  pthread_mutex_unlock(&h5_lock);
+  if (rc) return diag_set(err, h->path, 0, "cannot create the group '%s' of the HDF5 file", name);
+  return h->ngroup - 1;
+}
+
+// the buffered rows of g, appended to its datasets
+static void flush_group(h5_out* h, h5_group* g) {
+  if (g->nbuf == 0) return;
+  hsize_t start = g->nrows, count = (hsize_t)g->nbuf, size = g->nrows + count;
+  pthread_mutex_lock(&h5_lock);
+  hid_t mem = H5Screate_simple(1, &count, NULL);
+  for (int c = 0; c < g->ncol; c++) {
+    if (g->ds[c] < 0 || H5Dset_extent(g->ds[c], &size) < 0) {
+      h->failed = 1;
+      continue;
+    }
+    hid_t fs = H5Dget_space(g->ds[c]);
+    if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
+        H5Dwrite(g->ds[c], H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->buf + (size_t)c * H5_CHUNK) < 0)
+      h->failed = 1;
+    H5Sclose(fs);
+  }
+  H5Sclose(mem);
+  pthread_mutex_unlock(&h5_lock);
+  g->nrows = size;
+  g->nbuf = 0;
+}
+
+void h5_out_row(h5_out* h, int g, const double* row) {
+  if (g < 0 || g >= h->ngroup) return;
+  h5_group* gr = &h->group[g];
+  for (int c = 0; c < gr->ncol; c++) gr->buf[(size_t)c * H5_CHUNK + (size_t)gr->nbuf] = row[c];
+  if (++gr->nbuf == H5_CHUNK) flush_group(h, gr);
+}
+
+void h5_out_attr(h5_out* h, const char* key, const char* value) {
+  pthread_mutex_lock(&h5_lock);
+  attr_str(h->file, key, value ? value : "");
+  pthread_mutex_unlock(&h5_lock);
+}
+
+void h5_out_attr_num(h5_out* h, const char* key, double value) {
+  pthread_mutex_lock(&h5_lock);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(h->file, key, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+  if (a >= 0) {
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
+    H5Aclose(a);
+  }
+  H5Sclose(sp);
+  pthread_mutex_unlock(&h5_lock);
+}
+
+static int close_all(h5_out* h) {
+  int bad = h->failed;
+  pthread_mutex_lock(&h5_lock);
+  for (int k = 0; k < h->ngroup; k++) {
+    h5_group* g = &h->group[k];
+    for (int c = 0; c < g->ncol; c++)
+      if (g->ds[c] >= 0 && H5Dclose(g->ds[c]) < 0) bad = 1;
+    if (g->grp >= 0 && H5Gclose(g->grp) < 0) bad = 1;
+    free(g->ds);
+    free(g->buf);
+  }
+  if (H5Fclose(h->file) < 0) bad = 1;
+  pthread_mutex_unlock(&h5_lock);
+  return bad;
+}
+
+int h5_out_close(h5_out* h, diag* err) {
+  if (!h) return 0;
+  for (int k = 0; k < h->ngroup; k++) flush_group(h, &h->group[k]);
+  int bad = close_all(h);
+  if (bad) diag_set(err, h->path, 0, "write failed (HDF5)");
+  free(h->path);
+  free(h);
+  return bad ? -1 : 0;
+}
+
+void h5_out_free(h5_out* h) {
+  if (!h) return;
+  close_all(h);
+  free(h->path);
+  free(h);
+}

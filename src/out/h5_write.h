@@ -1,0 +1,28 @@
+// h5_write.h - a run's tables as one HDF5 file (DIR/run.h5), staged with the run's other
+// outputs: one group per table, one float64 dataset per column (the column's unit as its
+// "unit" attribute), and the run's inputs as attributes of the file.
+#ifndef SINEW_H5_WRITE_H_
+#define SINEW_H5_WRITE_H_
+
+#include "diag.h"
+
+struct out_stage;
+typedef struct h5_out h5_out;
+
+// Stage path in st and create the HDF5 file there; gzip 0 (none) or 1..9 (deflate after a
+// byte shuffle). NULL with err.
+h5_out* h5_out_open(struct out_stage* st, const char* path, int gzip, diag* err);
+// A group of ncol columns (names and units, the first being time "t"); its index, or -1.
+int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
+                 diag* err);
+// One row of group g: ncol values, buffered; a block of rows is written when full.
+void h5_out_row(h5_out* h, int g, const double* row);
+// A text or number attribute of the file (the run's inputs).
+void h5_out_attr(h5_out* h, const char* key, const char* value);
+void h5_out_attr_num(h5_out* h, const char* key, double value);
+// Write what is buffered and close the file. 0, or -1 with err (the stage must be aborted).
+int h5_out_close(h5_out* h, diag* err);
+// Close without caring (an aborted run); safe on NULL.
+void h5_out_free(h5_out* h);
+
+#endif  // SINEW_H5_WRITE_H_
