@@ -277,7 +277,7 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
     char* p = path_join(dir, "run.h5");
     // gzip level 1 after a byte shuffle: the shuffle gives most of the gain on doubles, and
     // higher levels cost several times the time for a few per cent more
-    r->h5 = p ? h5_out_open(r->st, p, (what & SINEW_RECORD_COMPRESS) ? 1 : 0, err) : NULL;
+    r->h5 = p ? h5_out_open(r->st, p, (what & SINEW_RECORD_COMPRESS) ? 1 : 0, nrows, err) : NULL;
     if (!p) diag_set(err, dir, 0, "out of memory");
     free(p);
     if (!r->h5 || h5_groups(r, err)) {

@@ -11,6 +11,9 @@
 // rows per chunk: 4096 doubles = 32 KiB per column, in HDF5's recommended chunk range, and
 // the rows buffered before the columns are written (no I/O between)
 #define H5_CHUNK 4096
+// columns transposed together at a flush: 8 x 4096 doubles (256 KiB) stay in cache while the
+// rows are read in order
+#define H5_BLOCK 8
 
 // Debian's libhdf5 is the serial build, not thread-safe: the runs of a sweep on several
 // threads take turns inside it. The only process-wide state here, and it is HDF5's.
@@ -20,7 +23,8 @@ typedef struct {
   hid_t grp;
   int ncol;
   hid_t* ds;                    // one dataset per column                     (ncol)
-  double* buf;                  // column-major: buf[c * H5_CHUNK + row]      (ncol x H5_CHUNK)
+  double* buf;                  // row-major, as the rows come: buf[row * ncol + c] (H5_CHUNK x ncol)
+  double* cols;                 // H5_BLOCK columns of it, transposed for writing (H5_BLOCK x H5_CHUNK)
   int nbuf;                     // rows buffered
   hsize_t nrows;                // rows written
 } h5_group;
@@ -28,13 +32,14 @@ typedef struct {
 struct h5_out {
   hid_t file;
   int gzip;
+  hsize_t chunk;                // rows per chunk on disk: H5_CHUNK, or the run's rows if fewer
   int ngroup;
   h5_group group[8];
   int failed;                   // a write or an allocation failed: the close reports it
   char* path;
 };
 
-h5_out* h5_out_open(out_stage* st, const char* path, int gzip, diag* err) {
+h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag* err) {
   const char* tmp = out_stage_external(st, path, err);
   if (!tmp) return NULL;
   h5_out* h = calloc(1, sizeof *h);
@@ -44,6 +49,7 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, diag* err) {
     return NULL;
   }
   h->gzip = gzip;
+  h->chunk = nrows > 0 && nrows < H5_CHUNK ? (hsize_t)nrows : H5_CHUNK;
   pthread_mutex_lock(&h5_lock);
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);  // errors come back as our messages, not HDF5's dump
   h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -80,9 +86,11 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   g->ncol = ncol;
   g->ds = calloc((size_t)ncol, sizeof *g->ds);
   g->buf = malloc(sizeof(double) * (size_t)ncol * H5_CHUNK);
-  if (!g->ds || !g->buf) {
+  g->cols = malloc(sizeof(double) * H5_BLOCK * H5_CHUNK);
+  if (!g->ds || !g->buf || !g->cols) {
     free(g->ds);
     free(g->buf);
+    free(g->cols);
     return diag_set(err, h->path, 0, "out of memory");
   }
   h->ngroup++;  // from here on, the close frees it
@@ -93,7 +101,7 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
   g->grp = H5Gcreate2(h->file, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
   H5Pclose(gcpl);
-  hsize_t dim = 0, maxdim = H5S_UNLIMITED, chunk = H5_CHUNK;
+  hsize_t dim = 0, maxdim = H5S_UNLIMITED, chunk = h->chunk;
   hid_t sp = H5Screate_simple(1, &dim, &maxdim);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 1, &chunk);
@@ -103,11 +111,16 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   }
   for (int c = 0; c < ncol; c++) g->ds[c] = -1;
   if (g->grp < 0) rc = -1;
+  // whole chunks are written at once: HDF5's chunk cache (1 MiB per dataset by default, a
+  // few hundred MB for the cat's columns) would only hold them back, so it is off
+  hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+  H5Pset_chunk_cache(dapl, 0, 0, 1.0);
   for (int c = 0; c < ncol && !rc; c++) {
-    g->ds[c] = H5Dcreate2(g->grp, names[c], H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    g->ds[c] = H5Dcreate2(g->grp, names[c], H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, dapl);
     if (g->ds[c] < 0) rc = -1;
     else if (units[c]) attr_str(g->ds[c], "unit", units[c]);
   }
+  H5Pclose(dapl);
   H5Pclose(dcpl);
   H5Sclose(sp);
   pthread_mutex_unlock(&h5_lock);
@@ -121,16 +134,24 @@ static void flush_group(h5_out* h, h5_group* g) {
   hsize_t start = g->nrows, count = (hsize_t)g->nbuf, size = g->nrows + count;
   pthread_mutex_lock(&h5_lock);
   hid_t mem = H5Screate_simple(1, &count, NULL);
-  for (int c = 0; c < g->ncol; c++) {
-    if (g->ds[c] < 0 || H5Dset_extent(g->ds[c], &size) < 0) {
-      h->failed = 1;
-      continue;
+  for (int c0 = 0; c0 < g->ncol; c0 += H5_BLOCK) {
+    int nb = g->ncol - c0 < H5_BLOCK ? g->ncol - c0 : H5_BLOCK;
+    for (int r = 0; r < g->nbuf; r++) {
+      const double* row = g->buf + (size_t)r * (size_t)g->ncol + (size_t)c0;
+      for (int b = 0; b < nb; b++) g->cols[(size_t)b * H5_CHUNK + (size_t)r] = row[b];
     }
-    hid_t fs = H5Dget_space(g->ds[c]);
-    if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-        H5Dwrite(g->ds[c], H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->buf + (size_t)c * H5_CHUNK) < 0)
-      h->failed = 1;
-    H5Sclose(fs);
+    for (int b = 0; b < nb; b++) {
+      hid_t ds = g->ds[c0 + b];
+      if (ds < 0 || H5Dset_extent(ds, &size) < 0) {
+        h->failed = 1;
+        continue;
+      }
+      hid_t fs = H5Dget_space(ds);
+      if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
+          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->cols + (size_t)b * H5_CHUNK) < 0)
+        h->failed = 1;
+      H5Sclose(fs);
+    }
   }
   H5Sclose(mem);
   pthread_mutex_unlock(&h5_lock);
@@ -141,7 +162,7 @@ static void flush_group(h5_out* h, h5_group* g) {
 void h5_out_row(h5_out* h, int g, const double* row) {
   if (g < 0 || g >= h->ngroup) return;
   h5_group* gr = &h->group[g];
-  for (int c = 0; c < gr->ncol; c++) gr->buf[(size_t)c * H5_CHUNK + (size_t)gr->nbuf] = row[c];
+  memcpy(gr->buf + (size_t)gr->nbuf * (size_t)gr->ncol, row, sizeof(double) * (size_t)gr->ncol);
   if (++gr->nbuf == H5_CHUNK) flush_group(h, gr);
 }
 
@@ -173,6 +194,7 @@ static int close_all(h5_out* h) {
     if (g->grp >= 0 && H5Gclose(g->grp) < 0) bad = 1;
     free(g->ds);
     free(g->buf);
+    free(g->cols);
   }
   if (H5Fclose(h->file) < 0) bad = 1;
   pthread_mutex_unlock(&h5_lock);

@@ -10,8 +10,9 @@ struct out_stage;
 typedef struct h5_out h5_out;
 
 // Stage path in st and create the HDF5 file there; gzip 0 (none) or 1..9 (deflate after a
-// byte shuffle). NULL with err.
-h5_out* h5_out_open(struct out_stage* st, const char* path, int gzip, diag* err);
+// byte shuffle); nrows the rows expected, if known (> 0: a short run's chunks are no longer
+// than it). NULL with err.
+h5_out* h5_out_open(struct out_stage* st, const char* path, int gzip, long nrows, diag* err);
 // A group of ncol columns (names and units, the first being time "t"); its index, or -1.
 int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
                  diag* err);
