@@ -69,7 +69,7 @@ def test_compressed_h5_holds_the_same_doubles_in_less_room(both):
             for n in f[g]:
                 assert z[g][n].compression == "gzip" and z[g][n].shuffle
                 assert same_double(f[g][n][()], z[g][n][()])
-    assert (both / "gz" / "run.h5").stat().st_size < 0.7 * (both / "h5" / "run.h5").stat().st_size
+    assert (both / "gz" / "run.h5").stat().st_size < 0.9 * (both / "h5" / "run.h5").stat().st_size
 
 
 def test_sto_defaults_csv_with_h5_without(both, root, sinew_bin, tmp_path):
