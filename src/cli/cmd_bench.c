@@ -14,6 +14,8 @@
 #include "render.h"
 #include "sim.h"
 #include "spindle.h"
+#include <dirent.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static double now(void) {
@@ -450,6 +452,69 @@ static void bench_spindle(void) {
 // writing results: one CSV value (shortest round-trip text, rows formatted in memory) into
 // /dev/null, and the quick start's run (no movie) with every file it writes, into a
 // temporary folder that is removed after
+// the files of dir (a run's outputs: no subfolders), their bytes summed, and dir removed
+static double remove_outputs(const char* dir) {
+  double bytes = 0;
+  DIR* dp = opendir(dir);
+  if (!dp) return 0;
+  struct dirent* de;
+  while ((de = readdir(dp))) {
+    if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, "..")) continue;
+    char p[512];
+    snprintf(p, sizeof p, "%s/%s", dir, de->d_name);
+    struct stat st;
+    if (stat(p, &st) == 0) bytes += (double)st.st_size;
+    remove(p);
+  }
+  closedir(dp);
+  rmdir(dir);
+  return bytes;
+}
+
+// the cat's 60 s at every step, whole sinew_run calls: the CSV files (and .sto twins, as the
+// default writes them), run.h5, and the run writing only t (the simulation's own cost)
+static int bench_cat_formats(const char* dir) {
+  sinew_error err;
+  sinew_model* m = sinew_load("limbs/cat_hindlimb.xml", &err);
+  if (!m) {
+    diag_print((const diag*)&err);
+    return EXIT_BAD_INPUT;
+  }
+  struct {
+    int format, compress;
+    const char* outputs;
+    double wall_s, bytes;
+  } runs[] = {{SINEW_FORMAT_CSV, 0, NULL, 0, 0}, {SINEW_FORMAT_H5, 0, NULL, 0, 0}, {SINEW_FORMAT_H5, 1, NULL, 0, 0},
+              {SINEW_FORMAT_CSV, 0, "t", 0, 0}};
+  for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+    sinew_run_options o = {.duration = 60.0, .excitation = "limbs/cat_walk_excitation.csv", .out_dir = dir,
+                           .format = runs[k].format, .compress = runs[k].compress, .outputs = runs[k].outputs,
+                           .sto = runs[k].outputs ? -1 : 0};
+    sinew_run_result res;
+    double t0 = now();
+    int rc = sinew_run(m, &o, &res, &err);
+    runs[k].wall_s = now() - t0;
+    runs[k].bytes = remove_outputs(dir);
+    if (rc) {
+      diag_print((const diag*)&err);
+      sinew_model_free(m);
+      return EXIT_RUN_FAILED;
+    }
+  }
+  sinew_model_free(m);
+  double sim_s = runs[3].wall_s;
+  printf("csv_cat_write_s %.2f s (the cat's 60 s run at every step, the whole sinew_run: 3 CSV files and 2 .sto, "
+         "%.0f MB; writing only t: %.2f s)\n",
+         runs[0].wall_s, runs[0].bytes / 1e6, sim_s);
+  printf("h5_cat_write_s %.2f s (the same run into run.h5: %.0f MB, %.2fx the CSV run's bytes; the writing alone "
+         "%.1fx faster than the CSV's)\n",
+         runs[1].wall_s, runs[1].bytes / 1e6, runs[1].bytes / runs[0].bytes,
+         (runs[0].wall_s - sim_s) / fmax(runs[1].wall_s - sim_s, 1e-3));
+  printf("h5_gzip_cat_write_s %.2f s (the same with --compress: %.0f MB, %.2fx the CSV run's bytes)\n",
+         runs[2].wall_s, runs[2].bytes / 1e6, runs[2].bytes / runs[0].bytes);
+  return 0;
+}
+
 static int bench_output(void) {
   FILE* f = fopen("/dev/null", "w");
   if (!f) return EXIT_RUN_FAILED;
@@ -521,7 +586,7 @@ static int bench_output(void) {
   printf("quickstart_run_sim_s_per_wall_s %.1f sim-s/wall-s (the quick start without its movie: every step "
          "written, 5 files)\n",
          best_rate);
-  return 0;
+  return bench_cat_formats(dir);
 }
 
 static int bench_muscles(void);
