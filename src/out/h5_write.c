@@ -19,6 +19,26 @@
 // threads take turns inside it. The only process-wide state here, and it is HDF5's.
 static pthread_mutex_t h5_lock = PTHREAD_MUTEX_INITIALIZER;
 
+// inside HDF5: its error printing off (errors come back as our messages, not its stack dump)
+// and put back after, so that a program using HDF5 itself keeps its own setting
+typedef struct {
+  H5E_auto2_t fn;
+  void* data;
+} h5_quiet;
+
+static h5_quiet h5_enter(void) {
+  pthread_mutex_lock(&h5_lock);
+  h5_quiet q = {NULL, NULL};
+  H5Eget_auto2(H5E_DEFAULT, &q.fn, &q.data);
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  return q;
+}
+
+static void h5_leave(h5_quiet q) {
+  H5Eset_auto2(H5E_DEFAULT, q.fn, q.data);
+  pthread_mutex_unlock(&h5_lock);
+}
+
 typedef struct {
   hid_t grp;
   int ncol;
@@ -50,10 +70,9 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
   }
   h->gzip = gzip;
   h->chunk = nrows > 0 && nrows < H5_CHUNK ? (hsize_t)nrows : H5_CHUNK;
-  pthread_mutex_lock(&h5_lock);
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);  // errors come back as our messages, not HDF5's dump
+  h5_quiet q = h5_enter();
   h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  pthread_mutex_unlock(&h5_lock);
+  h5_leave(q);
   if (h->file < 0) {
     diag_set(err, path, 0, "cannot create the HDF5 file");
     free(h->path);
@@ -95,7 +114,7 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   }
   h->ngroup++;  // from here on, the close frees it
   int rc = 0;
-  pthread_mutex_lock(&h5_lock);
+  h5_quiet q = h5_enter();
   // the columns listed in the CSV files' order (h5py iterates by creation order when tracked)
   hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
   H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
@@ -123,7 +142,7 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   H5Pclose(dapl);
   H5Pclose(dcpl);
   H5Sclose(sp);
-  pthread_mutex_unlock(&h5_lock);
+  h5_leave(q);
   if (rc) return diag_set(err, h->path, 0, "cannot create the group '%s' of the HDF5 file", name);
   return h->ngroup - 1;
 }
@@ -132,7 +151,7 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
 static void flush_group(h5_out* h, h5_group* g) {
   if (g->nbuf == 0) return;
   hsize_t start = g->nrows, count = (hsize_t)g->nbuf, size = g->nrows + count;
-  pthread_mutex_lock(&h5_lock);
+  h5_quiet q = h5_enter();
   hid_t mem = H5Screate_simple(1, &count, NULL);
   for (int c0 = 0; c0 < g->ncol; c0 += H5_BLOCK) {
     int nb = g->ncol - c0 < H5_BLOCK ? g->ncol - c0 : H5_BLOCK;
@@ -154,7 +173,7 @@ static void flush_group(h5_out* h, h5_group* g) {
     }
   }
   H5Sclose(mem);
-  pthread_mutex_unlock(&h5_lock);
+  h5_leave(q);
   g->nrows = size;
   g->nbuf = 0;
 }
@@ -167,13 +186,13 @@ void h5_out_row(h5_out* h, int g, const double* row) {
 }
 
 void h5_out_attr(h5_out* h, const char* key, const char* value) {
-  pthread_mutex_lock(&h5_lock);
+  h5_quiet q = h5_enter();
   attr_str(h->file, key, value ? value : "");
-  pthread_mutex_unlock(&h5_lock);
+  h5_leave(q);
 }
 
 void h5_out_attr_num(h5_out* h, const char* key, double value) {
-  pthread_mutex_lock(&h5_lock);
+  h5_quiet q = h5_enter();
   hid_t sp = H5Screate(H5S_SCALAR);
   hid_t a = H5Acreate2(h->file, key, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
   if (a >= 0) {
@@ -181,12 +200,12 @@ void h5_out_attr_num(h5_out* h, const char* key, double value) {
     H5Aclose(a);
   }
   H5Sclose(sp);
-  pthread_mutex_unlock(&h5_lock);
+  h5_leave(q);
 }
 
 static int close_all(h5_out* h) {
   int bad = h->failed;
-  pthread_mutex_lock(&h5_lock);
+  h5_quiet q = h5_enter();
   for (int k = 0; k < h->ngroup; k++) {
     h5_group* g = &h->group[k];
     for (int c = 0; c < g->ncol; c++)
@@ -197,7 +216,7 @@ static int close_all(h5_out* h) {
     free(g->cols);
   }
   if (H5Fclose(h->file) < 0) bad = 1;
-  pthread_mutex_unlock(&h5_lock);
+  h5_leave(q);
   return bad;
 }
 
