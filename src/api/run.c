@@ -218,7 +218,8 @@ static int table_stop(void* user) {
 }
 
 // run.h5 names the run's inputs and options, so that a reader needs nothing else
-static void run_attrs(sinew_recorder* rec, const sinew_run_options* o, double duration, double dt, double out_dt) {
+static void run_attrs(sinew_recorder* rec, const limb_model* m, const sinew_run_options* o, double duration, double dt,
+                      double out_dt) {
   const char* files[][2] = {{"excitation", o->excitation}, {"fusimotor", o->fusimotor},
                             {"reflex", o->reflex},         {"perturb", o->perturb}};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) sinew_recorder_attr(rec, files[k][0], files[k][1], NULL);
@@ -229,6 +230,11 @@ static void run_attrs(sinew_recorder* rec, const sinew_run_options* o, double du
               {"muscles_off", o->muscles_off}, {"no_damping", o->no_damping}, {"hold", o->hold},
               {"cocontraction", o->cocontraction}, {"compress", o->compress}};
   for (size_t k = 0; k < sizeof nums / sizeof nums[0]; k++) sinew_recorder_attr_num(rec, nums[k].key, nums[k].v, NULL);
+  char key[LIMB_NAME_MAX + 16];
+  for (int j = 0; j < m->njoint; j++) {  // the initial angles [rad]
+    snprintf(key, sizeof key, "init.%s", m->joint_name[j]);
+    sinew_recorder_attr_num(rec, key, o->q0 ? o->q0[j] : m->joint_init[j], NULL);
+  }
 }
 
 int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e) {
@@ -287,7 +293,7 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
     status = 2;
     goto done;
   }
-  if (h5) run_attrs(rec, o, duration, dt, out_dt);
+  if (h5) run_attrs(rec, m, o, duration, dt, out_dt);
   if ((o->movie || o->frames) && (status = film_open(&fm, m, d->s, o, duration, recorder_stage(rec), err))) goto done;
   double w0 = wall();
   sinew_recorder_row(rec, d);

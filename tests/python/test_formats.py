@@ -61,6 +61,7 @@ def test_every_csv_value_is_the_double_run_h5_holds(both):
         assert a["sinew_version"] == sinew.__version__
         assert a["limb"] == "limbs/planar_arm.xml" and a["excitation"] == "limbs/planar_arm_excitation.csv"
         assert a["dt"] == 1e-3 and a["duration"] == 0.6
+        assert "init.r_elbow_flex" in a and "outputs" in a
 
 
 def test_compressed_h5_holds_the_same_doubles_in_less_room(both):
