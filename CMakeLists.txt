@@ -17,6 +17,7 @@ pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)           # Debian: double precision
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)     # exports the gl* symbols too
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)   # text and overlays on frames, the plots
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)   # Debian ships no CMake config for cmocka
 
 # same floating-point results at every optimisation level: no fused multiply-add contraction
@@ -95,7 +96,7 @@ add_library(sinew_sim SHARED
   src/sim/sim.c
   src/render/render.c
   src/render/render_io.c
-  src/render/text.c
+  src/render/overlay.c
   src/render/plot.c
   src/api/api.c
   src/api/hold.c
@@ -126,7 +127,7 @@ target_include_directories(sinew_sim PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(sinew_sim PUBLIC _POSIX_C_SOURCE=200809L)
 find_package(Threads REQUIRED)
-target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG
+target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG PkgConfig::CAIRO
                       Threads::Threads m)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # calls inside the library (the step's hot path) go direct, not through the PLT

@@ -65,7 +65,7 @@ static void cameras(void** state) {
   render_camera cam;
   diag err = {0};
   assert_int_equal(render_camera_load(SINEW_ROOT "/renders/planar_arm.cam", &cam, &err), 0);
-  assert_near(cam.ortho, 0.48, 0.0);
+  assert_near(cam.ortho, 0.38, 0.0);  // the preset reframed (issue 22)
   assert_int_equal(render_camera_load(SINEW_ROOT "/renders", &cam, &err), -1);
   if (!strstr(err.msg, "it is a directory")) fail_msg("%s", err.msg);
 }

@@ -1,5 +1,6 @@
 // test_render.c - off-screen frames: size, colours at known pixels, activation colours,
 // projection of body origins, and (through the CLI) frame counts, movies, atomic writes.
+#include <math.h>
 #include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,6 +58,112 @@ static const uint8_t* pixel(const uint8_t* px, double x, double y) {
   int ix = (int)x, iy = (int)y;
   assert_true(ix >= 0 && iy >= 0 && ix < W && iy < H);
   return px + 4 * ((size_t)iy * W + ix);
+}
+
+// a frame with overlays, copied out (the renderer's buffer is the next frame's)
+static uint8_t* overlay_frame(int show_time, int labels, const double* afferent, double t) {
+  diag err;
+  assert_int_equal(render_set_overlay(rend, labels, 0, NULL, NULL, afferent ? "Ia" : NULL, &err), 0);
+  for (int i = 0; i < arm->nmuscle; i++) act[i] = 0.3;
+  render_scene sc = {.kin = kin, .path = path, .activation = act, .fascicle = fas, .time = t, .show_time = show_time,
+                     .afferent = afferent};
+  uint8_t* out = malloc(4 * (size_t)W * H);
+  assert_non_null(out);
+  memcpy(out, render_frame(rend, &sc), 4 * (size_t)W * H);
+  assert_int_equal(render_set_overlay(rend, 0, 0, NULL, NULL, NULL, &err), 0);
+  return out;
+}
+
+// the colour bar (at 240 rows, half of the 480-row layout: x 7 to 14, y 30 to 85, 0 at the
+// bottom) shows the activation map's own colours
+static void colour_bar_shows_the_map(void** state) {
+  (void)state;
+  uint8_t* with = overlay_frame(1, 0, NULL, 1.25);
+  uint8_t* without = overlay_frame(0, 0, NULL, 1.25);
+  for (int k = 1; k <= 9; k += 4) {
+    double a = k / 10.0, y = 30 + 55 * (1 - a);
+    float c[3];
+    render_activation_colour(a, c);
+    const uint8_t* p = pixel(with, 10.5, y);
+    printf("# bar at a = %.1f (y %.1f): %d %d %d, the map %.0f %.0f %.0f\n", a, y, p[0], p[1], p[2], 255 * c[0],
+           255 * c[1], 255 * c[2]);
+    for (int i = 0; i < 3; i++) assert_true(fabs(p[i] - 255.0 * c[i]) <= 6.0);
+    const uint8_t* q = pixel(without, 10.5, y);
+    assert_true(q[0] > 200 && q[1] > 200);  // the background there without it
+  }
+  // the time stamp: dark text pixels in its line, none without it
+  int text = 0, none = 0;
+  for (int y = 4; y < 18; y++)
+    for (int x = 4; x < 80; x++) {
+      text += pixel(with, x, y)[0] < 150;
+      none += pixel(without, x, y)[0] < 150;
+    }
+  printf("# time stamp: %d ink pixels\n", text);
+  assert_true(text > 20);
+  assert_int_equal(none, 0);
+  free(with);
+  free(without);
+}
+
+// --labels changes the frame only where the labels and their leaders are, and no label
+// covers another
+static void labels_only_in_their_boxes(void** state) {
+  (void)state;
+  uint8_t* plain = overlay_frame(0, 0, NULL, 0);
+  uint8_t* lab = overlay_frame(0, 1, NULL, 0);
+  diag err;
+  assert_int_equal(render_set_overlay(rend, 1, 0, NULL, NULL, NULL, &err), 0);
+  free(overlay_frame(0, 1, NULL, 0));  // (overlay_frame resets the overlays: draw once more)
+  assert_int_equal(render_set_overlay(rend, 1, 0, NULL, NULL, NULL, &err), 0);
+  render_scene sc = {.kin = kin, .path = path, .activation = act, .fascicle = fas};
+  render_frame(rend, &sc);
+  const double* box = render_label_boxes(rend);
+  assert_non_null(box);
+  long changed = 0, outside = 0;
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++) {
+      if (!memcmp(pixel(plain, x, y), pixel(lab, x, y), 4)) continue;
+      changed++;
+      int in = 0;
+      for (int b = 0; b < 2 * arm->nmuscle && !in; b++) {
+        const double* r = &box[4 * b];
+        in = x >= r[0] - 1 && x <= r[2] + 1 && y >= r[1] - 1 && y <= r[3] + 1;
+      }
+      outside += !in;
+    }
+  printf("# labels: %ld pixels changed, %ld outside the boxes\n", changed, outside);
+  assert_true(changed > 200);
+  assert_int_equal(outside, 0);
+  for (int i = 0; i < arm->nmuscle; i++)
+    for (int j = i + 1; j < arm->nmuscle; j++) {
+      const double *a = &box[8 * i], *b = &box[8 * j];
+      int overlap = a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+      if (overlap) fail_msg("the labels of %s and %s overlap", arm->muscle_name[i], arm->muscle_name[j]);
+    }
+  assert_int_equal(render_set_overlay(rend, 0, 0, NULL, NULL, NULL, &err), 0);
+  free(plain);
+  free(lab);
+}
+
+// --show: rings of the ring colour around the muscles, larger and brighter with the rate
+static void afferent_rings_follow_the_rate(void** state) {
+  (void)state;
+  double rate[8];
+  int green[3];
+  for (int k = 0; k < 3; k++) {
+    for (int i = 0; i < arm->nmuscle; i++) rate[i] = 100.0 * k;
+    uint8_t* px = overlay_frame(0, 0, rate, 0);
+    green[k] = 0;
+    for (int y = 0; y < H - 14; y++)  // above the legend's line
+      for (int x = 0; x < W; x++) {
+        const uint8_t* p = pixel(px, x, y);
+        green[k] += p[1] > p[0] + 40 && p[1] > p[2] + 20;
+      }
+    free(px);
+  }
+  printf("# ring pixels at 0, 100, 200 pps: %d %d %d\n", green[0], green[1], green[2]);
+  assert_int_equal(green[0], 0);
+  assert_true(green[1] > 50 && green[2] > green[1]);
 }
 
 static void background_bodies_and_muscles(void** state) {
@@ -250,12 +357,48 @@ static void frames_movie_and_still(void** state) {
   sh(cmd);
 }
 
+// --panel with a column the limb has not: exit 2 naming it, nothing written; --show with a
+// rate that is none: the same
+static void panel_refuses_unknown_columns(void** state) {
+  (void)state;
+  char cmd[2048], dir[64], p[128];
+  snprintf(dir, sizeof dir, "/tmp/sinew-panel-%d", (int)getpid());
+  const char* bad[2][2] = {{"--panel r_elbow_flex.q,BIClong.nope", "unknown column 'BIClong.nope'"},
+                           {"--show ib2", "'ib2' is not a rate"}};
+  for (int k = 0; k < 2; k++) {
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && '%s' run limbs/planar_arm.xml --duration 0.1 --frames --size 64x48 %s --out %s/a 2>%s.err",
+             SINEW_ROOT, SINEW_BIN, bad[k][0], dir, dir);
+    assert_int_equal(sh(cmd), 2);
+    snprintf(cmd, sizeof cmd, "grep -q \"%s\" %s.err", bad[k][1], dir);
+    assert_int_equal(sh(cmd), 0);
+    snprintf(p, sizeof p, "%s/a", dir);
+    assert_false(file_exists(p));
+  }
+  // a replay's too
+  snprintf(cmd, sizeof cmd,
+           "cd '%s' && '%s' replay limbs/cat_hindlimb.xml --kinematics limbs/cat_walk_kinematics.csv --frames --size 64x48 "
+           "--panel hip_flexion.q,knee.q --out %s/b 2>%s.err",
+           SINEW_ROOT, SINEW_BIN, dir, dir);
+  assert_int_equal(sh(cmd), 2);
+  snprintf(cmd, sizeof cmd, "grep -q \"unknown column 'knee.q'\" %s.err", dir);
+  assert_int_equal(sh(cmd), 0);
+  snprintf(p, sizeof p, "%s/b", dir);
+  assert_false(file_exists(p));
+  snprintf(cmd, sizeof cmd, "rm -rf %s %s.err", dir, dir);
+  sh(cmd);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(background_bodies_and_muscles),
       cmocka_unit_test(activation_changes_muscle_colour),
       cmocka_unit_test(body_origin_projects_within_2px),
       cmocka_unit_test(frames_movie_and_still),
+      cmocka_unit_test(colour_bar_shows_the_map),
+      cmocka_unit_test(labels_only_in_their_boxes),
+      cmocka_unit_test(afferent_rings_follow_the_rate),
+      cmocka_unit_test(panel_refuses_unknown_columns),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

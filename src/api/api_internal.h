@@ -57,6 +57,24 @@ void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
 // along the path (lce cos(pennation)).
 void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas);
 
+// The overlays of frames (labels, panel, show of sinew_run_options): the panel's columns
+// resolved against the model, the afferent shown (-1: none; 0, 1, 2: ia, ii, ib).
+#define FILM_PANEL_MAX 8
+typedef struct film_overlay {
+  int labels, npanel, show;
+  int joint[FILM_PANEL_MAX], muscle[FILM_PANEL_MAX], field[FILM_PANEL_MAX];
+  char name[FILM_PANEL_MAX][96];
+  const char* unit[FILM_PANEL_MAX];
+} film_overlay;
+// 0, or 2 with err naming the unknown column or rate (bad input)
+int film_overlay_parse(const limb_model* m, int labels, const char* panel, const char* show, film_overlay* ov,
+                       diag* err);
+// the panel's values (npanel) and the shown afferent's rates (nmuscle) of a sim's instant
+void film_extras(const limb_model* m, const sim* s, const film_overlay* ov, double* panel, double* aff);
+// the renderer draws them (render_set_overlay); 0 or -1 with err
+struct render;
+int film_overlay_apply(struct render* r, const film_overlay* ov, diag* err);
+
 // sinew_load_excitation, _fusimotor and _perturbation with a poll (csv.h) that may stop a
 // long read (sinew_run's): 0, -1 with err, or CSV_STOPPED.
 int data_load_excitation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);

@@ -14,7 +14,9 @@ struct sinew_renderer {
   render* r;
   limb_kin* kin;
   limb_path* path;
-  double *q, *act, *fas;        // one block
+  double *q, *act, *fas, *aff;  // one block
+  double panel[FILM_PANEL_MAX];
+  film_overlay ov;
   int width, height;
 };
 
@@ -45,7 +47,7 @@ sinew_renderer* sinew_renderer_new(const sinew_model* model, const char* camera_
   r->height = height;
   r->kin = limb_kin_new(m);
   r->path = limb_path_new(m);
-  r->q = calloc((size_t)(m->njoint + 1 + 2 * (m->nmuscle + 1)), sizeof(double));
+  r->q = calloc((size_t)(m->njoint + 1 + 3 * (m->nmuscle + 1)), sizeof(double));
   if (!r->kin || !r->path || !r->q) {
     diag_set(D(err), "", 0, "out of memory");
     sinew_renderer_free(r);
@@ -53,6 +55,8 @@ sinew_renderer* sinew_renderer_new(const sinew_model* model, const char* camera_
   }
   r->act = r->q + m->njoint + 1;
   r->fas = r->act + m->nmuscle + 1;
+  r->aff = r->fas + m->nmuscle + 1;
+  r->ov.show = -1;
   r->r = render_new(m, &cam, width, height, D(err));
   if (!r->r) {
     sinew_renderer_free(r);
@@ -80,11 +84,21 @@ const unsigned char* sinew_render(sinew_renderer* r, const sinew_data* d, sinew_
     return NULL;
   }
   film_state(r->m, d->s, r->q, r->act, r->fas);
+  film_extras(r->m, d->s, &r->ov, r->panel, r->aff);
   limb_forward(r->m, r->q, NULL, r->kin);
   limb_path_eval(r->m, r->kin, r->path);
-  render_scene sc = {
-      .kin = r->kin, .path = r->path, .activation = r->act, .fascicle = r->fas, .time = sinew_time(d), .show_time = 1};
+  render_scene sc = {.kin = r->kin, .path = r->path, .activation = r->act, .fascicle = r->fas, .time = sinew_time(d),
+                     .show_time = 1, .panel = r->panel, .afferent = r->ov.show >= 0 ? r->aff : NULL};
   return render_frame(r->r, &sc);
+}
+
+int sinew_renderer_overlay(sinew_renderer* r, int labels, const char* panel, const char* show, sinew_error* err) {
+  if (!r) return diag_set(D(err), "", 0, "no renderer given (NULL)");
+  film_overlay ov;
+  if (film_overlay_parse(r->m, labels, panel, show, &ov, D(err))) return -1;
+  if (film_overlay_apply(r->r, &ov, D(err))) return -1;
+  r->ov = ov;
+  return 0;
 }
 
 int sinew_renderer_size(const sinew_renderer* r, int* width, int* height) {

@@ -30,6 +30,8 @@ typedef struct {
   limb_kin* kin;
   limb_path* path;
   double *q0, *q1, *a0, *a1, *f0, *f1, *q, *a, *f;  // previous/current step; interpolated
+  film_overlay ov;
+  double *p0, *p1, *p, *x0, *x1, *x;  // the panel's values and the afferent rates: the same
   double t0, t1;
   double duration;
   int (*poll)(double t, double duration, void* user);  // the run's, asked before each frame
@@ -55,6 +57,92 @@ void film_state(const limb_model* m, const sim* s, double* q, double* act, doubl
   }
 }
 
+// the panel's muscle columns: the recorders' names and units
+static const char* const film_field[] = {"lmt",  "vmt", "lce", "vce",   "ace",    "force",    "u_eff",
+                                         "ia",   "ii",  "ib",  "power", "energy", "lce_norm", "force_norm"};
+static const char* const film_unit[] = {"m", "m/s", "m", "m/s", "m/s^2", "N", "", "pps", "pps", "pps", "W", "J", "", ""};
+enum { FIELD_IA = 7 };
+
+int film_overlay_parse(const limb_model* m, int labels, const char* panel, const char* show, film_overlay* ov,
+                       diag* err) {
+  memset(ov, 0, sizeof *ov);
+  ov->labels = labels;
+  ov->show = -1;
+  if (show) {
+    static const char* const rates[3] = {"ia", "ii", "ib"};
+    for (int k = 0; k < 3; k++)
+      if (!strcmp(show, rates[k])) ov->show = k;
+    if (ov->show < 0) return diag_set(err, "", 0, "--show: '%s' is not a rate (ia, ii or ib)", show), 2;
+  }
+  for (const char* c = panel; c && *c;) {
+    const char* e = strchr(c, ',');
+    size_t n = e ? (size_t)(e - c) : strlen(c);
+    if (n == 0 || n >= sizeof ov->name[0])
+      return diag_set(err, "", 0, "--panel: an empty or overlong column name in '%s'", panel), 2;
+    if (ov->npanel == FILM_PANEL_MAX) return diag_set(err, "", 0, "--panel: more than %d columns", FILM_PANEL_MAX), 2;
+    int k = ov->npanel;
+    memcpy(ov->name[k], c, n);
+    ov->name[k][n] = '\0';
+    ov->joint[k] = ov->muscle[k] = ov->field[k] = -1;
+    char* dot = strrchr(ov->name[k], '.');
+    if (dot) {
+      *dot = '\0';
+      const char* f = dot + 1;
+      if (!strcmp(f, "q") || !strcmp(f, "qd")) {
+        for (int j = 0; j < m->njoint; j++)
+          if (!strcmp(m->joint_name[j], ov->name[k])) ov->joint[k] = j;
+        ov->field[k] = f[1] ? 1 : 0;
+        ov->unit[k] = f[1] ? "rad/s" : "rad";
+      } else {
+        ov->muscle[k] = limb_muscle(m, ov->name[k]);
+        for (size_t g = 0; g < sizeof film_field / sizeof film_field[0]; g++)
+          if (!strcmp(f, film_field[g])) ov->field[k] = (int)g, ov->unit[k] = film_unit[g];
+      }
+      *dot = '.';
+    }
+    if ((ov->joint[k] < 0 && ov->muscle[k] < 0) || ov->field[k] < 0)
+      return diag_set(err, "", 0,
+                      "--panel: unknown column '%s' (a <joint>.q or .qd, or a <muscle>.force, .lce, .ia, ... of %s)",
+                      ov->name[k], m->name), 2;
+    ov->npanel++;
+    c = e ? e + 1 : c + n;
+  }
+  return 0;
+}
+
+void film_extras(const limb_model* m, const sim* s, const film_overlay* ov, double* panel, double* aff) {
+  const vm_data* v = sim_muscles(s);
+  const vm_afferents* a = sim_afferents(s);
+  const limb_path* p = sim_path(s);
+  for (int k = 0; k < ov->npanel; k++) {
+    int i = ov->muscle[k], f = ov->field[k];
+    double x = 0;
+    if (ov->joint[k] >= 0) x = (f ? sim_qd(s) : sim_q(s))[ov->joint[k]];
+    else if (v && f <= 1) x = f ? p->vmt[i] : p->lmt[i];
+    else if (v && f <= 6) {
+      const double* src[] = {v->lce, v->vce, v->ace, v->force, v->u_eff};
+      x = src[f - 2][i];
+    } else if (a && f <= 11) {
+      const double* src[] = {a->ia, a->ii, a->ib, a->power, a->energy};
+      x = src[f - FIELD_IA][i];
+    } else if (v && f == 12) x = v->lce[i] / m->vm->l0[i];
+    else if (v && f == 13) x = v->force[i] / m->vm->f0[i];
+    panel[k] = x;
+  }
+  if (ov->show >= 0)
+    for (int i = 0; i < m->nmuscle; i++) {
+      const double* src = !a ? NULL : ov->show == 0 ? a->ia : ov->show == 1 ? a->ii : a->ib;
+      aff[i] = src ? src[i] : 0.0;
+    }
+}
+
+int film_overlay_apply(render* r, const film_overlay* ov, diag* err) {
+  static const char* const rate_name[3] = {"Ia", "II", "Ib"};
+  const char* names[FILM_PANEL_MAX];
+  for (int k = 0; k < ov->npanel; k++) names[k] = ov->name[k];
+  return render_set_overlay(r, ov->labels, ov->npanel, names, ov->unit, ov->show >= 0 ? rate_name[ov->show] : NULL, err);
+}
+
 // render every frame whose time lies in (t0, t1] (t0 included for the first): 0, -1 with err,
 // or 1 when the poll asked to stop (a frame can take long: a signal is seen between frames)
 static int film_until(filming* fm, const limb_model* m, diag* err) {
@@ -68,10 +156,13 @@ static int film_until(filming* fm, const limb_model* m, diag* err) {
     for (int i = 0; i < m->nmuscle; i++) {
       fm->a[i] = fm->a0[i] + w * (fm->a1[i] - fm->a0[i]);
       fm->f[i] = fm->f0[i] + w * (fm->f1[i] - fm->f0[i]);
+      fm->x[i] = fm->x0[i] + w * (fm->x1[i] - fm->x0[i]);
     }
+    for (int k = 0; k < fm->ov.npanel; k++) fm->p[k] = fm->p0[k] + w * (fm->p1[k] - fm->p0[k]);
     limb_forward(m, fm->q, NULL, fm->kin);
     limb_path_eval(m, fm->kin, fm->path);
-    render_scene sc = {.kin = fm->kin, .path = fm->path, .activation = fm->a, .fascicle = fm->f, .time = t, .show_time = 1};
+    render_scene sc = {.kin = fm->kin, .path = fm->path, .activation = fm->a, .fascicle = fm->f, .time = t, .show_time = 1,
+                       .panel = fm->p, .afferent = fm->ov.show >= 0 ? fm->x : NULL};
     const uint8_t* px = render_frame(fm->r, &sc);
     if (fm->frame_dir) {
       char name[32];
@@ -108,6 +199,21 @@ static void film_free(filming* fm) {
   memset(fm, 0, sizeof *fm);
 }
 
+// the state at a step's end, and that state as the start of the next interval
+static void film_capture(filming* fm, const limb_model* m, const sim* s) {
+  film_state(m, s, fm->q1, fm->a1, fm->f1);
+  film_extras(m, s, &fm->ov, fm->p1, fm->x1);
+}
+
+static void film_shift(filming* fm, const limb_model* m) {
+  size_t nj = (size_t)m->njoint + 1, nm = (size_t)m->nmuscle + 1;
+  memcpy(fm->q0, fm->q1, sizeof(double) * nj);
+  memcpy(fm->a0, fm->a1, sizeof(double) * nm);
+  memcpy(fm->f0, fm->f1, sizeof(double) * nm);
+  memcpy(fm->x0, fm->x1, sizeof(double) * nm);
+  memcpy(fm->p0, fm->p1, sizeof(double) * FILM_PANEL_MAX);
+}
+
 // frames and movie staged in st, the first frame drawn; the run's status on failure
 static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew_run_options* o, double duration,
                      out_stage* st, diag* err) {
@@ -117,11 +223,13 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
   int w = o->width > 0 ? o->width : 640, h = o->height > 0 ? o->height : 480;
   if (o->movie && (w % 2 || h % 2)) return diag_set(err, "", 0, "a movie needs an even size (H.264, yuv420p), got %dx%d", w, h), 2;
   int nj = m->njoint + 1, nm = m->nmuscle + 1;
+  if (film_overlay_parse(m, o->labels, o->panel, o->show, &fm->ov, err)) return 2;
   fm->r = render_new(m, &cam, w, h, err);
   if (!fm->r) return 1;
+  if (film_overlay_apply(fm->r, &fm->ov, err)) return 1;
   fm->kin = limb_kin_new(m);
   fm->path = limb_path_new(m);
-  fm->q0 = calloc((size_t)(3 * nj + 6 * nm), sizeof(double));
+  fm->q0 = calloc((size_t)(3 * nj + 9 * nm + 3 * FILM_PANEL_MAX), sizeof(double));
   if (!fm->kin || !fm->path || !fm->q0) return diag_set(err, "", 0, "out of memory"), 1;
   fm->fps = o->fps > 0 ? o->fps : 30;
   fm->duration = duration;
@@ -138,6 +246,12 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
   fm->f0 = fm->a + nm;
   fm->f1 = fm->f0 + nm;
   fm->f = fm->f1 + nm;
+  fm->x0 = fm->f + nm;
+  fm->x1 = fm->x0 + nm;
+  fm->x = fm->x1 + nm;
+  fm->p0 = fm->x + nm;
+  fm->p1 = fm->p0 + FILM_PANEL_MAX;
+  fm->p = fm->p1 + FILM_PANEL_MAX;
   if (o->frames) {
     char* p = path_join(o->out_dir, "frames");
     fm->frame_dir = p ? out_stage_dir(st, p, err) : NULL;
@@ -152,30 +266,25 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
     fm->movie = render_movie_open(tmp, w, h, fm->fps, err);
     if (!fm->movie) return 1;
   }
-  film_state(m, s, fm->q1, fm->a1, fm->f1);
+  film_capture(fm, m, s);
   fm->t0 = fm->t1 = 0.0;
-  memcpy(fm->q0, fm->q1, sizeof(double) * (size_t)nj);
-  memcpy(fm->a0, fm->a1, sizeof(double) * (size_t)nm);
-  memcpy(fm->f0, fm->f1, sizeof(double) * (size_t)nm);
+  film_shift(fm, m);
   int rc = film_until(fm, m, err);
   return rc > 0 ? 3 : rc ? 1 : 0;
 }
 
 // after the step that ended at t1: draw the frames that fall in it
 static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, double dt, diag* err) {
-  int nj = m->njoint + 1, nm = m->nmuscle + 1;
   if ((double)fm->next / fm->fps <= t1 + 1e-9) {
-    memcpy(fm->q0, fm->q1, sizeof(double) * (size_t)nj);
-    memcpy(fm->a0, fm->a1, sizeof(double) * (size_t)nm);
-    memcpy(fm->f0, fm->f1, sizeof(double) * (size_t)nm);
-    film_state(m, s, fm->q1, fm->a1, fm->f1);
+    film_shift(fm, m);
+    film_capture(fm, m, s);
     fm->t0 = fm->t1;
     fm->t1 = t1;
     return film_until(fm, m, err);
   }
   if ((double)(fm->next) / fm->fps <= t1 + dt + 1e-9) {
     // the next step holds a frame: keep this step's state as its start
-    film_state(m, s, fm->q1, fm->a1, fm->f1);
+    film_capture(fm, m, s);
     fm->t1 = t1;
   }
   return 0;
@@ -347,26 +456,34 @@ static void trace_free(trace* tr) {
   for (int k = 0; k < 6; k++) free(tr->v[k]);
 }
 
-// path and fascicle lengths [mm] of the two muscles, Ia below, into DIR/fascicles.png
+// DIR/fascicles.png: path and fascicle lengths [mm] of the two muscles, each on its own axes
+// (the path is the longer by the tendon: on shared axes the fascicles' excursion is flat),
+// Ia below, and fascicle against path (the tendon's share of the stretch: slope 1/cos(penn)
+// for a rigid tendon)
 static int replay_plot(const limb_model* m, const trace* tr, const int* pm, sinew_recorder* rec, const char* dir,
                        diag* err) {
   char la[2][96], lb[2][96], lc[2][96];
-  plot_series top[4], low[2];
+  plot_series path_s[2], fas_s[2], ia_s[2], fvp_s[2];
   static const uint8_t col[2][3] = {{30, 90, 200}, {230, 110, 20}};
   for (int c2 = 0; c2 < 2; c2++) {
     snprintf(la[c2], sizeof la[c2], "%s path", m->muscle_name[pm[c2]]);
     snprintf(lb[c2], sizeof lb[c2], "%s fascicle", m->muscle_name[pm[c2]]);
     snprintf(lc[c2], sizeof lc[c2], "%s Ia", m->muscle_name[pm[c2]]);
-    top[2 * c2] = (plot_series){tr->t, tr->v[2 * c2], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 1, la[c2]};
-    top[2 * c2 + 1] = (plot_series){tr->t, tr->v[2 * c2 + 1], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 3, lb[c2]};
-    low[c2] = (plot_series){tr->t, tr->v[4 + c2], (int)tr->n, {col[c2][0], col[c2][1], col[c2][2]}, 2, lc[c2]};
+    const uint8_t* c = col[c2];
+    path_s[c2] = (plot_series){tr->t, tr->v[2 * c2], (int)tr->n, {c[0], c[1], c[2]}, 2, la[c2]};
+    fas_s[c2] = (plot_series){tr->t, tr->v[2 * c2 + 1], (int)tr->n, {c[0], c[1], c[2]}, 2, lb[c2]};
+    ia_s[c2] = (plot_series){tr->t, tr->v[4 + c2], (int)tr->n, {c[0], c[1], c[2]}, 2, lc[c2]};
+    fvp_s[c2] = (plot_series){tr->v[2 * c2], tr->v[2 * c2 + 1], (int)tr->n, {c[0], c[1], c[2]}, 2, m->muscle_name[pm[c2]]};
   }
-  const plot_series* panels[2] = {top, low};
-  const int counts[2] = {4, 2};
-  const char* ylab[2] = {"length (mm)", "Ia (pps)"};
+  const plot_panel panels[4] = {
+      {path_s, 2, "path length (mm)", "t (s)", "Path (muscle-tendon) length", {0.0, 0.0, 0.6, 0.34}},
+      {fas_s, 2, "fascicle length (mm)", "t (s)", "Fascicle length", {0.0, 0.34, 0.6, 0.33}},
+      {ia_s, 2, "Ia rate (pps)", "t (s)", "Spindle primary (Ia)", {0.0, 0.67, 0.6, 0.33}},
+      {fvp_s, 2, "fascicle length (mm)", "path length (mm)", "Fascicle against path", {0.6, 0.0, 0.4, 0.67}},
+  };
   FILE* fp = sinew_recorder_extra(rec, "fascicles.png", (sinew_error*)err);
   char* path = path_join(dir, "fascicles.png");  // messages name the file by its path
-  int rc = !fp ? -1 : plot_write_png(fp, path ? path : "fascicles.png", 900, 640, 2, panels, counts, ylab, "t (s)", err);
+  int rc = !fp ? -1 : plot_write_png(fp, path ? path : "fascicles.png", 1100, 860, 4, panels, err);
   free(path);
   return rc;
 }
@@ -440,7 +557,8 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   }
   // frames and movie as sinew run films them, of the prescribed motion
   sinew_run_options fo = {.out_dir = o->out_dir, .movie = o->movie, .frames = o->frames, .fps = o->fps,
-                          .width = o->width, .height = o->height, .camera = o->camera};
+                          .width = o->width, .height = o->height, .camera = o->camera,
+                          .labels = o->labels, .panel = o->panel, .show = o->show};
   if ((o->movie || o->frames) && (status = film_open(&fm, m, d->s, &fo, t_end - t0, recorder_stage(rec), err)))
     goto done;
   // the two muscles of the plot

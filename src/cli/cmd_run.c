@@ -16,6 +16,7 @@ static const char help[] =
     "                 [--fusimotor F.csv] [--reflex REFLEX.xml] [--perturb PERTURB.csv]\n"
     "                 [--init JOINT=DEG ...] [--hold [--cocontraction C]] [--out DIR]\n"
     "                 [--muscles-off] [--no-damping] [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
+    "                 [--labels] [--panel COLS] [--show ia|ii|ib]\n"
     "\n"
     "Simulates the limb (ODE, gravity, joint limits) driven by its Virtual Muscle muscles and\n"
     "writes DIR/kinematics.csv, DIR/muscles.csv, DIR/afferents.csv, and the first two again as\n"
@@ -42,7 +43,11 @@ static const char help[] =
     "  --frames         also write DIR/frames/000000.png, ...\n"
     "  --fps N          frames per second of simulated time (default 30); frame k shows t = k/N\n"
     "  --size WxH       frame size (default 640x480; even for movies)\n"
-    "  --camera NAME    renders/NAME.cam, or a .cam file (default: the limb's name)\n";
+    "  --camera NAME    renders/NAME.cam, or a .cam file (default: the limb's name)\n"
+    "  --labels         frames show each muscle's name beside it\n"
+    "  --panel COLS     frames show a readout of these columns (as the CSVs name them, e.g.\n"
+    "                   r_elbow_flex.q,BIClong.force,BIClong.ia) with a 3 s trace of each\n"
+    "  --show ia|ii|ib  frames show that afferent's rate as rings on the muscles\n";
 
 // a progress line on a terminal (at most four a second), and the signal flag
 typedef struct {
@@ -79,6 +84,9 @@ static int exit_status(int rc, const char* cmd, const sinew_error* e) {
   return rc == 1 ? EXIT_RUN_FAILED : rc == 2 ? EXIT_BAD_INPUT : 0;
 }
 
+// the frames' overlays (codes past any letter)
+enum { OPT_LABELS = 1001, OPT_PANEL, OPT_SHOW };
+
 // the options of sinew run, which sinew sweep takes too
 #define RUN_OPTIONS                                                                      \
   {"duration", required_argument, 0, 'D'}, {"dt", required_argument, 0, 't'},           \
@@ -90,7 +98,9 @@ static int exit_status(int rc, const char* cmd, const sinew_error* e) {
   {"camera", required_argument, 0, 'c'},   {"fusimotor", required_argument, 0, 'g'},     \
   {"reflex", required_argument, 0, 'r'},   {"perturb", required_argument, 0, 'P'},       \
   {"set-param", required_argument, 0, 'S'}, {"help", no_argument, 0, 'h'},        \
-  {"hold", no_argument, 0, 'H'},           {"cocontraction", required_argument, 0, 'C'}
+  {"hold", no_argument, 0, 'H'},           {"cocontraction", required_argument, 0, 'C'},  \
+  {"labels", no_argument, 0, OPT_LABELS},  {"panel", required_argument, 0, OPT_PANEL},    \
+  {"show", required_argument, 0, OPT_SHOW}
 
 const struct option cli_run_long_options[] = {RUN_OPTIONS, {0, 0, 0, 0}};
 
@@ -135,6 +145,9 @@ int cli_run_arg(cli_run_args* a, int c, const char* arg) {
     }
     case 'z': return cli_parse_size(arg, &a->o.width, &a->o.height) ? -1 : 0;
     case 'c': a->camera = arg; return 0;
+    case OPT_LABELS: a->o.labels = 1; return 0;
+    case OPT_PANEL: a->o.panel = arg; return 0;
+    case OPT_SHOW: a->o.show = arg; return 0;
     case 'g': a->o.fusimotor = arg; return 0;
     case 'r': a->o.reflex = arg; return 0;
     case 'P': a->o.perturb = arg; return 0;
@@ -238,15 +251,16 @@ done:
 static const char replay_help[] =
     "usage: sinew replay LIMB.xml --kinematics JOINTS.csv [--excitation EXC.csv] [--fusimotor F.csv]\n"
     "                    [--dt S] [--out-dt S] [--out DIR] [--movie] [--frames] [--fps N]\n"
-    "                    [--size WxH] [--camera NAME]\n"
+    "                    [--size WxH] [--camera NAME] [--labels] [--panel COLS] [--show ia|ii|ib]\n"
     "\n"
     "JOINTS.csv: t [s], then one column per joint [deg, the model's named coordinates],\n"
     "linearly interpolated. sinew computes every path's length and velocity from them, runs each\n"
     "muscle's musculotendon dynamics with the given excitations (0 when none) and its spindle and\n"
     "tendon organ, and writes DIR/muscles.csv, DIR/afferents.csv and DIR/fascicles.png\n"
-    "(path and fascicle lengths of sol and mg, or of the first two muscles, with Ia below).\n"
-    "  --movie, --frames, --fps N, --size WxH, --camera NAME: film the prescribed motion as\n"
-    "                   sinew run does (DIR/movie.mp4, DIR/frames/)\n";
+    "(path and fascicle lengths of sol and mg, or of the first two muscles, each on its own\n"
+    "axes, their Ia, and fascicle against path).\n"
+    "  --movie, --frames, --fps N, --size WxH, --camera NAME, --labels, --panel COLS,\n"
+    "  --show ia|ii|ib: film the prescribed motion as sinew run does (DIR/movie.mp4, DIR/frames/)\n";
 
 int cmd_replay(int argc, char** argv) {
   static const struct option opts[] = {
@@ -256,6 +270,8 @@ int cmd_replay(int argc, char** argv) {
       {"movie", no_argument, 0, 'V'},            {"frames", no_argument, 0, 'F'},
       {"fps", required_argument, 0, 'p'},        {"size", required_argument, 0, 'z'},
       {"camera", required_argument, 0, 'c'},     {"help", no_argument, 0, 'h'},
+      {"labels", no_argument, 0, OPT_LABELS},    {"panel", required_argument, 0, OPT_PANEL},
+      {"show", required_argument, 0, OPT_SHOW},
       {0, 0, 0, 0}};
   sinew_replay_options o = {.out_dir = "out", .fps = 30, .width = 640, .height = 480};
   const char* camera = NULL;
@@ -284,6 +300,9 @@ int cmd_replay(int argc, char** argv) {
       }
       case 'z': if (cli_parse_size(optarg, &o.width, &o.height)) return EXIT_BAD_INPUT; break;
       case 'c': camera = optarg; break;
+      case OPT_LABELS: o.labels = 1; break;
+      case OPT_PANEL: o.panel = optarg; break;
+      case OPT_SHOW: o.show = optarg; break;
       case 'h': fputs(replay_help, stdout); return 0;
       default: fputs(replay_help, stderr); return EXIT_BAD_INPUT;
     }

@@ -11,6 +11,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "overlay.h"
+
 #define PI 3.14159265358979323846
 #define SLICES 18                // around a cylinder or sphere
 #define STACKS 10                // pole to pole on a sphere
@@ -22,7 +24,9 @@ struct render {
   render_camera cam;
   int w, h;
   OSMesaContext ctx;
-  uint8_t* pixels;               // RGBA, row 0 at the top                          (w x h x 4)
+  uint8_t* pixels;               // GL's and cairo's: ARGB32 (native-endian BGRA), row 0 at the top
+  uint8_t* rgba;                 // the frame handed out: RGBA, row 0 at the top     (w x h x 4)
+  cairo_t* cr;                   // draws onto pixels
   double P[16], V[16];           // projection and view, column-major as GL keeps them
   double toward_eye[3];          // unit vector from the target to the eye
   double muscle_lift;            // muscles are drawn this far toward the eye [m]
@@ -37,7 +41,18 @@ struct render {
   int nball;
   double poly[MAX_POLY][3];      // scratch for a muscle's path
   double cum[MAX_POLY];
+  double px_per_m;               // of the view at the target
+  double* anchor;                // per muscle: the fascicle's middle on screen [px] (2 nmuscle)
+  double* label_box;             // per muscle: its label's and leader's boxes [px]  (8 nmuscle)
+  // overlays (render_set_overlay)
+  int labels, npanel;
+  char pname[RENDER_PANEL_MAX][96], punit[RENDER_PANEL_MAX][16];
+  char afferent[16];
+  double* trace;                 // ring of (t, npanel values) per frame                (TRACE_CAP)
+  int trace_head, trace_n;
 };
+
+#define TRACE_CAP 4096           // frames of trace kept (PANEL_TRACE_S at up to 1000 fps)
 
 // ---------------------------------------------------------------------------
 // camera files
@@ -353,10 +368,20 @@ render* render_new(const limb_model* m, const render_camera* cam, int width, int
   r->w = width;
   r->h = height;
   r->pixels = malloc((size_t)width * (size_t)height * 4);
+  r->rgba = malloc((size_t)width * (size_t)height * 4);
   r->fascicle_r = calloc((size_t)m->nmuscle + 1, sizeof(double));
+  r->anchor = calloc(2 * (size_t)m->nmuscle + 2, sizeof(double));
+  r->label_box = calloc(8 * (size_t)m->nmuscle + 8, sizeof(double));
   build_meshes(r);
-  r->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
-  if (!r->pixels || !r->fascicle_r || !r->sphere || !r->cylinder || !r->ball || !r->ctx ||
+  // GL draws straight into cairo's pixel layout (ARGB32: a native-endian 32-bit word), so the
+  // overlays need no conversion; one pass turns the result into RGBA
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  r->ctx = OSMesaCreateContextExt(OSMESA_ARGB, 24, 0, 0, NULL);
+#else
+  r->ctx = OSMesaCreateContextExt(OSMESA_BGRA, 24, 0, 0, NULL);
+#endif
+  if (r->pixels) r->cr = ov_new(r->pixels, width, height);
+  if (!r->pixels || !r->rgba || !r->cr || !r->fascicle_r || !r->anchor || !r->label_box || !r->sphere || !r->cylinder || !r->ball || !r->ctx ||
       !OSMesaMakeCurrent(r->ctx, r->pixels, GL_UNSIGNED_BYTE, width, height)) {
     diag_set(err, "", 0, "cannot create an OSMesa context of %dx%d", width, height);
     render_free(r);
@@ -377,6 +402,11 @@ render* render_new(const limb_model* m, const render_camera* cam, int width, int
   for (int i = 0; i < m->nmuscle; i++) r->fascicle_r[i] = fmax(0.3 * sqrt(m->vm->pcsa[i] / PI), 0.25 * thick);
   r->tendon_r = 0.18 * thick;
   r->scale = thick;
+  double a[2], b[2], up[3] = {cam->target[0] + 0.01 * cam->up[0], cam->target[1] + 0.01 * cam->up[1],
+                              cam->target[2] + 0.01 * cam->up[2]};
+  render_project(r, cam->target, &a[0], &a[1]);
+  render_project(r, up, &b[0], &b[1]);
+  r->px_per_m = 100.0 * hypot(b[0] - a[0], b[1] - a[1]);
   return r;
 }
 
@@ -387,7 +417,12 @@ void render_free(render* r) {
     OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
     OSMesaDestroyContext(r->ctx);
   }
+  ov_free(r->cr);
   free(r->pixels);
+  free(r->rgba);
+  free(r->trace);
+  free(r->anchor);
+  free(r->label_box);
   free(r->fascicle_r);
   free(r->sphere);
   free(r->cylinder);
@@ -402,10 +437,10 @@ static void body_matrix(const limb_kin* k, int b, double* M) {
   memcpy(M, T, sizeof T);
 }
 
-static void draw_bodies(render* r, const limb_kin* k) {
+// bodies b0 to b1 - 1 (the root is drawn apart, last and translucent)
+static void draw_bodies(render* r, const limb_kin* k, int b0, int b1) {
   const limb_model* m = r->m;
-  glColor3f(0.86f, 0.80f, 0.68f);  // bone
-  for (int b = 0; b < m->nbody; b++) {
+  for (int b = b0; b < b1; b++) {
     double M[16];
     body_matrix(k, b, M);
     glPushMatrix();
@@ -448,6 +483,10 @@ static void draw_bodies(render* r, const limb_kin* k) {
     }
     glPopMatrix();
   }
+}
+
+static void draw_joints(render* r, const limb_kin* k) {
+  const limb_model* m = r->m;
   // joints: dark spheres at the hinges, in front of the bones
   glColor3f(0.22f, 0.22f, 0.25f);
   for (int b = 1; b < m->nbody; b++) {
@@ -512,7 +551,14 @@ static void draw_muscles(render* r, const render_scene* sc) {
     // the fascicle portion, with the tendon's length split a quarter at the origin and three
     // quarters at the insertion
     double lf = fmin(fmax(sc->fascicle[i], 0.0), total), lt = total - lf;
-    double f0 = 0.25 * lt, f1 = f0 + lf;
+    double f0 = 0.25 * lt, f1 = f0 + lf, mid = 0.5 * (f0 + f1);
+    for (int j = 1; j < n; j++)
+      if (r->cum[j] >= mid || j == n - 1) {
+        double u = r->cum[j] > r->cum[j - 1] ? (mid - r->cum[j - 1]) / (r->cum[j] - r->cum[j - 1]) : 0.0, c3[3];
+        for (int c = 0; c < 3; c++) c3[c] = r->poly[j - 1][c] + (r->poly[j][c] - r->poly[j - 1][c]) * u;
+        render_project(r, c3, &r->anchor[2 * i], &r->anchor[2 * i + 1]);
+        break;
+      }
     float col[3];
     render_activation_colour(sc->activation[i], col);
     for (int j = 1; j < n; j++) {
@@ -539,6 +585,228 @@ static void draw_muscles(render* r, const render_scene* sc) {
       }
     }
   }
+}
+
+// ---------------------------------------------------------------------------
+// overlays (cairo, onto the GL frame)
+
+int render_set_overlay(render* r, int labels, int npanel, const char* const* names, const char* const* units,
+                       const char* afferent, diag* err) {
+  if (npanel < 0 || npanel > RENDER_PANEL_MAX)
+    return diag_set(err, "", 0, "a panel of %d columns: at most %d", npanel, RENDER_PANEL_MAX);
+  r->labels = labels;
+  r->npanel = npanel;
+  for (int k = 0; k < npanel; k++) {
+    snprintf(r->pname[k], sizeof r->pname[k], "%s", names[k]);
+    snprintf(r->punit[k], sizeof r->punit[k], "%s", units && units[k] ? units[k] : "");
+  }
+  snprintf(r->afferent, sizeof r->afferent, "%s", afferent ? afferent : "");
+  free(r->trace);
+  r->trace = NULL;
+  r->trace_n = r->trace_head = 0;
+  if (npanel > 0 && !(r->trace = malloc(sizeof(double) * TRACE_CAP * (size_t)(npanel + 1))))
+    return diag_set(err, "", 0, "out of memory");
+  return 0;
+}
+
+static const double ink[3] = {0.12, 0.12, 0.12}, ink_soft[3] = {0.35, 0.35, 0.35};
+// the ring colour: a green the activation map never reaches
+static const double ring_rgb[3] = {0.05, 0.62, 0.35};
+#define RING_RATE_MAX 200.0      // [pps] the rate of the largest, brightest ring
+
+// the activation bar: the map's own stops, so that its colours are the muscles'
+static void draw_colour_bar(render* r, double u, double x, double y, double bw, double bh) {
+  cairo_t* cr = r->cr;
+  cairo_pattern_t* g = cairo_pattern_create_linear(0, y + bh, 0, y);
+  for (int k = 0; k <= 4; k++) {
+    float c[3];
+    render_activation_colour(k / 4.0, c);
+    cairo_pattern_add_color_stop_rgb(g, k / 4.0, c[0], c[1], c[2]);
+  }
+  cairo_rectangle(cr, x, y, bw, bh);
+  cairo_set_source(cr, g);
+  cairo_fill(cr);
+  cairo_pattern_destroy(g);
+  cairo_rectangle(cr, x - 0.5, y - 0.5, bw + 1, bh + 1);
+  cairo_set_source_rgb(cr, ink_soft[0], ink_soft[1], ink_soft[2]);
+  cairo_set_line_width(cr, 1);
+  cairo_stroke(cr);
+  ov_font(cr, 11 * u, 0);
+  static const char* const tick[3] = {"0", "0.5", "1"};
+  for (int k = 0; k < 3; k++) {
+    double ty = y + bh - k * 0.5 * bh;
+    cairo_move_to(cr, x + bw, ty + 0.5);
+    cairo_line_to(cr, x + bw + 4 * u, ty + 0.5);
+    cairo_stroke(cr);
+    ov_text(cr, x + bw + 6 * u, ty + 4 * u, 0, tick[k], ink, 0);
+  }
+  ov_text(cr, x, y - 6 * u, 0, "activation", ink, 0);
+}
+
+// names beside the muscles, in two columns left and right of the limb, with leader lines;
+// spaced a line apart so that none overlaps another
+static void draw_labels(render* r, double u) {
+  cairo_t* cr = r->cr;
+  const limb_model* m = r->m;
+  int n = m->nmuscle;
+  if (n <= 0) return;
+  double cx = 0, x_lo = INFINITY, x_hi = -INFINITY;
+  for (int i = 0; i < n; i++) {
+    cx += r->anchor[2 * i] / n;
+    x_lo = fmin(x_lo, r->anchor[2 * i]);
+    x_hi = fmax(x_hi, r->anchor[2 * i]);
+  }
+  ov_font(cr, 12 * u, 0);
+  double line = 19 * u;  // a 12 px font's ascent and descent (14 px), the halo and a gap
+  for (int side = 0; side < 2; side++) {
+    // this side's muscles, top to bottom (insertion sort: a few dozen at most)
+    int idx[256], k = 0;
+    for (int i = 0; i < n && k < 256; i++)
+      if ((r->anchor[2 * i] < cx || (r->anchor[2 * i] == cx && i % 2 == 0)) == (side == 0)) idx[k++] = i;
+    for (int a = 1; a < k; a++)
+      for (int b = a; b > 0 && r->anchor[2 * idx[b] + 1] < r->anchor[2 * idx[b - 1] + 1]; b--) {
+        int t = idx[b];
+        idx[b] = idx[b - 1];
+        idx[b - 1] = t;
+      }
+    double y_prev = -INFINITY;
+    double lx = side == 0 ? x_lo - 40 * u : x_hi + 40 * u;
+    for (int a = 0; a < k; a++) {
+      int i = idx[a];
+      double ax = r->anchor[2 * i], ay = r->anchor[2 * i + 1];
+      double ly = fmax(ay, y_prev + line);
+      y_prev = ly;
+      cairo_set_source_rgba(cr, ink_soft[0], ink_soft[1], ink_soft[2], 0.8);
+      cairo_set_line_width(cr, 1);
+      cairo_move_to(cr, ax, ay);
+      cairo_line_to(cr, lx + (side == 0 ? 3 : -3) * u, ly - 4 * u);
+      cairo_stroke(cr);
+      double adv = ov_text(cr, lx, ly, side == 0 ? 1.0 : 0.0, m->muscle_name[i], ink, 3 * u);
+      // what it covers: the text (its font's ascent and descent, and the halo) and the leader
+      cairo_font_extents_t fe;
+      cairo_font_extents(cr, &fe);
+      double* b = &r->label_box[8 * i];
+      b[0] = (side == 0 ? lx - adv : lx) - 2 * u;
+      b[1] = ly - fe.ascent - 2 * u;
+      b[2] = (side == 0 ? lx : lx + adv) + 2 * u;
+      b[3] = ly + fe.descent + 2 * u;
+      double ex = lx + (side == 0 ? 3 : -3) * u, ey = ly - 4 * u;
+      b[4] = fmin(ax, ex) - 1;
+      b[5] = fmin(ay, ey) - 1;
+      b[6] = fmax(ax, ex) + 1;
+      b[7] = fmax(ay, ey) + 1;
+    }
+  }
+}
+
+// afferent rings: radius and opacity follow the rate (0 to RING_RATE_MAX pps)
+static void draw_rings(render* r, const render_scene* sc, double u) {
+  cairo_t* cr = r->cr;
+  for (int i = 0; i < r->m->nmuscle; i++) {
+    double f = fmin(fmax(sc->afferent[i] / RING_RATE_MAX, 0.0), 1.0);
+    if (f <= 0) continue;
+    double rad = r->fascicle_r[i] * r->px_per_m + (3 + 14 * f) * u;
+    cairo_new_path(cr);
+    cairo_arc(cr, r->anchor[2 * i], r->anchor[2 * i + 1], rad, 0, 2 * PI);
+    cairo_set_source_rgba(cr, ring_rgb[0], ring_rgb[1], ring_rgb[2], 0.25 + 0.75 * f);
+    cairo_set_line_width(cr, (1.5 + 2.5 * f) * u);
+    cairo_stroke(cr);
+  }
+}
+
+static void draw_ring_legend(render* r, double u, double x, double y) {
+  cairo_t* cr = r->cr;
+  ov_font(cr, 11 * u, 0);
+  char text[64];
+  snprintf(text, sizeof text, "%s rate: ring 0 to %.0f pps", r->afferent, RING_RATE_MAX);
+  cairo_new_path(cr);
+  cairo_arc(cr, x + 6 * u, y - 4 * u, 6 * u, 0, 2 * PI);
+  cairo_set_source_rgb(cr, ring_rgb[0], ring_rgb[1], ring_rgb[2]);
+  cairo_set_line_width(cr, 2.5 * u);
+  cairo_stroke(cr);
+  ov_text(cr, x + 16 * u, y, 0, text, ink, 0);
+}
+
+// the panel: each column's name, value and trace over the last PANEL_TRACE_S seconds
+static void draw_panel(render* r, const render_scene* sc, double u) {
+  cairo_t* cr = r->cr;
+  int np = r->npanel, stride = np + 1;
+  // this frame into the trace; time going back (another run, a reset data) starts it again
+  if (r->trace_n > 0) {
+    int last = (r->trace_head + r->trace_n - 1) % TRACE_CAP;
+    if (sc->time < r->trace[stride * last]) r->trace_n = 0;
+  }
+  int slot = (r->trace_head + r->trace_n) % TRACE_CAP;
+  if (r->trace_n == TRACE_CAP) r->trace_head = (r->trace_head + 1) % TRACE_CAP;
+  else r->trace_n++;
+  r->trace[stride * slot] = sc->time;
+  for (int k = 0; k < np; k++) r->trace[stride * slot + 1 + k] = sc->panel ? sc->panel[k] : 0.0;
+  while (r->trace_n > 1 && r->trace[stride * r->trace_head] < sc->time - PANEL_TRACE_S - 1e-9) {
+    r->trace_head = (r->trace_head + 1) % TRACE_CAP;
+    r->trace_n--;
+  }
+  double pw = 190 * u, rh = 52 * u, x0 = r->w - pw - 8 * u, y0 = 8 * u;
+  cairo_rectangle(cr, x0, y0, pw, rh * np + 18 * u);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.75, 0.75, 0.73);
+  cairo_set_line_width(cr, 1);
+  cairo_stroke(cr);
+  char text[160];
+  for (int k = 0; k < np; k++) {
+    double ry = y0 + 4 * u + k * rh;
+    ov_font(cr, 11 * u, 0);
+    ov_text(cr, x0 + 6 * u, ry + 12 * u, 0, r->pname[k], ink_soft, 0);
+    double v = sc->panel ? sc->panel[k] : 0.0;
+    snprintf(text, sizeof text, "%.4g %s", fabs(v) < 5e-324 ? 0.0 : v, r->punit[k]);
+    ov_font(cr, 12 * u, 1);
+    ov_text(cr, x0 + pw - 6 * u, ry + 12 * u, 1, text, ink, 0);
+    // the trace: this column's range over the window, time to the right ending now
+    double lo = INFINITY, hi = -INFINITY;
+    for (int j = 0; j < r->trace_n; j++) {
+      double y = r->trace[stride * ((r->trace_head + j) % TRACE_CAP) + 1 + k];
+      lo = fmin(lo, y);
+      hi = fmax(hi, y);
+    }
+    if (!(hi - lo > 1e-12 * fmax(1.0, fabs(hi)))) {
+      lo -= 0.5;
+      hi += 0.5;
+    }
+    double tx = x0 + 6 * u, tw = pw - 12 * u, ty = ry + 18 * u, th = rh - 24 * u;
+    cairo_rectangle(cr, tx, ty, tw, th);
+    cairo_set_source_rgb(cr, 0.95, 0.95, 0.93);
+    cairo_fill(cr);
+    for (int j = 0; j < r->trace_n; j++) {
+      const double* e = &r->trace[stride * ((r->trace_head + j) % TRACE_CAP)];
+      double x = tx + tw * (1.0 - (sc->time - e[0]) / PANEL_TRACE_S), y = ty + th * (hi - e[1 + k]) / (hi - lo);
+      if (j) cairo_line_to(cr, x, y);
+      else cairo_move_to(cr, x, y);
+    }
+    cairo_set_source_rgb(cr, 0.10, 0.30, 0.70);
+    cairo_set_line_width(cr, 1.5 * u);
+    cairo_stroke(cr);
+  }
+  ov_font(cr, 10 * u, 0);
+  snprintf(text, sizeof text, "traces: the last %.0f s", PANEL_TRACE_S);
+  ov_text(cr, x0 + 6 * u, y0 + rh * np + 14 * u, 0, text, ink_soft, 0);
+}
+
+const double* render_label_boxes(const render* r) { return r->labels ? r->label_box : NULL; }
+
+static void draw_overlay(render* r, const render_scene* sc) {
+  double u = r->h / 480.0;  // sizes are for 480 rows, and scale with the frame
+  if (u < 0.5) u = 0.5;
+  if (sc->afferent && r->afferent[0]) draw_rings(r, sc, u);
+  if (r->labels) draw_labels(r, u);
+  if (sc->show_time) {
+    char text[48];
+    snprintf(text, sizeof text, "t = %.3f s", sc->time);
+    ov_font(r->cr, 18 * u, 0);
+    ov_text(r->cr, 12 * u, 28 * u, 0, text, ink, 0);
+    draw_colour_bar(r, u, 14 * u, 60 * u, 14 * u, 110 * u);
+  }
+  if (sc->afferent && r->afferent[0]) draw_ring_legend(r, u, 12 * u, r->h - 12 * u);
+  if (r->npanel > 0) draw_panel(r, sc, u);
 }
 
 const uint8_t* render_frame(render* r, const render_scene* sc) {
@@ -597,17 +865,39 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
   glPopMatrix();
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
-  draw_bodies(r, sc->kin);
+  glColor3f(0.86f, 0.80f, 0.68f);  // bone
+  draw_bodies(r, sc->kin, 1, r->m->nbody);
+  draw_joints(r, sc->kin);
   draw_muscles(r, sc);
+  // the root (a trunk, a pelvis: often a box around the shoulder or hip) last and translucent,
+  // without writing depth: the muscles' origins and the proximal joint show through it
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);  // alpha stays 1: cairo's pixels are premultiplied
+  glDepthMask(GL_FALSE);
+  glColor4f(0.86f, 0.80f, 0.68f, 0.35f);
+  draw_bodies(r, sc->kin, 0, r->m->nbody > 0 ? 1 : 0);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDisable(GL_BLEND);
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
   glFinish();
-  if (sc->show_time) {
-    char text[32];
-    snprintf(text, sizeof text, "t = %.3f s", sc->time);
-    int scale = r->h >= 360 ? 2 : 1;
-    static const uint8_t ink[3] = {30, 30, 30};
-    render_text(r->pixels, r->w, r->h, 8 * scale, 8 * scale, scale, text, ink);
+  cairo_surface_t* cs = cairo_get_target(r->cr);
+  cairo_surface_mark_dirty(cs);
+  cairo_save(r->cr);
+  draw_overlay(r, sc);
+  cairo_restore(r->cr);
+  cairo_surface_flush(cs);
+  // ARGB32 words to RGBA bytes
+  const uint32_t* src = (const uint32_t*)(const void*)r->pixels;
+  uint8_t* dst = r->rgba;
+  for (size_t k = 0, n = (size_t)r->w * (size_t)r->h; k < n; k++, dst += 4) {
+    uint32_t v = src[k];
+    dst[0] = (uint8_t)(v >> 16);
+    dst[1] = (uint8_t)(v >> 8);
+    dst[2] = (uint8_t)v;
+    dst[3] = 255;
   }
-  return r->pixels;
+  return r->rgba;
 }

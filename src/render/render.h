@@ -29,7 +29,9 @@ typedef struct render_scene {
   const double* activation;     // (nmuscle)
   const double* fascicle;       // (nmuscle)
   double time;
-  int show_time;
+  int show_time;                // the time stamp and the activation colour bar
+  const double* panel;          // (npanel of render_set_overlay) the panel's values, or NULL
+  const double* afferent;       // (nmuscle) the rates [pps] shown as rings, or NULL
 } render_scene;
 
 typedef struct render render;
@@ -37,6 +39,20 @@ typedef struct render render;
 // A renderer of width x height pixels (even sizes for movies). NULL with err on failure.
 render* render_new(const limb_model* m, const render_camera* cam, int width, int height, diag* err);
 void render_free(render* r);
+
+// What frames show over the limb besides the time stamp and colour bar: the muscles' names
+// beside them (labels), a panel of npanel columns (names, units as the CSVs name them) with
+// their values and the last PANEL_TRACE_S seconds of each as a trace (the trace restarts when
+// time goes back), and afferent rings of the rate named afferent ("Ia", ...; NULL: none).
+// 0, or -1 with err (out of memory, more than RENDER_PANEL_MAX columns).
+#define RENDER_PANEL_MAX 8
+#define PANEL_TRACE_S 3.0
+int render_set_overlay(render* r, int labels, int npanel, const char* const* names, const char* const* units,
+                       const char* afferent, diag* err);
+
+// Where the last frame's labels went: per muscle, its text's box and its leader line's box,
+// x0 y0 x1 y1 each [px] (8 nmuscle), or NULL without labels.
+const double* render_label_boxes(const render* r);
 
 // Draw the scene; the RGBA pixels (row 0 at the top) stay valid until the next frame.
 const uint8_t* render_frame(render* r, const render_scene* scene);
@@ -47,13 +63,10 @@ void render_project(const render* r, const double* world, double* px, double* py
 // The colour map of activation: perceptually ordered, dark blue at 0 to bright red at 1.
 void render_activation_colour(double a, float* rgb);
 
-// Draw text (digits, . - = ( ) /, and the letters a c e f g h i l m n o p r s t u I L T) into
-// RGBA pixels at (x0, y0), top-left, glyphs 5x7 times scale.
-void render_text(uint8_t* rgba, int w, int h, int x0, int y0, int scale, const char* text, const uint8_t* rgb);
-
-// A line plot: panels of series against time, drawn into RGBA and written as PNG.
+// A line plot: panels of series (against time, or against the series' x when given), drawn
+// with cairo and written as PNG.
 typedef struct plot_series {
-  const double* t;              // (n)
+  const double* t;              // (n) the x values
   const double* y;              // (n)
   int n;
   uint8_t rgb[3];
@@ -61,11 +74,18 @@ typedef struct plot_series {
   const char* label;
 } plot_series;
 
-// Draw npanel panels stacked top to bottom (series[p] with nseries[p] each, y label ylabel[p])
-// over the time range of the data, with axes and tick labels, as PNG into fp (a staged file;
-// name is for messages).
-int plot_write_png(FILE* fp, const char* name, int w, int h, int npanel, const plot_series* const* series,
-                   const int* nseries, const char* const* ylabel, const char* xlabel, diag* err);
+// One panel: its series, y label, x label, title; a rectangle of the figure in fractions of
+// its width and height (x, y of the top-left corner, w, h).
+typedef struct plot_panel {
+  const plot_series* series;
+  int nseries;
+  const char *ylabel, *xlabel, *title;
+  double box[4];
+} plot_panel;
+
+// Draw the panels (axes, ticks, labels and legends in DejaVu Sans) as PNG of w x h into fp
+// (a staged file; name is for messages). 0 or -1 with err.
+int plot_write_png(FILE* fp, const char* name, int w, int h, int npanel, const plot_panel* panels, diag* err);
 
 // Write RGBA pixels as PNG (zlib level 1, SUB filter: the encoder dominates a frame, and
 // level 1 keeps it fast) to path, complete or not at all (stage.h). Return 0; -1 with err

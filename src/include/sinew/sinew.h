@@ -335,6 +335,11 @@ typedef struct sinew_run_options {
                                 // sinew_reset_held), the held excitations as the base (no
                                 // excitation table); a pose that cannot be held: returns 1
   double cocontraction;         // the hold's floor on every excitation, in [0, 1)
+  // what frames show over the limb (movie or frames; sinew_renderer_overlay takes the same)
+  int labels;                   // 1: the muscles' names beside them
+  const char* panel;            // "r_elbow_flex.q,BIClong.force,...": a readout of these columns
+                                // (as the CSVs name them) with a trace of each; NULL: none
+  const char* show;             // "ia", "ii" or "ib": rings on the muscles following that rate
 } sinew_run_options;
 
 typedef struct sinew_run_result {
@@ -362,6 +367,9 @@ typedef struct sinew_replay_options {
   int movie, frames;            // DIR/movie.mp4, DIR/frames/NNNNNN.png of the prescribed
   int fps, width, height;       // motion, as sinew_run films (0: 30 fps, 640x480)
   const char* camera;           // a .cam file (required for movie or frames)
+  int labels;                   // overlays as sinew_run_options' labels, panel and show
+  const char* panel;
+  const char* show;
 } sinew_replay_options;
 typedef struct sinew_replay_result {
   long rows;
@@ -500,6 +508,11 @@ SINEW_API int sinew_renderer_size(const sinew_renderer* r, int* width, int* heig
 // until its next frame. NULL with err. sinew_render_png writes the frame as a PNG (staged).
 SINEW_API const unsigned char* sinew_render(sinew_renderer* r, const sinew_data* d, sinew_error* err);
 SINEW_API int sinew_render_png(sinew_renderer* r, const sinew_data* d, const char* path, sinew_error* err);
+// What the renderer's frames show over the limb, as sinew_run_options' labels, panel and show
+// (panel, show NULL: none). 0, or -1 with err naming an unknown column or rate (the renderer
+// keeps its previous overlays then). A panel's traces hold the frames rendered since.
+SINEW_API int sinew_renderer_overlay(sinew_renderer* r, int labels, const char* panel, const char* show,
+                                     sinew_error* err);
 
 typedef struct sinew_movie sinew_movie;
 // An H.264 MP4 (yuv420p, even sizes) through ffmpeg, staged: the file appears at
