@@ -81,7 +81,66 @@ static void frames_equal_the_command(void** state) {
   scratch_dir_remove();
 }
 
+static int same_bytes(const char* a_path, const char* b_path) {
+  size_t na, nb;
+  char* a = slurp(a_path, &na);
+  char* b = slurp(b_path, &nb);
+  int same = a && b && na == nb && !memcmp(a, b, na);
+  free(a);
+  free(b);
+  return same;
+}
+
+// with --labels --panel --show: the public renderer given the same overlays draws the
+// command's frames byte for byte (its panel traces the frames it drew: every frame here, on
+// the step grid at 10 fps), and the same run twice gives the same bytes
+static void overlays_equal_the_command(void** state) {
+  (void)state;
+  assert_int_equal(scratch_dir_make("renderer-ov"), 0);
+  const char* ov = "--labels --panel r_elbow_flex.q,BIClong.force,BIClong.ia --show ia";
+  char args[768];
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args,
+             "run limbs/planar_arm.xml --excitation limbs/planar_arm_excitation.csv --duration 0.3 --frames --fps 10 %s "
+             "--out %s/cli%d",
+             ov, scratch_dir, k);
+    assert_int_equal(run_sinew(args), 0);
+  }
+  sinew_error err;
+  sinew_model* m = sinew_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
+  assert_non_null(m);
+  sinew_data* d = sinew_data_new(m, NULL, NULL, &err);
+  assert_non_null(d);
+  assert_int_equal(sinew_load_excitation(d, SINEW_ROOT "/limbs/planar_arm_excitation.csv", &err), 0);
+  sinew_renderer* r = sinew_renderer_new(m, SINEW_ROOT "/renders/planar_arm.cam", 640, 480, &err);
+  assert_non_null(r);
+  // an unknown column is refused, naming it
+  assert_int_equal(sinew_renderer_overlay(r, 1, "r_elbow_flex.q,BIClong.nope", NULL, &err), -1);
+  assert_non_null(strstr(err.msg, "unknown column 'BIClong.nope'"));
+  assert_int_equal(sinew_renderer_overlay(r, 1, "r_elbow_flex.q,BIClong.force,BIClong.ia", "ia", &err), 0);
+  char mine[200], theirs[200], again[200];
+  for (int f = 0; f <= 3; f++) {
+    assert_int_equal(sinew_step(d, (int)(100 * f - sinew_steps(d)), &err), 0);
+    snprintf(mine, sizeof mine, "%s/api_%d.png", scratch_dir, f);
+    assert_int_equal(sinew_render_png(r, d, mine, &err), 0);
+    snprintf(theirs, sizeof theirs, "%s/cli0/frames/%06d.png", scratch_dir, f);
+    snprintf(again, sizeof again, "%s/cli1/frames/%06d.png", scratch_dir, f);
+    assert_true(same_bytes(theirs, again));  // deterministic
+    if (f == 0 || f == 3) assert_true(same_bytes(mine, theirs));
+  }
+  // the overlays are drawn: frame 3 with them differs from the default frame
+  assert_int_equal(sinew_renderer_overlay(r, 0, NULL, NULL, &err), 0);
+  snprintf(again, sizeof again, "%s/plain_3.png", scratch_dir);
+  assert_int_equal(sinew_render_png(r, d, again, &err), 0);
+  assert_false(same_bytes(mine, again));
+  sinew_renderer_free(r);
+  sinew_data_free(d);
+  sinew_model_free(m);
+  scratch_dir_remove();
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(frames_equal_the_command)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(frames_equal_the_command),
+                                     cmocka_unit_test(overlays_equal_the_command)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

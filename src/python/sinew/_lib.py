@@ -92,7 +92,10 @@ class sinew_run_options(ctypes.Structure):
                 ("poll", POLL),
                 ("user", ctypes.c_void_p),
                 ("hold", ctypes.c_int),
-                ("cocontraction", ctypes.c_double)]
+                ("cocontraction", ctypes.c_double),
+                ("labels", ctypes.c_int),
+                ("panel", ctypes.c_char_p),
+                ("show", ctypes.c_char_p)]
 
 
 class sinew_run_result(ctypes.Structure):
@@ -117,7 +120,10 @@ class sinew_replay_options(ctypes.Structure):
                 ("fps", ctypes.c_int),
                 ("width", ctypes.c_int),
                 ("height", ctypes.c_int),
-                ("camera", ctypes.c_char_p)]
+                ("camera", ctypes.c_char_p),
+                ("labels", ctypes.c_int),
+                ("panel", ctypes.c_char_p),
+                ("show", ctypes.c_char_p)]
 
 
 class sinew_replay_result(ctypes.Structure):

@@ -157,9 +157,18 @@ def _status(rc, err, box, hold=False):
     raise Error(f"unexpected status {rc}: {err.text()}")
 
 
+def _overlays(labels, panel, show):
+    """The frames' overlays as sinew_run_options holds them (the strings encoded)."""
+    if panel is not None and not isinstance(panel, str):
+        panel = ",".join(panel)
+    return (int(bool(labels)), None if panel is None else panel.encode(),
+            None if show is None else str(show).encode())
+
+
 def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, excitation=None, fusimotor=None,
             reflex=None, perturb=None, muscles_off=False, no_damping=False, movie=False, frames=False, fps=0,
-            width=0, height=0, camera=None, poll=None, hold=False, cocontraction=0.0):
+            width=0, height=0, camera=None, poll=None, hold=False, cocontraction=0.0, labels=False, panel=None,
+            show=None):
     """Run a limb as ``sinew run`` does (sinew_run), writing its files into ``out_dir``:
     kinematics.csv, muscles.csv, afferents.csv and the .sto twins (and movie.mp4 or
     frames/NNNNNN.png, filmed with ``camera``: a preset name or a .cam file, see
@@ -167,7 +176,9 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     Arguments are the command's options (0: defaults); ``init`` is a dict joint -> DEGREES;
     ``hold`` starts held at the initial angles with the floor ``cocontraction`` (``--hold
     --cocontraction C``: no excitation table; a pose that cannot be held raises
-    :class:`sinew.HoldError` naming the joint). ``poll(t, duration)`` is called now and then;
+    :class:`sinew.HoldError` naming the joint). The frames' overlays as the command's
+    ``--labels``, ``--panel`` (a comma-separated string or a list of column names) and
+    ``--show`` ("ia", "ii" or "ib"). ``poll(t, duration)`` is called now and then;
     truthy stops the run (:class:`Stopped`); Ctrl-C (KeyboardInterrupt) stops it too.
     Nothing is written unless the run succeeds.
 
@@ -188,6 +199,7 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     o.fps, o.width, o.height = int(fps), int(width), int(height)
     o.camera = L.fspath(camera_file(model, camera) if movie or frames else camera, "camera")
     o.hold, o.cocontraction = int(bool(hold)), _real(cocontraction, "cocontraction")
+    o.labels, o.panel, o.show = _overlays(labels, panel, show)
     cb = _poll(poll, box)
     o.poll = cb
     res = L.sinew_run_result()
@@ -199,12 +211,13 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
 
 
 def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None, dt=0.0, out_dt=0.0, poll=None,
-               movie=False, frames=False, fps=0, width=0, height=0, camera=None):
+               movie=False, frames=False, fps=0, width=0, height=0, camera=None, labels=False, panel=None, show=None):
     """``sinew replay`` (sinew_replay): the joint-angle table ``kinematics`` (t, one column
     per joint [deg]) drives the limb kinematically; writes muscles.csv, afferents.csv and
     fascicles.png into ``out_dir``, and with ``movie`` / ``frames`` the prescribed motion
     filmed as :func:`run_cli` films (movie.mp4, frames/NNNNNN.png; ``fps``, ``width``,
-    ``height``: 0 for 30 fps, 640x480; ``camera`` as for run_cli). Returns a dict: rows,
+    ``height``: 0 for 30 fps, 640x480; ``camera``, ``labels``, ``panel``, ``show`` as for
+    run_cli). Returns a dict: rows,
     span, plotted (muscle names), rigid_mean, rigid_max ([m]), frames (drawn). Errors as
     :func:`run_cli`."""
     model = _model(limb)
@@ -217,6 +230,7 @@ def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None,
     o.movie, o.frames = int(bool(movie)), int(bool(frames))
     o.fps, o.width, o.height = int(fps), int(width), int(height)
     o.camera = L.fspath(camera_file(model, camera) if movie or frames else camera, "camera")
+    o.labels, o.panel, o.show = _overlays(labels, panel, show)
     cb = _poll(poll, box)
     o.poll = cb
     res = L.sinew_replay_result()
