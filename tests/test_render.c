@@ -287,6 +287,44 @@ static void png_size(const char* file, int* w, int* h) {
   fclose(fp);
 }
 
+// plots: a panel of y against another series' x (fascicle against path) puts the line where
+// its values are, and the text is drawn (dark pixels in the axis label's strip)
+static void plot_draws_series_against_x(void** state) {
+  (void)state;
+  double x[3] = {10, 20, 30}, t[3] = {0, 1, 2};
+  plot_series a = {t, x, 3, {200, 30, 30}, 3, "mg path"};
+  plot_series b = {x, x, 3, {30, 30, 200}, 3, "mg"};
+  plot_panel pn[2] = {{&a, 1, "length (mm)", "t (s)", "Path", {0, 0, 0.5, 1}},
+                      {&b, 1, "fascicle (mm)", "path (mm)", "Fascicle against path", {0.5, 0, 0.5, 1}}};
+  char file[64];
+  snprintf(file, sizeof file, "/tmp/sinew-plot-%d.png", (int)getpid());
+  FILE* fp = fopen(file, "wb");
+  assert_non_null(fp);
+  diag err;
+  assert_int_equal(plot_write_png(fp, file, 400, 300, 2, pn, &err), 0);
+  assert_int_equal(fclose(fp), 0);
+  png_image im = {.version = PNG_IMAGE_VERSION};
+  assert_true(png_image_begin_read_from_file(&im, file));
+  im.format = PNG_FORMAT_RGBA;
+  uint8_t* px = malloc(PNG_IMAGE_SIZE(im));
+  assert_non_null(px);
+  assert_true(png_image_finish_read(&im, NULL, px, 0, NULL));
+  assert_int_equal(im.width, 400);
+  assert_int_equal(im.height, 300);
+  // the second panel's plot area: x 270 to 388, y 30 to 256 (70 px left, 12 right, 30 top,
+  // 44 below); y = x runs through its centre
+  const uint8_t* c = px + 4 * ((size_t)143 * 400 + 329);
+  printf("# centre of the x-y panel: %d %d %d\n", c[0], c[1], c[2]);
+  assert_true(c[2] > 150 && c[0] < 100);
+  int ink = 0;  // "path (mm)" under the second panel (its baseline at 292)
+  for (int y = 280; y < 296; y++)
+    for (int xx = 290; xx < 370; xx++) ink += px[4 * ((size_t)y * 400 + xx)] < 120;
+  assert_true(ink > 20);
+  free(px);
+  png_image_free(&im);
+  remove(file);
+}
+
 static void frames_movie_and_still(void** state) {
   (void)state;
   char cmd[2048], dir[64];
@@ -399,6 +437,7 @@ int main(void) {
       cmocka_unit_test(labels_only_in_their_boxes),
       cmocka_unit_test(afferent_rings_follow_the_rate),
       cmocka_unit_test(panel_refuses_unknown_columns),
+      cmocka_unit_test(plot_draws_series_against_x),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
