@@ -889,15 +889,17 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
   draw_overlay(r, sc);
   cairo_restore(r->cr);
   cairo_surface_flush(cs);
-  // ARGB32 words to RGBA bytes
+  // ARGB32 words to RGBA bytes, alpha opaque: whole words, so that the loop vectorises
   const uint32_t* src = (const uint32_t*)(const void*)r->pixels;
-  uint8_t* dst = r->rgba;
-  for (size_t k = 0, n = (size_t)r->w * (size_t)r->h; k < n; k++, dst += 4) {
+  uint32_t* dst = (uint32_t*)(void*)r->rgba;
+  size_t n = (size_t)r->w * (size_t)r->h;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  for (size_t k = 0; k < n; k++) dst[k] = (src[k] << 8) | 0xffu;
+#else
+  for (size_t k = 0; k < n; k++) {
     uint32_t v = src[k];
-    dst[0] = (uint8_t)(v >> 16);
-    dst[1] = (uint8_t)(v >> 8);
-    dst[2] = (uint8_t)v;
-    dst[3] = 255;
+    dst[k] = 0xff000000u | ((v & 0xffu) << 16) | (v & 0xff00u) | ((v >> 16) & 0xffu);
   }
+#endif
   return r->rgba;
 }
