@@ -412,6 +412,13 @@ static void panel_refuses_unknown_columns(void** state) {
     assert_int_equal(sh(cmd), 0);
     snprintf(p, sizeof p, "%s/a", dir);
     assert_false(file_exists(p));
+    // without frames too
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' run limbs/planar_arm.xml --duration 0.1 %s --out %s/a 2>%s.err",
+             SINEW_ROOT, SINEW_BIN, bad[k][0], dir, dir);
+    assert_int_equal(sh(cmd), 2);
+    snprintf(cmd, sizeof cmd, "grep -q \"%s\" %s.err", bad[k][1], dir);
+    assert_int_equal(sh(cmd), 0);
+    assert_false(file_exists(p));
   }
   // a replay's too
   snprintf(cmd, sizeof cmd,

@@ -273,6 +273,15 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
   return rc > 0 ? 3 : rc ? 1 : 0;
 }
 
+// film_open when there are frames to draw; else the overlays are still checked, so that a bad
+// --panel or --show is the same usage error with or without them
+static int film_start(filming* fm, const limb_model* m, const sim* s, const sinew_run_options* o, double duration,
+                      out_stage* st, diag* err) {
+  if (o->movie || o->frames) return film_open(fm, m, s, o, duration, st, err);
+  film_overlay ov;
+  return film_overlay_parse(m, o->labels, o->panel, o->show, &ov, err);
+}
+
 // after the step that ended at t1: draw the frames that fall in it
 static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, double dt, diag* err) {
   if ((double)fm->next / fm->fps <= t1 + 1e-9) {
@@ -373,7 +382,7 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
     status = 2;
     goto done;
   }
-  if ((o->movie || o->frames) && (status = film_open(&fm, m, d->s, o, duration, recorder_stage(rec), err))) goto done;
+  if ((status = film_start(&fm, m, d->s, o, duration, recorder_stage(rec), err))) goto done;
   double w0 = wall();
   sinew_recorder_row(rec, d);
   rr.rows = 1;
@@ -559,8 +568,7 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   sinew_run_options fo = {.out_dir = o->out_dir, .movie = o->movie, .frames = o->frames, .fps = o->fps,
                           .width = o->width, .height = o->height, .camera = o->camera,
                           .labels = o->labels, .panel = o->panel, .show = o->show};
-  if ((o->movie || o->frames) && (status = film_open(&fm, m, d->s, &fo, t_end - t0, recorder_stage(rec), err)))
-    goto done;
+  if ((status = film_start(&fm, m, d->s, &fo, t_end - t0, recorder_stage(rec), err))) goto done;
   // the two muscles of the plot
   int pm[2] = {limb_muscle(m, "sol"), limb_muscle(m, "mg")};
   if (pm[0] < 0 || pm[1] < 0) {
