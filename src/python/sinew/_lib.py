@@ -97,7 +97,11 @@ class sinew_run_options(ctypes.Structure):
                 ("format", ctypes.c_int),
                 ("compress", ctypes.c_int),
                 ("outputs", ctypes.c_char_p),
-                ("sto", ctypes.c_int)]
+                ("sto", ctypes.c_int),
+                ("labels", ctypes.c_int),
+                ("panel", ctypes.c_char_p),
+                ("show", ctypes.c_char_p)]
+
 
 FORMAT_CSV, FORMAT_H5 = 0, 1
 
@@ -124,7 +128,10 @@ class sinew_replay_options(ctypes.Structure):
                 ("fps", ctypes.c_int),
                 ("width", ctypes.c_int),
                 ("height", ctypes.c_int),
-                ("camera", ctypes.c_char_p)]
+                ("camera", ctypes.c_char_p),
+                ("labels", ctypes.c_int),
+                ("panel", ctypes.c_char_p),
+                ("show", ctypes.c_char_p)]
 
 
 class sinew_replay_result(ctypes.Structure):
