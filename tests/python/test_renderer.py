@@ -166,3 +166,22 @@ def test_replay_cli_films_as_the_command(root, sinew_bin, arm, tmp_path):
     plain = sinew.replay_cli(arm, str(kin), out_dir=str(tmp_path / "plain"))
     assert plain["frames"] == 0
     assert (tmp_path / "plain" / "muscles.csv").read_bytes() == (tmp_path / "py" / "muscles.csv").read_bytes()
+
+
+def test_overlays_equal_the_commands(root, sinew_bin, arm, tmp_path):
+    """Renderer.overlay draws what sinew run --labels --panel --show draws (frame 0, t = 0);
+    an unknown column is refused and the overlays stay as they were."""
+    panel = "r_elbow_flex.q,BIClong.force,BIClong.ia"
+    subprocess.run([str(sinew_bin), "run", "limbs/planar_arm.xml", "--excitation", "limbs/planar_arm_excitation.csv",
+                    "--duration", "0.1", "--frames", "--fps", "30", "--labels", "--panel", panel, "--show", "ia",
+                    "--out", str(tmp_path / "cli")], cwd=str(root), check=True, capture_output=True)
+    with sinew.Data(arm) as d, sinew.Renderer(arm, 640, 480, camera="planar_arm") as r:
+        d.load_excitation(str(root / "limbs" / "planar_arm_excitation.csv"))
+        plain = r.render(d)
+        with pytest.raises(sinew.Error, match="nope"):
+            r.overlay(labels=True, panel="nope.q")
+        np.testing.assert_array_equal(r.render(d), plain)
+        r.overlay(labels=True, panel=panel.split(","), show="ia")
+        r.save_png(d, tmp_path / "py.png")
+    assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli" / "frames" / "000000.png").read_bytes()
+    assert not np.array_equal(decode_png(tmp_path / "py.png")[:, :, :3], plain)

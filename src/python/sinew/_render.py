@@ -100,6 +100,19 @@ class Renderer:
             raise TypeError(f"render needs a sinew.Data, not {type(data).__name__}")
         return data._live()
 
+    def overlay(self, labels=False, panel=None, show=None):
+        """What frames show over the limb, as ``sinew run --labels --panel --show`` draw it:
+        muscle names, a readout of these columns (a list or comma-separated names as the CSVs
+        name them) with a 3 s trace each, rings following ``"ia"``, ``"ii"`` or ``"ib"``.
+        An unknown column or rate raises :class:`sinew.Error` (the overlays stay as they were)."""
+        if not self._fin.alive:
+            raise Error("this sinew.Renderer is closed")
+        if panel is not None and not isinstance(panel, str):
+            panel = ",".join(panel)
+        if L.sinew_renderer_overlay(self._ptr, int(bool(labels)), L.fspath(panel, "panel"), L.fspath(show, "show"),
+                                    ctypes.byref(self._err)):
+            raise from_c(Error, self._err)
+
     def render_rgba(self, data):
         """The data's instant as RGBA pixels: a new uint8 array (height, width, 4), row 0 at
         the top (the buffer sinew_render draws, copied)."""
