@@ -307,14 +307,17 @@ int sinew_recorder_attr_num(sinew_recorder* r, const char* key, double value, si
 // t and the kept values of table k to its files
 static void table_write(sinew_recorder* r, int k, csv_writer* a, csv_writer* b) {
   rec_table* t = &r->tab[k];
-  csv_writer* w[2] = {a, b};
-  for (int s = 0; s < 2; s++) {
-    if (!w[s] || !w[s]->fp) continue;
-    csv_value(w[s], t->row[0]);
+  int csv = a && a->fp, sto = b && b->fp;
+  csv_writer* first = csv ? a : sto ? b : NULL;
+  if (first) {
+    csv_value(first, t->row[0]);
     for (int c = 0; c < t->ncol; c++)
-      if (t->keep[c]) csv_value(w[s], t->row[1 + c]);
-    csv_end_row(w[s]);
+      if (t->keep[c]) csv_value(first, t->row[1 + c]);
   }
+  // the .sto row is the CSV row's text with tabs: each value formatted once
+  if (csv && sto) csv_copy_row(b, a);
+  if (sto) csv_end_row(b);
+  if (csv) csv_end_row(a);
   if (t->h5 >= 0) {
     int n = 1;
     t->out[0] = t->row[0];

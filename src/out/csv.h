@@ -73,6 +73,9 @@ int csv_writer_open_sto(csv_writer* w, struct out_stage* st, const char* path, c
                         diag* err);
 void csv_header(csv_writer* w, const char* name);   // one column name at a time
 void csv_value(csv_writer* w, double x);            // one value at a time
+// Append src's row so far (its values' text, formatted once) to dst's, with dst's separator:
+// the .sto twin of a CSV row without formatting its values again.
+void csv_copy_row(csv_writer* dst, const csv_writer* src);
 void csv_end_row(csv_writer* w);
 // Release the writer (the stage closes the file at commit). 0, or -1 with err naming the
 // file if a write failed (the stage then must be aborted). Safe on a closed writer.

@@ -91,6 +91,15 @@ void csv_value(csv_writer* w, double x) {
   w->col++;
 }
 
+void csv_copy_row(csv_writer* dst, const csv_writer* src) {
+  if (!row_room(dst, src->row_len + 1)) return;
+  char* out = dst->row + dst->row_len;
+  if (dst->col) *out++ = dst->sep, dst->row_len++;
+  for (size_t k = 0; k < src->row_len; k++) out[k] = src->row[k] == src->sep ? dst->sep : src->row[k];
+  dst->row_len += src->row_len;
+  dst->col += src->col;
+}
+
 void csv_end_row(csv_writer* w) {
   if (w->header) {
     fprintf(w->fp, "%s\nversion=1\nnRows=%ld\nnColumns=%d\ninDegrees=no\nendheader\n%s", w->sto_name, w->sto_rows,
