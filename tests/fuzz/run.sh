@@ -43,8 +43,11 @@ sed -e "s/@PROJECT_VERSION_MAJOR@/$vmaj/" -e "s/@PROJECT_VERSION_MINOR@/$vmin/" 
 flags+=(-I"$build/include")
 read -r -a xml_cflags <<<"$(pkg-config --cflags libxml-2.0)"
 read -r -a xml_libs <<<"$(pkg-config --libs libxml-2.0)"
-read -r -a gl_cflags <<<"$(pkg-config --cflags osmesa ode)"
-read -r -a gl_libs <<<"$(pkg-config --libs osmesa libpng ode)"
+# HDF5's .pc is hdf5 on some systems and hdf5-serial on Debian (as CMakeLists.txt searches)
+h5pc=hdf5
+pkg-config --exists hdf5 || h5pc=hdf5-serial
+read -r -a gl_cflags <<<"$(pkg-config --cflags osmesa ode cairo "$h5pc")"
+read -r -a gl_libs <<<"$(pkg-config --libs osmesa libpng ode cairo "$h5pc")"
 
 # the project sources, each compiled once (again when it or any header is newer than its object)
 sources=()
