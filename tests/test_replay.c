@@ -227,6 +227,16 @@ static void replay_of_a_run(void** state) {
   snprintf(args, sizeof args, "replay limbs/planar_arm.xml --kinematics %s/mixed.csv --out %s/mx", scratch_dir, scratch_dir);
   assert_int_equal(run_sinew(args), 2);
   assert_stderr_has("mixes <joint> columns (degrees) and <joint>.q columns (radians)");
+  // a <name>.q column whose name is longer than any joint's (fuzz_limb_inputs: it overran the
+  // name's buffer) is an unknown column
+  char head[256] = "t,";
+  for (int k = 0; k < 64; k++) strcat(head, "x");
+  strcat(head, ".q,r_elbow_flex.q\n0,0,1\n1,0,1\n");
+  snprintf(p, sizeof p, "%s/longq.csv", scratch_dir);
+  write_text(p, head);
+  snprintf(args, sizeof args, "replay limbs/planar_arm.xml --kinematics %s/longq.csv --out %s/lq", scratch_dir, scratch_dir);
+  assert_int_equal(run_sinew(args), 2);
+  assert_stderr_has("has no joint of that name");
 }
 
 int main(void) {

@@ -110,9 +110,9 @@ int limb_kinematics_load(limb_kinematics* k, const char* path, const limb_model*
     const char* name = k->t.name[c];
     size_t len = strlen(name);
     char joint[LIMB_NAME_MAX];
-    int suffix = len > 3 && len - 3 < sizeof joint && (!strcmp(name + len - 2, ".q") || !strcmp(name + len - 3, ".qd"));
+    size_t jl = len > 3 && !strcmp(name + len - 3, ".qd") ? len - 3 : len > 2 && !strcmp(name + len - 2, ".q") ? len - 2 : 0;
+    int suffix = jl > 0 && jl < sizeof joint;  // a name no joint can have is left to the check below
     if (suffix) {
-      size_t jl = name[len - 1] == 'd' ? len - 3 : len - 2;
       memcpy(joint, name, jl);
       joint[jl] = '\0';
     }
