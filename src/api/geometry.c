@@ -30,6 +30,52 @@ static void point_of(const limb_kin* k, int b, const double* local, double* pos,
   }
 }
 
+// Moment arms r_mj = -dl_mt/dq_j [m] and the gravity torque tau_g,j = sum_b m_b g . dc_b/dq_j
+// [N m] at q, both from the limb's forward kinematics with a unit rate of joint j: the path
+// velocity is then dl/dq and a COM's velocity dc/dq (c = x + R com, so dc = v + w x R com).
+int sinew_pose_geometry(const sinew_model* model, const double* q, double* lmt, double* moment_arm,
+                        double* gravity_torque, sinew_error* err) {
+  if (!model || !q) return diag_set(D(err), "", 0, "pose geometry: no %s given (NULL)", model ? "angles" : "model");
+  const limb_model* m = model->limb;
+  for (int j = 0; j < m->njoint; j++)
+    if (!isfinite(q[j])) return diag_set(D(err), m->file, 0, "joint '%s': the angle is not finite", m->joint_name[j]);
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double* qd = calloc((size_t)m->njoint + 1, sizeof(double));
+  int rc = -1;
+  if (!k || !p || !qd) {
+    diag_set(D(err), m->file, 0, "out of memory");
+    goto done;
+  }
+  if (lmt) {
+    limb_forward(m, q, NULL, k);
+    limb_path_eval(m, k, p);
+    memcpy(lmt, p->lmt, sizeof(double) * (size_t)m->nmuscle);
+  }
+  for (int j = 0; j < m->njoint && (moment_arm || gravity_torque); j++) {
+    memset(qd, 0, sizeof(double) * (size_t)m->njoint);
+    qd[j] = 1.0;
+    limb_forward(m, q, qd, k);
+    limb_path_eval(m, k, p);
+    for (int i = 0; moment_arm && i < m->nmuscle; i++)
+      moment_arm[(size_t)i * (size_t)m->njoint + (size_t)j] = -p->vmt[i] + 0.0;
+    if (!gravity_torque) continue;
+    double g = 0.0;
+    for (int b = 1; b < m->nbody; b++) {
+      double v[3];
+      point_of(k, b, &m->body_com[3 * b], NULL, v);  // the COM's velocity, dc/dq_j
+      g += m->body_mass[b] * (m->gravity[0] * v[0] + m->gravity[1] * v[1] + m->gravity[2] * v[2]);
+    }
+    gravity_torque[j] = g;
+  }
+  rc = 0;
+done:
+  limb_kin_free(k);
+  limb_path_free(p);
+  free(qd);
+  return rc;
+}
+
 int sinew_body_pose(const sinew_data* d, int b, double* pos, double* R, sinew_error* err) {
   if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
   const limb_model* m = d->m;

@@ -142,7 +142,7 @@ int cmd_hold(int argc, char** argv) {
           sinew_model_title(m), hr.max_residual, hr.iterations, cocontraction);
   fputs("joint,q_deg,external_torque,residual_torque\n", rep);
   for (int j = 0; j < nj; j++)
-    fprintf(rep, "%s,%.17g,%.17g,%.6g\n", sinew_model_name(m, SINEW_JOINT, j), q[j] * (180.0 / 3.14159265358979323846),
+    fprintf(rep, "%s,%.17g,%.17g,%.6g\n", sinew_model_name(m, SINEW_JOINT, j), q[j] / CLI_DEG,
             tau[j], res[j]);
   fputs("muscle,excitation,force,lce_norm,activation,ia,ii,ib\n", rep);
   const double *f = sinew_outputs(d, SINEW_FORCE), *lce = sinew_outputs(d, SINEW_LCE),
