@@ -11,9 +11,14 @@
 #define LIMB_NAME_MAX 64
 
 typedef enum limb_shape { LIMB_SHAPE_NONE = 0, LIMB_SHAPE_CAPSULE, LIMB_SHAPE_BOX, LIMB_SHAPE_SPHERE } limb_shape;
+// hinge: q an angle [rad] about the axis; slide: q a displacement [m] along it (the sled of a
+// <support>, or a file's own type="slide")
+typedef enum limb_joint_type { LIMB_HINGE = 0, LIMB_SLIDE = 1 } limb_joint_type;
 
 // The compiled model: immutable after limb_load. Body 0 is the fixed root; body b > 0 hangs
-// from body_parent[b] on joint b - 1, whose hinge sits at body b's origin.
+// from body_parent[b] on joint b - 1, whose hinge (or slide) sits at body b's origin. A root
+// on a <support> is the file's root body moved to body support_body: body 0 is then the
+// world ("world"), and the sled's carriages and slides come between.
 typedef struct limb_model {
   char name[LIMB_NAME_MAX];
   char file[SINEW_PATH_MAX];
@@ -40,7 +45,13 @@ typedef struct limb_model {
   double* joint_lo;             // range of q [rad]                             (njoint)
   double* joint_hi;             //                                              (njoint)
   double* joint_init;           // default initial q [rad]                      (njoint)
-  double* joint_damping;        // viscous damping [N m s/rad]                  (njoint)
+  double* joint_damping;        // viscous damping [N m s/rad; slides N s/m]    (njoint)
+  int* joint_type;              // limb_joint_type                              (njoint)
+  double* joint_stiffness;      // passive spring about joint_rest [N m/rad; N/m] (njoint)
+  double* joint_rest;           // [rad; m]                                     (njoint)
+  double* joint_force;          // constant generalized force along +q [N m; N]: a support's lift (njoint)
+  int nslide;                   // joints of type LIMB_SLIDE
+  int support_body;             // the supported root (0: the root is fixed)
 
   int nmuscle;
   char (*muscle_name)[LIMB_NAME_MAX];  //                                       (nmuscle)
@@ -82,6 +93,21 @@ typedef struct limb_model {
   char (*site_name)[LIMB_NAME_MAX];  //                                         (nsite)
   int* site_body;               //                                              (nsite)
   double* site_pos;             // in the body frame [m]                        (nsite x 3)
+
+  // ground contact: spheres on bodies against one static plane (sim.c: ODE contact joints)
+  int ncontact;
+  char (*contact_name)[LIMB_NAME_MAX];  //                                      (ncontact)
+  int* contact_body;            //                                              (ncontact)
+  double* contact_pos;          // sphere centre in the body frame [m]          (ncontact x 3)
+  double* contact_radius;       // [m]                                          (ncontact)
+  double* contact_stiffness;    // normal spring [N/m]                          (ncontact)
+  double* contact_damping;      // normal damper [N s/m]                        (ncontact)
+  int has_ground;
+  double ground_normal[3];      // unit, against gravity
+  double ground_height;         // the plane's offset along the normal [m]: points p with normal . p = height
+  double ground_mu;             // Coulomb friction coefficient
+  double ground_belt;           // treadmill speed [m/s]: the surface moves along -ground_walk at this speed
+  double ground_walk[3];        // the walking direction (unit, in the plane): +x
 
   // reflex parameter overrides, "reflex.<from>.<afferent>.<to>.<gain|delay|threshold>": kept
   // with the model and applied to every matching loop of the reflexes a data loads (reflex.h)

@@ -80,6 +80,25 @@ void limb_kin_free(limb_kin* k) {
   free(k);
 }
 
+// A slide: body b keeps its parent's rotation and moves along the axis (parent frame) by q:
+// x_b = x_p + R_p (pos + a q), omega_b = omega_p, v_b = v_p + omega_p x R_p (pos + a q) + R_p a qd.
+static void forward_slide(const limb_model* m, int b, const double* q, const double* qd, limb_kin* k) {
+  const int p = m->body_parent[b], j = b - 1;
+  const double* ax = &m->joint_axis[3 * j];
+  const double d = m->joint_sign[j] * q[j], dd = qd ? m->joint_sign[j] * qd[j] : 0.0;
+  double local[3], off[3], aw[3], wxr[3];
+  for (int i = 0; i < 3; i++) local[i] = m->body_pos[3 * b + i] + ax[i] * d;
+  memcpy(&k->R[9 * b], &k->R[9 * p], 9 * sizeof(double));
+  m3_mul(off, &k->R[9 * p], local);
+  m3_mul(aw, &k->R[9 * p], ax);
+  v3_cross(wxr, &k->w[3 * p], off);
+  for (int i = 0; i < 3; i++) {
+    k->x[3 * b + i] = k->x[3 * p + i] + off[i];
+    k->w[3 * b + i] = k->w[3 * p + i];
+    k->v[3 * b + i] = k->v[3 * p + i] + wxr[i] + aw[i] * dd;
+  }
+}
+
 // limb_forward of a planar limb. limb_load makes its hinges exactly about +z or -z and puts its
 // body origins at z = 0, so every R is [c -s 0; s c 0; 0 0 r] and omega is (0, 0, w_z). The
 // entries that are not zero take the general code's operations in its order, so they keep its
@@ -88,6 +107,10 @@ void limb_kin_free(limb_kin* k) {
 static void forward_planar(const limb_model* m, const double* q, const double* qd, limb_kin* k) {
   for (int b = 1; b < m->nbody; b++) {
     const int p = m->body_parent[b], j = b - 1;
+    if (m->joint_type[j] == LIMB_SLIDE) {
+      forward_slide(m, b, q, qd, k);
+      continue;
+    }
     const double z = m->joint_axis[3 * j + 2];
     const double phi = m->joint_sign[j] * q[j] + m->joint_offset[j];
     const double c = cos(phi), s = sin(phi), t = 1.0 - c;
@@ -128,6 +151,10 @@ void limb_forward(const limb_model* m, const double* q, const double* qd, limb_k
   }
   for (int b = 1; b < m->nbody; b++) {
     int p = m->body_parent[b], j = b - 1;
+    if (m->joint_type[j] == LIMB_SLIDE) {
+      forward_slide(m, b, q, qd, k);
+      continue;
+    }
     const double* axis = &m->joint_axis[3 * j];
     double phi = m->joint_sign[j] * q[j] + m->joint_offset[j];
     double Rj[9], off[3];

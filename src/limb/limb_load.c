@@ -16,6 +16,7 @@
 #define MAX_POINTS 2048
 #define MAX_WRAPS 64
 #define MAX_SITES 256
+#define MAX_CONTACTS 64
 #define DEG (3.14159265358979323846 / 180.0)
 
 typedef struct {
@@ -28,7 +29,22 @@ typedef struct {
   char joint[LIMB_NAME_MAX];
   int joint_line;
   double axis[3], sign, offset, lo, hi, init, damping;
+  int jtype;                    // limb_joint_type
+  double stiffness, rest, force;
+  int has_rest;
+  double lift;                  // a support's lift: fraction of the weight the joint carries
+  int has_support, support_line;  // the root: its <support> (expanded by expand_support)
+  char support_axes[3];         // x, y, pitch
+  double support_spec[3][7];    // per axis: lo, hi, init, damping, stiffness, rest, has_rest
+  double sled_mass, support_lift;
 } body_spec;
+
+typedef struct {
+  char name[LIMB_NAME_MAX];
+  int body, line;
+  double pos[3], radius, stiffness, damping;
+  int has_stiffness, has_damping;
+} contact_spec;
 
 typedef struct {
   char name[LIMB_NAME_MAX];
@@ -59,6 +75,10 @@ typedef struct {
   wrap_spec wrap[MAX_WRAPS];
   site_spec site[MAX_SITES];
   muscle_spec muscle[MAX_MUSCLES];
+  contact_spec contact[MAX_CONTACTS];
+  int ncontact, has_ground, ground_line;
+  int support_root;             // the supported root's index after expand_support (0: fixed root)
+  double ground_height, ground_mu, ground_stiffness, ground_damping, ground_belt;
   int point_body[MAX_POINTS], point_wrap_surface[MAX_POINTS], point_wrap_dir[MAX_POINTS], point_line[MAX_POINTS];
   double point_pos[MAX_POINTS][3];
   fibre_table fibres;
@@ -101,6 +121,13 @@ static int read_vec(const xmlNode* node, const char* attr, int n, int required, 
 #define DAMPING_MAX 1e4         // joint damping [N m s/rad]: [0, 1e4]
 #define RADIUS_MIN 1e-6         // wrap radius [m]: [1e-6, 100]
 #define GAMMA_MAX 1000.0        // gamma_dynamic, gamma_static [pps]: [0, 1000], as the spindle's drive
+#define STIFFNESS_MAX 1e6       // joint springs [N m/rad, N/m]: [0, 1e6]
+#define CONTACT_RADIUS_MIN 1e-4 // contact spheres [m]: [1e-4, 1]
+#define CONTACT_RADIUS_MAX 1.0
+#define CONTACT_K_MIN 1.0       // contact stiffness [N/m]: [1, 1e7]
+#define CONTACT_K_MAX 1e7
+#define CONTACT_C_MAX 1e5       // contact damping [N s/m]: [0, 1e5]
+#define BELT_MAX 20.0           // treadmill speed [m/s]: within +-20
 #define PHI_MAX 179.0           // the hinge angle phi = sign q + offset over the range of q [deg]: within +-179
 
 static const char* num(double x, char* buf) { return xml_num(x, buf, 32); }
@@ -201,8 +228,22 @@ static int read_geom(const xmlNode* g, const char* file, body_spec* b, diag* err
   return 0;
 }
 
+// a range-checked optional number: 0 (absent or fine), -1 with err naming the field
+static int read_in(const xmlNode* e, const char* attr, double* v, double lo, double hi, const char* what,
+                   const char* unit, const char* file, diag* err) {
+  int got = xml_double(e, attr, 0, v, file, err);
+  if (got < 0) return -1;
+  if (got > 0 && !(*v >= lo && *v <= hi)) {
+    char x[32];
+    return diag_set(err, file, xml_line(e), "%s: field '%s' must be in [%g, %g] %s, got %s", what, attr, lo, hi, unit,
+                    num(*v, x));
+  }
+  return 0;
+}
+
 static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, body_spec* b, diag* err) {
-  static const char* const allowed[] = {"name", "type", "axis", "range", "init", "damping", "sign", "offset", NULL};
+  static const char* const allowed[] = {"name", "type", "axis", "range", "init", "damping", "sign", "offset",
+                                        "stiffness", "rest", NULL};
   if (xml_check_attrs(j, allowed, file, err)) return -1;
   if (b->joint[0]) return diag_set(err, file, xml_line(j), "body '%s' has more than one <joint>", b->name);
   if (xml_name(j, "name", 1, b->joint, LIMB_NAME_MAX, file, err) < 0) return -1;
@@ -211,7 +252,13 @@ static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, bo
       return diag_set(err, file, xml_line(j), "joint '%s' is defined twice", b->joint);
   char type[16] = "hinge";
   if (xml_string(j, "type", 0, type, sizeof type, file, err) < 0) return -1;
-  if (strcmp(type, "hinge")) return diag_set(err, file, xml_line(j), "joint '%s': type must be hinge, got '%s'", b->joint, type);
+  if (strcmp(type, "hinge") && strcmp(type, "slide"))
+    return diag_set(err, file, xml_line(j), "joint '%s': type must be hinge or slide, got '%s'", b->joint, type);
+  const int slide = !strcmp(type, "slide");
+  // a slide's q is metres along its axis; a hinge's is degrees in the file
+  const double unit = slide ? 1.0 : DEG;
+  const char* uname = slide ? "m" : "deg";
+  b->jtype = slide ? LIMB_SLIDE : LIMB_HINGE;
   b->joint_line = xml_line(j);
   b->sign = 1.0;
   if (read_vec(j, "axis", 3, 1, b->axis, file, err) < 0) return -1;
@@ -222,29 +269,46 @@ static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, bo
   double range[2] = {0, 0};
   if (read_vec(j, "range", 2, 1, range, file, err) < 0) return -1;
   if (!(range[0] < range[1]))
-    return diag_set(err, file, xml_line(j), "joint '%s': field 'range': lower limit %g deg is not below upper limit %g deg",
-                    b->joint, range[0], range[1]);
-  if (range[0] < -179.0 || range[1] > 179.0)
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'range': lower limit %g %s is not below upper limit %g %s",
+                    b->joint, range[0], uname, range[1], uname);
+  if (!slide && (range[0] < -179.0 || range[1] > 179.0))
     return diag_set(err, file, xml_line(j), "joint '%s': field 'range' must lie within (-179, 179) deg", b->joint);
-  b->lo = range[0] * DEG;
-  b->hi = range[1] * DEG;
+  if (slide && (range[0] < -POS_MAX || range[1] > POS_MAX))
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'range' must lie within +-%g m", b->joint, POS_MAX);
+  b->lo = range[0] * unit;
+  b->hi = range[1] * unit;
   double init = 0.5 * (range[0] + range[1]);
   if (range[0] <= 0.0 && range[1] >= 0.0) init = 0.0;
   if (xml_double(j, "init", 0, &init, file, err) < 0) return -1;
   if (!(init >= range[0] && init <= range[1]))
-    return diag_set(err, file, xml_line(j), "joint '%s': field 'init' %g deg is outside the range", b->joint, init);
-  b->init = init * DEG;
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'init' %g %s is outside the range", b->joint, init, uname);
+  b->init = init * unit;
   if (xml_double(j, "damping", 0, &b->damping, file, err) < 0) return -1;
   if (!(b->damping >= 0 && b->damping <= DAMPING_MAX))
-    return diag_set(err, file, xml_line(j), "joint '%s': field 'damping' must be in [0, %g] N m s/rad", b->joint, DAMPING_MAX);
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'damping' must be in [0, %g] %s", b->joint, DAMPING_MAX,
+                    slide ? "N s/m" : "N m s/rad");
+  char what[LIMB_NAME_MAX + 16];
+  snprintf(what, sizeof what, "joint '%s'", b->joint);
+  if (read_in(j, "stiffness", &b->stiffness, 0.0, STIFFNESS_MAX, what, slide ? "N/m" : "N m/rad", file, err)) return -1;
+  double rest = init;
+  int got = xml_double(j, "rest", 0, &rest, file, err);
+  if (got < 0) return -1;
+  if (!(fabs(rest) <= (slide ? POS_MAX : 360.0)))
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'rest' must be within +-%g %s", b->joint,
+                    slide ? POS_MAX : 360.0, uname);
+  b->rest = rest * unit;
+  b->has_rest = got > 0;
   if (xml_double(j, "sign", 0, &b->sign, file, err) < 0) return -1;
   if (b->sign != 1.0 && b->sign != -1.0) return diag_set(err, file, xml_line(j), "joint '%s': field 'sign' must be 1 or -1", b->joint);
   double off = 0;
   if (xml_double(j, "offset", 0, &off, file, err) < 0) return -1;
+  if (slide && off != 0.0)
+    return diag_set(err, file, xml_line(j), "joint '%s': field 'offset' is for hinges (a slide's q is its displacement)",
+                    b->joint);
   // ODE's hinge angle (and its stops) is phi = sign q + offset, and lives in (-180, 180]: the
   // whole phi range must stay inside, as q's must, or the joint passes through its stops
   double phi_a = b->sign * range[0] + off, phi_b = b->sign * range[1] + off;
-  if (!(fabs(phi_a) <= PHI_MAX && fabs(phi_b) <= PHI_MAX)) {
+  if (!slide && !(fabs(phi_a) <= PHI_MAX && fabs(phi_b) <= PHI_MAX)) {
     char x[32], y[32];
     return diag_set(err, file, xml_line(j),
                     "joint '%s': field 'offset': the hinge angle sign*q + offset spans [%s, %s] deg over the range; it "
@@ -252,6 +316,131 @@ static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, bo
                     b->joint, num(fmin(phi_a, phi_b), x), num(fmax(phi_a, phi_b), y), PHI_MAX);
   }
   b->offset = off * DEG;
+  return 0;
+}
+
+// <support axes="x y [pitch]" .../> on the root body: the pelvis (or an arm's base) on a sled,
+// free along the axes named, each a joint "<root>_<axis>" with its range, initial value,
+// spring (stiffness about rest) and damper; lift is the fraction of the supported weight
+// (the root and everything below it, with the carriages) that the vertical slide carries as a
+// constant force, the share of the body the limb does not bear. Read into the root's spec;
+// expand_support turns it into bodies and joints.
+static int read_support(const xmlNode* e, const char* file, body_spec* b, int parent, diag* err) {
+  static const char* const allowed[] = {
+      "axes",        "sled_mass",   "lift",         "x_range",         "x_init",      "x_stiffness", "x_damping",
+      "x_rest",      "y_range",     "y_init",       "y_stiffness",     "y_damping",   "y_rest",      "pitch_range",
+      "pitch_init",  "pitch_stiffness", "pitch_damping", "pitch_rest", NULL};
+  const int line = xml_line(e);
+  if (parent >= 0)
+    return diag_set(err, file, line, "body '%s': a <support> goes on the root body (it frees the root from the world)",
+                    b->name);
+  if (b->has_support) return diag_set(err, file, line, "body '%s' has more than one <support>", b->name);
+  if (xml_check_attrs(e, allowed, file, err)) return -1;
+  b->has_support = 1;
+  b->support_line = line;
+  char axes[64] = "x y";
+  if (xml_string(e, "axes", 0, axes, sizeof axes, file, err) < 0) return -1;
+  static const char* const names[3] = {"x", "y", "pitch"};
+  char* save = NULL;
+  for (char* tok = strtok_r(axes, " ,", &save); tok; tok = strtok_r(NULL, " ,", &save)) {
+    int k = !strcmp(tok, "x") ? 0 : !strcmp(tok, "y") ? 1 : !strcmp(tok, "pitch") ? 2 : -1;
+    if (k < 0) return diag_set(err, file, line, "<support>: field 'axes': unknown axis '%s' (x, y, pitch)", tok);
+    if (b->support_axes[k]) return diag_set(err, file, line, "<support>: field 'axes': '%s' is named twice", tok);
+    b->support_axes[k] = 1;
+  }
+  if (!b->support_axes[0] && !b->support_axes[1] && !b->support_axes[2])
+    return diag_set(err, file, line, "<support>: field 'axes' names no axis (x, y, pitch)");
+  b->sled_mass = 0.01;
+  if (read_in(e, "sled_mass", &b->sled_mass, MASS_MIN, MASS_MAX, "<support>", "kg", file, err)) return -1;
+  if (read_in(e, "lift", &b->support_lift, 0.0, 1.0, "<support>", "(a fraction of the supported weight)", file, err))
+    return -1;
+  for (int k = 0; k < 3; k++) {
+    double* sp = b->support_spec[k];
+    const int slide = k < 2;
+    const double unit = slide ? 1.0 : DEG, lim = slide ? POS_MAX : 179.0;
+    char attr[32];
+    double range[2] = {slide ? -0.5 : -45.0, slide ? 0.5 : 45.0};
+    snprintf(attr, sizeof attr, "%s_range", names[k]);
+    if (read_vec(e, attr, 2, 0, range, file, err) < 0) return -1;
+    if (!(range[0] < range[1] && range[0] >= -lim && range[1] <= lim))
+      return diag_set(err, file, line, "<support>: field '%s' must be two increasing values within +-%g %s", attr, lim,
+                      slide ? "m" : "deg");
+    double init = range[0] <= 0.0 && range[1] >= 0.0 ? 0.0 : 0.5 * (range[0] + range[1]);
+    snprintf(attr, sizeof attr, "%s_init", names[k]);
+    if (xml_double(e, attr, 0, &init, file, err) < 0) return -1;
+    if (!(init >= range[0] && init <= range[1]))
+      return diag_set(err, file, line, "<support>: field '%s' is outside %s_range", attr, names[k]);
+    double damping = 0, stiffness = 0, rest = init;
+    snprintf(attr, sizeof attr, "%s_damping", names[k]);
+    if (read_in(e, attr, &damping, 0.0, DAMPING_MAX, "<support>", slide ? "N s/m" : "N m s/rad", file, err)) return -1;
+    snprintf(attr, sizeof attr, "%s_stiffness", names[k]);
+    if (read_in(e, attr, &stiffness, 0.0, STIFFNESS_MAX, "<support>", slide ? "N/m" : "N m/rad", file, err)) return -1;
+    snprintf(attr, sizeof attr, "%s_rest", names[k]);
+    int got = xml_double(e, attr, 0, &rest, file, err);
+    if (got < 0) return -1;
+    if (!(fabs(rest) <= lim)) return diag_set(err, file, line, "<support>: field '%s' must be within +-%g", attr, lim);
+    if (!b->support_axes[k] && (got > 0 || xmlHasProp((xmlNode*)e, (const xmlChar*)attr)))
+      return diag_set(err, file, line, "<support>: field '%s' is for an axis that 'axes' does not free", attr);
+    sp[0] = range[0] * unit, sp[1] = range[1] * unit, sp[2] = init * unit, sp[3] = damping, sp[4] = stiffness;
+    sp[5] = rest * unit, sp[6] = got > 0;
+  }
+  return 0;
+}
+
+// <contact name body pos radius [stiffness damping]/>: a sphere on a body that meets the ground
+static int read_contact(const xmlNode* e, const char* file, limb_spec* s, diag* err) {
+  static const char* const allowed[] = {"name", "body", "pos", "radius", "stiffness", "damping", NULL};
+  if (xml_check_attrs(e, allowed, file, err)) return -1;
+  if (s->ncontact == MAX_CONTACTS) return diag_set(err, file, xml_line(e), "more than %d contacts", MAX_CONTACTS);
+  contact_spec* c = &s->contact[s->ncontact];
+  memset(c, 0, sizeof *c);
+  c->line = xml_line(e);
+  if (xml_name(e, "name", 1, c->name, LIMB_NAME_MAX, file, err) < 0) return -1;
+  for (int k = 0; k < s->ncontact; k++)
+    if (!strcmp(s->contact[k].name, c->name))
+      return diag_set(err, file, c->line, "contact '%s' is defined twice (first on line %d)", c->name, s->contact[k].line);
+  char bname[LIMB_NAME_MAX];
+  if (xml_string(e, "body", 1, bname, sizeof bname, file, err) < 0) return -1;
+  c->body = find_body(s, bname);
+  if (c->body < 0) return diag_set(err, file, c->line, "contact '%s': field 'body': unknown body '%s'", c->name, bname);
+  if (read_pos(e, "pos", 1, c->pos, file, err) < 0) return -1;
+  char what[LIMB_NAME_MAX + 16];
+  snprintf(what, sizeof what, "contact '%s'", c->name);
+  if (xml_double(e, "radius", 1, &c->radius, file, err) < 0) return -1;
+  if (!(c->radius >= CONTACT_RADIUS_MIN && c->radius <= CONTACT_RADIUS_MAX)) {
+    char x[32];
+    return diag_set(err, file, c->line, "%s: field 'radius' must be in [%g, %g] m, got %s", what, CONTACT_RADIUS_MIN,
+                    CONTACT_RADIUS_MAX, num(c->radius, x));
+  }
+  c->has_stiffness = xmlHasProp((xmlNode*)e, (const xmlChar*)"stiffness") != NULL;
+  c->has_damping = xmlHasProp((xmlNode*)e, (const xmlChar*)"damping") != NULL;
+  if (read_in(e, "stiffness", &c->stiffness, CONTACT_K_MIN, CONTACT_K_MAX, what, "N/m", file, err) ||
+      read_in(e, "damping", &c->damping, 0.0, CONTACT_C_MAX, what, "N s/m", file, err))
+    return -1;
+  s->ncontact++;
+  return 0;
+}
+
+// <ground height mu stiffness damping belt/>: one static plane normal to gravity
+static int read_ground(const xmlNode* e, const char* file, limb_spec* s, diag* err) {
+  static const char* const allowed[] = {"height", "mu", "stiffness", "damping", "belt", NULL};
+  if (xml_check_attrs(e, allowed, file, err)) return -1;
+  if (s->has_ground)
+    return diag_set(err, file, xml_line(e), "a limb has one <ground> (the first is on line %d)", s->ground_line);
+  s->has_ground = 1;
+  s->ground_line = xml_line(e);
+  // defaults a user need not tune for a cat (limbs.md F.1, F.2): mu 0.8 (MuJoCo cat models;
+  // cats need at most 0.27), and per sphere 2.5 kN/m, 15 N s/m, which sink a pad about 3 mm
+  // under half the hindlimb's peak load (7.5 N on each of two spheres)
+  s->ground_mu = 0.8;
+  s->ground_stiffness = 2500.0;
+  s->ground_damping = 15.0;
+  if (read_in(e, "height", &s->ground_height, -POS_MAX, POS_MAX, "<ground>", "m", file, err) ||
+      read_in(e, "mu", &s->ground_mu, 0.0, 10.0, "<ground>", "", file, err) ||
+      read_in(e, "stiffness", &s->ground_stiffness, CONTACT_K_MIN, CONTACT_K_MAX, "<ground>", "N/m", file, err) ||
+      read_in(e, "damping", &s->ground_damping, 0.0, CONTACT_C_MAX, "<ground>", "N s/m", file, err) ||
+      read_in(e, "belt", &s->ground_belt, -BELT_MAX, BELT_MAX, "<ground>", "m/s", file, err))
+    return -1;
   return 0;
 }
 
@@ -323,7 +512,10 @@ static int read_body(const xmlNode* node, const char* file, limb_spec* s, int pa
   if (find_body(s, b->name) >= 0) return diag_set(err, file, b->line, "body '%s' is defined twice", b->name);
   s->nbody++;
   if (read_pos(node, "pos", 0, b->pos, file, err) < 0) return -1;
-  if (parent >= 0) {
+  int supported = 0;  // a root on a <support> moves, and so has a mass
+  for (const xmlNode* c = node->children; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE && xml_is(c, "support")) supported = 1;
+  if (parent >= 0 || supported) {
     if (xml_double(node, "mass", 1, &b->mass, file, err) < 0) return -1;
     char x[32];
     if (!(b->mass > 0))
@@ -346,12 +538,14 @@ static int read_body(const xmlNode* node, const char* file, limb_spec* s, int pa
     if (check_inertia(b, in, file, err)) return -1;
     memcpy(b->inertia, in, sizeof in);
   } else if (xmlHasProp((xmlNode*)node, (const xmlChar*)"mass")) {
-    return diag_set(err, file, b->line, "body '%s' is the fixed root: it takes no mass", b->name);
+    return diag_set(err, file, b->line, "body '%s' is the fixed root: it takes no mass (unless on a <support>)", b->name);
   }
   for (const xmlNode* c = node->children; c; c = c->next) {
     if (c->type != XML_ELEMENT_NODE) continue;
     if (xml_is(c, "joint")) {
-      if (parent < 0) return diag_set(err, file, xml_line(c), "the root body '%s' is fixed: it takes no <joint>", b->name);
+      if (parent < 0)
+        return diag_set(err, file, xml_line(c), "the root body '%s' is fixed: it takes no <joint> (a <support> frees it)",
+                        b->name);
       if (read_joint(c, file, s, b, err)) return -1;
     } else if (xml_is(c, "geom")) {
       if (read_geom(c, file, b, err)) return -1;
@@ -359,6 +553,8 @@ static int read_body(const xmlNode* node, const char* file, limb_spec* s, int pa
       if (read_wrap_surface(c, file, s, me, err)) return -1;
     } else if (xml_is(c, "site")) {
       if (read_site(c, file, s, me, err)) return -1;
+    } else if (xml_is(c, "support")) {
+      if (read_support(c, file, &s->body[me], parent, err)) return -1;
     } else if (xml_is(c, "body")) {
       if (read_body(c, file, s, me, err)) return -1;
       b = &s->body[me];
@@ -482,6 +678,74 @@ static int read_muscle(const xmlNode* node, const char* file, limb_spec* s, diag
   return 0;
 }
 
+// A supported root: body 0 becomes the world, and the root hangs from it on the chain of its
+// free axes, x (a slide), y (a slide), pitch (a hinge about z), in that order, each joint but
+// the last moving a light carriage ("<root>_carriage_<axis>": a sled's rails are not
+// massless, and ODE needs a mass on every body). Everything already read that names a body
+// by index moves with it.
+static int expand_support(limb_spec* s, const char* file, diag* err) {
+  body_spec root = s->body[0];
+  static const char* const axis_name[3] = {"x", "y", "pitch"};
+  int axes[3], nax = 0;
+  for (int k = 0; k < 3; k++)
+    if (root.support_axes[k]) axes[nax++] = k;
+  if (s->nbody + nax > MAX_BODIES)
+    return diag_set(err, file, root.support_line, "more than %d bodies with the support's carriages", MAX_BODIES);
+  for (int a = 0; a < nax; a++) {
+    char name[LIMB_NAME_MAX];
+    snprintf(name, sizeof name, "%.40s_carriage_%s", root.name, axis_name[axes[a]]);
+    const char* taken = find_body(s, "world") >= 0 ? "world" : find_body(s, name) >= 0 ? name : NULL;
+    if (taken)
+      return diag_set(err, file, root.support_line, "<support>: a body is already called '%s', the name of the sled's own",
+                      taken);
+  }
+  memmove(&s->body[nax], &s->body[0], sizeof(body_spec) * (size_t)s->nbody);
+  s->nbody += nax;
+  for (int b = nax; b < s->nbody; b++)
+    if (s->body[b].parent >= 0) s->body[b].parent += nax;
+  for (int w = 0; w < s->nwrap; w++) s->wrap[w].body += nax;
+  for (int k = 0; k < s->nsite; k++) s->site[k].body += nax;
+  for (int k = 0; k < s->npoint; k++) s->point_body[k] += nax;
+  for (int k = 0; k < s->ncontact; k++) s->contact[k].body += nax;
+  body_spec* w = &s->body[0];
+  memset(w, 0, sizeof *w);
+  snprintf(w->name, sizeof w->name, "world");
+  w->parent = -1;
+  w->line = root.support_line;
+  for (int a = 0; a < nax; a++) {
+    int k = axes[a], b = a + 1;
+    body_spec* c = &s->body[b];
+    if (a < nax - 1) {  // a carriage: the sled's mass, a small sphere's inertia
+      memset(c, 0, sizeof *c);
+      snprintf(c->name, sizeof c->name, "%.40s_carriage_%s", root.name, axis_name[k]);
+      c->mass = root.sled_mass;
+      double I = 0.4 * root.sled_mass * 0.01 * 0.01;
+      c->inertia[0] = c->inertia[1] = c->inertia[2] = I;
+      c->line = root.support_line;
+      memcpy(c->pos, root.pos, sizeof c->pos);
+      if (a > 0) memset(c->pos, 0, sizeof c->pos);
+    } else if (a > 0) {
+      memset(c->pos, 0, sizeof c->pos);  // the root itself, at the last carriage's origin
+    }
+    c->parent = b - 1;
+    const double* sp = root.support_spec[k];
+    snprintf(c->joint, sizeof c->joint, "%.40s_%s", root.name, axis_name[k]);
+    c->joint_line = root.support_line;
+    c->jtype = k < 2 ? LIMB_SLIDE : LIMB_HINGE;
+    c->axis[0] = k == 0, c->axis[1] = k == 1, c->axis[2] = k == 2;
+    c->sign = 1.0;
+    c->offset = 0.0;
+    c->lo = sp[0], c->hi = sp[1], c->init = sp[2], c->damping = sp[3], c->stiffness = sp[4], c->rest = sp[5];
+    c->has_rest = sp[6] != 0.0;
+    c->lift = k == 1 ? root.support_lift : 0.0;
+    c->has_support = 0;
+  }
+  s->support_root = nax;
+  if (root.support_lift > 0.0 && !root.support_axes[1])
+    return diag_set(err, file, root.support_line, "<support>: field 'lift' needs the vertical axis y in 'axes'");
+  return 0;
+}
+
 // ---------------------------------------------------------------------------
 
 typedef struct { char* p; size_t used; } arena;
@@ -491,7 +755,7 @@ static void* take(arena* a, size_t bytes) {
   return a->p ? a->p + at : NULL;
 }
 
-static void layout(limb_model* m, arena* a, int nb, int nm, int np, int ns) {
+static void layout(limb_model* m, arena* a, int nb, int nm, int np, int ns, int nc) {
   int nj = nb - 1 > 0 ? nb - 1 : 1;
 #define TAKE(f, n) m->f = take(a, sizeof(*m->f) * (size_t)(n))
   TAKE(body_name, nb); TAKE(body_parent, nb); TAKE(body_pos, 3 * nb); TAKE(body_mass, nb); TAKE(body_com, 3 * nb);
@@ -499,6 +763,9 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np, int ns) {
   TAKE(body_shape_to, 3 * nb);
   TAKE(joint_name, nj); TAKE(joint_axis, 3 * nj); TAKE(joint_sign, nj); TAKE(joint_offset, nj); TAKE(joint_lo, nj);
   TAKE(joint_hi, nj); TAKE(joint_init, nj); TAKE(joint_damping, nj);
+  TAKE(joint_type, nj); TAKE(joint_stiffness, nj); TAKE(joint_rest, nj); TAKE(joint_force, nj);
+  TAKE(contact_name, nc); TAKE(contact_body, nc); TAKE(contact_pos, 3 * nc); TAKE(contact_radius, nc);
+  TAKE(contact_stiffness, nc); TAKE(contact_damping, nc);
   TAKE(muscle_name, nm); TAKE(point_adr, nm); TAKE(point_num, nm); TAKE(gamma_dynamic, nm); TAKE(gamma_static, nm);
   TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np); TAKE(point_seg_len, np);
   TAKE(point_moving, np); TAKE(point_twin, np); TAKE(fixed_len, nm); TAKE(seg_adr, nm); TAKE(seg_num, nm);
@@ -530,10 +797,11 @@ static void longest_paths(const limb_model* m, const int* want, limb_kin* k, lim
       any |= spans[i];
     }
     if (!any) continue;
-    int steps = (int)ceil((m->joint_hi[j] - m->joint_lo[j]) / DEG);
+    const double step = m->joint_type[j] == LIMB_SLIDE ? 1e-3 : DEG;  // 1 mm along a slide
+    int steps = (int)ceil((m->joint_hi[j] - m->joint_lo[j]) / step);
     for (int s = 0; s <= steps; s++) {
       for (int jj = 0; jj < m->njoint; jj++) q[jj] = m->joint_init[jj];
-      q[j] = fmin(m->joint_hi[j], m->joint_lo[j] + s * DEG);
+      q[j] = fmin(m->joint_hi[j], m->joint_lo[j] + s * step);
       limb_forward(m, q, NULL, k);
       limb_path_eval(m, k, p);
       for (int i = 0; i < m->nmuscle; i++)
@@ -558,7 +826,8 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
   int nb = s->nbody, nm = s->nmuscle, np = s->npoint;
   limb_model probe = {0};
   arena a = {0};
-  layout(&probe, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1, s->nsite > 0 ? s->nsite : 1);
+  const int nc = s->ncontact > 0 ? s->ncontact : 1;
+  layout(&probe, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1, s->nsite > 0 ? s->nsite : 1, nc);
   limb_model* m = calloc(1, sizeof *m);
   char* buf = calloc(1, a.used + 16);
   if (!m || !buf) {
@@ -568,7 +837,7 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
     return NULL;
   }
   a = (arena){buf, 0};
-  layout(m, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1, s->nsite > 0 ? s->nsite : 1);
+  layout(m, &a, nb, nm > 0 ? nm : 1, np > 0 ? np : 1, s->nsite > 0 ? s->nsite : 1, nc);
   m->buffer_ = buf;
   m->nsite = s->nsite;
   for (int k = 0; k < s->nsite; k++) {
@@ -606,7 +875,56 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
       m->joint_hi[j] = bs->hi;
       m->joint_init[j] = bs->init;
       m->joint_damping[j] = bs->damping;
+      m->joint_type[j] = bs->jtype;
+      m->joint_stiffness[j] = bs->stiffness;
+      m->joint_rest[j] = bs->has_rest ? bs->rest : bs->init;
+      m->joint_force[j] = 0.0;
+      if (bs->jtype == LIMB_SLIDE) m->nslide++;
     }
+  }
+  m->support_body = s->support_root;
+  // a support's lift: the fraction of the weight of everything its vertical slide moves (the
+  // subtree below it), as a constant force against gravity along the slide
+  for (int j = 0; j < m->njoint; j++) {
+    const body_spec* bs = &s->body[j + 1];
+    if (!(bs->lift > 0.0)) continue;
+    double mass = 0.0;
+    for (int b = j + 1; b < nb; b++) {
+      int up = b;
+      while (up > j + 1) up = m->body_parent[up];
+      if (up == j + 1) mass += m->body_mass[b];
+    }
+    const double* ax = &m->joint_axis[3 * j];
+    m->joint_force[j] = -bs->lift * mass * (m->gravity[0] * ax[0] + m->gravity[1] * ax[1] + m->gravity[2] * ax[2]);
+  }
+  m->ncontact = s->ncontact;
+  for (int k = 0; k < s->ncontact; k++) {
+    const contact_spec* c = &s->contact[k];
+    memcpy(m->contact_name[k], c->name, LIMB_NAME_MAX);
+    m->contact_body[k] = c->body;
+    memcpy(&m->contact_pos[3 * k], c->pos, sizeof c->pos);
+    m->contact_radius[k] = c->radius;
+    m->contact_stiffness[k] = c->has_stiffness ? c->stiffness : s->ground_stiffness;
+    m->contact_damping[k] = c->has_damping ? c->damping : s->ground_damping;
+  }
+  m->has_ground = s->has_ground;
+  if (s->has_ground) {
+    const double* g = m->gravity;
+    double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    double* n = m->ground_normal;
+    if (gn > 0) {
+      for (int i = 0; i < 3; i++) n[i] = -g[i] / gn;
+    } else {
+      n[0] = 0, n[1] = 1, n[2] = 0;
+    }
+    double* w = m->ground_walk;
+    w[0] = 1.0 - n[0] * n[0], w[1] = -n[0] * n[1], w[2] = -n[0] * n[2];
+    double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    if (wn < 1e-6) w[0] = 0, w[1] = 0, w[2] = 1, wn = 1;
+    for (int i = 0; i < 3; i++) w[i] /= wn;
+    m->ground_height = s->ground_height;
+    m->ground_mu = s->ground_mu;
+    m->ground_belt = s->ground_belt;
   }
   // every wrapped segment gets its own wrap entry: the surface, and this muscle's side
   int nw = 0;
@@ -814,8 +1132,13 @@ static limb_model* load_doc(xmlDoc* doc, const char* path, diag* err) {
         break;
       }
       rc = read_body(c, path, s, -1, err);
+      if (rc == 0 && s->body[0].has_support) rc = expand_support(s, path, err);
     } else if (xml_is(c, "muscle")) {
       rc = read_muscle(c, path, s, err);
+    } else if (xml_is(c, "contact")) {
+      rc = read_contact(c, path, s, err);
+    } else if (xml_is(c, "ground")) {
+      rc = read_ground(c, path, s, err);
     } else {
       rc = diag_set(err, path, xml_line(c), "<limb>: unknown element <%s>", (const char*)c->name);
     }
@@ -825,15 +1148,26 @@ static limb_model* load_doc(xmlDoc* doc, const char* path, diag* err) {
     rc = diag_set(err, path, xml_line(root), "a limb needs a root <body> with at least one body on a joint");
     goto done;
   }
+  if (s->ncontact > 0 && !s->has_ground) {
+    rc = diag_set(err, path, s->contact[0].line, "contact '%s': contacts need a <ground> to touch", s->contact[0].name);
+    goto done;
+  }
   if (s->planar) {
-    // planar: hinges about z, body origins and COMs in the plane (points may keep z offsets)
+    // planar: hinges about z, slides in the plane, body origins and COMs in the plane (points
+    // may keep z offsets)
     for (int b = 0; b < s->nbody; b++) {
       body_spec* bs = &s->body[b];
-      if (b > 0 && (fabs(bs->axis[0]) > 1e-9 || fabs(bs->axis[1]) > 1e-9)) {
+      if (b > 0 && bs->jtype == LIMB_SLIDE) {
+        if (fabs(bs->axis[2]) > 1e-9) {
+          rc = diag_set(err, path, bs->joint_line, "joint '%s': a planar limb's slides move in the x-y plane", bs->joint);
+          goto done;
+        }
+        bs->axis[2] = 0.0;
+      } else if (b > 0 && (fabs(bs->axis[0]) > 1e-9 || fabs(bs->axis[1]) > 1e-9)) {
         rc = diag_set(err, path, bs->joint_line, "joint '%s': a planar limb's hinges turn about z", bs->joint);
         goto done;
       }
-      if (b > 0) {  // exactly about z, so that every rotation is one about z (limb_path_update)
+      if (b > 0 && bs->jtype == LIMB_HINGE) {  // exactly about z, so that every rotation is one about z (limb_path_update)
         bs->axis[2] = bs->axis[2] > 0.0 ? 1.0 : -1.0;
         bs->axis[0] = bs->axis[1] = 0.0;
       }

@@ -44,7 +44,27 @@ struct sim {
   int muscles_off, no_damping, no_afferents, stops_always_armed, bodies_only;
   int acquired;                 // holds a share of ODE's process-wide set-up (ode_acquire)
   dThreadingImplementationID threading;  // the world's own (ODE's default is shared)
+  // ground contact (limb.h): a sphere geom per contact, the ground plane, the contact joints
+  // of this step and their feedback, and what the instant reports
+  dGeomID* contact_geom;        //                                                   (ncontact)
+  dGeomID ground;
+  dJointGroupID contact_group;
+  dJointFeedback* feedback;     //                                                   (ncontact)
+  int* contact_joined;          // 1 if the step made the contact's joint            (ncontact)
+  sim_contacts_out contacts;
+  double* contact_buf;
 };
+
+// Contacts are found CONTACT_MARGIN before they touch (a sphere that much larger meets the
+// plane) and joined with a negative depth, ERP 1 and no force while the gap stays open: a
+// sphere that would close the gap within the step lands on the plane instead of inside it,
+// so the contact spring's work starts exactly at touch and the stored energy ½ k depth²
+// never appears from nowhere (sim_energy). 5 mm covers 5 m/s at the 1 ms step.
+#define CONTACT_MARGIN 5e-3
+#define CONTACT_FORCE_MAX 1e6   // [N]: a larger contact force is a runaway
+#define CONTACT_DEPTH_MAX 0.2   // [m]: a deeper contact is a runaway (the limb went through the ground)
+
+static int read_contacts(sim* s, diag* err);
 
 // ODE reports a broken contract through dError (then exit) or dDebug (then abort), with no
 // user pointer, and its handlers are process-wide. While any sim exists, sinew's handlers are
@@ -121,6 +141,17 @@ static void to_ode_rotation(const double* R, dMatrix3 out) {
   for (int i = 0; i < 3; i++) {
     for (int j = 0; j < 3; j++) out[4 * i + j] = R[3 * i + j];
     out[4 * i + 3] = 0.0;
+  }
+}
+
+// a joint's stops (ODE keeps lo <= hi: callers widen low first, narrow high last)
+static void set_stops(sim* s, int j, double lo, double hi) {
+  if (s->m->joint_type[j] == LIMB_SLIDE) {
+    dJointSetSliderParam(s->joint[j], dParamLoStop, lo);
+    dJointSetSliderParam(s->joint[j], dParamHiStop, hi);
+  } else {
+    dJointSetHingeParam(s->joint[j], dParamLoStop, lo);
+    dJointSetHingeParam(s->joint[j], dParamHiStop, hi);
   }
 }
 
@@ -231,6 +262,7 @@ static void hinge_copy(sim* s, int j, const double* axis) {
 static void hinge_check(sim* s) {
   s->hinge_inline = 0;
   for (int j = 0; j < s->m->njoint; j++) {
+    if (s->m->joint_type[j] == LIMB_SLIDE) continue;  // read from ODE in any case
     double mine[2] = {hinge_angle(s, j), hinge_rate(s, j)};
     double ode[2] = {dJointGetHingeAngle(s->joint[j]), dJointGetHingeAngleRate(s->joint[j])};
     if (memcmp(mine, ode, sizeof mine)) return;
@@ -246,7 +278,20 @@ static void hinge_check(sim* s) {
 // vmt. The COMs, about which the loads act, stay ODE's own.
 static void read_kin(sim* s) {
   const limb_model* m = s->m;
-  if (s->hinge_inline) {
+  if (m->nslide > 0) {
+    for (int j = 0; j < m->njoint; j++) {
+      if (m->joint_type[j] == LIMB_SLIDE) {
+        s->q[j] = dJointGetSliderPosition(s->joint[j]) / m->joint_sign[j];
+        s->qd[j] = dJointGetSliderPositionRate(s->joint[j]) / m->joint_sign[j];
+      } else if (s->hinge_inline) {
+        s->q[j] = (hinge_angle(s, j) - m->joint_offset[j]) / m->joint_sign[j];
+        s->qd[j] = hinge_rate(s, j) / m->joint_sign[j];
+      } else {
+        s->q[j] = (dJointGetHingeAngle(s->joint[j]) - m->joint_offset[j]) / m->joint_sign[j];
+        s->qd[j] = dJointGetHingeAngleRate(s->joint[j]) / m->joint_sign[j];
+      }
+    }
+  } else if (s->hinge_inline) {
     for (int j = 0; j < m->njoint; j++) {
       s->q[j] = (hinge_angle(s, j) - m->joint_offset[j]) / m->joint_sign[j];
       s->qd[j] = hinge_rate(s, j) / m->joint_sign[j];
@@ -275,8 +320,7 @@ static int sim_posture(sim* s, const double* q0, diag* err) {
   place_bodies(s, s->kin);
   for (int j = 0; j < m->njoint; j++) {
     const double* st = &s->stop[6 * j];
-    dJointSetHingeParam(s->joint[j], dParamLoStop, st[0]);
-    dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
+    set_stops(s, j, st[0], st[1]);
     s->stop_armed[j] = 1;
     s->torque[j] = 0.0;
   }
@@ -285,6 +329,10 @@ static int sim_posture(sim* s, const double* q0, diag* err) {
   s->failed = 0;
   s->kinematic = 0;
   read_kin(s);
+  if (m->ncontact > 0) {
+    for (int c = 0; c < m->ncontact; c++) s->contact_joined[c] = 0;
+    if (read_contacts(s, err)) return -1;
+  }
   // the full evaluation (every point, for drawing), then the step's own, whose summation
   // order every later instant has
   limb_path_eval(m, s->kin, s->path);
@@ -368,14 +416,29 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   place_bodies(s, s->kin);
   for (int j = 0; j < m->njoint; j++) {
     int b = j + 1, p = m->body_parent[b];
-    s->joint[j] = dJointCreateHinge(s->world, 0);
-    // child first: ODE measures the angle of body 1 relative to body 2
-    dJointAttach(s->joint[j], s->body[b], p > 0 ? s->body[p] : 0);
     const double* x = &s->kin->x[3 * b];
     double a[3];
     const double* R = &s->kin->R[9 * p];
     const double* ax = &m->joint_axis[3 * j];
     for (int i = 0; i < 3; i++) a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
+    if (m->joint_type[j] == LIMB_SLIDE) {
+      // ODE's slider position is (x_1 - x_2) . axis less its value when the axis is set: the
+      // bodies sit at q = 0 now, so it is sign q
+      s->joint[j] = dJointCreateSlider(s->world, 0);
+      dJointAttach(s->joint[j], s->body[b], p > 0 ? s->body[p] : 0);
+      dJointSetSliderAxis(s->joint[j], a[0], a[1], a[2]);
+      double lo = m->joint_sign[j] > 0 ? m->joint_lo[j] : -m->joint_hi[j];
+      double hi = m->joint_sign[j] > 0 ? m->joint_hi[j] : -m->joint_lo[j];
+      double* st = &s->stop[6 * j];
+      st[0] = lo, st[1] = hi;
+      set_stops(s, j, lo, hi);
+      dJointSetSliderParam(s->joint[j], dParamBounce, 0.0);
+      s->stop_armed[j] = 1;
+      continue;
+    }
+    s->joint[j] = dJointCreateHinge(s->world, 0);
+    // child first: ODE measures the angle of body 1 relative to body 2
+    dJointAttach(s->joint[j], s->body[b], p > 0 ? s->body[p] : 0);
     dJointSetHingeAnchor(s->joint[j], x[0], x[1], x[2]);
     dJointSetHingeAxis(s->joint[j], a[0], a[1], a[2]);
     hinge_copy(s, j, a);
@@ -390,6 +453,31 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
     dJointSetHingeParam(s->joint[j], dParamBounce, 0.0);
     s->stop_armed[j] = 1;
+  }
+  if (m->ncontact > 0) {
+    const int nc = m->ncontact;
+    s->contact_geom = calloc((size_t)nc, sizeof *s->contact_geom);
+    s->feedback = calloc((size_t)nc, sizeof *s->feedback);
+    s->contact_joined = calloc((size_t)nc, sizeof *s->contact_joined);
+    s->contact_buf = calloc((size_t)(5 * nc + 6 * m->nbody), sizeof(double));
+    if (!s->contact_geom || !s->feedback || !s->contact_joined || !s->contact_buf)
+      return diag_set(err, m->file, 0, "out of memory");
+    s->contacts.force = s->contact_buf;
+    s->contacts.depth = s->contacts.force + 3 * nc;
+    s->contacts.on = s->contacts.depth + nc;
+    s->contacts.grf = s->contacts.on + nc;
+    s->contacts.cop = s->contacts.grf + 3 * m->nbody;
+    const double* gn = m->ground_normal;
+    s->ground = dCreatePlane(0, gn[0], gn[1], gn[2], m->ground_height);
+    s->contact_group = dJointGroupCreate(0);
+    for (int c = 0; c < nc; c++) {
+      const int b = m->contact_body[c];
+      s->contact_geom[c] = dCreateSphere(0, m->contact_radius[c] + CONTACT_MARGIN);
+      dGeomSetBody(s->contact_geom[c], s->body[b]);
+      // ODE's body frame is the limb body's, with its origin at the COM
+      const double *p = &m->contact_pos[3 * c], *com = &m->body_com[3 * b];
+      dGeomSetOffsetPosition(s->contact_geom[c], p[0] - com[0], p[1] - com[1], p[2] - com[2]);
+    }
   }
   if (sim_posture(s, q0, err)) return -1;
   hinge_check(s);
@@ -467,7 +555,18 @@ sim* sim_new(const limb_model* m, const double* q0, const sim_options* opt, diag
 
 void sim_free(sim* s) {
   if (!s) return;
-  if (s->acquired) ode_release(s->world, s->threading);
+  if (s->acquired) {
+    // the contacts' geoms and joints go before the world that their bodies belong to
+    for (int c = 0; s->contact_geom && c < s->m->ncontact; c++)
+      if (s->contact_geom[c]) dGeomDestroy(s->contact_geom[c]);
+    if (s->ground) dGeomDestroy(s->ground);
+    if (s->contact_group) dJointGroupDestroy(s->contact_group);
+    ode_release(s->world, s->threading);
+  }
+  free(s->contact_geom);
+  free(s->feedback);
+  free(s->contact_joined);
+  free(s->contact_buf);
   free(s->body);
   free(s->joint);
   free(s->com);
@@ -506,6 +605,7 @@ static void arm_stops(sim* s) {
   const limb_kin* k = s->kin;
   for (int j = 0; j < m->njoint; j++) {
     const double* st = &s->stop[6 * j];
+    if (m->joint_type[j] == LIMB_SLIDE) continue;  // slides stay armed (a support's two or three)
     if (!(st[1] - st[0] < 3.14159265358979323846 - 0.1)) continue;  // wide: always armed
     int b = j + 1, par = m->body_parent[b];
     const double *Rp = &k->R[9 * par], *Rc = &k->R[9 * b], *n = &m->joint_axis[3 * j];
@@ -539,11 +639,9 @@ static void arm_stops(sim* s) {
     s->stop_armed[j] = inside ? 0 : 1;
     // ODE keeps lo <= hi: widen low first, narrow high last
     if (inside) {
-      dJointSetHingeParam(s->joint[j], dParamLoStop, -dInfinity);
-      dJointSetHingeParam(s->joint[j], dParamHiStop, dInfinity);
+      set_stops(s, j, -dInfinity, dInfinity);
     } else {
-      dJointSetHingeParam(s->joint[j], dParamLoStop, st[0]);
-      dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
+      set_stops(s, j, st[0], st[1]);
     }
   }
 }
@@ -555,6 +653,116 @@ static void arm_stops(sim* s) {
 // takes the general Dantzig path (dLCP: about 1 600 instructions more than the
 // factor-and-solve shortcut would take, by the profile) for the same answer. No API
 // setting reaches this (dWorldSetStepIslandsProcessingMaxThreadCount(world, 1): +6).
+// This step's contact joints, in the model's contact order (ODE's dCollide of each sphere
+// against the plane: no space, so no hashing order). Each contact is a spring k and damper c
+// on the normal through ODE's soft constraint, ERP = h k / (h k + c), CFM = 1 / (h k + c)
+// (the ODE manual's "How to use ERP and CFM"; limbs.md F.1), which ODE's step integrates
+// implicitly: stable at any stiffness, and at rest the normal force is exactly k depth.
+// Friction is Coulomb's with dContactApprox1 (|f_t| <= mu f_n, mu a coefficient), along one
+// direction, the walking axis, in a planar limb (dContactMu2 with mu2 = 0 adds no row), two
+// in 3-D; the treadmill is the contact's surface velocity along it (dContactMotion1), so the
+// ground stays one static plane.
+static int join_contacts(sim* s, diag* err) {
+  const limb_model* m = s->m;
+  sigjmp_buf jb;
+  ode_saved sv;
+  ode_guard_enter(&sv, &jb);
+  if (sigsetjmp(jb, 0)) {
+    ode_guard_leave(&sv);
+    return diag_set(err, m->file, 0, "t=%.15g s: %s", s->t, ode_text);
+  }
+  dJointGroupEmpty(s->contact_group);
+  const double h = s->dt;
+  for (int c = 0; c < m->ncontact; c++) {
+    s->contact_joined[c] = 0;
+    dContact ct;
+    memset(&ct, 0, sizeof ct);
+    if (dCollide(s->contact_geom[c], s->ground, 1, &ct.geom, sizeof ct.geom) < 1) continue;
+    // the enlarged sphere's deepest point and depth, back to the sphere's own
+    ct.geom.depth -= CONTACT_MARGIN;
+    for (int i = 0; i < 3; i++) ct.geom.pos[i] += CONTACT_MARGIN * m->ground_normal[i];
+    const double kc = m->contact_stiffness[c], cc = s->no_damping ? 0.0 : m->contact_damping[c];
+    ct.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactFDir1;
+    ct.surface.mu = m->ground_mu;
+    if (m->planar) {
+      ct.surface.mode |= dContactMu2;
+      ct.surface.mu2 = 0.0;
+    }
+    // a gap (negative depth): ERP 1, so the row lets the sphere close it within the step and
+    // pushes only for what would go past the plane (CONTACT_MARGIN)
+    ct.surface.soft_erp = ct.geom.depth > 0.0 ? h * kc / (h * kc + cc) : 1.0;
+    ct.surface.soft_cfm = 1.0 / (h * kc + cc);
+    for (int i = 0; i < 3; i++) ct.fdir1[i] = m->ground_walk[i];
+    if (m->ground_belt != 0.0) {
+      // the belt's surface runs backwards, against the walking direction
+      ct.surface.mode |= dContactMotion1;
+      ct.surface.motion1 = -m->ground_belt;
+    }
+    dJointID jc = dJointCreateContact(s->world, s->contact_group, &ct);
+    dJointAttach(jc, s->body[m->contact_body[c]], 0);
+    dJointSetFeedback(jc, &s->feedback[c]);
+    s->contact_joined[c] = 1;
+  }
+  ode_guard_leave(&sv);
+  return 0;
+}
+
+// what the contacts report for the instant the step reached: each joined contact's force
+// (ODE's feedback), every sphere's depth from its geom's pose, and the bodies' sums
+static int read_contacts(sim* s, diag* err) {
+  const limb_model* m = s->m;
+  sim_contacts_out* o = &s->contacts;
+  const double* n = m->ground_normal;
+  memset(o->grf, 0, sizeof(double) * 3 * (size_t)m->nbody);
+  memset(o->cop, 0, sizeof(double) * 3 * (size_t)m->nbody);
+  for (int c = 0; c < m->ncontact; c++) {
+    const dReal* p = dGeomGetPosition(s->contact_geom[c]);
+    const double r = m->contact_radius[c];
+    double pen = m->ground_height - (n[0] * p[0] + n[1] * p[1] + n[2] * p[2] - r);
+    double* f = &o->force[3 * c];
+    if (s->contact_joined[c]) {
+      for (int i = 0; i < 3; i++) f[i] = s->feedback[c].f1[i];
+    } else {
+      f[0] = f[1] = f[2] = 0.0;
+    }
+    double fn = n[0] * f[0] + n[1] * f[1] + n[2] * f[2];
+    if (!isfinite(pen) || !isfinite(f[0] + f[1] + f[2]) || !(fabs(fn) < CONTACT_FORCE_MAX) || !(pen < CONTACT_DEPTH_MAX))
+      return diag_set(err, m->file, 0,
+                      "t=%.15g s: contact '%s': runaway: depth %.4g m, normal force %.4g N (the limb is driven through "
+                      "the ground)",
+                      s->t, m->contact_name[c], pen, fn);
+    o->depth[c] = pen > 0.0 ? pen : 0.0;
+    o->on[c] = pen > 0.0;
+    const int b = m->contact_body[c];
+    for (int i = 0; i < 3; i++) o->grf[3 * b + i] += f[i];
+  }
+  // centre of pressure of each body with contacts: the contact points (the spheres' lowest)
+  // weighted by normal force, or their plain mean while unloaded; its x (walking axis) is
+  // what a force plate reports in a planar limb
+  for (int b = 0; b < m->nbody; b++) {
+    double wsum = 0.0, pw[3] = {0, 0, 0}, pm[3] = {0, 0, 0};
+    int count = 0;
+    for (int c = 0; c < m->ncontact; c++) {
+      if (m->contact_body[c] != b) continue;
+      const dReal* p = dGeomGetPosition(s->contact_geom[c]);
+      const double r = m->contact_radius[c];
+      const double* f = &o->force[3 * c];
+      double fn = n[0] * f[0] + n[1] * f[1] + n[2] * f[2];
+      double pt[3];
+      for (int i = 0; i < 3; i++) pt[i] = p[i] - r * n[i];
+      if (fn > 0.0) {
+        wsum += fn;
+        for (int i = 0; i < 3; i++) pw[i] += fn * pt[i];
+      }
+      for (int i = 0; i < 3; i++) pm[i] += pt[i];
+      count++;
+    }
+    if (!count) continue;
+    for (int i = 0; i < 3; i++) o->cop[3 * b + i] = wsum > 0.0 ? pw[i] / wsum : pm[i] / count;
+  }
+  return 0;
+}
+
 static int world_step(sim* s, diag* err) {
   sigjmp_buf jb;
   ode_saved sv;
@@ -609,13 +817,29 @@ int sim_step(sim* s, diag* err) {
   // an external torque tau about the hinge, positive along increasing q: sign tau on the
   // child about the axis (phi = sign q + offset), its reaction on the parent
   const limb_kin* k = s->kin;
+  // A joint's spring -k (q - rest) and constant force (a support's lift) are generalized
+  // forces along q, like tau; a slide's forces act along its axis on the two bodies' COMs
+  // (the slide takes up the couple).
   for (int j = 0; j < m->njoint; j++) {
     double c = s->no_damping ? 0.0 : m->joint_damping[j];
     double tau = s->torque[j];
-    if (!(c > 0.0) && tau == 0.0) continue;
+    const double kq = m->joint_stiffness[j], f0 = m->joint_force[j];
+    if (!(c > 0.0) && tau == 0.0 && kq == 0.0 && f0 == 0.0) continue;
     int b = j + 1, par = m->body_parent[b];
     const double* R = &k->R[9 * par];
     const double* ax = &m->joint_axis[3 * j];
+    const double spring = kq != 0.0 || f0 != 0.0 ? f0 - kq * (s->q[j] - m->joint_rest[j]) : 0.0;
+    if (m->joint_type[j] == LIMB_SLIDE) {
+      double a[3];
+      for (int i = 0; i < 3; i++) a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
+      const double rate = m->joint_sign[j] * s->qd[j];
+      const double f = (c > 0.0 ? -c * rate : 0.0) + m->joint_sign[j] * (tau + spring);
+      for (int i = 0; i < 3; i++) {
+        s->load[6 * b + i] += f * a[i];
+        if (par > 0) s->load[6 * par + i] -= f * a[i];
+      }
+      continue;
+    }
     double a[3], rate = 0.0;
     for (int i = 0; i < 3; i++) {
       a[i] = R[3 * i] * ax[0] + R[3 * i + 1] * ax[1] + R[3 * i + 2] * ax[2];
@@ -623,6 +847,7 @@ int sim_step(sim* s, diag* err) {
     }
     double tq = c > 0.0 ? -c * rate : 0.0;
     if (tau != 0.0) tq += m->joint_sign[j] * tau;
+    if (spring != 0.0) tq += m->joint_sign[j] * spring;
     for (int i = 0; i < 3; i++) {
       s->load[6 * b + 3 + i] += tq * a[i];
       if (par > 0) s->load[6 * par + 3 + i] -= tq * a[i];
@@ -634,11 +859,19 @@ int sim_step(sim* s, diag* err) {
     dBodyAddTorque(s->body[b], L[3], L[4], L[5]);
   }
   if (!s->stops_always_armed) arm_stops(s);
+  if (m->ncontact > 0 && join_contacts(s, err)) {
+    s->failed = 1;
+    return -1;
+  }
   if (world_step(s, err)) {
     s->failed = 1;
     return -1;
   }
   s->t = (double)(++s->steps) * s->dt;
+  if (m->ncontact > 0 && read_contacts(s, err)) {
+    s->failed = 1;
+    return -1;
+  }
   for (int b = 1; b < m->nbody; b++) {
     const dReal *p = s->body_x[b], *w = s->body_w[b];
     double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
@@ -695,8 +928,19 @@ double sim_energy(const sim* s) {
     e += 0.5 * mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * (wb[0] * Iw[0] + wb[1] * Iw[1] + wb[2] * Iw[2]);
     e -= mass * (m->gravity[0] * p[0] + m->gravity[1] * p[1] + m->gravity[2] * p[2]);
   }
+  for (int j = 0; j < m->njoint; j++) {
+    const double d = s->q[j] - m->joint_rest[j];
+    if (m->joint_stiffness[j] != 0.0) e += 0.5 * m->joint_stiffness[j] * d * d;
+    if (m->joint_force[j] != 0.0) e -= m->joint_force[j] * s->q[j];
+  }
+  for (int c = 0; c < m->ncontact; c++) {
+    const double dpt = s->contacts.depth[c];
+    e += 0.5 * m->contact_stiffness[c] * dpt * dpt;
+  }
   return e;
 }
+
+const sim_contacts_out* sim_contacts(const sim* s) { return &s->contacts; }
 
 double* sim_joint_torque(sim* s) { return s->torque; }
 const double* sim_q(const sim* s) { return s->q; }
@@ -875,8 +1119,7 @@ static void state_apply(sim* s, const char* p) {
   // or past a stop, as it would have), so no limit flag of this data's past survives
   for (int j = 0; j < m->njoint; j++) {
     const double* st = &s->stop[6 * j];
-    dJointSetHingeParam(s->joint[j], dParamLoStop, st[0]);
-    dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
+    set_stops(s, j, st[0], st[1]);
     s->stop_armed[j] = 1;
   }
   if (m->nmuscle > 0) {

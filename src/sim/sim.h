@@ -11,6 +11,19 @@
 
 typedef struct sim sim;
 
+// What the ground contacts of the instant report (the step that ended at it): per contact its
+// force on the body [N] (world frame), depth [m] (0 when not touching), on (1 touching, else
+// 0); per body (every body, 0 for those without contacts) the summed ground reaction [N] and
+// the centre of pressure on the ground (the contacts' points weighted by their normal
+// forces; unloaded, their mean) [m].
+typedef struct sim_contacts_out {
+  double* force;                // (ncontact x 3)
+  double* depth;                // (ncontact)
+  double* on;                   // (ncontact)
+  double* grf;                  // (nbody x 3)
+  double* cop;                  // (nbody x 3)
+} sim_contacts_out;
+
 typedef struct sim_options {
   double dt;                    // step [s]; 0 means 1 ms
   int muscles_off;              // 1: no muscle forces (passive mechanics checks)
@@ -52,8 +65,12 @@ void sim_coords(const sim* s, double* q, double* qd);
 const vm_data* sim_muscles(const sim* s);
 const limb_path* sim_path(const sim* s);
 const limb_kin* sim_kin(const sim* s);
-// Total mechanical energy of the bodies [J]: kinetic plus gravitational potential.
+// Total mechanical energy [J]: the bodies' kinetic plus gravitational potential, the joint
+// springs' ½ k (q - rest)² less the work of their constant forces (a support's lift), and the
+// touching contacts' ½ k depth².
 double sim_energy(const sim* s);
+// The ground contacts' outputs of this instant (limb.h's ncontact; all NULL without contacts).
+const sim_contacts_out* sim_contacts(const sim* s);
 
 // Back to t = 0 at q0 (NULL: the model's init), at rest, as sim_new leaves a sim; the arrays
 // that the accessors return stay where they are. 0, or -1 with err.

@@ -28,7 +28,7 @@ BAD = """<?xml version="1.0"?>
 <limb name="bad" planar="true" gravity="0 0 0" fiber_types="{ft}">
   <body name="base">
     <body name="lever" pos="0 0 0" mass="0.1" com="0.05 0 0" inertia="1e-4 1e-4 1e-4">
-      <joint name="spin" axis="0 0 1" range="-170 170" init="0" stiffness="3"/>
+      <joint name="spin" axis="0 0 1" range="-170 170" init="0" stiffness="-3"/>
     </body>
   </body>
 </limb>
