@@ -127,22 +127,23 @@ int sinew_model_count(const sinew_model* m, sinew_kind kind) {
   if (!m) return 0;
   const limb_model* l = m->limb;
   return kind == SINEW_JOINT ? l->njoint : kind == SINEW_MUSCLE ? l->nmuscle : kind == SINEW_BODY ? l->nbody
-         : kind == SINEW_SITE ? l->nsite : 0;
+         : kind == SINEW_SITE ? l->nsite : kind == SINEW_CONTACT ? l->ncontact : 0;
 }
 
 const char* sinew_model_name(const sinew_model* m, sinew_kind kind, int i) {
   if (i < 0 || i >= sinew_model_count(m, kind)) return NULL;
   const limb_model* l = m->limb;
   return kind == SINEW_JOINT ? l->joint_name[i] : kind == SINEW_MUSCLE ? l->muscle_name[i]
-         : kind == SINEW_SITE ? l->site_name[i] : l->body_name[i];
+         : kind == SINEW_SITE ? l->site_name[i] : kind == SINEW_CONTACT ? l->contact_name[i] : l->body_name[i];
 }
 
 int sinew_model_index(const sinew_model* m, sinew_kind kind, const char* name) {
   if (!m || !name) return -1;
   const limb_model* l = m->limb;
-  if (kind == SINEW_SITE) {
-    for (int k = 0; name && k < l->nsite; k++)
-      if (!strcmp(l->site_name[k], name)) return k;
+  if (kind == SINEW_SITE || kind == SINEW_CONTACT) {
+    const int n = kind == SINEW_SITE ? l->nsite : l->ncontact;
+    for (int k = 0; k < n; k++)
+      if (!strcmp(kind == SINEW_SITE ? l->site_name[k] : l->contact_name[k], name)) return k;
     return -1;
   }
   return kind == SINEW_JOINT ? limb_joint(l, name) : kind == SINEW_MUSCLE ? limb_muscle(l, name) : limb_body(l, name);
@@ -371,7 +372,7 @@ const double* sinew_outputs(const sinew_data* d, sinew_output which) {
   const vm_data* v = sim_muscles(d->s);
   const vm_afferents* a = sim_afferents(d->s);
   const limb_path* p = sim_path(d->s);
-  if (!v && which >= SINEW_LMT && which != SINEW_ACTIVATION) return d->zeros;
+  if (!v && which >= SINEW_LMT && which <= SINEW_EXCITATION_USED && which != SINEW_ACTIVATION) return d->zeros;
   switch (which) {
     case SINEW_Q: return sim_q(d->s);
     case SINEW_QD: return sim_qd(d->s);
@@ -389,13 +390,19 @@ const double* sinew_outputs(const sinew_data* d, sinew_output which) {
     case SINEW_POWER: return a->power;
     case SINEW_ENERGY: return a->energy;
     case SINEW_EXCITATION_USED: return v ? d->exc_used : d->zeros;  // the step's start value
+    case SINEW_CONTACT_FORCE: return sim_contacts(d->s)->force;
+    case SINEW_CONTACT_DEPTH: return sim_contacts(d->s)->depth;
+    case SINEW_CONTACT_ON: return sim_contacts(d->s)->on;
+    case SINEW_GRF: return sim_contacts(d->s)->grf;
+    case SINEW_COP: return sim_contacts(d->s)->cop;
     default: return NULL;
   }
 }
 
 static const char* const output_names[SINEW_NOUTPUT] = {"q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force",
                                                         "activation", "u_eff", "ia", "ii", "ib", "power", "energy",
-                                                        "excitation_used"};
+                                                        "excitation_used", "contact_force", "contact_depth",
+                                                        "contact_on", "grf", "cop"};
 static const char* const input_names[SINEW_NINPUT] = {"excitation", "excitation_rate", "gamma_dynamic", "gamma_static",
                                                       "joint_torque"};
 
@@ -408,7 +415,8 @@ const char* sinew_input_name(sinew_input which) {
 
 // the units of sinew.h's comments, as text ("1": dimensionless)
 static const char* const output_units[SINEW_NOUTPUT] = {"rad", "rad/s", "m",   "m/s", "m",  "m/s", "m/s^2", "N",
-                                                        "1",   "1",     "pps", "pps", "pps", "W", "J",     "1"};
+                                                        "1",   "1",     "pps", "pps", "pps", "W", "J",     "1",
+                                                        "N",   "m",     "1",   "N",   "m"};
 static const char* const input_units[SINEW_NINPUT] = {"1", "1/s", "pps", "pps", "N m"};
 const char* sinew_output_unit(sinew_output which) {
   return (int)which >= 0 && which < SINEW_NOUTPUT ? output_units[which] : NULL;

@@ -454,19 +454,22 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     dJointSetHingeParam(s->joint[j], dParamBounce, 0.0);
     s->stop_armed[j] = 1;
   }
-  if (m->ncontact > 0) {
+  {  // the outputs exist (zeros) without contacts too, as every output does
     const int nc = m->ncontact;
-    s->contact_geom = calloc((size_t)nc, sizeof *s->contact_geom);
-    s->feedback = calloc((size_t)nc, sizeof *s->feedback);
-    s->contact_joined = calloc((size_t)nc, sizeof *s->contact_joined);
     s->contact_buf = calloc((size_t)(5 * nc + 6 * m->nbody), sizeof(double));
-    if (!s->contact_geom || !s->feedback || !s->contact_joined || !s->contact_buf)
-      return diag_set(err, m->file, 0, "out of memory");
+    if (!s->contact_buf) return diag_set(err, m->file, 0, "out of memory");
     s->contacts.force = s->contact_buf;
     s->contacts.depth = s->contacts.force + 3 * nc;
     s->contacts.on = s->contacts.depth + nc;
     s->contacts.grf = s->contacts.on + nc;
     s->contacts.cop = s->contacts.grf + 3 * m->nbody;
+  }
+  if (m->ncontact > 0) {
+    const int nc = m->ncontact;
+    s->contact_geom = calloc((size_t)nc, sizeof *s->contact_geom);
+    s->feedback = calloc((size_t)nc, sizeof *s->feedback);
+    s->contact_joined = calloc((size_t)nc, sizeof *s->contact_joined);
+    if (!s->contact_geom || !s->feedback || !s->contact_joined) return diag_set(err, m->file, 0, "out of memory");
     const double* gn = m->ground_normal;
     s->ground = dCreatePlane(0, gn[0], gn[1], gn[2], m->ground_height);
     s->contact_group = dJointGroupCreate(0);

@@ -80,7 +80,7 @@ SINEW_API sinew_model* sinew_load_overrides(const char* path, const char* const*
 SINEW_API void sinew_model_free(sinew_model* m);  // NULL is a no-op
 
 // SINEW_SITE: the named points of the limb file (<site name body pos/>: the hand, the paw).
-typedef enum sinew_kind { SINEW_JOINT = 0, SINEW_MUSCLE = 1, SINEW_BODY = 2, SINEW_SITE = 3 } sinew_kind;
+typedef enum sinew_kind { SINEW_JOINT = 0, SINEW_MUSCLE = 1, SINEW_BODY = 2, SINEW_SITE = 3, SINEW_CONTACT = 4 } sinew_kind;
 SINEW_API int sinew_model_count(const sinew_model* m, sinew_kind kind);
 // The name of joint, muscle or body i (NULL if out of range); the index of name, or -1.
 SINEW_API const char* sinew_model_name(const sinew_model* m, sinew_kind kind, int i);
@@ -195,6 +195,14 @@ typedef enum sinew_output {
                                 // from it); 0 before the first step. muscles.csv's
                                 // <muscle>.excitation at t is instead the one the step from t
                                 // uses (the recorder composes it)
+  // ground contact (a limb file's <contact> spheres and <ground>), of the step that reached
+  // the instant: the world frame, y up in a planar limb
+  SINEW_CONTACT_FORCE,          // per contact, x y z [N]: the ground's force on the body (ncontact x 3)
+  SINEW_CONTACT_DEPTH,          // per contact [m]: how far the sphere is in the ground, 0 off it
+  SINEW_CONTACT_ON,             // per contact: 1 touching the ground, else 0
+  SINEW_GRF,                    // per body, x y z [N]: its contacts' summed force (nbody x 3)
+  SINEW_COP,                    // per body, x y z [m]: its centre of pressure on the ground (the
+                                // contact points weighted by normal force; unloaded, their mean)
   SINEW_NOUTPUT
 } sinew_output;
 SINEW_API const double* sinew_outputs(const sinew_data* d, sinew_output which);

@@ -202,6 +202,9 @@ class Model:
         self.site_names = [L.sinew_model_name(ptr, L.SITE, i).decode() for i in range(L.sinew_model_count(ptr, L.SITE))]
         self.nsite = len(self.site_names)
         self._sidx = {n: i for i, n in enumerate(self.site_names)}
+        self.contact_names = [L.sinew_model_name(ptr, L.CONTACT, i).decode()
+                              for i in range(L.sinew_model_count(ptr, L.CONTACT))]
+        self.ncontact = len(self.contact_names)
         params = []
         for i in range(self.nmuscle):
             mp = L.sinew_muscle_params()
@@ -482,7 +485,8 @@ def _output_property(name, idx):
         return self._out[idx]
     get.__name__ = name
     unit = L.UNITS[name]
-    per = "per joint" if name in L.OUTPUT_PER_JOINT else "per muscle"
+    per = ("per joint" if name in L.OUTPUT_PER_JOINT else "per contact" if name in L.OUTPUT_PER_CONTACT
+           else "per body" if name in L.OUTPUT_PER_BODY else "per muscle")
     return property(get, doc=f"Output {name!r} [{unit}], {per}: a read-only NumPy view of C memory, "
                              f"updated in place by every step, reset and restore.")
 
@@ -523,7 +527,10 @@ class Data:
 
     Outputs (read-only views updated in place): ``q``, ``qd`` (per joint), and per muscle
     ``lmt vmt lce vce ace force activation u_eff ia ii ib power energy excitation_used``;
-    ``time`` (s). A view keeps the C memory it shows alive: after :meth:`close` (or the
+    ``time`` (s). A limb on the ground adds ``contact_force`` (ncontact x 3, N, world frame),
+    ``contact_depth`` (m), ``contact_on`` (1 touching, else 0), and per body ``grf``
+    (nbody x 3, N) and ``cop`` (nbody x 3, m), in the order of ``model.contacts`` and
+    ``model.bodies``. A view keeps the C memory it shows alive: after :meth:`close` (or the
     ``with`` block) it still reads the last values and writes go nowhere, while the data
     itself raises :class:`sinew.Error`.
 
@@ -557,8 +564,20 @@ class Data:
         self._err = L.sinew_error()
         self._errp = ctypes.byref(self._err)
         nj, nm = model.njoint, model.nmuscle
-        self._out = tuple(_view(L.sinew_outputs(ptr, i), nj if n in L.OUTPUT_PER_JOINT else nm, self._h, False)
-                          for i, n in enumerate(L.OUTPUTS))
+        nc, nb = L.sinew_model_count(mh.ptr, L.CONTACT), L.sinew_model_count(mh.ptr, L.BODY)
+
+        def size(n):
+            if n in L.OUTPUT_PER_CONTACT:
+                return nc * L.OUTPUT_PER_CONTACT[n], L.OUTPUT_PER_CONTACT[n]
+            if n in L.OUTPUT_PER_BODY:
+                return nb * L.OUTPUT_PER_BODY[n], L.OUTPUT_PER_BODY[n]
+            return (nj if n in L.OUTPUT_PER_JOINT else nm), 1
+
+        def out_view(i, n):
+            count, width = size(n)
+            v = _view(L.sinew_outputs(ptr, i), count, self._h, False)
+            return v.reshape(-1, width) if width > 1 else v
+        self._out = tuple(out_view(i, n) for i, n in enumerate(L.OUTPUTS))
         self._in = tuple(_view(L.sinew_inputs(ptr, i), nj if n in L.INPUT_PER_JOINT else nm, self._h, True)
                          for i, n in enumerate(L.INPUTS))
         self._controller = None      # (python fn, ctypes callback)

@@ -27,7 +27,7 @@ c_double_p = ctypes.POINTER(ctypes.c_double)
 SINEW_PATH_MAX = 4096
 
 # sinew_kind
-JOINT, MUSCLE, BODY, SITE = 0, 1, 2, 3
+JOINT, MUSCLE, BODY, SITE, CONTACT = 0, 1, 2, 3, 4
 
 # sinew_input
 INPUTS = ("excitation", "excitation_rate", "gamma_dynamic", "gamma_static", "joint_torque")
@@ -35,8 +35,12 @@ INPUT_PER_JOINT = {"joint_torque"}
 
 # sinew_output
 OUTPUTS = ("q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force", "activation", "u_eff",
-           "ia", "ii", "ib", "power", "energy", "excitation_used")
+           "ia", "ii", "ib", "power", "energy", "excitation_used",
+           "contact_force", "contact_depth", "contact_on", "grf", "cop")
 OUTPUT_PER_JOINT = {"q", "qd"}
+# outputs of the ground contacts: per contact (x y z for the force), per body x y z
+OUTPUT_PER_CONTACT = {"contact_force": 3, "contact_depth": 1, "contact_on": 1}
+OUTPUT_PER_BODY = {"grf": 3, "cop": 3}
 
 # sinew_record
 RECORD_KINEMATICS, RECORD_MUSCLES, RECORD_AFFERENTS, RECORD_STO = 1, 2, 4, 8
