@@ -366,8 +366,10 @@ static void get_state_is_read_only(void** state) {
       assert_int_equal(sinew_step(a, 1, &err), 0);
       assert_int_equal(sinew_step(b, 1, &err), 0);
       assert_int_equal(sinew_step(c, 1, &err), 0);
+      const int nc = sinew_model_count(m, SINEW_CONTACT), nb = sinew_model_count(m, SINEW_BODY);
       for (sinew_output o = SINEW_Q; o < SINEW_NOUTPUT; o++) {
-        int len = o <= SINEW_QD ? nj : nm;
+        int len = o <= SINEW_QD ? nj : o <= SINEW_EXCITATION_USED ? nm : o == SINEW_CONTACT_FORCE ? 3 * nc
+                  : o <= SINEW_CONTACT_ON ? nc : 3 * nb;
         const double *x = sinew_outputs(a, o), *y = sinew_outputs(b, o), *z = sinew_outputs(c, o);
         if (memcmp(x, y, sizeof(double) * (size_t)len) || memcmp(x, z, sizeof(double) * (size_t)len))
           fail_msg("%s: output %s differs %d steps after the state", limbs[l], sinew_output_name(o), k + 1);

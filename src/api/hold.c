@@ -200,6 +200,9 @@ int sinew_hold(const sinew_model* model, const double* q, const sinew_hold_optio
          *A = F + snm, *u2 = A + snm, *F2 = u2 + snm, *A2 = F2 + snm, *dF = A2 + snm, *beta = dF + snm,
          *lo = beta + snm, *hi = lo + snm, *ubest = hi + snm, *y = ubest + snm, *ytry = y + snm;
   if (sinew_pose_geometry(model, q, NULL, r, grav, err)) goto done;
+  // the joints' own static loads join gravity's: a spring about its rest, a constant force
+  // (a support's lift)
+  for (int j = 0; j < nj; j++) grav[j] += m->joint_force[j] - m->joint_stiffness[j] * (q[j] - m->joint_rest[j]);
   // from a moderate drive: at u = 0 a muscle's recruitment gives no slope to follow
   for (int i = 0; i < nm; i++) u[i] = c > HOLD_START ? c : HOLD_START;
   double best = INFINITY;

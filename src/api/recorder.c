@@ -28,8 +28,8 @@ struct sinew_recorder {
   out_stage* st;
   char* dir;
   int what;
-  csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv;
-  rec_table tab[3];             // kinematics, muscles, afferents
+  csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv, con_csv;
+  rec_table tab[4];             // kinematics, muscles, afferents, contacts
   h5_out* h5;                   // DIR/run.h5 (SINEW_RECORD_H5), or NULL
   double *exc, *rate;           // the excitation the next step will use, per muscle
   uint64_t model;               // the model's hash: rows only of its data (same layout)
@@ -37,7 +37,9 @@ struct sinew_recorder {
   int bad;                      // a row refused (another model's data): commit fails
 };
 
-enum { TAB_KIN, TAB_MUS, TAB_AFF };
+enum { TAB_KIN, TAB_MUS, TAB_AFF, TAB_CON, NTAB };
+static const int table_flag[NTAB] = {SINEW_RECORD_KINEMATICS, SINEW_RECORD_MUSCLES, SINEW_RECORD_AFFERENTS,
+                                     SINEW_RECORD_CONTACTS};
 
 static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
                                             "vce_norm", "force", "force_norm", "u_eff", "activation",
@@ -77,9 +79,19 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
   const vm_model* vm = m->vm;
   int ngroup = 0;
   for (int i = 0; i < m->nmuscle; i++) ngroup += vm->group_num[i];
-  int n[3] = {2 * m->njoint, NFIELD * m->nmuscle + ngroup, 3 * m->nmuscle};
-  static const char* const names[3] = {"kinematics", "muscles", "afferents"};
-  for (int k = 0; k < 3; k++) {
+  // contacts.csv: per contact fx fy [fz] depth on, then per body with contacts grf_x grf_y
+  // [grf_z] cop_x [cop_z] (planar limbs: the walking axis and the vertical)
+  const int dims = m->planar ? 2 : 3;
+  int ncon = m->ncontact * (dims + 2);
+  for (int b = 0; b < m->nbody; b++)
+    for (int c = 0; c < m->ncontact; c++)
+      if (m->contact_body[c] == b) {
+        ncon += dims + dims - 1;
+        break;
+      }
+  int n[NTAB] = {2 * m->njoint, NFIELD * m->nmuscle + ngroup, 3 * m->nmuscle, ncon};
+  static const char* const names[NTAB] = {"kinematics", "muscles", "afferents", "contacts"};
+  for (int k = 0; k < NTAB; k++) {
     rec_table* t = &r->tab[k];
     t->name = names[k];
     t->h5 = -1;
@@ -94,10 +106,12 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
     memset(t->keep, 1, (size_t)n[k] + 1);
   }
   int c = 0;
-  for (int j = 0; j < m->njoint; j++)
-    if (table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "q", sinew_output_unit(SINEW_Q)) ||
-        table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "qd", sinew_output_unit(SINEW_QD)))
+  for (int j = 0; j < m->njoint; j++) {
+    const int slide = m->joint_type[j] == LIMB_SLIDE;  // a slide's q is metres
+    if (table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "q", slide ? "m" : sinew_output_unit(SINEW_Q)) ||
+        table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "qd", slide ? "m/s" : sinew_output_unit(SINEW_QD)))
       return -1;
+  }
   c = 0;
   char af[LIMB_NAME_MAX + 8];
   for (int i = 0; i < m->nmuscle; i++) {
@@ -113,6 +127,27 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
     for (int f = 0; f < 3; f++)
       if (table_add(&r->tab[TAB_AFF], c++, m->muscle_name[i], aff_fields[f], sinew_output_unit(SINEW_IA + f)))
         return -1;
+  c = 0;
+  static const char* const fnames[3] = {"fx", "fy", "fz"};
+  for (int k = 0; k < m->ncontact; k++) {
+    for (int i = 0; i < dims; i++)
+      if (table_add(&r->tab[TAB_CON], c++, m->contact_name[k], fnames[i], "N")) return -1;
+    if (table_add(&r->tab[TAB_CON], c++, m->contact_name[k], "depth", "m") ||
+        table_add(&r->tab[TAB_CON], c++, m->contact_name[k], "on", "1"))
+      return -1;
+  }
+  static const char* const gnames[3] = {"grf_x", "grf_y", "grf_z"};
+  static const char* const pnames[3] = {"cop_x", "cop_y", "cop_z"};
+  for (int b = 0; b < m->nbody; b++) {
+    int has = 0;
+    for (int k = 0; k < m->ncontact; k++) has |= m->contact_body[k] == b;
+    if (!has) continue;
+    for (int i = 0; i < dims; i++)
+      if (table_add(&r->tab[TAB_CON], c++, m->body_name[b], gnames[i], "N")) return -1;
+    // the centre of pressure lies on the ground: its position along the ground's axes
+    for (int i = 0; i < 3; i++)
+      if (i != 1 && (i == 0 || dims == 3) && table_add(&r->tab[TAB_CON], c++, m->body_name[b], pnames[i], "m")) return -1;
+  }
   return 0;
 }
 
@@ -126,8 +161,9 @@ static const char* column_field(const char* col) {
 // or muscle), column names ("r_elbow_flex.q") or patterns with '*' ("BIClong.*"). Every item
 // must match a column of a recorded table; t is always written. 0, or -1 with err naming it.
 static int tables_select(sinew_recorder* r, const char* outputs, diag* err) {
-  for (int k = 0; k < 3; k++) memset(r->tab[k].keep, 0, (size_t)r->tab[k].ncol + 1);
-  int tabs[3] = {r->what & SINEW_RECORD_KINEMATICS, r->what & SINEW_RECORD_MUSCLES, r->what & SINEW_RECORD_AFFERENTS};
+  for (int k = 0; k < NTAB; k++) memset(r->tab[k].keep, 0, (size_t)r->tab[k].ncol + 1);
+  int tabs[NTAB];
+  for (int k = 0; k < NTAB; k++) tabs[k] = r->what & table_flag[k];
   const char* p = outputs;
   char item[256];
   for (;;) {
@@ -140,7 +176,7 @@ static int tables_select(sinew_recorder* r, const char* outputs, diag* err) {
     memcpy(item, p, n);
     item[n] = '\0';
     int bare = !strchr(item, '.') && !strchr(item, '*'), hits = 0;
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < NTAB; k++) {
       if (!tabs[k]) continue;
       rec_table* t = &r->tab[k];
       for (int c = 0; c < t->ncol; c++) {
@@ -161,7 +197,7 @@ static int tables_select(sinew_recorder* r, const char* outputs, diag* err) {
     if (!e) break;
     p = e + 1;
   }
-  for (int k = 0; k < 3; k++) {
+  for (int k = 0; k < NTAB; k++) {
     rec_table* t = &r->tab[k];
     t->nkeep = 0;
     for (int c = 0; c < t->ncol; c++) t->nkeep += t->keep[c];
@@ -171,6 +207,7 @@ static int tables_select(sinew_recorder* r, const char* outputs, diag* err) {
 
 // a table none of whose columns was chosen is not written
 static int table_on(const sinew_recorder* r, int k, int flag) {
+  if (k == TAB_CON && r->tab[k].ncol == 0) return 0;  // a limb without contacts has no contacts table
   return (r->what & flag) && (r->tab[k].nkeep > 0 || r->tab[k].ncol == 0);
 }
 
@@ -183,8 +220,9 @@ static int open_one(sinew_recorder* r, csv_writer* w, const char* name, const ch
 }
 
 static void headers(sinew_recorder* r) {
-  csv_writer* w[3][2] = {{&r->kin_csv, &r->kin_sto}, {&r->mus_csv, &r->mus_sto}, {&r->aff_csv, NULL}};
-  for (int t = 0; t < 3; t++)
+  csv_writer* w[NTAB][2] = {{&r->kin_csv, &r->kin_sto}, {&r->mus_csv, &r->mus_sto}, {&r->aff_csv, NULL},
+                            {&r->con_csv, NULL}};
+  for (int t = 0; t < NTAB; t++)
     for (int k = 0; k < 2; k++) {
       if (!w[t][k] || !w[t][k]->fp) continue;
       csv_header(w[t][k], k ? "time" : "t");
@@ -196,10 +234,9 @@ static void headers(sinew_recorder* r) {
 
 // run.h5's groups: t and the kept columns of each table written
 static int h5_groups(sinew_recorder* r, diag* err) {
-  static const int flag[3] = {SINEW_RECORD_KINEMATICS, SINEW_RECORD_MUSCLES, SINEW_RECORD_AFFERENTS};
-  for (int k = 0; k < 3; k++) {
+  for (int k = 0; k < NTAB; k++) {
     rec_table* t = &r->tab[k];
-    if (!table_on(r, k, flag[k])) continue;
+    if (!table_on(r, k, table_flag[k])) continue;
     const char** names = malloc(sizeof *names * ((size_t)t->nkeep + 1));
     const char** units = malloc(sizeof *units * ((size_t)t->nkeep + 1));
     int rc = -1;
@@ -264,12 +301,13 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
   }
   int sto = what & SINEW_RECORD_STO, csv = !(what & SINEW_RECORD_H5);
   int kin = table_on(r, TAB_KIN, SINEW_RECORD_KINEMATICS), mus = table_on(r, TAB_MUS, SINEW_RECORD_MUSCLES),
-      aff = table_on(r, TAB_AFF, SINEW_RECORD_AFFERENTS);
+      aff = table_on(r, TAB_AFF, SINEW_RECORD_AFFERENTS), con = table_on(r, TAB_CON, SINEW_RECORD_CONTACTS);
   if ((kin && ((csv && open_one(r, &r->kin_csv, "kinematics.csv", NULL, 0, err)) ||
                (sto && open_one(r, &r->kin_sto, "kinematics.sto", "kinematics", nrows, err)))) ||
       (mus && ((csv && open_one(r, &r->mus_csv, "muscles.csv", NULL, 0, err)) ||
                (sto && open_one(r, &r->mus_sto, "muscles.sto", "muscles", nrows, err)))) ||
-      (aff && csv && open_one(r, &r->aff_csv, "afferents.csv", NULL, 0, err))) {
+      (aff && csv && open_one(r, &r->aff_csv, "afferents.csv", NULL, 0, err)) ||
+      (con && csv && open_one(r, &r->con_csv, "contacts.csv", NULL, 0, err))) {
     sinew_recorder_free(r);
     return NULL;
   }
@@ -386,6 +424,27 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
     }
     table_write(r, TAB_AFF, &r->aff_csv, NULL);
   }
+  if (table_live(r, TAB_CON, &r->con_csv, NULL)) {
+    const sim_contacts_out* o = sim_contacts(d->s);
+    const int dims = m->planar ? 2 : 3;
+    double* row = r->tab[TAB_CON].row;
+    int c = 0;
+    row[c++] = t;
+    for (int k = 0; k < m->ncontact; k++) {
+      for (int i = 0; i < dims; i++) row[c++] = o->force[3 * k + i];
+      row[c++] = o->depth[k];
+      row[c++] = o->on[k];
+    }
+    for (int b = 0; b < m->nbody; b++) {
+      int has = 0;
+      for (int k = 0; k < m->ncontact; k++) has |= m->contact_body[k] == b;
+      if (!has) continue;
+      for (int i = 0; i < dims; i++) row[c++] = o->grf[3 * b + i];
+      row[c++] = o->cop[3 * b];
+      if (dims == 3) row[c++] = o->cop[3 * b + 2];
+    }
+    table_write(r, TAB_CON, &r->con_csv, NULL);
+  }
 }
 
 FILE* sinew_recorder_extra(sinew_recorder* r, const char* name, sinew_error* e) {
@@ -408,7 +467,7 @@ FILE* sinew_recorder_extra(sinew_recorder* r, const char* name, sinew_error* e) 
 out_stage* recorder_stage(sinew_recorder* r) { return r->st; }
 
 static int close_all(sinew_recorder* r, diag* err) {
-  csv_writer* w[] = {&r->kin_csv, &r->kin_sto, &r->mus_csv, &r->mus_sto, &r->aff_csv};
+  csv_writer* w[] = {&r->kin_csv, &r->kin_sto, &r->mus_csv, &r->mus_sto, &r->aff_csv, &r->con_csv};
   int rc = 0;
   for (size_t k = 0; k < sizeof w / sizeof w[0]; k++)
     if (csv_writer_close(w[k], err)) rc = -1;
@@ -442,7 +501,7 @@ void sinew_recorder_free(sinew_recorder* r) {
   close_all(r, &ignore);
   out_stage_free(r->st);
   h5_out_free(r->h5);
-  for (int k = 0; k < 3; k++) table_free(&r->tab[k]);
+  for (int k = 0; k < NTAB; k++) table_free(&r->tab[k]);
   free(r->dir);
   free(r->exc);
   free(r);

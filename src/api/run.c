@@ -429,7 +429,7 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
   }
   int h5 = o->format == SINEW_FORMAT_H5, sto = o->sto > 0 || (o->sto == 0 && !h5);
   rec = sinew_recorder_open_outputs(d, o->out_dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_MUSCLES |
-                                                       SINEW_RECORD_AFFERENTS | (sto ? SINEW_RECORD_STO : 0) |
+                                                       SINEW_RECORD_AFFERENTS | SINEW_RECORD_CONTACTS | (sto ? SINEW_RECORD_STO : 0) |
                                                        (h5 ? SINEW_RECORD_H5 : 0) |
                                                        (o->compress ? SINEW_RECORD_COMPRESS : 0),
                                     nrows, o->outputs, e);

@@ -981,6 +981,8 @@ typedef struct {
   int failed, kinematic;
 } sim_head;
 
+static size_t contact_doubles(const limb_model* m) { return (size_t)(5 * m->ncontact + 6 * m->nbody); }
+
 static size_t body_doubles(const limb_model* m) { return (size_t)(m->nbody > 1 ? m->nbody - 1 : 0) * 13; }
 
 size_t sim_state_size(const sim* s) {
@@ -988,6 +990,7 @@ size_t sim_state_size(const sim* s) {
   size_t n = sizeof(sim_head) + sizeof(double) * (3 * (size_t)m->njoint + body_doubles(m)) +
              sizeof(int) * (size_t)m->njoint;
   if (m->nmuscle > 0) n += vm_data_state_size(m->vm) + vm_afferents_state_size(s->aff);
+  if (m->ncontact > 0) n += sizeof(double) * contact_doubles(m);  // the instant's contact outputs
   return n;
 }
 
@@ -1015,7 +1018,9 @@ void sim_save(sim* s, void* out) {
     vm_data_save(m->vm, s->vm, p);
     p += vm_data_state_size(m->vm);
     vm_afferents_save(s->aff, p);
+    p += vm_afferents_state_size(s->aff);
   }
+  if (m->ncontact > 0) memcpy(p, s->contact_buf, sizeof(double) * contact_doubles(m));
   // read-only: a restore puts these exact bits back (state_apply), so the data saved and its
   // copies go on alike without the save touching the data
 }
@@ -1082,6 +1087,12 @@ static int state_check(const sim* s, const char* p, diag* err) {
     p += vm_data_state_size(m->vm);
     bad = vm_afferents_state_check(s->aff, p);
     if (bad) return diag_set(err, "", 0, "muscle '%s': the state's spindle or tendon organ values are not finite", m->muscle_name[bad - 1]);
+    p += vm_afferents_state_size(s->aff);
+  }
+  for (size_t k = 0; m->ncontact > 0 && k < contact_doubles(m); k++) {
+    double v;
+    memcpy(&v, p + sizeof(double) * k, sizeof v);
+    if (!isfinite(v)) return diag_set(err, "", 0, "the state's contact outputs are not finite");
   }
   return 0;
 }
@@ -1129,7 +1140,9 @@ static void state_apply(sim* s, const char* p) {
     vm_data_restore(m->vm, s->vm, p);
     p += vm_data_state_size(m->vm);
     vm_afferents_restore(s->aff, p);
+    p += vm_afferents_state_size(s->aff);
   }
+  if (m->ncontact > 0) memcpy(s->contact_buf, p, sizeof(double) * contact_doubles(m));
   // the instant's kinematics and paths, exactly as the saved data had them
   if (s->kinematic) {
     limb_forward(m, s->q, s->qd, s->kin);

@@ -304,6 +304,9 @@ typedef enum sinew_record {
                                 // dataset per column (its "unit" attribute), the run's inputs as
                                 // the file's attributes (sinew_version, limb, ...)
   SINEW_RECORD_COMPRESS = 32,   // run.h5's datasets gzipped (level 1, after a byte shuffle)
+  SINEW_RECORD_CONTACTS = 64,   // DIR/contacts.csv, for a limb with ground contacts (t, per contact
+                                // fx, fy [fz] [N], depth [m], on; per body with contacts grf_x,
+                                // grf_y [grf_z] [N], cop_x [cop_z] [m]); nothing for other limbs
 } sinew_record;
 
 typedef struct sinew_recorder sinew_recorder;

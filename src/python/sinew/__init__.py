@@ -40,7 +40,7 @@ number is degrees; a string names its unit: ``"90deg"``, ``"1.571rad"``).
 
 from ._errors import Error, HoldError, LoadError, SimulationError, Stopped
 from ._lib import INPUTS, LIBRARY_PATH, OUTPUTS, UNITS, version as _version
-from ._core import (AFFERENTS, COMPRESS, DEG, H5, KINEMATICS, MUSCLES, STO, Data, Hold, Model, MuscleParams,
+from ._core import (AFFERENTS, COMPRESS, CONTACTS, DEG, H5, KINEMATICS, MUSCLES, STO, Data, Hold, Model, MuscleParams,
                     Recorder, hold, load, paths)
 from ._render import MovieWriter, Renderer, camera_file
 from ._run import replay_cli, run, run_cli
@@ -53,5 +53,5 @@ __version__ = _version()
 
 __all__ = ["Error", "HoldError", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "Hold",
            "MuscleParams", "Renderer", "MovieWriter", "camera_file", "hold", "load", "paths", "run", "run_cli",
-           "replay_cli", "INPUTS", "OUTPUTS", "UNITS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "H5", "COMPRESS", "DEG",
+           "replay_cli", "INPUTS", "OUTPUTS", "UNITS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "H5", "COMPRESS", "CONTACTS", "DEG",
            "LIBRARY_PATH", "sweep", "SweepError", "read"]

@@ -940,13 +940,15 @@ AFFERENTS = L.RECORD_AFFERENTS
 STO = L.RECORD_STO
 H5 = L.RECORD_H5
 COMPRESS = L.RECORD_COMPRESS
+CONTACTS = L.RECORD_CONTACTS
 
 
 class Recorder:
     """The CSV (and OpenSim .sto) files of ``sinew run`` for a Data, written all together or
     not at all.
 
-    ``Recorder(data, dir, what=KINEMATICS | MUSCLES | AFFERENTS, nrows=0)``; call
+    ``Recorder(data, dir, what=KINEMATICS | MUSCLES | AFFERENTS | CONTACTS, nrows=0)`` (CONTACTS:
+    contacts.csv, for a limb with ground contacts); call
     :meth:`row` at every instant to record, then :meth:`commit`. As a context manager it
     commits on a normal exit and discards everything on an exception.
     ``nrows`` is the number of rows the .sto headers announce (needed with ``STO``).
@@ -955,7 +957,7 @@ class Recorder:
     columns, as ``sinew run --outputs`` (a name matching nothing raises :class:`LoadError`).
     """
 
-    def __init__(self, data, dir, what=KINEMATICS | MUSCLES | AFFERENTS, nrows=0, outputs=None):
+    def __init__(self, data, dir, what=KINEMATICS | MUSCLES | AFFERENTS | CONTACTS, nrows=0, outputs=None):
         if not isinstance(data, Data):
             raise TypeError(f"Recorder needs a sinew.Data, not {type(data).__name__}")
         for v, name in ((what, "what"), (nrows, "nrows")):
