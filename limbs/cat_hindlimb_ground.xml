@@ -20,11 +20,18 @@
     stiffness 0.01 N m/rad about 0 (the MuJoCo cat models', limbs.md F.2), damping 5e-4 N m s/rad.
     init 65.985 deg puts the digits level at the natural posture.
   * FDL and FHL (plantar) and EDL (dorsal) cross the MTP to the digits (limbs.md B.3's advice):
-    each gains a via point at the MTP's plantar (dorsal) side on the foot and an insertion on the
-    digits; EDL's last point, beyond the MTP in the 3-D file, moves onto the digits. Their paths
+    FDL and FHL wrap under the MTP on a 5 mm circle (the plantar sesamoids' bed; a moment arm
+    of 5 mm, as the cat's digital flexors have about) to an insertion on the digits; EDL gains a
+    via point on the MTP's dorsal side and its last point, beyond the MTP in the 3-D file, moves
+    onto the digits. Their paths
     across the ankle are unchanged, so are their ankle moment arms; each tendon slack length
     l0t grows by what the path gains at the natural posture with the digits level, so the
     fascicles work where they do in cat_hindlimb.xml.
+  * Fusimotor drive: gamma_dynamic = gamma_static = 70 pps on the knee extensors VL, VM, VI,
+    a tonic drive of standing (cat fusimotor neurons fire tens of pps in posture: the ranges of
+    spindle.md), which puts their Ia at 48-59 pps at the standing posture, where the stretch
+    reflex of limbs/cat_stand_reflex.xml can act; without it their spindles are silent there
+    (0.89-0.92 L0).
   * Contacts: the metatarsal (MTP) pad, a 4 mm sphere at the MTP, and the toe pads, a 4 mm
     sphere 20 mm along the digits; both touch when the digits are level. Ground defaults: mu 0.8,
     2.5 kN/m and 15 N s/m per sphere (limbs.md F.1). The ground is 4 mm below the MTP at the
@@ -50,6 +57,8 @@
           <geom type="capsule" from="0 0 0" to="0.07183 0 0" radius="0.005"/>
           <!-- the paw: the metatarsophalangeal joint at the foot segment's distal end (B.3) -->
           <site name="paw" pos="0.07183 0 0"/>
+          <!-- the flexor tendons' bed under the MTP (the plantar sesamoids): FHL and FDL wrap on it -->
+          <wrap name="mtp" type="circle" center="0.07183 0 0" radius="0.005"/>
           <body name="digits" pos="0.07183 0 0" mass="0.005" com="0.010 0 0" inertia="2e-8 2.6e-7 2.6e-7">
             <joint name="mtp_extension" axis="0 0 1" range="-30 100" init="65.985" damping="0.0005" stiffness="0.01" rest="0"/>
             <geom type="capsule" from="0 0 0" to="0.025 0 0" radius="0.004"/>
@@ -88,7 +97,7 @@
     </path>
   </muscle>
   <!-- vl (vastus lateralis): Fmax 147.0 N, Lopt 30.2 mm, Lts95 re-based 97.5 mm, pennation 17 deg -->
-  <muscle name="vl" mass="0.0147980" l0="0.0302" l0t="0.10237" pennation="0.296706" recruitment="continuous" ur="0.8">
+  <muscle name="vl" gamma_dynamic="70" gamma_static="70" mass="0.0147980" l0="0.0302" l0t="0.10237" pennation="0.296706" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.25"/>
     <fibers type="fast" fraction="0.75"/>
     <path>
@@ -98,7 +107,7 @@
     </path>
   </muscle>
   <!-- vm (vastus medialis): Fmax 61.1 N, Lopt 29.8 mm, Lts95 re-based 82.6 mm, pennation 17 deg -->
-  <muscle name="vm" mass="0.0060693" l0="0.0298" l0t="0.08673" pennation="0.296706" recruitment="continuous" ur="0.8">
+  <muscle name="vm" gamma_dynamic="70" gamma_static="70" mass="0.0060693" l0="0.0298" l0t="0.08673" pennation="0.296706" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.25"/>
     <fibers type="fast" fraction="0.75"/>
     <path>
@@ -108,7 +117,7 @@
     </path>
   </muscle>
   <!-- vi (vastus intermedius): Fmax 40.8 N, Lopt 25.0 mm, Lts95 re-based 86.6 mm, pennation 7 deg -->
-  <muscle name="vi" mass="0.0034000" l0="0.0250" l0t="0.09093" pennation="0.122173" recruitment="continuous" ur="0.8">
+  <muscle name="vi" gamma_dynamic="70" gamma_static="70" mass="0.0034000" l0="0.0250" l0t="0.09093" pennation="0.122173" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.50"/>
     <fibers type="fast" fraction="0.50"/>
     <path>
@@ -236,18 +245,18 @@
     </path>
   </muscle>
   <!-- fhl (flexor hallucis longus): Fmax 104.9 N, Lopt 85.1 mm, Lts95 re-based 25.7 mm, pennation 7 deg -->
-  <muscle name="fhl" mass="0.0297566" l0="0.0851" l0t="0.12231" lmt_max="0.20188" pennation="0.122173" recruitment="continuous" ur="0.8">
+  <muscle name="fhl" mass="0.0297566" l0="0.0851" l0t="0.12447" lmt_max="0.20405" pennation="0.122173" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.30"/>
     <fibers type="fast" fraction="0.70"/>
     <path>
       <point body="shank" pos="0.01457 -0.00216 0"/>
       <point body="foot" pos="-0.00184 -0.00459 0"/>
-      <point body="foot" pos="0.06900 -0.00550 0"/>
+      <wrap surface="mtp" dir="ccw"/>
       <point body="digits" pos="0.01800 -0.00350 0"/>
     </path>
   </muscle>
   <!-- fdl (flexor digitorum longus): Fmax 20.3 N, Lopt 22.8 mm, Lts95 re-based 122.4 mm, pennation 10 deg -->
-  <muscle name="fdl" mass="0.0015428" l0="0.0228" l0t="0.17183" lmt_max="0.18820" pennation="0.174533" recruitment="continuous" ur="0.8">
+  <muscle name="fdl" mass="0.0015428" l0="0.0228" l0t="0.17398" lmt_max="0.19035" pennation="0.174533" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.30"/>
     <fibers type="fast" fraction="0.70"/>
     <path>
@@ -255,7 +264,7 @@
       <point body="shank" pos="0.11738 -0.00153 0"/>
       <point body="foot" pos="0.01313 -0.00680 0"/>
       <point body="foot" pos="0.05126 -0.01181 0"/>
-      <point body="foot" pos="0.06900 -0.00550 0"/>
+      <wrap surface="mtp" dir="ccw"/>
       <point body="digits" pos="0.01800 -0.00350 0"/>
     </path>
   </muscle>
