@@ -233,7 +233,53 @@ static double load_ms(const char* path) {
   return best * 1e3;
 }
 
-static int bench_limb(const char* prefix, const char* file) {
+typedef struct {
+  sinew_data* d;
+} ground_ctx;
+
+static int ground_stepper(void* ctx, long k) {
+  (void)k;
+  sinew_error err;
+  if (!sinew_step(((ground_ctx*)ctx)->d, 1, &err)) return 0;
+  diag_print((diag*)&err);
+  return -1;
+}
+
+// The standing cat of the README (limbs/cat_hindlimb_ground.xml with cat_stand.csv and
+// cat_stand_reflex.xml: contacts, sled, reflexes, every afferent) through sinew_step, from
+// a moment the limb stands (1 s in), against the fixed-pelvis cat with afferents.
+static int bench_cat_ground(double cat_afferents_rate) {
+  char limb[1024], exc[1024], reflex[1024];
+  if (cli_find_data("limbs/cat_hindlimb_ground.xml", limb, sizeof limb) ||
+      cli_find_data("limbs/cat_stand.csv", exc, sizeof exc) ||
+      cli_find_data("limbs/cat_stand_reflex.xml", reflex, sizeof reflex)) {
+    fprintf(stderr, "sinew bench: the standing cat's files are not found\n");
+    return EXIT_BAD_INPUT;
+  }
+  sinew_error err;
+  sinew_model* model = sinew_load(limb, &err);
+  sinew_data* d = model ? sinew_data_new(model, NULL, NULL, &err) : NULL;
+  int rc = 0;
+  if (!d || sinew_load_excitation(d, exc, &err) || sinew_load_reflexes(d, reflex, &err) || sinew_step(d, 1000, &err)) {
+    diag_print((diag*)&err);
+    rc = EXIT_RUN_FAILED;
+  } else {
+    ground_ctx c = {d};
+    double best = best_per_step(ground_stepper, &c);
+    if (best != best) {
+      rc = EXIT_RUN_FAILED;
+    } else {
+      printf("cat_ground_sim_s_per_wall_s %.1f sim-s/wall-s (the standing cat on the ground: 2 contacts, the sled, "
+             "cat_stand_reflex.xml, every afferent; %.2f of cat_sim_afferents_s_per_wall_s)\n",
+             1.0 / (best / 1e-3), (1.0 / (best / 1e-3)) / cat_afferents_rate);
+    }
+  }
+  sinew_data_free(d);
+  sinew_model_free(model);
+  return rc;
+}
+
+static int bench_limb(const char* prefix, const char* file, double* afferents_rate) {
   char path[1024];
   cli_find_data(file, path, sizeof path);
   diag err;
@@ -337,6 +383,7 @@ static int bench_limb(const char* prefix, const char* file) {
   printf("%s_sim_s_per_wall_s %.1f sim-s/wall-s\n", prefix, 1.0 / (best / dt));
   printf("%s_sim_afferents_s_per_wall_s %.1f sim-s/wall-s (with spindles, tendon organs, energetics)\n", prefix,
          1.0 / (best_aff / dt));
+  if (afferents_rate) *afferents_rate = 1.0 / (best_aff / dt);
   printf("%s_bodies_only_sim_s_per_wall_s %.1f sim-s/wall-s (the bodies alone: ODE's share, a yardstick for "
          "the machine's load)\n",
          prefix, 1.0 / (best_bodies / dt));
@@ -615,11 +662,13 @@ int cmd_bench(int argc, char** argv) {
   }
   for (int j = 0; j < NBENCH && !named; j++) want[j] = 1;
   if (want[0]) {
-    int rc = bench_limb("arm", "limbs/planar_arm.xml");
+    int rc = bench_limb("arm", "limbs/planar_arm.xml", NULL);
     if (rc) return rc;
   }
   if (want[1]) {
-    int rc = bench_limb("cat", "limbs/cat_hindlimb.xml");
+    double cat_aff = NAN;
+    int rc = bench_limb("cat", "limbs/cat_hindlimb.xml", &cat_aff);
+    if (!rc) rc = bench_cat_ground(cat_aff);
     if (rc) return rc;
   }
   if (want[2]) bench_spindle();
