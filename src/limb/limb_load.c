@@ -1232,7 +1232,7 @@ static int scalar_attr(const char* tag, const char* attr) {
   static const char* const muscle[] = {"mass", "l0", "l0t", "lmt_max", "pennation", "ur", "gamma_dynamic",
                                        "gamma_static", NULL};
   static const char* const fibers[] = {"fraction", "units", "threshold", NULL};
-  static const char* const joint[] = {"init", "damping", "sign", "offset", NULL};
+  static const char* const joint[] = {"init", "damping", "sign", "offset", "stiffness", "rest", NULL};
   static const char* const body[] = {"mass", NULL};
   const char* const* list = !strcmp(tag, "muscle") ? muscle : !strcmp(tag, "fibers") ? fibers
                             : !strcmp(tag, "joint")  ? joint

@@ -53,6 +53,10 @@ struct sim {
   int* contact_joined;          // 1 if the step made the contact's joint            (ncontact)
   sim_contacts_out contacts;
   double* contact_buf;
+  // joints whose spring (and damper) ODE integrates implicitly (joint_spring_mode): a slide's own
+  // stops, or a hinge's angular motor
+  unsigned char* spring_mode;   // 0 explicit (or none), 1 a slide's stops, 2 a hinge's AMotor (njoint)
+  dJointID* amotor;             //                                                   (njoint)
 };
 
 // Contacts are found CONTACT_MARGIN before they touch (a sphere that much larger meets the
@@ -395,6 +399,19 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
       !s->stop_armed || !s->q || !s->body_q || !s->hinge) {
     return diag_set(err, m->file, 0, "out of memory");
   }
+  // Joint springs (a support's, an MTP's) go to ODE as soft constraints, integrated
+  // implicitly with the rest of the step: an explicit spring on a light segment (the digits:
+  // 0.01 N m/rad on 2.6e-7 kg m^2, h omega = 0.2 at 1 ms) gains and loses energy each step, and
+  // stiffer ones would not be stable. Explicit stay the joints without a spring (their viscous
+  // damping, as before) and every constant force.
+  s->spring_mode = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), 1);
+  s->amotor = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof *s->amotor);
+  if (!s->spring_mode || !s->amotor) return diag_set(err, m->file, 0, "out of memory");
+  for (int j = 0; j < m->njoint; j++) {
+    const int slide = m->joint_type[j] == LIMB_SLIDE;
+    if (m->joint_stiffness[j] > 0.0) s->spring_mode[j] = slide ? 1 : 2;
+    else if (slide && m->joint_damping[j] > 0.0 && !s->no_damping) s->spring_mode[j] = 1;
+  }
   // build at hinge angle 0 everywhere, so that ODE's hinge angles are the model's phi
   for (int j = 0; j < m->njoint; j++) q[j] = -m->joint_offset[j] / m->joint_sign[j];
   limb_forward(m, q, NULL, s->kin);
@@ -430,9 +447,18 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
       double lo = m->joint_sign[j] > 0 ? m->joint_lo[j] : -m->joint_hi[j];
       double hi = m->joint_sign[j] > 0 ? m->joint_hi[j] : -m->joint_lo[j];
       double* st = &s->stop[6 * j];
+      dJointSetSliderParam(s->joint[j], dParamBounce, 0.0);
+      if (s->spring_mode[j]) {
+        // the spring and damper as a soft constraint at the rest position (both stops there):
+        // ERP = h k / (h k + c), CFM = 1 / (h k + c), ODE's implicit spring-damper (the
+        // contacts' mapping); the range is then the spring's to keep, not a stop's
+        lo = hi = m->joint_sign[j] * m->joint_rest[j];
+        double kh = s->dt * m->joint_stiffness[j], c = s->no_damping ? 0.0 : m->joint_damping[j];
+        dJointSetSliderParam(s->joint[j], dParamStopERP, kh / (kh + c));
+        dJointSetSliderParam(s->joint[j], dParamStopCFM, 1.0 / (kh + c));
+      }
       st[0] = lo, st[1] = hi;
       set_stops(s, j, lo, hi);
-      dJointSetSliderParam(s->joint[j], dParamBounce, 0.0);
       s->stop_armed[j] = 1;
       continue;
     }
@@ -453,6 +479,24 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     dJointSetHingeParam(s->joint[j], dParamHiStop, st[1]);
     dJointSetHingeParam(s->joint[j], dParamBounce, 0.0);
     s->stop_armed[j] = 1;
+    if (s->spring_mode[j] == 2) {
+      // the hinge's spring and damper as an angular motor's soft stop at the rest angle (both
+      // stops there), ERP and CFM as for a slide; the motor is told the hinge angle at every
+      // step (dAMotorUser), and the hinge keeps its own stops for the range
+      dJointID am = dJointCreateAMotor(s->world, 0);
+      dJointAttach(am, s->body[b], p > 0 ? s->body[p] : 0);
+      dJointSetAMotorMode(am, dAMotorUser);
+      dJointSetAMotorNumAxes(am, 1);
+      dJointSetAMotorAxis(am, 0, 1, a[0], a[1], a[2]);
+      double rest = m->joint_sign[j] * m->joint_rest[j] + m->joint_offset[j];
+      double kh = s->dt * m->joint_stiffness[j], c = s->no_damping ? 0.0 : m->joint_damping[j];
+      dJointSetAMotorParam(am, dParamLoStop, rest);
+      dJointSetAMotorParam(am, dParamHiStop, rest);
+      dJointSetAMotorParam(am, dParamStopERP, kh / (kh + c));
+      dJointSetAMotorParam(am, dParamStopCFM, 1.0 / (kh + c));
+      dJointSetAMotorParam(am, dParamBounce, 0.0);
+      s->amotor[j] = am;
+    }
   }
   {  // the outputs exist (zeros) without contacts too, as every output does
     const int nc = m->ncontact;
@@ -566,6 +610,8 @@ void sim_free(sim* s) {
     if (s->contact_group) dJointGroupDestroy(s->contact_group);
     ode_release(s->world, s->threading);
   }
+  free(s->spring_mode);
+  free(s->amotor);
   free(s->contact_geom);
   free(s->feedback);
   free(s->contact_joined);
@@ -826,7 +872,13 @@ int sim_step(sim* s, diag* err) {
   for (int j = 0; j < m->njoint; j++) {
     double c = s->no_damping ? 0.0 : m->joint_damping[j];
     double tau = s->torque[j];
-    const double kq = m->joint_stiffness[j], f0 = m->joint_force[j];
+    const double f0 = m->joint_force[j];
+    double kq = m->joint_stiffness[j];
+    if (s->spring_mode[j]) {  // ODE holds the spring and damper (sim_build); the motor needs the angle
+      c = 0.0;
+      kq = 0.0;
+      if (s->spring_mode[j] == 2) dJointSetAMotorAngle(s->amotor[j], 0, m->joint_sign[j] * s->q[j] + m->joint_offset[j]);
+    }
     if (!(c > 0.0) && tau == 0.0 && kq == 0.0 && f0 == 0.0) continue;
     int b = j + 1, par = m->body_parent[b];
     const double* R = &k->R[9 * par];
