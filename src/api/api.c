@@ -164,6 +164,11 @@ void sinew_joint_range(const sinew_model* m, int j, double* lo, double* hi, doub
   if (init) *init = ok ? l->joint_init[j] : NAN;
 }
 
+int sinew_joint_is_slide(const sinew_model* m, int j) {
+  if (!m || j < 0 || j >= m->limb->njoint) return -1;
+  return m->limb->joint_type[j] == LIMB_SLIDE;
+}
+
 // ---------------------------------------------------------------------------
 // data
 

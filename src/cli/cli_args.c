@@ -22,8 +22,12 @@ typedef struct {
   int n;
   const char* (*name)(const void* m, int j);
   void (*range)(const void* m, int j, double* lo, double* hi);
+  int (*slide)(const void* m, int j);
   const void* m;
 } joint_view;
+
+static int limb_joint_slide(const void* m, int j) { return ((const limb_model*)m)->joint_type[j] == LIMB_SLIDE; }
+static int api_joint_slide(const void* m, int j) { return sinew_joint_is_slide(m, j) == 1; }
 
 static const char* limb_joint_name(const void* m, int j) { return ((const limb_model*)m)->joint_name[j]; }
 static void limb_joint_range(const void* m, int j, double* lo, double* hi) {
@@ -51,9 +55,24 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
     fprintf(stderr, ")\n");
     return -1;
   }
-  // a number of degrees, or with its unit: 90deg, 1.571rad (a bare number is degrees)
   char* end;
   double x = strtod(eq + 1, &end);
+  if (v->slide(v->m, j)) {  // a slide (the sled's pelvis_x, pelvis_y): metres, bare or with 'm'
+    double lo, hi;
+    v->range(v->m, j, &lo, &hi);
+    if (end == eq + 1 || (*end && strcmp(end, "m")) || !isfinite(x)) {
+      fprintf(stderr, "sinew: %s: '%s' is not a finite position (joint '%s' slides: metres, or a number with 'm')\n",
+              opt, eq + 1, name);
+      return -1;
+    }
+    if (!(x >= lo - 1e-12 && x <= hi + 1e-12)) {
+      fprintf(stderr, "sinew: %s: %s = %s is outside the joint's range [%.17g, %.17g] m\n", opt, name, eq + 1, lo, hi);
+      return -1;
+    }
+    q[j] = x;
+    return 0;
+  }
+  // a number of degrees, or with its unit: 90deg, 1.571rad (a bare number is degrees)
   int in_rad = !strcmp(end, "rad");
   if (end == eq + 1 || (*end && strcmp(end, "deg") && !in_rad) || !isfinite(x)) {
     fprintf(stderr, "sinew: %s: '%s' is not a finite angle (degrees, or a number with 'deg' or 'rad')\n", opt, eq + 1);
@@ -72,12 +91,13 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
 }
 
 int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q) {
-  joint_view v = {m->file, m->njoint, limb_joint_name, limb_joint_range, m};
+  joint_view v = {m->file, m->njoint, limb_joint_name, limb_joint_range, limb_joint_slide, m};
   return joint_setting(&v, opt, text, q);
 }
 
 int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q) {
-  joint_view v = {sinew_model_file(m), sinew_model_count(m, SINEW_JOINT), api_joint_name, api_joint_range, m};
+  joint_view v = {sinew_model_file(m), sinew_model_count(m, SINEW_JOINT), api_joint_name, api_joint_range,
+                  api_joint_slide, m};
   return joint_setting(&v, opt, text, q);
 }
 

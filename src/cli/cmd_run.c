@@ -31,7 +31,7 @@ static const char help[] =
     "  --reflex F       XML: <reflexes><reflex from=M afferent=ia|ii|ib to=M gain=G delay=S\n"
     "                   threshold=T/></reflexes>: spinal loops from afferents to excitations\n"
     "  --perturb F      CSV: t, then <joint>.torque [N m]: external torques about the hinges\n"
-    "  --set-param K=V  override a limb-file parameter (repeatable): <muscle>.<attr>,\n"
+    "  --set-param K=V  override a limb-file parameter (repeatable): <muscle>.<attr>, ground.<attr>,\n"
     "                   <muscle>.fibers.<type>.<attr>, <joint>.<attr>, <body>.<attr>\n"
     "  --init J=DEG     initial joint angle (repeatable; default: the model's init values)\n"
     "  --hold           start at rest at the --init pose, held: the excitations that hold it\n"

@@ -137,6 +137,7 @@ limb_model* limb_load(const char* path, diag* err);
 // "<muscle>.fibers.<type>.<attr>", "<joint>.<attr>", "<body>.<attr>" for the attributes that
 // hold one number (muscle mass l0 l0t lmt_max pennation ur gamma_dynamic gamma_static; fibers
 // fraction units threshold; joint init damping sign offset stiffness rest; body mass), in the file's units,
+// "ground.<height|mu|stiffness|damping|belt>" for the limb's <ground>,
 // and "reflex.<from>.<afferent>.<to>.<gain|delay|threshold>" for the loops of any reflex file
 // (or list) a data of this model loads: each sets that attribute of every loop from muscle
 // <from>'s afferent (ia, ii, ib) to muscle <to>, and must match at least one loop there.

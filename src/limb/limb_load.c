@@ -1234,8 +1234,10 @@ static int scalar_attr(const char* tag, const char* attr) {
   static const char* const fibers[] = {"fraction", "units", "threshold", NULL};
   static const char* const joint[] = {"init", "damping", "sign", "offset", "stiffness", "rest", NULL};
   static const char* const body[] = {"mass", NULL};
+  static const char* const ground[] = {"height", "mu", "stiffness", "damping", "belt", NULL};
   const char* const* list = !strcmp(tag, "muscle") ? muscle : !strcmp(tag, "fibers") ? fibers
                             : !strcmp(tag, "joint")  ? joint
+                            : !strcmp(tag, "ground") ? ground
                                                      : body;
   for (int k = 0; list[k]; k++)
     if (!strcmp(list[k], attr)) return 1;
@@ -1282,6 +1284,11 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
     if (!node) return diag_set(err, path, xml_line(mus), "override '%s': muscle '%s' has no <fibers type=\"%s\">", key, name, attr + 7);
     tag = "fibers";
     attr = d2 + 1;
+  } else if (!strcmp(name, "ground")) {  // the limb's one <ground>: ground.belt, ground.mu, ...
+    for (xmlNode* c = root->children; c && !node; c = c->next)
+      if (c->type == XML_ELEMENT_NODE && xml_is(c, "ground")) node = c;
+    if (!node) return diag_set(err, path, 0, "override '%s': the limb has no <ground>", key);
+    tag = "ground";
   } else {
     static const char* const tags[] = {"muscle", "joint", "body"};
     for (int t = 0; t < 3 && !node; t++)

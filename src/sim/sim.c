@@ -60,7 +60,7 @@ struct sim {
 };
 
 // Contacts are found CONTACT_MARGIN before they touch (a sphere that much larger meets the
-// plane) and joined with a negative depth, ERP 1 and no force while the gap stays open: a
+// plane) and joined with their gap as an approach speed allowed, no force while it stays open: a
 // sphere that would close the gap within the step lands on the plane instead of inside it,
 // so the contact spring's work starts exactly at touch and the stored energy ½ k depth²
 // never appears from nowhere (sim_energy). 5 mm covers 5 m/s at the 1 ms step.
@@ -737,10 +737,16 @@ static int join_contacts(sim* s, diag* err) {
       ct.surface.mode |= dContactMu2;
       ct.surface.mu2 = 0.0;
     }
-    // a gap (negative depth): ERP 1, so the row lets the sphere close it within the step and
-    // pushes only for what would go past the plane (CONTACT_MARGIN)
-    ct.surface.soft_erp = ct.geom.depth > 0.0 ? h * kc / (h * kc + cc) : 1.0;
+    // a gap (negative depth): ODE clamps a contact's depth at 0 (contact.cpp, getInfo2), so the
+    // gap goes in as a normal surface velocity instead, motionN = depth / h: the row lets the
+    // sphere close the gap within the step and pushes only for what would go past the plane
+    ct.surface.soft_erp = h * kc / (h * kc + cc);
     ct.surface.soft_cfm = 1.0 / (h * kc + cc);
+    if (ct.geom.depth < 0.0) {
+      ct.surface.mode |= dContactMotionN;
+      ct.surface.motionN = ct.geom.depth / h;
+      ct.geom.depth = 0.0;
+    }
     for (int i = 0; i < 3; i++) ct.fdir1[i] = m->ground_walk[i];
     if (m->ground_belt != 0.0) {
       // the belt's surface runs backwards, against the walking direction

@@ -93,6 +93,9 @@ SINEW_API double sinew_model_dt(const sinew_model* m);
 // Joint j's range and initial angle [rad, the model's named coordinate]; NaN for each if j
 // is not a joint of m.
 SINEW_API void sinew_joint_range(const sinew_model* m, int j, double* lo, double* hi, double* init);
+// 1 if joint j slides (its q in metres: a <support>'s pelvis_x and pelvis_y, a file's type="slide"),
+// 0 for a hinge (q in radians), -1 if j is not a joint of m.
+SINEW_API int sinew_joint_is_slide(const sinew_model* m, int j);
 
 // Muscle i's parameters as loaded (SI): optimal fascicle length L0 [m], maximal isometric
 // force F0 [N] (31.8 N/cm^2 x PCSA), tendon length at F0 L0T [m], longest path over the joint
