@@ -403,13 +403,17 @@ static int read_contact(const xmlNode* e, const char* file, limb_spec* s, diag* 
   if (xml_string(e, "body", 1, bname, sizeof bname, file, err) < 0) return -1;
   c->body = find_body(s, bname);
   if (c->body < 0) return diag_set(err, file, c->line, "contact '%s': field 'body': unknown body '%s'", c->name, bname);
+  if (c->body == 0)
+    return diag_set(err, file, c->line,
+                    "contact '%s': the body '%s' is fixed (the root, without a <support>): a contact needs a moving body",
+                    c->name, bname);
   if (read_pos(e, "pos", 1, c->pos, file, err) < 0) return -1;
   char what[LIMB_NAME_MAX + 16];
   snprintf(what, sizeof what, "contact '%s'", c->name);
   if (xml_double(e, "radius", 1, &c->radius, file, err) < 0) return -1;
   if (!(c->radius >= CONTACT_RADIUS_MIN && c->radius <= CONTACT_RADIUS_MAX)) {
     char x[32];
-    return diag_set(err, file, c->line, "%s: field 'radius' must be in [%g, %g] m, got %s", what, CONTACT_RADIUS_MIN,
+    return diag_set(err, file, c->line, "%s: field 'radius' must be in [%g, %g] m, got %s m", what, CONTACT_RADIUS_MIN,
                     CONTACT_RADIUS_MAX, num(c->radius, x));
   }
   c->has_stiffness = xmlHasProp((xmlNode*)e, (const xmlChar*)"stiffness") != NULL;
