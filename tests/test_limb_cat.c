@@ -40,10 +40,11 @@ static const struct { const char* muscle; const char* joint; double r3d[4], r2d[
     {"fhl", "ankle_extension", {0.255, 0.484, 0.255, 0.255}, {0.261, 0.488, 0.261, 0.261}},
     {"fdl", "ankle_extension", {0.179, 0.167, 0.179, 0.179}, {0.182, 0.170, 0.182, 0.182}}};
 
-static void moment_arms_match_3d(void** state) {
-  (void)state;
+// every moment arm of the table in a model file with the cat's hip, knee and ankle (the other
+// joints at their initial values)
+static void check_moment_arms(const char* file) {
   diag err;
-  limb_model* m = limb_load(SINEW_ROOT "/limbs/cat_hindlimb.xml", &err);
+  limb_model* m = limb_load(file, &err);
   if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
   static const char* const needed[] = {"psoas", "sart", "rf", "vl", "vm", "vi", "bfa", "bfp", "sm", "st",
                                        "grac", "gmax", "sol", "mg", "lg", "plan", "ta", "edl", "fhl", "fdl"};
@@ -58,14 +59,14 @@ static void moment_arms_match_3d(void** state) {
     int i = limb_muscle(m, table[row].muscle), j = limb_joint(m, table[row].joint);
     assert_true(i >= 0 && j >= 0);
     for (int pose = 0; pose < 4; pose++) {
-      double q[3];
+      double q[16], qd[16] = {0};
+      for (int jj = 0; jj < m->njoint; jj++) q[jj] = m->joint_init[jj];
       q[hip] = -60.49 * DEG;
       q[knee] = -82.0 * DEG;
       q[ankle] = -78.0 * DEG;
       if (pose == 1) q[ankle] = -28.0 * DEG;
       if (pose == 2) q[knee] = -121.2 * DEG;
       if (pose == 3) q[hip] = -80.5 * DEG;
-      double qd[3] = {0, 0, 0};
       qd[j] = 1.0;
       limb_forward(m, q, qd, k);
       limb_path_eval(m, k, p);
@@ -81,15 +82,18 @@ static void moment_arms_match_3d(void** state) {
       n++;
     }
   }
-  printf("# cat_hindlimb: %d moment arms; worst vs 3-D %.1f %% (|r3D| >= 0.5 cm); worst vs B.7's 2-D %.4f cm\n", n,
+  printf("# %s: %d moment arms; worst vs 3-D %.1f %% (|r3D| >= 0.5 cm); worst vs B.7's 2-D %.4f cm\n", m->name, n,
          100 * worst_rel, worst_2d);
   // natural posture of B.7 item 7: knee (26.6, -120.2), ankle (-69.5, -185.4) mm in the pelvis
-  double q[3];
+  double q[16];
+  for (int jj = 0; jj < m->njoint; jj++) q[jj] = m->joint_init[jj];
+  if (m->support_body > 0) q[limb_joint(m, "pelvis_y")] = 0.0;  // the pelvis at the world's origin
   q[hip] = -60.49 * DEG;
   q[knee] = -82.0 * DEG;
   q[ankle] = -78.0 * DEG;
   limb_forward(m, q, NULL, k);
   int shank = limb_body(m, "shank"), foot = limb_body(m, "foot");
+  if (m->support_body > 0) q[limb_joint(m, "pelvis_x")] = 0.0;
   assert_near(k->x[3 * shank] * 1e3, 26.6, 0.1);
   assert_near(k->x[3 * shank + 1] * 1e3, -120.2, 0.1);
   assert_near(k->x[3 * foot] * 1e3, -69.5, 0.1);
@@ -99,7 +103,46 @@ static void moment_arms_match_3d(void** state) {
   limb_free(m);
 }
 
+static void moment_arms_match_3d(void** state) {
+  (void)state;
+  check_moment_arms(SINEW_ROOT "/limbs/cat_hindlimb.xml");
+}
+
+// The cat on the ground (issue 20): the digits' flexors and extensor (FDL, FHL, EDL) now reach
+// the digits over the MTP, and their ankle moment arms, like every other, stay the fixed cat's:
+// within the same bounds of the 3-D model (Sohn 2013's file). The MTP's own: the flexors 5 mm
+// (their wrap), plantarflexing the digits; EDL dorsiflexing.
+static void ground_cat_keeps_the_moment_arms(void** state) {
+  (void)state;
+  check_moment_arms(SINEW_ROOT "/limbs/cat_hindlimb_ground.xml");
+  diag err;
+  limb_model* m = limb_load(SINEW_ROOT "/limbs/cat_hindlimb_ground.xml", &err);
+  assert_non_null(m);
+  int mtp = limb_joint(m, "mtp_extension");
+  assert_true(mtp >= 0 && m->joint_type[mtp] == LIMB_HINGE);
+  assert_true(m->joint_type[limb_joint(m, "pelvis_x")] == LIMB_SLIDE && m->joint_type[limb_joint(m, "pelvis_y")] == LIMB_SLIDE);
+  assert_int_equal(m->support_body, limb_body(m, "pelvis"));
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double q[16], qd[16] = {0};
+  for (int j = 0; j < m->njoint; j++) q[j] = m->joint_init[j];
+  qd[mtp] = 1.0;
+  limb_forward(m, q, qd, k);
+  limb_path_eval(m, k, p);
+  assert_near(-p->vmt[limb_muscle(m, "fhl")], -0.005, 1e-4);
+  assert_near(-p->vmt[limb_muscle(m, "fdl")], -0.005, 1e-4);
+  assert_true(-p->vmt[limb_muscle(m, "edl")] > 0.003);
+  // the digits level at the natural posture: both pads at the same height
+  int foot = limb_body(m, "foot"), digits = limb_body(m, "digits");
+  double toe_y = k->x[3 * digits + 1] + k->R[9 * digits + 3] * 0.020;
+  assert_near(toe_y, k->x[3 * digits + 1], 1e-5);
+  assert_near(k->x[3 * digits + 1], k->x[3 * foot + 1] + k->R[9 * foot + 3] * 0.07183, 1e-12);
+  limb_kin_free(k);
+  limb_path_free(p);
+  limb_free(m);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(moment_arms_match_3d)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(moment_arms_match_3d), cmocka_unit_test(ground_cat_keeps_the_moment_arms)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
