@@ -129,11 +129,18 @@ int limb_kinematics_load(limb_kinematics* k, const char* path, const limb_model*
     char col[LIMB_NAME_MAX + 4];
     snprintf(col, sizeof col, rad ? "%s.q" : "%s", m->joint_name[j]);
     k->col_of_joint[j] = csv_col(&k->t, col);
-    if (k->col_of_joint[j] < 0) return diag_set(err, path, 1, "missing column '%s' (every joint needs one)", col);
-    double lo = m->joint_lo[j] / k->scale, hi = m->joint_hi[j] / k->scale, slack = rad ? 1e-9 * DEG : 1e-9;
+    // a slide (a support's pelvis_x, pelvis_y) is in metres in either layout, and a table may
+    // leave it out: it is then held at its initial value
+    const int slide = m->joint_type[j] == LIMB_SLIDE;
+    if (k->col_of_joint[j] < 0 && slide) continue;
+    if (k->col_of_joint[j] < 0)
+      return diag_set(err, path, 1, "missing column '%s' (every hinge needs one; slides are held at their init)", col);
+    const double scale = slide ? 1.0 : k->scale;
+    double lo = m->joint_lo[j] / scale, hi = m->joint_hi[j] / scale, slack = slide ? 1e-12 : rad ? 1e-9 * DEG : 1e-9;
     if (csv_check_range(&k->t, k->col_of_joint[j], lo - slack, hi + slack, err)) {
       size_t n = strlen(err->msg);
-      snprintf(err->msg + n, sizeof err->msg - n, rad ? " (the joint's range, rad)" : " (the joint's range, deg)");
+      snprintf(err->msg + n, sizeof err->msg - n,
+               slide ? " (the joint's range, m)" : rad ? " (the joint's range, rad)" : " (the joint's range, deg)");
       return -1;
     }
   }
@@ -153,7 +160,13 @@ void limb_kinematics_at(limb_kinematics* k, const limb_model* m, double tt, doub
   while (k->row + 2 < t->nrow && csv_at(t, k->row + 1, 0) <= tt + 1e-12) k->row++;
   double ta = csv_at(t, k->row, 0), tb = csv_at(t, k->row + 1, 0);
   for (int j = 0; j < m->njoint; j++) {
-    double a = csv_at(t, k->row, k->col_of_joint[j]) * k->scale, b = csv_at(t, k->row + 1, k->col_of_joint[j]) * k->scale;
+    if (k->col_of_joint[j] < 0) {  // a slide the table leaves out: held
+      q[j] = m->joint_init[j];
+      if (qd) qd[j] = 0.0;
+      continue;
+    }
+    const double scale = m->joint_type[j] == LIMB_SLIDE ? 1.0 : k->scale;
+    double a = csv_at(t, k->row, k->col_of_joint[j]) * scale, b = csv_at(t, k->row + 1, k->col_of_joint[j]) * scale;
     double rate = (b - a) / (tb - ta);
     q[j] = a + rate * (tt - ta);
     if (qd) qd[j] = rate;

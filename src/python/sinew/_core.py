@@ -194,6 +194,8 @@ class Model:
             a.flags.writeable = False
         self.joint_lo, self.joint_hi, self.joint_init = lo, hi, init
         self.joint_range = {n: (lo[j], hi[j]) for j, n in enumerate(self.joint_names)}
+        # slides (a support's pelvis_x, pelvis_y) have q in metres; hinges in radians
+        self.joint_is_slide = tuple(L.sinew_joint_is_slide(ptr, j) == 1 for j in range(self.njoint))
         self.joint_lo_deg, self.joint_hi_deg, self.joint_init_deg = (_readonly(a / DEG) for a in (lo, hi, init))
         self.joint_range_deg = {n: (lo[j] / DEG, hi[j] / DEG) for j, n in enumerate(self.joint_names)}
         self._jidx = {n: j for j, n in enumerate(self.joint_names)}
@@ -362,10 +364,18 @@ class Model:
     def q0(self, init=None):
         """Initial joint angles [rad]: the model's init, with ``init`` (a dict joint name ->
         angle) applied. An angle is a number in DEGREES, converted exactly as ``sinew run
-        --init`` does, or a string with its unit: ``"90deg"``, ``"1.571rad"``."""
+        --init`` does, or a string with its unit: ``"90deg"``, ``"1.571rad"``. A slide (a
+        support's ``pelvis_x``, ``pelvis_y``: :attr:`joint_is_slide`) takes metres."""
         q = np.array(self.joint_init, dtype=np.float64)
         for name, value in _mapping(init if init is not None else {}, "init").items():
             j = self.joint_index(name)
+            if self.joint_is_slide[j]:
+                x = _real(value, f"init {name!r} (metres: the joint slides)")
+                if not (math.isfinite(x) and self.joint_lo[j] - 1e-12 <= x <= self.joint_hi[j] + 1e-12):
+                    raise ValueError(f"{name} = {x} m is outside the joint's range "
+                                     f"[{self.joint_lo[j]:.17g}, {self.joint_hi[j]:.17g}] m")
+                q[j] = x
+                continue
             rad, shown = _angle(value, f"init {name!r}")
             if not (math.isfinite(rad) and self.joint_lo[j] - 1e-9 <= rad <= self.joint_hi[j] + 1e-9):
                 raise ValueError(f"{name} = {shown} is outside the joint's range "

@@ -262,6 +262,7 @@ sinew_model_title = _proto("sinew_model_title", _S, _P)
 sinew_model_file = _proto("sinew_model_file", _S, _P)
 sinew_model_dt = _proto("sinew_model_dt", _D, _P)
 sinew_joint_range = _proto("sinew_joint_range", None, _P, _I, c_double_p, c_double_p, c_double_p)
+sinew_joint_is_slide = _proto("sinew_joint_is_slide", _I, _P, _I)
 
 sinew_data_new = _proto("sinew_data_new", _P, _P, c_double_p, ctypes.POINTER(sinew_options), _E)
 sinew_data_free = _proto("sinew_data_free", None, _P)
