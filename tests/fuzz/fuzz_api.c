@@ -1,7 +1,7 @@
 // fuzz_api.c - libFuzzer target: the public C API (sinew/sinew.h) driven by random call
 // sequences, as a careless or hostile caller would drive it. Each input is a program of
 // one-byte opcodes with their operands: make and free data of the shipped planar arm and a
-// one-hinge limb without muscles (and load and free models), step, take states and restore
+// one-hinge limb without muscles and a block on the ground on a sled, a belt under it (and load and free models), step, take states and restore
 // them with bytes mutated, set inputs to hostile values, reset, drive kinematically, load
 // reflexes, set controllers (one that writes hostile inputs, one that steps its own data,
 // one that frees it), read outputs. Every call must return or fail with a message; a
@@ -17,8 +17,9 @@
 #define MAX_OPS 64
 
 static const char* const limb_files[] = {SINEW_ROOT "/limbs/planar_arm.xml",
-                                         SINEW_ROOT "/tests/data/one_hinge_no_muscle.xml"};
-#define NMODEL 2
+                                         SINEW_ROOT "/tests/data/one_hinge_no_muscle.xml",
+                                         SINEW_ROOT "/tests/data/ground_block.xml"};
+#define NMODEL 3
 static sinew_model* models[NMODEL];  // loaded once: a limb's load sweeps every path
 
 typedef struct {

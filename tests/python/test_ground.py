@@ -118,3 +118,16 @@ def test_contact_views_and_determinism(sinew_bin, root, tmp_path):
         assert r.returncode == 0, r.stderr
         outs.append((out / "contacts.csv").read_bytes())
     assert outs[0] == outs[1]
+
+
+def test_contacts_in_both_formats(sinew_bin, root, tmp_path):
+    """contacts.csv and run.h5's contacts group hold the same doubles; sinew.read finds both."""
+    for fmt in ("csv", "h5"):
+        r = subprocess.run([str(sinew_bin), "run", "limbs/cat_hindlimb_ground.xml", "--duration", "0.3",
+                            "--format", fmt, "--out", str(tmp_path / fmt)], cwd=root, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+    a, b = sinew.read(tmp_path / "csv"), sinew.read(tmp_path / "h5")
+    assert set(a) == set(b) == {"kinematics", "muscles", "afferents", "contacts"}
+    for k in a["contacts"]:
+        assert np.array_equal(a["contacts"][k], b["contacts"][k]), k
+    assert a["contacts"]["toe_pad.on"].max() == 1
