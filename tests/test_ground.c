@@ -274,6 +274,24 @@ static void driven_through_the_ground(void** state) {
   if (failed) assert_non_null(strstr(err.msg, "contact 'pad': runaway"));
   sim_free(s);
   limb_free(m);
+  // the same through sinew run and a perturbation table: exit 1, the time and the contact
+  // named, nothing written
+  char table[256], args[768];
+  snprintf(table, sizeof table, "%s/push.csv", scratch_dir);
+  FILE* f = fopen(table, "w");
+  assert_non_null(f);
+  fputs("t,block_y.torque\n0,-10000\n1,-10000\n", f);
+  fclose(f);
+  snprintf(args, sizeof args, "run %s/block.xml --perturb %s --duration 1 --out %s/out_push", scratch_dir, table,
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 1);
+  assert_stderr_has("contact 'pad': runaway");
+  assert_stderr_has("t=0.00");
+  char out[300];
+  snprintf(out, sizeof out, "%s/out_push", scratch_dir);
+  FILE* fo = fopen(out, "r");
+  if (fo) fclose(fo);
+  assert_null(fo);
 }
 
 int main(void) {
