@@ -251,9 +251,17 @@ int sinew_hold(const sinew_model* model, const double* q, const sinew_hold_optio
   if (best <= tol) status = 0;
   else {
     status = 1;
+    // a joint no muscle crosses (a support's slide, say) cannot be balanced by excitations:
+    // its load (the ground's reaction on a standing limb) has to come as an external torque
+    int crossed = 0;
+    for (int i = 0; nj && i < nm && !crossed; i++) crossed = limb_spans(m, i, worst);
     diag_set(D(err), m->file, 0,
-             "hold: the pose cannot be held with excitations in [%.17g, 1]: joint '%s' keeps a residual torque of %.6g N m",
-             c, nj ? m->joint_name[worst] : "-", nj ? rbest[worst] : 0.0);
+             "hold: the pose cannot be held with excitations in [%.17g, 1]: joint '%s' keeps a residual %s of %.6g %s%s",
+             c, nj ? m->joint_name[worst] : "-", nj && m->joint_type[worst] == LIMB_SLIDE ? "force" : "torque",
+             nj ? rbest[worst] : 0.0, nj && m->joint_type[worst] == LIMB_SLIDE ? "N" : "N m",
+             nj && !crossed ? " (no muscle crosses it: its load, such as the ground's reaction on a standing limb, "
+                              "must be given as an external torque)"
+                            : "");
   }
 done:
   free(blk);
