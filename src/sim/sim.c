@@ -695,13 +695,6 @@ static void arm_stops(sim* s) {
   }
 }
 
-// ODE's step, guarded: an ODE error comes back as -1 with err filled.
-// Its cost (callgrind, the planar arm: 14 460 instructions, 56 % of a step) is ODE's own.
-// ODE 0.16's step.cpp hands dxSolveLCP the number of purely unbounded *joints* as nub (2
-// for the arm's two hinges) where the solver means rows (10), so an all-unbounded system
-// takes the general Dantzig path (dLCP: about 1 600 instructions more than the
-// factor-and-solve shortcut would take, by the profile) for the same answer. No API
-// setting reaches this (dWorldSetStepIslandsProcessingMaxThreadCount(world, 1): +6).
 // This step's contact joints, in the model's contact order (ODE's dCollide of each sphere
 // against the plane: no space, so no hashing order). Each contact is a spring k and damper c
 // on the normal through ODE's soft constraint, ERP = h k / (h k + c), CFM = 1 / (h k + c)
@@ -818,6 +811,13 @@ static int read_contacts(sim* s, diag* err) {
   return 0;
 }
 
+// ODE's step, guarded: an ODE error comes back as -1 with err filled.
+// Its cost (callgrind, the planar arm: 14 460 instructions, 56 % of a step) is ODE's own.
+// ODE 0.16's step.cpp hands dxSolveLCP the number of purely unbounded *joints* as nub (2
+// for the arm's two hinges) where the solver means rows (10), so an all-unbounded system
+// takes the general Dantzig path (dLCP: about 1 600 instructions more than the
+// factor-and-solve shortcut would take, by the profile) for the same answer. No API
+// setting reaches this (dWorldSetStepIslandsProcessingMaxThreadCount(world, 1): +6).
 static int world_step(sim* s, diag* err) {
   sigjmp_buf jb;
   ode_saved sv;
