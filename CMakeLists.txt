@@ -169,7 +169,7 @@ install(TARGETS sinew sinew_sim sinew_cli
   PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sinew)
 install(DIRECTORY muscles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/muscles)
 install(DIRECTORY limbs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/limbs)
-install(FILES renders/planar_arm.cam renders/cat_hindlimb.cam DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/renders)
+install(FILES renders/planar_arm.cam renders/cat_hindlimb.cam renders/cat_hindlimb_ground.cam DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/renders)
 # relocatable: the prefix is found from the .pc file's own place
 file(RELATIVE_PATH SINEW_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(src/sinew.pc.in ${CMAKE_CURRENT_BINARY_DIR}/sinew.pc @ONLY)

@@ -56,6 +56,9 @@ void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
 // continuous recruitment, else the recruited PCSA weighted by firing rate) and its fascicle
 // along the path (lce cos(pennation)).
 void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas);
+// Its ground contacts (ncontact): each one's force on the limb [N, world] (3 ncontact) and
+// whether it touches (1 or 0), for the force arrows; nothing without contacts.
+void film_contacts(const limb_model* m, const sim* s, double* force, double* on);
 
 // The overlays of frames (labels, panel, show of sinew_run_options): the panel's columns
 // resolved against the model, the afferent shown (-1: none; 0, 1, 2: ia, ii, ib).

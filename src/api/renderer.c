@@ -14,7 +14,7 @@ struct sinew_renderer {
   render* r;
   limb_kin* kin;
   limb_path* path;
-  double *q, *act, *fas, *aff;  // one block
+  double *q, *act, *fas, *aff, *cforce, *con;  // one block
   double panel[FILM_PANEL_MAX];
   film_overlay ov;
   int width, height;
@@ -47,7 +47,7 @@ sinew_renderer* sinew_renderer_new(const sinew_model* model, const char* camera_
   r->height = height;
   r->kin = limb_kin_new(m);
   r->path = limb_path_new(m);
-  r->q = calloc((size_t)(m->njoint + 1 + 3 * (m->nmuscle + 1)), sizeof(double));
+  r->q = calloc((size_t)(m->njoint + 1 + 3 * (m->nmuscle + 1) + 4 * m->ncontact), sizeof(double));
   if (!r->kin || !r->path || !r->q) {
     diag_set(D(err), "", 0, "out of memory");
     sinew_renderer_free(r);
@@ -56,6 +56,8 @@ sinew_renderer* sinew_renderer_new(const sinew_model* model, const char* camera_
   r->act = r->q + m->njoint + 1;
   r->fas = r->act + m->nmuscle + 1;
   r->aff = r->fas + m->nmuscle + 1;
+  r->cforce = r->aff + m->nmuscle + 1;
+  r->con = r->cforce + 3 * m->ncontact;
   r->ov.show = -1;
   r->r = render_new(m, &cam, width, height, D(err));
   if (!r->r) {
@@ -85,10 +87,12 @@ const unsigned char* sinew_render(sinew_renderer* r, const sinew_data* d, sinew_
   }
   film_state(r->m, d->s, r->q, r->act, r->fas);
   film_extras(r->m, d->s, &r->ov, r->panel, r->aff);
+  film_contacts(r->m, d->s, r->cforce, r->con);
   limb_forward(r->m, r->q, NULL, r->kin);
   limb_path_eval(r->m, r->kin, r->path);
   render_scene sc = {.kin = r->kin, .path = r->path, .activation = r->act, .fascicle = r->fas, .time = sinew_time(d),
-                     .show_time = 1, .panel = r->panel, .afferent = r->ov.show >= 0 ? r->aff : NULL};
+                     .show_time = 1, .panel = r->panel, .afferent = r->ov.show >= 0 ? r->aff : NULL,
+                     .contact_force = r->m->ncontact > 0 ? r->cforce : NULL, .contact_on = r->m->ncontact > 0 ? r->con : NULL};
   return render_frame(r->r, &sc);
 }
 

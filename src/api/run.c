@@ -32,6 +32,7 @@ typedef struct {
   double *q0, *q1, *a0, *a1, *f0, *f1, *q, *a, *f;  // previous/current step; interpolated
   film_overlay ov;
   double *p0, *p1, *p, *x0, *x1, *x;  // the panel's values and the afferent rates: the same
+  double *c0, *c1, *c, *o0, *o1, *o;  // the contacts' forces (interpolated) and on (the nearer step's)
   double t0, t1;
   double duration;
   int (*poll)(double t, double duration, void* user);  // the run's, asked before each frame
@@ -55,6 +56,13 @@ void film_state(const limb_model* m, const sim* s, double* q, double* act, doubl
     act[i] = a;
     fas[i] = d->lce[i] * vm->cos_penn[i];
   }
+}
+
+void film_contacts(const limb_model* m, const sim* s, double* force, double* on) {
+  const sim_contacts_out* c = m->ncontact > 0 ? sim_contacts(s) : NULL;
+  if (!c) return;
+  memcpy(force, c->force, sizeof(double) * 3 * (size_t)m->ncontact);
+  memcpy(on, c->on, sizeof(double) * (size_t)m->ncontact);
 }
 
 // the panel's muscle columns: the recorders' names and units
@@ -159,10 +167,13 @@ static int film_until(filming* fm, const limb_model* m, diag* err) {
       fm->x[i] = fm->x0[i] + w * (fm->x1[i] - fm->x0[i]);
     }
     for (int k = 0; k < fm->ov.npanel; k++) fm->p[k] = fm->p0[k] + w * (fm->p1[k] - fm->p0[k]);
+    for (int k = 0; k < 3 * m->ncontact; k++) fm->c[k] = fm->c0[k] + w * (fm->c1[k] - fm->c0[k]);
+    for (int k = 0; k < m->ncontact; k++) fm->o[k] = w < 0.5 ? fm->o0[k] : fm->o1[k];
     limb_forward(m, fm->q, NULL, fm->kin);
     limb_path_eval(m, fm->kin, fm->path);
     render_scene sc = {.kin = fm->kin, .path = fm->path, .activation = fm->a, .fascicle = fm->f, .time = t, .show_time = 1,
-                       .panel = fm->p, .afferent = fm->ov.show >= 0 ? fm->x : NULL};
+                       .panel = fm->p, .afferent = fm->ov.show >= 0 ? fm->x : NULL,
+                       .contact_force = m->ncontact > 0 ? fm->c : NULL, .contact_on = m->ncontact > 0 ? fm->o : NULL};
     const uint8_t* px = render_frame(fm->r, &sc);
     if (fm->frame_dir) {
       char name[32];
@@ -203,6 +214,7 @@ static void film_free(filming* fm) {
 static void film_capture(filming* fm, const limb_model* m, const sim* s) {
   film_state(m, s, fm->q1, fm->a1, fm->f1);
   film_extras(m, s, &fm->ov, fm->p1, fm->x1);
+  film_contacts(m, s, fm->c1, fm->o1);
 }
 
 static void film_shift(filming* fm, const limb_model* m) {
@@ -212,6 +224,8 @@ static void film_shift(filming* fm, const limb_model* m) {
   memcpy(fm->f0, fm->f1, sizeof(double) * nm);
   memcpy(fm->x0, fm->x1, sizeof(double) * nm);
   memcpy(fm->p0, fm->p1, sizeof(double) * FILM_PANEL_MAX);
+  memcpy(fm->c0, fm->c1, sizeof(double) * 3 * (size_t)m->ncontact);
+  memcpy(fm->o0, fm->o1, sizeof(double) * (size_t)m->ncontact);
 }
 
 // frames and movie staged in st, the first frame drawn; the run's status on failure
@@ -222,14 +236,14 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
   if (render_camera_load(o->camera, &cam, err)) return 2;
   int w = o->width > 0 ? o->width : 640, h = o->height > 0 ? o->height : 480;
   if (o->movie && (w % 2 || h % 2)) return diag_set(err, "", 0, "a movie needs an even size (H.264, yuv420p), got %dx%d", w, h), 2;
-  int nj = m->njoint + 1, nm = m->nmuscle + 1;
+  int nj = m->njoint + 1, nm = m->nmuscle + 1, nc = m->ncontact;
   if (film_overlay_parse(m, o->labels, o->panel, o->show, &fm->ov, err)) return 2;
   fm->r = render_new(m, &cam, w, h, err);
   if (!fm->r) return 1;
   if (film_overlay_apply(fm->r, &fm->ov, err)) return 1;
   fm->kin = limb_kin_new(m);
   fm->path = limb_path_new(m);
-  fm->q0 = calloc((size_t)(3 * nj + 9 * nm + 3 * FILM_PANEL_MAX), sizeof(double));
+  fm->q0 = calloc((size_t)(3 * nj + 9 * nm + 3 * FILM_PANEL_MAX + 12 * nc), sizeof(double));
   if (!fm->kin || !fm->path || !fm->q0) return diag_set(err, "", 0, "out of memory"), 1;
   fm->fps = o->fps > 0 ? o->fps : 30;
   fm->duration = duration;
@@ -252,6 +266,12 @@ static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew
   fm->p0 = fm->x + nm;
   fm->p1 = fm->p0 + FILM_PANEL_MAX;
   fm->p = fm->p1 + FILM_PANEL_MAX;
+  fm->c0 = fm->p + FILM_PANEL_MAX;
+  fm->c1 = fm->c0 + 3 * nc;
+  fm->c = fm->c1 + 3 * nc;
+  fm->o0 = fm->c + 3 * nc;
+  fm->o1 = fm->o0 + nc;
+  fm->o = fm->o1 + nc;
   if (o->frames) {
     char* p = path_join(o->out_dir, "frames");
     fm->frame_dir = p ? out_stage_dir(st, p, err) : NULL;

@@ -50,6 +50,9 @@ struct render {
   char afferent[16];
   double* trace;                 // ring of (t, npanel values) per frame                (TRACE_CAP)
   int trace_head, trace_n;
+  // the ground (has_ground): the force arrows' scale [m/N], the legend's force [N], the belt
+  // marks' spacing [m]
+  double force_scale, force_ref, mark_spacing;
 };
 
 #define TRACE_CAP 4096           // frames of trace kept (PANEL_TRACE_S at up to 1000 fps)
@@ -356,6 +359,44 @@ void render_activation_colour(double a, float* rgb) {
   for (int i = 0; i < 3; i++) rgb[i] = (float)((1 - f) * stops[k][i] + f * stops[k + 1][i]);
 }
 
+// the background grid's half-span and step [m] about the target
+static void grid_extent(const render* r, double* span, double* step) {
+  *span = r->cam.ortho > 0 ? r->cam.ortho * 2.2 * r->w / r->h : 2.0;
+  *step = pow(10.0, floor(log10(*span / 4)));
+}
+
+// x rounded to the nearest of 1, 2 and 5 times a power of ten (in ratio)
+static double nice_125(double x) {
+  double e = floor(log10(x)), best = 0, err = INFINITY;
+  for (int k = 0; k < 4; k++) {
+    static const double mant[4] = {1, 2, 5, 10};
+    double v = mant[k] * pow(10.0, e), d = fabs(log(v / x));
+    if (d < err) err = d, best = v;
+  }
+  return best;
+}
+
+// the force arrows' scale from the model alone: its weight and its length (the summed offsets
+// of its bodies' origins from their parents', the sled's carriages adding none)
+static void force_scale(render* r) {
+  const limb_model* m = r->m;
+  double mass = 0, len = 0, g = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] + m->gravity[2] * m->gravity[2]);
+  for (int b = 0; b < m->nbody; b++) {
+    const double* p = &m->body_pos[3 * b];
+    mass += m->body_mass[b];
+    len += sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+  }
+  double weight = mass * (g > 0 ? g : 9.80665);
+  if (!(weight > 0)) weight = 1.0;
+  if (!(len > 0)) len = 0.3;
+  r->force_scale = nice_125(len / 3.0 / weight);
+  r->force_ref = nice_125(0.5 * weight);
+}
+
+double render_force_scale(const render* r) { return r->force_scale; }
+double render_force_ref(const render* r) { return r->force_ref; }
+double render_mark_spacing(const render* r) { return r->mark_spacing; }
+
 render* render_new(const limb_model* m, const render_camera* cam, int width, int height, diag* err) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {
     diag_set(err, "", 0, "frame size %dx%d is outside 16..8192", width, height);
@@ -407,6 +448,12 @@ render* render_new(const limb_model* m, const render_camera* cam, int width, int
   render_project(r, cam->target, &a[0], &a[1]);
   render_project(r, up, &b[0], &b[1]);
   r->px_per_m = 100.0 * hypot(b[0] - a[0], b[1] - a[1]);
+  if (m->has_ground) {
+    double span, step;
+    grid_extent(r, &span, &step);
+    r->mark_spacing = step / RENDER_MARK_MAJOR;
+    force_scale(r);
+  }
   return r;
 }
 
@@ -437,10 +484,11 @@ static void body_matrix(const limb_kin* k, int b, double* M) {
   memcpy(M, T, sizeof T);
 }
 
-// bodies b0 to b1 - 1 (the root is drawn apart, last and translucent)
-static void draw_bodies(render* r, const limb_kin* k, int b0, int b1) {
+// bodies b0 to b1 - 1 but skip (the root is drawn apart, last and translucent)
+static void draw_bodies(render* r, const limb_kin* k, int b0, int b1, int skip) {
   const limb_model* m = r->m;
   for (int b = b0; b < b1; b++) {
+    if (b == skip) continue;
     double M[16];
     body_matrix(k, b, M);
     glPushMatrix();
@@ -490,6 +538,7 @@ static void draw_joints(render* r, const limb_kin* k) {
   // joints: dark spheres at the hinges, in front of the bones
   glColor3f(0.22f, 0.22f, 0.25f);
   for (int b = 1; b < m->nbody; b++) {
+    if (m->joint_type[b - 1] == LIMB_SLIDE) continue;  // a sled's carriage or root: no hinge there
     double c[3];
     for (int i = 0; i < 3; i++) c[i] = k->x[3 * b + i] + 0.5 * r->muscle_lift * r->toward_eye[i];
     draw_ball(r, c, 0.7 * r->scale);
@@ -588,6 +637,102 @@ static void draw_muscles(render* r, const render_scene* sc) {
 }
 
 // ---------------------------------------------------------------------------
+// the ground
+
+static double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// contact c's sphere centre in the world
+static void contact_centre(const render* r, const limb_kin* k, int c, double* p) {
+  const limb_model* m = r->m;
+  int b = m->contact_body[c];
+  const double *R = &k->R[9 * b], *x = &k->x[3 * b], *l = &m->contact_pos[3 * c];
+  for (int i = 0; i < 3; i++) p[i] = x[i] + R[3 * i] * l[0] + R[3 * i + 1] * l[1] + R[3 * i + 2] * l[2];
+}
+
+// p moved along the normal onto the ground plane
+static void onto_ground(const limb_model* m, const double* p, double* g) {
+  double d = dot3(m->ground_normal, p) - m->ground_height;
+  for (int i = 0; i < 3; i++) g[i] = p[i] - d * m->ground_normal[i];
+}
+
+static void vertex_at(const double* o, double s, const double* u, double t, const double* v, const double* off) {
+  glVertex3d(o[0] + s * u[0] + t * v[0] + off[0], o[1] + s * u[1] + t * v[1] + off[1], o[2] + s * u[2] + t * v[2] + off[2]);
+}
+
+// The ground under the target, span either way along the walking direction: in a planar model a
+// band below a line, behind the limb as the grid is (at z = back); in 3-D a quad in the plane.
+// Marks across it every mark_spacing, moved by the belt (belt t along -walk) so that a still
+// belt has still marks; every RENDER_MARK_MAJOR-th is long.
+static void draw_ground(render* r, double t, double span, double back) {
+  const limb_model* m = r->m;
+  const double *n = m->ground_normal, *w = m->ground_walk;
+  double o[3], l[3];
+  onto_ground(m, r->cam.target, o);
+  cross(l, n, w);  // across the belt, in the plane
+  double sp = r->mark_spacing, period = RENDER_MARK_MAJOR * sp;
+  // the marks sit at k sp - shift along w from the plane's point nearest the world origin;
+  // shift taken modulo the long marks' period keeps the numbers small over long runs
+  double shift = fmod(m->ground_belt * t, period), s_o = dot3(o, w);
+  long k0 = (long)ceil((s_o - span + shift) / sp), k1 = (long)floor((s_o + span + shift) / sp);
+  if (k1 - k0 > 5 * GRID_LINES) k1 = k0 + 5 * GRID_LINES;
+  glDisable(GL_LIGHTING);
+  if (m->planar) {
+    double band[3] = {0, 0, 0.9 * back}, mark[3] = {0, 0, 0.8 * back}, top[3] = {0, 0, 0.7 * back};
+    glColor3f(0.86f, 0.84f, 0.80f);
+    glBegin(GL_QUADS);
+    vertex_at(o, -span, w, 0, n, band);
+    vertex_at(o, span, w, 0, n, band);
+    vertex_at(o, span, w, -span, n, band);
+    vertex_at(o, -span, w, -span, n, band);
+    glEnd();
+    glColor3f(0.55f, 0.53f, 0.50f);
+    for (int major = 0; major < 2; major++) {
+      glLineWidth(major ? 2.0f : 1.0f);
+      glBegin(GL_LINES);
+      for (long k = k0; k <= k1; k++) {
+        if ((k % RENDER_MARK_MAJOR == 0) != major) continue;
+        double s = (double)k * sp - shift - s_o;
+        vertex_at(o, s, w, 0, n, mark);
+        vertex_at(o, s, w, -(major ? 0.8 : 0.35) * sp, n, mark);
+      }
+      glEnd();
+    }
+    glLineWidth(3.0f);
+    glColor3f(0.45f, 0.43f, 0.40f);
+    glBegin(GL_LINES);
+    vertex_at(o, -span, w, 0, n, top);
+    vertex_at(o, span, w, 0, n, top);
+    glEnd();
+  } else {
+    double flat[3] = {0, 0, 0}, lift[3];
+    for (int i = 0; i < 3; i++) lift[i] = 1e-3 * span * n[i];  // the marks just above the plane
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+    glColor3f(0.86f, 0.84f, 0.80f);
+    glBegin(GL_QUADS);
+    vertex_at(o, -span, w, -span, l, flat);
+    vertex_at(o, span, w, -span, l, flat);
+    vertex_at(o, span, w, span, l, flat);
+    vertex_at(o, -span, w, span, l, flat);
+    glEnd();
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glColor3f(0.55f, 0.53f, 0.50f);
+    for (int major = 0; major < 2; major++) {
+      glLineWidth(major ? 2.0f : 1.0f);
+      glBegin(GL_LINES);
+      for (long k = k0; k <= k1; k++) {
+        if ((k % RENDER_MARK_MAJOR == 0) != major) continue;
+        double s = (double)k * sp - shift - s_o;
+        vertex_at(o, s, w, -span, l, lift);
+        vertex_at(o, s, w, span, l, lift);
+      }
+      glEnd();
+    }
+  }
+  glLineWidth(1.0f);
+}
+
+// ---------------------------------------------------------------------------
 // overlays (cairo, onto the GL frame)
 
 int render_set_overlay(render* r, int labels, int npanel, const char* const* names, const char* const* units,
@@ -612,6 +757,8 @@ int render_set_overlay(render* r, int labels, int npanel, const char* const* nam
 static const double ink[3] = {0.12, 0.12, 0.12}, ink_soft[3] = {0.35, 0.35, 0.35};
 // the ring colour: a green the activation map never reaches
 static const double ring_rgb[3] = {0.05, 0.62, 0.35};
+// the ground forces' arrows and touching contacts: a sky blue, away from both
+static const double force_rgb[3] = {0.00, 0.55, 0.90};
 #define RING_RATE_MAX 200.0      // [pps] the rate of the largest, brightest ring
 
 // the activation bar: the map's own stops, so that its colours are the muscles'
@@ -727,6 +874,73 @@ static void draw_ring_legend(render* r, double u, double x, double y) {
   ov_text(cr, x + 16 * u, y, 0, text, ink, 0);
 }
 
+// an arrow from (x0, y0) to (x1, y1): a shaft and a head of up to 9u, in the force colour
+static void draw_arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double u) {
+  double dx = x1 - x0, dy = y1 - y0, len = hypot(dx, dy);
+  if (!(len > 0.5)) return;
+  double ux = dx / len, uy = dy / len, head = fmin(9 * u, 0.6 * len), half = 0.5 * head;
+  cairo_set_source_rgb(cr, force_rgb[0], force_rgb[1], force_rgb[2]);
+  cairo_set_line_width(cr, 2.5 * u);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_move_to(cr, x0, y0);
+  cairo_line_to(cr, x1 - ux * 0.8 * head, y1 - uy * 0.8 * head);
+  cairo_stroke(cr);
+  cairo_move_to(cr, x1, y1);
+  cairo_line_to(cr, x1 - ux * head - uy * half, y1 - uy * head + ux * half);
+  cairo_line_to(cr, x1 - ux * head + uy * half, y1 - uy * head - ux * half);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+}
+
+// the contact spheres as discs (filled while touching), and each touching contact's force as
+// an arrow from its point on the ground, force_scale metres per newton
+static void draw_contacts(render* r, const render_scene* sc, double u) {
+  cairo_t* cr = r->cr;
+  const limb_model* m = r->m;
+  for (int c = 0; c < m->ncontact; c++) {
+    double p[3], x, y;
+    contact_centre(r, sc->kin, c, p);
+    render_project(r, p, &x, &y);
+    double rad = fmax(m->contact_radius[c] * r->px_per_m, 2.5 * u);
+    int on = sc->contact_on && sc->contact_on[c] > 0.5;
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, rad, 0, 2 * PI);
+    if (on) cairo_set_source_rgb(cr, force_rgb[0], force_rgb[1], force_rgb[2]);
+    else cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, ink[0], ink[1], ink[2]);
+    cairo_set_line_width(cr, 1.2 * u);
+    cairo_stroke(cr);
+  }
+  if (!m->has_ground || !sc->contact_force || !sc->contact_on) return;
+  for (int c = 0; c < m->ncontact; c++) {
+    if (!(sc->contact_on[c] > 0.5)) continue;
+    const double* f = &sc->contact_force[3 * c];
+    double p[3], g[3], tip[3], x0, y0, x1, y1;
+    contact_centre(r, sc->kin, c, p);
+    onto_ground(m, p, g);
+    for (int i = 0; i < 3; i++) tip[i] = g[i] + r->force_scale * f[i];
+    render_project(r, g, &x0, &y0);
+    render_project(r, tip, &x1, &y1);
+    draw_arrow(cr, x0, y0, x1, y1, u);
+  }
+}
+
+// the arrows' scale: a bar of force_ref newtons, at the bottom left (above the ring legend)
+static void draw_force_legend(render* r, double u, double x, double y) {
+  cairo_t* cr = r->cr;
+  double len = r->force_ref * r->force_scale * r->px_per_m;
+  draw_arrow(cr, x, y - 4 * u, x + len, y - 4 * u, u);
+  char text[96], ref[24], scale[24];
+  snprintf(ref, sizeof ref, "%g N", r->force_ref);
+  double cm = 100 * r->force_scale;
+  if (cm >= 0.1) snprintf(scale, sizeof scale, "%g cm/N", cm);
+  else snprintf(scale, sizeof scale, "%g mm/kN", 1e6 * r->force_scale);
+  snprintf(text, sizeof text, "ground force: arrow %s (%s)", ref, scale);
+  ov_font(cr, 11 * u, 0);
+  ov_text(cr, x + len + 6 * u, y, 0, text, ink, 3 * u);
+}
+
 // the panel: each column's name, value and trace over the last PANEL_TRACE_S seconds
 static void draw_panel(render* r, const render_scene* sc, double u) {
   cairo_t* cr = r->cr;
@@ -796,6 +1010,7 @@ const double* render_label_boxes(const render* r) { return r->labels ? r->label_
 static void draw_overlay(render* r, const render_scene* sc) {
   double u = r->h / 480.0;  // sizes are for 480 rows, and scale with the frame
   if (u < 0.5) u = 0.5;
+  if (r->m->ncontact > 0) draw_contacts(r, sc, u);
   if (sc->afferent && r->afferent[0]) draw_rings(r, sc, u);
   if (r->labels) draw_labels(r, u);
   if (sc->show_time) {
@@ -805,7 +1020,9 @@ static void draw_overlay(render* r, const render_scene* sc) {
     ov_text(r->cr, 12 * u, 28 * u, 0, text, ink, 0);
     draw_colour_bar(r, u, 14 * u, 60 * u, 14 * u, 110 * u);
   }
-  if (sc->afferent && r->afferent[0]) draw_ring_legend(r, u, 12 * u, r->h - 12 * u);
+  int rings = sc->afferent && r->afferent[0];
+  if (rings) draw_ring_legend(r, u, 12 * u, r->h - 12 * u);
+  if (r->m->has_ground) draw_force_legend(r, u, 12 * u, r->h - (rings ? 34 : 12) * u);
   if (r->npanel > 0) draw_panel(r, sc, u);
 }
 
@@ -821,8 +1038,8 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
   // a grid behind the plane, and a ground line across the bottom of the view
   glDisable(GL_LIGHTING);
   glEnable(GL_DEPTH_TEST);
-  double span = r->cam.ortho > 0 ? r->cam.ortho * 2.2 * r->w / r->h : 2.0;
-  double step = pow(10.0, floor(log10(span / 4)));
+  double span, step;
+  grid_extent(r, &span, &step);
   const double* tg = r->cam.target;
   double back = -3.0 * r->muscle_lift;
   glLineWidth(1.0f);
@@ -841,13 +1058,17 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
     glVertex3d(tg[0] + span, g, back);
   }
   glEnd();
-  glLineWidth(3.0f);
-  glColor3f(0.45f, 0.43f, 0.40f);
-  glBegin(GL_LINES);
-  double gy = floor((tg[1] - (r->cam.ortho > 0 ? r->cam.ortho : 1.0) * 0.92) / step) * step;
-  glVertex3d(tg[0] - span, gy, back);
-  glVertex3d(tg[0] + span, gy, back);
-  glEnd();
+  if (r->m->has_ground) draw_ground(r, sc->time, span, back);
+  else {
+    // no ground in the model: a line across the bottom of the view stands for one
+    glLineWidth(3.0f);
+    glColor3f(0.45f, 0.43f, 0.40f);
+    glBegin(GL_LINES);
+    double gy = floor((tg[1] - (r->cam.ortho > 0 ? r->cam.ortho : 1.0) * 0.92) / step) * step;
+    glVertex3d(tg[0] - span, gy, back);
+    glVertex3d(tg[0] + span, gy, back);
+    glEnd();
+  }
   // lit solids
   glEnable(GL_LIGHTING);
   glEnable(GL_LIGHT0);
@@ -866,7 +1087,8 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
   glColor3f(0.86f, 0.80f, 0.68f);  // bone
-  draw_bodies(r, sc->kin, 1, r->m->nbody);
+  int root = r->m->support_body;  // the fixed root, or the root on a sled (body 0 is then the world)
+  draw_bodies(r, sc->kin, 1, r->m->nbody, root);
   draw_joints(r, sc->kin);
   draw_muscles(r, sc);
   // the root (a trunk, a pelvis: often a box around the shoulder or hip) last and translucent,
@@ -876,7 +1098,7 @@ const uint8_t* render_frame(render* r, const render_scene* sc) {
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);  // alpha stays 1: cairo's pixels are premultiplied
   glDepthMask(GL_FALSE);
   glColor4f(0.86f, 0.80f, 0.68f, 0.35f);
-  draw_bodies(r, sc->kin, 0, r->m->nbody > 0 ? 1 : 0);
+  draw_bodies(r, sc->kin, root, r->m->nbody > root ? root + 1 : root, -1);
   glDepthMask(GL_TRUE);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDisable(GL_BLEND);

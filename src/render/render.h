@@ -22,7 +22,11 @@ int render_camera_load(const char* path, render_camera* cam, diag* err);
 
 // What one frame shows besides the bodies' poses: per muscle, its neural activation in [0, 1]
 // (sinew run passes U_eff, the filtered excitation) and
-// its fascicle length along the path [m] (lce cos(pennation)); the time stamp [s].
+// its fascicle length along the path [m] (lce cos(pennation)); the time stamp [s], which also
+// places a treadmill belt's marks (they have moved ground_belt time along -ground_walk).
+// A model with a ground shows it (a band under a line in planar models, a plane in 3-D) and
+// its contact spheres (filled while on); each touching contact's reaction force is an arrow
+// from its point on the ground, render_force_scale metres per newton.
 typedef struct render_scene {
   const limb_kin* kin;
   const limb_path* path;
@@ -32,6 +36,8 @@ typedef struct render_scene {
   int show_time;                // the time stamp and the activation colour bar
   const double* panel;          // (npanel of render_set_overlay) the panel's values, or NULL
   const double* afferent;       // (nmuscle) the rates [pps] shown as rings, or NULL
+  const double* contact_force;  // (ncontact x 3) each contact's force on the limb [N, world], or NULL
+  const double* contact_on;     // (ncontact) 1 touching, 0 not, or NULL: none touches
 } render_scene;
 
 typedef struct render render;
@@ -59,6 +65,17 @@ const uint8_t* render_frame(render* r, const render_scene* scene);
 
 // Project a world point to pixel coordinates (x right, y down) with the renderer's camera.
 void render_project(const render* r, const double* world, double* px, double* py);
+
+// The force arrows' scale [m/N] and the legend bar's force [N], fixed for the renderer's model
+// (not per frame, so that frames compare): about a third of the limb's length for its whole
+// weight, and half the weight, each rounded to 1, 2 or 5 times a power of ten. 0 without a ground.
+double render_force_scale(const render* r);
+double render_force_ref(const render* r);
+// The belt marks' spacing along the walking direction [m]: a fifth of the background grid's
+// step. Every RENDER_MARK_MAJOR-th mark is long: at a belt's speed the short ones alias from
+// frame to frame (0.5 m/s moves 17 mm a frame at 30 fps), the long ones' period does not.
+#define RENDER_MARK_MAJOR 5
+double render_mark_spacing(const render* r);
 
 // The colour map of activation: perceptually ordered, dark blue at 0 to bright red at 1.
 void render_activation_colour(double a, float* rgb);
