@@ -53,6 +53,7 @@ struct render {
   // the ground (has_ground): the force arrows' scale [m/N], the legend's force [N], the belt
   // marks' spacing [m]
   double force_scale, force_ref, mark_spacing;
+  double limb_len;               // the summed offsets of the bodies' origins [m]
 };
 
 #define TRACE_CAP 4096           // frames of trace kept (PANEL_TRACE_S at up to 1000 fps)
@@ -389,6 +390,7 @@ static void force_scale(render* r) {
   double weight = mass * (g > 0 ? g : 9.80665);
   if (!(weight > 0)) weight = 1.0;
   if (!(len > 0)) len = 0.3;
+  r->limb_len = len;
   r->force_scale = nice_125(len / 3.0 / weight);
   r->force_ref = nice_125(0.5 * weight);
 }
@@ -660,11 +662,13 @@ static void vertex_at(const double* o, double s, const double* u, double t, cons
 }
 
 // The ground under the target, span either way along the walking direction: in a planar model a
-// band below a line, behind the limb as the grid is (at z = back); in 3-D a quad in the plane.
-// Marks across it every mark_spacing, moved by the belt (belt t along -walk) so that a still
-// belt has still marks; every RENDER_MARK_MAJOR-th is long.
+// band below a line, behind the limb as the grid is (at z = back); in 3-D a quad in the plane,
+// 1.5 limb lengths either way (a perspective view's span, 2 m, would fill it with marks to the
+// horizon). Marks across it every mark_spacing, moved by the belt (belt t along -walk) so
+// that a still belt has still marks; every RENDER_MARK_MAJOR-th is long (in 3-D only those).
 static void draw_ground(render* r, double t, double span, double back) {
   const limb_model* m = r->m;
+  if (!m->planar) span = fmin(span, 1.5 * r->limb_len);
   const double *n = m->ground_normal, *w = m->ground_walk;
   double o[3], l[3];
   onto_ground(m, r->cam.target, o);
@@ -717,17 +721,15 @@ static void draw_ground(render* r, double t, double span, double back) {
     glEnd();
     glDisable(GL_POLYGON_OFFSET_FILL);
     glColor3f(0.55f, 0.53f, 0.50f);
-    for (int major = 0; major < 2; major++) {
-      glLineWidth(major ? 2.0f : 1.0f);
-      glBegin(GL_LINES);
-      for (long k = k0; k <= k1; k++) {
-        if ((k % RENDER_MARK_MAJOR == 0) != major) continue;
-        double s = (double)k * sp - shift - s_o;
-        vertex_at(o, s, w, -span, l, lift);
-        vertex_at(o, s, w, span, l, lift);
-      }
-      glEnd();
+    glLineWidth(2.0f);
+    glBegin(GL_LINES);
+    for (long k = k0; k <= k1; k++) {
+      if (k % RENDER_MARK_MAJOR) continue;
+      double s = (double)k * sp - shift - s_o;
+      vertex_at(o, s, w, -span, l, lift);
+      vertex_at(o, s, w, span, l, lift);
     }
+    glEnd();
   }
   glLineWidth(1.0f);
 }
