@@ -104,6 +104,12 @@ static void ground_line_where_the_plane_projects(void** state) {
     assert_false(is_rgb(px, (int)x, (int)(y - 5), band_rgb, 10));
     assert_false(is_rgb(px, (int)x, (int)(y - 5), line_rgb, 10));
   }
+  // without forces (a still pose): no arrow, no disc filled, no legend
+  for (size_t k = 0; k < (size_t)W * H; k++) {
+    int rgb[3] = {px[4 * k], px[4 * k + 1], px[4 * k + 2]};
+    if (abs(rgb[0] - arrow_rgb[0]) <= 30 && abs(rgb[1] - arrow_rgb[1]) <= 30 && abs(rgb[2] - arrow_rgb[2]) <= 30)
+      fail_msg("the arrows' colour at (%zu, %zu) without forces", k % W, k / W);
+  }
   free(px);
   view_close(&v);
 }

@@ -1024,7 +1024,8 @@ static void draw_overlay(render* r, const render_scene* sc) {
   }
   int rings = sc->afferent && r->afferent[0];
   if (rings) draw_ring_legend(r, u, 12 * u, r->h - 12 * u);
-  if (r->m->has_ground) draw_force_legend(r, u, 12 * u, r->h - (rings ? 34 : 12) * u);
+  // the arrows' scale where there are forces to draw (a still pose has none)
+  if (r->m->has_ground && sc->contact_force) draw_force_legend(r, u, 12 * u, r->h - (rings ? 34 : 12) * u);
   if (r->npanel > 0) draw_panel(r, sc, u);
 }
 

@@ -26,7 +26,8 @@ int render_camera_load(const char* path, render_camera* cam, diag* err);
 // places a treadmill belt's marks (they have moved ground_belt time along -ground_walk).
 // A model with a ground shows it (a band under a line in planar models, a plane in 3-D) and
 // its contact spheres (filled while on); each touching contact's reaction force is an arrow
-// from its point on the ground, render_force_scale metres per newton.
+// from its point on the ground, render_force_scale metres per newton, with a legend (a bar
+// of render_force_ref newtons) at the bottom left when the scene has forces.
 typedef struct render_scene {
   const limb_kin* kin;
   const limb_path* path;
