@@ -100,7 +100,8 @@ int film_overlay_parse(const limb_model* m, int labels, const char* panel, const
         for (int j = 0; j < m->njoint; j++)
           if (!strcmp(m->joint_name[j], ov->name[k])) ov->joint[k] = j;
         ov->field[k] = f[1] ? 1 : 0;
-        ov->unit[k] = f[1] ? "rad/s" : "rad";
+        const int slide = ov->joint[k] >= 0 && m->joint_type[ov->joint[k]] == LIMB_SLIDE;  // metres
+        ov->unit[k] = f[1] ? (slide ? "m/s" : "rad/s") : (slide ? "m" : "rad");
       } else {
         ov->muscle[k] = limb_muscle(m, ov->name[k]);
         for (size_t g = 0; g < sizeof film_field / sizeof film_field[0]; g++)
