@@ -15,7 +15,7 @@
 static const char* const block_xml =
     "<limb name=\"block\" planar=\"true\" gravity=\"0 -9.8066 0\" fiber_types=\"%s/muscles/fiber_types.xml\">\n"
     "  <body name=\"block\" mass=\"%g\" com=\"0 0 0\" inertia=\"1e-4 1e-4 1e-4\">\n"
-    "    <support axes=\"x y\" sled_mass=\"1e-5\" x_range=\"-10 10\" y_range=\"-1 1\" y_init=\"%g\"/>\n"
+    "    <support axes=\"x y\" x_range=\"-10 10\" y_range=\"-1 1\" y_init=\"%g\"/>\n"
     "    <geom type=\"sphere\" radius=\"0.02\"/>\n"
     "  </body>\n"
     "  <ground height=\"-0.02\" mu=\"%g\" stiffness=\"%g\" damping=\"15\" belt=\"%g\"/>\n"

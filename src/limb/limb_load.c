@@ -36,7 +36,7 @@ typedef struct {
   int has_support, support_line;  // the root: its <support> (expanded by expand_support)
   char support_axes[3];         // x, y, pitch
   double support_spec[3][7];    // per axis: lo, hi, init, damping, stiffness, rest, has_rest
-  double sled_mass, support_lift;
+  double support_lift;
 } body_spec;
 
 typedef struct {
@@ -327,7 +327,7 @@ static int read_joint(const xmlNode* j, const char* file, const limb_spec* s, bo
 // expand_support turns it into bodies and joints.
 static int read_support(const xmlNode* e, const char* file, body_spec* b, int parent, diag* err) {
   static const char* const allowed[] = {
-      "axes",        "sled_mass",   "lift",         "x_range",         "x_init",      "x_stiffness", "x_damping",
+      "axes",        "lift",         "x_range",         "x_init",      "x_stiffness", "x_damping",
       "x_rest",      "y_range",     "y_init",       "y_stiffness",     "y_damping",   "y_rest",      "pitch_range",
       "pitch_init",  "pitch_stiffness", "pitch_damping", "pitch_rest", NULL};
   const int line = xml_line(e);
@@ -350,8 +350,6 @@ static int read_support(const xmlNode* e, const char* file, body_spec* b, int pa
   }
   if (!b->support_axes[0] && !b->support_axes[1] && !b->support_axes[2])
     return diag_set(err, file, line, "<support>: field 'axes' names no axis (x, y, pitch)");
-  b->sled_mass = 0.01;
-  if (read_in(e, "sled_mass", &b->sled_mass, MASS_MIN, MASS_MAX, "<support>", "kg", file, err)) return -1;
   if (read_in(e, "lift", &b->support_lift, 0.0, 1.0, "<support>", "(a fraction of the supported weight)", file, err))
     return -1;
   for (int k = 0; k < 3; k++) {
@@ -403,6 +401,8 @@ static int read_contact(const xmlNode* e, const char* file, limb_spec* s, diag* 
   if (xml_string(e, "body", 1, bname, sizeof bname, file, err) < 0) return -1;
   c->body = find_body(s, bname);
   if (c->body < 0) return diag_set(err, file, c->line, "contact '%s': field 'body': unknown body '%s'", c->name, bname);
+  if (c->body > 0 && c->body < s->support_root)
+    return diag_set(err, file, c->line, "contact '%s': the body '%s' is a support's massless carriage", c->name, bname);
   if (c->body == 0)
     return diag_set(err, file, c->line,
                     "contact '%s': the body '%s' is fixed (the root, without a <support>): a contact needs a moving body",
@@ -719,12 +719,9 @@ static int expand_support(limb_spec* s, const char* file, diag* err) {
   for (int a = 0; a < nax; a++) {
     int k = axes[a], b = a + 1;
     body_spec* c = &s->body[b];
-    if (a < nax - 1) {  // a carriage: the sled's mass, a small sphere's inertia
+    if (a < nax - 1) {  // a carriage: massless (ODE's planar joint holds the root: sim.c)
       memset(c, 0, sizeof *c);
       snprintf(c->name, sizeof c->name, "%.40s_carriage_%s", root.name, axis_name[k]);
-      c->mass = root.sled_mass;
-      double I = 0.4 * root.sled_mass * 0.01 * 0.01;
-      c->inertia[0] = c->inertia[1] = c->inertia[2] = I;
       c->line = root.support_line;
       memcpy(c->pos, root.pos, sizeof c->pos);
       if (a > 0) memset(c->pos, 0, sizeof c->pos);
@@ -1150,6 +1147,11 @@ static limb_model* load_doc(xmlDoc* doc, const char* path, diag* err) {
   if (rc || (rc = unique_names(s, path, err))) goto done;
   if (s->nbody < 2) {
     rc = diag_set(err, path, xml_line(root), "a limb needs a root <body> with at least one body on a joint");
+    goto done;
+  }
+  if (s->support_root > 0 && !s->planar) {
+    // the sled is ODE's planar joint (sim.c); a 3-D limb's support is not built yet
+    rc = diag_set(err, path, s->body[s->support_root].support_line, "<support>: a support needs a planar limb");
     goto done;
   }
   if (s->ncontact > 0 && !s->has_ground) {

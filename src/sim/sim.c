@@ -57,7 +57,21 @@ struct sim {
   // stops, or a hinge's angular motor
   unsigned char* spring_mode;   // 0 explicit (or none), 1 a slide's stops, 2 a hinge's AMotor (njoint)
   dJointID* amotor;             //                                                   (njoint)
+  // a <support>'s sled (joints 0 .. support_body - 1, the root at body support_body): ODE's
+  // planar joint on the root, not a chain of carriages and slides (see sled_joint)
+  dJointID plane;
+  double sled_base[3];          // the root's origin with every sled coordinate at 0 [m]
 };
+
+// The sled of a <support> in a planar limb: the carriages of the model's chain (world ->
+// x -> y -> pitch) are massless and have no ODE body; the root gets ODE's planar joint
+// (dJointCreatePlane2D: z, and the rotations about x and y, held), its pitch held by the
+// joint's angular velocity motor when the support does not free it. 3 or 4 constraint rows
+// where two slides and a carriage were 10 and a body: the LCP, cubic in its rows, was most
+// of a standing cat's step. The sled's coordinates are read off the root's pose, and its
+// springs, dampers, lift and external forces act at the root's origin (explicit: the sled's
+// spring-mass frequencies are ~10 rad/s, h omega = 0.01; no ODE stops hold its range).
+static int sled_joint(const limb_model* m, int j) { return j < m->support_body; }
 
 // Contacts are found CONTACT_MARGIN before they touch (a sphere that much larger meets the
 // plane) and joined with their gap as an approach speed allowed, no force while it stays open: a
@@ -163,6 +177,7 @@ static void set_stops(sim* s, int j, double lo, double hi) {
 static void place_bodies(sim* s, const limb_kin* k) {
   const limb_model* m = s->m;
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;  // a sled's carriage
     double c[3];
     const double* R = &k->R[9 * b];
     const double* com = &m->body_com[3 * b];
@@ -266,7 +281,7 @@ static void hinge_copy(sim* s, int j, const double* axis) {
 static void hinge_check(sim* s) {
   s->hinge_inline = 0;
   for (int j = 0; j < s->m->njoint; j++) {
-    if (s->m->joint_type[j] == LIMB_SLIDE) continue;  // read from ODE in any case
+    if (s->m->joint_type[j] == LIMB_SLIDE || sled_joint(s->m, j)) continue;  // read from ODE in any case
     double mine[2] = {hinge_angle(s, j), hinge_rate(s, j)};
     double ode[2] = {dJointGetHingeAngle(s->joint[j]), dJointGetHingeAngleRate(s->joint[j])};
     if (memcmp(mine, ode, sizeof mine)) return;
@@ -280,10 +295,37 @@ static void hinge_check(sim* s) {
 // ODE's maximal coordinates drift off the hinges by ~1e-5 m at speed, and its error
 // correction adds velocities of ERP * drift / dt (~1e-2 m/s), which would otherwise reach
 // vmt. The COMs, about which the loads act, stay ODE's own.
+// the sled's coordinates from the root's pose: its origin (COM less R com) from the base along
+// each slide's axis, its pitch the turn about z; rates from the origin's velocity and omega
+static void read_sled(sim* s) {
+  const limb_model* m = s->m;
+  const int r = m->support_body;
+  const dReal *R = s->body_R[r], *x = s->body_x[r], *w = s->body_w[r], *v = dBodyGetLinearVel(s->body[r]);
+  const double* com = &m->body_com[3 * r];
+  double rc[3], o[3], vo[3];
+  for (int i = 0; i < 3; i++) rc[i] = R[4 * i] * com[0] + R[4 * i + 1] * com[1] + R[4 * i + 2] * com[2];
+  for (int i = 0; i < 3; i++) o[i] = x[i] - rc[i];
+  // v_origin = v_com + omega x (origin - com) = v_com - omega x rc
+  vo[0] = v[0] - (w[1] * rc[2] - w[2] * rc[1]);
+  vo[1] = v[1] - (w[2] * rc[0] - w[0] * rc[2]);
+  vo[2] = v[2] - (w[0] * rc[1] - w[1] * rc[0]);
+  for (int j = 0; j < r; j++) {
+    const double* a = &m->joint_axis[3 * j];
+    if (m->joint_type[j] == LIMB_SLIDE) {
+      s->q[j] = (o[0] - s->sled_base[0]) * a[0] + (o[1] - s->sled_base[1]) * a[1] + (o[2] - s->sled_base[2]) * a[2];
+      s->qd[j] = vo[0] * a[0] + vo[1] * a[1] + vo[2] * a[2];
+    } else {  // the pitch: the root's turn about z (the sled's rotation is the pitch alone)
+      s->q[j] = atan2(R[4], R[0]);
+      s->qd[j] = w[2];
+    }
+  }
+}
+
 static void read_kin(sim* s) {
   const limb_model* m = s->m;
+  if (m->support_body > 0) read_sled(s);
   if (m->nslide > 0) {
-    for (int j = 0; j < m->njoint; j++) {
+    for (int j = m->support_body; j < m->njoint; j++) {
       if (m->joint_type[j] == LIMB_SLIDE) {
         s->q[j] = dJointGetSliderPosition(s->joint[j]) / m->joint_sign[j];
         s->qd[j] = dJointGetSliderPositionRate(s->joint[j]) / m->joint_sign[j];
@@ -296,18 +338,19 @@ static void read_kin(sim* s) {
       }
     }
   } else if (s->hinge_inline) {
-    for (int j = 0; j < m->njoint; j++) {
+    for (int j = m->support_body; j < m->njoint; j++) {
       s->q[j] = (hinge_angle(s, j) - m->joint_offset[j]) / m->joint_sign[j];
       s->qd[j] = hinge_rate(s, j) / m->joint_sign[j];
     }
   } else {
-    for (int j = 0; j < m->njoint; j++) {
+    for (int j = m->support_body; j < m->njoint; j++) {
       s->q[j] = (dJointGetHingeAngle(s->joint[j]) - m->joint_offset[j]) / m->joint_sign[j];
       s->qd[j] = dJointGetHingeAngleRate(s->joint[j]) / m->joint_sign[j];
     }
   }
   limb_forward(m, s->q, s->qd, s->kin);
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;
     const dReal* p = s->body_x[b];
     for (int i = 0; i < 3; i++) s->com[3 * b + i] = p[i];
   }
@@ -324,7 +367,7 @@ static int sim_posture(sim* s, const double* q0, diag* err) {
   place_bodies(s, s->kin);
   for (int j = 0; j < m->njoint; j++) {
     const double* st = &s->stop[6 * j];
-    set_stops(s, j, st[0], st[1]);
+    if (!sled_joint(m, j)) set_stops(s, j, st[0], st[1]);
     s->stop_armed[j] = 1;
     s->torque[j] = 0.0;
   }
@@ -407,7 +450,7 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   s->spring_mode = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), 1);
   s->amotor = calloc((size_t)(m->njoint > 0 ? m->njoint : 1), sizeof *s->amotor);
   if (!s->spring_mode || !s->amotor) return diag_set(err, m->file, 0, "out of memory");
-  for (int j = 0; j < m->njoint; j++) {
+  for (int j = m->support_body; j < m->njoint; j++) {
     const int slide = m->joint_type[j] == LIMB_SLIDE;
     if (m->joint_stiffness[j] > 0.0) s->spring_mode[j] = slide ? 1 : 2;
     else if (slide && m->joint_damping[j] > 0.0 && !s->no_damping) s->spring_mode[j] = 1;
@@ -416,6 +459,7 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   for (int j = 0; j < m->njoint; j++) q[j] = -m->joint_offset[j] / m->joint_sign[j];
   limb_forward(m, q, NULL, s->kin);
   for (int b = 1; b < m->nbody; b++) {
+    if (b < m->support_body) continue;  // a sled's carriage: massless, no ODE body
     s->body[b] = dBodyCreate(s->world);
     const double* I = &m->body_inertia[6 * b];
     dMass mass;
@@ -431,7 +475,22 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
     s->body_x[b] = dBodyGetPosition(s->body[b]);
   }
   place_bodies(s, s->kin);
-  for (int j = 0; j < m->njoint; j++) {
+  if (m->support_body > 0) {
+    const int r = m->support_body;
+    s->plane = dJointCreatePlane2D(s->world, 0);
+    dJointAttach(s->plane, s->body[r], 0);
+    int pitch_free = 0;
+    for (int j = 0; j < r; j++) pitch_free |= m->joint_type[j] == LIMB_HINGE;
+    if (!pitch_free) {  // the pitch held: the planar joint's angular motor at zero speed, unbounded
+      dJointSetPlane2DAngleParam(s->plane, dParamVel, 0.0);
+      dJointSetPlane2DAngleParam(s->plane, dParamFMax, dInfinity);
+    }
+    // the base: the root's origin with the sled at 0 (its carriages never turn)
+    for (int i = 0; i < 3; i++) s->sled_base[i] = 0.0;
+    for (int b = 0; b <= r; b++)
+      for (int i = 0; i < 3; i++) s->sled_base[i] += m->body_pos[3 * b + i];
+  }
+  for (int j = m->support_body; j < m->njoint; j++) {
     int b = j + 1, p = m->body_parent[b];
     const double* x = &s->kin->x[3 * b];
     double a[3];
@@ -654,7 +713,7 @@ static void arm_stops(sim* s) {
   const limb_kin* k = s->kin;
   for (int j = 0; j < m->njoint; j++) {
     const double* st = &s->stop[6 * j];
-    if (m->joint_type[j] == LIMB_SLIDE) continue;  // slides stay armed (a support's two or three)
+    if (m->joint_type[j] == LIMB_SLIDE || sled_joint(m, j)) continue;  // slides stay armed
     if (!(st[1] - st[0] < 3.14159265358979323846 - 0.1)) continue;  // wide: always armed
     int b = j + 1, par = m->body_parent[b];
     const double *Rp = &k->R[9 * par], *Rc = &k->R[9 * b], *n = &m->joint_axis[3 * j];
@@ -872,10 +931,33 @@ int sim_step(sim* s, diag* err) {
   // an external torque tau about the hinge, positive along increasing q: sign tau on the
   // child about the axis (phi = sign q + offset), its reaction on the parent
   const limb_kin* k = s->kin;
+  if (m->support_body > 0) {
+    // the sled's generalized forces (external, spring, damper, lift) on the root at its origin
+    const int r = m->support_body;
+    const double* x0 = &k->x[3 * r];
+    const double* cm = &s->com[3 * r];
+    double* L = &s->load[6 * r];
+    for (int j = 0; j < r; j++) {
+      const double c = s->no_damping ? 0.0 : m->joint_damping[j];
+      const double Q = s->torque[j] + m->joint_force[j] - m->joint_stiffness[j] * (s->q[j] - m->joint_rest[j]) -
+                       c * s->qd[j];
+      if (Q == 0.0) continue;
+      const double* a = &m->joint_axis[3 * j];
+      if (m->joint_type[j] == LIMB_SLIDE) {
+        double f[3] = {Q * a[0], Q * a[1], Q * a[2]}, d[3] = {x0[0] - cm[0], x0[1] - cm[1], x0[2] - cm[2]};
+        for (int i = 0; i < 3; i++) L[i] += f[i];
+        L[3] += d[1] * f[2] - d[2] * f[1];
+        L[4] += d[2] * f[0] - d[0] * f[2];
+        L[5] += d[0] * f[1] - d[1] * f[0];
+      } else {
+        L[5] += Q;  // the pitch, about z
+      }
+    }
+  }
   // A joint's spring -k (q - rest) and constant force (a support's lift) are generalized
   // forces along q, like tau; a slide's forces act along its axis on the two bodies' COMs
   // (the slide takes up the couple).
-  for (int j = 0; j < m->njoint; j++) {
+  for (int j = m->support_body; j < m->njoint; j++) {
     double c = s->no_damping ? 0.0 : m->joint_damping[j];
     double tau = s->torque[j];
     const double f0 = m->joint_force[j];
@@ -915,6 +997,7 @@ int sim_step(sim* s, diag* err) {
     }
   }
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;
     const double* L = &s->load[6 * b];
     dBodyAddForce(s->body[b], L[0], L[1], L[2]);
     dBodyAddTorque(s->body[b], L[3], L[4], L[5]);
@@ -934,6 +1017,7 @@ int sim_step(sim* s, diag* err) {
     return -1;
   }
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;
     const dReal *p = s->body_x[b], *w = s->body_w[b];
     double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
     if (!isfinite(p[0] + p[1] + p[2]) || !(wn < 1e4)) {
@@ -974,6 +1058,7 @@ double sim_energy(const sim* s) {
   const limb_model* m = s->m;
   double e = 0.0;
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;  // a sled's massless carriage
     const dReal* p = dBodyGetPosition(s->body[b]);
     const dReal* v = dBodyGetLinearVel(s->body[b]);
     const dReal* w = dBodyGetAngularVel(s->body[b]);
@@ -1041,7 +1126,11 @@ typedef struct {
 
 static size_t contact_doubles(const limb_model* m) { return (size_t)(5 * m->ncontact + 6 * m->nbody); }
 
-static size_t body_doubles(const limb_model* m) { return (size_t)(m->nbody > 1 ? m->nbody - 1 : 0) * 13; }
+// 13 per ODE body: every body but the root and a sled's carriages
+static size_t body_doubles(const limb_model* m) {
+  int n = m->nbody - 1 - (m->support_body > 0 ? m->support_body - 1 : 0);
+  return (size_t)(n > 0 ? n : 0) * 13;
+}
 
 size_t sim_state_size(const sim* s) {
   const limb_model* m = s->m;
@@ -1064,6 +1153,7 @@ void sim_save(sim* s, void* out) {
   memcpy(p, s->torque, sizeof(double) * nj), p += sizeof(double) * nj;
   memcpy(p, s->stop_armed, sizeof(int) * nj), p += sizeof(int) * nj;
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;
     double v[13];
     const dReal *x = dBodyGetPosition(s->body[b]), *qt = dBodyGetQuaternion(s->body[b]);
     const dReal *lv = dBodyGetLinearVel(s->body[b]), *av = dBodyGetAngularVel(s->body[b]);
@@ -1125,6 +1215,7 @@ static int state_check(const sim* s, const char* p, diag* err) {
     }
   p += sizeof(int) * nj;
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;
     double v[13];
     memcpy(v, p, sizeof v);
     p += sizeof v;
@@ -1170,6 +1261,7 @@ static void state_apply(sim* s, const char* p) {
   memcpy(s->torque, p, sizeof(double) * nj), p += sizeof(double) * nj;
   p += sizeof(int) * nj;  // stop_armed: re-armed below
   for (int b = 1; b < m->nbody; b++) {
+    if (!s->body[b]) continue;
     double v[13];
     memcpy(v, p, sizeof v);
     p += sizeof v;
@@ -1189,7 +1281,7 @@ static void state_apply(sim* s, const char* p) {
   }
   // every stop armed: ODE tests each hinge afresh at the next step (and adds a row only at
   // or past a stop, as it would have), so no limit flag of this data's past survives
-  for (int j = 0; j < m->njoint; j++) {
+  for (int j = m->support_body; j < m->njoint; j++) {
     const double* st = &s->stop[6 * j];
     set_stops(s, j, st[0], st[1]);
     s->stop_armed[j] = 1;

@@ -39,7 +39,7 @@
 -->
 <limb name="cat_hindlimb_ground" planar="true" gravity="0 -9.8066 0" fiber_types="../muscles/fiber_types.xml">
   <body name="pelvis" pos="0 0 0" mass="0.9468" com="-0.0241 -0.0221 0" inertia="1e-3 1e-3 1e-3">
-    <support axes="x y" sled_mass="0.01" lift="0.375"
+    <support axes="x y" lift="0.375"
              x_range="-0.3 0.3" x_init="0" x_stiffness="100" x_damping="5"
              y_range="-0.12 0.06" y_init="0.005" y_rest="0" y_stiffness="100" y_damping="5"/>
     <geom type="sphere" radius="0.012" pos="-0.024 -0.022 0"/>
