@@ -17,7 +17,7 @@ static const char help[] =
     "Prints CSV: angle_deg, then <muscle>.lmt [m] and <muscle>.r [m] (r = -dL/dq, analytic) for\n"
     "every muscle that spans J. The range defaults to the joint's; other joints stay at 0\n"
     "unless --set gives them a value (repeatable). Angles are the model's named coordinates.\n"
-    "  --step DEG  default 1\n";
+    "  --step DEG  default 1 (a slide's positions in metres, default step 0.01)\n";
 
 int cmd_moment_arms(int argc, char** argv) {
   static const struct option opts[] = {{"joint", required_argument, 0, 'j'}, {"from", required_argument, 0, 'f'},
@@ -25,7 +25,7 @@ int cmd_moment_arms(int argc, char** argv) {
                                        {"set", required_argument, 0, 'S'},   {"help", no_argument, 0, 'h'},
                                        {0, 0, 0, 0}};
   const char* joint = NULL;
-  const char *from_s = NULL, *to_s = NULL;
+  const char *from_s = NULL, *to_s = NULL, *step_s = NULL;
   double step = 1.0;
   const char* sets[64];
   int nset = 0;
@@ -36,7 +36,10 @@ int cmd_moment_arms(int argc, char** argv) {
       case 'j': joint = optarg; break;
       case 'f': from_s = optarg; break;
       case 't': to_s = optarg; break;
-      case 's': if (cli_positive("--step", optarg, &step)) return EXIT_BAD_INPUT; break;
+      case 's':
+        step_s = optarg;
+        if (cli_positive("--step", optarg, &step)) return EXIT_BAD_INPUT;
+        break;
       case 'S':
         if (nset == 64) { fputs("sinew moment-arms: at most 64 --set\n", stderr); return EXIT_BAD_INPUT; }
         sets[nset++] = optarg;
@@ -68,11 +71,17 @@ int cmd_moment_arms(int argc, char** argv) {
       status = EXIT_BAD_INPUT;
       goto done;
     }
-  double lo = m->joint_lo[j] / CLI_DEG, hi = m->joint_hi[j] / CLI_DEG;
+  // a slide (a support's pelvis_x, pelvis_y) in metres, a hinge in degrees
+  const int slide = m->joint_type[j] == LIMB_SLIDE;
+  const double unit = slide ? 1.0 : CLI_DEG;
+  const char* uname = slide ? "m" : "deg";
+  if (slide && !step_s) step = 0.01;
+  double lo = m->joint_lo[j] / unit, hi = m->joint_hi[j] / unit;
   double from = lo, to = hi;
   if ((from_s && cli_number("--from", from_s, lo - 1e-9, hi + 1e-9, &from)) ||
       (to_s && cli_number("--to", to_s, lo - 1e-9, hi + 1e-9, &to))) {
-    fprintf(stderr, "sinew moment-arms: --from and --to are degrees within %s's range [%.17g, %.17g]\n", joint, lo, hi);
+    fprintf(stderr, "sinew moment-arms: --from and --to are %s within %s's range [%.17g, %.17g]\n",
+            slide ? "metres" : "degrees", joint, lo, hi);
     status = EXIT_BAD_INPUT;
     goto done;
   }
@@ -83,12 +92,12 @@ int cmd_moment_arms(int argc, char** argv) {
   }
   // a bounded table: a tiny --step would otherwise print without end
   if ((to - from) / step > MAX_ROWS) {
-    fprintf(stderr, "sinew moment-arms: --step %.17g deg gives %.3g rows from %.17g to %.17g deg; at most %d\n", step,
-            (to - from) / step + 1, from, to, MAX_ROWS);
+    fprintf(stderr, "sinew moment-arms: --step %.17g %s gives %.3g rows from %.17g to %.17g %s; at most %d\n", step,
+            uname, (to - from) / step + 1, from, to, uname, MAX_ROWS);
     status = EXIT_BAD_INPUT;
     goto done;
   }
-  printf("angle_deg");
+  printf(slide ? "position_m" : "angle_deg");
   for (int i = 0; i < m->nmuscle; i++)
     if (limb_spans(m, i, j)) printf(",%s.lmt,%s.r", m->muscle_name[i], m->muscle_name[i]);
   putchar('\n');
@@ -96,7 +105,7 @@ int cmd_moment_arms(int argc, char** argv) {
   long n = (long)((to - from) / step + 1e-9);
   for (long s = 0; s <= n; s++) {
     double deg = from + (double)s * step;
-    q[j] = deg * CLI_DEG;
+    q[j] = deg * unit;
     limb_forward(m, q, qd, k);
     limb_path_eval(m, k, p);
     char b[40];
