@@ -294,6 +294,49 @@ static void driven_through_the_ground(void** state) {
   assert_null(fo);
 }
 
+// A 3-D limb on the ground: a rod on a hinge about x, leaning so that its tip rests on the
+// plane, held by the contact's normal force and its friction (two directions in 3-D: the
+// walking axis and the one across it). At rest the contact's moment about the hinge balances
+// gravity's, and the friction stays within mu times the normal force.
+static void three_d_contact_holds_a_leaning_rod(void** state) {
+  (void)state;
+  char text[2048];
+  snprintf(text, sizeof text,
+           "<limb name=\"rod3d\" planar=\"false\" gravity=\"0 -9.8066 0\" fiber_types=\"%s/muscles/fiber_types.xml\">\n"
+           "  <body name=\"base\" pos=\"0 0.2 0\">\n"
+           "    <body name=\"rod\" mass=\"0.4\" com=\"0 -0.1 0\" inertia=\"1.4e-3 1e-5 1.4e-3\">\n"
+           "      <joint name=\"lean\" axis=\"1 0 0\" range=\"-80 80\" init=\"30\"/>\n"
+           "    </body>\n"
+           "  </body>\n"
+           "  <ground height=\"0.02\" stiffness=\"20000\" damping=\"40\"/>\n"
+           "  <contact name=\"tip\" body=\"rod\" pos=\"0 -0.2 0\" radius=\"0.005\"/>\n"
+           "</limb>\n",
+           SINEW_ROOT);
+  limb_model* m = load_text("rod3d.xml", text);
+  sim* s = start(m, NULL);
+  steps(s, 3000);
+  const sim_contacts_out* o = sim_contacts(s);
+  const double mg = 0.4 * G;
+  const limb_kin* k = sim_kin(s);
+  int b = limb_body(m, "rod");
+  const double* R = &k->R[9 * b];  // the hinge is the rod's origin
+  // the tip's point on the ground (the sphere's lowest) and the COM, from the hinge
+  double tip[3] = {R[1] * -0.2, R[4] * -0.2, R[7] * -0.2}, com[3] = {R[1] * -0.1, R[4] * -0.1, R[7] * -0.1};
+  tip[1] -= 0.005;
+  const double* f = o->force;
+  double moment = tip[1] * f[2] - tip[2] * f[1] + com[2] * mg;  // about x: contact + gravity
+  printf("# 3-D rod leaning on its tip at %.2f deg: f = (%.2e, %.5f, %.5f) N; moment about the hinge %.2e N m "
+         "(gravity's %.4f)\n",
+         sim_q(s)[0] / (3.14159265358979323846 / 180.0), f[0], f[1], f[2], moment, com[2] * mg);
+  assert_true(o->on[0] == 1.0);
+  assert_true(fabs(moment) < 1e-4 * fabs(com[2] * mg));
+  assert_true(fabs(f[0]) < 1e-6);
+  assert_true(fabs(o->force[2]) <= m->ground_mu * o->force[1] + 1e-9);  // friction within the cone's bound
+  assert_true(fabs(sim_qd(s)[0]) < 1e-6);
+  sim_free(s);
+  limb_free(m);
+}
+
 int main(void) {
   if (scratch_dir_make("ground")) return 1;
   const struct CMUnitTest tests[] = {
@@ -304,6 +347,7 @@ int main(void) {
       cmocka_unit_test(ground_state_restores),
       cmocka_unit_test(ground_faults_name_file_and_line),
       cmocka_unit_test(driven_through_the_ground),
+      cmocka_unit_test(three_d_contact_holds_a_leaning_rod),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   scratch_dir_remove();
