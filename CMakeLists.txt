@@ -91,6 +91,7 @@ add_library(sinew_sim SHARED
   src/out/dtoa.c
   src/out/stage.c
   src/out/h5_write.c
+  src/out/writer_thread.c
   src/run/muscle_run.c
   src/run/limb_inputs.c
   src/run/steps.c

@@ -55,6 +55,7 @@ add_dependencies(test_honest sinew_cli)
 sinew_test(test_replay sinew_io)
 add_dependencies(test_replay sinew_cli)
 sinew_test(test_formats sinew_io)
+sinew_test(test_writer sinew_io)
 target_link_libraries(test_formats PRIVATE PkgConfig::HDF5)
 
 # cmake --install to a fresh prefix, and a C program built against it alone (pkg-config). Not

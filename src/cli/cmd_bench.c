@@ -14,6 +14,7 @@
 #include "render.h"
 #include "sim.h"
 #include "spindle.h"
+#include "stage.h"
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -516,16 +517,18 @@ static int bench_cat_formats(const char* dir) {
 }
 
 static int bench_output(void) {
-  FILE* f = fopen("/dev/null", "w");
-  if (!f) return EXIT_RUN_FAILED;
-  csv_writer w;
-  memset(&w, 0, sizeof w);
-  w.fp = f;
-  w.sep = ',';
-  w.sto_rows = -1;
+  // into /dev/null, a device: formatted on this thread (csv.h), so that the line is the
+  // formatting's cost per value, not the part of it a writer thread hides
   const long rows = 20000, cols = 100;
   double best = INFINITY, x = 0.0;
   for (int rep = 0; rep < 5; rep++) {
+    diag err;
+    out_stage* st = out_stage_new();
+    csv_writer w;
+    if (!st || csv_writer_open(&w, st, "/dev/null", &err)) {
+      out_stage_free(st);
+      return EXIT_RUN_FAILED;
+    }
     double t0 = now();
     for (long r = 0; r < rows; r++) {
       for (long c = 0; c < cols; c++) {
@@ -534,10 +537,14 @@ static int bench_output(void) {
       }
       csv_end_row(&w);
     }
+    int rc = csv_writer_close(&w, &err);
     best = fmin(best, (now() - t0) / (double)(rows * cols));
+    out_stage_free(st);
+    if (rc) {
+      diag_print(&err);
+      return EXIT_RUN_FAILED;
+    }
   }
-  free(w.row);
-  fclose(f);
   // the sines' cost, so that the line is the writer's alone
   double sines = INFINITY, sink = 0.0;
   for (int rep = 0; rep < 5; rep++) {
@@ -550,7 +557,8 @@ static int bench_output(void) {
   }
   volatile double keep = sink;  // the sines' loop is not optimised away
   (void)keep;
-  printf("csv_value_ns %.1f ns (per value written: shortest round-trip text, rows formatted in memory)\n",
+  printf("csv_value_ns %.1f ns (per value written: shortest round-trip text, formatted on the calling thread into "
+         "/dev/null)\n",
          (best - sines) * 1e9);
   sinew_error err;
   sinew_model* m = sinew_load("limbs/planar_arm.xml", &err);
@@ -584,7 +592,7 @@ static int bench_output(void) {
   }
   sinew_model_free(m);
   printf("quickstart_run_sim_s_per_wall_s %.1f sim-s/wall-s (the quick start without its movie: every step "
-         "written, 5 files)\n",
+         "written, 5 files, formatted and written on the writers' threads)\n",
          best_rate);
   return bench_cat_formats(dir);
 }

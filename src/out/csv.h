@@ -49,20 +49,44 @@ int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err
 // A result table written through a stage (stage.h), so that it appears complete or not at
 // all: CSV, or an OpenSim storage file (.sto). Values are written with the fewest digits that
 // read back to the same double (at most 17), so nothing is lost in a round trip.
+//
+// The header row is written at once; the rows after it are kept as doubles, in blocks of
+// CSV_ROW_BLOCK values, and each full block is formatted and written on the writer's own thread
+// (writer_thread.h) while the caller goes on: a run's writing overlaps its steps. A writer
+// to anything but a regular file (a FIFO, a device) formats on the caller's thread, so that
+// a blocked write is the caller's to interrupt. Either way the same function formats the same
+// blocks in the same order: the bytes never depend on the thread.
+#define CSV_ROW_BLOCK 8192
+#define CSV_NSLOT 4
 struct out_stage;
+struct out_thread;
+typedef struct csv_block csv_block;
 typedef struct csv_writer {
   FILE* fp;                     // owned by the stage
   char* path;                   // for messages
   int ncol, col;
-  int failed;                   // an allocation failed while writing
-  int write_errno;              // why the first failed write failed (0: none seen)
+  const char* failed;           // why a row could not be kept (out of memory, a misuse), or NULL
   char sep;                     // ',' for CSV, '\t' for OpenSim .sto
   long sto_rows;                // .sto: the nRows of the header; -1 for CSV
   char* header;                 // .sto: the column names, held until the header row ends
   size_t header_len, header_cap;
   char sto_name[64];
-  char* row;                    // the row being formatted, written whole at its end
-  size_t row_len, row_cap;
+  int in_header, sync;          // the header row is being named; format on the caller's thread
+  // the rows, as values in blocks (the caller's side)
+  struct out_thread* thread;
+  csv_block* block[CSV_NSLOT];
+  int slot;                     // the block being filled, or -1 before the first row
+  int twin_cols;                // values of the row so far copied to the twin (-1: none); on a
+                                // twin, 0 once its row is a copy
+  struct csv_writer* twin;      // the writer that gets copies of these rows (csv_copy_row)
+  struct csv_writer* twin_of;   // the writer whose rows these are copies of
+  int own_rows;                 // rows of its own written (a twin takes none)
+  // the thread's side, read by the caller only after a join
+  char* text;                   // a block's rows as text
+  char* twin_text;              // and with the twin's separator
+  size_t text_cap;
+  int write_errno;              // why the first failed write failed (0: none seen)
+  int thread_failed;            // the thread ran out of memory
 } csv_writer;
 
 // Stage path ("-" for stdout) in st and write a CSV table to it. 0, or -1 with err.
@@ -71,14 +95,20 @@ int csv_writer_open(csv_writer* w, struct out_stage* st, const char* path, diag*
 // the first column being time.
 int csv_writer_open_sto(csv_writer* w, struct out_stage* st, const char* path, const char* name, long nrows,
                         diag* err);
+// Format on the caller's thread (sync nonzero) or on the writer's own (the default for a
+// regular file). Before the first row.
+void csv_writer_sync(csv_writer* w, int sync);
 void csv_header(csv_writer* w, const char* name);   // one column name at a time
 void csv_value(csv_writer* w, double x);            // one value at a time
-// Append src's row so far (its values' text, formatted once) to dst's, with dst's separator:
-// the .sto twin of a CSV row without formatting its values again.
-void csv_copy_row(csv_writer* dst, const csv_writer* src);
+// dst's row is src's row so far, with dst's separator, each value formatted once (by src's
+// writer, which writes both files): the .sto twin of a CSV row. dst takes no values or rows
+// of its own once it is a twin (that is a misuse, which its close reports), and every row of
+// dst is one of src's; call it for each row, then end both rows.
+void csv_copy_row(csv_writer* dst, csv_writer* src);
 void csv_end_row(csv_writer* w);
-// Release the writer (the stage closes the file at commit). 0, or -1 with err naming the
-// file if a write failed (the stage then must be aborted). Safe on a closed writer.
+// Write what is kept, wait for the writer's thread, and release the writer (the stage closes
+// the file at commit). 0, or -1 with err naming the file if a write failed (the stage then
+// must be aborted). Safe on a closed writer.
 int csv_writer_close(csv_writer* w, diag* err);
 
 // Print x into buf (at least 32 bytes) with the fewest significant digits (15 to 17) that

@@ -1,0 +1,243 @@
+// test_writer.c - result tables written on the writer's thread (csv.h, writer_thread.h): the
+// same bytes as on the caller's thread and as the values' shortest text joined by hand, for
+// rows that straddle blocks, rows longer than a block, empty rows and a .sto twin (whole rows
+// and a row's first values); a failed write (a file size limit: EFBIG) fails the close with
+// the reason, on either thread, for the file and its twin; a twin given values of its own is
+// refused at its close.
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "dtoa.h"
+#include "stage.h"
+#include "test_support.h"
+
+static int setup(void** state) {
+  (void)state;
+  return scratch_dir_make("writer");
+}
+
+static int teardown(void** state) {
+  (void)state;
+  return scratch_dir_remove();
+}
+
+static char* scratch(const char* name) {
+  static char buf[4][512];
+  static int k;
+  k = (k + 1) % 4;
+  snprintf(buf[k], sizeof buf[k], "%s/%s", scratch_dir, name);
+  return buf[k];
+}
+
+static uint64_t rng = 0x243F6A8885A308D3ull;
+static double next_value(long k) {
+  rng ^= rng >> 12;
+  rng ^= rng << 25;
+  rng ^= rng >> 27;
+  uint64_t bits = rng * 0x2545F4914F6CDD1Dull;
+  switch (k % 7) {
+    case 0: return (double)k * 1e-3;                   // a time column
+    case 1: return -0.0;                               // written as 0
+    case 2: {                                          // any double, NaN and infinities included
+      double x;
+      memcpy(&x, &bits, sizeof x);
+      return x;
+    }
+    default: return (double)(bits >> 11) * 0x1p-53 * 100.0 - 50.0;  // a simulation's sizes
+  }
+}
+
+// a table's rows: nrow rows of row_len(r) values each, the .sto twin getting the first
+// twin_len(r) of them (all, or a few)
+typedef struct {
+  long nrow;
+  int (*row_len)(long r);
+  int (*twin_len)(long r, int n);
+} shape;
+
+static int len_three(long r) { return (void)r, 3; }             // 8192 values are not whole rows
+static int len_long(long r) { return r % 5 == 2 ? 20000 : 7; }  // rows longer than a block
+static int len_empty(long r) { return r % 3 ? 11 : 0; }         // and empty rows
+static int twin_all(long r, int n) { return (void)r, n; }
+static int twin_some(long r, int n) { return r % 4 == 1 && n > 2 ? 2 : n; }
+
+// the table written through csv_writer (sync: on this thread), with its twin; the values
+// are the same for the same shape (the generator restarts)
+static void write_table(const shape* s, int sync, const char* csv, const char* sto) {
+  rng = 0x243F6A8885A308D3ull;
+  diag err;
+  out_stage* st = out_stage_new();
+  assert_non_null(st);
+  csv_writer w, t;
+  if (csv_writer_open(&w, st, csv, &err) || csv_writer_open_sto(&t, st, sto, "table", s->nrow, &err))
+    fail_msg("%s", err.msg);
+  csv_writer_sync(&w, sync);
+  csv_writer_sync(&t, sync);
+  csv_header(&w, "t");
+  csv_header(&w, "x");
+  csv_end_row(&w);
+  csv_header(&t, "time");
+  csv_header(&t, "x");
+  csv_end_row(&t);
+  long k = 0;
+  for (long r = 0; r < s->nrow; r++) {
+    int n = s->row_len(r), m = s->twin_len(r, n);
+    for (int c = 0; c < n; c++) {
+      if (c == m) csv_copy_row(&t, &w);
+      csv_value(&w, next_value(k++));
+    }
+    if (m == n) csv_copy_row(&t, &w);
+    csv_end_row(&t);
+    csv_end_row(&w);
+  }
+  if (csv_writer_close(&w, &err) || csv_writer_close(&t, &err) || out_stage_commit(st, &err)) fail_msg("%s", err.msg);
+  out_stage_free(st);
+}
+
+// the same text, joined here value by value
+static char* expected(const shape* s, char sep, int twin, size_t* len) {
+  rng = 0x243F6A8885A308D3ull;
+  size_t cap = 1 << 20, n = 0;
+  char* out = malloc(cap);
+  assert_non_null(out);
+  const char* head = twin ? "table\nversion=1\nnRows=%ld\nnColumns=2\ninDegrees=no\nendheader\ntime\tx\n" : "t,x\n";
+  n = (size_t)snprintf(out, cap, head, s->nrow);
+  long k = 0;
+  for (long r = 0; r < s->nrow; r++) {
+    int nv = s->row_len(r), m = twin ? s->twin_len(r, nv) : nv;
+    for (int c = 0; c < nv; c++) {
+      double x = next_value(k++);
+      if (c >= m) continue;
+      if (n + 64 > cap) {
+        out = realloc(out, cap *= 2);
+        assert_non_null(out);
+      }
+      if (c) out[n++] = sep;
+      n += (size_t)dtoa_shortest(x == 0.0 ? 0.0 : x, out + n);
+    }
+    if (n + 2 > cap) {
+      out = realloc(out, cap *= 2);
+      assert_non_null(out);
+    }
+    out[n++] = '\n';
+  }
+  *len = n;
+  return out;
+}
+
+static void same_bytes(const char* path, const char* want, size_t want_len) {
+  size_t n;
+  char* got = slurp(path, &n);
+  assert_non_null(got);
+  if (n != want_len) fail_msg("%s: %zu bytes, want %zu", path, n, want_len);
+  for (size_t i = 0; i < n; i++)
+    if (got[i] != want[i]) fail_msg("%s: byte %zu is '%c', want '%c'", path, i, got[i], want[i]);
+  free(got);
+}
+
+static void threaded_rows_are_the_same_bytes(void** state) {
+  (void)state;
+  const shape shapes[] = {{30000, len_three, twin_all}, {23, len_long, twin_some}, {5000, len_empty, twin_some}};
+  for (size_t k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+    size_t nc, ns;
+    char* want_csv = expected(&shapes[k], ',', 0, &nc);
+    char* want_sto = expected(&shapes[k], '\t', 1, &ns);
+    for (int sync = 0; sync < 2; sync++) {
+      write_table(&shapes[k], sync, scratch("t.csv"), scratch("t.sto"));
+      same_bytes(scratch("t.csv"), want_csv, nc);
+      same_bytes(scratch("t.sto"), want_sto, ns);
+    }
+    free(want_csv);
+    free(want_sto);
+  }
+}
+
+// in a child (the limit is the process's): a file size limit makes every write past it fail
+// (EFBIG); the close of the table and of its twin say so. 0, or what was wrong.
+static int limited_write(int sync) {
+  struct rlimit lim = {64 << 10, 64 << 10};
+  signal(SIGXFSZ, SIG_IGN);  // the write fails instead of the process being killed
+  if (setrlimit(RLIMIT_FSIZE, &lim)) return 10;
+  diag err;
+  out_stage* st = out_stage_new();
+  csv_writer w, t;
+  if (!st || csv_writer_open(&w, st, scratch("big.csv"), &err) ||
+      csv_writer_open_sto(&t, st, scratch("big.sto"), "big", 100000, &err))
+    return 11;
+  csv_writer_sync(&w, sync);
+  csv_writer_sync(&t, sync);
+  for (long r = 0; r < 100000; r++) {
+    for (int c = 0; c < 4; c++) csv_value(&w, 0.1 * (double)(r + c));
+    csv_copy_row(&t, &w);
+    csv_end_row(&t);
+    csv_end_row(&w);
+  }
+  int rc = 0;
+  char want[600];
+  if (csv_writer_close(&w, &err) == 0) rc = 12;
+  snprintf(want, sizeof want, "write failed: %s", strerror(EFBIG));
+  if (!rc && (strcmp(err.file, scratch("big.csv")) || strcmp(err.msg, want))) {
+    fprintf(stderr, "csv: %s: %s\n", err.file, err.msg);
+    rc = 13;
+  }
+  if (!rc && csv_writer_close(&t, &err) == 0) rc = 14;
+  if (!rc && (strcmp(err.file, scratch("big.sto")) || strcmp(err.msg, want))) {
+    fprintf(stderr, "sto: %s: %s\n", err.file, err.msg);
+    rc = 15;
+  }
+  out_stage_free(st);
+  return rc;
+}
+
+static void failed_writes_fail_the_close(void** state) {
+  (void)state;
+  for (int sync = 0; sync < 2; sync++) {
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) _exit(limited_write(sync));
+    int status;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    if (WEXITSTATUS(status)) fail_msg("%s thread: check %d failed", sync ? "caller's" : "writer's", WEXITSTATUS(status));
+    assert_false(file_exists(scratch("big.csv")));  // the stage was never committed
+  }
+}
+
+static void twin_takes_no_values_of_its_own(void** state) {
+  (void)state;
+  diag err;
+  out_stage* st = out_stage_new();
+  csv_writer w, t;
+  assert_int_equal(csv_writer_open(&w, st, scratch("m.csv"), &err), 0);
+  assert_int_equal(csv_writer_open_sto(&t, st, scratch("m.sto"), "m", 2, &err), 0);
+  csv_value(&w, 1.0);
+  csv_copy_row(&t, &w);
+  csv_end_row(&t);
+  csv_end_row(&w);
+  csv_value(&w, 2.0);
+  csv_copy_row(&t, &w);
+  csv_value(&t, 3.0);  // its own
+  csv_end_row(&t);
+  csv_end_row(&w);
+  assert_int_equal(csv_writer_close(&w, &err), 0);
+  assert_int_equal(csv_writer_close(&t, &err), -1);
+  assert_string_equal(err.file, scratch("m.sto"));
+  assert_string_equal(err.msg, "write failed: a twin's row took a value of its own");
+  out_stage_free(st);
+  assert_false(file_exists(scratch("m.csv")));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(threaded_rows_are_the_same_bytes),
+      cmocka_unit_test(failed_writes_fail_the_close),
+      cmocka_unit_test(twin_takes_no_values_of_its_own),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
