@@ -2,7 +2,8 @@
 // reads back bit for bit through strtod; its digits are the fewest %.{p}g needs to read back
 // (never more), and where the counts agree the text is printf's own %.{max(15, p)}g, byte for
 // byte. Edge cases (zeros, subnormals, powers of 2 and 10, the extremes), then random bit
-// patterns and values of a simulation's size (10^7 in all; 10^5 under the sanitizers), and the generated tables against a regeneration.
+// patterns and values of a simulation's size (10^7 in all; 10^5 under the sanitizers),
+// integers through every digit group, and the generated tables against a regeneration.
 #include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -157,6 +158,34 @@ static void random_doubles(void** state) {
   assert_true(t.tried > n);
 }
 
+// the digits are written 8 at a time (dtoa.c's put8, by fixed-point multiplications instead
+// of divisions): integers whose low group, then whose high group, runs over 8-digit values
+// (all of them below 2 x 10^5, then a spread; every 10^8 was checked once by hand), print as
+// themselves
+static void eight_digit_groups(void** state) {
+  (void)state;
+  long tried = 0;
+  for (uint64_t y = 0; y < 100000000u; y += y < 200000u ? 1 : 9973) {
+    const uint64_t xs[2] = {123456700000000u + y, y * 100000000u + 12345679u};
+    for (int k = 0; k < 2; k++) {
+      if (xs[k] >= 1ull << 53) continue;  // not a double any more
+      char want[24], got[DTOA_MAX];
+      int n = 0;
+      for (uint64_t v = xs[k]; v; v /= 10) want[n++] = (char)('0' + v % 10);
+      for (int i = 0; i < n / 2; i++) {
+        char c = want[i];
+        want[i] = want[n - 1 - i];
+        want[n - 1 - i] = c;
+      }
+      want[n] = '\0';
+      dtoa_shortest((double)xs[k], got);
+      if (strcmp(got, want)) fail_msg("%s printed as '%s'", want, got);
+      tried++;
+    }
+  }
+  print_message("# 8-digit groups: %ld integers print as themselves\n", tried);
+}
+
 // the committed tables are what the generator writes
 static void tables_match_their_generator(void** state) {
   (void)state;
@@ -169,6 +198,6 @@ static void tables_match_their_generator(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(edge_cases), cmocka_unit_test(random_doubles),
-                                     cmocka_unit_test(tables_match_their_generator)};
+                                     cmocka_unit_test(eight_digit_groups), cmocka_unit_test(tables_match_their_generator)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

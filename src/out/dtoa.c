@@ -147,21 +147,35 @@ static int decimal_length(uint64_t v) {
   return n;
 }
 
-// the n digits of v into d, two at a time from a table
+static const char pairs[201] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// y < 10^8 as exactly 8 digits, two at a time without a division: t is y / 10^6 in fixed
+// point with 32 fraction bits, whose integer part is the first pair, and each * 100 of the
+// fraction brings the next pair up. The digits are right when t lies in [y, y + 1) 2^32 / 10^6,
+// 4295 units wide: the floor of y 2^32 / 10^6 (by ceil(2^48 / 10^6), too large by under 442
+// units for y < 10^8) plus one does (every y < 10^8 was checked)
+static inline void put8(uint32_t y, char* out) {
+  uint64_t t = (((uint64_t)y * 281474977u) >> 16) + 1;
+  memcpy(out, pairs + 2 * (t >> 32), 2);
+  t = (uint64_t)(uint32_t)t * 100u;
+  memcpy(out + 2, pairs + 2 * (t >> 32), 2);
+  t = (uint64_t)(uint32_t)t * 100u;
+  memcpy(out + 4, pairs + 2 * (t >> 32), 2);
+  t = (uint64_t)(uint32_t)t * 100u;
+  memcpy(out + 6, pairs + 2 * (t >> 32), 2);
+}
+
+// the n digits of v (n <= 17) ending at d + 24: 8 at a time, from the right
 static void write_digits(uint64_t v, int n, char* d) {
-  static const char pairs[201] =
-      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-      "8081828384858687888990919293949596979899";
-  int k = n;
-  while (k >= 2) {
-    uint32_t r = (uint32_t)(v % 100);
-    v /= 100;
-    d[k - 2] = pairs[2 * r];
-    d[k - 1] = pairs[2 * r + 1];
-    k -= 2;
+  const uint64_t hi = v / 100000000u;
+  put8((uint32_t)(v - hi * 100000000u), d + 16);
+  if (n > 8) {
+    put8((uint32_t)hi % 100000000u, d + 8);
+    if (n > 16) d[7] = (char)('0' + (uint32_t)hi / 100000000u);
   }
-  if (k == 1) d[0] = (char)('0' + v);
 }
 
 int dtoa_shortest(double x, char* buf) {
@@ -183,43 +197,49 @@ int dtoa_shortest(double x, char* buf) {
   uint64_t digits;
   int32_t e10;
   shortest(ieee_m, ieee_e, &digits, &e10);
-  char d[17];
+  // the text is laid out in o with copies of fixed sizes (no calls), then copied to buf
+  char d[48], o[64];
+  memset(d + 24, 0, 24);
   const int n = decimal_length(digits);
   write_digits(digits, n, d);
+  const char* ds = d + 24 - n;  // the digits, with 24 bytes after them to copy from
+  char* q = o;
+  if (sign) *q++ = '-';
   // %g's choice with precision P: the exponent X of the first digit
   const int X = e10 + n - 1, P = n > 15 ? n : 15;
   if (X >= -4 && X < P) {
     if (X < 0) {  // 0.000ddd
-      memcpy(p, "0.0000", (size_t)(1 - X));
-      p += 1 - X;
-      memcpy(p, d, (size_t)n);
-      p += n;
+      memcpy(q, "0.000000", 8);
+      memcpy(q + 1 - X, ds, 24);
+      q += 1 - X + n;
     } else if (X + 1 >= n) {  // ddd000
-      memcpy(p, d, (size_t)n);
-      p += n;
-      for (int k = n; k < X + 1; k++) *p++ = '0';
+      memcpy(q, ds, 24);
+      memset(q + n, '0', 16);
+      q += X + 1;
     } else {  // ddd.ddd
-      memcpy(p, d, (size_t)(X + 1));
-      p += X + 1;
-      *p++ = '.';
-      memcpy(p, d + X + 1, (size_t)(n - X - 1));
-      p += n - X - 1;
+      memcpy(q, ds, 24);
+      memmove(q + X + 2, q + X + 1, 16);
+      q[X + 1] = '.';
+      q += n + 1;
     }
   } else {  // d.ddde+XX
-    *p++ = d[0];
+    q[0] = ds[0];
     if (n > 1) {
-      *p++ = '.';
-      memcpy(p, d + 1, (size_t)(n - 1));
-      p += n - 1;
+      q[1] = '.';
+      memcpy(q + 2, ds + 1, 16);
+      q += n + 1;
+    } else {
+      q += 1;
     }
-    *p++ = 'e';
+    *q++ = 'e';
     int e = X;
-    *p++ = e < 0 ? '-' : '+';
+    *q++ = e < 0 ? '-' : '+';
     if (e < 0) e = -e;
-    if (e >= 100) *p++ = (char)('0' + e / 100);
-    *p++ = (char)('0' + e / 10 % 10);
-    *p++ = (char)('0' + e % 10);
+    if (e >= 100) *q++ = (char)('0' + e / 100);
+    memcpy(q, pairs + 2 * (e % 100), 2);
+    q += 2;
   }
-  *p = '\0';
-  return (int)(p - buf);
+  *q = '\0';
+  memcpy(buf, o, DTOA_MAX);
+  return (int)(q - o);
 }
