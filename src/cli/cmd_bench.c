@@ -569,7 +569,8 @@ static int bench_output(void) {
   char dir[64];
   snprintf(dir, sizeof dir, "/tmp/sinew-bench-out-%d", (int)getpid());
   double best_rate = 0.0;
-  for (int rep = 0; rep < 3; rep++) {
+  // a run is 20-40 ms, and its writer threads need the second core: the best of ten
+  for (int rep = 0; rep < 10; rep++) {
     sinew_run_options o = {.excitation = "limbs/planar_arm_excitation.csv", .out_dir = dir};
     sinew_run_result res;
     double t0 = now();
@@ -592,7 +593,7 @@ static int bench_output(void) {
   }
   sinew_model_free(m);
   printf("quickstart_run_sim_s_per_wall_s %.1f sim-s/wall-s (the quick start without its movie: every step "
-         "written, 5 files, formatted and written on the writers' threads)\n",
+         "written, 5 files, formatted and written on the writers' threads; best of 10)\n",
          best_rate);
   return bench_cat_formats(dir);
 }

@@ -60,7 +60,19 @@ int csv_check_range(const csv_table* t, int col, double lo, double hi, diag* err
 #define CSV_NSLOT 4
 struct out_stage;
 struct out_thread;
-typedef struct csv_block csv_block;
+struct csv_writer;
+// a block: the values of whole rows, and where each row ends; a row in progress is always
+// whole in the block being filled (carried to the next one when it fills up)
+typedef struct {
+  unsigned end;                 // the index after the row's last value
+  int twin;                     // its first values copied to the twin, or -1
+} csv_row_end;
+typedef struct csv_block {
+  int nval, nrow, cap;          // values and rows kept, and room for cap of each
+  struct csv_writer* twin;      // the twin when the block was handed over (the thread's copy)
+  double* val;                  //                                              (cap)
+  csv_row_end* row;             //                                              (cap)
+} csv_block;
 typedef struct csv_writer {
   FILE* fp;                     // owned by the stage
   char* path;                   // for messages
@@ -76,6 +88,7 @@ typedef struct csv_writer {
   struct out_thread* thread;
   csv_block* block[CSV_NSLOT];
   int slot;                     // the block being filled, or -1 before the first row
+  csv_block* fill;              // that block while csv_value may add to it at once, else NULL
   int twin_cols;                // values of the row so far copied to the twin (-1: none); on a
                                 // twin, 0 once its row is a copy
   struct csv_writer* twin;      // the writer that gets copies of these rows (csv_copy_row)
@@ -99,7 +112,17 @@ int csv_writer_open_sto(csv_writer* w, struct out_stage* st, const char* path, c
 // regular file). Before the first row.
 void csv_writer_sync(csv_writer* w, int sync);
 void csv_header(csv_writer* w, const char* name);   // one column name at a time
-void csv_value(csv_writer* w, double x);            // one value at a time
+void csv_value_slow(csv_writer* w, double x);
+static inline void csv_value(csv_writer* w, double x) {  // one value at a time
+  // inline: a run's rows are hundreds of values each, and most only go into the block
+  csv_block* b = w->fill;
+  if (b && b->nval < b->cap) {
+    b->val[b->nval++] = x == 0.0 ? 0.0 : x;  // -0 prints as 0: identical states, identical bytes
+    w->col++;
+  } else {
+    csv_value_slow(w, x);
+  }
+}
 // dst's row is src's row so far, with dst's separator, each value formatted once (by src's
 // writer, which writes both files): the .sto twin of a CSV row. dst takes no values or rows
 // of its own once it is a twin (that is a misuse, which its close reports), and every row of

@@ -73,19 +73,6 @@ int csv_format_double(char* buf, size_t size, double x) {
   return n;
 }
 
-// a block: the values of whole rows, and where each row ends; a row in progress is always
-// whole in the block being filled (carried to the next one when it fills up)
-typedef struct {
-  uint32_t end;                 // the index after the row's last value
-  int32_t twin;                 // its first values copied to the twin, or -1
-} csv_row_end;
-
-struct csv_block {
-  int nval, nrow, cap;          // values and rows kept, and room for cap of each
-  double* val;                  //                                              (cap)
-  csv_row_end* row;             //                                              (cap)
-};
-
 static csv_block* block_new(int cap) {
   csv_block* b = calloc(1, sizeof *b);
   if (!b) return NULL;
@@ -120,6 +107,18 @@ static int block_grow(csv_block* b) {
   return 0;
 }
 
+// a row could not be kept: the close says why, and csv_value no longer fills a block
+static void fail(csv_writer* w, const char* why) {
+  if (!w->failed) w->failed = why;
+  w->fill = NULL;
+}
+
+// the block being filled (-1: none yet)
+static void set_slot(csv_writer* w, int slot) {
+  w->slot = slot;
+  w->fill = slot >= 0 && !w->failed ? w->block[slot] : NULL;
+}
+
 // the text of at most cap values (each at most DTOA_MAX - 1 characters and a separator) and
 // as many line ends; 0, or -1
 static int text_room(csv_writer* w, int cap) {
@@ -144,7 +143,7 @@ static void write_all(FILE* fp, const char* text, size_t n, int* write_errno) {
 static void block_work(void* ctx, int slot) {
   csv_writer* w = ctx;
   const csv_block* b = w->block[slot];
-  csv_writer* twin = w->twin;
+  csv_writer* twin = b->twin;
   if (w->write_errno || w->thread_failed || (twin && twin->write_errno)) return;
   if (text_room(w, b->cap)) {
     w->thread_failed = 1;
@@ -184,13 +183,13 @@ static int rows_start(csv_writer* w) {
     for (int k = 0; k < CSV_NSLOT && w->thread; k++)
       if (!(w->block[k] = block_new(CSV_ROW_BLOCK))) break;
     if (!w->thread || !w->block[CSV_NSLOT - 1]) {
-      w->failed = "out of memory";
+      fail(w, "out of memory");
       return -1;
     }
   }
-  w->slot = out_thread_slot(w->thread, 0);
-  csv_block* b = w->block[w->slot];
-  b->nval = b->nrow = 0;
+  int slot = out_thread_slot(w->thread, 0);
+  w->block[slot]->nval = w->block[slot]->nrow = 0;
+  set_slot(w, slot);
   return 0;
 }
 
@@ -205,13 +204,14 @@ static int submit_rows(csv_writer* w) {
   next->nrow = 0;
   while (next->nval >= next->cap)  // a row that grew the block it started in
     if (block_grow(next)) {
-      w->failed = "out of memory";
+      fail(w, "out of memory");
       return -1;
     }
   memcpy(next->val, b->val + row0, sizeof *b->val * (size_t)next->nval);
   b->nval = row0;
+  b->twin = w->twin;
   out_thread_submit(w->thread);
-  w->slot = next_slot;
+  set_slot(w, next_slot);
   return 0;
 }
 
@@ -221,16 +221,16 @@ static int block_full(csv_writer* w) {
   csv_block* b = w->block[w->slot];
   if (b->nrow) return submit_rows(w);
   if (block_grow(b)) {
-    w->failed = "out of memory";
+    fail(w, "out of memory");
     return -1;
   }
   return 0;
 }
 
-void csv_value(csv_writer* w, double x) {
+void csv_value_slow(csv_writer* w, double x) {
   if (!w->fp || w->failed) return;
   if (w->twin_of) {
-    w->failed = "a twin's row took a value of its own";
+    fail(w, "a twin's row took a value of its own");
     return;
   }
   if (w->slot < 0 && rows_start(w)) return;
@@ -245,7 +245,7 @@ void csv_copy_row(csv_writer* dst, csv_writer* src) {
   if (!dst->fp || !src->fp || dst->failed) return;
   if (dst->col || dst->own_rows || (dst->twin_of && dst->twin_of != src) || (src->twin && src->twin != dst) ||
       src->twin_of) {
-    dst->failed = "a row copied into a table that has rows or values of its own";
+    fail(dst, "a row copied into a table that has rows or values of its own");
     return;
   }
   dst->twin_of = src;
@@ -271,19 +271,20 @@ void csv_end_row(csv_writer* w) {
   }
   w->col = 0;
   if (w->twin_of) {  // a twin's rows are written by the writer it copies
-    if (w->twin_cols < 0 && !w->failed) w->failed = "a twin's row was not copied";
+    if (w->twin_cols < 0) fail(w, "a twin's row was not copied");
     w->twin_cols = -1;
     return;
   }
   if (w->failed) return;
   if (w->slot < 0 && rows_start(w)) return;
   csv_block* b = w->block[w->slot];
-  b->row[b->nrow++] = (csv_row_end){(uint32_t)b->nval, w->twin_cols};
+  b->row[b->nrow++] = (csv_row_end){(unsigned)b->nval, w->twin_cols};
   w->twin_cols = -1;
   w->own_rows = 1;
   if (b->nval == b->cap || b->nrow == b->cap) {
+    b->twin = w->twin;
     out_thread_submit(w->thread);
-    w->slot = -1;  // the next row takes the next block
+    set_slot(w, -1);  // the next row takes the next block
   }
 }
 
@@ -309,6 +310,8 @@ int csv_writer_close(csv_writer* w, diag* err) {
   }
   out_thread_free(w->thread);
   w->thread = NULL;
+  w->fill = NULL;  // csv_value on a closed writer does nothing
+  w->slot = -1;
   for (int k = 0; k < CSV_NSLOT; k++) {
     block_free(w->block[k]);
     w->block[k] = NULL;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "stage.h"
+#include "writer_thread.h"
 
 // rows per chunk: 4096 doubles = 32 KiB per column, in HDF5's recommended chunk range, and
 // the rows buffered before the columns are written (no I/O between)
@@ -14,6 +15,9 @@
 // columns transposed together at a flush: 8 x 4096 doubles (256 KiB) stay in cache while the
 // rows are read in order
 #define H5_BLOCK 8
+// blocks of rows per group: one filled while the group's writer thread (writer_thread.h)
+// transposes and writes the other
+#define H5_NSLOT 2
 
 // Debian's libhdf5 is the serial build, not thread-safe: the runs of a sweep on several
 // threads take turns inside it. The only process-wide state here, and it is HDF5's.
@@ -39,14 +43,18 @@ static void h5_leave(h5_quiet q) {
   pthread_mutex_unlock(&h5_lock);
 }
 
-typedef struct {
+typedef struct h5_group {
   hid_t grp;
   int ncol;
   hid_t* ds;                    // one dataset per column                     (ncol)
-  double* buf;                  // row-major, as the rows come: buf[row * ncol + c] (H5_CHUNK x ncol)
-  double* cols;                 // H5_BLOCK columns of it, transposed for writing (H5_BLOCK x H5_CHUNK)
-  int nbuf;                     // rows buffered
+  double* buf[H5_NSLOT];        // row-major, as the rows come: buf[row * ncol + c] (H5_CHUNK x ncol)
+  int nbuf[H5_NSLOT];           // rows in each block
+  int slot;                     // the block being filled
+  out_thread* thread;           // writes the full blocks, in order
+  // the thread's side, read by the caller only after a join
+  double* cols;                 // H5_BLOCK columns of a block, transposed for writing (H5_BLOCK x H5_CHUNK)
   hsize_t nrows;                // rows written
+  int failed;                   // a write failed
 } h5_group;
 
 struct h5_out {
@@ -55,9 +63,11 @@ struct h5_out {
   hsize_t chunk;                // rows per chunk on disk: H5_CHUNK, or the run's rows if fewer
   int ngroup;
   h5_group group[8];
-  int failed;                   // a write or an allocation failed: the close reports it
+  int failed;                   // an allocation or a group failed: the close reports it
   char* path;
 };
+
+static void flush_block(void* ctx, int slot);
 
 h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag* err) {
   const char* tmp = out_stage_external(st, path, err);
@@ -104,12 +114,14 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   memset(g, 0, sizeof *g);
   g->ncol = ncol;
   g->ds = calloc((size_t)ncol, sizeof *g->ds);
-  g->buf = malloc(sizeof(double) * (size_t)ncol * H5_CHUNK);
+  for (int k = 0; k < H5_NSLOT; k++) g->buf[k] = malloc(sizeof(double) * (size_t)ncol * H5_CHUNK);
   g->cols = malloc(sizeof(double) * H5_BLOCK * H5_CHUNK);
-  if (!g->ds || !g->buf || !g->cols) {
+  g->thread = out_thread_new(H5_NSLOT, 0, flush_block, g);
+  if (!g->ds || !g->buf[H5_NSLOT - 1] || !g->buf[0] || !g->cols || !g->thread) {
     free(g->ds);
-    free(g->buf);
+    for (int k = 0; k < H5_NSLOT; k++) free(g->buf[k]);
     free(g->cols);
+    out_thread_free(g->thread);
     return diag_set(err, h->path, 0, "out of memory");
   }
   h->ngroup++;  // from here on, the close frees it
@@ -147,42 +159,59 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   return h->ngroup - 1;
 }
 
-// the buffered rows of g, appended to its datasets
-static void flush_group(h5_out* h, h5_group* g) {
-  if (g->nbuf == 0) return;
-  hsize_t start = g->nrows, count = (hsize_t)g->nbuf, size = g->nrows + count;
+// on the group's writer thread: block slot of its rows, appended to its datasets
+static void flush_block(void* ctx, int slot) {
+  h5_group* g = ctx;
+  const double* buf = g->buf[slot];
+  const int nbuf = g->nbuf[slot];
+  if (nbuf == 0) return;
+  hsize_t start = g->nrows, count = (hsize_t)nbuf, size = g->nrows + count;
   h5_quiet q = h5_enter();
   hid_t mem = H5Screate_simple(1, &count, NULL);
   for (int c0 = 0; c0 < g->ncol; c0 += H5_BLOCK) {
     int nb = g->ncol - c0 < H5_BLOCK ? g->ncol - c0 : H5_BLOCK;
-    for (int r = 0; r < g->nbuf; r++) {
-      const double* row = g->buf + (size_t)r * (size_t)g->ncol + (size_t)c0;
+    for (int r = 0; r < nbuf; r++) {
+      const double* row = buf + (size_t)r * (size_t)g->ncol + (size_t)c0;
       for (int b = 0; b < nb; b++) g->cols[(size_t)b * H5_CHUNK + (size_t)r] = row[b];
     }
     for (int b = 0; b < nb; b++) {
       hid_t ds = g->ds[c0 + b];
       if (ds < 0 || H5Dset_extent(ds, &size) < 0) {
-        h->failed = 1;
+        g->failed = 1;
         continue;
       }
       hid_t fs = H5Dget_space(ds);
       if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
           H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->cols + (size_t)b * H5_CHUNK) < 0)
-        h->failed = 1;
+        g->failed = 1;
       H5Sclose(fs);
     }
   }
   H5Sclose(mem);
   h5_leave(q);
   g->nrows = size;
-  g->nbuf = 0;
 }
 
 void h5_out_row(h5_out* h, int g, const double* row) {
   if (g < 0 || g >= h->ngroup) return;
   h5_group* gr = &h->group[g];
-  memcpy(gr->buf + (size_t)gr->nbuf * (size_t)gr->ncol, row, sizeof(double) * (size_t)gr->ncol);
-  if (++gr->nbuf == H5_CHUNK) flush_group(h, gr);
+  double* buf = gr->buf[gr->slot];
+  memcpy(buf + (size_t)gr->nbuf[gr->slot] * (size_t)gr->ncol, row, sizeof(double) * (size_t)gr->ncol);
+  if (++gr->nbuf[gr->slot] == H5_CHUNK) {
+    out_thread_submit(gr->thread);
+    gr->slot = out_thread_slot(gr->thread, 0);
+    gr->nbuf[gr->slot] = 0;
+  }
+}
+
+// every block of g written, and its thread joined
+static void group_finish(h5_group* g) {
+  if (g->nbuf[g->slot] > 0) {
+    out_thread_submit(g->thread);
+    g->slot = out_thread_slot(g->thread, 0);
+    g->nbuf[g->slot] = 0;
+  }
+  out_thread_join(g->thread);
 }
 
 void h5_out_attr(h5_out* h, const char* key, const char* value) {
@@ -203,16 +232,21 @@ void h5_out_attr_num(h5_out* h, const char* key, double value) {
   h5_leave(q);
 }
 
+// the groups' threads joined (an aborted run's blocks still being written first), and
+// every object closed
 static int close_all(h5_out* h) {
   int bad = h->failed;
+  for (int k = 0; k < h->ngroup; k++) out_thread_join(h->group[k].thread);
   h5_quiet q = h5_enter();
   for (int k = 0; k < h->ngroup; k++) {
     h5_group* g = &h->group[k];
+    bad |= g->failed;
     for (int c = 0; c < g->ncol; c++)
       if (g->ds[c] >= 0 && H5Dclose(g->ds[c]) < 0) bad = 1;
     if (g->grp >= 0 && H5Gclose(g->grp) < 0) bad = 1;
+    out_thread_free(g->thread);
     free(g->ds);
-    free(g->buf);
+    for (int s = 0; s < H5_NSLOT; s++) free(g->buf[s]);
     free(g->cols);
   }
   if (H5Fclose(h->file) < 0) bad = 1;
@@ -222,7 +256,7 @@ static int close_all(h5_out* h) {
 
 int h5_out_close(h5_out* h, diag* err) {
   if (!h) return 0;
-  for (int k = 0; k < h->ngroup; k++) flush_group(h, &h->group[k]);
+  for (int k = 0; k < h->ngroup; k++) group_finish(&h->group[k]);
   int bad = close_all(h);
   if (bad) diag_set(err, h->path, 0, "write failed (HDF5)");
   free(h->path);
