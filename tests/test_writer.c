@@ -3,7 +3,8 @@
 // rows that straddle blocks, rows longer than a block, empty rows and a .sto twin (whole rows
 // and a row's first values); a failed write (a file size limit: EFBIG) fails the close with
 // the reason, on either thread, for the file and its twin; a twin given values of its own is
-// refused at its close.
+// refused at its close; run.h5 written on its writer thread is the same file as on the
+// caller's.
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include "dtoa.h"
+#include "h5_write.h"
 #include "stage.h"
 #include "test_support.h"
 
@@ -233,11 +235,68 @@ static void twin_takes_no_values_of_its_own(void** state) {
   assert_false(file_exists(scratch("m.csv")));
 }
 
+// run.h5 through h5_out: three groups of 10^4 rows (three chunks each, the blocks of the
+// groups interleaved on the writer thread), an attribute set in the middle of the rows
+static void write_h5(const char* path, int sync) {
+  rng = 0x243F6A8885A308D3ull;
+  diag err;
+  out_stage* st = out_stage_new();
+  assert_non_null(st);
+  h5_out* h = h5_out_open(st, path, 0, 10000, &err);
+  if (!h) fail_msg("%s", err.msg);
+  h5_out_sync(h, sync);
+  const int ncol[3] = {3, 50, 1};
+  const char* names[50];
+  const char* units[50];
+  char name[50][8];
+  for (int c = 0; c < 50; c++) {
+    snprintf(name[c], sizeof name[c], c ? "x%d" : "t", c);
+    names[c] = name[c];
+    units[c] = c ? "1" : "s";
+  }
+  int g[3];
+  const char* groups[3] = {"a", "b", "c"};
+  for (int k = 0; k < 3; k++) {
+    g[k] = h5_out_group(h, groups[k], ncol[k], names, units, &err);
+    if (g[k] < 0) fail_msg("%s", err.msg);
+  }
+  h5_out_attr(h, "limb", "test");
+  double row[50];
+  for (long r = 0; r < 10000; r++) {
+    for (int k = 0; k < 3; k++) {
+      for (int c = 0; c < ncol[k]; c++) row[c] = next_value(r * 50 + c);
+      h5_out_row(h, g[k], row);
+    }
+    if (r == 5000) h5_out_attr_num(h, "midway", 0.5);
+  }
+  if (h5_out_close(h, &err) || out_stage_commit(st, &err)) fail_msg("%s", err.msg);
+  out_stage_free(st);
+}
+
+static void h5_threaded_is_the_same_file(void** state) {
+  (void)state;
+  write_h5(scratch("sync.h5"), 1);
+  size_t n1, n2;
+  char* want = slurp(scratch("sync.h5"), &n1);
+  assert_non_null(want);
+  assert_true(n1 > 10000 * 54 * 8);  // the doubles are all there
+  for (int k = 0; k < 3; k++) {  // the thread's timing differs from one to the next
+    write_h5(scratch("thread.h5"), 0);
+    char* got = slurp(scratch("thread.h5"), &n2);
+    assert_non_null(got);
+    assert_int_equal(n2, n1);
+    assert_memory_equal(got, want, n1);
+    free(got);
+  }
+  free(want);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(threaded_rows_are_the_same_bytes),
       cmocka_unit_test(failed_writes_fail_the_close),
       cmocka_unit_test(twin_takes_no_values_of_its_own),
+      cmocka_unit_test(h5_threaded_is_the_same_file),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

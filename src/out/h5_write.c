@@ -1,10 +1,12 @@
 // h5_write.c - run.h5: the doubles themselves, column by column, in chunks (h5_write.h).
+#define _DEFAULT_SOURCE  // madvise's MADV_HUGEPAGE
 #include "h5_write.h"
 
 #include <hdf5.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "stage.h"
 #include "writer_thread.h"
@@ -15,9 +17,10 @@
 // columns transposed together at a flush: 8 x 4096 doubles (256 KiB) stay in cache while the
 // rows are read in order
 #define H5_BLOCK 8
-// blocks of rows per group: one filled while the group's writer thread (writer_thread.h)
+// blocks of rows per group: one filled while the file's writer thread (writer_thread.h)
 // transposes and writes the other
 #define H5_NSLOT 2
+#define H5_MAXGROUP 8
 
 // Debian's libhdf5 is the serial build, not thread-safe: the runs of a sweep on several
 // threads take turns inside it. The only process-wide state here, and it is HDF5's.
@@ -47,27 +50,53 @@ typedef struct h5_group {
   hid_t grp;
   int ncol;
   hid_t* ds;                    // one dataset per column                     (ncol)
-  double* buf[H5_NSLOT];        // row-major, as the rows come: buf[row * ncol + c] (H5_CHUNK x ncol)
+  int rows;                     // rows per block: the file's chunk
+  double* buf[H5_NSLOT];        // row-major, as the rows come: buf[row * ncol + c] (rows x ncol)
   int nbuf[H5_NSLOT];           // rows in each block
+  long job[H5_NSLOT];           // the job that writes each block, -1 when none is pending
   int slot;                     // the block being filled
-  out_thread* thread;           // writes the full blocks, in order
   // the thread's side, read by the caller only after a join
-  double* cols;                 // H5_BLOCK columns of a block, transposed for writing (H5_BLOCK x H5_CHUNK)
+  double* cols;                 // H5_BLOCK columns of a block, transposed for writing (H5_BLOCK x rows)
   hsize_t nrows;                // rows written
-  int failed;                   // a write failed
 } h5_group;
+
+// a block handed to the thread: which group's, and which of its blocks
+typedef struct {
+  int group, slot;
+} h5_job;
 
 struct h5_out {
   hid_t file;
-  int gzip;
-  hsize_t chunk;                // rows per chunk on disk: H5_CHUNK, or the run's rows if fewer
+  int gzip, sync;
+  hsize_t chunk;                // rows per chunk on disk: at most H5_CHUNK, the run's rows in equal chunks
   int ngroup;
-  h5_group group[8];
-  int failed;                   // an allocation or a group failed: the close reports it
+  h5_group group[H5_MAXGROUP];
+  // one writer thread for the file, its jobs in the order the blocks filled up: the file's
+  // bytes (where each chunk lies) never depend on the thread's timing
+  out_thread* thread;
+  h5_job jobs[H5_NSLOT * H5_MAXGROUP];
+  long last_job;                // the last job handed over, -1 before the first
+  int failed;                   // an allocation failed, or (the thread's) a write: the close reports it
   char* path;
 };
 
 static void flush_block(void* ctx, int slot);
+
+// a block of rows: on huge pages where the kernel offers them, since a group's block is tens of
+// MB (the cat's muscles: 16 MB) and otherwise thousands of first-touch page faults
+static double* rows_alloc(size_t n) {
+  size_t bytes = n * sizeof(double);
+#ifdef MADV_HUGEPAGE
+  const size_t huge = (size_t)2 << 20;
+  if (bytes >= huge) {
+    void* p = NULL;
+    if (posix_memalign(&p, huge, bytes)) return NULL;
+    madvise(p, bytes, MADV_HUGEPAGE);  // a hint: without it, ordinary pages
+    return p;
+  }
+#endif
+  return malloc(bytes);
+}
 
 h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag* err) {
   const char* tmp = out_stage_external(st, path, err);
@@ -79,7 +108,12 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
     return NULL;
   }
   h->gzip = gzip;
-  h->chunk = nrows > 0 && nrows < H5_CHUNK ? (hsize_t)nrows : H5_CHUNK;
+  h->last_job = -1;
+  // the run's rows in chunks of nearly equal size: a last chunk is stored whole, however few
+  // of its rows are used (the cat's 60001 rows: 15 chunks of 4001 rows, not 14 of 4096 and
+  // one of 2657 in 4096, 2.4 % of the file unused)
+  long nchunk = nrows > 0 ? (nrows + H5_CHUNK - 1) / H5_CHUNK : 1;
+  h->chunk = nrows > 0 ? (hsize_t)((nrows + nchunk - 1) / nchunk) : H5_CHUNK;
   h5_quiet q = h5_enter();
   h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   h5_leave(q);
@@ -109,19 +143,20 @@ static void attr_str(hid_t obj, const char* key, const char* value) {
 
 int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
                  diag* err) {
-  if (h->ngroup == (int)(sizeof h->group / sizeof h->group[0])) return diag_set(err, h->path, 0, "too many groups");
+  if (h->ngroup == H5_MAXGROUP) return diag_set(err, h->path, 0, "too many groups");
   h5_group* g = &h->group[h->ngroup];
   memset(g, 0, sizeof *g);
   g->ncol = ncol;
   g->ds = calloc((size_t)ncol, sizeof *g->ds);
-  for (int k = 0; k < H5_NSLOT; k++) g->buf[k] = malloc(sizeof(double) * (size_t)ncol * H5_CHUNK);
-  g->cols = malloc(sizeof(double) * H5_BLOCK * H5_CHUNK);
-  g->thread = out_thread_new(H5_NSLOT, 0, flush_block, g);
-  if (!g->ds || !g->buf[H5_NSLOT - 1] || !g->buf[0] || !g->cols || !g->thread) {
+  g->rows = (int)h->chunk;
+  for (int k = 0; k < H5_NSLOT; k++) g->buf[k] = rows_alloc((size_t)ncol * (size_t)g->rows);
+  g->cols = malloc(sizeof(double) * H5_BLOCK * (size_t)g->rows);
+  for (int k = 0; k < H5_NSLOT; k++) g->job[k] = -1;
+  if (!h->thread) h->thread = out_thread_new(H5_NSLOT * H5_MAXGROUP, h->sync, flush_block, h);
+  if (!g->ds || !g->buf[H5_NSLOT - 1] || !g->buf[0] || !g->cols || !h->thread) {
     free(g->ds);
     for (int k = 0; k < H5_NSLOT; k++) free(g->buf[k]);
     free(g->cols);
-    out_thread_free(g->thread);
     return diag_set(err, h->path, 0, "out of memory");
   }
   h->ngroup++;  // from here on, the close frees it
@@ -130,12 +165,15 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   // the columns listed in the CSV files' order (h5py iterates by creation order when tracked)
   hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
   H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  // no modification times in the objects' headers: the same run gives the same file
+  H5Pset_obj_track_times(gcpl, 0);
   g->grp = H5Gcreate2(h->file, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
   H5Pclose(gcpl);
   hsize_t dim = 0, maxdim = H5S_UNLIMITED, chunk = h->chunk;
   hid_t sp = H5Screate_simple(1, &dim, &maxdim);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 1, &chunk);
+  H5Pset_obj_track_times(dcpl, 0);
   if (h->gzip > 0) {
     H5Pset_shuffle(dcpl);
     H5Pset_deflate(dcpl, (unsigned)h->gzip);
@@ -159,11 +197,12 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   return h->ngroup - 1;
 }
 
-// on the group's writer thread: block slot of its rows, appended to its datasets
+// on the file's writer thread: a group's block of rows, appended to its datasets
 static void flush_block(void* ctx, int slot) {
-  h5_group* g = ctx;
-  const double* buf = g->buf[slot];
-  const int nbuf = g->nbuf[slot];
+  h5_out* h = ctx;
+  h5_group* g = &h->group[h->jobs[slot].group];
+  const double* buf = g->buf[h->jobs[slot].slot];
+  const int nbuf = g->nbuf[h->jobs[slot].slot];
   if (nbuf == 0) return;
   hsize_t start = g->nrows, count = (hsize_t)nbuf, size = g->nrows + count;
   h5_quiet q = h5_enter();
@@ -172,18 +211,18 @@ static void flush_block(void* ctx, int slot) {
     int nb = g->ncol - c0 < H5_BLOCK ? g->ncol - c0 : H5_BLOCK;
     for (int r = 0; r < nbuf; r++) {
       const double* row = buf + (size_t)r * (size_t)g->ncol + (size_t)c0;
-      for (int b = 0; b < nb; b++) g->cols[(size_t)b * H5_CHUNK + (size_t)r] = row[b];
+      for (int b = 0; b < nb; b++) g->cols[(size_t)b * (size_t)g->rows + (size_t)r] = row[b];
     }
     for (int b = 0; b < nb; b++) {
       hid_t ds = g->ds[c0 + b];
       if (ds < 0 || H5Dset_extent(ds, &size) < 0) {
-        g->failed = 1;
+        h->failed = 1;
         continue;
       }
       hid_t fs = H5Dget_space(ds);
       if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->cols + (size_t)b * H5_CHUNK) < 0)
-        g->failed = 1;
+          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->cols + (size_t)b * (size_t)g->rows) < 0)
+        h->failed = 1;
       H5Sclose(fs);
     }
   }
@@ -192,35 +231,49 @@ static void flush_block(void* ctx, int slot) {
   g->nrows = size;
 }
 
+// the block of group k being filled, to the thread; the next block once the thread is done
+// with it
+static void group_submit(h5_out* h, int k) {
+  h5_group* g = &h->group[k];
+  if (!h->thread) {  // never made: the close reports it
+    h->failed = 1;
+    g->nbuf[g->slot] = 0;
+    return;
+  }
+  int slot = out_thread_slot(h->thread, 0);
+  h->jobs[slot] = (h5_job){k, g->slot};
+  g->job[g->slot] = h->last_job = out_thread_submit(h->thread);
+  g->slot = (g->slot + 1) % H5_NSLOT;
+  if (g->job[g->slot] >= 0) out_thread_wait(h->thread, g->job[g->slot]);
+  g->job[g->slot] = -1;
+  g->nbuf[g->slot] = 0;
+}
+
 void h5_out_row(h5_out* h, int g, const double* row) {
   if (g < 0 || g >= h->ngroup) return;
   h5_group* gr = &h->group[g];
   double* buf = gr->buf[gr->slot];
   memcpy(buf + (size_t)gr->nbuf[gr->slot] * (size_t)gr->ncol, row, sizeof(double) * (size_t)gr->ncol);
-  if (++gr->nbuf[gr->slot] == H5_CHUNK) {
-    out_thread_submit(gr->thread);
-    gr->slot = out_thread_slot(gr->thread, 0);
-    gr->nbuf[gr->slot] = 0;
-  }
+  if (++gr->nbuf[gr->slot] == gr->rows) group_submit(h, g);
 }
 
-// every block of g written, and its thread joined
-static void group_finish(h5_group* g) {
-  if (g->nbuf[g->slot] > 0) {
-    out_thread_submit(g->thread);
-    g->slot = out_thread_slot(g->thread, 0);
-    g->nbuf[g->slot] = 0;
-  }
-  out_thread_join(g->thread);
+void h5_out_sync(h5_out* h, int sync) { h->sync = sync; }
+
+// every block handed over written: an attribute's place in the file follows them, whatever
+// the thread's timing
+static void drain(h5_out* h) {
+  if (h->thread && h->last_job >= 0) out_thread_wait(h->thread, h->last_job);
 }
 
 void h5_out_attr(h5_out* h, const char* key, const char* value) {
+  drain(h);
   h5_quiet q = h5_enter();
   attr_str(h->file, key, value ? value : "");
   h5_leave(q);
 }
 
 void h5_out_attr_num(h5_out* h, const char* key, double value) {
+  drain(h);
   h5_quiet q = h5_enter();
   hid_t sp = H5Screate(H5S_SCALAR);
   hid_t a = H5Acreate2(h->file, key, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
@@ -232,19 +285,18 @@ void h5_out_attr_num(h5_out* h, const char* key, double value) {
   h5_leave(q);
 }
 
-// the groups' threads joined (an aborted run's blocks still being written first), and
-// every object closed
+// the thread joined (an aborted run's blocks still being written first), and every object
+// closed
 static int close_all(h5_out* h) {
+  out_thread_free(h->thread);
+  h->thread = NULL;
   int bad = h->failed;
-  for (int k = 0; k < h->ngroup; k++) out_thread_join(h->group[k].thread);
   h5_quiet q = h5_enter();
   for (int k = 0; k < h->ngroup; k++) {
     h5_group* g = &h->group[k];
-    bad |= g->failed;
     for (int c = 0; c < g->ncol; c++)
       if (g->ds[c] >= 0 && H5Dclose(g->ds[c]) < 0) bad = 1;
     if (g->grp >= 0 && H5Gclose(g->grp) < 0) bad = 1;
-    out_thread_free(g->thread);
     free(g->ds);
     for (int s = 0; s < H5_NSLOT; s++) free(g->buf[s]);
     free(g->cols);
@@ -256,7 +308,8 @@ static int close_all(h5_out* h) {
 
 int h5_out_close(h5_out* h, diag* err) {
   if (!h) return 0;
-  for (int k = 0; k < h->ngroup; k++) group_finish(&h->group[k]);
+  for (int k = 0; k < h->ngroup && h->thread; k++)
+    if (h->group[k].nbuf[h->group[k].slot] > 0) group_submit(h, k);
   int bad = close_all(h);
   if (bad) diag_set(err, h->path, 0, "write failed (HDF5)");
   free(h->path);

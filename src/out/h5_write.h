@@ -13,10 +13,15 @@ typedef struct h5_out h5_out;
 // byte shuffle); nrows the rows expected, if known (> 0: a short run's chunks are no longer
 // than it). NULL with err.
 h5_out* h5_out_open(struct out_stage* st, const char* path, int gzip, long nrows, diag* err);
+// Write the blocks of rows on the caller's thread (sync nonzero) or on the file's writer thread
+// (the default). Before the first group.
+void h5_out_sync(h5_out* h, int sync);
 // A group of ncol columns (names and units, the first being time "t"); its index, or -1.
 int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
                  diag* err);
-// One row of group g: ncol values, buffered; a block of rows is written when full.
+// One row of group g: ncol values, buffered; a full block of rows is written (a chunk of each
+// column) on the file's writer thread while the next fills, the blocks of every group in the
+// order they filled up, so that the file's bytes never depend on the thread.
 void h5_out_row(h5_out* h, int g, const double* row);
 // A text or number attribute of the file (the run's inputs).
 void h5_out_attr(h5_out* h, const char* key, const char* value);

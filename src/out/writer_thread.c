@@ -66,7 +66,8 @@ static int start(out_thread* q) {
   return q->running;
 }
 
-void out_thread_submit(out_thread* q) {
+long out_thread_submit(out_thread* q) {
+  long job = q->submitted;  // only the caller's thread changes it
   if (q->sync || (!q->running && !start(q))) {
     // on the caller's thread; the lock orders it after the blocks the thread worked
     pthread_mutex_lock(&q->lock);
@@ -77,11 +78,18 @@ void out_thread_submit(out_thread* q) {
     q->submitted++;
     q->done++;
     pthread_mutex_unlock(&q->lock);
-    return;
+    return job;
   }
   pthread_mutex_lock(&q->lock);
   q->submitted++;
   pthread_cond_broadcast(&q->changed);
+  pthread_mutex_unlock(&q->lock);
+  return job;
+}
+
+void out_thread_wait(out_thread* q, long job) {
+  pthread_mutex_lock(&q->lock);
+  while (q->done <= job) pthread_cond_wait(&q->changed, &q->lock);
   pthread_mutex_unlock(&q->lock);
 }
 

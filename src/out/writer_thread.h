@@ -21,8 +21,11 @@ out_thread* out_thread_new(int nslot, int sync, out_thread_work work, void* ctx)
 // The index of the block ahead blocks after the one the caller fills now (0: that one; ahead
 // < nslot), once the thread is done with it.
 int out_thread_slot(out_thread* q, int ahead);
-// Hand the block the caller fills (out_thread_slot(q, 0)) to the thread.
-void out_thread_submit(out_thread* q);
+// Hand the block the caller fills (out_thread_slot(q, 0)) to the thread; returns its number
+// (0, 1, 2, ... in the order handed over).
+long out_thread_submit(out_thread* q);
+// Wait until the block numbered job is worked.
+void out_thread_wait(out_thread* q, long job);
 // Wait until every block submitted is worked, and end the thread (a later submit starts it
 // again). After it, whatever work wrote is the caller's to read.
 void out_thread_join(out_thread* q);
