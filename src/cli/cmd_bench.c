@@ -503,14 +503,16 @@ static int bench_cat_formats(const char* dir) {
     }
   }
   sinew_model_free(m);
-  double sim_s = runs[3].wall_s;
+  // the writing's share: the wall time a run takes beyond the same run writing nothing but
+  // t (no table is then written: the steps alone); with the writer threads it is what the
+  // writing adds to the run, not the threads' own time
+  double sim_s = runs[3].wall_s, csv_w = runs[0].wall_s - sim_s, h5_w = runs[1].wall_s - sim_s;
   printf("csv_cat_write_s %.2f s (the cat's 60 s run at every step, the whole sinew_run: 3 CSV files and 2 .sto, "
-         "%.0f MB; writing only t: %.2f s)\n",
-         runs[0].wall_s, runs[0].bytes / 1e6, sim_s);
-  printf("h5_cat_write_s %.2f s (the same run into run.h5: %.0f MB, %.2fx the CSV run's bytes; the writing alone "
-         "%.1fx faster than the CSV's)\n",
-         runs[1].wall_s, runs[1].bytes / 1e6, runs[1].bytes / runs[0].bytes,
-         (runs[0].wall_s - sim_s) / fmax(runs[1].wall_s - sim_s, 1e-3));
+         "%.0f MB; the writing's share %.2f s over the %.2f s of the run writing only t)\n",
+         runs[0].wall_s, runs[0].bytes / 1e6, csv_w, sim_s);
+  printf("h5_cat_write_s %.2f s (the same run into run.h5: %.0f MB, %.2fx the CSV run's bytes; the writing's share "
+         "%.2f s, %.1fx less than the CSV's)\n",
+         runs[1].wall_s, runs[1].bytes / 1e6, runs[1].bytes / runs[0].bytes, h5_w, csv_w / fmax(h5_w, 1e-3));
   printf("h5_gzip_cat_write_s %.2f s (the same with --compress: %.0f MB, %.2fx the CSV run's bytes)\n",
          runs[2].wall_s, runs[2].bytes / 1e6, runs[2].bytes / runs[0].bytes);
   return 0;

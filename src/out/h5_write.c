@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include "stage.h"
 #include "writer_thread.h"
@@ -68,6 +69,7 @@ typedef struct {
 struct h5_out {
   hid_t file;
   int gzip, sync;
+  int direct;                   // chunks written as they are (no filter, native doubles little-endian)
   hsize_t chunk;                // rows per chunk on disk: at most H5_CHUNK, the run's rows in equal chunks
   int ngroup;
   h5_group group[H5_MAXGROUP];
@@ -115,7 +117,13 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
   long nchunk = nrows > 0 ? (nrows + H5_CHUNK - 1) / H5_CHUNK : 1;
   h->chunk = nrows > 0 ? (hsize_t)((nrows + nchunk - 1) / nchunk) : H5_CHUNK;
   h5_quiet q = h5_enter();
-  h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // the stage's empty temporary made again by HDF5, exclusively (O_EXCL: whatever might be put
+  // in its place is refused, not followed): opened with O_TRUNC instead, ext4 takes the file
+  // for one replaced by truncation and starts writing all of it back at its close (its
+  // auto_da_alloc), 0.1 s of the cat's run spent in close()
+  unlink(tmp);
+  h->file = H5Fcreate(tmp, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  h->direct = gzip == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
   h5_leave(q);
   if (h->file < 0) {
     diag_set(err, path, 0, "cannot create the HDF5 file");
@@ -215,13 +223,21 @@ static void flush_block(void* ctx, int slot) {
     }
     for (int b = 0; b < nb; b++) {
       hid_t ds = g->ds[c0 + b];
+      double* col = g->cols + (size_t)b * (size_t)g->rows;
       if (ds < 0 || H5Dset_extent(ds, &size) < 0) {
         h->failed = 1;
         continue;
       }
+      if (h->direct) {
+        // the block is a whole chunk of the column, already in the file's type: written as it
+        // is, without HDF5's selection and copy (a short last block padded with zeros)
+        memset(col + nbuf, 0, sizeof *col * (size_t)(g->rows - nbuf));
+        if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, &start, sizeof *col * (size_t)g->rows, col) < 0) h->failed = 1;
+        continue;
+      }
       hid_t fs = H5Dget_space(ds);
       if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->cols + (size_t)b * (size_t)g->rows) < 0)
+          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, col) < 0)
         h->failed = 1;
       H5Sclose(fs);
     }
