@@ -4,7 +4,7 @@
 // and a row's first values); a failed write (a file size limit: EFBIG) fails the close with
 // the reason, on either thread, for the file and its twin; a twin given values of its own is
 // refused at its close; run.h5 written on its writer thread is the same file as on the
-// caller's.
+// caller's, and fails its close the same way when a write fails.
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -197,17 +197,46 @@ static int limited_write(int sync) {
   return rc;
 }
 
+// the same for run.h5: its close fails, naming the file
+static int limited_h5(int sync) {
+  struct rlimit lim = {256 << 10, 256 << 10};
+  signal(SIGXFSZ, SIG_IGN);
+  if (setrlimit(RLIMIT_FSIZE, &lim)) return 20;
+  diag err;
+  out_stage* st = out_stage_new();
+  h5_out* h = st ? h5_out_open(st, scratch("big.h5"), 0, 100000, &err) : NULL;
+  if (!h) return 21;
+  h5_out_sync(h, sync);
+  const char* names[] = {"t", "x", "y"};
+  const char* units[] = {"s", "1", "1"};
+  int g = h5_out_group(h, "g", 3, names, units, &err);
+  if (g < 0) return 22;
+  for (long r = 0; r < 100000; r++) {
+    double row[3] = {0.001 * (double)r, 1.0, 2.0};
+    h5_out_row(h, g, row);
+  }
+  int rc = 0;
+  if (h5_out_close(h, &err) == 0) rc = 23;
+  if (!rc && (strcmp(err.file, scratch("big.h5")) || strcmp(err.msg, "write failed (HDF5)"))) {
+    fprintf(stderr, "h5: %s: %s\n", err.file, err.msg);
+    rc = 24;
+  }
+  out_stage_free(st);
+  return rc;
+}
+
 static void failed_writes_fail_the_close(void** state) {
   (void)state;
-  for (int sync = 0; sync < 2; sync++) {
+  for (int k = 0; k < 4; k++) {
+    int sync = k % 2;
     pid_t pid = fork();
     assert_true(pid >= 0);
-    if (pid == 0) _exit(limited_write(sync));
+    if (pid == 0) _exit(k < 2 ? limited_write(sync) : limited_h5(sync));
     int status;
     assert_int_equal(waitpid(pid, &status, 0), pid);
     assert_true(WIFEXITED(status));
     if (WEXITSTATUS(status)) fail_msg("%s thread: check %d failed", sync ? "caller's" : "writer's", WEXITSTATUS(status));
-    assert_false(file_exists(scratch("big.csv")));  // the stage was never committed
+    assert_false(file_exists(scratch("big.csv")) || file_exists(scratch("big.h5")));  // never committed
   }
 }
 

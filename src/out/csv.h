@@ -97,7 +97,7 @@ typedef struct csv_writer {
   // the thread's side, read by the caller only after a join
   char* text;                   // a block's rows as text
   char* twin_text;              // and with the twin's separator
-  size_t text_cap;
+  size_t text_cap, twin_cap;
   int write_errno;              // why the first failed write failed (0: none seen)
   int thread_failed;            // the thread ran out of memory
 } csv_writer;

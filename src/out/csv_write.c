@@ -119,17 +119,22 @@ static void set_slot(csv_writer* w, int slot) {
   w->fill = slot >= 0 && !w->failed ? w->block[slot] : NULL;
 }
 
-// the text of at most cap values (each at most DTOA_MAX - 1 characters and a separator) and
-// as many line ends; 0, or -1
-static int text_room(csv_writer* w, int cap) {
+// room for the text of at most cap values (each at most DTOA_MAX - 1 characters and a
+// separator) and as many line ends, and as much for the twin's if there is one; 0, or -1
+static int text_room(csv_writer* w, int cap, int twin) {
   size_t need = (size_t)cap * (DTOA_MAX + 1) + 1;
-  if (need <= w->text_cap) return 0;
-  char* t = realloc(w->text, need);
-  if (t) w->text = t;
-  char* u = t ? realloc(w->twin_text, need) : NULL;
-  if (u) w->twin_text = u;
-  if (!t || !u) return -1;
-  w->text_cap = need;
+  if (need > w->text_cap) {
+    char* t = realloc(w->text, need);
+    if (!t) return -1;
+    w->text = t;
+    w->text_cap = need;
+  }
+  if (twin && need > w->twin_cap) {
+    char* t = realloc(w->twin_text, need);
+    if (!t) return -1;
+    w->twin_text = t;
+    w->twin_cap = need;
+  }
   return 0;
 }
 
@@ -145,7 +150,7 @@ static void block_work(void* ctx, int slot) {
   const csv_block* b = w->block[slot];
   csv_writer* twin = b->twin;
   if (w->write_errno || w->thread_failed || (twin && twin->write_errno)) return;
-  if (text_room(w, b->cap)) {
+  if (text_room(w, b->cap, twin != NULL)) {
     w->thread_failed = 1;
     return;
   }
@@ -321,7 +326,7 @@ int csv_writer_close(csv_writer* w, diag* err) {
   free(w->text);
   free(w->twin_text);
   w->text = w->twin_text = NULL;
-  w->text_cap = 0;
+  w->text_cap = w->twin_cap = 0;
   const char* failed = w->failed ? w->failed : w->thread_failed ? "out of memory" : NULL;
   int bad = failed || w->write_errno || (w->fp && ferror(w->fp));
   if (bad)

@@ -78,7 +78,8 @@ struct h5_out {
   out_thread* thread;
   h5_job jobs[H5_NSLOT * H5_MAXGROUP];
   long last_job;                // the last job handed over, -1 before the first
-  int failed;                   // an allocation failed, or (the thread's) a write: the close reports it
+  int failed;                   // an allocation failed: the close reports it
+  int write_failed;             // (the thread's) a write failed
   char* path;
 };
 
@@ -134,6 +135,12 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
   return h;
 }
 
+// every block handed over written: an object's or attribute's place in the file follows
+// them, whatever the thread's timing
+static void drain(h5_out* h) {
+  if (h->thread && h->last_job >= 0) out_thread_wait(h->thread, h->last_job);
+}
+
 static void attr_str(hid_t obj, const char* key, const char* value) {
   // variable-length UTF-8: h5py reads it back as str, not bytes
   hid_t ty = H5Tcopy(H5T_C_S1);
@@ -152,6 +159,7 @@ static void attr_str(hid_t obj, const char* key, const char* value) {
 int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
                  diag* err) {
   if (h->ngroup == H5_MAXGROUP) return diag_set(err, h->path, 0, "too many groups");
+  drain(h);
   h5_group* g = &h->group[h->ngroup];
   memset(g, 0, sizeof *g);
   g->ncol = ncol;
@@ -225,20 +233,20 @@ static void flush_block(void* ctx, int slot) {
       hid_t ds = g->ds[c0 + b];
       double* col = g->cols + (size_t)b * (size_t)g->rows;
       if (ds < 0 || H5Dset_extent(ds, &size) < 0) {
-        h->failed = 1;
+        h->write_failed = 1;
         continue;
       }
       if (h->direct) {
         // the block is a whole chunk of the column, already in the file's type: written as it
         // is, without HDF5's selection and copy (a short last block padded with zeros)
         memset(col + nbuf, 0, sizeof *col * (size_t)(g->rows - nbuf));
-        if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, &start, sizeof *col * (size_t)g->rows, col) < 0) h->failed = 1;
+        if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, &start, sizeof *col * (size_t)g->rows, col) < 0) h->write_failed = 1;
         continue;
       }
       hid_t fs = H5Dget_space(ds);
       if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
           H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, col) < 0)
-        h->failed = 1;
+        h->write_failed = 1;
       H5Sclose(fs);
     }
   }
@@ -275,12 +283,6 @@ void h5_out_row(h5_out* h, int g, const double* row) {
 
 void h5_out_sync(h5_out* h, int sync) { h->sync = sync; }
 
-// every block handed over written: an attribute's place in the file follows them, whatever
-// the thread's timing
-static void drain(h5_out* h) {
-  if (h->thread && h->last_job >= 0) out_thread_wait(h->thread, h->last_job);
-}
-
 void h5_out_attr(h5_out* h, const char* key, const char* value) {
   drain(h);
   h5_quiet q = h5_enter();
@@ -306,7 +308,7 @@ void h5_out_attr_num(h5_out* h, const char* key, double value) {
 static int close_all(h5_out* h) {
   out_thread_free(h->thread);
   h->thread = NULL;
-  int bad = h->failed;
+  int bad = h->failed || h->write_failed;
   h5_quiet q = h5_enter();
   for (int k = 0; k < h->ngroup; k++) {
     h5_group* g = &h->group[k];
