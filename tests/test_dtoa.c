@@ -61,6 +61,8 @@ static void check(double x, tally* t) {
   char mine[DTOA_MAX], ref[400];
   int len = dtoa_shortest(x, mine);
   assert_int_equal((int)strlen(mine), len);
+  char wide[DTOA_ROOM];  // the writer's variant: the same text
+  if (dtoa_shortest_room(x, wide) != len || strcmp(wide, mine)) fail_msg("%.17g: '%s' and '%s'", x, mine, wide);
   assert_true(len < DTOA_MAX);
   double back = strtod(mine, NULL);
   if (memcmp(&back, &x, sizeof x)) fail_msg("%.17g wrote '%s', which reads back as %.17g", x, mine, back);

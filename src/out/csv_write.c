@@ -120,9 +120,10 @@ static void set_slot(csv_writer* w, int slot) {
 }
 
 // room for the text of at most cap values (each at most DTOA_MAX - 1 characters and a
-// separator) and as many line ends, and as much for the twin's if there is one; 0, or -1
+// separator) and as many line ends, with DTOA_ROOM to spare for the last value, and as much
+// for the twin's if there is one; 0, or -1
 static int text_room(csv_writer* w, int cap, int twin) {
-  size_t need = (size_t)cap * (DTOA_MAX + 1) + 1;
+  size_t need = (size_t)cap * (DTOA_MAX + 1) + DTOA_ROOM;
   if (need > w->text_cap) {
     char* t = realloc(w->text, need);
     if (!t) return -1;
@@ -162,7 +163,7 @@ static void block_work(void* ctx, int slot) {
     char *start = p, *twin_end = ntwin == 0 ? p : NULL;
     for (int c = 0; v < end; v++) {
       if (c) *p++ = sep;
-      p += dtoa_shortest(b->val[v], p);
+      p += dtoa_shortest_room(b->val[v], p);
       if (++c == ntwin) twin_end = p;
     }
     *p++ = '\n';

@@ -178,7 +178,9 @@ static void write_digits(uint64_t v, int n, char* d) {
   }
 }
 
-int dtoa_shortest(double x, char* buf) {
+// the text at buf, which has DTOA_ROOM bytes: the layout is made with copies of fixed sizes
+// (no calls), which may write past the text's end
+static inline int shortest_text(double x, char* buf) {
   uint64_t bits;
   memcpy(&bits, &x, sizeof bits);
   const int sign = (int)(bits >> 63);
@@ -197,14 +199,12 @@ int dtoa_shortest(double x, char* buf) {
   uint64_t digits;
   int32_t e10;
   shortest(ieee_m, ieee_e, &digits, &e10);
-  // the text is laid out in o with copies of fixed sizes (no calls), then copied to buf
-  char d[48], o[64];
+  char d[48];
   memset(d + 24, 0, 24);
   const int n = decimal_length(digits);
   write_digits(digits, n, d);
   const char* ds = d + 24 - n;  // the digits, with 24 bytes after them to copy from
-  char* q = o;
-  if (sign) *q++ = '-';
+  char* q = p;
   // %g's choice with precision P: the exponent X of the first digit
   const int X = e10 + n - 1, P = n > 15 ? n : 15;
   if (X >= -4 && X < P) {
@@ -240,6 +240,14 @@ int dtoa_shortest(double x, char* buf) {
     q += 2;
   }
   *q = '\0';
+  return (int)(q - buf);
+}
+
+int dtoa_shortest_room(double x, char* buf) { return shortest_text(x, buf); }
+
+int dtoa_shortest(double x, char* buf) {
+  char o[DTOA_ROOM];
+  int n = shortest_text(x, o);
   memcpy(buf, o, DTOA_MAX);
-  return (int)(q - o);
+  return n;
 }

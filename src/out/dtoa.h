@@ -18,5 +18,9 @@
 // Write x into buf (at least DTOA_MAX bytes) with its NUL; returns the length. NaN and
 // infinities as printf writes them ("nan", "-nan", "inf", "-inf"); -0 as "-0".
 int dtoa_shortest(double x, char* buf);
+// The same into buf with at least DTOA_ROOM bytes, of which those past the text's NUL may be
+// overwritten: no copy of the text (the CSV writer's blocks).
+#define DTOA_ROOM 64
+int dtoa_shortest_room(double x, char* buf);
 
 #endif  // SINEW_DTOA_H_
