@@ -14,6 +14,7 @@
 #include "render.h"
 #include "sim.h"
 #include "spindle.h"
+#include "stage.h"
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -549,30 +550,34 @@ static int bench_cat_formats(const char* dir) {
     }
   }
   sinew_model_free(m);
-  double sim_s = runs[3].wall_s;
+  // the writing's share: the wall time a run takes beyond the same run writing nothing but
+  // t (no table is then written: the steps alone); with the writer threads it is what the
+  // writing adds to the run, not the threads' own time
+  double sim_s = runs[3].wall_s, csv_w = runs[0].wall_s - sim_s, h5_w = runs[1].wall_s - sim_s;
   printf("csv_cat_write_s %.2f s (the cat's 60 s run at every step, the whole sinew_run: 3 CSV files and 2 .sto, "
-         "%.0f MB; writing only t: %.2f s)\n",
-         runs[0].wall_s, runs[0].bytes / 1e6, sim_s);
-  printf("h5_cat_write_s %.2f s (the same run into run.h5: %.0f MB, %.2fx the CSV run's bytes; the writing alone "
-         "%.1fx faster than the CSV's)\n",
-         runs[1].wall_s, runs[1].bytes / 1e6, runs[1].bytes / runs[0].bytes,
-         (runs[0].wall_s - sim_s) / fmax(runs[1].wall_s - sim_s, 1e-3));
+         "%.0f MB; the writing's share %.2f s over the %.2f s of the run writing only t)\n",
+         runs[0].wall_s, runs[0].bytes / 1e6, csv_w, sim_s);
+  printf("h5_cat_write_s %.2f s (the same run into run.h5: %.0f MB, %.2fx the CSV run's bytes; the writing's share "
+         "%.2f s, %.1fx less than the CSV's)\n",
+         runs[1].wall_s, runs[1].bytes / 1e6, runs[1].bytes / runs[0].bytes, h5_w, csv_w / fmax(h5_w, 1e-3));
   printf("h5_gzip_cat_write_s %.2f s (the same with --compress: %.0f MB, %.2fx the CSV run's bytes)\n",
          runs[2].wall_s, runs[2].bytes / 1e6, runs[2].bytes / runs[0].bytes);
   return 0;
 }
 
 static int bench_output(void) {
-  FILE* f = fopen("/dev/null", "w");
-  if (!f) return EXIT_RUN_FAILED;
-  csv_writer w;
-  memset(&w, 0, sizeof w);
-  w.fp = f;
-  w.sep = ',';
-  w.sto_rows = -1;
+  // into /dev/null, a device: formatted on this thread (csv.h), so that the line is the
+  // formatting's cost per value, not the part of it a writer thread hides
   const long rows = 20000, cols = 100;
   double best = INFINITY, x = 0.0;
   for (int rep = 0; rep < 5; rep++) {
+    diag err;
+    out_stage* st = out_stage_new();
+    csv_writer w;
+    if (!st || csv_writer_open(&w, st, "/dev/null", &err)) {
+      out_stage_free(st);
+      return EXIT_RUN_FAILED;
+    }
     double t0 = now();
     for (long r = 0; r < rows; r++) {
       for (long c = 0; c < cols; c++) {
@@ -581,10 +586,14 @@ static int bench_output(void) {
       }
       csv_end_row(&w);
     }
+    int rc = csv_writer_close(&w, &err);
     best = fmin(best, (now() - t0) / (double)(rows * cols));
+    out_stage_free(st);
+    if (rc) {
+      diag_print(&err);
+      return EXIT_RUN_FAILED;
+    }
   }
-  free(w.row);
-  fclose(f);
   // the sines' cost, so that the line is the writer's alone
   double sines = INFINITY, sink = 0.0;
   for (int rep = 0; rep < 5; rep++) {
@@ -597,7 +606,8 @@ static int bench_output(void) {
   }
   volatile double keep = sink;  // the sines' loop is not optimised away
   (void)keep;
-  printf("csv_value_ns %.1f ns (per value written: shortest round-trip text, rows formatted in memory)\n",
+  printf("csv_value_ns %.1f ns (per value written: shortest round-trip text, formatted on the calling thread into "
+         "/dev/null)\n",
          (best - sines) * 1e9);
   sinew_error err;
   sinew_model* m = sinew_load("limbs/planar_arm.xml", &err);
@@ -608,7 +618,8 @@ static int bench_output(void) {
   char dir[64];
   snprintf(dir, sizeof dir, "/tmp/sinew-bench-out-%d", (int)getpid());
   double best_rate = 0.0;
-  for (int rep = 0; rep < 3; rep++) {
+  // a run is 20-40 ms, and its writer threads need the second core: the best of ten
+  for (int rep = 0; rep < 10; rep++) {
     sinew_run_options o = {.excitation = "limbs/planar_arm_excitation.csv", .out_dir = dir};
     sinew_run_result res;
     double t0 = now();
@@ -631,7 +642,7 @@ static int bench_output(void) {
   }
   sinew_model_free(m);
   printf("quickstart_run_sim_s_per_wall_s %.1f sim-s/wall-s (the quick start without its movie: every step "
-         "written, 5 files)\n",
+         "written, 5 files, formatted and written on the writers' threads; best of 10)\n",
          best_rate);
   return bench_cat_formats(dir);
 }

@@ -1,12 +1,16 @@
 // h5_write.c - run.h5: the doubles themselves, column by column, in chunks (h5_write.h).
+#define _DEFAULT_SOURCE  // madvise's MADV_HUGEPAGE
 #include "h5_write.h"
 
 #include <hdf5.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include "stage.h"
+#include "writer_thread.h"
 
 // rows per chunk: 4096 doubles = 32 KiB per column, in HDF5's recommended chunk range, and
 // the rows buffered before the columns are written (no I/O between)
@@ -14,6 +18,10 @@
 // columns transposed together at a flush: 8 x 4096 doubles (256 KiB) stay in cache while the
 // rows are read in order
 #define H5_BLOCK 8
+// blocks of rows per group: one filled while the file's writer thread (writer_thread.h)
+// transposes and writes the other
+#define H5_NSLOT 2
+#define H5_MAXGROUP 8
 
 // Debian's libhdf5 is the serial build, not thread-safe: the runs of a sweep on several
 // threads take turns inside it. The only process-wide state here, and it is HDF5's.
@@ -39,25 +47,59 @@ static void h5_leave(h5_quiet q) {
   pthread_mutex_unlock(&h5_lock);
 }
 
-typedef struct {
+typedef struct h5_group {
   hid_t grp;
   int ncol;
   hid_t* ds;                    // one dataset per column                     (ncol)
-  double* buf;                  // row-major, as the rows come: buf[row * ncol + c] (H5_CHUNK x ncol)
-  double* cols;                 // H5_BLOCK columns of it, transposed for writing (H5_BLOCK x H5_CHUNK)
-  int nbuf;                     // rows buffered
+  int rows;                     // rows per block: the file's chunk
+  double* buf[H5_NSLOT];        // row-major, as the rows come: buf[row * ncol + c] (rows x ncol)
+  int nbuf[H5_NSLOT];           // rows in each block
+  long job[H5_NSLOT];           // the job that writes each block, -1 when none is pending
+  int slot;                     // the block being filled
+  // the thread's side, read by the caller only after a join
+  double* cols;                 // H5_BLOCK columns of a block, transposed for writing (H5_BLOCK x rows)
   hsize_t nrows;                // rows written
 } h5_group;
 
+// a block handed to the thread: which group's, and which of its blocks
+typedef struct {
+  int group, slot;
+} h5_job;
+
 struct h5_out {
   hid_t file;
-  int gzip;
-  hsize_t chunk;                // rows per chunk on disk: H5_CHUNK, or the run's rows if fewer
+  int gzip, sync;
+  int direct;                   // chunks written as they are (no filter, native doubles little-endian)
+  hsize_t chunk;                // rows per chunk on disk: at most H5_CHUNK, the run's rows in equal chunks
   int ngroup;
-  h5_group group[8];
-  int failed;                   // a write or an allocation failed: the close reports it
+  h5_group group[H5_MAXGROUP];
+  // one writer thread for the file, its jobs in the order the blocks filled up: the file's
+  // bytes (where each chunk lies) never depend on the thread's timing
+  out_thread* thread;
+  h5_job jobs[H5_NSLOT * H5_MAXGROUP];
+  long last_job;                // the last job handed over, -1 before the first
+  int failed;                   // an allocation failed: the close reports it
+  int write_failed;             // (the thread's) a write failed
   char* path;
 };
+
+static void flush_block(void* ctx, int slot);
+
+// a block of rows: on huge pages where the kernel offers them, since a group's block is tens of
+// MB (the cat's muscles: 16 MB) and otherwise thousands of first-touch page faults
+static double* rows_alloc(size_t n) {
+  size_t bytes = n * sizeof(double);
+#ifdef MADV_HUGEPAGE
+  const size_t huge = (size_t)2 << 20;
+  if (bytes >= huge) {
+    void* p = NULL;
+    if (posix_memalign(&p, huge, bytes)) return NULL;
+    madvise(p, bytes, MADV_HUGEPAGE);  // a hint: without it, ordinary pages
+    return p;
+  }
+#endif
+  return malloc(bytes);
+}
 
 h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag* err) {
   const char* tmp = out_stage_external(st, path, err);
@@ -69,9 +111,20 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
     return NULL;
   }
   h->gzip = gzip;
-  h->chunk = nrows > 0 && nrows < H5_CHUNK ? (hsize_t)nrows : H5_CHUNK;
+  h->last_job = -1;
+  // the run's rows in chunks of nearly equal size: a last chunk is stored whole, however few
+  // of its rows are used (the cat's 60001 rows: 15 chunks of 4001 rows, not 14 of 4096 and
+  // one of 2657 in 4096, 2.4 % of the file unused)
+  long nchunk = nrows > 0 ? (nrows + H5_CHUNK - 1) / H5_CHUNK : 1;
+  h->chunk = nrows > 0 ? (hsize_t)((nrows + nchunk - 1) / nchunk) : H5_CHUNK;
   h5_quiet q = h5_enter();
-  h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // the stage's empty temporary made again by HDF5, exclusively (O_EXCL: whatever might be put
+  // in its place is refused, not followed): opened with O_TRUNC instead, ext4 takes the file
+  // for one replaced by truncation and starts writing all of it back at its close (its
+  // auto_da_alloc), 0.1 s of the cat's run spent in close()
+  unlink(tmp);
+  h->file = H5Fcreate(tmp, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  h->direct = gzip == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
   h5_leave(q);
   if (h->file < 0) {
     diag_set(err, path, 0, "cannot create the HDF5 file");
@@ -80,6 +133,12 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
     return NULL;
   }
   return h;
+}
+
+// every block handed over written: an object's or attribute's place in the file follows
+// them, whatever the thread's timing
+static void drain(h5_out* h) {
+  if (h->thread && h->last_job >= 0) out_thread_wait(h->thread, h->last_job);
 }
 
 static void attr_str(hid_t obj, const char* key, const char* value) {
@@ -99,16 +158,20 @@ static void attr_str(hid_t obj, const char* key, const char* value) {
 
 int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
                  diag* err) {
-  if (h->ngroup == (int)(sizeof h->group / sizeof h->group[0])) return diag_set(err, h->path, 0, "too many groups");
+  if (h->ngroup == H5_MAXGROUP) return diag_set(err, h->path, 0, "too many groups");
+  drain(h);
   h5_group* g = &h->group[h->ngroup];
   memset(g, 0, sizeof *g);
   g->ncol = ncol;
   g->ds = calloc((size_t)ncol, sizeof *g->ds);
-  g->buf = malloc(sizeof(double) * (size_t)ncol * H5_CHUNK);
-  g->cols = malloc(sizeof(double) * H5_BLOCK * H5_CHUNK);
-  if (!g->ds || !g->buf || !g->cols) {
+  g->rows = (int)h->chunk;
+  for (int k = 0; k < H5_NSLOT; k++) g->buf[k] = rows_alloc((size_t)ncol * (size_t)g->rows);
+  g->cols = malloc(sizeof(double) * H5_BLOCK * (size_t)g->rows);
+  for (int k = 0; k < H5_NSLOT; k++) g->job[k] = -1;
+  if (!h->thread) h->thread = out_thread_new(H5_NSLOT * H5_MAXGROUP, h->sync, flush_block, h);
+  if (!g->ds || !g->buf[H5_NSLOT - 1] || !g->buf[0] || !g->cols || !h->thread) {
     free(g->ds);
-    free(g->buf);
+    for (int k = 0; k < H5_NSLOT; k++) free(g->buf[k]);
     free(g->cols);
     return diag_set(err, h->path, 0, "out of memory");
   }
@@ -118,12 +181,15 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   // the columns listed in the CSV files' order (h5py iterates by creation order when tracked)
   hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
   H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  // no modification times in the objects' headers: the same run gives the same file
+  H5Pset_obj_track_times(gcpl, 0);
   g->grp = H5Gcreate2(h->file, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
   H5Pclose(gcpl);
   hsize_t dim = 0, maxdim = H5S_UNLIMITED, chunk = h->chunk;
   hid_t sp = H5Screate_simple(1, &dim, &maxdim);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 1, &chunk);
+  H5Pset_obj_track_times(dcpl, 0);
   if (h->gzip > 0) {
     H5Pset_shuffle(dcpl);
     H5Pset_deflate(dcpl, (unsigned)h->gzip);
@@ -147,51 +213,85 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   return h->ngroup - 1;
 }
 
-// the buffered rows of g, appended to its datasets
-static void flush_group(h5_out* h, h5_group* g) {
-  if (g->nbuf == 0) return;
-  hsize_t start = g->nrows, count = (hsize_t)g->nbuf, size = g->nrows + count;
+// on the file's writer thread: a group's block of rows, appended to its datasets
+static void flush_block(void* ctx, int slot) {
+  h5_out* h = ctx;
+  h5_group* g = &h->group[h->jobs[slot].group];
+  const double* buf = g->buf[h->jobs[slot].slot];
+  const int nbuf = g->nbuf[h->jobs[slot].slot];
+  if (nbuf == 0) return;
+  hsize_t start = g->nrows, count = (hsize_t)nbuf, size = g->nrows + count;
   h5_quiet q = h5_enter();
   hid_t mem = H5Screate_simple(1, &count, NULL);
   for (int c0 = 0; c0 < g->ncol; c0 += H5_BLOCK) {
     int nb = g->ncol - c0 < H5_BLOCK ? g->ncol - c0 : H5_BLOCK;
-    for (int r = 0; r < g->nbuf; r++) {
-      const double* row = g->buf + (size_t)r * (size_t)g->ncol + (size_t)c0;
-      for (int b = 0; b < nb; b++) g->cols[(size_t)b * H5_CHUNK + (size_t)r] = row[b];
+    for (int r = 0; r < nbuf; r++) {
+      const double* row = buf + (size_t)r * (size_t)g->ncol + (size_t)c0;
+      for (int b = 0; b < nb; b++) g->cols[(size_t)b * (size_t)g->rows + (size_t)r] = row[b];
     }
     for (int b = 0; b < nb; b++) {
       hid_t ds = g->ds[c0 + b];
+      double* col = g->cols + (size_t)b * (size_t)g->rows;
       if (ds < 0 || H5Dset_extent(ds, &size) < 0) {
-        h->failed = 1;
+        h->write_failed = 1;
+        continue;
+      }
+      if (h->direct) {
+        // the block is a whole chunk of the column, already in the file's type: written as it
+        // is, without HDF5's selection and copy (a short last block padded with zeros)
+        memset(col + nbuf, 0, sizeof *col * (size_t)(g->rows - nbuf));
+        if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, &start, sizeof *col * (size_t)g->rows, col) < 0) h->write_failed = 1;
         continue;
       }
       hid_t fs = H5Dget_space(ds);
       if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, g->cols + (size_t)b * H5_CHUNK) < 0)
-        h->failed = 1;
+          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, col) < 0)
+        h->write_failed = 1;
       H5Sclose(fs);
     }
   }
   H5Sclose(mem);
   h5_leave(q);
   g->nrows = size;
-  g->nbuf = 0;
+}
+
+// the block of group k being filled, to the thread; the next block once the thread is done
+// with it
+static void group_submit(h5_out* h, int k) {
+  h5_group* g = &h->group[k];
+  if (!h->thread) {  // never made: the close reports it
+    h->failed = 1;
+    g->nbuf[g->slot] = 0;
+    return;
+  }
+  int slot = out_thread_slot(h->thread, 0);
+  h->jobs[slot] = (h5_job){k, g->slot};
+  g->job[g->slot] = h->last_job = out_thread_submit(h->thread);
+  g->slot = (g->slot + 1) % H5_NSLOT;
+  if (g->job[g->slot] >= 0) out_thread_wait(h->thread, g->job[g->slot]);
+  g->job[g->slot] = -1;
+  g->nbuf[g->slot] = 0;
 }
 
 void h5_out_row(h5_out* h, int g, const double* row) {
   if (g < 0 || g >= h->ngroup) return;
   h5_group* gr = &h->group[g];
-  memcpy(gr->buf + (size_t)gr->nbuf * (size_t)gr->ncol, row, sizeof(double) * (size_t)gr->ncol);
-  if (++gr->nbuf == H5_CHUNK) flush_group(h, gr);
+  double* buf = gr->buf[gr->slot];
+  memcpy(buf + (size_t)gr->nbuf[gr->slot] * (size_t)gr->ncol, row, sizeof(double) * (size_t)gr->ncol);
+  if (++gr->nbuf[gr->slot] == gr->rows) group_submit(h, g);
 }
 
+void h5_out_sync(h5_out* h, int sync) { h->sync = sync; }
+
 void h5_out_attr(h5_out* h, const char* key, const char* value) {
+  drain(h);
   h5_quiet q = h5_enter();
   attr_str(h->file, key, value ? value : "");
   h5_leave(q);
 }
 
 void h5_out_attr_num(h5_out* h, const char* key, double value) {
+  drain(h);
   h5_quiet q = h5_enter();
   hid_t sp = H5Screate(H5S_SCALAR);
   hid_t a = H5Acreate2(h->file, key, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
@@ -203,8 +303,12 @@ void h5_out_attr_num(h5_out* h, const char* key, double value) {
   h5_leave(q);
 }
 
+// the thread joined (an aborted run's blocks still being written first), and every object
+// closed
 static int close_all(h5_out* h) {
-  int bad = h->failed;
+  out_thread_free(h->thread);
+  h->thread = NULL;
+  int bad = h->failed || h->write_failed;
   h5_quiet q = h5_enter();
   for (int k = 0; k < h->ngroup; k++) {
     h5_group* g = &h->group[k];
@@ -212,7 +316,7 @@ static int close_all(h5_out* h) {
       if (g->ds[c] >= 0 && H5Dclose(g->ds[c]) < 0) bad = 1;
     if (g->grp >= 0 && H5Gclose(g->grp) < 0) bad = 1;
     free(g->ds);
-    free(g->buf);
+    for (int s = 0; s < H5_NSLOT; s++) free(g->buf[s]);
     free(g->cols);
   }
   if (H5Fclose(h->file) < 0) bad = 1;
@@ -222,7 +326,8 @@ static int close_all(h5_out* h) {
 
 int h5_out_close(h5_out* h, diag* err) {
   if (!h) return 0;
-  for (int k = 0; k < h->ngroup; k++) flush_group(h, &h->group[k]);
+  for (int k = 0; k < h->ngroup && h->thread; k++)
+    if (h->group[k].nbuf[h->group[k].slot] > 0) group_submit(h, k);
   int bad = close_all(h);
   if (bad) diag_set(err, h->path, 0, "write failed (HDF5)");
   free(h->path);
