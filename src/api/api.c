@@ -112,6 +112,26 @@ sinew_model* sinew_load_overrides(const char* path, const char* const* keys, con
     return NULL;
   }
   m->hash = model_hash(m->limb);
+  if (n > 0) {
+    m->override_key = calloc((size_t)n, sizeof *m->override_key);
+    m->override_value = malloc(sizeof(double) * (size_t)n);
+    if (!m->override_key || !m->override_value) {
+      sinew_model_free(m);
+      diag_set(D(err), path, 0, "out of memory");
+      return NULL;
+    }
+    for (int k = 0; k < n; k++) {
+      m->override_key[k] = strdup(keys[k]);
+      m->override_value[k] = values[k];
+      if (!m->override_key[k]) {
+        m->noverride = k;
+        sinew_model_free(m);
+        diag_set(D(err), path, 0, "out of memory");
+        return NULL;
+      }
+    }
+    m->noverride = n;
+  }
   return m;
 }
 
@@ -119,6 +139,9 @@ sinew_model* sinew_load(const char* path, sinew_error* err) { return sinew_load_
 
 void sinew_model_free(sinew_model* m) {
   if (!m) return;
+  for (int k = 0; k < m->noverride; k++) free(m->override_key[k]);
+  free(m->override_key);
+  free(m->override_value);
   limb_free(m->limb);
   free(m);
 }

@@ -18,6 +18,9 @@ struct sinew_model {
   limb_model* limb;             // immutable after load
   uint64_t hash;                // FNV-1a of the parsed parameters (model_hash): a state's
                                 // model identity, the same in every process for one file
+  int noverride;                // the overrides it was loaded with, as given (run.h5 names them)
+  char** override_key;          //                                              (noverride)
+  double* override_value;       //                                              (noverride)
 };
 
 struct sinew_data {

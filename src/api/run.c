@@ -378,8 +378,9 @@ static void stats_update(run_stats* st, const sinew_data* d) {
 }
 
 // run.h5 names the run's inputs and options, so that a reader needs nothing else
-static void run_attrs(sinew_recorder* rec, const limb_model* m, const sinew_run_options* o, double duration, double dt,
-                      double out_dt) {
+static void run_attrs(sinew_recorder* rec, const sinew_model* model, const sinew_run_options* o, double duration,
+                      double dt, double out_dt) {
+  const limb_model* m = model->limb;
   const char* files[][2] = {{"excitation", o->excitation}, {"fusimotor", o->fusimotor},
                             {"reflex", o->reflex},         {"perturb", o->perturb}};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) sinew_recorder_attr(rec, files[k][0], files[k][1], NULL);
@@ -394,6 +395,12 @@ static void run_attrs(sinew_recorder* rec, const limb_model* m, const sinew_run_
   for (int j = 0; j < m->njoint; j++) {  // the initial angles [rad]
     snprintf(key, sizeof key, "init.%s", m->joint_name[j]);
     sinew_recorder_attr_num(rec, key, o->q0 ? o->q0[j] : m->joint_init[j], NULL);
+  }
+  // the parameter overrides the model was loaded with (--set-param), each under its own key
+  char okey[300];
+  for (int k = 0; k < model->noverride; k++) {
+    snprintf(okey, sizeof okey, "set_param.%s", model->override_key[k]);
+    sinew_recorder_attr_num(rec, okey, model->override_value[k], NULL);
   }
 }
 
@@ -458,7 +465,7 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
     status = 2;
     goto done;
   }
-  if (h5) run_attrs(rec, m, o, duration, dt, out_dt);
+  if (h5) run_attrs(rec, model, o, duration, dt, out_dt);
   if ((status = film_start(&fm, m, d->s, o, duration, recorder_stage(rec), err))) goto done;
   double w0 = wall();
   sinew_recorder_row(rec, d);

@@ -177,3 +177,15 @@ def test_run_cli_and_recorder_take_the_format_and_outputs(root, arm, tmp_path):
     t = sinew.read(tmp_path / "r", pandas=False)
     assert list(t) == ["afferents"] and len(t["afferents"]["t"]) == 5
     assert not (tmp_path / "s").exists()
+
+
+def test_h5_names_the_overrides(sinew_bin, root, tmp_path):
+    """run.h5's attributes hold each --set-param override, so the file alone says how it was made."""
+    out = tmp_path / "o"
+    r = subprocess.run([str(sinew_bin), "run", "limbs/planar_arm.xml", "--set-param", "BIClong.l0t=0.21",
+                        "--set-param", "r_elbow_flex.damping=0.5", "--duration", "0.01", "--format", "h5",
+                        "--out", str(out)], cwd=root, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out / "run.h5", "r") as f:
+        got = {k: float(f.attrs[k]) for k in f.attrs if k.startswith("set_param.")}
+    assert got == {"set_param.BIClong.l0t": 0.21, "set_param.r_elbow_flex.damping": 0.5}
