@@ -357,6 +357,10 @@ static void table_write(sinew_recorder* r, int k, csv_writer* a, csv_writer* b) 
   if (sto) csv_end_row(b);
   if (csv) csv_end_row(a);
   if (t->h5 >= 0) {
+    if (t->nkeep == t->ncol) {  // every column: the row as it is (t, then the columns)
+      h5_out_row(r->h5, t->h5, t->row);
+      return;
+    }
     int n = 1;
     t->out[0] = t->row[0];
     for (int c = 0; c < t->ncol; c++)
