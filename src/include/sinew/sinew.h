@@ -169,7 +169,8 @@ typedef enum sinew_input {
   SINEW_GAMMA_DYNAMIC,          // per muscle [pps], in [0, 1000]
   SINEW_GAMMA_STATIC,           // per muscle [pps]
   SINEW_JOINT_TORQUE,           // per joint [N m], about the hinge, positive along increasing q,
-                                // within [-1e4, 1e4] N m (a perturbation table's range)
+                                // within [-1e4, 1e4] N m (a perturbation table's range); on a
+                                // slide (sinew_joint_is_slide) a force [N] along it
   SINEW_NINPUT
 } sinew_input;
 SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
@@ -178,8 +179,8 @@ SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
 // by every step, reset and restore. The joint angles are read back from ODE's hinges, so at
 // t = 0 they may differ from the angles given by rounding (1e-16 rad).
 typedef enum sinew_output {
-  SINEW_Q = 0,                  // per joint [rad]
-  SINEW_QD,                     // per joint [rad/s]
+  SINEW_Q = 0,                  // per joint [rad] (a slide's [m])
+  SINEW_QD,                     // per joint [rad/s] (a slide's [m/s])
   SINEW_LMT,                    // per muscle: path length [m]
   SINEW_VMT,                    // path lengthening velocity [m/s]
   SINEW_LCE,                    // fascicle length [m]
