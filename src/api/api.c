@@ -30,7 +30,7 @@ static uint64_t fnv_i(uint64_t h, const int* v, size_t n) { return v ? fnv(h, v,
 static uint64_t fnv_s(uint64_t h, const char* name) { return fnv(h, name, strlen(name) + 1); }
 
 // The model's identity for its states: the parsed parameters' values (names, counts, every
-// body, joint, path point and wrap, the muscle core's per-muscle, group and unit values and
+// body, joint (springs included), contact and the ground, path point and wrap, the muscle core's per-muscle, group and unit values and
 // tables), never an address, so that a model loaded again from the same file (in this or
 // another process) has the same hash and a model at a freed model's address another.
 static uint64_t model_hash(const limb_model* l) {
@@ -55,6 +55,21 @@ static uint64_t model_hash(const limb_model* l) {
   h = fnv_d(h, l->joint_hi, nj);
   h = fnv_d(h, l->joint_init, nj);
   h = fnv_d(h, l->joint_damping, nj);
+  h = fnv_i(h, l->joint_type, nj);
+  h = fnv_d(h, l->joint_stiffness, nj);
+  h = fnv_d(h, l->joint_rest, nj);
+  h = fnv_d(h, l->joint_force, nj);
+  int ground[] = {l->support_body, l->ncontact, l->has_ground};
+  h = fnv_i(h, ground, 3);
+  for (int c = 0; c < l->ncontact; c++) h = fnv_s(h, l->contact_name[c]);
+  h = fnv_i(h, l->contact_body, (size_t)l->ncontact);
+  h = fnv_d(h, l->contact_pos, 3 * (size_t)l->ncontact);
+  h = fnv_d(h, l->contact_radius, (size_t)l->ncontact);
+  h = fnv_d(h, l->contact_stiffness, (size_t)l->ncontact);
+  h = fnv_d(h, l->contact_damping, (size_t)l->ncontact);
+  const double plane[] = {l->ground_normal[0], l->ground_normal[1], l->ground_normal[2], l->ground_height,
+                          l->ground_mu,        l->ground_belt};
+  h = fnv_d(h, plane, 6);
   for (size_t i = 0; i < nm; i++) h = fnv_s(h, l->muscle_name[i]);
   h = fnv_i(h, l->point_adr, nm);
   h = fnv_i(h, l->point_num, nm);

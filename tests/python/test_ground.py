@@ -131,3 +131,18 @@ def test_contacts_in_both_formats(sinew_bin, root, tmp_path):
     for k in a["contacts"]:
         assert np.array_equal(a["contacts"][k], b["contacts"][k]), k
     assert a["contacts"]["toe_pad.on"].max() == 1
+
+
+def test_a_state_names_the_ground(root):
+    """The ground's parameters are part of the model's identity: a state of the cat on a still
+    ground does not restore into the same cat on a moving belt."""
+    a = sinew.Data(sinew.load(str(root / "limbs/cat_hindlimb_ground.xml")))
+    a.step(10)
+    b = sinew.Data(sinew.load(str(root / "limbs/cat_hindlimb_ground.xml"), {"ground.belt": 0.5}))
+    with pytest.raises(sinew.Error, match="another model"):
+        b.set_state(a.get_state())
+    c = sinew.Data(sinew.load(str(root / "limbs/cat_hindlimb_ground.xml")))
+    c.set_state(a.get_state())
+    a.step(50)
+    c.step(50)
+    assert np.array_equal(a.q, c.q) and np.array_equal(a.contact_force, c.contact_force)
