@@ -84,11 +84,7 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
   const int dims = m->planar ? 2 : 3;
   int ncon = m->ncontact * (dims + 2);
   for (int b = 0; b < m->nbody; b++)
-    for (int c = 0; c < m->ncontact; c++)
-      if (m->contact_body[c] == b) {
-        ncon += dims + dims - 1;
-        break;
-      }
+    if (m->body_ncontact[b]) ncon += dims + dims - 1;
   int n[NTAB] = {2 * m->njoint, NFIELD * m->nmuscle + ngroup, 3 * m->nmuscle, ncon};
   static const char* const names[NTAB] = {"kinematics", "muscles", "afferents", "contacts"};
   for (int k = 0; k < NTAB; k++) {
@@ -139,9 +135,7 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
   static const char* const gnames[3] = {"grf_x", "grf_y", "grf_z"};
   static const char* const pnames[3] = {"cop_x", "cop_y", "cop_z"};
   for (int b = 0; b < m->nbody; b++) {
-    int has = 0;
-    for (int k = 0; k < m->ncontact; k++) has |= m->contact_body[k] == b;
-    if (!has) continue;
+    if (!m->body_ncontact[b]) continue;
     for (int i = 0; i < dims; i++)
       if (table_add(&r->tab[TAB_CON], c++, m->body_name[b], gnames[i], "N")) return -1;
     // the centre of pressure lies on the ground: its position along the ground's axes
@@ -440,9 +434,7 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
       row[c++] = o->on[k];
     }
     for (int b = 0; b < m->nbody; b++) {
-      int has = 0;
-      for (int k = 0; k < m->ncontact; k++) has |= m->contact_body[k] == b;
-      if (!has) continue;
+      if (!m->body_ncontact[b]) continue;
       for (int i = 0; i < dims; i++) row[c++] = o->grf[3 * b + i];
       row[c++] = o->cop[3 * b];
       if (dims == 3) row[c++] = o->cop[3 * b + 2];

@@ -234,14 +234,10 @@ static double load_ms(const char* path) {
   return best * 1e3;
 }
 
-typedef struct {
-  sinew_data* d;
-} ground_ctx;
-
-static int ground_stepper(void* ctx, long k) {
+static int ground_stepper(void* d, long k) {
   (void)k;
   sinew_error err;
-  if (!sinew_step(((ground_ctx*)ctx)->d, 1, &err)) return 0;
+  if (!sinew_step(d, 1, &err)) return 0;
   diag_print((diag*)&err);
   return -1;
 }
@@ -265,8 +261,7 @@ static int bench_cat_ground(double cat_afferents_rate) {
     diag_print((diag*)&err);
     rc = EXIT_RUN_FAILED;
   } else {
-    ground_ctx c = {d};
-    double best = best_per_step(ground_stepper, &c);
+    double best = best_per_step(ground_stepper, d);
     if (best != best) {
       rc = EXIT_RUN_FAILED;
     } else {

@@ -98,6 +98,7 @@ typedef struct limb_model {
   int ncontact;
   char (*contact_name)[LIMB_NAME_MAX];  //                                      (ncontact)
   int* contact_body;            //                                              (ncontact)
+  int* body_ncontact;           // how many contacts each body has               (nbody)
   double* contact_pos;          // sphere centre in the body frame [m]          (ncontact x 3)
   double* contact_radius;       // [m]                                          (ncontact)
   double* contact_stiffness;    // normal spring [N/m]                          (ncontact)

@@ -19,6 +19,12 @@
 #define MAX_CONTACTS 64
 #define DEG (3.14159265358979323846 / 180.0)
 
+// one free axis of a <support>: its joint's values, in the model's units (m or rad)
+typedef struct {
+  double lo, hi, init, damping, stiffness, rest;
+  int has_rest;
+} support_axis;
+
 typedef struct {
   char name[LIMB_NAME_MAX];
   int parent, line;
@@ -35,7 +41,7 @@ typedef struct {
   double lift;                  // a support's lift: fraction of the weight the joint carries
   int has_support, support_line;  // the root: its <support> (expanded by expand_support)
   char support_axes[3];         // x, y, pitch
-  double support_spec[3][7];    // per axis: lo, hi, init, damping, stiffness, rest, has_rest
+  support_axis support[3];      // x, y, pitch: each axis's joint, in the model's units
   double support_lift;
 } body_spec;
 
@@ -353,7 +359,7 @@ static int read_support(const xmlNode* e, const char* file, body_spec* b, int pa
   if (read_in(e, "lift", &b->support_lift, 0.0, 1.0, "<support>", "(a fraction of the supported weight)", file, err))
     return -1;
   for (int k = 0; k < 3; k++) {
-    double* sp = b->support_spec[k];
+    support_axis* sp = &b->support[k];
     const int slide = k < 2;
     const double unit = slide ? 1.0 : DEG, lim = slide ? POS_MAX : 179.0;
     char attr[32];
@@ -379,8 +385,7 @@ static int read_support(const xmlNode* e, const char* file, body_spec* b, int pa
     if (!(fabs(rest) <= lim)) return diag_set(err, file, line, "<support>: field '%s' must be within +-%g", attr, lim);
     if (!b->support_axes[k] && (got > 0 || xmlHasProp((xmlNode*)e, (const xmlChar*)attr)))
       return diag_set(err, file, line, "<support>: field '%s' is for an axis that 'axes' does not free", attr);
-    sp[0] = range[0] * unit, sp[1] = range[1] * unit, sp[2] = init * unit, sp[3] = damping, sp[4] = stiffness;
-    sp[5] = rest * unit, sp[6] = got > 0;
+    *sp = (support_axis){range[0] * unit, range[1] * unit, init * unit, damping, stiffness, rest * unit, got > 0};
   }
   return 0;
 }
@@ -729,15 +734,16 @@ static int expand_support(limb_spec* s, const char* file, diag* err) {
       memset(c->pos, 0, sizeof c->pos);  // the root itself, at the last carriage's origin
     }
     c->parent = b - 1;
-    const double* sp = root.support_spec[k];
+    const support_axis* sp = &root.support[k];
     snprintf(c->joint, sizeof c->joint, "%.40s_%s", root.name, axis_name[k]);
     c->joint_line = root.support_line;
     c->jtype = k < 2 ? LIMB_SLIDE : LIMB_HINGE;
     c->axis[0] = k == 0, c->axis[1] = k == 1, c->axis[2] = k == 2;
     c->sign = 1.0;
     c->offset = 0.0;
-    c->lo = sp[0], c->hi = sp[1], c->init = sp[2], c->damping = sp[3], c->stiffness = sp[4], c->rest = sp[5];
-    c->has_rest = sp[6] != 0.0;
+    c->lo = sp->lo, c->hi = sp->hi, c->init = sp->init, c->damping = sp->damping, c->stiffness = sp->stiffness;
+    c->rest = sp->rest;
+    c->has_rest = sp->has_rest;
     c->lift = k == 1 ? root.support_lift : 0.0;
     c->has_support = 0;
   }
@@ -766,7 +772,7 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np, int ns, int 
   TAKE(joint_hi, nj); TAKE(joint_init, nj); TAKE(joint_damping, nj);
   TAKE(joint_type, nj); TAKE(joint_stiffness, nj); TAKE(joint_rest, nj); TAKE(joint_force, nj);
   TAKE(contact_name, nc); TAKE(contact_body, nc); TAKE(contact_pos, 3 * nc); TAKE(contact_radius, nc);
-  TAKE(contact_stiffness, nc); TAKE(contact_damping, nc);
+  TAKE(contact_stiffness, nc); TAKE(contact_damping, nc); TAKE(body_ncontact, nb);
   TAKE(muscle_name, nm); TAKE(point_adr, nm); TAKE(point_num, nm); TAKE(gamma_dynamic, nm); TAKE(gamma_static, nm);
   TAKE(point_body, np); TAKE(point_pos, 3 * np); TAKE(point_wrap, np); TAKE(point_seg_len, np);
   TAKE(point_moving, np); TAKE(point_twin, np); TAKE(fixed_len, nm); TAKE(seg_adr, nm); TAKE(seg_num, nm);
@@ -907,6 +913,7 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
     m->contact_radius[k] = c->radius;
     m->contact_stiffness[k] = c->has_stiffness ? c->stiffness : s->ground_stiffness;
     m->contact_damping[k] = c->has_damping ? c->damping : s->ground_damping;
+    m->body_ncontact[c->body]++;
   }
   m->has_ground = s->has_ground;
   if (s->has_ground) {

@@ -52,7 +52,8 @@ struct sim {
   dJointFeedback* feedback;     //                                                   (ncontact)
   int* contact_joined;          // 1 if the step made the contact's joint            (ncontact)
   sim_contacts_out contacts;
-  double* contact_buf;
+  double* contact_buf;          // the contacts' outputs, then read_contacts' scratch cop_acc
+  double* cop_acc;              //                                                   (nbody x 4)
   // joints whose spring (and damper) ODE integrates implicitly (joint_spring_mode): a slide's own
   // stops, or a hinge's angular motor
   unsigned char* spring_mode;   // 0 explicit (or none), 1 a slide's stops, 2 a hinge's AMotor (njoint)
@@ -324,26 +325,14 @@ static void read_sled(sim* s) {
 static void read_kin(sim* s) {
   const limb_model* m = s->m;
   if (m->support_body > 0) read_sled(s);
-  if (m->nslide > 0) {
-    for (int j = m->support_body; j < m->njoint; j++) {
-      if (m->joint_type[j] == LIMB_SLIDE) {
-        s->q[j] = dJointGetSliderPosition(s->joint[j]) / m->joint_sign[j];
-        s->qd[j] = dJointGetSliderPositionRate(s->joint[j]) / m->joint_sign[j];
-      } else if (s->hinge_inline) {
-        s->q[j] = (hinge_angle(s, j) - m->joint_offset[j]) / m->joint_sign[j];
-        s->qd[j] = hinge_rate(s, j) / m->joint_sign[j];
-      } else {
-        s->q[j] = (dJointGetHingeAngle(s->joint[j]) - m->joint_offset[j]) / m->joint_sign[j];
-        s->qd[j] = dJointGetHingeAngleRate(s->joint[j]) / m->joint_sign[j];
-      }
-    }
-  } else if (s->hinge_inline) {
-    for (int j = m->support_body; j < m->njoint; j++) {
+  for (int j = m->support_body; j < m->njoint; j++) {
+    if (m->joint_type[j] == LIMB_SLIDE) {
+      s->q[j] = dJointGetSliderPosition(s->joint[j]) / m->joint_sign[j];
+      s->qd[j] = dJointGetSliderPositionRate(s->joint[j]) / m->joint_sign[j];
+    } else if (s->hinge_inline) {
       s->q[j] = (hinge_angle(s, j) - m->joint_offset[j]) / m->joint_sign[j];
       s->qd[j] = hinge_rate(s, j) / m->joint_sign[j];
-    }
-  } else {
-    for (int j = m->support_body; j < m->njoint; j++) {
+    } else {
       s->q[j] = (dJointGetHingeAngle(s->joint[j]) - m->joint_offset[j]) / m->joint_sign[j];
       s->qd[j] = dJointGetHingeAngleRate(s->joint[j]) / m->joint_sign[j];
     }
@@ -559,13 +548,14 @@ static int sim_build(sim* s, const limb_model* m, const double* q0, const sim_op
   }
   {  // the outputs exist (zeros) without contacts too, as every output does
     const int nc = m->ncontact;
-    s->contact_buf = calloc((size_t)(5 * nc + 6 * m->nbody), sizeof(double));
+    s->contact_buf = calloc((size_t)(5 * nc + 10 * m->nbody), sizeof(double));
     if (!s->contact_buf) return diag_set(err, m->file, 0, "out of memory");
     s->contacts.force = s->contact_buf;
     s->contacts.depth = s->contacts.force + 3 * nc;
     s->contacts.on = s->contacts.depth + nc;
     s->contacts.grf = s->contacts.on + nc;
     s->contacts.cop = s->contacts.grf + 3 * m->nbody;
+    s->cop_acc = s->contacts.cop + 3 * m->nbody;  // scratch of read_contacts, not saved in states
   }
   if (m->ncontact > 0) {
     const int nc = m->ncontact;
@@ -820,8 +810,11 @@ static int read_contacts(sim* s, diag* err) {
   const limb_model* m = s->m;
   sim_contacts_out* o = &s->contacts;
   const double* n = m->ground_normal;
+  // per body: the summed force (grf), the contact points weighted by normal force (cop, then
+  // divided), and in the scratch their plain sum and the summed normal force
   memset(o->grf, 0, sizeof(double) * 3 * (size_t)m->nbody);
   memset(o->cop, 0, sizeof(double) * 3 * (size_t)m->nbody);
+  memset(s->cop_acc, 0, sizeof(double) * 4 * (size_t)m->nbody);
   for (int c = 0; c < m->ncontact; c++) {
     const dReal* p = dGeomGetPosition(s->contact_geom[c]);
     const double r = m->contact_radius[c];
@@ -841,31 +834,23 @@ static int read_contacts(sim* s, diag* err) {
     o->depth[c] = pen > 0.0 ? pen : 0.0;
     o->on[c] = pen > 0.0;
     const int b = m->contact_body[c];
-    for (int i = 0; i < 3; i++) o->grf[3 * b + i] += f[i];
-  }
-  // centre of pressure of each body with contacts: the contact points (the spheres' lowest)
-  // weighted by normal force, or their plain mean while unloaded; its x (walking axis) is
-  // what a force plate reports in a planar limb
-  for (int b = 0; b < m->nbody; b++) {
-    double wsum = 0.0, pw[3] = {0, 0, 0}, pm[3] = {0, 0, 0};
-    int count = 0;
-    for (int c = 0; c < m->ncontact; c++) {
-      if (m->contact_body[c] != b) continue;
-      const dReal* p = dGeomGetPosition(s->contact_geom[c]);
-      const double r = m->contact_radius[c];
-      const double* f = &o->force[3 * c];
-      double fn = n[0] * f[0] + n[1] * f[1] + n[2] * f[2];
-      double pt[3];
-      for (int i = 0; i < 3; i++) pt[i] = p[i] - r * n[i];
-      if (fn > 0.0) {
-        wsum += fn;
-        for (int i = 0; i < 3; i++) pw[i] += fn * pt[i];
-      }
-      for (int i = 0; i < 3; i++) pm[i] += pt[i];
-      count++;
+    double* acc = &s->cop_acc[4 * b];
+    for (int i = 0; i < 3; i++) {
+      const double pt = p[i] - r * n[i];  // the sphere's lowest point
+      o->grf[3 * b + i] += f[i];
+      if (fn > 0.0) o->cop[3 * b + i] += fn * pt;
+      acc[i] += pt;
     }
-    if (!count) continue;
-    for (int i = 0; i < 3; i++) o->cop[3 * b + i] = wsum > 0.0 ? pw[i] / wsum : pm[i] / count;
+    if (fn > 0.0) acc[3] += fn;
+  }
+  // centre of pressure of each body with contacts: the contact points weighted by normal
+  // force, or their plain mean while unloaded; its x (walking axis) is what a force plate
+  // reports in a planar limb
+  for (int b = 0; b < m->nbody; b++) {
+    const double* acc = &s->cop_acc[4 * b];
+    if (!m->body_ncontact[b]) continue;
+    for (int i = 0; i < 3; i++)
+      o->cop[3 * b + i] = acc[3] > 0.0 ? o->cop[3 * b + i] / acc[3] : acc[i] / m->body_ncontact[b];
   }
   return 0;
 }
