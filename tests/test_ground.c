@@ -337,6 +337,34 @@ static void three_d_contact_holds_a_leaning_rod(void** state) {
   limb_free(m);
 }
 
+// A file's own slide with a spring (type="slide", stiffness, damping: ODE's soft stop at its
+// rest position): a block hanging from it settles m g / k below the rest, the spring's law.
+static void slide_spring_settles_at_mg_over_k(void** state) {
+  (void)state;
+  char text[2048];
+  snprintf(text, sizeof text,
+           "<limb name=\"hang\" planar=\"true\" fiber_types=\"%s/muscles/fiber_types.xml\">\n"
+           "  <body name=\"base\">\n"
+           "    <body name=\"block\" mass=\"0.3\" com=\"0 0 0\" inertia=\"1e-4 1e-4 1e-4\">\n"
+           "      <joint name=\"drop\" type=\"slide\" axis=\"0 1 0\" range=\"-0.5 0.5\" init=\"0\" rest=\"0.1\"\n"
+           "             stiffness=\"400\" damping=\"3\"/>\n"
+           "    </body>\n"
+           "  </body>\n"
+           "</limb>\n",
+           SINEW_ROOT);
+  limb_model* m = load_text("hang.xml", text);
+  assert_true(m->joint_type[0] == LIMB_SLIDE);
+  sim* s = start(m, NULL);
+  steps(s, 5000);
+  const double want = 0.1 - 0.3 * G / 400.0;
+  printf("# a 0.3 kg block on a 400 N/m slide spring: q %.12f m (rest - m g / k = %.12f m), qd %.1e m/s\n", sim_q(s)[0],
+         want, sim_qd(s)[0]);
+  assert_near(sim_q(s)[0], want, 1e-9);
+  assert_true(fabs(sim_qd(s)[0]) < 1e-9);
+  sim_free(s);
+  limb_free(m);
+}
+
 int main(void) {
   if (scratch_dir_make("ground")) return 1;
   const struct CMUnitTest tests[] = {
@@ -348,6 +376,7 @@ int main(void) {
       cmocka_unit_test(ground_faults_name_file_and_line),
       cmocka_unit_test(driven_through_the_ground),
       cmocka_unit_test(three_d_contact_holds_a_leaning_rod),
+      cmocka_unit_test(slide_spring_settles_at_mg_over_k),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   scratch_dir_remove();
