@@ -3,9 +3,9 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <png.h>
-#include <pthread.h>
 #include <signal.h>
 #include <spawn.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +15,7 @@
 
 #include "render.h"
 #include "stage.h"
+#include "writer_thread.h"
 
 extern char** environ;
 
@@ -87,10 +88,13 @@ int render_write_png(const char* path, const uint8_t* rgba, int width, int heigh
   return rc;
 }
 
-// Frames go through a small queue to a writer thread that feeds ffmpeg's pipe, so that the
-// caller renders frame k + 1 while frame k is still being handed over: a 1.2 MB frame does
-// not fit a 64 kB pipe, and a direct write() would hold the renderer until ffmpeg had read
-// all of it. Three slots: one being written, one filled, one spare.
+// Frames go through a small ring to a writer thread that feeds ffmpeg's pipe (the outputs'
+// out_thread, writer_thread.h), so that the caller renders frame k + 1 while frame k is
+// still being handed over: a 1.2 MB frame does not fit a 64 kB pipe, and a direct write()
+// would hold the renderer until ffmpeg had read all of it. Three slots: one being written,
+// one filled, one spare. The thread runs with signals blocked, so a write to a pipe ffmpeg
+// has closed fails with EPIPE (reported) instead of raising SIGPIPE. (Where no thread can be
+// started, out_thread writes on the caller's thread, whose SIGPIPE disposition is the host's.)
 #define MOVIE_QUEUE 3
 
 struct render_movie {
@@ -99,65 +103,30 @@ struct render_movie {
   int fd;                       // ffmpeg's standard input
   size_t frame_bytes;
   uint8_t* slots;               // MOVIE_QUEUE frames
-  int head, count;              // the next slot to write, and how many are queued
-  int closing;                  // no more frames: the writer ends once the queue is empty
-  int write_errno;              // a write failed (the writer stops; the next frame reports it)
-  int have_writer;
-  pthread_t writer;
-  pthread_mutex_t lock;
-  pthread_cond_t changed;
+  out_thread* writer;
+  atomic_int write_errno;       // a write failed: the frames after it are dropped, the next
+                                // frame (or the finish) reports it
 };
 
-static void* movie_writer(void* arg) {
-  render_movie* mv = arg;
-  // a write to a pipe ffmpeg has closed raises SIGPIPE in the writing thread: blocked here,
-  // the write fails with EPIPE instead, and the run reports it (the host's disposition of
-  // SIGPIPE, whatever it is, is not this thread's to rely on)
-  sigset_t pipe;
-  sigemptyset(&pipe);
-  sigaddset(&pipe, SIGPIPE);
-  pthread_sigmask(SIG_BLOCK, &pipe, NULL);
-  pthread_mutex_lock(&mv->lock);
-  for (;;) {
-    while (mv->count == 0 && !mv->closing && !mv->write_errno) pthread_cond_wait(&mv->changed, &mv->lock);
-    if (mv->count == 0 || mv->write_errno) break;
-    const uint8_t* frame = mv->slots + (size_t)mv->head * mv->frame_bytes;
-    pthread_mutex_unlock(&mv->lock);
-    size_t done = 0;
-    int bad = 0;
-    while (done < mv->frame_bytes) {
-      ssize_t w = write(mv->fd, frame + done, mv->frame_bytes - done);
-      if (w < 0 && errno == EINTR) continue;
-      if (w <= 0) {
-        bad = w < 0 ? errno : EPIPE;
-        break;
-      }
-      done += (size_t)w;
+// on the writer thread: one frame to ffmpeg
+static void movie_write(void* ctx, int slot) {
+  render_movie* mv = ctx;
+  if (atomic_load(&mv->write_errno)) return;
+  const uint8_t* frame = mv->slots + (size_t)slot * mv->frame_bytes;
+  size_t done = 0;
+  while (done < mv->frame_bytes) {
+    ssize_t w = write(mv->fd, frame + done, mv->frame_bytes - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      atomic_store(&mv->write_errno, w < 0 ? errno : EPIPE);
+      return;
     }
-    pthread_mutex_lock(&mv->lock);
-    if (bad) mv->write_errno = bad;
-    mv->head = (mv->head + 1) % MOVIE_QUEUE;
-    mv->count--;
-    pthread_cond_broadcast(&mv->changed);
+    done += (size_t)w;
   }
-  pthread_mutex_unlock(&mv->lock);
-  return NULL;
-}
-
-// the writer told to stop (after the queue empties, or at once when failed) and joined
-static void movie_stop_writer(render_movie* mv) {
-  if (!mv->have_writer) return;
-  pthread_mutex_lock(&mv->lock);
-  mv->closing = 1;
-  pthread_cond_broadcast(&mv->changed);
-  pthread_mutex_unlock(&mv->lock);
-  pthread_join(mv->writer, NULL);
-  mv->have_writer = 0;
 }
 
 static void movie_free(render_movie* mv) {
-  pthread_mutex_destroy(&mv->lock);
-  pthread_cond_destroy(&mv->changed);
+  out_thread_free(mv->writer);
   free(mv->slots);
   free(mv->path);
   free(mv);
@@ -258,10 +227,9 @@ render_movie* render_movie_open(const char* file_path, int width, int height, in
   }
   mv->fd = fds[1];
   mv->slots = malloc(MOVIE_QUEUE * mv->frame_bytes);
-  pthread_mutex_init(&mv->lock, NULL);
-  pthread_cond_init(&mv->changed, NULL);
-  if (!mv->slots || pthread_create(&mv->writer, NULL, movie_writer, mv) != 0) {
-    diag_set(err, file_path, 0, "%s", mv->slots ? "cannot start the movie's writer thread" : "out of memory");
+  mv->writer = mv->slots ? out_thread_new(MOVIE_QUEUE, 0, movie_write, mv) : NULL;
+  if (!mv->writer) {
+    diag_set(err, file_path, 0, "out of memory");
     close(mv->fd);
     kill(mv->pid, SIGKILL);
     int status;
@@ -270,21 +238,15 @@ render_movie* render_movie_open(const char* file_path, int width, int height, in
     movie_free(mv);
     return NULL;
   }
-  mv->have_writer = 1;
   return mv;
 }
 
 int render_movie_frame(render_movie* mv, const uint8_t* rgba, diag* err) {
-  pthread_mutex_lock(&mv->lock);
-  while (mv->count == MOVIE_QUEUE && !mv->write_errno) pthread_cond_wait(&mv->changed, &mv->lock);
-  int bad = mv->write_errno;
-  if (!bad) {
-    memcpy(mv->slots + (size_t)((mv->head + mv->count) % MOVIE_QUEUE) * mv->frame_bytes, rgba, mv->frame_bytes);
-    mv->count++;
-    pthread_cond_broadcast(&mv->changed);
-  }
-  pthread_mutex_unlock(&mv->lock);
+  int slot = out_thread_slot(mv->writer, 0);  // waits while the ring is full
+  int bad = atomic_load(&mv->write_errno);
   if (bad) return diag_set(err, mv->path, 0, "ffmpeg stopped taking frames (%s; see its message above)", strerror(bad));
+  memcpy(mv->slots + (size_t)slot * mv->frame_bytes, rgba, mv->frame_bytes);
+  out_thread_submit(mv->writer);
   return 0;
 }
 
@@ -322,8 +284,8 @@ static int mp4_has_moov(const char* path) {
 }
 
 int render_movie_finish(render_movie* mv, diag* err) {
-  movie_stop_writer(mv);  // every queued frame written first
-  int bad = mv->write_errno;
+  out_thread_join(mv->writer);  // every queued frame written first
+  int bad = atomic_load(&mv->write_errno);
   close(mv->fd);
   int status = 0, rc = 0;
   if (bad)
@@ -344,10 +306,9 @@ void render_movie_cancel(render_movie* mv) {
   // ffmpeg first: a writer blocked on the pipe then fails at once (EPIPE), and the frames
   // still queued are dropped
   kill(mv->pid, SIGKILL);
-  pthread_mutex_lock(&mv->lock);
-  if (!mv->write_errno) mv->write_errno = ECANCELED;
-  pthread_mutex_unlock(&mv->lock);
-  movie_stop_writer(mv);
+  int none = 0;
+  atomic_compare_exchange_strong(&mv->write_errno, &none, ECANCELED);
+  out_thread_join(mv->writer);
   close(mv->fd);
   int status;
   wait_child(mv->pid, &status);
