@@ -109,6 +109,7 @@ add_library(sinew_sim SHARED
   src/api/state_file.c
   src/api/geometry.c
   src/api/reflex.c
+  src/api/phase_ctl.c
   src/api/recorder.c
   src/api/run.c
   src/api/sweep.c)

@@ -221,14 +221,26 @@ static void compute_activation(sinew_data* d) {
   for (int u = 0; u < vm->nunit; u++) d->activation[vm->group_muscle[vm->unit_group[u]]] += v->weight[u] * v->af[u];
 }
 
-// the reflex history after a reset or restore: every slot holds a(t_0) until overwritten
-static void history_push(sinew_data* d) {
-  if (!d->hist_len) return;
-  const vm_afferents* a = sim_afferents(d->s);
-  const reflex_set* r = &d->rx;
+// this instant's afferents into the delay lines of a loop set (slot steps mod length): after
+// a reset or restore every slot holds a(t_0) until overwritten
+static void rings_push(const reflex_set* r, double* hist, long steps, const vm_afferents* a) {
   const double* const aff[3] = {a->ia, a->ii, a->ib};  // indexed by reflex_afferent
-  for (int k = 0; k < r->nsrc; k++)
-    d->hist[r->src_off[k] + d->steps % r->src_len[k]] = aff[r->src_afferent[k]][r->src_muscle[k]];
+  for (int k = 0; k < r->nsrc; k++) hist[r->src_off[k] + steps % r->src_len[k]] = aff[r->src_afferent[k]][r->src_muscle[k]];
+}
+
+static void history_push(sinew_data* d) {
+  if (d->hist_len) rings_push(&d->rx, d->hist, d->steps, sim_afferents(d->s));
+  if (d->ctl_hist_len) rings_push(&d->ctl.rx, d->ctl_hist, d->steps, sim_afferents(d->s));
+}
+
+// a loop set just loaded: the history before now is this instant's afferents, in every slot
+static void rings_fill_now(const reflex_set* r, double* hist, long steps, const vm_afferents* a) {
+  rings_push(r, hist, steps, a);
+  for (int k = 0; k < r->nsrc; k++) {
+    double* ring = &hist[r->src_off[k]];
+    double now = ring[steps % r->src_len[k]];
+    for (int j = 0; j < r->src_len[k]; j++) ring[j] = now;
+  }
 }
 
 // after a reset: inputs at their defaults, time 0, the reflex history at a(t_0)
@@ -238,6 +250,8 @@ static void data_rewind(sinew_data* d) {
   d->clamped_steps = 0;
   for (int i = 0; i < m->nmuscle; i++) d->in_excitation[i] = d->in_rate[i] = d->exc_used[i] = 0.0;
   d->exc.row = d->fus.row = d->pert.row = 0;
+  d->ctl_phase = d->ctl.initial;
+  d->ctl_onset = 0;
   if (d->fus.loaded && m->nmuscle > 0) {
     // the spindles settle at the drive of the fusimotor table's first row, as after loading it
     vm_afferents* a = sim_afferents_mut(d->s);
@@ -302,6 +316,8 @@ static void data_free_now(sinew_data* d) {
   limb_perturb_free(&d->pert);
   reflex_free(&d->rx);
   free(d->hist);
+  phase_ctl_free(&d->ctl);
+  free(d->ctl_hist);
   free(d->buf);
   free(d);
 }
@@ -480,7 +496,7 @@ void sinew_set_controller(sinew_data* d, sinew_controller fn, void* user) {
 // where the value is not clamped (the reflex term is held over the step), limited so that
 // the excitation stays in [0, 1] across the step: (0 - e)/dt <= rate <= (1 - e)/dt
 // (to EXC_TOL)
-static void excitation_compose(const sinew_data* d, const double* base, const double* base_rate, double* e,
+static void excitation_compose(const sinew_data* d, int phase, const double* base, const double* base_rate, double* e,
                                double* rate) {
   const limb_model* m = d->m;
   int nm = m->nmuscle;
@@ -497,6 +513,16 @@ static void excitation_compose(const sinew_data* d, const double* base, const do
     double a = d->hist[r->src_off[src] + j % r->src_len[src]] - r->threshold[k];
     if (a > 0.0) e[r->to[k]] += r->gain[k] * a;
   }
+  // the controller's loops of this phase, the same way (its rules' delay lines excite nothing)
+  const reflex_set* cr = &d->ctl.rx;
+  for (int k = 0; k < cr->n; k++) {
+    if (d->ctl.loop_phase[k] != phase) continue;
+    long j = d->steps - cr->delay[k];
+    if (j < 0) j = 0;
+    int src = cr->src[k];
+    double a = d->ctl_hist[cr->src_off[src] + j % cr->src_len[src]] - cr->threshold[k];
+    if (a > 0.0) e[cr->to[k]] += cr->gain[k] * a;
+  }
   for (int i = 0; i < nm; i++) {
     double c = e[i] < 0.0 ? 0.0 : e[i] > 1.0 ? 1.0 : e[i];
     if (c != e[i]) rate[i] = 0.0;
@@ -509,16 +535,48 @@ static void excitation_compose(const sinew_data* d, const double* base, const do
   }
 }
 
+// the phase the step from this instant runs in (the last step's, or where a rule moves it) and
+// the step at which it began; -1 without a controller
+static int ctl_next(const sinew_data* d, long* onset) {
+  *onset = d->ctl_onset;
+  if (!d->ctl.nphase) return -1;
+  const vm_data* v = sim_muscles(d->s);
+  pc_view view = {sim_q(d->s), v ? v->force : d->zeros, sim_contacts(d->s)->on, d->ctl_hist, d->steps, sim_dt(d->s)};
+  int p = phase_ctl_next(&d->ctl, d->ctl_phase, d->ctl_onset, &view);
+  if (p != d->ctl_phase) *onset = d->steps;
+  return p;
+}
+
 void data_excitation_for_step(const sinew_data* d, double* e, double* rate) {
   const limb_model* m = d->m;
-  if (d->exc.loaded) {
-    // the table at this instant, as the next step will apply it (the table's running
-    // segment is a memo of where the last look-up was, not state: hence the cast)
-    limb_excitation_at((limb_excitation*)&d->exc, (double)d->steps * sim_dt(d->s), e, rate, m->nmuscle);
-    excitation_compose(d, e, rate, e, rate);
-  } else {
-    excitation_compose(d, d->in_excitation, d->in_rate, e, rate);
+  for (int i = 0; i < m->nmuscle; i++) {
+    e[i] = d->in_excitation[i];
+    rate[i] = d->in_rate[i];
   }
+  // the table at this instant, as the next step will apply it (the table's running segment
+  // is a memo of where the last look-up was, not state: hence the cast), then the controller
+  if (d->exc.loaded) limb_excitation_at((limb_excitation*)&d->exc, (double)d->steps * sim_dt(d->s), e, rate, m->nmuscle);
+  long onset;
+  int phase = ctl_next(d, &onset);
+  if (phase >= 0) phase_ctl_drive(&d->ctl, phase, (double)(d->steps - onset) * sim_dt(d->s), e, rate);
+  excitation_compose(d, phase, e, rate, e, rate);
+}
+
+int sinew_controller_phase(const sinew_data* d) {
+  long onset;
+  return d ? ctl_next(d, &onset) : -1;
+}
+
+double sinew_controller_phase_time(const sinew_data* d) {
+  long onset;
+  if (!d || ctl_next(d, &onset) < 0) return NAN;
+  return (double)(d->steps - onset) * sim_dt(d->s);
+}
+
+int sinew_controller_phase_count(const sinew_data* d) { return d ? d->ctl.nphase : 0; }
+
+const char* sinew_controller_phase_name(const sinew_data* d, int k) {
+  return d && k >= 0 && k < d->ctl.nphase ? d->ctl.name[k] : NULL;
 }
 
 // the data's tables at the step's start t (fusimotor at its end, as the spindle step takes it)
@@ -578,6 +636,12 @@ static int step_n(sinew_data* d, int n, diag* err) {
       return diag_set(err, m->file, 0, "t=%.15g s: the simulation failed earlier; reset it", sim_time(d->s));
     double t = (double)d->steps * sim_dt(d->s);
     apply_schedules(d, t);
+    if (d->ctl.nphase) {
+      // the locomotor controller: its rules read this instant, its phase drives the muscles
+      d->ctl_phase = ctl_next(d, &d->ctl_onset);
+      phase_ctl_drive(&d->ctl, d->ctl_phase, (double)(d->steps - d->ctl_onset) * sim_dt(d->s), d->in_excitation,
+                      d->in_rate);
+    }
     if (d->controller) {
       int stop = d->controller(d, d->controller_user);
       if (atomic_load(&d->free_pending))
@@ -592,7 +656,8 @@ static int step_n(sinew_data* d, int n, diag* err) {
       for (int i = 0; i < m->nmuscle; i++)
         outside |= !(d->in_excitation[i] >= -EXC_TOL && d->in_excitation[i] <= 1.0 + EXC_TOL);  // not a table's rounding
       d->clamped_steps += outside;
-      excitation_compose(d, d->in_excitation, d->in_rate, v->excitation, v->excitation_rate);
+      excitation_compose(d, d->ctl.nphase ? d->ctl_phase : -1, d->in_excitation, d->in_rate, v->excitation,
+                         v->excitation_rate);
       // vm_step moves its input along the rate to the step's end: what the step used is this
       memcpy(d->exc_used, v->excitation, sizeof(double) * (size_t)m->nmuscle);
     }
@@ -663,12 +728,16 @@ int data_load_perturbation(sinew_data* d, const char* path, const csv_poll* poll
 }
 
 static int reflexes_installed(sinew_data* d, const char* path, sinew_error* err);
+static int need_afferents(sinew_data* d);
 
 static int load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
   reflex_free(&d->rx);
-  sim_need_afferents(d->s, NULL, 0, NULL, 0);
+  need_afferents(d);
   if (!path) return alloc_history(d, 0);
-  if (reflex_load(&d->rx, path, d->m, sim_dt(d->s), D(err))) return -1;
+  if (reflex_load(&d->rx, path, d->m, sim_dt(d->s), D(err))) {
+    alloc_history(d, 0);
+    return -1;
+  }
   return reflexes_installed(d, path, err);
 }
 
@@ -676,7 +745,7 @@ static int set_reflexes(sinew_data* d, const sinew_reflex* loops, int n, sinew_e
   const limb_model* m = d->m;
   if (n < 0 || (n > 0 && !loops)) return diag_set(D(err), "", 0, "reflexes: %d loops%s", n, n > 0 ? " and no list" : "");
   reflex_free(&d->rx);
-  sim_need_afferents(d->s, NULL, 0, NULL, 0);
+  need_afferents(d);
   alloc_history(d, 0);
   if (n == 0) return 0;
   reflex_spec* spec = calloc((size_t)n, sizeof *spec);
@@ -694,7 +763,7 @@ static int set_reflexes(sinew_data* d, const sinew_reflex* loops, int n, sinew_e
     else if (spec[k].afferent < 0)
       rc = diag_set(D(err), "", 0, "reflex %d: afferent '%s' is not ia, ii or ib", k, l->afferent ? l->afferent : "(null)");
   }
-  if (!rc) rc = reflex_compile(&d->rx, spec, n, m, sim_dt(d->s), "", 0, D(err));
+  if (!rc) rc = reflex_compile(&d->rx, spec, n, m, sim_dt(d->s), "", 0, 1, D(err));
   free(spec);
   return rc ? -1 : reflexes_installed(d, "", err);
 }
@@ -706,34 +775,62 @@ int sinew_set_reflexes(sinew_data* d, const sinew_reflex* loops, int n, sinew_er
   return data_leave(d) ? -1 : rc;
 }
 
+// a data made without afferents still steps the spindles (ia, ii) and tendon organs (ib)
+// that the reflex loops and the controller read
+static int need_afferents(sinew_data* d) {
+  const reflex_set* sets[2] = {&d->rx, &d->ctl.rx};
+  int n = d->rx.n + d->ctl.rx.n;
+  int* need = malloc(sizeof(int) * 2 * (size_t)(n > 0 ? n : 1));
+  if (!need) return -1;
+  int ns = 0, no = 0;
+  for (int s = 0; s < 2; s++)
+    for (int k = 0; k < sets[s]->n; k++) {
+      if (sets[s]->afferent[k] == REFLEX_IB) need[n + no++] = sets[s]->from[k];
+      else need[ns++] = sets[s]->from[k];
+    }
+  int rc = sim_need_afferents(d->s, need, ns, need + n, no);
+  free(need);
+  return rc;
+}
+
 // a loaded reflex set in place: the afferents it reads kept stepping, its delay lines made
 static int reflexes_installed(sinew_data* d, const char* path, sinew_error* err) {
-  // a data made without afferents still steps the spindles (ia, ii) and tendon organs (ib)
-  // that the loops read
-  int* need = malloc(sizeof(int) * 2 * (size_t)(d->rx.n > 0 ? d->rx.n : 1));
-  int ns = 0, no = 0;
-  for (int k = 0; need && k < d->rx.n; k++) {
-    if (d->rx.afferent[k] == REFLEX_IB) need[d->rx.n + no++] = d->rx.from[k];
-    else need[ns++] = d->rx.from[k];
-  }
-  if (!need || sim_need_afferents(d->s, need, ns, need + d->rx.n, no)) {
-    free(need);
+  if (need_afferents(d) || alloc_history(d, d->rx.hist_size)) {
     reflex_free(&d->rx);
-    return diag_set(D(err), path, 0, "out of memory");
-  }
-  free(need);
-  if (alloc_history(d, d->rx.hist_size)) {
-    reflex_free(&d->rx);
+    need_afferents(d);
     return diag_set(D(err), path, 0, "out of memory");
   }
   // the history before now is this instant's afferents: every slot holds them
-  history_push(d);
-  const reflex_set* r = &d->rx;
-  for (int k = 0; k < r->nsrc; k++) {
-    double* ring = &d->hist[r->src_off[k]];
-    double now = ring[d->steps % r->src_len[k]];
-    for (int j = 0; j < r->src_len[k]; j++) ring[j] = now;
+  rings_fill_now(&d->rx, d->hist, d->steps, sim_afferents(d->s));
+  return 0;
+}
+
+// sinew_load_controller: its loops' and rules' delay lines made and filled with this
+// instant's afferents, the initial phase beginning now
+static int load_controller(sinew_data* d, const char* path, sinew_error* err) {
+  phase_ctl_free(&d->ctl);
+  free(d->ctl_hist);
+  d->ctl_hist = NULL;
+  d->ctl_hist_len = 0;
+  d->ctl_phase = 0;
+  d->ctl_onset = 0;
+  if (!path || phase_ctl_load(&d->ctl, path, d->m, sim_dt(d->s), D(err))) {
+    need_afferents(d);
+    return path ? -1 : 0;
   }
+  long size = d->ctl.rx.hist_size;
+  d->ctl_hist = size > 0 ? calloc((size_t)size, sizeof(double)) : NULL;
+  if ((size > 0 && !d->ctl_hist) || need_afferents(d)) {
+    phase_ctl_free(&d->ctl);
+    free(d->ctl_hist);
+    d->ctl_hist = NULL;
+    need_afferents(d);
+    return diag_set(D(err), path, 0, "out of memory");
+  }
+  d->ctl_hist_len = size;
+  if (size > 0) rings_fill_now(&d->ctl.rx, d->ctl_hist, d->steps, sim_afferents(d->s));
+  d->ctl_phase = d->ctl.initial;
+  d->ctl_onset = d->steps;
   return 0;
 }
 
@@ -747,6 +844,9 @@ int sinew_load_perturbation(sinew_data* d, const char* path, sinew_error* err) {
   LOAD_GUARD(data_load_perturbation(d, path, NULL, D(err)));
 }
 int sinew_load_reflexes(sinew_data* d, const char* path, sinew_error* err) { LOAD_GUARD(load_reflexes(d, path, err)); }
+int sinew_load_controller(sinew_data* d, const char* path, sinew_error* err) {
+  LOAD_GUARD(load_controller(d, path, err));
+}
 
 int sinew_reflex_min_delay(const sinew_data* d) { return d ? d->rx.min_delay : 0; }
 
@@ -760,13 +860,16 @@ typedef struct {
   uint64_t model;               // the model's hash (model_hash): restored only into its data
   int64_t steps;
   int64_t hist_len;
+  int64_t ctl_hist_len;         // the controller's delay lines, its phase's onset step,
+  int64_t ctl_onset;            // its phase and its phase count (0: no controller)
+  int32_t ctl_phase, ctl_nphase;
   char title[LIMB_NAME_MAX];    // the model's <limb name>, for the message of a mismatch
 } state_head;
 
 #define STATE_MAGIC 0x534e5731u  // "SNW1"
 // 2: the model's hash, not its address; no muscle-core scratch; 3: the excitation used, the
-// model's name
-#define STATE_VERSION 3
+// model's name; 4: the locomotor controller's phase and delay lines
+#define STATE_VERSION 4
 
 // the data's own state: base excitation, its rate, the activation output and the excitation
 // the last step used (not the zeros or the scratch after them)
@@ -777,7 +880,7 @@ static size_t hist_doubles(const sinew_data* d) { return (size_t)d->hist_len; }
 size_t sinew_state_size(const sinew_data* d) {
   if (!d) return 0;
   return sizeof(state_head) + sim_state_size(d->s) + sizeof(double) * inputs_doubles(d) +
-         sizeof(double) * (size_t)d->hist_len;
+         sizeof(double) * (size_t)(d->hist_len + d->ctl_hist_len);
 }
 
 static int get_state(sinew_data* d, void* buf, size_t size, diag* err) {
@@ -788,7 +891,8 @@ static int get_state(sinew_data* d, void* buf, size_t size, diag* err) {
     return diag_set(err, d->m->file, 0, "t=%.15g s: the simulation failed; a failed data has no state to take (reset it)",
                     sim_time(d->s));
   char* p = buf;
-  state_head h = {STATE_MAGIC, STATE_VERSION, need, d->model->hash, d->steps, d->hist_len, {0}};
+  state_head h = {STATE_MAGIC, STATE_VERSION, need, d->model->hash, d->steps, d->hist_len, d->ctl_hist_len,
+                  d->ctl_onset, d->ctl_phase, d->ctl.nphase, {0}};
   snprintf(h.title, sizeof h.title, "%s", d->m->name);
   memcpy(p, &h, sizeof h);
   p += sizeof h;
@@ -797,6 +901,8 @@ static int get_state(sinew_data* d, void* buf, size_t size, diag* err) {
   memcpy(p, d->buf, sizeof(double) * inputs_doubles(d));
   p += sizeof(double) * inputs_doubles(d);
   if (d->hist_len) memcpy(p, d->hist, sizeof(double) * hist_doubles(d));
+  p += sizeof(double) * hist_doubles(d);
+  if (d->ctl_hist_len) memcpy(p, d->ctl_hist, sizeof(double) * (size_t)d->ctl_hist_len);
   return 0;
 }
 
@@ -829,18 +935,28 @@ static int set_state(sinew_data* d, const void* buf, size_t size, diag* err) {
                     h.title, (unsigned long long)h.model, d->m->name, d->m->file, (unsigned long long)d->model->hash);
   }
   size_t need = sinew_state_size(d);
-  if (h.size != need || size < need || h.hist_len != d->hist_len)
-    return diag_set(err, "", 0, "the state's size does not match this data (reflexes loaded since?)");
+  if (h.size != need || size < need || h.hist_len != d->hist_len || h.ctl_hist_len != d->ctl_hist_len ||
+      h.ctl_nphase != d->ctl.nphase)
+    return diag_set(err, "", 0, "the state's size does not match this data (reflexes or a controller loaded since?)");
   const char* p = (const char*)buf + sizeof h;
   if (h.steps < 0 || h.steps != sim_state_steps(p))
     return diag_set(err, "", 0, "the state's step count (%lld) is inconsistent", (long long)h.steps);
   const char* in = p + sim_state_size(d->s);
-  if (!all_finite(in, inputs_doubles(d) + hist_doubles(d)))
+  if (!all_finite(in, inputs_doubles(d) + hist_doubles(d) + (size_t)d->ctl_hist_len))
     return diag_set(err, "", 0, "the state's inputs or reflex history are not finite");
+  if (d->ctl.nphase && (h.ctl_phase < 0 || h.ctl_phase >= d->ctl.nphase || h.ctl_onset < 0 || h.ctl_onset > h.steps))
+    return diag_set(err, "", 0, "the state's controller phase (%d, from step %lld) is inconsistent", (int)h.ctl_phase,
+                    (long long)h.ctl_onset);
   if (sim_restore(d->s, p, err)) return -1;
   memcpy(d->buf, in, sizeof(double) * inputs_doubles(d));
   in += sizeof(double) * inputs_doubles(d);
   if (d->hist_len) memcpy(d->hist, in, sizeof(double) * hist_doubles(d));
+  in += sizeof(double) * hist_doubles(d);
+  if (d->ctl_hist_len) memcpy(d->ctl_hist, in, sizeof(double) * (size_t)d->ctl_hist_len);
+  if (d->ctl.nphase) {
+    d->ctl_phase = h.ctl_phase;
+    d->ctl_onset = (long)h.ctl_onset;
+  }
   d->steps = (long)h.steps;
   return 0;
 }

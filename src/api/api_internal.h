@@ -10,6 +10,7 @@
 #include "diag.h"
 #include "limb.h"
 #include "limb_inputs.h"
+#include "phase_ctl.h"
 #include "reflex.h"
 #include "sim.h"
 #include "spindle.h"
@@ -44,6 +45,14 @@ struct sinew_data {
   reflex_set rx;
   double* hist;                 // the reflexes' delay lines (rx.src_*: a ring per source read)
   long hist_len;                // values in hist (rx.hist_size); 0 without reflexes
+  // the locomotor controller (sinew_load_controller; ctl.nphase 0: none): its loops' and
+  // rules' delay lines, the phase the last step ran in (after a reset, the initial one) and
+  // the step at which that phase began
+  phase_ctl ctl;
+  double* ctl_hist;
+  long ctl_hist_len;
+  int ctl_phase;
+  long ctl_onset;
   sinew_controller controller;
   void* controller_user;
   atomic_int busy;              // 1 while a call changes the data (data_enter): a second

@@ -28,8 +28,8 @@ struct sinew_recorder {
   out_stage* st;
   char* dir;
   int what;
-  csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv, con_csv;
-  rec_table tab[4];             // kinematics, muscles, afferents, contacts
+  csv_writer kin_csv, kin_sto, mus_csv, mus_sto, aff_csv, con_csv, ctl_csv;
+  rec_table tab[5];             // kinematics, muscles, afferents, contacts, controller
   h5_out* h5;                   // DIR/run.h5 (SINEW_RECORD_H5), or NULL
   double *exc, *rate;           // the excitation the next step will use, per muscle
   uint64_t model;               // the model's hash: rows only of its data (same layout)
@@ -37,9 +37,9 @@ struct sinew_recorder {
   int bad;                      // a row refused (another model's data): commit fails
 };
 
-enum { TAB_KIN, TAB_MUS, TAB_AFF, TAB_CON, NTAB };
+enum { TAB_KIN, TAB_MUS, TAB_AFF, TAB_CON, TAB_CTL, NTAB };
 static const int table_flag[NTAB] = {SINEW_RECORD_KINEMATICS, SINEW_RECORD_MUSCLES, SINEW_RECORD_AFFERENTS,
-                                     SINEW_RECORD_CONTACTS};
+                                     SINEW_RECORD_CONTACTS, SINEW_RECORD_CONTROLLER};
 
 static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
                                             "vce_norm", "force", "force_norm", "u_eff", "activation",
@@ -74,8 +74,8 @@ static int table_add(rec_table* t, int c, const char* a, const char* b, const ch
   return 0;
 }
 
-// every column of the three tables, in the CSV files' order
-static int tables_make(sinew_recorder* r, const limb_model* m) {
+// every column of the tables, in the CSV files' order (the controller's only for a data with one)
+static int tables_make(sinew_recorder* r, const limb_model* m, int controller) {
   const vm_model* vm = m->vm;
   int ngroup = 0;
   for (int i = 0; i < m->nmuscle; i++) ngroup += vm->group_num[i];
@@ -85,8 +85,8 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
   int ncon = m->ncontact * (dims + 2);
   for (int b = 0; b < m->nbody; b++)
     if (m->body_ncontact[b]) ncon += dims + dims - 1;
-  int n[NTAB] = {2 * m->njoint, NFIELD * m->nmuscle + ngroup, 3 * m->nmuscle, ncon};
-  static const char* const names[NTAB] = {"kinematics", "muscles", "afferents", "contacts"};
+  int n[NTAB] = {2 * m->njoint, NFIELD * m->nmuscle + ngroup, 3 * m->nmuscle, ncon, controller ? 2 : 0};
+  static const char* const names[NTAB] = {"kinematics", "muscles", "afferents", "contacts", "controller"};
   for (int k = 0; k < NTAB; k++) {
     rec_table* t = &r->tab[k];
     t->name = names[k];
@@ -141,6 +141,14 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
     // the centre of pressure lies on the ground: its position along the ground's axes
     for (int i = 0; i < 3; i++)
       if (i != 1 && (i == 0 || dims == 3) && table_add(&r->tab[TAB_CON], c++, m->body_name[b], pnames[i], "m")) return -1;
+  }
+  if (controller) {  // controller.csv: the phase (its index) and the time in it
+    rec_table* t = &r->tab[TAB_CTL];
+    t->col[0] = strdup("phase");
+    t->col[1] = strdup("phase_time");
+    t->unit[0] = "1";
+    t->unit[1] = "s";
+    if (!t->col[0] || !t->col[1]) return -1;
   }
   return 0;
 }
@@ -201,7 +209,8 @@ static int tables_select(sinew_recorder* r, const char* outputs, diag* err) {
 
 // a table none of whose columns was chosen is not written
 static int table_on(const sinew_recorder* r, int k, int flag) {
-  if (k == TAB_CON && r->tab[k].ncol == 0) return 0;  // a limb without contacts has no contacts table
+  // a limb without contacts has no contacts table, a data without a controller no controller table
+  if ((k == TAB_CON || k == TAB_CTL) && r->tab[k].ncol == 0) return 0;
   return (r->what & flag) && (r->tab[k].nkeep > 0 || r->tab[k].ncol == 0);
 }
 
@@ -215,7 +224,7 @@ static int open_one(sinew_recorder* r, csv_writer* w, const char* name, const ch
 
 static void headers(sinew_recorder* r) {
   csv_writer* w[NTAB][2] = {{&r->kin_csv, &r->kin_sto}, {&r->mus_csv, &r->mus_sto}, {&r->aff_csv, NULL},
-                            {&r->con_csv, NULL}};
+                            {&r->con_csv, NULL}, {&r->ctl_csv, NULL}};
   for (int t = 0; t < NTAB; t++)
     for (int k = 0; k < 2; k++) {
       if (!w[t][k] || !w[t][k]->fp) continue;
@@ -275,7 +284,7 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
     r->exc = calloc(2 * nm, sizeof(double));
     r->what = what;
   }
-  if (!r || !r->st || !r->dir || !r->exc || tables_make(r, m)) {
+  if (!r || !r->st || !r->dir || !r->exc || tables_make(r, m, d->ctl.nphase > 0)) {
     diag_set(err, dir, 0, "out of memory");
     sinew_recorder_free(r);
     return NULL;
@@ -295,13 +304,15 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
   }
   int sto = what & SINEW_RECORD_STO, csv = !(what & SINEW_RECORD_H5);
   int kin = table_on(r, TAB_KIN, SINEW_RECORD_KINEMATICS), mus = table_on(r, TAB_MUS, SINEW_RECORD_MUSCLES),
-      aff = table_on(r, TAB_AFF, SINEW_RECORD_AFFERENTS), con = table_on(r, TAB_CON, SINEW_RECORD_CONTACTS);
+      aff = table_on(r, TAB_AFF, SINEW_RECORD_AFFERENTS), con = table_on(r, TAB_CON, SINEW_RECORD_CONTACTS),
+      ctl = table_on(r, TAB_CTL, SINEW_RECORD_CONTROLLER);
   if ((kin && ((csv && open_one(r, &r->kin_csv, "kinematics.csv", NULL, 0, err)) ||
                (sto && open_one(r, &r->kin_sto, "kinematics.sto", "kinematics", nrows, err)))) ||
       (mus && ((csv && open_one(r, &r->mus_csv, "muscles.csv", NULL, 0, err)) ||
                (sto && open_one(r, &r->mus_sto, "muscles.sto", "muscles", nrows, err)))) ||
       (aff && csv && open_one(r, &r->aff_csv, "afferents.csv", NULL, 0, err)) ||
-      (con && csv && open_one(r, &r->con_csv, "contacts.csv", NULL, 0, err))) {
+      (con && csv && open_one(r, &r->con_csv, "contacts.csv", NULL, 0, err)) ||
+      (ctl && csv && open_one(r, &r->ctl_csv, "controller.csv", NULL, 0, err))) {
     sinew_recorder_free(r);
     return NULL;
   }
@@ -319,6 +330,20 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
     h5_out_attr(r->h5, "sinew_version", sinew_version());
     h5_out_attr(r->h5, "limb", m->file);
     h5_out_attr(r->h5, "outputs", outputs ? outputs : "");
+    if (ctl) {  // the controller group's phase indices, named
+      size_t len = 1;
+      for (int k = 0; k < d->ctl.nphase; k++) len += strlen(d->ctl.name[k]) + 1;
+      char* names = malloc(len);
+      if (names) {
+        names[0] = '\0';
+        for (int k = 0; k < d->ctl.nphase; k++) {
+          if (k) strcat(names, ",");
+          strcat(names, d->ctl.name[k]);
+        }
+        h5_out_attr(r->h5, "controller_phases", names);
+      }
+      free(names);
+    }
   }
   headers(r);
   return r;
@@ -441,6 +466,13 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
     }
     table_write(r, TAB_CON, &r->con_csv, NULL);
   }
+  if (table_live(r, TAB_CTL, &r->ctl_csv, NULL)) {
+    double* row = r->tab[TAB_CTL].row;
+    row[0] = t;
+    row[1] = sinew_controller_phase(d);
+    row[2] = sinew_controller_phase_time(d);
+    table_write(r, TAB_CTL, &r->ctl_csv, NULL);
+  }
 }
 
 FILE* sinew_recorder_extra(sinew_recorder* r, const char* name, sinew_error* e) {
@@ -463,7 +495,7 @@ FILE* sinew_recorder_extra(sinew_recorder* r, const char* name, sinew_error* e) 
 out_stage* recorder_stage(sinew_recorder* r) { return r->st; }
 
 static int close_all(sinew_recorder* r, diag* err) {
-  csv_writer* w[] = {&r->kin_csv, &r->kin_sto, &r->mus_csv, &r->mus_sto, &r->aff_csv, &r->con_csv};
+  csv_writer* w[] = {&r->kin_csv, &r->kin_sto, &r->mus_csv, &r->mus_sto, &r->aff_csv, &r->con_csv, &r->ctl_csv};
   int rc = 0;
   for (size_t k = 0; k < sizeof w / sizeof w[0]; k++)
     if (csv_writer_close(w[k], err)) rc = -1;

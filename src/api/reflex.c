@@ -23,8 +23,9 @@ static int muscle_attr(const xmlNode* e, const char* attr, const limb_model* m, 
 // Compile n loops (each from a file line, or an index of a list) into r: the model's reflex
 // overrides applied to every matching loop, each value range-checked, the delay lines sized.
 int reflex_compile(reflex_set* r, const reflex_spec* spec, int n, const limb_model* m, double dt, const char* path,
-                   int set_line, diag* err) {
+                   int set_line, int overrides, diag* err) {
   memset(r, 0, sizeof *r);
+  const int nover = overrides ? m->nreflex_override : 0;
   size_t nn = (size_t)(n > 0 ? n : 1);
   // one block: two double arrays, then five int arrays per loop and four per source (at most
   // one source per loop)
@@ -44,7 +45,7 @@ int reflex_compile(reflex_set* r, const reflex_spec* spec, int n, const limb_mod
   int rc = 0;
   r->min_delay = 0;
   // every override must reach a loop: a key that matches none names a loop that is not there
-  for (int o = 0; o < m->nreflex_override; o++) {
+  for (int o = 0; o < nover; o++) {
     const limb_reflex_override* ov = &m->reflex_override[o];
     int hit = 0;
     for (int k = 0; k < n; k++) hit |= spec[k].from == ov->from && spec[k].to == ov->to && spec[k].afferent == ov->afferent;
@@ -57,7 +58,7 @@ int reflex_compile(reflex_set* r, const reflex_spec* spec, int n, const limb_mod
     const reflex_spec* sp = &spec[k];
     double v[3] = {sp->gain, sp->delay, sp->threshold};
     const char* by[3] = {NULL, NULL, NULL};
-    for (int o = 0; o < m->nreflex_override; o++) {
+    for (int o = 0; o < nover; o++) {
       const limb_reflex_override* ov = &m->reflex_override[o];
       if (ov->from == sp->from && ov->to == sp->to && ov->afferent == sp->afferent) {
         v[ov->attr] = ov->value;
@@ -180,7 +181,7 @@ int reflex_load(reflex_set* r, const char* path, const limb_model* m, double dt,
     }
     k++;
   }
-  if (rc == 0) rc = reflex_compile(r, spec, k, m, dt, path, xml_line(root), err);
+  if (rc == 0) rc = reflex_compile(r, spec, k, m, dt, path, xml_line(root), 1, err);
 done:
   free(spec);
   xmlFreeDoc(doc);

@@ -46,9 +46,10 @@ typedef struct reflex_spec {
   int line;
 } reflex_spec;
 // The same checks and overrides for loops given in memory (path names them in messages;
-// set_line is the line of errors about the whole set).
+// set_line is the line of errors about the whole set). overrides 0: the model's reflex
+// overrides are not applied (a controller's loops: they name the loops of a reflex file).
 int reflex_compile(reflex_set* r, const reflex_spec* spec, int n, const limb_model* m, double dt, const char* path,
-                   int set_line, diag* err);
+                   int set_line, int overrides, diag* err);
 // "ia", "ii", "ib" -> reflex_afferent, else -1
 int reflex_afferent_of(const char* name);
 void reflex_free(reflex_set* r);

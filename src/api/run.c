@@ -382,7 +382,8 @@ static void run_attrs(sinew_recorder* rec, const sinew_model* model, const sinew
                       double dt, double out_dt) {
   const limb_model* m = model->limb;
   const char* files[][2] = {{"excitation", o->excitation}, {"fusimotor", o->fusimotor},
-                            {"reflex", o->reflex},         {"perturb", o->perturb}};
+                            {"reflex", o->reflex},         {"perturb", o->perturb},
+                            {"controller", o->controller}};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) sinew_recorder_attr(rec, files[k][0], files[k][1], NULL);
   const struct {
     const char* key;
@@ -426,6 +427,7 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
   int rc = data_load_excitation(d, o->excitation, &cp, err);
   if (rc == 0) rc = data_load_fusimotor(d, o->fusimotor, &cp, err);
   if (rc == 0) rc = sinew_load_reflexes(d, o->reflex, e);
+  if (rc == 0) rc = sinew_load_controller(d, o->controller, e);
   if (rc == 0) rc = data_load_perturbation(d, o->perturb, &cp, err);
   if (rc) {
     status = rc == CSV_STOPPED ? 3 : 2;
@@ -457,7 +459,8 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
   }
   int h5 = o->format == SINEW_FORMAT_H5, sto = o->sto > 0 || (o->sto == 0 && !h5);
   rec = sinew_recorder_open_outputs(d, o->out_dir, SINEW_RECORD_KINEMATICS | SINEW_RECORD_MUSCLES |
-                                                       SINEW_RECORD_AFFERENTS | SINEW_RECORD_CONTACTS | (sto ? SINEW_RECORD_STO : 0) |
+                                                       SINEW_RECORD_AFFERENTS | SINEW_RECORD_CONTACTS | SINEW_RECORD_CONTROLLER |
+                                                       (sto ? SINEW_RECORD_STO : 0) |
                                                        (h5 ? SINEW_RECORD_H5 : 0) |
                                                        (o->compress ? SINEW_RECORD_COMPRESS : 0),
                                     nrows, o->outputs, e);

@@ -14,7 +14,7 @@
 static const char help[] =
     "usage: sinew run LIMB.xml [--duration S] [--dt S] [--out-dt S] [--excitation EXC.csv]\n"
     "                 [--fusimotor F.csv] [--reflex REFLEX.xml] [--perturb PERTURB.csv]\n"
-    "                 [--init JOINT=DEG ...] [--hold [--cocontraction C]] [--out DIR]\n"
+    "                 [--controller CTL.xml] [--init JOINT=DEG ...] [--hold [--cocontraction C]] [--out DIR]\n"
     "                 [--muscles-off] [--no-damping] [--movie] [--frames] [--fps N] [--size WxH] [--camera NAME]\n"
     "                 [--format csv|h5] [--compress] [--outputs LIST] [--sto|--no-sto]\n"
     "                 [--labels] [--panel COLS] [--show ia|ii|ib]\n"
@@ -31,6 +31,9 @@ static const char help[] =
     "  --reflex F       XML: <reflexes><reflex from=M afferent=ia|ii|ib to=M gain=G delay=S\n"
     "                   threshold=T/></reflexes>: spinal loops from afferents to excitations\n"
     "  --perturb F      CSV: t, then <joint>.torque [N m]: external torques about the hinges\n"
+    "  --controller F   XML: a locomotor controller (phases with excitation patterns and reflexes,\n"
+    "                   transition rules on joints, afferents, forces, contacts); writes\n"
+    "                   DIR/controller.csv (t, phase, phase_time)\n"
     "  --set-param K=V  override a limb-file parameter (repeatable): <muscle>.<attr>, ground.<attr>,\n"
     "                   <muscle>.fibers.<type>.<attr>, <joint>.<attr>, <body>.<attr>\n"
     "  --init J=DEG     initial joint angle (repeatable; default: the model's init values)\n"
@@ -92,7 +95,7 @@ static int exit_status(int rc, const char* cmd, const sinew_error* e) {
 }
 
 // the frames' overlays (codes past any letter)
-enum { OPT_LABELS = 1001, OPT_PANEL, OPT_SHOW };
+enum { OPT_LABELS = 1001, OPT_PANEL, OPT_SHOW, OPT_CONTROLLER };
 
 // the options of sinew run, which sinew sweep takes too
 #define RUN_OPTIONS                                                                      \
@@ -110,7 +113,7 @@ enum { OPT_LABELS = 1001, OPT_PANEL, OPT_SHOW };
   {"outputs", required_argument, 0, 0x2e03}, {"sto", no_argument, 0, 0x2e04},                \
   {"no-sto", no_argument, 0, 0x2e05}, \
   {"labels", no_argument, 0, OPT_LABELS},  {"panel", required_argument, 0, OPT_PANEL},    \
-  {"show", required_argument, 0, OPT_SHOW}
+  {"show", required_argument, 0, OPT_SHOW}, {"controller", required_argument, 0, OPT_CONTROLLER}
 
 const struct option cli_run_long_options[] = {RUN_OPTIONS, {0, 0, 0, 0}};
 
@@ -158,6 +161,7 @@ int cli_run_arg(cli_run_args* a, int c, const char* arg) {
     case OPT_LABELS: a->o.labels = 1; return 0;
     case OPT_PANEL: a->o.panel = arg; return 0;
     case OPT_SHOW: a->o.show = arg; return 0;
+    case OPT_CONTROLLER: a->o.controller = arg; return 0;
     case 'g': a->o.fusimotor = arg; return 0;
     case 'r': a->o.reflex = arg; return 0;
     case 'P': a->o.perturb = arg; return 0;

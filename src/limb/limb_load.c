@@ -1205,10 +1205,7 @@ static xmlDoc* read_limb_file(const char* path, diag* err) {
   return xml_read(path, err);
 }
 
-limb_model* limb_load(const char* path, diag* err) {
-  xmlDoc* doc = read_limb_file(path, err);
-  return doc ? load_doc(doc, path, err) : NULL;
-}
+limb_model* limb_load(const char* path, diag* err) { return limb_load_overrides(path, NULL, NULL, 0, err); }
 
 // ---------------------------------------------------------------------------
 // parameter overrides: set in the parsed document, then read and checked as the file's own
@@ -1248,6 +1245,7 @@ static int scalar_attr(const char* tag, const char* attr) {
   static const char* const joint[] = {"init", "damping", "sign", "offset", "stiffness", "rest", NULL};
   static const char* const body[] = {"mass", NULL};
   static const char* const ground[] = {"height", "mu", "stiffness", "damping", "belt", NULL};
+  if (!strcmp(tag, "support")) return 1;  // support_override named an attribute that takes a number
   const char* const* list = !strcmp(tag, "muscle") ? muscle : !strcmp(tag, "fibers") ? fibers
                             : !strcmp(tag, "joint")  ? joint
                             : !strcmp(tag, "ground") ? ground
@@ -1271,6 +1269,38 @@ static int muscle_in_file(xmlNode* mus, const char* key, const char* name, const
   return -1;
 }
 
+// the root's <support> for "<root>_<axis>.<attr>" (the sled's joint pelvis_y, say: attr
+// stiffness, damping, rest or init, set as y_<attr>) or "support.lift": 1 with the node and
+// the support's attribute, else 0
+static int support_override(xmlNode* root, const char* name, const char* attr, xmlNode** node, char* out) {
+  for (xmlNode* b = root->children; b; b = b->next) {
+    if (b->type != XML_ELEMENT_NODE || !xml_is(b, "body")) continue;
+    xmlNode* sup = NULL;
+    for (xmlNode* c = b->children; c && !sup; c = c->next)
+      if (c->type == XML_ELEMENT_NODE && xml_is(c, "support")) sup = c;
+    if (!sup) return 0;
+    if (!strcmp(name, "support")) {
+      if (strcmp(attr, "lift")) return 0;
+      snprintf(out, 32, "lift");
+      *node = sup;
+      return 1;
+    }
+    xmlChar* bn = xmlGetProp(b, (const xmlChar*)"name");
+    size_t n = bn ? strlen((const char*)bn) : 0;
+    int hit = bn && !strncmp(name, (const char*)bn, n) && name[n] == '_' &&
+              (!strcmp(name + n + 1, "x") || !strcmp(name + n + 1, "y") || !strcmp(name + n + 1, "pitch"));
+    xmlFree(bn);
+    static const char* const ok[] = {"stiffness", "damping", "rest", "init", NULL};
+    int good = 0;
+    for (int k = 0; ok[k]; k++) good |= !strcmp(attr, ok[k]);
+    if (!hit || !good) return 0;
+    snprintf(out, 32, "%s_%s", name + n + 1, attr);
+    *node = sup;
+    return 1;
+  }
+  return 0;
+}
+
 // apply "<name>.<attr>" or "<muscle>.fibers.<type>.<attr>" = value; the node it set in *set
 static int apply_override(xmlNode* root, const char* key, double value, const char* path, xmlNode** set, diag* err) {
   char k[256];
@@ -1285,6 +1315,7 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
   const char *name = k, *attr = dot + 1;
   xmlNode* node = NULL;
   const char* tag = NULL;
+  char support_attr[32];
   if (!strncmp(attr, "fibers.", 7)) {
     char* d2 = strchr(attr + 7, '.');
     xmlNode* mus = find_named(root, "muscle", name);
@@ -1297,7 +1328,9 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
     if (!node) return diag_set(err, path, xml_line(mus), "override '%s': muscle '%s' has no <fibers type=\"%s\">", key, name, attr + 7);
     tag = "fibers";
     attr = d2 + 1;
-  } else if (!strcmp(name, "ground")) {  // the limb's one <ground>: ground.belt, ground.mu, ...
+  } else if (!strcmp(name, "ground") || (!strcmp(name, "belt") && !strcmp(attr, "speed"))) {
+    // the limb's one <ground>: ground.belt, ground.mu, ...; belt.speed is ground.belt
+    if (!strcmp(name, "belt")) attr = "belt";
     for (xmlNode* c = root->children; c && !node; c = c->next)
       if (c->type == XML_ELEMENT_NODE && xml_is(c, "ground")) node = c;
     if (!node) return diag_set(err, path, 0, "override '%s': the limb has no <ground>", key);
@@ -1306,6 +1339,10 @@ static int apply_override(xmlNode* root, const char* key, double value, const ch
     static const char* const tags[] = {"muscle", "joint", "body"};
     for (int t = 0; t < 3 && !node; t++)
       if ((node = find_named(root, tags[t], name))) tag = tags[t];
+    if (!node && support_override(root, name, attr, &node, support_attr)) {
+      tag = "support";  // the sled's coordinate <root>_<axis>, or support.lift
+      attr = support_attr;
+    }
     if (!node) return diag_set(err, path, 0, "override '%s': the limb has no muscle, joint or body '%s'", key, name);
     if (!strcmp(tag, "muscle") && strcmp(attr, "gamma_dynamic") && strcmp(attr, "gamma_static") &&
         muscle_in_file(node, key, name, path, err))
@@ -1375,6 +1412,65 @@ static int parse_reflex_override(const limb_model* m, const char* key, double va
   return 0;
 }
 
+// A limb file that derives from another: <limb base="FILE.xml"> holding only
+// <set key="K" value="V"/> elements, each an override (the keys of --set-param) of the base
+// file, which is read in its place (paths inside it relative to it). The base may not derive
+// from a third. *doc becomes the base's document with the sets applied and *path its path
+// (the lines of later messages are its lines); a file without base is left as it is.
+static int derive(xmlDoc** doc, char* base_path, const char** path, diag* err) {
+  xmlNode* root = xmlDocGetRootElement(*doc);
+  if (!root || !xml_is(root, "limb") || !xmlHasProp(root, (const xmlChar*)"base")) return 0;
+  static const char* const allowed[] = {"base", NULL};
+  char rel[SINEW_PATH_MAX];
+  if (xml_check_attrs(root, allowed, *path, err) ||
+      xml_string(root, "base", 1, rel, sizeof rel, *path, err) < 0)
+    return -1;
+  if (path_beside(*path, rel, base_path, SINEW_PATH_MAX))
+    return diag_set(err, *path, xml_line(root), "<limb>: field 'base': the path is longer than %d characters",
+                    SINEW_PATH_MAX - 1);
+  static const char* const set_attrs[] = {"key", "value", NULL};
+  for (xmlNode* c = root->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    char key[256];
+    double v;
+    if (!xml_is(c, "set"))
+      return diag_set(err, *path, xml_line(c), "a limb file with a base holds only <set key value/>, got <%s>",
+                      (const char*)c->name);
+    if (xml_check_attrs(c, set_attrs, *path, err) || xml_string(c, "key", 1, key, sizeof key, *path, err) < 0 ||
+        xml_double(c, "value", 1, &v, *path, err) < 0)
+      return -1;
+    if (!strncmp(key, "reflex.", 7))
+      return diag_set(err, *path, xml_line(c), "<set> field 'key': '%s': reflex keys belong on the command line", key);
+  }
+  xmlDoc* bdoc = read_limb_file(base_path, err);
+  if (!bdoc) return -1;
+  xmlNode* broot = xmlDocGetRootElement(bdoc);
+  if (broot && xmlHasProp(broot, (const xmlChar*)"base")) {
+    xmlFreeDoc(bdoc);
+    return diag_set(err, *path, xml_line(root), "<limb>: field 'base': '%s' has a base of its own (one level only)",
+                    base_path);
+  }
+  for (xmlNode* c = root->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    char key[256];
+    double v;
+    xml_string(c, "key", 1, key, sizeof key, *path, err);
+    xml_double(c, "value", 1, &v, *path, err);
+    xmlNode* set = NULL;
+    if (!broot || apply_override(broot, key, v, base_path, &set, err)) {
+      // the <set> that failed, named in the derived file
+      char msg[sizeof err->msg];
+      snprintf(msg, sizeof msg, "%s", broot ? err->msg : "the base file has no root element");
+      xmlFreeDoc(bdoc);
+      return diag_set(err, *path, xml_line(c), "<set>: %s (in base %s)", msg, base_path);
+    }
+  }
+  xmlFreeDoc(*doc);
+  *doc = bdoc;
+  *path = base_path;
+  return 0;
+}
+
 limb_model* limb_load_overrides(const char* path, const char* const* keys, const double* values, int n, diag* err) {
   if (n < 0 || (n > 0 && (!keys || !values))) {
     diag_set(err, path, 0, n < 0 ? "a negative count of overrides" : "overrides without keys or values");
@@ -1387,6 +1483,11 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
     }
   xmlDoc* doc = read_limb_file(path, err);
   if (!doc) return NULL;
+  char base_path[SINEW_PATH_MAX];
+  if (derive(&doc, base_path, &path, err)) {
+    xmlFreeDoc(doc);
+    return NULL;
+  }
   xmlNode* root = xmlDocGetRootElement(doc);
   xmlNode** set = calloc((size_t)(n > 0 ? n : 1), sizeof *set);
   if (!set) {

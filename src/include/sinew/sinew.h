@@ -263,6 +263,26 @@ SINEW_API int sinew_set_reflexes(sinew_data* d, const sinew_reflex* loops, int n
 // The shortest reflex delay in steps (0 when there are none).
 SINEW_API int sinew_reflex_min_delay(const sinew_data* d);
 
+// A locomotor controller (XML, README "The stepping cat"): phases, each with an excitation
+// pattern per muscle over the time since the phase began and reflex loops of its own (the
+// reflex semantics above, on in that phase alone), and transition rules that read this
+// data's own state (joint angles, delayed afferents, tendon forces, ground contacts, time in
+// phase; combined with all/any). At each step's start, after the tables, the rules of the
+// current phase are tried in file order against the instant (at most one move per step), the
+// phase's pattern sets the base excitation of every muscle the controller drives (0 in the
+// phases that do not drive it), then the callback controller runs. The model's reflex
+// overrides do not reach its loops. Its phase and delay lines are part of the state. A load
+// starts its initial phase at the data's current step; sinew_reset restarts it. NULL removes
+// it. 0, or -1 with err naming the file, line and field.
+SINEW_API int sinew_load_controller(sinew_data* d, const char* path, sinew_error* err);
+// Its phases: their count (0 without a controller) and names (NULL out of range).
+SINEW_API int sinew_controller_phase_count(const sinew_data* d);
+SINEW_API const char* sinew_controller_phase_name(const sinew_data* d, int k);
+// The phase the step from this instant runs in (its rules applied to the instant), and the
+// time since that phase began [s] (0 at the instant it begins); -1 and NaN without one.
+SINEW_API int sinew_controller_phase(const sinew_data* d);
+SINEW_API double sinew_controller_phase_time(const sinew_data* d);
+
 // ---------------------------------------------------------------------------
 // state
 
@@ -311,6 +331,9 @@ typedef enum sinew_record {
   SINEW_RECORD_CONTACTS = 64,   // DIR/contacts.csv, for a limb with ground contacts (t, per contact
                                 // fx, fy [fz] [N], depth [m], on; per body with contacts grf_x,
                                 // grf_y [grf_z] [N], cop_x [cop_z] [m]); nothing for other limbs
+  SINEW_RECORD_CONTROLLER = 128,  // DIR/controller.csv, for a data with a locomotor controller
+                                // loaded when the recorder opens (t, phase: the index of the
+                                // phase the step from t runs in, phase_time [s]); nothing else
 } sinew_record;
 
 typedef struct sinew_recorder sinew_recorder;
@@ -374,6 +397,8 @@ typedef struct sinew_run_options {
   const char* panel;            // "r_elbow_flex.q,BIClong.force,...": a readout of these columns
                                 // (as the CSVs name them) with a trace of each; NULL: none
   const char* show;             // "ia", "ii" or "ib": rings on the muscles following that rate
+  const char* controller;       // a locomotor controller file (sinew_load_controller), or NULL:
+                                // DIR/controller.csv (SINEW_RECORD_CONTROLLER) records its phase
 } sinew_run_options;
 #define SINEW_FORMAT_CSV 0
 #define SINEW_FORMAT_H5 1
