@@ -892,6 +892,36 @@ class Data:
         None removes them."""
         self._load(L.sinew_load_reflexes, path)
 
+    def load_controller(self, path):
+        """A locomotor controller (XML, README "The stepping cat"): phases with their own
+        excitation patterns and reflex loops, and transition rules reading this data's joints,
+        delayed afferents, forces, contacts and time in phase. Its initial phase starts now;
+        :meth:`reset` restarts it. None removes it."""
+        self._load(L.sinew_load_controller, path)
+
+    @property
+    def phase_names(self):
+        """The controller's phases, in file order (empty without a controller)."""
+        d = self._live()
+        return [L.sinew_controller_phase_name(d, k).decode() for k in range(L.sinew_controller_phase_count(d))]
+
+    @property
+    def phase_index(self):
+        """The index of the phase the step from this instant runs in (None without a controller)."""
+        k = L.sinew_controller_phase(self._live())
+        return None if k < 0 else k
+
+    @property
+    def phase(self):
+        """The name of the phase the step from this instant runs in (None without a controller)."""
+        k = self.phase_index
+        return None if k is None else L.sinew_controller_phase_name(self._live(), k).decode()
+
+    @property
+    def phase_time(self):
+        """The time since that phase began [s] (0 at the instant it begins; NaN without a controller)."""
+        return L.sinew_controller_phase_time(self._live())
+
     def set_reflexes(self, loops):
         """Reflex loops given in memory instead of a file (sinew_set_reflexes): a list of
         dicts with the reflex file's attributes, ``{"from": "BIClong", "afferent": "ia", "to":

@@ -104,7 +104,8 @@ class sinew_run_options(ctypes.Structure):
                 ("sto", ctypes.c_int),
                 ("labels", ctypes.c_int),
                 ("panel", ctypes.c_char_p),
-                ("show", ctypes.c_char_p)]
+                ("show", ctypes.c_char_p),
+                ("controller", ctypes.c_char_p)]
 
 
 FORMAT_CSV, FORMAT_H5 = 0, 1
@@ -293,6 +294,11 @@ sinew_load_fusimotor = _proto("sinew_load_fusimotor", _I, _P, _S, _E)
 sinew_load_perturbation = _proto("sinew_load_perturbation", _I, _P, _S, _E)
 sinew_load_reflexes = _proto("sinew_load_reflexes", _I, _P, _S, _E)
 sinew_reflex_min_delay = _proto("sinew_reflex_min_delay", _I, _P)
+sinew_load_controller = _proto("sinew_load_controller", _I, _P, _S, _E)
+sinew_controller_phase_count = _proto("sinew_controller_phase_count", _I, _P)
+sinew_controller_phase_name = _proto("sinew_controller_phase_name", _S, _P, _I)
+sinew_controller_phase = _proto("sinew_controller_phase", _I, _P)
+sinew_controller_phase_time = _proto("sinew_controller_phase_time", ctypes.c_double, _P)
 
 sinew_state_size = _proto("sinew_state_size", ctypes.c_size_t, _P)
 sinew_get_state = _proto("sinew_get_state", _I, _P, _P, ctypes.c_size_t, _E)

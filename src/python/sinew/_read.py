@@ -5,7 +5,7 @@ import os
 
 import numpy as np
 
-GROUPS = ("kinematics", "muscles", "afferents", "contacts")
+GROUPS = ("kinematics", "muscles", "afferents", "contacts", "controller")
 
 
 def _csv_table(path):
@@ -34,7 +34,8 @@ def _h5_tables(path):
 
 def read(dir, pandas=None):
     """The tables of a ``sinew run`` folder: {"kinematics": {column: array}, "muscles": ...,
-    "afferents": ..., "contacts": ... for a limb on the ground} (the tables the folder holds; every group has "t"), read from
+    "afferents": ..., "contacts": ... for a limb on the ground, "controller": ... for a run with a
+    locomotor controller (t, phase, phase_time)} (the tables the folder holds; every group has "t"), read from
     ``dir/run.h5`` when it is there (``--format h5``), else from the CSV files.
 
     With ``pandas=True`` (or None and pandas importable) each group is a pandas DataFrame

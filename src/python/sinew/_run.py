@@ -49,8 +49,10 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
     - ``every``: record one row every this many steps (rows at t = 0 and after every
       ``every`` steps, as ``sinew run --out-dt``).
     - ``fusimotor``, ``reflexes``, ``perturbation``: paths of the tables / reflex file.
-    - ``controller``: a callable ``fn(data)`` called inside every step (see
-      :meth:`Data.set_controller`).
+    - ``controller``: the path of a locomotor controller file (:meth:`Data.load_controller`,
+      as ``sinew run --controller``; record ``"phase"`` (the phase's index) and
+      ``"phase_time"`` for its state), or a callable ``fn(data)`` called inside every step
+      (see :meth:`Data.set_controller`).
     - ``muscles_off``, ``no_damping``, ``no_afferents``: as for :class:`Data`.
     - ``hold``: start held at the initial angles, as ``sinew run --hold`` (the excitations
       that hold them, :func:`sinew.hold` with ``cocontraction``, are the base: no
@@ -65,7 +67,7 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
         raise ValueError("every must be at least 1")
     names = list(record)
     for n in names:
-        if n not in L.OUTPUTS and n not in L.INPUTS:
+        if n not in L.OUTPUTS and n not in L.INPUTS and n not in ("phase", "phase_time"):
             raise ValueError(f"cannot record {n!r}: outputs {', '.join(L.OUTPUTS)}; inputs {', '.join(L.INPUTS)}")
     if hold and excitation is not None:
         raise ValueError("a held run takes the held excitations as its base: no excitation")
@@ -92,6 +94,9 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
             d.load_reflexes(reflexes)
         if perturbation is not None:
             d.load_perturbation(perturbation)
+        if isinstance(controller, (str, bytes, os.PathLike)):
+            d.load_controller(controller)
+            controller = None
         if hold:  # after the reflexes, as sinew_run: their history holds the held afferents
             d.hold(q0, cocontraction)
         if fn is not None or controller is not None:
@@ -104,16 +109,18 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
                     controller(data)
             d.set_controller(ctl)
         nrows = nsteps // every + 1
-        srcs = [getattr(d, n) for n in names]
+        # the controller's phase and time in it are numbers read at each row, not views
+        srcs = [(lambda: d.phase_index if d.phase_index is not None else -1) if n == "phase"
+                else (lambda: d.phase_time) if n == "phase_time" else getattr(d, n) for n in names]
         out = {"t": np.empty(nrows)}
-        bufs = [np.empty((nrows, s.shape[0])) for s in srcs]
+        bufs = [np.empty(nrows) if callable(s) else np.empty((nrows, s.shape[0])) for s in srcs]
         for n, b in zip(names, bufs):
             out[n] = b
 
         def take(r):
             out["t"][r] = d.time
             for s, b in zip(srcs, bufs):
-                b[r] = s
+                b[r] = s() if callable(s) else s
         take(0)
         for r in range(1, nrows):
             d.step(every)
@@ -168,7 +175,7 @@ def _overlays(labels, panel, show):
 def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, excitation=None, fusimotor=None,
             reflex=None, perturb=None, muscles_off=False, no_damping=False, movie=False, frames=False, fps=0,
             width=0, height=0, camera=None, poll=None, hold=False, cocontraction=0.0, format="csv", compress=False,
-            outputs=None, sto=None, labels=False, panel=None, show=None):
+            outputs=None, sto=None, labels=False, panel=None, show=None, controller=None):
     """Run a limb as ``sinew run`` does (sinew_run), writing its files into ``out_dir``:
     kinematics.csv, muscles.csv, afferents.csv and the .sto twins (and movie.mp4 or
     frames/NNNNNN.png, filmed with ``camera``: a preset name or a .cam file, see
@@ -184,6 +191,8 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     instead of the CSV files (``compress``: gzipped); ``outputs`` (a string "q,force" or a
     list of names and patterns) only those columns; ``sto`` True/False forces the .sto twins
     on or off (None: with csv, not with h5). Read either back with :func:`sinew.read`.
+    ``controller``: a locomotor controller file (``--controller``), whose phase goes to
+    ``out_dir/controller.csv``.
 
     Returns a dict: rows, frames, steps, wall_s, movie. Raises :class:`LoadError` (bad
     input) or :class:`SimulationError` (the run failed).
@@ -196,6 +205,7 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     o.q0 = q.ctypes.data_as(L.c_double_p)
     o.excitation, o.fusimotor = L.fspath(excitation, "excitation"), L.fspath(fusimotor, "fusimotor")
     o.reflex, o.perturb = L.fspath(reflex, "reflex"), L.fspath(perturb, "perturb")
+    o.controller = L.fspath(controller, "controller")
     o.out_dir = L.fspath(out_dir, "out_dir", none_ok=False)
     o.muscles_off, o.no_damping = int(bool(muscles_off)), int(bool(no_damping))
     o.movie, o.frames = int(bool(movie)), int(bool(frames))
