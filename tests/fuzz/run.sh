@@ -8,14 +8,14 @@
 # crash reproducers land in the build folder as <target>-crash-*. SECONDS 0 only builds.
 # Targets: fibre_types, muscle, limb, camera, csv (csv_load, the sinew muscle and sinew
 # spindle drives), limb_inputs (excitation, fusimotor and kinematics tables), reflex_sweep (reflex
-# files and SWEEP.csv), api (C API call sequences with hostile values and states).
+# files and SWEEP.csv), controller (locomotor controller files), api (C API call sequences with hostile values and states).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs reflex_sweep api)
+[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs reflex_sweep controller api)
 build=${SINEW_FUZZ_BUILD:-$root/build-fuzz}
 cc=${CC_FUZZ:-clang}
 mkdir -p "$build/obj"
@@ -92,7 +92,7 @@ for t in "${targets[@]}"; do
   # an api input is a program of at most 64 calls, each a few bytes
   [ "$t" = api ] && max_len=1024
   case $t in
-    fibre_types|muscle|limb) dict=(-dict="$here/xml.dict") ;;
+    fibre_types|muscle|limb|controller) dict=(-dict="$here/xml.dict") ;;
     csv|limb_inputs) dict=(-dict="$here/csv.dict") ;;
     camera) dict=(-dict="$here/cam.dict") ;;
   esac
