@@ -358,6 +358,30 @@ static void run_writes_controller_csv(void** state) {
   assert_false(file_exists(path));
 }
 
+// a sweep's controller column: each row's run has its own controller (relative to SWEEP.csv)
+static void sweep_takes_a_controller_column(void** state) {
+  (void)state;
+  file("slow.xml", "<controller>\n<phase name=\"a\"><transition to=\"b\"><time above=\"0.0295\"/></transition></phase>\n"
+                   "<phase name=\"b\"/>\n</controller>\n");
+  file("fast.xml", "<controller>\n<phase name=\"a\"><transition to=\"b\"><time above=\"0.0095\"/></transition></phase>\n"
+                   "<phase name=\"b\"/>\n</controller>\n");
+  const char* table = file("sweep.csv", "controller,BIClong.l0t\nslow.xml,0.2\nfast.xml,0.2\n");
+  char args[512];
+  snprintf(args, sizeof args, "sweep limbs/planar_arm.xml --params %s --duration 0.05 --no-sto --out %s/sweep", table,
+           scratch_dir);
+  assert_int_equal(run_sinew(args), 0);
+  const int switch_row[2] = {30, 10};
+  for (int r = 0; r < 2; r++) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/sweep/run_%04d/controller.csv", scratch_dir, r);
+    csv_table t;
+    diag e;
+    if (csv_load(path, &t, &e)) fail_msg("%s", e.msg);
+    for (int k = 0; k < t.nrow; k++) assert_near(t.value[k * 3 + 1], k < switch_row[r] ? 0.0 : 1.0, 0.0);
+    csv_free(&t);
+  }
+}
+
 // limbs/cat_treadmill.xml derives from the ground limb: its sets are overrides, and the same
 // keys given on the command line (belt.speed is ground.belt) make the same model
 static void derived_limb_files(void** state) {
@@ -420,6 +444,7 @@ int main(void) {
       cmocka_unit_test(afferent_rule_and_loops_are_the_reflexes),
       cmocka_unit_test(contact_rule_and_state),
       cmocka_unit_test(run_writes_controller_csv),
+      cmocka_unit_test(sweep_takes_a_controller_column),
       cmocka_unit_test(derived_limb_files),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -19,7 +19,8 @@
 #define SWEEP_MAX_ROWS 100000
 #define SWEEP_LINE_MAX 65536
 
-typedef enum { COL_OVERRIDE, COL_EXCITATION, COL_REFLEX, COL_PERTURB, COL_FUSIMOTOR, COL_INIT } col_kind;
+typedef enum { COL_OVERRIDE, COL_EXCITATION, COL_REFLEX, COL_PERTURB, COL_FUSIMOTOR, COL_CONTROLLER, COL_INIT } col_kind;
+#define SWEEP_FILE_KINDS 5  // the columns that name files: excitation ... controller
 
 typedef struct {
   int ncol, nrow;
@@ -69,7 +70,7 @@ static int split(char* line, char** field, int max) {
 }
 
 // SWEEP.csv: a header of override keys and the columns excitation, reflex, perturb,
-// fusimotor (file names, empty for none) and init.<joint> (degrees), then one row per run
+// fusimotor, controller (file names, empty for none) and init.<joint> (degrees), then one row per run
 static int table_load(const char* path, const sinew_model* model, sweep_table* t, diag* err) {
   memset(t, 0, sizeof *t);
   const char* slash = strrchr(path, '/');
@@ -123,6 +124,7 @@ static int table_load(const char* path, const sinew_model* model, sweep_table* t
         else if (!strcmp(f, "reflex")) t->kind[c] = COL_REFLEX;
         else if (!strcmp(f, "perturb")) t->kind[c] = COL_PERTURB;
         else if (!strcmp(f, "fusimotor")) t->kind[c] = COL_FUSIMOTOR;
+        else if (!strcmp(f, "controller")) t->kind[c] = COL_CONTROLLER;
         else if (!strncmp(f, "init.", 5)) {
           t->kind[c] = COL_INIT;
           t->joint[c] = sinew_model_index(model, SINEW_JOINT, f + 5);
@@ -292,7 +294,7 @@ static void run_one(sweep_ctx* c, int r) {
   const char** keys = malloc(sizeof(char*) * (size_t)(o->n_params + t->ncol + 1));
   double* values = malloc(sizeof(double) * (size_t)(o->n_params + t->ncol + 1));
   double* q0 = calloc((size_t)nj + 1, sizeof(double));
-  char* files[4] = {NULL, NULL, NULL, NULL};  // the row's files, resolved (one column each kind)
+  char* files[SWEEP_FILE_KINDS] = {NULL};  // the row's files, resolved (one column each kind)
   char dirname[32];
   snprintf(dirname, sizeof dirname, "run_%04d", r);
   char* dir = path_join(o->out_dir, dirname);
@@ -311,7 +313,7 @@ static void run_one(sweep_ctx* c, int r) {
     const char* file = NULL;
     if (t->kind[col] != COL_OVERRIDE && t->kind[col] != COL_INIT && *text) {
       int k = 0;
-      while (k < 4 && files[k]) k++;
+      while (k < SWEEP_FILE_KINDS && files[k]) k++;
       files[k] = text[0] == '/' ? strdup(text) : path_join(t->dir, text);
       if (!files[k]) {
         out->status = 1;
@@ -326,6 +328,7 @@ static void run_one(sweep_ctx* c, int r) {
       case COL_REFLEX: ro.reflex = file ? file : o->run.reflex; break;
       case COL_PERTURB: ro.perturb = file ? file : o->run.perturb; break;
       case COL_FUSIMOTOR: ro.fusimotor = file ? file : o->run.fusimotor; break;
+      case COL_CONTROLLER: ro.controller = file ? file : o->run.controller; break;
       case COL_INIT: break;
     }
   }
@@ -364,7 +367,7 @@ static void run_one(sweep_ctx* c, int r) {
   out->status = rc;
   sinew_model_free(m);
 done:
-  for (int k = 0; k < 4; k++) free(files[k]);
+  for (int k = 0; k < SWEEP_FILE_KINDS; k++) free(files[k]);
   free(keys);
   free(values);
   free(q0);
