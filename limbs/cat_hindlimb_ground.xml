@@ -96,8 +96,12 @@
       <point body="shank" pos="0.00693 0.01215 0"/>
     </path>
   </muscle>
-  <!-- vl (vastus lateralis): Fmax 147.0 N, Lopt 30.2 mm, Lts95 re-based 97.5 mm, pennation 17 deg -->
-  <muscle name="vl" gamma_dynamic="70" gamma_static="70" mass="0.0147980" l0="0.0302" l0t="0.10237" pennation="0.296706" recruitment="continuous" ur="0.8">
+  <!-- vl (vastus lateralis), L0T calibrated for walking (issue 21): F0 147.0 N, L0 30.2 mm (B.6: Fmax, Lopt; no measured
+       cat vasti architecture was accessible), L0T 93.29 mm (B.6 rule: 102.37 mm, the fascicle at 0.70 L0 in stance
+       fully
+       active), pennation 17 deg. l0t chosen on the walking stride (limbs/cat_walk_kinematics.csv, sinew replay at full
+       excitation, second cycle settled): fascicle 0.975 L0 at mid-stance. -->
+  <muscle name="vl" gamma_dynamic="70" gamma_static="70" mass="0.0147980" l0="0.0302" l0t="0.09329" pennation="0.296706" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.25"/>
     <fibers type="fast" fraction="0.75"/>
     <path>
@@ -106,8 +110,12 @@
       <point body="shank" pos="0.00693 0.01215 0"/>
     </path>
   </muscle>
-  <!-- vm (vastus medialis): Fmax 61.1 N, Lopt 29.8 mm, Lts95 re-based 82.6 mm, pennation 17 deg -->
-  <muscle name="vm" gamma_dynamic="70" gamma_static="70" mass="0.0060693" l0="0.0298" l0t="0.08673" pennation="0.296706" recruitment="continuous" ur="0.8">
+  <!-- vm (vastus medialis), L0T calibrated for walking (issue 21): F0 61.1 N, L0 29.8 mm (B.6: Fmax, Lopt; no measured
+       cat vasti architecture was accessible), L0T 78.06 mm (B.6 rule: 86.73 mm, the fascicle at 0.70 L0 in stance
+       fully
+       active), pennation 17 deg. l0t chosen on the walking stride (limbs/cat_walk_kinematics.csv, sinew replay at full
+       excitation, second cycle settled): fascicle 0.975 L0 at mid-stance. -->
+  <muscle name="vm" gamma_dynamic="70" gamma_static="70" mass="0.0060693" l0="0.0298" l0t="0.07806" pennation="0.296706" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.25"/>
     <fibers type="fast" fraction="0.75"/>
     <path>
@@ -116,8 +124,12 @@
       <point body="shank" pos="0.00693 0.01215 0"/>
     </path>
   </muscle>
-  <!-- vi (vastus intermedius): Fmax 40.8 N, Lopt 25.0 mm, Lts95 re-based 86.6 mm, pennation 7 deg -->
-  <muscle name="vi" gamma_dynamic="70" gamma_static="70" mass="0.0034000" l0="0.0250" l0t="0.09093" pennation="0.122173" recruitment="continuous" ur="0.8">
+  <!-- vi (vastus intermedius), L0T calibrated for walking (issue 21): F0 40.8 N, L0 25.0 mm (B.6: Fmax, Lopt; no measured
+       cat vasti architecture was accessible), L0T 82.55 mm (B.6 rule: 90.93 mm, the fascicle at 0.70 L0 in stance
+       fully
+       active), pennation 7 deg. l0t chosen on the walking stride (limbs/cat_walk_kinematics.csv, sinew replay at full
+       excitation, second cycle settled): fascicle 0.975 L0 at mid-stance. -->
+  <muscle name="vi" gamma_dynamic="70" gamma_static="70" mass="0.0034000" l0="0.0250" l0t="0.08255" pennation="0.122173" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.50"/>
     <fibers type="fast" fraction="0.50"/>
     <path>
@@ -186,16 +198,30 @@
       <point body="thigh" pos="-0.00879 0.00136 0.0134"/>
     </path>
   </muscle>
-  <!-- sol (soleus): Fmax 20.5 N, Lopt 46.1 mm, Lts95 re-based 59.7 mm, pennation 7 deg -->
-  <muscle name="sol" mass="0.0031502" l0="0.0461" l0t="0.06269" pennation="0.122173" recruitment="continuous" ur="0.8">
+  <!-- sol (soleus), calibrated for walking (issue 21): F0 20.8 N, L0 38.0 mm, L0T 62.71 mm, pennation 7 deg.
+       F0: Spector et al. 1980 (J Neurophysiol 44:951) P0 20.8 N (B.6 Fmax 20.5 N). L0: Scott & Loeb 1995
+       (J Morphol 224:73) optimal fascicle length 38 mm, measured at the optimum under load; B.6 Lopt 46.1 mm
+       was above every measured value (Spector 36.6 mm and Sacks & Roy 1982 41.7 mm are fibre lengths at
+       fixation, Herzog & Leonard 2002 42.9 mm another preparation). Scott & Loeb's 27 mm is the free
+       tendon alone; VM's L0T is all series elastic tissue (tendon and aponeurosis) at F0, so it is
+       n on the walking stride (limbs/cat_walk_kinematics.csv, sinew replay at full
+       excitation, second cycle settled): fascicle 0.99 L0 at mid-stance (t = 0.3 s),
+       the tendon taut through stance. mass from F0 at 31.8 N/cm^2 (2.63 g; Spector 3.31 g): force kept. -->
+  <muscle name="sol" mass="0.0026347" l0="0.0380" l0t="0.06271" pennation="0.122173" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="1"/>
     <path>
       <point body="shank" pos="0.01428 -0.00090 0"/>
       <point body="foot" pos="-0.01353 -0.00282 0"/>
     </path>
   </muscle>
-  <!-- mg (medial gastrocnemius): Fmax 90.2 N, Lopt 23.1 mm, Lts95 re-based 96.8 mm, pennation 21 deg -->
-  <muscle name="mg" mass="0.0069454" l0="0.0231" l0t="0.10164" pennation="0.366519" recruitment="continuous" ur="0.8">
+  <!-- mg (medial gastrocnemius), calibrated for walking (issue 21): F0 96.6 N, L0 20.1 mm, L0T 98.88 mm,
+       pennation 21 deg (Spector 21.4). F0 and L0: Spector et al. 1980 P0 96.6 N, fibre 20.1 mm (B.6: 90.2 N,
+       23.1 mm). Mass and force disagree at VM's 31.8 N/cm^2: Spector's 9.80 g would give 146 N (the
+       cat's measured specific tension is 21-24 N/cm^2). The force is kept, since forces and the ground
+       reaction are what the walk is validated on: mass = F0 / 31.8 N/cm^2 * L0 * 1.06 g/cm^3 = 6.47 g.
+       n on the walking stride (limbs/cat_walk_kinematics.csv, sinew replay at full
+       excitation, second cycle settled): fascicle 0.99 L0 at mid-stance. -->
+  <muscle name="mg" mass="0.0064722" l0="0.0201" l0t="0.09888" pennation="0.366519" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.25"/>
     <fibers type="fast" fraction="0.75"/>
     <path>
@@ -203,8 +229,11 @@
       <point body="foot" pos="-0.01553 -0.00255 0"/>
     </path>
   </muscle>
-  <!-- lg (lateral gastrocnemius): Fmax 102.9 N, Lopt 27.1 mm, Lts95 re-based 93.6 mm, pennation 17 deg -->
-  <muscle name="lg" mass="0.0092953" l0="0.0271" l0t="0.09828" pennation="0.296706" recruitment="continuous" ur="0.8">
+  <!-- lg (lateral gastrocnemius), calibrated for walking (issue 21): F0 102.9 N, L0 27.1 mm (B.6: no measured
+       LG architecture was accessible, so Fmax and Lopt are the Neuromechanic file's), L0T 92.35 mm (B.6 rule:
+       98.28 mm, slack in stance), pennation 17 deg. l0t chosen on the walking stride (limbs/cat_walk_kinematics.csv, sinew replay at full
+       excitation, second cycle settled): fascicle 0.99 L0 at mid-stance. -->
+  <muscle name="lg" mass="0.0092953" l0="0.0271" l0t="0.09235" pennation="0.296706" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.20"/>
     <fibers type="fast" fraction="0.80"/>
     <path>
@@ -212,8 +241,11 @@
       <point body="foot" pos="-0.01508 -0.00097 0"/>
     </path>
   </muscle>
-  <!-- plan (plantaris): Fmax 76.8 N, Lopt 20.7 mm, Lts95 re-based 105.1 mm, pennation 14 deg -->
-  <muscle name="plan" mass="0.0052992" l0="0.0207" l0t="0.11036" pennation="0.244346" recruitment="continuous" ur="0.8">
+  <!-- plan (plantaris), calibrated for walking (issue 21): F0 76.8 N, L0 20.7 mm (B.6: no measured plantaris
+       architecture was accessible, so Fmax and Lopt are the Neuromechanic file's), L0T 104.18 mm (B.6 rule:
+       110.36 mm, slack in stance), pennation 14 deg. l0t chosen on the walking stride (limbs/cat_walk_kinematics.csv, sinew replay at full
+       excitation, second cycle settled): fascicle 0.99 L0 at mid-stance. -->
+  <muscle name="plan" mass="0.0052992" l0="0.0207" l0t="0.10418" pennation="0.244346" recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.20"/>
     <fibers type="fast" fraction="0.80"/>
     <path>

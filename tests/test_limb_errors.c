@@ -61,8 +61,9 @@ static void good_limbs(void** state) {
   assert_non_null(m);
   assert_int_equal(m->nmuscle, 31);
   // (the file's masses have 7 decimals of kg: F0 to 1e-4 relative)
-  assert_near(m->vm->f0[limb_muscle(m, "sol")], 20.5, 2e-3);
-  assert_near(m->vm->f0[limb_muscle(m, "mg")], 90.2, 9e-3);
+  // sol and mg: Spector et al. 1980's P0, calibrated for walking (issue 21; the file's comments)
+  assert_near(m->vm->f0[limb_muscle(m, "sol")], 20.8, 2e-3);
+  assert_near(m->vm->f0[limb_muscle(m, "mg")], 96.6, 9e-3);
   limb_free(m);
   // a limb muscle that takes its parameters from a muscle file (the VM4 example)
   m = limb_load(TESTS_DATA "/limb_muscle_file.xml", &err);

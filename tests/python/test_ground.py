@@ -59,22 +59,28 @@ def test_the_cat_stands(sinew_bin, root, tmp_path):
     assert 0.9 < ratio < 1.1
 
 
-def test_without_the_ib_loop_the_stance_sinks(sinew_bin, root, tmp_path):
-    """The same run with every Ib loop's gain 0 (reflex overrides): the figures differ."""
+def test_without_the_ankle_loops_the_stance_sinks(sinew_bin, root, tmp_path):
+    """The same run with every Ib loop's gain 0, then also the ankle extensors' Ia loops
+    (reflex overrides): the figures differ."""
     off = []
     for to in ANKLE_EXTENSORS:
         for fr in ANKLE_EXTENSORS:
             off += ["--set-param", f"reflex.{fr}.ib.{to}.gain=0"]
+    ia_off = [a for n in ANKLE_EXTENSORS for a in ("--set-param", f"reflex.{n}.ia.{n}.gain=0")]
     on = _stand(sinew_bin, root, tmp_path / "on")
     no = _stand(sinew_bin, root, tmp_path / "off", off)
-    print(f"Ib on: pelvis mean {1e3 * on['y_mean']:.2f} mm, span {1e3 * on['y_span']:.2f} mm, "
-          f"ankle {np.degrees(on['k']['ankle_extension.q'][-1]):.1f} deg; "
-          f"Ib off: mean {1e3 * no['y_mean']:.2f} mm, span {1e3 * no['y_span']:.2f} mm, "
-          f"ankle {np.degrees(no['k']['ankle_extension.q'][-1]):.1f} deg")
-    # without the positive force feedback the ankle extensors lack 0.076 of excitation: the
-    # limb stands lower, on a more flexed ankle
-    assert no["y_mean"] < on["y_mean"] - 1e-3
-    assert no["k"]["ankle_extension.q"][-1] < on["k"]["ankle_extension.q"][-1] - np.radians(3)
+    none = _stand(sinew_bin, root, tmp_path / "none", off + ia_off)
+    ankle = {k: np.degrees(s["k"]["ankle_extension.q"][-1]) for k, s in (("on", on), ("no", no), ("none", none))}
+    print(f"Ib on: pelvis mean {1e3 * on['y_mean']:.2f} mm, span {1e3 * on['y_span']:.2f} mm, ankle {ankle['on']:.1f} deg; "
+          f"Ib off: mean {1e3 * no['y_mean']:.2f} mm, span {1e3 * no['y_span']:.2f} mm, ankle {ankle['no']:.1f} deg; "
+          f"Ib and ankle Ia off: mean {1e3 * none['y_mean']:.2f} mm, ankle {ankle['none']:.1f} deg")
+    # without the positive force feedback the ankle extensors lack 0.038 of excitation: the
+    # ankle's stretch reflex takes most of it up, on a more flexed ankle, and the limb stands
+    assert no["y_dev"] < 5e-3
+    assert ankle["no"] < ankle["on"] - 0.5
+    # without both, nothing holds the ankle extensors on their descending limb: the limb sinks
+    assert none["y_mean"] < on["y_mean"] - 10e-3
+    assert ankle["none"] < ankle["on"] - 30
 
 
 def test_treadmill_drags_the_paw_back(root):
