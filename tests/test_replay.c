@@ -45,7 +45,7 @@ static void cat_walk(void** state) {
   assert_int_equal(a.ncol, 1 + 3 * 31);
   // l0t and cos(pennation) of sol and mg (limbs/cat_hindlimb.xml)
   static const char* const names[] = {"sol", "mg"};
-  static const double l0t[] = {0.062685, 0.10164}, cosa[] = {0.99254615, 0.93358043};
+  static const double l0t[] = {0.06271, 0.09888}, cosa[] = {0.99254615, 0.93358043};
   for (int k = 0; k < 2; k++) {
     char c1[32], c2[32], c3[32], c4[32];
     snprintf(c1, sizeof c1, "%s.lmt", names[k]);
