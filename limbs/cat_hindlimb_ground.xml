@@ -29,9 +29,10 @@
     fascicles work where they do in cat_hindlimb.xml.
   * Fusimotor drive: gamma_dynamic = gamma_static = 70 pps on the knee extensors VL, VM, VI,
     a tonic drive of standing (cat fusimotor neurons fire tens of pps in posture: the ranges of
-    spindle.md), which puts their Ia at 48-59 pps at the standing posture, where the stretch
-    reflex of limbs/cat_stand_reflex.xml can act; without it their spindles are silent there
-    (0.89-0.92 L0).
+    spindle.md), which puts their Ia at 148-168 pps at the standing posture (74-95 pps without
+    it), where the stretch reflex of limbs/cat_stand_reflex.xml acts. With B.6's tendon lengths
+    their spindles were silent there (0.89-0.92 L0) without the drive; with the walking
+    calibration (issue 21) they stand at 1.19-1.25 L0.
   * Contacts: the metatarsal (MTP) pad, a 4 mm sphere at the MTP, and the toe pads, a 4 mm
     sphere 20 mm along the digits; both touch when the digits are level. Ground defaults: mu 0.8,
     2.5 kN/m and 15 N s/m per sphere (limbs.md F.1). The ground is 4 mm below the MTP at the
