@@ -15,9 +15,9 @@
 
 
 // the data's state header (api.c's state_head): magic, version, size, model hash, steps,
-// history length (40 bytes), the controller's history length, onset step, phase and phase
-// count (24), and the model's name (64)
-#define STATE_HEAD (40 + 24 + 64)
+// history length (40 bytes), the controller's history length, onset step, phase, phase
+// count and hash (32), and the model's name (64)
+#define STATE_HEAD (40 + 32 + 64)
 static sinew_model* load_model(const char* rel) {
   char path[1024];
   snprintf(path, sizeof path, "%s/%s", SINEW_ROOT, rel);

@@ -101,6 +101,15 @@ static void bad_files_name_line_and_field(void** state) {
        "delay=\"0.02\"/>\n</phase>\n</controller>\n",
        3, "gain"},
       {"<controller>\n<phase name=\"a\">\n<walk/>\n</phase>\n</controller>\n", 3, "unknown element <walk>"},
+      {"<controller>\n<phase name=\"a\">\n<transition to=\"a\"><time above=\"1\"/></transition>\n</phase>\n"
+       "</controller>\n",
+       3, "moving to itself"},
+      {"<controller>\n<phase name=\"a\">\n<transition to=\"b\">\n<afferent muscles=\"BIClong\" type=\"ia\" "
+       "delay=\"-0.5\" above=\"1\"/>\n</transition>\n</phase>\n<phase name=\"b\"/>\n</controller>\n",
+       4, "<afferent> field 'delay'"},
+      {"<controller>\n<phase name=\"a\">\n<transition to=\"b\">\n<force muscles=\"BIClong\" below=\"1e9\"/>\n"
+       "</transition>\n</phase>\n<phase name=\"b\"/>\n</controller>\n",
+       4, "field 'below': 1e+09"},
   };
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
     char name[32];
@@ -162,6 +171,124 @@ static void drives_follow_time_in_phase(void** state) {
   assert_near(sinew_controller_phase_time(d), 0.0, 0.0);
   sinew_data_free(d);
   sinew_model_free(m);
+}
+
+// a table's slope is the excitation rate from the phase's first step (the --excitation table's
+// rule), after a transition too; removing the controller puts the muscles it drove back at 0
+static void ramp_rate_at_onset_and_unload(void** state) {
+  (void)state;
+  sinew_model* m = model("limbs/planar_arm.xml");
+  sinew_data* d = data(m);
+  load(d, file("ramp.xml",
+               "<controller>\n<phase name=\"a\"><drive muscles=\"BIClong\" t=\"0 0.1\" u=\"0 1\"/>\n"
+               "<transition to=\"b\"><time above=\"0.0045\"/></transition></phase>\n"
+               "<phase name=\"b\"><drive muscles=\"BIClong\" t=\"0 0.1\" u=\"0.5 0.6\"/></phase>\n</controller>\n"));
+  int bic = sinew_model_index(m, SINEW_MUSCLE, "BIClong");
+  sinew_error err;
+  const double* rate = sinew_inputs(d, SINEW_EXCITATION_RATE);
+  const double* used = sinew_outputs(d, SINEW_EXCITATION_USED);
+  assert_int_equal(sinew_step(d, 1, &err), 0);
+  assert_near(rate[bic], 10.0, 1e-12);  // the first step ramps
+  assert_near(used[bic], 0.0, 0.0);
+  assert_int_equal(sinew_step(d, 5, &err), 0);  // the sixth step is b's first
+  assert_near(used[bic], 0.5, 0.0);
+  assert_near(rate[bic], 1.0, 1e-12);
+  assert_int_equal(sinew_load_controller(d, NULL, &err), 0);
+  assert_near(sinew_inputs(d, SINEW_EXCITATION)[bic], 0.0, 0.0);
+  assert_near(rate[bic], 0.0, 0.0);
+  assert_int_equal(sinew_step(d, 1, &err), 0);
+  assert_near(used[bic], 0.0, 0.0);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
+// a callback controller inside a step sees the phase that step runs in (one move per step)
+static int record_phase(sinew_data* d, void* user) {
+  int* seen = user;
+  seen[seen[0] + 1] = sinew_controller_phase(d);
+  seen[0]++;
+  return 0;
+}
+
+static void callback_sees_the_step_phase(void** state) {
+  (void)state;
+  sinew_model* m = model("limbs/planar_arm.xml");
+  sinew_data* d = data(m);
+  load(d, file("chain.xml",
+               "<controller>\n<phase name=\"a\"><transition to=\"b\"><time above=\"-1\"/></transition></phase>\n"
+               "<phase name=\"b\"><transition to=\"c\"><time above=\"-1\"/></transition></phase>\n"
+               "<phase name=\"c\"><transition to=\"a\"><time above=\"-1\"/></transition></phase>\n</controller>\n"));
+  int seen[8] = {0};
+  sinew_set_controller(d, record_phase, seen);
+  sinew_error err;
+  assert_int_equal(sinew_step(d, 6, &err), 0);
+  const int want[6] = {1, 2, 0, 1, 2, 0};
+  assert_int_equal(seen[0], 6);
+  for (int k = 0; k < 6; k++) assert_int_equal(seen[k + 1], want[k]);
+  sinew_data_free(d);
+  sinew_model_free(m);
+}
+
+// all / any, summed forces, time below, touching="0"
+static void conditions_combine(void** state) {
+  (void)state;
+  sinew_model* m = model("limbs/planar_arm.xml");
+  sinew_data* ref = data(m);
+  sinew_data* d = data(m);
+  sinew_error err;
+  const char* drive = "<drive muscles=\"BIClong BICshort\" level=\"0.5\"/>";
+  char text[1024];
+  snprintf(text, sizeof text, "<controller>\n<phase name=\"a\">%s</phase>\n</controller>\n", drive);
+  load(ref, file("ref.xml", text));
+  int b1 = sinew_model_index(m, SINEW_MUSCLE, "BIClong"), b2 = sinew_model_index(m, SINEW_MUSCLE, "BICshort");
+  enum { N = 300 };
+  static double fsum[N + 1];
+  for (int k = 0; k <= N; k++) {
+    const double* f = sinew_outputs(ref, SINEW_FORCE);
+    fsum[k] = f[b1] + f[b2];
+    if (k < N) assert_int_equal(sinew_step(ref, 1, &err), 0);
+  }
+  double thr = 0.5 * (fsum[0] + fsum[N]);
+  assert_true(fsum[N] > fsum[0] + 1.0);
+  // a -> b when the summed force passes thr OR the phase is older than 10 s (never here);
+  // b -> c when 20 ms < time < 25 ms, both (AND)
+  snprintf(text, sizeof text,
+           "<controller>\n<phase name=\"a\">%s<transition to=\"b\" when=\"any\"><force muscles=\"BIClong BICshort\" "
+           "above=\"%.17g\"/><time above=\"10\"/></transition></phase>\n"
+           "<phase name=\"b\">%s<transition to=\"c\"><time above=\"0.0195\"/><time below=\"0.025\"/></transition>"
+           "</phase>\n<phase name=\"c\">%s</phase>\n</controller>\n",
+           drive, thr, drive, drive);
+  load(d, file("any.xml", text));
+  int first = -1;
+  for (int k = 0; k <= N; k++) {
+    if (first < 0 && fsum[k] > thr) first = k;
+    int want = first < 0 ? 0 : k - first < 20 ? 1 : 2;
+    assert_int_equal(sinew_controller_phase(d), want);
+    assert_near(sinew_outputs(d, SINEW_FORCE)[b1] + sinew_outputs(d, SINEW_FORCE)[b2], fsum[k], 0.0);
+    if (k < N) assert_int_equal(sinew_step(d, 1, &err), 0);
+  }
+  assert_true(first > 0 && first + 20 < N);
+  sinew_data_free(d);
+  sinew_data_free(ref);
+  sinew_model_free(m);
+  // touching="0": the cat starts in the air, so the rule holds at t = 0
+  sinew_model* cat = model("limbs/cat_treadmill.xml");
+  sinew_data* c = data(cat);
+  load(c, file("air.xml", "<controller>\n<phase name=\"ground\"><transition to=\"air\"><contact names=\"mtp_pad "
+                          "toe_pad\" touching=\"0\"/></transition></phase>\n<phase name=\"air\"/>\n</controller>\n"));
+  assert_int_equal(sinew_controller_phase(c), 1);
+  // a state of one controller does not restore under another of the same shape
+  size_t n = sinew_state_size(c);
+  char* snap = malloc(n);
+  assert_int_equal(sinew_get_state(c, snap, n, &err), 0);
+  load(c, file("air2.xml", "<controller>\n<phase name=\"ground\"><transition to=\"air\"><contact names=\"mtp_pad\" "
+                           "touching=\"0\"/></transition></phase>\n<phase name=\"air\"/>\n</controller>\n"));
+  assert_int_equal(sinew_state_size(c), n);
+  assert_int_equal(sinew_set_state(c, snap, n, &err), -1);
+  assert_non_null(strstr(err.msg, "another controller"));
+  free(snap);
+  sinew_data_free(c);
+  sinew_model_free(cat);
 }
 
 // a joint rule moves at the first instant whose angle is past the threshold (the arm falls
@@ -421,6 +548,21 @@ static void derived_limb_files(void** state) {
   assert_int_equal(err.line, 2);
   assert_non_null(strstr(err.file, "derived.xml"));
   assert_non_null(strstr(err.msg, "no attribute 'nope'"));
+  snprintf(text, sizeof text, "<limb base=\"%s\">\n  <set key=\"sol.l0\" value=\"0.04\"/>\n"
+           "  <set key=\"belt.speed\" value=\"1e9\"/>\n</limb>\n", base);
+  write_text(path, text);
+  assert_null(limb_load(path, &err));
+  assert_int_equal(err.line, 3);  // the <set> that put it out of range
+  assert_non_null(strstr(err.file, "derived.xml"));
+  assert_non_null(strstr(err.msg, "<set key=\"belt.speed\">"));
+  assert_non_null(strstr(err.msg, "field 'belt'"));
+  // a good derived file is named by itself
+  snprintf(text, sizeof text, "<limb base=\"%s\">\n  <set key=\"belt.speed\" value=\"0.3\"/>\n</limb>\n", base);
+  write_text(path, text);
+  limb_model* own = limb_load(path, &err);
+  if (!own) fail_msg("%s", err.msg);
+  assert_string_equal(own->file, path);
+  limb_free(own);
   snprintf(text, sizeof text, "<limb base=\"%s\">\n  <body name=\"x\"/>\n</limb>\n", base);
   write_text(path, text);
   assert_null(limb_load(path, &err));
@@ -441,6 +583,9 @@ int main(void) {
       cmocka_unit_test(bad_files_name_line_and_field),
       cmocka_unit_test(drives_follow_time_in_phase),
       cmocka_unit_test(joint_rule_moves_at_the_first_instant_past),
+      cmocka_unit_test(ramp_rate_at_onset_and_unload),
+      cmocka_unit_test(callback_sees_the_step_phase),
+      cmocka_unit_test(conditions_combine),
       cmocka_unit_test(afferent_rule_and_loops_are_the_reflexes),
       cmocka_unit_test(contact_rule_and_state),
       cmocka_unit_test(run_writes_controller_csv),

@@ -252,6 +252,7 @@ static void data_rewind(sinew_data* d) {
   d->exc.row = d->fus.row = d->pert.row = 0;
   d->ctl_phase = d->ctl.initial;
   d->ctl_onset = 0;
+  d->ctl_decided = -1;
   if (d->fus.loaded && m->nmuscle > 0) {
     // the spindles settle at the drive of the fusimotor table's first row, as after loading it
     vm_afferents* a = sim_afferents_mut(d->s);
@@ -267,9 +268,10 @@ static int alloc_history(sinew_data* d, long size) {
   d->hist = NULL;
   d->hist_len = 0;
   if (size <= 0) return 0;
+  d->hist = calloc((size_t)size, sizeof(double));
+  if (!d->hist) return -1;
   d->hist_len = size;
-  d->hist = calloc((size_t)d->hist_len, sizeof(double));
-  return d->hist ? 0 : -1;
+  return 0;
 }
 
 sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sinew_options* opt, sinew_error* err) {
@@ -540,6 +542,7 @@ static void excitation_compose(const sinew_data* d, int phase, const double* bas
 static int ctl_next(const sinew_data* d, long* onset) {
   *onset = d->ctl_onset;
   if (!d->ctl.nphase) return -1;
+  if (d->ctl_decided == d->steps) return d->ctl_phase;  // inside this step: already decided
   const vm_data* v = sim_muscles(d->s);
   pc_view view = {sim_q(d->s), v ? v->force : d->zeros, sim_contacts(d->s)->on, d->ctl_hist, d->steps, sim_dt(d->s)};
   int p = phase_ctl_next(&d->ctl, d->ctl_phase, d->ctl_onset, &view);
@@ -639,6 +642,7 @@ static int step_n(sinew_data* d, int n, diag* err) {
     if (d->ctl.nphase) {
       // the locomotor controller: its rules read this instant, its phase drives the muscles
       d->ctl_phase = ctl_next(d, &d->ctl_onset);
+      d->ctl_decided = d->steps;
       phase_ctl_drive(&d->ctl, d->ctl_phase, (double)(d->steps - d->ctl_onset) * sim_dt(d->s), d->in_excitation,
                       d->in_rate);
     }
@@ -732,7 +736,7 @@ static int need_afferents(sinew_data* d);
 
 static int load_reflexes(sinew_data* d, const char* path, sinew_error* err) {
   reflex_free(&d->rx);
-  need_afferents(d);
+  if (need_afferents(d)) return diag_set(D(err), path ? path : "", 0, "out of memory");
   if (!path) return alloc_history(d, 0);
   if (reflex_load(&d->rx, path, d->m, sim_dt(d->s), D(err))) {
     alloc_history(d, 0);
@@ -745,8 +749,8 @@ static int set_reflexes(sinew_data* d, const sinew_reflex* loops, int n, sinew_e
   const limb_model* m = d->m;
   if (n < 0 || (n > 0 && !loops)) return diag_set(D(err), "", 0, "reflexes: %d loops%s", n, n > 0 ? " and no list" : "");
   reflex_free(&d->rx);
-  need_afferents(d);
   alloc_history(d, 0);
+  if (need_afferents(d)) return diag_set(D(err), "", 0, "out of memory");
   if (n == 0) return 0;
   reflex_spec* spec = calloc((size_t)n, sizeof *spec);
   if (!spec) return diag_set(D(err), "", 0, "out of memory");
@@ -808,14 +812,18 @@ static int reflexes_installed(sinew_data* d, const char* path, sinew_error* err)
 // sinew_load_controller: its loops' and rules' delay lines made and filled with this
 // instant's afferents, the initial phase beginning now
 static int load_controller(sinew_data* d, const char* path, sinew_error* err) {
+  // the muscles it drove go back to the default base excitation (0), not its last drive
+  for (int i = 0; d->ctl.nphase && i < d->m->nmuscle; i++)
+    if (d->ctl.driven[i]) d->in_excitation[i] = d->in_rate[i] = 0.0;
   phase_ctl_free(&d->ctl);
   free(d->ctl_hist);
   d->ctl_hist = NULL;
   d->ctl_hist_len = 0;
   d->ctl_phase = 0;
   d->ctl_onset = 0;
+  d->ctl_decided = -1;
   if (!path || phase_ctl_load(&d->ctl, path, d->m, sim_dt(d->s), D(err))) {
-    need_afferents(d);
+    if (need_afferents(d)) return diag_set(D(err), path ? path : "", 0, "out of memory");
     return path ? -1 : 0;
   }
   long size = d->ctl.rx.hist_size;
@@ -863,6 +871,7 @@ typedef struct {
   int64_t ctl_hist_len;         // the controller's delay lines, its phase's onset step,
   int64_t ctl_onset;            // its phase and its phase count (0: no controller)
   int32_t ctl_phase, ctl_nphase;
+  uint64_t ctl_hash;            // the controller's (phase_ctl's hash of its compiled file)
   char title[LIMB_NAME_MAX];    // the model's <limb name>, for the message of a mismatch
 } state_head;
 
@@ -892,7 +901,7 @@ static int get_state(sinew_data* d, void* buf, size_t size, diag* err) {
                     sim_time(d->s));
   char* p = buf;
   state_head h = {STATE_MAGIC, STATE_VERSION, need, d->model->hash, d->steps, d->hist_len, d->ctl_hist_len,
-                  d->ctl_onset, d->ctl_phase, d->ctl.nphase, {0}};
+                  d->ctl_onset, d->ctl_phase, d->ctl.nphase, d->ctl.hash, {0}};
   snprintf(h.title, sizeof h.title, "%s", d->m->name);
   memcpy(p, &h, sizeof h);
   p += sizeof h;
@@ -944,6 +953,9 @@ static int set_state(sinew_data* d, const void* buf, size_t size, diag* err) {
   const char* in = p + sim_state_size(d->s);
   if (!all_finite(in, inputs_doubles(d) + hist_doubles(d) + (size_t)d->ctl_hist_len))
     return diag_set(err, "", 0, "the state's inputs or reflex history are not finite");
+  if (h.ctl_hash != d->ctl.hash)
+    return diag_set(err, "", 0, "the state was taken under another controller (hash %016llx, this data's %016llx)",
+                    (unsigned long long)h.ctl_hash, (unsigned long long)d->ctl.hash);
   if (d->ctl.nphase && (h.ctl_phase < 0 || h.ctl_phase >= d->ctl.nphase || h.ctl_onset < 0 || h.ctl_onset > h.steps))
     return diag_set(err, "", 0, "the state's controller phase (%d, from step %lld) is inconsistent", (int)h.ctl_phase,
                     (long long)h.ctl_onset);
@@ -957,6 +969,7 @@ static int set_state(sinew_data* d, const void* buf, size_t size, diag* err) {
     d->ctl_phase = h.ctl_phase;
     d->ctl_onset = (long)h.ctl_onset;
   }
+  d->ctl_decided = -1;
   d->steps = (long)h.steps;
   return 0;
 }

@@ -53,6 +53,8 @@ struct sinew_data {
   long ctl_hist_len;
   int ctl_phase;
   long ctl_onset;
+  long ctl_decided;             // the step whose start decided ctl_phase (the step under way:
+                                // its rules are not applied twice); -1 between steps
   sinew_controller controller;
   void* controller_user;
   atomic_int busy;              // 1 while a call changes the data (data_enter): a second

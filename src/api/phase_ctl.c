@@ -7,7 +7,6 @@
 
 #include "xml_util.h"
 
-#define PC_LIST_MAX 64    // names in one list attribute (muscles, contacts) or breakpoints
 #define PC_DEG (3.14159265358979323846 / 180.0)
 
 void phase_ctl_free(phase_ctl* c) {
@@ -48,7 +47,11 @@ static int words(const xmlNode* e, const char* attr, char out[][LIMB_NAME_MAX], 
     while (*s == ' ' || *s == '\t' || *s == '\n' || *s == ',') s++;
     if (!*s) break;
     size_t len = strcspn(s, " \t\n,");
-    if (n == PC_LIST_MAX) rc = diag_set(err, path, xml_line(e), "<%s> field '%s': more than %d items", (const char*)e->name, attr, PC_LIST_MAX);
+    int printable = 1;
+    for (size_t q = 0; q < len; q++) printable &= (unsigned char)s[q] >= 0x20 && (unsigned char)s[q] < 0x7f;
+    if (!printable) rc = diag_set(err, path, xml_line(e), "<%s> field '%s': an item holds a control or non-ASCII character",
+                                  (const char*)e->name, attr);
+    else if (n == PC_LIST_MAX) rc = diag_set(err, path, xml_line(e), "<%s> field '%s': more than %d items", (const char*)e->name, attr, PC_LIST_MAX);
     else if (len >= LIMB_NAME_MAX) rc = diag_set(err, path, xml_line(e), "<%s> field '%s': '%.*s' is too long", (const char*)e->name, attr, (int)len, s);
     else {
       memcpy(out[n], s, len);
@@ -197,6 +200,9 @@ static int threshold(reader* r, const xmlNode* e, pc_cond* cd, double scale) {
     return diag_set(r->err, r->path, xml_line(e), "<%s> takes exactly one of 'above' and 'below'", (const char*)e->name);
   cd->above = a;
   if (bl) cd->threshold = b;
+  if (!(fabs(cd->threshold) <= 1e6))
+    return diag_set(r->err, r->path, xml_line(e), "<%s> field '%s': %g is not within [-1e6, 1e6]", (const char*)e->name,
+                    a ? "above" : "below", cd->threshold);
   cd->threshold *= scale;
   return 0;
 }
@@ -225,6 +231,8 @@ static int read_cond(reader* r, const xmlNode* e) {
       return -1;
     int aff = reflex_afferent_of(type);
     if (aff < 0) return diag_set(r->err, path, line, "<afferent> field 'type': '%s' is not ia, ii or ib", type);
+    if (!(delay >= 0.0 && delay <= 1.0))
+      return diag_set(r->err, path, line, "<afferent> field 'delay': %g s is outside [0, 1] s", delay);
     int nm = muscle_list(r, e, mus);
     if (nm < 0) return -1;
     cd.kind = PC_AFFERENT;
@@ -266,8 +274,6 @@ static int read_cond(reader* r, const xmlNode* e) {
   } else {
     return diag_set(r->err, path, line, "unknown condition <%s> (joint, afferent, force, contact or time)", (const char*)e->name);
   }
-  if (!isfinite(cd.threshold) || fabs(cd.threshold) > 1e6)
-    return diag_set(r->err, path, line, "<%s>: the threshold is not within [-1e6, 1e6]", (const char*)e->name);
   cd.n = c->nitem - cd.first;
   if (grow(&c->cond, c->ncond, sizeof *c->cond)) return diag_set(r->err, path, 0, "out of memory");
   c->cond[c->ncond++] = cd;
@@ -301,6 +307,48 @@ static int read_transition(reader* r, const xmlNode* e, int phase, const xmlNode
   c->rule[c->nrule++] = rule;
   c->rule_n[phase] = c->nrule - c->rule_first[phase];
   return 0;
+}
+
+// FNV-1a over what the file compiled to (names, drives, rules, conditions, loops)
+static uint64_t fnv(uint64_t h, const void* p, size_t n) {
+  const unsigned char* b = p;
+  for (size_t k = 0; k < n; k++) h = (h ^ b[k]) * 1099511628211ull;
+  return h;
+}
+
+static uint64_t ctl_hash(const phase_ctl* c) {
+  uint64_t h = 14695981039346656037ull;
+  h = fnv(h, &c->nphase, sizeof c->nphase);
+  h = fnv(h, &c->initial, sizeof c->initial);
+  h = fnv(h, c->name, sizeof *c->name * (size_t)c->nphase);
+  h = fnv(h, c->drive_first, sizeof(int) * (size_t)c->nphase);
+  h = fnv(h, c->drive_n, sizeof(int) * (size_t)c->nphase);
+  h = fnv(h, c->rule_first, sizeof(int) * (size_t)c->nphase);
+  h = fnv(h, c->rule_n, sizeof(int) * (size_t)c->nphase);
+  if (c->ndrive) h = fnv(h, c->drive, sizeof *c->drive * (size_t)c->ndrive);
+  if (c->npoint) h = fnv(h, c->t, sizeof *c->t * (size_t)c->npoint);
+  if (c->npoint) h = fnv(h, c->u, sizeof *c->u * (size_t)c->npoint);
+  if (c->nrule) h = fnv(h, c->rule, sizeof *c->rule * (size_t)c->nrule);
+  for (int k = 0; k < c->ncond; k++) {  // field by field: a struct's padding is not data
+    const pc_cond* cd = &c->cond[k];
+    h = fnv(h, &cd->kind, sizeof cd->kind);
+    h = fnv(h, &cd->above, sizeof cd->above);
+    h = fnv(h, &cd->threshold, sizeof cd->threshold);
+    h = fnv(h, &cd->first, sizeof cd->first);
+    h = fnv(h, &cd->n, sizeof cd->n);
+  }
+  if (c->nitem) h = fnv(h, c->item, sizeof *c->item * (size_t)c->nitem);
+  const reflex_set* r = &c->rx;
+  if (r->n) {
+    h = fnv(h, c->loop_phase, sizeof(int) * (size_t)r->n);
+    h = fnv(h, r->from, sizeof(int) * (size_t)r->n);
+    h = fnv(h, r->to, sizeof(int) * (size_t)r->n);
+    h = fnv(h, r->afferent, sizeof(int) * (size_t)r->n);
+    h = fnv(h, r->delay, sizeof(int) * (size_t)r->n);
+    h = fnv(h, r->gain, sizeof(double) * (size_t)r->n);
+    h = fnv(h, r->threshold, sizeof(double) * (size_t)r->n);
+  }
+  return h;
 }
 
 int phase_ctl_load(phase_ctl* c, const char* path, const limb_model* m, double dt, diag* err) {
@@ -375,6 +423,10 @@ int phase_ctl_load(phase_ctl* c, const char* path, const limb_model* m, double d
     }
     c->rule[k].to = phase_index(c, to);
     if (c->rule[k].to < 0) rc = diag_set(err, path, xml_line(targets[k]), "<transition> field 'to': no phase '%s'", to);
+    // a rule's phase: the one whose rules hold it
+    for (int q = 0; !rc && q < c->nphase; q++)
+      if (k >= c->rule_first[q] && k < c->rule_first[q] + c->rule_n[q] && c->rule[k].to == q)
+        rc = diag_set(err, path, xml_line(targets[k]), "<transition> field 'to': phase '%s' moving to itself", to);
   }
   if (!rc) {
     c->initial = initial[0] ? phase_index(c, initial) : 0;
@@ -383,6 +435,7 @@ int phase_ctl_load(phase_ctl* c, const char* path, const limb_model* m, double d
   // the phases' loops and the rules' delay lines: the --reflex checks, without the model's
   // reflex overrides (they name the loops of a reflex file)
   if (!rc) rc = reflex_compile(&c->rx, r.spec, r.nspec, m, dt, path, xml_line(root), 0, err);
+  if (!rc) c->hash = ctl_hash(c);
 done:
   free(r.spec);
   free((void*)targets);
@@ -449,7 +502,7 @@ void phase_ctl_drive(const phase_ctl* c, int p, double tau, double* e, double* r
     const double *t = c->t + dr->first, *u = c->u + dr->first;
     int n = dr->n;
     double val = u[n - 1], slope = 0.0;
-    if (tau <= t[0]) val = u[0];
+    if (tau < t[0]) val = u[0];
     else
       for (int k = 1; k < n; k++)
         if (tau < t[k]) {

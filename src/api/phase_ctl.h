@@ -14,7 +14,7 @@
 //         <force muscles="M ..." above|below="F"/>
 //         <contact names="C ..." touching="1|0"/>
 //         <time above|below="S"/>
-//       </transition>
+//       </transition>                                    (a phase's rules move to other phases)
 //     </phase>
 //   </controller>
 // Units are the limb file's: a hinge's angle in degrees (a slide's in m), rates in pps,
@@ -22,13 +22,18 @@
 // sum of its muscles' rates d = max(1, round(delay/dt)) steps ago, exactly as a reflex does.
 // A contact condition with touching="1" holds when any contact listed touches the ground,
 // with touching="0" when none does. A muscle that some phase drives gets its base excitation
-// from the controller (0 in the phases that do not drive it); others keep theirs.
+// from the controller (0 in the phases that do not drive it); others keep theirs. A list
+// attribute holds at most PC_LIST_MAX names or breakpoints.
 #ifndef SINEW_PHASE_CTL_H_
 #define SINEW_PHASE_CTL_H_
+
+#include <stdint.h>
 
 #include "diag.h"
 #include "limb.h"
 #include "reflex.h"
+
+#define PC_LIST_MAX 64
 
 typedef enum { PC_JOINT = 0, PC_AFFERENT, PC_FORCE, PC_CONTACT, PC_TIME } pc_kind;
 
@@ -53,6 +58,7 @@ typedef struct pc_drive {
 
 typedef struct phase_ctl {
   int nphase, initial;
+  uint64_t hash;                // FNV-1a of the compiled file: a state names its controller
   char (*name)[LIMB_NAME_MAX];  //                                               (nphase)
   int *drive_first, *drive_n;   // each phase's drives in drive[]                 (nphase)
   int *rule_first, *rule_n;     // each phase's rules in rule[]                   (nphase)

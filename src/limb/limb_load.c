@@ -1417,7 +1417,15 @@ static int parse_reflex_override(const limb_model* m, const char* key, double va
 // file, which is read in its place (paths inside it relative to it). The base may not derive
 // from a third. *doc becomes the base's document with the sets applied and *path its path
 // (the lines of later messages are its lines); a file without base is left as it is.
-static int derive(xmlDoc** doc, char* base_path, const char** path, diag* err) {
+// what a derived file's <set> changed in the base: the base element's line, the <set>'s own
+// line and key (for messages about a value it set out of range)
+#define DERIVED_SETS_MAX 64
+typedef struct {
+  int base_line, set_line;
+  char key[256];
+} derived_set;
+
+static int derive(xmlDoc** doc, char* base_path, const char** path, derived_set* ds, int* nds, diag* err) {
   xmlNode* root = xmlDocGetRootElement(*doc);
   if (!root || !xml_is(root, "limb") || !xmlHasProp(root, (const xmlChar*)"base")) return 0;
   static const char* const allowed[] = {"base", NULL};
@@ -1457,13 +1465,18 @@ static int derive(xmlDoc** doc, char* base_path, const char** path, diag* err) {
     xml_string(c, "key", 1, key, sizeof key, *path, err);
     xml_double(c, "value", 1, &v, *path, err);
     xmlNode* set = NULL;
-    if (!broot || apply_override(broot, key, v, base_path, &set, err)) {
+    if (!broot || apply_override(broot, key, v, base_path, &set, err) || *nds == DERIVED_SETS_MAX) {
+      if (*nds == DERIVED_SETS_MAX) diag_set(err, *path, 0, "more than %d <set> elements", DERIVED_SETS_MAX);
       // the <set> that failed, named in the derived file
       char msg[sizeof err->msg];
       snprintf(msg, sizeof msg, "%s", broot ? err->msg : "the base file has no root element");
       xmlFreeDoc(bdoc);
       return diag_set(err, *path, xml_line(c), "<set>: %s (in base %s)", msg, base_path);
     }
+    ds[*nds].base_line = set ? xml_line(set) : -1;
+    ds[*nds].set_line = xml_line(c);
+    snprintf(ds[*nds].key, sizeof ds[*nds].key, "%s", key);
+    (*nds)++;
   }
   xmlFreeDoc(*doc);
   *doc = bdoc;
@@ -1484,7 +1497,10 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
   xmlDoc* doc = read_limb_file(path, err);
   if (!doc) return NULL;
   char base_path[SINEW_PATH_MAX];
-  if (derive(&doc, base_path, &path, err)) {
+  const char* user_path = path;
+  derived_set ds[DERIVED_SETS_MAX];
+  int nds = 0;
+  if (derive(&doc, base_path, &path, ds, &nds, err)) {
     xmlFreeDoc(doc);
     return NULL;
   }
@@ -1540,7 +1556,25 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
       size_t len = strlen(err->msg);
       snprintf(err->msg + len, sizeof err->msg - len, " (set by the override '%s')", keys[blame]);
     }
+    // a value a derived file's <set> put out of range: named at that <set>
+    int by = -1;
+    for (int pass = 0; pass < 2 && by < 0 && blame < 0 && nds && !strcmp(err->file, path); pass++)
+      for (int k = nds - 1; k >= 0 && by < 0; k--) {
+        if (ds[k].base_line != err->line) continue;
+        const char* attr = strrchr(ds[k].key, '.');
+        char quoted[80];
+        snprintf(quoted, sizeof quoted, "'%s'", attr ? attr + 1 : ds[k].key);
+        if (pass == 1 || strstr(err->msg, quoted)) by = k;
+      }
+    if (by >= 0) {
+      char msg[sizeof err->msg];
+      snprintf(msg, sizeof msg, "%s", err->msg);
+      int line = err->line;
+      diag_set(err, user_path, ds[by].set_line, "<set key=\"%s\">: %s (%s:%d)", ds[by].key, msg, path, line);
+    }
   }
+  // a derived file's model is named by that file (its outputs, messages and run.h5 name it)
+  if (m && user_path != path) snprintf(m->file, sizeof m->file, "%s", user_path);
   return m;
 }
 

@@ -69,6 +69,16 @@ def test_run_cli_writes_controller_csv(root, tick, tmp_path):
     sinew.run_cli(root / "limbs/planar_arm.xml", out_dir=out5, duration=0.1, controller=tick, format="h5")
     h = sinew.read(out5, pandas=False)["controller"]
     assert np.array_equal(h["phase"], t["phase"]) and np.array_equal(h["phase_time"], t["phase_time"])
+    h5py = pytest.importorskip("h5py")
+    with h5py.File(out5 / "run.h5", "r") as f:
+        names = f.attrs["controller_phases"]
+        assert (names.decode() if isinstance(names, bytes) else str(names)) == "a,b"
+    # --outputs picks the controller's columns by field, as any other
+    few = tmp_path / "few"
+    sinew.run_cli(root / "limbs/planar_arm.xml", out_dir=few, duration=0.05, controller=tick, sto=False,
+                  outputs="phase,r_elbow_flex.q")
+    got = sinew.read(few, pandas=False)
+    assert sorted(got["controller"]) == ["phase", "t"] and sorted(got["kinematics"]) == ["r_elbow_flex.q", "t"]
 
 
 def test_bad_controller_is_a_load_error(root, tmp_path):

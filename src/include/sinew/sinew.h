@@ -271,9 +271,12 @@ SINEW_API int sinew_reflex_min_delay(const sinew_data* d);
 // current phase are tried in file order against the instant (at most one move per step), the
 // phase's pattern sets the base excitation of every muscle the controller drives (0 in the
 // phases that do not drive it), then the callback controller runs. The model's reflex
-// overrides do not reach its loops. Its phase and delay lines are part of the state. A load
-// starts its initial phase at the data's current step; sinew_reset restarts it. NULL removes
-// it. 0, or -1 with err naming the file, line and field.
+// overrides do not reach its loops. Its phase and delay lines are part of the state (a state
+// restores only into a data with the same controller). A load starts its initial phase at the
+// data's current step; sinew_reset restarts it. Loading (a file, or NULL: none) first removes
+// the current one and sets the base excitation of the muscles it drove to 0; a file that
+// fails leaves none. A held start (sinew_reset_held) keeps its held excitations only for the
+// muscles the controller does not drive. 0, or -1 with err naming the file, line and field.
 SINEW_API int sinew_load_controller(sinew_data* d, const char* path, sinew_error* err);
 // Its phases: their count (0 without a controller) and names (NULL out of range).
 SINEW_API int sinew_controller_phase_count(const sinew_data* d);
@@ -398,7 +401,8 @@ typedef struct sinew_run_options {
                                 // (as the CSVs name them) with a trace of each; NULL: none
   const char* show;             // "ia", "ii" or "ib": rings on the muscles following that rate
   const char* controller;       // a locomotor controller file (sinew_load_controller), or NULL:
-                                // DIR/controller.csv (SINEW_RECORD_CONTROLLER) records its phase
+                                // DIR/controller.csv (SINEW_RECORD_CONTROLLER) records its phase;
+                                // with hold, the muscles it drives leave the held excitations
 } sinew_run_options;
 #define SINEW_FORMAT_CSV 0
 #define SINEW_FORMAT_H5 1
@@ -449,7 +453,8 @@ typedef struct sinew_sweep_options {
   const char* limb;             // the limb file
   const char* params_csv;       // SWEEP.csv: a header of override keys (as sinew_load_overrides
                                 // takes them) and the optional columns excitation, reflex,
-                                // perturb, fusimotor (file names; empty: the run options') and
+                                // perturb, fusimotor, controller (file names; empty: the run
+                                // options') and
                                 // init.<joint> (deg); one row per run
   const char* out_dir;          // DIR/run_0000/ ... with each run's outputs, and DIR/sweep.csv
   int jobs;                     // runs at once, on threads (0: 1)

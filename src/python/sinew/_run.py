@@ -59,7 +59,7 @@ def run(limb, duration, excitation=None, init=None, dt=None, record=DEFAULT_RECO
       ``excitation``); a pose that cannot be held raises :class:`sinew.HoldError`.
 
     Returns a dict: ``"t"`` (nrows,) and, per recorded name, an array (nrows, n) with n the
-    joints or muscles in model order. A failing step raises :class:`SimulationError`.
+    joints or muscles in model order (``"phase"`` and ``"phase_time"``: (nrows,)). A failing step raises :class:`SimulationError`.
     """
     model = _model(limb)
     every = int(every)
