@@ -116,7 +116,7 @@ add_library(sinew_sim SHARED
 # sinew/version.h: the headers' version, which sinew_check_header compares with the library's
 configure_file(src/include/sinew/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h @ONLY)
 set_target_properties(sinew_sim PROPERTIES OUTPUT_NAME sinew-sim VERSION ${PROJECT_VERSION} SOVERSION 0
-                                           PUBLIC_HEADER "src/include/sinew/sinew.h;${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h"
+                                           PUBLIC_HEADER "src/include/sinew/sinew.h;src/include/sinew/units.h;${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h"
                                            INSTALL_RPATH "$ORIGIN")
 target_include_directories(sinew_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include>

@@ -1,4 +1,5 @@
 // phase_ctl.c - reading a locomotor controller file (libxml2) and its per-step rules.
+#include "sinew/units.h"
 #include "phase_ctl.h"
 
 #include <math.h>
@@ -7,7 +8,7 @@
 
 #include "xml_util.h"
 
-#define PC_DEG (3.14159265358979323846 / 180.0)
+#define PC_DEG SINEW_DEG
 
 void phase_ctl_free(phase_ctl* c) {
   free(c->name);

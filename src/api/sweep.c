@@ -1,5 +1,6 @@
 // sweep.c - many runs of one limb: a table of parameter sets (overrides, tables, initial
 // angles), one `sinew run` each into DIR/run_NNNN/, on several threads, and a summary table.
+#include "sinew/units.h"
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -347,7 +348,7 @@ static void run_one(sweep_ctx* c, int r) {
   for (int col = 0; col < t->ncol; col++)
     if (t->kind[col] == COL_INIT) {
       // degrees to radians exactly as `sinew run --init` converts them
-      double rad = t->value[(size_t)r * (size_t)t->ncol + (size_t)col] * (3.14159265358979323846 / 180.0), lo, hi;
+      double rad = t->value[(size_t)r * (size_t)t->ncol + (size_t)col] * SINEW_DEG, lo, hi;
       int j = t->joint[col];
       sinew_joint_range(m, j, &lo, &hi, NULL);
       if (!(rad >= lo - 1e-9 && rad <= hi + 1e-9)) {

@@ -9,7 +9,7 @@
 #include "sinew/sinew.h"
 
 #define EXIT_RUN_FAILED 1
-#define CLI_DEG (3.14159265358979323846 / 180.0)
+#define CLI_DEG SINEW_DEG
 #define EXIT_BAD_INPUT 2
 
 int cmd_muscle(int argc, char** argv);

@@ -1,6 +1,7 @@
 // limb_load.c - limb model files (XML, libxml2) into a compiled, immutable limb_model.
 // The file is parsed into a spec (fixed-size tables, freed at the end), checked with file
 // and line for every field, then compiled into one buffer that the model owns.
+#include "sinew/units.h"
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -17,7 +18,7 @@
 #define MAX_WRAPS 64
 #define MAX_SITES 256
 #define MAX_CONTACTS 64
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG SINEW_DEG
 
 // one free axis of a <support>: its joint's values, in the model's units (m or rad)
 typedef struct {

@@ -1,4 +1,5 @@
 // render.c - off-screen frames of a limb with OSMesa (Mesa's llvmpipe, fixed-function GL).
+#include "sinew/units.h"
 #include "render.h"
 
 #include <GL/gl.h>
@@ -13,7 +14,7 @@
 
 #include "overlay.h"
 
-#define PI 3.14159265358979323846
+#define PI SINEW_PI
 #define SLICES 18                // around a cylinder or sphere
 #define STACKS 10                // pole to pole on a sphere
 #define MAX_POLY 512             // points of one muscle's drawn path

@@ -1,10 +1,11 @@
 // limb_inputs.c - excitation, fusimotor, joint-angle and spindle drive tables, checked once.
+#include "sinew/units.h"
 #include "limb_inputs.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG SINEW_DEG
 
 static int first_column_t(const csv_table* t, const char* path, diag* err) {
   int ct = csv_col(t, "t");

@@ -1,4 +1,5 @@
 // sim.c - the ODE bridge: bodies, hinges with limits and damping, muscle forces along paths.
+#include "sinew/units.h"
 #include "sim.h"
 
 #include "spindle.h"
@@ -237,7 +238,7 @@ static double hinge_angle(const sim* s, int j) {
   }
   double sint2 = sqrt(r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
   double theta = r[1] * a[0] + r[2] * a[1] + r[3] * a[2] >= 0 ? 2 * atan2(sint2, r[0]) : 2 * atan2(sint2, -r[0]);
-  const double pi = 3.14159265358979323846;  // ODE's M_PI
+  const double pi = SINEW_PI;  // ODE's M_PI
   if (theta > pi) theta -= 2 * pi;
   return -theta;
 }
@@ -704,7 +705,7 @@ static void arm_stops(sim* s) {
   for (int j = 0; j < m->njoint; j++) {
     const double* st = &s->stop[6 * j];
     if (m->joint_type[j] == LIMB_SLIDE || sled_joint(m, j)) continue;  // slides stay armed
-    if (!(st[1] - st[0] < 3.14159265358979323846 - 0.1)) continue;  // wide: always armed
+    if (!(st[1] - st[0] < SINEW_PI - 0.1)) continue;  // wide: always armed
     int b = j + 1, par = m->body_parent[b];
     const double *Rp = &k->R[9 * par], *Rc = &k->R[9 * b], *n = &m->joint_axis[3 * j];
     double cphi, sphi;

@@ -27,6 +27,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "sinew/units.h"
 #include "sinew/version.h"
 
 #ifdef __cplusplus
