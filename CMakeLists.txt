@@ -130,7 +130,8 @@ target_include_directories(sinew_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/render>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/api>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_definitions(sinew_sim PUBLIC _POSIX_C_SOURCE=200809L)
+# POSIX.1-2008 for the library's own sources (strdup, fileno, clock_gettime), not imposed on programs
+target_compile_definitions(sinew_sim PRIVATE _POSIX_C_SOURCE=200809L)
 find_package(Threads REQUIRED)
 target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG PkgConfig::HDF5 PkgConfig::CAIRO
                       Threads::Threads m)
@@ -159,7 +160,7 @@ add_executable(sinew_cli
   src/cli/cmd_hold.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_include_directories(sinew_cli PRIVATE src/cli)
-target_compile_definitions(sinew_cli PRIVATE SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+target_compile_definitions(sinew_cli PRIVATE _POSIX_C_SOURCE=200809L SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew" SINEW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sinew_cli PRIVATE sinew_sim sinew m)
 

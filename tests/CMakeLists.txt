@@ -2,7 +2,7 @@
 function(sinew_test name)
   add_executable(${name} ${name}.c test_support.c)
   target_link_libraries(${name} PRIVATE ${ARGN} PkgConfig::CMOCKA m)
-  target_compile_definitions(${name} PRIVATE
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
     TESTS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     SINEW_ROOT="${PROJECT_SOURCE_DIR}"
     SINEW_BIN="$<TARGET_FILE:sinew_cli>")
