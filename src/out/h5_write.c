@@ -50,6 +50,10 @@ static void h5_leave(h5_quiet q) {
 typedef struct h5_group {
   hid_t grp;
   int ncol;
+  char* name;                   // the group's name, then its columns' names and units, for the
+  const char** names;           // thread that makes it (ncol)
+  const char** units;           //                                            (ncol)
+  int make_failed;              // (the thread's) the group or a dataset could not be made
   hid_t* ds;                    // one dataset per column                     (ncol)
   int rows;                     // rows per block: the file's chunk
   double* buf[H5_NSLOT];        // row-major, as the rows come: buf[row * ncol + c] (rows x ncol)
@@ -61,9 +65,16 @@ typedef struct h5_group {
   hsize_t nrows;                // rows written
 } h5_group;
 
-// a block handed to the thread: which group's, and which of its blocks
+// a job handed to the thread, in the order of the calls that made it: the file's objects are
+// made and its attributes written there too (about 600 datasets for the cat, 48 ms), so that
+// the run steps meanwhile, and each lies in the file where the calls' order puts it
+enum { JOB_BLOCK, JOB_GROUP, JOB_ATTR, JOB_ATTR_NUM };
 typedef struct {
-  int group, slot;
+  int kind;
+  int group, slot;              // JOB_BLOCK: which group's block; JOB_GROUP: which group
+  char* key;                    // JOB_ATTR*: the attribute's name and text (one allocation, the
+  const char* value;            // caller's: freed when the slot is next used, or at the close)
+  double num;                   // JOB_ATTR_NUM: its value
 } h5_job;
 
 struct h5_out {
@@ -73,17 +84,17 @@ struct h5_out {
   hsize_t chunk;                // rows per chunk on disk: at most H5_CHUNK, the run's rows in equal chunks
   int ngroup;
   h5_group group[H5_MAXGROUP];
-  // one writer thread for the file, its jobs in the order the blocks filled up: the file's
-  // bytes (where each chunk lies) never depend on the thread's timing
+  // one writer thread for the file, its jobs in the order they were made (the objects, the
+  // attributes, the blocks as they filled up): the file's bytes (where each object and chunk
+  // lies) never depend on the thread's timing
   out_thread* thread;
   h5_job jobs[H5_NSLOT * H5_MAXGROUP];
-  long last_job;                // the last job handed over, -1 before the first
-  int failed;                   // an allocation failed: the close reports it
+  int failed;                   // an allocation failed (a job never made): the close reports it
   int write_failed;             // (the thread's) a write failed
   char* path;
 };
 
-static void flush_block(void* ctx, int slot);
+static void work(void* ctx, int slot);
 
 // a block of rows: on huge pages where the kernel offers them, since a group's block is tens of
 // MB (the cat's muscles: 16 MB) and otherwise thousands of first-touch page faults
@@ -111,7 +122,6 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
     return NULL;
   }
   h->gzip = gzip;
-  h->last_job = -1;
   // the run's rows in chunks of nearly equal size: a last chunk is stored whole, however few
   // of its rows are used (the cat's 60001 rows: 15 chunks of 4001 rows, not 14 of 4096 and
   // one of 2657 in 4096, 2.4 % of the file unused)
@@ -135,10 +145,22 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
   return h;
 }
 
-// every block handed over written: an object's or attribute's place in the file follows
-// them, whatever the thread's timing
-static void drain(h5_out* h) {
-  if (h->thread && h->last_job >= 0) out_thread_wait(h->thread, h->last_job);
+// the ring of jobs, made at the first one (h5_out_sync has been called by then); false, with
+// the close to report it, when out of memory
+static int have_thread(h5_out* h) {
+  if (!h->thread) h->thread = out_thread_new(H5_NSLOT * H5_MAXGROUP, h->sync, work, h);
+  if (!h->thread) h->failed = 1;
+  return h->thread != NULL;
+}
+
+// the job the caller fills next, once the thread is done with its slot (whose text is freed
+// then); NULL without a thread
+static h5_job* job_next(h5_out* h) {
+  if (!have_thread(h)) return NULL;
+  h5_job* j = &h->jobs[out_thread_slot(h->thread, 0)];
+  free(j->key);
+  memset(j, 0, sizeof *j);
+  return j;
 }
 
 static void attr_str(hid_t obj, const char* key, const char* value) {
@@ -156,34 +178,71 @@ static void attr_str(hid_t obj, const char* key, const char* value) {
   H5Tclose(ty);
 }
 
+static void attr_num(hid_t obj, const char* key, double value) {
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(obj, key, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+  if (a >= 0) {
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
+    H5Aclose(a);
+  }
+  H5Sclose(sp);
+}
+
 int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
                  diag* err) {
   if (h->ngroup == H5_MAXGROUP) return diag_set(err, h->path, 0, "too many groups");
-  drain(h);
   h5_group* g = &h->group[h->ngroup];
   memset(g, 0, sizeof *g);
   g->ncol = ncol;
-  g->ds = calloc((size_t)ncol, sizeof *g->ds);
+  g->grp = -1;
+  g->ds = malloc(sizeof *g->ds * (size_t)ncol);
   g->rows = (int)h->chunk;
   for (int k = 0; k < H5_NSLOT; k++) g->buf[k] = rows_alloc((size_t)ncol * (size_t)g->rows);
   g->cols = malloc(sizeof(double) * H5_BLOCK * (size_t)g->rows);
   for (int k = 0; k < H5_NSLOT; k++) g->job[k] = -1;
-  if (!h->thread) h->thread = out_thread_new(H5_NSLOT * H5_MAXGROUP, h->sync, flush_block, h);
-  if (!g->ds || !g->buf[H5_NSLOT - 1] || !g->buf[0] || !g->cols || !h->thread) {
+  // the names the thread makes the objects with, copied: the caller's may not outlive the call
+  size_t text = strlen(name) + 1;
+  for (int c = 0; c < ncol; c++) text += strlen(names[c]) + 1 + (units[c] ? strlen(units[c]) + 1 : 0);
+  g->name = malloc(text);
+  g->names = malloc(sizeof *g->names * 2 * (size_t)ncol);
+  if (!g->ds || !g->buf[H5_NSLOT - 1] || !g->buf[0] || !g->cols || !g->name || !g->names || !have_thread(h)) {
     free(g->ds);
     for (int k = 0; k < H5_NSLOT; k++) free(g->buf[k]);
     free(g->cols);
+    free(g->name);
+    free(g->names);
     return diag_set(err, h->path, 0, "out of memory");
   }
+  for (int c = 0; c < ncol; c++) g->ds[c] = -1;
+  g->units = g->names + ncol;
+  char* p = stpcpy(g->name, name) + 1;
+  for (int c = 0; c < ncol; c++) {
+    g->names[c] = p;
+    p = stpcpy(p, names[c]) + 1;
+    g->units[c] = NULL;
+    if (units[c]) {
+      g->units[c] = p;
+      p = stpcpy(p, units[c]) + 1;
+    }
+  }
   h->ngroup++;  // from here on, the close frees it
-  int rc = 0;
+  h5_job* j = job_next(h);
+  j->kind = JOB_GROUP;
+  j->group = h->ngroup - 1;
+  out_thread_submit(h->thread);
+  return h->ngroup - 1;
+}
+
+// on the file's writer thread: group k and its datasets; a failure is the close's to report
+static void make_group(h5_out* h, int k) {
+  h5_group* g = &h->group[k];
   h5_quiet q = h5_enter();
   // the columns listed in the CSV files' order (h5py iterates by creation order when tracked)
   hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
   H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
   // no modification times in the objects' headers: the same run gives the same file
   H5Pset_obj_track_times(gcpl, 0);
-  g->grp = H5Gcreate2(h->file, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  g->grp = H5Gcreate2(h->file, g->name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
   H5Pclose(gcpl);
   hsize_t dim = 0, maxdim = H5S_UNLIMITED, chunk = h->chunk;
   hid_t sp = H5Screate_simple(1, &dim, &maxdim);
@@ -194,31 +253,28 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
     H5Pset_shuffle(dcpl);
     H5Pset_deflate(dcpl, (unsigned)h->gzip);
   }
-  for (int c = 0; c < ncol; c++) g->ds[c] = -1;
-  if (g->grp < 0) rc = -1;
+  int rc = g->grp < 0 ? -1 : 0;
   // whole chunks are written at once: HDF5's chunk cache (1 MiB per dataset by default, a
   // few hundred MB for the cat's columns) would only hold them back, so it is off
   hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
   H5Pset_chunk_cache(dapl, 0, 0, 1.0);
-  for (int c = 0; c < ncol && !rc; c++) {
-    g->ds[c] = H5Dcreate2(g->grp, names[c], H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, dapl);
+  for (int c = 0; c < g->ncol && !rc; c++) {
+    g->ds[c] = H5Dcreate2(g->grp, g->names[c], H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, dapl);
     if (g->ds[c] < 0) rc = -1;
-    else if (units[c]) attr_str(g->ds[c], "unit", units[c]);
+    else if (g->units[c]) attr_str(g->ds[c], "unit", g->units[c]);
   }
   H5Pclose(dapl);
   H5Pclose(dcpl);
   H5Sclose(sp);
   h5_leave(q);
-  if (rc) return diag_set(err, h->path, 0, "cannot create the group '%s' of the HDF5 file", name);
-  return h->ngroup - 1;
+  if (rc) g->make_failed = 1;
 }
 
 // on the file's writer thread: a group's block of rows, appended to its datasets
-static void flush_block(void* ctx, int slot) {
-  h5_out* h = ctx;
-  h5_group* g = &h->group[h->jobs[slot].group];
-  const double* buf = g->buf[h->jobs[slot].slot];
-  const int nbuf = g->nbuf[h->jobs[slot].slot];
+static void flush_block(h5_out* h, int k, int slot) {
+  h5_group* g = &h->group[k];
+  const double* buf = g->buf[slot];
+  const int nbuf = g->nbuf[slot];
   if (nbuf == 0) return;
   hsize_t start = g->nrows, count = (hsize_t)nbuf, size = g->nrows + count;
   h5_quiet q = h5_enter();
@@ -255,18 +311,35 @@ static void flush_block(void* ctx, int slot) {
   g->nrows = size;
 }
 
+// the thread's side of a job (or the caller's, synchronous)
+static void work(void* ctx, int slot) {
+  h5_out* h = ctx;
+  const h5_job* j = &h->jobs[slot];
+  if (j->kind == JOB_BLOCK) {
+    flush_block(h, j->group, j->slot);
+  } else if (j->kind == JOB_GROUP) {
+    make_group(h, j->group);
+  } else {
+    h5_quiet q = h5_enter();
+    if (j->kind == JOB_ATTR) attr_str(h->file, j->key, j->value);
+    else attr_num(h->file, j->key, j->num);
+    h5_leave(q);
+  }
+}
+
 // the block of group k being filled, to the thread; the next block once the thread is done
 // with it
 static void group_submit(h5_out* h, int k) {
   h5_group* g = &h->group[k];
-  if (!h->thread) {  // never made: the close reports it
-    h->failed = 1;
+  h5_job* j = job_next(h);
+  if (!j) {  // never made: the close reports it
     g->nbuf[g->slot] = 0;
     return;
   }
-  int slot = out_thread_slot(h->thread, 0);
-  h->jobs[slot] = (h5_job){k, g->slot};
-  g->job[g->slot] = h->last_job = out_thread_submit(h->thread);
+  j->kind = JOB_BLOCK;
+  j->group = k;
+  j->slot = g->slot;
+  g->job[g->slot] = out_thread_submit(h->thread);
   g->slot = (g->slot + 1) % H5_NSLOT;
   if (g->job[g->slot] >= 0) out_thread_wait(h->thread, g->job[g->slot]);
   g->job[g->slot] = -1;
@@ -283,27 +356,29 @@ void h5_out_row(h5_out* h, int g, const double* row) {
 
 void h5_out_sync(h5_out* h, int sync) { h->sync = sync; }
 
-void h5_out_attr(h5_out* h, const char* key, const char* value) {
-  drain(h);
-  h5_quiet q = h5_enter();
-  attr_str(h->file, key, value ? value : "");
-  h5_leave(q);
-}
-
-void h5_out_attr_num(h5_out* h, const char* key, double value) {
-  drain(h);
-  h5_quiet q = h5_enter();
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(h->file, key, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-  if (a >= 0) {
-    H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
-    H5Aclose(a);
+// an attribute's job: its name and text copied, since the thread writes it later
+static void attr_job(h5_out* h, int kind, const char* key, const char* value, double num) {
+  size_t nk = strlen(key) + 1, nv = value ? strlen(value) + 1 : 0;
+  char* text = malloc(nk + nv);
+  h5_job* j = text ? job_next(h) : NULL;
+  if (!j) {
+    free(text);
+    h->failed = 1;
+    return;
   }
-  H5Sclose(sp);
-  h5_leave(q);
+  j->kind = kind;
+  j->key = text;
+  memcpy(text, key, nk);
+  if (value) j->value = memcpy(text + nk, value, nv);
+  j->num = num;
+  out_thread_submit(h->thread);
 }
 
-// the thread joined (an aborted run's blocks still being written first), and every object
+void h5_out_attr(h5_out* h, const char* key, const char* value) { attr_job(h, JOB_ATTR, key, value ? value : "", 0); }
+
+void h5_out_attr_num(h5_out* h, const char* key, double value) { attr_job(h, JOB_ATTR_NUM, key, NULL, value); }
+
+// the thread joined (an aborted run's jobs still being worked first), and every object
 // closed
 static int close_all(h5_out* h) {
   out_thread_free(h->thread);
@@ -315,13 +390,25 @@ static int close_all(h5_out* h) {
     for (int c = 0; c < g->ncol; c++)
       if (g->ds[c] >= 0 && H5Dclose(g->ds[c]) < 0) bad = 1;
     if (g->grp >= 0 && H5Gclose(g->grp) < 0) bad = 1;
-    free(g->ds);
-    for (int s = 0; s < H5_NSLOT; s++) free(g->buf[s]);
-    free(g->cols);
   }
   if (H5Fclose(h->file) < 0) bad = 1;
   h5_leave(q);
+  for (size_t s = 0; s < sizeof h->jobs / sizeof h->jobs[0]; s++) free(h->jobs[s].key);
   return bad;
+}
+
+// what close_all leaves: the groups' memory, the path, the file's own
+static void free_all(h5_out* h) {
+  for (int k = 0; k < h->ngroup; k++) {
+    h5_group* g = &h->group[k];
+    free(g->ds);
+    for (int s = 0; s < H5_NSLOT; s++) free(g->buf[s]);
+    free(g->cols);
+    free(g->name);
+    free(g->names);
+  }
+  free(h->path);
+  free(h);
 }
 
 int h5_out_close(h5_out* h, diag* err) {
@@ -329,15 +416,17 @@ int h5_out_close(h5_out* h, diag* err) {
   for (int k = 0; k < h->ngroup && h->thread; k++)
     if (h->group[k].nbuf[h->group[k].slot] > 0) group_submit(h, k);
   int bad = close_all(h);
-  if (bad) diag_set(err, h->path, 0, "write failed (HDF5)");
-  free(h->path);
-  free(h);
-  return bad ? -1 : 0;
+  const h5_group* unmade = NULL;  // the first group that could not be made: the reason
+  for (int k = 0; k < h->ngroup && !unmade; k++)
+    if (h->group[k].make_failed) unmade = &h->group[k];
+  if (unmade) diag_set(err, h->path, 0, "cannot create the group '%s' of the HDF5 file", unmade->name);
+  else if (bad) diag_set(err, h->path, 0, "write failed (HDF5)");
+  free_all(h);
+  return bad || unmade ? -1 : 0;
 }
 
 void h5_out_free(h5_out* h) {
   if (!h) return;
   close_all(h);
-  free(h->path);
-  free(h);
+  free_all(h);
 }

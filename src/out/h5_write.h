@@ -16,14 +16,17 @@ h5_out* h5_out_open(struct out_stage* st, const char* path, int gzip, long nrows
 // Write the blocks of rows on the caller's thread (sync nonzero) or on the file's writer thread
 // (the default). Before the first group.
 void h5_out_sync(h5_out* h, int sync);
-// A group of ncol columns (names and units, the first being time "t"); its index, or -1.
+// A group of ncol columns (names and units, the first being time "t"); its index, or -1 (out
+// of memory). The group and its datasets are made on the file's writer thread, in the order of
+// the calls: a failure to make them is the close's to report.
 int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names, const char* const* units,
                  diag* err);
 // One row of group g: ncol values, buffered; a full block of rows is written (a chunk of each
 // column) on the file's writer thread while the next fills, the blocks of every group in the
 // order they filled up, so that the file's bytes never depend on the thread.
 void h5_out_row(h5_out* h, int g, const double* row);
-// A text or number attribute of the file (the run's inputs).
+// A text or number attribute of the file (the run's inputs), written on the writer thread
+// after the groups and blocks handed over before it.
 void h5_out_attr(h5_out* h, const char* key, const char* value);
 void h5_out_attr_num(h5_out* h, const char* key, double value);
 // Write what is buffered and close the file. 0, or -1 with err (the stage must be aborted).
