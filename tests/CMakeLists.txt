@@ -62,6 +62,7 @@ add_dependencies(test_replay sinew_cli)
 sinew_test(test_formats sinew_io)
 sinew_test(test_writer sinew_io)
 target_link_libraries(test_formats PRIVATE PkgConfig::HDF5)
+target_link_libraries(test_writer PRIVATE PkgConfig::HDF5)
 
 # cmake --install to a fresh prefix, and a C program built against it alone (pkg-config). Not
 # in the sanitizer build, whose library needs the sanitizer runtimes in every program.

@@ -4,14 +4,19 @@
 // and a row's first values); a failed write (a file size limit: EFBIG) fails the close with
 // the reason, on either thread, for the file and its twin; a twin given values of its own is
 // refused at its close; run.h5 written on its writer thread is the same file as on the
-// caller's, and fails its close the same way when a write fails.
+// caller's, and fails its close the same way when a write fails; run.h5's groups, datasets
+// and attributes are made on its writer thread (the caller's set-up calls return at once, the
+// close waits for them, the names copied), and a group that cannot be made fails the close,
+// naming it.
 #include <errno.h>
+#include <hdf5.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "dtoa.h"
@@ -320,12 +325,131 @@ static void h5_threaded_is_the_same_file(void** state) {
   free(want);
 }
 
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// a group of 3000 columns (the cat has 600): the caller's h5_out_group and attributes only hand
+// the making to the writer thread, and return while it makes the datasets (before: about
+// 0.2 s on the caller's thread, the close then quick); the names and units the caller passed
+// are its own again at once (overwritten here), and the file holds them
+static void h5_set_up_on_the_writer_thread(void** state) {
+  (void)state;
+  enum { NCOL = 3000 };
+  diag err;
+  out_stage* st = out_stage_new();
+  h5_out* h = st ? h5_out_open(st, scratch("wide.h5"), 0, 10, &err) : NULL;
+  assert_non_null(h);
+  static char name[NCOL][16], unit[NCOL][8];
+  const char* names[NCOL];
+  const char* units[NCOL];
+  for (int c = 0; c < NCOL; c++) {
+    snprintf(name[c], sizeof name[c], c ? "x%d" : "t", c);
+    snprintf(unit[c], sizeof unit[c], c ? "u%d" : "s", c % 100);
+    names[c] = name[c];
+    units[c] = unit[c];
+  }
+  double t0 = now();
+  int g = h5_out_group(h, "wide", NCOL, names, units, &err);
+  char note[32];
+  snprintf(note, sizeof note, "before");
+  h5_out_attr(h, "note", note);
+  h5_out_attr_num(h, "n", NCOL);
+  double t_setup = now() - t0;
+  assert_int_equal(g, 0);
+  memset(name, 'z', sizeof name);  // the caller's again
+  memset(unit, 0, sizeof unit);
+  snprintf(note, sizeof note, "after");
+  double row[NCOL];
+  for (int r = 0; r < 10; r++) {
+    for (int c = 0; c < NCOL; c++) row[c] = r + 1e-3 * c;
+    h5_out_row(h, g, row);
+  }
+  t0 = now();
+  if (h5_out_close(h, &err)) fail_msg("%s", err.msg);
+  double t_close = now() - t0;
+  if (!(t_setup < 0.25 * t_close))
+    fail_msg("set-up %.4f s on the caller's thread, close %.4f s: the datasets were made by the caller", t_setup,
+             t_close);
+  assert_int_equal(out_stage_commit(st, &err), 0);
+  out_stage_free(st);
+  hid_t f = H5Fopen(scratch("wide.h5"), H5F_ACC_RDONLY, H5P_DEFAULT);
+  assert_true(f >= 0);
+  char v[32] = "";
+  hid_t a = H5Aopen(f, "note", H5P_DEFAULT);
+  hid_t ty = H5Aget_type(a);
+  char* text = NULL;
+  assert_true(H5Aread(a, ty, &text) >= 0);
+  snprintf(v, sizeof v, "%s", text);
+  H5free_memory(text);
+  H5Tclose(ty);
+  H5Aclose(a);
+  assert_string_equal(v, "before");
+  hid_t gr = H5Gopen2(f, "wide", H5P_DEFAULT);
+  H5G_info_t info;
+  assert_true(H5Gget_info(gr, &info) >= 0);
+  assert_int_equal((int)info.nlinks, NCOL);
+  for (int c = 0; c < NCOL; c += 999) {
+    char want[16], wunit[8];
+    snprintf(want, sizeof want, c ? "x%d" : "t", c);
+    snprintf(wunit, sizeof wunit, c ? "u%d" : "s", c % 100);
+    hid_t ds = H5Dopen2(gr, want, H5P_DEFAULT);
+    assert_true(ds >= 0);
+    double got[10];
+    assert_true(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, got) >= 0);
+    for (int r = 0; r < 10; r++)
+      if (got[r] != r + 1e-3 * c) fail_msg("%s row %d: %.17g", want, r, got[r]);
+    a = H5Aopen(ds, "unit", H5P_DEFAULT);
+    ty = H5Aget_type(a);
+    assert_true(H5Aread(a, ty, &text) >= 0);
+    assert_string_equal(text, wunit);
+    H5free_memory(text);
+    H5Tclose(ty);
+    H5Aclose(a);
+    H5Dclose(ds);
+  }
+  H5Gclose(gr);
+  H5Fclose(f);
+}
+
+// a group the file cannot take (a second one of the same name), on either thread: the close
+// fails naming it, and the staged file is never committed
+static void h5_unmade_group_fails_the_close(void** state) {
+  (void)state;
+  for (int sync = 0; sync < 2; sync++) {
+    diag err;
+    out_stage* st = out_stage_new();
+    h5_out* h = st ? h5_out_open(st, scratch("twice.h5"), 0, 100, &err) : NULL;
+    assert_non_null(h);
+    h5_out_sync(h, sync);
+    const char* names[] = {"t", "x"};
+    const char* units[] = {"s", "1"};
+    assert_int_equal(h5_out_group(h, "g", 2, names, units, &err), 0);
+    assert_int_equal(h5_out_group(h, "g", 2, names, units, &err), 1);
+    for (int r = 0; r < 100; r++) {
+      double row[2] = {0.01 * r, 1.0};
+      h5_out_row(h, 0, row);
+      h5_out_row(h, 1, row);
+    }
+    assert_int_equal(h5_out_close(h, &err), -1);
+    assert_string_equal(err.file, scratch("twice.h5"));
+    assert_string_equal(err.msg, "cannot create the group 'g' of the HDF5 file");
+    out_stage_abort(st);
+    out_stage_free(st);
+    assert_false(file_exists(scratch("twice.h5")));
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(threaded_rows_are_the_same_bytes),
       cmocka_unit_test(failed_writes_fail_the_close),
       cmocka_unit_test(twin_takes_no_values_of_its_own),
       cmocka_unit_test(h5_threaded_is_the_same_file),
+      cmocka_unit_test(h5_set_up_on_the_writer_thread),
+      cmocka_unit_test(h5_unmade_group_fails_the_close),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
