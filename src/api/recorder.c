@@ -20,7 +20,6 @@ typedef struct {
   const char** unit;            // their units                                 (ncol)
   unsigned char* keep;          //                                             (ncol)
   double* row;                  // t, then every column                        (1 + ncol)
-  double* out;                  // t, then the kept columns (HDF5)             (1 + nkeep)
   int h5;                       // its group in run.h5, -1 when none
 } rec_table;
 
@@ -61,7 +60,6 @@ static void table_free(rec_table* t) {
   free(t->unit);
   free(t->keep);
   free(t->row);
-  free(t->out);
   memset(t, 0, sizeof *t);
 }
 
@@ -95,8 +93,7 @@ static int tables_make(sinew_recorder* r, const limb_model* m) {
     t->unit = calloc((size_t)n[k] + 1, sizeof *t->unit);
     t->keep = malloc((size_t)n[k] + 1);
     t->row = calloc((size_t)n[k] + 1, sizeof *t->row);
-    t->out = calloc((size_t)n[k] + 1, sizeof *t->out);
-    if (!t->col || !t->unit || !t->keep || !t->row || !t->out) return -1;
+    if (!t->col || !t->unit || !t->keep || !t->row) return -1;
     t->ncol = n[k];
     t->nkeep = n[k];
     memset(t->keep, 1, (size_t)n[k] + 1);
@@ -336,31 +333,40 @@ int sinew_recorder_attr_num(sinew_recorder* r, const char* key, double value, si
   return 0;
 }
 
-// t and the kept values of table k to its files
-static void table_write(sinew_recorder* r, int k, csv_writer* a, csv_writer* b) {
+// where table k's row is gathered: straight into its block of run.h5 when every column goes
+// there (the row is not copied: for the cat's 60 s, 290 MB), else the table's own row
+static double* row_of(sinew_recorder* r, int k) {
+  rec_table* t = &r->tab[k];
+  double* p = t->h5 >= 0 && t->nkeep == t->ncol ? h5_out_row_begin(r->h5, t->h5) : NULL;
+  return p ? p : t->row;
+}
+
+// t and the kept values of table k's row (row_of) to its files
+static void table_write(sinew_recorder* r, int k, const double* row, csv_writer* a, csv_writer* b) {
   rec_table* t = &r->tab[k];
   int csv = a && a->fp, sto = b && b->fp;
   csv_writer* first = csv ? a : sto ? b : NULL;
   if (first) {
-    csv_value(first, t->row[0]);
+    csv_value(first, row[0]);
     for (int c = 0; c < t->ncol; c++)
-      if (t->keep[c]) csv_value(first, t->row[1 + c]);
+      if (t->keep[c]) csv_value(first, row[1 + c]);
   }
   // the .sto row is the CSV row's text with tabs: each value formatted once
   if (csv && sto) csv_copy_row(b, a);
   if (sto) csv_end_row(b);
   if (csv) csv_end_row(a);
-  if (t->h5 >= 0) {
-    if (t->nkeep == t->ncol) {  // every column: the row as it is (t, then the columns)
-      h5_out_row(r->h5, t->h5, t->row);
-      return;
-    }
-    int n = 1;
-    t->out[0] = t->row[0];
-    for (int c = 0; c < t->ncol; c++)
-      if (t->keep[c]) t->out[n++] = t->row[1 + c];
-    h5_out_row(r->h5, t->h5, t->out);
+  if (t->h5 < 0) return;
+  if (row != t->row) {  // gathered in the block itself
+    h5_out_row_done(r->h5, t->h5);
+    return;
   }
+  double* out = h5_out_row_begin(r->h5, t->h5);  // t, then the kept columns
+  if (!out) return;
+  int n = 1;
+  out[0] = row[0];
+  for (int c = 0; c < t->ncol; c++)
+    if (t->keep[c]) out[n++] = row[1 + c];
+  h5_out_row_done(r->h5, t->h5);
 }
 
 static int table_live(const sinew_recorder* r, int k, const csv_writer* a, const csv_writer* b) {
@@ -378,13 +384,13 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
   double t = sim_time(d->s);
   const double *q = sim_q(d->s), *qd = sim_qd(d->s);
   if (table_live(r, TAB_KIN, &r->kin_csv, &r->kin_sto)) {
-    double* row = r->tab[TAB_KIN].row;
+    double* row = row_of(r, TAB_KIN);
     row[0] = t;
     for (int j = 0; j < m->njoint; j++) {
       row[1 + 2 * j] = q[j];
       row[2 + 2 * j] = qd[j];
     }
-    table_write(r, TAB_KIN, &r->kin_csv, &r->kin_sto);
+    table_write(r, TAB_KIN, row, &r->kin_csv, &r->kin_sto);
   }
   const vm_model* vm = m->vm;
   const vm_data* v = sim_muscles(d->s);
@@ -392,7 +398,7 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
   const limb_path* p = sim_path(d->s);
   if (table_live(r, TAB_MUS, &r->mus_csv, &r->mus_sto)) {
     data_excitation_for_step(d, r->exc, r->rate);  // used from this row's time
-    double* row = r->tab[TAB_MUS].row;
+    double* row = row_of(r, TAB_MUS);
     int c = 0;
     row[c++] = t;
     for (int i = 0; i < m->nmuscle; i++) {
@@ -410,22 +416,22 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
         row[c++] = af / w;
       }
     }
-    table_write(r, TAB_MUS, &r->mus_csv, &r->mus_sto);
+    table_write(r, TAB_MUS, row, &r->mus_csv, &r->mus_sto);
   }
   if (table_live(r, TAB_AFF, &r->aff_csv, NULL)) {
-    double* row = r->tab[TAB_AFF].row;
+    double* row = row_of(r, TAB_AFF);
     row[0] = t;
     for (int i = 0; i < m->nmuscle; i++) {
       row[1 + 3 * i] = a->ia[i];
       row[2 + 3 * i] = a->ii[i];
       row[3 + 3 * i] = a->ib[i];
     }
-    table_write(r, TAB_AFF, &r->aff_csv, NULL);
+    table_write(r, TAB_AFF, row, &r->aff_csv, NULL);
   }
   if (table_live(r, TAB_CON, &r->con_csv, NULL)) {
     const sim_contacts_out* o = sim_contacts(d->s);
     const int dims = m->planar ? 2 : 3;
-    double* row = r->tab[TAB_CON].row;
+    double* row = row_of(r, TAB_CON);
     int c = 0;
     row[c++] = t;
     for (int k = 0; k < m->ncontact; k++) {
@@ -439,7 +445,7 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
       row[c++] = o->cop[3 * b];
       if (dims == 3) row[c++] = o->cop[3 * b + 2];
     }
-    table_write(r, TAB_CON, &r->con_csv, NULL);
+    table_write(r, TAB_CON, row, &r->con_csv, NULL);
   }
 }
 

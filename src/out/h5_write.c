@@ -346,12 +346,23 @@ static void group_submit(h5_out* h, int k) {
   g->nbuf[g->slot] = 0;
 }
 
-void h5_out_row(h5_out* h, int g, const double* row) {
+double* h5_out_row_begin(h5_out* h, int g) {
+  if (g < 0 || g >= h->ngroup) return NULL;
+  h5_group* gr = &h->group[g];
+  return gr->buf[gr->slot] + (size_t)gr->nbuf[gr->slot] * (size_t)gr->ncol;
+}
+
+void h5_out_row_done(h5_out* h, int g) {
   if (g < 0 || g >= h->ngroup) return;
   h5_group* gr = &h->group[g];
-  double* buf = gr->buf[gr->slot];
-  memcpy(buf + (size_t)gr->nbuf[gr->slot] * (size_t)gr->ncol, row, sizeof(double) * (size_t)gr->ncol);
   if (++gr->nbuf[gr->slot] == gr->rows) group_submit(h, g);
+}
+
+void h5_out_row(h5_out* h, int g, const double* row) {
+  double* p = h5_out_row_begin(h, g);
+  if (!p) return;
+  memcpy(p, row, sizeof(double) * (size_t)h->group[g].ncol);
+  h5_out_row_done(h, g);
 }
 
 void h5_out_sync(h5_out* h, int sync) { h->sync = sync; }

@@ -25,6 +25,10 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
 // column) on the file's writer thread while the next fills, the blocks of every group in the
 // order they filled up, so that the file's bytes never depend on the thread.
 void h5_out_row(h5_out* h, int g, const double* row);
+// The same without the copy: the place of group g's next row in its block, for the caller to
+// write its ncol values in (NULL for no such group), and that row handed over once written.
+double* h5_out_row_begin(h5_out* h, int g);
+void h5_out_row_done(h5_out* h, int g);
 // A text or number attribute of the file (the run's inputs), written on the writer thread
 // after the groups and blocks handed over before it.
 void h5_out_attr(h5_out* h, const char* key, const char* value);
