@@ -14,7 +14,7 @@ typedef struct h5_out h5_out;
 // than it). NULL with err.
 h5_out* h5_out_open(struct out_stage* st, const char* path, int gzip, long nrows, diag* err);
 // Write the blocks of rows on the caller's thread (sync nonzero) or on the file's writer thread
-// (the default). Before the first group.
+// (the default). Before the first group or attribute.
 void h5_out_sync(h5_out* h, int sync);
 // A group of ncol columns (names and units, the first being time "t"); its index, or -1 (out
 // of memory). The group and its datasets are made on the file's writer thread, in the order of
