@@ -1,6 +1,8 @@
 // test_formats.c - sinew_run's formats through the library: run.h5 holds, bit for bit, the
 // doubles the CSV files print (read with the HDF5 C API), a chosen subset writes only those
-// columns, a bad --outputs name is a usage error that leaves nothing, and the .sto default.
+// columns, a bad --outputs name is a usage error that leaves nothing, and the .sto default;
+// the .sto twins written beside run.h5 (from the rows gathered in its blocks) are the CSV
+// run's, and a subset's run.h5 holds the subset CSV files' doubles.
 #include <hdf5.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -98,6 +100,44 @@ static void test_h5_holds_the_csv_doubles(void** state) {
   H5Fclose(f);
   free(csv);
   free(h5);
+  sinew_model_free(m);
+  assert_int_equal(scratch_dir_remove(), 0);
+}
+
+// run.h5's rows are gathered in its blocks themselves (a whole table) or copied into them (a
+// chosen subset): the .sto twins written beside run.h5 from those blocks are the CSV run's,
+// byte for byte, and a subset's run.h5 holds the subset CSV files' doubles
+static void test_h5_blocks_feed_sto_and_subsets(void** state) {
+  (void)state;
+  assert_int_equal(scratch_dir_make("formats-blocks"), 0);
+  sinew_model* m = arm();
+  char* csv = strdup(join(scratch_dir, "csv"));
+  char* h5 = strdup(join(scratch_dir, "h5"));
+  run_into(m, csv, SINEW_FORMAT_CSV, NULL, 1);
+  run_into(m, h5, SINEW_FORMAT_H5, NULL, 1);
+  const char* sto[] = {"kinematics.sto", "muscles.sto"};
+  for (int k = 0; k < 2; k++) {
+    size_t na, nb;
+    char* a = slurp(join(csv, sto[k]), &na);
+    char* b = slurp(join(h5, sto[k]), &nb);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_int_equal(nb, na);
+    assert_memory_equal(b, a, na);
+    free(a);
+    free(b);
+  }
+  const char* groups[] = {"kinematics", "muscles", "afferents"};
+  for (int k = 0; k < 3; k++) same_as_h5(csv, join(h5, "run.h5"), groups[k]);
+  char* csv_sub = strdup(join(scratch_dir, "csv_sub"));
+  char* h5_sub = strdup(join(scratch_dir, "h5_sub"));
+  run_into(m, csv_sub, SINEW_FORMAT_CSV, "force,BIClong.ia,r_elbow_flex.q", -1);
+  run_into(m, h5_sub, SINEW_FORMAT_H5, "force,BIClong.ia,r_elbow_flex.q", -1);
+  for (int k = 0; k < 3; k++) same_as_h5(csv_sub, join(h5_sub, "run.h5"), groups[k]);
+  free(csv);
+  free(h5);
+  free(csv_sub);
+  free(h5_sub);
   sinew_model_free(m);
   assert_int_equal(scratch_dir_remove(), 0);
 }
@@ -207,6 +247,7 @@ static void test_recorder_h5_all_or_nothing(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_h5_holds_the_csv_doubles),
+      cmocka_unit_test(test_h5_blocks_feed_sto_and_subsets),
       cmocka_unit_test(test_outputs_subset_and_no_sto),
       cmocka_unit_test(test_outputs_bad_name_writes_nothing),
       cmocka_unit_test(test_recorder_h5_all_or_nothing),
