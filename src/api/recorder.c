@@ -473,11 +473,11 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
     table_write(r, TAB_CON, row, &r->con_csv, NULL);
   }
   if (table_live(r, TAB_CTL, &r->ctl_csv, NULL)) {
-    double* row = r->tab[TAB_CTL].row;
+    double* row = row_of(r, TAB_CTL);
     row[0] = t;
     row[1] = sinew_controller_phase(d);
     row[2] = sinew_controller_phase_time(d);
-    table_write(r, TAB_CTL, &r->ctl_csv, NULL);
+    table_write(r, TAB_CTL, row, &r->ctl_csv, NULL);
   }
 }
 
