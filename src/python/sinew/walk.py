@@ -22,9 +22,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 BW = 3 * 9.8066                 # the 3 kg cat's weight [N] (limbs/cat_hindlimb_ground.xml)
-# The treadmill limb standing with the belt at 0 (limbs/cat_stand.csv, limbs/cat_stand_reflex.xml,
-# 10 s; the mean of pelvis_y after 1 s): the height that criterion 1 measures from.
-STANDING_HEIGHT = -0.000132     # [m]
+# limbs/cat_treadmill.xml standing with the belt at 0 (limbs/cat_stand.csv and
+# limbs/cat_stand_reflex.xml, 10 s; the mean of pelvis_y after 1 s): the height the walk's
+# pelvis is judged from (within 1.5 cm)
+STANDING_HEIGHT = 0.01781       # [m]
 SETTLE = 2.0                    # strides before this are the start-up, not judged [s]
 PAW_BODIES = ("foot", "digits")
 STOP_MARGIN = math.radians(0.5)  # "on a stop": within 0.5 deg of its range end (1 mm for a slide)
