@@ -114,6 +114,32 @@ def test_command_line(root, tmp_path):
                        capture_output=True, text=True, cwd=root)
     assert r.returncode == 0, r.stderr
     assert "cycle 0.700 s" in r.stdout and "duty 65.0 %" in r.stdout and "walks: True" in r.stdout
+    # a walk that does not walk exits 1
+    _synthetic(tmp_path, jitter=0.06)
+    r = subprocess.run(env_py + [str(tmp_path), "--limb", str(root / "limbs/cat_treadmill.xml")],
+                       capture_output=True, text=True, cwd=root)
+    assert r.returncode == 1 and "walks: False" in r.stdout and "periodic False" in r.stdout
+
+
+def test_figure(root, tmp_path):
+    _synthetic(tmp_path)
+    (tmp_path / "afferents.csv").write_text(
+        "t,sol.ia,sol.ii,sol.ib,mg.ia,mg.ii,mg.ib\n" + "".join(f"{k / 1000:g},1,2,3,4,5,6\n" for k in range(10001)))
+    with open(tmp_path / "muscles.csv") as f:
+        rows = f.read().splitlines()
+    rows = [rows[0] + ",sol.lce,sol.lmt"] + [r + ",0.04,0.1" for r in rows[1:]]
+    (tmp_path / "muscles.csv").write_text("\n".join(rows) + "\n")
+    out = tmp_path / "stride.png"
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        r = subprocess.run([sys.executable, "-m", "sinew.walk", str(tmp_path), "--figure", str(out), "--limb",
+                            str(root / "limbs/cat_treadmill.xml")], capture_output=True, text=True)
+        assert r.returncode == 1 and "--figure needs matplotlib" in r.stderr and not out.exists()
+        return
+    m = walk.stride_metrics(str(tmp_path), ranges=(NAMES, LO, HI))
+    walk.figure(str(tmp_path), str(out), metrics=m)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def _walk(sinew_bin, root, out, *extra, ctl="limbs/cat_stepping.xml"):
@@ -134,10 +160,16 @@ def test_the_cat_walks(sinew_bin, root, tmp_path):
     assert m["pelvis_ok"] and -0.015 <= m["pelvis_dev_min"] and m["pelvis_dev_max"] <= 0.015
     assert m["stops_ok"], m["stop_longest"]
     assert m["periodic"] and m["cycle_dev_max"] <= 0.05
-    # 2. like a cat (those the shipped controller meets; README lists the rest)
+    # 2. like a cat: cycle 0.6-0.8 s; the largest vertical peak 0.4-0.6 body weight; braking in
+    # early stance and propulsion late in every stride; SOL above 0.6 F0; MG's yield (fascicle
+    # shorter, musculotendon longer over the first 0.2 of stance) in every stride
     assert 0.6 <= m["cycle_mean"] <= 0.8
     assert 0.4 <= m["grf_y_peak_bw"] <= 0.6
-    assert m["grf_x_early"] < 0 < m["grf_x_late"]
+    assert m["braking_then_propulsion"] and m["grf_x_early"] < 0 < m["grf_x_late"]
+    assert m["sol_peak_f0"] > 0.6
+    assert m["mg_yield"]
+    # stance 60-70 % of the cycle is not met (56 %, README "The stepping cat"); a floor here
+    assert m["duty"] > 0.5
 
 
 @pytest.mark.parametrize("speed", [0.6, 0.7])

@@ -6,8 +6,10 @@ reads a run of ``sinew run limbs/cat_treadmill.xml --controller limbs/cat_steppi
 DIR (kinematics.csv, contacts.csv, muscles.csv, afferents.csv; controller.csv if present),
 prints its stride metrics and, with --figure, draws joint angles, the paw's vertical and
 fore-aft ground reaction, MG's and SOL's fascicle against musculotendon length, and the ankle
-extensors' Ia/II/Ib over the stride (needs matplotlib). Importable: :func:`stride_metrics`,
-:func:`figure`, :func:`rule_variant`. NumPy only otherwise.
+extensors' Ia/II/Ib over the stride (needs matplotlib). Exit status 0 when the run walks
+(README "The stepping cat", criterion 1), 1 when it does not or the figure cannot be drawn, 2
+when DIR cannot be read. Importable: :func:`stride_metrics`, :func:`figure`,
+:func:`rule_variant`. NumPy only otherwise.
 
 Strides are cut where the paw takes load, as on a force plate: stance while its vertical
 reaction (foot and digits) exceeds 0.05 of body weight, not at the controller's phase changes,
