@@ -1,5 +1,6 @@
 // cmd_bench.c - sinew bench: throughput figures as lines "name value unit".
 // A benchmark, not a test: run it on an idle machine and read the numbers.
+#include "sinew/units.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,7 +47,7 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
   if (vm_path >= 0) vm_data_set_path(m, d, vm_path);  // else the data's own choice
   *path_used = vm_path_name(vm_data_path(d));
   double lmt_mid = vm_passive_lmt(m, 0, m->l0[0]), amp = 0.05 * m->l0[0];
-  const double dt = 1e-3, w = 2.0 * 3.14159265358979323846;
+  const double dt = 1e-3, w = 2.0 * SINEW_PI;
   const long n = 400000 / nbatch;
   // one 1 s cycle of the drive, tabulated so that the timing measures the muscles only
   enum { CYCLE = 1000 };
@@ -96,7 +97,7 @@ typedef struct {
 } cycle_table;
 
 static void cycle_fill(cycle_table* c, int nmuscle) {
-  const double w = 2.0 * 3.14159265358979323846;
+  const double w = 2.0 * SINEW_PI;
   for (int i = 0; i < CYCLE_MAX_MUSCLES; i++) c->offset[i] = (long)(i % nmuscle) * CYCLE_MS / nmuscle;
   for (int k = 0; k < CYCLE_MS; k++) {
     c->u[k] = 0.5 - 0.5 * cos(w * 1e-3 * k);
@@ -269,6 +270,36 @@ static int bench_cat_ground(double cat_afferents_rate) {
              "cat_stand_reflex.xml, every afferent; %.2f of cat_sim_afferents_s_per_wall_s)\n",
              1.0 / (best / 1e-3), (1.0 / (best / 1e-3)) / cat_afferents_rate);
     }
+  }
+  sinew_data_free(d);
+  sinew_model_free(model);
+  return rc;
+}
+
+// The stepping cat of the README (limbs/cat_treadmill.xml under limbs/cat_stepping.xml: the
+// belt, contacts, sled, the locomotor controller's rules and loops, every afferent) through
+// sinew_step, from 2 s in (the walk periodic), over whole strides' worth of steps.
+static int bench_cat_walk(void) {
+  char limb[1024], ctl[1024];
+  if (cli_find_data("limbs/cat_treadmill.xml", limb, sizeof limb) ||
+      cli_find_data("limbs/cat_stepping.xml", ctl, sizeof ctl)) {
+    fprintf(stderr, "sinew bench: the stepping cat's files are not found\n");
+    return EXIT_BAD_INPUT;
+  }
+  sinew_error err;
+  sinew_model* model = sinew_load(limb, &err);
+  sinew_data* d = model ? sinew_data_new(model, NULL, NULL, &err) : NULL;
+  int rc = 0;
+  if (!d || sinew_load_controller(d, ctl, &err) || sinew_step(d, 2000, &err)) {
+    diag_print((diag*)&err);
+    rc = EXIT_RUN_FAILED;
+  } else {
+    double best = best_per_step(ground_stepper, d);
+    if (best != best) rc = EXIT_RUN_FAILED;
+    else
+      printf("cat_walk_sim_s_per_wall_s %.1f sim-s/wall-s (the stepping cat on the treadmill: cat_stepping.xml's "
+             "phases, rules and loops, 2 contacts, the sled, every afferent)\n",
+             1.0 / (best / 1e-3));
   }
   sinew_data_free(d);
   sinew_model_free(model);
@@ -479,7 +510,7 @@ static void bench_spindle(void) {
   spindle_equilibrium(&p, 1.0, 0, 0, &s, &o);
   const long n = 400000;
   double L[1000];
-  for (int k = 0; k < 1000; k++) L[k] = 1.0 + 0.05 * sin(2 * 3.14159265358979 * 1e-3 * k);
+  for (int k = 0; k < 1000; k++) L[k] = 1.0 + 0.05 * sin(2 * SINEW_PI * 1e-3 * k);
   double best = INFINITY, sink = 0;
   for (int rep = 0; rep < 3; rep++) {
     double t0 = now();
@@ -675,6 +706,7 @@ int cmd_bench(int argc, char** argv) {
     double cat_aff = NAN;
     int rc = bench_limb("cat", "limbs/cat_hindlimb.xml", &cat_aff);
     if (!rc) rc = bench_cat_ground(cat_aff);
+    if (!rc) rc = bench_cat_walk();
     if (rc) return rc;
   }
   if (want[2]) bench_spindle();

@@ -1549,7 +1549,7 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
       for (int k = nl - 1; k >= 0 && blame < 0; k--) {
         if (lines[k] != err->line) continue;
         const char* attr = strrchr(keys[k], '.');
-        char quoted[80];
+        char quoted[300];
         snprintf(quoted, sizeof quoted, "'%s'", attr ? attr + 1 : keys[k]);
         if (pass == 1 || strstr(err->msg, quoted)) blame = k;
       }
@@ -1563,7 +1563,7 @@ limb_model* limb_load_overrides(const char* path, const char* const* keys, const
       for (int k = nds - 1; k >= 0 && by < 0; k--) {
         if (ds[k].base_line != err->line) continue;
         const char* attr = strrchr(ds[k].key, '.');
-        char quoted[80];
+        char quoted[300];
         snprintf(quoted, sizeof quoted, "'%s'", attr ? attr + 1 : ds[k].key);
         if (pass == 1 || strstr(err->msg, quoted)) by = k;
       }
