@@ -310,6 +310,14 @@ static void path_table_is_consistent(void** state) {
   assert_int_equal(vm_data_path(d), before);
   assert_true(vm_path_available(vm_path_default(m->nmuscle)));
   assert_int_equal(vm_path_default(1), 0);  // one muscle: the scalar step
+  // eight lanes from 8 muscles on; fewer (the arm's 6) on four, where the CPU has both
+  int a512 = vm_path_find("avx512"), a2 = vm_path_find("avx2");
+  if (a512 >= 0 && vm_path_available(a512) && a2 >= 0 && vm_path_available(a2)) {
+    assert_int_equal(vm_path_default(6), a2);
+    assert_int_equal(vm_path_default(7), a2);
+    assert_int_equal(vm_path_default(8), a512);
+    assert_int_equal(vm_path_default(31), a512);
+  }
   vm_data_free(d);
   vm_model_free(m);
 }

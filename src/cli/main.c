@@ -145,9 +145,10 @@ static int check_vm_path(void) {
 static int cmd_paths(void) {
   for (int k = 0; k < vm_path_count(); k++)
     printf("%s %d %s\n", vm_path_name(k), vm_path_lanes(k), vm_path_available(k) ? "available" : "unavailable");
-  // what vm_data_new picks without SINEW_VM_PATH, for one muscle and for more
+  // what vm_data_new picks without SINEW_VM_PATH, for one muscle, a few (2-7) and more
   printf("default_one_muscle %s\n", vm_path_name(vm_path_default(1)));
-  printf("default %s\n", vm_path_name(vm_path_default(2)));
+  printf("default_few_muscles %s\n", vm_path_name(vm_path_default(2)));
+  printf("default %s\n", vm_path_name(vm_path_default(8)));
   const char* forced = getenv("SINEW_VM_PATH");
   if (forced && *forced) {
     int k = vm_path_find(forced);

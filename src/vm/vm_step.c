@@ -558,10 +558,13 @@ int vm_path_lanes(int k) { return k >= 0 && k < NPATH ? paths[k].lanes : 0; }
 
 int vm_path_default(int nmuscle) {
   // measured (sinew bench): one lane per muscle pays once a block holds two muscles; AVX2's
-  // four lanes beat eight-as-two-vectors and SSE2 on the arm (6 muscles) and the cat (31)
+  // four lanes beat eight-as-two-vectors and SSE2 on the arm (6 muscles) and the cat (31).
+  // AVX-512's eight lanes pay once they are filled: on an AMD EPYC (Zen 4) the cat's step
+  // is 5 % faster on them than on AVX2 (cat_sim 189 against 181 sim-s/wall-s), the arm's 2.5 %
+  // slower (arm_sim 454 against 466: 6 muscles leave a quarter of the lanes idle)
   if (nmuscle < 2) return 0;
   static const char* const order[] = {"avx512", "avx2", "sse2", "vec2"};
-  for (size_t j = 0; j < sizeof order / sizeof order[0]; j++) {
+  for (size_t j = nmuscle < 8 ? 1 : 0; j < sizeof order / sizeof order[0]; j++) {
     int k = vm_path_find(order[j]);
     if (k >= 0 && vm_path_available(k)) return k;
   }
