@@ -29,6 +29,46 @@ static uint64_t fnv_d(uint64_t h, const double* v, size_t n) { return v ? fnv(h,
 static uint64_t fnv_i(uint64_t h, const int* v, size_t n) { return v ? fnv(h, v, sizeof(int) * n) : h; }
 static uint64_t fnv_s(uint64_t h, const char* name) { return fnv(h, name, strlen(name) + 1); }
 
+// A controller's identity for the states taken under it: what its file compiled to (names,
+// drives, rules, conditions field by field since a struct's padding is not data, loops).
+static uint64_t controller_hash(const phase_ctl* c) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  const size_t np = (size_t)c->nphase;
+  int counts[] = {c->nphase, c->initial, c->ndrive, c->npoint, c->nrule, c->ncond, c->nitem, c->rx.n};
+  h = fnv_i(h, counts, sizeof counts / sizeof counts[0]);
+  for (size_t p = 0; p < np; p++) h = fnv_s(h, c->name[p]);
+  h = fnv_i(h, c->drive_first, np);
+  h = fnv_i(h, c->drive_n, np);
+  h = fnv_i(h, c->rule_first, np);
+  h = fnv_i(h, c->rule_n, np);
+  for (int d = 0; d < c->ndrive; d++) {
+    int ints[] = {c->drive[d].muscle, c->drive[d].first, c->drive[d].n};
+    h = fnv_i(h, ints, 3);
+  }
+  h = fnv_d(h, c->t, (size_t)c->npoint);
+  h = fnv_d(h, c->u, (size_t)c->npoint);
+  for (int r = 0; r < c->nrule; r++) {
+    int ints[] = {c->rule[r].to, c->rule[r].all, c->rule[r].first, c->rule[r].n};
+    h = fnv_i(h, ints, 4);
+  }
+  for (int k = 0; k < c->ncond; k++) {
+    const pc_cond* cd = &c->cond[k];
+    int ints[] = {cd->kind, cd->above, cd->first, cd->n};
+    h = fnv_i(h, ints, 4);
+    h = fnv_d(h, &cd->threshold, 1);
+  }
+  h = fnv_i(h, c->item, (size_t)c->nitem);
+  const reflex_set* r = &c->rx;
+  const size_t nl = (size_t)r->n;
+  h = fnv_i(h, c->loop_phase, nl);
+  h = fnv_i(h, r->from, nl);
+  h = fnv_i(h, r->to, nl);
+  h = fnv_i(h, r->afferent, nl);
+  h = fnv_i(h, r->delay, nl);
+  h = fnv_d(h, r->gain, nl);
+  return fnv_d(h, r->threshold, nl);
+}
+
 // The model's identity for its states: the parsed parameters' values (names, counts, every
 // body, joint (springs included), contact and the ground, path point and wrap, the muscle core's per-muscle, group and unit values and
 // tables), never an address, so that a model loaded again from the same file (in this or
@@ -565,15 +605,22 @@ void data_excitation_for_step(const sinew_data* d, double* e, double* rate) {
   excitation_compose(d, phase, e, rate, e, rate);
 }
 
-int sinew_controller_phase(const sinew_data* d) {
+int data_controller_now(const sinew_data* d, double* phase_time) {
   long onset;
-  return d ? ctl_next(d, &onset) : -1;
+  int p = ctl_next(d, &onset);
+  *phase_time = p < 0 ? NAN : (double)(d->steps - onset) * sim_dt(d->s);
+  return p;
+}
+
+int sinew_controller_phase(const sinew_data* d) {
+  double tau;
+  return d ? data_controller_now(d, &tau) : -1;
 }
 
 double sinew_controller_phase_time(const sinew_data* d) {
-  long onset;
-  if (!d || ctl_next(d, &onset) < 0) return NAN;
-  return (double)(d->steps - onset) * sim_dt(d->s);
+  double tau = NAN;
+  if (d) data_controller_now(d, &tau);
+  return tau;
 }
 
 int sinew_controller_phase_count(const sinew_data* d) { return d ? d->ctl.nphase : 0; }
@@ -836,6 +883,7 @@ static int load_controller(sinew_data* d, const char* path, sinew_error* err) {
     return diag_set(D(err), path, 0, "out of memory");
   }
   d->ctl_hist_len = size;
+  d->ctl.hash = controller_hash(&d->ctl);
   if (size > 0) rings_fill_now(&d->ctl.rx, d->ctl_hist, d->steps, sim_afferents(d->s));
   d->ctl_phase = d->ctl.initial;
   d->ctl_onset = d->steps;

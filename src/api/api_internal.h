@@ -65,6 +65,9 @@ struct sinew_data {
 // The excitation and its rate that the step from this instant will use (base input after
 // the schedules, plus reflexes, clamped); what the recorders write as <muscle>.excitation.
 void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
+// The controller's phase that the step from this instant runs in (-1 without one) and the
+// time since it began [s] (NaN without one): sinew_controller_phase and _phase_time at once.
+int data_controller_now(const sinew_data* d, double* phase_time);
 
 // What a frame draws of a sim's instant (run.c): joint angles, each muscle's colour (U_eff for
 // continuous recruitment, else the recruited PCSA weighted by firing rate) and its fascicle

@@ -310,48 +310,6 @@ static int read_transition(reader* r, const xmlNode* e, int phase, const xmlNode
   return 0;
 }
 
-// FNV-1a over what the file compiled to (names, drives, rules, conditions, loops)
-static uint64_t fnv(uint64_t h, const void* p, size_t n) {
-  const unsigned char* b = p;
-  for (size_t k = 0; k < n; k++) h = (h ^ b[k]) * 1099511628211ull;
-  return h;
-}
-
-static uint64_t ctl_hash(const phase_ctl* c) {
-  uint64_t h = 14695981039346656037ull;
-  h = fnv(h, &c->nphase, sizeof c->nphase);
-  h = fnv(h, &c->initial, sizeof c->initial);
-  h = fnv(h, c->name, sizeof *c->name * (size_t)c->nphase);
-  h = fnv(h, c->drive_first, sizeof(int) * (size_t)c->nphase);
-  h = fnv(h, c->drive_n, sizeof(int) * (size_t)c->nphase);
-  h = fnv(h, c->rule_first, sizeof(int) * (size_t)c->nphase);
-  h = fnv(h, c->rule_n, sizeof(int) * (size_t)c->nphase);
-  if (c->ndrive) h = fnv(h, c->drive, sizeof *c->drive * (size_t)c->ndrive);
-  if (c->npoint) h = fnv(h, c->t, sizeof *c->t * (size_t)c->npoint);
-  if (c->npoint) h = fnv(h, c->u, sizeof *c->u * (size_t)c->npoint);
-  if (c->nrule) h = fnv(h, c->rule, sizeof *c->rule * (size_t)c->nrule);
-  for (int k = 0; k < c->ncond; k++) {  // field by field: a struct's padding is not data
-    const pc_cond* cd = &c->cond[k];
-    h = fnv(h, &cd->kind, sizeof cd->kind);
-    h = fnv(h, &cd->above, sizeof cd->above);
-    h = fnv(h, &cd->threshold, sizeof cd->threshold);
-    h = fnv(h, &cd->first, sizeof cd->first);
-    h = fnv(h, &cd->n, sizeof cd->n);
-  }
-  if (c->nitem) h = fnv(h, c->item, sizeof *c->item * (size_t)c->nitem);
-  const reflex_set* r = &c->rx;
-  if (r->n) {
-    h = fnv(h, c->loop_phase, sizeof(int) * (size_t)r->n);
-    h = fnv(h, r->from, sizeof(int) * (size_t)r->n);
-    h = fnv(h, r->to, sizeof(int) * (size_t)r->n);
-    h = fnv(h, r->afferent, sizeof(int) * (size_t)r->n);
-    h = fnv(h, r->delay, sizeof(int) * (size_t)r->n);
-    h = fnv(h, r->gain, sizeof(double) * (size_t)r->n);
-    h = fnv(h, r->threshold, sizeof(double) * (size_t)r->n);
-  }
-  return h;
-}
-
 int phase_ctl_load(phase_ctl* c, const char* path, const limb_model* m, double dt, diag* err) {
   memset(c, 0, sizeof *c);
   xmlDoc* doc = xml_read(path, err);
@@ -436,7 +394,6 @@ int phase_ctl_load(phase_ctl* c, const char* path, const limb_model* m, double d
   // the phases' loops and the rules' delay lines: the --reflex checks, without the model's
   // reflex overrides (they name the loops of a reflex file)
   if (!rc) rc = reflex_compile(&c->rx, r.spec, r.nspec, m, dt, path, xml_line(root), 0, err);
-  if (!rc) c->hash = ctl_hash(c);
 done:
   free(r.spec);
   free((void*)targets);

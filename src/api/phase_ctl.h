@@ -58,7 +58,8 @@ typedef struct pc_drive {
 
 typedef struct phase_ctl {
   int nphase, initial;
-  uint64_t hash;                // FNV-1a of the compiled file: a state names its controller
+  uint64_t hash;                // what the file compiled to (api.c's controller_hash): a state
+                                // names its controller by it
   char (*name)[LIMB_NAME_MAX];  //                                               (nphase)
   int *drive_first, *drive_n;   // each phase's drives in drive[]                 (nphase)
   int *rule_first, *rule_n;     // each phase's rules in rule[]                   (nphase)

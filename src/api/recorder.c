@@ -475,8 +475,7 @@ void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
   if (table_live(r, TAB_CTL, &r->ctl_csv, NULL)) {
     double* row = row_of(r, TAB_CTL);
     row[0] = t;
-    row[1] = sinew_controller_phase(d);
-    row[2] = sinew_controller_phase_time(d);
+    row[1] = data_controller_now(d, &row[2]);
     table_write(r, TAB_CTL, row, &r->ctl_csv, NULL);
   }
 }

@@ -243,66 +243,59 @@ static int ground_stepper(void* d, long k) {
   return -1;
 }
 
-// The standing cat of the README (limbs/cat_hindlimb_ground.xml with cat_stand.csv and
-// cat_stand_reflex.xml: contacts, sled, reflexes, every afferent) through sinew_step, from
-// a moment the limb stands (1 s in), against the fixed-pelvis cat with afferents.
-static int bench_cat_ground(double cat_afferents_rate) {
-  char limb[1024], exc[1024], reflex[1024];
-  if (cli_find_data("limbs/cat_hindlimb_ground.xml", limb, sizeof limb) ||
-      cli_find_data("limbs/cat_stand.csv", exc, sizeof exc) ||
-      cli_find_data("limbs/cat_stand_reflex.xml", reflex, sizeof reflex)) {
-    fprintf(stderr, "sinew bench: the standing cat's files are not found\n");
-    return EXIT_BAD_INPUT;
-  }
+// A limb of the README through sinew_step, with its tables, reflexes or controller (NULL:
+// none; paths relative to the data folder), from settle steps in: the best seconds per step
+// in *best. 0, or the exit status.
+static int bench_data(const char* limb_rel, const char* exc_rel, const char* reflex_rel, const char* ctl_rel,
+                      int settle, const char* what, double* best) {
+  const char* rel[4] = {limb_rel, exc_rel, reflex_rel, ctl_rel};
+  char path[4][1024] = {{0}};
+  for (int k = 0; k < 4; k++)
+    if (rel[k] && cli_find_data(rel[k], path[k], sizeof path[k])) {
+      fprintf(stderr, "sinew bench: %s's files are not found (%s)\n", what, rel[k]);
+      return EXIT_BAD_INPUT;
+    }
   sinew_error err;
-  sinew_model* model = sinew_load(limb, &err);
+  sinew_model* model = sinew_load(path[0], &err);
   sinew_data* d = model ? sinew_data_new(model, NULL, NULL, &err) : NULL;
   int rc = 0;
-  if (!d || sinew_load_excitation(d, exc, &err) || sinew_load_reflexes(d, reflex, &err) || sinew_step(d, 1000, &err)) {
+  if (!d || (exc_rel && sinew_load_excitation(d, path[1], &err)) || (reflex_rel && sinew_load_reflexes(d, path[2], &err)) ||
+      (ctl_rel && sinew_load_controller(d, path[3], &err)) || sinew_step(d, settle, &err)) {
     diag_print((diag*)&err);
     rc = EXIT_RUN_FAILED;
   } else {
-    double best = best_per_step(ground_stepper, d);
-    if (best != best) {
-      rc = EXIT_RUN_FAILED;
-    } else {
-      printf("cat_ground_sim_s_per_wall_s %.1f sim-s/wall-s (the standing cat on the ground: 2 contacts, the sled, "
-             "cat_stand_reflex.xml, every afferent; %.2f of cat_sim_afferents_s_per_wall_s)\n",
-             1.0 / (best / 1e-3), (1.0 / (best / 1e-3)) / cat_afferents_rate);
-    }
+    *best = best_per_step(ground_stepper, d);
+    if (*best != *best) rc = EXIT_RUN_FAILED;
   }
   sinew_data_free(d);
   sinew_model_free(model);
   return rc;
 }
 
+// The standing cat of the README (limbs/cat_hindlimb_ground.xml with cat_stand.csv and
+// cat_stand_reflex.xml: contacts, sled, reflexes, every afferent), from a moment the limb
+// stands (1 s in), against the fixed-pelvis cat with afferents.
+static int bench_cat_ground(double cat_afferents_rate) {
+  double best;
+  int rc = bench_data("limbs/cat_hindlimb_ground.xml", "limbs/cat_stand.csv", "limbs/cat_stand_reflex.xml", NULL, 1000,
+                      "the standing cat", &best);
+  if (!rc)
+    printf("cat_ground_sim_s_per_wall_s %.1f sim-s/wall-s (the standing cat on the ground: 2 contacts, the sled, "
+           "cat_stand_reflex.xml, every afferent; %.2f of cat_sim_afferents_s_per_wall_s)\n",
+           1.0 / (best / 1e-3), (1.0 / (best / 1e-3)) / cat_afferents_rate);
+  return rc;
+}
+
 // The stepping cat of the README (limbs/cat_treadmill.xml under limbs/cat_stepping.xml: the
-// belt, contacts, sled, the locomotor controller's rules and loops, every afferent) through
-// sinew_step, from 2 s in (the walk periodic), over whole strides' worth of steps.
+// belt, contacts, sled, the locomotor controller's rules and loops, every afferent), from 2 s
+// in (the walk periodic), over whole strides' worth of steps.
 static int bench_cat_walk(void) {
-  char limb[1024], ctl[1024];
-  if (cli_find_data("limbs/cat_treadmill.xml", limb, sizeof limb) ||
-      cli_find_data("limbs/cat_stepping.xml", ctl, sizeof ctl)) {
-    fprintf(stderr, "sinew bench: the stepping cat's files are not found\n");
-    return EXIT_BAD_INPUT;
-  }
-  sinew_error err;
-  sinew_model* model = sinew_load(limb, &err);
-  sinew_data* d = model ? sinew_data_new(model, NULL, NULL, &err) : NULL;
-  int rc = 0;
-  if (!d || sinew_load_controller(d, ctl, &err) || sinew_step(d, 2000, &err)) {
-    diag_print((diag*)&err);
-    rc = EXIT_RUN_FAILED;
-  } else {
-    double best = best_per_step(ground_stepper, d);
-    if (best != best) rc = EXIT_RUN_FAILED;
-    else
-      printf("cat_walk_sim_s_per_wall_s %.1f sim-s/wall-s (the stepping cat on the treadmill: cat_stepping.xml's "
-             "phases, rules and loops, 2 contacts, the sled, every afferent)\n",
-             1.0 / (best / 1e-3));
-  }
-  sinew_data_free(d);
-  sinew_model_free(model);
+  double best;
+  int rc = bench_data("limbs/cat_treadmill.xml", NULL, NULL, "limbs/cat_stepping.xml", 2000, "the stepping cat", &best);
+  if (!rc)
+    printf("cat_walk_sim_s_per_wall_s %.1f sim-s/wall-s (the stepping cat on the treadmill: cat_stepping.xml's "
+           "phases, rules and loops, 2 contacts, the sled, every afferent)\n",
+           1.0 / (best / 1e-3));
   return rc;
 }
 
