@@ -194,8 +194,21 @@ def rule_variant(controller, which, out):
                 done += 1
     if done == 0:
         raise ValueError(f"{controller}: no transition reads both a joint and an afferent")
-    tree.write(out)
+    _staged(out, tree.write)
     return out
+
+
+def _staged(out, write):
+    """write(path) into a file beside out, moved onto out only once complete (as sinew's own
+    outputs): a failed or interrupted write leaves no half file."""
+    out = os.fspath(out)
+    tmp = os.path.join(os.path.dirname(out) or ".", "." + os.path.basename(out) + f".{os.getpid()}.tmp")
+    try:
+        write(tmp)
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def _cycle_mean(x, t, s, n=100):
@@ -262,7 +275,7 @@ def figure(dir, out, metrics=None, limb=None):
     fig.suptitle(f"cat_treadmill under cat_stepping: cycle {m['cycle_mean']:.3f} s, stance "
                  f"{100 * m['duty']:.0f} %, {m['strides']} strides after {SETTLE:g} s")
     fig.tight_layout()
-    fig.savefig(out, dpi=100)
+    _staged(out, lambda tmp: fig.savefig(tmp, dpi=100, format=os.path.splitext(out)[1][1:] or "png"))
     plt.close(fig)
     return out
 
