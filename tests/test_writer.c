@@ -325,6 +325,46 @@ static void h5_threaded_is_the_same_file(void** state) {
   free(want);
 }
 
+// the datasets are made at the run's expected size (no change of extent at each block): a run
+// that writes fewer rows has them cut to the rows written, one that writes more grows them,
+// and the values are the rows given, on either thread
+static double sized_value(long r) { return 0.37 * (double)r - 5.0 + 1e-9 * (double)(r * r); }
+
+static void h5_rows_other_than_expected(void** state) {
+  (void)state;
+  const long nrows[] = {37, 250, 100, 0};
+  for (int k = 0; k < 8; k++) {
+    long n = nrows[k % 4];
+    diag err;
+    out_stage* st = out_stage_new();
+    h5_out* h = st ? h5_out_open(st, scratch("sized.h5"), 0, 100, &err) : NULL;
+    assert_non_null(h);
+    h5_out_sync(h, k / 4);
+    const char* names[] = {"t", "x"};
+    const char* units[] = {"s", "m"};
+    int g = h5_out_group(h, "g", 2, names, units, &err);
+    assert_true(g >= 0);
+    for (long r = 0; r < n; r++) {
+      double row[2] = {1e-3 * (double)r, sized_value(r)};
+      h5_out_row(h, g, row);
+    }
+    if (h5_out_close(h, &err) || out_stage_commit(st, &err)) fail_msg("%s", err.msg);
+    out_stage_free(st);
+    hid_t f = H5Fopen(scratch("sized.h5"), H5F_ACC_RDONLY, H5P_DEFAULT);
+    assert_true(f >= 0);
+    hid_t ds = H5Dopen2(f, "g/x", H5P_DEFAULT);
+    assert_true(ds >= 0);
+    hid_t sp = H5Dget_space(ds);
+    assert_int_equal((long)H5Sget_simple_extent_npoints(sp), n);
+    double got[250];
+    if (n) assert_true(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, got) >= 0);
+    for (long r = 0; r < n; r++) assert_memory_equal(&got[r], &(double){sized_value(r)}, sizeof(double));
+    H5Sclose(sp);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+}
+
 // a group of 3000 columns (the cat has 600), made on the writer thread: the names, units and
 // attribute values the caller passed are its own again as soon as the calls return (they are
 // overwritten here before the thread need have made anything), and the file holds what they
@@ -435,6 +475,7 @@ int main(void) {
       cmocka_unit_test(failed_writes_fail_the_close),
       cmocka_unit_test(twin_takes_no_values_of_its_own),
       cmocka_unit_test(h5_threaded_is_the_same_file),
+      cmocka_unit_test(h5_rows_other_than_expected),
       cmocka_unit_test(h5_set_up_on_the_writer_thread),
       cmocka_unit_test(h5_unmade_group_fails_the_close),
   };

@@ -82,6 +82,7 @@ struct h5_out {
   int gzip, sync;
   int direct;                   // chunks written as they are (no filter, native doubles little-endian)
   hsize_t chunk;                // rows per chunk on disk: at most H5_CHUNK, the run's rows in equal chunks
+  hsize_t expect;               // the rows expected (0: unknown): the datasets' size from the start
   int ngroup;
   h5_group group[H5_MAXGROUP];
   // one writer thread for the file, its jobs in the order they were made (the objects, the
@@ -127,13 +128,20 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
   // one of 2657 in 4096, 2.4 % of the file unused)
   long nchunk = nrows > 0 ? (nrows + H5_CHUNK - 1) / H5_CHUNK : 1;
   h->chunk = nrows > 0 ? (hsize_t)((nrows + nchunk - 1) / nchunk) : H5_CHUNK;
+  h->expect = nrows > 0 ? (hsize_t)nrows : 0;
   h5_quiet q = h5_enter();
   // the stage's empty temporary made again by HDF5, exclusively (O_EXCL: whatever might be put
   // in its place is refused, not followed): opened with O_TRUNC instead, ext4 takes the file
   // for one replaced by truncation and starts writing all of it back at its close (its
   // auto_da_alloc), 0.1 s of the cat's run spent in close()
   unlink(tmp);
-  h->file = H5Fcreate(tmp, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  // HDF5 1.10's file format (h5py and every reader since 2016 read it): its chunk index for
+  // a growable 1-D dataset is an extensible array, not 1.8's B-tree, which costs the cat's
+  // 640 columns less to make and to write (a bench of the cat's layout: 12 % of the writer's time)
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
+  h->file = H5Fcreate(tmp, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
   h->direct = gzip == 0 && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
   h5_leave(q);
   if (h->file < 0) {
@@ -229,7 +237,8 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   h5_job* j = job_next(h);
   j->kind = JOB_GROUP;
   j->group = h->ngroup - 1;
-  out_thread_submit(h->thread);
+  long made = out_thread_submit(h->thread);
+  for (int k = 1; k < H5_NSLOT; k++) g->job[k] = made;  // it touches blocks 1.. (make_group)
   return h->ngroup - 1;
 }
 
@@ -244,7 +253,9 @@ static void make_group(h5_out* h, int k) {
   H5Pset_obj_track_times(gcpl, 0);
   g->grp = H5Gcreate2(h->file, g->name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
   H5Pclose(gcpl);
-  hsize_t dim = 0, maxdim = H5S_UNLIMITED, chunk = h->chunk;
+  // the run's size from the start when known, growable past it (and cut to the rows written at
+  // the close): no change of extent at each block
+  hsize_t dim = h->expect, maxdim = H5S_UNLIMITED, chunk = h->chunk;
   hid_t sp = H5Screate_simple(1, &dim, &maxdim);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 1, &chunk);
@@ -268,6 +279,11 @@ static void make_group(h5_out* h, int k) {
   H5Sclose(sp);
   h5_leave(q);
   if (rc) g->make_failed = 1;
+  // the other blocks' pages touched here, off the caller's thread: a first touch costs a page
+  // fault each 4 KiB (about 6 us on a virtual machine: 0.1 s for the cat's 20 MB block), and
+  // the caller, which fills block 0 meanwhile, waits for this job before its first use of them
+  for (int s = 1; s < H5_NSLOT; s++) memset(g->buf[s], 0, sizeof(double) * (size_t)g->ncol * (size_t)g->rows);
+  memset(g->cols, 0, sizeof(double) * H5_BLOCK * (size_t)g->rows);
 }
 
 // on the file's writer thread: a group's block of rows, appended to its datasets
@@ -288,7 +304,7 @@ static void flush_block(h5_out* h, int k, int slot) {
     for (int b = 0; b < nb; b++) {
       hid_t ds = g->ds[c0 + b];
       double* col = g->cols + (size_t)b * (size_t)g->rows;
-      if (ds < 0 || H5Dset_extent(ds, &size) < 0) {
+      if (ds < 0 || (size > h->expect && H5Dset_extent(ds, &size) < 0)) {
         h->write_failed = 1;
         continue;
       }
@@ -398,6 +414,9 @@ static int close_all(h5_out* h) {
   h5_quiet q = h5_enter();
   for (int k = 0; k < h->ngroup; k++) {
     h5_group* g = &h->group[k];
+    // a run that wrote fewer rows than it expected: its datasets cut to the rows written
+    for (int c = 0; c < g->ncol; c++)
+      if (g->ds[c] >= 0 && g->nrows < h->expect && H5Dset_extent(g->ds[c], &g->nrows) < 0) bad = 1;
     for (int c = 0; c < g->ncol; c++)
       if (g->ds[c] >= 0 && H5Dclose(g->ds[c]) < 0) bad = 1;
     if (g->grp >= 0 && H5Gclose(g->grp) < 0) bad = 1;
