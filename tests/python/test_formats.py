@@ -152,6 +152,32 @@ def test_read_pandas_when_present(both):
     assert isinstance(t["muscles"], pd.DataFrame) and "BIClong.force" in t["muscles"].columns
 
 
+def test_read_pandas_branch_without_pandas_installed(both, monkeypatch):
+    # Debian 12's test machines have no pandas: a stand-in module checks what the branch hands
+    # it (each table's columns, in order, the arrays themselves), and that pandas=True asks for
+    # the real one when it is absent
+    import sys
+    import types
+
+    class Frame:
+        def __init__(self, cols):
+            self.cols = cols
+
+    fake = types.ModuleType("pandas")
+    fake.DataFrame = Frame
+    monkeypatch.setitem(sys.modules, "pandas", fake)
+    want = sinew.read(both / "h5", pandas=False)
+    got = sinew.read(both / "h5")
+    assert list(got) == list(want)
+    for g in want:
+        assert isinstance(got[g], Frame) and list(got[g].cols) == list(want[g])
+        assert all(same_double(got[g].cols[n], want[g][n]) for n in want[g])
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas then raises ImportError
+    with pytest.raises(ImportError):
+        sinew.read(both / "csv", pandas=True)
+    assert isinstance(sinew.read(both / "csv")["kinematics"], dict)
+
+
 def test_read_of_a_folder_without_tables(tmp_path):
     with pytest.raises(FileNotFoundError, match="no run.h5"):
         sinew.read(tmp_path)
