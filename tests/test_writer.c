@@ -310,6 +310,17 @@ static void write_h5(const char* path, int sync) {
 static void h5_threaded_is_the_same_file(void** state) {
   (void)state;
   write_h5(scratch("sync.h5"), 1);
+  // no clock in any object's header (the root group's included), or a run a second later
+  // would give another file
+  hid_t f = H5Fopen(scratch("sync.h5"), H5F_ACC_RDONLY, H5P_DEFAULT);
+  assert_true(f >= 0);
+  const char* objects[] = {"/", "a", "b/x7", "c/t"};
+  for (int k = 0; k < 4; k++) {
+    H5O_info_t info;  // HDF5 1.10: H5O_info_t and H5Oget_info_by_name2
+    assert_true(H5Oget_info_by_name2(f, objects[k], &info, H5O_INFO_TIME, H5P_DEFAULT) >= 0);
+    if (info.atime || info.mtime || info.ctime || info.btime) fail_msg("'%s' holds its times", objects[k]);
+  }
+  H5Fclose(f);
   size_t n1, n2;
   char* want = slurp(scratch("sync.h5"), &n1);
   assert_non_null(want);
