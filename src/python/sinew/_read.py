@@ -2,6 +2,7 @@
 
 import csv
 import os
+import warnings
 
 import numpy as np
 
@@ -10,10 +11,12 @@ GROUPS = ("kinematics", "muscles", "afferents", "contacts", "controller")
 
 def _csv_table(path):
     with open(path, newline="") as f:
-        rows = csv.reader(f)
-        names = next(rows)
-        # float() reads the shortest round-trip text back to the very double written
-        values = np.array([[float(x) for x in r] for r in rows if r], dtype=np.float64)
+        names = next(csv.reader(f))
+        # NumPy's C parser reads the shortest round-trip text back to the very double written
+        # (as float() does), 2.3x faster than float() in a Python loop (the cat's 2 s, 16 MB)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # a table of no rows: a header alone
+            values = np.loadtxt(f, delimiter=",", dtype=np.float64, ndmin=2)
     values = values.reshape(-1, len(names))
     return {n: values[:, k].copy() for k, n in enumerate(names)}
 
