@@ -629,6 +629,26 @@ static void still_messages(void** state) {
 // 18. input tables are read with bounds: regular files only, the line and size limits
 // enforced while reading, and a signal stops a long read (issue 18)
 
+// whether process pid is sinew with its SIGINT and SIGTERM handlers installed (the SigCgt
+// mask of /proc/PID/status: bit 1 << (sig - 1))
+static int catches_stops(pid_t pid) {
+  char path[64], line[256], comm[64] = "";
+  snprintf(path, sizeof path, "/proc/%d/comm", (int)pid);
+  FILE* fp = fopen(path, "r");
+  if (!fp) return 0;
+  if (!fgets(comm, sizeof comm, fp)) comm[0] = '\0';
+  fclose(fp);
+  if (strncmp(comm, "sinew", 5)) return 0;  // still the shell before its exec
+  snprintf(path, sizeof path, "/proc/%d/status", (int)pid);
+  if (!(fp = fopen(path, "r"))) return 0;
+  unsigned long long caught = 0;
+  while (fgets(line, sizeof line, fp))
+    if (sscanf(line, "SigCgt: %llx", &caught) == 1) break;
+  fclose(fp);
+  const unsigned long long want = (1ull << (SIGINT - 1)) | (1ull << (SIGTERM - 1));
+  return (caught & want) == want;
+}
+
 // `sinew args` from the source tree, stderr to scratch/stderr, killed after limit_s; its exit
 // status (-1 if it did not exit), peak resident size [kB] and wall time [s]
 static int run_measured(const char* args, double limit_s, long* rss_kb, double* wall_s, int sig, int sig_after_ms) {
@@ -643,11 +663,13 @@ static int run_measured(const char* args, double limit_s, long* rss_kb, double* 
     execl("/bin/sh", "sh", "-c", cmd, (char*)NULL);
     _exit(98);
   }
-  int status = 0, waited = 0;
+  int status = 0, waited = 0, sent = 0;
   struct rusage ru;
   memset(&ru, 0, sizeof ru);
   for (int ms = 0; !waited; ms += 5) {
-    if (sig && ms == sig_after_ms) kill(pid, sig);
+    // the signal once the time has come and sinew's handlers are in place (on a loaded
+    // machine, or under ASan, starting alone can take longer than sig_after_ms)
+    if (sig && !sent && ms >= sig_after_ms && catches_stops(pid)) sent = kill(pid, sig) == 0;
     if (ms > limit_s * 1000) kill(pid, SIGKILL);
     waited = wait4(pid, &status, WNOHANG, &ru) == pid;
     if (!waited) sleep_ms(5);
