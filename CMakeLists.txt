@@ -112,7 +112,9 @@ add_library(sinew_sim SHARED
   src/api/phase_ctl.c
   src/api/recorder.c
   src/api/run.c
-  src/api/sweep.c)
+  src/api/sweep.c
+  src/api/drive_run.c
+  src/api/pose.c)
 # sinew/version.h: the headers' version, which sinew_check_header compares with the library's
 configure_file(src/include/sinew/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h @ONLY)
 set_target_properties(sinew_sim PROPERTIES OUTPUT_NAME sinew-sim VERSION ${PROJECT_VERSION} SOVERSION 0
@@ -163,6 +165,9 @@ target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE _POSIX_C_SOURCE=200809L SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew" SINEW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sinew_cli PRIVATE sinew_sim sinew m)
+
+# sinew-bench, the program `sinew bench` runs (src/bench/CMakeLists.txt)
+add_subdirectory(src/bench)
 
 install(TARGETS sinew sinew_sim sinew_cli
   EXPORT sinewTargets

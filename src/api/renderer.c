@@ -116,7 +116,7 @@ int sinew_render_png(sinew_renderer* r, const sinew_data* d, const char* path, s
   if (!path) return diag_set(D(err), "", 0, "no path given (NULL)");
   const unsigned char* px = sinew_render(r, d, err);
   if (!px) return -1;
-  return render_write_png(path, px, r->width, r->height, NULL, D(err));
+  return render_write_png(path, px, r->width, r->height, NULL, NULL, D(err));
 }
 
 // a movie staged as a file of its own: ffmpeg writes the temporary, renamed at the close

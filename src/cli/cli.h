@@ -5,7 +5,6 @@
 
 #include <stddef.h>
 
-#include "limb.h"
 #include "sinew/sinew.h"
 
 #define EXIT_RUN_FAILED 1
@@ -24,20 +23,10 @@ int cmd_hold(int argc, char** argv);
 
 // --size WxH; -1 with a message if malformed
 int cli_parse_size(const char* text, int* w, int* h);
-// The camera preset renders/NAME.cam (NAME NULL: the limb's name), or a .cam path.
-struct render_camera;
-int cli_load_camera(const limb_model* m, const char* name, struct render_camera* cam);
-// Muscles at rest for drawing: activation 0, fascicles at passive equilibrium (along path).
-struct limb_path;
-void cli_scene_at_rest(const limb_model* m, const limb_kin* k, const struct limb_path* p, double* activation,
-                       double* fascicle);
-
+// Print a library error as "sinew: file:line: msg" (GCC style) to stderr.
+void cli_print_error(const sinew_error* err);
 // Load a limb file, printing the file:line error if it fails (NULL then).
-limb_model* cli_load_limb(const char* path);
-
-// Parse "JOINT=DEG" for option opt into q[joint] [rad]; print an error (unknown joint, angle
-// outside the joint's range) and return -1 if it is bad.
-int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q);
+sinew_model* cli_load_limb(const char* path);
 
 // --set-param KEY=VALUE, collected (at most CLI_MAX_PARAMS; the strings are argv's)
 #define CLI_MAX_PARAMS 256
@@ -69,7 +58,9 @@ int cli_run_arg(cli_run_args* a, int c, const char* arg);
 int cli_run_args_finish(cli_run_args* a, const char* cmd, const sinew_model* m);
 void cli_run_args_free(cli_run_args* a);
 
-// The same through the public API, for the commands that use it.
+// Parse "JOINT=DEG" (or JOINT=90deg, JOINT=1.571rad; a slide's metres) for option opt into
+// q[joint] [rad]; print an error (unknown joint, angle outside the joint's range) and return
+// -1 if it is bad.
 int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q);
 // The camera file for --camera NAME (NULL: the limb's name): renders/NAME.cam from the data
 // folders, or NAME itself when it is a path or ends in .cam. -1 with a message if too long.
@@ -83,7 +74,7 @@ int cli_positive(const char* opt, const char* text, double* out);
 // malformed, not finite (nan, inf) or out of range.
 int cli_number(const char* opt, const char* text, double lo, double hi, double* out);
 
-// steps_check (steps.h: the bounds every run shares) for the command cmd; print why and
+// sinew_check_steps (the bounds every run shares) for the command cmd; print why and
 // return -1 when they are out of bounds. *nsteps and *out_every
 // get the step count and the steps per output row.
 int cli_check_steps(const char* cmd, double dt, double out_dt, double span, int any_out_dt, long* nsteps,
@@ -97,9 +88,8 @@ void cli_signals_install(void);
 int cli_interrupted(void);
 // Report an interruption and return its exit status (128 + signal).
 int cli_interrupted_exit(const char* cmd);
-// A table reader's poll (csv_load_poll) that stops the read on that flag.
-struct csv_poll;
-const struct csv_poll* cli_csv_poll(void);
+// A run's progress (sinew_progress) that only asks for that flag.
+int cli_poll_interrupted(double fraction, void* user);
 
 // The options of the drive-table commands (sinew muscle, sinew spindle): --drive, --dt,
 // --out-dt, --out, --help. dt and out_dt keep the caller's defaults unless given; first is

@@ -7,39 +7,21 @@
 #include <string.h>
 
 #include "cli.h"
-#include "render.h"
 
-limb_model* cli_load_limb(const char* path) {
-  diag err = {0};
-  limb_model* m = limb_load(path, &err);
-  if (!m) diag_print(&err);
+// the longest joint, muscle or limb name a limb file may give (limb.h's LIMB_NAME_MAX)
+#define CLI_NAME_MAX 64
+
+sinew_model* cli_load_limb(const char* path) {
+  sinew_error err = {0};
+  sinew_model* m = sinew_load(path, &err);
+  if (!m) cli_print_error(&err);
   return m;
 }
 
-// the joints of a model, whichever API holds it
-typedef struct {
-  const char* file;
-  int n;
-  const char* (*name)(const void* m, int j);
-  void (*range)(const void* m, int j, double* lo, double* hi);
-  int (*slide)(const void* m, int j);
-  const void* m;
-} joint_view;
-
-static int limb_joint_slide(const void* m, int j) { return ((const limb_model*)m)->joint_type[j] == LIMB_SLIDE; }
-static int api_joint_slide(const void* m, int j) { return sinew_joint_is_slide(m, j) == 1; }
-
-static const char* limb_joint_name(const void* m, int j) { return ((const limb_model*)m)->joint_name[j]; }
-static void limb_joint_range(const void* m, int j, double* lo, double* hi) {
-  *lo = ((const limb_model*)m)->joint_lo[j];
-  *hi = ((const limb_model*)m)->joint_hi[j];
-}
-static const char* api_joint_name(const void* m, int j) { return sinew_model_name(m, SINEW_JOINT, j); }
-static void api_joint_range(const void* m, int j, double* lo, double* hi) { sinew_joint_range(m, j, lo, hi, NULL); }
-
-static int joint_setting(const joint_view* v, const char* opt, const char* text, double* q) {
+int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q) {
   const char* eq = strchr(text, '=');
-  char name[LIMB_NAME_MAX];
+  const int n = sinew_model_count(m, SINEW_JOINT);
+  char name[CLI_NAME_MAX];
   if (!eq || eq == text || (size_t)(eq - text) >= sizeof name) {
     fprintf(stderr, "sinew: %s takes JOINT=DEG (or JOINT=90deg, JOINT=1.571rad), got '%s'\n", opt, text);
     return -1;
@@ -47,19 +29,19 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
   memcpy(name, text, (size_t)(eq - text));
   name[eq - text] = '\0';
   int j = -1;
-  for (int k = 0; k < v->n && j < 0; k++)
-    if (!strcmp(v->name(v->m, k), name)) j = k;
+  for (int k = 0; k < n && j < 0; k++)
+    if (!strcmp(sinew_model_name(m, SINEW_JOINT, k), name)) j = k;
   if (j < 0) {
-    fprintf(stderr, "sinew: %s: %s has no joint '%s' (joints:", opt, v->file, name);
-    for (int k = 0; k < v->n; k++) fprintf(stderr, " %s", v->name(v->m, k));
+    fprintf(stderr, "sinew: %s: %s has no joint '%s' (joints:", opt, sinew_model_file(m), name);
+    for (int k = 0; k < n; k++) fprintf(stderr, " %s", sinew_model_name(m, SINEW_JOINT, k));
     fprintf(stderr, ")\n");
     return -1;
   }
   char* end;
   double x = strtod(eq + 1, &end);
-  if (v->slide(v->m, j)) {  // a slide (the sled's pelvis_x, pelvis_y): metres, bare or with 'm'
+  if (sinew_joint_is_slide(m, j) == 1) {  // a slide (the sled's pelvis_x, pelvis_y): metres, bare or with 'm'
     double lo, hi;
-    v->range(v->m, j, &lo, &hi);
+    sinew_joint_range(m, j, &lo, &hi, NULL);
     if (end == eq + 1 || (*end && strcmp(end, "m")) || !isfinite(x)) {
       fprintf(stderr, "sinew: %s: '%s' is not a finite position (joint '%s' slides: metres, or a number with 'm')\n",
               opt, eq + 1, name);
@@ -79,7 +61,7 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
     return -1;
   }
   double rad = in_rad ? x : x * CLI_DEG, lo, hi;
-  v->range(v->m, j, &lo, &hi);
+  sinew_joint_range(m, j, &lo, &hi, NULL);
   // written so that a NaN fails too
   if (!(rad >= lo - 1e-9 && rad <= hi + 1e-9)) {
     fprintf(stderr, "sinew: %s: %s = %s%s is outside the joint's range [%.17g, %.17g] deg ([%.17g, %.17g] rad)\n",
@@ -88,17 +70,6 @@ static int joint_setting(const joint_view* v, const char* opt, const char* text,
   }
   q[j] = rad;
   return 0;
-}
-
-int cli_joint_setting(const limb_model* m, const char* opt, const char* text, double* q) {
-  joint_view v = {m->file, m->njoint, limb_joint_name, limb_joint_range, limb_joint_slide, m};
-  return joint_setting(&v, opt, text, q);
-}
-
-int cli_joint_angle(const sinew_model* m, const char* opt, const char* text, double* q) {
-  joint_view v = {sinew_model_file(m), sinew_model_count(m, SINEW_JOINT), api_joint_name, api_joint_range,
-                  api_joint_slide, m};
-  return joint_setting(&v, opt, text, q);
 }
 
 int cli_param(cli_params* p, const char* text) {
@@ -135,17 +106,17 @@ int cli_camera_file(const char* limb_name, const char* camera, char* out, size_t
     snprintf(out, size, "%s", name);
     return 0;
   }
-  if (strlen(name) >= LIMB_NAME_MAX) {
+  if (strlen(name) >= CLI_NAME_MAX) {
     fputs("sinew: --camera: the preset name is too long\n", stderr);
     return -1;
   }
-  char rel[LIMB_NAME_MAX + 16];
+  char rel[CLI_NAME_MAX + 16];
   snprintf(rel, sizeof rel, "renders/%s.cam", name);
   cli_find_data(rel, out, (int)size);
   return 0;
 }
 
-int cli_have_ffmpeg(void) { return render_have_ffmpeg(); }
+int cli_have_ffmpeg(void) { return sinew_have_ffmpeg(); }
 
 int cli_parse_drive_args(int argc, char** argv, const char* help, cli_drive_args* a) {
   static const struct option opts[] = {{"drive", required_argument, 0, 'd'}, {"dt", required_argument, 0, 't'},

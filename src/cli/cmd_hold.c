@@ -95,7 +95,7 @@ int cmd_hold(int argc, char** argv) {
   sinew_error err;
   m = sinew_load_overrides(argv[optind], params->key, params->value, params->n, &err);
   if (!m) {
-    diag_print((const diag*)&err);
+    cli_print_error(&err);
     goto done;
   }
   int nj = sinew_model_count(m, SINEW_JOINT), nm = sinew_model_count(m, SINEW_MUSCLE);
@@ -116,16 +116,16 @@ int cmd_hold(int argc, char** argv) {
   sinew_hold_result hr;
   int rc = sinew_hold(m, q, &ho, u, res, &hr, &err);
   if (rc < 0) {
-    diag_print((const diag*)&err);
+    cli_print_error(&err);
     goto done;
   }
   if (rc > 0) {
-    diag_print((const diag*)&err);
+    cli_print_error(&err);
     status = EXIT_RUN_FAILED;
     goto done;
   }
   if (sinew_write_excitation(m, u, out, &err)) {
-    diag_print((const diag*)&err);
+    cli_print_error(&err);
     status = EXIT_RUN_FAILED;
     goto done;
   }
@@ -133,7 +133,7 @@ int cmd_hold(int argc, char** argv) {
   sinew_options so = {.dt = dt};
   d = sinew_data_new(m, q, &so, &err);
   if (!d || sinew_reset_held(d, q, u, &err)) {
-    diag_print((const diag*)&err);
+    cli_print_error(&err);
     status = EXIT_RUN_FAILED;
     goto done;
   }

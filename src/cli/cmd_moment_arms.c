@@ -5,8 +5,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "csv.h"
-#include "limb.h"
 
 // the most rows one table may have (1e6: a millidegree over the widest range)
 #define MAX_ROWS 1000000
@@ -53,30 +51,38 @@ int cmd_moment_arms(int argc, char** argv) {
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
   }
-  limb_model* m = cli_load_limb(argv[optind]);
+  sinew_model* m = cli_load_limb(argv[optind]);
   if (!m) return EXIT_BAD_INPUT;
   int status = 0;
-  double* q = calloc((size_t)m->njoint, sizeof *q);
-  double* qd = calloc((size_t)m->njoint, sizeof *qd);
-  limb_kin* k = limb_kin_new(m);
-  limb_path* p = limb_path_new(m);
-  int j = limb_joint(m, joint);
+  const int nj = sinew_model_count(m, SINEW_JOINT), nm = sinew_model_count(m, SINEW_MUSCLE);
+  double* q = calloc((size_t)nj + 2 * (size_t)nm + 1, sizeof *q);
+  double *lmt = q + nj, *arm = lmt + nm;
+  sinew_error err = {0};
+  if (!q) {
+    fputs("sinew moment-arms: out of memory\n", stderr);
+    status = EXIT_RUN_FAILED;
+    goto done;
+  }
+  int j = sinew_model_index(m, SINEW_JOINT, joint);
   if (j < 0) {
     fprintf(stderr, "sinew moment-arms: %s has no joint '%s'\n", argv[optind], joint);
     status = EXIT_BAD_INPUT;
     goto done;
   }
   for (int s = 0; s < nset; s++)
-    if (cli_joint_setting(m, "--set", sets[s], q)) {
+    if (cli_joint_angle(m, "--set", sets[s], q)) {
       status = EXIT_BAD_INPUT;
       goto done;
     }
   // a slide (a support's pelvis_x, pelvis_y) in metres, a hinge in degrees
-  const int slide = m->joint_type[j] == LIMB_SLIDE;
+  const int slide = sinew_joint_is_slide(m, j) == 1;
   const double unit = slide ? 1.0 : CLI_DEG;
   const char* uname = slide ? "m" : "deg";
   if (slide && !step_s) step = 0.01;
-  double lo = m->joint_lo[j] / unit, hi = m->joint_hi[j] / unit;
+  double lo, hi;
+  sinew_joint_range(m, j, &lo, &hi, NULL);
+  lo /= unit;
+  hi /= unit;
   double from = lo, to = hi;
   if ((from_s && cli_number("--from", from_s, lo - 1e-9, hi + 1e-9, &from)) ||
       (to_s && cli_number("--to", to_s, lo - 1e-9, hi + 1e-9, &to))) {
@@ -98,33 +104,35 @@ int cmd_moment_arms(int argc, char** argv) {
     goto done;
   }
   printf(slide ? "position_m" : "angle_deg");
-  for (int i = 0; i < m->nmuscle; i++)
-    if (limb_spans(m, i, j)) printf(",%s.lmt,%s.r", m->muscle_name[i], m->muscle_name[i]);
+  for (int i = 0; i < nm; i++)
+    if (sinew_muscle_spans(m, i, j) == 1) {
+      const char* name = sinew_model_name(m, SINEW_MUSCLE, i);
+      printf(",%s.lmt,%s.r", name, name);
+    }
   putchar('\n');
-  qd[j] = 1.0;  // unit rate of J: the path velocity is dL/dq
   long n = (long)((to - from) / step + 1e-9);
   for (long s = 0; s <= n; s++) {
     double deg = from + (double)s * step;
     q[j] = deg * unit;
-    limb_forward(m, q, qd, k);
-    limb_path_eval(m, k, p);
+    if (sinew_moment_arms_about(m, q, j, lmt, arm, &err)) {
+      cli_print_error(&err);
+      status = EXIT_RUN_FAILED;
+      goto done;
+    }
     char b[40];
-    csv_format_double(b, sizeof b, deg);
+    sinew_format_double(b, sizeof b, deg);
     fputs(b, stdout);
-    for (int i = 0; i < m->nmuscle; i++)
-      if (limb_spans(m, i, j)) {
-        csv_format_double(b, sizeof b, p->lmt[i]);
+    for (int i = 0; i < nm; i++)
+      if (sinew_muscle_spans(m, i, j) == 1) {
+        sinew_format_double(b, sizeof b, lmt[i]);
         printf(",%s", b);
-        csv_format_double(b, sizeof b, -p->vmt[i] + 0.0);
+        sinew_format_double(b, sizeof b, arm[i]);
         printf(",%s", b);
       }
     putchar('\n');
   }
 done:
   free(q);
-  free(qd);
-  limb_kin_free(k);
-  limb_path_free(p);
-  limb_free(m);
+  sinew_model_free(m);
   return status;
 }

@@ -84,7 +84,7 @@ static int poll_run(double t, double duration, void* user) {
   return cli_interrupted();
 }
 
-static void print_error(const sinew_error* e) { diag_print((const diag*)e); }
+static void print_error(const sinew_error* e) { cli_print_error(e); }
 
 static int exit_status(int rc, const char* cmd, const sinew_error* e) {
   if (isatty(STDERR_FILENO)) fputs("\r\033[K", stderr);

@@ -7,8 +7,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "limb.h"
-#include "render.h"
 
 // digits only, then exactly one 'x', then digits only: nothing after the height (sscanf's
 // "%d%c%d" took "640x480abc" and "16x16x16")
@@ -34,44 +32,17 @@ int cli_parse_size(const char* text, int* w, int* h) {
   return 0;
 }
 
-int cli_load_camera(const limb_model* m, const char* name, render_camera* cam) {
-  char rel[LIMB_NAME_MAX + 16], path[4200];
-  if (!name) name = m->name;
-  if (strlen(name) >= 4096) {
-    fputs("sinew: --camera: the path is too long\n", stderr);
-    return -1;
-  }
-  if (strchr(name, '/') || strstr(name, ".cam")) snprintf(path, sizeof path, "%s", name);
-  else if (strlen(name) >= LIMB_NAME_MAX) {
-    fputs("sinew: --camera: the preset name is too long\n", stderr);
-    return -1;
-  } else {
-    snprintf(rel, sizeof rel, "renders/%s.cam", name);
-    cli_find_data(rel, path, sizeof path);
-  }
-  diag err;
-  if (render_camera_load(path, cam, &err)) {
-    diag_print(&err);
-    return -1;
-  }
-  return 0;
-}
-
-void cli_scene_at_rest(const limb_model* m, const limb_kin* k, const limb_path* p, double* activation, double* fascicle) {
-  for (int i = 0; i < m->nmuscle; i++) {
-    activation[i] = 0.0;
-    double lce = vm_passive_lce(m->vm, i, p->lmt[i]);
-    fascicle[i] = (lce > 0 ? lce : m->vm->l0[i]) * m->vm->cos_penn[i];
-  }
-  (void)k;
-}
-
 static const char help[] =
     "usage: sinew still LIMB.xml [--set JOINT=DEG ...] [--camera NAME] [--size WxH] --out FILE.png\n"
     "\n"
     "Renders one pose off-screen (no display needed), muscles at rest: fascicles at passive\n"
     "equilibrium, coloured as unexcited. --camera names renders/NAME.cam (default: the limb's\n"
     "name) or gives a .cam file; --size defaults to 640x480.\n";
+
+static int cli_stop(void* user) {
+  (void)user;
+  return cli_interrupted();
+}
 
 int cmd_still(int argc, char** argv) {
   static const struct option opts[] = {{"set", required_argument, 0, 's'}, {"camera", required_argument, 0, 'c'},
@@ -99,54 +70,37 @@ int cmd_still(int argc, char** argv) {
     fputs(help, stderr);
     return EXIT_BAD_INPUT;
   }
-  diag err = {0};
-  limb_model* m = cli_load_limb(argv[optind]);
+  sinew_model* m = cli_load_limb(argv[optind]);
   if (!m) return EXIT_BAD_INPUT;
-  int status = 0;
-  double* q = calloc((size_t)m->njoint + 1, sizeof *q);
-  double* act = calloc((size_t)m->nmuscle + 1, sizeof *act);
-  double* fas = calloc((size_t)m->nmuscle + 1, sizeof *fas);
-  limb_kin* k = limb_kin_new(m);
-  limb_path* p = limb_path_new(m);
-  render* r = NULL;
-  render_camera cam;
-  for (int j = 0; j < m->njoint; j++) q[j] = m->joint_init[j];
-  for (int s = 0; s < nset; s++)
-    if (cli_joint_setting(m, "--set", sets[s], q)) {
-      status = EXIT_BAD_INPUT;
-      goto done;
-    }
-  if (cli_load_camera(m, camera, &cam)) {
-    status = EXIT_BAD_INPUT;
-    goto done;
-  }
-  limb_forward(m, q, NULL, k);
-  limb_path_eval(m, k, p);
-  cli_scene_at_rest(m, k, p, act, fas);
-  r = render_new(m, &cam, w, h, &err);
-  if (!r) {
-    diag_print(&err);
+  int status = 0, nj = sinew_model_count(m, SINEW_JOINT);
+  double* q = calloc((size_t)nj + 1, sizeof *q);
+  char cam[4200];
+  sinew_error err = {0};
+  if (!q) {
+    fputs("sinew still: out of memory\n", stderr);
     status = EXIT_RUN_FAILED;
     goto done;
   }
-  render_scene sc = {.kin = k, .path = p, .activation = act, .fascicle = fas, .time = 0, .show_time = 0};
-  const uint8_t* px = render_frame(r, &sc);
-  int rc = render_write_png(out, px, w, h, cli_interrupted, &err);
-  if (rc == 2 || (rc && cli_interrupted())) {  // EINTR opening a FIFO: the signal's stop
+  for (int j = 0; j < nj; j++) sinew_joint_range(m, j, NULL, NULL, &q[j]);
+  for (int s = 0; s < nset; s++)
+    if (cli_joint_angle(m, "--set", sets[s], q)) {
+      status = EXIT_BAD_INPUT;
+      goto done;
+    }
+  if (cli_camera_file(sinew_model_title(m), camera, cam, sizeof cam)) {
+    status = EXIT_BAD_INPUT;
+    goto done;
+  }
+  sinew_still_options o = {.q = q, .camera = cam, .width = w, .height = h, .out = out, .stop = cli_stop};
+  int rc = sinew_still(m, &o, &err);
+  if (rc == 3 || (rc && cli_interrupted())) {  // EINTR opening a FIFO: the signal's stop
     status = cli_interrupted_exit("still");
   } else if (rc) {
-    diag_print(&err);
-    // an output that cannot be created is bad usage, as in every other command; one that
-    // cannot be written (a full disk) is a failed run
-    status = rc < 0 ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
+    cli_print_error(&err);
+    status = rc == 2 ? EXIT_BAD_INPUT : EXIT_RUN_FAILED;
   }
 done:
-  render_free(r);
-  limb_kin_free(k);
-  limb_path_free(p);
   free(q);
-  free(act);
-  free(fas);
-  limb_free(m);
+  sinew_model_free(m);
   return status;
 }

@@ -101,7 +101,7 @@ int cmd_sweep(int argc, char** argv) {
   sinew_error err = {0};
   sinew_model* m = sinew_load_overrides(argv[optind], a.params.key, a.params.value, a.params.n, &err);
   if (!m) {
-    diag_print((diag*)&err);
+    cli_print_error(&err);
     return EXIT_BAD_INPUT;
   }
   if (cli_run_args_finish(&a, "sweep", m)) goto done;
@@ -120,14 +120,14 @@ int cmd_sweep(int argc, char** argv) {
     status = cli_interrupted_exit("sweep");
     fprintf(stderr, "sinew sweep: the runs finished before the signal are kept in %s/ (no sweep.csv)\n", a.o.out_dir);
   } else if (rc) {
-    diag_print((diag*)&err);
+    cli_print_error(&err);
     status = rc == 1 ? EXIT_RUN_FAILED : EXIT_BAD_INPUT;
   } else {
     fprintf(stderr, "sinew sweep: %d runs, %d done, %d failed -> %s/ (run_NNNN/, sweep.csv)\n", res.runs, res.ok,
             res.failed, a.o.out_dir);
     if (res.failed) {
       fprintf(stderr, "sinew sweep: run %d failed: ", res.first_failed);
-      diag_print((diag*)&err);
+      cli_print_error(&err);
     }
     status = res.failed ? EXIT_RUN_FAILED : 0;
   }

@@ -7,9 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "csv.h"
-#include "vm.h"
-#include "steps.h"
+#include "sinew/vm.h"
 
 static const char usage[] =
     "usage: sinew <command> [options]\n"
@@ -73,8 +71,8 @@ int cli_number(const char* opt, const char* text, double lo, double hi, double* 
 
 int cli_check_steps(const char* cmd, double dt, double out_dt, double span, int any_out_dt, long* nsteps,
                     long* out_every) {
-  diag err;
-  if (steps_check(dt, out_dt, span, any_out_dt, nsteps, out_every, &err) == 0) return 0;
+  sinew_error err;
+  if (sinew_check_steps(dt, out_dt, span, any_out_dt, nsteps, out_every, &err) == 0) return 0;
   fprintf(stderr, "sinew %s: %s\n", cmd, err.msg);
   return -1;
 }
@@ -97,14 +95,19 @@ void cli_signals_install(void) {
 
 int cli_interrupted(void) { return stop_signal; }
 
-static int stop_requested(void* user) {
+int cli_poll_interrupted(double fraction, void* user) {
+  (void)fraction;
   (void)user;
   return stop_signal;
 }
 
-const csv_poll* cli_csv_poll(void) {
-  static const csv_poll poll = {stop_requested, NULL};
-  return &poll;
+void cli_print_error(const sinew_error* err) {
+  if (err->file[0] && err->line > 0)
+    fprintf(stderr, "sinew: %s:%d: %s\n", err->file, err->line, err->msg);
+  else if (err->file[0])
+    fprintf(stderr, "sinew: %s: %s\n", err->file, err->msg);
+  else
+    fprintf(stderr, "sinew: %s\n", err->msg);
 }
 
 int cli_interrupted_exit(const char* cmd) {

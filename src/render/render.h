@@ -109,8 +109,9 @@ int plot_write_png(FILE* fp, const char* name, int w, int h, int npanel, const p
 // level 1 keeps it fast) to path, complete or not at all (stage.h). Return 0; -1 with err
 // when path cannot be created (bad usage: exit 2); 1 with err when writing it failed (a full
 // disk: exit 1, the run failed); stop (if not NULL) is asked before the file moves into place:
-// nonzero leaves nothing and returns 2.
-int render_write_png(const char* path, const uint8_t* rgba, int width, int height, int (*stop)(void), diag* err);
+// nonzero (given user) leaves nothing and returns 2.
+int render_write_png(const char* path, const uint8_t* rgba, int width, int height, int (*stop)(void*), void* user,
+                     diag* err);
 // The same into an open stream (a staged file); name is for messages.
 int render_write_png_fp(FILE* fp, const char* name, const uint8_t* rgba, int width, int height, diag* err);
 

@@ -75,13 +75,14 @@ int render_write_png_fp(FILE* fp, const char* name, const uint8_t* rgba, int wid
   return sink.write_errno ? diag_set(err, name, 0, "write failed: %s", strerror(sink.write_errno)) : 0;
 }
 
-int render_write_png(const char* path, const uint8_t* rgba, int width, int height, int (*stop)(void), diag* err) {
+int render_write_png(const char* path, const uint8_t* rgba, int width, int height, int (*stop)(void*), void* user,
+                     diag* err) {
   out_stage* st = out_stage_new();
   if (!st) return diag_set(err, path, 0, "out of memory"), 1;
   FILE* fp = out_stage_file(st, path, err);
   int rc = !fp ? -1
            : render_write_png_fp(fp, path, rgba, width, height, err) ? 1
-           : stop && stop() ? 2
+           : stop && stop(user) ? 2
            : out_stage_commit(st, err) ? 1
                                        : 0;
   out_stage_free(st);

@@ -135,7 +135,7 @@ static void write_row(const vm_model* m, int i, const vm_data* d, double t, csv_
 static int same_time(double a, double b) { return fabs(a - b) <= 1e-12 * (1.0 + fabs(a) + fabs(b)); }
 
 int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* dr, double dt,
-               double out_dt, csv_writer* w, diag* err, int (*progress)(double)) {
+               double out_dt, csv_writer* w, diag* err, int (*progress)(double, void*), void* user) {
   const csv_table* t = dr->table;
   vm_data* d = vm_data_new(m);
   if (!d) return diag_set(err, "", 0, "out of memory");
@@ -204,7 +204,7 @@ int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d
     if (same_time(tt, next_step) || tt > next_step) {
       kstep++;
       done_steps++;
-      if (progress && (done_steps & 0xfff) == 0 && progress((double)done_steps / (double)total_steps)) {
+      if (progress && (done_steps & 0xfff) == 0 && progress((double)done_steps / (double)total_steps, user)) {
         rc = 2;
         break;
       }

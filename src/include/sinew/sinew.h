@@ -594,6 +594,104 @@ SINEW_API int sinew_movie_close(sinew_movie* mv, sinew_error* err);
 SINEW_API void sinew_movie_free(sinew_movie* mv);  // NULL is a no-op
 
 // ---------------------------------------------------------------------------
+// the commands' own experiments and checks: one muscle or one spindle driven by a table
+// (`sinew muscle`, `sinew spindle`), one pose drawn (`sinew still`), moment arms about one
+// joint (`sinew moment-arms`), and the bounds every run's time stepping shares. The runs
+// return as sinew_run does: 0 done; 1 the run failed (err names the time and the muscle, or
+// the write that failed); 2 bad input (err names the file, line and field; an output that
+// cannot be created); 3 stopped by the caller. Nothing is written unless 0.
+
+// Called now and then with the fraction of the run done, in [0, 1] (0 while its table
+// loads), and the options' user pointer: nonzero stops the run (it returns 3).
+typedef int (*sinew_progress)(double fraction, void* user);
+
+typedef struct sinew_muscle_run_options {
+  const char* muscle;           // MUSCLE.xml: one <muscle> (its fibre types from its fiber_types
+                                // attribute, else fiber_types.xml beside it)
+  const char* drive;            // DRIVE.csv: t [s] strictly increasing; one activation input, u
+                                // [0, 1] | fes_amp [0, 1] with fes_rate [pps] | fenv [f0.5]; one
+                                // length input, lmt (path) [m] | lce (fascicle clamped) [m];
+                                // linear between rows, a row inside a step splitting it
+  double dt, out_dt;            // step and output interval [s]; 0: 1 ms (sinew_check_steps' bounds)
+  const char* out;              // the CSV (t, lmt, lce, vce, ace [SI], lce_norm, vce_norm, force
+                                // [N], force_norm, per fibre group fenv, feff, af[, y][, s][, u_eff]),
+                                // staged; NULL or "-": standard output, once complete
+  sinew_progress progress;      // NULL: none
+  void* user;
+} sinew_muscle_run_options;
+
+typedef struct sinew_muscle_run_result {
+  char name[64];                // the muscle's name
+  double span;                  // the time simulated: the drive's span of t [s]
+  double f0;                    // its maximal isometric force F0 [N]
+  double lmax;                  // its longest fascicle, L_max, as a multiple of L0 [1]
+} sinew_muscle_run_result;
+
+// `sinew muscle`: one musculotendon unit (the muscle core, <sinew/vm.h>) from the drive's
+// first time to its last. res may be NULL.
+SINEW_API int sinew_muscle_run(const sinew_muscle_run_options* o, sinew_muscle_run_result* res, sinew_error* err);
+
+typedef struct sinew_spindle_run_options {
+  const char* drive;            // DRIVE.csv: t [s]; l, the fascicle length [L0] in [0.5, 1.8];
+                                // optional v [L0/s] and a [L0/s^2] (both or neither: without them,
+                                // central differences of the interpolated l over +-5 ms);
+                                // optional gamma_dynamic, gamma_static [pps] in [0, 1000] (0 when
+                                // absent); linear between rows, a row inside a step splitting it
+  double dt, out_dt;            // step and output interval [s]; 0: 1 ms
+  const char* out;              // the CSV (t, l, v, a, ia, ii [pps], per fibre bag1, bag2, chain:
+                                // act, tension [FU], x [L0], ap_pri, and ap_sec for bag2 and
+                                // chain [pps]), staged; NULL or "-": standard output
+  sinew_progress progress;      // NULL: none
+  void* user;
+} sinew_spindle_run_options;
+
+typedef struct sinew_spindle_run_result {
+  long rows;                    // rows written
+  double span;                  // the time simulated [s]
+} sinew_spindle_run_result;
+
+// `sinew spindle`: the Mileusnic 2006 spindle of <sinew/spindle.h> (spindle_params_default),
+// started at its static equilibrium at the first row. res may be NULL.
+SINEW_API int sinew_spindle_run(const sinew_spindle_run_options* o, sinew_spindle_run_result* res, sinew_error* err);
+
+typedef struct sinew_still_options {
+  const double* q;              // joint angles [rad] (NULL: the model's init), each finite and in
+                                // its joint's range
+  const char* camera;           // the camera file (renders/NAME.cam)
+  int width, height;            // pixels, 16 to 8192 a side (0: 640x480)
+  const char* out;              // the PNG, staged
+  int (*stop)(void* user);      // asked before the PNG moves into place: nonzero stops (3)
+  void* user;
+} sinew_still_options;
+
+// `sinew still`: the limb at q, muscles at rest (activation 0, fascicles at passive
+// equilibrium along their paths), drawn off-screen without a time stamp; 2 also for a camera
+// file that cannot be read, 1 if the renderer cannot start.
+SINEW_API int sinew_still(const sinew_model* m, const sinew_still_options* o, sinew_error* err);
+
+// 1 if muscle i's path crosses joint j (has points on both sides of it), 0 if not, -1 if i or
+// j is out of range.
+SINEW_API int sinew_muscle_spans(const sinew_model* m, int i, int j);
+// At joint angles q (njoint, rad): every muscle's path length lmt [m] (nmuscle) and its moment
+// arm about joint j alone, r_i = -dlmt_i/dq_j [m] (nmuscle; about a slide, m per m), from the
+// path velocity at a unit rate of j: one row of `sinew moment-arms` (sinew_pose_geometry gives
+// every joint's). Either output may be NULL. 0, or -1 with err.
+SINEW_API int sinew_moment_arms_about(const sinew_model* m, const double* q, int j, double* lmt, double* moment_arm,
+                                      sinew_error* err);
+// x as the CSV files write it, the shortest text that reads back to x (%g's layout), into buf
+// (32 bytes always suffice). Returns the text's length; cut short, as snprintf, if size is less.
+SINEW_API int sinew_format_double(char* buf, size_t size, double x);
+
+// The bounds of every run's time stepping: dt in [1e-6, 1e-2] s, out_dt [s] not shorter
+// than dt and (unless any_out_dt) a whole multiple of it, at most 1e9 steps over span [s].
+// 0 with *nsteps and *out_every (steps per output row; either may be NULL) set, or -1 with
+// err saying why (naming the options --dt and --out-dt).
+SINEW_API int sinew_check_steps(double dt, double out_dt, double span, int any_out_dt, long* nsteps, long* out_every,
+                                sinew_error* err);
+// 1 if ffmpeg (movies) is on the PATH, else 0.
+SINEW_API int sinew_have_ffmpeg(void);
+
+// ---------------------------------------------------------------------------
 // Call once at start-up: 0 if these headers and the library loaded agree (version and the
 // sizes of every public struct), else -1 with err. A mismatched build fails loudly here
 // instead of writing past a struct later.
