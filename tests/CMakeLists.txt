@@ -67,11 +67,17 @@ sinew_test(test_formats sinew_io)
 sinew_test(test_writer sinew_io)
 target_link_libraries(test_formats PRIVATE PkgConfig::HDF5)
 target_link_libraries(test_writer PRIVATE PkgConfig::HDF5)
+# the public calls the commands are made of (sinew muscle, spindle, still, moment-arms)
+sinew_test(test_cli_api sinew_sim)
+add_dependencies(test_cli_api sinew_cli)
+add_test(NAME cli_public_headers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_public_headers.sh ${PROJECT_SOURCE_DIR})
 
 # cmake --install to a fresh prefix, and a C program built against it alone (pkg-config). Not
 # in the sanitizer build, whose library needs the sanitizer runtimes in every program.
 if(NOT SINEW_SANITIZE)
   add_test(NAME install_prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR})
+  # sinew bench: the sinew-bench beside sinew, in the build tree and in an install
+  add_test(NAME bench_launcher COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/bench_test.sh ${PROJECT_BINARY_DIR})
   # pip install ./src/python into a fresh virtual environment (needs python3-venv)
   if(EXISTS /usr/bin/python3)
     add_test(NAME install_pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/pip_test.sh ${PROJECT_BINARY_DIR})
