@@ -97,6 +97,10 @@ static void muscle_run_errors(void** state) {
   o.dt = 0.1;
   assert_int_equal(sinew_muscle_run(&o, NULL, &err), 2);
   assert_non_null(strstr(err.msg, "--dt"));
+  o.dt = -1e-3;  // not the default: refused
+  assert_int_equal(sinew_muscle_run(&o, NULL, &err), 2);
+  o.dt = NAN;
+  assert_int_equal(sinew_muscle_run(&o, NULL, &err), 2);
   // a muscle file that does not exist
   o.dt = 0;
   o.muscle = scratch("nosuch.xml");
@@ -178,6 +182,8 @@ static void spindle_run_errors(void** state) {
   o.out_dt = 5e-4;  // shorter than the 1 ms step
   assert_int_equal(sinew_spindle_run(&o, NULL, &err), 2);
   assert_non_null(strstr(err.msg, "--out-dt"));
+  o.out_dt = -1;
+  assert_int_equal(sinew_spindle_run(&o, NULL, &err), 2);
   o.out_dt = 0;
   int asked = 0;
   o.progress = stop_now;

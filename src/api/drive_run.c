@@ -54,7 +54,7 @@ int sinew_muscle_run(const sinew_muscle_run_options* o, sinew_muscle_run_result*
   if (res) memset(res, 0, sizeof *res);
   if (!o || !o->muscle || !o->drive)
     return diag_set(D(err), "", 0, "muscle run: no %s given (NULL)", !o ? "options" : !o->muscle ? "muscle file" : "drive table"), 2;
-  const double dt = o->dt > 0 ? o->dt : 1e-3, out_dt = o->out_dt > 0 ? o->out_dt : 1e-3;
+  const double dt = o->dt == 0 ? 1e-3 : o->dt, out_dt = o->out_dt == 0 ? 1e-3 : o->out_dt;  // NaN, < 0: refused
   if (steps_check(dt, out_dt, 0.0, 1, NULL, NULL, D(err))) return 2;
   fibre_table table;  // a few kB, on the stack: no state outlives the run
   vm_muscle_spec spec;
@@ -187,7 +187,7 @@ static int spindle_loop(const csv_table* t, const spindle_drive* dr, double dt, 
 int sinew_spindle_run(const sinew_spindle_run_options* o, sinew_spindle_run_result* res, sinew_error* err) {
   if (res) memset(res, 0, sizeof *res);
   if (!o || !o->drive) return diag_set(D(err), "", 0, "spindle run: no %s given (NULL)", o ? "drive table" : "options"), 2;
-  const double dt = o->dt > 0 ? o->dt : 1e-3, out_dt = o->out_dt > 0 ? o->out_dt : 1e-3;
+  const double dt = o->dt == 0 ? 1e-3 : o->dt, out_dt = o->out_dt == 0 ? 1e-3 : o->out_dt;  // NaN, < 0: refused
   if (steps_check(dt, out_dt, 0.0, 1, NULL, NULL, D(err))) return 2;
   csv_table t;
   int rc = load_drive(o->drive, &t, o->progress, o->user, err);
