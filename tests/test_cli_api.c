@@ -218,6 +218,12 @@ static void still_is_sinew_still(void** state) {
                            .out = scratch("api.png")};
   assert_int_equal(sinew_still(m, &o, &err), 0);
   assert_same_bytes(scratch("cli.png"), scratch("api.png"));
+  // q NULL: the model's init angles; size 0: 640x480, as the command's defaults
+  snprintf(args, sizeof args, "still limbs/planar_arm.xml --out %s", scratch("cli0.png"));
+  assert_int_equal(run_sinew(args), 0);
+  sinew_still_options o0 = {.camera = SINEW_ROOT "/renders/planar_arm.cam", .out = scratch("api0.png")};
+  assert_int_equal(sinew_still(m, &o0, &err), 0);
+  assert_same_bytes(scratch("cli0.png"), scratch("api0.png"));
   // bad input: 2 (a camera that is not there, an angle out of range, an output that cannot
   // be created, a size out of bounds); stopped: 3; nothing written
   o.out = scratch("never.png");
