@@ -45,13 +45,7 @@ int sinew_still(const sinew_model* model, const sinew_still_options* o, sinew_er
   for (int j = 0; j < m->njoint; j++) q[j] = o->q ? o->q[j] : m->joint_init[j];
   limb_forward(m, q, NULL, k);
   limb_path_eval(m, k, p);
-  // at rest: unexcited, each fascicle at its passive equilibrium on the path (l0 where the
-  // path is too short for one), drawn along the path (lce cos(pennation))
-  for (int i = 0; i < m->nmuscle; i++) {
-    act[i] = 0.0;
-    double lce = vm_passive_lce(m->vm, i, p->lmt[i]);
-    fas[i] = (lce > 0 ? lce : m->vm->l0[i]) * m->vm->cos_penn[i];
-  }
+  limb_rest_fascicles(m, p, fas);  // at rest: unexcited (act 0 from calloc), passive fascicles
   r = render_new(m, &cam, w, h, D(err));
   if (!r) goto done;
   render_scene sc = {.kin = k, .path = p, .activation = act, .fascicle = fas, .time = 0, .show_time = 0};

@@ -52,15 +52,6 @@ static int load_camera(const limb_model* m, render_camera* cam) {
   return 0;
 }
 
-// muscles at rest, as sinew_still draws them (src/api/pose.c): fascicles at passive
-// equilibrium along the path
-static void scene_at_rest(const limb_model* m, const limb_path* p, double* activation, double* fascicle) {
-  for (int i = 0; i < m->nmuscle; i++) {
-    activation[i] = 0.0;
-    double lce = vm_passive_lce(m->vm, i, p->lmt[i]);
-    fascicle[i] = (lce > 0 ? lce : m->vm->l0[i]) * m->vm->cos_penn[i];
-  }
-}
 
 static double now(void) {
   struct timespec ts;
@@ -515,7 +506,7 @@ static int bench_render(void) {
       q[1] = (65.0 + 60.0 * sin(0.07 * f)) * CLI_DEG;
       limb_forward(m, q, NULL, k);
       limb_path_eval(m, k, p);
-      scene_at_rest(m, p, act, fas);
+      limb_rest_fascicles(m, p, fas);  // as a still draws them
       for (int i = 0; i < m->nmuscle; i++) act[i] = 0.5 + 0.5 * sin(0.2 * f + i);
       render_scene sc = {.kin = k, .path = p, .activation = act, .fascicle = fas, .time = f / 30.0, .show_time = 1};
       const uint8_t* px = render_frame(r, &sc);

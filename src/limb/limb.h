@@ -199,6 +199,11 @@ void limb_path_free(limb_path* p);
 // placed in the world (for drawing). No allocation.
 void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p);
 
+// Each muscle's fascicle at rest on the evaluated path p, as a still draws it: its passive-
+// equilibrium length (L0 where the path is too slack for one) along the path, times
+// cos(pennation) [m] (nmuscle).
+void limb_rest_fascicles(const limb_model* m, const limb_path* p, double* fascicle);
+
 // The same for a simulation step: lengths, velocities, and the points and unit vectors that
 // force application needs. Points inside a run fixed in one body are not placed (their
 // p[] is left as it was), and a twin segment (point_twin) keeps its data at its twin's

@@ -485,3 +485,10 @@ void limb_path_loads(const limb_model* m, const limb_path* p, const double* forc
     }
   }
 }
+
+void limb_rest_fascicles(const limb_model* m, const limb_path* p, double* fascicle) {
+  for (int i = 0; i < m->nmuscle; i++) {
+    double lce = vm_passive_lce(m->vm, i, p->lmt[i]);
+    fascicle[i] = (lce > 0 ? lce : m->vm->l0[i]) * m->vm->cos_penn[i];
+  }
+}
