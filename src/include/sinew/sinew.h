@@ -614,8 +614,9 @@ typedef struct sinew_muscle_run_options {
                                 // linear between rows, a row inside a step splitting it
   double dt, out_dt;            // step and output interval [s]; 0: 1 ms (sinew_check_steps' bounds)
   const char* out;              // the CSV (t, lmt, lce, vce, ace [SI], lce_norm, vce_norm, force
-                                // [N], force_norm, per fibre group fenv, feff, af[, y][, s][, u_eff]),
-                                // staged; NULL or "-": standard output, once complete
+                                // [N], force_norm, per fibre group <type>.fenv, .feff, .af [.y]
+                                // [.s], then u_eff with continuous recruitment), staged; NULL
+                                // or "-": standard output, once complete
   sinew_progress progress;      // NULL: none
   void* user;
 } sinew_muscle_run_options;
