@@ -25,12 +25,12 @@ mkdir -p "$build/obj"
 flags=(-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -DSINEW_VM_LANES -ffp-contract=off -fno-omit-frame-pointer
        -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
        -DSINEW_ROOT="\"$root\"")
-# every library folder of src/ (not the command line), so that a new file needs no edit here:
+# every library folder of src/ (not the programs: the command line, sinew-bench), so that a new file needs no edit here:
 # the targets link a static library, which takes only the objects they use
 # (-I: every folder under src/ that holds headers, as the headers move about)
 dirs=()
 for d in "$root"/src/*/; do
-  [ "$(basename "$d")" = cli ] || dirs+=("$(basename "$d")")
+  case "$(basename "$d")" in cli | bench) ;; *) dirs+=("$(basename "$d")") ;; esac
 done
 while IFS= read -r d; do flags+=(-I"$d"); done < <(find "$root/src" -name '*.h' -printf '%h\n' | sort -u)
 [ -d "$root/src/include" ] && flags+=(-I"$root/src/include")   # <sinew/vm.h>
