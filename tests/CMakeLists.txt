@@ -70,7 +70,7 @@ target_link_libraries(test_writer PRIVATE PkgConfig::HDF5)
 # the public calls the commands are made of (sinew muscle, spindle, still, moment-arms)
 sinew_test(test_cli_api sinew_sim)
 add_dependencies(test_cli_api sinew_cli)
-add_test(NAME cli_public_headers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_public_headers.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_public_headers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_public_headers.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:sinew_cli> $<TARGET_FILE:sinew_sim>)
 
 # cmake --install to a fresh prefix, and a C program built against it alone (pkg-config). Not
 # in the sanitizer build, whose library needs the sanitizer runtimes in every program.
