@@ -68,6 +68,25 @@ sinew_test(test_writer sinew_io)
 target_link_libraries(test_formats PRIVATE PkgConfig::HDF5)
 target_link_libraries(test_writer PRIVATE PkgConfig::HDF5)
 
+sinew_test(test_api_experiments sinew_sim)
+add_dependencies(test_api_experiments sinew_cli)
+
+# The library's own experiments (sinew_run, sinew_replay, the recorder, the sweep) see the public
+# header alone of the model, the data and the simulation: each compiles with only include/, the
+# output layer (src/out, and src/base's diag.h that its headers name) and experiments.h,
+# recorder_stage.h and sweep.h (public types only) on the path; an internal header there
+# (api_internal.h, limb.h, sim.h, vm's) fails to be found.
+set(SINEW_PUBLIC_ONLY_DIR ${CMAKE_CURRENT_BINARY_DIR}/public_only)
+foreach(h experiments.h recorder_stage.h sweep.h)
+  configure_file(${PROJECT_SOURCE_DIR}/src/api/${h} ${SINEW_PUBLIC_ONLY_DIR}/${h} COPYONLY)
+endforeach()
+foreach(f run recorder sweep)
+  add_test(NAME api_public_only_${f}
+           COMMAND ${CMAKE_C_COMPILER} -std=c11 -fsyntax-only -Wall -Werror -D_POSIX_C_SOURCE=200809L
+                   -I${PROJECT_SOURCE_DIR}/src/include -I${PROJECT_BINARY_DIR}/include -I${PROJECT_SOURCE_DIR}/src/out
+                   -I${PROJECT_SOURCE_DIR}/src/base -I${SINEW_PUBLIC_ONLY_DIR} ${PROJECT_SOURCE_DIR}/src/api/${f}.c)
+endforeach()
+
 # cmake --install to a fresh prefix, and a C program built against it alone (pkg-config). Not
 # in the sanitizer build, whose library needs the sanitizer runtimes in every program.
 if(NOT SINEW_SANITIZE)

@@ -296,7 +296,7 @@ static void data_rewind(sinew_data* d) {
   if (d->fus.loaded && m->nmuscle > 0) {
     // the spindles settle at the drive of the fusimotor table's first row, as after loading it
     vm_afferents* a = sim_afferents_mut(d->s);
-    limb_fusimotor_at(&d->fus, 0.0, a->gamma_dynamic, a->gamma_static);
+    limb_fusimotor_at(&d->fus, d->table_origin, a->gamma_dynamic, a->gamma_static);
     sim_reset_afferents(d->s);
   }
   compute_activation(d);
@@ -598,7 +598,9 @@ void data_excitation_for_step(const sinew_data* d, double* e, double* rate) {
   }
   // the table at this instant, as the next step will apply it (the table's running segment
   // is a memo of where the last look-up was, not state: hence the cast), then the controller
-  if (d->exc.loaded) limb_excitation_at((limb_excitation*)&d->exc, (double)d->steps * sim_dt(d->s), e, rate, m->nmuscle);
+  if (d->exc.loaded)
+    limb_excitation_at((limb_excitation*)&d->exc, d->table_origin + (double)d->steps * sim_dt(d->s), e, rate,
+                       m->nmuscle);
   long onset;
   int phase = ctl_next(d, &onset);
   if (phase >= 0) phase_ctl_drive(&d->ctl, phase, (double)(d->steps - onset) * sim_dt(d->s), e, rate);
@@ -629,7 +631,7 @@ const char* sinew_controller_phase_name(const sinew_data* d, int k) {
   return d && k >= 0 && k < d->ctl.nphase ? d->ctl.name[k] : NULL;
 }
 
-// the data's tables at the step's start t (fusimotor at its end, as the spindle step takes it)
+// the data's tables at the step's start t, in their own time (fusimotor at its end, as the spindle step takes it)
 static void apply_schedules(sinew_data* d, double t) {
   const limb_model* m = d->m;
   if (d->exc.loaded) limb_excitation_at(&d->exc, t, d->in_excitation, d->in_rate, m->nmuscle);
@@ -685,7 +687,7 @@ static int step_n(sinew_data* d, int n, diag* err) {
     if (sim_failed(d->s))
       return diag_set(err, m->file, 0, "t=%.15g s: the simulation failed earlier; reset it", sim_time(d->s));
     double t = (double)d->steps * sim_dt(d->s);
-    apply_schedules(d, t);
+    apply_schedules(d, d->table_origin + t);  // the tables' own time (0 + t is t: runs keep their bits)
     if (d->ctl.nphase) {
       // the locomotor controller: its rules read this instant, its phase drives the muscles
       d->ctl_phase = ctl_next(d, &d->ctl_onset);
@@ -764,7 +766,7 @@ int data_load_fusimotor(sinew_data* d, const char* path, const csv_poll* poll, d
   // before the first step, the spindles settle at the drive of the table's first row
   if (d->steps == 0 && d->m->nmuscle > 0) {
     vm_afferents* a = sim_afferents_mut(d->s);
-    limb_fusimotor_at(&d->fus, 0.0, a->gamma_dynamic, a->gamma_static);
+    limb_fusimotor_at(&d->fus, d->table_origin, a->gamma_dynamic, a->gamma_static);
     sim_reset_afferents(d->s);
     history_push(d);
   }
@@ -905,6 +907,136 @@ int sinew_load_controller(sinew_data* d, const char* path, sinew_error* err) {
 }
 
 int sinew_reflex_min_delay(const sinew_data* d) { return d ? d->rx.min_delay : 0; }
+
+// ---------------------------------------------------------------------------
+// the experiments' building blocks (sinew.h: sinew_run, sinew_replay and sinew_sweep use these)
+
+int sinew_load_table(sinew_data* d, sinew_table which, const char* path, int (*stop)(void* user), void* user,
+                     sinew_error* err) {
+  if (!d) return diag_set(D(err), path ? path : "", 0, "no data given (NULL)");
+  if ((int)which < SINEW_TABLE_EXCITATION || which > SINEW_TABLE_PERTURBATION)
+    return diag_set(D(err), path ? path : "", 0, "unknown table %d (SINEW_TABLE_EXCITATION, _FUSIMOTOR, _PERTURBATION)",
+                    (int)which);
+  if (data_enter(d, D(err))) return -1;
+  csv_poll poll = {stop, user};
+  const csv_poll* pp = stop ? &poll : NULL;
+  int rc = which == SINEW_TABLE_EXCITATION  ? data_load_excitation(d, path, pp, D(err))
+           : which == SINEW_TABLE_FUSIMOTOR ? data_load_fusimotor(d, path, pp, D(err))
+                                            : data_load_perturbation(d, path, pp, D(err));
+  if (data_leave(d)) return -1;
+  return rc == CSV_STOPPED ? 1 : rc ? -1 : 0;
+}
+
+double sinew_excitation_end(const sinew_data* d) { return d && d->exc.loaded ? limb_excitation_end(&d->exc) : NAN; }
+
+int sinew_set_table_origin(sinew_data* d, double t0, sinew_error* err) {
+  if (!d) return diag_set(D(err), "", 0, "no data given (NULL)");
+  if (!isfinite(t0)) return diag_set(D(err), d->m->file, 0, "the tables' time origin %g s is not finite", t0);
+  d->table_origin = t0;
+  return 0;
+}
+
+double sinew_table_origin(const sinew_data* d) { return d ? d->table_origin : NAN; }
+
+void sinew_excitation_for_step(const sinew_data* d, double* excitation, double* rate) {
+  if (d && excitation && rate) data_excitation_for_step(d, excitation, rate);
+}
+
+int sinew_controller_now(const sinew_data* d, double* phase_time) {
+  double tau = NAN;
+  int p = d ? data_controller_now(d, &tau) : -1;
+  if (phase_time) *phase_time = tau;
+  return p;
+}
+
+int sinew_fibre_activation(const sinew_data* d, double* af) {
+  if (!d || !af) return -1;
+  const vm_model* vm = d->m->vm;
+  const vm_data* v = sim_muscles(d->s);
+  if (!v) return 0;  // no muscles, no groups
+  int c = 0;
+  for (int i = 0; i < d->m->nmuscle; i++)
+    for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++) {
+      double w = 0, a = 0;  // PCSA-weighted mean Af over the type's units
+      for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++) {
+        w += vm->unit_pcsa[u];
+        a += vm->unit_pcsa[u] * v->af[u];
+      }
+      af[c++] = a / w;
+    }
+  return 0;
+}
+
+unsigned long long sinew_model_hash(const sinew_model* m) { return m ? (unsigned long long)m->hash : 0; }
+
+int sinew_model_override_count(const sinew_model* m) { return m ? m->noverride : 0; }
+
+const char* sinew_model_override(const sinew_model* m, int k, double* value) {
+  if (!m || k < 0 || k >= m->noverride) return NULL;
+  if (value) *value = m->override_value[k];
+  return m->override_key[k];
+}
+
+int sinew_model_planar(const sinew_model* m) { return m ? m->limb->planar != 0 : -1; }
+
+int sinew_contact_body(const sinew_model* m, int k) {
+  return m && k >= 0 && k < m->limb->ncontact ? m->limb->contact_body[k] : -1;
+}
+
+double sinew_muscle_rigid_fascicle(const sinew_model* m, int i, double lmt) {
+  if (!m || i < 0 || i >= m->limb->nmuscle) return NAN;
+  const vm_model* vm = m->limb->vm;
+  return (lmt - vm->l0t[i]) / vm->cos_penn[i];
+}
+
+int sinew_steps_check(double dt, double out_dt, double span, long* nsteps, long* out_every, sinew_error* err) {
+  return steps_check(dt, out_dt, span, 0, nsteps, out_every, D(err));
+}
+
+// a joint-angle table of a model (limb_inputs.h), for a replay's drive
+struct sinew_kinematics {
+  const limb_model* m;
+  limb_kinematics k;
+};
+
+int sinew_kinematics_load(const sinew_model* m, const char* path, int (*stop)(void* user), void* user,
+                          sinew_kinematics** out, sinew_error* err) {
+  if (out) *out = NULL;
+  if (!m || !path || !out)
+    return diag_set(D(err), path ? path : "", 0, "no %s given (NULL)", !m ? "model" : !path ? "table" : "result");
+  sinew_kinematics* k = calloc(1, sizeof *k);
+  if (!k) return diag_set(D(err), path, 0, "out of memory");
+  k->m = m->limb;
+  csv_poll poll = {stop, user};
+  int rc = limb_kinematics_load(&k->k, path, m->limb, stop ? &poll : NULL, D(err));
+  if (rc) {
+    sinew_kinematics_free(k);
+    return rc == CSV_STOPPED ? 1 : -1;
+  }
+  *out = k;
+  return 0;
+}
+
+void sinew_kinematics_free(sinew_kinematics* k) {
+  if (!k) return;
+  limb_kinematics_free(&k->k);
+  free(k);
+}
+
+int sinew_kinematics_span(const sinew_kinematics* k, double* t0, double* t1) {
+  if (!k) return -1;
+  if (t0) *t0 = csv_at(&k->k.t, 0, 0);
+  if (t1) *t1 = csv_at(&k->k.t, k->k.t.nrow - 1, 0);
+  return 0;
+}
+
+int sinew_kinematics_at(sinew_kinematics* k, double t, double* q, double* qd) {
+  if (!k || !q) return -1;
+  limb_kinematics_at(&k->k, k->m, t, q, qd);
+  return 0;
+}
+
+int sinew_kinematics_line(const sinew_kinematics* k) { return k ? limb_kinematics_line(&k->k) : 0; }
 
 // ---------------------------------------------------------------------------
 // snapshots: a header naming the model, the sim, the data's inputs and reflex history

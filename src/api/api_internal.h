@@ -30,6 +30,7 @@ struct sinew_data {
   sim* s;
   long steps;                   // steps since the reset
   long clamped_steps;           // steps whose base excitation input lay outside [0, 1]
+  double table_origin;          // the tables' time at step 0 (sinew_set_table_origin) [s]
   // inputs and outputs that the sim does not hold, in one block (buf)
   double* in_excitation;        // base excitation, per muscle
   double* in_rate;              // its rate across the step
@@ -69,7 +70,7 @@ void data_excitation_for_step(const sinew_data* d, double* e, double* rate);
 // time since it began [s] (NaN without one): sinew_controller_phase and _phase_time at once.
 int data_controller_now(const sinew_data* d, double* phase_time);
 
-// What a frame draws of a sim's instant (run.c): joint angles, each muscle's colour (U_eff for
+// What a frame draws of a sim's instant (renderer.c): joint angles, each muscle's colour (U_eff for
 // continuous recruitment, else the recruited PCSA weighted by firing rate) and its fascicle
 // along the path (lce cos(pennation)).
 void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas);
@@ -96,20 +97,9 @@ struct render;
 int film_overlay_apply(struct render* r, const film_overlay* ov, diag* err);
 
 // sinew_load_excitation, _fusimotor and _perturbation with a poll (csv.h) that may stop a
-// long read (sinew_run's): 0, -1 with err, or CSV_STOPPED.
+// long read (sinew_load_table's): 0, -1 with err, or CSV_STOPPED.
 int data_load_excitation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
 int data_load_fusimotor(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
 int data_load_perturbation(sinew_data* d, const char* path, const csv_poll* poll, diag* err);
-
-// A run's statistics over every instant (t = 0 and after each step), for sweep summaries:
-// caller-owned arrays (njoint or nmuscle each), n the instants counted.
-typedef struct run_stats {
-  double *q_final, *q_min, *q_max;              // per joint [rad]
-  double *force_peak, *force_sum, *ia_sum, *ib_sum;  // per muscle [N, N, pps, pps]
-  long n;
-} run_stats;
-// sinew_run, filling stats (NULL: none) while it steps.
-int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e,
-                   run_stats* stats);
 
 #endif  // SINEW_API_INTERNAL_H_

@@ -1,14 +1,18 @@
 // recorder.c - the tables of a run (kinematics, muscles, afferents; CSV and OpenSim .sto, or
 // one HDF5 file run.h5), of all their columns or of those chosen,
-// staged together so that they appear complete or not at all.
+// staged together so that they appear complete or not at all. Written against <sinew/sinew.h>
+// alone for the model and the data; the files through the output layer's writers (src/out:
+// csv.h, h5_write.h, stage.h), which sit below the api layer.
 #include <errno.h>
 #include <fnmatch.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "api_internal.h"
+#include "sinew/sinew.h"
 #include "csv.h"
+#include "experiments.h"
 #include "h5_write.h"
+#include "recorder_stage.h"
 #include "stage.h"
 
 // one table of the run (kinematics, muscles or afferents): its columns after t, which of them
@@ -31,7 +35,12 @@ struct sinew_recorder {
   rec_table tab[5];             // kinematics, muscles, afferents, contacts, controller
   h5_out* h5;                   // DIR/run.h5 (SINEW_RECORD_H5), or NULL
   double *exc, *rate;           // the excitation the next step will use, per muscle
-  uint64_t model;               // the model's hash: rows only of its data (same layout)
+  double *l0, *f0;              // each muscle's L0 [m] and F0 [N], for the normalised columns
+  double* af;                   // Af per fibre group (sinew_fibre_activation)      (ngroup)
+  int* group_adr;               // each muscle's first group in af                  (nmuscle)
+  unsigned char* body_on;       // 1 for a body with ground contacts                 (nbody)
+  int njoint, nmuscle, ncontact, nbody, ngroup, dims;
+  unsigned long long model;     // the model's hash: rows only of its data (same layout)
   long nrows, rows;             // the rows the .sto headers announce, and those written
   int bad;                      // a row refused (another model's data): commit fails
 };
@@ -72,18 +81,45 @@ static int table_add(rec_table* t, int c, const char* a, const char* b, const ch
   return 0;
 }
 
+// the model's counts and the per-muscle and per-body values the rows need; 0 or -1 (memory)
+static int model_take(sinew_recorder* r, const sinew_model* m) {
+  r->njoint = sinew_model_count(m, SINEW_JOINT);
+  r->nmuscle = sinew_model_count(m, SINEW_MUSCLE);
+  r->ncontact = sinew_model_count(m, SINEW_CONTACT);
+  r->nbody = sinew_model_count(m, SINEW_BODY);
+  // contacts.csv's planar limbs: the walking axis and the vertical
+  r->dims = sinew_model_planar(m) ? 2 : 3;
+  size_t nm = (size_t)(r->nmuscle > 0 ? r->nmuscle : 1);
+  r->exc = calloc(4 * nm, sizeof(double));
+  r->group_adr = calloc(nm, sizeof *r->group_adr);
+  r->body_on = calloc((size_t)r->nbody + 1, 1);
+  if (!r->exc || !r->group_adr || !r->body_on) return -1;
+  r->rate = r->exc + nm;
+  r->l0 = r->rate + nm;
+  r->f0 = r->l0 + nm;
+  for (int i = 0; i < r->nmuscle; i++) {
+    sinew_muscle_params p;
+    sinew_muscle_get_params(m, i, &p);
+    r->l0[i] = p.l0;
+    r->f0[i] = p.f0;
+    r->group_adr[i] = r->ngroup;
+    r->ngroup += sinew_muscle_fibre_count(m, i);
+  }
+  r->af = calloc((size_t)r->ngroup + 1, sizeof(double));
+  if (!r->af) return -1;
+  for (int k = 0; k < r->ncontact; k++) r->body_on[sinew_contact_body(m, k)] = 1;
+  return 0;
+}
+
 // every column of the tables, in the CSV files' order (the controller's only for a data with one)
-static int tables_make(sinew_recorder* r, const limb_model* m, int controller) {
-  const vm_model* vm = m->vm;
-  int ngroup = 0;
-  for (int i = 0; i < m->nmuscle; i++) ngroup += vm->group_num[i];
+static int tables_make(sinew_recorder* r, const sinew_model* m, int controller) {
   // contacts.csv: per contact fx fy [fz] depth on, then per body with contacts grf_x grf_y
   // [grf_z] cop_x [cop_z] (planar limbs: the walking axis and the vertical)
-  const int dims = m->planar ? 2 : 3;
-  int ncon = m->ncontact * (dims + 2);
-  for (int b = 0; b < m->nbody; b++)
-    if (m->body_ncontact[b]) ncon += dims + dims - 1;
-  int n[NTAB] = {2 * m->njoint, NFIELD * m->nmuscle + ngroup, 3 * m->nmuscle, ncon, controller ? 2 : 0};
+  const int dims = r->dims;
+  int ncon = r->ncontact * (dims + 2);
+  for (int b = 0; b < r->nbody; b++)
+    if (r->body_on[b]) ncon += dims + dims - 1;
+  int n[NTAB] = {2 * r->njoint, NFIELD * r->nmuscle + r->ngroup, 3 * r->nmuscle, ncon, controller ? 2 : 0};
   static const char* const names[NTAB] = {"kinematics", "muscles", "afferents", "contacts", "controller"};
   for (int k = 0; k < NTAB; k++) {
     rec_table* t = &r->tab[k];
@@ -99,45 +135,51 @@ static int tables_make(sinew_recorder* r, const limb_model* m, int controller) {
     memset(t->keep, 1, (size_t)n[k] + 1);
   }
   int c = 0;
-  for (int j = 0; j < m->njoint; j++) {
-    const int slide = m->joint_type[j] == LIMB_SLIDE;  // a slide's q is metres
-    if (table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "q", slide ? "m" : sinew_output_unit(SINEW_Q)) ||
-        table_add(&r->tab[TAB_KIN], c++, m->joint_name[j], "qd", slide ? "m/s" : sinew_output_unit(SINEW_QD)))
+  for (int j = 0; j < r->njoint; j++) {
+    const int slide = sinew_joint_is_slide(m, j) == 1;  // a slide's q is metres
+    const char* name = sinew_model_name(m, SINEW_JOINT, j);
+    if (table_add(&r->tab[TAB_KIN], c++, name, "q", slide ? "m" : sinew_output_unit(SINEW_Q)) ||
+        table_add(&r->tab[TAB_KIN], c++, name, "qd", slide ? "m/s" : sinew_output_unit(SINEW_QD)))
       return -1;
   }
   c = 0;
-  char af[LIMB_NAME_MAX + 8];
-  for (int i = 0; i < m->nmuscle; i++) {
+  char af[128];
+  for (int i = 0; i < r->nmuscle; i++) {
+    const char* name = sinew_model_name(m, SINEW_MUSCLE, i);
     for (int f = 0; f < NFIELD; f++)
-      if (table_add(&r->tab[TAB_MUS], c++, m->muscle_name[i], muscle_fields[f], muscle_unit(f))) return -1;
-    for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++) {
-      snprintf(af, sizeof af, "af_%s", vm->type[vm->group_type[g]].name);
-      if (table_add(&r->tab[TAB_MUS], c++, m->muscle_name[i], af, "1")) return -1;
+      if (table_add(&r->tab[TAB_MUS], c++, name, muscle_fields[f], muscle_unit(f))) return -1;
+    for (int g = 0; g < sinew_muscle_fibre_count(m, i); g++) {
+      const char* type = NULL;
+      sinew_muscle_fibre(m, i, g, &type, NULL);
+      snprintf(af, sizeof af, "af_%s", type);
+      if (table_add(&r->tab[TAB_MUS], c++, name, af, "1")) return -1;
     }
   }
   c = 0;
-  for (int i = 0; i < m->nmuscle; i++)
+  for (int i = 0; i < r->nmuscle; i++)
     for (int f = 0; f < 3; f++)
-      if (table_add(&r->tab[TAB_AFF], c++, m->muscle_name[i], aff_fields[f], sinew_output_unit(SINEW_IA + f)))
+      if (table_add(&r->tab[TAB_AFF], c++, sinew_model_name(m, SINEW_MUSCLE, i), aff_fields[f],
+                    sinew_output_unit(SINEW_IA + f)))
         return -1;
   c = 0;
   static const char* const fnames[3] = {"fx", "fy", "fz"};
-  for (int k = 0; k < m->ncontact; k++) {
+  for (int k = 0; k < r->ncontact; k++) {
+    const char* name = sinew_model_name(m, SINEW_CONTACT, k);
     for (int i = 0; i < dims; i++)
-      if (table_add(&r->tab[TAB_CON], c++, m->contact_name[k], fnames[i], "N")) return -1;
-    if (table_add(&r->tab[TAB_CON], c++, m->contact_name[k], "depth", "m") ||
-        table_add(&r->tab[TAB_CON], c++, m->contact_name[k], "on", "1"))
+      if (table_add(&r->tab[TAB_CON], c++, name, fnames[i], "N")) return -1;
+    if (table_add(&r->tab[TAB_CON], c++, name, "depth", "m") || table_add(&r->tab[TAB_CON], c++, name, "on", "1"))
       return -1;
   }
   static const char* const gnames[3] = {"grf_x", "grf_y", "grf_z"};
   static const char* const pnames[3] = {"cop_x", "cop_y", "cop_z"};
-  for (int b = 0; b < m->nbody; b++) {
-    if (!m->body_ncontact[b]) continue;
+  for (int b = 0; b < r->nbody; b++) {
+    if (!r->body_on[b]) continue;
+    const char* name = sinew_model_name(m, SINEW_BODY, b);
     for (int i = 0; i < dims; i++)
-      if (table_add(&r->tab[TAB_CON], c++, m->body_name[b], gnames[i], "N")) return -1;
+      if (table_add(&r->tab[TAB_CON], c++, name, gnames[i], "N")) return -1;
     // the centre of pressure lies on the ground: its position along the ground's axes
     for (int i = 0; i < 3; i++)
-      if (i != 1 && (i == 0 || dims == 3) && table_add(&r->tab[TAB_CON], c++, m->body_name[b], pnames[i], "m")) return -1;
+      if (i != 1 && (i == 0 || dims == 3) && table_add(&r->tab[TAB_CON], c++, name, pnames[i], "m")) return -1;
   }
   if (controller) {  // controller.csv: the phase (its index) and the time in it
     rec_table* t = &r->tab[TAB_CTL];
@@ -272,16 +314,15 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
   // the .sto headers announce the rows before any is written: a count is needed
   if ((what & SINEW_RECORD_STO) && nrows < 1)
     return diag_set(err, dir, 0, ".sto files need the number of rows they will hold (nrows %ld)", nrows), NULL;
-  const limb_model* m = d->m;
+  const sinew_model* m = sinew_data_model(d);
+  const int nphase = sinew_controller_phase_count(d);
   sinew_recorder* r = calloc(1, sizeof *r);
-  size_t nm = (size_t)(m->nmuscle > 0 ? m->nmuscle : 1);
   if (r) {
     r->st = out_stage_new();
     r->dir = strdup(dir);
-    r->exc = calloc(2 * nm, sizeof(double));
     r->what = what;
   }
-  if (!r || !r->st || !r->dir || !r->exc || tables_make(r, m, d->ctl.nphase > 0)) {
+  if (!r || !r->st || !r->dir || model_take(r, m) || tables_make(r, m, nphase > 0)) {
     diag_set(err, dir, 0, "out of memory");
     sinew_recorder_free(r);
     return NULL;
@@ -291,8 +332,7 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
     sinew_recorder_free(r);
     return NULL;
   }
-  r->rate = r->exc + nm;
-  r->model = d->model->hash;
+  r->model = sinew_model_hash(m);
   r->nrows = nrows;
   if (out_stage_make_dirs(r->st, dir) != 0) {
     diag_set(err, dir, 0, "cannot create the output folder: %s", strerror(errno));
@@ -325,17 +365,17 @@ sinew_recorder* sinew_recorder_open_outputs(const sinew_data* d, const char* dir
       return NULL;
     }
     h5_out_attr(r->h5, "sinew_version", sinew_version());
-    h5_out_attr(r->h5, "limb", m->file);
+    h5_out_attr(r->h5, "limb", sinew_model_file(m));
     h5_out_attr(r->h5, "outputs", outputs ? outputs : "");
     if (ctl) {  // the controller group's phase indices, named
       size_t len = 1;
-      for (int k = 0; k < d->ctl.nphase; k++) len += strlen(d->ctl.name[k]) + 1;
+      for (int k = 0; k < nphase; k++) len += strlen(sinew_controller_phase_name(d, k)) + 1;
       char* names = malloc(len);
       if (names) {
         names[0] = '\0';
-        for (int k = 0; k < d->ctl.nphase; k++) {
+        for (int k = 0; k < nphase; k++) {
           if (k) strcat(names, ",");
-          strcat(names, d->ctl.name[k]);
+          strcat(names, sinew_controller_phase_name(d, k));
         }
         h5_out_attr(r->h5, "controller_phases", names);
       }
@@ -400,82 +440,80 @@ static int table_live(const sinew_recorder* r, int k, const csv_writer* a, const
 
 void sinew_recorder_row(sinew_recorder* r, const sinew_data* d) {
   if (!r) return;
-  if (!d || d->model->hash != r->model) {  // another model's arrays have other lengths
+  if (!d || sinew_model_hash(sinew_data_model(d)) != r->model) {  // another model's arrays have other lengths
     r->bad = 1;
     return;
   }
   r->rows++;
-  const limb_model* m = d->m;
-  double t = sim_time(d->s);
-  const double *q = sim_q(d->s), *qd = sim_qd(d->s);
+  double t = sinew_time(d);
   if (table_live(r, TAB_KIN, &r->kin_csv, &r->kin_sto)) {
+    const double *q = sinew_outputs(d, SINEW_Q), *qd = sinew_outputs(d, SINEW_QD);
     double* row = row_of(r, TAB_KIN);
     row[0] = t;
-    for (int j = 0; j < m->njoint; j++) {
+    for (int j = 0; j < r->njoint; j++) {
       row[1 + 2 * j] = q[j];
       row[2 + 2 * j] = qd[j];
     }
     table_write(r, TAB_KIN, row, &r->kin_csv, &r->kin_sto);
   }
-  const vm_model* vm = m->vm;
-  const vm_data* v = sim_muscles(d->s);
-  const vm_afferents* a = sim_afferents(d->s);
-  const limb_path* p = sim_path(d->s);
   if (table_live(r, TAB_MUS, &r->mus_csv, &r->mus_sto)) {
-    data_excitation_for_step(d, r->exc, r->rate);  // used from this row's time
+    sinew_excitation_for_step(d, r->exc, r->rate);  // used from this row's time
+    sinew_fibre_activation(d, r->af);
+    const double *lmt = sinew_outputs(d, SINEW_LMT), *vmt = sinew_outputs(d, SINEW_VMT),
+                 *lce = sinew_outputs(d, SINEW_LCE), *vce = sinew_outputs(d, SINEW_VCE),
+                 *ace = sinew_outputs(d, SINEW_ACE), *force = sinew_outputs(d, SINEW_FORCE),
+                 *u_eff = sinew_outputs(d, SINEW_U_EFF), *act = sinew_outputs(d, SINEW_ACTIVATION),
+                 *power = sinew_outputs(d, SINEW_POWER), *energy = sinew_outputs(d, SINEW_ENERGY);
     double* row = row_of(r, TAB_MUS);
     int c = 0;
     row[c++] = t;
-    for (int i = 0; i < m->nmuscle; i++) {
-      double l0 = vm->l0[i];
-      double f[] = {r->exc[i],   p->lmt[i],        p->vmt[i],        v->lce[i],  v->vce[i],
-                    v->ace[i],   v->lce[i] / l0,   v->vce[i] / l0,   v->force[i], v->force[i] / vm->f0[i],
-                    v->u_eff[i], d->activation[i], a->power[i],      a->energy[i]};
+    for (int i = 0; i < r->nmuscle; i++) {
+      double l0 = r->l0[i];
+      double f[] = {r->exc[i],  lmt[i],          vmt[i],          lce[i],   vce[i],
+                    ace[i],     lce[i] / l0,     vce[i] / l0,     force[i], force[i] / r->f0[i],
+                    u_eff[i],   act[i],          power[i],        energy[i]};
       for (int k = 0; k < NFIELD; k++) row[c++] = f[k];
-      for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++) {
-        double w = 0, af = 0;  // PCSA-weighted mean Af over the type's units
-        for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++) {
-          w += vm->unit_pcsa[u];
-          af += vm->unit_pcsa[u] * v->af[u];
-        }
-        row[c++] = af / w;
-      }
+      int g1 = i + 1 < r->nmuscle ? r->group_adr[i + 1] : r->ngroup;
+      for (int g = r->group_adr[i]; g < g1; g++) row[c++] = r->af[g];
     }
     table_write(r, TAB_MUS, row, &r->mus_csv, &r->mus_sto);
   }
   if (table_live(r, TAB_AFF, &r->aff_csv, NULL)) {
+    const double *ia = sinew_outputs(d, SINEW_IA), *ii = sinew_outputs(d, SINEW_II), *ib = sinew_outputs(d, SINEW_IB);
     double* row = row_of(r, TAB_AFF);
     row[0] = t;
-    for (int i = 0; i < m->nmuscle; i++) {
-      row[1 + 3 * i] = a->ia[i];
-      row[2 + 3 * i] = a->ii[i];
-      row[3 + 3 * i] = a->ib[i];
+    for (int i = 0; i < r->nmuscle; i++) {
+      row[1 + 3 * i] = ia[i];
+      row[2 + 3 * i] = ii[i];
+      row[3 + 3 * i] = ib[i];
     }
     table_write(r, TAB_AFF, row, &r->aff_csv, NULL);
   }
   if (table_live(r, TAB_CON, &r->con_csv, NULL)) {
-    const sim_contacts_out* o = sim_contacts(d->s);
-    const int dims = m->planar ? 2 : 3;
+    const double *force = sinew_outputs(d, SINEW_CONTACT_FORCE), *depth = sinew_outputs(d, SINEW_CONTACT_DEPTH),
+                 *on = sinew_outputs(d, SINEW_CONTACT_ON), *grf = sinew_outputs(d, SINEW_GRF),
+                 *cop = sinew_outputs(d, SINEW_COP);
+    const int dims = r->dims;
     double* row = row_of(r, TAB_CON);
     int c = 0;
     row[c++] = t;
-    for (int k = 0; k < m->ncontact; k++) {
-      for (int i = 0; i < dims; i++) row[c++] = o->force[3 * k + i];
-      row[c++] = o->depth[k];
-      row[c++] = o->on[k];
+    for (int k = 0; k < r->ncontact; k++) {
+      for (int i = 0; i < dims; i++) row[c++] = force[3 * k + i];
+      row[c++] = depth[k];
+      row[c++] = on[k];
     }
-    for (int b = 0; b < m->nbody; b++) {
-      if (!m->body_ncontact[b]) continue;
-      for (int i = 0; i < dims; i++) row[c++] = o->grf[3 * b + i];
-      row[c++] = o->cop[3 * b];
-      if (dims == 3) row[c++] = o->cop[3 * b + 2];
+    for (int b = 0; b < r->nbody; b++) {
+      if (!r->body_on[b]) continue;
+      for (int i = 0; i < dims; i++) row[c++] = grf[3 * b + i];
+      row[c++] = cop[3 * b];
+      if (dims == 3) row[c++] = cop[3 * b + 2];
     }
     table_write(r, TAB_CON, row, &r->con_csv, NULL);
   }
   if (table_live(r, TAB_CTL, &r->ctl_csv, NULL)) {
     double* row = row_of(r, TAB_CTL);
     row[0] = t;
-    row[1] = data_controller_now(d, &row[2]);
+    row[1] = sinew_controller_now(d, &row[2]);
     table_write(r, TAB_CTL, row, &r->ctl_csv, NULL);
   }
 }
@@ -498,6 +536,7 @@ FILE* sinew_recorder_extra(sinew_recorder* r, const char* name, sinew_error* e) 
 
 // the staged files of a run that also films: frames and the movie join the same commit
 out_stage* recorder_stage(sinew_recorder* r) { return r->st; }
+const char* recorder_dir(const sinew_recorder* r) { return r->dir; }
 
 static int close_all(sinew_recorder* r, diag* err) {
   csv_writer* w[] = {&r->kin_csv, &r->kin_sto, &r->mus_csv, &r->mus_sto, &r->aff_csv, &r->con_csv, &r->ctl_csv};
@@ -537,5 +576,8 @@ void sinew_recorder_free(sinew_recorder* r) {
   for (int k = 0; k < NTAB; k++) table_free(&r->tab[k]);
   free(r->dir);
   free(r->exc);
+  free(r->af);
+  free(r->group_adr);
+  free(r->body_on);
   free(r);
 }

@@ -1,18 +1,15 @@
 // run.c - whole experiments as the commands run them: sinew_run (a limb under gravity with
 // its muscles, its tables and reflexes, recorded and optionally filmed) and sinew_replay (a
-// limb driven by prescribed joint angles). The commands are option parsing plus these.
-#include <errno.h>
+// limb driven by prescribed joint angles). The commands are option parsing plus these. Written
+// against <sinew/sinew.h> alone, as any program of the library's would be.
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-#include "api_internal.h"
-#include "render.h"
-#include "stage.h"
-#include "steps.h"
-
-out_stage* recorder_stage(sinew_recorder* r);
+#include "sinew/sinew.h"
+#include "experiments.h"  // public types only: the sweep's statistics, the replay's figure
 
 static double wall(void) {
   struct timespec ts;
@@ -20,322 +17,25 @@ static double wall(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-// frames at t = k / fps: the state is interpolated linearly between the two steps around t
-typedef struct {
-  render* r;
-  render_movie* movie;
-  const char* frame_dir;        // the staged frames folder, or NULL
-  int fps, w, h;
-  long next, count;             // next frame index, frames in all
-  limb_kin* kin;
-  limb_path* path;
-  double *q0, *q1, *a0, *a1, *f0, *f1, *q, *a, *f;  // previous/current step; interpolated
-  film_overlay ov;
-  double *p0, *p1, *p, *x0, *x1, *x;  // the panel's values and the afferent rates: the same
-  double *c0, *c1, *c, *o0, *o1, *o;  // the contacts' forces (interpolated) and on (the nearer step's)
-  double t0, t1;
-  double duration;
-  int (*poll)(double t, double duration, void* user);  // the run's, asked before each frame
-  void* user;
-} filming;
-
-// the colour shows the neural activation: U_eff for continuous recruitment, else the
-// recruited PCSA weighted by firing rate over f_max (VM's Af, the active state, also falls
-// steeply at short fascicle lengths, which would hide what the muscle is being told to do)
-void film_state(const limb_model* m, const sim* s, double* q, double* act, double* fas) {
-  const vm_data* d = sim_muscles(s);
-  const vm_model* vm = m->vm;
-  sim_coords(s, q, NULL);
-  for (int i = 0; i < m->nmuscle; i++) {
-    double a = 0;
-    if (vm->recruitment[i] == VM_RECRUIT_CONTINUOUS) a = d->u_eff[i];
-    else
-      for (int g = vm->group_adr[i]; g < vm->group_adr[i] + vm->group_num[i]; g++)
-        for (int u = vm->group_unit_adr[g]; u < vm->group_unit_adr[g] + vm->group_unit_num[g]; u++)
-          a += vm->unit_pcsa[u] * fmin(1.0, d->f_env[u] / 2.0);
-    act[i] = a;
-    fas[i] = d->lce[i] * vm->cos_penn[i];
-  }
-}
-
-void film_contacts(const limb_model* m, const sim* s, double* force, double* on) {
-  const sim_contacts_out* c = m->ncontact > 0 ? sim_contacts(s) : NULL;
-  if (!c) return;
-  memcpy(force, c->force, sizeof(double) * 3 * (size_t)m->ncontact);
-  memcpy(on, c->on, sizeof(double) * (size_t)m->ncontact);
-}
-
-// the panel's muscle columns: the recorders' names and units
-static const char* const film_field[] = {"lmt",  "vmt", "lce", "vce",   "ace",    "force",    "u_eff",
-                                         "ia",   "ii",  "ib",  "power", "energy", "lce_norm", "force_norm"};
-static const char* const film_unit[] = {"m", "m/s", "m", "m/s", "m/s^2", "N", "", "pps", "pps", "pps", "W", "J", "", ""};
-enum { FIELD_IA = 7 };
-
-int film_overlay_parse(const limb_model* m, int labels, const char* panel, const char* show, film_overlay* ov,
-                       diag* err) {
-  memset(ov, 0, sizeof *ov);
-  ov->labels = labels;
-  ov->show = -1;
-  if (show) {
-    static const char* const rates[3] = {"ia", "ii", "ib"};
-    for (int k = 0; k < 3; k++)
-      if (!strcmp(show, rates[k])) ov->show = k;
-    if (ov->show < 0) return diag_set(err, "", 0, "--show: '%s' is not a rate (ia, ii or ib)", show), 2;
-  }
-  for (const char* c = panel; c && *c;) {
-    const char* e = strchr(c, ',');
-    size_t n = e ? (size_t)(e - c) : strlen(c);
-    if (n == 0 || n >= sizeof ov->name[0])
-      return diag_set(err, "", 0, "--panel: an empty or overlong column name in '%s'", panel), 2;
-    if (ov->npanel == FILM_PANEL_MAX) return diag_set(err, "", 0, "--panel: more than %d columns", FILM_PANEL_MAX), 2;
-    int k = ov->npanel;
-    memcpy(ov->name[k], c, n);
-    ov->name[k][n] = '\0';
-    ov->joint[k] = ov->muscle[k] = ov->field[k] = -1;
-    char* dot = strrchr(ov->name[k], '.');
-    if (dot) {
-      *dot = '\0';
-      const char* f = dot + 1;
-      if (!strcmp(f, "q") || !strcmp(f, "qd")) {
-        for (int j = 0; j < m->njoint; j++)
-          if (!strcmp(m->joint_name[j], ov->name[k])) ov->joint[k] = j;
-        ov->field[k] = f[1] ? 1 : 0;
-        const int slide = ov->joint[k] >= 0 && m->joint_type[ov->joint[k]] == LIMB_SLIDE;  // metres
-        ov->unit[k] = f[1] ? (slide ? "m/s" : "rad/s") : (slide ? "m" : "rad");
-      } else {
-        ov->muscle[k] = limb_muscle(m, ov->name[k]);
-        for (size_t g = 0; g < sizeof film_field / sizeof film_field[0]; g++)
-          if (!strcmp(f, film_field[g])) ov->field[k] = (int)g, ov->unit[k] = film_unit[g];
-      }
-      *dot = '.';
-    }
-    if ((ov->joint[k] < 0 && ov->muscle[k] < 0) || ov->field[k] < 0)
-      return diag_set(err, "", 0,
-                      "--panel: unknown column '%s' (a <joint>.q or .qd, or a <muscle>.force, .lce, .ia, ... of %s)",
-                      ov->name[k], m->name), 2;
-    ov->npanel++;
-    c = e ? e + 1 : c + n;
-  }
-  return 0;
-}
-
-void film_extras(const limb_model* m, const sim* s, const film_overlay* ov, double* panel, double* aff) {
-  const vm_data* v = sim_muscles(s);
-  const vm_afferents* a = sim_afferents(s);
-  const limb_path* p = sim_path(s);
-  for (int k = 0; k < ov->npanel; k++) {
-    int i = ov->muscle[k], f = ov->field[k];
-    double x = 0;
-    if (ov->joint[k] >= 0) x = (f ? sim_qd(s) : sim_q(s))[ov->joint[k]];
-    else if (v && f <= 1) x = f ? p->vmt[i] : p->lmt[i];
-    else if (v && f <= 6) {
-      const double* src[] = {v->lce, v->vce, v->ace, v->force, v->u_eff};
-      x = src[f - 2][i];
-    } else if (a && f <= 11) {
-      const double* src[] = {a->ia, a->ii, a->ib, a->power, a->energy};
-      x = src[f - FIELD_IA][i];
-    } else if (v && f == 12) x = v->lce[i] / m->vm->l0[i];
-    else if (v && f == 13) x = v->force[i] / m->vm->f0[i];
-    panel[k] = x;
-  }
-  if (ov->show >= 0)
-    for (int i = 0; i < m->nmuscle; i++) {
-      const double* src = !a ? NULL : ov->show == 0 ? a->ia : ov->show == 1 ? a->ii : a->ib;
-      aff[i] = src ? src[i] : 0.0;
-    }
-}
-
-int film_overlay_apply(render* r, const film_overlay* ov, diag* err) {
-  static const char* const rate_name[3] = {"Ia", "II", "Ib"};
-  const char* names[FILM_PANEL_MAX];
-  for (int k = 0; k < ov->npanel; k++) names[k] = ov->name[k];
-  return render_set_overlay(r, ov->labels, ov->npanel, names, ov->unit, ov->show >= 0 ? rate_name[ov->show] : NULL, err);
-}
-
-// render every frame whose time lies in (t0, t1] (t0 included for the first): 0, -1 with err,
-// or 1 when the poll asked to stop (a frame can take long: a signal is seen between frames)
-static int film_until(filming* fm, const limb_model* m, diag* err) {
-  while (fm->next < fm->count) {
-    double t = (double)fm->next / fm->fps;
-    if (t > fm->t1 + 1e-9) break;
-    if (fm->poll && fm->poll(t, fm->duration, fm->user)) return 1;
-    double w = fm->t1 > fm->t0 ? (t - fm->t0) / (fm->t1 - fm->t0) : 1.0;
-    if (w < 0) w = 0;
-    for (int j = 0; j < m->njoint; j++) fm->q[j] = fm->q0[j] + w * (fm->q1[j] - fm->q0[j]);
-    for (int i = 0; i < m->nmuscle; i++) {
-      fm->a[i] = fm->a0[i] + w * (fm->a1[i] - fm->a0[i]);
-      fm->f[i] = fm->f0[i] + w * (fm->f1[i] - fm->f0[i]);
-      fm->x[i] = fm->x0[i] + w * (fm->x1[i] - fm->x0[i]);
-    }
-    for (int k = 0; k < fm->ov.npanel; k++) fm->p[k] = fm->p0[k] + w * (fm->p1[k] - fm->p0[k]);
-    for (int k = 0; k < 3 * m->ncontact; k++) fm->c[k] = fm->c0[k] + w * (fm->c1[k] - fm->c0[k]);
-    for (int k = 0; k < m->ncontact; k++) fm->o[k] = w < 0.5 ? fm->o0[k] : fm->o1[k];
-    limb_forward(m, fm->q, NULL, fm->kin);
-    limb_path_eval(m, fm->kin, fm->path);
-    render_scene sc = {.kin = fm->kin, .path = fm->path, .activation = fm->a, .fascicle = fm->f, .time = t, .show_time = 1,
-                       .panel = fm->p, .afferent = fm->ov.show >= 0 ? fm->x : NULL,
-                       .contact_force = m->ncontact > 0 ? fm->c : NULL, .contact_on = m->ncontact > 0 ? fm->o : NULL};
-    const uint8_t* px = render_frame(fm->r, &sc);
-    if (fm->frame_dir) {
-      char name[32];
-      snprintf(name, sizeof name, "%06ld.png", fm->next);
-      // straight into the staged folder, which appears whole or not at all
-      char* p = path_join(fm->frame_dir, name);
-      FILE* fp = p ? fopen(p, "wb") : NULL;
-      int rc = !fp ? diag_set(err, fm->frame_dir, 0, "cannot write a frame: %s", p ? strerror(errno) : "out of memory")
-                   : render_write_png_fp(fp, p, px, fm->w, fm->h, err);
-      if (fp && fclose(fp) != 0 && rc == 0) rc = diag_set(err, p, 0, "write failed: %s", strerror(errno));
-      free(p);
-      if (rc) return -1;
-    }
-    if (fm->movie && render_movie_frame(fm->movie, px, err)) return -1;
-    fm->next++;
-  }
-  return 0;
-}
-
-// the movie's end: ffmpeg closed and waited for, its file checked; 0 or -1
-static int film_finish(filming* fm, diag* err) {
-  render_movie* mv = fm->movie;
-  fm->movie = NULL;
-  return render_movie_finish(mv, err);
-}
-
-static void film_free(filming* fm) {
-  render_movie_cancel(fm->movie);
-  fm->movie = NULL;
-  render_free(fm->r);
-  limb_kin_free(fm->kin);
-  limb_path_free(fm->path);
-  free(fm->q0);
-  memset(fm, 0, sizeof *fm);
-}
-
-// the state at a step's end, and that state as the start of the next interval
-static void film_capture(filming* fm, const limb_model* m, const sim* s) {
-  film_state(m, s, fm->q1, fm->a1, fm->f1);
-  film_extras(m, s, &fm->ov, fm->p1, fm->x1);
-  film_contacts(m, s, fm->c1, fm->o1);
-}
-
-static void film_shift(filming* fm, const limb_model* m) {
-  size_t nj = (size_t)m->njoint + 1, nm = (size_t)m->nmuscle + 1;
-  memcpy(fm->q0, fm->q1, sizeof(double) * nj);
-  memcpy(fm->a0, fm->a1, sizeof(double) * nm);
-  memcpy(fm->f0, fm->f1, sizeof(double) * nm);
-  memcpy(fm->x0, fm->x1, sizeof(double) * nm);
-  memcpy(fm->p0, fm->p1, sizeof(double) * FILM_PANEL_MAX);
-  memcpy(fm->c0, fm->c1, sizeof(double) * 3 * (size_t)m->ncontact);
-  memcpy(fm->o0, fm->o1, sizeof(double) * (size_t)m->ncontact);
-}
-
-// frames and movie staged in st, the first frame drawn; the run's status on failure
-static int film_open(filming* fm, const limb_model* m, const sim* s, const sinew_run_options* o, double duration,
-                     out_stage* st, diag* err) {
-  render_camera cam;
-  if (!o->camera) return diag_set(err, "", 0, "a movie or frames need a camera file"), 2;
-  if (render_camera_load(o->camera, &cam, err)) return 2;
-  int w = o->width > 0 ? o->width : 640, h = o->height > 0 ? o->height : 480;
-  if (o->movie && (w % 2 || h % 2)) return diag_set(err, "", 0, "a movie needs an even size (H.264, yuv420p), got %dx%d", w, h), 2;
-  int nj = m->njoint + 1, nm = m->nmuscle + 1, nc = m->ncontact;
-  if (film_overlay_parse(m, o->labels, o->panel, o->show, &fm->ov, err)) return 2;
-  fm->r = render_new(m, &cam, w, h, err);
-  if (!fm->r) return 1;
-  if (film_overlay_apply(fm->r, &fm->ov, err)) return 1;
-  fm->kin = limb_kin_new(m);
-  fm->path = limb_path_new(m);
-  fm->q0 = calloc((size_t)(3 * nj + 9 * nm + 3 * FILM_PANEL_MAX + 12 * nc), sizeof(double));
-  if (!fm->kin || !fm->path || !fm->q0) return diag_set(err, "", 0, "out of memory"), 1;
-  fm->fps = o->fps > 0 ? o->fps : 30;
-  fm->duration = duration;
-  fm->poll = o->poll;
-  fm->user = o->user;
-  fm->w = w;
-  fm->h = h;
-  fm->count = (long)floor(duration * fm->fps + 1e-9) + 1;
-  fm->q1 = fm->q0 + nj;
-  fm->q = fm->q1 + nj;
-  fm->a0 = fm->q + nj;
-  fm->a1 = fm->a0 + nm;
-  fm->a = fm->a1 + nm;
-  fm->f0 = fm->a + nm;
-  fm->f1 = fm->f0 + nm;
-  fm->f = fm->f1 + nm;
-  fm->x0 = fm->f + nm;
-  fm->x1 = fm->x0 + nm;
-  fm->x = fm->x1 + nm;
-  fm->p0 = fm->x + nm;
-  fm->p1 = fm->p0 + FILM_PANEL_MAX;
-  fm->p = fm->p1 + FILM_PANEL_MAX;
-  fm->c0 = fm->p + FILM_PANEL_MAX;
-  fm->c1 = fm->c0 + 3 * nc;
-  fm->c = fm->c1 + 3 * nc;
-  fm->o0 = fm->c + 3 * nc;
-  fm->o1 = fm->o0 + nc;
-  fm->o = fm->o1 + nc;
-  if (o->frames) {
-    char* p = path_join(o->out_dir, "frames");
-    fm->frame_dir = p ? out_stage_dir(st, p, err) : NULL;
-    free(p);
-    if (!fm->frame_dir) return 2;
-  }
-  if (o->movie) {
-    char* p = path_join(o->out_dir, "movie.mp4");
-    const char* tmp = p ? out_stage_external(st, p, err) : NULL;
-    free(p);
-    if (!tmp) return 2;
-    fm->movie = render_movie_open(tmp, w, h, fm->fps, err);
-    if (!fm->movie) return 1;
-  }
-  film_capture(fm, m, s);
-  fm->t0 = fm->t1 = 0.0;
-  film_shift(fm, m);
-  int rc = film_until(fm, m, err);
-  return rc > 0 ? 3 : rc ? 1 : 0;
-}
-
-// film_open when there are frames to draw; else the overlays are still checked, so that a bad
-// --panel or --show is the same usage error with or without them
-static int film_start(filming* fm, const limb_model* m, const sim* s, const sinew_run_options* o, double duration,
-                      out_stage* st, diag* err) {
-  if (o->movie || o->frames) return film_open(fm, m, s, o, duration, st, err);
-  film_overlay ov;
-  return film_overlay_parse(m, o->labels, o->panel, o->show, &ov, err);
-}
-
-// after the step that ended at t1: draw the frames that fall in it
-static int film_step(filming* fm, const limb_model* m, const sim* s, double t1, double dt, diag* err) {
-  if ((double)fm->next / fm->fps <= t1 + 1e-9) {
-    film_shift(fm, m);
-    film_capture(fm, m, s);
-    fm->t0 = fm->t1;
-    fm->t1 = t1;
-    return film_until(fm, m, err);
-  }
-  if ((double)(fm->next) / fm->fps <= t1 + dt + 1e-9) {
-    // the next step holds a frame: keep this step's state as its start
-    film_capture(fm, m, s);
-    fm->t1 = t1;
-  }
-  return 0;
-}
-
 // --hold: the excitations that hold q0 (the model's init where NULL), and the data put at
 // that held state; 0, 1 (the pose cannot be held) or 2 (bad input)
 static int run_hold(const sinew_model* model, sinew_data* d, const sinew_run_options* o, sinew_error* e) {
-  const limb_model* m = model->limb;
   if (o->excitation) {
-    diag_set((diag*)e, o->excitation, 0, "a held run takes the held excitations as its base: no excitation table");
+    exp_fail(e, o->excitation, 0, "a held run takes the held excitations as its base: no excitation table");
     return 2;
   }
-  size_t nj = (size_t)(m->njoint > 0 ? m->njoint : 1), nm = (size_t)(m->nmuscle > 0 ? m->nmuscle : 1);
+  const int njoint = sinew_model_count(model, SINEW_JOINT), nmuscle = sinew_model_count(model, SINEW_MUSCLE);
+  size_t nj = (size_t)(njoint > 0 ? njoint : 1), nm = (size_t)(nmuscle > 0 ? nmuscle : 1);
   double* q = malloc(sizeof(double) * (nj + nm));
   if (!q) {
-    diag_set((diag*)e, m->file, 0, "out of memory");
+    exp_fail(e, sinew_model_file(model), 0, "out of memory");
     return 2;
   }
   double* u = q + nj;
-  for (int j = 0; j < m->njoint; j++) q[j] = o->q0 ? o->q0[j] : m->joint_init[j];
+  for (int j = 0; j < njoint; j++) {
+    if (o->q0) q[j] = o->q0[j];
+    else sinew_joint_range(model, j, NULL, NULL, &q[j]);
+  }
   sinew_hold_options ho = {.cocontraction = o->cocontraction, .dt = sinew_dt(d)};
   int rc = sinew_hold(model, q, &ho, u, NULL, NULL, e);
   int status = rc < 0 ? 2 : rc > 0 ? 1 : 0;
@@ -356,18 +56,19 @@ static int table_stop(void* user) {
   return p->poll && p->poll(0.0, p->duration, p->user);
 }
 
-// the run's statistics at one instant (sweep summaries: run_stats in api_internal.h)
+// the run's statistics at one instant (sweep summaries: run_stats in experiments.h)
 static void stats_update(run_stats* st, const sinew_data* d) {
   if (!st) return;
-  const limb_model* m = d->m;
+  const sinew_model* m = sinew_data_model(d);
+  const int njoint = sinew_model_count(m, SINEW_JOINT), nmuscle = sinew_model_count(m, SINEW_MUSCLE);
   const double *q = sinew_outputs(d, SINEW_Q), *f = sinew_outputs(d, SINEW_FORCE), *ia = sinew_outputs(d, SINEW_IA),
                *ib = sinew_outputs(d, SINEW_IB);
-  for (int j = 0; j < m->njoint; j++) {
+  for (int j = 0; j < njoint; j++) {
     st->q_final[j] = q[j];
     if (st->n == 0 || q[j] < st->q_min[j]) st->q_min[j] = q[j];
     if (st->n == 0 || q[j] > st->q_max[j]) st->q_max[j] = q[j];
   }
-  for (int i = 0; i < m->nmuscle; i++) {
+  for (int i = 0; i < nmuscle; i++) {
     if (st->n == 0 || f[i] > st->force_peak[i]) st->force_peak[i] = f[i];
     if (st->n == 0) st->force_sum[i] = st->ia_sum[i] = st->ib_sum[i] = 0.0;
     st->force_sum[i] += f[i];
@@ -380,7 +81,6 @@ static void stats_update(run_stats* st, const sinew_data* d) {
 // run.h5 names the run's inputs and options, so that a reader needs nothing else
 static void run_attrs(sinew_recorder* rec, const sinew_model* model, const sinew_run_options* o, double duration,
                       double dt, double out_dt) {
-  const limb_model* m = model->limb;
   const char* files[][2] = {{"excitation", o->excitation}, {"fusimotor", o->fusimotor},
                             {"reflex", o->reflex},         {"perturb", o->perturb},
                             {"controller", o->controller}};
@@ -392,16 +92,20 @@ static void run_attrs(sinew_recorder* rec, const sinew_model* model, const sinew
               {"muscles_off", o->muscles_off}, {"no_damping", o->no_damping}, {"hold", o->hold},
               {"cocontraction", o->cocontraction}, {"compress", o->compress}};
   for (size_t k = 0; k < sizeof nums / sizeof nums[0]; k++) sinew_recorder_attr_num(rec, nums[k].key, nums[k].v, NULL);
-  char key[LIMB_NAME_MAX + 16];
-  for (int j = 0; j < m->njoint; j++) {  // the initial angles [rad]
-    snprintf(key, sizeof key, "init.%s", m->joint_name[j]);
-    sinew_recorder_attr_num(rec, key, o->q0 ? o->q0[j] : m->joint_init[j], NULL);
+  char key[64 + 16];  // the limb's names are at most 63 characters (LIMB_NAME_MAX)
+  for (int j = 0; j < sinew_model_count(model, SINEW_JOINT); j++) {  // the initial angles [rad]
+    double init;
+    sinew_joint_range(model, j, NULL, NULL, &init);
+    snprintf(key, sizeof key, "init.%s", sinew_model_name(model, SINEW_JOINT, j));
+    sinew_recorder_attr_num(rec, key, o->q0 ? o->q0[j] : init, NULL);
   }
   // the parameter overrides the model was loaded with (--set-param), each under its own key
   char okey[300];
-  for (int k = 0; k < model->noverride; k++) {
-    snprintf(okey, sizeof okey, "set_param.%s", model->override_key[k]);
-    sinew_recorder_attr_num(rec, okey, model->override_value[k], NULL);
+  for (int k = 0; k < sinew_model_override_count(model); k++) {
+    double v;
+    const char* ok = sinew_model_override(model, k, &v);
+    snprintf(okey, sizeof okey, "set_param.%s", ok);
+    sinew_recorder_attr_num(rec, okey, v, NULL);
   }
 }
 
@@ -409,51 +113,63 @@ int sinew_run(const sinew_model* model, const sinew_run_options* o, sinew_run_re
   return run_with_stats(model, o, res, e, NULL);
 }
 
+// the first parameter override that sets a reflex loop ("reflex.<from>.<afferent>.<to>.<attr>"),
+// or NULL
+static const char* reflex_override(const sinew_model* model) {
+  for (int k = 0; k < sinew_model_override_count(model); k++) {
+    const char* key = sinew_model_override(model, k, NULL);
+    if (!strncmp(key, "reflex.", 7)) return key;
+  }
+  return NULL;
+}
+
+// a table loaded with the run's poll: 0, or the run's status (2 bad input, 3 stopped)
+static int load_table(sinew_data* d, sinew_table which, const char* path, table_poll* tp, sinew_error* e) {
+  int rc = sinew_load_table(d, which, path, table_stop, tp, e);
+  return rc > 0 ? 3 : rc ? 2 : 0;
+}
+
 int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_run_result* res, sinew_error* e,
                    run_stats* stats) {
-  diag* err = (diag*)e;
-  if (!model || !o) return diag_set(err, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
-  const limb_model* m = model->limb;
+  if (!model || !o) return exp_fail(e, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
   double dt = o->dt > 0 ? o->dt : 1e-3, out_dt = o->out_dt > 0 ? o->out_dt : dt;
   sinew_run_result rr = {0};
   int status = 0;
-  filming fm = {0};
+  sinew_film* film = NULL;
   sinew_recorder* rec = NULL;
   sinew_options so = {.dt = dt, .muscles_off = o->muscles_off, .no_damping = o->no_damping};
   sinew_data* d = sinew_data_new(model, o->q0, &so, e);
   if (!d) return 2;
   table_poll tp = {o->poll, o->user, o->duration > 0 ? o->duration : 1.0};
-  csv_poll cp = {table_stop, &tp};
-  int rc = data_load_excitation(d, o->excitation, &cp, err);
-  if (rc == 0) rc = data_load_fusimotor(d, o->fusimotor, &cp, err);
-  if (rc == 0) rc = sinew_load_reflexes(d, o->reflex, e);
-  if (rc == 0) rc = sinew_load_controller(d, o->controller, e);
-  if (rc == 0) rc = data_load_perturbation(d, o->perturb, &cp, err);
-  if (rc) {
-    status = rc == CSV_STOPPED ? 3 : 2;
-    goto done;
-  }
-  if (m->nreflex_override > 0 && !o->reflex) {
-    diag_set(err, m->file, 0, "the override '%s' sets a reflex loop, but the run has no reflex file",
-             m->reflex_override[0].key);
+  status = load_table(d, SINEW_TABLE_EXCITATION, o->excitation, &tp, e);
+  if (!status) status = load_table(d, SINEW_TABLE_FUSIMOTOR, o->fusimotor, &tp, e);
+  if (!status && sinew_load_reflexes(d, o->reflex, e)) status = 2;
+  if (!status && sinew_load_controller(d, o->controller, e)) status = 2;
+  if (!status) status = load_table(d, SINEW_TABLE_PERTURBATION, o->perturb, &tp, e);
+  if (status) goto done;
+  const char* rx_key = reflex_override(model);
+  if (rx_key && !o->reflex) {
+    exp_fail(e, sinew_model_file(model), 0, "the override '%s' sets a reflex loop, but the run has no reflex file",
+             rx_key);
     status = 2;
     goto done;
   }
   if (o->hold && (status = run_hold(model, d, o, e))) goto done;
-  double duration = o->duration > 0 ? o->duration : d->exc.loaded ? limb_excitation_end(&d->exc) : 1.0;
+  const double table_end = sinew_excitation_end(d);
+  double duration = o->duration > 0 ? o->duration : !isnan(table_end) ? table_end : 1.0;
   long nsteps, every;
   if (!(duration > 0)) {
-    diag_set(err, o->excitation ? o->excitation : "", 0, "the duration must be positive (the table ends at t = 0)");
+    exp_fail(e, o->excitation ? o->excitation : "", 0, "the duration must be positive (the table ends at t = 0)");
     status = 2;
     goto done;
   }
-  if (steps_check(dt, out_dt, duration, 0, &nsteps, &every, err)) {
+  if (sinew_steps_check(dt, out_dt, duration, &nsteps, &every, e)) {
     status = 2;
     goto done;
   }
   long nrows = nsteps / every + 1;
   if (o->format != SINEW_FORMAT_CSV && o->format != SINEW_FORMAT_H5) {
-    diag_set(err, "", 0, "unknown output format %d (SINEW_FORMAT_CSV or SINEW_FORMAT_H5)", o->format);
+    exp_fail(e, "", 0, "unknown output format %d (SINEW_FORMAT_CSV or SINEW_FORMAT_H5)", o->format);
     status = 2;
     goto done;
   }
@@ -469,7 +185,7 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
     goto done;
   }
   if (h5) run_attrs(rec, model, o, duration, dt, out_dt);
-  if ((status = film_start(&fm, m, d->s, o, duration, recorder_stage(rec), err))) goto done;
+  if ((status = sinew_film_open(d, o, duration, rec, &film, e))) goto done;
   double w0 = wall();
   sinew_recorder_row(rec, d);
   rr.rows = 1;
@@ -485,18 +201,14 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
       goto done;
     }
     stats_update(stats, d);
-    int filmed = fm.r ? film_step(&fm, m, d->s, (double)(k + 1) * dt, dt, err) : 0;
-    if (filmed) {
-      status = filmed > 0 ? 3 : 1;
-      goto done;
-    }
+    if ((status = sinew_film_step(film, d, e))) goto done;
     if ((k + 1) % every == 0) {
       sinew_recorder_row(rec, d);
       rr.rows++;
     }
   }
-  if (fm.movie) {
-    if (film_finish(&fm, err)) {
+  if (o->movie) {
+    if (sinew_film_finish(film, e)) {
       status = 1;
       goto done;
     }
@@ -511,12 +223,12 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
     status = 1;
     goto done;
   }
-  rr.frames = fm.next;
+  rr.frames = sinew_film_frames(film);
   rr.steps = nsteps;
   rr.wall_s = wall() - w0;
 done:
-  film_free(&fm);           // stops ffmpeg first if the run did not finish
-  sinew_recorder_free(rec); // removes every temporary that was not committed
+  sinew_film_free(film);     // stops ffmpeg first if the run did not finish
+  sinew_recorder_free(rec);  // removes every temporary that was not committed
   sinew_data_free(d);
   if (res) *res = rr;
   return status;
@@ -555,96 +267,69 @@ static void trace_free(trace* tr) {
   for (int k = 0; k < 6; k++) free(tr->v[k]);
 }
 
-// DIR/fascicles.png: path and fascicle lengths [mm] of the two muscles, each on its own axes
-// (the path is the longer by the tendon: on shared axes the fascicles' excursion is flat),
-// Ia below, and fascicle against path (the tendon's share of the stretch: slope 1/cos(penn)
-// for a rigid tendon)
-static int replay_plot(const limb_model* m, const trace* tr, const int* pm, sinew_recorder* rec, const char* dir,
-                       diag* err) {
-  char la[2][96], lb[2][96], lc[2][96];
-  plot_series path_s[2], fas_s[2], ia_s[2], fvp_s[2];
-  static const uint8_t col[2][3] = {{30, 90, 200}, {230, 110, 20}};
-  for (int c2 = 0; c2 < 2; c2++) {
-    snprintf(la[c2], sizeof la[c2], "%s path", m->muscle_name[pm[c2]]);
-    snprintf(lb[c2], sizeof lb[c2], "%s fascicle", m->muscle_name[pm[c2]]);
-    snprintf(lc[c2], sizeof lc[c2], "%s Ia", m->muscle_name[pm[c2]]);
-    const uint8_t* c = col[c2];
-    path_s[c2] = (plot_series){tr->t, tr->v[2 * c2], (int)tr->n, {c[0], c[1], c[2]}, 2, la[c2]};
-    fas_s[c2] = (plot_series){tr->t, tr->v[2 * c2 + 1], (int)tr->n, {c[0], c[1], c[2]}, 2, lb[c2]};
-    ia_s[c2] = (plot_series){tr->t, tr->v[4 + c2], (int)tr->n, {c[0], c[1], c[2]}, 2, lc[c2]};
-    fvp_s[c2] = (plot_series){tr->v[2 * c2], tr->v[2 * c2 + 1], (int)tr->n, {c[0], c[1], c[2]}, 2, m->muscle_name[pm[c2]]};
-  }
-  const plot_panel panels[4] = {
-      {path_s, 2, "path length (mm)", "t (s)", "Path (muscle-tendon) length", {0.0, 0.0, 0.6, 0.34}},
-      {fas_s, 2, "fascicle length (mm)", "t (s)", "Fascicle length", {0.0, 0.34, 0.6, 0.33}},
-      {ia_s, 2, "Ia rate (pps)", "t (s)", "Spindle primary (Ia)", {0.0, 0.67, 0.6, 0.33}},
-      {fvp_s, 2, "fascicle length (mm)", "path length (mm)", "Fascicle against path", {0.6, 0.0, 0.4, 0.67}},
-  };
-  FILE* fp = sinew_recorder_extra(rec, "fascicles.png", (sinew_error*)err);
-  char* path = path_join(dir, "fascicles.png");  // messages name the file by its path
-  int rc = !fp ? -1 : plot_write_png(fp, path ? path : "fascicles.png", 1100, 860, 4, panels, err);
+// DIR/fascicles.png: the two muscles' traces (replay_figure, experiments.h)
+static int replay_plot(const sinew_model* model, const trace* tr, const int* pm, sinew_recorder* rec,
+                       const char* dir, sinew_error* e) {
+  const char* names[2] = {sinew_model_name(model, SINEW_MUSCLE, pm[0]), sinew_model_name(model, SINEW_MUSCLE, pm[1])};
+  const double* const v[6] = {tr->v[0], tr->v[1], tr->v[2], tr->v[3], tr->v[4], tr->v[5]};
+  FILE* fp = sinew_recorder_extra(rec, "fascicles.png", e);
+  if (!fp) return -1;
+  // messages name the file by its path
+  size_t n = strlen(dir) + sizeof "/fascicles.png";
+  char* path = malloc(n);
+  if (path) snprintf(path, n, "%s/fascicles.png", dir);
+  int rc = replay_figure(fp, path ? path : "fascicles.png", names, tr->n, tr->t, v, e);
   free(path);
   return rc;
 }
 
 int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_replay_result* res, sinew_error* e) {
-  diag* err = (diag*)e;
-  if (!model || !o) return diag_set(err, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
-  const limb_model* m = model->limb;
+  if (!model || !o) return exp_fail(e, "", 0, "no %s given (NULL)", model ? "options" : "model"), 2;
+  const int njoint = sinew_model_count(model, SINEW_JOINT), nmuscle = sinew_model_count(model, SINEW_MUSCLE);
   sinew_replay_result rr = {0};
-  if (m->nmuscle == 0) return diag_set(err, m->file, 0, "the limb has no muscles: there is nothing to replay"), 2;
+  if (nmuscle == 0)
+    return exp_fail(e, sinew_model_file(model), 0, "the limb has no muscles: there is nothing to replay"), 2;
   double dt = o->dt > 0 ? o->dt : 1e-3, out_dt = o->out_dt > 0 ? o->out_dt : dt;
   int status = 0;
-  limb_kinematics kin = {0};
-  limb_excitation exc = {0};
-  limb_fusimotor fus = {0};
+  sinew_kinematics* kin = NULL;
   trace tr = {0};
-  filming fm = {0};
+  sinew_film* film = NULL;
   sinew_recorder* rec = NULL;
   sinew_data* d = NULL;
-  int nj = m->njoint + 1;
+  int nj = njoint + 1;
   double* q = calloc(2 * (size_t)nj, sizeof(double));
   double* qd = q ? q + nj : NULL;
-  if (!q) return diag_set(err, "", 0, "out of memory"), 1;
+  if (!q) return exp_fail(e, "", 0, "out of memory"), 1;
   if (!o->kinematics) {
-    diag_set(err, "", 0, "a replay needs a joint-angle table");
+    exp_fail(e, "", 0, "a replay needs a joint-angle table");
     status = 2;
     goto done;
   }
   table_poll tp = {o->poll, o->user, 1.0};
-  csv_poll cp = {table_stop, &tp};
-  int rc = limb_kinematics_load(&kin, o->kinematics, m, &cp, err);
+  int rc = sinew_kinematics_load(model, o->kinematics, table_stop, &tp, &kin, e);
   if (rc) {
-    status = rc == CSV_STOPPED ? 3 : 2;
+    status = rc > 0 ? 3 : 2;
     goto done;
   }
-  const double t0 = csv_at(&kin.t, 0, 0), t_end = csv_at(&kin.t, kin.t.nrow - 1, 0);
+  double t0, t_end;
+  sinew_kinematics_span(kin, &t0, &t_end);
   long nsteps, every;
-  if (steps_check(dt, out_dt, t_end - t0, 0, &nsteps, &every, err)) {
+  if (sinew_steps_check(dt, out_dt, t_end - t0, &nsteps, &every, e)) {
     status = 2;
     goto done;
   }
   // the data starts at the table's first pose at rest, then moves kinematically; its own
-  // time runs from 0, the table's from t0
-  limb_kinematics_at(&kin, m, t0, q, qd);
+  // time runs from 0, its tables' (the kinematics' too) from t0
+  sinew_kinematics_at(kin, t0, q, qd);
   sinew_options so = {.dt = dt};
   d = sinew_data_new(model, q, &so, e);
-  if (!d) {
+  if (!d || sinew_set_table_origin(d, t0, e)) {
     status = 2;
     goto done;
   }
-  // the tables run in the replay's time (from t0), so the replay applies them itself
-  rc = o->excitation ? limb_excitation_load(&exc, o->excitation, m, &cp, err) : 0;
-  if (rc == 0 && o->fusimotor) rc = limb_fusimotor_load(&fus, o->fusimotor, m, &cp, err);
-  if (rc) {
-    status = rc == CSV_STOPPED ? 3 : 2;
-    goto done;
-  }
-  vm_afferents* aff = sim_afferents_mut(d->s);
-  if (fus.loaded) {
-    limb_fusimotor_at(&fus, t0, aff->gamma_dynamic, aff->gamma_static);
-    sim_reset_afferents(d->s);
-  }
+  // before the first step a fusimotor table settles the spindles at its value at t0
+  if ((status = load_table(d, SINEW_TABLE_EXCITATION, o->excitation, &tp, e))) goto done;
+  if ((status = load_table(d, SINEW_TABLE_FUSIMOTOR, o->fusimotor, &tp, e))) goto done;
   if (sinew_set_kinematics(d, q, qd, e)) {
     status = 1;
     goto done;
@@ -658,38 +343,35 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   sinew_run_options fo = {.out_dir = o->out_dir, .movie = o->movie, .frames = o->frames, .fps = o->fps,
                           .width = o->width, .height = o->height, .camera = o->camera,
                           .labels = o->labels, .panel = o->panel, .show = o->show};
-  if ((status = film_start(&fm, m, d->s, &fo, t_end - t0, recorder_stage(rec), err))) goto done;
+  if ((status = sinew_film_open(d, &fo, t_end - t0, rec, &film, e))) goto done;
   // the two muscles of the plot
-  int pm[2] = {limb_muscle(m, "sol"), limb_muscle(m, "mg")};
+  int pm[2] = {sinew_model_index(model, SINEW_MUSCLE, "sol"), sinew_model_index(model, SINEW_MUSCLE, "mg")};
   if (pm[0] < 0 || pm[1] < 0) {
     pm[0] = 0;
-    pm[1] = m->nmuscle > 1 ? 1 : 0;
+    pm[1] = nmuscle > 1 ? 1 : 0;
   }
-  const vm_data* v = sim_muscles(d->s);
-  const limb_path* p = sim_path(d->s);
-  double* base = sinew_inputs(d, SINEW_EXCITATION);
-  double* base_rate = sinew_inputs(d, SINEW_EXCITATION_RATE);
+  const double* lmt = sinew_outputs(d, SINEW_LMT);
+  const double* lce = sinew_outputs(d, SINEW_LCE);
+  const double* ia = sinew_outputs(d, SINEW_IA);
   for (long s = 0; s <= nsteps; s++) {
     double tt = t0 + (double)s * dt;
-    limb_excitation_at(&exc, tt, base, base_rate, m->nmuscle);
     if (s % every == 0) {
       sinew_recorder_row(rec, d);
       rr.rows++;
       double vals[6];
       for (int c2 = 0; c2 < 2; c2++) {
         int i = pm[c2];
-        vals[2 * c2] = 1e3 * p->lmt[i];
-        vals[2 * c2 + 1] = 1e3 * v->lce[i];
-        vals[4 + c2] = aff->ia[i];
+        vals[2 * c2] = 1e3 * lmt[i];
+        vals[2 * c2 + 1] = 1e3 * lce[i];
+        vals[4 + c2] = ia[i];
         // the fascicle a rigid tendon would give: the path less the tendon at L0T
-        double rigid = (p->lmt[i] - m->vm->l0t[i]) / m->vm->cos_penn[i];
-        double diff = fabs(v->lce[i] - rigid);
+        double diff = fabs(lce[i] - sinew_muscle_rigid_fascicle(model, i, lmt[i]));
         rr.rigid_max[c2] = fmax(rr.rigid_max[c2], diff);
         rr.rigid_mean[c2] += diff;
       }
       if (trace_push(&tr, tt, vals)) {
-        diag_set(err, "", 0, "out of memory");
-    status = 1;
+        exp_fail(e, "", 0, "out of memory");
+        status = 1;
         goto done;
       }
     }
@@ -698,29 +380,30 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
       status = 3;
       goto done;
     }
-    limb_fusimotor_at(&fus, tt + dt, aff->gamma_dynamic, aff->gamma_static);
     if (sinew_step(d, 1, e)) {
       status = 1;
-      snprintf(err->file, sizeof err->file, "%s", o->kinematics);
-      err->line = limb_kinematics_line(&kin);
+      if (e) {  // the table's row at the failure
+        snprintf(e->file, sizeof e->file, "%s", o->kinematics);
+        e->line = sinew_kinematics_line(kin);
+      }
       goto done;
     }
     // the next instant
-    limb_kinematics_at(&kin, m, t0 + (double)(s + 1) * dt, q, qd);
+    sinew_kinematics_at(kin, t0 + (double)(s + 1) * dt, q, qd);
     if (sinew_set_kinematics(d, q, qd, e)) {
       status = 1;
       goto done;
     }
-    if (fm.r && film_step(&fm, m, d->s, (double)(s + 1) * dt, dt, err)) {
+    if (sinew_film_step(film, d, e)) {
       status = 1;
       goto done;
     }
   }
-  if (fm.movie && film_finish(&fm, err)) {
+  if (sinew_film_finish(film, e)) {
     status = 1;
     goto done;
   }
-  if (replay_plot(m, &tr, pm, rec, o->out_dir, err)) {
+  if (replay_plot(model, &tr, pm, rec, o->out_dir, e)) {
     status = 1;
     goto done;
   }
@@ -736,14 +419,12 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   rr.plotted[0] = pm[0];
   rr.plotted[1] = pm[1];
   for (int c2 = 0; c2 < 2; c2++) rr.rigid_mean[c2] /= (double)(rr.rows > 0 ? rr.rows : 1);
-  rr.frames = fm.next;
+  rr.frames = sinew_film_frames(film);
 done:
-  film_free(&fm);
-  limb_excitation_free(&exc);
-  limb_fusimotor_free(&fus);
+  sinew_film_free(film);
   sinew_recorder_free(rec);
   trace_free(&tr);
-  limb_kinematics_free(&kin);
+  sinew_kinematics_free(kin);
   sinew_data_free(d);
   free(q);
   if (res) *res = rr;

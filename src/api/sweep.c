@@ -1,6 +1,7 @@
 // sweep.c - many runs of one limb: a table of parameter sets (overrides, tables, initial
 // angles), one `sinew run` each into DIR/run_NNNN/, on several threads, and a summary table.
-#include "sinew/units.h"
+// Written against <sinew/sinew.h> alone for the model and the runs; the files through the
+// output layer (src/out: csv.h, stage.h).
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -11,13 +12,16 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include "api_internal.h"
+#include "sinew/sinew.h"
+#include "sinew/units.h"
 #include "csv.h"
+#include "experiments.h"
 #include "stage.h"
 #include "sweep.h"
 
 #define SWEEP_MAX_COLS 512
 #define SWEEP_MAX_ROWS 100000
+#define SWEEP_NAME_MAX 64       // the limb's names are shorter (limb.h's LIMB_NAME_MAX)
 #define SWEEP_LINE_MAX 65536
 
 typedef enum { COL_OVERRIDE, COL_EXCITATION, COL_REFLEX, COL_PERTURB, COL_FUSIMOTOR, COL_CONTROLLER, COL_INIT } col_kind;
@@ -135,8 +139,8 @@ static int table_load(const char* path, const sinew_model* model, sweep_table* t
           t->kind[c] = COL_OVERRIDE;  // checked when each run's model is loaded
           // <joint>.init: the row's initial angle of that joint (over --init's)
           size_t flen = strlen(f);
-          if (flen > 5 && !strcmp(f + flen - 5, ".init") && flen - 5 < LIMB_NAME_MAX) {
-            char joint[LIMB_NAME_MAX];
+          if (flen > 5 && !strcmp(f + flen - 5, ".init") && flen - 5 < SWEEP_NAME_MAX) {
+            char joint[SWEEP_NAME_MAX];
             memcpy(joint, f, flen - 5);
             joint[flen - 5] = '\0';
             t->joint[c] = sinew_model_index(model, SINEW_JOINT, joint);

@@ -594,6 +594,97 @@ SINEW_API int sinew_movie_close(sinew_movie* mv, sinew_error* err);
 SINEW_API void sinew_movie_free(sinew_movie* mv);  // NULL is a no-op
 
 // ---------------------------------------------------------------------------
+// the building blocks of sinew_run, sinew_replay and sinew_sweep, which use this header alone
+
+// The model's identity: the 64-bit FNV-1a hash of its parsed parameters that a state names
+// (the same in every process for one file and overrides); 0 for NULL.
+SINEW_API unsigned long long sinew_model_hash(const sinew_model* m);
+// The parameter overrides the model was loaded with (sinew_load_overrides), as given: their
+// count, and override k's key with its value (NULL, value untouched, if k is out of range).
+SINEW_API int sinew_model_override_count(const sinew_model* m);
+SINEW_API const char* sinew_model_override(const sinew_model* m, int k, double* value);
+// 1 if the limb is planar (every hinge about z, every body in z = 0: its contacts' and
+// centres of pressure's z are left out of the tables), 0 if not, -1 for NULL.
+SINEW_API int sinew_model_planar(const sinew_model* m);
+// The body that ground contact k is fixed to (sinew_model_name(m, SINEW_BODY, b)), -1 if k is
+// out of range.
+SINEW_API int sinew_contact_body(const sinew_model* m, int k);
+// The fascicle length [m] that muscle i would have at path length lmt [m] with a rigid tendon
+// at its length at F0: (lmt - L0T) / cos(pennation at L0). NaN if i is out of range.
+SINEW_API double sinew_muscle_rigid_fascicle(const sinew_model* m, int i, double lmt);
+
+// Af per fibre group of the data's instant: the PCSA-weighted mean fraction of activation
+// over the units of each group [-], muscle by muscle, groups in sinew_muscle_fibre's order
+// (sum over the muscles of sinew_muscle_fibre_count values; muscles.csv's
+// <muscle>.af_<type>). 0, or -1 if d or af is NULL.
+SINEW_API int sinew_fibre_activation(const sinew_data* d, double* af);
+// The excitation (nmuscle, in [0, 1]) and its rate [1/s] that the step from this instant will
+// use: SINEW_EXCITATION after the excitation table and the controller's pattern, plus the
+// reflexes, clamped and rate-limited as the step does (muscles.csv's <muscle>.excitation).
+// Changes nothing.
+SINEW_API void sinew_excitation_for_step(const sinew_data* d, double* excitation, double* rate);
+// sinew_controller_phase and sinew_controller_phase_time at once (the rules tried once): the
+// phase, with the time in it [s] in phase_time (-1 and NaN without a controller).
+SINEW_API int sinew_controller_now(const sinew_data* d, double* phase_time);
+
+// The tables of sinew_load_excitation, _fusimotor and _perturbation, with a stop asked now and
+// then while a long file is read (stop NULL: never; nonzero stops the read). 0; -1 with err
+// naming the file, line and field; 1 when stop asked (nothing loaded, err says so).
+typedef enum sinew_table { SINEW_TABLE_EXCITATION = 0, SINEW_TABLE_FUSIMOTOR, SINEW_TABLE_PERTURBATION } sinew_table;
+SINEW_API int sinew_load_table(sinew_data* d, sinew_table which, const char* path, int (*stop)(void* user),
+                               void* user, sinew_error* err);
+// The last time of the loaded excitation table [s], in the table's own time; NaN without one.
+SINEW_API double sinew_excitation_end(const sinew_data* d);
+// The tables' time origin t0 [s] (0): a data's tables are read at t0 + steps x dt, so a table
+// whose time starts at t0 (a replay's) runs from the data's t = 0. Kept by sinew_reset; a
+// fusimotor table loaded before the first step settles the spindles at its value at t0. 0, or
+// -1 with err if t0 is not finite.
+SINEW_API int sinew_set_table_origin(sinew_data* d, double t0, sinew_error* err);
+SINEW_API double sinew_table_origin(const sinew_data* d);
+
+// The bounds of a run's stepping: dt in [1e-6, 1e-2] s, out_dt >= dt and a whole multiple of
+// it, at most 1e9 steps over span [s]. 0 with the step count and the steps per output row
+// (either pointer may be NULL), or -1 with err naming --dt or --out-dt.
+SINEW_API int sinew_steps_check(double dt, double out_dt, double span, long* nsteps, long* out_every,
+                                sinew_error* err);
+
+// A joint-angle table (t [s], then <joint> columns in degrees or <joint>.q columns in
+// radians, as `sinew replay --kinematics` takes it), read against m's joints. 0 with *out;
+// -1 with err naming the file, line and field; 1 when stop asked (as sinew_load_table).
+typedef struct sinew_kinematics sinew_kinematics;
+SINEW_API int sinew_kinematics_load(const sinew_model* m, const char* path, int (*stop)(void* user), void* user,
+                                    sinew_kinematics** out, sinew_error* err);
+SINEW_API void sinew_kinematics_free(sinew_kinematics* k);  // NULL is a no-op
+// Its first and last times [s]. 0, or -1 for NULL.
+SINEW_API int sinew_kinematics_span(const sinew_kinematics* k, double* t0, double* t1);
+// The joint angles q [rad, a slide's m] and rates qd [rad/s] (qd may be NULL) at time t, linear
+// between rows (a slide the table leaves out: its init, at rest). 0, or -1 for NULL.
+SINEW_API int sinew_kinematics_at(sinew_kinematics* k, double t, double* q, double* qd);
+// The file line of the row that sinew_kinematics_at last used, for messages (0 for NULL).
+SINEW_API int sinew_kinematics_line(const sinew_kinematics* k);
+
+// Frames and a movie of a run stepped by the caller, as sinew_run films them: frames at
+// t = k / fps (k = 0 .. duration x fps), each drawn from the state interpolated linearly
+// between the two steps around it, staged with the recorder's files (DIR/movie.mp4 and
+// DIR/frames/NNNNNN.png of the recorder's folder, moved into place at its commit). o gives
+// movie, frames, fps, width, height, camera, labels, panel, show and poll (its other fields
+// are not read); the first frame is drawn at the data's instant. Neither movie nor frames:
+// the overlays are checked and *out is NULL. sinew_run's returns: 0; 1 failed; 2 bad input; 3
+// stopped by poll.
+typedef struct sinew_film sinew_film;
+SINEW_API int sinew_film_open(const sinew_data* d, const sinew_run_options* o, double duration, sinew_recorder* rec,
+                              sinew_film** out, sinew_error* err);
+// After each step (the data's instant its end): the frames that fall in the step. 0, 1 failed
+// (err), 3 stopped by poll.
+SINEW_API int sinew_film_step(sinew_film* f, const sinew_data* d, sinew_error* err);
+// The movie closed (ffmpeg waited for, its file checked): 0, or 1 with err. NULL: 0.
+SINEW_API int sinew_film_finish(sinew_film* f, sinew_error* err);
+// Frames drawn so far; 0 for NULL.
+SINEW_API long sinew_film_frames(const sinew_film* f);
+// NULL is a no-op; an unfinished movie's ffmpeg is stopped.
+SINEW_API void sinew_film_free(sinew_film* f);
+
+// ---------------------------------------------------------------------------
 // Call once at start-up: 0 if these headers and the library loaded agree (version and the
 // sizes of every public struct), else -1 with err. A mismatched build fails loudly here
 // instead of writing past a struct later.
