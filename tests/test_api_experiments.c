@@ -1,6 +1,7 @@
 // test_api_experiments.c - the public calls that sinew_run, sinew_replay, the recorder and the
 // sweep are written with (sinew.h's "building blocks" section): each does what its comment
-// says, against the library's own values where one exists.
+// says, against the library's own values where one exists; and the tables of inputs, outputs
+// and recorder files (sinew.h's X-macros) give the names, units and columns of before.
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -347,6 +348,147 @@ static void film_of_a_stepped_data(void** state) {
   assert_int_equal(scratch_dir_remove(), 0);
 }
 
+// ---------------------------------------------------------------------------
+// the inputs' and outputs' tables (SINEW_INPUT_TABLE, SINEW_OUTPUT_TABLE, SINEW_RECORD_TABLE)
+
+// the enums' values are ABI (Python indexes by them): what they were before the tables
+_Static_assert(SINEW_EXCITATION == 0 && SINEW_EXCITATION_RATE == 1 && SINEW_GAMMA_DYNAMIC == 2 &&
+                   SINEW_GAMMA_STATIC == 3 && SINEW_JOINT_TORQUE == 4 && SINEW_NINPUT == 5,
+               "sinew_input's values");
+_Static_assert(SINEW_Q == 0 && SINEW_QD == 1 && SINEW_LMT == 2 && SINEW_VMT == 3 && SINEW_LCE == 4 && SINEW_VCE == 5 &&
+                   SINEW_ACE == 6 && SINEW_FORCE == 7 && SINEW_ACTIVATION == 8 && SINEW_U_EFF == 9 && SINEW_IA == 10 &&
+                   SINEW_II == 11 && SINEW_IB == 12 && SINEW_POWER == 13 && SINEW_ENERGY == 14 &&
+                   SINEW_EXCITATION_USED == 15 && SINEW_CONTACT_FORCE == 16 && SINEW_CONTACT_DEPTH == 17 &&
+                   SINEW_CONTACT_ON == 18 && SINEW_GRF == 19 && SINEW_COP == 20 && SINEW_NOUTPUT == 21,
+               "sinew_output's values");
+_Static_assert(SINEW_RECORD_KINEMATICS == 1 && SINEW_RECORD_MUSCLES == 2 && SINEW_RECORD_AFFERENTS == 4 &&
+                   SINEW_RECORD_STO == 8 && SINEW_RECORD_H5 == 16 && SINEW_RECORD_COMPRESS == 32 &&
+                   SINEW_RECORD_CONTACTS == 64 && SINEW_RECORD_CONTROLLER == 128,
+               "sinew_record's values");
+
+// the names and units the lookups gave before the tables, and every row through every lookup
+static void io_tables_round_trip(void** state) {
+  (void)state;
+  static const char* const out_names[] = {"q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force",
+                                          "activation", "u_eff", "ia", "ii", "ib", "power", "energy",
+                                          "excitation_used", "contact_force", "contact_depth",
+                                          "contact_on", "grf", "cop"};
+  static const char* const out_units[] = {"rad", "rad/s", "m",   "m/s", "m",  "m/s", "m/s^2", "N",
+                                          "1",   "1",     "pps", "pps", "pps", "W", "J",     "1",
+                                          "N",   "m",     "1",   "N",   "m"};
+  static const char* const in_names[] = {"excitation", "excitation_rate", "gamma_dynamic", "gamma_static",
+                                         "joint_torque"};
+  static const char* const in_units[] = {"1", "1/s", "pps", "pps", "N m"};
+  assert_int_equal(sinew_output_count(), 21);
+  assert_int_equal(sinew_input_count(), 5);
+  for (int i = 0; i < sinew_output_count(); i++) {
+    const char *name = NULL, *column = NULL, *unit = NULL, *doc = NULL;
+    int kind = -1, width = 0;
+    assert_int_equal(sinew_output_info(i, &name, &column, &unit, &kind, &width, &doc), 0);
+    assert_string_equal(name, out_names[i]);
+    assert_string_equal(unit, out_units[i]);
+    assert_string_equal(sinew_output_name((sinew_output)i), name);
+    assert_string_equal(sinew_output_unit((sinew_output)i), unit);
+    assert_true(kind == SINEW_JOINT || kind == SINEW_MUSCLE || kind == SINEW_CONTACT || kind == SINEW_BODY);
+    assert_true(width == 1 || width == 3);
+    assert_non_null(column);
+    assert_true(doc && doc[0]);
+    assert_int_equal(kind, i <= SINEW_QD ? SINEW_JOINT : i <= SINEW_EXCITATION_USED ? SINEW_MUSCLE
+                           : i <= SINEW_CONTACT_ON ? SINEW_CONTACT : SINEW_BODY);
+  }
+  for (int i = 0; i < sinew_input_count(); i++) {
+    const char *name = NULL, *unit = NULL;
+    int kind = -1;
+    assert_int_equal(sinew_input_info(i, &name, NULL, &unit, &kind, NULL, NULL), 0);
+    assert_string_equal(name, in_names[i]);
+    assert_string_equal(unit, in_units[i]);
+    assert_string_equal(sinew_input_name((sinew_input)i), name);
+    assert_string_equal(sinew_input_unit((sinew_input)i), unit);
+    assert_int_equal(kind, i == SINEW_JOINT_TORQUE ? SINEW_JOINT : SINEW_MUSCLE);
+  }
+  const char* name = "untouched";
+  assert_int_equal(sinew_output_info(SINEW_NOUTPUT, &name, NULL, NULL, NULL, NULL, NULL), -1);
+  assert_int_equal(sinew_input_info(-1, &name, NULL, NULL, NULL, NULL, NULL), -1);
+  assert_string_equal(name, "untouched");
+  assert_null(sinew_output_name(SINEW_NOUTPUT));
+  assert_null(sinew_input_unit(SINEW_NINPUT));
+  // the recorder's flags
+  static const char* const rec_names[] = {"kinematics", "muscles", "afferents", "sto",
+                                          "h5", "compress", "contacts", "controller"};
+  assert_int_equal(sinew_record_count(), 8);
+  for (int i = 0; i < sinew_record_count(); i++) {
+    int flag = 0;
+    const char* doc = NULL;
+    assert_int_equal(sinew_record_info(i, &flag, &name, &doc), 0);
+    assert_int_equal(flag, 1 << i);
+    assert_string_equal(name, rec_names[i]);
+    assert_true(doc && doc[0]);
+  }
+  assert_int_equal(sinew_record_info(8, NULL, NULL, NULL), -1);
+}
+
+// the first line of DIR/file
+static char* header_of(const char* dir, const char* file) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", dir, file);
+  char* text = slurp(path, NULL);
+  if (!text) fail_msg("cannot read %s", path);
+  text[strcspn(text, "\n")] = '\0';
+  return text;
+}
+
+// the recorder's columns, named from the tables, are the ones it wrote before them
+static void recorder_columns_unchanged(void** state) {
+  (void)state;
+  assert_int_equal(scratch_dir_make("api-columns"), 0);
+  sinew_model* arm = load_model("limbs/planar_arm.xml");
+  sinew_model* walk = load_model("limbs/cat_treadmill.xml");
+  sinew_data* a = new_data(arm);
+  sinew_data* w = new_data(walk);
+  sinew_error err;
+  char path[1024], dir_a[256], dir_w[256];
+  root_path(path, sizeof path, "limbs/cat_stepping.xml");
+  assert_int_equal(sinew_load_controller(w, path, &err), 0);
+  snprintf(dir_a, sizeof dir_a, "%s/arm", scratch_dir);
+  snprintf(dir_w, sizeof dir_w, "%s/walk", scratch_dir);
+  int all = SINEW_RECORD_KINEMATICS | SINEW_RECORD_MUSCLES | SINEW_RECORD_AFFERENTS | SINEW_RECORD_CONTACTS |
+            SINEW_RECORD_CONTROLLER;
+  sinew_recorder* ra = sinew_recorder_open(a, dir_a, all, 0, &err);
+  sinew_recorder* rw = sinew_recorder_open(w, dir_w, all, 0, &err);
+  assert_non_null(ra);
+  assert_non_null(rw);
+  sinew_recorder_row(ra, a);
+  sinew_recorder_row(rw, w);
+  assert_int_equal(sinew_recorder_commit(ra, &err), 0);
+  assert_int_equal(sinew_recorder_commit(rw, &err), 0);
+  char* h = header_of(dir_a, "kinematics.csv");
+  assert_string_equal(h, "t,r_shoulder_elev.q,r_shoulder_elev.qd,r_elbow_flex.q,r_elbow_flex.qd");
+  free(h);
+  h = header_of(dir_a, "muscles.csv");
+  const char* tri = "t,TRIlong.excitation,TRIlong.lmt,TRIlong.vmt,TRIlong.lce,TRIlong.vce,TRIlong.ace,"
+                    "TRIlong.lce_norm,TRIlong.vce_norm,TRIlong.force,TRIlong.force_norm,TRIlong.u_eff,"
+                    "TRIlong.activation,TRIlong.power,TRIlong.energy,TRIlong.af_slow,TRIlong.af_fast,";
+  assert_memory_equal(h, tri, strlen(tri));
+  free(h);
+  h = header_of(dir_a, "afferents.csv");
+  assert_memory_equal(h, "t,TRIlong.ia,TRIlong.ii,TRIlong.ib,", strlen("t,TRIlong.ia,TRIlong.ii,TRIlong.ib,"));
+  free(h);
+  h = header_of(dir_w, "contacts.csv");
+  assert_string_equal(h, "t,mtp_pad.fx,mtp_pad.fy,mtp_pad.depth,mtp_pad.on,toe_pad.fx,toe_pad.fy,toe_pad.depth,"
+                         "toe_pad.on,foot.grf_x,foot.grf_y,foot.cop_x,digits.grf_x,digits.grf_y,digits.cop_x");
+  free(h);
+  h = header_of(dir_w, "controller.csv");
+  assert_string_equal(h, "t,phase,phase_time");
+  free(h);
+  sinew_recorder_free(ra);
+  sinew_recorder_free(rw);
+  sinew_data_free(a);
+  sinew_data_free(w);
+  sinew_model_free(arm);
+  sinew_model_free(walk);
+  assert_int_equal(scratch_dir_remove(), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(model_identity_and_overrides),
@@ -359,6 +501,8 @@ int main(void) {
       cmocka_unit_test(steps_check_bounds),
       cmocka_unit_test(kinematics_table),
       cmocka_unit_test(film_of_a_stepped_data),
+      cmocka_unit_test(io_tables_round_trip),
+      cmocka_unit_test(recorder_columns_unchanged),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -500,30 +500,71 @@ const double* sinew_outputs(const sinew_data* d, sinew_output which) {
   }
 }
 
-static const char* const output_names[SINEW_NOUTPUT] = {"q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force",
-                                                        "activation", "u_eff", "ia", "ii", "ib", "power", "energy",
-                                                        "excitation_used", "contact_force", "contact_depth",
-                                                        "contact_on", "grf", "cop"};
-static const char* const input_names[SINEW_NINPUT] = {"excitation", "excitation_rate", "gamma_dynamic", "gamma_static",
-                                                      "joint_torque"};
+// the inputs' and outputs' rows, from sinew.h's tables (one description of each)
+typedef struct {
+  const char *name, *column, *unit;
+  int kind, width;
+  const char* doc;
+} io_row;
+#define IO_ROW_(id, name, column, unit, kind, width, doc) {name, column, unit, kind, width, doc},
+static const io_row input_rows[SINEW_NINPUT] = {SINEW_INPUT_TABLE(IO_ROW_)};
+static const io_row output_rows[SINEW_NOUTPUT] = {SINEW_OUTPUT_TABLE(IO_ROW_)};
+#undef IO_ROW_
 
 const char* sinew_output_name(sinew_output which) {
-  return (int)which >= 0 && which < SINEW_NOUTPUT ? output_names[which] : NULL;
+  return (int)which >= 0 && which < SINEW_NOUTPUT ? output_rows[which].name : NULL;
 }
 const char* sinew_input_name(sinew_input which) {
-  return (int)which >= 0 && which < SINEW_NINPUT ? input_names[which] : NULL;
+  return (int)which >= 0 && which < SINEW_NINPUT ? input_rows[which].name : NULL;
 }
-
-// the units of sinew.h's comments, as text ("1": dimensionless)
-static const char* const output_units[SINEW_NOUTPUT] = {"rad", "rad/s", "m",   "m/s", "m",  "m/s", "m/s^2", "N",
-                                                        "1",   "1",     "pps", "pps", "pps", "W", "J",     "1",
-                                                        "N",   "m",     "1",   "N",   "m"};
-static const char* const input_units[SINEW_NINPUT] = {"1", "1/s", "pps", "pps", "N m"};
 const char* sinew_output_unit(sinew_output which) {
-  return (int)which >= 0 && which < SINEW_NOUTPUT ? output_units[which] : NULL;
+  return (int)which >= 0 && which < SINEW_NOUTPUT ? output_rows[which].unit : NULL;
 }
 const char* sinew_input_unit(sinew_input which) {
-  return (int)which >= 0 && which < SINEW_NINPUT ? input_units[which] : NULL;
+  return (int)which >= 0 && which < SINEW_NINPUT ? input_rows[which].unit : NULL;
+}
+
+static int io_info(const io_row* rows, int n, int i, const char** name, const char** column, const char** unit,
+                   int* kind, int* width, const char** doc) {
+  if (i < 0 || i >= n) return -1;
+  const io_row* r = &rows[i];
+  if (name) *name = r->name;
+  if (column) *column = r->column;
+  if (unit) *unit = r->unit;
+  if (kind) *kind = r->kind;
+  if (width) *width = r->width;
+  if (doc) *doc = r->doc;
+  return 0;
+}
+
+int sinew_input_count(void) { return SINEW_NINPUT; }
+int sinew_input_info(int i, const char** name, const char** column, const char** unit, int* kind, int* width,
+                     const char** doc) {
+  return io_info(input_rows, SINEW_NINPUT, i, name, column, unit, kind, width, doc);
+}
+int sinew_output_count(void) { return SINEW_NOUTPUT; }
+int sinew_output_info(int i, const char** name, const char** column, const char** unit, int* kind, int* width,
+                      const char** doc) {
+  return io_info(output_rows, SINEW_NOUTPUT, i, name, column, unit, kind, width, doc);
+}
+
+static const struct {
+  int flag;
+  const char *name, *doc;
+} record_rows[] = {
+#define RECORD_ROW_(id, flag, name, doc) {flag, name, doc},
+    SINEW_RECORD_TABLE(RECORD_ROW_)
+#undef RECORD_ROW_
+};
+#define NRECORD ((int)(sizeof record_rows / sizeof record_rows[0]))
+
+int sinew_record_count(void) { return NRECORD; }
+int sinew_record_info(int i, int* flag, const char** name, const char** doc) {
+  if (i < 0 || i >= NRECORD) return -1;
+  if (flag) *flag = record_rows[i].flag;
+  if (name) *name = record_rows[i].name;
+  if (doc) *doc = record_rows[i].doc;
+  return 0;
 }
 
 void sinew_set_controller(sinew_data* d, sinew_controller fn, void* user) {

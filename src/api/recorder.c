@@ -49,18 +49,54 @@ enum { TAB_KIN, TAB_MUS, TAB_AFF, TAB_CON, TAB_CTL, NTAB };
 static const int table_flag[NTAB] = {SINEW_RECORD_KINEMATICS, SINEW_RECORD_MUSCLES, SINEW_RECORD_AFFERENTS,
                                      SINEW_RECORD_CONTACTS, SINEW_RECORD_CONTROLLER};
 
-static const char* const muscle_fields[] = {"excitation", "lmt", "vmt", "lce", "vce", "ace", "lce_norm",
-                                            "vce_norm", "force", "force_norm", "u_eff", "activation",
-                                            "power", "energy"};
-#define NFIELD ((int)(sizeof muscle_fields / sizeof muscle_fields[0]))
-static const char* const aff_fields[] = {"ia", "ii", "ib"};
+// muscles.csv's columns per muscle, in order: outputs (named and in units as sinew.h's table
+// gives them), the excitation the step from the row's instant uses (the input's column), and
+// three normalised by L0 or F0, then the af_<type> of each fibre group
+enum { COL_OUT, COL_IN, COL_NORM };
+static const struct {
+  int src, which;               // COL_OUT, COL_IN: the output or input; COL_NORM: the one normalised
+  const char *column, *unit;    // COL_NORM's own
+} muscle_cols[] = {
+    {COL_IN, SINEW_EXCITATION, NULL, NULL},  {COL_OUT, SINEW_LMT, NULL, NULL},
+    {COL_OUT, SINEW_VMT, NULL, NULL},        {COL_OUT, SINEW_LCE, NULL, NULL},
+    {COL_OUT, SINEW_VCE, NULL, NULL},        {COL_OUT, SINEW_ACE, NULL, NULL},
+    {COL_NORM, SINEW_LCE, "lce_norm", "1"},  {COL_NORM, SINEW_VCE, "vce_norm", "1/s"},
+    {COL_OUT, SINEW_FORCE, NULL, NULL},      {COL_NORM, SINEW_FORCE, "force_norm", "1"},
+    {COL_OUT, SINEW_U_EFF, NULL, NULL},      {COL_OUT, SINEW_ACTIVATION, NULL, NULL},
+    {COL_OUT, SINEW_POWER, NULL, NULL},      {COL_OUT, SINEW_ENERGY, NULL, NULL},
+};
+#define NFIELD ((int)(sizeof muscle_cols / sizeof muscle_cols[0]))
 
-// the unit of muscles.csv's field f: the library's unit of the output it shows
+static const char* out_column(sinew_output w) {
+  const char* c = "";
+  sinew_output_info(w, NULL, &c, NULL, NULL, NULL, NULL);
+  return c;
+}
+
+static const char* muscle_column(int f) {
+  const char* c = muscle_cols[f].column;
+  if (muscle_cols[f].src == COL_IN) sinew_input_info(muscle_cols[f].which, NULL, &c, NULL, NULL, NULL, NULL);
+  else if (muscle_cols[f].src == COL_OUT) c = out_column(muscle_cols[f].which);
+  return c;
+}
+
 static const char* muscle_unit(int f) {
-  static const int out[] = {-1, SINEW_LMT, SINEW_VMT, SINEW_LCE, SINEW_VCE, SINEW_ACE, -2,
-                            -3, SINEW_FORCE, -2, SINEW_U_EFF, SINEW_ACTIVATION, SINEW_POWER, SINEW_ENERGY};
-  return out[f] == -1 ? sinew_input_unit(SINEW_EXCITATION) : out[f] == -2 ? "1" : out[f] == -3 ? "1/s"
-                                                                                   : sinew_output_unit(out[f]);
+  return muscle_cols[f].src == COL_IN    ? sinew_input_unit(muscle_cols[f].which)
+         : muscle_cols[f].src == COL_OUT ? sinew_output_unit(muscle_cols[f].which)
+                                         : muscle_cols[f].unit;
+}
+
+// item k of a table's comma list of columns ("fx,fy,fz": one per axis) into buf
+static const char* column_part(const char* list, int k, char* buf, size_t n) {
+  for (; k > 0 && list; k--) {
+    list = strchr(list, ',');
+    if (list) list++;
+  }
+  size_t len = list ? strcspn(list, ",") : 0;
+  if (len >= n) len = n - 1;
+  memcpy(buf, list ? list : "", len);
+  buf[len] = '\0';
+  return buf;
 }
 
 static void table_free(rec_table* t) {
@@ -138,8 +174,8 @@ static int tables_make(sinew_recorder* r, const sinew_model* m, int controller) 
   for (int j = 0; j < r->njoint; j++) {
     const int slide = sinew_joint_is_slide(m, j) == 1;  // a slide's q is metres
     const char* name = sinew_model_name(m, SINEW_JOINT, j);
-    if (table_add(&r->tab[TAB_KIN], c++, name, "q", slide ? "m" : sinew_output_unit(SINEW_Q)) ||
-        table_add(&r->tab[TAB_KIN], c++, name, "qd", slide ? "m/s" : sinew_output_unit(SINEW_QD)))
+    if (table_add(&r->tab[TAB_KIN], c++, name, out_column(SINEW_Q), slide ? "m" : sinew_output_unit(SINEW_Q)) ||
+        table_add(&r->tab[TAB_KIN], c++, name, out_column(SINEW_QD), slide ? "m/s" : sinew_output_unit(SINEW_QD)))
       return -1;
   }
   c = 0;
@@ -147,7 +183,7 @@ static int tables_make(sinew_recorder* r, const sinew_model* m, int controller) 
   for (int i = 0; i < r->nmuscle; i++) {
     const char* name = sinew_model_name(m, SINEW_MUSCLE, i);
     for (int f = 0; f < NFIELD; f++)
-      if (table_add(&r->tab[TAB_MUS], c++, name, muscle_fields[f], muscle_unit(f))) return -1;
+      if (table_add(&r->tab[TAB_MUS], c++, name, muscle_column(f), muscle_unit(f))) return -1;
     for (int g = 0; g < sinew_muscle_fibre_count(m, i); g++) {
       const char* type = NULL;
       sinew_muscle_fibre(m, i, g, &type, NULL);
@@ -158,28 +194,34 @@ static int tables_make(sinew_recorder* r, const sinew_model* m, int controller) 
   c = 0;
   for (int i = 0; i < r->nmuscle; i++)
     for (int f = 0; f < 3; f++)
-      if (table_add(&r->tab[TAB_AFF], c++, sinew_model_name(m, SINEW_MUSCLE, i), aff_fields[f],
+      if (table_add(&r->tab[TAB_AFF], c++, sinew_model_name(m, SINEW_MUSCLE, i), out_column(SINEW_IA + f),
                     sinew_output_unit(SINEW_IA + f)))
         return -1;
   c = 0;
-  static const char* const fnames[3] = {"fx", "fy", "fz"};
+  char part[32];
   for (int k = 0; k < r->ncontact; k++) {
     const char* name = sinew_model_name(m, SINEW_CONTACT, k);
     for (int i = 0; i < dims; i++)
-      if (table_add(&r->tab[TAB_CON], c++, name, fnames[i], "N")) return -1;
-    if (table_add(&r->tab[TAB_CON], c++, name, "depth", "m") || table_add(&r->tab[TAB_CON], c++, name, "on", "1"))
+      if (table_add(&r->tab[TAB_CON], c++, name, column_part(out_column(SINEW_CONTACT_FORCE), i, part, sizeof part),
+                    sinew_output_unit(SINEW_CONTACT_FORCE)))
+        return -1;
+    if (table_add(&r->tab[TAB_CON], c++, name, out_column(SINEW_CONTACT_DEPTH), sinew_output_unit(SINEW_CONTACT_DEPTH)) ||
+        table_add(&r->tab[TAB_CON], c++, name, out_column(SINEW_CONTACT_ON), sinew_output_unit(SINEW_CONTACT_ON)))
       return -1;
   }
-  static const char* const gnames[3] = {"grf_x", "grf_y", "grf_z"};
-  static const char* const pnames[3] = {"cop_x", "cop_y", "cop_z"};
   for (int b = 0; b < r->nbody; b++) {
     if (!r->body_on[b]) continue;
     const char* name = sinew_model_name(m, SINEW_BODY, b);
     for (int i = 0; i < dims; i++)
-      if (table_add(&r->tab[TAB_CON], c++, name, gnames[i], "N")) return -1;
+      if (table_add(&r->tab[TAB_CON], c++, name, column_part(out_column(SINEW_GRF), i, part, sizeof part),
+                    sinew_output_unit(SINEW_GRF)))
+        return -1;
     // the centre of pressure lies on the ground: its position along the ground's axes
     for (int i = 0; i < 3; i++)
-      if (i != 1 && (i == 0 || dims == 3) && table_add(&r->tab[TAB_CON], c++, name, pnames[i], "m")) return -1;
+      if (i != 1 && (i == 0 || dims == 3) &&
+          table_add(&r->tab[TAB_CON], c++, name, column_part(out_column(SINEW_COP), i, part, sizeof part),
+                    sinew_output_unit(SINEW_COP)))
+        return -1;
   }
   if (controller) {  // controller.csv: the phase (its index) and the time in it
     rec_table* t = &r->tab[TAB_CTL];

@@ -159,57 +159,69 @@ SINEW_API int sinew_path_available(int k);
 SINEW_API const char* sinew_data_path(const sinew_data* d);
 SINEW_API int sinew_set_path(sinew_data* d, const char* name, sinew_error* err);
 
+// Every input and output, described once: X(ID, name, column, unit, kind, width, doc). The
+// enums below, sinew_input_name / _unit, sinew_output_name / _unit, the recorder's columns and
+// Python's properties (through sinew_output_info) all come from these tables. name: the
+// lookups' and Python's; column: the column suffix(es) of the tables that hold it
+// ("<muscle>.lce"; a comma list for x y z; "" where no table does); unit: as text, "1" for a
+// dimensionless one (a slide's q and qd are m and m/s); kind: SINEW_JOINT, SINEW_MUSCLE,
+// SINEW_CONTACT or SINEW_BODY, whose count sizes the array; width: values per one of them.
+// The order is the ABI (the enums' values): append only.
+//
 // Inputs: writable arrays that the next step reads (and that keep their values until
 // written again, or until a schedule or reflex of this data sets them at a step's start).
-typedef enum sinew_input {
-  SINEW_EXCITATION = 0,         // per muscle, in [0, 1], held over the step (clamped)
-  SINEW_EXCITATION_RATE,        // per muscle [1/s]: the excitation's slope across the step (0),
-                                // limited so that the excitation u stays in [0, 1] over the
-                                // step: to (1 - u)/dt where u + rate dt > 1, to -u/dt where
-                                // u + rate dt < 0 (within 1e-12; 0 where u was clamped)
-  SINEW_GAMMA_DYNAMIC,          // per muscle [pps], in [0, 1000]
-  SINEW_GAMMA_STATIC,           // per muscle [pps]
-  SINEW_JOINT_TORQUE,           // per joint [N m], about the hinge, positive along increasing q,
-                                // within [-1e4, 1e4] N m (a perturbation table's range); on a
-                                // slide (sinew_joint_is_slide) a force [N] along it
-  SINEW_NINPUT
-} sinew_input;
-SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
+// SINEW_EXCITATION is held over the step; SINEW_EXCITATION_RATE is its slope across the step
+// (0), limited so that the excitation u stays in [0, 1] over the step: to (1 - u)/dt where
+// u + rate dt > 1, to -u/dt where u + rate dt < 0 (within 1e-12; 0 where u was clamped).
+// SINEW_JOINT_TORQUE is positive along increasing q, within [-1e4, 1e4] N m (a perturbation
+// table's range); on a slide (sinew_joint_is_slide) a force [N] along it.
+#define SINEW_INPUT_TABLE(X)                                                                                       \
+  X(SINEW_EXCITATION, "excitation", "excitation", "1", SINEW_MUSCLE, 1, "excitation, in [0, 1] (clamped)")      \
+  X(SINEW_EXCITATION_RATE, "excitation_rate", "", "1/s", SINEW_MUSCLE, 1, "the excitation's slope over the step") \
+  X(SINEW_GAMMA_DYNAMIC, "gamma_dynamic", "gamma_dynamic", "pps", SINEW_MUSCLE, 1,                               \
+    "dynamic fusimotor drive, in [0, 1000]")                                                                     \
+  X(SINEW_GAMMA_STATIC, "gamma_static", "gamma_static", "pps", SINEW_MUSCLE, 1,                                  \
+    "static fusimotor drive, in [0, 1000]")                                                                      \
+  X(SINEW_JOINT_TORQUE, "joint_torque", "torque", "N m", SINEW_JOINT, 1,                                         \
+    "external torque about the hinge (a slide's force [N])")
 
 // Outputs: arrays describing the instant sinew_time (all of one instant), updated in place
 // by every step, reset and restore. The joint angles are read back from ODE's hinges, so at
-// t = 0 they may differ from the angles given by rounding (1e-16 rad).
-typedef enum sinew_output {
-  SINEW_Q = 0,                  // per joint [rad] (a slide's [m])
-  SINEW_QD,                     // per joint [rad/s] (a slide's [m/s])
-  SINEW_LMT,                    // per muscle: path length [m]
-  SINEW_VMT,                    // path lengthening velocity [m/s]
-  SINEW_LCE,                    // fascicle length [m]
-  SINEW_VCE,                    // fascicle velocity [m/s]
-  SINEW_ACE,                    // fascicle acceleration [m/s^2]
-  SINEW_FORCE,                  // tendon force [N]
-  SINEW_ACTIVATION,             // the active state, sum of weight x Af [-]
-  SINEW_U_EFF,                  // filtered excitation [-]
-  SINEW_IA,                     // spindle primary rate [pps]
-  SINEW_II,                     // spindle secondary rate [pps]
-  SINEW_IB,                     // tendon organ rate [pps]
-  SINEW_POWER,                  // Tsianos 2012 energy rate [W]
-  SINEW_ENERGY,                 // its integral since t = 0 [J]
-  SINEW_EXCITATION_USED,        // the excitation the last step used (after reflexes, clamped),
-                                // its value at the step's start (with a rate, the step ramps
-                                // from it); 0 before the first step. muscles.csv's
-                                // <muscle>.excitation at t is instead the one the step from t
-                                // uses (the recorder composes it)
-  // ground contact (a limb file's <contact> spheres and <ground>), of the step that reached
-  // the instant: the world frame, y up in a planar limb
-  SINEW_CONTACT_FORCE,          // per contact, x y z [N]: the ground's force on the body (ncontact x 3)
-  SINEW_CONTACT_DEPTH,          // per contact [m]: how far the sphere is in the ground, 0 off it
-  SINEW_CONTACT_ON,             // per contact: 1 touching the ground, else 0
-  SINEW_GRF,                    // per body, x y z [N]: its contacts' summed force (nbody x 3)
-  SINEW_COP,                    // per body, x y z [m]: its centre of pressure on the ground (the
-                                // contact points weighted by normal force; unloaded, their mean)
-  SINEW_NOUTPUT
-} sinew_output;
+// t = 0 they may differ from the angles given by rounding (1e-16 rad). SINEW_EXCITATION_USED
+// is the excitation the last step used (after reflexes, clamped), its value at the step's
+// start (with a rate, the step ramps from it); 0 before the first step. muscles.csv's
+// <muscle>.excitation at t is instead the one the step from t uses (the recorder composes it:
+// sinew_excitation_for_step). The ground contacts' outputs (a limb file's <contact> spheres
+// and <ground>) are of the step that reached the instant, in the world frame, y up in a
+// planar limb; a body's centre of pressure is its contact points weighted by normal force
+// (unloaded, their mean).
+#define SINEW_OUTPUT_TABLE(X)                                                                                     \
+  X(SINEW_Q, "q", "q", "rad", SINEW_JOINT, 1, "joint angle (a slide's position [m])")                           \
+  X(SINEW_QD, "qd", "qd", "rad/s", SINEW_JOINT, 1, "joint angular velocity (a slide's [m/s])")                 \
+  X(SINEW_LMT, "lmt", "lmt", "m", SINEW_MUSCLE, 1, "path (musculotendon) length")                               \
+  X(SINEW_VMT, "vmt", "vmt", "m/s", SINEW_MUSCLE, 1, "path lengthening velocity")                               \
+  X(SINEW_LCE, "lce", "lce", "m", SINEW_MUSCLE, 1, "fascicle length")                                           \
+  X(SINEW_VCE, "vce", "vce", "m/s", SINEW_MUSCLE, 1, "fascicle velocity")                                       \
+  X(SINEW_ACE, "ace", "ace", "m/s^2", SINEW_MUSCLE, 1, "fascicle acceleration")                                 \
+  X(SINEW_FORCE, "force", "force", "N", SINEW_MUSCLE, 1, "tendon force")                                        \
+  X(SINEW_ACTIVATION, "activation", "activation", "1", SINEW_MUSCLE, 1, "the active state, sum of weight x Af") \
+  X(SINEW_U_EFF, "u_eff", "u_eff", "1", SINEW_MUSCLE, 1, "filtered excitation")                                 \
+  X(SINEW_IA, "ia", "ia", "pps", SINEW_MUSCLE, 1, "spindle primary rate")                                       \
+  X(SINEW_II, "ii", "ii", "pps", SINEW_MUSCLE, 1, "spindle secondary rate")                                     \
+  X(SINEW_IB, "ib", "ib", "pps", SINEW_MUSCLE, 1, "tendon organ rate")                                          \
+  X(SINEW_POWER, "power", "power", "W", SINEW_MUSCLE, 1, "Tsianos 2012 energy rate")                            \
+  X(SINEW_ENERGY, "energy", "energy", "J", SINEW_MUSCLE, 1, "the energy rate's integral since t = 0")           \
+  X(SINEW_EXCITATION_USED, "excitation_used", "", "1", SINEW_MUSCLE, 1, "the excitation the last step used")    \
+  X(SINEW_CONTACT_FORCE, "contact_force", "fx,fy,fz", "N", SINEW_CONTACT, 3, "the ground's force on the body")  \
+  X(SINEW_CONTACT_DEPTH, "contact_depth", "depth", "m", SINEW_CONTACT, 1, "how far the sphere is in the ground") \
+  X(SINEW_CONTACT_ON, "contact_on", "on", "1", SINEW_CONTACT, 1, "1 touching the ground, else 0")               \
+  X(SINEW_GRF, "grf", "grf_x,grf_y,grf_z", "N", SINEW_BODY, 3, "the body's contacts' summed force")            \
+  X(SINEW_COP, "cop", "cop_x,cop_y,cop_z", "m", SINEW_BODY, 3, "its centre of pressure on the ground")
+
+#define SINEW_ENUM_ITEM_(id, ...) id,
+typedef enum sinew_input { SINEW_INPUT_TABLE(SINEW_ENUM_ITEM_) SINEW_NINPUT } sinew_input;
+typedef enum sinew_output { SINEW_OUTPUT_TABLE(SINEW_ENUM_ITEM_) SINEW_NOUTPUT } sinew_output;
+SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
 SINEW_API const double* sinew_outputs(const sinew_data* d, sinew_output which);
 // The name of an output or input ("q", "lmt", ..., "excitation"), for recorders and bindings.
 SINEW_API const char* sinew_output_name(sinew_output which);
@@ -217,6 +229,15 @@ SINEW_API const char* sinew_input_name(sinew_input which);
 // Their units as text: "rad", "m/s", "N", "pps", "N m", ...; "1" for dimensionless ones.
 SINEW_API const char* sinew_output_unit(sinew_output which);
 SINEW_API const char* sinew_input_unit(sinew_input which);
+// The tables themselves, for bindings that read them at load (Python): the count (SINEW_NINPUT,
+// SINEW_NOUTPUT), and row i's fields as SINEW_INPUT_TABLE / SINEW_OUTPUT_TABLE give them (any
+// pointer may be NULL; kind a sinew_kind). 0, or -1 if i is out of range (nothing written).
+SINEW_API int sinew_input_count(void);
+SINEW_API int sinew_input_info(int i, const char** name, const char** column, const char** unit, int* kind, int* width,
+                               const char** doc);
+SINEW_API int sinew_output_count(void);
+SINEW_API int sinew_output_info(int i, const char** name, const char** column, const char** unit, int* kind,
+                                int* width, const char** doc);
 
 // Advance n >= 0 steps. 0, or -1 with err naming the time and the muscle or body whose state
 // stopped being finite or ran away (the data is then failed until reset or restore).
@@ -323,22 +344,32 @@ SINEW_API int sinew_set_kinematics(sinew_data* d, const double* q, const double*
 // ---------------------------------------------------------------------------
 // recorders: the CSV and OpenSim .sto files of `sinew run`, written all together or not at all
 
-typedef enum sinew_record {
-  SINEW_RECORD_KINEMATICS = 1,  // DIR/kinematics.csv (t, <joint>.q, <joint>.qd)
-  SINEW_RECORD_MUSCLES = 2,     // DIR/muscles.csv (t, per muscle excitation, lmt, ..., energy, af_<type>)
-  SINEW_RECORD_AFFERENTS = 4,   // DIR/afferents.csv (t, per muscle ia, ii, ib)
-  SINEW_RECORD_STO = 8,         // the first two again as .sto (needs nrows)
-  SINEW_RECORD_H5 = 16,         // DIR/run.h5 instead of the CSV files: a group per table, a float64
-                                // dataset per column (its "unit" attribute), the run's inputs as
-                                // the file's attributes (sinew_version, limb, ...)
-  SINEW_RECORD_COMPRESS = 32,   // run.h5's datasets gzipped (level 1, after a byte shuffle)
-  SINEW_RECORD_CONTACTS = 64,   // DIR/contacts.csv, for a limb with ground contacts (t, per contact
-                                // fx, fy [fz] [N], depth [m], on; per body with contacts grf_x,
-                                // grf_y [grf_z] [N], cop_x [cop_z] [m]); nothing for other limbs
-  SINEW_RECORD_CONTROLLER = 128,  // DIR/controller.csv, for a data with a locomotor controller
-                                // loaded when the recorder opens (t, phase: the index of the
-                                // phase the step from t runs in, phase_time [s]); nothing else
-} sinew_record;
+// The recorder's files, described once: X(ID, flag, name, doc); name is the file's stem and
+// run.h5's group. SINEW_RECORD_STO writes the first two again as .sto (needs nrows).
+// SINEW_RECORD_H5 writes DIR/run.h5 instead of the CSV files: a group per table, a float64
+// dataset per column (its "unit" attribute), the run's inputs as the file's attributes
+// (sinew_version, limb, ...); SINEW_RECORD_COMPRESS gzips its datasets (level 1, after a
+// byte shuffle). SINEW_RECORD_CONTACTS is for a limb with ground contacts (t, per contact fx,
+// fy [fz] [N], depth [m], on; per body with contacts grf_x, grf_y [grf_z] [N], cop_x [cop_z]
+// [m]; nothing for other limbs), SINEW_RECORD_CONTROLLER for a data with a locomotor
+// controller loaded when the recorder opens (t, phase: the index of the phase the step from
+// t runs in, phase_time [s]; nothing else).
+#define SINEW_RECORD_TABLE(X)                                                                                    \
+  X(SINEW_RECORD_KINEMATICS, 1, "kinematics", "DIR/kinematics.csv: t, <joint>.q, <joint>.qd")                  \
+  X(SINEW_RECORD_MUSCLES, 2, "muscles", "DIR/muscles.csv: t, per muscle excitation, lmt, ..., energy, af_<type>") \
+  X(SINEW_RECORD_AFFERENTS, 4, "afferents", "DIR/afferents.csv: t, per muscle ia, ii, ib")                     \
+  X(SINEW_RECORD_STO, 8, "sto", "kinematics and muscles again as OpenSim .sto")                                \
+  X(SINEW_RECORD_H5, 16, "h5", "DIR/run.h5 instead of the CSV files")                                          \
+  X(SINEW_RECORD_COMPRESS, 32, "compress", "run.h5's datasets gzipped")                                        \
+  X(SINEW_RECORD_CONTACTS, 64, "contacts", "DIR/contacts.csv: the ground contacts, per contact and body")      \
+  X(SINEW_RECORD_CONTROLLER, 128, "controller", "DIR/controller.csv: t, phase, phase_time")
+
+#define SINEW_RECORD_ITEM_(id, flag, ...) id = flag,
+typedef enum sinew_record { SINEW_RECORD_TABLE(SINEW_RECORD_ITEM_) } sinew_record;
+// The table for bindings: its count, and row i's flag, name and doc (any pointer NULL). 0, or
+// -1 if i is out of range.
+SINEW_API int sinew_record_count(void);
+SINEW_API int sinew_record_info(int i, int* flag, const char** name, const char** doc);
 
 typedef struct sinew_recorder sinew_recorder;
 // Stage the files of `what` in the folder dir (made if missing); nrows is the number of rows

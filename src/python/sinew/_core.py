@@ -497,8 +497,8 @@ def _output_property(name, idx):
     unit = L.UNITS[name]
     per = ("per joint" if name in L.OUTPUT_PER_JOINT else "per contact" if name in L.OUTPUT_PER_CONTACT
            else "per body" if name in L.OUTPUT_PER_BODY else "per muscle")
-    return property(get, doc=f"Output {name!r} [{unit}], {per}: a read-only NumPy view of C memory, "
-                             f"updated in place by every step, reset and restore.")
+    return property(get, doc=f"Output {name!r} [{unit}], {per}: {L.DOCS[name]}. A read-only NumPy view of C "
+                             f"memory, updated in place by every step, reset and restore.")
 
 
 def _input_property(name, idx):
@@ -513,8 +513,8 @@ def _input_property(name, idx):
         self._in[idx][...] = value
     unit = L.UNITS[name] + (", in [0, 1]" if name == "excitation" else "")
     per = "per joint" if name in L.INPUT_PER_JOINT else "per muscle"
-    return property(get, set_, doc=f"Input {name!r} [{unit}], {per}: a writable NumPy view of C memory that "
-                                   f"the next step reads (assigning copies into it).")
+    return property(get, set_, doc=f"Input {name!r} [{unit}], {per}: {L.DOCS[name]}. A writable NumPy view of "
+                                   f"C memory that the next step reads (assigning copies into it).")
 
 
 class Data:

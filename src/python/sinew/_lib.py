@@ -29,22 +29,8 @@ SINEW_PATH_MAX = 4096
 # sinew_kind
 JOINT, MUSCLE, BODY, SITE, CONTACT = 0, 1, 2, 3, 4
 
-# sinew_input
-INPUTS = ("excitation", "excitation_rate", "gamma_dynamic", "gamma_static", "joint_torque")
-INPUT_PER_JOINT = {"joint_torque"}
-
-# sinew_output
-OUTPUTS = ("q", "qd", "lmt", "vmt", "lce", "vce", "ace", "force", "activation", "u_eff",
-           "ia", "ii", "ib", "power", "energy", "excitation_used",
-           "contact_force", "contact_depth", "contact_on", "grf", "cop")
-OUTPUT_PER_JOINT = {"q", "qd"}
-# outputs of the ground contacts: per contact (x y z for the force), per body x y z
-OUTPUT_PER_CONTACT = {"contact_force": 3, "contact_depth": 1, "contact_on": 1}
-OUTPUT_PER_BODY = {"grf": 3, "cop": 3}
-
-# sinew_record
-RECORD_KINEMATICS, RECORD_MUSCLES, RECORD_AFFERENTS, RECORD_STO = 1, 2, 4, 8
-RECORD_H5, RECORD_COMPRESS, RECORD_CONTACTS = 16, 32, 64
+# sinew_input, sinew_output and sinew_record: read from the library's own tables at import
+# (sinew_input_info, sinew_output_info, sinew_record_info; below), not mirrored here
 
 
 class sinew_error(ctypes.Structure):
@@ -282,10 +268,61 @@ sinew_output_name = _proto("sinew_output_name", _S, _I)
 sinew_output_unit = _proto("sinew_output_unit", _S, _I)
 sinew_clamped_steps = _proto("sinew_clamped_steps", ctypes.c_long, _P)
 sinew_input_unit = _proto("sinew_input_unit", _S, _I)
-# the unit of every output and input, from the library ("1": dimensionless)
-UNITS = {**{n: sinew_output_unit(k).decode() for k, n in enumerate(OUTPUTS)},
-         **{n: sinew_input_unit(k).decode() for k, n in enumerate(INPUTS)}}
 sinew_input_name = _proto("sinew_input_name", _S, _I)
+_SP = ctypes.POINTER(ctypes.c_char_p)
+_IP = ctypes.POINTER(ctypes.c_int)
+sinew_input_count = _proto("sinew_input_count", _I)
+sinew_input_info = _proto("sinew_input_info", _I, _I, _SP, _SP, _SP, _IP, _IP, _SP)
+sinew_output_count = _proto("sinew_output_count", _I)
+sinew_output_info = _proto("sinew_output_info", _I, _I, _SP, _SP, _SP, _IP, _IP, _SP)
+sinew_record_count = _proto("sinew_record_count", _I)
+sinew_record_info = _proto("sinew_record_info", _I, _I, _IP, _SP, _SP)
+
+
+def _io_table(count, info):
+    """sinew.h's SINEW_INPUT_TABLE or SINEW_OUTPUT_TABLE, row by row in enum order: (name,
+    column, unit, kind, width, doc)."""
+    rows = []
+    for i in range(count()):
+        name, column, unit, doc = (ctypes.c_char_p() for _ in range(4))
+        kind, width = ctypes.c_int(), ctypes.c_int()
+        if info(i, ctypes.byref(name), ctypes.byref(column), ctypes.byref(unit), ctypes.byref(kind),
+                ctypes.byref(width), ctypes.byref(doc)):
+            raise ImportError(f"sinew: {LIBRARY_PATH} has no row {i} of its input or output table")
+        rows.append((name.value.decode(), column.value.decode(), unit.value.decode(), kind.value, width.value,
+                     doc.value.decode()))
+    return tuple(rows)
+
+
+# every input and output, described once in sinew.h: the enums' order is the index
+INPUT_TABLE = _io_table(sinew_input_count, sinew_input_info)
+OUTPUT_TABLE = _io_table(sinew_output_count, sinew_output_info)
+INPUTS = tuple(r[0] for r in INPUT_TABLE)
+OUTPUTS = tuple(r[0] for r in OUTPUT_TABLE)
+INPUT_PER_JOINT = {r[0] for r in INPUT_TABLE if r[3] == JOINT}
+OUTPUT_PER_JOINT = {r[0] for r in OUTPUT_TABLE if r[3] == JOINT}
+# outputs of the ground contacts: per contact (x y z for the force), per body x y z
+OUTPUT_PER_CONTACT = {r[0]: r[4] for r in OUTPUT_TABLE if r[3] == CONTACT}
+OUTPUT_PER_BODY = {r[0]: r[4] for r in OUTPUT_TABLE if r[3] == BODY}
+# the unit of every output and input ("1": dimensionless) and its line of doc
+UNITS = {**{r[0]: r[2] for r in OUTPUT_TABLE}, **{r[0]: r[2] for r in INPUT_TABLE}}
+DOCS = {**{r[0]: r[5] for r in OUTPUT_TABLE}, **{r[0]: r[5] for r in INPUT_TABLE}}
+
+
+def _record_table():
+    rows = []
+    for i in range(sinew_record_count()):
+        flag, name, doc = ctypes.c_int(), ctypes.c_char_p(), ctypes.c_char_p()
+        sinew_record_info(i, ctypes.byref(flag), ctypes.byref(name), ctypes.byref(doc))
+        rows.append((name.value.decode(), flag.value, doc.value.decode()))
+    return tuple(rows)
+
+
+# sinew_record: RECORD_KINEMATICS = 1, RECORD_MUSCLES = 2, ... as the library numbers them
+RECORD_TABLE = _record_table()
+for _name, _flag, _doc in RECORD_TABLE:
+    globals()["RECORD_" + _name.upper()] = _flag
+del _name, _flag, _doc
 sinew_step = _proto("sinew_step", _I, _P, _I, _E)
 sinew_set_controller = _proto("sinew_set_controller", None, _P, CONTROLLER, _P)
 
@@ -380,7 +417,8 @@ abi_check()
 
 
 def check_names():
-    """Check that the library's input and output names agree with this module's tables."""
+    """Check that the library's name lookups agree with the tables read from it (both come
+    from sinew.h's SINEW_INPUT_TABLE and SINEW_OUTPUT_TABLE)."""
     for i, n in enumerate(OUTPUTS):
         got = sinew_output_name(i)
         if got is None or got.decode() != n:
