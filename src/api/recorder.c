@@ -205,7 +205,8 @@ static int tables_make(sinew_recorder* r, const sinew_model* m, int controller) 
       if (table_add(&r->tab[TAB_CON], c++, name, column_part(out_column(SINEW_CONTACT_FORCE), i, part, sizeof part),
                     sinew_output_unit(SINEW_CONTACT_FORCE)))
         return -1;
-    if (table_add(&r->tab[TAB_CON], c++, name, out_column(SINEW_CONTACT_DEPTH), sinew_output_unit(SINEW_CONTACT_DEPTH)) ||
+    if (table_add(&r->tab[TAB_CON], c++, name, out_column(SINEW_CONTACT_DEPTH),
+                  sinew_output_unit(SINEW_CONTACT_DEPTH)) ||
         table_add(&r->tab[TAB_CON], c++, name, out_column(SINEW_CONTACT_ON), sinew_output_unit(SINEW_CONTACT_ON)))
       return -1;
   }

@@ -165,7 +165,8 @@ SINEW_API int sinew_set_path(sinew_data* d, const char* name, sinew_error* err);
 // lookups' and Python's; column: the column suffix(es) of the tables that hold it
 // ("<muscle>.lce"; a comma list for x y z; "" where no table does); unit: as text, "1" for a
 // dimensionless one (a slide's q and qd are m and m/s); kind: SINEW_JOINT, SINEW_MUSCLE,
-// SINEW_CONTACT or SINEW_BODY, whose count sizes the array; width: values per one of them.
+// SINEW_CONTACT or SINEW_BODY, whose count sizes the array; width: values per one of them (x y
+// z: ncontact x 3 or nbody x 3, row-major).
 // The order is the ABI (the enums' values): append only.
 //
 // Inputs: writable arrays that the next step reads (and that keep their values until
@@ -213,7 +214,7 @@ SINEW_API int sinew_set_path(sinew_data* d, const char* name, sinew_error* err);
   X(SINEW_ENERGY, "energy", "energy", "J", SINEW_MUSCLE, 1, "the energy rate's integral since t = 0")           \
   X(SINEW_EXCITATION_USED, "excitation_used", "", "1", SINEW_MUSCLE, 1, "the excitation the last step used")    \
   X(SINEW_CONTACT_FORCE, "contact_force", "fx,fy,fz", "N", SINEW_CONTACT, 3, "the ground's force on the body")  \
-  X(SINEW_CONTACT_DEPTH, "contact_depth", "depth", "m", SINEW_CONTACT, 1, "how far the sphere is in the ground") \
+  X(SINEW_CONTACT_DEPTH, "contact_depth", "depth", "m", SINEW_CONTACT, 1, "its depth in the ground, 0 off it")  \
   X(SINEW_CONTACT_ON, "contact_on", "on", "1", SINEW_CONTACT, 1, "1 touching the ground, else 0")               \
   X(SINEW_GRF, "grf", "grf_x,grf_y,grf_z", "N", SINEW_BODY, 3, "the body's contacts' summed force")            \
   X(SINEW_COP, "cop", "cop_x,cop_y,cop_z", "m", SINEW_BODY, 3, "its centre of pressure on the ground")
