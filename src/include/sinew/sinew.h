@@ -159,57 +159,70 @@ SINEW_API int sinew_path_available(int k);
 SINEW_API const char* sinew_data_path(const sinew_data* d);
 SINEW_API int sinew_set_path(sinew_data* d, const char* name, sinew_error* err);
 
+// Every input and output, described once: X(ID, name, column, unit, kind, width, doc). The
+// enums below, sinew_input_name / _unit, sinew_output_name / _unit, the recorder's columns and
+// Python's properties (through sinew_output_info) all come from these tables. name: the
+// lookups' and Python's; column: the column suffix(es) of the tables that hold it
+// ("<muscle>.lce"; a comma list for x y z; "" where no table does); unit: as text, "1" for a
+// dimensionless one (a slide's q and qd are m and m/s); kind: SINEW_JOINT, SINEW_MUSCLE,
+// SINEW_CONTACT or SINEW_BODY, whose count sizes the array; width: values per one of them (x y
+// z: ncontact x 3 or nbody x 3, row-major).
+// The order is the ABI (the enums' values): append only.
+//
 // Inputs: writable arrays that the next step reads (and that keep their values until
 // written again, or until a schedule or reflex of this data sets them at a step's start).
-typedef enum sinew_input {
-  SINEW_EXCITATION = 0,         // per muscle, in [0, 1], held over the step (clamped)
-  SINEW_EXCITATION_RATE,        // per muscle [1/s]: the excitation's slope across the step (0),
-                                // limited so that the excitation u stays in [0, 1] over the
-                                // step: to (1 - u)/dt where u + rate dt > 1, to -u/dt where
-                                // u + rate dt < 0 (within 1e-12; 0 where u was clamped)
-  SINEW_GAMMA_DYNAMIC,          // per muscle [pps], in [0, 1000]
-  SINEW_GAMMA_STATIC,           // per muscle [pps]
-  SINEW_JOINT_TORQUE,           // per joint [N m], about the hinge, positive along increasing q,
-                                // within [-1e4, 1e4] N m (a perturbation table's range); on a
-                                // slide (sinew_joint_is_slide) a force [N] along it
-  SINEW_NINPUT
-} sinew_input;
-SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
+// SINEW_EXCITATION is held over the step; SINEW_EXCITATION_RATE is its slope across the step
+// (0), limited so that the excitation u stays in [0, 1] over the step: to (1 - u)/dt where
+// u + rate dt > 1, to -u/dt where u + rate dt < 0 (within 1e-12; 0 where u was clamped).
+// SINEW_JOINT_TORQUE is positive along increasing q, within [-1e4, 1e4] N m (a perturbation
+// table's range); on a slide (sinew_joint_is_slide) a force [N] along it.
+#define SINEW_INPUT_TABLE(X)                                                                                       \
+  X(SINEW_EXCITATION, "excitation", "excitation", "1", SINEW_MUSCLE, 1, "excitation, in [0, 1] (clamped)")      \
+  X(SINEW_EXCITATION_RATE, "excitation_rate", "", "1/s", SINEW_MUSCLE, 1, "the excitation's slope over the step") \
+  X(SINEW_GAMMA_DYNAMIC, "gamma_dynamic", "gamma_dynamic", "pps", SINEW_MUSCLE, 1,                               \
+    "dynamic fusimotor drive, in [0, 1000]")                                                                     \
+  X(SINEW_GAMMA_STATIC, "gamma_static", "gamma_static", "pps", SINEW_MUSCLE, 1,                                  \
+    "static fusimotor drive, in [0, 1000]")                                                                      \
+  X(SINEW_JOINT_TORQUE, "joint_torque", "torque", "N m", SINEW_JOINT, 1,                                         \
+    "external torque about the hinge (a slide's force [N])")
 
 // Outputs: arrays describing the instant sinew_time (all of one instant), updated in place
 // by every step, reset and restore. The joint angles are read back from ODE's hinges, so at
-// t = 0 they may differ from the angles given by rounding (1e-16 rad).
-typedef enum sinew_output {
-  SINEW_Q = 0,                  // per joint [rad] (a slide's [m])
-  SINEW_QD,                     // per joint [rad/s] (a slide's [m/s])
-  SINEW_LMT,                    // per muscle: path length [m]
-  SINEW_VMT,                    // path lengthening velocity [m/s]
-  SINEW_LCE,                    // fascicle length [m]
-  SINEW_VCE,                    // fascicle velocity [m/s]
-  SINEW_ACE,                    // fascicle acceleration [m/s^2]
-  SINEW_FORCE,                  // tendon force [N]
-  SINEW_ACTIVATION,             // the active state, sum of weight x Af [-]
-  SINEW_U_EFF,                  // filtered excitation [-]
-  SINEW_IA,                     // spindle primary rate [pps]
-  SINEW_II,                     // spindle secondary rate [pps]
-  SINEW_IB,                     // tendon organ rate [pps]
-  SINEW_POWER,                  // Tsianos 2012 energy rate [W]
-  SINEW_ENERGY,                 // its integral since t = 0 [J]
-  SINEW_EXCITATION_USED,        // the excitation the last step used (after reflexes, clamped),
-                                // its value at the step's start (with a rate, the step ramps
-                                // from it); 0 before the first step. muscles.csv's
-                                // <muscle>.excitation at t is instead the one the step from t
-                                // uses (the recorder composes it)
-  // ground contact (a limb file's <contact> spheres and <ground>), of the step that reached
-  // the instant: the world frame, y up in a planar limb
-  SINEW_CONTACT_FORCE,          // per contact, x y z [N]: the ground's force on the body (ncontact x 3)
-  SINEW_CONTACT_DEPTH,          // per contact [m]: how far the sphere is in the ground, 0 off it
-  SINEW_CONTACT_ON,             // per contact: 1 touching the ground, else 0
-  SINEW_GRF,                    // per body, x y z [N]: its contacts' summed force (nbody x 3)
-  SINEW_COP,                    // per body, x y z [m]: its centre of pressure on the ground (the
-                                // contact points weighted by normal force; unloaded, their mean)
-  SINEW_NOUTPUT
-} sinew_output;
+// t = 0 they may differ from the angles given by rounding (1e-16 rad). SINEW_EXCITATION_USED
+// is the excitation the last step used (after reflexes, clamped), its value at the step's
+// start (with a rate, the step ramps from it); 0 before the first step. muscles.csv's
+// <muscle>.excitation at t is instead the one the step from t uses (the recorder composes it:
+// sinew_excitation_for_step). The ground contacts' outputs (a limb file's <contact> spheres
+// and <ground>) are of the step that reached the instant, in the world frame, y up in a
+// planar limb; a body's centre of pressure is its contact points weighted by normal force
+// (unloaded, their mean).
+#define SINEW_OUTPUT_TABLE(X)                                                                                     \
+  X(SINEW_Q, "q", "q", "rad", SINEW_JOINT, 1, "joint angle (a slide's position [m])")                           \
+  X(SINEW_QD, "qd", "qd", "rad/s", SINEW_JOINT, 1, "joint angular velocity (a slide's [m/s])")                 \
+  X(SINEW_LMT, "lmt", "lmt", "m", SINEW_MUSCLE, 1, "path (musculotendon) length")                               \
+  X(SINEW_VMT, "vmt", "vmt", "m/s", SINEW_MUSCLE, 1, "path lengthening velocity")                               \
+  X(SINEW_LCE, "lce", "lce", "m", SINEW_MUSCLE, 1, "fascicle length")                                           \
+  X(SINEW_VCE, "vce", "vce", "m/s", SINEW_MUSCLE, 1, "fascicle velocity")                                       \
+  X(SINEW_ACE, "ace", "ace", "m/s^2", SINEW_MUSCLE, 1, "fascicle acceleration")                                 \
+  X(SINEW_FORCE, "force", "force", "N", SINEW_MUSCLE, 1, "tendon force")                                        \
+  X(SINEW_ACTIVATION, "activation", "activation", "1", SINEW_MUSCLE, 1, "the active state, sum of weight x Af") \
+  X(SINEW_U_EFF, "u_eff", "u_eff", "1", SINEW_MUSCLE, 1, "filtered excitation")                                 \
+  X(SINEW_IA, "ia", "ia", "pps", SINEW_MUSCLE, 1, "spindle primary rate")                                       \
+  X(SINEW_II, "ii", "ii", "pps", SINEW_MUSCLE, 1, "spindle secondary rate")                                     \
+  X(SINEW_IB, "ib", "ib", "pps", SINEW_MUSCLE, 1, "tendon organ rate")                                          \
+  X(SINEW_POWER, "power", "power", "W", SINEW_MUSCLE, 1, "Tsianos 2012 energy rate")                            \
+  X(SINEW_ENERGY, "energy", "energy", "J", SINEW_MUSCLE, 1, "the energy rate's integral since t = 0")           \
+  X(SINEW_EXCITATION_USED, "excitation_used", "", "1", SINEW_MUSCLE, 1, "the excitation the last step used")    \
+  X(SINEW_CONTACT_FORCE, "contact_force", "fx,fy,fz", "N", SINEW_CONTACT, 3, "the ground's force on the body")  \
+  X(SINEW_CONTACT_DEPTH, "contact_depth", "depth", "m", SINEW_CONTACT, 1, "its depth in the ground, 0 off it")  \
+  X(SINEW_CONTACT_ON, "contact_on", "on", "1", SINEW_CONTACT, 1, "1 touching the ground, else 0")               \
+  X(SINEW_GRF, "grf", "grf_x,grf_y,grf_z", "N", SINEW_BODY, 3, "the body's contacts' summed force")            \
+  X(SINEW_COP, "cop", "cop_x,cop_y,cop_z", "m", SINEW_BODY, 3, "its centre of pressure on the ground")
+
+#define SINEW_ENUM_ITEM_(id, ...) id,
+typedef enum sinew_input { SINEW_INPUT_TABLE(SINEW_ENUM_ITEM_) SINEW_NINPUT } sinew_input;
+typedef enum sinew_output { SINEW_OUTPUT_TABLE(SINEW_ENUM_ITEM_) SINEW_NOUTPUT } sinew_output;
+SINEW_API double* sinew_inputs(sinew_data* d, sinew_input which);
 SINEW_API const double* sinew_outputs(const sinew_data* d, sinew_output which);
 // The name of an output or input ("q", "lmt", ..., "excitation"), for recorders and bindings.
 SINEW_API const char* sinew_output_name(sinew_output which);
@@ -217,6 +230,15 @@ SINEW_API const char* sinew_input_name(sinew_input which);
 // Their units as text: "rad", "m/s", "N", "pps", "N m", ...; "1" for dimensionless ones.
 SINEW_API const char* sinew_output_unit(sinew_output which);
 SINEW_API const char* sinew_input_unit(sinew_input which);
+// The tables themselves, for bindings that read them at load (Python): the count (SINEW_NINPUT,
+// SINEW_NOUTPUT), and row i's fields as SINEW_INPUT_TABLE / SINEW_OUTPUT_TABLE give them (any
+// pointer may be NULL; kind a sinew_kind). 0, or -1 if i is out of range (nothing written).
+SINEW_API int sinew_input_count(void);
+SINEW_API int sinew_input_info(int i, const char** name, const char** column, const char** unit, int* kind, int* width,
+                               const char** doc);
+SINEW_API int sinew_output_count(void);
+SINEW_API int sinew_output_info(int i, const char** name, const char** column, const char** unit, int* kind,
+                                int* width, const char** doc);
 
 // Advance n >= 0 steps. 0, or -1 with err naming the time and the muscle or body whose state
 // stopped being finite or ran away (the data is then failed until reset or restore).
@@ -323,22 +345,32 @@ SINEW_API int sinew_set_kinematics(sinew_data* d, const double* q, const double*
 // ---------------------------------------------------------------------------
 // recorders: the CSV and OpenSim .sto files of `sinew run`, written all together or not at all
 
-typedef enum sinew_record {
-  SINEW_RECORD_KINEMATICS = 1,  // DIR/kinematics.csv (t, <joint>.q, <joint>.qd)
-  SINEW_RECORD_MUSCLES = 2,     // DIR/muscles.csv (t, per muscle excitation, lmt, ..., energy, af_<type>)
-  SINEW_RECORD_AFFERENTS = 4,   // DIR/afferents.csv (t, per muscle ia, ii, ib)
-  SINEW_RECORD_STO = 8,         // the first two again as .sto (needs nrows)
-  SINEW_RECORD_H5 = 16,         // DIR/run.h5 instead of the CSV files: a group per table, a float64
-                                // dataset per column (its "unit" attribute), the run's inputs as
-                                // the file's attributes (sinew_version, limb, ...)
-  SINEW_RECORD_COMPRESS = 32,   // run.h5's datasets gzipped (level 1, after a byte shuffle)
-  SINEW_RECORD_CONTACTS = 64,   // DIR/contacts.csv, for a limb with ground contacts (t, per contact
-                                // fx, fy [fz] [N], depth [m], on; per body with contacts grf_x,
-                                // grf_y [grf_z] [N], cop_x [cop_z] [m]); nothing for other limbs
-  SINEW_RECORD_CONTROLLER = 128,  // DIR/controller.csv, for a data with a locomotor controller
-                                // loaded when the recorder opens (t, phase: the index of the
-                                // phase the step from t runs in, phase_time [s]); nothing else
-} sinew_record;
+// The recorder's files, described once: X(ID, flag, name, doc); name is the file's stem and
+// run.h5's group. SINEW_RECORD_STO writes the first two again as .sto (needs nrows).
+// SINEW_RECORD_H5 writes DIR/run.h5 instead of the CSV files: a group per table, a float64
+// dataset per column (its "unit" attribute), the run's inputs as the file's attributes
+// (sinew_version, limb, ...); SINEW_RECORD_COMPRESS gzips its datasets (level 1, after a
+// byte shuffle). SINEW_RECORD_CONTACTS is for a limb with ground contacts (t, per contact fx,
+// fy [fz] [N], depth [m], on; per body with contacts grf_x, grf_y [grf_z] [N], cop_x [cop_z]
+// [m]; nothing for other limbs), SINEW_RECORD_CONTROLLER for a data with a locomotor
+// controller loaded when the recorder opens (t, phase: the index of the phase the step from
+// t runs in, phase_time [s]; nothing else).
+#define SINEW_RECORD_TABLE(X)                                                                                    \
+  X(SINEW_RECORD_KINEMATICS, 1, "kinematics", "DIR/kinematics.csv: t, <joint>.q, <joint>.qd")                  \
+  X(SINEW_RECORD_MUSCLES, 2, "muscles", "DIR/muscles.csv: t, per muscle excitation, lmt, ..., energy, af_<type>") \
+  X(SINEW_RECORD_AFFERENTS, 4, "afferents", "DIR/afferents.csv: t, per muscle ia, ii, ib")                     \
+  X(SINEW_RECORD_STO, 8, "sto", "kinematics and muscles again as OpenSim .sto")                                \
+  X(SINEW_RECORD_H5, 16, "h5", "DIR/run.h5 instead of the CSV files")                                          \
+  X(SINEW_RECORD_COMPRESS, 32, "compress", "run.h5's datasets gzipped")                                        \
+  X(SINEW_RECORD_CONTACTS, 64, "contacts", "DIR/contacts.csv: the ground contacts, per contact and body")      \
+  X(SINEW_RECORD_CONTROLLER, 128, "controller", "DIR/controller.csv: t, phase, phase_time")
+
+#define SINEW_RECORD_ITEM_(id, flag, ...) id = flag,
+typedef enum sinew_record { SINEW_RECORD_TABLE(SINEW_RECORD_ITEM_) } sinew_record;
+// The table for bindings: its count, and row i's flag, name and doc (any pointer NULL). 0, or
+// -1 if i is out of range.
+SINEW_API int sinew_record_count(void);
+SINEW_API int sinew_record_info(int i, int* flag, const char** name, const char** doc);
 
 typedef struct sinew_recorder sinew_recorder;
 // Stage the files of `what` in the folder dir (made if missing); nrows is the number of rows
@@ -691,6 +723,89 @@ SINEW_API int sinew_check_steps(double dt, double out_dt, double span, int any_o
                                 sinew_error* err);
 // 1 if ffmpeg (movies) is on the PATH, else 0.
 SINEW_API int sinew_have_ffmpeg(void);
+// the building blocks of sinew_run, sinew_replay and sinew_sweep, which use this header alone
+
+// The model's identity: the 64-bit FNV-1a hash of its parsed parameters that a state names
+// (the same in every process for one file and overrides); 0 for NULL.
+SINEW_API unsigned long long sinew_model_hash(const sinew_model* m);
+// The parameter overrides the model was loaded with (sinew_load_overrides), as given: their
+// count, and override k's key with its value (NULL, value untouched, if k is out of range).
+SINEW_API int sinew_model_override_count(const sinew_model* m);
+SINEW_API const char* sinew_model_override(const sinew_model* m, int k, double* value);
+// 1 if the limb is planar (every hinge about z, every body in z = 0: its contacts' and
+// centres of pressure's z are left out of the tables), 0 if not, -1 for NULL.
+SINEW_API int sinew_model_planar(const sinew_model* m);
+// The body that ground contact k is fixed to (sinew_model_name(m, SINEW_BODY, b)), -1 if k is
+// out of range.
+SINEW_API int sinew_contact_body(const sinew_model* m, int k);
+// The fascicle length [m] that muscle i would have at path length lmt [m] with a rigid tendon
+// at its length at F0: (lmt - L0T) / cos(pennation at L0). NaN if i is out of range.
+SINEW_API double sinew_muscle_rigid_fascicle(const sinew_model* m, int i, double lmt);
+
+// Af per fibre group of the data's instant: the PCSA-weighted mean fraction of activation
+// over the units of each group [-], muscle by muscle, groups in sinew_muscle_fibre's order
+// (sum over the muscles of sinew_muscle_fibre_count values; muscles.csv's
+// <muscle>.af_<type>). 0, or -1 if d or af is NULL.
+SINEW_API int sinew_fibre_activation(const sinew_data* d, double* af);
+// The excitation (nmuscle, in [0, 1]) and its rate [1/s] that the step from this instant will
+// use: SINEW_EXCITATION after the excitation table and the controller's pattern, plus the
+// reflexes, clamped and rate-limited as the step does (muscles.csv's <muscle>.excitation).
+// Changes nothing.
+SINEW_API void sinew_excitation_for_step(const sinew_data* d, double* excitation, double* rate);
+// sinew_controller_phase and sinew_controller_phase_time at once (the rules tried once): the
+// phase, with the time in it [s] in phase_time (-1 and NaN without a controller).
+SINEW_API int sinew_controller_now(const sinew_data* d, double* phase_time);
+
+// The tables of sinew_load_excitation, _fusimotor and _perturbation, with a stop asked now and
+// then while a long file is read (stop NULL: never; nonzero stops the read). 0; -1 with err
+// naming the file, line and field; 1 when stop asked (nothing loaded, err says so).
+typedef enum sinew_table { SINEW_TABLE_EXCITATION = 0, SINEW_TABLE_FUSIMOTOR, SINEW_TABLE_PERTURBATION } sinew_table;
+SINEW_API int sinew_load_table(sinew_data* d, sinew_table which, const char* path, int (*stop)(void* user),
+                               void* user, sinew_error* err);
+// The last time of the loaded excitation table [s], in the table's own time; NaN without one.
+SINEW_API double sinew_excitation_end(const sinew_data* d);
+// The tables' time origin t0 [s] (0): a data's tables are read at t0 + steps x dt, so a table
+// whose time starts at t0 (a replay's) runs from the data's t = 0. Kept by sinew_reset; a
+// fusimotor table loaded before the first step settles the spindles at its value at t0. 0, or
+// -1 with err if t0 is not finite.
+SINEW_API int sinew_set_table_origin(sinew_data* d, double t0, sinew_error* err);
+SINEW_API double sinew_table_origin(const sinew_data* d);
+
+// A joint-angle table (t [s], then <joint> columns in degrees or <joint>.q columns in
+// radians, as `sinew replay --kinematics` takes it), read against m's joints. 0 with *out;
+// -1 with err naming the file, line and field; 1 when stop asked (as sinew_load_table).
+typedef struct sinew_kinematics sinew_kinematics;
+SINEW_API int sinew_kinematics_load(const sinew_model* m, const char* path, int (*stop)(void* user), void* user,
+                                    sinew_kinematics** out, sinew_error* err);
+SINEW_API void sinew_kinematics_free(sinew_kinematics* k);  // NULL is a no-op
+// Its first and last times [s]. 0, or -1 for NULL.
+SINEW_API int sinew_kinematics_span(const sinew_kinematics* k, double* t0, double* t1);
+// The joint angles q [rad, a slide's m] and rates qd [rad/s] (qd may be NULL) at time t, linear
+// between rows (a slide the table leaves out: its init, at rest). 0, or -1 for NULL.
+SINEW_API int sinew_kinematics_at(sinew_kinematics* k, double t, double* q, double* qd);
+// The file line of the row that sinew_kinematics_at last used, for messages (0 for NULL).
+SINEW_API int sinew_kinematics_line(const sinew_kinematics* k);
+
+// Frames and a movie of a run stepped by the caller, as sinew_run films them: frames at
+// t = k / fps (k = 0 .. duration x fps), each drawn from the state interpolated linearly
+// between the two steps around it, staged with the recorder's files (DIR/movie.mp4 and
+// DIR/frames/NNNNNN.png of the recorder's folder, moved into place at its commit). o gives
+// movie, frames, fps, width, height, camera, labels, panel, show and poll (its other fields
+// are not read); the first frame is drawn at the data's instant. Neither movie nor frames:
+// the overlays are checked and *out is NULL. sinew_run's returns: 0; 1 failed; 2 bad input; 3
+// stopped by poll.
+typedef struct sinew_film sinew_film;
+SINEW_API int sinew_film_open(const sinew_data* d, const sinew_run_options* o, double duration, sinew_recorder* rec,
+                              sinew_film** out, sinew_error* err);
+// After each step (the data's instant its end): the frames that fall in the step. 0, 1 failed
+// (err), 3 stopped by poll.
+SINEW_API int sinew_film_step(sinew_film* f, const sinew_data* d, sinew_error* err);
+// The movie closed (ffmpeg waited for, its file checked): 0, or 1 with err. NULL: 0.
+SINEW_API int sinew_film_finish(sinew_film* f, sinew_error* err);
+// Frames drawn so far; 0 for NULL.
+SINEW_API long sinew_film_frames(const sinew_film* f);
+// NULL is a no-op; an unfinished movie's ffmpeg is stopped.
+SINEW_API void sinew_film_free(sinew_film* f);
 
 // ---------------------------------------------------------------------------
 // Call once at start-up: 0 if these headers and the library loaded agree (version and the
