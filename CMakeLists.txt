@@ -37,11 +37,13 @@ add_library(sinew
   src/vm/vm_curves.c
   src/vm/vm_model.c
   src/vm/vm_data.c
-  src/vm/vm_step.c
+  src/vm/vm_paths.c
+  src/vm/vm_step_w1.c
+  src/vm/spindle_lanes_w1.c
   src/vm/vm_fastmath.c
   src/vm/spindle.c)
 # the lane steps (src/vm/vm_lanes.h): vector-extension C, one object per instruction set,
-# chosen at run time by CPU (vm_step.c), so a build runs on any x86-64 and uses what it has
+# chosen at run time by CPU (vm_paths.c); one lane (the scalar path) is built everywhere, so a build runs on any x86-64 and uses what it has
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(sinew PRIVATE src/vm/vm_step_w2.c src/vm/spindle_lanes_w2.c)
   target_compile_definitions(sinew PRIVATE SINEW_VM_LANES)
@@ -51,13 +53,13 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SINEW_HAVE_MAVX2 AND SINEW_HAVE_MAVX512F)
     target_sources(sinew PRIVATE src/vm/vm_step_avx2.c src/vm/vm_step_avx2x8.c src/vm/vm_step_avx512.c src/vm/vm_step_avx2x2.c)
     # the spindles' lane steps (src/vm/spindle_lanes.h), the same instruction sets and options
-    target_sources(sinew PRIVATE src/vm/spindle_lanes_avx2.c src/vm/spindle_lanes_avx512.c)
+    target_sources(sinew PRIVATE src/vm/spindle_lanes_avx2.c src/vm/spindle_lanes_avx2x2.c src/vm/spindle_lanes_avx2x8.c src/vm/spindle_lanes_avx512.c)
     target_compile_definitions(sinew PRIVATE SINEW_VM_X86_PATHS)
     # -mavx2 without -mfma: and -ffp-contract=off above, so no path fuses a multiply-add
-    set_source_files_properties(src/vm/vm_step_avx2.c src/vm/vm_step_avx2x2.c src/vm/spindle_lanes_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2")
+    set_source_files_properties(src/vm/vm_step_avx2.c src/vm/vm_step_avx2x2.c src/vm/spindle_lanes_avx2.c src/vm/spindle_lanes_avx2x2.c PROPERTIES COMPILE_OPTIONS "-mavx2")
     # eight-lane vectors on AVX2 are two registers; GCC notes that their ABI differs from
     # AVX-512's, which matters only across calls, and the lane steps inline every helper
-    set_source_files_properties(src/vm/vm_step_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-psabi")
+    set_source_files_properties(src/vm/vm_step_avx2x8.c src/vm/spindle_lanes_avx2x8.c PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-psabi")
     set_source_files_properties(src/vm/vm_step_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
     set_source_files_properties(src/vm/spindle_lanes_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
   endif()

@@ -20,6 +20,13 @@ sinew_test(test_vm_paths sinew_io)
 add_dependencies(test_vm_paths sinew_cli)
 sinew_test(test_spindle_paths sinew_io)
 add_dependencies(test_spindle_paths sinew_cli)
+# the plain reference steps (tests/reference/) that the path tests hold every path to; they
+# and the tests see the muscle core's internal headers (src/vm) for its tables and paths
+target_sources(test_vm_paths PRIVATE reference/vm_reference.c)
+target_sources(test_spindle_paths PRIVATE reference/spindle_reference.c)
+foreach(t test_vm_paths test_spindle_paths)
+  target_include_directories(${t} PRIVATE reference ${PROJECT_SOURCE_DIR}/src/vm)
+endforeach()
 sinew_test(test_load_errors sinew_io)
 sinew_test(test_cli_muscle sinew_io)
 add_dependencies(test_cli_muscle sinew_cli)

@@ -1,14 +1,17 @@
-// test_spindle_paths.c - every available implementation of the spindle step (spindle_step
-// one by one, and the lane steps across spindles per instruction set, src/vm/spindle_lanes.h)
-// gives the same bits: each is forced on the same runs and its states and outputs compared
-// byte for byte with the scalar step's, step by step, directly, through vm_afferents and
-// through the command (SINEW_VM_PATH).
+// test_spindle_paths.c - every available path of the spindle step (the lane template
+// src/vm/spindle_lanes.h per instruction set and width, one lane for spindle_step and
+// "scalar", the test-only widths included) gives the bits of the plain reference step
+// (tests/reference/spindle_reference.c): each is forced on the same runs and its states and
+// outputs compared byte for byte with the reference's, step by step, directly and through
+// vm_afferents (through the command: test_vm_paths).
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "spindle.h"
+#include "spindle_reference.h"
 #include "test_support.h"
+#include "vm_paths.h"
 
 enum { NMAX = 17, STEPS = 4000 };
 
@@ -67,7 +70,7 @@ static void fail_at(const char* what, const char* path, int n, long k, const voi
            at % each);
 }
 
-// n spindles by path k and by the scalar step side by side, compared after every step
+// n spindles by path k and by the reference step side by side, compared after every step
 static void run_pair(const spindle_params* p, int path, int n, long steps) {
   spindle_state s0[NMAX], s1[NMAX];
   spindle_out o0[NMAX], o1[NMAX];
@@ -83,33 +86,50 @@ static void run_pair(const spindle_params* p, int path, int n, long steps) {
     }
     memset(o0, 0xa5, sizeof o0);
     memset(o1, 0x5a, sizeof o1);  // every byte written, or the comparison fails
-    for (int i = 0; i < n; i++) spindle_step(p, &s0[i], L[i], gd[i], gs[i], dt, &o0[i]);
+    for (int i = 0; i < n; i++) spindle_reference_step(p, &s0[i], L[i], gd[i], gs[i], dt, &o0[i]);
     assert_int_equal(spindle_step_path(p, path, n, s1, L, gd, gs, dt, o1), 0);
     if (memcmp(s0, s1, (size_t)n * sizeof s0[0]))
-      fail_at("state", vm_path_name(path), n, k, s0, s1, (size_t)n * sizeof s0[0], sizeof s0[0]);
+      fail_at("state", vm_path_name_any(path), n, k, s0, s1, (size_t)n * sizeof s0[0], sizeof s0[0]);
     if (memcmp(o0, o1, (size_t)n * sizeof o0[0]))
-      fail_at("output", vm_path_name(path), n, k, o0, o1, (size_t)n * sizeof o0[0], sizeof o0[0]);
+      fail_at("output", vm_path_name_any(path), n, k, o0, o1, (size_t)n * sizeof o0[0], sizeof o0[0]);
   }
 }
 
-static int paths_tried;
+// the paths this CPU runs, in the path table's order (test_vm_paths: expected_paths)
+static const char* expected_paths(void) {
+  static char want[128];
+  snprintf(want, sizeof want, "scalar");
+#if defined(__x86_64__)
+  if (vm_path_find("sse2") >= 0) strcat(want, " sse2");
+  if (vm_path_find("avx2") >= 0 && __builtin_cpu_supports("avx2")) strcat(want, " avx2");
+  if (vm_path_find("avx512") >= 0 && __builtin_cpu_supports("avx512f")) strcat(want, " avx512");
+  if (vm_path_find_any("avx2x8") >= 0 && __builtin_cpu_supports("avx2")) strcat(want, " avx2x8 avx2x2");
+#else
+  if (vm_path_find("vec2") >= 0) strcat(want, " vec2");
+#endif
+  return want;
+}
 
-// the spindles alone: every path, spindle counts that leave padding lanes for every width
-static void paths_match_scalar_step_by_step(void** state) {
+// the spindles alone: every path, spindle counts that leave padding lanes for every width;
+// the paths compared are this CPU's, named
+static void paths_match_reference_step_by_step(void** state) {
   (void)state;
   const spindle_params p = spindle_params_default();
   static const int counts[] = {1, 2, 3, 5, 8, 13, 17};
-  for (int k = 0; k < vm_path_count(); k++) {
+  char tried[128] = "";
+  for (int k = 0; k < vm_path_count_all(); k++) {
     if (!vm_path_available(k)) continue;
     for (size_t c = 0; c < sizeof counts / sizeof counts[0]; c++) run_pair(&p, k, counts[c], STEPS);
-    paths_tried++;
+    if (*tried) strcat(tried, " ");
+    strcat(tried, vm_path_name_any(k));
   }
-  print_message("%d paths held to the scalar step's bytes\n", paths_tried);
+  print_message("paths %s held to the reference step's bytes\n", tried);
+  assert_string_equal(tried, expected_paths());
 }
 
 // the spindle's numbers themselves: an FNV-1a hash of every state and output byte of 17
-// spindles over STEPS scalar steps (the paths give the same bytes), golden, so that a change
-// fails until SPINDLE_HASH is updated on purpose; and the paths tried are this CPU's
+// spindles over STEPS reference steps (the paths give the same bytes), golden, so that a
+// change fails until SPINDLE_HASH is updated on purpose; spindle_step's own, one by one, too
 #define SPINDLE_HASH 0x4580a3c07d6d9e93ull
 static void golden_hash_and_paths(void** state) {
   (void)state;
@@ -118,30 +138,28 @@ static void golden_hash_and_paths(void** state) {
   spindle_state s[NMAX];
   spindle_out o[NMAX];
   double L[NMAX], gd[NMAX], gs[NMAX], dt = 1e-3;
-  start(&p, N, s);
-  uint64_t h = 14695981039346656037ull;
-  for (long k = 0; k < STEPS; k++) {
-    for (int i = 0; i < N; i++) inputs(&p, i, k, &L[i], &gd[i], &gs[i], &dt);
-    memset(o, 0, sizeof o);
-    for (int i = 0; i < N; i++) spindle_step(&p, &s[i], L[i], gd[i], gs[i], dt, &o[i]);
-    const unsigned char* b = (const unsigned char*)s;
-    for (size_t j = 0; j < N * sizeof s[0]; j++) h = (h ^ b[j]) * 1099511628211ull;
-    b = (const unsigned char*)o;
-    for (size_t j = 0; j < N * sizeof o[0]; j++) h = (h ^ b[j]) * 1099511628211ull;
+  for (int lib = 0; lib < 2; lib++) {
+    start(&p, N, s);
+    uint64_t h = 14695981039346656037ull;
+    for (long k = 0; k < STEPS; k++) {
+      for (int i = 0; i < N; i++) inputs(&p, i, k, &L[i], &gd[i], &gs[i], &dt);
+      memset(o, 0, sizeof o);
+      for (int i = 0; i < N; i++) {
+        if (lib) spindle_step(&p, &s[i], L[i], gd[i], gs[i], dt, &o[i]);
+        else spindle_reference_step(&p, &s[i], L[i], gd[i], gs[i], dt, &o[i]);
+      }
+      const unsigned char* b = (const unsigned char*)s;
+      for (size_t j = 0; j < N * sizeof s[0]; j++) h = (h ^ b[j]) * 1099511628211ull;
+      b = (const unsigned char*)o;
+      for (size_t j = 0; j < N * sizeof o[0]; j++) h = (h ^ b[j]) * 1099511628211ull;
+    }
+    print_message("# 17 spindles over %d steps (%s): hash %016llx\n", STEPS, lib ? "spindle_step" : "reference",
+                  (unsigned long long)h);
+    if (h != SPINDLE_HASH)
+      fail_msg("spindle hash %016llx (%s), golden %016llx (the spindle's numbers changed: update SPINDLE_HASH on "
+               "purpose)",
+               (unsigned long long)h, lib ? "spindle_step" : "reference", (unsigned long long)SPINDLE_HASH);
   }
-  print_message("# 17 spindles over %d steps: hash %016llx\n", STEPS, (unsigned long long)h);
-  if (h != SPINDLE_HASH)
-    fail_msg("spindle hash %016llx, golden %016llx (the spindle's numbers changed: update SPINDLE_HASH on purpose)",
-             (unsigned long long)h, (unsigned long long)SPINDLE_HASH);
-  int want = 1;  // scalar
-#if defined(__x86_64__)
-  want += vm_path_find("sse2") >= 0;
-  if (__builtin_cpu_supports("avx2")) want += 3;  // avx2, avx2x8, avx2x2
-  if (__builtin_cpu_supports("avx512f")) want += 1;
-#endif
-  int avail = 0;
-  for (int k = 0; k < vm_path_count(); k++) avail += vm_path_available(k) != 0;
-  assert_int_equal(avail, want);
 }
 
 // parameters off Table 1: a != 0.3 (the general solve in every lane) and p != 2 (Eq. 1 by pow)
@@ -150,7 +168,7 @@ static void other_parameters_match_too(void** state) {
   spindle_params p = spindle_params_default();
   p.a = 0.35;
   p.p = 2.2;
-  for (int k = 0; k < vm_path_count(); k++)
+  for (int k = 0; k < vm_path_count_all(); k++)
     if (vm_path_available(k)) run_pair(&p, k, 13, 1700);
 }
 
@@ -160,7 +178,7 @@ static void unavailable_path_is_refused(void** state) {
   spindle_state s[1];
   start(&p, 1, s);
   double L = 1.0, g = 0.0;
-  assert_int_equal(spindle_step_path(&p, vm_path_count(), 1, s, &L, &g, &g, 1e-3, NULL), -1);
+  assert_int_equal(spindle_step_path(&p, vm_path_count_all(), 1, s, &L, &g, &g, 1e-3, NULL), -1);
   assert_int_equal(spindle_step_path(&p, -1, 1, s, &L, &g, &g, 1e-3, NULL), -1);
   assert_int_equal(spindle_step_path(&p, 0, 1, s, &L, &g, &g, 1e-3, NULL), 0);  // out may be NULL
 }
@@ -215,7 +233,7 @@ static void afferents_match_scalar_step_by_step(void** state) {
   }
   vm_afferents* a[8];
   int na = 0, path_of[8];
-  for (int k = 0; k < vm_path_count() && na < 8; k++) {
+  for (int k = 0; k < vm_path_count_all() && na < 8; k++) {
     if (!vm_path_available(k)) continue;
     a[na] = vm_afferents_new(m);
     assert_non_null(a[na]);
@@ -246,7 +264,7 @@ static void afferents_match_scalar_step_by_step(void** state) {
       if (memcmp(ref, got, size)) {
         size_t at = 0;
         while (ref[at] == got[at]) at++;
-        fail_msg("afferents on path %s differ at step %ld, byte %zu", vm_path_name(path_of[j]), k, at);
+        fail_msg("afferents on path %s differ at step %ld, byte %zu", vm_path_name_any(path_of[j]), k, at);
       }
     }
     // a path switched mid-run takes over the state as it is
@@ -254,7 +272,7 @@ static void afferents_match_scalar_step_by_step(void** state) {
     if (k == 2800 && na > 1) assert_int_equal(vm_afferents_set_path(a[na - 1], path_of[na - 1]), 0);
   }
   int before = a[0]->path;
-  assert_int_equal(vm_afferents_set_path(a[0], vm_path_count()), -1);
+  assert_int_equal(vm_afferents_set_path(a[0], vm_path_count_all()), -1);
   assert_int_equal(a[0]->path, before);
   free(ref);
   free(got);
@@ -263,25 +281,21 @@ static void afferents_match_scalar_step_by_step(void** state) {
   vm_model_free(m);
 }
 
-// the path at creation follows the muscle core's choice, and SINEW_VM_PATH
+// the path at creation follows the muscle core's choice; the environment is not the core's
+// to read (SINEW_VM_PATH is the command's and Python's, passed on as an argument): set here,
+// it changes nothing
 static void afferents_path_is_chosen_as_the_core_chooses(void** state) {
   (void)state;
   vm_model* m = model();
-  unsetenv("SINEW_VM_PATH");
-  vm_afferents* a = vm_afferents_new(m);
-  vm_data* d = vm_data_new(m);
-  assert_int_equal(a->path, vm_path_default(NMUSCLE));
-  assert_int_equal(a->path, vm_data_path(d));
-  vm_afferents_free(a);
-  vm_data_free(d);
-  setenv("SINEW_VM_PATH", "scalar", 1);
-  a = vm_afferents_new(m);
-  assert_int_equal(a->path, 0);
-  vm_afferents_free(a);
-  setenv("SINEW_VM_PATH", "no-such-path", 1);
-  a = vm_afferents_new(m);
-  assert_int_equal(a->path, vm_path_default(NMUSCLE));
-  vm_afferents_free(a);
+  for (int env = 0; env < 2; env++) {
+    if (env) setenv("SINEW_VM_PATH", "scalar", 1);
+    vm_afferents* a = vm_afferents_new(m);
+    vm_data* d = vm_data_new(m);
+    assert_int_equal(a->path, vm_path_default(NMUSCLE));
+    assert_int_equal(a->path, vm_data_path(d));
+    vm_afferents_free(a);
+    vm_data_free(d);
+  }
   unsetenv("SINEW_VM_PATH");
   vm_model_free(m);
 }
@@ -291,7 +305,7 @@ static void afferents_path_is_chosen_as_the_core_chooses(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(paths_match_scalar_step_by_step), cmocka_unit_test(golden_hash_and_paths),
+      cmocka_unit_test(paths_match_reference_step_by_step), cmocka_unit_test(golden_hash_and_paths),
       cmocka_unit_test(other_parameters_match_too),
       cmocka_unit_test(unavailable_path_is_refused),
       cmocka_unit_test(afferents_match_scalar_step_by_step),

@@ -1,7 +1,8 @@
-// test_vm_paths.c - every available implementation of vm_step (the scalar step and the lane
-// steps per instruction set, src/vm/vm_lanes.h) gives the same bits: each is forced on the
-// same runs and compared byte for byte with the scalar step, in the muscle core and through
-// the command (SINEW_VM_PATH).
+// test_vm_paths.c - every available path of vm_step (the lane template src/vm/vm_lanes.h per
+// instruction set and width, one lane for "scalar", the test-only widths included) gives the
+// bits of the plain reference step (tests/reference/vm_reference.c): each is forced on the
+// same runs and compared byte for byte with it, in the muscle core and through the command
+// (SINEW_VM_PATH, the command's own variable).
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,34 +14,30 @@
   {0, 13, 0x63a861776ccc109bull}, {1, 13, 0x2acef8ea360f6288ull}, {0, 11, 0xb09c48d56d775707ull}, \
       {1, 11, 0xb535f8e5bb480a6dull}, {0, 14, 0x4ffc44a770352a4eull}, {1, 14, 0x834659752109fc98ull}
 #include "vm.h"
+#include "vm_paths.h"
+#include "vm_reference.h"
 
 // A model that puts every branch of the lane steps in one block next to another: continuous,
 // discrete and FES muscles, one to four fibre groups, units past the blocks' cached slots,
 // and a count of muscles that leaves padding lanes for every width.
 enum { NMUSCLE = 13, NMUSCLE_MAX = 14 };
 
-// the lane paths this CPU runs, by the paths' own requirements (vm_step.c's path table:
-// sse2 with the lanes built; avx2, avx2x8, avx2x2 with AVX2; avx512 with AVX-512F), named, so
-// that a path the dispatch drops or adds on this CPU fails here
-static int expected_lane_paths(void) {
-  const char* want[8];
-  int n = 0;
-#if defined(SINEW_VM_LANES) || defined(__x86_64__)
-  if (vm_path_find("sse2") >= 0) want[n++] = "sse2";
-#endif
+// the paths this CPU runs, by the paths' own requirements (vm_paths.c's table: scalar always;
+// sse2 with the lanes built; avx2 with AVX2, avx512 with AVX-512F; then the test-only avx2x8
+// and avx2x2 with AVX2), in the table's order, as one string of names (on this AMD EPYC:
+// "scalar sse2 avx2 avx512 avx2x8 avx2x2"), so that a path the table drops or adds fails here
+static const char* expected_paths(void) {
+  static char want[128];
+  snprintf(want, sizeof want, "scalar");
 #if defined(__x86_64__)
-  if (__builtin_cpu_supports("avx2")) want[n++] = "avx2", want[n++] = "avx2x8", want[n++] = "avx2x2";
-  if (__builtin_cpu_supports("avx512f")) want[n++] = "avx512";
+  if (vm_path_find("sse2") >= 0) strcat(want, " sse2");
+  if (vm_path_find("avx2") >= 0 && __builtin_cpu_supports("avx2")) strcat(want, " avx2");
+  if (vm_path_find("avx512") >= 0 && __builtin_cpu_supports("avx512f")) strcat(want, " avx512");
+  if (vm_path_find_any("avx2x8") >= 0 && __builtin_cpu_supports("avx2")) strcat(want, " avx2x8 avx2x2");
+#else
+  if (vm_path_find("vec2") >= 0) strcat(want, " vec2");
 #endif
-  int got = 0;
-  for (int k = 0; k < vm_path_count(); k++)
-    if (vm_path_available(k) && strcmp(vm_path_name(k), "scalar")) got++;
-  for (int k = 0; k < n; k++) {
-    int p = vm_path_find(want[k]);
-    if (p < 0 || !vm_path_available(p)) fail_msg("path %s should run on this CPU", want[k]);
-  }
-  if (got != n) fail_msg("%d lane paths run on this CPU, %d expected from its features", got, n);
-  return n;
+  return want;
 }
 
 static vm_model* model_of(int uniform, int n) {
@@ -138,10 +135,13 @@ static void drive(const vm_model* m, vm_data* d, long k, const double* lmt_mid) 
   }
 }
 
+// path -1: the reference step
 static void run_path(const vm_model* m, int path, unsigned char* trace, size_t* n) {
   vm_data* d = vm_data_new(m);
   assert_non_null(d);
-  assert_int_equal(vm_data_set_path(m, d, path), 0);
+  vm_reference* r = path < 0 ? vm_reference_new(m) : NULL;
+  if (path < 0) assert_non_null(r);
+  else assert_int_equal(vm_data_set_path(m, d, path), 0);
   double lmt_mid[NMUSCLE_MAX];
   for (int i = 0; i < m->nmuscle; i++) {
     lmt_mid[i] = vm_passive_lmt(m, i, m->l0[i]);
@@ -151,13 +151,14 @@ static void run_path(const vm_model* m, int path, unsigned char* trace, size_t* 
   size_t at = 0;
   for (long k = 0; k < STEPS; k++) {
     drive(m, d, k, lmt_mid);
-    int status = vm_step(m, d, 1e-3);
+    int status = r ? vm_reference_step(r, m, d, 1e-3) : vm_step(m, d, 1e-3);
     if (getenv("PATHS_DEBUG") && (status || k % 500 == 0))
       print_message("k %ld status %d floor %ld L6 %.3f F6 %.3g\n", k, status, d->floor_hits, d->lce[6] / m->l0[6], d->force[6]);
     at += state_bytes(m, d, status, trace + at);
     if (k == STEPS / 3) vm_rest(m, d, 7);  // a state set between steps, as a user may
   }
   *n = at;
+  vm_reference_free(r);
   vm_data_free(d);
 }
 
@@ -181,7 +182,7 @@ static uint64_t golden_hash(int uniform, int nmuscle) {
   return 0;
 }
 
-// every available path against the scalar step on model m, step by step
+// every available path against the reference step on model m, step by step
 static void compare_paths_of(vm_model* m, int uniform) {
   vm_data* probe = vm_data_new(m);
   unsigned char* scratch = malloc(1 << 16);
@@ -191,32 +192,33 @@ static void compare_paths_of(vm_model* m, int uniform) {
   unsigned char* ref = malloc(per_step * STEPS);
   unsigned char* got = malloc(per_step * STEPS);
   size_t nref = 0, ngot = 0;
-  run_path(m, vm_path_find("scalar"), ref, &nref);
+  run_path(m, -1, ref, &nref);
   // the run must exercise what it claims: slack floor hits and active force
   long floor_hits;
   memcpy(&floor_hits, ref + (nref - per_step) + 2 * sizeof(int), sizeof floor_hits);
   assert_true(floor_hits > 0);
-  int compared = 0;
-  for (int k = 0; k < vm_path_count(); k++) {
-    if (!vm_path_available(k) || !strcmp(vm_path_name(k), "scalar")) continue;
+  char compared[128] = "";
+  for (int k = 0; k < vm_path_count_all(); k++) {
+    if (!vm_path_available(k)) continue;
     run_path(m, k, got, &ngot);
     assert_int_equal(ngot, nref);
     if (memcmp(ref, got, nref)) {
       size_t at = 0;
       while (ref[at] == got[at]) at++;
-      fail_msg("path %s differs from the scalar step at step %zu (byte %zu of the step)", vm_path_name(k),
+      fail_msg("path %s differs from the reference step at step %zu (byte %zu of the step)", vm_path_name_any(k),
                at / per_step, at % per_step);
     }
-    compared++;
+    if (*compared) strcat(compared, " ");
+    strcat(compared, vm_path_name_any(k));
   }
   uint64_t h = fnv1a(ref, nref), want = golden_hash(uniform, m->nmuscle);
-  print_message("compared %d lane paths with the scalar step over %d steps of %d muscles (%s); state hash %016llx\n",
+  print_message("compared paths %s with the reference step over %d steps of %d muscles (%s); state hash %016llx\n",
                 compared, STEPS, m->nmuscle, uniform ? "uniform" : "mixed", (unsigned long long)h);
   if (h != want)
     fail_msg("the %s model of %d muscles: state hash %016llx, golden %016llx (a change to the numbers: update "
              "GOLDEN_HASHES on purpose)",
              uniform ? "uniform" : "mixed", m->nmuscle, (unsigned long long)h, (unsigned long long)want);
-  assert_int_equal(compared, expected_lane_paths());
+  assert_string_equal(compared, expected_paths());
   free(ref);
   free(got);
 }
@@ -268,7 +270,8 @@ static void switching_paths_mid_run_changes_nothing(void** state) {
   vm_model* m = mixed_model();
   vm_data* a = vm_data_new(m);
   vm_data* b = vm_data_new(m);
-  assert_int_equal(vm_data_set_path(m, a, vm_path_find("scalar")), 0);
+  vm_reference* r = vm_reference_new(m);  // a on the reference step throughout
+  assert_non_null(r);
   double lmt_mid[NMUSCLE_MAX];
   for (int i = 0; i < m->nmuscle; i++) {
     lmt_mid[i] = vm_passive_lmt(m, i, m->l0[i]);
@@ -280,15 +283,16 @@ static void switching_paths_mid_run_changes_nothing(void** state) {
   unsigned char* sb = malloc(1 << 16);
   for (long k = 0; k < 1200; k++) {
     // b cycles through every available path, a new one each 100 steps
-    int path = (int)(k / 100) % vm_path_count();
+    int path = (int)(k / 100) % vm_path_count_all();
     if (vm_path_available(path)) assert_int_equal(vm_data_set_path(m, b, path), 0);
     drive(m, a, k, lmt_mid);
     drive(m, b, k, lmt_mid);
-    size_t na = state_bytes(m, a, vm_step(m, a, 1e-3), sa);
+    size_t na = state_bytes(m, a, vm_reference_step(r, m, a, 1e-3), sa);
     size_t nb = state_bytes(m, b, vm_step(m, b, 1e-3), sb);
     assert_int_equal(na, nb);
-    if (memcmp(sa, sb, na)) fail_msg("step %ld on path %s differs", k, vm_path_name(path));
+    if (memcmp(sa, sb, na)) fail_msg("step %ld on path %s differs", k, vm_path_name_any(path));
   }
+  vm_reference_free(r);
   free(sa);
   free(sb);
   vm_data_free(a);
@@ -303,10 +307,23 @@ static void path_table_is_consistent(void** state) {
   assert_int_equal(vm_path_available(0), 1);
   assert_null(vm_path_name(vm_path_count()));
   assert_int_equal(vm_path_find("no-such-path"), -1);
+  assert_int_equal(vm_path_lanes(0), 1);
+  // the test-only widths are no public names: past vm_path_count, found only by vm_path_find_any
+  assert_true(vm_path_count_all() >= vm_path_count());
+  for (int k = 0; k < vm_path_count_all(); k++) {
+    const char* name = vm_path_name_any(k);
+    assert_non_null(name);
+    int test_only = !strcmp(name, "avx2x8") || !strcmp(name, "avx2x2");
+    assert_int_equal(k >= vm_path_count(), test_only);
+    assert_int_equal(vm_path_find(name), test_only ? -1 : k);
+    assert_int_equal(vm_path_find_any(name), k);
+    if (!test_only) assert_string_equal(vm_path_name(k), name);
+  }
+  assert_null(vm_path_name_any(vm_path_count_all()));
   vm_model* m = mixed_model();
   vm_data* d = vm_data_new(m);
   int before = vm_data_path(d);
-  assert_int_equal(vm_data_set_path(m, d, vm_path_count()), -1);
+  assert_int_equal(vm_data_set_path(m, d, vm_path_count_all()), -1);
   assert_int_equal(vm_data_path(d), before);
   assert_true(vm_path_available(vm_path_default(m->nmuscle)));
   assert_int_equal(vm_path_default(1), 0);  // one muscle: the scalar step
@@ -393,7 +410,7 @@ static void nan_firing_rate_is_no_activation_on_every_path(void** state) {
   vm_model* m = vm_model_new(types, 1, &p, specs, 2, NULL);
   assert_non_null(m);
   double ref_force = NAN, ref_af = NAN;
-  for (int k = 0; k < vm_path_count(); k++) {
+  for (int k = 0; k < vm_path_count_all(); k++) {
     if (!vm_path_available(k)) continue;
     vm_data* d = vm_data_new(m);
     assert_int_equal(vm_data_set_path(m, d, k), 0);
@@ -414,7 +431,7 @@ static void nan_firing_rate_is_no_activation_on_every_path(void** state) {
       ref_force = d->force[1];
       ref_af = d->af[3];
     } else if (memcmp(&ref_force, &d->force[1], sizeof ref_force) || memcmp(&ref_af, &d->af[3], sizeof ref_af)) {
-      fail_msg("path %s: force %.17g af %.17g, scalar %.17g %.17g", vm_path_name(k), d->force[1], d->af[3], ref_force,
+      fail_msg("path %s: force %.17g af %.17g, scalar %.17g %.17g", vm_path_name_any(k), d->force[1], d->af[3], ref_force,
                ref_af);
     }
     vm_data_free(d);
@@ -426,7 +443,7 @@ static void nan_firing_rate_is_no_activation_on_every_path(void** state) {
 static void bad_step_is_refused_on_every_path(void** state) {
   (void)state;
   vm_model* m = mixed_model();
-  for (int k = 0; k < vm_path_count(); k++) {
+  for (int k = 0; k < vm_path_count_all(); k++) {
     if (!vm_path_available(k)) continue;
     vm_data* d = vm_data_new(m);
     assert_int_equal(vm_data_set_path(m, d, k), 0);

@@ -8,6 +8,7 @@
 #include "spindle_lanes_api.h"
 #include "vm_fastmath.h"
 #include "vm_internal.h"
+#include "vm_paths.h"
 
 spindle_params spindle_params_default(void) {
   // SPref §6 (Table 1 of Mileusnic et al. 2006, reconstructed from eight implementations)
@@ -29,37 +30,6 @@ static double drive_to_activation(double gamma, double freq, double p) {
   return g / (g + f);
 }
 
-// the secondary ending's weights on the SR stretch and on the PR length (Eq. 8)
-typedef struct sec_weights {
-  double sr, pr;
-} sec_weights;
-
-static sec_weights secondary_weights(const spindle_params* p) {
-  return (sec_weights){p->x_sec * (p->l_sec / p->l0_sr), (1.0 - p->x_sec) * (p->l_sec / p->l0_pr)};
-}
-
-// potentials of fibre k at length L with polar-region length x (SPref §5, Eq. 7, 8), each
-// clipped at 0 (the ceinms2/MyoGen/bc choice; SPref recommends it). Ll = L - L0SR.
-static void potentials(const spindle_params* p, sec_weights w, int k, double Ll, double x, spindle_out* out) {
-  double sr_stretch = Ll - x - (p->ln_sr - p->l0_sr);  // T/K_SR - (LNSR - L0SR)
-  out->tension[k] = p->k_sr * (Ll - x);
-  double pri = p->g_pri[k] * sr_stretch;
-  out->ap_pri[k] = pri > 0.0 ? pri : 0.0;
-  out->ap_sec[k] = 0.0;
-  if (k != SPINDLE_BAG1) {
-    double sec = p->g_sec[k] * (w.sr * sr_stretch + w.pr * (x - p->ln_pr));
-    out->ap_sec[k] = sec > 0.0 ? sec : 0.0;
-  }
-}
-
-// Ia with partial occlusion, II as the plain sum (SPref §5)
-static void rates(const spindle_params* p, spindle_out* out) {
-  double b1 = out->ap_pri[SPINDLE_BAG1], st = out->ap_pri[SPINDLE_BAG2] + out->ap_pri[SPINDLE_CHAIN];
-  double hi = b1 > st ? b1 : st, lo = b1 > st ? st : b1;
-  out->ia = hi + p->occlusion * lo;
-  out->ii = out->ap_sec[SPINDLE_BAG2] + out->ap_sec[SPINDLE_CHAIN];
-}
-
 static void fibre_activations(const spindle_params* p, const spindle_state* s, double gs, double* f) {
   f[SPINDLE_BAG1] = s->f_dyn;
   f[SPINDLE_BAG2] = s->f_stat;
@@ -78,10 +48,8 @@ void spindle_equilibrium(const spindle_params* p, double L, double gd, double gs
     s->x[k] = L - p->l0_sr - T / p->k_sr;
     s->v[k] = 0.0;
     s->z[k] = 0.0;
-    out->act[k] = f[k];
-    potentials(p, secondary_weights(p), k, L - p->l0_sr, s->x[k], out);
   }
-  rates(p, out);
+  spindle_lanes_w1_outputs(p, L, s->x, f, out);  // the potentials and rates of the lane step
 }
 
 // Floor of the viscous lever (x - R) [L0]. Eq. 6's viscous force C beta |v|^a (x - R) turns
@@ -178,64 +146,6 @@ static double fibre_velocity(const spindle_params* p, double F0, double beta, do
   return sg * u;
 }
 
-// x^(1/n) for a positive normal x to within a factor 2^(+-0.0861), without log or exp: a
-// double's bit pattern read as an integer is 2^52 (log2 x + 1023) less at most 2^52 0.0861
-// (log2(1 + m) - m on the mantissa), so dividing it by n (and rebiasing) divides log2 x by
-// n to within that. Hence x^(1/n) lies in [0.9420, 2^(0.0861/n)] times the result.
-static inline double root10_bits(double x) {
-  return vm_bits_to_double(vm_double_to_bits(x) / 10 + ((uint64_t)1023 << 52) / 10 * 9);
-}
-static inline double root3_bits(double x) {
-  return vm_bits_to_double(vm_double_to_bits(x) / 3 + ((uint64_t)682 << 52));
-}
-
-// fibre_velocity for Table 1's a = 0.3, where z = u^(1/10) (u = z^10, u^a = z^3): the same
-// bracket, bounds, safeguarded Newton and stopping rule, but the bounds come from
-// root10_bits/root3_bits widened by their error instead of exp(log) (1.3 % to 6 % looser,
-// still bounds; exp(log) was more than half of the step), and Newton in the form
-// dz = z h/D, D = -z dh/dz, without z^9. For A > 1e-280, dt > 0 and q = A/kd, q/(Cb lever0)
-// normal (the caller checks q).
-static double fibre_velocity_a03(double A, int stretch, double Cb, double c0, double kd, double q, double inv_ksum,
-                                 double dt, double v_prev, double* y) {
-  const double y_prev = *y, sdt = stretch ? dt : -dt;  // lam = c0 + sdt u, c0 = x0 - R
-  const double t10 = root10_bits(q), ye_lo = 0.8789 * t10;  // 2^(-1/10) 0.9420
-  double hi = 1.0060 * t10, lo = 0.0;                        // >= y(u_el)
-  const double lever0 = c0 > lever_min ? c0 : lever_min, qv = A / (Cb * lever0);
-  if (qv > 1e-300 && qv < 1e300) {  // Cb > 0
-    double t3 = root3_bits(qv);
-    if (stretch && 1.0201 * t3 < hi) hi = 1.0201 * t3;
-    double e = stretch ? qv * Cb * inv_ksum : 0.0;      // A/(ksum lever0)
-    double yv_lo = 0.7477 * (1.0 - e / 3.0) * t3;       // 2^(-1/3) 0.9420
-    lo = yv_lo < ye_lo ? yv_lo : ye_lo;
-    if (!(lo > 0.0 && lo < hi)) lo = 0.0;
-  }
-  double z = v_prev * sdt > 0.0 && y_prev > lo && y_prev < hi ? y_prev : hi, step = hi - lo;
-  for (int it = 0; it < 100; it++) {
-    double z2 = z * z, w = z2 * z, z5 = w * z2, u = z5 * z5;  // u = |v|, w = u^a
-    double lam = c0 + sdt * u, zdlam = 10.0 * sdt * u;        // z dlam/dz
-    if (!(lam > lever_min)) lam = lever_min, zdlam = 0.0;
-    double Cw = Cb * w;
-    double h = A - kd * u - Cw * lam;
-    double D = 10.0 * kd * u + Cw * (3.0 * lam + zdlam);
-    if (h > 0.0) lo = z;
-    else if (h < 0.0) hi = z;
-    else break;
-    double dz = z * (h / D), zn = z + dz;
-    if (D > 0.0 && zn >= lo && zn <= hi && fabs(dz) <= 0.5 * step) {
-      step = fabs(dz);
-      z = zn;
-      if (step <= 1e-6 * z) break;
-    } else {
-      z = 0.5 * (lo + hi);
-      step = 0.5 * (hi - lo);
-      if (hi - lo <= 1e-13 * hi) break;
-    }
-  }
-  *y = z;
-  double z2 = z * z, z4 = z2 * z2, u = z4 * z4 * z2;
-  return stretch ? u : -u;
-}
-
 // the scalar pieces the lane steps (spindle_lanes.h) hand their rare lanes to
 double spindle_fibre_velocity_general(const spindle_params* p, double F0, double beta, double x0, double dt,
                                       double v_prev, double* y) {
@@ -244,88 +154,16 @@ double spindle_fibre_velocity_general(const spindle_params* p, double F0, double
 double spindle_drive_to_activation(double gamma, double freq, double p) { return drive_to_activation(gamma, freq, p); }
 
 void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd, double gs, double dt, spindle_out* out) {
-  // Eq. 1 low-passes, advanced exactly for the step's drive
-  double fd = drive_to_activation(gd, p->freq[SPINDLE_BAG1], p->p);
-  double fs = drive_to_activation(gs, p->freq[SPINDLE_BAG2], p->p);
-  if (dt != s->decay_dt) {  // the decays depend on dt alone: computed when it changes
-    s->decay_dt = dt;
-    s->decay_dyn = vm_exp(-dt / p->tau[SPINDLE_BAG1]);
-    s->decay_stat = vm_exp(-dt / p->tau[SPINDLE_BAG2]);
-  }
-  s->f_dyn = fd + (s->f_dyn - fd) * s->decay_dyn;
-  s->f_stat = fs + (s->f_stat - fs) * s->decay_stat;
-  double f[SPINDLE_NFIBRE];
-  fibre_activations(p, s, gs, f);
-  // per call, not per fibre (the stores through s and out may alias p)
-  const sec_weights sw = secondary_weights(p);
-  const double Ll = L - p->l0_sr, k_sr = p->k_sr, k_pr = p->k_pr, l0_pr = p->l0_pr, r = p->r;
-  const double c_l = p->c_l, c_s = p->c_s, kd = (k_sr + k_pr) * dt, inv_kd = 1.0 / kd, inv_ksum = 1.0 / (k_sr + k_pr);
-  const int fast = p->a == 0.3;
-  for (int k = 0; k < SPINDLE_NFIBRE; k++) {
-    double beta = p->beta0[k] + p->beta_act[k] * f[k], Gam = p->gamma_act[k] * f[k];
-    double x0 = s->x[k];
-    // net elastic and active force on the polar region at x0 (SPref §4 x-form)
-    double F0 = k_sr * (Ll - x0) - k_pr * (x0 - l0_pr) - Gam;
-    double A = fabs(F0), q = A * inv_kd, v;
-    if (fast && A > 1e-280 && q > 1e-300 && q < 1e300)  // else (or dt <= 0) the general solve
-      v = fibre_velocity_a03(A, F0 > 0.0, (F0 > 0.0 ? c_l : c_s) * beta, x0 - r, kd, q, inv_ksum, dt, s->v[k], &s->z[k]);
-    else
-      v = fibre_velocity(p, F0, beta, x0, dt, s->v[k], &s->z[k]);
-    s->v[k] = v;
-    s->x[k] = x0 + dt * v;
-    out->act[k] = f[k];
-    potentials(p, sw, k, Ll, s->x[k], out);
-  }
-  rates(p, out);
-}
-
-// ---------------------------------------------------------------------------
-// paths: spindle_step above ("scalar"), and the lane steps of spindle_lanes.h under the muscle
-// core's path names (vm_path_name), all giving the same bits (tests/test_spindle_paths.c)
-
-typedef struct {
-  const char* name;
-  void (*step)(const spindle_lane_args*);
-} lane_path;
-
-static const lane_path lane_paths[] = {
-    {"scalar", NULL},
-#if VM_HAVE_LANES
-    {"sse2", spindle_lanes_w2},
-    {"vec2", spindle_lanes_w2},
-#if VM_HAVE_X86_LANES
-    {"avx2", spindle_lanes_avx2},
-    // eight lanes as two AVX2 vectors: GCC's emulated 512-bit compares and selects cost the
-    // spindle's masked Newton more than the second vector gains (callgrind: 4x the
-    // instructions of four lanes), so blocks of four
-    {"avx2x8", spindle_lanes_avx2},
-    {"avx2x2", spindle_lanes_w2},  // two lanes, as the muscle core's path
-    {"avx512", spindle_lanes_avx512},
-#endif
-#endif
-};
-
-// the entry of lane_paths for vm path k; -1: the scalar loop (also for a name without a lane step)
-static int lane_path_of(int k) {
-  const char* name = vm_path_name(k);
-  for (size_t j = 0; name && j < sizeof lane_paths / sizeof lane_paths[0]; j++)
-    if (lane_paths[j].step && !strcmp(lane_paths[j].name, name)) return (int)j;
-  return -1;
+  // the lane step at one lane (spindle_lanes.h): the one source of the step's equations
+  spindle_lane_args la = {.p = p, .s = s, .lce = &L, .gd = &gd, .gs = &gs, .n = 1, .dt = dt, .out = out};
+  spindle_lanes_w1(&la);
 }
 
 int spindle_step_path(const spindle_params* p, int path, int n, spindle_state* s, const double* L, const double* gd,
                       const double* gs, double dt, spindle_out* out) {
   if (!vm_path_available(path)) return -1;
-  const int j = lane_path_of(path);
-  if (j < 0) {
-    for (int i = 0; i < n; i++) {
-      spindle_out o;
-      spindle_step(p, &s[i], L[i], gd[i], gs[i], dt, out ? &out[i] : &o);
-    }
-    return 0;
-  }
   spindle_lane_args la = {.p = p, .s = s, .lce = L, .gd = gd, .gs = gs, .n = n, .dt = dt, .out = out};
-  lane_paths[j].step(&la);
+  vm_path_spindles(path)(&la);
   return 0;
 }
 
@@ -432,24 +270,21 @@ vm_afferents* vm_afferents_new(const vm_model* m) {
   a->ib = p; p += n;
   a->power = p; p += n;
   a->energy = p;
-  vm_afferents_set_path(a, vm_path_initial(m->nmuscle));  // the muscle core's choice (vm_data_new)
+  a->path = vm_path_default(m->nmuscle);  // the muscle core's choice (vm_data_new)
   return a;
 }
 
 int vm_afferents_set_path(vm_afferents* a, int k) {
   if (!vm_path_available(k)) return -1;
   a->path = k;
-  a->lane_path_ = lane_path_of(k);
   return 0;
 }
 
-// the spindles of muscles idx[0..n) (idx NULL: all) by the path's lane step; 0 if it has none
-static int spindles_by_lanes(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* idx, int n) {
-  if (a->lane_path_ < 0) return 0;
+// the spindles of muscles idx[0..n) (idx NULL: all) by the path's lane step
+static void spindles_by_lanes(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* idx, int n) {
   spindle_lane_args la = {.p = &a->params, .s = a->spindle, .lce = d->lce, .l0 = m->l0, .gd = a->gamma_dynamic,
                           .gs = a->gamma_static, .idx = idx, .n = n, .dt = dt, .ia = a->ia, .ii = a->ii};
-  lane_paths[a->lane_path_].step(&la);
-  return 1;
+  vm_path_spindles(a->path)(&la);
 }
 
 size_t vm_afferents_state_size(const vm_afferents* a) { return afferents_buffer_size(a->n); }
@@ -493,27 +328,13 @@ void vm_afferents_init(vm_afferents* a, const vm_model* m, const vm_data* d) {
 
 void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* spindles,
                             int nspindle, const int* organs, int norgan) {
-  if (!spindles_by_lanes(a, m, d, dt, spindles, nspindle)) {
-    for (int k = 0; k < nspindle; k++) {
-      int i = spindles[k];
-      spindle_out o;
-      spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
-      a->ia[i] = o.ia;
-      a->ii[i] = o.ii;
-    }
-  }
+  spindles_by_lanes(a, m, d, dt, spindles, nspindle);
   for (int k = 0; k < norgan; k++) a->ib[organs[k]] = gto_step(&a->gto[organs[k]], d->force[organs[k]], dt);
 }
 
 void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, double dt) {
-  const int lanes = spindles_by_lanes(a, m, d, dt, NULL, a->n);
+  spindles_by_lanes(a, m, d, dt, NULL, a->n);
   for (int i = 0; i < a->n; i++) {
-    if (!lanes) {
-      spindle_out o;
-      spindle_step(&a->params, &a->spindle[i], d->lce[i] / m->l0[i], a->gamma_dynamic[i], a->gamma_static[i], dt, &o);
-      a->ia[i] = o.ia;
-      a->ii[i] = o.ii;
-    }
     a->ib[i] = gto_step(&a->gto[i], d->force[i], dt);
     double p = vm_energy_rate(m, d, i);
     a->energy[i] += 0.5 * (a->power[i] + p) * dt;  // trapezoid; the rate is never negative

@@ -1,22 +1,24 @@
-// spindle_lanes.h - spindle_step (spindle.c) over SL_W spindles at once, one muscle's spindle
-// per vector lane.
+// spindle_lanes.h - the spindle step over SL_W spindles at once, one muscle's spindle per
+// vector lane: the one source of the step's equations (spindle_step is this at one lane).
 //
-// Included by spindle_lanes_*.c, each compiled for one instruction set, with SL_W (lanes: 2,
-// 4 or 8) and SL_STEP (the function's name) defined: GCC/Clang vector-extension C, the same
-// source for SSE2, AVX2 and AVX-512, as vm_lanes.h is for the muscle core.
+// Included by spindle_lanes_*.c, each compiled for one instruction set, with SL_W (lanes: 1,
+// 2, 4 or 8) and SL_STEP (the function's name) defined, SL_OUTPUTS to export the potentials
+// and rates for one spindle (spindle_equilibrium): GCC/Clang vector-extension C, the same
+// source for every width, as vm_lanes.h is for the muscle core.
 //
 // Why lanes over muscles: every spindle runs the same equations with the same parameters
 // (one spindle_params per vm_afferents), so a block of W spindles is one vector in every
 // phase: Eq. 1's activations, each fibre's force balance (SPref §4, §8) and its potentials
 // and rates (SPref §5). Padding lanes repeat the block's last spindle and are never stored.
 //
-// Bit for bit: every lane performs the operations of spindle_step in the same order (the
-// build forbids FMA contraction; exp is vm_exp, root10_bits/root3_bits the same integer
-// divisions). Branches become both arms and a select. The safeguarded Newton of each fibre
-// updates only the lanes still iterating, so each spindle takes the iterations it takes
-// alone, whatever shares its block. Lanes outside the a = 0.3 solve's range (a force that
-// is tiny or huge for the step, dt <= 0) and Eq. 1 for p != 2 run spindle.c's scalar code.
-// tests/test_spindle_paths.c holds every path to the scalar step's bytes.
+// Bit for bit: every lane performs the same operations in the same order whatever the width
+// (the build forbids FMA contraction; exp is vm_exp, the roots the same integer divisions).
+// Branches become both arms and a select. The safeguarded Newton of each fibre updates only
+// the lanes still iterating, so each spindle takes the iterations it takes alone, whatever
+// shares its block. Lanes outside the a = 0.3 solve's range (a force that is tiny or huge
+// for the step, dt <= 0) and Eq. 1 for p != 2 run spindle.c's scalar code (the general
+// solve, fibre_velocity). tests/test_spindle_paths.c holds every path to the bytes of the
+// plain reference step (tests/reference/spindle_reference.c).
 #include <stdint.h>
 #include <string.h>
 
@@ -42,7 +44,7 @@ static const double sl_lever_min = 0.01;
 // Masks as values: x where m, else +0.0 (all bits zero), one AND instead of a select
 VL vd vand(vi m, vd x) { return (vd)(m & (vi)x); }
 
-// Eq. 1 (spindle.c drive_to_activation) for p = 2; other powers per lane by the scalar code
+// Eq. 1, gamma^p / (gamma^p + freq^p), for p = 2; other powers per lane by spindle.c's
 VL vd vdrive(vd gamma, double freq, double pw) {
   if (pw != 2.0) {
     vd r;
@@ -54,7 +56,11 @@ VL vd vdrive(vd gamma, double freq, double pw) {
   return vand(gamma > 0.0, g / (g + f));
 }
 
-// root10_bits and root3_bits of spindle.c over lanes
+// x^(1/n) for a positive normal x to within a factor 2^(+-0.0861), without log or exp: a
+// double's bit pattern read as an integer is 2^52 (log2 x + 1023) less at most 2^52 0.0861
+// (log2(1 + m) - m on the mantissa), so dividing it by n (and rebiasing) divides log2 x by
+// n to within that. Hence x^(1/n) lies in [0.9420, 2^(0.0861/n)] times the result.
+// (the reference step's root10_bits and root3_bits)
 VL vd vroot10(vd x) { return (vd)((vu)x / 10 + ((uint64_t)1023 << 52) / 10 * 9); }
 VL vd vroot3(vd x) { return (vd)((vu)x / 3 + ((uint64_t)682 << 52)); }
 
@@ -80,8 +86,13 @@ VL int sany(vi m) { return _mm_movemask_pd((__m128d)m) != 0; }
 VL int sany(vi m) { return vany(m); }
 #endif
 
-// One fibre's fibre_velocity_a03 (spindle.c) over the lanes in act (SPref §8 massless
-// implicit solve, a = 0.3): its inputs, bracket and iterate. The three fibres of a block are
+// fibre_velocity for Table 1's a = 0.3, where z = u^(1/10) (u = z^10, u^a = z^3): the same
+// bracket, bounds, safeguarded Newton and stopping rule, but the bounds come from
+// root10_bits/root3_bits widened by their error instead of exp(log) (1.3 % to 6 % looser,
+// still bounds; exp(log) was more than half of the step), and Newton in the form
+// dz = z h/D, D = -z dh/dz, without z^9. For A > 1e-280, dt > 0 and q = A/kd, q/(Cb lever0)
+// normal (the caller checks q).
+// One fibre's solve for a = 0.3 over the lanes in act (SPref §8 massless implicit solve): its inputs, bracket and iterate. The three fibres of a block are
 // iterated together (more independent work in flight: the Newton step is a chain of
 // dependent operations with a division), each lane for exactly its own iterations.
 typedef struct {
@@ -148,6 +159,42 @@ typedef struct {
   vd ia, ii;
 } lane_out;
 
+// Each fibre's potentials at polar-region length x[k] (SPref §5, Eq. 7, 8), each clipped at
+// 0 (the ceinms2/MyoGen/bc choice; SPref recommends it), and the rates: Ia with partial
+// occlusion, II as the plain sum. Ll = L - L0SR; f: the fibres' activations.
+VL void block_outputs(const spindle_params* p, vd Ll, const vd* x, const vd* f, lane_out* o) {
+  // the secondary ending's weights on the SR stretch and on the PR length (Eq. 8)
+  const double w_sr = p->x_sec * (p->l_sec / p->l0_sr), w_pr = (1.0 - p->x_sec) * (p->l_sec / p->l0_pr);
+  for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+    o->act[k] = f[k];
+    vd sr_stretch = Ll - x[k] - (p->ln_sr - p->l0_sr);  // T/K_SR - (LNSR - L0SR)
+    o->tension[k] = p->k_sr * (Ll - x[k]);
+    vd pri = p->g_pri[k] * sr_stretch;
+    o->ap_pri[k] = vand(pri > 0.0, pri);
+    o->ap_sec[k] = vbc(0.0);
+    if (k != SPINDLE_BAG1) {
+      vd sec = p->g_sec[k] * (w_sr * sr_stretch + w_pr * (x[k] - p->ln_pr));
+      o->ap_sec[k] = vand(sec > 0.0, sec);
+    }
+  }
+  vd b1 = o->ap_pri[SPINDLE_BAG1], st = o->ap_pri[SPINDLE_BAG2] + o->ap_pri[SPINDLE_CHAIN];
+  const vi gt = b1 > st;
+  o->ia = vsel(gt, b1, st) + p->occlusion * vsel(gt, st, b1);
+  o->ii = o->ap_sec[SPINDLE_BAG2] + o->ap_sec[SPINDLE_CHAIN];
+}
+
+// lane l of o into out
+VL void out_store(const lane_out* o, int l, spindle_out* so) {
+  so->ia = o->ia[l];
+  so->ii = o->ii[l];
+  for (int k = 0; k < SPINDLE_NFIBRE; k++) {
+    so->tension[k] = o->tension[k][l];
+    so->ap_pri[k] = o->ap_pri[k][l];
+    so->ap_sec[k] = o->ap_sec[k][l];
+    so->act[k] = o->act[k][l];
+  }
+}
+
 // spindle_step for the block's spindles mus[0..W) (lanes from nreal on repeat the last)
 VL void block_step(const spindle_lane_args* a, const int* mus, int nreal) {
   const spindle_params* p = a->p;
@@ -188,8 +235,7 @@ VL void block_step(const spindle_lane_args* a, const int* mus, int nreal) {
   f_dyn = fd + (f_dyn - fd) * decay_dyn;
   f_stat = fs + (f_stat - fs) * decay_stat;
   const vd f[SPINDLE_NFIBRE] = {f_dyn, f_stat, vdrive(gs, p->freq[SPINDLE_CHAIN], p->p)};  // chain: no low-pass
-  // secondary_weights (Eq. 8) and the step's constants, as spindle_step has them
-  const double w_sr = p->x_sec * (p->l_sec / p->l0_sr), w_pr = (1.0 - p->x_sec) * (p->l_sec / p->l0_pr);
+  // the step's constants
   const vd Ll = L - p->l0_sr;
   const double k_sr = p->k_sr, k_pr = p->k_pr, l0_pr = p->l0_pr, r = p->r;
   const double c_l = p->c_l, c_s = p->c_s, kd = (k_sr + k_pr) * dt, inv_kd = 1.0 / kd, inv_ksum = 1.0 / (k_sr + k_pr);
@@ -232,25 +278,8 @@ VL void block_step(const spindle_lane_args* a, const int* mus, int nreal) {
     z[k] = y;
     v[k] = vel;
     x[k] = x0 + dt * vel;
-    o.act[k] = f[k];
-    // potentials (SPref §5, Eq. 7, 8), clipped at 0, as spindle.c's potentials
-    vd sr_stretch = Ll - x[k] - (p->ln_sr - p->l0_sr);
-    o.tension[k] = k_sr * (Ll - x[k]);
-    vd pri = p->g_pri[k] * sr_stretch;
-    o.ap_pri[k] = vand(pri > 0.0, pri);
-    o.ap_sec[k] = vbc(0.0);
-    if (k != SPINDLE_BAG1) {
-      vd sec = p->g_sec[k] * (w_sr * sr_stretch + w_pr * (x[k] - p->ln_pr));
-      o.ap_sec[k] = vand(sec > 0.0, sec);
-    }
   }
-  // rates: Ia with partial occlusion, II as the plain sum (SPref §5)
-  {
-    vd b1 = o.ap_pri[SPINDLE_BAG1], st = o.ap_pri[SPINDLE_BAG2] + o.ap_pri[SPINDLE_CHAIN];
-    const vi gt = b1 > st;
-    o.ia = vsel(gt, b1, st) + p->occlusion * vsel(gt, st, b1);
-    o.ii = o.ap_sec[SPINDLE_BAG2] + o.ap_sec[SPINDLE_CHAIN];
-  }
+  block_outputs(p, Ll, x, f, &o);
   for (int l = 0; l < nreal; l++) {
     const int i = mus[l];
     spindle_state* s = &a->s[i];
@@ -264,17 +293,7 @@ VL void block_step(const spindle_lane_args* a, const int* mus, int nreal) {
       s->v[k] = v[k][l];
       s->z[k] = z[k][l];
     }
-    if (a->out) {
-      spindle_out* so = &a->out[i];
-      so->ia = o.ia[l];
-      so->ii = o.ii[l];
-      for (int k = 0; k < SPINDLE_NFIBRE; k++) {
-        so->tension[k] = o.tension[k][l];
-        so->ap_pri[k] = o.ap_pri[k][l];
-        so->ap_sec[k] = o.ap_sec[k][l];
-        so->act[k] = o.act[k][l];
-      }
-    }
+    if (a->out) out_store(&o, l, &a->out[i]);
     if (a->ia) a->ia[i] = o.ia[l];
     if (a->ii) a->ii[i] = o.ii[l];
   }
@@ -290,3 +309,14 @@ void SL_STEP(const spindle_lane_args* a) {
     block_step(a, mus, nreal);
   }
 }
+
+#ifdef SL_OUTPUTS
+// block_outputs for one spindle (spindle_equilibrium): L [L0], x and f per fibre
+void SL_OUTPUTS(const spindle_params* p, double L, const double* x, const double* f, spindle_out* out) {
+  vd xv[SPINDLE_NFIBRE], fv[SPINDLE_NFIBRE];
+  for (int k = 0; k < SPINDLE_NFIBRE; k++) xv[k] = vbc(x[k]), fv[k] = vbc(f[k]);
+  lane_out o;
+  block_outputs(p, vbc(L) - p->l0_sr, xv, fv, &o);
+  out_store(&o, 0, out);
+}
+#endif

@@ -1,5 +1,5 @@
-// spindle_lanes_api.h - the spindle lane steps (spindle_lanes.h), one per instruction set,
-// that spindle.c dispatches to by the muscle core's path names (vm_path_name). Not installed.
+// spindle_lanes_api.h - the spindle lane steps (spindle_lanes.h), one per instruction set and
+// width, that the path table (vm_paths.c) holds beside the muscle core's. Not installed.
 #ifndef SINEW_SPINDLE_LANES_API_H_
 #define SINEW_SPINDLE_LANES_API_H_
 
@@ -20,10 +20,16 @@ typedef struct spindle_lane_args {
   double *ia, *ii;
 } spindle_lane_args;
 
+// one lane: spindle_step, and the potentials and rates of spindle_equilibrium (L [L0], the
+// fibres' polar-region lengths x and activations f)
+void spindle_lanes_w1(const spindle_lane_args* a);
+void spindle_lanes_w1_outputs(const spindle_params* p, double L, const double* x, const double* f, spindle_out* out);
 #if VM_HAVE_LANES
 void spindle_lanes_w2(const spindle_lane_args* a);
 #if VM_HAVE_X86_LANES
 void spindle_lanes_avx2(const spindle_lane_args* a);
+void spindle_lanes_avx2x2(const spindle_lane_args* a);
+void spindle_lanes_avx2x8(const spindle_lane_args* a);
 void spindle_lanes_avx512(const spindle_lane_args* a);
 #endif
 #endif

@@ -5,6 +5,7 @@
 
 #include "vm.h"
 #include "vm_internal.h"
+#include "vm_paths.h"
 
 // the state buffer's size: 11 doubles per muscle and per unit, one per group, 2 ints per muscle
 static size_t data_buffer_size(const vm_model* m) {
@@ -16,21 +17,18 @@ vm_data* vm_data_new(const vm_model* m) {
   size_t nm = (size_t)m->nmuscle, nu = (size_t)m->nunit;
   vm_data* d = calloc(1, sizeof *d);
   void* buf = calloc(1, data_buffer_size(m));
-  void* scratch = calloc(nm, vm_step_scratch_size());
   // the lane paths' vectors want their own alignment: 64 bytes covers AVX-512
   size_t lane_bytes = (vm_path_scratch_size(m) + 63) / 64 * 64;
   void* lanes = lane_bytes ? aligned_alloc(64, lane_bytes) : NULL;
-  if (!d || !buf || !scratch || (lane_bytes && !lanes)) {
+  if (!d || !buf || (lane_bytes && !lanes)) {
     free(d);
     free(buf);
-    free(scratch);
     free(lanes);
     return NULL;
   }
   if (lanes) memset(lanes, 0, lane_bytes);
-  d->scratch_ = scratch;
   d->lane_scratch_ = lanes;
-  d->path_ = vm_path_initial(m->nmuscle);
+  d->path_ = vm_path_default(m->nmuscle);  // the caller's choice, if any: vm_data_set_path
   d->buffer_ = buf;
   double* p = buf;
   d->excitation = p; p += nm;
@@ -137,7 +135,6 @@ int vm_data_path(const vm_data* d) { return d->path_; }
 void vm_data_free(vm_data* d) {
   if (!d) return;
   free(d->lane_scratch_);
-  free(d->scratch_);
   free(d->buffer_);
   free(d);
 }

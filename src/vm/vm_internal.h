@@ -13,15 +13,6 @@
 #include <math.h>
 #include <stddef.h>
 
-// bytes of per-muscle scratch that vm_step needs (vm_data_new allocates it)
-size_t vm_step_scratch_size(void);
-// bytes of scratch that the lane paths need, the most over those available (vm_step.c)
-size_t vm_path_scratch_size(const vm_model* m);
-// the path a new vm_data or vm_afferents of nmuscle muscles starts on: the one the environment
-// variable SINEW_VM_PATH names if it is available (for checking a path by hand; else it is
-// ignored), else vm_path_default (vm_step.c)
-int vm_path_initial(int nmuscle);
-
 // ln(1 + e^x) without overflow for large x or loss of digits for very negative x
 static inline double vm_softplus(double x) {
   return x > 0.0 ? x + log1p(exp(-x)) : log1p(exp(x));

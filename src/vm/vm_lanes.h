@@ -1,26 +1,46 @@
-// vm_lanes.h - vm_step over VL_W muscles at once, one muscle per vector lane.
+// vm_lanes.h - vm_step over VL_W muscles at once, one muscle per vector lane: the one source
+// of the muscle step's equations (the scalar path is this at one lane).
 //
-// Included by vm_step_*.c, each compiled for one instruction set, with VL_W (lanes: 2, 4
+// Integrator, and why:
+// - Activation (U_eff, f_int, f_eff, Y, S) is linear in its state once its time constant is
+//   frozen, so each stage is advanced by its exact solution for a linear input over the step
+//   (exponential integrators). The switches that make these equations discontinuous (T_U
+//   rising/falling, T_f rising/falling, a_S at f_eff = 0.1, each unit's recruitment threshold)
+//   are located inside the step and the step is split there; otherwise a 1 ms step drifts by
+//   ~3e-3 F0 against a fine one (VMref §3). T_f is frozen at mid-piece f_env and mid-step L.
+// - The fascicle mass against the tendon is stiff when active: dF/dV / m is ~5e4 1/s, so
+//   explicit steps diverge at 1 ms (VMref §6). The mechanics use the two-stage, L-stable,
+//   stiffly accurate SDIRK of Alexander (1977) (gamma = 1 - 1/sqrt 2, second order), each
+//   stage solved by a scalar Newton on fascicle velocity whose Jacobian includes dF/dV and the
+//   tendon stiffness. L-stability damps the 150 Hz tendon-mass mode, an artefact of the
+//   lumped mass, instead of letting it ring.
+// - Within a step the fascicle moves ~1e-3 L0, so the length-dependent factors (FL, PE1,
+//   PE2, Af through n_f) are expanded to first order about the mid-step length, and Af is
+//   interpolated in time between its exact values at the step's start and end: one
+//   evaluation of the transcendental factors per step, error O((V dt)^2). The tendon (stiff
+//   toe, curvature c_T/k_T ~ 6e3) and FV are evaluated exactly at every Newton iterate.
+//
+// Included by vm_step_*.c, each compiled for one instruction set, with VL_W (lanes: 1, 2, 4
 // or 8), VL_STEP and VL_SCRATCH (the functions' names) defined; VL_RANGE to export the step
 // of a range of muscles, and VL_TAIL_RANGE and VL_TAIL_SCRATCH to hand a last one or two
 // muscles to such a narrower step. It is GCC/Clang vector-extension C, so
 // the same source becomes SSE2, AVX2 or AVX-512 code.
 //
-// Why lanes over muscles: a limb's muscles run the same equations in the same phases
-// (vm_step.c), so a block of W muscles is one vector in every phase: the SDIRK Newton, the
-// activation of each group's units, Af and the mid-step factors. Padding lanes repeat the
+// Why lanes over muscles: a limb's muscles run the same equations in the same phases, so a
+// block of W muscles is one vector in every phase: the SDIRK Newton, the activation of each
+// group's units, Af and the mid-step factors. Padding lanes repeat the
 // block's last muscle and are never stored; fibre-group slots that a muscle lacks carry no
-// units and a zero Af sum, which fce_eval skips exactly as the scalar step skips them.
+// units and a zero Af sum, which vfce skips.
 //
-// Bit for bit: every lane performs the operations of the reference step (vm_step.c) in the
-// same order (the build forbids FMA contraction; exp and log are the same polynomials, lane
-// by lane). A branch becomes both arms and a select, or, when its arm is rare (a rise/fall
+// Bit for bit: every lane performs the same operations in the same order whatever the width,
+// those of the plain reference step of the tests (tests/reference/vm_reference.c): the build
+// forbids FMA contraction; exp and log are the same polynomials, lane by lane. A branch becomes both arms and a select, or, when its arm is rare (a rise/fall
 // switch inside the step, a recruitment threshold crossed, sag's switch, the tables'
 // out-of-range fallbacks, a clamped or slack fascicle), the arm runs for the vector only when
 // some lane takes it. Recruitment runs per muscle through the shared scalar code
 // (vm_step_shared.h). Newton updates only the lanes not yet converged, so each muscle takes
 // the iterations it takes alone, whatever shares its block. tests/test_vm_paths.c holds
-// every path to the scalar step's bytes.
+// every path to the reference step's bytes.
 #include <stdint.h>
 #include <string.h>
 
@@ -43,7 +63,7 @@ typedef uint64_t vu __attribute__((vector_size(8 * W)));
 #include "vm_lanes_math.h"  // vsel, vany, vbc, vabs, vclamp, vexp, vlog
 
 // ---------------------------------------------------------------------------
-// the block's state across the step's phases (the lane form of vm_step.c's muscle_step)
+// the block's state across the step's phases (the lane form of vm_reference.c's muscle_step)
 
 typedef struct {
   // constants for a step size: the lane's fibre type (any valid one where the slot is absent)
@@ -266,7 +286,7 @@ static void block_constants(const vm_model* m, int m0, int n, int bi, double h, 
 }
 
 // ---------------------------------------------------------------------------
-// phase 1: the block's fascicles, recruitment and mid-step factors (vm_step.c: prepare)
+// phase 1: the block's fascicles, recruitment and mid-step factors (vm_reference.c: prepare)
 
 // the cubic-Hermite table lookup of vm_internal.h per lane; lanes outside the table get
 // ok = 0 and are left to the caller's exact form
@@ -460,10 +480,10 @@ VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, do
 
 // ---------------------------------------------------------------------------
 // phase 2: one unit slot of a group slot over the block: activation (VMref §3), then Af at
-// the step's end and its share of the group's force factors (vm_step.c: activate,
+// the step's end and its share of the group's force factors (vm_reference.c: activate,
 // af_all_units, accumulate_af)
 
-// cascade of vm_step.c: f_int and f_eff advanced exactly over dt for f_env = a + b t
+// cascade of vm_reference.c: f_int and f_eff advanced exactly over dt for f_env = a + b t
 VL void vcascade(vd* fi, vd* fe, vd a, vd b, vd T, vd dt) {
   vd dt_T = dt / T;
   vd E = vexp(-dt_T);
@@ -473,12 +493,12 @@ VL void vcascade(vd* fi, vd* fe, vd a, vd b, vd T, vd dt) {
   *fe = a + b * (dt - 2.0 * T) + (c1 * dt_T + c2) * E;
 }
 
-// T_f of vm_step.c's tf_of, both arms, rising lanes taking the first
+// T_f of vm_reference.c's tf_of, both arms, rising lanes taking the first
 VL vd vtf(const lane_group* g, vi rising, vd f_env, vd af) {
   return vsel(rising, g->tf_rise_L + g->tf2 * f_env, (g->tf3 + g->tf4 * af) * g->inv_L);
 }
 
-// rise_fall of vm_step.c on the lanes of mask `on`
+// rise_fall of vm_reference.c on the lanes of mask `on`
 VL void vrise_fall(const lane_group* g, vi on, vd af, vd* fi, vd* fe, vd a, vd b, vd dt) {
   vd d0 = *fi - *fe;
   vi rising = (d0 > 0.0) | ((d0 == 0.0) & (a >= *fi));
@@ -590,7 +610,7 @@ VL void units_block_k(const vm_model* m, vm_data* d, double h, double inv_h, lan
   stu_k(d->af_slope_, af_L, u, contig);
 
   // across the step Af is interpolated between its start and end values, and w(t) Af(t)
-  // expanded about mid-step (vm_step.c: accumulate_af)
+  // expanded about mid-step (vm_reference.c: accumulate_af)
   const vd af_s = af0 + af_L * (b->L_mid - b->L);
   const int cached = b->weights_cached && j == 0;
   const vd wa = cached ? sc->w_start : ldu_k(w0, u, contig), wb = cached ? sc->w_end : ldu_k(d->weight, u, contig);
@@ -615,7 +635,7 @@ static __attribute__((noinline)) void units_block_contig(const vm_model* m, vm_d
 }
 
 // ---------------------------------------------------------------------------
-// phase 3: the mechanics (VMref §5, §6; vm_step.c: fce_eval, accel, solve_stages)
+// phase 3: the mechanics (VMref §5, §6; vm_reference.c: fce_eval, accel, solve_stages)
 
 VL vd vfce(const lane_block* b, vd L, vd V, double tt, vd* F_V, vd* F_L, double eta, double t_mid) {
   const vd dL = L - b->L_mid;
@@ -674,7 +694,7 @@ VL int newton_update(const vm_model* m, lane_block* b, double gh, double tt, dou
   if (!nopen) return 0;
   *iters += nopen;
   const vd V = b->Vs, L = b->Lhat + gh * V;
-  // accel of vm_step.c: m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6)
+  // accel of vm_reference.c: m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6)
   vd x = (b->lmt0 + b->vmt * tt - L * b->l0 * b->cosa) * b->se_scale - se_shift;
   vd sig;
   vd fse = ctkt * vsoftplus(m, x, &sig);
@@ -695,6 +715,14 @@ VL int newton_update(const vm_model* m, lane_block* b, double gh, double tt, dou
   return 1;
 }
 
+// Newton on every block's current stage, one update per block per sweep, so that the
+// blocks' updates are independent work (each lane updated until its own muscle is solved). A muscle is solved once its update is below
+// NEWTON_TOL: Newton converges quadratically here, so the error left is of order the
+// square of that update. Measured against a tolerance of 1e-8: on the planar arm's 3.5 s
+// quick-start run, force within 2.1e-6 F0 and fascicle length within 8e-7 L0; on 1 s of
+// the cat's walk, within 1.7e-5 F0 (sart). 1e-3 gave 2.8e-7 and 5.7e-7 F0 but needed a
+// second update in half the limb's stages (3.1 updates per muscle-step against 2.0); the
+// step-size error, 1.8e-4 F0 at 1 ms, is ten to a hundred times more.
 VL void solve_blocks(const vm_model* m, lane_block* B, int nb, double gh, double tt, double t_mid, int* iters) {
   for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
     int open = 0;

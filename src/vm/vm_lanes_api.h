@@ -1,5 +1,5 @@
-// vm_lanes_api.h - the lane steps (vm_lanes.h), one per instruction set, that vm_step
-// dispatches to. Not installed.
+// vm_lanes_api.h - the lane steps (vm_lanes.h), one per instruction set and width, that
+// vm_step dispatches to (vm_paths.c). Not installed.
 #ifndef SINEW_VM_LANES_API_H_
 #define SINEW_VM_LANES_API_H_
 
@@ -8,7 +8,9 @@
 #include "vm.h"
 
 // Each returns what vm_step returns; scratch holds *_scratch(nmuscle) bytes, 64-aligned,
-// zeroed whenever the data's path changes.
+// zeroed whenever the data's path changes. One lane is the scalar path, in every build.
+int vm_step_w1(const vm_model* m, vm_data* d, double h, void* scratch);
+size_t vm_step_w1_scratch(int nmuscle);
 #if defined(SINEW_VM_LANES)  // the build compiled vm_step_w2.c (GCC or Clang: CMakeLists.txt)
 #define VM_HAVE_LANES 1
 int vm_step_w2(const vm_model* m, vm_data* d, double h, void* scratch);

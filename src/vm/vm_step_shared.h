@@ -1,7 +1,7 @@
-// vm_step_shared.h - the scalar pieces of a muscle step that the reference step (vm_step.c)
-// and the lane steps (vm_lanes.h) share: recruitment, which runs per muscle in both, and
-// the rare branches that the lane steps hand back to one lane at a time. Sharing them is
-// what keeps every path's results the same to the bit. Not installed.
+// vm_step_shared.h - the scalar pieces of the muscle step (vm_lanes.h): recruitment, which
+// runs per muscle, and the rare branches that the lane step hands to one lane at a time.
+// The plain reference step of the tests (tests/reference/vm_reference.c) includes them too.
+// Not installed.
 #ifndef SINEW_VM_STEP_SHARED_H_
 #define SINEW_VM_STEP_SHARED_H_
 

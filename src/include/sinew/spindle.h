@@ -62,8 +62,8 @@ void spindle_equilibrium(const spindle_params* p, double L, double gd, double gs
 void spindle_step(const spindle_params* p, spindle_state* s, double L, double gd, double gs, double dt, spindle_out* out);
 
 // spindle_step of n spindles s[0..n), spindle i to L[i] with drives gd[i], gs[i], by the
-// implementation of the muscle core's path k (vm_path_name): "scalar" steps them one by one,
-// the others in vector lanes across spindles. Every path gives the same bits. out[i] if out
+// implementation of the muscle core's path k (vm_path_name), in vector lanes across spindles
+// as wide as the path steps muscles ("scalar": one by one). Every path gives the same bits. out[i] if out
 // is not NULL. Return 0, or -1 (nothing done) if k is not available.
 int spindle_step_path(const spindle_params* p, int path, int n, spindle_state* s, const double* L, const double* gd,
                       const double* gs, double dt, spindle_out* out);
@@ -109,13 +109,11 @@ typedef struct vm_afferents {
   double* energy;                 // output: its integral since the start [J]        (n)
   int path;                       // the spindles' implementation, an index of vm_path_name:
                                   //   read-only (vm_afferents_set_path changes it)
-  int lane_path_;                 // its lane step (spindle.c), -1: the scalar loop
   void* buffer_;
 } vm_afferents;
 
 // Allocate for m (drives 0); NULL if out of memory. vm_afferents_free(NULL) is a no-op.
-// The spindles' path is vm_path_default(nmuscle), or SINEW_VM_PATH if that names an
-// available one, as vm_data_new picks the muscle core's.
+// The spindles' path is vm_path_default(nmuscle), as vm_data_new picks the muscle core's.
 vm_afferents* vm_afferents_new(const vm_model* m);
 // Step the spindles by path k from the next step on (every path gives the same bits).
 // Return 0, or -1 (nothing changed) if k is not available.

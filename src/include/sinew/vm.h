@@ -195,7 +195,6 @@ typedef struct vm_data {
   double* weight_ueff_;         // scratch: the U_eff that weight was computed from (NaN: none) (nmuscle)
   double* group_fl_;            // FL of each fibre group at the last step's mid-point (ngroup)
   double  decay_u_[3];          // scratch: the step these are for, exp(-h/T_U) rising, falling
-  void*   scratch_;             // scratch: per-muscle step state (vm_step.c)
   int     path_;                // the step's implementation (vm_data_path, vm_data_set_path)
   void*   lane_scratch_;        // scratch of the lane paths
   // bookkeeping
@@ -240,17 +239,18 @@ double vm_passive_lmt(const vm_model* m, int i, double lce);
 // A fascicle on a slack tendon is held at 0.4 L0 (counted in floor_hits).
 int vm_step(const vm_model* m, vm_data* d, double dt);
 
-// Paths: vm_step has a scalar implementation ("scalar") and lane implementations that step a
-// block of muscles in one vector per instruction set ("sse2", "avx2", "avx2x8", "avx512" on
-// x86-64; "vec2" elsewhere). Every path gives the same bits. vm_data_new picks the fastest
-// available for the model, or the one named by the environment variable SINEW_VM_PATH when
-// it is available; vm_data_set_path changes it.
+// Paths: vm_step steps a block of muscles in one vector, one muscle per lane, compiled per
+// instruction set and width: "scalar" (one lane), "sse2", "avx2", "avx512" on x86-64, "vec2"
+// elsewhere. The same names step the spindles as wide (spindle_step_path, vm_afferents).
+// Every path gives the same bits. vm_data_new picks the fastest available for the model;
+// vm_data_set_path changes it (the core reads no environment: SINEW_VM_PATH is the
+// command's and the Python package's, which pass it on).
 int vm_path_count(void);
 const char* vm_path_name(int k);        // NULL outside [0, vm_path_count())
 int vm_path_available(int k);           // 1 if this build and this CPU can run path k
 int vm_path_find(const char* name);     // its index, or -1
 int vm_path_lanes(int k);               // muscles it steps at once (1: scalar), 0 outside the range
-int vm_path_default(int nmuscle);       // the path vm_data_new picks without SINEW_VM_PATH
+int vm_path_default(int nmuscle);       // the path vm_data_new picks
 // The path d steps on, and a change of it from the next step on: 0, or -1 (nothing changed)
 // if k is not available.
 int vm_data_path(const vm_data* d);

@@ -1,4 +1,4 @@
-// vm_step.c - one step of every muscle: recruitment, excitation-contraction dynamics and
+// vm_reference.c - the oracle of the muscle step: one step of every muscle: recruitment, excitation-contraction dynamics and
 // musculotendon mechanics (VMref §2, §3, §5, §6). No allocation, no I/O.
 //
 // Integrator, and why:
@@ -19,29 +19,20 @@
 //   interpolated in time between its exact values at the step's start and end: one
 //   evaluation of the transcendental factors per step, error O((V dt)^2). The tendon (stiff toe, curvature c_T/k_T ~ 6e3) and FV are evaluated
 //   exactly at every Newton iterate.
-// This file is the reference (scalar) step. vm_lanes.h steps blocks of muscles in SIMD lanes
-// with the same operations lane by lane; vm_step below dispatches to the data's path, and
-// every path gives this step's bits (tests/test_vm_paths.c).
+// This is the reference step the library's paths are held to, bit for bit (test_vm_paths.c):
+// the library itself steps muscles only through the lane template (src/vm/vm_lanes.h, one
+// lane for the scalar path), and this file is its plain form, one muscle and one unit at a
+// time, for tests only. It recomputes every constant at every step (slow, and plain).
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "vm_reference.h"
+
 #include "vm.h"
 #include "vm_fastmath.h"
 #include "vm_internal.h"
-#include "vm_lanes_api.h"
 #include "vm_step_shared.h"
-
-#if VM_HAVE_LANES
-// the units' Af two at a time (af_all_units), with the lane steps' math at two lanes
-#define VL_W 2
-#define W 2
-typedef double vd __attribute__((vector_size(16)));
-typedef int64_t vi __attribute__((vector_size(16)));
-typedef uint64_t vu __attribute__((vector_size(16)));
-#define VL static inline
-#include "vm_lanes_math.h"
-#endif
 
 // ---------------------------------------------------------------------------
 // per-step constants of one fibre group (muscle x fibre type), shared by its units
@@ -176,7 +167,7 @@ static void unit_advance(const group_step* g, rate_code rc, double x0, double xd
 
 // Af and its slope in L through n_f (VMref §3); p = Y S f_eff
 static double af_and_slope_L(const group_step* g, double p, double* af_L) {
-  if (!(p > 0.0)) {  // as the pairs of af_all_units take it: a NaN rate gives no activation
+  if (!(p > 0.0)) {  // a NaN rate gives no activation
     *af_L = 0.0;
     return 0.0;
   }
@@ -228,8 +219,6 @@ static VM_ALWAYS_INLINE double fce_eval(const muscle_step* ms, double L, double 
   *F_L = fL;
   return F;
 }
-
-size_t vm_step_scratch_size(void) { return sizeof(muscle_step); }
 
 // fascicle acceleration [L0/s^2] and its slopes; the lumped mass moves along the path:
 // m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6, with the fixed-angle pennation choice)
@@ -374,29 +363,9 @@ static inline const group_step* unit_group_step(const vm_model* m, const muscle_
 }
 
 // Phase 3a: Af exactly at the step's end (VMref §3), at mid-step length, with its length
-// slope, for every unit of every muscle: into d->af and d->af_slope_. The three
-// transcendentals per unit make this the costliest part of the activation, so units go
-// two at a time (the results are those of af_and_slope_L to the bit).
+// slope, for every unit of every muscle: into d->af and d->af_slope_.
 static void af_all_units(const vm_model* m, vm_data* d, const muscle_step* S) {
-  int u = 0;
-#if VM_HAVE_LANES
-  for (; u + 1 < m->nunit; u += 2) {
-    const group_step *ga = unit_group_step(m, S, u), *gb = unit_group_step(m, S, u + 1);
-    vd p = {d->yield[u] * d->sag[u] * d->f_eff[u], d->yield[u + 1] * d->sag[u + 1] * d->f_eff[u + 1]};
-    vd c = {ga->inv_af_nf, gb->inv_af_nf}, nf = {ga->nf, gb->nf}, nf_L = {ga->nf_L, gb->nf_L};
-    const vi on = p > 0.0;  // no firing: Af = 0 (a lane at 1 keeps the logarithm finite)
-    vd lx = vlog(vsel(on, p, vbc(1.0)) * c);
-    vd z = vexp(nf * lx);
-    vd ez = vexp(-z);
-    vd af_L = vsel(on, ez * z * (lx - 1.0) * nf_L, vbc(0.0));
-    vd af = vsel(on, 1.0 - ez, vbc(0.0));
-    d->af[u] = af[0];
-    d->af[u + 1] = af[1];
-    d->af_slope_[u] = af_L[0];
-    d->af_slope_[u + 1] = af_L[1];
-  }
-#endif
-  for (; u < m->nunit; u++)
+  for (int u = 0; u < m->nunit; u++)
     d->af[u] = af_and_slope_L(unit_group_step(m, S, u), d->yield[u] * d->sag[u] * d->f_eff[u], &d->af_slope_[u]);
 }
 
@@ -416,14 +385,13 @@ static void accumulate_af(vm_data* d, int u, double inv_h, const muscle_step* ms
 
 // ---------------------------------------------------------------------------
 
-static int step_scalar(const vm_model* m, vm_data* d, double h) {
+static int step_scalar(const vm_model* m, vm_data* d, double h, muscle_step* S) {
   d->newton_iters = 0;
   const vm_passive* p = &m->passive;
-  muscle_step* S = d->scratch_;
   double* w0 = d->weight_start_;
   const int n = m->nmuscle;
   const double inv_h = 1.0 / h;
-  if (d->decay_u_[0] != h) {  // U_eff's decays over a whole step, as ueff_advance computes them
+  {  // U_eff's decays over a whole step, as ueff_advance takes them (the lane steps keep them by h)
     d->decay_u_[0] = h;
     d->decay_u_[1] = vm_exp(-h * (1.0 / VM_TU_RISE));
     d->decay_u_[2] = vm_exp(-h * (1.0 / VM_TU_FALL));
@@ -500,93 +468,28 @@ static int step_scalar(const vm_model* m, vm_data* d, double h) {
   return failed;
 }
 
-// ---------------------------------------------------------------------------
-// paths: the scalar step above, and the lane steps of vm_lanes.h for each instruction set,
-// all giving the same bits (tests/test_vm_paths.c). The table is constant; which path a data
-// uses is part of the data.
-
-// what a path needs of the CPU beyond the build's baseline
-enum { NEEDS_NOTHING, NEEDS_AVX2, NEEDS_AVX512F };
-
-typedef struct {
-  const char* name;
-  int (*step)(const vm_model*, vm_data*, double, void*);
-  size_t (*scratch)(int nmuscle);
-  int lanes;
-  int needs;
-} step_path;
-
-static const step_path paths[] = {
-    {"scalar", NULL, NULL, 1, NEEDS_NOTHING},
-#if VM_HAVE_LANES
-#if defined(__x86_64__)
-    {"sse2", vm_step_w2, vm_step_w2_scratch, 2, NEEDS_NOTHING},
-#else
-    {"vec2", vm_step_w2, vm_step_w2_scratch, 2, NEEDS_NOTHING},
-#endif
-#if VM_HAVE_X86_LANES
-    {"avx2", vm_step_avx2, vm_step_avx2_scratch, 4, NEEDS_AVX2},  // a last 1 or 2 muscles on avx2x2's step
-    {"avx2x8", vm_step_avx2x8, vm_step_avx2x8_scratch, 8, NEEDS_AVX2},
-    {"avx2x2", vm_step_avx2x2, vm_step_avx2x2_scratch, 2, NEEDS_AVX2},
-    {"avx512", vm_step_avx512, vm_step_avx512_scratch, 8, NEEDS_AVX512F},
-#endif
-#endif
+struct vm_reference {
+  muscle_step* S;  // one per muscle
 };
-enum { NPATH = (int)(sizeof paths / sizeof paths[0]) };
 
-int vm_path_count(void) { return NPATH; }
-
-const char* vm_path_name(int k) { return k >= 0 && k < NPATH ? paths[k].name : NULL; }
-
-int vm_path_available(int k) {
-  if (k < 0 || k >= NPATH) return 0;
-#if VM_HAVE_X86_LANES
-  // the compiler's CPU check also asks the OS whether it saves the wide registers
-  if (paths[k].needs == NEEDS_AVX2) return __builtin_cpu_supports("avx2");
-  if (paths[k].needs == NEEDS_AVX512F) return __builtin_cpu_supports("avx512f");
-#endif
-  return 1;
-}
-
-int vm_path_find(const char* name) {
-  for (int k = 0; k < NPATH; k++)
-    if (!strcmp(paths[k].name, name)) return k;
-  return -1;
-}
-
-int vm_path_lanes(int k) { return k >= 0 && k < NPATH ? paths[k].lanes : 0; }
-
-int vm_path_default(int nmuscle) {
-  // measured (sinew bench): one lane per muscle pays once a block holds two muscles; AVX2's
-  // four lanes beat eight-as-two-vectors and SSE2 on the arm (6 muscles) and the cat (31).
-  // AVX-512's eight lanes pay once they are filled: on an AMD EPYC (Zen 4) the cat's step
-  // is 5 % faster on them than on AVX2 (cat_sim 189 against 181 sim-s/wall-s), the arm's 2.5 %
-  // slower (arm_sim 454 against 466: 6 muscles leave a quarter of the lanes idle)
-  if (nmuscle < 2) return 0;
-  static const char* const order[] = {"avx512", "avx2", "sse2", "vec2"};
-  for (size_t j = nmuscle < 8 ? 1 : 0; j < sizeof order / sizeof order[0]; j++) {
-    int k = vm_path_find(order[j]);
-    if (k >= 0 && vm_path_available(k)) return k;
+vm_reference* vm_reference_new(const vm_model* m) {
+  vm_reference* r = calloc(1, sizeof *r);
+  if (r) r->S = calloc((size_t)m->nmuscle + 1, sizeof *r->S);
+  if (r && !r->S) {
+    free(r);
+    return NULL;
   }
-  return 0;
+  return r;
 }
 
-int vm_path_initial(int nmuscle) {
-  const char* forced = getenv("SINEW_VM_PATH");
-  int k = forced && *forced ? vm_path_find(forced) : -1;
-  return k >= 0 && vm_path_available(k) ? k : vm_path_default(nmuscle);
+void vm_reference_free(vm_reference* r) {
+  if (!r) return;
+  free(r->S);
+  free(r);
 }
 
-size_t vm_path_scratch_size(const vm_model* m) {
-  size_t most = 0;
-  for (int k = 1; k < NPATH; k++)
-    if (vm_path_available(k) && paths[k].scratch(m->nmuscle) > most) most = paths[k].scratch(m->nmuscle);
-  return most;
-}
-
-int vm_step(const vm_model* m, vm_data* d, double h) {
-  // h = 0 would also meet the scratch's "no constants yet" (h_const = 0)
+int vm_reference_step(vm_reference* r, const vm_model* m, vm_data* d, double h) {
   if (!(h > 0.0 && h < INFINITY)) return -1;
-  const step_path* path = &paths[d->path_];
-  return path->step ? path->step(m, d, h, d->lane_scratch_) : step_scalar(m, d, h);
+  for (int i = 0; i < m->nmuscle; i++) r->S[i].h_const = 0.0;  // every constant afresh
+  return step_scalar(m, d, h, r->S);
 }
