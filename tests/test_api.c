@@ -412,9 +412,45 @@ static void states_across_models(void** state) {
   sinew_model_free(arm2);
 }
 
+// The muscle core's path is an argument (sinew_options' path), never the environment: a data
+// starts on the path named, refuses an unknown one naming it, and a SINEW_VM_PATH in the
+// process's environment changes nothing (the command reads it and passes it on)
+static void path_is_an_option_not_the_environment(void** state) {
+  (void)state;
+  sinew_model* m = load_model("limbs/planar_arm.xml");
+  sinew_error err;
+  for (int k = 0; sinew_path_name(k); k++) {
+    if (!sinew_path_available(k)) continue;
+    sinew_options o = {.path = sinew_path_name(k)};
+    sinew_data* d = sinew_data_new(m, NULL, &o, &err);
+    assert_non_null(d);
+    assert_string_equal(sinew_data_path(d), sinew_path_name(k));
+    sinew_data_free(d);
+  }
+  sinew_options bad = {.path = "no-such-path"};
+  assert_null(sinew_data_new(m, NULL, &bad, &err));
+  assert_non_null(strstr(err.msg, "no-such-path"));
+  sinew_data* d0 = sinew_data_new(m, NULL, NULL, &err);
+  const char* own = sinew_data_path(d0);
+  setenv("SINEW_VM_PATH", strcmp(own, "scalar") ? "scalar" : "no-such-path", 1);
+  sinew_data* d1 = sinew_data_new(m, NULL, NULL, &err);
+  unsetenv("SINEW_VM_PATH");
+  assert_non_null(d1);
+  assert_string_equal(sinew_data_path(d1), own);
+  sinew_data_free(d0);
+  sinew_data_free(d1);
+  // the experiments pass it on: a hold on an unknown path is refused as the data is
+  double q[2] = {0.0, 0.0}, u[6], tau[2];
+  sinew_hold_options ho = {.path = "no-such-path"};
+  assert_int_not_equal(sinew_hold(m, q, &ho, u, tau, NULL, &err), 0);
+  assert_non_null(strstr(err.msg, "no-such-path"));
+  sinew_model_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(get_state_is_read_only), cmocka_unit_test(states_across_models),
+      cmocka_unit_test(path_is_an_option_not_the_environment),
       cmocka_unit_test(state_restores_bit_for_bit), cmocka_unit_test(data_are_independent),
       cmocka_unit_test(errors_come_back),           cmocka_unit_test(kinematic_drive_matches_geometry),
       cmocka_unit_test(reflex_resists_the_pulse),   cmocka_unit_test(threads_match_serial_runs),

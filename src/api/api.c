@@ -348,6 +348,11 @@ sinew_data* sinew_data_new(const sinew_model* model, const double* q0, const sin
   d->zeros = d->exc_used + nm;
   d->scratch = d->zeros + nm;
   data_rewind(d);
+  // the caller's path (the command's SINEW_VM_PATH), from the first step on
+  if (opt && opt->path && *opt->path && sinew_set_path(d, opt->path, err)) {
+    sinew_data_free(d);
+    return NULL;
+  }
   return d;
 }
 

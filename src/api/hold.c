@@ -182,7 +182,7 @@ int sinew_hold(const sinew_model* model, const double* q, const sinew_hold_optio
       return -1;
     }
   }
-  sinew_options so = {.dt = opt ? opt->dt : 0.0, .no_afferents = 1};
+  sinew_options so = {.dt = opt ? opt->dt : 0.0, .no_afferents = 1, .path = opt ? opt->path : NULL};
   sinew_data* d = sinew_data_new(model, q, &so, err);
   if (!d) return -1;
   size_t snm = (size_t)(nm > 0 ? nm : 1), snj = (size_t)(nj > 0 ? nj : 1);

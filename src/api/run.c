@@ -336,7 +336,7 @@ static int run_hold(const sinew_model* model, sinew_data* d, const sinew_run_opt
   }
   double* u = q + nj;
   for (int j = 0; j < m->njoint; j++) q[j] = o->q0 ? o->q0[j] : m->joint_init[j];
-  sinew_hold_options ho = {.cocontraction = o->cocontraction, .dt = sinew_dt(d)};
+  sinew_hold_options ho = {.cocontraction = o->cocontraction, .dt = sinew_dt(d), .path = o->path};
   int rc = sinew_hold(model, q, &ho, u, NULL, NULL, e);
   int status = rc < 0 ? 2 : rc > 0 ? 1 : 0;
   if (!status && sinew_reset_held(d, q, u, e)) status = 1;
@@ -419,7 +419,7 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
   int status = 0;
   filming fm = {0};
   sinew_recorder* rec = NULL;
-  sinew_options so = {.dt = dt, .muscles_off = o->muscles_off, .no_damping = o->no_damping};
+  sinew_options so = {.dt = dt, .muscles_off = o->muscles_off, .no_damping = o->no_damping, .path = o->path};
   sinew_data* d = sinew_data_new(model, o->q0, &so, e);
   if (!d) return 2;
   table_poll tp = {o->poll, o->user, o->duration > 0 ? o->duration : 1.0};
@@ -627,7 +627,7 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   // the data starts at the table's first pose at rest, then moves kinematically; its own
   // time runs from 0, the table's from t0
   limb_kinematics_at(&kin, m, t0, q, qd);
-  sinew_options so = {.dt = dt};
+  sinew_options so = {.dt = dt, .path = o->path};
   d = sinew_data_new(model, q, &so, e);
   if (!d) {
     status = 2;

@@ -121,6 +121,10 @@ typedef struct sinew_options {
   int no_afferents;             // 1: skip spindles, tendon organs and energetics (faster):
                                 // ia, ii, ib, power, energy then keep their values of the
                                 // last reset, except the reflexes' sources' ia, ii, ib
+  const char* path;             // the muscle core's path (sinew_path_name) its muscles and
+                                // spindles step on; NULL or "": the fastest available. An
+                                // unknown or unavailable one is an error. The library reads
+                                // no environment: the command passes SINEW_VM_PATH here.
 } sinew_options;
 
 // A new simulation of m at joint angles q0 [rad] (NULL: the model's init), at rest, every
@@ -153,9 +157,9 @@ SINEW_API int sinew_failed(const sinew_data* d);
 // 1 if this build and CPU run it.
 SINEW_API const char* sinew_path_name(int k);
 SINEW_API int sinew_path_available(int k);
-// The path a data's muscles and spindles step on (the fastest available, or the one the
-// environment variable SINEW_VM_PATH names), and a change of it between steps: 0, or -1
-// with err (nothing changed) if name is unknown or not available here.
+// The path a data's muscles and spindles step on (sinew_options' path, else the fastest
+// available), and a change of it between steps: 0, or -1 with err (nothing changed) if name
+// is unknown or not available here.
 SINEW_API const char* sinew_data_path(const sinew_data* d);
 SINEW_API int sinew_set_path(sinew_data* d, const char* name, sinew_error* err);
 
@@ -404,6 +408,7 @@ typedef struct sinew_run_options {
   const char* controller;       // a locomotor controller file (sinew_load_controller), or NULL:
                                 // DIR/controller.csv (SINEW_RECORD_CONTROLLER) records its phase;
                                 // with hold, the muscles it drives leave the held excitations
+  const char* path;             // the muscle core's path, as sinew_options' (NULL: the fastest)
 } sinew_run_options;
 #define SINEW_FORMAT_CSV 0
 #define SINEW_FORMAT_H5 1
@@ -436,6 +441,7 @@ typedef struct sinew_replay_options {
   int labels;                   // overlays as sinew_run_options' labels, panel and show
   const char* panel;
   const char* show;
+  const char* path;             // the muscle core's path, as sinew_options' (NULL: the fastest)
 } sinew_replay_options;
 typedef struct sinew_replay_result {
   long rows;
@@ -529,6 +535,7 @@ typedef struct sinew_hold_options {
   double tolerance;             // largest residual joint torque accepted [N m] (0: 1e-6)
   double dt;                    // the muscle core's step while settling [s] (0: 1 ms); a
                                 // data with another dt settles to the same state within 1e-9
+  const char* path;             // the muscle core's path, as sinew_options' (NULL: the fastest)
 } sinew_hold_options;
 
 typedef struct sinew_hold_result {
