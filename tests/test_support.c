@@ -86,7 +86,7 @@ int run_table(const vm_model* m, const csv_table* drive, double dt, double out_d
   out_stage* st = out_stage_new();
   assert_non_null(st);
   assert_int_equal(csv_writer_open(&w, st, path, &err), 0);
-  int rc = muscle_run(m, 0, "test", &dr, dt, out_dt, &w, &err, NULL);
+  int rc = muscle_run(m, 0, "test", &dr, dt, out_dt, -1, &w, &err, NULL);
   if (rc) {
     csv_writer_close(&w, &err);
     out_stage_free(st);

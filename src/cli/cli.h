@@ -113,6 +113,12 @@ typedef struct {
 } cli_drive_args;
 int cli_parse_drive_args(int argc, char** argv, const char* help, cli_drive_args* a);
 
+// The muscle core's path that SINEW_VM_PATH names (checked before any command), as a name
+// for the API's options and as an index for the core's vm_data_set_path: NULL and -1 when
+// unset (a data's own choice)
+const char* cli_vm_path_name(void);
+int cli_vm_path(void);
+
 // Find a shipped data file (e.g. "muscles/vm4_example.xml"): as given, then in the source
 // tree, then in the installed data directory. Writes the path found into out.
 int cli_find_data(const char* rel, char* out, int size);

@@ -44,6 +44,7 @@ static double bench_muscle(const fibre_table* table, vm_muscle_spec spec, vm_rec
   vm_model* m = vm_model_new(table->type, table->ntype, &table->passive, specs, nbatch, &ve);
   if (!m) return NAN;
   vm_data* d = vm_data_new(m);
+  if (vm_path < 0) vm_path = cli_vm_path();           // SINEW_VM_PATH, if set
   if (vm_path >= 0) vm_data_set_path(m, d, vm_path);  // else the data's own choice
   *path_used = vm_path_name(vm_data_path(d));
   double lmt_mid = vm_passive_lmt(m, 0, m->l0[0]), amp = 0.05 * m->l0[0];
@@ -158,13 +159,23 @@ static int sim_stepper(void* ctx, long k) {
   return -1;
 }
 
+// a bench sim on SINEW_VM_PATH's path, if set (the library reads no environment)
+static sim* bench_sim_new(const limb_model* m, const sim_options* opt, diag* err) {
+  sim* s = sim_new(m, NULL, opt, err);
+  if (s && cli_vm_path() >= 0) {
+    if (sim_muscles_mut(s)) vm_data_set_path(m->vm, sim_muscles_mut(s), cli_vm_path());
+    if (sim_afferents_mut(s)) vm_afferents_set_path(sim_afferents_mut(s), cli_vm_path());
+  }
+  return s;
+}
+
 // simulated seconds per wall second for a limb at dt = 1 ms, no output; and the split of a
 // step's time between the muscle core, the paths and the rest (ODE, force application)
 // what: 0 the limb, 1 with afferents and energetics, 2 its bodies alone (bare ODE)
 static double limb_rate(const limb_model* m, const cycle_table* cyc, int what, int* failed) {
   diag err;
   sim_options opt = {.dt = 1e-3, .no_afferents = what != 1, .bodies_only = what == 2};
-  sim_ctx c = {sim_new(m, NULL, &opt, &err), m, cyc};
+  sim_ctx c = {bench_sim_new(m, &opt, &err), m, cyc};
   if (!c.s) {
     diag_print(&err);
     *failed = 1;
@@ -203,7 +214,7 @@ static double api_rate(const char* limb_path_name, const cycle_table* cyc, const
   sinew_error err;
   sinew_model* model = sinew_load(limb_path_name, &err);
   // afferents only where the reflexes read them, as the arm_sim line runs without any
-  sinew_options opt = {.dt = 1e-3, .no_afferents = 1};
+  sinew_options opt = {.dt = 1e-3, .no_afferents = 1, .path = cli_vm_path_name()};
   sinew_data* d = model ? sinew_data_new(model, NULL, &opt, &err) : NULL;
   double best = NAN;
   if (!d || (reflex && sinew_load_reflexes(d, reflex, &err))) {
@@ -257,7 +268,8 @@ static int bench_data(const char* limb_rel, const char* exc_rel, const char* ref
     }
   sinew_error err;
   sinew_model* model = sinew_load(path[0], &err);
-  sinew_data* d = model ? sinew_data_new(model, NULL, NULL, &err) : NULL;
+  const sinew_options opt = {.path = cli_vm_path_name()};
+  sinew_data* d = model ? sinew_data_new(model, NULL, &opt, &err) : NULL;
   int rc = 0;
   if (!d || (exc_rel && sinew_load_excitation(d, path[1], &err)) || (reflex_rel && sinew_load_reflexes(d, path[2], &err)) ||
       (ctl_rel && sinew_load_controller(d, path[3], &err)) || sinew_step(d, settle, &err)) {
@@ -311,7 +323,7 @@ static int bench_limb(const char* prefix, const char* file, double* afferents_ra
     return EXIT_BAD_INPUT;
   }
   double load = load_ms(path);
-  sim* s = sim_new(m, NULL, NULL, &err);
+  sim* s = bench_sim_new(m, NULL, &err);
   if (!s) {
     diag_print(&err);
     limb_free(m);
@@ -349,6 +361,7 @@ static int bench_limb(const char* prefix, const char* file, double* afferents_ra
   // the muscle core alone, from the state the run left, with the last paths held moving and
   // the same tabulated excitations; best of five repeats
   vm_data* d = vm_data_new(m->vm);
+  if (cli_vm_path() >= 0) vm_data_set_path(m->vm, d, cli_vm_path());  // SINEW_VM_PATH, if set
   const vm_data* live = sim_muscles(s);
   for (int i = 0; i < m->nmuscle; i++) {
     d->lmt[i] = live->lmt[i];
@@ -555,6 +568,7 @@ static int bench_cat_formats(const char* dir) {
               {SINEW_FORMAT_CSV, 0, "t", 0, 0}};
   for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
     sinew_run_options o = {.duration = 60.0, .excitation = "limbs/cat_walk_excitation.csv", .out_dir = dir,
+                           .path = cli_vm_path_name(),
                            .format = runs[k].format, .compress = runs[k].compress, .outputs = runs[k].outputs,
                            .sto = runs[k].outputs ? -1 : 0};
     sinew_run_result res;
@@ -639,7 +653,7 @@ static int bench_output(void) {
   double best_rate = 0.0;
   // a run is 20-40 ms, and its writer threads need the second core: the best of ten
   for (int rep = 0; rep < 10; rep++) {
-    sinew_run_options o = {.excitation = "limbs/planar_arm_excitation.csv", .out_dir = dir};
+    sinew_run_options o = {.excitation = "limbs/planar_arm_excitation.csv", .out_dir = dir, .path = cli_vm_path_name()};
     sinew_run_result res;
     double t0 = now();
     int rc = sinew_run(m, &o, &res, &err);

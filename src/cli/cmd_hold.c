@@ -112,7 +112,7 @@ int cmd_hold(int argc, char** argv) {
     if (cli_joint_angle(m, "--pose", poses[k], q)) goto done;
   for (int k = 0; k < ntorque; k++)
     if (joint_torque_setting(m, torques[k], tau)) goto done;
-  sinew_hold_options ho = {.cocontraction = cocontraction, .joint_torque = tau, .dt = dt};
+  sinew_hold_options ho = {.cocontraction = cocontraction, .joint_torque = tau, .dt = dt, .path = cli_vm_path_name()};
   sinew_hold_result hr;
   int rc = sinew_hold(m, q, &ho, u, res, &hr, &err);
   if (rc < 0) {
@@ -130,7 +130,7 @@ int cmd_hold(int argc, char** argv) {
     goto done;
   }
   // the report: the held state as a data started there has it
-  sinew_options so = {.dt = dt};
+  sinew_options so = {.dt = dt, .path = cli_vm_path_name()};
   d = sinew_data_new(m, q, &so, &err);
   if (!d || sinew_reset_held(d, q, u, &err)) {
     diag_print((const diag*)&err);

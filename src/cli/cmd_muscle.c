@@ -87,7 +87,7 @@ int cmd_muscle(int argc, char** argv) {
     }
   } else if (status == 0) {
     int tty = isatty(STDERR_FILENO);
-    int rc = muscle_run(m, 0, name, &dr, dt, out_dt, &w, &err, tty ? tty_progress : quiet_progress);
+    int rc = muscle_run(m, 0, name, &dr, dt, out_dt, cli_vm_path(), &w, &err, tty ? tty_progress : quiet_progress);
     if (tty) fputs(rc == 1 ? "\n" : "\r", stderr);
     if (rc == 2) {
       status = cli_interrupted_exit("muscle");

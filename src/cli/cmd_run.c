@@ -119,7 +119,7 @@ const struct option cli_run_long_options[] = {RUN_OPTIONS, {0, 0, 0, 0}};
 
 void cli_run_args_init(cli_run_args* a) {
   memset(a, 0, sizeof *a);
-  a->o = (sinew_run_options){.out_dir = "out", .fps = 30, .width = 640, .height = 480};
+  a->o = (sinew_run_options){.out_dir = "out", .fps = 30, .width = 640, .height = 480, .path = cli_vm_path_name()};
   a->duration = -1;
   a->dt = 1e-3;
   a->out_dt = -1;
@@ -298,7 +298,7 @@ int cmd_replay(int argc, char** argv) {
       {"labels", no_argument, 0, OPT_LABELS},    {"panel", required_argument, 0, OPT_PANEL},
       {"show", required_argument, 0, OPT_SHOW},
       {0, 0, 0, 0}};
-  sinew_replay_options o = {.out_dir = "out", .fps = 30, .width = 640, .height = 480};
+  sinew_replay_options o = {.out_dir = "out", .fps = 30, .width = 640, .height = 480, .path = cli_vm_path_name()};
   const char* camera = NULL;
   char cam[4200];
   double dt = 1e-3, out_dt = -1;

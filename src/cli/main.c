@@ -124,7 +124,15 @@ int cli_find_data(const char* rel, char* out, int size) {
   return -1;
 }
 
-// SINEW_VM_PATH, which the muscle core reads for every data, checked once for the user
+// SINEW_VM_PATH, read and checked once here, before any command, and passed to the library as
+// an argument (sinew_options' path and the experiments'; vm_data_set_path): the library
+// reads no environment. Set once, read only after.
+static const char* vm_path_env;
+static int vm_path_env_index = -1;
+
+const char* cli_vm_path_name(void) { return vm_path_env; }
+int cli_vm_path(void) { return vm_path_env_index; }
+
 static int check_vm_path(void) {
   const char* name = getenv("SINEW_VM_PATH");
   if (!name || !*name) return 0;
@@ -139,13 +147,15 @@ static int check_vm_path(void) {
     fprintf(stderr, "sinew: SINEW_VM_PATH: path '%s' is not available on this CPU (see 'sinew paths')\n", name);
     return -1;
   }
+  vm_path_env = name;
+  vm_path_env_index = k;
   return 0;
 }
 
 static int cmd_paths(void) {
   for (int k = 0; k < vm_path_count(); k++)
     printf("%s %d %s\n", vm_path_name(k), vm_path_lanes(k), vm_path_available(k) ? "available" : "unavailable");
-  // what vm_data_new picks without SINEW_VM_PATH, for one muscle, a few (2-7) and more
+  // what vm_data_new picks, for one muscle, a few (2-7) and more
   printf("default_one_muscle %s\n", vm_path_name(vm_path_default(1)));
   printf("default_few_muscles %s\n", vm_path_name(vm_path_default(2)));
   printf("default %s\n", vm_path_name(vm_path_default(8)));

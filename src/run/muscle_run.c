@@ -135,10 +135,14 @@ static void write_row(const vm_model* m, int i, const vm_data* d, double t, csv_
 static int same_time(double a, double b) { return fabs(a - b) <= 1e-12 * (1.0 + fabs(a) + fabs(b)); }
 
 int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* dr, double dt,
-               double out_dt, csv_writer* w, diag* err, int (*progress)(double)) {
+               double out_dt, int path, csv_writer* w, diag* err, int (*progress)(double)) {
   const csv_table* t = dr->table;
   vm_data* d = vm_data_new(m);
   if (!d) return diag_set(err, "", 0, "out of memory");
+  if (path >= 0 && vm_data_set_path(m, d, path)) {
+    vm_data_free(d);
+    return diag_set(err, "", 0, "muscle-core path %d is not available", path);
+  }
   const double t0 = csv_at(t, 0, dr->col_t), t_end = csv_at(t, t->nrow - 1, dr->col_t);
   const long nout = (long)floor((t_end - t0) / out_dt + 1e-9) + 1;
   const double l0 = m->l0[i];

@@ -20,12 +20,12 @@ typedef struct muscle_drive {
 // Return 0, or -1 with err naming file, line and column.
 int muscle_drive_resolve(const csv_table* t, const vm_model* m, int i, muscle_drive* d, diag* err);
 
-// Run muscle i from the drive's first to last time with step dt, writing a row every
-// out_dt. Rows of the drive inside a step split it, so corners land at their times.
+// Run muscle i from the drive's first to last time with step dt on the muscle core's path
+// (vm_path_name; -1: the data's own choice), writing a row every out_dt. Rows of the drive inside a step split it, so corners land at their times.
 // Return 0; 1 with err (time and muscle) on a numerical failure or a length out of range;
 // 2 when progress (if not NULL), called now and then with the fraction done, returned
 // nonzero to stop the run.
 int muscle_run(const vm_model* m, int i, const char* name, const muscle_drive* d, double dt,
-               double out_dt, csv_writer* w, diag* err, int (*progress)(double));
+               double out_dt, int path, csv_writer* w, diag* err, int (*progress)(double));
 
 #endif  // SINEW_MUSCLE_RUN_H_
