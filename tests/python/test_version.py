@@ -31,7 +31,7 @@ def test_mirrors_match_the_library():
         "sinew_hold_result", "sinew_muscle_params"]
     # sizes the C compiler gives these structs on x86-64 / aarch64 Linux (LP64)
     assert ctypes.sizeof(L.sinew_error) == 4096 + 4 + 512
-    assert ctypes.sizeof(L.sinew_hold_options) == 32
+    assert ctypes.sizeof(L.sinew_hold_options) == 40  # with the path (the library reads no environment)
     assert ctypes.sizeof(L.sinew_hold_result) == 16
     assert ctypes.sizeof(L.sinew_muscle_params) == 48
 
@@ -42,8 +42,8 @@ class _Short(ctypes.Structure):
 
 def test_a_mismatch_is_an_import_error_naming_the_struct():
     structs = list(L.ABI_STRUCTS)
-    structs[8] = _Short  # sinew_hold_options, 8 bytes instead of 32
-    with pytest.raises(ImportError, match=r"struct sinew_hold_options is 8 bytes in the program's headers and 32"):
+    structs[8] = _Short  # sinew_hold_options, 8 bytes instead of 40
+    with pytest.raises(ImportError, match=r"struct sinew_hold_options is 8 bytes in the program's headers and 40"):
         L.abi_check(tuple(structs))
     with pytest.raises(ImportError, match=r"has 11 public structs, the program's headers 10"):
         L.abi_check(tuple(structs[:10]))

@@ -439,7 +439,7 @@ def hold(model, pose=None, cocontraction=0.0, torque=None, tolerance=None, dt=No
     tau = _per_joint(model, torque, "torque")
     opt = L.sinew_hold_options(cocontraction=_real(cocontraction, "cocontraction"), joint_torque=_dp(tau),
                                tolerance=0.0 if tolerance is None else _real(tolerance, "tolerance"),
-                               dt=0.0 if dt is None else _real(dt, "dt"))
+                               dt=0.0 if dt is None else _real(dt, "dt"), path=L.env_path())
     if tolerance is not None and not opt.tolerance > 0:
         raise ValueError(f"tolerance must be positive, got {tolerance!r} (None: 1e-6 N m)")
     if dt is not None and not opt.dt > 0:
@@ -563,7 +563,8 @@ class Data:
             if not dt > 0:
                 raise ValueError(f"dt must be positive, got {dt!r} (None: the model's)")
         opt = L.sinew_options(dt=dt if dt is not None else 0.0, muscles_off=int(bool(muscles_off)),
-                              no_damping=int(bool(no_damping)), no_afferents=int(bool(no_afferents)))
+                              no_damping=int(bool(no_damping)), no_afferents=int(bool(no_afferents)),
+                              path=L.env_path())
         q = self._initial(init, q0)
         err = L.sinew_error()
         ptr = L.sinew_data_new(mh.ptr, q.ctypes.data_as(L.c_double_p), ctypes.byref(opt), ctypes.byref(err))

@@ -69,7 +69,8 @@ class sinew_options(ctypes.Structure):
     _fields_ = [("dt", ctypes.c_double),
                 ("muscles_off", ctypes.c_int),
                 ("no_damping", ctypes.c_int),
-                ("no_afferents", ctypes.c_int)]
+                ("no_afferents", ctypes.c_int),
+                ("path", ctypes.c_char_p)]
 
 
 CONTROLLER = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p)
@@ -105,7 +106,8 @@ class sinew_run_options(ctypes.Structure):
                 ("labels", ctypes.c_int),
                 ("panel", ctypes.c_char_p),
                 ("show", ctypes.c_char_p),
-                ("controller", ctypes.c_char_p)]
+                ("controller", ctypes.c_char_p),
+                ("path", ctypes.c_char_p)]
 
 
 FORMAT_CSV, FORMAT_H5 = 0, 1
@@ -136,7 +138,8 @@ class sinew_replay_options(ctypes.Structure):
                 ("camera", ctypes.c_char_p),
                 ("labels", ctypes.c_int),
                 ("panel", ctypes.c_char_p),
-                ("show", ctypes.c_char_p)]
+                ("show", ctypes.c_char_p),
+                ("path", ctypes.c_char_p)]
 
 
 class sinew_replay_result(ctypes.Structure):
@@ -182,7 +185,8 @@ class sinew_hold_options(ctypes.Structure):
     _fields_ = [("cocontraction", ctypes.c_double),
                 ("joint_torque", c_double_p),
                 ("tolerance", ctypes.c_double),
-                ("dt", ctypes.c_double)]
+                ("dt", ctypes.c_double),
+                ("path", ctypes.c_char_p)]
 
 
 class sinew_hold_result(ctypes.Structure):
@@ -274,6 +278,21 @@ sinew_dt = _proto("sinew_dt", _D, _P)
 sinew_failed = _proto("sinew_failed", _I, _P)
 sinew_path_name = _proto("sinew_path_name", _S, _I)
 sinew_path_available = _proto("sinew_path_available", _I, _I)
+
+
+def env_path():
+    """SINEW_VM_PATH, for the options' path field (the C library reads no environment): the
+    name, encoded, if this build and CPU run that path, else None (the data's own choice)."""
+    name = os.environ.get("SINEW_VM_PATH")
+    k = 0
+    while name:
+        known = sinew_path_name(k)
+        if known is None:
+            return None
+        if known.decode() == name:
+            return name.encode() if sinew_path_available(k) else None
+        k += 1
+    return None
 sinew_data_path = _proto("sinew_data_path", _S, _P)
 sinew_set_path = _proto("sinew_set_path", _I, _P, _S, _E)
 sinew_inputs = _proto("sinew_inputs", c_double_p, _P, _I)

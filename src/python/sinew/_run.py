@@ -201,6 +201,7 @@ def run_cli(limb, out_dir="out", duration=0.0, dt=0.0, out_dt=0.0, init=None, ex
     q = model.q0(init)
     box = []
     o = L.sinew_run_options()
+    o.path = L.env_path()
     o.duration, o.dt, o.out_dt = _real(duration, "duration"), _real(dt, "dt"), _real(out_dt, "out_dt")
     o.q0 = q.ctypes.data_as(L.c_double_p)
     o.excitation, o.fusimotor = L.fspath(excitation, "excitation"), L.fspath(fusimotor, "fusimotor")
@@ -243,6 +244,7 @@ def replay_cli(limb, kinematics, out_dir="out", excitation=None, fusimotor=None,
     model = _model(limb)
     box = []
     o = L.sinew_replay_options()
+    o.path = L.env_path()
     o.kinematics = L.fspath(kinematics, "kinematics", none_ok=False)
     o.excitation, o.fusimotor = L.fspath(excitation, "excitation"), L.fspath(fusimotor, "fusimotor")
     o.dt, o.out_dt = _real(dt, "dt"), _real(out_dt, "out_dt")
