@@ -27,6 +27,11 @@ target_sources(test_spindle_paths PRIVATE reference/spindle_reference.c)
 foreach(t test_vm_paths test_spindle_paths)
   target_include_directories(${t} PRIVATE reference ${PROJECT_SOURCE_DIR}/src/vm)
 endforeach()
+# the lane templates hold operations only: every instruction-set choice and intrinsic is in
+# the op headers (src/vm/lanes_*.h, chosen by lanes_ops.h)
+add_test(NAME lane_templates_hold_no_isa
+         COMMAND sh -c "! grep -nE '__(AVX|SSE|ARM)|_mm|immintrin' vm_lanes.h spindle_lanes.h vm_lanes_math.h"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/src/vm)
 sinew_test(test_load_errors sinew_io)
 sinew_test(test_cli_muscle sinew_io)
 add_dependencies(test_cli_muscle sinew_cli)

@@ -33,10 +33,7 @@ typedef int64_t vi __attribute__((vector_size(8 * W)));
 typedef uint64_t vu __attribute__((vector_size(8 * W)));
 #define VL static inline __attribute__((always_inline))
 
-#include "vm_lanes_math.h"  // vsel, vany, vbc, vabs
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
+#include "vm_lanes_math.h"  // vsel, vany, sany, vmax_gt, vbc, vabs
 
 // spindle.c's lever_min: the floor of the viscous lever (x - R) [L0]
 static const double sl_lever_min = 0.01;
@@ -64,27 +61,7 @@ VL vd vdrive(vd gamma, double freq, double pw) {
 VL vd vroot10(vd x) { return (vd)((vu)x / 10 + ((uint64_t)1023 << 52) / 10 * 9); }
 VL vd vroot3(vd x) { return (vd)((vu)x / 3 + ((uint64_t)682 << 52)); }
 
-// !(x > lo) ? lo : x, i.e. x > lo ? x : lo: x86's max returns its second operand unless the
-// first is greater (NaN included), which is this expression exactly
-#if defined(__AVX512F__) && W == 8
-VL vd vmax_gt(vd x, vd lo) { return (vd)_mm512_max_pd((__m512d)x, (__m512d)lo); }
-#elif defined(__AVX__) && W == 4
-VL vd vmax_gt(vd x, vd lo) { return (vd)_mm256_max_pd((__m256d)x, (__m256d)lo); }
-#elif defined(__SSE2__) && W == 2
-VL vd vmax_gt(vd x, vd lo) { return (vd)_mm_max_pd((__m128d)x, (__m128d)lo); }
-#else
-VL vd vmax_gt(vd x, vd lo) { return vsel(x > lo, x, lo); }
-#endif
-// vany over the lanes' sign bits, one instruction where the ISA has one
-#if defined(__AVX512F__) && W == 8
-VL int sany(vi m) { return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0; }
-#elif defined(__AVX__) && W == 4
-VL int sany(vi m) { return _mm256_movemask_pd((__m256d)m) != 0; }
-#elif defined(__SSE2__) && W == 2
-VL int sany(vi m) { return _mm_movemask_pd((__m128d)m) != 0; }
-#else
-VL int sany(vi m) { return vany(m); }
-#endif
+// vmax_gt(x, lo) is !(x > lo) ? lo : x, the lever floor (lanes_ops.h)
 
 // fibre_velocity for Table 1's a = 0.3, where z = u^(1/10) (u = z^10, u^a = z^3): the same
 // bracket, bounds, safeguarded Newton and stopping rule, but the bounds come from

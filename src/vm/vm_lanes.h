@@ -148,16 +148,6 @@ VL const unit_slot* unit_slot_of(const lane_block* b, int k, int j, unit_slot* r
   return room;
 }
 
-// lanes set in a mask
-VL int vcount(vi m) {
-#if VL_AVX4
-  return __builtin_popcount((unsigned)_mm256_movemask_pd((__m256d)m));
-#else
-  int n = 0;
-  for (int l = 0; l < W; l++) n += m[l] != 0;
-  return n;
-#endif
-}
 
 VL int nblocks(int nmuscle) { return (nmuscle + W - 1) / W; }
 
@@ -294,47 +284,7 @@ VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x,
   vd u = (x - x0) * n;
   vi ok = (u >= 0.0) & (u < (double)(nodes - 1));
   vd c0, c1, c2, c3, t;
-#if VL_AVX4
-  // each lane's interval is 4 adjacent doubles: one load per lane and a 4 x 4 transpose,
-  // where lane-by-lane loads would take 16 loads and as many inserts
-  u = vsel(ok, u, vbc(0.0));
-  const vd kd = (vd)_mm256_round_pd((__m256d)u, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);  // (int)u, for u >= 0
-  t = u - kd;
-  const __m128i k = _mm256_cvttpd_epi32((__m256d)kd);
-  const __m256d r0 = _mm256_loadu_pd(tab[0] + 4 * _mm_extract_epi32(k, 0));
-  const __m256d r1 = _mm256_loadu_pd(tab[1] + 4 * _mm_extract_epi32(k, 1));
-  const __m256d r2 = _mm256_loadu_pd(tab[2] + 4 * _mm_extract_epi32(k, 2));
-  const __m256d r3 = _mm256_loadu_pd(tab[3] + 4 * _mm_extract_epi32(k, 3));
-  const __m256d lo01 = _mm256_unpacklo_pd(r0, r1), hi01 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d lo23 = _mm256_unpacklo_pd(r2, r3), hi23 = _mm256_unpackhi_pd(r2, r3);
-  c0 = (vd)_mm256_permute2f128_pd(lo01, lo23, 0x20);
-  c1 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x20);
-  c2 = (vd)_mm256_permute2f128_pd(lo01, lo23, 0x31);
-  c3 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x31);
-#elif VL_AVX2W2
-  // two lanes: one 4-double load per lane, and the two interleaved
-  u = vsel(ok, u, vbc(0.0));
-  const vd kd = (vd)_mm_round_pd((__m128d)u, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);  // (int)u, for u >= 0
-  t = u - kd;
-  const __m128i k = _mm_cvttpd_epi32((__m128d)kd);
-  const __m256d r0 = _mm256_loadu_pd(tab[0] + 4 * _mm_cvtsi128_si32(k));
-  const __m256d r1 = _mm256_loadu_pd(tab[1] + 4 * _mm_extract_epi32(k, 1));
-  const __m256d lo = _mm256_unpacklo_pd(r0, r1), hi = _mm256_unpackhi_pd(r0, r1);
-  c0 = (vd)_mm256_castpd256_pd128(lo);
-  c1 = (vd)_mm256_castpd256_pd128(hi);
-  c2 = (vd)_mm256_extractf128_pd(lo, 1);
-  c3 = (vd)_mm256_extractf128_pd(hi, 1);
-#else
-  for (int l = 0; l < W; l++) {
-    int k = ok[l] ? (int)u[l] : 0;
-    t[l] = u[l] - k;
-    const double* c = tab[l] + 4 * k;
-    c0[l] = c[0];
-    c1[l] = c[1];
-    c2[l] = c[2];
-    c3[l] = c[3];
-  }
-#endif
+  vtable_row(tab, ok, u, &t, &c0, &c1, &c2, &c3);
   *f = c0 + t * (c1 + t * (c2 + t * c3));
   *f_x = (c1 + t * (2.0 * c2 + 3.0 * t * c3)) * n;
   return ok;

@@ -1,6 +1,7 @@
 // vm_lanes_math.h - the lane helpers that the lane templates share (vm_lanes.h for the muscle
-// core, spindle_lanes.h for the spindles): select, any, broadcast, abs, clamp, and vm_exp and
-// vm_log (vm_fastmath.h) over lanes, operation for operation, so lanes keep the scalar bits.
+// core, spindle_lanes.h for the spindles): the ISA's op header (lanes_ops.h), broadcast, abs,
+// clamp, and vm_exp and vm_log (vm_fastmath.h) over lanes, operation for operation, so every
+// width keeps the same bits.
 //
 // Not a standalone header: the includer defines VL_W, W (= VL_W), the vector types vd
 // (double), vi (int64_t) and vu (uint64_t) of W lanes, and VL (the helpers' storage class).
@@ -11,29 +12,8 @@
 
 #include "vm_fastmath.h"
 
-#if defined(__AVX2__) && VL_W == 4
-#define VL_AVX4 1
-#define VL_AVX2W2 0
-#include <immintrin.h>
-// one blend instruction instead of and/andnot/or (the mask's sign bits decide)
-VL vd vsel(vi mask, vd a, vd b) { return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)mask); }
-VL int vany(vi m) { return _mm256_movemask_pd((__m256d)m) != 0; }
-#elif defined(__AVX2__) && VL_W == 2
-#define VL_AVX4 0
-#define VL_AVX2W2 1  // two lanes with AVX2's instructions (vm_step_avx2x2.c)
-#include <immintrin.h>
-VL vd vsel(vi mask, vd a, vd b) { return (vd)_mm_blendv_pd((__m128d)b, (__m128d)a, (__m128d)mask); }
-VL int vany(vi m) { return _mm_movemask_pd((__m128d)m) != 0; }
-#else
-#define VL_AVX4 0
-#define VL_AVX2W2 0
-VL vd vsel(vi mask, vd a, vd b) { return (vd)(((vi)a & mask) | ((vi)b & ~mask)); }
-VL int vany(vi m) {
-  int64_t r = 0;
-  for (int l = 0; l < W; l++) r |= m[l];
-  return r != 0;
-}
-#endif
+#include "lanes_ops.h"  // vsel, vany, sany, vcount, vmax_gt, vtable_row: per instruction set
+
 VL vd vbc(double x) {
   vd r;
   for (int l = 0; l < W; l++) r[l] = x;
