@@ -290,7 +290,9 @@ VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x,
   return ok;
 }
 
-// ueff_advance of vm_step_shared.h over lanes (VMref §2.2)
+// U_eff filter of the continuous model, VMref §2.2, exact for U = u0 + ud t. T_U is 0.03 s
+// while U >= U_eff and 0.15 s otherwise; with a linear U the error U - U_eff is monotone
+// within a regime, so it crosses zero at most once, at a time known in closed form.
 VL vd vueff_advance(vd ueff, vd u0, vd ud, double dt, const double* decay_u) {
   const vd e0 = u0 - ueff;
   const vi still = (e0 == 0.0) & (ud == 0.0);
@@ -317,7 +319,8 @@ VL vd vueff_advance(vd ueff, vd u0, vd ud, double dt, const double* decay_u) {
   return vsel(still, ueff, u0 + ud * dt - e);
 }
 
-// continuous_weights of vm_step_shared.h over lanes: U_eff W_i per lumped unit, one per group
+// Continuous-model weights U_eff W_i (VMref §2.2, §5) of the block's lumped units, one per
+// group slot (slot 0 of each group)
 VL void vcontinuous_weights(const lane_block* b, vd ueff, vd* w) {
   vd sum = vbc(0.0);
   for (int k = 0; k < b->ngroup; k++) {
@@ -329,25 +332,61 @@ VL void vcontinuous_weights(const lane_block* b, vd ueff, vd* w) {
   for (int k = 0; k < b->ngroup; k++) w[k] *= scale;
 }
 
-// recruit_step of vm_step_shared.h for a block of continuous muscles driven by excitation
-static void recruit_block(vm_data* d, double h, lane_block* b, double* w0) {
-  vd ueff = ld(d->u_eff, b);
-  const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
-  vd w[VM_MAX_GROUPS];
-  vcontinuous_weights(b, ueff, w);
-  for (int k = 0; k < b->ngroup; k++) {
-    const unit_slot* us = &b->slot[k][0];
-    b->sc[k][0].w_start = vsel(same, ldu_k(d->weight, us, -1), w[k]);
-    stu_k(w0, b->sc[k][0].w_start, us, -1);
+// Recruitment over the step (VMref §2.2), for every lane: the continuous model's U_eff and
+// force weights at the step's start (into w0) and end (into d->weight) on the lanes of
+// continuous muscles driven by excitation, the units' fixed PCSA shares on the others.
+static void recruit_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+  vi cont;
+  for (int l = 0; l < W; l++) {
+    const int i = b->muscle[l];
+    cont[l] = l < b->nreal && m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION ? -1 : 0;
   }
-  ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
-  st(d->u_eff, ueff, b);
-  vcontinuous_weights(b, ueff, w);
-  for (int k = 0; k < b->ngroup; k++) {
-    b->sc[k][0].w_end = w[k];
-    stu_k(d->weight, w[k], &b->slot[k][0], -1);
+  const int all = b->weights_cached;  // every lane: the weights stay in the block's cache too
+  if (vany(cont)) {
+    vd ueff = ld(d->u_eff, b);
+    const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
+    vd w[VM_MAX_GROUPS];
+    vcontinuous_weights(b, ueff, w);
+    for (int k = 0; k < b->ngroup; k++) {
+      const unit_slot* us = &b->slot[k][0];
+      const vd ws = vsel(same, ldu_k(d->weight, us, -1), w[k]);
+      if (all) {
+        b->sc[k][0].w_start = ws;
+        stu_k(w0, ws, us, -1);
+      } else {
+        for (int l = 0; l < W; l++)
+          if (cont[l] && us->has[l]) w0[us->u[l]] = ws[l];
+      }
+    }
+    ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
+    vcontinuous_weights(b, ueff, w);
+    for (int k = 0; k < b->ngroup; k++) {
+      const unit_slot* us = &b->slot[k][0];
+      if (all) {
+        b->sc[k][0].w_end = w[k];
+        stu_k(d->weight, w[k], us, -1);
+      } else {
+        for (int l = 0; l < W; l++)
+          if (cont[l] && us->has[l]) d->weight[us->u[l]] = w[k][l];
+      }
+    }
+    if (all) {
+      st(d->u_eff, ueff, b);
+      st(d->weight_ueff_, ueff, b);
+    } else {
+      for (int l = 0; l < b->nreal; l++)
+        if (cont[l]) d->u_eff[b->muscle[l]] = d->weight_ueff_[b->muscle[l]] = ueff[l];
+    }
   }
-  st(d->weight_ueff_, ueff, b);
+  if (all) return;
+  for (int l = 0; l < b->nreal; l++) {
+    if (cont[l]) continue;
+    const int i = b->muscle[l], g0 = m->group_adr[i], g1 = g0 + m->group_num[i];
+    for (int g = g0; g < g1; g++)
+      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++)
+        w0[u] = d->weight[u] = m->unit_pcsa[u];
+    d->weight_ueff_[i] = NAN;
+  }
 }
 
 VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
@@ -368,11 +407,7 @@ VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, do
   const vd V_mid = vsel(clamped, b->V, b->V + 0.5 * h * ld(d->ace, b) * inv_l0);
   b->L_mid = L_mid;
   b->weights_cached = b->continuous && b->plain_drive;
-  if (b->weights_cached) {
-    recruit_block(d, h, b, w0);
-  } else {
-    for (int l = 0; l < b->nreal; l++) recruit_step(m, d, b->muscle[l], h, w0);
-  }
+  recruit_block(m, d, h, b, w0);
   const vd inv_L = 1.0 / L_mid;
   for (int k = 0; k < b->ngroup; k++) {
     lane_group* g = &b->g[k];
@@ -483,10 +518,11 @@ VL void units_block_k(const vm_model* m, vm_data* d, double h, double inv_h, lan
     for (int l = 0; l < W; l++) {
       int i = b->muscle[l];
       if (!has[l] || d->drive[i] == VM_DRIVE_EXCITATION) continue;
-      rate_code rc = unit_rate_code(m, d, i, u->u[l], g->t[l]);
-      th[l] = rc.th;
-      c0[l] = rc.c0;
-      c1[l] = rc.c1;
+      if (d->drive[i] == VM_DRIVE_FENV) {  // f_env given: every unit at it, no threshold
+        th[l] = -INFINITY, c0[l] = 0.0, c1[l] = 1.0;
+      } else {  // VMref §2.4 FES: every recruited unit fires at the stimulus rate, in f0.5 units
+        c0[l] = d->fes_rate[i] / g->t[l]->f05, c1[l] = 0.0;
+      }
     }
   }
   th = vsel(has, th, vbc(INFINITY));  // a lane without a unit is never recruited
@@ -785,17 +821,8 @@ static int VL_RANGE(const vm_model* m, vm_data* d, double h, void* scratch, int 
     st(d->lce, L1 * b->l0, b);
     st(d->vce, V1 * b->l0, b);
     st(d->excitation, b->x0 + b->xd * h, b);
-    if (!failed) {  // step_failed of vm_step_shared.h over lanes, then the first lane by it
-      const vd F = ld(d->force, b);
-      const vi ok = (vabs(L1) < INFINITY) & (vabs(V1) < INFINITY) & (vabs(F) < INFINITY) & (L1 > VM_L_MIN) &
-                    (L1 < b->l_limit);
-      if (vany(~ok & b->real))
-        for (int l = 0; l < b->nreal; l++)
-          if (step_failed(m, d, b->muscle[l], L1[l], V1[l])) {
-            failed = b->muscle[l] + 1;
-            break;
-          }
-    }
+    for (int l = 0; l < b->nreal && !failed; l++)  // the first failing muscle (vm_step_shared.h)
+      if (step_failed(m, d, b->muscle[l], L1[l], V1[l])) failed = b->muscle[l] + 1;
   }
   return failed;
 }
