@@ -119,6 +119,8 @@ typedef struct {
   vi clamped, solved;
   int plain_drive;             // every lane's drive is VM_DRIVE_EXCITATION
   int continuous;              // every lane's muscle recruits continuously (VMref §2.2)
+  vi continuous_lane;          // the real lanes whose muscle does
+  vi excitation_lane;          // per step: the lanes driven by excitation (VM_DRIVE_EXCITATION)
   vd x0, xd;                   // the drive at the step's start and its rate
   vd L, V, L_mid, pe1, pe1_L, pe2, pe2_L, lmt0, vmt;
   vd Lhat, Vhat, Vs, fse, fse_L, L_eval;
@@ -203,6 +205,7 @@ static void block_constants(const vm_model* m, int m0, int n, int bi, double h, 
   for (int l = 0; l < W; l++) {
     int i = l < b->nreal ? b->first + l : n - 1;
     b->continuous &= m->recruitment[i] == VM_RECRUIT_CONTINUOUS;
+    b->continuous_lane[l] = l < b->nreal && m->recruitment[i] == VM_RECRUIT_CONTINUOUS ? -1 : 0;
     b->muscle[l] = i;
     b->real[l] = l < b->nreal ? -1 : 0;
     if (m->group_num[i] > b->ngroup) b->ngroup = m->group_num[i];
@@ -335,13 +338,10 @@ VL void vcontinuous_weights(const lane_block* b, vd ueff, vd* w) {
 // Recruitment over the step (VMref §2.2), for every lane: the continuous model's U_eff and
 // force weights at the step's start (into w0) and end (into d->weight) on the lanes of
 // continuous muscles driven by excitation, the units' fixed PCSA shares on the others.
-static void recruit_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
-  vi cont;
-  for (int l = 0; l < W; l++) {
-    const int i = b->muscle[l];
-    cont[l] = l < b->nreal && m->recruitment[i] == VM_RECRUIT_CONTINUOUS && d->drive[i] == VM_DRIVE_EXCITATION ? -1 : 0;
-  }
-  const int all = b->weights_cached;  // every lane: the weights stay in the block's cache too
+// all: every lane is such a muscle (b->weights_cached), and the weights stay in the block's
+// cache too; a constant in each caller below, so that each case is compiled for itself.
+VL void recruit_lanes(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0, const int all) {
+  const vi cont = b->continuous_lane & b->excitation_lane;
   if (vany(cont)) {
     vd ueff = ld(d->u_eff, b);
     const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
@@ -388,18 +388,26 @@ static void recruit_block(const vm_model* m, vm_data* d, double h, lane_block* b
     d->weight_ueff_[i] = NAN;
   }
 }
+static void recruit_all(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+  recruit_lanes(m, d, h, b, w0, 1);
+}
+static void recruit_mixed(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+  recruit_lanes(m, d, h, b, w0, 0);
+}
 
 VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
   const vm_passive* p = &m->passive;
   const vd inv_l0 = b->inv_l0;
   b->L = ld(d->lce, b) * inv_l0;
   b->V = ld(d->vce, b) * inv_l0;
-  vi clamped;
+  vi clamped, excitation;
   b->plain_drive = 1;
   for (int l = 0; l < W; l++) {
     clamped[l] = d->clamped[b->muscle[l]] ? -1 : 0;
-    b->plain_drive &= d->drive[b->muscle[l]] == VM_DRIVE_EXCITATION;
+    excitation[l] = d->drive[b->muscle[l]] == VM_DRIVE_EXCITATION ? -1 : 0;
+    b->plain_drive &= excitation[l] != 0;
   }
+  b->excitation_lane = excitation;
   b->clamped = clamped;
   b->x0 = ld(d->excitation, b);
   b->xd = ld(d->excitation_rate, b);
@@ -407,7 +415,8 @@ VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, do
   const vd V_mid = vsel(clamped, b->V, b->V + 0.5 * h * ld(d->ace, b) * inv_l0);
   b->L_mid = L_mid;
   b->weights_cached = b->continuous && b->plain_drive;
-  recruit_block(m, d, h, b, w0);
+  if (b->weights_cached) recruit_all(m, d, h, b, w0);
+  else recruit_mixed(m, d, h, b, w0);
   const vd inv_L = 1.0 / L_mid;
   for (int k = 0; k < b->ngroup; k++) {
     lane_group* g = &b->g[k];
@@ -821,8 +830,15 @@ static int VL_RANGE(const vm_model* m, vm_data* d, double h, void* scratch, int 
     st(d->lce, L1 * b->l0, b);
     st(d->vce, V1 * b->l0, b);
     st(d->excitation, b->x0 + b->xd * h, b);
-    for (int l = 0; l < b->nreal && !failed; l++)  // the first failing muscle (vm_step_shared.h)
-      if (step_failed(m, d, b->muscle[l], L1[l], V1[l])) failed = b->muscle[l] + 1;
+    if (!failed) {
+      // the first muscle whose state is not finite or whose fascicle left (0.3, l_limit) L0
+      const vd F = ld(d->force, b);
+      const vi ok = (vabs(L1) < INFINITY) & (vabs(V1) < INFINITY) & (vabs(F) < INFINITY) & (L1 > VM_L_MIN) &
+                    (L1 < b->l_limit);
+      if (vany(~ok & b->real))
+        for (int l = 0; l < b->nreal && !failed; l++)
+          if (!ok[l]) failed = b->muscle[l] + 1;
+    }
   }
   return failed;
 }

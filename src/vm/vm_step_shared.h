@@ -1,6 +1,5 @@
 // vm_step_shared.h - the scalar pieces of the muscle step (vm_lanes.h): the rare branches
-// that the lane step hands to one lane at a time (FL off its table, a slack tendon, the
-// failure check). The plain reference step of the tests (tests/reference/vm_reference.c)
+// that the lane step hands to one lane at a time (FL off its table, a slack tendon). The plain reference step of the tests (tests/reference/vm_reference.c)
 // includes them too. Not installed.
 #ifndef SINEW_VM_STEP_SHARED_H_
 #define SINEW_VM_STEP_SHARED_H_
@@ -52,10 +51,5 @@ static inline void slack_floor(const vm_model* m, vm_data* d, int i, double* L1,
   d->floor_hits++;
 }
 
-// The first muscle of a step's end whose state is not finite or whose fascicle left
-// (0.3, l_limit) L0, as 1 + its index; L1, V1 in [L0], [L0/s]
-static inline int step_failed(const vm_model* m, const vm_data* d, int i, double L1, double V1) {
-  return !isfinite(L1) || !isfinite(V1) || !isfinite(d->force[i]) || L1 <= VM_L_MIN || L1 >= m->l_limit[i];
-}
 
 #endif  // SINEW_VM_STEP_SHARED_H_

@@ -114,6 +114,12 @@ static inline void recruit_step(const vm_model* m, vm_data* d, int i, double h, 
   }
 }
 
+// The first muscle of a step's end whose state is not finite or whose fascicle left
+// (0.3, l_limit) L0, as 1 + its index; L1, V1 in [L0], [L0/s]
+static inline int step_failed(const vm_model* m, const vm_data* d, int i, double L1, double V1) {
+  return !isfinite(L1) || !isfinite(V1) || !isfinite(d->force[i]) || L1 <= VM_L_MIN || L1 >= m->l_limit[i];
+}
+
 // ---------------------------------------------------------------------------
 // per-step constants of one fibre group (muscle x fibre type), shared by its units
 
