@@ -224,7 +224,7 @@ static void compare_paths_of(vm_model* m, int uniform) {
 }
 
 // the muscle core: every branch of the lane steps, mixed in blocks
-static void paths_match_scalar_step_by_step(void** state) {
+static void paths_match_reference_step_by_step(void** state) {
   (void)state;
   vm_model* m = mixed_model();
   compare_paths_of(m, 0);
@@ -233,7 +233,7 @@ static void paths_match_scalar_step_by_step(void** state) {
 
 // blocks of continuous muscles whose units are consecutive (one vector per slot), the
 // partial last block beside them, a run boundary inside a block of 8 lanes
-static void contiguous_unit_blocks_match_scalar_step_by_step(void** state) {
+static void contiguous_unit_blocks_match_reference_step_by_step(void** state) {
   (void)state;
   vm_model* m = uniform_model();
   // the layout: within a run, every muscle's first group, then every muscle's second
@@ -253,7 +253,7 @@ static void contiguous_unit_blocks_match_scalar_step_by_step(void** state) {
 
 // the avx2 path's last one or two muscles on the two-lane step (13 and 14 muscles), mixed and
 // uniform, and three in a padded block of four (11)
-static void tails_match_scalar_step_by_step(void** state) {
+static void tails_match_reference_step_by_step(void** state) {
   (void)state;
   const int counts[] = {11, 14};
   for (int c = 0; c < 2; c++)
@@ -340,7 +340,8 @@ static void path_table_is_consistent(void** state) {
 }
 
 // through the command: sinew run and sinew replay with SINEW_VM_PATH set to each available
-// path (the muscle core's and the spindles') write the same bytes as with the scalar steps
+// public path (the command reads it and passes it on, for the muscles and the spindles) write
+// the same bytes as on the scalar path
 static void command_outputs_equal_on_every_path(void** state) {
   (void)state;
   assert_int_equal(scratch_dir_make("paths"), 0);
@@ -387,8 +388,8 @@ static void command_outputs_equal_on_every_path(void** state) {
 }
 
 // A non-finite stimulus rate leaves a NaN firing rate in the state (no step fails on it):
-// every path, the scalar step's odd last unit included, must take it as no activation.
-// (Before, the scalar step's units went two at a time, NaN -> Af = 0, but a model's odd last
+// every path, a model's odd last unit included, must take it as no activation. (Before, the
+// hand-written scalar step's units went two at a time, NaN -> Af = 0, but a model's odd last
 // unit went alone, NaN -> Af = 1: found by review.)
 static void nan_firing_rate_is_no_activation_on_every_path(void** state) {
   (void)state;
@@ -460,9 +461,9 @@ static void bad_step_is_refused_on_every_path(void** state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(path_table_is_consistent),
-      cmocka_unit_test(paths_match_scalar_step_by_step),
-      cmocka_unit_test(contiguous_unit_blocks_match_scalar_step_by_step),
-      cmocka_unit_test(tails_match_scalar_step_by_step),
+      cmocka_unit_test(paths_match_reference_step_by_step),
+      cmocka_unit_test(contiguous_unit_blocks_match_reference_step_by_step),
+      cmocka_unit_test(tails_match_reference_step_by_step),
       cmocka_unit_test(switching_paths_mid_run_changes_nothing),
       cmocka_unit_test(command_outputs_equal_on_every_path),
       cmocka_unit_test(nan_firing_rate_is_no_activation_on_every_path),
