@@ -56,6 +56,10 @@ int sinew_muscle_run(const sinew_muscle_run_options* o, sinew_muscle_run_result*
     return diag_set(D(err), "", 0, "muscle run: no %s given (NULL)", !o ? "options" : !o->muscle ? "muscle file" : "drive table"), 2;
   const double dt = o->dt == 0 ? 1e-3 : o->dt, out_dt = o->out_dt == 0 ? 1e-3 : o->out_dt;  // NaN, < 0: refused
   if (steps_check(dt, out_dt, 0.0, 1, NULL, NULL, D(err))) return 2;
+  int path = o->path && *o->path ? vm_path_find(o->path) : -1;
+  if (o->path && *o->path && (path < 0 || !vm_path_available(path)))
+    return diag_set(D(err), o->muscle, 0, "muscle-core path '%s' is %s", o->path,
+                    path < 0 ? "unknown" : "not available on this CPU"), 2;
   fibre_table table;  // a few kB, on the stack: no state outlives the run
   vm_muscle_spec spec;
   char name[MUSCLE_NAME_MAX];
@@ -85,7 +89,7 @@ int sinew_muscle_run(const sinew_muscle_run_options* o, sinew_muscle_run_result*
   csv_writer w;
   if (rc == 0) rc = open_out(&st, &w, o->out, err);
   if (rc == 0) {
-    int run = muscle_run(m, 0, name, &dr, dt, out_dt, &w, D(err), o->progress, o->user);
+    int run = muscle_run(m, 0, name, &dr, dt, out_dt, path, &w, D(err), o->progress, o->user);
     rc = run == 2 ? 3 : run ? 1 : commit_out(st, &w, err);
     csv_writer_close(&w, NULL);
     if (rc == 0 && res) {

@@ -36,7 +36,7 @@ static int run_hold(const sinew_model* model, sinew_data* d, const sinew_run_opt
     if (o->q0) q[j] = o->q0[j];
     else sinew_joint_range(model, j, NULL, NULL, &q[j]);
   }
-  sinew_hold_options ho = {.cocontraction = o->cocontraction, .dt = sinew_dt(d)};
+  sinew_hold_options ho = {.cocontraction = o->cocontraction, .dt = sinew_dt(d), .path = o->path};
   int rc = sinew_hold(model, q, &ho, u, NULL, NULL, e);
   int status = rc < 0 ? 2 : rc > 0 ? 1 : 0;
   if (!status && sinew_reset_held(d, q, u, e)) status = 1;
@@ -137,7 +137,7 @@ int run_with_stats(const sinew_model* model, const sinew_run_options* o, sinew_r
   int status = 0;
   sinew_film* film = NULL;
   sinew_recorder* rec = NULL;
-  sinew_options so = {.dt = dt, .muscles_off = o->muscles_off, .no_damping = o->no_damping};
+  sinew_options so = {.dt = dt, .muscles_off = o->muscles_off, .no_damping = o->no_damping, .path = o->path};
   sinew_data* d = sinew_data_new(model, o->q0, &so, e);
   if (!d) return 2;
   table_poll tp = {o->poll, o->user, o->duration > 0 ? o->duration : 1.0};
@@ -321,7 +321,7 @@ int sinew_replay(const sinew_model* model, const sinew_replay_options* o, sinew_
   // the data starts at the table's first pose at rest, then moves kinematically; its own
   // time runs from 0, its tables' (the kinematics' too) from t0
   sinew_kinematics_at(kin, t0, q, qd);
-  sinew_options so = {.dt = dt};
+  sinew_options so = {.dt = dt, .path = o->path};
   d = sinew_data_new(model, q, &so, e);
   if (!d || sinew_set_table_origin(d, t0, e)) {
     status = 2;

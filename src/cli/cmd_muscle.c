@@ -44,7 +44,8 @@ int cmd_muscle(int argc, char** argv) {
   const int tty = isatty(STDERR_FILENO);
   progress_line line = {0};
   sinew_muscle_run_options o = {.muscle = argv[first], .drive = args.drive, .dt = args.dt, .out_dt = args.out_dt,
-                                .out = args.out, .progress = tty ? tty_progress : cli_poll_interrupted, .user = &line};
+                                .out = args.out, .progress = tty ? tty_progress : cli_poll_interrupted, .user = &line,
+                                .path = cli_vm_path_name()};
   sinew_muscle_run_result res;
   sinew_error err = {0};
   int rc = sinew_muscle_run(&o, &res, &err);

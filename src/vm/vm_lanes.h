@@ -1,26 +1,46 @@
-// vm_lanes.h - vm_step over VL_W muscles at once, one muscle per vector lane.
+// vm_lanes.h - vm_step over VL_W muscles at once, one muscle per vector lane: the one source
+// of the muscle step's equations (the scalar path is this at one lane).
 //
-// Included by vm_step_*.c, each compiled for one instruction set, with VL_W (lanes: 2, 4
+// Integrator, and why:
+// - Activation (U_eff, f_int, f_eff, Y, S) is linear in its state once its time constant is
+//   frozen, so each stage is advanced by its exact solution for a linear input over the step
+//   (exponential integrators). The switches that make these equations discontinuous (T_U
+//   rising/falling, T_f rising/falling, a_S at f_eff = 0.1, each unit's recruitment threshold)
+//   are located inside the step and the step is split there; otherwise a 1 ms step drifts by
+//   ~3e-3 F0 against a fine one (VMref §3). T_f is frozen at mid-piece f_env and mid-step L.
+// - The fascicle mass against the tendon is stiff when active: dF/dV / m is ~5e4 1/s, so
+//   explicit steps diverge at 1 ms (VMref §6). The mechanics use the two-stage, L-stable,
+//   stiffly accurate SDIRK of Alexander (1977) (gamma = 1 - 1/sqrt 2, second order), each
+//   stage solved by a scalar Newton on fascicle velocity whose Jacobian includes dF/dV and the
+//   tendon stiffness. L-stability damps the 150 Hz tendon-mass mode, an artefact of the
+//   lumped mass, instead of letting it ring.
+// - Within a step the fascicle moves ~1e-3 L0, so the length-dependent factors (FL, PE1,
+//   PE2, Af through n_f) are expanded to first order about the mid-step length, and Af is
+//   interpolated in time between its exact values at the step's start and end: one
+//   evaluation of the transcendental factors per step, error O((V dt)^2). The tendon (stiff
+//   toe, curvature c_T/k_T ~ 6e3) and FV are evaluated exactly at every Newton iterate.
+//
+// Included by vm_step_*.c, each compiled for one instruction set, with VL_W (lanes: 1, 2, 4
 // or 8), VL_STEP and VL_SCRATCH (the functions' names) defined; VL_RANGE to export the step
 // of a range of muscles, and VL_TAIL_RANGE and VL_TAIL_SCRATCH to hand a last one or two
 // muscles to such a narrower step. It is GCC/Clang vector-extension C, so
 // the same source becomes SSE2, AVX2 or AVX-512 code.
 //
-// Why lanes over muscles: a limb's muscles run the same equations in the same phases
-// (vm_step.c), so a block of W muscles is one vector in every phase: the SDIRK Newton, the
-// activation of each group's units, Af and the mid-step factors. Padding lanes repeat the
+// Why lanes over muscles: a limb's muscles run the same equations in the same phases, so a
+// block of W muscles is one vector in every phase: the SDIRK Newton, the activation of each
+// group's units, Af and the mid-step factors. Padding lanes repeat the
 // block's last muscle and are never stored; fibre-group slots that a muscle lacks carry no
-// units and a zero Af sum, which fce_eval skips exactly as the scalar step skips them.
+// units and a zero Af sum, which vfce skips.
 //
-// Bit for bit: every lane performs the operations of the reference step (vm_step.c) in the
-// same order (the build forbids FMA contraction; exp and log are the same polynomials, lane
-// by lane). A branch becomes both arms and a select, or, when its arm is rare (a rise/fall
+// Bit for bit: every lane performs the same operations in the same order whatever the width,
+// those of the plain reference step of the tests (tests/reference/vm_reference.c): the build
+// forbids FMA contraction; exp and log are the same polynomials, lane by lane. A branch becomes both arms and a select, or, when its arm is rare (a rise/fall
 // switch inside the step, a recruitment threshold crossed, sag's switch, the tables'
 // out-of-range fallbacks, a clamped or slack fascicle), the arm runs for the vector only when
 // some lane takes it. Recruitment runs per muscle through the shared scalar code
 // (vm_step_shared.h). Newton updates only the lanes not yet converged, so each muscle takes
 // the iterations it takes alone, whatever shares its block. tests/test_vm_paths.c holds
-// every path to the scalar step's bytes.
+// every path to the reference step's bytes.
 #include <stdint.h>
 #include <string.h>
 
@@ -43,7 +63,7 @@ typedef uint64_t vu __attribute__((vector_size(8 * W)));
 #include "vm_lanes_math.h"  // vsel, vany, vbc, vabs, vclamp, vexp, vlog
 
 // ---------------------------------------------------------------------------
-// the block's state across the step's phases (the lane form of vm_step.c's muscle_step)
+// the block's state across the step's phases (the lane form of vm_reference.c's muscle_step)
 
 typedef struct {
   // constants for a step size: the lane's fibre type (any valid one where the slot is absent)
@@ -99,6 +119,8 @@ typedef struct {
   vi clamped, solved;
   int plain_drive;             // every lane's drive is VM_DRIVE_EXCITATION
   int continuous;              // every lane's muscle recruits continuously (VMref §2.2)
+  vi continuous_lane;          // the real lanes whose muscle does
+  vi excitation_lane;          // per step: the lanes driven by excitation (VM_DRIVE_EXCITATION)
   vd x0, xd;                   // the drive at the step's start and its rate
   vd L, V, L_mid, pe1, pe1_L, pe2, pe2_L, lmt0, vmt;
   vd Lhat, Vhat, Vs, fse, fse_L, L_eval;
@@ -128,16 +150,6 @@ VL const unit_slot* unit_slot_of(const lane_block* b, int k, int j, unit_slot* r
   return room;
 }
 
-// lanes set in a mask
-VL int vcount(vi m) {
-#if VL_AVX4
-  return __builtin_popcount((unsigned)_mm256_movemask_pd((__m256d)m));
-#else
-  int n = 0;
-  for (int l = 0; l < W; l++) n += m[l] != 0;
-  return n;
-#endif
-}
 
 VL int nblocks(int nmuscle) { return (nmuscle + W - 1) / W; }
 
@@ -193,6 +205,7 @@ static void block_constants(const vm_model* m, int m0, int n, int bi, double h, 
   for (int l = 0; l < W; l++) {
     int i = l < b->nreal ? b->first + l : n - 1;
     b->continuous &= m->recruitment[i] == VM_RECRUIT_CONTINUOUS;
+    b->continuous_lane[l] = l < b->nreal && m->recruitment[i] == VM_RECRUIT_CONTINUOUS ? -1 : 0;
     b->muscle[l] = i;
     b->real[l] = l < b->nreal ? -1 : 0;
     if (m->group_num[i] > b->ngroup) b->ngroup = m->group_num[i];
@@ -266,7 +279,7 @@ static void block_constants(const vm_model* m, int m0, int n, int bi, double h, 
 }
 
 // ---------------------------------------------------------------------------
-// phase 1: the block's fascicles, recruitment and mid-step factors (vm_step.c: prepare)
+// phase 1: the block's fascicles, recruitment and mid-step factors (vm_reference.c: prepare)
 
 // the cubic-Hermite table lookup of vm_internal.h per lane; lanes outside the table get
 // ok = 0 and are left to the caller's exact form
@@ -274,53 +287,15 @@ VL vi table_eval(const double* const* tab, int nodes, double x0, double n, vd x,
   vd u = (x - x0) * n;
   vi ok = (u >= 0.0) & (u < (double)(nodes - 1));
   vd c0, c1, c2, c3, t;
-#if VL_AVX4
-  // each lane's interval is 4 adjacent doubles: one load per lane and a 4 x 4 transpose,
-  // where lane-by-lane loads would take 16 loads and as many inserts
-  u = vsel(ok, u, vbc(0.0));
-  const vd kd = (vd)_mm256_round_pd((__m256d)u, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);  // (int)u, for u >= 0
-  t = u - kd;
-  const __m128i k = _mm256_cvttpd_epi32((__m256d)kd);
-  const __m256d r0 = _mm256_loadu_pd(tab[0] + 4 * _mm_extract_epi32(k, 0));
-  const __m256d r1 = _mm256_loadu_pd(tab[1] + 4 * _mm_extract_epi32(k, 1));
-  const __m256d r2 = _mm256_loadu_pd(tab[2] + 4 * _mm_extract_epi32(k, 2));
-  const __m256d r3 = _mm256_loadu_pd(tab[3] + 4 * _mm_extract_epi32(k, 3));
-  const __m256d lo01 = _mm256_unpacklo_pd(r0, r1), hi01 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d lo23 = _mm256_unpacklo_pd(r2, r3), hi23 = _mm256_unpackhi_pd(r2, r3);
-  c0 = (vd)_mm256_permute2f128_pd(lo01, lo23, 0x20);
-  c1 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x20);
-  c2 = (vd)_mm256_permute2f128_pd(lo01, lo23, 0x31);
-  c3 = (vd)_mm256_permute2f128_pd(hi01, hi23, 0x31);
-#elif VL_AVX2W2
-  // two lanes: one 4-double load per lane, and the two interleaved
-  u = vsel(ok, u, vbc(0.0));
-  const vd kd = (vd)_mm_round_pd((__m128d)u, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);  // (int)u, for u >= 0
-  t = u - kd;
-  const __m128i k = _mm_cvttpd_epi32((__m128d)kd);
-  const __m256d r0 = _mm256_loadu_pd(tab[0] + 4 * _mm_cvtsi128_si32(k));
-  const __m256d r1 = _mm256_loadu_pd(tab[1] + 4 * _mm_extract_epi32(k, 1));
-  const __m256d lo = _mm256_unpacklo_pd(r0, r1), hi = _mm256_unpackhi_pd(r0, r1);
-  c0 = (vd)_mm256_castpd256_pd128(lo);
-  c1 = (vd)_mm256_castpd256_pd128(hi);
-  c2 = (vd)_mm256_extractf128_pd(lo, 1);
-  c3 = (vd)_mm256_extractf128_pd(hi, 1);
-#else
-  for (int l = 0; l < W; l++) {
-    int k = ok[l] ? (int)u[l] : 0;
-    t[l] = u[l] - k;
-    const double* c = tab[l] + 4 * k;
-    c0[l] = c[0];
-    c1[l] = c[1];
-    c2[l] = c[2];
-    c3[l] = c[3];
-  }
-#endif
+  vtable_row(tab, ok, u, &t, &c0, &c1, &c2, &c3);
   *f = c0 + t * (c1 + t * (c2 + t * c3));
   *f_x = (c1 + t * (2.0 * c2 + 3.0 * t * c3)) * n;
   return ok;
 }
 
-// ueff_advance of vm_step_shared.h over lanes (VMref §2.2)
+// U_eff filter of the continuous model, VMref §2.2, exact for U = u0 + ud t. T_U is 0.03 s
+// while U >= U_eff and 0.15 s otherwise; with a linear U the error U - U_eff is monotone
+// within a regime, so it crosses zero at most once, at a time known in closed form.
 VL vd vueff_advance(vd ueff, vd u0, vd ud, double dt, const double* decay_u) {
   const vd e0 = u0 - ueff;
   const vi still = (e0 == 0.0) & (ud == 0.0);
@@ -347,7 +322,8 @@ VL vd vueff_advance(vd ueff, vd u0, vd ud, double dt, const double* decay_u) {
   return vsel(still, ueff, u0 + ud * dt - e);
 }
 
-// continuous_weights of vm_step_shared.h over lanes: U_eff W_i per lumped unit, one per group
+// Continuous-model weights U_eff W_i (VMref §2.2, §5) of the block's lumped units, one per
+// group slot (slot 0 of each group)
 VL void vcontinuous_weights(const lane_block* b, vd ueff, vd* w) {
   vd sum = vbc(0.0);
   for (int k = 0; k < b->ngroup; k++) {
@@ -359,25 +335,64 @@ VL void vcontinuous_weights(const lane_block* b, vd ueff, vd* w) {
   for (int k = 0; k < b->ngroup; k++) w[k] *= scale;
 }
 
-// recruit_step of vm_step_shared.h for a block of continuous muscles driven by excitation
-static void recruit_block(vm_data* d, double h, lane_block* b, double* w0) {
-  vd ueff = ld(d->u_eff, b);
-  const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
-  vd w[VM_MAX_GROUPS];
-  vcontinuous_weights(b, ueff, w);
-  for (int k = 0; k < b->ngroup; k++) {
-    const unit_slot* us = &b->slot[k][0];
-    b->sc[k][0].w_start = vsel(same, ldu_k(d->weight, us, -1), w[k]);
-    stu_k(w0, b->sc[k][0].w_start, us, -1);
+// Recruitment over the step (VMref §2.2), for every lane: the continuous model's U_eff and
+// force weights at the step's start (into w0) and end (into d->weight) on the lanes of
+// continuous muscles driven by excitation, the units' fixed PCSA shares on the others.
+// all: every lane is such a muscle (b->weights_cached), and the weights stay in the block's
+// cache too; a constant in each caller below, so that each case is compiled for itself.
+VL void recruit_lanes(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0, const int all) {
+  const vi cont = b->continuous_lane & b->excitation_lane;
+  if (vany(cont)) {
+    vd ueff = ld(d->u_eff, b);
+    const vi same = ld(d->weight_ueff_, b) == ueff;  // the last step's end weights, unless U_eff was set since
+    vd w[VM_MAX_GROUPS];
+    vcontinuous_weights(b, ueff, w);
+    for (int k = 0; k < b->ngroup; k++) {
+      const unit_slot* us = &b->slot[k][0];
+      const vd ws = vsel(same, ldu_k(d->weight, us, -1), w[k]);
+      if (all) {
+        b->sc[k][0].w_start = ws;
+        stu_k(w0, ws, us, -1);
+      } else {
+        for (int l = 0; l < W; l++)
+          if (cont[l] && us->has[l]) w0[us->u[l]] = ws[l];
+      }
+    }
+    ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
+    vcontinuous_weights(b, ueff, w);
+    for (int k = 0; k < b->ngroup; k++) {
+      const unit_slot* us = &b->slot[k][0];
+      if (all) {
+        b->sc[k][0].w_end = w[k];
+        stu_k(d->weight, w[k], us, -1);
+      } else {
+        for (int l = 0; l < W; l++)
+          if (cont[l] && us->has[l]) d->weight[us->u[l]] = w[k][l];
+      }
+    }
+    if (all) {
+      st(d->u_eff, ueff, b);
+      st(d->weight_ueff_, ueff, b);
+    } else {
+      for (int l = 0; l < b->nreal; l++)
+        if (cont[l]) d->u_eff[b->muscle[l]] = d->weight_ueff_[b->muscle[l]] = ueff[l];
+    }
   }
-  ueff = vueff_advance(ueff, b->x0, b->xd, h, d->decay_u_);
-  st(d->u_eff, ueff, b);
-  vcontinuous_weights(b, ueff, w);
-  for (int k = 0; k < b->ngroup; k++) {
-    b->sc[k][0].w_end = w[k];
-    stu_k(d->weight, w[k], &b->slot[k][0], -1);
+  if (all) return;
+  for (int l = 0; l < b->nreal; l++) {
+    if (cont[l]) continue;
+    const int i = b->muscle[l], g0 = m->group_adr[i], g1 = g0 + m->group_num[i];
+    for (int g = g0; g < g1; g++)
+      for (int u = m->group_unit_adr[g]; u < m->group_unit_adr[g] + m->group_unit_num[g]; u++)
+        w0[u] = d->weight[u] = m->unit_pcsa[u];
+    d->weight_ueff_[i] = NAN;
   }
-  st(d->weight_ueff_, ueff, b);
+}
+static void recruit_all(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+  recruit_lanes(m, d, h, b, w0, 1);
+}
+static void recruit_mixed(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
+  recruit_lanes(m, d, h, b, w0, 0);
 }
 
 VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, double* w0) {
@@ -385,12 +400,14 @@ VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, do
   const vd inv_l0 = b->inv_l0;
   b->L = ld(d->lce, b) * inv_l0;
   b->V = ld(d->vce, b) * inv_l0;
-  vi clamped;
+  vi clamped, excitation;
   b->plain_drive = 1;
   for (int l = 0; l < W; l++) {
     clamped[l] = d->clamped[b->muscle[l]] ? -1 : 0;
-    b->plain_drive &= d->drive[b->muscle[l]] == VM_DRIVE_EXCITATION;
+    excitation[l] = d->drive[b->muscle[l]] == VM_DRIVE_EXCITATION ? -1 : 0;
+    b->plain_drive &= excitation[l] != 0;
   }
+  b->excitation_lane = excitation;
   b->clamped = clamped;
   b->x0 = ld(d->excitation, b);
   b->xd = ld(d->excitation_rate, b);
@@ -398,11 +415,8 @@ VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, do
   const vd V_mid = vsel(clamped, b->V, b->V + 0.5 * h * ld(d->ace, b) * inv_l0);
   b->L_mid = L_mid;
   b->weights_cached = b->continuous && b->plain_drive;
-  if (b->weights_cached) {
-    recruit_block(d, h, b, w0);
-  } else {
-    for (int l = 0; l < b->nreal; l++) recruit_step(m, d, b->muscle[l], h, w0);
-  }
+  if (b->weights_cached) recruit_all(m, d, h, b, w0);
+  else recruit_mixed(m, d, h, b, w0);
   const vd inv_L = 1.0 / L_mid;
   for (int k = 0; k < b->ngroup; k++) {
     lane_group* g = &b->g[k];
@@ -460,10 +474,10 @@ VL void prepare_block(const vm_model* m, vm_data* d, double h, lane_block* b, do
 
 // ---------------------------------------------------------------------------
 // phase 2: one unit slot of a group slot over the block: activation (VMref §3), then Af at
-// the step's end and its share of the group's force factors (vm_step.c: activate,
+// the step's end and its share of the group's force factors (vm_reference.c: activate,
 // af_all_units, accumulate_af)
 
-// cascade of vm_step.c: f_int and f_eff advanced exactly over dt for f_env = a + b t
+// cascade of vm_reference.c: f_int and f_eff advanced exactly over dt for f_env = a + b t
 VL void vcascade(vd* fi, vd* fe, vd a, vd b, vd T, vd dt) {
   vd dt_T = dt / T;
   vd E = vexp(-dt_T);
@@ -473,12 +487,12 @@ VL void vcascade(vd* fi, vd* fe, vd a, vd b, vd T, vd dt) {
   *fe = a + b * (dt - 2.0 * T) + (c1 * dt_T + c2) * E;
 }
 
-// T_f of vm_step.c's tf_of, both arms, rising lanes taking the first
+// T_f of vm_reference.c's tf_of, both arms, rising lanes taking the first
 VL vd vtf(const lane_group* g, vi rising, vd f_env, vd af) {
   return vsel(rising, g->tf_rise_L + g->tf2 * f_env, (g->tf3 + g->tf4 * af) * g->inv_L);
 }
 
-// rise_fall of vm_step.c on the lanes of mask `on`
+// rise_fall of vm_reference.c on the lanes of mask `on`
 VL void vrise_fall(const lane_group* g, vi on, vd af, vd* fi, vd* fe, vd a, vd b, vd dt) {
   vd d0 = *fi - *fe;
   vi rising = (d0 > 0.0) | ((d0 == 0.0) & (a >= *fi));
@@ -513,10 +527,11 @@ VL void units_block_k(const vm_model* m, vm_data* d, double h, double inv_h, lan
     for (int l = 0; l < W; l++) {
       int i = b->muscle[l];
       if (!has[l] || d->drive[i] == VM_DRIVE_EXCITATION) continue;
-      rate_code rc = unit_rate_code(m, d, i, u->u[l], g->t[l]);
-      th[l] = rc.th;
-      c0[l] = rc.c0;
-      c1[l] = rc.c1;
+      if (d->drive[i] == VM_DRIVE_FENV) {  // f_env given: every unit at it, no threshold
+        th[l] = -INFINITY, c0[l] = 0.0, c1[l] = 1.0;
+      } else {  // VMref §2.4 FES: every recruited unit fires at the stimulus rate, in f0.5 units
+        c0[l] = d->fes_rate[i] / g->t[l]->f05, c1[l] = 0.0;
+      }
     }
   }
   th = vsel(has, th, vbc(INFINITY));  // a lane without a unit is never recruited
@@ -590,7 +605,7 @@ VL void units_block_k(const vm_model* m, vm_data* d, double h, double inv_h, lan
   stu_k(d->af_slope_, af_L, u, contig);
 
   // across the step Af is interpolated between its start and end values, and w(t) Af(t)
-  // expanded about mid-step (vm_step.c: accumulate_af)
+  // expanded about mid-step (vm_reference.c: accumulate_af)
   const vd af_s = af0 + af_L * (b->L_mid - b->L);
   const int cached = b->weights_cached && j == 0;
   const vd wa = cached ? sc->w_start : ldu_k(w0, u, contig), wb = cached ? sc->w_end : ldu_k(d->weight, u, contig);
@@ -615,7 +630,7 @@ static __attribute__((noinline)) void units_block_contig(const vm_model* m, vm_d
 }
 
 // ---------------------------------------------------------------------------
-// phase 3: the mechanics (VMref §5, §6; vm_step.c: fce_eval, accel, solve_stages)
+// phase 3: the mechanics (VMref §5, §6; vm_reference.c: fce_eval, accel, solve_stages)
 
 VL vd vfce(const lane_block* b, vd L, vd V, double tt, vd* F_V, vd* F_L, double eta, double t_mid) {
   const vd dL = L - b->L_mid;
@@ -674,7 +689,7 @@ VL int newton_update(const vm_model* m, lane_block* b, double gh, double tt, dou
   if (!nopen) return 0;
   *iters += nopen;
   const vd V = b->Vs, L = b->Lhat + gh * V;
-  // accel of vm_step.c: m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6)
+  // accel of vm_reference.c: m_eff cos(a) d2l/dt2 = F_SE - cos(a) F_CE (VMref §6)
   vd x = (b->lmt0 + b->vmt * tt - L * b->l0 * b->cosa) * b->se_scale - se_shift;
   vd sig;
   vd fse = ctkt * vsoftplus(m, x, &sig);
@@ -695,6 +710,14 @@ VL int newton_update(const vm_model* m, lane_block* b, double gh, double tt, dou
   return 1;
 }
 
+// Newton on every block's current stage, one update per block per sweep, so that the
+// blocks' updates are independent work (each lane updated until its own muscle is solved). A muscle is solved once its update is below
+// NEWTON_TOL: Newton converges quadratically here, so the error left is of order the
+// square of that update. Measured against a tolerance of 1e-8: on the planar arm's 3.5 s
+// quick-start run, force within 2.1e-6 F0 and fascicle length within 8e-7 L0; on 1 s of
+// the cat's walk, within 1.7e-5 F0 (sart). 1e-3 gave 2.8e-7 and 5.7e-7 F0 but needed a
+// second update in half the limb's stages (3.1 updates per muscle-step against 2.0); the
+// step-size error, 1.8e-4 F0 at 1 ms, is ten to a hundred times more.
 VL void solve_blocks(const vm_model* m, lane_block* B, int nb, double gh, double tt, double t_mid, int* iters) {
   for (int sweep = 0; sweep < NEWTON_MAX; sweep++) {
     int open = 0;
@@ -807,16 +830,14 @@ static int VL_RANGE(const vm_model* m, vm_data* d, double h, void* scratch, int 
     st(d->lce, L1 * b->l0, b);
     st(d->vce, V1 * b->l0, b);
     st(d->excitation, b->x0 + b->xd * h, b);
-    if (!failed) {  // step_failed of vm_step_shared.h over lanes, then the first lane by it
+    if (!failed) {
+      // the first muscle whose state is not finite or whose fascicle left (0.3, l_limit) L0
       const vd F = ld(d->force, b);
       const vi ok = (vabs(L1) < INFINITY) & (vabs(V1) < INFINITY) & (vabs(F) < INFINITY) & (L1 > VM_L_MIN) &
                     (L1 < b->l_limit);
       if (vany(~ok & b->real))
-        for (int l = 0; l < b->nreal; l++)
-          if (step_failed(m, d, b->muscle[l], L1[l], V1[l])) {
-            failed = b->muscle[l] + 1;
-            break;
-          }
+        for (int l = 0; l < b->nreal && !failed; l++)
+          if (!ok[l]) failed = b->muscle[l] + 1;
     }
   }
   return failed;
