@@ -97,6 +97,7 @@ add_library(sinew_sim SHARED
   src/run/steps.c
   src/limb/limb_load.c
   src/limb/limb_kin.c
+  src/import/osim_import.c
   src/sim/sim.c
   src/render/render.c
   src/render/render_io.c
@@ -112,7 +113,8 @@ add_library(sinew_sim SHARED
   src/api/phase_ctl.c
   src/api/recorder.c
   src/api/run.c
-  src/api/sweep.c)
+  src/api/sweep.c
+  src/api/import.c)
 # sinew/version.h: the headers' version, which sinew_check_header compares with the library's
 configure_file(src/include/sinew/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h @ONLY)
 set_target_properties(sinew_sim PROPERTIES OUTPUT_NAME sinew-sim VERSION ${PROJECT_VERSION} SOVERSION 0
@@ -126,6 +128,7 @@ target_include_directories(sinew_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/out>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/run>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/limb>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/import>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/sim>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/render>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/api>
@@ -157,7 +160,8 @@ add_executable(sinew_cli
   src/cli/cmd_still.c
   src/cli/cmd_spindle.c
   src/cli/cmd_sweep.c
-  src/cli/cmd_hold.c)
+  src/cli/cmd_hold.c
+  src/cli/cmd_import_osim.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE _POSIX_C_SOURCE=200809L SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -123,6 +123,13 @@ static uint64_t model_hash(const limb_model* l) {
   h = fnv_d(h, l->wrap_center, 3 * nw);
   h = fnv_d(h, l->wrap_axis, 3 * nw);
   h = fnv_d(h, l->wrap_radius, nw);
+  // finite cylinders' lengths (imported models) only where there are any, so that the models
+  // made before lengths existed keep their hashes
+  for (size_t w = 0; w < nw; w++)
+    if (isfinite(l->wrap_half_len[w])) {
+      h = fnv_d(h, l->wrap_half_len, nw);
+      break;
+    }
   h = fnv_i(h, l->wrap_dir, nw);
   const vm_model* v = l->vm;
   if (v) {

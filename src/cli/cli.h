@@ -21,6 +21,7 @@ int cmd_spindle(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
 int cmd_sweep(int argc, char** argv);
 int cmd_hold(int argc, char** argv);
+int cmd_import_osim(int argc, char** argv);
 
 // --size WxH; -1 with a message if malformed
 int cli_parse_size(const char* text, int* w, int* h);

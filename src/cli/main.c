@@ -35,6 +35,8 @@ static const char usage[] =
     "        the Mileusnic 2006 spindle (Ia, II) driven by a fascicle-length table\n"
     "  still LIMB.xml [--set J=DEG ...] [--camera NAME] [--size WxH] --out FILE.png\n"
     "        render one pose off-screen to PNG\n"
+    "  import-osim MODEL.osim --out LIMB.xml [--planar] [--fiber-types F.csv] [--report R.md] [--skip-unsupported]\n"
+    "        an OpenSim 4.0 model to a limb file (bodies, hinges, muscle paths, cylinder wraps)\n"
     "  bench [muscle|arm|cat|render|spindle]\n"
     "        measure throughput; prints lines 'name value unit'\n"
     "  paths\n"
@@ -185,6 +187,7 @@ int main(int argc, char** argv) {
   if (!strcmp(cmd, "replay")) return cmd_replay(argc - 1, argv + 1);
   if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
   if (!strcmp(cmd, "hold")) return cmd_hold(argc - 1, argv + 1);
+  if (!strcmp(cmd, "import-osim")) return cmd_import_osim(argc - 1, argv + 1);
   fprintf(stderr, "sinew: unknown command '%s'\n\n%s", cmd, usage);
   return EXIT_BAD_INPUT;
 }

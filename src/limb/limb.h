@@ -87,6 +87,9 @@ typedef struct limb_model {
   double* wrap_e1;              // unit vectors normal to the axis, e1 x e2 = axis (nwrap x 3)
   double* wrap_e2;              //                                              (nwrap x 3)
   double* wrap_radius;          // [m]                                          (nwrap)
+  double* wrap_half_len;        // half the cylinder's length [m], INFINITY for an unbounded one:
+                                // the path does not wrap when both tangent points lie beyond
+                                // the ends (OpenSim 4.0's WrapCylinder rule)      (nwrap)
   int* wrap_dir;                // +1: the path turns counter-clockwise about the axis from
                                 // origin to insertion; -1 clockwise            (nwrap)
   int nsite;                    // named points fixed on bodies (<site>): the hand, the paw

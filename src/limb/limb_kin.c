@@ -271,11 +271,14 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
     // which is known without the atan2 (the costliest call of the segment)
     double sy = s * (p1x * p2y - p1y * p2x), cx = p1x * p2x + p1y * p2y;
     double arc = sy > 0.0 || (sy == 0.0 && !signbit(sy) && cx < 0.0) ? atan2(sy, cx) : 0.0;
-    if (arc > 0.0) {
+    double lp = lta + rad * arc + ltb, dz = bz - az;
+    double z1 = az + dz * lta / lp, z2 = az + dz * (lta + rad * arc) / lp;
+    // a finite cylinder (OpenSim 4.0's WrapCylinder::wrapLine): no wrap when both tangent
+    // points lie beyond its ends, on either side; an unbounded one has half length INFINITY
+    const double hl = m->wrap_half_len[w];
+    if (arc > 0.0 && !(fabs(z1) > hl && fabs(z2) > hl)) {
       wrapped = 1;
-      double lp = lta + rad * arc + ltb, dz = bz - az;
       *len = sqrt(lp * lp + dz * dz);
-      double z1 = az + dz * lta / lp, z2 = az + dz * (lta + rad * arc) / lp;
       if (flat) {
         double q1x = c[0] + p1x * e1[0] + p1y * e2[0], q1y = c[1] + p1x * e1[1] + p1y * e2[1];
         double q2x = c[0] + p2x * e1[0] + p2y * e2[0], q2y = c[1] + p2x * e1[1] + p2y * e2[1];

@@ -56,7 +56,7 @@ typedef struct {
 typedef struct {
   char name[LIMB_NAME_MAX];
   int body, line;
-  double center[3], axis[3], radius;
+  double center[3], axis[3], radius, length;  // length: INFINITY unless given
 } wrap_spec;
 
 typedef struct {
@@ -455,7 +455,7 @@ static int read_ground(const xmlNode* e, const char* file, limb_spec* s, diag* e
 }
 
 static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, int body, diag* err) {
-  static const char* const allowed[] = {"name", "type", "center", "axis", "radius", NULL};
+  static const char* const allowed[] = {"name", "type", "center", "axis", "radius", "length", NULL};
   if (xml_check_attrs(w, allowed, file, err)) return -1;
   if (s->nwrap == MAX_WRAPS) return diag_set(err, file, xml_line(w), "more than %d wrap surfaces", MAX_WRAPS);
   wrap_spec* ws = &s->wrap[s->nwrap];
@@ -468,6 +468,7 @@ static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, i
   char type[16];
   if (xml_string(w, "type", 1, type, sizeof type, file, err) < 0) return -1;
   ws->axis[2] = 1.0;
+  ws->length = INFINITY;
   if (!strcmp(type, "circle")) {
     // a circle in the plane of a planar model: a cylinder about z
     if (read_pos(w, "center", 1, ws->center, file, err) < 0) return -1;
@@ -484,6 +485,13 @@ static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, i
   if (xml_double(w, "radius", 1, &ws->radius, file, err) < 0) return -1;
   if (!(ws->radius >= RADIUS_MIN && ws->radius <= POS_MAX))
     return diag_set(err, file, ws->line, "wrap '%s': field 'radius' must be in [%g, %g] m", ws->name, RADIUS_MIN, POS_MAX);
+  // a finite cylinder (OpenSim's WrapCylinder length); a circle has no length
+  int has_len = xml_double(w, "length", 0, &ws->length, file, err);
+  if (has_len < 0) return -1;
+  if (has_len && strcmp(type, "cylinder"))
+    return diag_set(err, file, ws->line, "wrap '%s': field 'length' is for cylinders", ws->name);
+  if (has_len && !(ws->length >= RADIUS_MIN && ws->length <= POS_MAX))
+    return diag_set(err, file, ws->line, "wrap '%s': field 'length' must be in [%g, %g] m", ws->name, RADIUS_MIN, POS_MAX);
   s->nwrap++;
   return 0;
 }
@@ -779,7 +787,7 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np, int ns, int 
   TAKE(point_moving, np); TAKE(point_twin, np); TAKE(fixed_len, nm); TAKE(seg_adr, nm); TAKE(seg_num, nm);
   TAKE(seg_point, np); TAKE(moving_point, np);
   TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
-  TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
+  TAKE(wrap_half_len, np); TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
   TAKE(wrap_dir, np);
   TAKE(site_name, ns); TAKE(site_body, ns); TAKE(site_pos, 3 * ns);
 #undef TAKE
@@ -949,6 +957,7 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
       memcpy(&m->wrap_center[3 * nw], w->center, 3 * sizeof(double));
       memcpy(&m->wrap_axis[3 * nw], w->axis, 3 * sizeof(double));
       m->wrap_radius[nw] = w->radius;
+      m->wrap_half_len[nw] = 0.5 * w->length;
       // a frame about the axis: e1 from whichever of x, y is further from the axis
       const double* ax = w->axis;
       double t[3] = {fabs(ax[0]) < 0.9 ? 1.0 : 0.0, fabs(ax[0]) < 0.9 ? 0.0 : 1.0, 0.0};

@@ -594,6 +594,19 @@ SINEW_API int sinew_movie_close(sinew_movie* mv, sinew_error* err);
 SINEW_API void sinew_movie_free(sinew_movie* mv);  // NULL is a no-op
 
 // ---------------------------------------------------------------------------
+// importing OpenSim models
+
+#define SINEW_IMPORT_PLANAR 1            // project onto the x-y plane (every hinge within 5 deg of z)
+#define SINEW_IMPORT_SKIP_UNSUPPORTED 2  // leave out unsupported elements, listing them in the report
+// Import an OpenSim 4.0 model (.osim, OpenSimDocument Version >= 40000) into the limb file
+// out_path, and a Markdown report into report_path (NULL: none), staged and renamed together.
+// fiber_types_csv (NULL: slow 0.5 / fast 0.5 for every muscle) is a CSV table
+// "muscle,<fibre type>,..." of PCSA fractions, a row "*" the default. 0, or -1 with err naming
+// the file, line and element (an unsupported element, a malformed value); nothing written then.
+SINEW_API int sinew_import_osim(const char* osim_path, const char* out_path, int flags, const char* fiber_types_csv,
+                                const char* report_path, sinew_error* err);
+
+// ---------------------------------------------------------------------------
 // Call once at start-up: 0 if these headers and the library loaded agree (version and the
 // sizes of every public struct), else -1 with err. A mismatched build fails loudly here
 // instead of writing past a struct later.

@@ -1,0 +1,55 @@
+// cmd_import_osim.c - sinew import-osim: option parsing, then the library's sinew_import_osim
+// (src/import/osim_import.c).
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "cli.h"
+#include "sinew/sinew.h"
+
+static const char help[] =
+    "usage: sinew import-osim MODEL.osim --out LIMB.xml [--planar] [--fiber-types FILE.csv]\n"
+    "                         [--report REPORT.md] [--skip-unsupported]\n"
+    "\n"
+    "Reads an OpenSim 4.0 model (OpenSimDocument Version >= 40000) and writes a sinew limb file:\n"
+    "bodies (WeldJoint children merged), PinJoint and single-rotation CustomJoint hinges,\n"
+    "Thelen2003Muscle and Millard2012EquilibriumMuscle paths with their WrapCylinder wraps, and\n"
+    "Virtual Muscle parameters (the mapping is written in the file's comments). Anything else\n"
+    "is refused with its line.\n"
+    "  --planar            project onto the x-y plane (every hinge within 5 deg of z)\n"
+    "  --fiber-types FILE  CSV muscle,<type>,... of fibre-type PCSA fractions (a row '*' is the\n"
+    "                      default); without it every muscle is slow 0.5, fast 0.5\n"
+    "  --report FILE.md    what was mapped, chosen and skipped\n"
+    "  --skip-unsupported  leave out unsupported elements, listing each in the report\n";
+
+int cmd_import_osim(int argc, char** argv) {
+  static const struct option opts[] = {{"out", required_argument, 0, 'o'},         {"planar", no_argument, 0, 'p'},
+                                       {"fiber-types", required_argument, 0, 'f'}, {"report", required_argument, 0, 'r'},
+                                       {"skip-unsupported", no_argument, 0, 's'},  {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+  const char *out = NULL, *fibres = NULL, *report = NULL;
+  int flags = 0, c;
+  optind = 1;
+  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    switch (c) {
+      case 'o': out = optarg; break;
+      case 'p': flags |= SINEW_IMPORT_PLANAR; break;
+      case 'f': fibres = optarg; break;
+      case 'r': report = optarg; break;
+      case 's': flags |= SINEW_IMPORT_SKIP_UNSUPPORTED; break;
+      case 'h': fputs(help, stdout); return 0;
+      default: fputs(help, stderr); return EXIT_BAD_INPUT;
+    }
+  }
+  if (optind != argc - 1 || !out) {
+    fputs(!out ? "sinew import-osim: missing --out\n" : "sinew import-osim: give one MODEL.osim\n", stderr);
+    fputs(help, stderr);
+    return EXIT_BAD_INPUT;
+  }
+  sinew_error err;
+  if (sinew_import_osim(argv[optind], out, flags, fibres, report, &err)) {
+    diag_print((const diag*)&err);
+    return EXIT_BAD_INPUT;
+  }
+  return 0;
+}
