@@ -1,0 +1,464 @@
+// test_import_osim.c - sinew import-osim: arm26 against limbs.md D.1 and limbs/planar_arm.xml,
+// refusals and malformed documents (file:line, nothing written), and the finite wrap
+// cylinder against a brute-force shortest path.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "limb.h"
+#include "osim_import.h"
+#include "test_support.h"
+
+#define DEG (3.14159265358979323846 / 180.0)
+#define PI 3.14159265358979323846
+
+static char limbs_dir[128];
+
+// a scratch tree <scratch>/limbs beside <scratch>/muscles -> the shipped muscles, so that the
+// imported files' fiber_types="../muscles/fiber_types.xml" resolves
+static int setup(void** state) {
+  (void)state;
+  if (scratch_dir_make("import")) fail_msg("no scratch folder");
+  snprintf(limbs_dir, sizeof limbs_dir, "%s/limbs", scratch_dir);
+  char mus[160];
+  snprintf(mus, sizeof mus, "%s/muscles", scratch_dir);
+  if (mkdir(limbs_dir, 0700) || symlink(SINEW_ROOT "/muscles", mus)) fail_msg("scratch tree");
+  return 0;
+}
+static int teardown(void** state) {
+  (void)state;
+  char path[160];
+  snprintf(path, sizeof path, "%s/muscles", scratch_dir);
+  unlink(path);
+  // remove what the tests left in limbs/
+  char cmd[256];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", limbs_dir);
+  if (system(cmd)) return -1;
+  return scratch_dir_remove();
+}
+
+static limb_model* import_and_load(int flags, const char* name) {
+  char out[200];
+  snprintf(out, sizeof out, "%s/%s", limbs_dir, name);
+  diag err;
+  if (osim_import(SINEW_ROOT "/limbs/arm26.osim", out, flags | OSIM_SKIP_UNSUPPORTED, NULL, NULL, &err))
+    fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = limb_load(out, &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  return m;
+}
+
+// analytic moment arms r = -dL/dq about joint j at q
+static void arms(const limb_model* m, const double* q, int j, double* r) {
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double qd[8] = {0};
+  qd[j] = 1.0;
+  limb_forward(m, q, qd, k);
+  limb_path_eval(m, k, p);
+  for (int i = 0; i < m->nmuscle; i++) r[i] = -p->vmt[i];
+  limb_kin_free(k);
+  limb_path_free(p);
+}
+
+// limbs.md D.1, elbow moment arms [cm], 3-D column, shoulder 0, elbow 0..130 deg by 10:
+// TRI* (all three heads), BIC* (both heads), BRA
+static const double d1_tri[14] = {-2.01, -2.32, -2.41, -2.41, -2.35, -2.25, -2.12,
+                                  -1.97, -1.98, -1.99, -2.00, -1.99, -1.97, -1.94};
+static const double d1_bic[14] = {0.94, 1.53, 2.10, 2.65, 3.16, 3.63, 4.05, 4.41, 4.69, 4.88, 4.94, 4.85, 4.56, 4.03};
+static const double d1_bra[14] = {1.51, 1.43, 1.36, 1.30, 1.26, 1.39, 1.67, 1.91, 2.12, 2.27, 2.37, 2.40, 2.35, 2.23};
+
+static void test_arm26_3d_elbow_against_d1(void** state) {
+  (void)state;
+  limb_model* m = import_and_load(0, "arm26_3d.xml");
+  assert_int_equal(m->planar, 0);
+  assert_int_equal(m->njoint, 2);
+  assert_int_equal(m->nmuscle, 6);
+  int el = limb_joint(m, "r_elbow_flex");
+  assert_true(el >= 0);
+  double worst[6] = {0};
+  for (int a = 0; a < 14; a++) {
+    double q[2] = {0, 0}, r[6];
+    q[el] = 10.0 * a * DEG;
+    arms(m, q, el, r);
+    for (int i = 0; i < 6; i++) {
+      const char* n = m->muscle_name[i];
+      double want = (n[0] == 'T' ? d1_tri : n[0] == 'B' && n[1] == 'I' ? d1_bic : d1_bra)[a] * 0.01;
+      assert_near(r[i], want, 1e-3);
+      if (fabs(r[i] - want) > worst[i]) worst[i] = fabs(r[i] - want);
+    }
+  }
+  for (int i = 0; i < 6; i++) print_message("%s elbow |r - D.1 3-D| <= %.4f mm\n", m->muscle_name[i], worst[i] * 1e3);
+  limb_free(m);
+}
+
+// --planar against the hand-made planar arm: elbow 0..130 (shoulder 0), shoulder -60..90
+// (elbow 90), within 0.5 mm
+static void test_arm26_planar_against_planar_arm(void** state) {
+  (void)state;
+  limb_model* m = import_and_load(OSIM_PLANAR, "arm26_planar.xml");
+  diag err;
+  limb_model* ref = limb_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
+  assert_non_null(ref);
+  assert_int_equal(m->planar, 1);
+  double worst = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    int jm = limb_joint(m, pass ? "r_shoulder_elev" : "r_elbow_flex");
+    int jr = limb_joint(ref, pass ? "r_shoulder_elev" : "r_elbow_flex");
+    int other_m = limb_joint(m, pass ? "r_elbow_flex" : "r_shoulder_elev");
+    int other_r = limb_joint(ref, pass ? "r_elbow_flex" : "r_shoulder_elev");
+    for (double a = pass ? -60 : 0; a <= (pass ? 90 : 130) + 1e-9; a += 5) {
+      double qm[2] = {0, 0}, qr[2] = {0, 0}, rm[6], rr[6];
+      qm[jm] = qr[jr] = a * DEG;
+      qm[other_m] = qr[other_r] = pass ? 90 * DEG : 0.0;
+      arms(m, qm, jm, rm);
+      arms(ref, qr, jr, rr);
+      for (int i = 0; i < 6; i++) {
+        int k = limb_muscle(ref, m->muscle_name[i]);
+        assert_true(k >= 0);
+        assert_near(rm[i], rr[k], 0.5e-3);
+        if (fabs(rm[i] - rr[k]) > worst) worst = fabs(rm[i] - rr[k]);
+      }
+    }
+  }
+  print_message("--planar vs planar_arm.xml: |dr| <= %.4f mm\n", worst * 1e3);
+  limb_free(ref);
+  limb_free(m);
+}
+
+// ---------------------------------------------------------------------------
+// refusals and malformed documents
+
+static const char* head = "<?xml version=\"1.0\"?>\n<OpenSimDocument Version=\"%s\">\n<Model name=\"t\">\n";
+// a one-hinge model whose parts the tests replace: %1$s body mass, %2$s the joint's child
+// socket, %3$s the muscle's second point's body, %4$s an extra element in ForceSet objects
+static const char* body_fmt =
+    "<Ground name=\"ground\"/>\n"
+    "<BodySet><objects>\n"
+    "<Body name=\"arm\"><mass>%s</mass><mass_center>0 -0.1 0</mass_center><inertia>0.01 0.01 0.01 0 0 0</inertia></Body>\n"
+    "</objects></BodySet>\n"
+    "<JointSet><objects>\n"
+    "<PinJoint name=\"j\">\n"
+    "<socket_parent_frame>g_off</socket_parent_frame>\n"
+    "%s\n"
+    "<coordinates><Coordinate name=\"q\"><range>-1 1</range></Coordinate></coordinates>\n"
+    "<frames>\n"
+    "<PhysicalOffsetFrame name=\"g_off\"><socket_parent>/ground</socket_parent><translation>0 1 0</translation></PhysicalOffsetFrame>\n"
+    "<PhysicalOffsetFrame name=\"a_off\"><socket_parent>/bodyset/arm</socket_parent></PhysicalOffsetFrame>\n"
+    "</frames>\n"
+    "</PinJoint>\n"
+    "</objects></JointSet>\n"
+    "<ForceSet><objects>\n"
+    "<Thelen2003Muscle name=\"m\">\n"
+    "<GeometryPath><PathPointSet><objects>\n"
+    "<PathPoint name=\"p1\"><socket_parent_frame>/ground</socket_parent_frame><location>0.02 1.0 0</location></PathPoint>\n"
+    "<PathPoint name=\"p2\"><socket_parent_frame>%s</socket_parent_frame><location>0.02 -0.1 0</location></PathPoint>\n"
+    "</objects></PathPointSet></GeometryPath>\n"
+    "<max_isometric_force>100</max_isometric_force><optimal_fiber_length>0.05</optimal_fiber_length>\n"
+    "<tendon_slack_length>0.04</tendon_slack_length>\n"
+    "</Thelen2003Muscle>\n"
+    "%s\n"
+    "</objects></ForceSet>\n"
+    "</Model>\n</OpenSimDocument>\n";
+
+// write a test model into scratch/in.osim; import it to limbs/out.xml; the status
+static int import_text(const char* version, const char* mass, const char* child_sock, const char* p2_body,
+                       const char* extra, int flags, diag* err) {
+  char in[200], out[200];
+  snprintf(in, sizeof in, "%s/in.osim", scratch_dir);
+  snprintf(out, sizeof out, "%s/out.xml", limbs_dir);
+  unlink(out);
+  FILE* fp = fopen(in, "w");
+  assert_non_null(fp);
+  fprintf(fp, head, version);
+  fprintf(fp, body_fmt, mass, child_sock, p2_body, extra);
+  fclose(fp);
+  return osim_import(in, out, flags, NULL, NULL, err);
+}
+
+static int out_exists(void) {
+  char out[200];
+  snprintf(out, sizeof out, "%s/out.xml", limbs_dir);
+  return access(out, F_OK) == 0;
+}
+
+static const char* CHILD = "<socket_child_frame>a_off</socket_child_frame>";
+
+static void test_minimal_model_imports(void** state) {
+  (void)state;
+  diag err;
+  if (import_text("40000", "1.5", CHILD, "/bodyset/arm", "", 0, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  assert_true(out_exists());
+  char out[200];
+  snprintf(out, sizeof out, "%s/out.xml", limbs_dir);
+  limb_model* m = limb_load(out, &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  assert_int_equal(m->njoint, 1);
+  assert_near(m->body_pos[3 * 1 + 1], 1.0, 1e-15);  // the joint centre at the ground offset
+  assert_near(m->body_mass[1], 1.5, 1e-15);
+  limb_free(m);
+}
+
+// each case: a broken model, the line the error must name, a word of the message
+static void expect_error(int rc, const diag* err, int line, const char* word) {
+  assert_int_equal(rc, -1);
+  if (err->line != line || !strstr(err->msg, word))
+    fail_msg("want line %d and '%s', got %s:%d: %s", line, word, err->file, err->line, err->msg);
+  assert_true(strstr(err->file, "in.osim") != NULL);
+  assert_false(out_exists());
+}
+
+static void test_malformed_documents(void** state) {
+  (void)state;
+  diag err;
+  expect_error(import_text("30000", "1", CHILD, "/bodyset/arm", "", 0, &err), &err, 2, "upgrade");
+  expect_error(import_text("40000", "-1", CHILD, "/bodyset/arm", "", 0, &err), &err, 6, "negative");
+  expect_error(import_text("40000", "nan", CHILD, "/bodyset/arm", "", 0, &err), &err, 6, "finite");
+  expect_error(import_text("40000", "1", "", "/bodyset/arm", "", 0, &err), &err, 9, "socket_child_frame");
+  expect_error(import_text("40000", "1", CHILD, "/bodyset/forearm", "", 0, &err), &err, 23, "forearm");
+  expect_error(import_text("40000", "1", "<socket_child_frame>nowhere</socket_child_frame>", "/bodyset/arm", "", 0, &err),
+               &err, 11, "nowhere");
+}
+
+// each unsupported element refused by name with its line; --skip-unsupported lists it
+static void test_unsupported_refused_and_skipped(void** state) {
+  (void)state;
+  static const char* const extra[] = {
+      "<CoordinateActuator name=\"act\"/>",
+      "<Thelen2003Muscle name=\"m2\"><GeometryPath><PathPointSet><objects>"
+      "<ConditionalPathPoint name=\"c\"/></objects></PathPointSet></GeometryPath></Thelen2003Muscle>",
+      "<Thelen2003Muscle name=\"m2\"><GeometryPath><PathPointSet><objects>"
+      "<MovingPathPoint name=\"mv\"/></objects></PathPointSet></GeometryPath></Thelen2003Muscle>",
+  };
+  static const char* const tag[] = {"CoordinateActuator", "ConditionalPathPoint", "MovingPathPoint"};
+  for (int k = 0; k < 3; k++) {
+    diag err;
+    expect_error(import_text("40000", "1", CHILD, "/bodyset/arm", extra[k], 0, &err), &err, 28, tag[k]);
+  }
+  // constraints and contact geometry, in their own sets after the forces
+  diag err;
+  char in[200], out[200], rep[200];
+  snprintf(in, sizeof in, "%s/in.osim", scratch_dir);
+  snprintf(out, sizeof out, "%s/out.xml", limbs_dir);
+  snprintf(rep, sizeof rep, "%s/report.md", scratch_dir);
+  FILE* fp = fopen(in, "w");
+  fprintf(fp, head, "40000");
+  fputs("<ConstraintSet><objects>\n<CoordinateCouplerConstraint name=\"cc\"/>\n</objects></ConstraintSet>\n", fp);
+  fputs("<ContactGeometrySet><objects>\n<ContactSphere name=\"ball\"/>\n</objects></ContactGeometrySet>\n", fp);
+  fprintf(fp, body_fmt, "1", CHILD, "/bodyset/arm", "");
+  fclose(fp);
+  assert_int_equal(osim_import(in, out, 0, NULL, NULL, &err), -1);
+  assert_int_equal(err.line, 5);
+  assert_non_null(strstr(err.msg, "CoordinateCouplerConstraint"));
+  assert_false(out_exists());
+  if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, rep, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  assert_true(out_exists());
+  FILE* rp = fopen(rep, "r");
+  assert_non_null(rp);
+  char buf[8192];
+  size_t n = fread(buf, 1, sizeof buf - 1, rp);
+  buf[n] = '\0';
+  fclose(rp);
+  assert_non_null(strstr(buf, "in.osim:5: <CoordinateCouplerConstraint name='cc'>"));
+  assert_non_null(strstr(buf, "in.osim:8: <ContactSphere name='ball'>"));
+  unlink(rep);
+}
+
+// ---------------------------------------------------------------------------
+// the finite cylinder against a brute-force shortest path
+
+static limb_model* cylinder_model(double length) {
+  char path[200];
+  snprintf(path, sizeof path, "%s/cyl.xml", limbs_dir);
+  FILE* fp = fopen(path, "w");
+  assert_non_null(fp);
+  fprintf(fp,
+          "<limb name=\"cyl\">\n<body name=\"base\" pos=\"0 0 0\">\n"
+          "<wrap name=\"c\" type=\"cylinder\" center=\"0 0 0\" axis=\"0 0 1\" radius=\"0.02\"%s/>\n"
+          "<body name=\"b\" pos=\"0 0 0\" mass=\"1\" com=\"0 0 0\" inertia=\"0.01 0.01 0.01\">\n"
+          "<joint name=\"j\" axis=\"0 0 1\" range=\"-90 90\"/>\n</body>\n</body>\n"
+          "<muscle name=\"m\" mass=\"0.01\" l0=\"0.05\" l0t=\"0.05\" pennation=\"0\" lmt_max=\"0.12\" recruitment=\"continuous\" ur=\"0.8\">\n"
+          "<fibers type=\"slow\" fraction=\"1\"/>\n<path>\n"
+          "<point body=\"base\" pos=\"0.05 0.05 0\"/>\n<wrap surface=\"c\" dir=\"ccw\"/>\n"
+          "<point body=\"b\" pos=\"-0.05 0.05 0\"/>\n</path>\n</muscle>\n</limb>\n",
+          length > 0 ? (length == 0.05 ? " length=\"0.05\"" : " length=\"0.2\"") : "");
+  fclose(fp);
+  diag err;
+  limb_model* m = limb_load(path, &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  return m;
+}
+
+// The shortest path from a to b over the side s of the cylinder x^2 + y^2 = r^2 (axis z),
+// by sampling: tangent angles t1, t2 on a grid, refined around the best, the path a ->
+// P(t1) -> the arc of side s -> P(t2) -> b unrolled (its length is that of a straight line
+// in the development: sqrt(L_plane^2 + dz^2)); a straight segment that clears the
+// cylinder on side s (or any straight segment, when no wrapped path is shorter) is the
+// answer when it is shorter and allowed.
+// the signed angle from p to q seen from the axis
+static double turn(const double* p, const double* q) { return atan2(p[0] * q[1] - p[1] * q[0], p[0] * q[0] + p[1] * q[1]); }
+// does the straight segment p -> q enter the open disk of radius r (beyond rounding)?
+static int cuts(const double* p, const double* q, double r) {
+  double dx = q[0] - p[0], dy = q[1] - p[1], dd = dx * dx + dy * dy;
+  double t = dd > 0 ? -(p[0] * dx + p[1] * dy) / dd : 0;
+  t = t < 0 ? 0 : t > 1 ? 1 : t;
+  return hypot(p[0] + t * dx, p[1] + t * dy) < r * (1 - 1e-9);
+}
+// the plane length of a -> P(t1) -> the arc of side s -> P(t2) -> b, INFINITY unless it is a
+// path around side s: no straight part enters the disk, and it turns about the axis by
+// the angle from a to b taken in the side's sense
+static double plane_len(const double* a, const double* b, double r, int s, double t1, double t2) {
+  double p1[2] = {r * cos(t1), r * sin(t1)}, p2[2] = {r * cos(t2), r * sin(t2)};
+  if (cuts(a, p1, r) || cuts(p2, b, r)) return INFINITY;
+  double arc = s * (t2 - t1);
+  arc = fmod(arc, 2 * PI);
+  if (arc < 0) arc += 2 * PI;
+  double want = fmod(s * turn(a, b) + 2 * PI, 2 * PI);
+  double got = s * (turn(a, p1) + turn(p2, b)) + arc;
+  if (fabs(got - want) > 1e-9 && fabs(got - want - 2 * PI) > 1e-9) return INFINITY;
+  return hypot(a[0] - p1[0], a[1] - p1[1]) + r * arc + hypot(b[0] - p2[0], b[1] - p2[1]);
+}
+static double brute_wrapped(const double* a, const double* b, double r, int s) {
+  double best = INFINITY, bt1 = 0, bt2 = 0, span = PI;
+  const int n = 400;
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      double t1 = 2 * PI * i / n, t2 = 2 * PI * j / n, L = plane_len(a, b, r, s, t1, t2);
+      if (L < best) best = L, bt1 = t1, bt2 = t2;
+    }
+  for (int it = 0; it < 40; it++) {  // refine: a 21 x 21 grid around the best, shrinking
+    span = 4 * PI / n * pow(0.5, it);
+    double c1 = bt1, c2 = bt2;
+    for (int i = -10; i <= 10; i++)
+      for (int j = -10; j <= 10; j++) {
+        double t1 = c1 + span * i / 10, t2 = c2 + span * j / 10, L = plane_len(a, b, r, s, t1, t2);
+        if (L < best) best = L, bt1 = t1, bt2 = t2;
+      }
+  }
+  return hypot(best, b[2] - a[2]);
+}
+
+static double seg_len(const limb_model* m, const double* a, const double* b, int* wrapped) {
+  static const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, x[3] = {0, 0, 0};
+  double len, t1[3], t2[3], ua[3], ub[3];
+  *wrapped = limb_wrap_segment(m, 0, R, x, a, b, &len, t1, t2, ua, ub);
+  return len;
+}
+
+static void test_cylinder_against_brute_force(void** state) {
+  (void)state;
+  limb_model* m = cylinder_model(0.2);  // 0.2 m long: the cases below stay within it
+  assert_int_equal(m->nwrap, 1);
+  assert_near(m->wrap_half_len[0], 0.1, 1e-15);
+  const double r = 0.02;
+  // a segment cut by the cylinder, with a rise along the axis (a helix), ccw
+  double a[3] = {0.06, -0.03, -0.02}, b[3] = {-0.05, -0.01, 0.03};
+  int wr;
+  double L = seg_len(m, a, b, &wr);
+  assert_int_equal(wr, 1);
+  double want = brute_wrapped(a, b, r, m->wrap_dir[0]);
+  assert_near(L, want, 1e-6);
+  print_message("cylinder, helix: |L - brute force| = %.2e m\n", fabs(L - want));
+  // the quadrant side: a segment passing on the other side is forced round the fixed side
+  double a2[3] = {0.06, 0.03, 0.0}, b2[3] = {-0.06, 0.035, 0.01};
+  L = seg_len(m, a2, b2, &wr);
+  // ccw from a2 (first quadrant) to b2 (second) is the short way over +y: this segment
+  // clears the cylinder on +y (closest approach y ~ 0.032 > r), so it stays straight
+  assert_int_equal(wr, 0);
+  assert_near(L, hypot(hypot(b2[0] - a2[0], b2[1] - a2[1]), b2[2] - a2[2]), 1e-15);
+  // the same ends taken the other way: from b2 to a2 ccw goes round -y, the far side
+  L = seg_len(m, b2, a2, &wr);
+  assert_int_equal(wr, 1);
+  want = brute_wrapped(b2, a2, r, m->wrap_dir[0]);
+  assert_near(L, want, 1e-6);
+  print_message("cylinder, forced side: |L - brute force| = %.2e m\n", fabs(L - want));
+  // onset: the segment just touching the cylinder (closest approach r) wraps with zero arc,
+  // and the length is continuous there: straight just outside, wrapped just inside
+  double lo[2];
+  for (int k = 0; k < 2; k++) {
+    double y = r + (k ? -1e-9 : 1e-9);  // on +y, the side ccw takes from a3 to b3
+    double a3[3] = {0.06, y, 0}, b3[3] = {-0.06, y, 0};
+    lo[k] = seg_len(m, a3, b3, &wr);
+    assert_int_equal(wr, k);
+    // brute force on the wrapped side; the straight chord outside
+    double bf = k ? brute_wrapped(a3, b3, r, m->wrap_dir[0]) : 0.12;
+    assert_near(lo[k], bf, 1e-6);
+  }
+  assert_near(lo[0], lo[1], 1e-6);
+  limb_free(m);
+  // the ends: 50 mm long, a segment crossing the axis above the top end with both tangent
+  // points beyond it goes straight; one tangent point within keeps the wrap
+  m = cylinder_model(0.05);
+  assert_near(m->wrap_half_len[0], 0.025, 1e-15);
+  double a4[3] = {0.06, -0.03, 0.04}, b4[3] = {-0.05, -0.01, 0.05};
+  L = seg_len(m, a4, b4, &wr);
+  assert_int_equal(wr, 0);
+  assert_near(L, sqrt(0.11 * 0.11 + 0.02 * 0.02 + 0.01 * 0.01), 1e-15);
+  double a5[3] = {0.06, -0.03, 0.0}, b5[3] = {-0.05, -0.01, 0.04};  // tangent points z ~ 0.017, 0.03
+  L = seg_len(m, a5, b5, &wr);
+  assert_int_equal(wr, 1);
+  want = brute_wrapped(a5, b5, r, m->wrap_dir[0]);
+  assert_near(L, want, 1e-6);
+  limb_free(m);
+}
+
+
+// the shipped import runs the quick start's excitation for 3.5 s with the planar arm's output
+// files and columns, and the shipped file is what the importer writes today
+static void test_shipped_arm26_3d_runs(void** state) {
+  (void)state;
+  char args[512], a[200], b[200];
+  snprintf(args, sizeof args,
+           "import-osim limbs/arm26.osim --out %s/arm26_3d.xml --fiber-types limbs/arm26_fiber_types.csv "
+           "--skip-unsupported",
+           limbs_dir);
+  assert_int_equal(run_sinew(args), 0);
+  snprintf(a, sizeof a, "%s/arm26_3d.xml", limbs_dir);
+  char* fresh = slurp(a, NULL);
+  char* shipped = slurp(SINEW_ROOT "/limbs/arm26_3d.xml", NULL);
+  assert_non_null(fresh);
+  assert_non_null(shipped);
+  // the first comment line names the source path and the limb; the rest must agree
+  assert_string_equal(strstr(fresh, "  Credits:"), strstr(shipped, "  Credits:"));
+  free(fresh);
+  free(shipped);
+  static const char* const dirs[2] = {"run3d", "run2d"};
+  static const char* const limbs[2] = {"limbs/arm26_3d.xml", "limbs/planar_arm.xml"};
+  for (int k = 0; k < 2; k++) {
+    snprintf(args, sizeof args, "run %s --excitation limbs/planar_arm_excitation.csv --duration 3.5 --out %s/%s", limbs[k],
+             scratch_dir, dirs[k]);
+    assert_int_equal(run_sinew(args), 0);
+  }
+  static const char* const files[] = {"kinematics.csv", "muscles.csv", "afferents.csv", "kinematics.sto", "muscles.sto"};
+  for (int f = 0; f < 5; f++) {
+    snprintf(a, sizeof a, "%s/run3d/%s", scratch_dir, files[f]);
+    snprintf(b, sizeof b, "%s/run2d/%s", scratch_dir, files[f]);
+    char *x = slurp(a, NULL), *y = slurp(b, NULL);
+    assert_non_null(x);
+    assert_non_null(y);
+    if (f < 3) {  // the CSV headers
+      *strchr(x, '\n') = '\0';
+      *strchr(y, '\n') = '\0';
+      assert_string_equal(x, y);
+    }
+    free(x);
+    free(y);
+  }
+  snprintf(args, sizeof args, "rm -rf '%s/run3d' '%s/run2d'", scratch_dir, scratch_dir);
+  assert_int_equal(system(args), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_arm26_3d_elbow_against_d1),
+      cmocka_unit_test(test_arm26_planar_against_planar_arm),
+      cmocka_unit_test(test_minimal_model_imports),
+      cmocka_unit_test(test_malformed_documents),
+      cmocka_unit_test(test_unsupported_refused_and_skipped),
+      cmocka_unit_test(test_cylinder_against_brute_force),
+      cmocka_unit_test(test_shipped_arm26_3d_runs),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
