@@ -237,8 +237,10 @@ static void wrap_onset_is_smooth(void** state) {
 static void cylinder_wrap_is_a_helix(void** state) {
   (void)state;
   double axis[3] = {0, 0, 1}, e1[3] = {1, 0, 0}, e2[3] = {0, 1, 0}, center[3] = {0, 0, 0}, radius = 1.0;
+  double half_len = INFINITY;  // unbounded
   int dir = 1, body = 0;
   limb_model m = {0};
+  m.wrap_half_len = &half_len;
   m.wrap_axis = axis;
   m.wrap_e1 = e1;
   m.wrap_e2 = e2;

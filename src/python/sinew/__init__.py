@@ -45,6 +45,7 @@ from ._core import (AFFERENTS, COMPRESS, CONTACTS, DEG, H5, KINEMATICS, MUSCLES,
 from ._render import MovieWriter, Renderer, camera_file
 from ._run import replay_cli, run, run_cli
 from ._read import read
+from ._import import import_osim
 from .sweep import SweepError, sweep
 
 # the library's own version (sinew_version): the package is checked against it at import
@@ -54,4 +55,4 @@ __version__ = _version()
 __all__ = ["Error", "HoldError", "LoadError", "SimulationError", "Stopped", "Model", "Data", "Recorder", "Hold",
            "MuscleParams", "Renderer", "MovieWriter", "camera_file", "hold", "load", "paths", "run", "run_cli",
            "replay_cli", "INPUTS", "OUTPUTS", "UNITS", "KINEMATICS", "MUSCLES", "AFFERENTS", "STO", "H5", "COMPRESS", "CONTACTS", "DEG",
-           "LIBRARY_PATH", "sweep", "SweepError", "read"]
+           "LIBRARY_PATH", "sweep", "SweepError", "read", "import_osim"]

@@ -1,0 +1,36 @@
+"""sinew.import_osim: the shipped arm26 imported from Python loads, and a refusal raises
+LoadError with the file and line, writing nothing."""
+import os
+
+import pytest
+
+import sinew
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def _tree(tmp_path):
+    (tmp_path / "limbs").mkdir()
+    os.symlink(os.path.join(ROOT, "muscles"), tmp_path / "muscles")
+    return tmp_path / "limbs"
+
+
+def test_import_arm26_loads(tmp_path):
+    limbs = _tree(tmp_path)
+    out = limbs / "arm26_3d.xml"
+    rep = tmp_path / "report.md"
+    assert sinew.import_osim(os.path.join(ROOT, "limbs", "arm26.osim"), out, skip_unsupported=True,
+                             fiber_types=os.path.join(ROOT, "limbs", "arm26_fiber_types.csv"), report=rep) == out
+    m = sinew.load(out)
+    assert m.joint_names == ["r_shoulder_elev", "r_elbow_flex"]
+    assert m.muscle_names == ["TRIlong", "TRIlat", "TRImed", "BIClong", "BICshort", "BRA"]
+    assert "WrapEllipsoid name='TRIlonghh'" in rep.read_text()
+
+
+def test_import_refusal_raises(tmp_path):
+    limbs = _tree(tmp_path)
+    out = limbs / "x.xml"
+    with pytest.raises(sinew.LoadError) as e:
+        sinew.import_osim(os.path.join(ROOT, "limbs", "arm26.osim"), out)
+    assert "arm26.osim:184" in str(e.value) and "WrapEllipsoid" in str(e.value)
+    assert not out.exists()
