@@ -130,6 +130,13 @@ static uint64_t model_hash(const limb_model* l) {
       h = fnv_d(h, l->wrap_half_len, nw);
       break;
     }
+  for (size_t w = 0; w < nw; w++)  // ellipsoids likewise
+    if (l->wrap_type[w] != LIMB_WRAP_CYLINDER) {
+      h = fnv_i(h, l->wrap_type, nw);
+      h = fnv_d(h, l->wrap_radii, 3 * nw);
+      h = fnv_d(h, l->wrap_e1, 3 * nw);
+      break;
+    }
   h = fnv_i(h, l->wrap_dir, nw);
   const vm_model* v = l->vm;
   if (v) {

@@ -376,7 +376,7 @@ static int resolve_frame(imp* s, const char* ref, const xmlNode* frames, int lin
     xform P, O;
     if (resolve_frame(s, parent, NULL, xml_line(sp), depth + 1, body, &P)) return -1;
     double tr[3] = {0, 0, 0}, ori[3] = {0, 0, 0};
-    char what[NAME_MAX_ + 32];
+    char what[256];
     snprintf(what, sizeof what, "frame '%s'", fn);
     if (read_opt(s, f, "translation", 3, tr, what) || read_opt(s, f, "orientation", 3, ori, what)) return -1;
     rot_xyz(O.R, ori);
@@ -403,7 +403,7 @@ static int read_body(imp* s, const xmlNode* e, int ground) {
   b->joint = -1;
   b->sbody = -1;
   if (!ground) {
-    char what[NAME_MAX_ + 16];
+    char what[256];
     snprintf(what, sizeof what, "body '%s'", b->name);
     if (read_nums(s, e, "mass", 1, &b->mass, what) || read_opt(s, e, "mass_center", 3, b->com, what) ||
         read_opt(s, e, "inertia", 6, b->inertia, what))
@@ -426,7 +426,7 @@ static int read_coordinate(imp* s, const xmlNode* jn, ojoint* j, const char* cna
     char nm[NAME_MAX_];
     name_of(c, nm, sizeof nm);
     if (cname && strcmp(nm, cname)) continue;
-    char what[NAME_MAX_ + 32];
+    char what[256];
     snprintf(what, sizeof what, "coordinate '%s'", nm);
     double range[2] = {-PI_, PI_}, def = 0;
     if (read_opt(s, c, "range", 2, range, what) || read_opt(s, c, "default_value", 1, &def, what)) return -1;
@@ -462,7 +462,7 @@ static int read_custom(imp* s, const xmlNode* jn, ojoint* j) {
     const char* ft = (const char*)fn->name;
     if (!strcmp(ft, "Constant")) {
       double v = 0;
-      char what[NAME_MAX_ * 2];
+      char what[256];
       snprintf(what, sizeof what, "joint '%s' %s", j->name, an);
       if (read_nums(s, fn, "value", 1, &v, what)) return -1;
       if (v != 0.0)
@@ -482,7 +482,7 @@ static int read_custom(imp* s, const xmlNode* jn, ojoint* j) {
       return diag_set(s->err, s->file, xml_line(fn), "joint '%s': more than one rotation moves (sinew's joints are hinges)",
                       j->name);
     double cf[2];
-    char what[NAME_MAX_ * 2];
+    char what[256];
     snprintf(what, sizeof what, "joint '%s' %s", j->name, an);
     if (read_nums(s, fn, "coefficients", 2, cf, what) || read_nums(s, ta, "axis", 3, j->axis, what)) return -1;
     if (cf[0] != 1.0 && cf[0] != -1.0)
@@ -573,7 +573,7 @@ static int read_wraps(imp* s, int b) {
     o->line = xml_line(w);
     o->body = b;
     if (find_wrap(s, o->name) >= 0) return diag_set(s->err, s->file, o->line, "wrap '%s' is defined twice", o->name);
-    char what[NAME_MAX_ + 16];
+    char what[256];
     snprintf(what, sizeof what, "wrap '%s'", o->name);
     double rot[3] = {0, 0, 0}, tr[3] = {0, 0, 0};
     o->length = 1.0;  // OpenSim's default
@@ -618,7 +618,7 @@ static int read_muscle(imp* s, const xmlNode* e) {
   m->line = xml_line(e);
   for (int k = 0; k < s->nmuscle; k++)
     if (!strcmp(s->muscle[k].name, m->name)) return diag_set(s->err, s->file, m->line, "muscle '%s' is defined twice", m->name);
-  char what[NAME_MAX_ + 16];
+  char what[256];
   snprintf(what, sizeof what, "muscle '%s'", m->name);
   if (read_nums(s, e, "max_isometric_force", 1, &m->f0, what) || read_nums(s, e, "optimal_fiber_length", 1, &m->l0, what) ||
       read_nums(s, e, "tendon_slack_length", 1, &m->lts, what) || read_opt(s, e, "pennation_angle_at_optimal", 1, &m->alpha, what))
@@ -1324,7 +1324,7 @@ static int import_doc(imp* s, xmlDoc* doc) {
     int b;
     xform X;
     double loc[3];
-    char what[NAME_MAX_ + 16];
+    char what[256];
     snprintf(what, sizeof what, "marker '%s'", raw);
     if (resolve_frame(s, ref, NULL, xml_line(sk), 0, &b, &X) || read_nums(s, mk, "location", 3, loc, what)) return -1;
     osite* st = &s->site[s->nsite++];

@@ -14,6 +14,8 @@ typedef enum limb_shape { LIMB_SHAPE_NONE = 0, LIMB_SHAPE_CAPSULE, LIMB_SHAPE_BO
 // hinge: q an angle [rad] about the axis; slide: q a displacement [m] along it (the sled of a
 // <support>, or a file's own type="slide")
 typedef enum limb_joint_type { LIMB_HINGE = 0, LIMB_SLIDE = 1 } limb_joint_type;
+// a wrap surface: a cylinder (or a planar model's circle), or an ellipsoid (limb_kin.c)
+typedef enum limb_wrap_type { LIMB_WRAP_CYLINDER = 0, LIMB_WRAP_ELLIPSOID = 1 } limb_wrap_type;
 
 // The compiled model: immutable after limb_load. Body 0 is the fixed root; body b > 0 hangs
 // from body_parent[b] on joint b - 1, whose hinge (or slide) sits at body b's origin. A root
@@ -90,8 +92,12 @@ typedef struct limb_model {
   double* wrap_half_len;        // half the cylinder's length [m], INFINITY for an unbounded one:
                                 // the path does not wrap when both tangent points lie beyond
                                 // the ends (OpenSim 4.0's WrapCylinder rule)      (nwrap)
-  int* wrap_dir;                // +1: the path turns counter-clockwise about the axis from
-                                // origin to insertion; -1 clockwise            (nwrap)
+  int* wrap_dir;                // cylinder: +1: the path turns counter-clockwise about the axis
+                                // from origin to insertion; -1 clockwise. Ellipsoid: the side
+                                // the path passes, +-1 +-x, +-2 +-y, +-3 +-z of its frame
+                                // (e1, e2, axis); 0 the shorter way                (nwrap)
+  int* wrap_type;               // limb_wrap_type                                (nwrap)
+  double* wrap_radii;           // ellipsoid semi-axes along e1, e2, axis [m]   (nwrap x 3)
   int nsite;                    // named points fixed on bodies (<site>): the hand, the paw
   char (*site_name)[LIMB_NAME_MAX];  //                                         (nsite)
   int* site_body;               //                                              (nsite)

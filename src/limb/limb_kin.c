@@ -219,6 +219,232 @@ void limb_path_free(limb_path* p) {
   free(p);
 }
 
+// ---------------------------------------------------------------------------
+// Ellipsoid wraps: the exact shortest path from a to b over the ellipsoid, a straight line to
+// a tangent point T1, a geodesic of the surface to T2, a straight line to b (the numerical
+// geodesic the issue names, chosen over OpenSim's "hybrid" method, whose path is not a
+// shortest path and jumps as its midpoint heuristics switch, and over Garner & Pandy 2000's
+// obstacle set, which has no ellipsoid). The geodesic is shot from T1 along a -> T1 and
+// integrated over its arc length s (RK4, GEO_STEPS steps of x'' = -(x'^T H x' / |g|^2) g for
+// F = sum x_i^2 / r_i^2 - 1, g = grad F / 2, H = hess F / 2: do Carmo 1976, section 4-4);
+// Newton on (T1 on the surface: two, s: one) makes a -> T1 tangent and the geodesic's
+// tangent at s pass through b. The start: the exact answer on the sphere the ellipsoid maps
+// to under x_i / r_i (the great-circle wrap in the plane of a, b and the centre), mapped back.
+// The segment wraps when the straight line cuts the ellipsoid; at onset the line touches it,
+// s -> 0 and T1 = T2, so length and velocity are continuous there. The velocity needs only
+// the end directions (changing_segment): dL/dt = -(ua . va + ub . vb) for a shortest path.
+// Of the two ways round (either side of the plane of a, b and the centre), the shorter is
+// taken, or with a side (wrap_dir) the one whose tangent points' midpoint lies on it.
+#define GEO_STEPS 64
+#define GEO_ITER 30
+
+// the geodesic from x0 along unit v0 over arc length s; x, v at its end
+static void geodesic(const double* ir2, const double* x0, const double* v0, double s, double* x, double* v) {
+  double y[6] = {x0[0], x0[1], x0[2], v0[0], v0[1], v0[2]}, k[4][6], t[6];
+  const double h = s / GEO_STEPS;
+  for (int n = 0; n < GEO_STEPS; n++) {
+    for (int st = 0; st < 4; st++) {
+      const double c = st == 0 ? 0.0 : st == 3 ? h : 0.5 * h;
+      for (int i = 0; i < 6; i++) t[i] = y[i] + (st ? c * k[st - 1][i] : 0.0);
+      double g[3] = {t[0] * ir2[0], t[1] * ir2[1], t[2] * ir2[2]};
+      double q = (t[3] * t[3] * ir2[0] + t[4] * t[4] * ir2[1] + t[5] * t[5] * ir2[2]) / v3_dot(g, g);
+      for (int i = 0; i < 3; i++) {
+        k[st][i] = t[3 + i];
+        k[st][3 + i] = -q * g[i];
+      }
+    }
+    for (int i = 0; i < 6; i++) y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+  }
+  memcpy(x, y, 3 * sizeof(double));
+  memcpy(v, y + 3, 3 * sizeof(double));
+}
+
+static void unit_normal(const double* ir2, const double* x, double* n) {
+  double g[3] = {x[0] * ir2[0], x[1] * ir2[1], x[2] * ir2[2]}, l = v3_norm(g);
+  for (int i = 0; i < 3; i++) n[i] = g[i] / l;
+}
+
+typedef struct {
+  const double *r, *ir2, *a, *b;
+  double T0[3], ea[3], eb[3];   // T1 = r (T0 + alpha ea + beta eb) / |...| (scaled sphere)
+} geo_problem;
+
+// the residuals at (alpha, beta, s), and the path's points
+static void geo_residual(const geo_problem* P, const double* u, double* res, double* T1, double* T2, double* len) {
+  double ts[3];
+  for (int i = 0; i < 3; i++) ts[i] = P->T0[i] + u[0] * P->ea[i] + u[1] * P->eb[i];
+  double tl = v3_norm(ts);
+  for (int i = 0; i < 3; i++) T1[i] = P->r[i] * ts[i] / tl;
+  double n1[3], d[3], v0[3], X[3], V[3], nX[3], w[3], bX[3];
+  unit_normal(P->ir2, T1, n1);
+  v3_sub(d, T1, P->a);
+  double dl = v3_norm(d), dn = v3_dot(d, n1);
+  for (int i = 0; i < 3; i++) v0[i] = d[i] - dn * n1[i];
+  double vl = v3_norm(v0);
+  for (int i = 0; i < 3; i++) v0[i] /= vl;
+  geodesic(P->ir2, T1, v0, u[2], X, V);
+  unit_normal(P->ir2, X, nX);
+  v3_sub(w, P->b, X);
+  double wl = v3_norm(w);
+  v3_cross(bX, V, nX);
+  res[0] = dn / dl;
+  res[1] = v3_dot(w, nX) / wl;
+  res[2] = v3_dot(w, bX) / wl;
+  memcpy(T2, X, 3 * sizeof(double));
+  *len = dl + u[2] + wl;
+}
+
+// 3 x 3 solve by Cramer's rule; 0 if singular
+static int solve3(const double* J, const double* r, double* x) {
+  double det = J[0] * (J[4] * J[8] - J[5] * J[7]) - J[1] * (J[3] * J[8] - J[5] * J[6]) + J[2] * (J[3] * J[7] - J[4] * J[6]);
+  if (!(fabs(det) > 1e-300)) return 0;
+  for (int c = 0; c < 3; c++) {
+    double M[9];
+    memcpy(M, J, sizeof M);
+    for (int i = 0; i < 3; i++) M[3 * i + c] = r[i];
+    x[c] = (M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) + M[2] * (M[3] * M[7] - M[4] * M[6])) / det;
+  }
+  return 1;
+}
+
+// One way round (sense +-1 about n = A x B in the scaled space): the shortest path's length
+// and tangent points; 0 if Newton did not converge.
+static int geo_way(const double* r, const double* ir2, const double* a, const double* b, const double* A,
+                   const double* B, const double* n, double sense, double* len, double* T1, double* T2) {
+  double N[3] = {sense * n[0], sense * n[1], sense * n[2]}, la = v3_norm(A), lb = v3_norm(B), ah[3], bh[3], pa[3], pb[3];
+  for (int i = 0; i < 3; i++) ah[i] = A[i] / la, bh[i] = B[i] / lb;
+  v3_cross(pa, N, ah);
+  v3_cross(pb, N, bh);
+  geo_problem P = {r, ir2, a, b, {0}, {0}, {0}};
+  double t2s[3];
+  const double ka = sqrt(la * la - 1.0) / (la * la), kb = sqrt(lb * lb - 1.0) / (lb * lb);
+  for (int i = 0; i < 3; i++) {
+    P.T0[i] = A[i] / (la * la) + ka * pa[i];
+    t2s[i] = B[i] / (lb * lb) - kb * pb[i];
+  }
+  // the arc from T1 to T2 about N, mapped back: its chords start s
+  double c0 = v3_dot(P.T0, t2s), cr[3];
+  v3_cross(cr, P.T0, t2s);
+  double ang = atan2(v3_dot(cr, N), c0);
+  if (ang < 0) ang += 2.0 * 3.14159265358979323846;
+  double u[3] = {0, 0, 0}, prev[3] = {r[0] * P.T0[0], r[1] * P.T0[1], r[2] * P.T0[2]}, q[3];
+  v3_cross(q, N, P.T0);
+  for (int k = 1; k <= 16; k++) {
+    double f = ang * k / 16, p[3];
+    for (int i = 0; i < 3; i++) p[i] = r[i] * (cos(f) * P.T0[i] + sin(f) * q[i]);
+    double d[3];
+    v3_sub(d, p, prev);
+    u[2] += v3_norm(d);
+    memcpy(prev, p, sizeof prev);
+  }
+  memcpy(P.ea, q, sizeof q);
+  memcpy(P.eb, N, sizeof P.eb);
+  double res[3];
+  for (int it = 0; it < GEO_ITER; it++) {
+    geo_residual(&P, u, res, T1, T2, len);
+    if (fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-14) return 1;
+    double J[9], h[3] = {1e-7, 1e-7, 1e-7 * (r[0] + r[1] + r[2])};
+    for (int c = 0; c < 3; c++) {
+      double up[3] = {u[0], u[1], u[2]}, rp[3], t1[3], t2[3], l;
+      up[c] += h[c];
+      geo_residual(&P, up, rp, t1, t2, &l);
+      for (int i = 0; i < 3; i++) J[3 * i + c] = (rp[i] - res[i]) / h[c];
+    }
+    double du[3];
+    if (!solve3(J, res, du)) break;
+    for (int c = 0; c < 3; c++) u[c] -= du[c];
+    if (u[2] < 0.0) u[2] = 0.0;
+  }
+  geo_residual(&P, u, res, T1, T2, len);
+  return fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-9;
+}
+
+static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const double* x, const double* a,
+                          const double* b, double* len, double* t1, double* t2, double* ua, double* ub) {
+  const double* c = &m->wrap_center[3 * w];
+  const double* E[3] = {&m->wrap_e1[3 * w], &m->wrap_e2[3 * w], &m->wrap_axis[3 * w]};
+  const double* r = &m->wrap_radii[3 * w];
+  const double ir2[3] = {1.0 / (r[0] * r[0]), 1.0 / (r[1] * r[1]), 1.0 / (r[2] * r[2])};
+  double ra[3], rb[3], la[3], lb[3], pa[3], pb[3], A[3], B[3];
+  v3_sub(ra, a, x);
+  v3_sub(rb, b, x);
+  m3_tmul(la, R, ra);
+  m3_tmul(lb, R, rb);
+  v3_sub(la, la, c);
+  v3_sub(lb, lb, c);
+  for (int i = 0; i < 3; i++) {
+    pa[i] = v3_dot(la, E[i]);
+    pb[i] = v3_dot(lb, E[i]);
+    A[i] = pa[i] / r[i];
+    B[i] = pb[i] / r[i];
+  }
+  // does the straight segment cut the ellipsoid (the unit sphere, scaled)?
+  double D[3];
+  v3_sub(D, B, A);
+  double dd = v3_dot(D, D), tmin = dd > 0 ? -v3_dot(A, D) / dd : 0.0;
+  int wrapped = 0;
+  if (v3_dot(A, A) > 1.0 && v3_dot(B, B) > 1.0 && tmin > 0.0 && tmin < 1.0) {
+    double C[3] = {A[0] + tmin * D[0], A[1] + tmin * D[1], A[2] + tmin * D[2]};
+    if (v3_dot(C, C) < 1.0) {
+      double n[3];
+      v3_cross(n, A, B);
+      double nl = v3_norm(n);
+      if (nl < 1e-12) {  // a, b and the centre in line: any plane through them
+        double t[3] = {fabs(A[0]) < 0.9 ? 1.0 : 0.0, fabs(A[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+        v3_cross(n, A, t);
+        nl = v3_norm(n);
+      }
+      for (int i = 0; i < 3; i++) n[i] /= nl;
+      double L[2], T1[2][3], T2[2][3];
+      int ok[2];
+      for (int k = 0; k < 2; k++) ok[k] = geo_way(r, ir2, pa, pb, A, B, n, k ? -1.0 : 1.0, &L[k], T1[k], T2[k]);
+      int pick = -1, side = m->wrap_dir[w];
+      if (side != 0) {
+        const int ax = abs(side) - 1;
+        for (int k = 0; k < 2 && pick < 0; k++)
+          if (ok[k] && (T1[k][ax] + T2[k][ax]) * side > 0) pick = k;
+      }
+      if (pick < 0) pick = ok[0] && (!ok[1] || L[0] <= L[1]) ? 0 : ok[1] ? 1 : -1;
+      if (pick >= 0) {
+        wrapped = 1;
+        *len = L[pick];
+        double q1[3], q2[3];
+        for (int i = 0; i < 3; i++) {
+          q1[i] = c[i] + T1[pick][0] * E[0][i] + T1[pick][1] * E[1][i] + T1[pick][2] * E[2][i];
+          q2[i] = c[i] + T2[pick][0] * E[0][i] + T2[pick][1] * E[1][i] + T2[pick][2] * E[2][i];
+        }
+        m3_mul(t1, R, q1);
+        m3_mul(t2, R, q2);
+        for (int i = 0; i < 3; i++) {
+          t1[i] += x[i];
+          t2[i] += x[i];
+        }
+        double d1[3], d2[3];
+        v3_sub(d1, t1, a);
+        v3_sub(d2, t2, b);
+        double n1 = v3_norm(d1), n2 = v3_norm(d2);
+        for (int i = 0; i < 3; i++) {
+          ua[i] = n1 > 0 ? d1[i] / n1 : 0.0;
+          ub[i] = n2 > 0 ? d2[i] / n2 : 0.0;
+        }
+      }
+    }
+  }
+  if (!wrapped) {
+    double d[3];
+    v3_sub(d, b, a);
+    *len = v3_norm(d);
+    double inv = *len > 0 ? 1.0 / *len : 0.0;
+    for (int i = 0; i < 3; i++) {
+      ua[i] = d[i] * inv;
+      ub[i] = -ua[i];
+      t1[i] = a[i];
+      t2[i] = b[i];
+    }
+  }
+  return wrapped;
+}
+
 // The shortest path from a to b around a cylinder, on a fixed side. In the cylinder's frame
 // (axis n, e1 x e2 = n) each end has two tangent points on the circle; the side picks one per
 // end, and the path wraps only if the arc between them, taken in the side's direction, is
@@ -229,6 +455,7 @@ void limb_path_free(limb_path* p) {
 // perp(p): no trigonometry but one atan2 for the arc.
 int limb_wrap_segment(const limb_model* m, int w, const double* R, const double* x, const double* a,
                       const double* b, double* len, double* t1, double* t2, double* ua, double* ub) {
+  if (m->wrap_type && m->wrap_type[w] == LIMB_WRAP_ELLIPSOID) return wrap_ellipsoid(m, w, R, x, a, b, len, t1, t2, ua, ub);
   const double* n = &m->wrap_axis[3 * w];
   const double* e1 = &m->wrap_e1[3 * w];
   const double* e2 = &m->wrap_e2[3 * w];

@@ -57,6 +57,8 @@ typedef struct {
   char name[LIMB_NAME_MAX];
   int body, line;
   double center[3], axis[3], radius, length;  // length: INFINITY unless given
+  int type;                     // limb_wrap_type
+  double radii[3], xaxis[3];    // an ellipsoid's semi-axes and its frame's x axis
 } wrap_spec;
 
 typedef struct {
@@ -455,7 +457,7 @@ static int read_ground(const xmlNode* e, const char* file, limb_spec* s, diag* e
 }
 
 static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, int body, diag* err) {
-  static const char* const allowed[] = {"name", "type", "center", "axis", "radius", "length", NULL};
+  static const char* const allowed[] = {"name", "type", "center", "axis", "radius", "length", "radii", "xaxis", NULL};
   if (xml_check_attrs(w, allowed, file, err)) return -1;
   if (s->nwrap == MAX_WRAPS) return diag_set(err, file, xml_line(w), "more than %d wrap surfaces", MAX_WRAPS);
   wrap_spec* ws = &s->wrap[s->nwrap];
@@ -475,13 +477,33 @@ static int read_wrap_surface(const xmlNode* w, const char* file, limb_spec* s, i
   } else if (!strcmp(type, "cylinder")) {
     if (read_pos(w, "center", 1, ws->center, file, err) < 0 || read_vec(w, "axis", 3, 1, ws->axis, file, err) < 0)
       return -1;
+  } else if (!strcmp(type, "ellipsoid")) {
+    // semi-axes radii along its frame's x (xaxis), y and z (axis)
+    ws->type = LIMB_WRAP_ELLIPSOID;
+    if (read_pos(w, "center", 1, ws->center, file, err) < 0 || read_vec(w, "axis", 3, 1, ws->axis, file, err) < 0 ||
+        read_vec(w, "xaxis", 3, 1, ws->xaxis, file, err) < 0 || read_vec(w, "radii", 3, 1, ws->radii, file, err) < 0)
+      return -1;
+    for (int k = 0; k < 3; k++)
+      if (!(ws->radii[k] >= RADIUS_MIN && ws->radii[k] <= POS_MAX))
+        return diag_set(err, file, ws->line, "wrap '%s': field 'radii' must be in [%g, %g] m", ws->name, RADIUS_MIN, POS_MAX);
+    double n = sqrt(ws->axis[0] * ws->axis[0] + ws->axis[1] * ws->axis[1] + ws->axis[2] * ws->axis[2]);
+    double xn = sqrt(ws->xaxis[0] * ws->xaxis[0] + ws->xaxis[1] * ws->xaxis[1] + ws->xaxis[2] * ws->xaxis[2]);
+    double d = (ws->axis[0] * ws->xaxis[0] + ws->axis[1] * ws->xaxis[1] + ws->axis[2] * ws->xaxis[2]) / (n * xn);
+    if (!(n > 1e-9 && xn > 1e-9 && fabs(d) < 1e-6))
+      return diag_set(err, file, ws->line, "wrap '%s': fields 'axis' and 'xaxis' must be nonzero and perpendicular", ws->name);
+    for (int k = 0; k < 3; k++) ws->xaxis[k] /= xn;
+    ws->radius = fmax(ws->radii[0], fmax(ws->radii[1], ws->radii[2]));
   } else {
-    return diag_set(err, file, ws->line, "wrap '%s': type must be circle or cylinder, got '%s'", ws->name, type);
+    return diag_set(err, file, ws->line, "wrap '%s': type must be circle, cylinder or ellipsoid, got '%s'", ws->name, type);
   }
   double n = sqrt(ws->axis[0] * ws->axis[0] + ws->axis[1] * ws->axis[1] + ws->axis[2] * ws->axis[2]);
   if (!(n > 1e-9 && isfinite(n)))
     return diag_set(err, file, ws->line, "wrap '%s': field 'axis' must be nonzero and finite in length", ws->name);
   for (int k = 0; k < 3; k++) ws->axis[k] /= n;
+  if (ws->type == LIMB_WRAP_ELLIPSOID) {
+    s->nwrap++;
+    return 0;
+  }
   if (xml_double(w, "radius", 1, &ws->radius, file, err) < 0) return -1;
   if (!(ws->radius >= RADIUS_MIN && ws->radius <= POS_MAX))
     return diag_set(err, file, ws->line, "wrap '%s': field 'radius' must be in [%g, %g] m", ws->name, RADIUS_MIN, POS_MAX);
@@ -621,7 +643,15 @@ static int read_path(const xmlNode* path, const char* file, limb_spec* s, muscle
       for (int k = 0; k < s->nwrap; k++)
         if (!strcmp(s->wrap[k].name, wname)) pending_wrap = k;
       if (pending_wrap < 0) return diag_set(err, file, xml_line(c), "muscle '%s': <wrap> field 'surface': no wrap named '%s'", ms->name, wname);
-      if (!strcmp(dir, "ccw")) pending_dir = 1;
+      if (s->wrap[pending_wrap].type == LIMB_WRAP_ELLIPSOID) {
+        // an ellipsoid's side: a half of its frame (OpenSim's quadrant), or all
+        static const char* const sides[] = {"-z", "-y", "-x", "all", "+x", "+y", "+z"};
+        pending_dir = 99;
+        for (int k = 0; k < 7; k++)
+          if (!strcmp(dir, sides[k])) pending_dir = k - 3;
+        if (pending_dir == 99)
+          return diag_set(err, file, xml_line(c), "muscle '%s': <wrap> field 'dir' of an ellipsoid must be all, +x, -x, +y, -y, +z or -z, got '%s'", ms->name, dir);
+      } else if (!strcmp(dir, "ccw")) pending_dir = 1;
       else if (!strcmp(dir, "cw")) pending_dir = -1;
       else return diag_set(err, file, xml_line(c), "muscle '%s': <wrap> field 'dir' must be ccw or cw, got '%s'", ms->name, dir);
       pending_line = xml_line(c);
@@ -788,7 +818,7 @@ static void layout(limb_model* m, arena* a, int nb, int nm, int np, int ns, int 
   TAKE(seg_point, np); TAKE(moving_point, np);
   TAKE(wrap_name, np); TAKE(wrap_body, np); TAKE(wrap_center, 3 * np); TAKE(wrap_axis, 3 * np); TAKE(wrap_radius, np);
   TAKE(wrap_half_len, np); TAKE(wrap_e1, 3 * np); TAKE(wrap_e2, 3 * np);
-  TAKE(wrap_dir, np);
+  TAKE(wrap_dir, np); TAKE(wrap_type, np); TAKE(wrap_radii, 3 * np);
   TAKE(site_name, ns); TAKE(site_body, ns); TAKE(site_pos, 3 * ns);
 #undef TAKE
 }
@@ -968,6 +998,14 @@ static limb_model* compile(limb_spec* s, const char* file, diag* err) {
       e2[0] = ax[1] * e1[2] - ax[2] * e1[1];
       e2[1] = ax[2] * e1[0] - ax[0] * e1[2];
       e2[2] = ax[0] * e1[1] - ax[1] * e1[0];
+      if (w->type == LIMB_WRAP_ELLIPSOID) {  // its own frame: x, then y = z x x
+        memcpy(e1, w->xaxis, sizeof e1);
+        e2[0] = ax[1] * e1[2] - ax[2] * e1[1];
+        e2[1] = ax[2] * e1[0] - ax[0] * e1[2];
+        e2[2] = ax[0] * e1[1] - ax[1] * e1[0];
+      }
+      m->wrap_type[nw] = w->type;
+      memcpy(&m->wrap_radii[3 * nw], w->radii, 3 * sizeof(double));
       memcpy(&m->wrap_e1[3 * nw], e1, sizeof e1);
       memcpy(&m->wrap_e2[3 * nw], e2, sizeof e2);
       m->wrap_dir[nw] = s->point_wrap_dir[k];

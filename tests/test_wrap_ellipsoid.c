@@ -1,0 +1,255 @@
+// test_wrap_ellipsoid.c - the ellipsoid wrap (limb_kin.c) against the exact sphere wrap and a
+// brute-force shortest path (a relaxed polyline over the surface), its onset, velocity and
+// side; arm26's humeral-head ellipsoids imported.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "limb.h"
+#include "test_support.h"
+
+#define PI 3.14159265358979323846
+
+static char dir_[128];
+
+static int setup(void** state) {
+  (void)state;
+  if (scratch_dir_make("ellipsoid")) fail_msg("no scratch folder");
+  char mus[160];
+  snprintf(dir_, sizeof dir_, "%s/limbs", scratch_dir);
+  snprintf(mus, sizeof mus, "%s/muscles", scratch_dir);
+  if (mkdir(dir_, 0700) || symlink(SINEW_ROOT "/muscles", mus)) fail_msg("scratch tree");
+  return 0;
+}
+static int teardown(void** state) {
+  (void)state;
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s/muscles'", dir_, scratch_dir);
+  if (system(cmd)) return -1;
+  return scratch_dir_remove();
+}
+
+// a limb with one ellipsoid wrap of semi-axes r along the rotated frame (xaxis, axis), side
+static limb_model* ellipsoid_model(const double* r, const char* xaxis, const char* axis, const char* side) {
+  char path[200];
+  snprintf(path, sizeof path, "%s/e.xml", dir_);
+  FILE* fp = fopen(path, "w");
+  assert_non_null(fp);
+  fprintf(fp,
+          "<limb name=\"e\">\n<body name=\"base\" pos=\"0 0 0\">\n"
+          "<wrap name=\"e\" type=\"ellipsoid\" center=\"0.001 -0.002 0.003\" axis=\"%s\" xaxis=\"%s\" radii=\"%.17g %.17g %.17g\"/>\n"
+          "<body name=\"b\" pos=\"0 0 0\" mass=\"1\" com=\"0 0 0\" inertia=\"0.01 0.01 0.01\">\n"
+          "<joint name=\"j\" axis=\"0 0 1\" range=\"-90 90\"/>\n</body>\n</body>\n"
+          "<muscle name=\"m\" mass=\"0.01\" l0=\"0.05\" l0t=\"0.05\" pennation=\"0\" lmt_max=\"0.12\" recruitment=\"continuous\" ur=\"0.8\">\n"
+          "<fibers type=\"slow\" fraction=\"1\"/>\n<path>\n"
+          "<point body=\"base\" pos=\"0.05 0.05 0\"/>\n<wrap surface=\"e\" dir=\"%s\"/>\n"
+          "<point body=\"b\" pos=\"-0.05 0.05 0\"/>\n</path>\n</muscle>\n</limb>\n",
+          axis, xaxis, r[0], r[1], r[2], side);
+  fclose(fp);
+  diag err;
+  limb_model* m = limb_load(path, &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  return m;
+}
+
+static double seg(const limb_model* m, const double* a, const double* b, int* wr, double* ua, double* ub) {
+  static const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, x[3] = {0, 0, 0};
+  double len, t1[3], t2[3], u1[3], u2[3];
+  *wr = limb_wrap_segment(m, 0, R, x, a, b, &len, t1, t2, ua ? ua : u1, ub ? ub : u2);
+  return len;
+}
+
+static double dist(const double* a, const double* b) { return sqrt(pow(a[0] - b[0], 2) + pow(a[1] - b[1], 2) + pow(a[2] - b[2], 2)); }
+
+// a sphere: the exact wrap in the plane of a, b and the centre
+static void test_sphere_exact(void** state) {
+  (void)state;
+  const double r[3] = {0.02, 0.02, 0.02}, c[3] = {0.001, -0.002, 0.003};
+  limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
+  double worst = 0;
+  for (int k = 0; k < 5; k++) {
+    double a[3] = {0.06, -0.012 + 0.002 * k, 0.01}, b[3] = {-0.05, -0.01, -0.02 + 0.004 * k};
+    int wr;
+    double L = seg(m, a, b, &wr, NULL, NULL);
+    assert_int_equal(wr, 1);
+    double pa[3], pb[3];
+    for (int i = 0; i < 3; i++) pa[i] = a[i] - c[i], pb[i] = b[i] - c[i];
+    double la = sqrt(pa[0] * pa[0] + pa[1] * pa[1] + pa[2] * pa[2]), lb = sqrt(pb[0] * pb[0] + pb[1] * pb[1] + pb[2] * pb[2]);
+    double th = acos((pa[0] * pb[0] + pa[1] * pb[1] + pa[2] * pb[2]) / (la * lb));
+    double want = sqrt(la * la - r[0] * r[0]) + sqrt(lb * lb - r[0] * r[0]) + r[0] * (th - acos(r[0] / la) - acos(r[0] / lb));
+    assert_near(L, want, 1e-9);
+    if (fabs(L - want) > worst) worst = fabs(L - want);
+  }
+  print_message("sphere: |L - exact| <= %.2e m\n", worst);
+  limb_free(m);
+}
+
+// ---------------------------------------------------------------------------
+// brute force: a polyline a -> p_1 .. p_K -> b, each p relaxed to the midpoint of its
+// neighbours and, when inside, projected orthogonally onto the surface; refined by doubling
+// K from a straight start; the lengths of the two finest Richardson-extrapolated
+
+typedef struct { double c[3], E[9], r[3]; } ell;  // centre, frame rows, semi-axes
+
+static void to_local(const ell* e, const double* p, double* q) {
+  double d[3] = {p[0] - e->c[0], p[1] - e->c[1], p[2] - e->c[2]};
+  for (int i = 0; i < 3; i++) q[i] = e->E[3 * i] * d[0] + e->E[3 * i + 1] * d[1] + e->E[3 * i + 2] * d[2];
+}
+// the nearest surface point to y (local) if y is inside: x_i = y_i r_i^2 / (r_i^2 + t)
+static void project(const ell* e, double* y) {
+  double F = 0;
+  for (int i = 0; i < 3; i++) F += y[i] * y[i] / (e->r[i] * e->r[i]);
+  if (F >= 1.0) return;
+  // f(t) = sum (y_i r_i / (r_i^2 + t))^2 - 1 falls from +inf at -min r^2 to f(0) < 0: Newton
+  // kept inside the bracket by bisection
+  double rmin2 = fmin(e->r[0] * e->r[0], fmin(e->r[1] * e->r[1], e->r[2] * e->r[2]));
+  double lo = -rmin2 * (1 - 1e-15), hi = 0.0, t = 0.0;
+  for (int it = 0; it < 200; it++) {
+    double f = -1, df = 0;
+    for (int i = 0; i < 3; i++) {
+      double r2 = e->r[i] * e->r[i], q = y[i] * e->r[i] / (r2 + t);
+      f += q * q;
+      df += -2 * q * q / (r2 + t);
+    }
+    if (f > 0) lo = t; else hi = t;
+    double tn = t - f / df;
+    if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
+    if (fabs(tn - t) < 1e-20) break;
+    t = tn;
+  }
+  for (int i = 0; i < 3; i++) y[i] = y[i] * e->r[i] * e->r[i] / (e->r[i] * e->r[i] + t);
+}
+static double polyline(const ell* e, const double* a, const double* b, int K, double* p, int sweeps) {
+  for (int s = 0; s < sweeps; s++)
+    for (int k = 1; k <= K; k++) {
+      double* q = &p[3 * k];
+      for (int i = 0; i < 3; i++) q[i] = 0.5 * (p[3 * (k - 1) + i] + p[3 * (k + 1) + i]);
+      project(e, q);
+    }
+  (void)a;
+  (void)b;
+  double L = 0;
+  for (int k = 0; k <= K; k++) L += dist(&p[3 * k], &p[3 * (k + 1)]);
+  return L;
+}
+static double brute(const ell* e, const double* a, const double* b) {
+  int K = 8;
+  double* p = malloc(sizeof(double) * 3 * (4096 + 2));
+  double A[3], B[3];
+  to_local(e, a, A);
+  to_local(e, b, B);
+  for (int k = 0; k <= K + 1; k++)
+    for (int i = 0; i < 3; i++) p[3 * k + i] = A[i] + (B[i] - A[i]) * k / (K + 1);
+  double Lprev = 0, L = 0;
+  while (1) {
+    // from the coarser level's shape only the short-wave error is left: O(K) sweeps
+    L = polyline(e, A, B, K, p, K <= 8 ? 4000 : 8 * K);
+    if (K >= 511) break;
+    // double the points: midpoints between
+    int K2 = 2 * K + 1;
+    double* n = malloc(sizeof(double) * 3 * (K2 + 2));
+    for (int k = 0; k <= K; k++) {
+      for (int i = 0; i < 3; i++) {
+        n[3 * (2 * k) + i] = p[3 * k + i];
+        n[3 * (2 * k + 1) + i] = 0.5 * (p[3 * k + i] + p[3 * (k + 1) + i]);
+      }
+    }
+    for (int i = 0; i < 3; i++) n[3 * (K2 + 1) + i] = p[3 * (K + 1) + i];
+    memcpy(p, n, sizeof(double) * 3 * (K2 + 2));
+    free(n);
+    Lprev = L;
+    K = K2;
+  }
+  free(p);
+  // the polyline's error falls as 1 / K^2: one Richardson step over the last doubling
+  return L + (L - Lprev) / 3.0;
+}
+
+static void test_ellipsoid_brute_force(void** state) {
+  (void)state;
+  // arm26's TRIlonghh size, turned: x along (1, 1, 0)/sqrt 2, z along z
+  const double r[3] = {0.035, 0.02, 0.02};
+  limb_model* m = ellipsoid_model(r, "0.70710678118654752 0.70710678118654752 0", "0 0 1", "all");
+  ell e = {{0.001, -0.002, 0.003}, {0}, {r[0], r[1], r[2]}};
+  for (int i = 0; i < 3; i++) {
+    e.E[i] = m->wrap_e1[i];
+    e.E[3 + i] = m->wrap_e2[i];
+    e.E[6 + i] = m->wrap_axis[i];
+  }
+  double worst = 0;
+  for (int k = 0; k < 3; k++) {
+    double a[3] = {0.07, -0.02 + 0.005 * k, 0.015}, b[3] = {-0.06, 0.01, -0.02 + 0.01 * k};
+    int wr;
+    double L = seg(m, a, b, &wr, NULL, NULL);
+    assert_int_equal(wr, 1);
+    double want = brute(&e, a, b);
+    assert_near(L, want, 1e-6);
+    if (fabs(L - want) > worst) worst = fabs(L - want);
+  }
+  print_message("ellipsoid 35 x 20 x 20 mm: |L - brute force| <= %.2e m\n", worst);
+  limb_free(m);
+}
+
+// onset: the line just clear of the surface is straight, just cutting it wraps, and the
+// length and its gradient (the moment arm's) agree across
+static void test_ellipsoid_onset_and_velocity(void** state) {
+  (void)state;
+  const double r[3] = {0.03, 0.02, 0.025};
+  limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
+  // a segment along x at height y over the ellipsoid (centre y -0.002): touching at y = 0.018
+  double Ls[2], G[2];
+  for (int k = 0; k < 2; k++) {
+    double y = 0.018 + (k ? -1e-7 : 1e-7), a[3] = {0.06, y, 0.003}, b[3] = {-0.06, y, 0.003};
+    int wr;
+    double ua[3], ub[3];
+    Ls[k] = seg(m, a, b, &wr, ua, ub);
+    assert_int_equal(wr, k);
+    // dL/dy moving both ends: -(ua + ub) . (0, 1, 0)
+    G[k] = -(ua[1] + ub[1]);
+  }
+  assert_near(Ls[0], Ls[1], 1e-9);
+  assert_near(G[0], G[1], 1e-4);
+  print_message("onset: |dL| = %.2e m, |d(dL/dy)| = %.2e\n", fabs(Ls[0] - Ls[1]), fabs(G[0] - G[1]));
+  // velocity: the analytic -(ub . vb) against a central difference as b moves, wrapped
+  double a[3] = {0.06, 0.005, 0.01}, b[3] = {-0.05, 0.0, -0.01}, v[3] = {0.3, -0.7, 0.5}, ua[3], ub[3];
+  int wr;
+  seg(m, a, b, &wr, ua, ub);
+  assert_int_equal(wr, 1);
+  double an = -(ub[0] * v[0] + ub[1] * v[1] + ub[2] * v[2]), h = 1e-6, bp[3], bm[3];
+  for (int i = 0; i < 3; i++) bp[i] = b[i] + h * v[i], bm[i] = b[i] - h * v[i];
+  double fd = (seg(m, a, bp, &wr, NULL, NULL) - seg(m, a, bm, &wr, NULL, NULL)) / (2 * h);
+  assert_near(an, fd, 1e-6);
+  print_message("velocity: analytic %.9f, central difference %.9f m/s\n", an, fd);
+  limb_free(m);
+}
+
+// a side: the way round through +z, or through -z, whichever is longer or shorter
+static void test_ellipsoid_side(void** state) {
+  (void)state;
+  const double r[3] = {0.03, 0.02, 0.025};
+  double a[3] = {0.06, 0.0, 0.004}, b[3] = {-0.06, 0.0, 0.008};
+  double L[3], t1z[3];
+  static const char* const sides[3] = {"all", "+z", "-z"};
+  for (int k = 0; k < 3; k++) {
+    limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", sides[k]);
+    static const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, x[3] = {0, 0, 0};
+    double t1[3], t2[3], ua[3], ub[3];
+    assert_int_equal(limb_wrap_segment(m, 0, R, x, a, b, &L[k], t1, t2, ua, ub), 1);
+    t1z[k] = t1[2] - 0.003;
+    limb_free(m);
+  }
+  assert_true(t1z[1] > 0 && t1z[2] < 0);
+  assert_near(L[0], fmin(L[1], L[2]), 1e-12);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_sphere_exact),
+      cmocka_unit_test(test_ellipsoid_brute_force),
+      cmocka_unit_test(test_ellipsoid_onset_and_velocity),
+      cmocka_unit_test(test_ellipsoid_side),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
