@@ -18,8 +18,8 @@
     continuous recruitment, U_r = 0.8.
   Wraps: each OpenSim path wrap acts on the one segment it engages most over the coordinates'
   ranges, on a fixed side (quadrant all: the shorter way's; x, y: the side through it).
-  * skipped: limbs/arm26.osim:184: <WrapEllipsoid name='TRIlonghh'> (a wrap surface other than WrapCylinder; paths that use it go straight)
-  * skipped: limbs/arm26.osim:196: <WrapEllipsoid name='BIClonghh'> (a wrap surface other than WrapCylinder; paths that use it go straight)
+  * skipped: limbs/arm26.osim:184: <WrapEllipsoid name='TRIlonghh'> (a WrapEllipsoid with a quadrant other than all: sinew's side rule for it is not continuous)
+  * skipped: limbs/arm26.osim:196: <WrapEllipsoid name='BIClonghh'> (a WrapEllipsoid with a quadrant other than all: sinew's side rule for it is not continuous)
   * muscle 'TRIlong': path wrap over 'TRIlonghh' left out (no supported wrap object of that name)
   * muscle 'BIClong': path wrap over 'BIClonghh' left out (no supported wrap object of that name)
   * coordinate 'r_shoulder_elev': range -90 .. 180 deg narrowed to within +-179 deg (sinew's hinge stops)
@@ -31,19 +31,19 @@
 -->
 <limb name="arm26_3d" gravity="0 -9.8066 0" fiber_types="../muscles/fiber_types.xml">
   <body name="base" pos="0 0.8 0">
-    <wrap name="TRIlongglen" type="cylinder" center="-0.043905 -0.0039000000000000146 0.1478" axis="-0.2903685890171671 -0.9386906842960475 0.18586522463332825" radius="0.003" length="0.03"/>
-    <site name="r_acromion" pos="-0.01256 0.040000000000000036 0.17"/>
+    <wrap name="TRIlongglen" type="cylinder" center="-0.043905 -0.0039 0.1478" axis="-0.2903685890171671 -0.9386906842960475 0.18586522463332825" radius="0.003" length="0.03"/>
+    <site name="r_acromion" pos="-0.01256 0.04 0.17"/>
     <body name="r_humerus" pos="-0.017545 -0.007000000000000006 0.17" mass="1.864572" com="0 -0.180496 0"
           inertia="0.01480999999999999 0.0045509999999999995 0.01319300000000001">
       <joint name="r_shoulder_elev" axis="-0.05889801971643637 0.002299999988926685 0.9982613551938857" range="-90 179" init="0" damping="0.05"/>
       <geom type="capsule" from="0 0 0" to="0.006100000000000001 -0.2904 -0.012300000000000005" radius="0.02"/>
-      <wrap name="TRI" type="cylinder" center="0.0028000000000000004 -0.29189999999999994 -0.0068999999999999895" axis="-0.006283148658286733 0.139688888075646 0.9901755079737772" radius="0.016" length="0.05"/>
-      <site name="r_humerus_epicondyle" pos="0.005000000000000001 -0.2904 0.03"/>
+      <wrap name="TRI" type="cylinder" center="0.0028 -0.2919 -0.0069" axis="-0.006283148658286733 0.139688888075646 0.9901755079737772" radius="0.016" length="0.05"/>
+      <site name="r_humerus_epicondyle" pos="0.005 -0.2904 0.03"/>
       <body name="r_ulna_radius_hand" pos="0.006100000000000001 -0.2904 -0.012300000000000005" mass="1.534315" com="0 -0.181479 0"
             inertia="0.019280999999999993 0.001571000000000003 0.020061999999999997">
         <joint name="r_elbow_flex" axis="0.04940000998917986 0.036600009991983457 0.9981082497813831" range="0 130" init="0" damping="0.05"/>
         <geom type="capsule" from="0 0 0" to="0 -0.362958 0" radius="0.02"/>
-        <site name="r_radius_styloid" pos="-0.0011000000000000003 -0.23558999999999997 0.0943"/>
+        <site name="r_radius_styloid" pos="-0.0011 -0.23559 0.0943"/>
       </body>
     </body>
   </body>
@@ -53,13 +53,13 @@
     <fibers type="slow" fraction="0.35"/>
     <fibers type="fast" fraction="0.65"/>
     <path>
-      <point body="base" pos="-0.05365 -0.01373000000000002 0.14723"/>
+      <point body="base" pos="-0.05365 -0.01373 0.14723"/>
       <wrap surface="TRIlongglen" dir="cw"/>
-      <point body="r_humerus" pos="-0.02714 -0.11441000000000001 -0.006640000000000007"/>
-      <point body="r_humerus" pos="-0.03183999999999999 -0.22636999999999996 -0.012169999999999986"/>
-      <point body="r_humerus" pos="-0.017430000000000005 -0.26757 -0.012080000000000007"/>
+      <point body="r_humerus" pos="-0.02714 -0.11441 -0.00664"/>
+      <point body="r_humerus" pos="-0.03184 -0.22637 -0.01217"/>
+      <point body="r_humerus" pos="-0.01743 -0.26757 -0.01208"/>
       <wrap surface="TRI" dir="ccw"/>
-      <point body="r_ulna_radius_hand" pos="-0.0219 0.010460000000000025 -0.0007800000000000029"/>
+      <point body="r_ulna_radius_hand" pos="-0.0219 0.01046 -0.00078"/>
     </path>
   </muscle>
   <!-- TRIlat (Thelen2003Muscle, line 1098): F0 624.3 N, L0 0.1138 m, Lts 0.098 m, pennation 0.15707963 rad -->
@@ -68,12 +68,12 @@
     <fibers type="slow" fraction="0.35"/>
     <fibers type="fast" fraction="0.65"/>
     <path>
-      <point body="r_humerus" pos="-0.005989999999999999 -0.12646000000000002 0.004280000000000006"/>
-      <point body="r_humerus" pos="-0.02344 -0.14527999999999996 0.00928000000000001"/>
-      <point body="r_humerus" pos="-0.03183999999999999 -0.22636999999999996 -0.012169999999999986"/>
-      <point body="r_humerus" pos="-0.017430000000000005 -0.26757 -0.012080000000000007"/>
+      <point body="r_humerus" pos="-0.00599 -0.12646 0.00428"/>
+      <point body="r_humerus" pos="-0.02344 -0.14528 0.00928"/>
+      <point body="r_humerus" pos="-0.03184 -0.22637 -0.01217"/>
+      <point body="r_humerus" pos="-0.01743 -0.26757 -0.01208"/>
       <wrap surface="TRI" dir="ccw"/>
-      <point body="r_ulna_radius_hand" pos="-0.0219 0.010460000000000025 -0.0007800000000000029"/>
+      <point body="r_ulna_radius_hand" pos="-0.0219 0.01046 -0.00078"/>
     </path>
   </muscle>
   <!-- TRImed (Thelen2003Muscle, line 1188): F0 624.3 N, L0 0.1138 m, Lts 0.0908 m, pennation 0.15707963 rad -->
@@ -82,12 +82,12 @@
     <fibers type="slow" fraction="0.35"/>
     <fibers type="fast" fraction="0.65"/>
     <path>
-      <point body="r_humerus" pos="-0.008380000000000002 -0.13695000000000002 -0.009060000000000012"/>
-      <point body="r_humerus" pos="-0.026009999999999995 -0.15139000000000002 -0.010800000000000004"/>
-      <point body="r_humerus" pos="-0.03183999999999999 -0.22636999999999996 -0.012169999999999986"/>
-      <point body="r_humerus" pos="-0.017430000000000005 -0.26757 -0.012080000000000007"/>
+      <point body="r_humerus" pos="-0.00838 -0.13695 -0.00906"/>
+      <point body="r_humerus" pos="-0.02601 -0.15139 -0.0108"/>
+      <point body="r_humerus" pos="-0.03184 -0.22637 -0.01217"/>
+      <point body="r_humerus" pos="-0.01743 -0.26757 -0.01208"/>
       <wrap surface="TRI" dir="ccw"/>
-      <point body="r_ulna_radius_hand" pos="-0.0219 0.010460000000000025 -0.0007800000000000029"/>
+      <point body="r_ulna_radius_hand" pos="-0.0219 0.01046 -0.00078"/>
     </path>
   </muscle>
   <!-- BIClong (Thelen2003Muscle, line 1278): F0 624.3 N, L0 0.1157 m, Lts 0.2723 m, pennation 0 rad -->
@@ -96,15 +96,15 @@
     <fibers type="slow" fraction="0.45"/>
     <fibers type="fast" fraction="0.55"/>
     <path>
-      <point body="base" pos="-0.039235 0.003469999999999973 0.14795"/>
-      <point body="base" pos="-0.028945 0.013909999999999978 0.15639"/>
-      <point body="r_humerus" pos="0.02131 0.01793 0.010280000000000011"/>
-      <point body="r_humerus" pos="0.02378 -0.005109999999999948 0.012009999999999993"/>
-      <point body="r_humerus" pos="0.01345 -0.028270000000000017 0.00136"/>
-      <point body="r_humerus" pos="0.01068 -0.07735999999999998 -0.0016500000000000126"/>
-      <point body="r_humerus" pos="0.01703 -0.12124999999999997 0.00023999999999999022"/>
+      <point body="base" pos="-0.039235 0.00347 0.14795"/>
+      <point body="base" pos="-0.028945 0.01391 0.15639"/>
+      <point body="r_humerus" pos="0.02131 0.01793 0.01028"/>
+      <point body="r_humerus" pos="0.02378 -0.00511 0.01201"/>
+      <point body="r_humerus" pos="0.01345 -0.02827 0.00136"/>
+      <point body="r_humerus" pos="0.01068 -0.07736 -0.00165"/>
+      <point body="r_humerus" pos="0.01703 -0.12125 0.00024"/>
       <point body="r_humerus" pos="0.0228 -0.1754 -0.0063"/>
-      <point body="r_ulna_radius_hand" pos="0.00751 -0.04838999999999999 0.021790000000000004"/>
+      <point body="r_ulna_radius_hand" pos="0.00751 -0.04839 0.02179"/>
     </path>
   </muscle>
   <!-- BICshort (Thelen2003Muscle, line 1392): F0 435.56 N, L0 0.1321 m, Lts 0.1923 m, pennation 0 rad -->
@@ -113,12 +113,12 @@
     <fibers type="slow" fraction="0.45"/>
     <fibers type="fast" fraction="0.55"/>
     <path>
-      <point body="base" pos="0.004675 -0.012310000000000043 0.13475"/>
-      <point body="base" pos="-0.007075 -0.040039999999999965 0.14507"/>
-      <point body="r_humerus" pos="0.01117 -0.07575999999999994 -0.011009999999999992"/>
-      <point body="r_humerus" pos="0.01703 -0.12124999999999997 -0.010789999999999994"/>
+      <point body="base" pos="0.004675 -0.01231 0.13475"/>
+      <point body="base" pos="-0.007075 -0.04004 0.14507"/>
+      <point body="r_humerus" pos="0.01117 -0.07576 -0.01101"/>
+      <point body="r_humerus" pos="0.01703 -0.12125 -0.01079"/>
       <point body="r_humerus" pos="0.0228 -0.1754 -0.0063"/>
-      <point body="r_ulna_radius_hand" pos="0.00751 -0.04838999999999999 0.021790000000000004"/>
+      <point body="r_ulna_radius_hand" pos="0.00751 -0.04839 0.02179"/>
     </path>
   </muscle>
   <!-- BRA (Thelen2003Muscle, line 1479): F0 987.26 N, L0 0.0858 m, Lts 0.0535 m, pennation 0 rad -->
@@ -127,9 +127,9 @@
     <fibers type="slow" fraction="0.5"/>
     <fibers type="fast" fraction="0.5"/>
     <path>
-      <point body="r_humerus" pos="0.0068000000000000005 -0.17390000000000005 -0.003599999999999992"/>
+      <point body="r_humerus" pos="0.0068 -0.1739 -0.0036"/>
       <wrap surface="TRI" dir="cw"/>
-      <point body="r_ulna_radius_hand" pos="-0.0031999999999999997 -0.023899999999999977 0.0009000000000000119"/>
+      <point body="r_ulna_radius_hand" pos="-0.0032 -0.0239 0.0009"/>
     </path>
   </muscle>
 </limb>

@@ -56,7 +56,7 @@
 typedef struct { double R[9], t[3]; } xform;  // p_outer = R p_inner + t
 
 enum { J_WELD, J_PIN, J_CUSTOM };
-enum { W_CYL };
+enum { W_CYL, W_ELL };
 
 typedef struct {
   char name[NAME_MAX_], sname[NAME_MAX_];
@@ -84,6 +84,8 @@ typedef struct {
   int line, body, qaxis, qsign;  // quadrant: axis 0 x, 1 y; sign 0 for "all"
   xform X;                       // in the body
   double radius, length;
+  int type;                      // W_CYL or W_ELL
+  double dims[3];                // an ellipsoid's semi-axes
   int sbody;
   double c[3], Rw[9];            // centre and wrap frame in the sinew body (columns x, y, z)
 } owrap;
@@ -562,8 +564,9 @@ static int read_wraps(imp* s, int b) {
   const xmlNode* set = child(s->body[b].node, "WrapObjectSet");
   for (const xmlNode* w = first_elem(child(set, "objects")); w; w = next_elem(w)) {
     const char* t = (const char*)w->name;
-    if (strcmp(t, "WrapCylinder")) {
-      if (unsupported(s, w, "a wrap surface other than WrapCylinder; paths that use it go straight")) return -1;
+    const int ell = !strcmp(t, "WrapEllipsoid");
+    if (strcmp(t, "WrapCylinder") && !ell) {
+      if (unsupported(s, w, "a wrap surface other than WrapCylinder and WrapEllipsoid; paths that use it go straight")) return -1;
       continue;
     }
     if (s->nwrap == MAX_WRAPS) return diag_set(s->err, s->file, xml_line(w), "more than %d wrap objects", MAX_WRAPS);
@@ -577,9 +580,17 @@ static int read_wraps(imp* s, int b) {
     snprintf(what, sizeof what, "wrap '%s'", o->name);
     double rot[3] = {0, 0, 0}, tr[3] = {0, 0, 0};
     o->length = 1.0;  // OpenSim's default
-    if (read_opt(s, w, "xyz_body_rotation", 3, rot, what) || read_opt(s, w, "translation", 3, tr, what) ||
-        read_nums(s, w, "radius", 1, &o->radius, what) || read_opt(s, w, "length", 1, &o->length, what))
+    o->type = ell ? W_ELL : W_CYL;
+    if (read_opt(s, w, "xyz_body_rotation", 3, rot, what) || read_opt(s, w, "translation", 3, tr, what)) return -1;
+    if (ell) {
+      if (read_nums(s, w, "dimensions", 3, o->dims, what)) return -1;
+      for (int k = 0; k < 3; k++)
+        if (!(o->dims[k] > 0))
+          return diag_set(s->err, s->file, xml_line(child(w, "dimensions")), "wrap '%s': <dimensions> must be positive", o->name);
+      o->radius = fmax(o->dims[0], fmax(o->dims[1], o->dims[2]));
+    } else if (read_nums(s, w, "radius", 1, &o->radius, what) || read_opt(s, w, "length", 1, &o->length, what)) {
       return -1;
+    }
     if (!(o->radius > 0)) return diag_set(s->err, s->file, xml_line(child(w, "radius")), "wrap '%s': <radius> must be positive", o->name);
     if (!(o->length > 0)) return diag_set(s->err, s->file, xml_line(child(w, "length")), "wrap '%s': <length> must be positive", o->name);
     rot_xyz(o->X.R, rot);
@@ -593,13 +604,22 @@ static int read_wraps(imp* s, int b) {
     if (!strcmp(q, "all")) o->qsign = 0;
     else if (!strcmp(qs, "x")) o->qaxis = 0;
     else if (!strcmp(qs, "y")) o->qaxis = 1;
+    else if (!strcmp(qs, "z") && ell) o->qaxis = 2;
     else
-      return diag_set(s->err, s->file, xml_line(child(w, "quadrant")), "wrap '%s': <quadrant> must be all, x, -x, y or -y, got '%s'",
-                      o->name, q);
+      return diag_set(s->err, s->file, xml_line(child(w, "quadrant")), "wrap '%s': <quadrant> must be all, x, -x, y or -y%s, got '%s'",
+                      o->name, ell ? ", z or -z" : "", q);
     char act[16] = "true";
     if (child(w, "active")) text_of(child(w, "active"), act, sizeof act);
     if (!strcmp(act, "false")) {
       note(s, "wrap '%s' is inactive in the model: left out", o->name);
+      continue;
+    }
+    if (ell && o->qsign != 0) {
+      // limb_kin.c's side rule picks one of the two ways round by where its tangent points
+      // lie, and the choice jumps as they cross the quadrant's plane (arm26's humeral heads:
+      // BIClong's shoulder moment arm jumps near -78 deg): not imported until it is continuous
+      if (unsupported(s, w, "a WrapEllipsoid with a quadrant other than all: sinew's side rule for it is not continuous"))
+        return -1;
       continue;
     }
     s->nwrap++;
@@ -656,7 +676,7 @@ static int read_muscle(imp* s, const xmlNode* e) {
         note(s, "muscle '%s': path wrap over '%s' left out (no supported wrap object of that name)", m->name, wo);
         continue;
       }
-      return diag_set(s->err, s->file, xml_line(w), "%s: <wrap_object> '%s' is no WrapCylinder of the model", what, wo);
+      return diag_set(s->err, s->file, xml_line(w), "%s: <wrap_object> '%s' is no WrapCylinder or WrapEllipsoid of the model", what, wo);
     }
     double range[2] = {-1, -1};
     if (read_opt(s, w, "range", 2, range, what)) return -1;
@@ -794,10 +814,11 @@ static int build_sbodies(imp* s) {
 
 // a point fixed in OpenSim body b, in its sinew body's frame
 static void to_sinew(const imp* s, int b, const double* p, double* out) {
+  // R p + (t - o): a body whose origin is its sinew body's keeps the file's digits
   double w[3];
-  xf_point(w, &s->body[b].X, p);
+  m3_v(w, s->body[b].X.R, p);
   const double* o = s->sb[s->body[b].sbody].o;
-  for (int k = 0; k < 3; k++) out[k] = w[k] - o[k];
+  for (int k = 0; k < 3; k++) out[k] = w[k] + (s->body[b].X.t[k] - o[k]);
 }
 
 // ---------------------------------------------------------------------------
@@ -824,6 +845,11 @@ static int project_planar(imp* s) {
   for (int k = 0; k < s->nsite; k++) s->site[k].pos[2] = 0.0;
   for (int w = 0; w < s->nwrap; w++) {
     owrap* o = &s->wrap[w];
+    if (o->type == W_ELL) {
+      note(s, "--planar: ellipsoid '%s' left out (no planar section is made of it)", o->name);
+      o->radius = -1.0;
+      continue;
+    }
     double z[3] = {o->Rw[2], o->Rw[5], o->Rw[8]};
     double dev = acos(fmin(1.0, fabs(z[2]))) / DEG;
     if (dev > PLANAR_WRAP_DEG) {
@@ -882,6 +908,22 @@ static int wrap_decide(const owrap* o, const pose* P, const double* a, const dou
   for (int i = 0; i < 3; i++) la[i] -= o->c[i], lb[i] -= o->c[i];
   m3_tv(wa, o->Rw, la);
   m3_tv(wb, o->Rw, lb);
+  if (o->type == W_ELL) {
+    // limb_kin.c's rule: the straight segment cuts the ellipsoid; the side is the quadrant's
+    double A[3], D[3], dd = 0, ad = 0, aa = 0;
+    for (int i = 0; i < 3; i++) {
+      A[i] = wa[i] / o->dims[i];
+      D[i] = wb[i] / o->dims[i] - A[i];
+      dd += D[i] * D[i], ad += A[i] * D[i], aa += A[i] * A[i];
+    }
+    double t = dd > 0 ? -ad / dd : 0, bb = 0, cc = 0;
+    for (int i = 0; i < 3; i++) {
+      bb += (A[i] + D[i]) * (A[i] + D[i]);
+      cc += (A[i] + t * D[i]) * (A[i] + t * D[i]);
+    }
+    *dir = o->qsign * (o->qaxis + 1);
+    return aa > 1 && bb > 1 && t > 0 && t < 1 && cc < 1;
+  }
   const double r = o->radius, half = 0.5 * o->length;
   const double ra2 = wa[0] * wa[0] + wa[1] * wa[1], rb2 = wb[0] * wb[0] + wb[1] * wb[1];
   if (ra2 <= r * r || rb2 <= r * r) return 0;
@@ -977,7 +1019,7 @@ static int assign_wraps(imp* s, int* sbody_of_point_tmp) {
             ccw += dir > 0;
           }
         }
-        if (n > best_n) best = p, best_n = n, best_dir = 2 * ccw >= n ? 1 : -1;
+        if (n > best_n) best = p, best_n = n, best_dir = o->type == W_ELL ? o->qsign * (o->qaxis + 1) : 2 * ccw >= n ? 1 : -1;
       }
       if (best < 0) {
         note(s, "muscle '%s': wrap '%s' never engages over the coordinates' ranges: left out", m->name, o->name);
@@ -991,8 +1033,8 @@ static int assign_wraps(imp* s, int* sbody_of_point_tmp) {
       m->seg_wrap[best] = m->wrap[k];
       m->seg_dir[best] = best_dir;
       note(s, "muscle '%s': wrap '%s' (quadrant %s) on segment P%d-P%d, %s, engaged at %d of %d sampled poses", m->name,
-           o->name, o->qsign == 0 ? "all" : o->qaxis == 0 ? (o->qsign > 0 ? "x" : "-x") : (o->qsign > 0 ? "y" : "-y"),
-           best + 1, best + 2, best_dir > 0 ? "ccw" : "cw", best_n, np);
+           o->name, o->qsign == 0 ? "all" : o->qaxis == 0 ? (o->qsign > 0 ? "x" : "-x") : o->qaxis == 1 ? (o->qsign > 0 ? "y" : "-y") : (o->qsign > 0 ? "z" : "-z"),
+           best + 1, best + 2, o->type == W_ELL ? "the quadrant's side" : best_dir > 0 ? "ccw" : "cw", best_n, np);
     }
   }
   free(P);
@@ -1144,7 +1186,18 @@ static void write_body(imp* s, FILE* fp, int k, int depth) {
     for (int i = 0; i < s->nmuscle; i++)
       for (int p = 0; p < s->muscle[i].np; p++) used |= s->muscle[i].seg_wrap[p] == w;
     if (!used) continue;
-    if (s->flags & OSIM_PLANAR) {
+    if (o->type == W_ELL) {
+      double ax[3] = {o->Rw[2], o->Rw[5], o->Rw[8]}, xa[3] = {o->Rw[0], o->Rw[3], o->Rw[6]};
+      fprintf(fp, "%s  <wrap name=\"%s\" type=\"ellipsoid\" center=\"", ind, o->name);
+      write_vec(fp, o->c);
+      fputs("\" radii=\"", fp);
+      write_vec(fp, o->dims);
+      fputs("\" axis=\"", fp);
+      write_vec(fp, ax);
+      fputs("\" xaxis=\"", fp);
+      write_vec(fp, xa);
+      fputs("\"/>\n", fp);
+    } else if (s->flags & OSIM_PLANAR) {
       fprintf(fp, "%s  <wrap name=\"%s\" type=\"circle\" center=\"", ind, o->name);
       write_vec(fp, o->c);
       fprintf(fp, "\" radius=\"%s\"/>\n", num(o->radius, x));
@@ -1223,7 +1276,9 @@ static void write_limb(imp* s, FILE* fp, const char* limb_name) {
       if (p + 1 < m->np && m->seg_wrap[p] >= 0) {
         int dir = m->seg_dir[p];
         if (s->flags & OSIM_PLANAR) dir *= s->wrap[m->seg_wrap[p]].Rw[8] < 0 ? -1 : 1;
-        fprintf(fp, "      <wrap surface=\"%s\" dir=\"%s\"/>\n", s->wrap[m->seg_wrap[p]].name, dir > 0 ? "ccw" : "cw");
+        static const char* const sides[] = {"-z", "-y", "-x", "all", "+x", "+y", "+z"};
+        fprintf(fp, "      <wrap surface=\"%s\" dir=\"%s\"/>\n", s->wrap[m->seg_wrap[p]].name,
+                s->wrap[m->seg_wrap[p]].type == W_ELL ? sides[m->seg_dir[p] + 3] : dir > 0 ? "ccw" : "cw");
       }
     }
     fputs("    </path>\n  </muscle>\n", fp);

@@ -342,7 +342,7 @@ static int geo_way(const double* r, const double* ir2, const double* a, const do
   double res[3];
   for (int it = 0; it < GEO_ITER; it++) {
     geo_residual(&P, u, res, T1, T2, len);
-    if (fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-14) return 1;
+    if (fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-12) return 1;
     double J[9], h[3] = {1e-7, 1e-7, 1e-7 * (r[0] + r[1] + r[2])};
     for (int c = 0; c < 3; c++) {
       double up[3] = {u[0], u[1], u[2]}, rp[3], t1[3], t2[3], l;
@@ -352,8 +352,22 @@ static int geo_way(const double* r, const double* ir2, const double* a, const do
     }
     double du[3];
     if (!solve3(J, res, du)) break;
-    for (int c = 0; c < 3; c++) u[c] -= du[c];
-    if (u[2] < 0.0) u[2] = 0.0;
+    // damped: the step halved until the residual falls, so that Newton keeps to the
+    // branch the sphere's answer starts it on instead of jumping to another geodesic
+    const double r0 = fabs(res[0]) + fabs(res[1]) + fabs(res[2]);
+    double f = 1.0;
+    int moved = 0;
+    for (int bt = 0; bt < 30; bt++, f *= 0.5) {
+      double un[3] = {u[0] - f * du[0], u[1] - f * du[1], u[2] - f * du[2]}, rn[3], t1[3], t2[3], l;
+      if (un[2] < 0.0) un[2] = 0.0;
+      geo_residual(&P, un, rn, t1, t2, &l);
+      if (fabs(rn[0]) + fabs(rn[1]) + fabs(rn[2]) < r0) {
+        memcpy(u, un, sizeof un);
+        moved = 1;
+        break;
+      }
+    }
+    if (!moved) break;  // no step lowers the residual: as converged as the integration allows
   }
   geo_residual(&P, u, res, T1, T2, len);
   return fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-9;
