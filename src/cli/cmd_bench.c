@@ -693,6 +693,9 @@ int cmd_bench(int argc, char** argv) {
   for (int j = 0; j < NBENCH && !named; j++) want[j] = 1;
   if (want[0]) {
     int rc = bench_limb("arm", "limbs/planar_arm.xml", NULL);
+    // the same arm imported from OpenSim in 3-D (sinew import-osim): general 3-D kinematics,
+    // finite cylinders (arm3d_sim_s_per_wall_s against arm_sim_s_per_wall_s)
+    if (!rc) rc = bench_limb("arm3d", "limbs/arm26_3d.xml", NULL);
     if (rc) return rc;
   }
   if (want[1]) {

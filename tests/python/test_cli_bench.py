@@ -12,6 +12,7 @@ def test_several_names_all_run(sinew_bin):
     assert r.returncode == 0, r.stderr
     lines = [ln.split()[0] for ln in r.stdout.splitlines()]
     assert "spindle_step_ns" in lines and "arm_step_ns" in lines, r.stdout
+    assert "arm3d_sim_s_per_wall_s" in lines, r.stdout  # the imported 3-D arm26
     assert not any(n.startswith(("cat_", "muscle_", "render_")) for n in lines), r.stdout
 
 
