@@ -8,14 +8,15 @@
 # crash reproducers land in the build folder as <target>-crash-*. SECONDS 0 only builds.
 # Targets: fibre_types, muscle, limb, camera, csv (csv_load, the sinew muscle and sinew
 # spindle drives), limb_inputs (excitation, fusimotor and kinematics tables), reflex_sweep (reflex
-# files and SWEEP.csv), controller (locomotor controller files), api (C API call sequences with hostile values and states).
+# files and SWEEP.csv), controller (locomotor controller files), api (C API call sequences with hostile values and states),
+# osim (OpenSim models, sinew import-osim).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs reflex_sweep controller api)
+[ ${#targets[@]} -eq 0 ] && targets=(fibre_types muscle limb camera csv limb_inputs reflex_sweep controller api osim)
 build=${SINEW_FUZZ_BUILD:-$root/build-fuzz}
 cc=${CC_FUZZ:-clang}
 mkdir -p "$build/obj"
@@ -89,6 +90,7 @@ for t in "${targets[@]}"; do
   # slow to load; 8 kB still holds a limb of several bodies, joints and muscles
   max_len=65536
   [ "$t" = limb ] && max_len=8192
+  [ "$t" = osim ] && max_len=131072   # the shipped arm26 seed is 90 kB
   # an api input is a program of at most 64 calls, each a few bytes
   [ "$t" = api ] && max_len=1024
   case $t in

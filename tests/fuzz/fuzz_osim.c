@@ -1,0 +1,39 @@
+// fuzz_osim.c - libFuzzer target: OpenSim models (osim_import). The input is model.osim in the
+// scratch folder; the import writes limbs/out.xml beside the shipped fibre types at
+// ../muscles/fiber_types.xml, which limb_load then reads (an import may be refused, and its
+// output may be refused by the limb loader, but neither may crash, and a refusal says why).
+#include "fuzz_common.h"
+#include "limb.h"
+#include "osim_import.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static int ready;
+  if (!ready) {
+    fuzz_copy(SINEW_ROOT "/muscles/fiber_types.xml", "muscles/fiber_types.xml");
+    ready = 1;
+  }
+  char in[512], out[512], rep[512];
+  fuzz_write("model.osim", data, size, in, sizeof in);
+  fuzz_path("limbs/out.xml", out, sizeof out);
+  fuzz_path("report.md", rep, sizeof rep);
+  diag err;
+  err.msg[0] = '\0';
+  if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, rep, &err) == 0) {
+    limb_model* m = limb_load(out, &err);
+    if (m) {
+      limb_kin* k = limb_kin_new(m);
+      limb_path* p = limb_path_new(m);
+      if (!k || !p) abort();
+      limb_forward(m, m->joint_init, NULL, k);
+      limb_path_eval(m, k, p);
+      limb_kin_free(k);
+      limb_path_free(p);
+      limb_free(m);
+    } else if (!err.msg[0]) {
+      abort();
+    }
+  } else if (!err.msg[0]) {
+    abort();
+  }
+  return 0;
+}
