@@ -222,6 +222,61 @@ static void test_malformed_documents(void** state) {
                &err, 11, "nowhere");
 }
 
+// a CustomJoint: a hinge from one LinearFunction rotation, and a SimmSpline translation
+// refused at its line (skipped: the axis stays at 0)
+static void test_custom_joint_and_spline(void** state) {
+  (void)state;
+  static const char* const joint_fmt =
+      "<CustomJoint name=\"j\">\n"
+      "<socket_parent_frame>g_off</socket_parent_frame>\n"
+      "<socket_child_frame>a_off</socket_child_frame>\n"
+      "<coordinates><Coordinate name=\"q\"><range>-1 1</range><default_value>0.5</default_value></Coordinate></coordinates>\n"
+      "<SpatialTransform>\n"
+      "<TransformAxis name=\"rotation1\"><coordinates>q</coordinates><axis>0.6 0 0.8</axis>"
+      "<LinearFunction name=\"function\"><coefficients>-1 0</coefficients></LinearFunction></TransformAxis>\n"
+      "<TransformAxis name=\"translation1\"><coordinates>q</coordinates><axis>1 0 0</axis>"
+      "%s</TransformAxis>\n"
+      "</SpatialTransform>\n"
+      "<frames>\n"
+      "<PhysicalOffsetFrame name=\"g_off\"><socket_parent>/ground</socket_parent><translation>0 1 0</translation></PhysicalOffsetFrame>\n"
+      "<PhysicalOffsetFrame name=\"a_off\"><socket_parent>/bodyset/arm</socket_parent></PhysicalOffsetFrame>\n"
+      "</frames>\n"
+      "</CustomJoint>";
+  const char* fns[2] = {"<Constant name=\"function\"><value>0</value></Constant>",
+                        "<SimmSpline name=\"function\"><x>0 1</x><y>0 0.01</y></SimmSpline>"};
+  for (int k = 0; k < 2; k++) {
+    char joint[2048], doc[8192], in[200], out[200];
+    snprintf(joint, sizeof joint, joint_fmt, fns[k]);
+    // the one-hinge model with its PinJoint replaced
+    char base[8192];
+    snprintf(base, sizeof base, body_fmt, "1", CHILD, "/bodyset/arm", "");
+    char* a = strstr(base, "<PinJoint");
+    char* b = strstr(base, "</PinJoint>") + strlen("</PinJoint>");
+    snprintf(doc, sizeof doc, head, "40000");
+    size_t n = strlen(doc);
+    snprintf(doc + n, sizeof doc - n, "%.*s%s%s", (int)(a - base), base, joint, b);
+    snprintf(in, sizeof in, "%s/in.osim", scratch_dir);
+    snprintf(out, sizeof out, "%s/out.xml", limbs_dir);
+    unlink(out);
+    write_text(in, doc);
+    diag err;
+    int rc = osim_import(in, out, 0, NULL, NULL, &err);
+    if (k == 0) {
+      if (rc) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+      limb_model* m = limb_load(out, &err);
+      if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+      assert_near(m->joint_axis[0], 0.6, 1e-15);
+      assert_near(m->joint_axis[2], 0.8, 1e-15);
+      assert_near(m->joint_sign[0], -1.0, 0);
+      assert_near(m->joint_init[0], 0.5, 1e-8);
+      limb_free(m);
+    } else {
+      expect_error(rc, &err, 15, "SimmSpline");
+      if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, NULL, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+    }
+  }
+}
+
 // each unsupported element refused by name with its line; --skip-unsupported lists it
 static void test_unsupported_refused_and_skipped(void** state) {
   (void)state;
@@ -457,6 +512,7 @@ int main(void) {
       cmocka_unit_test(test_minimal_model_imports),
       cmocka_unit_test(test_malformed_documents),
       cmocka_unit_test(test_unsupported_refused_and_skipped),
+      cmocka_unit_test(test_custom_joint_and_spline),
       cmocka_unit_test(test_cylinder_against_brute_force),
       cmocka_unit_test(test_shipped_arm26_3d_runs),
   };
