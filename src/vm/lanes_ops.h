@@ -14,6 +14,8 @@
 #include "lanes_avx2.h"
 #elif defined(__SSE2__) && VL_W == 2
 #include "lanes_sse2.h"
+#elif VL_W == 1
+#include "lanes_w1.h"
 #endif
 #include "lanes_generic.h"
 
