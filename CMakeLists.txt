@@ -10,6 +10,9 @@ endif()
 
 option(SINEW_WERROR "treat warnings as errors" OFF)
 option(SINEW_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF: the muscle core without its lane steps (no SINEW_VM_LANES, no vector-extension sources),
+# the plain C path alone, as a compiler without GCC's vector extensions builds it
+option(SINEW_LANES "compile the muscle core's lane (SIMD) paths" ON)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -42,7 +45,7 @@ add_library(sinew
   src/vm/spindle.c)
 # the lane steps (src/vm/vm_lanes.h): vector-extension C, one object per instruction set,
 # chosen at run time by CPU (vm_step.c), so a build runs on any x86-64 and uses what it has
-if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+if(SINEW_LANES AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(sinew PRIVATE src/vm/vm_step_w2.c src/vm/spindle_lanes_w2.c)
   target_compile_definitions(sinew PRIVATE SINEW_VM_LANES)
   include(CheckCCompilerFlag)
@@ -62,10 +65,11 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     set_source_files_properties(src/vm/spindle_lanes_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
   endif()
 endif()
+# its own folder privately; the public headers, <sinew/vm.h> and <sinew/spindle.h>, for programs
+target_include_directories(sinew PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/vm ${CMAKE_CURRENT_SOURCE_DIR}/src/include/sinew)
 target_include_directories(sinew PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include/sinew>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/vm>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sinew>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(sinew PRIVATE m)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # the core's loops run over a muscle's 1-4 units or groups: -O3's vectorised versions of
@@ -76,76 +80,62 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # be inlined, as in libsinew-sim
   target_compile_options(sinew PRIVATE -fno-semantic-interposition)
 endif()
+# hidden: only what vm.h and spindle.h declare is visible to a shared object that links it
 set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/include/sinew/vm.h;src/include/sinew/spindle.h"
-                                       POSITION_INDEPENDENT_CODE ON)
+                                       POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 
 # the simulator: limb files, paths, the ODE bridge, schedules and reflexes, recorders,
 # frames and movies, and the public API (src/include/sinew/sinew.h), as one shared library
-# libsinew-sim that the command, the Python package and C programs all use
-add_library(sinew_sim SHARED
-  src/base/diag.c
-  src/load/xml_util.c
-  src/load/muscle_load.c
-  src/out/csv_read.c
-  src/out/csv_write.c
-  src/out/dtoa.c
-  src/out/stage.c
-  src/out/h5_write.c
-  src/out/writer_thread.c
-  src/run/muscle_run.c
-  src/run/limb_inputs.c
-  src/run/steps.c
-  src/limb/limb_load.c
-  src/limb/limb_kin.c
-  src/sim/sim.c
-  src/render/render.c
-  src/render/render_io.c
-  src/render/overlay.c
-  src/render/plot.c
-  src/api/api.c
-  src/api/hold.c
-  src/api/renderer.c
-  src/api/version.c
-  src/api/state_file.c
-  src/api/geometry.c
-  src/api/reflex.c
-  src/api/phase_ctl.c
-  src/api/recorder.c
-  src/api/run.c
-  src/api/sweep.c)
+# libsinew-sim that the Python package and C programs use. It is built from layers, bottom
+# first; each is an OBJECT target compiled with its own folder, the folders of the layers below
+# it and the public headers on its include path, so a file that includes the header of a layer
+# above its own fails to compile (the layer_include tests). The order is the include graph's:
+# run includes limb.h, and limb, run, sim and render include nothing of one another's.
+set(SINEW_LAYERS base load out limb run sim render api)
+# the public headers; src/include/sinew too, as the layers write "vm.h" and "spindle.h"
+set(SINEW_PUBLIC_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src/include ${CMAKE_CURRENT_BINARY_DIR}/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/include/sinew)
+set(SINEW_SIM_DEPS PkgConfig::XML2 PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG PkgConfig::HDF5 PkgConfig::CAIRO)
+set(SINEW_LAYER_INCLUDES "")
+set(SINEW_LAYER_OBJECTS "")
+foreach(layer IN LISTS SINEW_LAYERS)
+  list(APPEND SINEW_LAYER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/*.c)
+  add_library(sinew_layer_${layer} OBJECT ${layer_sources})
+  target_include_directories(sinew_layer_${layer} PRIVATE ${SINEW_LAYER_INCLUDES} ${SINEW_PUBLIC_INCLUDES})
+  # POSIX.1-2008 for the library's own sources (strdup, fileno, clock_gettime), not imposed on programs
+  target_compile_definitions(sinew_layer_${layer} PRIVATE _POSIX_C_SOURCE=200809L)
+  # the other libraries' headers (their include paths only: the objects are linked below)
+  target_link_libraries(sinew_layer_${layer} PRIVATE ${SINEW_SIM_DEPS})
+  # only the functions sinew.h marks SINEW_API leave the shared library
+  set_target_properties(sinew_layer_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+  if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    # calls inside the library (the step's hot path) go direct, not through the PLT
+    target_compile_options(sinew_layer_${layer} PRIVATE -fno-semantic-interposition)
+  endif()
+  list(APPEND SINEW_LAYER_OBJECTS $<TARGET_OBJECTS:sinew_layer_${layer}>)
+endforeach()
 # sinew/version.h: the headers' version, which sinew_check_header compares with the library's
 configure_file(src/include/sinew/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h @ONLY)
+find_package(Threads REQUIRED)
+add_library(sinew_sim SHARED ${SINEW_LAYER_OBJECTS})
 set_target_properties(sinew_sim PROPERTIES OUTPUT_NAME sinew-sim VERSION ${PROJECT_VERSION} SOVERSION 0
                                            PUBLIC_HEADER "src/include/sinew/sinew.h;src/include/sinew/units.h;${CMAKE_CURRENT_BINARY_DIR}/include/sinew/version.h"
                                            INSTALL_RPATH "$ORIGIN")
 target_include_directories(sinew_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/base>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/load>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/out>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/run>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/limb>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/sim>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/render>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/api>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# POSIX.1-2008 for the library's own sources (strdup, fileno, clock_gettime), not imposed on programs
-target_compile_definitions(sinew_sim PRIVATE _POSIX_C_SOURCE=200809L)
-find_package(Threads REQUIRED)
-target_link_libraries(sinew_sim PUBLIC sinew PkgConfig::XML2 PRIVATE PkgConfig::ODE PkgConfig::OSMESA PkgConfig::PNG PkgConfig::HDF5 PkgConfig::CAIRO
-                      Threads::Threads m)
-if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
-  # calls inside the library (the step's hot path) go direct, not through the PLT
-  target_compile_options(sinew_sim PRIVATE -fno-semantic-interposition)
-endif()
-# the layers' names, for the tests that exercise one of them
-add_library(sinew_io INTERFACE)
-target_link_libraries(sinew_io INTERFACE sinew_sim)
-add_library(sinew_limb INTERFACE)
-target_link_libraries(sinew_limb INTERFACE sinew_sim)
-add_library(sinew_render INTERFACE)
-target_link_libraries(sinew_render INTERFACE sinew_sim)
+# libsinew is linked in whole for the layers' use, but its vm_/spindle_/gto_ functions are not
+# exported again from libsinew-sim (a program that calls them links libsinew, as the exported
+# target and sinew-sim.pc do)
+target_link_libraries(sinew_sim PUBLIC sinew PRIVATE ${SINEW_SIM_DEPS} Threads::Threads m)
+target_link_options(sinew_sim PRIVATE -Wl,--exclude-libs,libsinew.a)
+# the same objects as a static library, with every layer's headers, for the programs that still
+# reach into the layers (the command, the tests of internals): not installed
+add_library(sinew_sim_internal STATIC ${SINEW_LAYER_OBJECTS})
+target_include_directories(sinew_sim_internal PUBLIC ${SINEW_LAYER_INCLUDES} ${SINEW_PUBLIC_INCLUDES})
+target_link_libraries(sinew_sim_internal PUBLIC sinew ${SINEW_SIM_DEPS} Threads::Threads m)
 
 add_executable(sinew_cli
   src/cli/main.c
@@ -162,14 +152,29 @@ set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew INSTALL_RPATH "$ORI
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE _POSIX_C_SOURCE=200809L SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew" SINEW_VERSION="${PROJECT_VERSION}")
-target_link_libraries(sinew_cli PRIVATE sinew_sim sinew m)
+# while the command's files include internal headers (cmd_bench, cmd_spindle, ...), it links the
+# layers statically: libsinew-sim.so exports the public API alone
+target_link_libraries(sinew_cli PRIVATE sinew_sim_internal sinew m)
 
-install(TARGETS sinew sinew_sim sinew_cli
+install(TARGETS sinew sinew_sim
   EXPORT sinewTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sinew)
+install(TARGETS sinew_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# find_package(sinew-sim): the imported targets sinew::sinew-sim (include/, libsinew linked)
+# and sinew::sinew (the muscle core alone)
+set_target_properties(sinew_sim PROPERTIES EXPORT_NAME sinew-sim)
+set(SINEW_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sinew-sim)
+install(EXPORT sinewTargets NAMESPACE sinew:: FILE sinew-simTargets.cmake DESTINATION ${SINEW_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/sinew-simConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sinew-simConfig.cmake
+  INSTALL_DESTINATION ${SINEW_CMAKE_DIR})
+# 0.x: a minor version may change the ABI (sinew_abi_check), so only the same minor is compatible
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sinew-simConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sinew-simConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sinew-simConfigVersion.cmake
+        DESTINATION ${SINEW_CMAKE_DIR})
 install(DIRECTORY muscles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/muscles)
 install(DIRECTORY limbs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/limbs)
 install(FILES renders/planar_arm.cam renders/cat_hindlimb.cam renders/cat_hindlimb_ground.cam DESTINATION ${CMAKE_INSTALL_DATADIR}/sinew/renders)

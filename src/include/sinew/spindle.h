@@ -14,6 +14,13 @@
 extern "C" {
 #endif
 
+// libsinew is built with hidden visibility (-fvisibility=hidden): the spindle_, gto_ and
+// vm_afferents functions this header declares are its API, the only ones a shared object
+// that links it sees
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
+
 typedef enum spindle_fibre { SPINDLE_BAG1 = 0, SPINDLE_BAG2, SPINDLE_CHAIN, SPINDLE_NFIBRE } spindle_fibre;
 
 // Table 1 of Mileusnic et al. 2006, as reconstructed in SPref §6 (cat spindle).
@@ -138,6 +145,10 @@ void vm_afferents_step(vm_afferents* a, const vm_model* m, const vm_data* d, dou
 // most once (the lane paths step a list's spindles side by side).
 void vm_afferents_step_some(vm_afferents* a, const vm_model* m, const vm_data* d, double dt, const int* spindles,
                             int nspindle, const int* organs, int norgan);
+
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 
 #ifdef __cplusplus
 }

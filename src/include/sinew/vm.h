@@ -18,6 +18,12 @@
 extern "C" {
 #endif
 
+// libsinew is built with hidden visibility (-fvisibility=hidden): the vm_ functions this header
+// declares are its API, and the only ones a shared object that links it sees
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
+
 #define VM_NAME_MAX 32          // longest fibre-type name, including the NUL
 #define VM_MAX_GROUPS 4         // fibre types in one muscle
 #define VM_MAX_UNITS 200        // motor units of one fibre type in one muscle
@@ -272,6 +278,10 @@ double vm_tf(const vm_fibre_type* t, int rising, double L, double f_env, double 
 double vm_yield_target(const vm_fibre_type* t, double V);
 // L_max [L0] of VMref §4 for a muscle with these lengths [m].
 double vm_lmax(const vm_passive* p, double l0, double l0t, double lmt_max);
+
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 
 #ifdef __cplusplus
 }
