@@ -81,6 +81,56 @@ sinew_test(test_writer internal)
 target_link_libraries(test_formats PRIVATE PkgConfig::HDF5)
 target_link_libraries(test_writer PRIVATE PkgConfig::HDF5)
 
+# The layers hold (CMakeLists.txt, SINEW_LAYERS): in each layer's include context (its
+# target's own include directories) tests/layers/probe.c compiles with the headers of that
+# layer and of every layer below it (layer_include_<layer>), and fails to find the header of
+# the layer just above (layer_upward_<layer>: passes only on the compiler's "not found").
+set(layer_header_base diag.h)
+set(layer_header_load xml_util.h)
+set(layer_header_out csv.h)
+set(layer_header_limb limb.h)
+set(layer_header_run steps.h)
+set(layer_header_sim sim.h)
+set(layer_header_render render.h)
+set(layer_header_api api_internal.h)
+set(layer_other_includes "")
+foreach(dep IN LISTS SINEW_SIM_DEPS)
+  get_target_property(dirs ${dep} INTERFACE_INCLUDE_DIRECTORIES)
+  if(dirs)
+    foreach(d IN LISTS dirs)
+      list(APPEND layer_other_includes -I${d})
+    endforeach()
+  endif()
+endforeach()
+set(layer_below_headers "")
+set(layer_previous "")
+foreach(layer IN LISTS SINEW_LAYERS)
+  if(NOT DEFINED layer_header_${layer})
+    message(FATAL_ERROR "tests/CMakeLists.txt: name a header of the layer ${layer} (layer_header_${layer})")
+  endif()
+  set(layer_cc ${CMAKE_C_COMPILER} -std=c11 -fsyntax-only -D_POSIX_C_SOURCE=200809L
+     "-I$<JOIN:$<TARGET_PROPERTY:sinew_layer_${layer},INCLUDE_DIRECTORIES>,$<SEMICOLON>-I>" ${layer_other_includes})
+  if(layer_previous)
+    # the layer below must not see this one's header; its own and its lower layers' it does
+    # find first (a broken include path fails on one of those, naming another header)
+    set(up ${layer_header_${layer}})
+    string(REPLACE "." "\\." up_re ${up})
+    set(prev_cc ${CMAKE_C_COMPILER} -std=c11 -fsyntax-only -D_POSIX_C_SOURCE=200809L
+       "-I$<JOIN:$<TARGET_PROPERTY:sinew_layer_${layer_previous},INCLUDE_DIRECTORIES>,$<SEMICOLON>-I>" ${layer_other_includes})
+    add_test(NAME layer_upward_${layer_previous}
+             COMMAND ${prev_cc} ${layer_below_headers} -include ${up} ${CMAKE_CURRENT_SOURCE_DIR}/layers/probe.c
+             COMMAND_EXPAND_LISTS)
+    # GCC: "sim.h: No such file or directory"; clang: "'sim.h' file not found"
+    set_tests_properties(layer_upward_${layer_previous} PROPERTIES
+      PASS_REGULAR_EXPRESSION "${up_re}: No such file or directory;'${up_re}' file not found")
+  endif()
+  list(APPEND layer_below_headers -include ${layer_header_${layer}})
+  add_test(NAME layer_include_${layer}
+           COMMAND ${layer_cc} ${layer_below_headers} ${CMAKE_CURRENT_SOURCE_DIR}/layers/probe.c
+           COMMAND_EXPAND_LISTS)
+  set(layer_previous ${layer})
+endforeach()
+
 # cmake --install to a fresh prefix, and a C program built against it alone (pkg-config). Not
 # in the sanitizer build, whose library needs the sanitizer runtimes in every program.
 if(NOT SINEW_SANITIZE)
