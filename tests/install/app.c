@@ -1,7 +1,12 @@
-// app.c - a program built only against an installed sinew (pkg-config sinew-sim): it loads
-// the planar arm, steps it half a second with the biceps excited, and prints a force.
+// app.c - a program built only against an installed sinew (pkg-config sinew-sim, or
+// find_package(sinew-sim): tests/install/consumer_test.sh): it loads the planar arm, steps it
+// half a second with the biceps excited, and prints a force; and it calls the muscle core
+// (libsinew) for the force-length curve at the optimal length, which is 1 (VMref §4).
+#include <math.h>
 #include <sinew/sinew.h>
+#include <sinew/vm.h>
 #include <stdio.h>
+#include <string.h>
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
@@ -11,6 +16,12 @@ int main(int argc, char** argv) {
     fprintf(stderr, "%s\n", err.msg);
     return 1;
   }
+  if (strcmp(sinew_version(), SINEW_VERSION_STRING) != 0) {
+    fprintf(stderr, "library %s, headers %s\n", sinew_version(), SINEW_VERSION_STRING);
+    return 1;
+  }
+  vm_fibre_type slow = vm_fibre_type_set_a(0);
+  if (fabs(vm_fl(&slow, 1.0) - 1.0) > 1e-12) return 1;
   sinew_model* m = sinew_load(argv[1], &err);
   if (!m) {
     fprintf(stderr, "%s:%d: %s\n", err.file, err.line, err.msg);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/install/install_test.sh BUILD_DIR: cmake --install to a fresh prefix, then build a C
-# program against that prefix alone (pkg-config sinew-sim) and run it; check the installed
-# header, .pc file, the library's exported sinew_ symbols, and the Python package's paths.
+# and a C++ program against that prefix alone (consumer_test.sh: pkg-config and find_package)
+# and run them; check the installed header, the libraries' exported symbols (the public API
+# alone), and the Python package's paths.
 set -euo pipefail
 build=$1
 here=$(cd "$(dirname "$0")" && pwd)
@@ -10,15 +11,9 @@ prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
 test -f "$prefix/include/sinew/sinew.h"
-pc=$(ls "$prefix"/lib*/pkgconfig/sinew-sim.pc)
-lib=$(ls "$prefix"/lib*/libsinew-sim.so)
-# grep reads it all: with -q it may exit first and nm's SIGPIPE fails the pipeline (pipefail)
-nm -D --defined-only "$lib" | grep ' T sinew_step$' >/dev/null
-nsyms=$(nm -D --defined-only "$lib" | grep -c ' T sinew_')
-export PKG_CONFIG_PATH="$(dirname "$pc")"
-cc -std=c11 -Wall -Werror "$here/app.c" -o "$prefix/app" $(pkg-config --cflags --libs sinew-sim)
-out=$("$prefix/app" "$root/limbs/planar_arm.xml")
-echo "install: $pc; $nsyms sinew_ symbols exported; app: $out"
+# the exported symbols, and C and C++ programs built against the prefix alone (pkg-config
+# and find_package)
+bash "$here/consumer_test.sh" "$prefix"
 # the Python package, in the interpreter's package folder for the prefix, knows where the
 # installed library is, and imports from outside the tree
 py=$(ls -d "$prefix"/lib/python3*/*-packages/sinew)

@@ -1,0 +1,26 @@
+# tests/install/consumer: a project that finds an installed sinew with find_package(sinew-sim)
+# (CMAKE_PREFIX_PATH = the prefix) and builds app.c and app.cpp against it: the imported
+# target sinew::sinew-sim brings include/ and links libsinew-sim and libsinew. C++ is enabled
+# here only: sinew itself is C.
+cmake_minimum_required(VERSION 3.20)
+project(sinew_consumer LANGUAGES C CXX)
+find_package(sinew-sim 0.1 REQUIRED)
+add_executable(app_c ../app.c)
+set_target_properties(app_c PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(app_c PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(app_c PRIVATE sinew::sinew-sim m)
+add_executable(app_cxx ../app.cpp)
+set_target_properties(app_cxx PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(app_cxx PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(app_cxx PRIVATE sinew::sinew-sim)
+# the imported targets' include path is the prefix's include/ alone
+if(SINEW_EXPECT_INCLUDE)
+  foreach(t sinew::sinew-sim sinew::sinew)
+    get_target_property(dirs ${t} INTERFACE_INCLUDE_DIRECTORIES)
+    file(REAL_PATH "${dirs}" real)
+    file(REAL_PATH "${SINEW_EXPECT_INCLUDE}" want)
+    if(NOT real STREQUAL want)
+      message(FATAL_ERROR "${t}: include path ${dirs}, not ${SINEW_EXPECT_INCLUDE}")
+    endif()
+  endforeach()
+endif()
