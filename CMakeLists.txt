@@ -56,6 +56,7 @@ if(SINEW_LANES AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     # the spindles' lane steps (src/vm/spindle_lanes.h), the same instruction sets and options
     target_sources(sinew PRIVATE src/vm/spindle_lanes_avx2.c src/vm/spindle_lanes_avx512.c)
     target_compile_definitions(sinew PRIVATE SINEW_VM_X86_PATHS)
+    set(SINEW_X86_PATHS ON)   # for the path tests (tests/CMakeLists.txt)
     # -mavx2 without -mfma: and -ffp-contract=off above, so no path fuses a multiply-add
     set_source_files_properties(src/vm/vm_step_avx2.c src/vm/vm_step_avx2x2.c src/vm/spindle_lanes_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2")
     # eight-lane vectors on AVX2 are two registers; GCC notes that their ABI differs from

@@ -36,10 +36,12 @@ static int teardown(void** state) {
   return scratch_dir_remove();
 }
 
+// a ring of four: one call's arguments may hold three (replay's limb, table and folder), and
+// C leaves their order of evaluation open (GCC right to left, clang left to right)
 static char* scratch(const char* name) {
-  static char p[2][4096];
+  static char p[4][4096];
   static int k;
-  k ^= 1;
+  k = (k + 1) % 4;
   snprintf(p[k], sizeof p[k], "%s/%s", scratch_dir, name);
   return p[k];
 }

@@ -134,8 +134,10 @@ static void golden_hash_and_paths(void** state) {
     fail_msg("spindle hash %016llx, golden %016llx (the spindle's numbers changed: update SPINDLE_HASH on purpose)",
              (unsigned long long)h, (unsigned long long)SPINDLE_HASH);
   int want = 1;  // scalar
-#if defined(__x86_64__)
+#if defined(SINEW_VM_LANES)  // the build's (tests/CMakeLists.txt), as the library's
   want += vm_path_find("sse2") >= 0;
+#endif
+#if defined(SINEW_VM_X86_PATHS)
   if (__builtin_cpu_supports("avx2")) want += 3;  // avx2, avx2x8, avx2x2
   if (__builtin_cpu_supports("avx512f")) want += 1;
 #endif

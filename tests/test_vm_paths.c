@@ -25,10 +25,10 @@ enum { NMUSCLE = 13, NMUSCLE_MAX = 14 };
 static int expected_lane_paths(void) {
   const char* want[8];
   int n = 0;
-#if defined(SINEW_VM_LANES) || defined(__x86_64__)
+#if defined(SINEW_VM_LANES)  // the build's (tests/CMakeLists.txt), as the library's
   if (vm_path_find("sse2") >= 0) want[n++] = "sse2";
 #endif
-#if defined(__x86_64__)
+#if defined(SINEW_VM_X86_PATHS)
   if (__builtin_cpu_supports("avx2")) want[n++] = "avx2", want[n++] = "avx2x8", want[n++] = "avx2x2";
   if (__builtin_cpu_supports("avx512f")) want[n++] = "avx512";
 #endif
