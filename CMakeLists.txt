@@ -90,7 +90,7 @@ set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/include/sinew/vm.h;src
 # libsinew-sim that the Python package and C programs use. It is built from layers, bottom
 # first; each is an OBJECT target compiled with its own folder, the folders of the layers below
 # it and the public headers on its include path, so a file that includes the header of a layer
-# above its own fails to compile (the layer_include tests). The order is the include graph's:
+# above its own fails to compile (tests/CMakeLists.txt: layer_include_*, layer_upward_*). The order is the include graph's:
 # run includes limb.h, and limb, run, sim and render include nothing of one another's.
 set(SINEW_LAYERS base load out limb run sim render api)
 # the public headers; src/include/sinew too, as the layers write "vm.h" and "spindle.h"
@@ -127,8 +127,8 @@ target_include_directories(sinew_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# libsinew is linked in whole for the layers' use, but its vm_/spindle_/gto_ functions are not
-# exported again from libsinew-sim (a program that calls them links libsinew, as the exported
+# the libsinew objects the layers call are linked in, but their vm_/spindle_/gto_ functions are
+# not exported again from libsinew-sim (a program that calls them links libsinew, as the exported
 # target and sinew-sim.pc do)
 target_link_libraries(sinew_sim PUBLIC sinew PRIVATE ${SINEW_SIM_DEPS} Threads::Threads m)
 target_link_options(sinew_sim PRIVATE -Wl,--exclude-libs,libsinew.a)
