@@ -6,7 +6,8 @@ set_target_properties(sinew_bench PROPERTIES OUTPUT_NAME sinew-bench RUNTIME_OUT
                                              INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_definitions(sinew_bench PRIVATE _POSIX_C_SOURCE=200809L SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SINEW_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sinew")
-target_link_libraries(sinew_bench PRIVATE sinew_sim sinew m)
+# the layers' objects, statically: libsinew-sim.so exports the public API alone
+target_link_libraries(sinew_bench PRIVATE sinew_sim_internal sinew m)
 # `sinew bench` needs it: building sinew builds it
 add_dependencies(sinew_cli sinew_bench)
 install(TARGETS sinew_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
