@@ -12,19 +12,15 @@
 #include "stage.h"
 #include "writer_thread.h"
 
-// rows per chunk: 4096 doubles = 32 KiB per column, in HDF5's recommended chunk range (smaller
-// chunks cost the writer more: 1024 rows, 1.8x its time for the cat's columns)
+// rows per chunk: 4096 doubles = 32 KiB per column, in HDF5's recommended chunk range, and
+// the rows buffered before the columns are written (no I/O between)
 #define H5_CHUNK 4096
-// rows per block, the caller's unit: small enough to stay in cache from the caller's writes to
-// the thread's reads (the cat's muscles: 256 rows of 527 values, 1.1 MB), where blocks of a
-// whole chunk (17 MB) cost the caller cache misses and the first touch of their pages
-#define H5_ROWS 256
-// columns transposed together: 8 columns of a block, read row by row
+// columns transposed together at a flush: 8 x 4096 doubles (256 KiB) stay in cache while the
+// rows are read in order
 #define H5_BLOCK 8
 // blocks of rows per group: one filled while the file's writer thread (writer_thread.h)
-// transposes the others into its chunks and writes them; four, so that the caller does not
-// wait when the thread is late by a block or two (another process on its core)
-#define H5_NSLOT 4
+// transposes and writes the other
+#define H5_NSLOT 2
 #define H5_MAXGROUP 8
 
 // Debian's libhdf5 is the serial build, not thread-safe: the runs of a sweep on several
@@ -59,24 +55,23 @@ typedef struct h5_group {
   const char** units;           //                                            (ncol)
   int make_failed;              // (the thread's) the group or a dataset could not be made
   hid_t* ds;                    // one dataset per column                     (ncol)
-  int rows;                     // rows per block: H5_ROWS, or the file's chunk if smaller
+  int rows;                     // rows per block: the file's chunk
   double* buf[H5_NSLOT];        // row-major, as the rows come: buf[row * ncol + c] (rows x ncol)
   int nbuf[H5_NSLOT];           // rows in each block
   long job[H5_NSLOT];           // the job that writes each block, -1 when none is pending
   int slot;                     // the block being filled
   // the thread's side, read by the caller only after a join
-  double* cols;                 // the chunk being gathered, column by column: cols[c * chunk + r] (ncol x chunk)
-  int fill;                     // rows gathered in it
+  double* cols;                 // H5_BLOCK columns of a block, transposed for writing (H5_BLOCK x rows)
   hsize_t nrows;                // rows written
 } h5_group;
 
 // a job handed to the thread, in the order of the calls that made it: the file's objects are
 // made and its attributes written there too (about 600 datasets for the cat, 48 ms), so that
 // the run steps meanwhile, and each lies in the file where the calls' order puts it
-enum { JOB_BLOCK, JOB_GROUP, JOB_ATTR, JOB_ATTR_NUM, JOB_TAIL };
+enum { JOB_BLOCK, JOB_GROUP, JOB_ATTR, JOB_ATTR_NUM };
 typedef struct {
   int kind;
-  int group, slot;              // JOB_BLOCK: which group's block; JOB_GROUP, JOB_TAIL: which group
+  int group, slot;              // JOB_BLOCK: which group's block; JOB_GROUP: which group
   char* key;                    // JOB_ATTR*: the attribute's name and text (one allocation, the
   const char* value;            // caller's: freed when the slot is next used, or at the close)
   double num;                   // JOB_ATTR_NUM: its value
@@ -102,7 +97,7 @@ struct h5_out {
 
 static void work(void* ctx, int slot);
 
-// a group's chunk buffer: on huge pages where the kernel offers them, since it is tens of
+// a block of rows: on huge pages where the kernel offers them, since a group's block is tens of
 // MB (the cat's muscles: 16 MB) and otherwise thousands of first-touch page faults
 static double* rows_alloc(size_t n) {
   size_t bytes = n * sizeof(double);
@@ -214,9 +209,9 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   g->ncol = ncol;
   g->grp = -1;
   g->ds = malloc(sizeof *g->ds * (size_t)ncol);
-  g->rows = h->chunk < H5_ROWS ? (int)h->chunk : H5_ROWS;
-  for (int k = 0; k < H5_NSLOT; k++) g->buf[k] = malloc(sizeof(double) * (size_t)ncol * (size_t)g->rows);
-  g->cols = rows_alloc((size_t)ncol * (size_t)h->chunk);
+  g->rows = (int)h->chunk;
+  for (int k = 0; k < H5_NSLOT; k++) g->buf[k] = rows_alloc((size_t)ncol * (size_t)g->rows);
+  g->cols = malloc(sizeof(double) * H5_BLOCK * (size_t)g->rows);
   for (int k = 0; k < H5_NSLOT; k++) g->job[k] = -1;
   // the names the thread makes the objects with, copied: the caller's may not outlive the call
   size_t text = strlen(name) + 1;
@@ -289,68 +284,52 @@ static void make_group(h5_out* h, int k) {
   H5Sclose(sp);
   h5_leave(q);
   if (rc) g->make_failed = 1;
-  // the other blocks' pages and the chunk's touched here, off the caller's thread: a first
-  // touch costs a page fault each 4 KiB (about 6 us on a virtual machine), and the caller, which
-  // fills block 0 meanwhile, waits for this job before its first use of the others
+  // the other blocks' pages touched here, off the caller's thread: a first touch costs a page
+  // fault each 4 KiB (about 6 us on a virtual machine: 0.1 s for the cat's 20 MB block), and
+  // the caller, which fills block 0 meanwhile, waits for this job before its first use of them
   for (int s = 1; s < H5_NSLOT; s++) memset(g->buf[s], 0, sizeof(double) * (size_t)g->ncol * (size_t)g->rows);
-  memset(g->cols, 0, sizeof(double) * (size_t)g->ncol * (size_t)h->chunk);
+  memset(g->cols, 0, sizeof(double) * H5_BLOCK * (size_t)g->rows);
 }
 
-// on the file's writer thread: the chunk gathered in group k's columns (its fill rows),
-// appended to its datasets
-static void write_chunk(h5_out* h, h5_group* g) {
-  const int n = g->fill;
-  if (n == 0) return;
-  hsize_t start = g->nrows, count = (hsize_t)n, size = g->nrows + count;
-  h5_quiet q = h5_enter();
-  hid_t mem = H5Screate_simple(1, &count, NULL);
-  for (int c = 0; c < g->ncol; c++) {
-    hid_t ds = g->ds[c];
-    double* col = g->cols + (size_t)c * (size_t)h->chunk;
-    if (ds < 0 || (size > h->expect && H5Dset_extent(ds, &size) < 0)) {
-      h->write_failed = 1;
-      continue;
-    }
-    if (h->direct) {
-      // a whole chunk of the column, already in the file's type: written as it is, without
-      // HDF5's selection and copy (a short last chunk padded with zeros)
-      memset(col + n, 0, sizeof *col * (size_t)(h->chunk - count));
-      if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, &start, sizeof *col * (size_t)h->chunk, col) < 0) h->write_failed = 1;
-      continue;
-    }
-    hid_t fs = H5Dget_space(ds);
-    if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-        H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, col) < 0)
-      h->write_failed = 1;
-    H5Sclose(fs);
-  }
-  H5Sclose(mem);
-  h5_leave(q);
-  g->nrows = size;
-  g->fill = 0;
-}
-
-// on the file's writer thread: a group's block of rows, transposed into the chunk being
-// gathered, which is written each time it is full
+// on the file's writer thread: a group's block of rows, appended to its datasets
 static void flush_block(h5_out* h, int k, int slot) {
   h5_group* g = &h->group[k];
   const double* buf = g->buf[slot];
   const int nbuf = g->nbuf[slot];
-  const size_t ncol = (size_t)g->ncol, chunk = (size_t)h->chunk;
-  for (int r0 = 0; r0 < nbuf;) {
-    int n = nbuf - r0 < (int)chunk - g->fill ? nbuf - r0 : (int)chunk - g->fill;
-    for (size_t c0 = 0; c0 < ncol; c0 += H5_BLOCK) {
-      size_t nb = ncol - c0 < H5_BLOCK ? ncol - c0 : H5_BLOCK;
-      double* to = g->cols + c0 * chunk + (size_t)g->fill;
-      for (int r = 0; r < n; r++) {
-        const double* row = buf + (size_t)(r0 + r) * ncol + c0;
-        for (size_t b = 0; b < nb; b++) to[b * chunk + (size_t)r] = row[b];
-      }
+  if (nbuf == 0) return;
+  hsize_t start = g->nrows, count = (hsize_t)nbuf, size = g->nrows + count;
+  h5_quiet q = h5_enter();
+  hid_t mem = H5Screate_simple(1, &count, NULL);
+  for (int c0 = 0; c0 < g->ncol; c0 += H5_BLOCK) {
+    int nb = g->ncol - c0 < H5_BLOCK ? g->ncol - c0 : H5_BLOCK;
+    for (int r = 0; r < nbuf; r++) {
+      const double* row = buf + (size_t)r * (size_t)g->ncol + (size_t)c0;
+      for (int b = 0; b < nb; b++) g->cols[(size_t)b * (size_t)g->rows + (size_t)r] = row[b];
     }
-    g->fill += n;
-    r0 += n;
-    if (g->fill == (int)chunk) write_chunk(h, g);
+    for (int b = 0; b < nb; b++) {
+      hid_t ds = g->ds[c0 + b];
+      double* col = g->cols + (size_t)b * (size_t)g->rows;
+      if (ds < 0 || (size > h->expect && H5Dset_extent(ds, &size) < 0)) {
+        h->write_failed = 1;
+        continue;
+      }
+      if (h->direct) {
+        // the block is a whole chunk of the column, already in the file's type: written as it
+        // is, without HDF5's selection and copy (a short last block padded with zeros)
+        memset(col + nbuf, 0, sizeof *col * (size_t)(g->rows - nbuf));
+        if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, &start, sizeof *col * (size_t)g->rows, col) < 0) h->write_failed = 1;
+        continue;
+      }
+      hid_t fs = H5Dget_space(ds);
+      if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
+          H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, fs, H5P_DEFAULT, col) < 0)
+        h->write_failed = 1;
+      H5Sclose(fs);
+    }
   }
+  H5Sclose(mem);
+  h5_leave(q);
+  g->nrows = size;
 }
 
 // the thread's side of a job (or the caller's, synchronous)
@@ -361,8 +340,6 @@ static void work(void* ctx, int slot) {
     flush_block(h, j->group, j->slot);
   } else if (j->kind == JOB_GROUP) {
     make_group(h, j->group);
-  } else if (j->kind == JOB_TAIL) {
-    write_chunk(h, &h->group[j->group]);
   } else {
     h5_quiet q = h5_enter();
     if (j->kind == JOB_ATTR) attr_str(h->file, j->key, j->value);
@@ -473,14 +450,6 @@ int h5_out_close(h5_out* h, diag* err) {
   if (!h) return 0;
   for (int k = 0; k < h->ngroup && h->thread; k++)
     if (h->group[k].nbuf[h->group[k].slot] > 0) group_submit(h, k);
-  // each group's last chunk, however few rows it gathered, after the group's last block
-  for (int k = 0; k < h->ngroup; k++) {
-    h5_job* j = job_next(h);
-    if (!j) break;
-    j->kind = JOB_TAIL;
-    j->group = k;
-    out_thread_submit(h->thread);
-  }
   int bad = close_all(h);
   const h5_group* unmade = NULL;  // the first group that could not be made: the reason
   for (int k = 0; k < h->ngroup && !unmade; k++)
