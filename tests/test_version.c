@@ -18,19 +18,18 @@ static void header_matches_library(void** state) {
 static void mismatches_are_named(void** state) {
   (void)state;
   sinew_error err;
-  size_t sizes[11] = {sizeof(sinew_error),         sizeof(sinew_options),        sizeof(sinew_run_options),
-                      sizeof(sinew_run_result),    sizeof(sinew_replay_options), sizeof(sinew_replay_result),
-                      sizeof(sinew_sweep_options), sizeof(sinew_sweep_result),   sizeof(sinew_hold_options),
-                      sizeof(sinew_hold_result),   sizeof(sinew_muscle_params)};
-  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, 11, sizes, &err), 0);
+  size_t sizes[] = {SINEW_ABI_STRUCTS(SINEW_ABI_SIZEOF_)};
+  enum { NSTRUCT = sizeof sizes / sizeof sizes[0] };
+  assert_int_equal(NSTRUCT, 17);  // every public struct, the commands' own (sinew_muscle_run_options ...) too
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, NSTRUCT, sizes, &err), 0);
   // a program built with a larger SINEW_PATH_MAX (the override the header no longer has)
   sizes[0] += 4096;
-  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, 11, sizes, &err), -1);
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, NSTRUCT, sizes, &err), -1);
   assert_non_null(strstr(err.msg, "struct sinew_error is"));
   sizes[0] -= 4096;
-  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR + 1, SINEW_VERSION_MINOR, 11, sizes, &err), -1);
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR + 1, SINEW_VERSION_MINOR, NSTRUCT, sizes, &err), -1);
   assert_non_null(strstr(err.msg, "rebuild the program"));
-  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, 10, sizes, &err), -1);
+  assert_int_equal(sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, NSTRUCT - 1, sizes, &err), -1);
   assert_non_null(strstr(err.msg, "public structs"));
 }
 

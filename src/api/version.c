@@ -10,14 +10,10 @@ int sinew_abi_check(int major, int minor, int n, const size_t* sizes, sinew_erro
   if (major != SINEW_VERSION_MAJOR || minor != SINEW_VERSION_MINOR)
     return diag_set(e, "", 0, "sinew headers %d.%d against library %s: rebuild the program with this library's headers",
                     major, minor, SINEW_VERSION_STRING);
-  const size_t mine[] = {sizeof(sinew_error),         sizeof(sinew_options),        sizeof(sinew_run_options),
-                         sizeof(sinew_run_result),    sizeof(sinew_replay_options), sizeof(sinew_replay_result),
-                         sizeof(sinew_sweep_options), sizeof(sinew_sweep_result),   sizeof(sinew_hold_options),
-                         sizeof(sinew_hold_result),   sizeof(sinew_muscle_params)};
-  static const char* const names[] = {"sinew_error",         "sinew_options",        "sinew_run_options",
-                                      "sinew_run_result",    "sinew_replay_options", "sinew_replay_result",
-                                      "sinew_sweep_options", "sinew_sweep_result",   "sinew_hold_options",
-                                      "sinew_hold_result",   "sinew_muscle_params"};
+  const size_t mine[] = {SINEW_ABI_STRUCTS(SINEW_ABI_SIZEOF_)};
+#define SINEW_ABI_NAME_(s) #s,
+  static const char* const names[] = {SINEW_ABI_STRUCTS(SINEW_ABI_NAME_)};
+#undef SINEW_ABI_NAME_
   int count = (int)(sizeof mine / sizeof mine[0]);
   if (n != count || !sizes)
     return diag_set(e, "", 0, "sinew library %s has %d public structs, the program's headers %d: rebuild the program",

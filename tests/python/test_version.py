@@ -24,16 +24,18 @@ def test_version_is_the_librarys(sinew_bin):
 
 def test_mirrors_match_the_library():
     L.abi_check()  # what the import did: no exception
-    assert len(L.ABI_STRUCTS) == 11
+    assert len(L.ABI_STRUCTS) == 17
     assert [s.__name__ for s in L.ABI_STRUCTS] == [
         "sinew_error", "sinew_options", "sinew_run_options", "sinew_run_result", "sinew_replay_options",
         "sinew_replay_result", "sinew_sweep_options", "sinew_sweep_result", "sinew_hold_options",
-        "sinew_hold_result", "sinew_muscle_params"]
+        "sinew_hold_result", "sinew_muscle_params", "sinew_reflex", "sinew_muscle_run_options",
+        "sinew_muscle_run_result", "sinew_spindle_run_options", "sinew_spindle_run_result", "sinew_still_options"]
     # sizes the C compiler gives these structs on x86-64 / aarch64 Linux (LP64)
     assert ctypes.sizeof(L.sinew_error) == 4096 + 4 + 512
     assert ctypes.sizeof(L.sinew_hold_options) == 40  # with the path (the library reads no environment)
     assert ctypes.sizeof(L.sinew_hold_result) == 16
     assert ctypes.sizeof(L.sinew_muscle_params) == 48
+    assert ctypes.sizeof(L.sinew_muscle_run_options) == 64 and ctypes.sizeof(L.sinew_still_options) == 48
 
 
 class _Short(ctypes.Structure):
@@ -45,8 +47,8 @@ def test_a_mismatch_is_an_import_error_naming_the_struct():
     structs[8] = _Short  # sinew_hold_options, 8 bytes instead of 40
     with pytest.raises(ImportError, match=r"struct sinew_hold_options is 8 bytes in the program's headers and 40"):
         L.abi_check(tuple(structs))
-    with pytest.raises(ImportError, match=r"has 11 public structs, the program's headers 10"):
-        L.abi_check(tuple(structs[:10]))
+    with pytest.raises(ImportError, match=r"has 17 public structs, the program's headers 16"):
+        L.abi_check(tuple(structs[:16]))
     with pytest.raises(ImportError, match=r"sinew headers 9\.1 against library " + re.escape(sinew.__version__)):
         L.abi_check(ver="9.1.0")
 

@@ -831,11 +831,17 @@ SINEW_API int sinew_import_osim(const char* osim_path, const char* out_path, int
 // Call once at start-up: 0 if these headers and the library loaded agree (version and the
 // sizes of every public struct), else -1 with err. A mismatched build fails loudly here
 // instead of writing past a struct later.
+// The public structs, in the order their sizes go to sinew_abi_check: the one list that
+// sinew_check_header, the library (version.c) and the Python package's mirrors follow.
+#define SINEW_ABI_STRUCTS(X)                                                                          \
+  X(sinew_error) X(sinew_options) X(sinew_run_options) X(sinew_run_result) X(sinew_replay_options)    \
+  X(sinew_replay_result) X(sinew_sweep_options) X(sinew_sweep_result) X(sinew_hold_options)          \
+  X(sinew_hold_result) X(sinew_muscle_params) X(sinew_reflex) X(sinew_muscle_run_options)            \
+  X(sinew_muscle_run_result) X(sinew_spindle_run_options) X(sinew_spindle_run_result)                \
+  X(sinew_still_options)
+#define SINEW_ABI_SIZEOF_(s) sizeof(s),
 static inline int sinew_check_header(sinew_error* err) {
-  const size_t sizes[] = {sizeof(sinew_error),         sizeof(sinew_options),        sizeof(sinew_run_options),
-                          sizeof(sinew_run_result),    sizeof(sinew_replay_options), sizeof(sinew_replay_result),
-                          sizeof(sinew_sweep_options), sizeof(sinew_sweep_result),   sizeof(sinew_hold_options),
-                          sizeof(sinew_hold_result),   sizeof(sinew_muscle_params)};
+  const size_t sizes[] = {SINEW_ABI_STRUCTS(SINEW_ABI_SIZEOF_)};
   return sinew_abi_check(SINEW_VERSION_MAJOR, SINEW_VERSION_MINOR, (int)(sizeof sizes / sizeof sizes[0]), sizes, err);
 }
 

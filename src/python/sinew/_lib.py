@@ -190,10 +190,58 @@ class sinew_muscle_params(ctypes.Structure):
                 ("mass", ctypes.c_double)]
 
 
-# the public structs in sinew_check_header's order (sinew.h): their sizes go to sinew_abi_check
+# the commands' own runs (sinew_muscle_run, sinew_spindle_run, sinew_still), mirrored for the
+# ABI check; the package itself runs them through the command
+_progress = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double, ctypes.c_void_p)
+
+
+class sinew_muscle_run_options(ctypes.Structure):
+    _fields_ = [("muscle", ctypes.c_char_p),
+                ("drive", ctypes.c_char_p),
+                ("dt", ctypes.c_double),
+                ("out_dt", ctypes.c_double),
+                ("out", ctypes.c_char_p),
+                ("progress", _progress),
+                ("user", ctypes.c_void_p),
+                ("path", ctypes.c_char_p)]
+
+
+class sinew_muscle_run_result(ctypes.Structure):
+    _fields_ = [("name", ctypes.c_char * 64),
+                ("span", ctypes.c_double),
+                ("f0", ctypes.c_double),
+                ("lmax", ctypes.c_double)]
+
+
+class sinew_spindle_run_options(ctypes.Structure):
+    _fields_ = [("drive", ctypes.c_char_p),
+                ("dt", ctypes.c_double),
+                ("out_dt", ctypes.c_double),
+                ("out", ctypes.c_char_p),
+                ("progress", _progress),
+                ("user", ctypes.c_void_p)]
+
+
+class sinew_spindle_run_result(ctypes.Structure):
+    _fields_ = [("rows", ctypes.c_long),
+                ("span", ctypes.c_double)]
+
+
+class sinew_still_options(ctypes.Structure):
+    _fields_ = [("q", ctypes.POINTER(ctypes.c_double)),
+                ("camera", ctypes.c_char_p),
+                ("width", ctypes.c_int),
+                ("height", ctypes.c_int),
+                ("out", ctypes.c_char_p),
+                ("stop", ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p)),
+                ("user", ctypes.c_void_p)]
+
+
+# the public structs in SINEW_ABI_STRUCTS' order (sinew.h): their sizes go to sinew_abi_check
 ABI_STRUCTS = (sinew_error, sinew_options, sinew_run_options, sinew_run_result, sinew_replay_options,
                sinew_replay_result, sinew_sweep_options, sinew_sweep_result, sinew_hold_options, sinew_hold_result,
-               sinew_muscle_params)
+               sinew_muscle_params, sinew_reflex, sinew_muscle_run_options, sinew_muscle_run_result,
+               sinew_spindle_run_options, sinew_spindle_run_result, sinew_still_options)
 
 
 def _candidates():
