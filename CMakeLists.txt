@@ -152,7 +152,8 @@ add_executable(sinew_cli
   src/cli/cmd_spindle.c
   src/cli/cmd_sweep.c
   src/cli/cmd_hold.c
-  src/cli/cmd_import_osim.c)
+  src/cli/cmd_import_osim.c
+  src/cli/cli_data.c)
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_include_directories(sinew_cli PRIVATE src/cli)
 target_compile_definitions(sinew_cli PRIVATE _POSIX_C_SOURCE=200809L SINEW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -50,6 +50,14 @@ static int commit_out(out_stage* st, csv_writer* w, sinew_error* err) {
   return csv_writer_close(w, D(err)) || out_stage_commit(st, D(err)) ? 1 : 0;
 }
 
+// the steps over a drive's span within every run's bounds, else -1 with err naming the drive
+// (its span is at fault)
+static int span_check(double dt, double out_dt, double span, const char* drive, sinew_error* err) {
+  if (!steps_check(dt, out_dt, span, 1, NULL, NULL, D(err))) return 0;
+  if (err) snprintf(err->file, sizeof err->file, "%s", drive);
+  return -1;
+}
+
 int sinew_muscle_run(const sinew_muscle_run_options* o, sinew_muscle_run_result* res, sinew_error* err) {
   if (res) memset(res, 0, sizeof *res);
   if (!o || !o->muscle || !o->drive)
@@ -80,10 +88,7 @@ int sinew_muscle_run(const sinew_muscle_run_options* o, sinew_muscle_run_result*
     rc = 2;
   } else {
     span = csv_at(&drive, drive.nrow - 1, dr.col_t) - csv_at(&drive, 0, dr.col_t);
-    if (steps_check(dt, out_dt, span, 1, NULL, NULL, D(err))) {
-      if (err) snprintf(err->file, sizeof err->file, "%s", o->drive);  // the drive's span is at fault
-      rc = 2;
-    }
+    if (span_check(dt, out_dt, span, o->drive, err)) rc = 2;
   }
   out_stage* st = NULL;
   csv_writer w;
@@ -200,8 +205,7 @@ int sinew_spindle_run(const sinew_spindle_run_options* o, sinew_spindle_run_resu
   const double span = t.nrow > 0 ? csv_at(&t, t.nrow - 1, 0) - csv_at(&t, 0, 0) : 0;
   if (spindle_drive_resolve(&t, &dr, D(err))) {
     rc = 2;
-  } else if (steps_check(dt, out_dt, span, 1, NULL, NULL, D(err))) {
-    if (err) snprintf(err->file, sizeof err->file, "%s", o->drive);  // the drive's span is at fault
+  } else if (span_check(dt, out_dt, span, o->drive, err)) {
     rc = 2;
   }
   out_stage* st = NULL;

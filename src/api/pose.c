@@ -107,3 +107,7 @@ int sinew_check_steps(double dt, double out_dt, double span, int any_out_dt, lon
 }
 
 int sinew_have_ffmpeg(void) { return render_have_ffmpeg(); }
+
+void sinew_print_error(const sinew_error* err) {
+  if (err) diag_print((const diag*)err);
+}

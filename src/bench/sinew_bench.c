@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli.h"  // cli_find_data (src/cli/cli_data.c)
 #include "csv.h"
 #include "sinew/sinew.h"
 #include "limb.h"
@@ -26,24 +27,6 @@
 // main before any benchmark runs, then only read.
 static int bench_vm_path = -1;
 static const char* bench_vm_path_name;
-
-// exit statuses, as the sinew command's
-#define EXIT_RUN_FAILED 1
-#define EXIT_BAD_INPUT 2
-#define CLI_DEG SINEW_DEG
-
-// A shipped data file (e.g. "muscles/vm4_example.xml"): as given, then in the source tree,
-// then in the installed data directory (the sinew command's cli_find_data). Writes the path
-// found into out; -1 (out: rel) if none is readable.
-static int cli_find_data(const char* rel, char* out, int size) {
-  const char* roots[] = {".", SINEW_SOURCE_DIR, SINEW_DATA_DIR};
-  for (size_t k = 0; k < sizeof roots / sizeof roots[0]; k++) {
-    snprintf(out, (size_t)size, "%s/%s", roots[k], rel);
-    if (access(out, R_OK) == 0) return 0;
-  }
-  snprintf(out, (size_t)size, "%s", rel);
-  return -1;
-}
 
 // the limb's camera preset renders/NAME.cam
 static int load_camera(const limb_model* m, render_camera* cam) {

@@ -103,14 +103,7 @@ int cli_poll_interrupted(double fraction, void* user) {
   return stop_signal;
 }
 
-void cli_print_error(const sinew_error* err) {
-  if (err->file[0] && err->line > 0)
-    fprintf(stderr, "sinew: %s:%d: %s\n", err->file, err->line, err->msg);
-  else if (err->file[0])
-    fprintf(stderr, "sinew: %s: %s\n", err->file, err->msg);
-  else
-    fprintf(stderr, "sinew: %s\n", err->msg);
-}
+void cli_print_error(const sinew_error* err) { sinew_print_error(err); }
 
 int cli_interrupted_exit(const char* cmd) {
   int sig = stop_signal;
@@ -119,15 +112,6 @@ int cli_interrupted_exit(const char* cmd) {
   return 128 + sig;
 }
 
-int cli_find_data(const char* rel, char* out, int size) {
-  const char* roots[] = {".", SINEW_SOURCE_DIR, SINEW_DATA_DIR};
-  for (size_t k = 0; k < sizeof roots / sizeof roots[0]; k++) {
-    snprintf(out, (size_t)size, "%s/%s", roots[k], rel);
-    if (access(out, R_OK) == 0) return 0;
-  }
-  snprintf(out, (size_t)size, "%s", rel);
-  return -1;
-}
 
 // SINEW_VM_PATH, read and checked once here, before any command, and passed to the library as
 // an argument (sinew_options' path and the experiments'; vm_data_set_path): the library

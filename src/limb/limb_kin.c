@@ -307,6 +307,21 @@ static int solve3(const double* J, const double* r, double* x) {
   return 1;
 }
 
+// a segment that does not wrap: straight from a to b, its tangent points its ends
+static void straight_segment(const double* a, const double* b, double* len, double* ua, double* ub, double* t1,
+                             double* t2) {
+  double d[3];
+  v3_sub(d, b, a);
+  *len = v3_norm(d);
+  double inv = *len > 0 ? 1.0 / *len : 0.0;
+  for (int i = 0; i < 3; i++) {
+    ua[i] = d[i] * inv;
+    ub[i] = -ua[i];
+    t1[i] = a[i];
+    t2[i] = b[i];
+  }
+}
+
 // One way round (sense +-1 about n = A x B in the scaled space): the shortest path's length
 // and tangent points; 0 if Newton did not converge.
 static int geo_way(const double* r, const double* ir2, const double* a, const double* b, const double* A,
@@ -444,18 +459,7 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
       }
     }
   }
-  if (!wrapped) {
-    double d[3];
-    v3_sub(d, b, a);
-    *len = v3_norm(d);
-    double inv = *len > 0 ? 1.0 / *len : 0.0;
-    for (int i = 0; i < 3; i++) {
-      ua[i] = d[i] * inv;
-      ub[i] = -ua[i];
-      t1[i] = a[i];
-      t2[i] = b[i];
-    }
-  }
+  if (!wrapped) straight_segment(a, b, len, ua, ub, t1, t2);
   return wrapped;
 }
 
@@ -553,18 +557,7 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
       }
     }
   }
-  if (!wrapped) {
-    double d[3];
-    v3_sub(d, b, a);
-    *len = v3_norm(d);
-    double inv = *len > 0 ? 1.0 / *len : 0.0;
-    for (int i = 0; i < 3; i++) {
-      ua[i] = d[i] * inv;
-      ub[i] = -ua[i];
-      t1[i] = a[i];
-      t2[i] = b[i];
-    }
-  }
+  if (!wrapped) straight_segment(a, b, len, ua, ub, t1, t2);
   return wrapped;
 }
 

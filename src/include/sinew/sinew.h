@@ -731,6 +731,9 @@ SINEW_API int sinew_check_steps(double dt, double out_dt, double span, int any_o
                                 sinew_error* err);
 // 1 if ffmpeg (movies) is on the PATH, else 0.
 SINEW_API int sinew_have_ffmpeg(void);
+// err on standard error as the sinew command prints it: "sinew: FILE:LINE: message" (the file
+// and line where known).
+SINEW_API void sinew_print_error(const sinew_error* err);
 // the building blocks of sinew_run, sinew_replay and sinew_sweep, which use this header alone
 
 // The model's identity: the 64-bit FNV-1a hash of its parsed parameters that a state names
