@@ -9,9 +9,10 @@
 #include <string.h>
 
 #include "sinew/sinew.h"
+#include "sinew/units.h"
 #include "test_support.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG SINEW_DEG
 
 
 // the data's state header (api.c's state_head): magic, version, size, model hash, steps,

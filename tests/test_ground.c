@@ -7,6 +7,7 @@
 
 #include "limb.h"
 #include "sim.h"
+#include "sinew/units.h"
 #include "test_support.h"
 
 #define G 9.8066
@@ -327,7 +328,7 @@ static void three_d_contact_holds_a_leaning_rod(void** state) {
   double moment = tip[1] * f[2] - tip[2] * f[1] + com[2] * mg;  // about x: contact + gravity
   printf("# 3-D rod leaning on its tip at %.2f deg: f = (%.2e, %.5f, %.5f) N; moment about the hinge %.2e N m "
          "(gravity's %.4f)\n",
-         sim_q(s)[0] / (3.14159265358979323846 / 180.0), f[0], f[1], f[2], moment, com[2] * mg);
+         sim_q(s)[0] / SINEW_DEG, f[0], f[1], f[2], moment, com[2] * mg);
   assert_true(o->on[0] == 1.0);
   assert_true(fabs(moment) < 1e-4 * fabs(com[2] * mg));
   assert_true(fabs(f[0]) < 1e-6);

@@ -9,10 +9,11 @@
 
 #include "limb.h"
 #include "osim_import.h"
+#include "sinew/units.h"
 #include "test_support.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
-#define PI 3.14159265358979323846
+#define DEG SINEW_DEG
+#define PI SINEW_PI
 
 static char limbs_dir[128];
 

@@ -3,9 +3,10 @@
 #include <string.h>
 
 #include "limb.h"
+#include "sinew/units.h"
 #include "test_support.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG SINEW_DEG
 
 // limbs.md B.7 "2-D validation table": moment arms [cm], 3-D and 2-D, at the natural posture
 // (N) and three sweeps: A ankle_extension -28, K knee_extension -121.2, H hip_flexion -80.5

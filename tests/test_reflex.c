@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "sinew/sinew.h"
+#include "sinew/units.h"
 #include "test_support.h"
 
 static int setup(void** state) {
@@ -138,7 +139,7 @@ static void delay_lines_are_bounded(void** state) {
 // after 800 steps
 static void reflex_run(sinew_model* m, const char* file, const sinew_reflex* list, int n, double* out) {
   sinew_error err;
-  double q[2] = {0.0, 90 * 3.14159265358979323846 / 180}, u[6];
+  double q[2] = {0.0, 90 * SINEW_DEG}, u[6];
   sinew_hold_options ho = {.cocontraction = 0.05};
   assert_int_equal(sinew_hold(m, q, &ho, u, NULL, NULL, &err), 0);
   sinew_data* d = sinew_data_new(m, q, NULL, &err);

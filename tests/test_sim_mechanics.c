@@ -7,9 +7,10 @@
 #include "sim.h"
 #include <ode/ode.h>
 
+#include "sinew/units.h"
 #include "test_support.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG SINEW_DEG
 
 static limb_model* load(const char* path) {
   diag err;

@@ -8,9 +8,10 @@
 #include <unistd.h>
 
 #include "limb.h"
+#include "sinew/units.h"
 #include "test_support.h"
 
-#define PI 3.14159265358979323846
+#define PI SINEW_PI
 
 static char dir_[128];
 

@@ -33,6 +33,7 @@
 
 #include "stage.h"
 #include "xml_util.h"
+#include "sinew/units.h"
 
 #define NAME_MAX_ 64
 #define MAX_BODIES 64
@@ -43,8 +44,6 @@
 #define MAX_MWRAPS 8            // path wraps per muscle
 #define MAX_NOTES 256
 #define MAX_TYPES 8             // fibre types in a --fiber-types table
-#define PI_ 3.14159265358979323846
-#define DEG (PI_ / 180.0)
 #define PLANAR_TOL_DEG 5.0      // --planar: the most a hinge axis may deviate from z
 #define PLANAR_WRAP_DEG 15.0    // and a cylinder that becomes a circle (arm26's TRI: 8 deg, limbs.md A.4)
 #define RANGE_MAX_DEG 179.0     // sinew's hinge range (limb_load: ODE's hinge angle)
@@ -430,7 +429,7 @@ static int read_coordinate(imp* s, const xmlNode* jn, ojoint* j, const char* cna
     if (cname && strcmp(nm, cname)) continue;
     char what[256];
     snprintf(what, sizeof what, "coordinate '%s'", nm);
-    double range[2] = {-PI_, PI_}, def = 0;
+    double range[2] = {-SINEW_PI, SINEW_PI}, def = 0;
     if (read_opt(s, c, "range", 2, range, what) || read_opt(s, c, "default_value", 1, &def, what)) return -1;
     if (!(range[0] < range[1]))
       return diag_set(s->err, s->file, xml_line(c), "coordinate '%s': <range> lower limit is not below the upper", nm);
@@ -827,7 +826,7 @@ static void to_sinew(const imp* s, int b, const double* p, double* out) {
 static int project_planar(imp* s) {
   for (int k = 1; k < s->nsb; k++) {
     sbody_t* b = &s->sb[k];
-    double dev = acos(fmin(1.0, fabs(b->axis[2]))) / DEG;
+    double dev = acos(fmin(1.0, fabs(b->axis[2]))) / SINEW_DEG;
     note(s, "--planar: joint '%s' axis (%.4f, %.4f, %.4f) is %.2f deg from %sz", s->joint[b->joint].coord, b->axis[0],
          b->axis[1], b->axis[2], dev, b->axis[2] < 0 ? "-" : "+");
     if (dev > PLANAR_TOL_DEG)
@@ -851,7 +850,7 @@ static int project_planar(imp* s) {
       continue;
     }
     double z[3] = {o->Rw[2], o->Rw[5], o->Rw[8]};
-    double dev = acos(fmin(1.0, fabs(z[2]))) / DEG;
+    double dev = acos(fmin(1.0, fabs(z[2]))) / SINEW_DEG;
     if (dev > PLANAR_WRAP_DEG) {
       note(s, "--planar: wrap '%s' axis is %.2f deg from z: left out (no circle in the plane)", o->name, dev);
       o->radius = -1.0;
@@ -938,9 +937,9 @@ static int wrap_decide(const owrap* o, const pose* P, const double* a, const dou
     *dir = cr >= 0 ? 1 : -1;
     return 1;
   }
-  double qa = atan2(wa[1], wa[0]), qb = atan2(wb[1], wb[0]), qq = o->qaxis == 0 ? (o->qsign > 0 ? 0.0 : PI_)
-                                                                                 : (o->qsign > 0 ? 0.5 * PI_ : -0.5 * PI_);
-  double d1 = fmod(qq - qa + 4 * PI_, 2 * PI_), d2 = fmod(qb - qa + 4 * PI_, 2 * PI_);
+  double qa = atan2(wa[1], wa[0]), qb = atan2(wb[1], wb[0]), qq = o->qaxis == 0 ? (o->qsign > 0 ? 0.0 : SINEW_PI)
+                                                                                 : (o->qsign > 0 ? 0.5 * SINEW_PI : -0.5 * SINEW_PI);
+  double d1 = fmod(qq - qa + 4 * SINEW_PI, 2 * SINEW_PI), d2 = fmod(qb - qa + 4 * SINEW_PI, 2 * SINEW_PI);
   const int sd = d1 < d2 ? 1 : -1;
   // limb_wrap_segment's rule: tangent points on the side, wrapped if the arc is positive
   double lta = sqrt(ra2 - r * r), ltb = sqrt(rb2 - r * r);
@@ -1144,7 +1143,7 @@ static void comment_text(FILE* fp, const char* t) {
 
 // radians to degrees, rounded to 1e-6 deg: the files' radians are rounded (-1.57079633), and
 // their last digits would otherwise show as -90.0000001836389
-static double deg6(double rad) { return round(rad / DEG * 1e6) / 1e6; }
+static double deg6(double rad) { return round(rad / SINEW_DEG * 1e6) / 1e6; }
 
 static void write_body(imp* s, FILE* fp, int k, int depth) {
   const sbody_t* b = &s->sb[k];
@@ -1173,7 +1172,7 @@ static void write_body(imp* s, FILE* fp, int k, int depth) {
     write_vec(fp, b->axis);
     fprintf(fp, "\" range=\"%s %s\" init=\"%s\" damping=\"0.05\"", num(lo, x), num(hi, y), num(def, z));
     if (j->sign != 1.0) fputs(" sign=\"-1\"", fp);
-    if (j->offset != 0.0) fprintf(fp, " offset=\"%s\"", num(j->offset / DEG, x));
+    if (j->offset != 0.0) fprintf(fp, " offset=\"%s\"", num(j->offset / SINEW_DEG, x));
     fputs("/>\n", fp);
     fprintf(fp, "%s  <geom type=\"capsule\" from=\"0 0 0\" to=\"", ind);
     write_vec(fp, b->tip);
@@ -1420,7 +1419,7 @@ static int import_doc(imp* s, xmlDoc* doc) {
   }
   for (int k = 1; k < s->nsb; k++) {
     ojoint* j = &s->joint[s->sb[k].joint];
-    double lo = fmax(j->lo, -RANGE_MAX_DEG * DEG), hi = fmin(j->hi, RANGE_MAX_DEG * DEG);
+    double lo = fmax(j->lo, -RANGE_MAX_DEG * SINEW_DEG), hi = fmin(j->hi, RANGE_MAX_DEG * SINEW_DEG);
     if (lo != j->lo || hi != j->hi) {
       char x[32], y[32];
       note(s, "coordinate '%s': range %s .. %s deg narrowed to within +-%g deg (sinew's hinge stops)", j->coord,

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "limb.h"
+#include "sinew/units.h"
 
 // ---------------------------------------------------------------------------
 // small 3-vector helpers
@@ -307,6 +308,31 @@ static int solve3(const double* J, const double* r, double* x) {
   return 1;
 }
 
+// a wrapped segment's tangent points q1, q2 (body frame) in the world, body pose (R, x)
+static void tangent_points_world(const double* R, const double* x, const double* q1, const double* q2, double* t1,
+                                 double* t2) {
+  m3_mul(t1, R, q1);
+  m3_mul(t2, R, q2);
+  for (int i = 0; i < 3; i++) {
+    t1[i] += x[i];
+    t2[i] += x[i];
+  }
+}
+
+// a wrapped segment's unit vectors from its ends toward their tangent points
+static void end_directions(const double* a, const double* b, const double* t1, const double* t2, double* ua,
+                           double* ub) {
+  double d1[3], d2[3];
+  v3_sub(d1, t1, a);
+  v3_sub(d2, t2, b);
+  double n1 = v3_norm(d1), n2 = v3_norm(d2);
+  double i1 = n1 > 0 ? 1.0 / n1 : 0.0, i2 = n2 > 0 ? 1.0 / n2 : 0.0;
+  for (int i = 0; i < 3; i++) {
+    ua[i] = d1[i] * i1;
+    ub[i] = d2[i] * i2;
+  }
+}
+
 // a segment that does not wrap: straight from a to b, its tangent points its ends
 static void straight_segment(const double* a, const double* b, double* len, double* ua, double* ub, double* t1,
                              double* t2) {
@@ -341,7 +367,7 @@ static int geo_way(const double* r, const double* ir2, const double* a, const do
   double c0 = v3_dot(P.T0, t2s), cr[3];
   v3_cross(cr, P.T0, t2s);
   double ang = atan2(v3_dot(cr, N), c0);
-  if (ang < 0) ang += 2.0 * 3.14159265358979323846;
+  if (ang < 0) ang += 2.0 * SINEW_PI;
   double u[3] = {0, 0, 0}, prev[3] = {r[0] * P.T0[0], r[1] * P.T0[1], r[2] * P.T0[2]}, q[3];
   v3_cross(q, N, P.T0);
   for (int k = 1; k <= 16; k++) {
@@ -442,20 +468,8 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
           q1[i] = c[i] + T1[pick][0] * E[0][i] + T1[pick][1] * E[1][i] + T1[pick][2] * E[2][i];
           q2[i] = c[i] + T2[pick][0] * E[0][i] + T2[pick][1] * E[1][i] + T2[pick][2] * E[2][i];
         }
-        m3_mul(t1, R, q1);
-        m3_mul(t2, R, q2);
-        for (int i = 0; i < 3; i++) {
-          t1[i] += x[i];
-          t2[i] += x[i];
-        }
-        double d1[3], d2[3];
-        v3_sub(d1, t1, a);
-        v3_sub(d2, t2, b);
-        double n1 = v3_norm(d1), n2 = v3_norm(d2);
-        for (int i = 0; i < 3; i++) {
-          ua[i] = n1 > 0 ? d1[i] / n1 : 0.0;
-          ub[i] = n2 > 0 ? d2[i] / n2 : 0.0;
-        }
+        tangent_points_world(R, x, q1, q2, t1, t2);
+        end_directions(a, b, t1, t2, ua, ub);
       }
     }
   }
@@ -539,22 +553,9 @@ int limb_wrap_segment(const limb_model* m, int w, const double* R, const double*
           q1[i] = c[i] + p1x * e1[i] + p1y * e2[i] + z1 * n[i];
           q2[i] = c[i] + p2x * e1[i] + p2y * e2[i] + z2 * n[i];
         }
-        m3_mul(t1, R, q1);
-        m3_mul(t2, R, q2);
-        for (int i = 0; i < 3; i++) {
-          t1[i] += x[i];
-          t2[i] += x[i];
-        }
+        tangent_points_world(R, x, q1, q2, t1, t2);
       }
-      double d1[3], d2[3];
-      v3_sub(d1, t1, a);
-      v3_sub(d2, t2, b);
-      double n1 = v3_norm(d1), n2 = v3_norm(d2);
-      double i1 = n1 > 0 ? 1.0 / n1 : 0.0, i2 = n2 > 0 ? 1.0 / n2 : 0.0;
-      for (int i = 0; i < 3; i++) {
-        ua[i] = d1[i] * i1;
-        ub[i] = d2[i] * i2;
-      }
+      end_directions(a, b, t1, t2, ua, ub);
     }
   }
   if (!wrapped) straight_segment(a, b, len, ua, ub, t1, t2);
