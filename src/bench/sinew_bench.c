@@ -588,7 +588,11 @@ static int bench_cat_formats(const char* dir) {
     double wall_s, bytes;
   } runs[] = {{SINEW_FORMAT_CSV, 0, NULL, 0, 0}, {SINEW_FORMAT_H5, 0, NULL, 0, 0}, {SINEW_FORMAT_H5, 1, NULL, 0, 0},
               {SINEW_FORMAT_CSV, 0, "t", 0, 0}};
-  for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+  // the best of 3 in turn (the gzip run, 3 times the others' length, once): a single run of
+  // each moved the writing's share by 40 % from one bench to the next on this 2-core machine
+  for (size_t n = 0; n < 3 * (sizeof runs / sizeof runs[0]); n++) {
+    size_t k = n % (sizeof runs / sizeof runs[0]);
+    if (runs[k].compress && n >= sizeof runs / sizeof runs[0]) continue;
     sinew_run_options o = {.duration = 60.0, .excitation = "limbs/cat_walk_excitation.csv", .out_dir = dir,
                            .path = bench_vm_path_name,
                            .format = runs[k].format, .compress = runs[k].compress, .outputs = runs[k].outputs,
@@ -596,7 +600,8 @@ static int bench_cat_formats(const char* dir) {
     sinew_run_result res;
     double t0 = now();
     int rc = sinew_run(m, &o, &res, &err);
-    runs[k].wall_s = now() - t0;
+    double wall_s = now() - t0;
+    runs[k].wall_s = n < sizeof runs / sizeof runs[0] ? wall_s : fmin(runs[k].wall_s, wall_s);
     runs[k].bytes = remove_outputs(dir);
     if (rc) {
       diag_print((const diag*)&err);

@@ -22,6 +22,10 @@
 // transposes and writes the other
 #define H5_NSLOT 2
 #define H5_MAXGROUP 8
+// jobs queued at most: the setup's own (each group's, an attribute for each option, joint and
+// override of the run) wait behind the creation of the muscles' datasets (the cat's 500: 35 ms)
+// without holding the caller up; with 16 the cat's run waited 60-110 ms there
+#define H5_NJOB 256
 
 // Debian's libhdf5 is the serial build, not thread-safe: the runs of a sweep on several
 // threads take turns inside it. The only process-wide state here, and it is HDF5's.
@@ -67,11 +71,13 @@ typedef struct h5_group {
 
 // a job handed to the thread, in the order of the calls that made it: the file's objects are
 // made and its attributes written there too (about 600 datasets for the cat, 48 ms), so that
-// the run steps meanwhile, and each lies in the file where the calls' order puts it
-enum { JOB_BLOCK, JOB_GROUP, JOB_ATTR, JOB_ATTR_NUM };
+// the run steps meanwhile, and each lies in the file where the calls' order puts it; a group's
+// blocks are touched (JOB_TOUCH) before its datasets are made, since the caller needs block 1
+// as soon as block 0 is full (the cat's muscles: 33 ms into the run, before their datasets are)
+enum { JOB_BLOCK, JOB_TOUCH, JOB_GROUP, JOB_ATTR, JOB_ATTR_NUM };
 typedef struct {
   int kind;
-  int group, slot;              // JOB_BLOCK: which group's block; JOB_GROUP: which group
+  int group, slot;              // JOB_BLOCK: which group's block; JOB_TOUCH and JOB_GROUP: which group
   char* key;                    // JOB_ATTR*: the attribute's name and text (one allocation, the
   const char* value;            // caller's: freed when the slot is next used, or at the close)
   double num;                   // JOB_ATTR_NUM: its value
@@ -89,7 +95,7 @@ struct h5_out {
   // attributes, the blocks as they filled up): the file's bytes (where each object and chunk
   // lies) never depend on the thread's timing
   out_thread* thread;
-  h5_job jobs[H5_NSLOT * H5_MAXGROUP];
+  h5_job jobs[H5_NJOB];
   int failed;                   // an allocation failed (a job never made): the close reports it
   int write_failed;             // (the thread's) a write failed
   char* path;
@@ -161,7 +167,7 @@ h5_out* h5_out_open(out_stage* st, const char* path, int gzip, long nrows, diag*
 // the ring of jobs, made at the first one (h5_out_sync has been called by then); false, with
 // the close to report it, when out of memory
 static int have_thread(h5_out* h) {
-  if (!h->thread) h->thread = out_thread_new(H5_NSLOT * H5_MAXGROUP, h->sync, work, h);
+  if (!h->thread) h->thread = out_thread_new(H5_NJOB, h->sync, work, h);
   if (!h->thread) h->failed = 1;
   return h->thread != NULL;
 }
@@ -240,10 +246,14 @@ int h5_out_group(h5_out* h, const char* name, int ncol, const char* const* names
   }
   h->ngroup++;  // from here on, the close frees it
   h5_job* j = job_next(h);
+  j->kind = JOB_TOUCH;
+  j->group = h->ngroup - 1;
+  long touched = out_thread_submit(h->thread);
+  for (int k = 1; k < H5_NSLOT; k++) g->job[k] = touched;  // blocks 1.. are the thread's till then
+  j = job_next(h);
   j->kind = JOB_GROUP;
   j->group = h->ngroup - 1;
-  long made = out_thread_submit(h->thread);
-  for (int k = 1; k < H5_NSLOT; k++) g->job[k] = made;  // it touches blocks 1.. (make_group)
+  out_thread_submit(h->thread);
   return h->ngroup - 1;
 }
 
@@ -284,9 +294,14 @@ static void make_group(h5_out* h, int k) {
   H5Sclose(sp);
   h5_leave(q);
   if (rc) g->make_failed = 1;
-  // the other blocks' pages touched here, off the caller's thread: a first touch costs a page
-  // fault each 4 KiB (about 6 us on a virtual machine: 0.1 s for the cat's 20 MB block), and
-  // the caller, which fills block 0 meanwhile, waits for this job before its first use of them
+}
+
+// on the file's writer thread: the other blocks' pages touched, off the caller's thread: a
+// first touch costs a page fault each 4 KiB (about 6 us on a virtual machine: 0.1 s for the
+// cat's 20 MB block), and the caller, which fills block 0 meanwhile, waits for this job before
+// its first use of them
+static void touch_group(h5_out* h, int k) {
+  h5_group* g = &h->group[k];
   for (int s = 1; s < H5_NSLOT; s++) memset(g->buf[s], 0, sizeof(double) * (size_t)g->ncol * (size_t)g->rows);
   memset(g->cols, 0, sizeof(double) * H5_BLOCK * (size_t)g->rows);
 }
@@ -338,6 +353,8 @@ static void work(void* ctx, int slot) {
   const h5_job* j = &h->jobs[slot];
   if (j->kind == JOB_BLOCK) {
     flush_block(h, j->group, j->slot);
+  } else if (j->kind == JOB_TOUCH) {
+    touch_group(h, j->group);
   } else if (j->kind == JOB_GROUP) {
     make_group(h, j->group);
   } else {
