@@ -193,6 +193,26 @@ static void test_ellipsoid_brute_force(void** state) {
   limb_free(m);
 }
 
+// where Newton from the sphere's answer stalls: arm26's TRIlonghh (35 x 20 x 20 mm) with the
+// ends of TRIlong's wrapped segment at a shoulder elevation of 114 deg (principal frame, from
+// the centre). The other way round (185.1 mm) was taken before the continuation (geo_way).
+static void test_ellipsoid_continuation(void** state) {
+  (void)state;
+  const double r[3] = {0.035, 0.02, 0.02}, c[3] = {0.001, -0.002, 0.003};
+  limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
+  ell e = {{c[0], c[1], c[2]}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {r[0], r[1], r[2]}};
+  const double pa[3] = {-0.04137832614459331, 0.024779683603106027, -0.0052020038123474777},
+               pb[3] = {0.055956683912619917, -0.09299958474029979, 0.028101887189919201};
+  double a[3], b[3];
+  for (int i = 0; i < 3; i++) a[i] = c[i] + pa[i], b[i] = c[i] + pb[i];
+  int wr;
+  double L = seg(m, a, b, &wr, NULL, NULL), want = brute(&e, a, b);
+  assert_int_equal(wr, 1);
+  assert_near(L, want, 1e-6);
+  print_message("continuation: L %.6f m, brute force %.6f m\n", L, want);
+  limb_free(m);
+}
+
 // onset: the line just clear of the surface is straight, just cutting it wraps, and the
 // length and its gradient (the moment arm's) agree across
 static void test_ellipsoid_onset_and_velocity(void** state) {
@@ -249,6 +269,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_sphere_exact),
       cmocka_unit_test(test_ellipsoid_brute_force),
+      cmocka_unit_test(test_ellipsoid_continuation),
       cmocka_unit_test(test_ellipsoid_onset_and_velocity),
       cmocka_unit_test(test_ellipsoid_side),
   };

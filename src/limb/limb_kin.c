@@ -238,6 +238,7 @@ void limb_path_free(limb_path* p) {
 // taken, or with a side (wrap_dir) the one whose tangent points' midpoint lies on it.
 #define GEO_STEPS 64
 #define GEO_ITER 30
+#define GEO_STAGES 4
 
 // the geodesic from x0 along unit v0 over arc length s; x, v at its end
 static void geodesic(const double* ir2, const double* x0, const double* v0, double s, double* x, double* v) {
@@ -348,47 +349,53 @@ static void straight_segment(const double* a, const double* b, double* len, doub
   }
 }
 
-// One way round (sense +-1 about n = A x B in the scaled space): the shortest path's length
-// and tangent points; 0 if Newton did not converge.
-static int geo_way(const double* r, const double* ir2, const double* a, const double* b, const double* A,
-                   const double* B, const double* n, double sense, double* len, double* T1, double* T2) {
+// One way round (sense +-1 about n = A x B in the scaled space): the start, the exact answer
+// on the sphere that x_i / r_i maps the ellipsoid to (P, and u = (alpha, beta, s))
+static void geo_start(const double* r, const double* ir2, const double* a, const double* b, const double* A,
+                      const double* B, const double* n, double sense, geo_problem* P, double* u) {
   double N[3] = {sense * n[0], sense * n[1], sense * n[2]}, la = v3_norm(A), lb = v3_norm(B), ah[3], bh[3], pa[3], pb[3];
   for (int i = 0; i < 3; i++) ah[i] = A[i] / la, bh[i] = B[i] / lb;
   v3_cross(pa, N, ah);
   v3_cross(pb, N, bh);
-  geo_problem P = {r, ir2, a, b, {0}, {0}, {0}};
+  *P = (geo_problem){r, ir2, a, b, {0}, {0}, {0}};
   double t2s[3];
   const double ka = sqrt(la * la - 1.0) / (la * la), kb = sqrt(lb * lb - 1.0) / (lb * lb);
   for (int i = 0; i < 3; i++) {
-    P.T0[i] = A[i] / (la * la) + ka * pa[i];
+    P->T0[i] = A[i] / (la * la) + ka * pa[i];
     t2s[i] = B[i] / (lb * lb) - kb * pb[i];
   }
   // the arc from T1 to T2 about N, mapped back: its chords start s
-  double c0 = v3_dot(P.T0, t2s), cr[3];
-  v3_cross(cr, P.T0, t2s);
+  double c0 = v3_dot(P->T0, t2s), cr[3];
+  v3_cross(cr, P->T0, t2s);
   double ang = atan2(v3_dot(cr, N), c0);
   if (ang < 0) ang += 2.0 * SINEW_PI;
-  double u[3] = {0, 0, 0}, prev[3] = {r[0] * P.T0[0], r[1] * P.T0[1], r[2] * P.T0[2]}, q[3];
-  v3_cross(q, N, P.T0);
+  double prev[3] = {r[0] * P->T0[0], r[1] * P->T0[1], r[2] * P->T0[2]}, q[3];
+  u[0] = u[1] = u[2] = 0.0;
+  v3_cross(q, N, P->T0);
   for (int k = 1; k <= 16; k++) {
     double f = ang * k / 16, p[3];
-    for (int i = 0; i < 3; i++) p[i] = r[i] * (cos(f) * P.T0[i] + sin(f) * q[i]);
+    for (int i = 0; i < 3; i++) p[i] = r[i] * (cos(f) * P->T0[i] + sin(f) * q[i]);
     double d[3];
     v3_sub(d, p, prev);
     u[2] += v3_norm(d);
     memcpy(prev, p, sizeof prev);
   }
-  memcpy(P.ea, q, sizeof q);
-  memcpy(P.eb, N, sizeof P.eb);
+  memcpy(P->ea, q, sizeof q);
+  memcpy(P->eb, N, sizeof P->eb);
+}
+
+// Newton from u on P: the shortest path's length and tangent points; 0 if it did not converge
+static int geo_solve(const geo_problem* P, double* u, double* len, double* T1, double* T2) {
+  const double* r = P->r;
   double res[3];
   for (int it = 0; it < GEO_ITER; it++) {
-    geo_residual(&P, u, res, T1, T2, len);
+    geo_residual(P, u, res, T1, T2, len);
     if (fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-12) return 1;
     double J[9], h[3] = {1e-7, 1e-7, 1e-7 * (r[0] + r[1] + r[2])};
     for (int c = 0; c < 3; c++) {
       double up[3] = {u[0], u[1], u[2]}, rp[3], t1[3], t2[3], l;
       up[c] += h[c];
-      geo_residual(&P, up, rp, t1, t2, &l);
+      geo_residual(P, up, rp, t1, t2, &l);
       for (int i = 0; i < 3; i++) J[3 * i + c] = (rp[i] - res[i]) / h[c];
     }
     double du[3];
@@ -401,7 +408,7 @@ static int geo_way(const double* r, const double* ir2, const double* a, const do
     for (int bt = 0; bt < 30; bt++, f *= 0.5) {
       double un[3] = {u[0] - f * du[0], u[1] - f * du[1], u[2] - f * du[2]}, rn[3], t1[3], t2[3], l;
       if (un[2] < 0.0) un[2] = 0.0;
-      geo_residual(&P, un, rn, t1, t2, &l);
+      geo_residual(P, un, rn, t1, t2, &l);
       if (fabs(rn[0]) + fabs(rn[1]) + fabs(rn[2]) < r0) {
         memcpy(u, un, sizeof un);
         moved = 1;
@@ -410,8 +417,64 @@ static int geo_way(const double* r, const double* ir2, const double* a, const do
     }
     if (!moved) break;  // no step lowers the residual: as converged as the integration allows
   }
-  geo_residual(&P, u, res, T1, T2, len);
+  geo_residual(P, u, res, T1, T2, len);
   return fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-9;
+}
+
+// the scaled ends and the plane's normal n = A x B / |A x B| for semi-axes r
+static void geo_scaled(const double* r, const double* pa, const double* pb, double* A, double* B, double* n) {
+  for (int i = 0; i < 3; i++) {
+    A[i] = pa[i] / r[i];
+    B[i] = pb[i] / r[i];
+  }
+  v3_cross(n, A, B);
+  double nl = v3_norm(n);
+  if (nl < 1e-12) {  // a, b and the centre in line: any plane through them
+    double t[3] = {fabs(A[0]) < 0.9 ? 1.0 : 0.0, fabs(A[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+    v3_cross(n, A, t);
+    nl = v3_norm(n);
+  }
+  for (int i = 0; i < 3; i++) n[i] /= nl;
+}
+
+// One way round: Newton from the sphere's answer, and where that fails (the shooting's
+// residual can stall far from the sphere on an elongated ellipsoid: arm26's 35 x 20 x 20 mm
+// TRIlonghh at some shoulder angles, where the other way round was then taken, 26 mm longer),
+// continuation: the way solved on ellipsoids from the sphere of the largest semi-axis (which the
+// segment cuts too, the ends outside it) to this one in GEO_STAGES steps, each from the last's
+// tangent point and arc; 0 if that fails as well.
+static int geo_way(const double* r, const double* ir2, const double* a, const double* b, const double* A,
+                   const double* B, const double* n, double sense, double* len, double* T1, double* T2) {
+  geo_problem P;
+  double u[3];
+  geo_start(r, ir2, a, b, A, B, n, sense, &P, u);
+  if (geo_solve(&P, u, len, T1, T2)) return 1;
+  const double rho = fmax(r[0], fmax(r[1], r[2]));
+  if (v3_dot(a, a) <= rho * rho || v3_dot(b, b) <= rho * rho) return 0;
+  double T1prev[3] = {0}, s_prev = 0;
+  for (int k = 0; k <= GEO_STAGES; k++) {
+    const double lam = (double)k / GEO_STAGES;
+    double rk[3], ir2k[3], Ak[3], Bk[3], nk[3], uk[3];
+    for (int i = 0; i < 3; i++) {
+      rk[i] = rho + lam * (r[i] - rho);
+      ir2k[i] = 1.0 / (rk[i] * rk[i]);
+    }
+    geo_scaled(rk, a, b, Ak, Bk, nk);
+    geo_problem Pk;
+    geo_start(rk, ir2k, a, b, Ak, Bk, nk, sense, &Pk, uk);
+    if (k > 0) {  // the last stage's answer in this one's coordinates
+      double ts[3];
+      for (int i = 0; i < 3; i++) ts[i] = T1prev[i] / rk[i];
+      const double tt = v3_dot(ts, Pk.T0);
+      uk[0] = v3_dot(ts, Pk.ea) / tt;
+      uk[1] = v3_dot(ts, Pk.eb) * v3_dot(Pk.T0, Pk.T0) / tt;
+      uk[2] = s_prev;
+    }
+    if (!geo_solve(&Pk, uk, len, T1, T2)) return 0;
+    memcpy(T1prev, T1, sizeof T1prev);
+    s_prev = uk[2];
+  }
+  return 1;
 }
 
 static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const double* x, const double* a,
@@ -442,14 +505,7 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
     double C[3] = {A[0] + tmin * D[0], A[1] + tmin * D[1], A[2] + tmin * D[2]};
     if (v3_dot(C, C) < 1.0) {
       double n[3];
-      v3_cross(n, A, B);
-      double nl = v3_norm(n);
-      if (nl < 1e-12) {  // a, b and the centre in line: any plane through them
-        double t[3] = {fabs(A[0]) < 0.9 ? 1.0 : 0.0, fabs(A[0]) < 0.9 ? 0.0 : 1.0, 0.0};
-        v3_cross(n, A, t);
-        nl = v3_norm(n);
-      }
-      for (int i = 0; i < 3; i++) n[i] /= nl;
+      geo_scaled(r, pa, pb, A, B, n);
       double L[2], T1[2][3], T2[2][3];
       int ok[2];
       for (int k = 0; k < 2; k++) ok[k] = geo_way(r, ir2, pa, pb, A, B, n, k ? -1.0 : 1.0, &L[k], T1[k], T2[k]);
