@@ -18,25 +18,24 @@
     continuous recruitment, U_r = 0.8.
   Wraps: each OpenSim path wrap acts on the one segment it engages most over the coordinates'
   ranges, on a fixed side (quadrant all: the shorter way's; x, y: the side through it).
-  * skipped: limbs/arm26.osim:184: <WrapEllipsoid name='TRIlonghh'> (a WrapEllipsoid with a quadrant other than all: sinew's side rule for it is not continuous)
-  * skipped: limbs/arm26.osim:196: <WrapEllipsoid name='BIClonghh'> (a WrapEllipsoid with a quadrant other than all: sinew's side rule for it is not continuous)
-  * muscle 'TRIlong': path wrap over 'TRIlonghh' left out (no supported wrap object of that name)
-  * muscle 'BIClong': path wrap over 'BIClonghh' left out (no supported wrap object of that name)
   * coordinate 'r_shoulder_elev': range -90 .. 180 deg narrowed to within +-179 deg (sinew's hinge stops)
   * muscle 'TRIlong': wrap 'TRI' (quadrant all) on segment P4-P5, ccw, engaged at 78 of 169 sampled poses
-  * muscle 'TRIlong': wrap 'TRIlongglen' (quadrant x) on segment P1-P2, cw, engaged at 78 of 169 sampled poses
+  * muscle 'TRIlong': wrap 'TRIlonghh' (quadrant z) on segment P1-P2, the quadrant's side, engaged at 39 of 169 sampled poses
+  * muscle 'TRIlong': wrap 'TRIlongglen' would share segment 1-2 with wrap 'TRIlonghh' (sinew wraps one surface per segment): left out
   * muscle 'TRIlat': wrap 'TRI' (quadrant all) on segment P4-P5, ccw, engaged at 78 of 169 sampled poses
   * muscle 'TRImed': wrap 'TRI' (quadrant all) on segment P4-P5, ccw, engaged at 78 of 169 sampled poses
+  * muscle 'BIClong': wrap 'BIClonghh' (quadrant -y) on segment P2-P3, the quadrant's side, engaged at 130 of 169 sampled poses
   * muscle 'BRA': wrap 'TRI' (quadrant all) on segment P1-P2, cw, engaged at 65 of 169 sampled poses
 -->
 <limb name="arm26_3d" gravity="0 -9.8066 0" fiber_types="../muscles/fiber_types.xml">
   <body name="base" pos="0 0.8 0">
-    <wrap name="TRIlongglen" type="cylinder" center="-0.043905 -0.0039 0.1478" axis="-0.2903685890171671 -0.9386906842960475 0.18586522463332825" radius="0.003" length="0.03"/>
     <site name="r_acromion" pos="-0.01256 0.04 0.17"/>
     <body name="r_humerus" pos="-0.017545 -0.007000000000000006 0.17" mass="1.864572" com="0 -0.180496 0"
           inertia="0.01480999999999999 0.0045509999999999995 0.01319300000000001">
       <joint name="r_shoulder_elev" axis="-0.05889801971643637 0.002299999988926685 0.9982613551938857" range="-90 179" init="0" damping="0.05"/>
       <geom type="capsule" from="0 0 0" to="0.006100000000000001 -0.2904 -0.012300000000000005" radius="0.02"/>
+      <wrap name="TRIlonghh" type="ellipsoid" center="-0.0078 -0.0041 -0.0014" radii="0.035 0.02 0.02" axis="-0.7535633895240781 -0.09171438873051468 -0.6509459953550453" xaxis="-0.5543643799198494 -0.4435275992234958 0.7042466918652318"/>
+      <wrap name="BIClonghh" type="ellipsoid" center="0.0033 0.0073 0.0003" radii="0.025 0.02 0.02" axis="-0.8423559485823864 0.48906204853480345 -0.22639516021949216" xaxis="0.30221811347071587 0.08085755238098974 -0.9498032786388753"/>
       <wrap name="TRI" type="cylinder" center="0.0028 -0.2919 -0.0069" axis="-0.006283148658286733 0.139688888075646 0.9901755079737772" radius="0.016" length="0.05"/>
       <site name="r_humerus_epicondyle" pos="0.005 -0.2904 0.03"/>
       <body name="r_ulna_radius_hand" pos="0.006100000000000001 -0.2904 -0.012300000000000005" mass="1.534315" com="0 -0.181479 0"
@@ -54,7 +53,7 @@
     <fibers type="fast" fraction="0.65"/>
     <path>
       <point body="base" pos="-0.05365 -0.01373 0.14723"/>
-      <wrap surface="TRIlongglen" dir="cw"/>
+      <wrap surface="TRIlonghh" dir="+z"/>
       <point body="r_humerus" pos="-0.02714 -0.11441 -0.00664"/>
       <point body="r_humerus" pos="-0.03184 -0.22637 -0.01217"/>
       <point body="r_humerus" pos="-0.01743 -0.26757 -0.01208"/>
@@ -98,6 +97,7 @@
     <path>
       <point body="base" pos="-0.039235 0.00347 0.14795"/>
       <point body="base" pos="-0.028945 0.01391 0.15639"/>
+      <wrap surface="BIClonghh" dir="-y"/>
       <point body="r_humerus" pos="0.02131 0.01793 0.01028"/>
       <point body="r_humerus" pos="0.02378 -0.00511 0.01201"/>
       <point body="r_humerus" pos="0.01345 -0.02827 0.00136"/>

@@ -80,7 +80,9 @@ static void test_sphere_exact(void** state) {
     double la = sqrt(pa[0] * pa[0] + pa[1] * pa[1] + pa[2] * pa[2]), lb = sqrt(pb[0] * pb[0] + pb[1] * pb[1] + pb[2] * pb[2]);
     double th = acos((pa[0] * pb[0] + pa[1] * pb[1] + pa[2] * pb[2]) / (la * lb));
     double want = sqrt(la * la - r[0] * r[0]) + sqrt(lb * lb - r[0] * r[0]) + r[0] * (th - acos(r[0] / la) - acos(r[0] / lb));
-    assert_near(L, want, 1e-9);
+    // the geodesic's RK4 steps of GEO_STEP_ANGLE (0.15 rad): about 2e-8 m; wraps are asked
+    // to be within 1e-6 m
+    assert_near(L, want, 1e-7);
     if (fabs(L - want) > worst) worst = fabs(L - want);
   }
   print_message("sphere: |L - exact| <= %.2e m\n", worst);

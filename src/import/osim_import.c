@@ -613,16 +613,6 @@ static int read_wraps(imp* s, int b) {
       note(s, "wrap '%s' is inactive in the model: left out", o->name);
       continue;
     }
-    if (ell && o->qsign != 0) {
-      // limb_kin.c's side rule picks one of the two ways round by where its tangent points
-      // lie, and the choice jumps as they cross the quadrant's plane (arm26's humeral heads:
-      // BIClong's shoulder moment arm jumps near -78 deg; and where BIClong's line passes near
-      // the head's centre both ways converge to geodesics that are not the shortest, 6.6 mm
-      // long): not imported until it is continuous
-      if (unsupported(s, w, "a WrapEllipsoid with a quadrant other than all: sinew's side rule for it is not continuous"))
-        return -1;
-      continue;
-    }
     s->nwrap++;
   }
   return 0;

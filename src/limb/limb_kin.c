@@ -226,7 +226,7 @@ void limb_path_free(limb_path* p) {
 // geodesic the issue names, chosen over OpenSim's "hybrid" method, whose path is not a
 // shortest path and jumps as its midpoint heuristics switch, and over Garner & Pandy 2000's
 // obstacle set, which has no ellipsoid). The geodesic is shot from T1 along a -> T1 and
-// integrated over its arc length s (RK4, GEO_STEPS steps of x'' = -(x'^T H x' / |g|^2) g for
+// integrated over its arc length s (RK4, steps of GEO_STEP_ANGLE, of x'' = -(x'^T H x' / |g|^2) g for
 // F = sum x_i^2 / r_i^2 - 1, g = grad F / 2, H = hess F / 2: do Carmo 1976, section 4-4);
 // Newton on (T1 on the surface: two, s: one) makes a -> T1 tangent and the geodesic's
 // tangent at s pass through b. The start: the exact answer on the sphere the ellipsoid maps
@@ -236,27 +236,46 @@ void limb_path_free(limb_path* p) {
 // the end directions (changing_segment): dL/dt = -(ua . va + ub . vb) for a shortest path.
 // Of the two ways round (either side of the plane of a, b and the centre), the shorter is
 // taken, or with a side (wrap_dir) the one whose tangent points' midpoint lies on it.
-#define GEO_STEPS 64
+#define GEO_STEP_ANGLE 0.15     // the geodesic's step: this angle on the tightest curvature [rad]
+#define GEO_MAX_STEPS 256       // and at most this many
 #define GEO_ITER 30
+#define GEO_HALVINGS 10         // a Newton step halved at most this often (a way that needs more
+                                // is one Newton does not reach: those cost most of the time)
 #define GEO_STAGES 4
+#define GEO_WAYS 8              // the two ways round, and six in turned planes (wrap_ellipsoid)
+#define GEO_INSIDE 1e-3        // an end kept this much outside the surface (scaled; wrap_ellipsoid)
+#define GEO_INSIDE_MIN 0.05     // and the surface shrunk at most to this: an end near the centre is straight
+#define GEO_TILT_SIN 0.3        // |A x B| / |A| |B| below which the turned planes are tried
 
-// the geodesic from x0 along unit v0 over arc length s; x, v at its end
-static void geodesic(const double* ir2, const double* x0, const double* v0, double s, double* x, double* v) {
-  double y[6] = {x0[0], x0[1], x0[2], v0[0], v0[1], v0[2]}, k[4][6], t[6];
-  const double h = s / GEO_STEPS;
-  for (int n = 0; n < GEO_STEPS; n++) {
-    for (int st = 0; st < 4; st++) {
-      const double c = st == 0 ? 0.0 : st == 3 ? h : 0.5 * h;
-      for (int i = 0; i < 6; i++) t[i] = y[i] + (st ? c * k[st - 1][i] : 0.0);
-      double g[3] = {t[0] * ir2[0], t[1] * ir2[1], t[2] * ir2[2]};
-      double q = (t[3] * t[3] * ir2[0] + t[4] * t[4] * ir2[1] + t[5] * t[5] * ir2[2]) / v3_dot(g, g);
-      for (int i = 0; i < 3; i++) {
-        k[st][i] = t[3 + i];
-        k[st][3 + i] = -q * g[i];
-      }
+// one RK4 step of length h of the geodesic equation (y = x, x')
+static void geodesic_step(const double* ir2, double* y, double h) {
+  double k[4][6], t[6];
+  for (int st = 0; st < 4; st++) {
+    const double c = st == 0 ? 0.0 : st == 3 ? h : 0.5 * h;
+    for (int i = 0; i < 6; i++) t[i] = y[i] + (st ? c * k[st - 1][i] : 0.0);
+    double g[3] = {t[0] * ir2[0], t[1] * ir2[1], t[2] * ir2[2]};
+    double q = (t[3] * t[3] * ir2[0] + t[4] * t[4] * ir2[1] + t[5] * t[5] * ir2[2]) / v3_dot(g, g);
+    for (int i = 0; i < 3; i++) {
+      k[st][i] = t[3 + i];
+      k[st][3 + i] = -q * g[i];
     }
-    for (int i = 0; i < 6; i++) y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
   }
+  for (int i = 0; i < 6; i++) y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+}
+
+// the geodesic from x0 along unit v0 over arc length s; x, v at its end. Steps of at most
+// hmax (an angle of GEO_STEP_ANGLE on the tightest curvature), then the rest: the end moves
+// continuously with s (no jump as the number of steps changes), and a short arc costs a few
+// steps, not the 64 a fixed count needed for half the girth
+static void geodesic(const double* ir2, double hmax, const double* x0, const double* v0, double s, double* x, double* v) {
+  double y[6] = {x0[0], x0[1], x0[2], v0[0], v0[1], v0[2]};
+  // a Newton step far out (geodesics laps round) in at most GEO_MAX_STEPS steps: never the
+  // shortest, and not worth the time
+  if (s > GEO_MAX_STEPS * hmax) hmax = s / GEO_MAX_STEPS;
+  const int n = (int)(s / hmax);
+  for (int k = 0; k < n; k++) geodesic_step(ir2, y, hmax);
+  const double rest = s - n * hmax;
+  if (rest > 0.0) geodesic_step(ir2, y, rest);
   memcpy(x, y, 3 * sizeof(double));
   memcpy(v, y + 3, 3 * sizeof(double));
 }
@@ -269,6 +288,8 @@ static void unit_normal(const double* ir2, const double* x, double* n) {
 typedef struct {
   const double *r, *ir2, *a, *b;
   double T0[3], ea[3], eb[3];   // T1 = r (T0 + alpha ea + beta eb) / |...| (scaled sphere)
+  double hmax;                  // the geodesic's longest step (geodesic)
+  double mid[3];                // the start's arc midpoint (the sphere's answer, mapped back)
 } geo_problem;
 
 // the residuals at (alpha, beta, s), and the path's points
@@ -284,7 +305,7 @@ static void geo_residual(const geo_problem* P, const double* u, double* res, dou
   for (int i = 0; i < 3; i++) v0[i] = d[i] - dn * n1[i];
   double vl = v3_norm(v0);
   for (int i = 0; i < 3; i++) v0[i] /= vl;
-  geodesic(P->ir2, T1, v0, u[2], X, V);
+  geodesic(P->ir2, P->hmax, T1, v0, u[2], X, V);
   unit_normal(P->ir2, X, nX);
   v3_sub(w, P->b, X);
   double wl = v3_norm(w);
@@ -357,7 +378,9 @@ static void geo_start(const double* r, const double* ir2, const double* a, const
   for (int i = 0; i < 3; i++) ah[i] = A[i] / la, bh[i] = B[i] / lb;
   v3_cross(pa, N, ah);
   v3_cross(pb, N, bh);
-  *P = (geo_problem){r, ir2, a, b, {0}, {0}, {0}};
+  // the tightest radius of curvature of the surface: min r^2 / max r
+  const double rmin = fmin(r[0], fmin(r[1], r[2])), rmax = fmax(r[0], fmax(r[1], r[2]));
+  *P = (geo_problem){r, ir2, a, b, {0}, {0}, {0}, GEO_STEP_ANGLE * rmin * rmin / rmax, {0}};
   double t2s[3];
   const double ka = sqrt(la * la - 1.0) / (la * la), kb = sqrt(lb * lb - 1.0) / (lb * lb);
   for (int i = 0; i < 3; i++) {
@@ -375,6 +398,7 @@ static void geo_start(const double* r, const double* ir2, const double* a, const
   for (int k = 1; k <= 16; k++) {
     double f = ang * k / 16, p[3];
     for (int i = 0; i < 3; i++) p[i] = r[i] * (cos(f) * P->T0[i] + sin(f) * q[i]);
+    if (k == 8) memcpy(P->mid, p, sizeof p);
     double d[3];
     v3_sub(d, p, prev);
     u[2] += v3_norm(d);
@@ -384,41 +408,68 @@ static void geo_start(const double* r, const double* ir2, const double* a, const
   memcpy(P->eb, N, sizeof P->eb);
 }
 
-// Newton from u on P: the shortest path's length and tangent points; 0 if it did not converge
-static int geo_solve(const geo_problem* P, double* u, double* len, double* T1, double* T2) {
+// the residuals' Jacobian at u by forward differences (three more shots)
+static void geo_jacobian(const geo_problem* P, const double* u, const double* res, double* J) {
   const double* r = P->r;
-  double res[3];
+  const double h[3] = {1e-7, 1e-7, 1e-7 * (r[0] + r[1] + r[2])};
+  for (int c = 0; c < 3; c++) {
+    double up[3] = {u[0], u[1], u[2]}, rp[3], t1[3], t2[3], l;
+    up[c] += h[c];
+    geo_residual(P, up, rp, t1, t2, &l);
+    for (int i = 0; i < 3; i++) J[3 * i + c] = (rp[i] - res[i]) / h[c];
+  }
+}
+
+static double norm1(const double* v) { return fabs(v[0]) + fabs(v[1]) + fabs(v[2]); }
+
+// Newton from u on P: the shortest path's length and tangent points; 0 if it did not converge.
+// The Jacobian by differences once, then Broyden's update from each step taken (one shot a
+// step, not four), and by differences again where a step fails to lower the residual.
+static int geo_solve(const geo_problem* P, double* u, double* len, double* T1, double* T2) {
+  double res[3], J[9];
+  geo_residual(P, u, res, T1, T2, len);
+  double r0 = norm1(res);
+  if (r0 < 1e-12) return 1;
+  geo_jacobian(P, u, res, J);
+  int fresh = 1;
   for (int it = 0; it < GEO_ITER; it++) {
-    geo_residual(P, u, res, T1, T2, len);
-    if (fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-12) return 1;
-    double J[9], h[3] = {1e-7, 1e-7, 1e-7 * (r[0] + r[1] + r[2])};
-    for (int c = 0; c < 3; c++) {
-      double up[3] = {u[0], u[1], u[2]}, rp[3], t1[3], t2[3], l;
-      up[c] += h[c];
-      geo_residual(P, up, rp, t1, t2, &l);
-      for (int i = 0; i < 3; i++) J[3 * i + c] = (rp[i] - res[i]) / h[c];
-    }
     double du[3];
-    if (!solve3(J, res, du)) break;
-    // damped: the step halved until the residual falls, so that Newton keeps to the
-    // branch the sphere's answer starts it on instead of jumping to another geodesic
-    const double r0 = fabs(res[0]) + fabs(res[1]) + fabs(res[2]);
-    double f = 1.0;
     int moved = 0;
-    for (int bt = 0; bt < 30; bt++, f *= 0.5) {
-      double un[3] = {u[0] - f * du[0], u[1] - f * du[1], u[2] - f * du[2]}, rn[3], t1[3], t2[3], l;
-      if (un[2] < 0.0) un[2] = 0.0;
-      geo_residual(P, un, rn, t1, t2, &l);
-      if (fabs(rn[0]) + fabs(rn[1]) + fabs(rn[2]) < r0) {
+    if (solve3(J, res, du)) {
+      // damped: the step halved until the residual falls, so that Newton keeps to the
+      // branch the sphere's answer starts it on instead of jumping to another geodesic
+      double f = 1.0;
+      for (int bt = 0; bt < GEO_HALVINGS && !moved; bt++, f *= 0.5) {
+        double un[3] = {u[0] - f * du[0], u[1] - f * du[1], u[2] - f * du[2]}, rn[3], t1[3], t2[3], l;
+        if (un[2] < 0.0) un[2] = 0.0;
+        geo_residual(P, un, rn, t1, t2, &l);
+        const double rl = norm1(rn);
+        if (!(rl < r0)) continue;
+        // Broyden: J += (dr - J du) du^T / |du|^2, du the step taken
+        double st[3] = {un[0] - u[0], un[1] - u[1], un[2] - u[2]}, ss = v3_dot(st, st);
+        for (int i = 0; i < 3 && ss > 0; i++) {
+          const double e = (rn[i] - res[i]) - (J[3 * i] * st[0] + J[3 * i + 1] * st[1] + J[3 * i + 2] * st[2]);
+          for (int c = 0; c < 3; c++) J[3 * i + c] += e * st[c] / ss;
+        }
         memcpy(u, un, sizeof un);
+        memcpy(res, rn, sizeof rn);
+        memcpy(T1, t1, sizeof t1);
+        memcpy(T2, t2, sizeof t2);
+        *len = l;
+        r0 = rl;
         moved = 1;
-        break;
       }
     }
-    if (!moved) break;  // no step lowers the residual: as converged as the integration allows
+    if (moved) {
+      if (r0 < 1e-12) return 1;
+      fresh = 0;
+      continue;
+    }
+    if (fresh) break;  // no step lowers the residual: as converged as the integration allows
+    geo_jacobian(P, u, res, J);
+    fresh = 1;
   }
-  geo_residual(P, u, res, T1, T2, len);
-  return fabs(res[0]) + fabs(res[1]) + fabs(res[2]) < 1e-9;
+  return r0 < 1e-9;
 }
 
 // the scaled ends and the plane's normal n = A x B / |A x B| for semi-axes r
@@ -481,9 +532,8 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
                           const double* b, double* len, double* t1, double* t2, double* ua, double* ub) {
   const double* c = &m->wrap_center[3 * w];
   const double* E[3] = {&m->wrap_e1[3 * w], &m->wrap_e2[3 * w], &m->wrap_axis[3 * w]};
-  const double* r = &m->wrap_radii[3 * w];
-  const double ir2[3] = {1.0 / (r[0] * r[0]), 1.0 / (r[1] * r[1]), 1.0 / (r[2] * r[2])};
-  double ra[3], rb[3], la[3], lb[3], pa[3], pb[3], A[3], B[3];
+  const double* rs = &m->wrap_radii[3 * w];
+  double ra[3], rb[3], la[3], lb[3], pa[3], pb[3], A[3], B[3], fa = 0, fb = 0;
   v3_sub(ra, a, x);
   v3_sub(rb, b, x);
   m3_tmul(la, R, ra);
@@ -493,6 +543,17 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
   for (int i = 0; i < 3; i++) {
     pa[i] = v3_dot(la, E[i]);
     pb[i] = v3_dot(lb, E[i]);
+    fa += pa[i] * pa[i] / (rs[i] * rs[i]);
+    fb += pb[i] * pb[i] / (rs[i] * rs[i]);
+  }
+  // an end inside the surface (or within GEO_INSIDE of it): the surface shrunk about its
+  // centre to pass just inside it, so that the path stays continuous as a point of it moves
+  // into the surface (arm26's BIClong: its scapular point enters BIClonghh at 31.5 deg of
+  // elevation, where OpenSim stops wrapping and the path jumps by 1.8 mm)
+  const double shrink = fmin(1.0, sqrt(fmin(fa, fb)) * (1.0 - GEO_INSIDE));
+  const double r[3] = {shrink * rs[0], shrink * rs[1], shrink * rs[2]};
+  const double ir2[3] = {1.0 / (r[0] * r[0]), 1.0 / (r[1] * r[1]), 1.0 / (r[2] * r[2])};
+  for (int i = 0; i < 3; i++) {
     A[i] = pa[i] / r[i];
     B[i] = pb[i] / r[i];
   }
@@ -501,21 +562,62 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
   v3_sub(D, B, A);
   double dd = v3_dot(D, D), tmin = dd > 0 ? -v3_dot(A, D) / dd : 0.0;
   int wrapped = 0;
-  if (v3_dot(A, A) > 1.0 && v3_dot(B, B) > 1.0 && tmin > 0.0 && tmin < 1.0) {
+  if (shrink > GEO_INSIDE_MIN && v3_dot(A, A) > 1.0 && v3_dot(B, B) > 1.0 && tmin > 0.0 && tmin < 1.0) {
     double C[3] = {A[0] + tmin * D[0], A[1] + tmin * D[1], A[2] + tmin * D[2]};
     if (v3_dot(C, C) < 1.0) {
       double n[3];
       geo_scaled(r, pa, pb, A, B, n);
-      double L[2], T1[2][3], T2[2][3];
-      int ok[2];
-      for (int k = 0; k < 2; k++) ok[k] = geo_way(r, ir2, pa, pb, A, B, n, k ? -1.0 : 1.0, &L[k], T1[k], T2[k]);
-      int pick = -1, side = m->wrap_dir[w];
+      double L[GEO_WAYS], T1[GEO_WAYS][3], T2[GEO_WAYS][3];
+      int ok[GEO_WAYS] = {0}, nway = 2;
+      int side = m->wrap_dir[w];
+      const int ax = abs(side) - 1;
+      // with a side, the way whose start (the sphere's answer) lies further on it first, and
+      // the other only if that one is not found on it: the other way round the head is the
+      // long one, which Newton often fails to find (arm26's BIClonghh: 1 in 9), at twice a
+      // found one's cost
+      int first = 0;
       if (side != 0) {
-        const int ax = abs(side) - 1;
-        for (int k = 0; k < 2 && pick < 0; k++)
-          if (ok[k] && (T1[k][ax] + T2[k][ax]) * side > 0) pick = k;
+        geo_problem P0, P1;
+        double u0[3];
+        geo_start(r, ir2, pa, pb, A, B, n, 1.0, &P0, u0);
+        geo_start(r, ir2, pa, pb, A, B, n, -1.0, &P1, u0);
+        first = P1.mid[ax] * side > P0.mid[ax] * side;
       }
-      if (pick < 0) pick = ok[0] && (!ok[1] || L[0] <= L[1]) ? 0 : ok[1] ? 1 : -1;
+      ok[first] = geo_way(r, ir2, pa, pb, A, B, n, first ? -1.0 : 1.0, &L[first], T1[first], T2[first]);
+      const int other = 1 - first;
+      if (side == 0 || !ok[first] || (T1[first][ax] + T2[first][ax]) * side <= 0)
+        ok[other] = geo_way(r, ir2, pa, pb, A, B, n, other ? -1.0 : 1.0, &L[other], T1[other], T2[other]);
+      // a, b and the centre nearly in line (scaled): the plane of the three turns fast with
+      // the ends, and the shortest way may lie in another plane through a and b (round the
+      // narrower girth: arm26's BIClonghh near -79 deg, where both ways in that plane are
+      // 6.6 mm long). Ways in planes turned about the chord by multiples of 45 deg too.
+      const double nab = sqrt(v3_dot(A, A) * v3_dot(B, B));
+      double cr[3];
+      v3_cross(cr, A, B);
+      if (v3_norm(cr) < GEO_TILT_SIN * nab) {
+        double d[3], n2[3];
+        v3_sub(d, B, A);
+        const double dl = v3_norm(d);
+        for (int i = 0; i < 3; i++) d[i] /= dl;
+        v3_cross(n2, d, n);
+        for (int k = 1; k < 8; k++) {
+          if (k == 4) continue;  // -n: the second way
+          const double f = SINEW_PI * k / 4.0, cf = cos(f), sf = sin(f);
+          double N[3] = {cf * n[0] + sf * n2[0], cf * n[1] + sf * n2[1], cf * n[2] + sf * n2[2]}, u[3];
+          geo_problem P;
+          geo_start(r, ir2, pa, pb, A, B, N, 1.0, &P, u);
+          ok[nway] = geo_solve(&P, u, &L[nway], T1[nway], T2[nway]);
+          nway++;
+        }
+      }
+      int pick = -1;
+      for (int k = 0; k < nway; k++) {  // the shortest way, or the shortest on the side
+        if (!ok[k]) continue;
+        if (side != 0 && (T1[k][ax] + T2[k][ax]) * side <= 0) continue;
+        if (pick < 0 || L[k] < L[pick]) pick = k;
+      }
+      for (int k = 0; k < nway && side != 0 && pick < 0; k++)
+        if (ok[k] && (pick < 0 || L[k] < L[pick])) pick = k;
       if (pick >= 0) {
         wrapped = 1;
         *len = L[pick];

@@ -24,13 +24,20 @@ def test_import_arm26_loads(tmp_path):
     m = sinew.load(out)
     assert m.joint_names == ["r_shoulder_elev", "r_elbow_flex"]
     assert m.muscle_names == ["TRIlong", "TRIlat", "TRImed", "BIClong", "BICshort", "BRA"]
-    assert "WrapEllipsoid name='TRIlonghh'" in rep.read_text()
+    # the humeral heads' ellipsoids, with their quadrants, on the segments they engage
+    text = rep.read_text()
+    assert "wrap 'TRIlonghh' (quadrant z)" in text and "wrap 'BIClonghh' (quadrant -y)" in text
 
 
 def test_import_refusal_raises(tmp_path):
     limbs = _tree(tmp_path)
+    src = tmp_path / "torus.osim"
+    # arm26 with a WrapTorus (not supported) on line 184, before TRIlonghh
+    text = open(os.path.join(ROOT, "limbs", "arm26.osim")).read()
+    src.write_text(text.replace('<WrapEllipsoid name="TRIlonghh">',
+                                '<WrapTorus name="torus"></WrapTorus><WrapEllipsoid name="TRIlonghh">', 1))
     out = limbs / "x.xml"
     with pytest.raises(sinew.LoadError) as e:
-        sinew.import_osim(os.path.join(ROOT, "limbs", "arm26.osim"), out)
-    assert "arm26.osim:184" in str(e.value) and "WrapEllipsoid" in str(e.value)
+        sinew.import_osim(src, out)
+    assert "torus.osim:184" in str(e.value) and "WrapTorus" in str(e.value)
     assert not out.exists()
