@@ -10,9 +10,9 @@
 
 // the quick start's files and their FNV-1a hashes (quick_start_golden_hashes)
 #define QUICK_START_HASHES                                                                        \
-  {"kinematics.csv", 0x63ee2f9dd496ecaaull}, {"muscles.csv", 0x832bea6500109e1dull},             \
-      {"afferents.csv", 0xd8bb1992a1684c5aull}, {"kinematics.sto", 0xc278d9b8aa1b2f73ull}, \
-      {"muscles.sto", 0x7451eef0e2a235d5ull}
+  {"kinematics.csv", 0x8d2a8f0052eb14abull}, {"muscles.csv", 0xca03e078042a917bull},             \
+      {"afferents.csv", 0x714c90ae507492d0ull}, {"kinematics.sto", 0xcbd53fae2e0a7dcaull}, \
+      {"muscles.sto", 0x8717e718f31bf815ull}
 
 static int setup(void** state) {
   (void)state;

@@ -95,8 +95,10 @@ static void test_arm26_3d_elbow_against_d1(void** state) {
   limb_free(m);
 }
 
+static int refitted(const char* name) { return !strcmp(name, "TRIlong") || !strcmp(name, "BIClong") || !strcmp(name, "BICshort"); }
+
 // --planar against the hand-made planar arm: elbow 0..130 (shoulder 0), shoulder -60..90
-// (elbow 90), within 0.5 mm
+// (elbow 90), within 0.5 mm (at the shoulder, the muscles whose paths it keeps as arm26's)
 static void test_arm26_planar_against_planar_arm(void** state) {
   (void)state;
   limb_model* m = import_and_load(OSIM_PLANAR, "arm26_planar.xml");
@@ -119,6 +121,9 @@ static void test_arm26_planar_against_planar_arm(void** state) {
       for (int i = 0; i < 6; i++) {
         int k = limb_muscle(ref, m->muscle_name[i]);
         assert_true(k >= 0);
+        // at the shoulder planar_arm.xml's TRIlong, BIClong and BICshort follow the 3-D model's
+        // humeral heads instead (test_planar_arm_shoulder_against_3d)
+        if (pass && refitted(m->muscle_name[i])) continue;
         assert_near(rm[i], rr[k], 0.5e-3);
         if (fabs(rm[i] - rr[k]) > worst) worst = fabs(rm[i] - rr[k]);
       }
@@ -127,6 +132,99 @@ static void test_arm26_planar_against_planar_arm(void** state) {
   print_message("--planar vs planar_arm.xml: |dr| <= %.4f mm\n", worst * 1e3);
   limb_free(ref);
   limb_free(m);
+}
+
+// the imported 3-D arm's shoulder moment arms of the muscles over the humeral heads (TRIlong,
+// BIClong), elbow 0: continuous over the shoulder's range. Sampled every 0.5 deg, the five
+// largest steps in r are each narrowed by halving (the half with the larger step kept) to
+// 0.5 / 2^12 deg: a jump keeps its size there, a steep but continuous r falls to nothing
+static double r_at(const limb_model* m, int js, int je, int i, double deg) {
+  double q[2] = {0, 0}, r[6];
+  q[js] = deg * DEG;
+  q[je] = 0.0;
+  arms(m, q, js, r);
+  return r[i];
+}
+
+static void test_arm26_3d_shoulder_continuous(void** state) {
+  (void)state;
+  diag err;
+  limb_model* m = limb_load(SINEW_ROOT "/limbs/arm26_3d.xml", &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  const int js = limb_joint(m, "r_shoulder_elev"), je = limb_joint(m, "r_elbow_flex");
+  static const char* const names[2] = {"TRIlong", "BIClong"};
+  enum { N = 539 };  // -90 .. 179 by 0.5
+  for (int k = 0; k < 2; k++) {
+    const int i = limb_muscle(m, names[k]);
+    assert_true(i >= 0);
+    static double r[N];
+    static int done[N];
+    for (int a = 0; a < N; a++) r[a] = r_at(m, js, je, i, -90.0 + 0.5 * a), done[a] = 0;
+    double worst_step = 0, worst_fine = 0, at = 0;
+    for (int pick = 0; pick < 5; pick++) {
+      int big = -1;
+      for (int a = 0; a < N - 1; a++)
+        if (!done[a] && (big < 0 || fabs(r[a + 1] - r[a]) > fabs(r[big + 1] - r[big]))) big = a;
+      done[big] = 1;
+      double lo = -90.0 + 0.5 * big, hi = lo + 0.5, rlo = r[big], rhi = r[big + 1];
+      if (fabs(rhi - rlo) > worst_step) worst_step = fabs(rhi - rlo);
+      for (int h = 0; h < 12; h++) {
+        double mid = 0.5 * (lo + hi), rm = r_at(m, js, je, i, mid);
+        if (fabs(rm - rlo) > fabs(rhi - rm)) hi = mid, rhi = rm;
+        else lo = mid, rlo = rm;
+      }
+      if (fabs(rhi - rlo) > worst_fine) worst_fine = fabs(rhi - rlo), at = lo;
+    }
+    print_message("%s shoulder r: largest 0.5 deg step %.2f mm, at 1.2e-4 deg %.4f mm (near %.5f deg)\n", names[k],
+                  worst_step * 1e3, worst_fine * 1e3, at);
+    assert_true(worst_fine < 0.02e-3);
+  }
+  // the heads engage: BIClong over its head with the arm at the side, TRIlong over its own
+  // at 90 deg, and BIClong stays a flexor of the shoulder from -90 to 75 deg
+  limb_kin* kin = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double q[2] = {0, 0}, qd[2] = {0, 0};
+  limb_forward(m, q, qd, kin);
+  limb_path_eval(m, kin, p);
+  int wrapped_bic = 0, wrapped_tri = 0;
+  const int ib = limb_muscle(m, "BIClong"), it = limb_muscle(m, "TRIlong");
+  for (int s = m->point_adr[ib]; s < (ib + 1 < m->nmuscle ? m->point_adr[ib + 1] : m->npoint); s++)
+    if (m->point_wrap[s] >= 0 && p->wrapped[s]) wrapped_bic = 1;
+  q[js] = 90.0 * DEG;
+  limb_forward(m, q, qd, kin);
+  limb_path_eval(m, kin, p);
+  for (int s = m->point_adr[it]; s < (it + 1 < m->nmuscle ? m->point_adr[it + 1] : m->npoint); s++)
+    if (m->point_wrap[s] >= 0 && !strcmp(m->wrap_name[m->point_wrap[s]], "TRIlonghh") && p->wrapped[s]) wrapped_tri = 1;
+  assert_true(wrapped_bic);
+  assert_true(wrapped_tri);
+  for (double a = -90; a <= 75; a += 5) assert_true(r_at(m, js, je, ib, a) > 0.0);
+  limb_kin_free(kin);
+  limb_path_free(p);
+  limb_free(m);
+}
+
+// the planar arm's shoulder moment arms of TRIlong, BIClong and BICshort (elbow 0, shoulder
+// -60..90 by 1 deg) within 2 mm of the imported 3-D model's, humeral heads and all
+static void test_planar_arm_shoulder_against_3d(void** state) {
+  (void)state;
+  diag err;
+  limb_model* m3 = limb_load(SINEW_ROOT "/limbs/arm26_3d.xml", &err);
+  if (!m3) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m2 = limb_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
+  if (!m2) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  static const char* const names[3] = {"TRIlong", "BIClong", "BICshort"};
+  double worst[3] = {0};
+  for (double a = -60; a <= 90 + 1e-9; a += 1) {
+    for (int k = 0; k < 3; k++) {
+      double r3 = r_at(m3, limb_joint(m3, "r_shoulder_elev"), limb_joint(m3, "r_elbow_flex"), limb_muscle(m3, names[k]), a);
+      double r2 = r_at(m2, limb_joint(m2, "r_shoulder_elev"), limb_joint(m2, "r_elbow_flex"), limb_muscle(m2, names[k]), a);
+      assert_near(r2, r3, 2e-3);
+      if (fabs(r2 - r3) > worst[k]) worst[k] = fabs(r2 - r3);
+    }
+  }
+  for (int k = 0; k < 3; k++) print_message("%s shoulder: planar arm within %.3f mm of the 3-D model\n", names[k], worst[k] * 1e3);
+  limb_free(m2);
+  limb_free(m3);
 }
 
 // ---------------------------------------------------------------------------
@@ -510,6 +608,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_arm26_3d_elbow_against_d1),
       cmocka_unit_test(test_arm26_planar_against_planar_arm),
+      cmocka_unit_test(test_arm26_3d_shoulder_continuous),
+      cmocka_unit_test(test_planar_arm_shoulder_against_3d),
       cmocka_unit_test(test_minimal_model_imports),
       cmocka_unit_test(test_malformed_documents),
       cmocka_unit_test(test_unsupported_refused_and_skipped),

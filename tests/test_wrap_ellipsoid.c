@@ -215,6 +215,59 @@ static void test_ellipsoid_continuation(void** state) {
   limb_free(m);
 }
 
+// a, b and the centre nearly in line: arm26's BIClonghh (25 x 20 x 20 mm) with the ends of
+// BIClong's wrapped segment at -79 deg of shoulder elevation. Both ways in the plane of the
+// three were 6.6 mm longer than the shortest path (78.1 and 79.1 mm), which runs in another
+// plane through a and b; the turned planes (wrap_ellipsoid) find it.
+static void test_ellipsoid_ends_in_line_with_centre(void** state) {
+  (void)state;
+  const double r[3] = {0.025, 0.02, 0.02}, c[3] = {0.001, -0.002, 0.003};
+  limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
+  ell e = {{c[0], c[1], c[2]}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {r[0], r[1], r[2]}};
+  const double pa[3] = {0.0048395305631332951, 0.027732170962527149, 0.017179393768372308},
+               pb[3] = {-0.0031765727153984505, -0.019423094189697031, -0.012231524757034398};
+  double a[3], b[3];
+  for (int i = 0; i < 3; i++) a[i] = c[i] + pa[i], b[i] = c[i] + pb[i];
+  int wr;
+  double L = seg(m, a, b, &wr, NULL, NULL), want = brute(&e, a, b);
+  assert_int_equal(wr, 1);
+  assert_near(L, want, 1e-6);
+  print_message("ends in line with the centre: L %.6f m, brute force %.6f m\n", L, want);
+  limb_free(m);
+}
+
+// an end moving into the surface (arm26's BIClong: its scapular point enters BIClonghh): the
+// surface shrinks to pass just inside it, so the wrapped length goes on changing about as fast
+// as the end moves (a shortest path's length is 1-Lipschitz in each end outside; the
+// shrinking adds a quarter inside), where going straight (OpenSim's rule for an end
+// inside) would jump by the wrap's excess over the chord
+static void test_ellipsoid_end_inside(void** state) {
+  (void)state;
+  const double r[3] = {0.03, 0.02, 0.025};
+  limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
+  // b fixed far out; a crosses the surface along x (at x = 0.0235 m, local)
+  double b[3] = {-0.06, -0.002 + 0.012, 0.003 - 0.004}, prev = 0, prev_x = 0, excess = 0, worst = 0;
+  int n_in = 0, n_out = 0;
+  for (int k = 0; k <= 400; k++) {
+    double x = 0.034 - 1e-4 * k, a[3] = {0.001 + x, -0.002 + 0.012, 0.003 + 0.004};
+    int wr;
+    double L = seg(m, a, b, &wr, NULL, NULL);
+    double F = pow(x / r[0], 2) + pow(0.012 / r[1], 2) + pow(0.004 / r[2], 2);
+    if (F < 1 && n_in++ == 0) {
+      assert_int_equal(wr, 1);  // still wrapped just inside
+      excess = L - dist(a, b);
+    }
+    if (F >= 1) n_out++;
+    if (k > 0) worst = fmax(worst, fabs(L - prev) / fabs(x - prev_x));
+    prev = L, prev_x = x;
+  }
+  assert_true(n_in > 50 && n_out > 50);
+  assert_true(worst < 1.5);  // a jump: the excess over 1e-4 m, tens
+  assert_true(excess > 1e-3);
+  print_message("end inside: |dL| / |da| <= %.3f; the straight segment would have jumped by %.2f mm\n", worst, excess * 1e3);
+  limb_free(m);
+}
+
 // onset: the line just clear of the surface is straight, just cutting it wraps, and the
 // length and its gradient (the moment arm's) agree across
 static void test_ellipsoid_onset_and_velocity(void** state) {
@@ -272,6 +325,8 @@ int main(void) {
       cmocka_unit_test(test_sphere_exact),
       cmocka_unit_test(test_ellipsoid_brute_force),
       cmocka_unit_test(test_ellipsoid_continuation),
+      cmocka_unit_test(test_ellipsoid_ends_in_line_with_centre),
+      cmocka_unit_test(test_ellipsoid_end_inside),
       cmocka_unit_test(test_ellipsoid_onset_and_velocity),
       cmocka_unit_test(test_ellipsoid_side),
   };
