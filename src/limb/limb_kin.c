@@ -226,16 +226,19 @@ void limb_path_free(limb_path* p) {
 // geodesic the issue names, chosen over OpenSim's "hybrid" method, whose path is not a
 // shortest path and jumps as its midpoint heuristics switch, and over Garner & Pandy 2000's
 // obstacle set, which has no ellipsoid). The geodesic is shot from T1 along a -> T1 and
-// integrated over its arc length s (RK4, steps of GEO_STEP_ANGLE, of x'' = -(x'^T H x' / |g|^2) g for
-// F = sum x_i^2 / r_i^2 - 1, g = grad F / 2, H = hess F / 2: do Carmo 1976, section 4-4);
+// integrated over its arc length s (RK4 in steps of GEO_STEP_ANGLE on the tightest curvature,
+// x'' = -(x'^T H x' / |g|^2) g for F = sum x_i^2 / r_i^2 - 1, g = grad F / 2, H = hess F / 2:
+// do Carmo 1976, section 4-4);
 // Newton on (T1 on the surface: two, s: one) makes a -> T1 tangent and the geodesic's
 // tangent at s pass through b. The start: the exact answer on the sphere the ellipsoid maps
 // to under x_i / r_i (the great-circle wrap in the plane of a, b and the centre), mapped back.
 // The segment wraps when the straight line cuts the ellipsoid; at onset the line touches it,
 // s -> 0 and T1 = T2, so length and velocity are continuous there. The velocity needs only
 // the end directions (changing_segment): dL/dt = -(ua . va + ub . vb) for a shortest path.
-// Of the two ways round (either side of the plane of a, b and the centre), the shorter is
-// taken, or with a side (wrap_dir) the one whose tangent points' midpoint lies on it.
+// Of the two ways round (either side of the plane of a, b and the centre; with a, b and the
+// centre nearly in line, ways in turned planes too), the shortest is taken, or with a side
+// (wrap_dir, OpenSim's quadrant) the shortest whose tangent points' midpoint lies on it. An
+// end inside the surface shrinks it to pass just inside the end (wrap_ellipsoid).
 #define GEO_STEP_ANGLE 0.15     // the geodesic's step: this angle on the tightest curvature [rad]
 #define GEO_MAX_STEPS 256       // and at most this many
 #define GEO_ITER 30
@@ -569,8 +572,7 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
       geo_scaled(r, pa, pb, A, B, n);
       double L[GEO_WAYS], T1[GEO_WAYS][3], T2[GEO_WAYS][3];
       int ok[GEO_WAYS] = {0}, nway = 2;
-      int side = m->wrap_dir[w];
-      const int ax = abs(side) - 1;
+      const int side = m->wrap_dir[w], ax = abs(side) - 1;
       // with a side, the way whose start (the sphere's answer) lies further on it first, and
       // the other only if that one is not found on it: the other way round the head is the
       // long one, which Newton often fails to find (arm26's BIClonghh: 1 in 9), at twice a
