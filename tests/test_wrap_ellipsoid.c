@@ -198,21 +198,28 @@ static void test_ellipsoid_brute_force(void** state) {
 // where Newton from the sphere's answer stalls: arm26's TRIlonghh (35 x 20 x 20 mm) with the
 // ends of TRIlong's wrapped segment at a shoulder elevation of 114 deg (principal frame, from
 // the centre). The other way round (185.1 mm) was taken before the continuation (geo_way).
-static void test_ellipsoid_continuation(void** state) {
-  (void)state;
-  const double r[3] = {0.035, 0.02, 0.02}, c[3] = {0.001, -0.002, 0.003};
+// the wrap of a segment whose ends lie at pa, pb from the centre (principal frame) of an
+// ellipsoid of semi-axes r against the brute-force shortest path, to 1e-6 m
+static void against_brute_force(const char* what, const double* r, const double* pa, const double* pb) {
+  const double c[3] = {0.001, -0.002, 0.003};
   limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
   ell e = {{c[0], c[1], c[2]}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {r[0], r[1], r[2]}};
-  const double pa[3] = {-0.04137832614459331, 0.024779683603106027, -0.0052020038123474777},
-               pb[3] = {0.055956683912619917, -0.09299958474029979, 0.028101887189919201};
   double a[3], b[3];
   for (int i = 0; i < 3; i++) a[i] = c[i] + pa[i], b[i] = c[i] + pb[i];
   int wr;
   double L = seg(m, a, b, &wr, NULL, NULL), want = brute(&e, a, b);
   assert_int_equal(wr, 1);
   assert_near(L, want, 1e-6);
-  print_message("continuation: L %.6f m, brute force %.6f m\n", L, want);
+  print_message("%s: L %.6f m, brute force %.6f m\n", what, L, want);
   limb_free(m);
+}
+
+static void test_ellipsoid_continuation(void** state) {
+  (void)state;
+  const double r[3] = {0.035, 0.02, 0.02},
+               pa[3] = {-0.04137832614459331, 0.024779683603106027, -0.0052020038123474777},
+               pb[3] = {0.055956683912619917, -0.09299958474029979, 0.028101887189919201};
+  against_brute_force("continuation", r, pa, pb);
 }
 
 // a, b and the centre nearly in line: arm26's BIClonghh (25 x 20 x 20 mm) with the ends of
@@ -221,19 +228,10 @@ static void test_ellipsoid_continuation(void** state) {
 // plane through a and b; the turned planes (wrap_ellipsoid) find it.
 static void test_ellipsoid_ends_in_line_with_centre(void** state) {
   (void)state;
-  const double r[3] = {0.025, 0.02, 0.02}, c[3] = {0.001, -0.002, 0.003};
-  limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
-  ell e = {{c[0], c[1], c[2]}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {r[0], r[1], r[2]}};
-  const double pa[3] = {0.0048395305631332951, 0.027732170962527149, 0.017179393768372308},
+  const double r[3] = {0.025, 0.02, 0.02},
+               pa[3] = {0.0048395305631332951, 0.027732170962527149, 0.017179393768372308},
                pb[3] = {-0.0031765727153984505, -0.019423094189697031, -0.012231524757034398};
-  double a[3], b[3];
-  for (int i = 0; i < 3; i++) a[i] = c[i] + pa[i], b[i] = c[i] + pb[i];
-  int wr;
-  double L = seg(m, a, b, &wr, NULL, NULL), want = brute(&e, a, b);
-  assert_int_equal(wr, 1);
-  assert_near(L, want, 1e-6);
-  print_message("ends in line with the centre: L %.6f m, brute force %.6f m\n", L, want);
-  limb_free(m);
+  against_brute_force("ends in line with the centre", r, pa, pb);
 }
 
 // an end moving into the surface (arm26's BIClong: its scapular point enters BIClonghh): the
