@@ -195,9 +195,6 @@ static void test_ellipsoid_brute_force(void** state) {
   limb_free(m);
 }
 
-// where Newton from the sphere's answer stalls: arm26's TRIlonghh (35 x 20 x 20 mm) with the
-// ends of TRIlong's wrapped segment at a shoulder elevation of 114 deg (principal frame, from
-// the centre). The other way round (185.1 mm) was taken before the continuation (geo_way).
 // the wrap of a segment whose ends lie at pa, pb from the centre (principal frame) of an
 // ellipsoid of semi-axes r against the brute-force shortest path, to 1e-6 m
 static void against_brute_force(const char* what, const double* r, const double* pa, const double* pb) {
@@ -214,6 +211,9 @@ static void against_brute_force(const char* what, const double* r, const double*
   limb_free(m);
 }
 
+// where Newton from the sphere's answer stalls: arm26's TRIlonghh (35 x 20 x 20 mm) with the
+// ends of TRIlong's wrapped segment at a shoulder elevation of 114 deg (principal frame, from
+// the centre). The other way round (185.1 mm) was taken before the continuation (geo_way).
 static void test_ellipsoid_continuation(void** state) {
   (void)state;
   const double r[3] = {0.035, 0.02, 0.02},
