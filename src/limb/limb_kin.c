@@ -551,7 +551,7 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
   }
   // an end inside the surface (or within GEO_INSIDE of it): the surface shrunk about its
   // centre to pass just inside it, so that the path stays continuous as a point of it moves
-  // into the surface (arm26's BIClong: its scapular point enters BIClonghh at 31.5 deg of
+  // into the surface (arm26's BIClong: its scapular point enters BIClonghh at 31.3 deg of
   // elevation, where OpenSim stops wrapping and the path jumps by 1.8 mm)
   const double shrink = fmin(1.0, sqrt(fmin(fa, fb)) * (1.0 - GEO_INSIDE));
   const double r[3] = {shrink * rs[0], shrink * rs[1], shrink * rs[2]};
