@@ -19,7 +19,7 @@
   stays on the joint's side) clockwise, its second scapular point moved to (-25.89, 6.02) mm
   (from -28.95, 13.91); BICshort's two scapular points moved by 1-2 mm (to (6.55, -13.63) and
   (-8.48, -39.19) mm, from (4.68, -12.31) and (-7.07, -40.04)), which takes up the 3-D path's
-  leaving the plane. Within 0.77 mm (BIClong), 0.14 mm (BICshort) and 0.19 mm (TRIlong) of the
+  leaving the plane. Within 1.45 mm (BIClong), 0.14 mm (BICshort) and 0.19 mm (TRIlong) of the
   3-D model's over the planar arm's shoulder range at 0.25 deg (tests/test_import_osim.c).
   Ranges: elbow 0-130 deg (arm26); shoulder -67.5-90 deg, MyoSuite's limited range (arm26's
   -90-180 is unclamped, and its top lies on the hinge angle's wrap-around at 180 deg).

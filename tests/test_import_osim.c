@@ -135,9 +135,60 @@ static void test_arm26_planar_against_planar_arm(void** state) {
 }
 
 // the imported 3-D arm's shoulder moment arms of the muscles over the humeral heads (TRIlong,
-// BIClong), elbow 0: continuous over the shoulder's range. Sampled every 0.5 deg, the five
-// largest steps in r are each narrowed by halving (the half with the larger step kept) to
-// 0.5 / 2^12 deg: a jump keeps its size there, a steep but continuous r falls to nothing
+// BIClong), elbow 0: continuous over the shoulder's range but where an end of a wrapped
+// segment crosses into its ellipsoid (the path then goes straight, as OpenSim's: BIClong's
+// scapular point enters BIClonghh near 31.3 deg). Sampled every 0.5 deg, the five largest
+// steps in r are each narrowed by halving (the half with the larger step kept) to 0.5 / 2^12
+// deg: a jump keeps its size there, a steep but continuous r falls to nothing. The analytic r
+// agrees with the length's central difference at every sample off such a crossing.
+
+// is any end of muscle i's ellipsoid-wrapped segments inside its ellipsoid at this pose?
+static int end_inside(const limb_model* m, const limb_kin* k, int i) {
+  const int p0 = m->point_adr[i], p1 = p0 + m->point_num[i];
+  for (int p = p0; p + 1 < p1; p++) {
+    const int w = m->point_wrap[p];
+    if (w < 0 || m->wrap_type[w] != LIMB_WRAP_ELLIPSOID) continue;
+    for (int e = p; e <= p + 1; e++) {
+      const double *Rb = &k->R[9 * m->point_body[e]], *xb = &k->x[3 * m->point_body[e]], *q = &m->point_pos[3 * e];
+      const double *Rw = &k->R[9 * m->wrap_body[w]], *xw = &k->x[3 * m->wrap_body[w]];
+      double pw[3], d[3], lw[3], F = 0;
+      for (int r = 0; r < 3; r++) pw[r] = Rb[3 * r] * q[0] + Rb[3 * r + 1] * q[1] + Rb[3 * r + 2] * q[2] + xb[r];
+      for (int r = 0; r < 3; r++) d[r] = pw[r] - xw[r];
+      for (int c = 0; c < 3; c++) lw[c] = Rw[c] * d[0] + Rw[3 + c] * d[1] + Rw[6 + c] * d[2] - m->wrap_center[3 * w + c];
+      const double* E[3] = {&m->wrap_e1[3 * w], &m->wrap_e2[3 * w], &m->wrap_axis[3 * w]};
+      for (int a = 0; a < 3; a++) {
+        double u = (lw[0] * E[a][0] + lw[1] * E[a][1] + lw[2] * E[a][2]) / m->wrap_radii[3 * w + a];
+        F += u * u;
+      }
+      if (F < 1.0) return 1;
+    }
+  }
+  return 0;
+}
+
+static int inside_at(const limb_model* m, int js, int i, double deg) {
+  limb_kin* k = limb_kin_new(m);
+  double q[2] = {0, 0};
+  q[js] = deg * DEG;
+  limb_forward(m, q, NULL, k);
+  int in = end_inside(m, k, i);
+  limb_kin_free(k);
+  return in;
+}
+
+static double lmt_at(const limb_model* m, int js, int i, double deg) {
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double q[2] = {0, 0};
+  q[js] = deg * DEG;
+  limb_forward(m, q, NULL, k);
+  limb_path_eval(m, k, p);
+  double l = p->lmt[i];
+  limb_kin_free(k);
+  limb_path_free(p);
+  return l;
+}
+
 static double r_at(const limb_model* m, int js, int je, int i, double deg) {
   double q[2] = {0, 0}, r[6];
   q[js] = deg * DEG;
@@ -173,11 +224,26 @@ static void test_arm26_3d_shoulder_continuous(void** state) {
         if (fabs(rm - rlo) > fabs(rhi - rm)) hi = mid, rhi = rm;
         else lo = mid, rlo = rm;
       }
+      if (inside_at(m, js, i, lo) != inside_at(m, js, i, hi)) {  // an end crossing into its ellipsoid
+        print_message("%s: a jump of %.3f mm in r at %.5f deg, where an end crosses into its ellipsoid\n", names[k],
+                      fabs(rhi - rlo) * 1e3, lo);
+        continue;
+      }
       if (fabs(rhi - rlo) > worst_fine) worst_fine = fabs(rhi - rlo), at = lo;
     }
     print_message("%s shoulder r: largest 0.5 deg step %.2f mm, at 1.2e-4 deg %.4f mm (near %.5f deg)\n", names[k],
                   worst_step * 1e3, worst_fine * 1e3, at);
     assert_true(worst_fine < 0.02e-3);
+    // the analytic r (the end directions) against the length's central difference
+    double worst_fd = 0;
+    for (int a = 1; a < N - 1; a++) {
+      const double deg = -90.0 + 0.5 * a, h = 1e-4;
+      if (inside_at(m, js, i, deg - h) != inside_at(m, js, i, deg + h)) continue;
+      const double fd = -(lmt_at(m, js, i, deg + h) - lmt_at(m, js, i, deg - h)) / (2 * h * DEG);
+      worst_fd = fmax(worst_fd, fabs(fd - r[a]));
+    }
+    print_message("%s: |r - (-dL/dq by differences)| <= %.2e m\n", names[k], worst_fd);
+    assert_true(worst_fd < 1e-6);
   }
   // the heads engage: BIClong over its head with the arm at the side, TRIlong over its own
   // at 90 deg, and BIClong stays a flexor of the shoulder from -90 to 75 deg

@@ -234,35 +234,33 @@ static void test_ellipsoid_ends_in_line_with_centre(void** state) {
   against_brute_force("ends in line with the centre", r, pa, pb);
 }
 
-// an end moving into the surface (arm26's BIClong: its scapular point enters BIClonghh): the
-// surface shrinks to pass just inside it, so the wrapped length goes on changing about as fast
-// as the end moves (a shortest path's length is 1-Lipschitz in each end outside; the
-// shrinking adds a quarter inside), where going straight (OpenSim's rule for an end
-// inside) would jump by the wrap's excess over the chord
+// an end inside the surface: the segment goes straight, as OpenSim's (insideRadius), and the
+// length jumps by the wrap's excess over the chord as the end crosses (arm26's BIClong: its
+// scapular point enters BIClonghh at 31.3 deg). Just outside, the wrap's analytic velocity
+// (the end directions) equals the length's central difference.
 static void test_ellipsoid_end_inside(void** state) {
   (void)state;
   const double r[3] = {0.03, 0.02, 0.025};
   limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
-  // b fixed far out; a crosses the surface along x (at x = 0.0235 m, local)
-  double b[3] = {-0.06, -0.002 + 0.012, 0.003 - 0.004}, prev = 0, prev_x = 0, excess = 0, worst = 0;
-  int n_in = 0, n_out = 0;
-  for (int k = 0; k <= 400; k++) {
-    double x = 0.034 - 1e-4 * k, a[3] = {0.001 + x, -0.002 + 0.012, 0.003 + 0.004};
-    int wr;
-    double L = seg(m, a, b, &wr, NULL, NULL);
-    double F = pow(x / r[0], 2) + pow(0.012 / r[1], 2) + pow(0.004 / r[2], 2);
-    if (F < 1 && n_in++ == 0) {
-      assert_int_equal(wr, 1);  // still wrapped just inside
-      excess = L - dist(a, b);
-    }
-    if (F >= 1) n_out++;
-    if (k > 0) worst = fmax(worst, fabs(L - prev) / fabs(x - prev_x));
-    prev = L, prev_x = x;
-  }
-  assert_true(n_in > 50 && n_out > 50);
-  assert_true(worst < 1.5);  // a jump: the excess over 1e-4 m, tens
-  assert_true(excess > 1e-3);
-  print_message("end inside: |dL| / |da| <= %.3f; the straight segment would have jumped by %.2f mm\n", worst, excess * 1e3);
+  // b fixed far out; a on a line along x that meets the surface at x = 0.02345 m (local)
+  double b[3] = {-0.06, -0.002 + 0.012, 0.003 - 0.004}, ub[3], ua[3];
+  double out[3] = {0.001 + 0.0240, -0.002 + 0.012, 0.003 + 0.004}, in[3] = {0.001 + 0.0229, -0.002 + 0.012, 0.003 + 0.004};
+  int wr_out, wr_in;
+  double L_out = seg(m, out, b, &wr_out, ua, ub), L_in = seg(m, in, b, &wr_in, NULL, NULL);
+  assert_int_equal(wr_out, 1);
+  assert_int_equal(wr_in, 0);
+  assert_near(L_in, dist(in, b), 1e-15);
+  assert_true(L_out - dist(out, b) > 1e-3);
+  // dL/dx at a, outside: -ua . x against a central difference
+  const double h = 1e-7;
+  double ap[3] = {out[0] + h, out[1], out[2]}, am[3] = {out[0] - h, out[1], out[2]};
+  int wr;
+  double fd = (seg(m, ap, b, &wr, NULL, NULL) - seg(m, am, b, &wr, NULL, NULL)) / (2 * h);
+  // (1.2e-5 apart here, the end 0.55 mm off the surface: the geodesic's steps of 0.15 rad
+  // leave the path that much short of the shortest, which the end directions assume)
+  assert_near(-ua[0], fd, 5e-5);
+  print_message("end inside: straight; just outside the wrap is %.2f mm over the chord, dL/dx %.9f (difference %.9f)\n",
+                (L_out - dist(out, b)) * 1e3, -ua[0], fd);
   limb_free(m);
 }
 

@@ -238,7 +238,7 @@ void limb_path_free(limb_path* p) {
 // Of the two ways round (either side of the plane of a, b and the centre; with a, b and the
 // centre nearly in line, ways in turned planes too), the shortest is taken, or with a side
 // (wrap_dir, OpenSim's quadrant) the shortest whose tangent points' midpoint lies on it. An
-// end inside the surface shrinks it to pass just inside the end (wrap_ellipsoid).
+// end inside the surface: straight, as OpenSim (the length jumps there).
 #define GEO_STEP_ANGLE 0.15     // the geodesic's step: this angle on the tightest curvature [rad]
 #define GEO_MAX_STEPS 256       // and at most this many
 #define GEO_ITER 30
@@ -246,8 +246,6 @@ void limb_path_free(limb_path* p) {
                                 // is one Newton does not reach: those cost most of the time)
 #define GEO_STAGES 4
 #define GEO_WAYS 8              // the two ways round, and six in turned planes (wrap_ellipsoid)
-#define GEO_INSIDE 1e-3        // an end kept this much outside the surface (scaled; wrap_ellipsoid)
-#define GEO_INSIDE_MIN 0.05     // and the surface shrunk at most to this: an end near the centre is straight
 #define GEO_TILT_SIN 0.3        // |A x B| / |A| |B| below which the turned planes are tried
 
 // one RK4 step of length h of the geodesic equation (y = x, x')
@@ -385,7 +383,8 @@ static void geo_start(const double* r, const double* ir2, const double* a, const
   const double rmin = fmin(r[0], fmin(r[1], r[2])), rmax = fmax(r[0], fmax(r[1], r[2]));
   *P = (geo_problem){r, ir2, a, b, {0}, {0}, {0}, GEO_STEP_ANGLE * rmin * rmin / rmax, {0}};
   double t2s[3];
-  const double ka = sqrt(la * la - 1.0) / (la * la), kb = sqrt(lb * lb - 1.0) / (lb * lb);
+  // the tangent points from A and B on the unit sphere: 1/|A| along A, sqrt(|A|^2 - 1)/|A| across
+  const double ka = sqrt(la * la - 1.0) / la, kb = sqrt(lb * lb - 1.0) / lb;
   for (int i = 0; i < 3; i++) {
     P->T0[i] = A[i] / (la * la) + ka * pa[i];
     t2s[i] = B[i] / (lb * lb) - kb * pb[i];
@@ -535,8 +534,9 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
                           const double* b, double* len, double* t1, double* t2, double* ua, double* ub) {
   const double* c = &m->wrap_center[3 * w];
   const double* E[3] = {&m->wrap_e1[3 * w], &m->wrap_e2[3 * w], &m->wrap_axis[3 * w]};
-  const double* rs = &m->wrap_radii[3 * w];
-  double ra[3], rb[3], la[3], lb[3], pa[3], pb[3], A[3], B[3], fa = 0, fb = 0;
+  const double* r = &m->wrap_radii[3 * w];
+  const double ir2[3] = {1.0 / (r[0] * r[0]), 1.0 / (r[1] * r[1]), 1.0 / (r[2] * r[2])};
+  double ra[3], rb[3], la[3], lb[3], pa[3], pb[3], A[3], B[3];
   v3_sub(ra, a, x);
   v3_sub(rb, b, x);
   m3_tmul(la, R, ra);
@@ -546,26 +546,19 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
   for (int i = 0; i < 3; i++) {
     pa[i] = v3_dot(la, E[i]);
     pb[i] = v3_dot(lb, E[i]);
-    fa += pa[i] * pa[i] / (rs[i] * rs[i]);
-    fb += pb[i] * pb[i] / (rs[i] * rs[i]);
-  }
-  // an end inside the surface (or within GEO_INSIDE of it): the surface shrunk about its
-  // centre to pass just inside it, so that the path stays continuous as a point of it moves
-  // into the surface (arm26's BIClong: its scapular point enters BIClonghh at 31.3 deg of
-  // elevation, where OpenSim stops wrapping and the path jumps by 1.8 mm)
-  const double shrink = fmin(1.0, sqrt(fmin(fa, fb)) * (1.0 - GEO_INSIDE));
-  const double r[3] = {shrink * rs[0], shrink * rs[1], shrink * rs[2]};
-  const double ir2[3] = {1.0 / (r[0] * r[0]), 1.0 / (r[1] * r[1]), 1.0 / (r[2] * r[2])};
-  for (int i = 0; i < 3; i++) {
     A[i] = pa[i] / r[i];
     B[i] = pb[i] / r[i];
   }
+  // an end inside the surface: straight (OpenSim's insideRadius). A surface shrunk to pass
+  // just inside the end kept the length continuous there, but its size then depends on the
+  // end's place, and the path's velocity and moment arm would need that term too (without
+  // it, 28 % off for arm26's BIClong between 31 and 95 deg)
   // does the straight segment cut the ellipsoid (the unit sphere, scaled)?
   double D[3];
   v3_sub(D, B, A);
   double dd = v3_dot(D, D), tmin = dd > 0 ? -v3_dot(A, D) / dd : 0.0;
   int wrapped = 0;
-  if (shrink > GEO_INSIDE_MIN && v3_dot(A, A) > 1.0 && v3_dot(B, B) > 1.0 && tmin > 0.0 && tmin < 1.0) {
+  if (v3_dot(A, A) > 1.0 && v3_dot(B, B) > 1.0 && tmin > 0.0 && tmin < 1.0) {
     double C[3] = {A[0] + tmin * D[0], A[1] + tmin * D[1], A[2] + tmin * D[2]};
     if (v3_dot(C, C) < 1.0) {
       double n[3];
