@@ -270,13 +270,15 @@ static void geodesic_step(const double* ir2, double* y, double h) {
 // steps, not the 64 a fixed count needed for half the girth
 static void geodesic(const double* ir2, double hmax, const double* x0, const double* v0, double s, double* x, double* v) {
   double y[6] = {x0[0], x0[1], x0[2], v0[0], v0[1], v0[2]};
+  if (!(s < 1e3)) s = NAN;  // a runaway Newton step (or NaN): no steps, a NaN end that fails it
   // a Newton step far out (geodesics laps round) in at most GEO_MAX_STEPS steps: never the
   // shortest, and not worth the time
   if (s > GEO_MAX_STEPS * hmax) hmax = s / GEO_MAX_STEPS;
-  const int n = (int)(s / hmax);
+  const int n = s == s ? (int)(s / hmax) : 0;
   for (int k = 0; k < n; k++) geodesic_step(ir2, y, hmax);
   const double rest = s - n * hmax;
   if (rest > 0.0) geodesic_step(ir2, y, rest);
+  if (s != s) y[0] = NAN;
   memcpy(x, y, 3 * sizeof(double));
   memcpy(v, y + 3, 3 * sizeof(double));
 }
@@ -519,6 +521,7 @@ static int geo_way(const double* r, const double* ir2, const double* a, const do
       double ts[3];
       for (int i = 0; i < 3; i++) ts[i] = T1prev[i] / rk[i];
       const double tt = v3_dot(ts, Pk.T0);
+      if (!(tt > 1e-3)) return 0;  // the last answer a quarter-turn or more from this start
       uk[0] = v3_dot(ts, Pk.ea) / tt;
       uk[1] = v3_dot(ts, Pk.eb) * v3_dot(Pk.T0, Pk.T0) / tt;
       uk[2] = s_prev;

@@ -49,6 +49,7 @@ def test_hold_result(arm, held90):
     # BIClong (the strongest shoulder flexor; BICshort stays at the floor) carries the forearm's
     # weight about the shoulder
     assert h.excitation[arm.muscle_index("BIClong")] == pytest.approx(0.6362898102, abs=1e-9)
+    assert h.excitation[arm.muscle_index("BICshort")] == 0.05
     # the same from the model's method, an array pose in rad, and the default dt given
     h2 = arm.hold([0.0, 90 * sinew.DEG], cocontraction=0.05, dt=0.001)
     np.testing.assert_array_equal(h2.excitation, h.excitation)
