@@ -570,20 +570,21 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
       int ok[GEO_WAYS] = {0}, nway = 2;
       const int side = m->wrap_dir[w], ax = abs(side) - 1;
       // with a side, the way whose start (the sphere's answer) lies further on it first, and
-      // the other only if that one is not found on it: the other way round the head is the
-      // long one, which Newton often fails to find (arm26's BIClonghh: 1 in 9), at twice a
-      // found one's cost
-      int first = 0;
+      // the other only if that one is not found on it or both starts lie on it: the other way
+      // round the head is the long one, which Newton often fails to find (arm26's BIClonghh:
+      // 1 in 9), at twice a found one's cost
+      int first = 0, both_on_side = 0;
       if (side != 0) {
         geo_problem P0, P1;
         double u0[3];
         geo_start(r, ir2, pa, pb, A, B, n, 1.0, &P0, u0);
         geo_start(r, ir2, pa, pb, A, B, n, -1.0, &P1, u0);
         first = P1.mid[ax] * side > P0.mid[ax] * side;
+        both_on_side = P0.mid[ax] * side > 0 && P1.mid[ax] * side > 0;  // then the shorter of the two
       }
       ok[first] = geo_way(r, ir2, pa, pb, A, B, n, first ? -1.0 : 1.0, &L[first], T1[first], T2[first]);
       const int other = 1 - first;
-      if (side == 0 || !ok[first] || (T1[first][ax] + T2[first][ax]) * side <= 0)
+      if (side == 0 || both_on_side || !ok[first] || (T1[first][ax] + T2[first][ax]) * side <= 0)
         ok[other] = geo_way(r, ir2, pa, pb, A, B, n, other ? -1.0 : 1.0, &L[other], T1[other], T2[other]);
       // a, b and the centre nearly in line (scaled): the plane of the three turns fast with
       // the ends, and the shortest way may lie in another plane through a and b (round the
