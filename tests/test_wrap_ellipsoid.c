@@ -316,12 +316,38 @@ static void test_ellipsoid_side(void** state) {
   assert_near(L[0], fmin(L[1], L[2]), 1e-12);
 }
 
+// no side ('all'): the ways in turned planes are always tried, so the shortest way does not
+// jump where a, b and the centre come near a line (|A x B| / |A||B| = 0.3, where the turned
+// planes once began: a 35 x 20 x 20 mm ellipsoid's path jumped by 5.9 mm there). The ends
+// sweep an arc; a shortest path's length moves no faster than its ends (1-Lipschitz in each)
+static void test_ellipsoid_all_continuous(void** state) {
+  (void)state;
+  const double r[3] = {0.035, 0.02, 0.02}, c[3] = {0.001, -0.002, 0.003};
+  limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
+  double prev = 0, worst = 0;
+  const double dphi = 0.6 / 400;
+  for (int k = 0; k <= 400; k++) {
+    const double phi = 0.05 + dphi * k;
+    double a[3] = {c[0] + 0.04 * sin(phi), c[1] + 0.04 * cos(phi), c[2] + 4e-5},
+           b[3] = {c[0] + 0.04 * sin(phi), c[1] - 0.04 * cos(phi), c[2] - 4e-5};
+    int wr;
+    double L = seg(m, a, b, &wr, NULL, NULL);
+    assert_int_equal(wr, 1);
+    if (k) worst = fmax(worst, fabs(L - prev) / (2 * 0.04 * dphi));
+    prev = L;
+  }
+  assert_true(worst <= 1.0 + 1e-6);
+  print_message("all: |dL| / (|da| + |db|) <= %.4f over the sweep\n", worst);
+  limb_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_sphere_exact),
       cmocka_unit_test(test_ellipsoid_brute_force),
       cmocka_unit_test(test_ellipsoid_continuation),
       cmocka_unit_test(test_ellipsoid_ends_in_line_with_centre),
+      cmocka_unit_test(test_ellipsoid_all_continuous),
       cmocka_unit_test(test_ellipsoid_end_inside),
       cmocka_unit_test(test_ellipsoid_onset_and_velocity),
       cmocka_unit_test(test_ellipsoid_side),

@@ -589,11 +589,14 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
       // a, b and the centre nearly in line (scaled): the plane of the three turns fast with
       // the ends, and the shortest way may lie in another plane through a and b (round the
       // narrower girth: arm26's BIClonghh near -79 deg, where both ways in that plane are
-      // 6.6 mm long). Ways in planes turned about the chord by multiples of 45 deg too.
+      // 6.6 mm long). Ways in planes turned about the chord by multiples of 45 deg too: always
+      // without a side, so that the set of ways does not change at the threshold (where the
+      // shortest could jump, 5.9 mm on a 35 x 20 x 20 mm ellipsoid); with one, only near the
+      // line, the side's way being the one sought and the cost four times
       const double nab = sqrt(v3_dot(A, A) * v3_dot(B, B));
       double cr[3];
       v3_cross(cr, A, B);
-      if (v3_norm(cr) < GEO_TILT_SIN * nab) {
+      if (side == 0 || v3_norm(cr) < GEO_TILT_SIN * nab) {
         double d[3], n2[3];
         v3_sub(d, B, A);
         const double dl = v3_norm(d);
