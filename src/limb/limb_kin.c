@@ -476,12 +476,8 @@ static int geo_solve(const geo_problem* P, double* u, double* len, double* T1, d
   return r0 < 1e-9;
 }
 
-// the scaled ends and the plane's normal n = A x B / |A x B| for semi-axes r
-static void geo_scaled(const double* r, const double* pa, const double* pb, double* A, double* B, double* n) {
-  for (int i = 0; i < 3; i++) {
-    A[i] = pa[i] / r[i];
-    B[i] = pb[i] / r[i];
-  }
+// the normal n = A x B / |A x B| of the plane of the scaled ends and the centre
+static void geo_normal(const double* A, const double* B, double* n) {
   v3_cross(n, A, B);
   double nl = v3_norm(n);
   if (nl < 1e-12) {  // a, b and the centre in line: any plane through them
@@ -490,6 +486,15 @@ static void geo_scaled(const double* r, const double* pa, const double* pb, doub
     nl = v3_norm(n);
   }
   for (int i = 0; i < 3; i++) n[i] /= nl;
+}
+
+// the scaled ends for semi-axes r, and their plane's normal
+static void geo_scaled(const double* r, const double* pa, const double* pb, double* A, double* B, double* n) {
+  for (int i = 0; i < 3; i++) {
+    A[i] = pa[i] / r[i];
+    B[i] = pb[i] / r[i];
+  }
+  geo_normal(A, B, n);
 }
 
 // One way round: Newton from the sphere's answer, and where that fails (the shooting's
@@ -565,7 +570,7 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
     double C[3] = {A[0] + tmin * D[0], A[1] + tmin * D[1], A[2] + tmin * D[2]};
     if (v3_dot(C, C) < 1.0) {
       double n[3];
-      geo_scaled(r, pa, pb, A, B, n);
+      geo_normal(A, B, n);  // A, B scaled above
       double L[GEO_WAYS], T1[GEO_WAYS][3], T2[GEO_WAYS][3];
       int ok[GEO_WAYS] = {0}, nway = 2;
       const int side = m->wrap_dir[w], ax = abs(side) - 1;
@@ -602,7 +607,7 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
         const double dl = v3_norm(d);
         for (int i = 0; i < 3; i++) d[i] /= dl;
         v3_cross(n2, d, n);
-        for (int k = 1; k < 8; k++) {
+        for (int k = 1; k < GEO_WAYS; k++) {
           if (k == 4) continue;  // -n: the second way
           const double f = SINEW_PI * k / 4.0, cf = cos(f), sf = sin(f);
           double N[3] = {cf * n[0] + sf * n2[0], cf * n[1] + sf * n2[1], cf * n[2] + sf * n2[2]}, u[3];
