@@ -93,8 +93,8 @@ set_target_properties(sinew PROPERTIES PUBLIC_HEADER "src/include/sinew/vm.h;src
 # first; each is an OBJECT target compiled with its own folder, the folders of the layers below
 # it and the public headers on its include path, so a file that includes the header of a layer
 # above its own fails to compile (tests/CMakeLists.txt: layer_include_*, layer_upward_*). The order is the include graph's:
-# run includes limb.h, import (the OpenSim importer) load's and out's, and limb, import, run,
-# sim and render include nothing of one another's.
+# run includes limb.h, import (the OpenSim importer) load's, out's and limb.h (--planar's fit
+# loads the models it writes), and import, run, sim and render include nothing of one another's.
 set(SINEW_LAYERS base load out limb import run sim render api)
 # the public headers; src/include/sinew too, as the layers write "vm.h" and "spindle.h"
 set(SINEW_PUBLIC_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src/include ${CMAKE_CURRENT_BINARY_DIR}/include

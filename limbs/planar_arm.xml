@@ -10,17 +10,22 @@
   The TRI elbow cylinder becomes a circle (r 16 mm at (2.8, -291.9) mm in the humerus) that the
   three triceps heads wrap on its posterior side (counter-clockwise seen from +z, travelling
   origin to insertion) and BRA on its anterior side (clockwise): A.4's fixed-side rule.
-  The humeral heads (arm26's TRIlonghh and BIClonghh ellipsoids, which limbs/arm26_3d.xml
-  imports; A.4 had no validated planar treatment): circles fitted so that the shoulder moment
-  arms follow the imported 3-D model's (elbow 0 deg, shoulder -60 to 90 deg by 5 deg, least
-  max error, sinew moment-arms): TRIlong wraps a circle of r 22.23 mm at (0, -24.81) mm in the
-  humerus counter-clockwise, its scapular point moved to (-54.56, -13.78) mm (from -53.65,
-  -13.73); BIClong a circle of r 12.91 mm at (-13.60, 1.23) mm in the base (the head's centre
-  stays on the joint's side) clockwise, its second scapular point moved to (-25.89, 6.02) mm
-  (from -28.95, 13.91); BICshort's two scapular points moved by 1-2 mm (to (6.55, -13.63) and
-  (-8.48, -39.19) mm, from (4.68, -12.31) and (-7.07, -40.04)), which takes up the 3-D path's
-  leaving the plane. Within 1.45 mm (BIClong), 0.14 mm (BICshort) and 0.19 mm (TRIlong) of the
-  3-D model's over the planar arm's shoulder range at 0.25 deg (tests/test_import_osim.c).
+  The humeral heads and the shoulder (arm26's TRIlonghh and BIClonghh ellipsoids, which
+  limbs/arm26_3d.xml imports; A.4 had no validated planar treatment) are sinew import-osim's
+  planar fit (src/import/osim_import.c), which this file's shoulder paths equal to 0.01 mm:
+  the importer's options planar, skip-unsupported and range r_shoulder_elev:-67.5:90 (the
+  README's command; a double hyphen cannot stand in an XML comment).
+  Where a projected path's moment arm is more than 2 mm from the imported 3-D model's over a
+  joint's range (elbow 0), its point on the parent's side of the joint moves in the plane, and
+  a segment wrapping an ellipsoid in 3-D wraps a circle fitted with it (least max error):
+  TRIlong wraps a circle of r 7.49 mm at (-14.38, -21.42) mm in the humerus counter-clockwise,
+  its scapular point moved to (-54.55, -13.76) mm (from -53.65, -13.73); BIClong a circle of
+  r 10.87 mm at (-15.60, 4.23) mm in the base clockwise (on the humerus, where the ellipsoid
+  is, no circle comes within 2 mm), its second scapular point moved to (-26.01, 7.38) mm (from
+  -28.95, 13.91); BICshort's second scapular point moved to (-8.48, -39.19) mm (from -7.07,
+  -40.04), which takes up the 3-D path's leaving the plane. Within 1.67 mm (BIClong), 0.13 mm
+  (BICshort) and 0.08 mm (TRIlong) of the 3-D model's over the shoulder range at 0.25 deg
+  (tests/test_import_osim.c). The elbow's paths are the plain projection (A.4, D.1's 2-D column).
   Ranges: elbow 0-130 deg (arm26); shoulder -67.5-90 deg, MyoSuite's limited range (arm26's
   -90-180 is unclamped, and its top lies on the hinge angle's wrap-around at 180 deg).
   Segments (A.3): arm26 masses, COMs and inertias; drawn as capsules to the elbow and to
@@ -32,7 +37,7 @@
   - l0t = 1.05 * Lts,2D, with the slack length re-based for 2-D (A.2):
     Lts,2D = Lts - (L_MT,3D - L_MT,2D) at shoulder 0 deg, elbow 90 deg (A.5's last column,
     but with L_MT,3D of limbs/arm26_3d.xml with its humeral heads and L_MT,2D of these paths:
-    BIClong 18.31 mm, BICshort 5.11 mm; the others as A.5);
+    BIClong 17.59 mm, BICshort 4.83 mm; the others as A.5);
     except TRIlong, where that rule puts the fascicle at 1.73 L0 at the longest path, past the
     slow fibres' validity limit (n_f > 0 for L < 1.72 L0, virtual-muscle.md §3); TRIlong takes
     A.5's other rule, a tendon that puts the passive fascicle at L0 at shoulder 0, elbow 90 deg;
@@ -43,13 +48,13 @@
 <limb name="planar_arm" planar="true" gravity="0 -9.8066 0" fiber_types="../muscles/fiber_types.xml">
   <body name="base" pos="0 0.8 0">
     <geom type="box" size="0.05 0.09 0.05" pos="-0.06 0.02 0"/>
-    <wrap name="BIClonghh" type="circle" center="-0.01360 0.00123 0" radius="0.01291"/>
+    <wrap name="BIClonghh" type="circle" center="-0.01560 0.00423 0" radius="0.01087"/>
     <body name="r_humerus" pos="-0.017545 -0.007 0" mass="1.864572" com="0 -0.180496 0"
           inertia="0.01481 0.004551 0.013193">
       <joint name="r_shoulder_elev" axis="0 0 1" range="-67.5 90" init="0" damping="0.05"/>
       <geom type="capsule" from="0 0 0" to="0.0061 -0.2904 0" radius="0.022"/>
       <wrap name="elbow" type="circle" center="0.0028 -0.2919 0" radius="0.016"/>
-      <wrap name="TRIlonghh" type="circle" center="0.00000 -0.02481 0" radius="0.02223"/>
+      <wrap name="TRIlonghh" type="circle" center="-0.01438 -0.02142 0" radius="0.00749"/>
       <body name="r_ulna_radius_hand" pos="0.0061 -0.2904 0" mass="1.534315" com="0 -0.181479 0"
             inertia="0.019281 0.001571 0.020062">
         <joint name="r_elbow_flex" axis="0 0 1" range="0 130" init="90" damping="0.05"/>
@@ -59,13 +64,13 @@
       </body>
     </body>
   </body>
-  <!-- TRIlong: F0 798.52 N, L0 13.40 cm, pennation 12.0 deg; l0t: passive fascicle at L0 at shoulder 0, elbow 90 deg (L_MT,2D 310.94 mm) -->
-  <muscle name="TRIlong" mass="0.356672" l0="0.1340" l0t="0.194026" pennation="0.209440"
+  <!-- TRIlong: F0 798.52 N, L0 13.40 cm, pennation 12.0 deg; l0t: passive fascicle at L0 at shoulder 0, elbow 90 deg (L_MT,2D 310.96 mm) -->
+  <muscle name="TRIlong" mass="0.356672" l0="0.1340" l0t="0.194046" pennation="0.209440"
           recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.35"/>
     <fibers type="fast" fraction="0.65"/>
     <path>
-      <point body="base" pos="-0.05456 -0.01378 0"/>
+      <point body="base" pos="-0.05455 -0.01376 0"/>
       <wrap surface="TRIlonghh" dir="ccw"/>
       <point body="r_humerus" pos="-0.02714 -0.11441 0"/>
       <point body="r_humerus" pos="-0.03184 -0.22637 0"/>
@@ -102,14 +107,14 @@
       <point body="r_ulna_radius_hand" pos="-0.02190 0.01046 0"/>
     </path>
   </muscle>
-  <!-- BIClong: F0 624.30 N, L0 11.57 cm, pennation 0.0 deg; l0t: 1.05 * Lts,2D = 1.05 * (272.30 - 18.31) mm -->
-  <muscle name="BIClong" mass="0.240772" l0="0.1157" l0t="0.266690" pennation="0.000000"
+  <!-- BIClong: F0 624.30 N, L0 11.57 cm, pennation 0.0 deg; l0t: 1.05 * Lts,2D = 1.05 * (272.30 - 17.59) mm -->
+  <muscle name="BIClong" mass="0.240772" l0="0.1157" l0t="0.267445" pennation="0.000000"
           recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.45"/>
     <fibers type="fast" fraction="0.55"/>
     <path>
       <point body="base" pos="-0.03923 0.00347 0"/>
-      <point body="base" pos="-0.02589 0.00602 0"/>
+      <point body="base" pos="-0.02601 0.00738 0"/>
       <wrap surface="BIClonghh" dir="cw"/>
       <point body="r_humerus" pos="0.02131 0.01793 0"/>
       <point body="r_humerus" pos="0.02378 -0.00511 0"/>
@@ -120,13 +125,13 @@
       <point body="r_ulna_radius_hand" pos="0.00751 -0.04839 0"/>
     </path>
   </muscle>
-  <!-- BICshort: F0 435.56 N, L0 13.21 cm, pennation 0.0 deg; l0t: 1.05 * Lts,2D = 1.05 * (192.30 - 5.11) mm -->
-  <muscle name="BICshort" mass="0.191792" l0="0.1321" l0t="0.196549" pennation="0.000000"
+  <!-- BICshort: F0 435.56 N, L0 13.21 cm, pennation 0.0 deg; l0t: 1.05 * Lts,2D = 1.05 * (192.30 - 4.83) mm -->
+  <muscle name="BICshort" mass="0.191792" l0="0.1321" l0t="0.196840" pennation="0.000000"
           recruitment="continuous" ur="0.8">
     <fibers type="slow" fraction="0.45"/>
     <fibers type="fast" fraction="0.55"/>
     <path>
-      <point body="base" pos="0.00655 -0.01363 0"/>
+      <point body="base" pos="0.00468 -0.01231 0"/>
       <point body="base" pos="-0.00848 -0.03919 0"/>
       <point body="r_humerus" pos="0.01117 -0.07576 0"/>
       <point body="r_humerus" pos="0.01703 -0.12125 0"/>

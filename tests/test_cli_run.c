@@ -10,9 +10,9 @@
 
 // the quick start's files and their FNV-1a hashes (quick_start_golden_hashes)
 #define QUICK_START_HASHES                                                                        \
-  {"kinematics.csv", 0x8d2a8f0052eb14abull}, {"muscles.csv", 0xca03e078042a917bull},             \
-      {"afferents.csv", 0x714c90ae507492d0ull}, {"kinematics.sto", 0xcbd53fae2e0a7dcaull}, \
-      {"muscles.sto", 0x8717e718f31bf815ull}
+  {"kinematics.csv", 0xb770dd6822343d47ull}, {"muscles.csv", 0x53ab1e5f05d4c8b7ull},             \
+      {"afferents.csv", 0xfa746a9336a534d0ull}, {"kinematics.sto", 0xe8eedd7ee6d0377eull}, \
+      {"muscles.sto", 0xaf0ff8998225b3c3ull}
 
 static int setup(void** state) {
   (void)state;

@@ -127,7 +127,7 @@ static void arm_holds_at_30_and_90(void** state) {
 }
 
 // At elbow 120 deg the biceps heads are short (BIClong 0.64 L0, BICshort 0.56 L0: tens of
-// newtons at most, on shoulder moment arms of 21.8 and 7.5 mm): with the shoulder at 0 they
+// newtons at most, on shoulder moment arms of 22.3 and 7.5 mm): with the shoulder at 0 they
 // cannot balance the forearm's 2.4 N m about the shoulder, and sinew_hold says so (joint,
 // residual). With the upper arm supported (an external shoulder torque), the elbow is held at
 // 120 deg.
@@ -138,8 +138,8 @@ static void arm_at_120_needs_a_shoulder_support(void** state) {
   sinew_hold_result hr;
   sinew_error err;
   assert_int_equal(sinew_hold(m, q, NULL, u, res, &hr, &err), 1);
-  assert_non_null(strstr(err.msg, "joint 'r_shoulder_elev' keeps a residual torque of -0.907"));
-  assert_near(res[0], -0.908, 0.01);
+  assert_non_null(strstr(err.msg, "joint 'r_shoulder_elev' keeps a residual torque of -0.8747"));
+  assert_near(res[0], -0.875, 0.01);
   double support[2] = {1.5, 0.0};
   hold_and_check(m, q, 0.0, support);
   sinew_model_free(m);

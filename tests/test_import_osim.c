@@ -44,7 +44,7 @@ static limb_model* import_and_load(int flags, const char* name) {
   char out[200];
   snprintf(out, sizeof out, "%s/%s", limbs_dir, name);
   diag err;
-  if (osim_import(SINEW_ROOT "/limbs/arm26.osim", out, flags | OSIM_SKIP_UNSUPPORTED, NULL, NULL, &err))
+  if (osim_import(SINEW_ROOT "/limbs/arm26.osim", out, flags | OSIM_SKIP_UNSUPPORTED, NULL, NULL, NULL, NULL, 0, &err))
     fail_msg("%s:%d: %s", err.file, err.line, err.msg);
   limb_model* m = limb_load(out, &err);
   if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
@@ -95,86 +95,71 @@ static void test_arm26_3d_elbow_against_d1(void** state) {
   limb_free(m);
 }
 
-static int refitted(const char* name) { return !strcmp(name, "TRIlong") || !strcmp(name, "BIClong") || !strcmp(name, "BICshort"); }
-
-// --planar against the hand-made planar arm: elbow 0..130 (shoulder 0), shoulder -60..90
-// (elbow 90), within 0.5 mm (at the shoulder, the muscles whose paths it keeps as arm26's)
+// --planar (with the planar arm's shoulder range, as its header says) against
+// limbs/planar_arm.xml: every muscle's moment arms about both joints, the elbow 0..130 at
+// shoulder 0 and 60, the shoulder -67.5..90 at elbow 0 and 90, every 2.5 deg, within 0.5 mm.
+// The shoulder's paths of TRIlong, BIClong and BICshort are the importer's fit to the 3-D
+// model, which planar_arm.xml's equal to its 0.01 mm digits.
 static void test_arm26_planar_against_planar_arm(void** state) {
   (void)state;
-  limb_model* m = import_and_load(OSIM_PLANAR, "arm26_planar.xml");
+  char out[200], rep[200];
+  snprintf(out, sizeof out, "%s/arm26_planar.xml", limbs_dir);
+  snprintf(rep, sizeof rep, "%s/arm26_planar.md", limbs_dir);
+  const char* coord[1] = {"r_shoulder_elev"};
+  const double lo_hi[2] = {-67.5 * DEG, 90.0 * DEG};
   diag err;
+  if (osim_import(SINEW_ROOT "/limbs/arm26.osim", out, OSIM_PLANAR | OSIM_SKIP_UNSUPPORTED, NULL, rep, coord, lo_hi, 1, &err))
+    fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = limb_load(out, &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
   limb_model* ref = limb_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
   assert_non_null(ref);
   assert_int_equal(m->planar, 1);
-  double worst = 0;
+  double worst[2] = {0, 0};
+  int n = 0;
   for (int pass = 0; pass < 2; pass++) {
     int jm = limb_joint(m, pass ? "r_shoulder_elev" : "r_elbow_flex");
     int jr = limb_joint(ref, pass ? "r_shoulder_elev" : "r_elbow_flex");
     int other_m = limb_joint(m, pass ? "r_elbow_flex" : "r_shoulder_elev");
     int other_r = limb_joint(ref, pass ? "r_elbow_flex" : "r_shoulder_elev");
-    for (double a = pass ? -60 : 0; a <= (pass ? 90 : 130) + 1e-9; a += 5) {
-      double qm[2] = {0, 0}, qr[2] = {0, 0}, rm[6], rr[6];
-      qm[jm] = qr[jr] = a * DEG;
-      qm[other_m] = qr[other_r] = pass ? 90 * DEG : 0.0;
-      arms(m, qm, jm, rm);
-      arms(ref, qr, jr, rr);
-      for (int i = 0; i < 6; i++) {
-        int k = limb_muscle(ref, m->muscle_name[i]);
-        assert_true(k >= 0);
-        // at the shoulder planar_arm.xml's TRIlong, BIClong and BICshort follow the 3-D model's
-        // humeral heads instead (test_planar_arm_shoulder_against_3d)
-        if (pass && refitted(m->muscle_name[i])) continue;
-        assert_near(rm[i], rr[k], 0.5e-3);
-        if (fabs(rm[i] - rr[k]) > worst) worst = fabs(rm[i] - rr[k]);
+    for (int o = 0; o < 2; o++)
+      for (double a = pass ? -67.5 : 0; a <= (pass ? 90 : 130) + 1e-9; a += 2.5) {
+        double qm[2] = {0, 0}, qr[2] = {0, 0}, rm[6], rr[6];
+        qm[jm] = qr[jr] = a * DEG;
+        qm[other_m] = qr[other_r] = (o ? (pass ? 90.0 : 60.0) : 0.0) * DEG;
+        arms(m, qm, jm, rm);
+        arms(ref, qr, jr, rr);
+        for (int i = 0; i < 6; i++) {
+          int k = limb_muscle(ref, m->muscle_name[i]);
+          assert_true(k >= 0);
+          assert_near(rm[i], rr[k], 0.5e-3);
+          worst[pass] = fmax(worst[pass], fabs(rm[i] - rr[k]));
+          n++;
+        }
       }
-    }
   }
-  print_message("--planar vs planar_arm.xml: |dr| <= %.4f mm\n", worst * 1e3);
+  assert_true(n > 500);
+  // the fit is in the report
+  FILE* fp = fopen(rep, "r");
+  assert_non_null(fp);
+  char line[1024];
+  int fitted = 0;
+  while (fgets(line, sizeof line, fp)) fitted += strstr(line, "fitted about 'r_shoulder_elev'") != NULL;
+  fclose(fp);
+  assert_int_equal(fitted, 3);  // TRIlong, BIClong, BICshort; the elbow keeps its projection
+  print_message("--planar vs planar_arm.xml: |dr| <= %.4f mm at the elbow, %.4f mm at the shoulder\n", worst[0] * 1e3,
+                worst[1] * 1e3);
   limb_free(ref);
   limb_free(m);
 }
 
 // the imported 3-D arm's shoulder moment arms of the muscles over the humeral heads (TRIlong,
-// BIClong), elbow 0: continuous over the shoulder's range but where an end of a wrapped
-// segment crosses into its ellipsoid (the path then goes straight, as OpenSim's: BIClong's
-// scapular point enters BIClonghh near 31.3 deg). Sampled every 0.5 deg, the five largest
-// steps in r are each narrowed by halving (the half with the larger step kept) to 0.5 / 2^12
-// deg: a jump keeps its size there, a steep but continuous r falls to nothing. The analytic r
-// agrees with the length's central difference at every sample off such a crossing.
-
-// is any end of muscle i's ellipsoid-wrapped segments inside its ellipsoid at this pose?
-static int end_inside(const limb_model* m, const limb_kin* k, int i) {
-  const int p0 = m->point_adr[i], p1 = p0 + m->point_num[i];
-  for (int p = p0; p + 1 < p1; p++) {
-    const int w = m->point_wrap[p];
-    if (w < 0 || m->wrap_type[w] != LIMB_WRAP_ELLIPSOID) continue;
-    for (int e = p; e <= p + 1; e++) {
-      const double *Rb = &k->R[9 * m->point_body[e]], *xb = &k->x[3 * m->point_body[e]], *q = &m->point_pos[3 * e];
-      const double *Rw = &k->R[9 * m->wrap_body[w]], *xw = &k->x[3 * m->wrap_body[w]];
-      double pw[3], d[3], lw[3], F = 0;
-      for (int r = 0; r < 3; r++) pw[r] = Rb[3 * r] * q[0] + Rb[3 * r + 1] * q[1] + Rb[3 * r + 2] * q[2] + xb[r];
-      for (int r = 0; r < 3; r++) d[r] = pw[r] - xw[r];
-      for (int c = 0; c < 3; c++) lw[c] = Rw[c] * d[0] + Rw[3 + c] * d[1] + Rw[6 + c] * d[2] - m->wrap_center[3 * w + c];
-      const double* E[3] = {&m->wrap_e1[3 * w], &m->wrap_e2[3 * w], &m->wrap_axis[3 * w]};
-      for (int a = 0; a < 3; a++) {
-        double u = (lw[0] * E[a][0] + lw[1] * E[a][1] + lw[2] * E[a][2]) / m->wrap_radii[3 * w + a];
-        F += u * u;
-      }
-      if (F < 1.0) return 1;
-    }
-  }
-  return 0;
-}
-
-static int inside_at(const limb_model* m, int js, int i, double deg) {
-  limb_kin* k = limb_kin_new(m);
-  double q[2] = {0, 0};
-  q[js] = deg * DEG;
-  limb_forward(m, q, NULL, k);
-  int in = end_inside(m, k, i);
-  limb_kin_free(k);
-  return in;
-}
+// BIClong), elbow 0: continuous over the shoulder's range, where BIClong's scapular point
+// lies inside BIClonghh too (31.3 to 91.1 deg: the surface shrinks, where OpenSim's path goes
+// straight and r jumps by 1.0 and 1.4 mm). Sampled every 0.5 deg, the five largest steps in r
+// are each narrowed by halving (the half with the larger step kept) to 0.5 / 2^12 deg: a
+// jump keeps its size there, a steep but continuous r falls to nothing. The analytic r
+// agrees with the length's central difference at every sample.
 
 static double lmt_at(const limb_model* m, int js, int i, double deg) {
   limb_kin* k = limb_kin_new(m);
@@ -224,11 +209,6 @@ static void test_arm26_3d_shoulder_continuous(void** state) {
         if (fabs(rm - rlo) > fabs(rhi - rm)) hi = mid, rhi = rm;
         else lo = mid, rlo = rm;
       }
-      if (inside_at(m, js, i, lo) != inside_at(m, js, i, hi)) {  // an end crossing into its ellipsoid
-        print_message("%s: a jump of %.3f mm in r at %.5f deg, where an end crosses into its ellipsoid\n", names[k],
-                      fabs(rhi - rlo) * 1e3, lo);
-        continue;
-      }
       if (fabs(rhi - rlo) > worst_fine) worst_fine = fabs(rhi - rlo), at = lo;
     }
     print_message("%s shoulder r: largest 0.5 deg step %.2f mm, at 1.2e-4 deg %.4f mm (near %.5f deg)\n", names[k],
@@ -238,7 +218,6 @@ static void test_arm26_3d_shoulder_continuous(void** state) {
     double worst_fd = 0;
     for (int a = 1; a < N - 1; a++) {
       const double deg = -90.0 + 0.5 * a, h = 1e-4;
-      if (inside_at(m, js, i, deg - h) != inside_at(m, js, i, deg + h)) continue;
       const double fd = -(lmt_at(m, js, i, deg + h) - lmt_at(m, js, i, deg - h)) / (2 * h * DEG);
       worst_fd = fmax(worst_fd, fabs(fd - r[a]));
     }
@@ -263,8 +242,61 @@ static void test_arm26_3d_shoulder_continuous(void** state) {
     if (m->point_wrap[s] >= 0 && !strcmp(m->wrap_name[m->point_wrap[s]], "TRIlonghh") && p->wrapped[s]) wrapped_tri = 1;
   assert_true(wrapped_bic);
   assert_true(wrapped_tri);
+  // with its scapular point inside BIClonghh (60 deg), BIClong wraps the shrunk head
+  q[js] = 60.0 * DEG;
+  limb_forward(m, q, qd, kin);
+  limb_path_eval(m, kin, p);
+  int shrunk_bic = 0;
+  for (int s = m->point_adr[ib]; s < m->point_adr[ib] + m->point_num[ib] - 1; s++)
+    if (m->point_wrap[s] >= 0 && p->wrapped[s] == LIMB_WRAP_SHRUNK) shrunk_bic = 1;
+  assert_true(shrunk_bic);
   for (double a = -90; a <= 75; a += 5) assert_true(r_at(m, js, je, ib, a) > 0.0);
   limb_kin_free(kin);
+  limb_path_free(p);
+  limb_free(m);
+}
+
+// the tendon's pull on the bodies does the work the path's velocity says: with every muscle
+// at 1 N, the bodies' loads' power sum (f . v + tau . w, about each body's origin) is
+// -sum vmt, over the shoulder's range with both joints moving. That holds the loads to the
+// moment arms where the path wraps a shrunk head (BIClong, 31 to 91 deg), whose size term
+// acts at the ends, not along the straight parts.
+static void test_arm26_3d_loads_do_the_paths_work(void** state) {
+  (void)state;
+  diag err;
+  limb_model* m = limb_load(SINEW_ROOT "/limbs/arm26_3d.xml", &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  const int js = limb_joint(m, "r_shoulder_elev"), je = limb_joint(m, "r_elbow_flex");
+  limb_kin* k = limb_kin_new(m);
+  limb_path* p = limb_path_new(m);
+  double* force = calloc((size_t)m->nmuscle, sizeof(double));
+  double* load = calloc(6 * (size_t)m->nbody, sizeof(double));
+  assert_non_null(force);
+  assert_non_null(load);
+  for (int i = 0; i < m->nmuscle; i++) force[i] = 1.0;
+  double worst = 0.0;
+  int shrunk = 0;
+  for (double deg = -85.0; deg <= 175.0; deg += 2.5) {
+    double q[2] = {0, 0}, qd[2] = {0, 0};
+    q[js] = deg * DEG, q[je] = (30.0 + 0.3 * (deg + 85.0)) * DEG;
+    qd[js] = 0.8, qd[je] = -1.3;
+    limb_forward(m, q, qd, k);
+    limb_path_eval(m, k, p);
+    for (int s = 0; s < m->npoint; s++) shrunk += p->wrapped[s] == LIMB_WRAP_SHRUNK;
+    memset(load, 0, 6 * (size_t)m->nbody * sizeof(double));
+    limb_path_loads(m, p, force, k->x, load);
+    double power = 0.0, want = 0.0;
+    for (int b = 1; b < m->nbody; b++)
+      for (int c = 0; c < 3; c++) power += load[6 * b + c] * k->v[3 * b + c] + load[6 * b + 3 + c] * k->w[3 * b + c];
+    for (int i = 0; i < m->nmuscle; i++) want -= p->vmt[i];
+    assert_near(power, want, 1e-12);
+    worst = fmax(worst, fabs(power - want));
+  }
+  assert_true(shrunk > 0);
+  print_message("loads' power against -sum vmt: |difference| <= %.1e W per N (%d shrunk segments)\n", worst, shrunk);
+  free(force);
+  free(load);
+  limb_kin_free(k);
   limb_path_free(p);
   limb_free(m);
 }
@@ -340,7 +372,7 @@ static int import_text(const char* version, const char* mass, const char* child_
   fprintf(fp, head, version);
   fprintf(fp, body_fmt, mass, child_sock, p2_body, extra);
   fclose(fp);
-  return osim_import(in, out, flags, NULL, NULL, err);
+  return osim_import(in, out, flags, NULL, NULL, NULL, NULL, 0, err);
 }
 
 static int out_exists(void) {
@@ -425,7 +457,7 @@ static void test_custom_joint_and_spline(void** state) {
     unlink(out);
     write_text(in, doc);
     diag err;
-    int rc = osim_import(in, out, 0, NULL, NULL, &err);
+    int rc = osim_import(in, out, 0, NULL, NULL, NULL, NULL, 0, &err);
     if (k == 0) {
       if (rc) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
       limb_model* m = limb_load(out, &err);
@@ -437,7 +469,7 @@ static void test_custom_joint_and_spline(void** state) {
       limb_free(m);
     } else {
       expect_error(rc, &err, 15, "SimmSpline");
-      if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, NULL, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+      if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, NULL, NULL, NULL, 0, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
     }
   }
 }
@@ -469,11 +501,11 @@ static void test_unsupported_refused_and_skipped(void** state) {
   fputs("<ContactGeometrySet><objects>\n<ContactSphere name=\"ball\"/>\n</objects></ContactGeometrySet>\n", fp);
   fprintf(fp, body_fmt, "1", CHILD, "/bodyset/arm", "");
   fclose(fp);
-  assert_int_equal(osim_import(in, out, 0, NULL, NULL, &err), -1);
+  assert_int_equal(osim_import(in, out, 0, NULL, NULL, NULL, NULL, 0, &err), -1);
   assert_int_equal(err.line, 5);
   assert_non_null(strstr(err.msg, "CoordinateCouplerConstraint"));
   assert_false(out_exists());
-  if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, rep, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, rep, NULL, NULL, 0, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
   assert_true(out_exists());
   FILE* rp = fopen(rep, "r");
   assert_non_null(rp);
@@ -675,6 +707,7 @@ int main(void) {
       cmocka_unit_test(test_arm26_3d_elbow_against_d1),
       cmocka_unit_test(test_arm26_planar_against_planar_arm),
       cmocka_unit_test(test_arm26_3d_shoulder_continuous),
+      cmocka_unit_test(test_arm26_3d_loads_do_the_paths_work),
       cmocka_unit_test(test_planar_arm_shoulder_against_3d),
       cmocka_unit_test(test_minimal_model_imports),
       cmocka_unit_test(test_malformed_documents),

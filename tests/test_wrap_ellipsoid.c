@@ -234,33 +234,50 @@ static void test_ellipsoid_ends_in_line_with_centre(void** state) {
   against_brute_force("ends in line with the centre", r, pa, pb);
 }
 
-// an end inside the surface: the segment goes straight, as OpenSim's (insideRadius), and the
-// length jumps by the wrap's excess over the chord as the end crosses (arm26's BIClong: its
-// scapular point enters BIClonghh at 31.3 deg). Just outside, the wrap's analytic velocity
-// (the end directions) equals the length's central difference.
+// an end inside or near the surface: the surface shrinks about its centre to pass just inside
+// the end (ellipsoid_shrink), where OpenSim's goes straight and the length jumps by the
+// wrap's excess over the chord (arm26's BIClong: its scapular point enters BIClonghh at
+// 31.3 deg). Along a line of a from outside, through the surface, to deep inside: the length
+// is continuous, the analytic dL/dx (-ua, with the shrink's size term) equals the length's
+// central difference everywhere, and inside the segment still wraps, on the shrunk surface.
 static void test_ellipsoid_end_inside(void** state) {
   (void)state;
   const double r[3] = {0.03, 0.02, 0.025};
   limb_model* m = ellipsoid_model(r, "1 0 0", "0 0 1", "all");
   // b fixed far out; a on a line along x that meets the surface at x = 0.02345 m (local)
-  double b[3] = {-0.06, -0.002 + 0.012, 0.003 - 0.004}, ub[3], ua[3];
-  double out[3] = {0.001 + 0.0240, -0.002 + 0.012, 0.003 + 0.004}, in[3] = {0.001 + 0.0229, -0.002 + 0.012, 0.003 + 0.004};
-  int wr_out, wr_in;
-  double L_out = seg(m, out, b, &wr_out, ua, ub), L_in = seg(m, in, b, &wr_in, NULL, NULL);
-  assert_int_equal(wr_out, 1);
-  assert_int_equal(wr_in, 0);
-  assert_near(L_in, dist(in, b), 1e-15);
-  assert_true(L_out - dist(out, b) > 1e-3);
-  // dL/dx at a, outside: -ua . x against a central difference
-  const double h = 1e-7;
-  double ap[3] = {out[0] + h, out[1], out[2]}, am[3] = {out[0] - h, out[1], out[2]};
-  int wr;
-  double fd = (seg(m, ap, b, &wr, NULL, NULL) - seg(m, am, b, &wr, NULL, NULL)) / (2 * h);
-  // (1.2e-5 apart here, the end 0.55 mm off the surface: the geodesic's steps of 0.15 rad
-  // leave the path that much short of the shortest, which the end directions assume)
-  assert_near(-ua[0], fd, 5e-5);
-  print_message("end inside: straight; just outside the wrap is %.2f mm over the chord, dL/dx %.9f (difference %.9f)\n",
-                (L_out - dist(out, b)) * 1e3, -ua[0], fd);
+  double b[3] = {-0.06, -0.002 + 0.012, 0.003 - 0.004};
+  const double x_surface = 0.001 + 0.02345;
+  double worst_step = 0.0, worst_grad = 0.0, L_prev = 0.0, x_prev = 0.0, fd_prev = 0.0;
+  int n_shrunk = 0, n = 0;
+  for (double x0 = x_surface + 0.004; x0 > x_surface - 0.012; x0 -= 5e-5, n++) {
+    double a[3] = {x0, -0.002 + 0.012, 0.003 + 0.004}, ua[3], ub[3];
+    int wr;
+    const double L = seg(m, a, b, &wr, ua, ub);
+    assert_true(wr >= 1);                       // wraps throughout, inside too
+    assert_true(L - dist(a, b) > 1e-4);
+    n_shrunk += wr == LIMB_WRAP_SHRUNK;
+    if (x0 < x_surface) assert_int_equal(wr, LIMB_WRAP_SHRUNK);
+    const double h = 1e-7;
+    double ap[3] = {a[0] + h, a[1], a[2]}, am[3] = {a[0] - h, a[1], a[2]};
+    int w2;
+    const double fd = (seg(m, ap, b, &w2, NULL, NULL) - seg(m, am, b, &w2, NULL, NULL)) / (2 * h);
+    // (the geodesic's steps of 0.15 rad leave the path up to 1.2e-5 short of the shortest in
+    // slope, which the end directions assume: the same bound as outside)
+    assert_near(-ua[0], fd, 5e-5);
+    if (fabs(-ua[0] - fd) > worst_grad) worst_grad = fabs(-ua[0] - fd);
+    if (n > 0) {
+      // continuous, no jump: each step's change of length is the mean of the slopes at its
+      // ends times the step, to second order (the blend's curvature leaves 5e-8 m; a jump
+      // as OpenSim's would be the wrap's excess over the chord, millimetres here)
+      const double step = L - L_prev, predicted = 0.5 * (fd + fd_prev) * (x0 - x_prev);
+      assert_near(step, predicted, 2e-7);
+      if (fabs(step - predicted) > worst_step) worst_step = fabs(step - predicted);
+    }
+    L_prev = L, x_prev = x0, fd_prev = fd;
+  }
+  assert_true(n_shrunk > n / 2);
+  print_message("end inside: wraps the shrunk surface; |dL - slope dx| <= %.1e m per 0.05 mm; |dL/dx - difference| <= %.1e\n",
+                worst_step, worst_grad);
   limb_free(m);
 }
 

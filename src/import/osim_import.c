@@ -31,6 +31,7 @@
 
 #include <libxml/tree.h>
 
+#include "limb.h"
 #include "stage.h"
 #include "xml_util.h"
 #include "sinew/units.h"
@@ -51,6 +52,17 @@
 #define DENSITY 1060.0          // muscle density [kg/m^3] (1.06 g/cm^3)
 #define TENDON_AT_F0 1.05       // L0T / Lts (limbs.md A.5)
 #define GRID 13                 // poses per coordinate when choosing wrap segments and sides
+#define FIT_TOL 2e-3            // --planar: a path whose moment arm is further than this [m]
+                                // from the 3-D model's over a joint's range is fitted to it
+                                // (arm26's elbow, 0.3-1.5 mm off, keeps its projection: limbs.md
+                                // D.1's 2-D column; its shoulder is 2.7-36 mm off)
+#define FIT_SAMPLES 61          // poses over the joint's range the fit compares at
+#define FIT_FINE 631            // and the report's check
+#define FIT_ITER 600            // Nelder-Mead iterations per start
+#define FIT_RESTARTS 4          // restarts from a start's best, with half the steps each
+#define FIT_STARTS 4            // starts of a circle's fit (the best of a grid)
+#define FIT_GRID_STEP 6e-3      // the grid's step of the circle's centre [m]
+#define FIT_RADIUS_MIN 2e-3     // the smallest circle the fit may make [m]
 
 typedef struct { double R[9], t[3]; } xform;  // p_outer = R p_inner + t
 
@@ -84,6 +96,7 @@ typedef struct {
   xform X;                       // in the body
   double radius, length;
   int type;                      // W_CYL or W_ELL
+  int from_ellipsoid;            // --planar: a circle made of an ellipsoid
   double dims[3];                // an ellipsoid's semi-axes
   int sbody;
   double c[3], Rw[9];            // centre and wrap frame in the sinew body (columns x, y, z)
@@ -138,11 +151,14 @@ typedef struct {
   int nsite;
   osite site[MAX_BODIES * 4];
   int nnote;
-  char note[MAX_NOTES][256];     // the report's list of skipped and changed things
+  char note[MAX_NOTES][400];     // the report's list of skipped and changed things
   int nskip;
   char type_name[MAX_TYPES][NAME_MAX_];
   double default_frac[MAX_TYPES];
   int ntype;
+  const char* const* range_coord;  // the caller's ranges (osim_import)
+  const double* range_lo_hi;
+  int nrange;
 } imp;
 
 // ---------------------------------------------------------------------------
@@ -837,8 +853,23 @@ static int project_planar(imp* s) {
   for (int w = 0; w < s->nwrap; w++) {
     owrap* o = &s->wrap[w];
     if (o->type == W_ELL) {
-      note(s, "--planar: ellipsoid '%s' left out (no planar section is made of it)", o->name);
-      o->radius = -1.0;
+      // its section by the plane through its centre: the ellipse x^T Q2 x = 1, Q2 the x-y
+      // block of Rw diag(1 / d^2) Rw^T; the circle of the same area, det(Q2)^(-1/4), where
+      // the fit (planar_fit) starts
+      double Q[4] = {0, 0, 0, 0};
+      for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++)
+          for (int k = 0; k < 3; k++) Q[2 * a + b] += o->Rw[3 * a + k] * o->Rw[3 * b + k] / (o->dims[k] * o->dims[k]);
+      o->type = W_CYL;
+      o->from_ellipsoid = 1;
+      o->radius = pow(Q[0] * Q[3] - Q[1] * Q[2], -0.25);
+      o->length = INFINITY;
+      o->qsign = 0;  // the side: the fit's
+      static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+      memcpy(o->Rw, I, sizeof I);
+      o->c[2] = 0.0;
+      note(s, "--planar: ellipsoid '%s' becomes a circle (its central section's, r %.2f mm, where the fit starts)", o->name,
+           o->radius * 1e3);
       continue;
     }
     double z[3] = {o->Rw[2], o->Rw[5], o->Rw[8]};
@@ -1420,10 +1451,372 @@ static int import_doc(imp* s, xmlDoc* doc) {
       j->def = fmin(fmax(j->def, lo), hi);
     }
   }
+  // the caller's ranges
+  for (int r = 0; r < s->nrange; r++) {
+    const double lo = s->range_lo_hi[2 * r], hi = s->range_lo_hi[2 * r + 1];
+    int found = 0;
+    for (int k = 1; k < s->nsb; k++) {
+      ojoint* j = &s->joint[s->sb[k].joint];
+      if (strcmp(j->coord, s->range_coord[r])) continue;
+      found = 1;
+      if (!(lo < hi && lo >= -RANGE_MAX_DEG * SINEW_DEG && hi <= RANGE_MAX_DEG * SINEW_DEG))
+        return diag_set(s->err, s->file, 0, "range of '%s': %g .. %g deg must be increasing and within +-%g deg",
+                        s->range_coord[r], lo / SINEW_DEG, hi / SINEW_DEG, RANGE_MAX_DEG);
+      char x[32], y[32], a[32], b[32];
+      note(s, "coordinate '%s': range %s .. %s deg, as asked (the model's: %s .. %s deg)", j->coord, num(deg6(lo), x),
+           num(deg6(hi), y), num(deg6(j->lo), a), num(deg6(j->hi), b));
+      j->lo = lo, j->hi = hi;
+      j->def = fmin(fmax(j->def, lo), hi);
+    }
+    if (!found) return diag_set(s->err, s->file, 0, "range of '%s': the model has no such coordinate", s->range_coord[r]);
+  }
   if ((s->flags & OSIM_PLANAR) && project_planar(s)) return -1;
   if (s->flags & OSIM_PLANAR)
     for (int k = 1; k < s->nsb; k++) s->sb[k].tip[2] = 0.0;
   return assign_wraps(s, NULL);
+}
+
+// ---------------------------------------------------------------------------
+// --planar's fit. A plain projection keeps each point's (x, y), which is exact where a path
+// stays in the plane (arm26's elbow: within 0.05 mm of the 3-D model) but not where it
+// leaves it or wraps a 3-D surface (arm26's shoulder: TRIlong, BIClong and BICshort 4-16 mm
+// off, their humeral heads being ellipsoids). For every muscle and joint where the projected
+// moment arm is further than FIT_TOL from the 3-D model's over the joint's range (the other
+// joints at their defaults), the path is fitted to it: the point on the parent's side of the
+// segment that crosses the joint moves in the plane, and if that segment wraps an ellipsoid
+// in 3-D, the circle made of it (centre, radius, and either side) too, by Nelder-Mead (Lagarias
+// et al. 1998's coefficients) on the largest difference plus 0.3 times the rms one. Only
+// moment arms are fitted: a point that ends a segment fixed in its body changes that
+// segment's length by a constant, which the muscle's moment arms do not see.
+
+typedef struct {
+  limb_model *m3, *mp;           // the 3-D model; the planar one, whose point and wrap the fit moves
+  limb_kin* k;
+  limb_path* p;
+  int muscle, joint, point, wrap;  // in mp: muscle, joint, the moved point, the circle's wrap (-1: none)
+  double q[MAX_JOINTS], qj[FIT_SAMPLES], target[FIT_SAMPLES];
+} fit_problem;
+
+// moment arms r = -dL/dq of muscle i about joint j at the poses qj (the other joints at q)
+static void moment_arms(const limb_model* m, limb_kin* k, limb_path* p, const double* q0, int i, int j, const double* qj,
+                        int n, double* r) {
+  double q[MAX_JOINTS], qd[MAX_JOINTS] = {0};
+  memcpy(q, q0, (size_t)m->njoint * sizeof(double));
+  qd[j] = 1.0;
+  for (int e = 0; e < n; e++) {
+    q[j] = qj[e];
+    limb_forward(m, q, qd, k);
+    limb_path_eval(m, k, p);
+    r[e] = -p->vmt[i];
+  }
+}
+
+static double fit_error(fit_problem* F, const double* x, double* worst) {
+  limb_model* m = F->mp;
+  double* P = &m->point_pos[3 * F->point];
+  P[0] = x[0], P[1] = x[1];
+  if (F->wrap >= 0) {
+    if (!(x[4] >= FIT_RADIUS_MIN)) return INFINITY;
+    m->wrap_center[3 * F->wrap] = x[2], m->wrap_center[3 * F->wrap + 1] = x[3];
+    m->wrap_radius[F->wrap] = x[4];
+  }
+  double r[FIT_SAMPLES], big = 0.0, sq = 0.0;
+  moment_arms(m, F->k, F->p, F->q, F->muscle, F->joint, F->qj, FIT_SAMPLES, r);
+  for (int e = 0; e < FIT_SAMPLES; e++) {
+    const double d = fabs(r[e] - F->target[e]);
+    if (!(d <= big)) big = d;  // a NaN is the largest
+    sq += d * d;
+  }
+  if (worst) *worst = big;
+  return big + 0.3 * sqrt(sq / FIT_SAMPLES);
+}
+
+// Nelder-Mead from x (n <= 5 parameters, initial steps h), x left at the best vertex
+static double nelder_mead(fit_problem* F, double* x, int n, double h) {
+  double v[6][5], f[6];
+  for (int a = 0; a <= n; a++) {
+    memcpy(v[a], x, (size_t)n * sizeof(double));
+    if (a > 0) v[a][a - 1] += h;
+    f[a] = fit_error(F, v[a], NULL);
+  }
+  for (int it = 0; it < FIT_ITER; it++) {
+    for (int a = 1; a <= n; a++)  // sorted, best first (insertion: stable, deterministic)
+      for (int b = a; b > 0 && f[b] < f[b - 1]; b--) {
+        double t = f[b];
+        f[b] = f[b - 1], f[b - 1] = t;
+        for (int c = 0; c < n; c++) t = v[b][c], v[b][c] = v[b - 1][c], v[b - 1][c] = t;
+      }
+    double cen[5] = {0}, xr[5], xe[5], xc[5];
+    for (int a = 0; a < n; a++)
+      for (int c = 0; c < n; c++) cen[c] += v[a][c] / n;
+    for (int c = 0; c < n; c++) xr[c] = 2 * cen[c] - v[n][c];
+    const double fr = fit_error(F, xr, NULL);
+    if (fr < f[0]) {
+      for (int c = 0; c < n; c++) xe[c] = 3 * cen[c] - 2 * v[n][c];
+      const double fe = fit_error(F, xe, NULL);
+      memcpy(v[n], fe < fr ? xe : xr, (size_t)n * sizeof(double));
+      f[n] = fe < fr ? fe : fr;
+    } else if (fr < f[n - 1]) {
+      memcpy(v[n], xr, (size_t)n * sizeof(double));
+      f[n] = fr;
+    } else {
+      for (int c = 0; c < n; c++) xc[c] = 0.5 * (cen[c] + v[n][c]);
+      const double fc = fit_error(F, xc, NULL);
+      if (fc < f[n]) {
+        memcpy(v[n], xc, (size_t)n * sizeof(double));
+        f[n] = fc;
+      } else {
+        for (int a = 1; a <= n; a++) {
+          for (int c = 0; c < n; c++) v[a][c] = 0.5 * (v[0][c] + v[a][c]);
+          f[a] = fit_error(F, v[a], NULL);
+        }
+      }
+    }
+  }
+  int best = 0;
+  for (int a = 1; a <= n; a++)
+    if (f[a] < f[best]) best = a;
+  memcpy(x, v[best], (size_t)n * sizeof(double));
+  return f[best];
+}
+
+// is sinew body b in the subtree of body top?
+static int in_subtree(const imp* s, int b, int top) {
+  for (; b >= 0; b = s->sb[b].parent)
+    if (b == top) return 1;
+  return 0;
+}
+
+// the importer's body of the loaded model's body b (by name)
+static int sbody_of_limb_body(const imp* s, const limb_model* m, int b) {
+  for (int k = 0; k < s->nsb; k++)
+    if (!strcmp(s->sb[k].name, m->body_name[b])) return k;
+  return 0;
+}
+
+// a limb document of s in memory (malloc'd, *len bytes), or NULL
+static char* limb_document(imp* s, const char* name, size_t* len) {
+  char* buf = NULL;
+  FILE* fp = open_memstream(&buf, len);
+  if (!fp) return NULL;
+  write_limb(s, fp, name);
+  if (fclose(fp)) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
+}
+
+static limb_model* load_document(imp* s, const char* name, const char* out_path, diag* err) {
+  size_t len = 0;
+  char* buf = limb_document(s, name, &len);
+  if (!buf) {
+    diag_set(err, out_path, 0, "out of memory");
+    return NULL;
+  }
+  limb_model* m = limb_load_memory(buf, len, out_path, err);
+  free(buf);
+  return m;
+}
+
+// s is planar, s3 the same model in 3-D; both have their wraps assigned
+static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
+  // a segment that wraps an ellipsoid in 3-D wraps its circle here (which the plane's own
+  // engagement test might not choose), when it has no other wrap
+  for (int i = 0; i < s->nmuscle; i++)
+    for (int p = 0; p + 1 < s->muscle[i].np; p++) {
+      const int w = s3->muscle[i].seg_wrap[p];
+      if (w >= 0 && s->wrap[w].from_ellipsoid && s->muscle[i].seg_wrap[p] < 0) {
+        s->muscle[i].seg_wrap[p] = w;
+        s->muscle[i].seg_dir[p] = 1;
+      }
+    }
+  int rc = -1;
+  fit_problem* F = calloc(1, sizeof *F);
+  if (!F) return diag_set(s->err, out_path, 0, "out of memory");
+  diag e3, ep;
+  F->m3 = load_document(s3, name, out_path, &e3);
+  F->mp = load_document(s, name, out_path, &ep);
+  if (!F->m3 || !F->mp) {
+    const diag* e = F->m3 ? &ep : &e3;
+    diag_set(s->err, e->file, e->line, "--planar's fit to the 3-D model: %s", e->msg);
+    goto done;
+  }
+  limb_model *mp = F->mp, *m3 = F->m3;
+  limb_kin* k3 = limb_kin_new(m3);
+  limb_path* p3 = limb_path_new(m3);
+  F->k = limb_kin_new(mp);
+  F->p = limb_path_new(mp);
+  if (!k3 || !p3 || !F->k || !F->p) {
+    limb_kin_free(k3);
+    limb_path_free(p3);
+    diag_set(s->err, out_path, 0, "out of memory");
+    goto done;
+  }
+  for (int kb = 1; kb < s->nsb; kb++) {
+    const ojoint* jo = &s->joint[s->sb[kb].joint];
+    const int j = limb_joint(mp, jo->coord), j3 = limb_joint(m3, jo->coord);
+    if (j < 0 || j3 < 0 || mp->njoint != m3->njoint || mp->njoint > MAX_JOINTS) continue;
+    for (int e = 0; e < FIT_SAMPLES; e++) F->qj[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_SAMPLES - 1);
+    for (int i = 0; i < s->nmuscle; i++) {
+      omuscle* om = &s->muscle[i];
+      int cross = -1;
+      for (int p = 0; p + 1 < om->np && cross < 0; p++) {
+        const int a = s->body[om->pbody[p]].sbody, b = s->body[om->pbody[p + 1]].sbody;
+        if (in_subtree(s, a, kb) != in_subtree(s, b, kb)) cross = p;
+      }
+      if (cross < 0) continue;
+      const int prox = in_subtree(s, s->body[om->pbody[cross]].sbody, kb) ? cross + 1 : cross;
+      const int q = mp->point_adr[i] + prox;
+      // a point another muscle's segment shares (point_twin) would move that muscle too
+      int shared = 0;  // (the segments q - 1 and q, by their first points)
+      for (int t = 0; t < mp->npoint; t++) {
+        const int u = mp->point_twin[t];
+        if (u >= 0 && (t == q - 1 || t == q || u == q - 1 || u == q)) shared = 1;
+      }
+      for (int a = 0; a < mp->njoint; a++) F->q[a] = mp->joint_init[a];
+      moment_arms(m3, k3, p3, F->q, i, j3, F->qj, FIT_SAMPLES, F->target);
+      F->muscle = i, F->joint = j, F->point = q, F->wrap = -1;
+      const int ow = om->seg_wrap[cross];
+      int circle = ow >= 0 && s->wrap[ow].from_ellipsoid;
+      if (circle) {
+        int users = 0;  // a circle fitted to one muscle moves no other's
+        for (int i2 = 0; i2 < s->nmuscle; i2++)
+          for (int p = 0; p + 1 < s->muscle[i2].np; p++) users += s->muscle[i2].seg_wrap[p] == ow;
+        if (users == 1) F->wrap = mp->point_wrap[mp->point_adr[i] + cross];
+        circle = F->wrap >= 0;
+      }
+      double x0[5] = {mp->point_pos[3 * q], mp->point_pos[3 * q + 1], 0, 0, 0}, before = 0.0;
+      if (circle) {
+        x0[2] = mp->wrap_center[3 * F->wrap], x0[3] = mp->wrap_center[3 * F->wrap + 1], x0[4] = mp->wrap_radius[F->wrap];
+        mp->wrap_dir[F->wrap] = om->seg_dir[cross];
+      }
+      fit_error(F, x0, &before);
+      if (!(before > FIT_TOL)) continue;
+      if (shared) {
+        note(s, "--planar: muscle '%s' about '%s' is %.2f mm from the 3-D model but its point P%d is shared: not fitted",
+             om->name, jo->coord, before * 1e3, prox + 1);
+        continue;
+      }
+      // The starts: the projection; with a circle, the best FIT_STARTS of a grid round the
+      // section (centre +-2 FIT_GRID_STEP, radius 0.5-1.25 times, either side), as Nelder-Mead
+      // finds the nearest minimum only. The circle stays on the surface's body unless it comes
+      // no nearer than FIT_TOL there; then the body of the point on the parent's side is tried
+      // too (arm26's BIClonghh, on the humerus in 3-D: 6.1 mm there, 1.7 mm on the scapula).
+      double best_x[5], best_f = INFINITY;
+      const int own_body = circle ? mp->wrap_body[F->wrap] : -1, prox_body = mp->point_body[q], n = circle ? 5 : 2;
+      int best_dir = circle ? mp->wrap_dir[F->wrap] : 0, best_body = own_body;
+      for (int bi = 0; bi < (circle && prox_body != own_body ? 2 : 1); bi++) {
+        if (bi == 1) {
+          double worst = 0.0;
+          mp->wrap_dir[F->wrap] = best_dir, mp->wrap_body[F->wrap] = best_body;
+          fit_error(F, best_x, &worst);
+          if (worst <= FIT_TOL) break;
+        }
+        double start_x[FIT_STARTS][5], start_f[FIT_STARTS];
+        int start_dir[FIT_STARTS], nstart = 1;
+        memcpy(start_x[0], x0, sizeof x0);
+        start_dir[0] = best_dir;
+        const int body = bi ? prox_body : own_body;
+        if (circle) {
+          nstart = 0;
+          static const double radius_factor[4] = {0.5, 0.75, 1.0, 1.25};
+          // the section's centre in that body's frame (frames are parallel at q = 0)
+          const sbody_t *bo = &s->sb[s->wrap[ow].sbody], *bn = &s->sb[sbody_of_limb_body(s, mp, body)];
+          const double cx = x0[2] + bo->o[0] - bn->o[0], cy = x0[3] + bo->o[1] - bn->o[1];
+          mp->wrap_body[F->wrap] = body;
+          for (int dir = -1; dir <= 1; dir += 2)
+            for (int gx = -2; gx <= 2; gx++)
+              for (int gy = -2; gy <= 2; gy++)
+                for (int gr = 0; gr < 4; gr++) {
+                  double x[5] = {x0[0], x0[1], cx + gx * FIT_GRID_STEP, cy + gy * FIT_GRID_STEP, x0[4] * radius_factor[gr]};
+                  mp->wrap_dir[F->wrap] = dir;
+                  const double fv = fit_error(F, x, NULL);
+                  int at = nstart < FIT_STARTS ? nstart++ : FIT_STARTS;  // insertion into the sorted list
+                  while (at > 0 && !(start_f[at - 1] <= fv)) {
+                    if (at < FIT_STARTS) {
+                      memcpy(start_x[at], start_x[at - 1], sizeof x);
+                      start_f[at] = start_f[at - 1], start_dir[at] = start_dir[at - 1];
+                    }
+                    at--;
+                  }
+                  if (at < FIT_STARTS) {
+                    memcpy(start_x[at], x, sizeof x);
+                    start_f[at] = fv, start_dir[at] = dir;
+                  }
+                }
+        }
+        for (int st = 0; st < nstart; st++) {
+          double x[5];
+          memcpy(x, start_x[st], sizeof x);
+          if (circle) mp->wrap_dir[F->wrap] = start_dir[st], mp->wrap_body[F->wrap] = body;
+          double fv = nelder_mead(F, x, n, 2e-3);
+          for (int r = 1; r <= FIT_RESTARTS; r++) {  // a simplex collapsed early rarely sits at the minimum
+            const double fr = nelder_mead(F, x, n, 2e-3 / (1 << r));
+            if (!(fr < fv - 1e-9)) {
+              fv = fmin(fv, fr);
+              break;
+            }
+            fv = fr;
+          }
+          if (fv < best_f) {
+            best_f = fv;
+            memcpy(best_x, x, sizeof x);
+            if (circle) best_dir = start_dir[st], best_body = body;
+          }
+        }
+      }
+      if (circle) mp->wrap_dir[F->wrap] = best_dir, mp->wrap_body[F->wrap] = best_body;
+      double after = 0.0;
+      fit_error(F, best_x, &after);
+      // the report's figures on a finer grid
+      double fine_before = 0.0, fine_after = 0.0;
+      {
+        static double qf[FIT_FINE], rt[FIT_FINE], rf[FIT_FINE];
+        for (int e = 0; e < FIT_FINE; e++) qf[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_FINE - 1);
+        moment_arms(m3, k3, p3, F->q, i, j3, qf, FIT_FINE, rt);
+        moment_arms(mp, F->k, F->p, F->q, i, j, qf, FIT_FINE, rf);
+        for (int e = 0; e < FIT_FINE; e++) fine_after = fmax(fine_after, fabs(rf[e] - rt[e]));
+        if (circle) mp->wrap_dir[F->wrap] = om->seg_dir[cross], mp->wrap_body[F->wrap] = own_body;
+        fit_error(F, x0, NULL);
+        moment_arms(mp, F->k, F->p, F->q, i, j, qf, FIT_FINE, rf);
+        for (int e = 0; e < FIT_FINE; e++) fine_before = fmax(fine_before, fabs(rf[e] - rt[e]));
+        if (circle) mp->wrap_dir[F->wrap] = best_dir, mp->wrap_body[F->wrap] = best_body;
+        fit_error(F, best_x, NULL);
+      }
+      if (!(after < before)) {
+        if (circle) mp->wrap_dir[F->wrap] = om->seg_dir[cross], mp->wrap_body[F->wrap] = own_body;
+        fit_error(F, x0, NULL);
+        note(s, "--planar: muscle '%s' about '%s': %.2f mm from the 3-D model; the fit found nothing closer", om->name,
+             jo->coord, before * 1e3);
+        continue;
+      }
+      // into the importer's model, which is written
+      om->ppos[prox][0] = best_x[0], om->ppos[prox][1] = best_x[1];
+      char what[160] = "";
+      if (circle) {
+        owrap* o = &s->wrap[ow];
+        o->sbody = sbody_of_limb_body(s, mp, best_body);
+        o->c[0] = best_x[2], o->c[1] = best_x[3], o->radius = best_x[4];
+        om->seg_dir[cross] = best_dir;
+        snprintf(what, sizeof what, ", circle '%s' at (%.2f, %.2f) mm in '%s', r %.2f mm, %s", o->name, o->c[0] * 1e3,
+                 o->c[1] * 1e3, s->sb[o->sbody].name, o->radius * 1e3, best_dir > 0 ? "ccw" : "cw");
+      }
+      note(s, "--planar: muscle '%s' fitted about '%s' to the 3-D model's moment arms: P%d at (%.2f, %.2f) mm%s; "
+           "within %.3f mm over the joint's range (the projection: %.3f mm)", om->name, jo->coord, prox + 1, best_x[0] * 1e3,
+           best_x[1] * 1e3, what, fine_after * 1e3, fine_before * 1e3);
+    }
+  }
+  limb_kin_free(k3);
+  limb_path_free(p3);
+  rc = 0;
+done:
+  limb_kin_free(F->k);
+  limb_path_free(F->p);
+  limb_free(F->m3);
+  limb_free(F->mp);
+  free(F);
+  return rc;
 }
 
 // the limb's name: the output file's base name, as an identifier
@@ -1441,7 +1834,8 @@ static void limb_name_from(const char* out, char* name) {
 }
 
 int osim_import(const char* osim_path, const char* out_path, int flags, const char* fiber_types_csv,
-                const char* report_path, diag* err) {
+                const char* report_path, const char* const* range_coord, const double* range_lo_hi, int nrange,
+                diag* err) {
   imp* s = calloc(1, sizeof *s);
   omuscle* muscles = calloc(MAX_MUSCLES, sizeof *muscles);
   if (!s || !muscles) {
@@ -1453,14 +1847,32 @@ int osim_import(const char* osim_path, const char* out_path, int flags, const ch
   s->err = err;
   s->flags = flags;
   s->muscle = muscles;
+  s->range_coord = range_coord, s->range_lo_hi = range_lo_hi, s->nrange = nrange;
   int rc = -1;
   xmlDoc* doc = xml_read(osim_path, err);
   out_stage* st = NULL;
+  imp* s3 = NULL;
+  omuscle* muscles3 = NULL;
   if (!doc) goto done;
   if (import_doc(s, doc)) goto done;
   if (read_fibre_table(s, fiber_types_csv)) goto done;
   char name[NAME_MAX_];
   limb_name_from(out_path, name);
+  if (flags & OSIM_PLANAR) {
+    // the same model in 3-D, whose moment arms the planar paths are fitted to
+    s3 = calloc(1, sizeof *s3);
+    muscles3 = calloc(MAX_MUSCLES, sizeof *muscles3);
+    if (!s3 || !muscles3) {
+      diag_set(err, osim_path, 0, "out of memory");
+      goto done;
+    }
+    s3->file = osim_path;
+    s3->err = err;
+    s3->flags = flags & ~OSIM_PLANAR;
+    s3->muscle = muscles3;
+    s3->range_coord = range_coord, s3->range_lo_hi = range_lo_hi, s3->nrange = nrange;
+    if (import_doc(s3, doc) || read_fibre_table(s3, fiber_types_csv) || planar_fit(s, s3, name, out_path)) goto done;
+  }
   st = out_stage_new();
   if (!st) {
     diag_set(err, out_path, 0, "out of memory");
@@ -1479,6 +1891,8 @@ int osim_import(const char* osim_path, const char* out_path, int flags, const ch
 done:
   out_stage_free(st);
   if (doc) xmlFreeDoc(doc);
+  free(muscles3);
+  free(s3);
   free(muscles);
   free(s);
   return rc;

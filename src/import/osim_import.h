@@ -21,7 +21,11 @@ enum {
 // file, line and field, and nothing written. fiber_types_csv (NULL: the default split)
 // is a CSV table "muscle,<type>,<type>..." of fibre-type PCSA fractions per muscle; a row
 // named "*" sets the default for muscles not listed.
+// ranges (nrange of them; NULL when 0) set coordinates' ranges [rad] in the output, in place
+// of the model's: range_coord[k] (a coordinate's name) takes range_lo_hi[2 k] .. [2 k + 1].
+// The wraps' segments and sides, and --planar's fit, are chosen over the ranges so set.
 int osim_import(const char* osim_path, const char* out_path, int flags, const char* fiber_types_csv,
-                const char* report_path, diag* err);
+                const char* report_path, const char* const* range_coord, const double* range_lo_hi, int nrange,
+                diag* err);
 
 #endif  // SINEW_OSIM_IMPORT_H_

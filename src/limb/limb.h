@@ -153,6 +153,10 @@ limb_model* limb_load(const char* path, diag* err);
 // <from>'s afferent (ia, ii, ib) to muscle <to>, and must match at least one loop there.
 // An unknown key or a bad value is an error naming the key.
 limb_model* limb_load_overrides(const char* path, const char* const* keys, const double* values, int n, diag* err);
+// A limb document in memory (len bytes), as if it were the file at path: path names it in
+// messages and is where its fiber_types path is taken from. A derived document (base=) is
+// not supported here.
+limb_model* limb_load_memory(const char* buf, size_t len, const char* path, diag* err);
 void limb_free(limb_model* m);  // limb_free(NULL) is a no-op
 
 // Index of the joint / muscle / body called name, or -1.
@@ -190,13 +194,14 @@ typedef struct limb_path {
   double* vmt;                  // lengthening velocity [m/s], analytic          (nmuscle)
   double* p;                    // path points in the world                     (npoint x 3)
   double* pv;                   // their velocities                             (npoint x 3)
-  double* u;                    // unit vector from point k toward the next (straight), or
-                                // toward the first tangent point (wrapped)     (npoint x 3)
-  double* u_end;                // wrapped segments: unit vector from the next point back
-                                // toward the second tangent point              (npoint x 3)
+  double* u;                    // -dL/d(point k): the unit vector from point k toward the
+                                // next (straight) or toward the first tangent point
+                                // (wrapped); not unit on a shrunk surface      (npoint x 3)
+  double* u_end;                // wrapped segments: -dL/d(the next point): the unit vector
+                                // from it back toward the second tangent point (npoint x 3)
   double* t1;                   // wrapped segments: tangent points in the world (npoint x 3)
   double* t2;                   //                                              (npoint x 3)
-  int* wrapped;                 // 1 if segment k is wrapped now                (npoint)
+  int* wrapped;                 // segment k wrapped now: 0, 1, or LIMB_WRAP_SHRUNK (npoint)
   double* seg_len;              // length of each changing segment [m]          (npoint)
   double* seg_vel;              // its lengthening velocity [m/s]               (npoint)
 } limb_path;
@@ -225,7 +230,11 @@ void limb_path_update(const limb_model* m, const limb_kin* k, limb_path* p);
 void limb_path_loads(const limb_model* m, const limb_path* p, const double* force, const double* ref, double* load);
 
 // Length of the straight-or-wrapped segment from a to b (world), wrapping over wrap w whose
-// body pose is (R, x); fills tangent points and unit vectors; returns 1 if wrapped.
+// body pose is (R, x); fills tangent points and the ends' -dL/d(end) (unit vectors toward the
+// tangent points, but on a shrunk ellipsoid); returns 0 (straight), 1 (wrapped), or
+// LIMB_WRAP_SHRUNK: wrapped over an ellipsoid shrunk for an end inside or near it, whose
+// size depends on the ends (the reactions on the wrap body then act at the ends).
+#define LIMB_WRAP_SHRUNK 2
 int limb_wrap_segment(const limb_model* m, int w, const double* R, const double* x, const double* a,
                       const double* b, double* len, double* t1, double* t2, double* ua, double* ub);
 

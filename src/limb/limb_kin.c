@@ -237,8 +237,9 @@ void limb_path_free(limb_path* p) {
 // the end directions (changing_segment): dL/dt = -(ua . va + ub . vb) for a shortest path.
 // Of the two ways round (either side of the plane of a, b and the centre; with a, b and the
 // centre nearly in line, ways in turned planes too), the shortest is taken, or with a side
-// (wrap_dir, OpenSim's quadrant) the shortest whose tangent points' midpoint lies on it. An
-// end inside the surface: straight, as OpenSim (the length jumps there).
+// (wrap_dir, OpenSim's quadrant) the shortest whose tangent points' midpoint lies on it.
+// An end inside or near the surface shrinks it about its centre (ellipsoid_shrink), so that
+// the length and its gradient stay continuous where OpenSim goes straight and jumps.
 #define GEO_STEP_ANGLE 0.15     // the geodesic's step: this angle on the tightest curvature [rad]
 #define GEO_MAX_STEPS 256       // and at most this many
 #define GEO_ITER 30
@@ -247,6 +248,26 @@ void limb_path_free(limb_path* p) {
 #define GEO_STAGES 4
 #define GEO_WAYS 8              // the two ways round, and six in turned planes (wrap_ellipsoid)
 #define GEO_TILT_SIN 0.3        // |A x B| / |A| |B| below which the turned planes are tried
+#define GEO_SHRINK_GAP 0.02     // a shrunk surface passes this far (scaled) inside the end
+#define GEO_SHRINK_BLEND 0.03   // half-width of the blend into shrinking (scaled)
+#define GEO_SHRINK_MIN 0.05     // an end nearer the centre than this (scaled) goes straight
+
+// The surface's scale for an end at scaled radius rho = |(x_i / r_i)|: 1 down to
+// rho = 1 + GAP + BLEND, then a quadratic blend (C1) into rho - GAP, so that the end always
+// lies outside the shrunk surface (the ellipsoid of radii s r_i). OpenSim's WrapEllipsoid
+// goes straight when an end is inside; then the length jumps (arm26's BIClong by 1.0 and
+// 1.4 mm where its scapular point enters BIClonghh). Here it is continuous, its gradient too.
+static void ellipsoid_shrink(double rho, double* s, double* ds) {
+  const double g = rho - GEO_SHRINK_GAP, h = GEO_SHRINK_BLEND;
+  if (g >= 1.0 + h) {
+    *s = 1.0, *ds = 0.0;
+  } else if (g <= 1.0 - h) {
+    *s = g, *ds = 1.0;
+  } else {
+    const double t = 1.0 + h - g;
+    *s = 1.0 - t * t / (4.0 * h), *ds = t / (2.0 * h);
+  }
+}
 
 // one RK4 step of length h of the geodesic equation (y = x, x')
 static void geodesic_step(const double* ir2, double* y, double h) {
@@ -557,10 +578,23 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
     A[i] = pa[i] / r[i];
     B[i] = pb[i] / r[i];
   }
-  // an end inside the surface: straight (OpenSim's insideRadius). A surface shrunk to pass
-  // just inside the end kept the length continuous there, but its size then depends on the
-  // end's place, and the path's velocity and moment arm would need that term too (without
-  // it, 28 % off for arm26's BIClong between 31 and 95 deg)
+  // an end inside or near the surface: the surface of radii scale r_i instead, solved as the
+  // ends scaled by 1 / scale on the given one (the shortest path scales with the surface)
+  const double rho_a = v3_norm(A), rho_b = v3_norm(B);
+  double sa, dsa, sb, dsb;
+  ellipsoid_shrink(rho_a, &sa, &dsa);
+  ellipsoid_shrink(rho_b, &sb, &dsb);
+  const double scale = sa * sb;
+  if (scale < 1.0) {
+    if (rho_a < GEO_SHRINK_MIN || rho_b < GEO_SHRINK_MIN) {
+      straight_segment(a, b, len, ua, ub, t1, t2);
+      return 0;
+    }
+    for (int i = 0; i < 3; i++) {
+      pa[i] /= scale, pb[i] /= scale;
+      A[i] /= scale, B[i] /= scale;
+    }
+  }
   // does the straight segment cut the ellipsoid (the unit sphere, scaled)?
   double D[3];
   v3_sub(D, B, A);
@@ -629,12 +663,44 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
         wrapped = 1;
         *len = L[pick];
         double q1[3], q2[3];
+        if (scale < 1.0) {
+          *len *= scale;
+          for (int i = 0; i < 3; i++) T1[pick][i] *= scale, T2[pick][i] *= scale;
+        }
         for (int i = 0; i < 3; i++) {
           q1[i] = c[i] + T1[pick][0] * E[0][i] + T1[pick][1] * E[1][i] + T1[pick][2] * E[2][i];
           q2[i] = c[i] + T2[pick][0] * E[0][i] + T2[pick][1] * E[1][i] + T2[pick][2] * E[2][i];
         }
         tangent_points_world(R, x, q1, q2, t1, t2);
         end_directions(a, b, t1, t2, ua, ub);
+        if (scale < 1.0) {
+          // the size depends on the ends: -dL/da = ua - (dL/ds) ds/da. L is homogeneous of
+          // degree 1 in (a - c, b - c, s), so (Euler) s dL/ds = L + ua . (a - c) + ub . (b - c);
+          // ds/da = dsa sb grad(rho_a), grad(rho_a) = R sum_i E_i pa_i / (r_i^2 rho_a)
+          double cw[3], da[3], db[3], ga[3] = {0, 0, 0}, gb[3] = {0, 0, 0}, gwa[3], gwb[3];
+          m3_mul(cw, R, c);
+          for (int i = 0; i < 3; i++) {
+            cw[i] += x[i];
+            da[i] = a[i] - cw[i];
+            db[i] = b[i] - cw[i];
+          }
+          const double dlds = (*len + v3_dot(ua, da) + v3_dot(ub, db)) / scale;
+          for (int i = 0; i < 3; i++) {  // pa, pb were divided by scale above
+            const double fa = pa[i] * scale * ir2[i] / rho_a, fb = pb[i] * scale * ir2[i] / rho_b;
+            for (int j = 0; j < 3; j++) {
+              ga[j] += fa * E[i][j];
+              gb[j] += fb * E[i][j];
+            }
+          }
+          m3_mul(gwa, R, ga);
+          m3_mul(gwb, R, gb);
+          const double ka = dlds * dsa * sb, kb = dlds * sa * dsb;
+          for (int i = 0; i < 3; i++) {
+            ua[i] -= ka * gwa[i];
+            ub[i] -= kb * gwb[i];
+          }
+          wrapped = LIMB_WRAP_SHRUNK;
+        }
       }
     }
   }
@@ -880,10 +946,13 @@ void limb_path_loads(const limb_model* m, const limb_path* p, const double* forc
       add_load(ref, load, m->point_body[s], fa, &p->p[3 * s]);
       add_load(ref, load, m->point_body[s + 1], fb, &p->p[3 * (s + 1)]);
       if (p->wrapped[s]) {
-        int bw = m->wrap_body[m->point_wrap[s]];
+        // along the straight parts, the pulls act on the lines through the tangent points;
+        // a shrunk surface's size term does not, and the reactions then act at the ends
+        // themselves, where the ends' velocities relative to the wrap body were taken
+        int bw = m->wrap_body[m->point_wrap[s]], shrunk = p->wrapped[s] == LIMB_WRAP_SHRUNK;
         double ga[3] = {-fa[0], -fa[1], -fa[2]}, gb[3] = {-fb[0], -fb[1], -fb[2]};
-        add_load(ref, load, bw, ga, &p->t1[3 * s]);
-        add_load(ref, load, bw, gb, &p->t2[3 * s]);
+        add_load(ref, load, bw, ga, shrunk ? &p->p[3 * s] : &p->t1[3 * s]);
+        add_load(ref, load, bw, gb, shrunk ? &p->p[3 * (s + 1)] : &p->t2[3 * s]);
       }
     }
   }

@@ -1255,6 +1255,15 @@ static xmlDoc* read_limb_file(const char* path, diag* err) {
 
 limb_model* limb_load(const char* path, diag* err) { return limb_load_overrides(path, NULL, NULL, 0, err); }
 
+limb_model* limb_load_memory(const char* buf, size_t len, const char* path, diag* err) {
+  if (strlen(path) >= sizeof ((limb_model*)0)->file) {
+    diag_set(err, path, 0, "the path is longer than %d characters", (int)sizeof ((limb_model*)0)->file - 1);
+    return NULL;
+  }
+  xmlDoc* doc = xml_read_memory(buf, len, path, err);
+  return doc ? load_doc(doc, path, err) : NULL;
+}
+
 // ---------------------------------------------------------------------------
 // parameter overrides: set in the parsed document, then read and checked as the file's own
 

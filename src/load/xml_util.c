@@ -2,6 +2,7 @@
 #include "xml_util.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <libxml/parser.h>
 #include <libxml/xmlerror.h>
 #include <math.h>
@@ -44,6 +45,8 @@ static void keep_first(void* ctx, xmlError* e) {
 // parsing, so that a stray huge file cannot take the memory of a parse.
 #define XML_FILE_MAX (64L << 20)
 
+static xmlDoc* parse(const char* path, const char* buf, size_t len, diag* err);
+
 xmlDoc* xml_read(const char* path, diag* err) {
   // say what is wrong with the path itself plainly (libxml2 says "failed to load external
   // entity" for a missing file and "Document is empty" for a folder)
@@ -70,11 +73,25 @@ xmlDoc* xml_read(const char* path, diag* err) {
     return NULL;
   }
   fclose(fp);
+  return parse(path, NULL, 0, err);
+}
+
+xmlDoc* xml_read_memory(const char* buf, size_t len, const char* path, diag* err) {
+  if (len > (size_t)XML_FILE_MAX || len > (size_t)INT_MAX) {
+    diag_set(err, path, 0, "the document is larger than %ld MB", XML_FILE_MAX >> 20);
+    return NULL;
+  }
+  return parse(path, buf, len, err);
+}
+
+// a file (buf NULL) or a buffer, with xml_read's checks after the parse
+static xmlDoc* parse(const char* path, const char* buf, size_t len, diag* err) {
   first_error first = {0};
   xmlSetGenericErrorFunc(NULL, quiet);
   xmlSetStructuredErrorFunc(&first, keep_first);
   xmlResetLastError();
-  xmlDoc* doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
+  const int opts = XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING;
+  xmlDoc* doc = buf ? xmlReadMemory(buf, (int)len, path, NULL, opts) : xmlReadFile(path, NULL, opts);
   xmlSetStructuredErrorFunc(NULL, NULL);
   if (!doc || first.set) {
     if (first.set) {

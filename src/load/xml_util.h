@@ -8,6 +8,8 @@
 
 // Parse path into a document. NULL with err filled (parse errors carry their line).
 xmlDoc* xml_read(const char* path, diag* err);
+// The same for a document in memory; path names it in messages (and is its base URL).
+xmlDoc* xml_read_memory(const char* buf, size_t len, const char* path, diag* err);
 
 // Line of a node, for messages.
 int xml_line(const xmlNode* node);

@@ -18,7 +18,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz_path("report.md", rep, sizeof rep);
   diag err;
   err.msg[0] = '\0';
-  if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, rep, &err) == 0) {
+  if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, rep, NULL, NULL, 0, &err) == 0) {
     limb_model* m = limb_load(out, &err);
     if (m) {
       limb_kin* k = limb_kin_new(m);

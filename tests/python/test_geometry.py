@@ -144,8 +144,8 @@ def test_muscle_parameters_and_ranges(arm):
     i = arm.muscle_index("TRIlong")
     p = arm.muscle_params("TRIlong")
     assert isinstance(p, sinew.MuscleParams) and p == arm.muscle_params(i)
-    # the limb file's values (TRIlong: mass 0.356672 kg, l0 0.1340 m, l0t 0.194026 m, 12 deg)
-    assert (p.l0, p.l0t, p.mass) == (0.1340, 0.194026, 0.356672)
+    # the limb file's values (TRIlong: mass 0.356672 kg, l0 0.1340 m, l0t 0.194046 m, 12 deg)
+    assert (p.l0, p.l0t, p.mass) == (0.1340, 0.194046, 0.356672)
     assert p.pennation == pytest.approx(0.209440, abs=1e-12)
     # F0 = 31.8 N/cm^2 x PCSA, PCSA = mass / (1.06 g/cm^3 x L0): 798.52 N
     assert p.f0 == pytest.approx(31.8e4 * 0.356672 / (1060.0 * 0.1340), rel=1e-12)

@@ -48,7 +48,7 @@ def test_hold_result(arm, held90):
     np.testing.assert_array_equal(h.q, [0.0, 90 * sinew.DEG])
     # BIClong (the strongest shoulder flexor; BICshort stays at the floor) carries the forearm's
     # weight about the shoulder
-    assert h.excitation[arm.muscle_index("BIClong")] == pytest.approx(0.6362898102, abs=1e-9)
+    assert h.excitation[arm.muscle_index("BIClong")] == pytest.approx(0.6305345568, abs=1e-9)
     assert h.excitation[arm.muscle_index("BICshort")] == 0.05
     # the same from the model's method, an array pose in rad, and the default dt given
     h2 = arm.hold([0.0, 90 * sinew.DEG], cocontraction=0.05, dt=0.001)
@@ -84,9 +84,9 @@ def test_pose_out_of_reach_names_the_joint(arm):
         sinew.hold(arm, {"r_elbow_flex": 120, "r_shoulder_elev": 0})
     e = ei.value
     assert isinstance(e, sinew.Error)
-    assert "cannot be held" in str(e) and "joint 'r_shoulder_elev' keeps a residual torque of -0.907" in str(e)
+    assert "cannot be held" in str(e) and "joint 'r_shoulder_elev' keeps a residual torque of -0.8747" in str(e)
     assert e.joint == "r_shoulder_elev"
-    assert e.result.residual[0] == pytest.approx(-0.908, abs=0.01)
+    assert e.result.residual[0] == pytest.approx(-0.875, abs=0.01)
     assert e.result.max_residual > 0.5
     # a data asked to start there raises the same, and a data held fails nothing
     with pytest.raises(sinew.HoldError, match="r_shoulder_elev"):

@@ -827,8 +827,19 @@ SINEW_API void sinew_film_free(sinew_film* f);
 // fiber_types_csv (NULL: slow 0.5 / fast 0.5 for every muscle) is a CSV table
 // "muscle,<fibre type>,..." of PCSA fractions, a row "*" the default. 0, or -1 with err naming
 // the file, line and element (an unsupported element, a malformed value); nothing written then.
+// With SINEW_IMPORT_PLANAR, a path whose moment arm about a joint is more than 2 mm from the
+// 3-D model's over the joint's range is fitted to it (osim_import.c: a point and a circle
+// made of a 3-D ellipsoid); the fit loads the models it writes, so the fibre-type file the
+// output names (../muscles/fiber_types.xml beside it) must be there.
 SINEW_API int sinew_import_osim(const char* osim_path, const char* out_path, int flags, const char* fiber_types_csv,
                                 const char* report_path, sinew_error* err);
+// The same with nrange coordinates' ranges set [rad]: range_coord[k] takes range_lo_hi[2 k]
+// .. range_lo_hi[2 k + 1] (within +-179 deg) in place of the model's, for the output, the
+// wraps' choice and the planar fit (limbs/planar_arm.xml: r_shoulder_elev -67.5 .. 90 deg,
+// MyoSuite's). An unknown coordinate is an error.
+SINEW_API int sinew_import_osim_ranges(const char* osim_path, const char* out_path, int flags, const char* fiber_types_csv,
+                                       const char* report_path, const char* const* range_coord,
+                                       const double* range_lo_hi, int nrange, sinew_error* err);
 
 // ---------------------------------------------------------------------------
 // Call once at start-up: 0 if these headers and the library loaded agree (version and the
