@@ -657,6 +657,33 @@ static void test_cylinder_against_brute_force(void** state) {
 }
 
 
+// --range: a coordinate the model lacks, an empty or reversed range, one past sinew's
+// +-179 deg stops, or a malformed argument is exit 2 with nothing written; a good one sets
+// the range (and the joint's stops) in the output
+static void test_range_option(void** state) {
+  (void)state;
+  static const char* const bad[] = {"r_wrist:0:10", "r_shoulder_elev:90:-60", "r_shoulder_elev:10:10",
+                                    "r_shoulder_elev:-60:200", "r_shoulder_elev:-60", "r_shoulder_elev:a:b",
+                                    ":0:10", "r_shoulder_elev:0:nan"};
+  char args[512], out[200];
+  snprintf(out, sizeof out, "%s/ranged.xml", limbs_dir);
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    snprintf(args, sizeof args, "import-osim limbs/arm26.osim --out %s --skip-unsupported --range %s", out, bad[k]);
+    assert_int_equal(run_sinew(args), 2);
+    assert_int_equal(access(out, F_OK), -1);
+  }
+  snprintf(args, sizeof args, "import-osim limbs/arm26.osim --out %s --skip-unsupported --range r_elbow_flex:10:120", out);
+  assert_int_equal(run_sinew(args), 0);
+  diag err;
+  limb_model* m = limb_load(out, &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  const int j = limb_joint(m, "r_elbow_flex");
+  assert_near(m->joint_lo[j], 10 * DEG, 1e-12);
+  assert_near(m->joint_hi[j], 120 * DEG, 1e-12);
+  limb_free(m);
+  remove(out);
+}
+
 // the shipped import runs the quick start's excitation for 3.5 s with the planar arm's output
 // files and columns, and the shipped file is what the importer writes today
 static void test_shipped_arm26_3d_runs(void** state) {
@@ -715,6 +742,7 @@ int main(void) {
       cmocka_unit_test(test_custom_joint_and_spline),
       cmocka_unit_test(test_cylinder_against_brute_force),
       cmocka_unit_test(test_shipped_arm26_3d_runs),
+      cmocka_unit_test(test_range_option),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
