@@ -23,8 +23,8 @@
   r 10.87 mm at (-15.60, 4.23) mm in the base clockwise (on the humerus, where the ellipsoid
   is, no circle comes within 2 mm), its second scapular point moved to (-26.01, 7.38) mm (from
   -28.95, 13.91); BICshort's second scapular point moved to (-8.48, -39.19) mm (from -7.07,
-  -40.04), which takes up the 3-D path's leaving the plane. Within 1.67 mm (BIClong), 0.13 mm
-  (BICshort) and 0.08 mm (TRIlong) of the 3-D model's over the shoulder range at 0.25 deg
+  -40.04), which takes up the 3-D path's leaving the plane. Within 1.68 mm (BIClong), 0.135 mm
+  (BICshort) and 0.078 mm (TRIlong) of the 3-D model's over the shoulder range at 0.25 deg
   (tests/test_import_osim.c). The elbow's paths are the plain projection (A.4, D.1's 2-D column).
   Ranges: elbow 0-130 deg (arm26); shoulder -67.5-90 deg, MyoSuite's limited range (arm26's
   -90-180 is unclamped, and its top lies on the hinge angle's wrap-around at 180 deg).

@@ -301,8 +301,9 @@ static void test_arm26_3d_loads_do_the_paths_work(void** state) {
   limb_free(m);
 }
 
-// the planar arm's shoulder moment arms of TRIlong, BIClong and BICshort (elbow 0, shoulder
-// -60..90 by 1 deg) within 2 mm of the imported 3-D model's, humeral heads and all
+// the planar arm's shoulder moment arms of TRIlong, BIClong and BICshort (elbow 0, over the
+// planar arm's shoulder range -67.5..90 by 0.25 deg, which holds the issue's -60..90) within
+// 2 mm of the imported 3-D model's, humeral heads and all
 static void test_planar_arm_shoulder_against_3d(void** state) {
   (void)state;
   diag err;
@@ -312,7 +313,7 @@ static void test_planar_arm_shoulder_against_3d(void** state) {
   if (!m2) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
   static const char* const names[3] = {"TRIlong", "BIClong", "BICshort"};
   double worst[3] = {0};
-  for (double a = -60; a <= 90 + 1e-9; a += 1) {
+  for (double a = -67.5; a <= 90 + 1e-9; a += 0.25) {
     for (int k = 0; k < 3; k++) {
       double r3 = r_at(m3, limb_joint(m3, "r_shoulder_elev"), limb_joint(m3, "r_elbow_flex"), limb_muscle(m3, names[k]), a);
       double r2 = r_at(m2, limb_joint(m2, "r_shoulder_elev"), limb_joint(m2, "r_elbow_flex"), limb_muscle(m2, names[k]), a);
@@ -664,7 +665,7 @@ static void test_range_option(void** state) {
   (void)state;
   static const char* const bad[] = {"r_wrist:0:10", "r_shoulder_elev:90:-60", "r_shoulder_elev:10:10",
                                     "r_shoulder_elev:-60:200", "r_shoulder_elev:-60", "r_shoulder_elev:a:b",
-                                    ":0:10", "r_shoulder_elev:0:nan"};
+                                    ":0:10", "r_shoulder_elev:0:nan", "r_shoulder_elev::90", "r_shoulder_elev:-60:"};
   char args[512], out[200];
   snprintf(out, sizeof out, "%s/ranged.xml", limbs_dir);
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
@@ -672,6 +673,10 @@ static void test_range_option(void** state) {
     assert_int_equal(run_sinew(args), 2);
     assert_int_equal(access(out, F_OK), -1);
   }
+  snprintf(args, sizeof args,
+           "import-osim limbs/arm26.osim --out %s --skip-unsupported --range r_elbow_flex:0:90 --range r_elbow_flex:0:80", out);
+  assert_int_equal(run_sinew(args), 2);  // twice
+  assert_int_equal(access(out, F_OK), -1);
   snprintf(args, sizeof args, "import-osim limbs/arm26.osim --out %s --skip-unsupported --range r_elbow_flex:10:120", out);
   assert_int_equal(run_sinew(args), 0);
   diag err;

@@ -281,6 +281,62 @@ static void test_ellipsoid_end_inside(void** state) {
   limb_free(m);
 }
 
+// the shrunk surface's size term in every component, for both ends, in a rotated frame on a
+// moved wrap body: ends near or inside the surface on either side (each and both near), the
+// analytic -dL/da and -dL/db (ua, ub) against central differences of the length
+static void test_ellipsoid_shrunk_gradients(void** state) {
+  (void)state;
+  const double r[3] = {0.03, 0.02, 0.025};
+  limb_model* m = ellipsoid_model(r, "0.6 0.8 0", "0 0 1", "all");
+  const double th = 0.7, R[9] = {cos(th), -sin(th), 0, sin(th) * 0.8, cos(th) * 0.8, -0.6, sin(th) * 0.6, cos(th) * 0.6, 0.8},
+               x[3] = {0.011, -0.023, 0.017};
+  const double *c = &m->wrap_center[0], *E[3] = {&m->wrap_e1[0], &m->wrap_e2[0], &m->wrap_axis[0]};
+  // an end at scaled radius rho in the direction (cos phi, sin phi, z) of the ellipsoid's frame
+  static const double rho_a[] = {1.2, 1.04, 0.97, 0.6}, rho_b[] = {1.3, 1.03, 0.9};
+  double worst = 0.0;
+  int n = 0, shrunk = 0;
+  for (size_t ia = 0; ia < sizeof rho_a / sizeof rho_a[0]; ia++)
+    for (size_t ib = 0; ib < sizeof rho_b / sizeof rho_b[0]; ib++) {
+      const double da[3] = {0.9, 0.3, 0.3}, db[3] = {-0.8, -0.2, -0.5};
+      double a[3], b[3], la[3], lb[3];
+      const double na = sqrt(da[0] * da[0] + da[1] * da[1] + da[2] * da[2]), nb = sqrt(db[0] * db[0] + db[1] * db[1] + db[2] * db[2]);
+      for (int k = 0; k < 3; k++) {
+        la[k] = c[k], lb[k] = c[k];
+        for (int i = 0; i < 3; i++) {
+          la[k] += rho_a[ia] * r[i] * da[i] / na * E[i][k];
+          lb[k] += rho_b[ib] * r[i] * db[i] / nb * E[i][k];
+        }
+      }
+      for (int k = 0; k < 3; k++) {
+        a[k] = x[k] + R[3 * k] * la[0] + R[3 * k + 1] * la[1] + R[3 * k + 2] * la[2];
+        b[k] = x[k] + R[3 * k] * lb[0] + R[3 * k + 1] * lb[1] + R[3 * k + 2] * lb[2];
+      }
+      double len, t1[3], t2[3], ua[3], ub[3], u1[3], u2[3];
+      const int wr = limb_wrap_segment(m, 0, R, x, a, b, &len, t1, t2, ua, ub);
+      assert_true(wr >= 1);  // the ends lie on opposite sides: it wraps, shrunk or not
+      shrunk += wr == LIMB_WRAP_SHRUNK;
+      if (rho_a[ia] < 1.0 || rho_b[ib] < 1.0) assert_int_equal(wr, LIMB_WRAP_SHRUNK);
+      for (int end = 0; end < 2; end++)
+        for (int k = 0; k < 3; k++) {
+          const double h = 1e-7;
+          double p[3], q[3], lp, lm;
+          memcpy(p, end ? b : a, sizeof p);
+          memcpy(q, end ? b : a, sizeof q);
+          p[k] += h, q[k] -= h;
+          limb_wrap_segment(m, 0, R, x, end ? a : p, end ? p : b, &lp, t1, t2, u1, u2);
+          limb_wrap_segment(m, 0, R, x, end ? a : q, end ? q : b, &lm, t1, t2, u1, u2);
+          const double fd = (lp - lm) / (2 * h), an = -(end ? ub : ua)[k];
+          assert_near(an, fd, 5e-5);
+          worst = fmax(worst, fabs(an - fd));
+          n++;
+        }
+    }
+  assert_true(shrunk >= 8);
+  print_message("shrunk gradients: %d components, |-dL/d(end) - difference| <= %.1e (%d of 12 pairs shrunk)\n", n, worst,
+                shrunk);
+  limb_free(m);
+}
+
 // onset: the line just clear of the surface is straight, just cutting it wraps, and the
 // length and its gradient (the moment arm's) agree across
 static void test_ellipsoid_onset_and_velocity(void** state) {
@@ -366,6 +422,7 @@ int main(void) {
       cmocka_unit_test(test_ellipsoid_ends_in_line_with_centre),
       cmocka_unit_test(test_ellipsoid_all_continuous),
       cmocka_unit_test(test_ellipsoid_end_inside),
+      cmocka_unit_test(test_ellipsoid_shrunk_gradients),
       cmocka_unit_test(test_ellipsoid_onset_and_velocity),
       cmocka_unit_test(test_ellipsoid_side),
   };

@@ -56,7 +56,7 @@ int cmd_import_osim(int argc, char** argv) {
         char *e1 = NULL, *e2 = NULL;
         double lo = c2 ? strtod(c1 + 1, &e1) : NAN, hi = c2 ? strtod(c2 + 1, &e2) : NAN;
         if (nrange == MAX_RANGES || !c2 || c1 == optarg || (size_t)(c1 - optarg) >= sizeof names[0] || e1 != c2 ||
-            !e2 || *e2 || !isfinite(lo) || !isfinite(hi)) {
+            e1 == c1 + 1 || !e2 || e2 == c2 + 1 || *e2 || !isfinite(lo) || !isfinite(hi)) {
           fprintf(stderr, "sinew import-osim: --range '%s': want COORD:LO:HI in degrees (at most %d)\n", optarg, MAX_RANGES);
           return EXIT_BAD_INPUT;
         }

@@ -62,6 +62,7 @@
 #define FIT_RESTARTS 4          // restarts from a start's best, with half the steps each
 #define FIT_STARTS 4            // starts of a circle's fit (the best of a grid)
 #define FIT_GRID_STEP 6e-3      // the grid's step of the circle's centre [m]
+#define FIT_MAX 64              // fitted (muscle, joint) pairs checked again at the end
 #define FIT_RADIUS_MIN 2e-3     // the smallest circle the fit may make [m]
 
 typedef struct { double R[9], t[3]; } xform;  // p_outer = R p_inner + t
@@ -1455,6 +1456,9 @@ static int import_doc(imp* s, xmlDoc* doc) {
   for (int r = 0; r < s->nrange; r++) {
     const double lo = s->range_lo_hi[2 * r], hi = s->range_lo_hi[2 * r + 1];
     int found = 0;
+    for (int r2 = 0; r2 < r; r2++)
+      if (!strcmp(s->range_coord[r], s->range_coord[r2]))
+        return diag_set(s->err, s->file, 0, "range of '%s' given twice", s->range_coord[r]);
     for (int k = 1; k < s->nsb; k++) {
       ojoint* j = &s->joint[s->sb[k].joint];
       if (strcmp(j->coord, s->range_coord[r])) continue;
@@ -1495,7 +1499,21 @@ typedef struct {
   limb_path* p;
   int muscle, joint, point, wrap;  // in mp: muscle, joint, the moved point, the circle's wrap (-1: none)
   double q[MAX_JOINTS], qj[FIT_SAMPLES], target[FIT_SAMPLES];
+  double qf[FIT_FINE], rt[FIT_FINE], rf[FIT_FINE];  // the report's check
+  int nfit, fit_muscle[FIT_MAX], fit_joint[FIT_MAX], fit_joint3[FIT_MAX];  // what was fitted
+  double fit_within[FIT_MAX];
 } fit_problem;
+
+// the largest |a - b| (INFINITY if any is NaN)
+static double max_diff(const double* a, const double* b, int n) {
+  double big = 0.0;
+  for (int e = 0; e < n; e++) {
+    const double d = fabs(a[e] - b[e]);
+    if (d != d) return INFINITY;
+    if (d > big) big = d;
+  }
+  return big;
+}
 
 // moment arms r = -dL/dq of muscle i about joint j at the poses qj (the other joints at q)
 static void moment_arms(const limb_model* m, limb_kin* k, limb_path* p, const double* q0, int i, int j, const double* qj,
@@ -1511,22 +1529,25 @@ static void moment_arms(const limb_model* m, limb_kin* k, limb_path* p, const do
   }
 }
 
+// puts x into the planar model (the point; the circle's centre and radius) and returns the
+// objective, *worst the largest difference; INFINITY for a circle under FIT_RADIUS_MIN or a
+// NaN anywhere
 static double fit_error(fit_problem* F, const double* x, double* worst) {
   limb_model* m = F->mp;
   double* P = &m->point_pos[3 * F->point];
   P[0] = x[0], P[1] = x[1];
   if (F->wrap >= 0) {
-    if (!(x[4] >= FIT_RADIUS_MIN)) return INFINITY;
     m->wrap_center[3 * F->wrap] = x[2], m->wrap_center[3 * F->wrap + 1] = x[3];
     m->wrap_radius[F->wrap] = x[4];
+    if (!(x[4] >= FIT_RADIUS_MIN)) {
+      if (worst) *worst = INFINITY;
+      return INFINITY;
+    }
   }
-  double r[FIT_SAMPLES], big = 0.0, sq = 0.0;
+  double r[FIT_SAMPLES], sq = 0.0;
   moment_arms(m, F->k, F->p, F->q, F->muscle, F->joint, F->qj, FIT_SAMPLES, r);
-  for (int e = 0; e < FIT_SAMPLES; e++) {
-    const double d = fabs(r[e] - F->target[e]);
-    if (!(d <= big)) big = d;  // a NaN is the largest
-    sq += d * d;
-  }
+  const double big = max_diff(r, F->target, FIT_SAMPLES);
+  for (int e = 0; e < FIT_SAMPLES; e++) sq += (r[e] - F->target[e]) * (r[e] - F->target[e]);
   if (worst) *worst = big;
   return big + 0.3 * sqrt(sq / FIT_SAMPLES);
 }
@@ -1626,7 +1647,9 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
   for (int i = 0; i < s->nmuscle; i++)
     for (int p = 0; p + 1 < s->muscle[i].np; p++) {
       const int w = s3->muscle[i].seg_wrap[p];
-      if (w >= 0 && s->wrap[w].from_ellipsoid && s->muscle[i].seg_wrap[p] < 0) {
+      int elsewhere = 0;  // the planar paths' own choice put it on another segment
+      for (int p2 = 0; p2 + 1 < s->muscle[i].np; p2++) elsewhere |= p2 != p && s->muscle[i].seg_wrap[p2] == w;
+      if (w >= 0 && s->wrap[w].from_ellipsoid && s->muscle[i].seg_wrap[p] < 0 && !elsewhere) {
         s->muscle[i].seg_wrap[p] = w;
         s->muscle[i].seg_dir[p] = 1;
       }
@@ -1639,7 +1662,10 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
   F->mp = load_document(s, name, out_path, &ep);
   if (!F->m3 || !F->mp) {
     const diag* e = F->m3 ? &ep : &e3;
-    diag_set(s->err, e->file, e->line, "--planar's fit to the 3-D model: %s", e->msg);
+    diag_set(s->err, e->file, e->line,
+             "--planar's fit loads the models it writes, and could not: %s (the output names its fibre types "
+             "../muscles/fiber_types.xml beside it: write it where that file is, as limbs/ is)",
+             e->msg);
     goto done;
   }
   limb_model *mp = F->mp, *m3 = F->m3;
@@ -1703,7 +1729,8 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
       // finds the nearest minimum only. The circle stays on the surface's body unless it comes
       // no nearer than FIT_TOL there; then the body of the point on the parent's side is tried
       // too (arm26's BIClonghh, on the humerus in 3-D: 6.1 mm there, 1.7 mm on the scapula).
-      double best_x[5], best_f = INFINITY;
+      double best_x[5], best_f = fit_error(F, x0, NULL);
+      memcpy(best_x, x0, sizeof best_x);
       const int own_body = circle ? mp->wrap_body[F->wrap] : -1, prox_body = mp->point_body[q], n = circle ? 5 : 2;
       int best_dir = circle ? mp->wrap_dir[F->wrap] : 0, best_body = own_body;
       for (int bi = 0; bi < (circle && prox_body != own_body ? 2 : 1); bi++) {
@@ -1772,15 +1799,14 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
       // the report's figures on a finer grid
       double fine_before = 0.0, fine_after = 0.0;
       {
-        static double qf[FIT_FINE], rt[FIT_FINE], rf[FIT_FINE];
-        for (int e = 0; e < FIT_FINE; e++) qf[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_FINE - 1);
-        moment_arms(m3, k3, p3, F->q, i, j3, qf, FIT_FINE, rt);
-        moment_arms(mp, F->k, F->p, F->q, i, j, qf, FIT_FINE, rf);
-        for (int e = 0; e < FIT_FINE; e++) fine_after = fmax(fine_after, fabs(rf[e] - rt[e]));
+        for (int e = 0; e < FIT_FINE; e++) F->qf[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_FINE - 1);
+        moment_arms(m3, k3, p3, F->q, i, j3, F->qf, FIT_FINE, F->rt);
+        moment_arms(mp, F->k, F->p, F->q, i, j, F->qf, FIT_FINE, F->rf);
+        fine_after = max_diff(F->rf, F->rt, FIT_FINE);
         if (circle) mp->wrap_dir[F->wrap] = om->seg_dir[cross], mp->wrap_body[F->wrap] = own_body;
         fit_error(F, x0, NULL);
-        moment_arms(mp, F->k, F->p, F->q, i, j, qf, FIT_FINE, rf);
-        for (int e = 0; e < FIT_FINE; e++) fine_before = fmax(fine_before, fabs(rf[e] - rt[e]));
+        moment_arms(mp, F->k, F->p, F->q, i, j, F->qf, FIT_FINE, F->rf);
+        fine_before = max_diff(F->rf, F->rt, FIT_FINE);
         if (circle) mp->wrap_dir[F->wrap] = best_dir, mp->wrap_body[F->wrap] = best_body;
         fit_error(F, best_x, NULL);
       }
@@ -1805,7 +1831,24 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
       note(s, "--planar: muscle '%s' fitted about '%s' to the 3-D model's moment arms: P%d at (%.2f, %.2f) mm%s; "
            "within %.3f mm over the joint's range (the projection: %.3f mm)", om->name, jo->coord, prox + 1, best_x[0] * 1e3,
            best_x[1] * 1e3, what, fine_after * 1e3, fine_before * 1e3);
+      if (F->nfit < FIT_MAX) {
+        F->fit_muscle[F->nfit] = i, F->fit_joint[F->nfit] = j, F->fit_joint3[F->nfit] = j3;
+        F->fit_within[F->nfit++] = fine_after;
+      }
     }
+  }
+  // a later joint's fit can move a point of an earlier one's path: each fitted moment arm
+  // checked again on the final model, and said if it changed
+  for (int a = 0; a < mp->njoint; a++) F->q[a] = mp->joint_init[a];
+  for (int f = 0; f < F->nfit; f++) {
+    const int i = F->fit_muscle[f], j = F->fit_joint[f];
+    for (int e = 0; e < FIT_FINE; e++) F->qf[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_FINE - 1);
+    moment_arms(m3, k3, p3, F->q, i, F->fit_joint3[f], F->qf, FIT_FINE, F->rt);
+    moment_arms(mp, F->k, F->p, F->q, i, j, F->qf, FIT_FINE, F->rf);
+    const double now = max_diff(F->rf, F->rt, FIT_FINE);
+    if (!(fabs(now - F->fit_within[f]) <= 1e-9))
+      note(s, "--planar: muscle '%s' about '%s': within %.3f mm of the 3-D model after the later fits", mp->muscle_name[i],
+           mp->joint_name[j], now * 1e3);
   }
   limb_kin_free(k3);
   limb_path_free(p3);

@@ -77,6 +77,10 @@ xmlDoc* xml_read(const char* path, diag* err) {
 }
 
 xmlDoc* xml_read_memory(const char* buf, size_t len, const char* path, diag* err) {
+  if (!buf) {
+    diag_set(err, path, 0, "no document");
+    return NULL;
+  }
   if (len > (size_t)XML_FILE_MAX || len > (size_t)INT_MAX) {
     diag_set(err, path, 0, "the document is larger than %ld MB", XML_FILE_MAX >> 20);
     return NULL;
