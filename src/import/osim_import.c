@@ -1819,7 +1819,7 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
       }
       // into the importer's model, which is written
       om->ppos[prox][0] = best_x[0], om->ppos[prox][1] = best_x[1];
-      char what[160] = "";
+      char what[320] = "";
       if (circle) {
         owrap* o = &s->wrap[ow];
         o->sbody = sbody_of_limb_body(s, mp, best_body);

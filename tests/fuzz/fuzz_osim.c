@@ -2,6 +2,8 @@
 // scratch folder; the import writes limbs/out.xml beside the shipped fibre types at
 // ../muscles/fiber_types.xml, which limb_load then reads (an import may be refused, and its
 // output may be refused by the limb loader, but neither may crash, and a refusal says why).
+// A small model (under 16 kB: the fit takes 1.6 s on arm26) is imported with --planar too,
+// which loads the models it writes and fits their paths.
 #include "fuzz_common.h"
 #include "limb.h"
 #include "osim_import.h"
@@ -18,22 +20,25 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz_path("report.md", rep, sizeof rep);
   diag err;
   err.msg[0] = '\0';
-  if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED, NULL, rep, NULL, NULL, 0, &err) == 0) {
-    limb_model* m = limb_load(out, &err);
-    if (m) {
-      limb_kin* k = limb_kin_new(m);
-      limb_path* p = limb_path_new(m);
-      if (!k || !p) abort();
-      limb_forward(m, m->joint_init, NULL, k);
-      limb_path_eval(m, k, p);
-      limb_kin_free(k);
-      limb_path_free(p);
-      limb_free(m);
+  for (int planar = 0; planar < (size < 16384 ? 2 : 1); planar++) {
+    err.msg[0] = '\0';
+    if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED | (planar ? OSIM_PLANAR : 0), NULL, rep, NULL, NULL, 0, &err) == 0) {
+      limb_model* m = limb_load(out, &err);
+      if (m) {
+        limb_kin* k = limb_kin_new(m);
+        limb_path* p = limb_path_new(m);
+        if (!k || !p) abort();
+        limb_forward(m, m->joint_init, NULL, k);
+        limb_path_eval(m, k, p);
+        limb_kin_free(k);
+        limb_path_free(p);
+        limb_free(m);
+      } else if (!err.msg[0]) {
+        abort();
+      }
     } else if (!err.msg[0]) {
       abort();
     }
-  } else if (!err.msg[0]) {
-    abort();
   }
   return 0;
 }
