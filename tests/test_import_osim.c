@@ -40,14 +40,21 @@ static int teardown(void** state) {
   return scratch_dir_remove();
 }
 
+// a limb file that must load
+static limb_model* load_or_fail(const char* path) {
+  diag err;
+  limb_model* m = limb_load(path, &err);
+  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  return m;
+}
+
 static limb_model* import_and_load(int flags, const char* name) {
   char out[200];
   snprintf(out, sizeof out, "%s/%s", limbs_dir, name);
   diag err;
   if (osim_import(SINEW_ROOT "/limbs/arm26.osim", out, flags | OSIM_SKIP_UNSUPPORTED, NULL, NULL, NULL, NULL, 0, &err))
     fail_msg("%s:%d: %s", err.file, err.line, err.msg);
-  limb_model* m = limb_load(out, &err);
-  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = load_or_fail(out);
   return m;
 }
 
@@ -55,10 +62,8 @@ static limb_model* import_and_load(int flags, const char* name) {
 static void arms(const limb_model* m, const double* q, int j, double* r) {
   limb_kin* k = limb_kin_new(m);
   limb_path* p = limb_path_new(m);
-  double qd[8] = {0};
-  qd[j] = 1.0;
-  limb_forward(m, q, qd, k);
-  limb_path_eval(m, k, p);
+  double qd[8];
+  limb_eval_unit_rate(m, q, j, qd, k, p);
   for (int i = 0; i < m->nmuscle; i++) r[i] = -p->vmt[i];
   limb_kin_free(k);
   limb_path_free(p);
@@ -110,8 +115,7 @@ static void test_arm26_planar_against_planar_arm(void** state) {
   diag err;
   if (osim_import(SINEW_ROOT "/limbs/arm26.osim", out, OSIM_PLANAR | OSIM_SKIP_UNSUPPORTED, NULL, rep, coord, lo_hi, 1, &err))
     fail_msg("%s:%d: %s", err.file, err.line, err.msg);
-  limb_model* m = limb_load(out, &err);
-  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = load_or_fail(out);
   limb_model* ref = limb_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
   assert_non_null(ref);
   assert_int_equal(m->planar, 1);
@@ -184,9 +188,7 @@ static double r_at(const limb_model* m, int js, int je, int i, double deg) {
 
 static void test_arm26_3d_shoulder_continuous(void** state) {
   (void)state;
-  diag err;
-  limb_model* m = limb_load(SINEW_ROOT "/limbs/arm26_3d.xml", &err);
-  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = load_or_fail(SINEW_ROOT "/limbs/arm26_3d.xml");
   const int js = limb_joint(m, "r_shoulder_elev"), je = limb_joint(m, "r_elbow_flex");
   static const char* const names[2] = {"TRIlong", "BIClong"};
   enum { N = 539 };  // -90 .. 179 by 0.5
@@ -263,9 +265,7 @@ static void test_arm26_3d_shoulder_continuous(void** state) {
 // acts at the ends, not along the straight parts.
 static void test_arm26_3d_loads_do_the_paths_work(void** state) {
   (void)state;
-  diag err;
-  limb_model* m = limb_load(SINEW_ROOT "/limbs/arm26_3d.xml", &err);
-  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = load_or_fail(SINEW_ROOT "/limbs/arm26_3d.xml");
   const int js = limb_joint(m, "r_shoulder_elev"), je = limb_joint(m, "r_elbow_flex");
   limb_kin* k = limb_kin_new(m);
   limb_path* p = limb_path_new(m);
@@ -306,11 +306,8 @@ static void test_arm26_3d_loads_do_the_paths_work(void** state) {
 // 2 mm of the imported 3-D model's, humeral heads and all
 static void test_planar_arm_shoulder_against_3d(void** state) {
   (void)state;
-  diag err;
-  limb_model* m3 = limb_load(SINEW_ROOT "/limbs/arm26_3d.xml", &err);
-  if (!m3) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
-  limb_model* m2 = limb_load(SINEW_ROOT "/limbs/planar_arm.xml", &err);
-  if (!m2) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m3 = load_or_fail(SINEW_ROOT "/limbs/arm26_3d.xml");
+  limb_model* m2 = load_or_fail(SINEW_ROOT "/limbs/planar_arm.xml");
   static const char* const names[3] = {"TRIlong", "BIClong", "BICshort"};
   double worst[3] = {0};
   for (double a = -67.5; a <= 90 + 1e-9; a += 0.25) {
@@ -391,8 +388,7 @@ static void test_minimal_model_imports(void** state) {
   assert_true(out_exists());
   char out[200];
   snprintf(out, sizeof out, "%s/out.xml", limbs_dir);
-  limb_model* m = limb_load(out, &err);
-  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = load_or_fail(out);
   assert_int_equal(m->njoint, 1);
   assert_near(m->body_pos[3 * 1 + 1], 1.0, 1e-15);  // the joint centre at the ground offset
   assert_near(m->body_mass[1], 1.5, 1e-15);
@@ -461,8 +457,7 @@ static void test_custom_joint_and_spline(void** state) {
     int rc = osim_import(in, out, 0, NULL, NULL, NULL, NULL, 0, &err);
     if (k == 0) {
       if (rc) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
-      limb_model* m = limb_load(out, &err);
-      if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+      limb_model* m = load_or_fail(out);
       assert_near(m->joint_axis[0], 0.6, 1e-15);
       assert_near(m->joint_axis[2], 0.8, 1e-15);
       assert_near(m->joint_sign[0], -1.0, 0);
@@ -538,9 +533,7 @@ static limb_model* cylinder_model(double length) {
           "<point body=\"b\" pos=\"-0.05 0.05 0\"/>\n</path>\n</muscle>\n</limb>\n",
           length > 0 ? (length == 0.05 ? " length=\"0.05\"" : " length=\"0.2\"") : "");
   fclose(fp);
-  diag err;
-  limb_model* m = limb_load(path, &err);
-  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = load_or_fail(path);
   return m;
 }
 
@@ -679,9 +672,7 @@ static void test_range_option(void** state) {
   assert_int_equal(access(out, F_OK), -1);
   snprintf(args, sizeof args, "import-osim limbs/arm26.osim --out %s --skip-unsupported --range r_elbow_flex:10:120", out);
   assert_int_equal(run_sinew(args), 0);
-  diag err;
-  limb_model* m = limb_load(out, &err);
-  if (!m) fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+  limb_model* m = load_or_fail(out);
   const int j = limb_joint(m, "r_elbow_flex");
   assert_near(m->joint_lo[j], 10 * DEG, 1e-12);
   assert_near(m->joint_hi[j], 120 * DEG, 1e-12);

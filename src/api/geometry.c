@@ -53,10 +53,7 @@ int sinew_pose_geometry(const sinew_model* model, const double* q, double* lmt, 
     memcpy(lmt, p->lmt, sizeof(double) * (size_t)m->nmuscle);
   }
   for (int j = 0; j < m->njoint && (moment_arm || gravity_torque); j++) {
-    memset(qd, 0, sizeof(double) * (size_t)m->njoint);
-    qd[j] = 1.0;
-    limb_forward(m, q, qd, k);
-    limb_path_eval(m, k, p);
+    limb_eval_unit_rate(m, q, j, qd, k, p);
     for (int i = 0; moment_arm && i < m->nmuscle; i++)
       moment_arm[(size_t)i * (size_t)m->njoint + (size_t)j] = -p->vmt[i] + 0.0;
     if (!gravity_torque) continue;

@@ -84,9 +84,7 @@ int sinew_moment_arms_about(const sinew_model* model, const double* q, int j, do
     diag_set(D(err), "", 0, "out of memory");
     goto done;
   }
-  qd[j] = 1.0;  // a unit rate of joint j: the path velocity is dL/dq_j
-  limb_forward(m, q, qd, k);
-  limb_path_eval(m, k, p);
+  limb_eval_unit_rate(m, q, j, qd, k, p);  // the path velocity is dL/dq_j
   for (int i = 0; i < m->nmuscle; i++) {
     if (lmt) lmt[i] = p->lmt[i];
     if (moment_arm) moment_arm[i] = -p->vmt[i] + 0.0;  // + 0.0: no negative zero

@@ -1495,8 +1495,8 @@ static int import_doc(imp* s, xmlDoc* doc) {
 
 typedef struct {
   limb_model *m3, *mp;           // the 3-D model; the planar one, whose point and wrap the fit moves
-  limb_kin* k;
-  limb_path* p;
+  limb_kin *k, *k3;              // their kinematics and paths
+  limb_path *p, *p3;
   int muscle, joint, point, wrap;  // in mp: muscle, joint, the moved point, the circle's wrap (-1: none)
   double q[MAX_JOINTS], qj[FIT_SAMPLES], target[FIT_SAMPLES];
   double qf[FIT_FINE], rt[FIT_FINE], rf[FIT_FINE];  // the report's check
@@ -1518,13 +1518,11 @@ static double max_diff(const double* a, const double* b, int n) {
 // moment arms r = -dL/dq of muscle i about joint j at the poses qj (the other joints at q)
 static void moment_arms(const limb_model* m, limb_kin* k, limb_path* p, const double* q0, int i, int j, const double* qj,
                         int n, double* r) {
-  double q[MAX_JOINTS], qd[MAX_JOINTS] = {0};
+  double q[MAX_JOINTS], qd[MAX_JOINTS];
   memcpy(q, q0, (size_t)m->njoint * sizeof(double));
-  qd[j] = 1.0;
   for (int e = 0; e < n; e++) {
     q[j] = qj[e];
-    limb_forward(m, q, qd, k);
-    limb_path_eval(m, k, p);
+    limb_eval_unit_rate(m, q, j, qd, k, p);
     r[e] = -p->vmt[i];
   }
 }
@@ -1601,6 +1599,66 @@ static double nelder_mead(fit_problem* F, double* x, int n, double h) {
   return f[best];
 }
 
+// the 3-D model's moment arms of muscle i about joint j3 on the report's finer grid over the
+// planar model's joint j (F->qf, F->rt)
+static void fine_target(fit_problem* F, int i, int j, int j3) {
+  const limb_model* mp = F->mp;
+  for (int e = 0; e < FIT_FINE; e++) F->qf[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_FINE - 1);
+  moment_arms(F->m3, F->k3, F->p3, F->q, i, j3, F->qf, FIT_FINE, F->rt);
+}
+
+// the planar model's largest difference from fine_target's, as it stands
+static double fine_error(fit_problem* F, int i, int j) {
+  moment_arms(F->mp, F->k, F->p, F->q, i, j, F->qf, FIT_FINE, F->rf);
+  return max_diff(F->rf, F->rt, FIT_FINE);
+}
+
+// the circle's side and body, if the fit has a circle
+static void put_side(fit_problem* F, int dir, int body) {
+  if (F->wrap < 0) return;
+  F->mp->wrap_dir[F->wrap] = dir;
+  F->mp->wrap_body[F->wrap] = body;
+}
+
+// Nelder-Mead from x, then restarts from its best with half the steps each while they gain
+// (a simplex collapsed early rarely sits at the minimum)
+static double nelder_mead_restarts(fit_problem* F, double* x, int n) {
+  double fv = nelder_mead(F, x, n, 2e-3);
+  for (int r = 1; r <= FIT_RESTARTS; r++) {
+    const double fr = nelder_mead(F, x, n, 2e-3 / (1 << r));
+    if (!(fr < fv - 1e-9)) return fmin(fv, fr);
+    fv = fr;
+  }
+  return fv;
+}
+
+// The best FIT_STARTS of a grid round a circle at (cx, cy) (centre +-2 FIT_GRID_STEP, radius
+// 0.5-1.25 times x0's, either side), sorted, best first; the point as in x0. Returns how many.
+static int grid_starts(fit_problem* F, const double* x0, double cx, double cy, double (*start_x)[5], int* start_dir) {
+  static const double radius_factor[4] = {0.5, 0.75, 1.0, 1.25};
+  double start_f[FIT_STARTS];
+  int nstart = 0;
+  for (int dir = -1; dir <= 1; dir += 2)
+    for (int gx = -2; gx <= 2; gx++)
+      for (int gy = -2; gy <= 2; gy++)
+        for (int gr = 0; gr < 4; gr++) {
+          double x[5] = {x0[0], x0[1], cx + gx * FIT_GRID_STEP, cy + gy * FIT_GRID_STEP, x0[4] * radius_factor[gr]};
+          F->mp->wrap_dir[F->wrap] = dir;
+          const double fv = fit_error(F, x, NULL);
+          int at = nstart < FIT_STARTS ? nstart++ : FIT_STARTS;  // insertion into the sorted list
+          for (; at > 0 && !(start_f[at - 1] <= fv); at--)
+            if (at < FIT_STARTS) {
+              memcpy(start_x[at], start_x[at - 1], sizeof x);
+              start_f[at] = start_f[at - 1], start_dir[at] = start_dir[at - 1];
+            }
+          if (at < FIT_STARTS) {
+            memcpy(start_x[at], x, sizeof x);
+            start_f[at] = fv, start_dir[at] = dir;
+          }
+        }
+  return nstart;
+}
+
 // is sinew body b in the subtree of body top?
 static int in_subtree(const imp* s, int b, int top) {
   for (; b >= 0; b = s->sb[b].parent)
@@ -1669,13 +1727,11 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
     goto done;
   }
   limb_model *mp = F->mp, *m3 = F->m3;
-  limb_kin* k3 = limb_kin_new(m3);
-  limb_path* p3 = limb_path_new(m3);
+  F->k3 = limb_kin_new(m3);
+  F->p3 = limb_path_new(m3);
   F->k = limb_kin_new(mp);
   F->p = limb_path_new(mp);
-  if (!k3 || !p3 || !F->k || !F->p) {
-    limb_kin_free(k3);
-    limb_path_free(p3);
+  if (!F->k3 || !F->p3 || !F->k || !F->p) {
     diag_set(s->err, out_path, 0, "out of memory");
     goto done;
   }
@@ -1701,7 +1757,7 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
         if (u >= 0 && (t == q - 1 || t == q || u == q - 1 || u == q)) shared = 1;
       }
       for (int a = 0; a < mp->njoint; a++) F->q[a] = mp->joint_init[a];
-      moment_arms(m3, k3, p3, F->q, i, j3, F->qj, FIT_SAMPLES, F->target);
+      moment_arms(m3, F->k3, F->p3, F->q, i, j3, F->qj, FIT_SAMPLES, F->target);
       F->muscle = i, F->joint = j, F->point = q, F->wrap = -1;
       const int ow = om->seg_wrap[cross];
       int circle = ow >= 0 && s->wrap[ow].from_ellipsoid;
@@ -1736,56 +1792,26 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
       for (int bi = 0; bi < (circle && prox_body != own_body ? 2 : 1); bi++) {
         if (bi == 1) {
           double worst = 0.0;
-          mp->wrap_dir[F->wrap] = best_dir, mp->wrap_body[F->wrap] = best_body;
+          put_side(F, best_dir, best_body);
           fit_error(F, best_x, &worst);
           if (worst <= FIT_TOL) break;
         }
-        double start_x[FIT_STARTS][5], start_f[FIT_STARTS];
+        double start_x[FIT_STARTS][5];
         int start_dir[FIT_STARTS], nstart = 1;
         memcpy(start_x[0], x0, sizeof x0);
         start_dir[0] = best_dir;
         const int body = bi ? prox_body : own_body;
         if (circle) {
-          nstart = 0;
-          static const double radius_factor[4] = {0.5, 0.75, 1.0, 1.25};
           // the section's centre in that body's frame (frames are parallel at q = 0)
           const sbody_t *bo = &s->sb[s->wrap[ow].sbody], *bn = &s->sb[sbody_of_limb_body(s, mp, body)];
-          const double cx = x0[2] + bo->o[0] - bn->o[0], cy = x0[3] + bo->o[1] - bn->o[1];
           mp->wrap_body[F->wrap] = body;
-          for (int dir = -1; dir <= 1; dir += 2)
-            for (int gx = -2; gx <= 2; gx++)
-              for (int gy = -2; gy <= 2; gy++)
-                for (int gr = 0; gr < 4; gr++) {
-                  double x[5] = {x0[0], x0[1], cx + gx * FIT_GRID_STEP, cy + gy * FIT_GRID_STEP, x0[4] * radius_factor[gr]};
-                  mp->wrap_dir[F->wrap] = dir;
-                  const double fv = fit_error(F, x, NULL);
-                  int at = nstart < FIT_STARTS ? nstart++ : FIT_STARTS;  // insertion into the sorted list
-                  while (at > 0 && !(start_f[at - 1] <= fv)) {
-                    if (at < FIT_STARTS) {
-                      memcpy(start_x[at], start_x[at - 1], sizeof x);
-                      start_f[at] = start_f[at - 1], start_dir[at] = start_dir[at - 1];
-                    }
-                    at--;
-                  }
-                  if (at < FIT_STARTS) {
-                    memcpy(start_x[at], x, sizeof x);
-                    start_f[at] = fv, start_dir[at] = dir;
-                  }
-                }
+          nstart = grid_starts(F, x0, x0[2] + bo->o[0] - bn->o[0], x0[3] + bo->o[1] - bn->o[1], start_x, start_dir);
         }
         for (int st = 0; st < nstart; st++) {
           double x[5];
           memcpy(x, start_x[st], sizeof x);
-          if (circle) mp->wrap_dir[F->wrap] = start_dir[st], mp->wrap_body[F->wrap] = body;
-          double fv = nelder_mead(F, x, n, 2e-3);
-          for (int r = 1; r <= FIT_RESTARTS; r++) {  // a simplex collapsed early rarely sits at the minimum
-            const double fr = nelder_mead(F, x, n, 2e-3 / (1 << r));
-            if (!(fr < fv - 1e-9)) {
-              fv = fmin(fv, fr);
-              break;
-            }
-            fv = fr;
-          }
+          put_side(F, start_dir[st], body);
+          const double fv = nelder_mead_restarts(F, x, n);
           if (fv < best_f) {
             best_f = fv;
             memcpy(best_x, x, sizeof x);
@@ -1793,25 +1819,19 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
           }
         }
       }
-      if (circle) mp->wrap_dir[F->wrap] = best_dir, mp->wrap_body[F->wrap] = best_body;
+      put_side(F, best_dir, best_body);
       double after = 0.0;
       fit_error(F, best_x, &after);
-      // the report's figures on a finer grid
-      double fine_before = 0.0, fine_after = 0.0;
-      {
-        for (int e = 0; e < FIT_FINE; e++) F->qf[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_FINE - 1);
-        moment_arms(m3, k3, p3, F->q, i, j3, F->qf, FIT_FINE, F->rt);
-        moment_arms(mp, F->k, F->p, F->q, i, j, F->qf, FIT_FINE, F->rf);
-        fine_after = max_diff(F->rf, F->rt, FIT_FINE);
-        if (circle) mp->wrap_dir[F->wrap] = om->seg_dir[cross], mp->wrap_body[F->wrap] = own_body;
-        fit_error(F, x0, NULL);
-        moment_arms(mp, F->k, F->p, F->q, i, j, F->qf, FIT_FINE, F->rf);
-        fine_before = max_diff(F->rf, F->rt, FIT_FINE);
-        if (circle) mp->wrap_dir[F->wrap] = best_dir, mp->wrap_body[F->wrap] = best_body;
-        fit_error(F, best_x, NULL);
-      }
+      // the report's figures on a finer grid: the fit's, then the projection's, then the fit back
+      fine_target(F, i, j, j3);
+      const double fine_after = fine_error(F, i, j);
+      put_side(F, om->seg_dir[cross], own_body);
+      fit_error(F, x0, NULL);
+      const double fine_before = fine_error(F, i, j);
+      put_side(F, best_dir, best_body);
+      fit_error(F, best_x, NULL);
       if (!(after < before)) {
-        if (circle) mp->wrap_dir[F->wrap] = om->seg_dir[cross], mp->wrap_body[F->wrap] = own_body;
+        put_side(F, om->seg_dir[cross], own_body);
         fit_error(F, x0, NULL);
         note(s, "--planar: muscle '%s' about '%s': %.2f mm from the 3-D model; the fit found nothing closer", om->name,
              jo->coord, before * 1e3);
@@ -1842,20 +1862,18 @@ static int planar_fit(imp* s, imp* s3, const char* name, const char* out_path) {
   for (int a = 0; a < mp->njoint; a++) F->q[a] = mp->joint_init[a];
   for (int f = 0; f < F->nfit; f++) {
     const int i = F->fit_muscle[f], j = F->fit_joint[f];
-    for (int e = 0; e < FIT_FINE; e++) F->qf[e] = mp->joint_lo[j] + (mp->joint_hi[j] - mp->joint_lo[j]) * e / (FIT_FINE - 1);
-    moment_arms(m3, k3, p3, F->q, i, F->fit_joint3[f], F->qf, FIT_FINE, F->rt);
-    moment_arms(mp, F->k, F->p, F->q, i, j, F->qf, FIT_FINE, F->rf);
-    const double now = max_diff(F->rf, F->rt, FIT_FINE);
+    fine_target(F, i, j, F->fit_joint3[f]);
+    const double now = fine_error(F, i, j);
     if (!(fabs(now - F->fit_within[f]) <= 1e-9))
       note(s, "--planar: muscle '%s' about '%s': within %.3f mm of the 3-D model after the later fits", mp->muscle_name[i],
            mp->joint_name[j], now * 1e3);
   }
-  limb_kin_free(k3);
-  limb_path_free(p3);
   rc = 0;
 done:
   limb_kin_free(F->k);
   limb_path_free(F->p);
+  limb_kin_free(F->k3);
+  limb_path_free(F->p3);
   limb_free(F->m3);
   limb_free(F->mp);
   free(F);

@@ -213,6 +213,11 @@ void limb_path_free(limb_path* p);
 // placed in the world (for drawing). No allocation.
 void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p);
 
+// The same at q with joint j moving at a unit rate (qd: njoint doubles of scratch, zeroed
+// here but for qd[j] = 1): p->lmt the lengths, -p->vmt the moment arms r = -dL/dq_j [m], and
+// k the kinematics, whose velocities are then d/dq_j.
+void limb_eval_unit_rate(const limb_model* m, const double* q, int j, double* qd, limb_kin* k, limb_path* p);
+
 // Each muscle's fascicle at rest on the evaluated path p, as a still draws it: its passive-
 // equilibrium length (L0 where the path is too slack for one) along the path, times
 // cos(pennation) [m] (nmuscle).

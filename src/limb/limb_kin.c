@@ -559,6 +559,19 @@ static int geo_way(const double* r, const double* ir2, const double* a, const do
   return 1;
 }
 
+// u -= k grad(rho) for an end whose scaled radius rho = |(p_i / r_i)| sets the shrunk size:
+// grad(rho) = R sum_i E_i p_i / (r_i^2 rho) in the world, p = p_scaled * scale in the frame E
+static void subtract_size_term(const double* R, const double* const* E, const double* ir2, const double* p_scaled,
+                               double scale, double rho, double k, double* u) {
+  double g[3] = {0, 0, 0}, gw[3];
+  for (int i = 0; i < 3; i++) {
+    const double f = p_scaled[i] * scale * ir2[i] / rho;
+    for (int j = 0; j < 3; j++) g[j] += f * E[i][j];
+  }
+  m3_mul(gw, R, g);
+  for (int i = 0; i < 3; i++) u[i] -= k * gw[i];
+}
+
 static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const double* x, const double* a,
                           const double* b, double* len, double* t1, double* t2, double* ua, double* ub) {
   const double* c = &m->wrap_center[3 * w];
@@ -675,9 +688,8 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
         end_directions(a, b, t1, t2, ua, ub);
         if (scale < 1.0) {
           // the size depends on the ends: -dL/da = ua - (dL/ds) ds/da. L is homogeneous of
-          // degree 1 in (a - c, b - c, s), so (Euler) s dL/ds = L + ua . (a - c) + ub . (b - c);
-          // ds/da = dsa sb grad(rho_a), grad(rho_a) = R sum_i E_i pa_i / (r_i^2 rho_a)
-          double cw[3], da[3], db[3], ga[3] = {0, 0, 0}, gb[3] = {0, 0, 0}, gwa[3], gwb[3];
+          // degree 1 in (a - c, b - c, s), so (Euler) s dL/ds = L + ua . (a - c) + ub . (b - c)
+          double cw[3], da[3], db[3];
           m3_mul(cw, R, c);
           for (int i = 0; i < 3; i++) {
             cw[i] += x[i];
@@ -685,20 +697,9 @@ static int wrap_ellipsoid(const limb_model* m, int w, const double* R, const dou
             db[i] = b[i] - cw[i];
           }
           const double dlds = (*len + v3_dot(ua, da) + v3_dot(ub, db)) / scale;
-          for (int i = 0; i < 3; i++) {  // pa, pb were divided by scale above
-            const double fa = pa[i] * scale * ir2[i] / rho_a, fb = pb[i] * scale * ir2[i] / rho_b;
-            for (int j = 0; j < 3; j++) {
-              ga[j] += fa * E[i][j];
-              gb[j] += fb * E[i][j];
-            }
-          }
-          m3_mul(gwa, R, ga);
-          m3_mul(gwb, R, gb);
-          const double ka = dlds * dsa * sb, kb = dlds * sa * dsb;
-          for (int i = 0; i < 3; i++) {
-            ua[i] -= ka * gwa[i];
-            ub[i] -= kb * gwb[i];
-          }
+          // pa, pb were divided by scale above
+          subtract_size_term(R, E, ir2, pa, scale, rho_a, dlds * dsa * sb, ua);
+          subtract_size_term(R, E, ir2, pb, scale, rho_b, dlds * sa * dsb, ub);
           wrapped = LIMB_WRAP_SHRUNK;
         }
       }
@@ -845,6 +846,13 @@ static void path_segments(const limb_model* m, const limb_kin* k, limb_path* p, 
 void limb_path_eval(const limb_model* m, const limb_kin* k, limb_path* p) {
   place_points(m, k, p, 1);
   path_segments(m, k, p, 1);
+}
+
+void limb_eval_unit_rate(const limb_model* m, const double* q, int j, double* qd, limb_kin* k, limb_path* p) {
+  memset(qd, 0, (size_t)m->njoint * sizeof(double));
+  qd[j] = 1.0;
+  limb_forward(m, q, qd, k);
+  limb_path_eval(m, k, p);
 }
 
 void limb_path_update(const limb_model* m, const limb_kin* k, limb_path* p) {

@@ -2,7 +2,7 @@
 // scratch folder, with the shipped fibre types at ../muscles/fiber_types.xml (the default)
 // and the shipped example muscle at ../muscles/vm4_example.xml, as in the source tree.
 #include "fuzz_common.h"
-#include "limb.h"
+#include "fuzz_limb_eval.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static int ready;
@@ -16,17 +16,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   diag err;
   limb_model* m = limb_load(path, &err);
   if (m) {
-    // what a run does first: every name resolves to itself, the path at the initial pose
-    for (int j = 0; j < m->njoint; j++)
-      if (limb_joint(m, m->joint_name[j]) != j) abort();
-    limb_kin* k = limb_kin_new(m);
-    limb_path* p = limb_path_new(m);
-    if (!k || !p) abort();
-    limb_forward(m, m->joint_init, NULL, k);
-    limb_path_eval(m, k, p);
-    limb_kin_free(k);
-    limb_path_free(p);
-    limb_free(m);
+    fuzz_eval_limb(m);
   } else if (!err.msg[0]) {
     abort();
   }

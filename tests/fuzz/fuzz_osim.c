@@ -5,7 +5,7 @@
 // A small model (under 16 kB: the fit takes 1.6 s on arm26) is imported with --planar too,
 // which loads the models it writes and fits their paths.
 #include "fuzz_common.h"
-#include "limb.h"
+#include "fuzz_limb_eval.h"
 #include "osim_import.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -25,14 +25,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (osim_import(in, out, OSIM_SKIP_UNSUPPORTED | (planar ? OSIM_PLANAR : 0), NULL, rep, NULL, NULL, 0, &err) == 0) {
       limb_model* m = limb_load(out, &err);
       if (m) {
-        limb_kin* k = limb_kin_new(m);
-        limb_path* p = limb_path_new(m);
-        if (!k || !p) abort();
-        limb_forward(m, m->joint_init, NULL, k);
-        limb_path_eval(m, k, p);
-        limb_kin_free(k);
-        limb_path_free(p);
-        limb_free(m);
+        fuzz_eval_limb(m);
       } else if (!err.msg[0]) {
         abort();
       }
